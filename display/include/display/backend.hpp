@@ -15,8 +15,18 @@ class Backend {
   virtual Size size() const = 0;
   // Binds the frame's target and makes the context current. Call before drawing a frame.
   virtual Result<void> beginFrame() = 0;
-  // Shows the frame (page flip on vsync) or keeps it for reading back (off-screen).
+  // Shows the frame (page flip on vsync) or keeps it for reading back (off-screen). It does not
+  // wait for the flip: while presentPending(), the frame loop polls completionFd() for POLLIN with
+  // its other descriptors and calls onCompletionReady() when it is readable; no beginFrame() then.
   virtual Result<void> present() = 0;
+
+  // The descriptor that becomes readable when a presented frame reaches the screen; -1 where
+  // present() completes at once (off-screen).
+  virtual int completionFd() const noexcept { return -1; }
+  // Handles the completion events waiting on completionFd(); never blocks.
+  virtual Result<void> onCompletionReady() { return {}; }
+  // True from present() until its frame is on the screen.
+  virtual bool presentPending() const noexcept { return false; }
 };
 
 }  // namespace tandem::display
