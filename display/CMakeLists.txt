@@ -8,6 +8,11 @@ add_library(tandem_display
   src/egl_util.cpp
   src/font_atlas.cpp
   src/kms_backend.cpp
+  src/kms_atomic.cpp
+  src/kms_device.cpp
+  src/kms_flip_tracker.cpp
+  src/kms_legacy.cpp
+  src/kms_scanout.cpp
   src/layout.cpp
   src/offscreen_backend.cpp
   src/png_writer.cpp

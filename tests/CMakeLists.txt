@@ -7,6 +7,12 @@
 #   simulation grading end to end on simulated people doing every exercise (slow)
 #   fuzz      decoders on hostile input (a deterministic mutation driver)
 #   data      real recordings from TANDEM_SHARED_DATA (skipped, visibly, when absent)
+#
+# Strict tiers: a test that cannot run its tier here (no off-screen EGL, no umockdev, ...) calls
+# TANDEM_SKIP_OR_FAIL("<label>", reason) from support/tier_skip.hpp (link tandem_tier_skip). It
+# skips with the reason, unless the environment variable TANDEM_REQUIRE_TIERS, a comma-separated
+# list of labels (e.g. TANDEM_REQUIRE_TIERS=display,usb), names the label: then the test fails
+# with that reason. CI sets it where a tier must run, so a broken environment reads as a failure.
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
@@ -14,6 +20,10 @@ include(GoogleTest)
 add_library(tandem_alloc_counter STATIC support/alloc_counter.cpp)
 target_include_directories(tandem_alloc_counter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 tandem_warnings(tandem_alloc_counter)
+
+# TANDEM_SKIP_OR_FAIL (header only; see the strict tiers above).
+add_library(tandem_tier_skip INTERFACE)
+target_include_directories(tandem_tier_skip INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/support)
 
 # Under emulation (the aarch64 cross build: ctest runs each test through qemu-user) the tiers run:
 # a test's LD_PRELOAD reaches the emulated program, whose loader takes the sysroot's arm64 umockdev

@@ -9,6 +9,7 @@
 #include "display/offscreen_backend.hpp"
 #include "display/renderer.hpp"
 #include "display/samples.hpp"
+#include "tier_skip.hpp"
 
 namespace tandem::display {
 namespace {
@@ -17,7 +18,7 @@ TEST(RendererMemory, LayingOutFramesAllocatesNothing) {
   if (!test::allocationCountingAvailable()) GTEST_SKIP() << "allocation counting is off under AddressSanitizer";
   constexpr Size kSize{320, 180};
   auto b = OffscreenBackend::create(kSize);
-  if (!b) GTEST_SKIP() << "no off-screen EGL here: " << b.error().message;
+  if (!b) TANDEM_SKIP_OR_FAIL("display", "no off-screen EGL here: " << b.error().message);
   auto r = Renderer::create(kSize);
   ASSERT_TRUE(r) << r.error().message;
   const auto screens = sampleScreens();

@@ -8,6 +8,7 @@
 #include "display/kms_backend.hpp"
 #include "display/offscreen_backend.hpp"
 #include "display/screen.hpp"
+#include "tier_skip.hpp"
 
 namespace tandem::display {
 namespace {
@@ -57,7 +58,7 @@ TEST(OpenScreen, WithoutFallbackKeepsKmsError) {
 
 TEST(OpenScreen, FallsBackOffscreenWhenConfiguredAndSaysWhy) {
   if (auto probe = OffscreenBackend::create({64, 64}); !probe) {
-    GTEST_SKIP() << "no off-screen EGL here: " << probe.error().message;
+    TANDEM_SKIP_OR_FAIL("display", "no off-screen EGL here: " << probe.error().message);
   }
   ScreenConfig c;
   c.kms.device = "/dev/null";

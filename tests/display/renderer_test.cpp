@@ -13,6 +13,7 @@
 #include "display/offscreen_backend.hpp"
 #include "display/renderer.hpp"
 #include "display/samples.hpp"
+#include "tier_skip.hpp"
 
 namespace tandem::display {
 namespace {
@@ -27,7 +28,9 @@ class DisplayTest : public ::testing::Test {
  protected:
   void SetUp() override {
     auto b = OffscreenBackend::create(kSize);
-    if (!b) GTEST_SKIP() << "no off-screen EGL here, renderer not tested: " << b.error().message;
+    if (!b) {
+      TANDEM_SKIP_OR_FAIL("display", "no off-screen EGL here, renderer not tested: " << b.error().message);
+    }
     backend_ = std::move(*b);
     auto r = Renderer::create(kSize);
     ASSERT_TRUE(r) << r.error().message;
@@ -327,7 +330,7 @@ TEST(OffscreenBackend, RefusesAbsurdSizes) {
 
 TEST(Renderer, MissingFontIsAClearError) {
   auto b = OffscreenBackend::create(kSize);
-  if (!b) GTEST_SKIP() << "no off-screen EGL here: " << b.error().message;
+  if (!b) TANDEM_SKIP_OR_FAIL("display", "no off-screen EGL here: " << b.error().message);
   RendererOptions o;
   o.regularFont = "/nonexistent/font.ttf";
   auto r = Renderer::create(kSize, o);

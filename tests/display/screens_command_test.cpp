@@ -11,6 +11,7 @@
 
 #include "display/offscreen_backend.hpp"
 #include "display/samples.hpp"
+#include "tier_skip.hpp"
 
 namespace tandem::cli {
 int runScreens(std::span<const std::string_view> args);  // firmware/src/cli/cmd_screens.cpp
@@ -24,7 +25,7 @@ int run(std::vector<std::string_view> args) { return tandem::cli::runScreens(arg
 
 TEST(ScreensCommand, WritesEveryScreenAsPng) {
   if (auto b = tandem::display::OffscreenBackend::create({64, 64}); !b) {
-    GTEST_SKIP() << "no off-screen EGL here: " << b.error().message;
+    TANDEM_SKIP_OR_FAIL("display", "no off-screen EGL here: " << b.error().message);
   }
   const fs::path dir = fs::temp_directory_path() / "tandem_screens_test";
   fs::remove_all(dir);

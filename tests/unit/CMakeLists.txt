@@ -8,3 +8,8 @@ tandem_test(test_core unit
           idtw_test.cpp grading_test.cpp trend_test.cpp calibration_test.cpp voting_test.cpp
           alloc_free_loop_test.cpp
   LIBS tandem_test_support tandem_alloc_counter)
+
+# The strict-tier helper (tests/support/tier_skip.hpp).
+tandem_test(test_tier_skip unit
+  SOURCES tier_skip_test.cpp
+  LIBS tandem_tier_skip)

@@ -2,7 +2,14 @@
 // The kiosk's backend (SPEC §10, STYLE.md §9 after kmscube): a DRM device, its connected connector
 // and a mode, a GBM surface with an EGL window surface on it, one DRM framebuffer per buffer
 // object (made once and cached on the bo), and a page flip on vsync per frame: atomic commits
-// where the driver offers them, legacy page flips otherwise. Modesetting stays apart from drawing.
+// where the driver offers them (with an out-fence where the CRTC has OUT_FENCE_PTR), legacy page
+// flips otherwise. Modesetting stays apart from drawing.
+//
+// present() submits the flip and returns; the flip's event arrives on completionFd() (the DRM
+// descriptor) and onCompletionReady() takes it. The buffer on scan-out stays locked until the
+// flip that replaces it has completed. A flip with no event in 250 ms is overdue: presentPending()
+// goes false, frames drawn meanwhile are dropped (counted), and its late event completes it as
+// usual; after 2 s the event is taken as lost and the mode is set again.
 //
 // Unplug and replug: the connector's state is read (cheaply, without a probe) about once a second
 // and whenever a flip fails. While it is gone, frames are drawn and dropped (counted); when it is
@@ -30,7 +37,13 @@ struct KmsCounters {
   std::uint64_t droppedWhileUnplugged = 0;
   std::uint64_t modesets = 0;
   std::uint64_t unplugs = 0;
+  std::uint64_t flipTimeouts = 0;             // flips with no event within the timeout
+  std::uint64_t lateFlipEvents = 0;           // of those, completed later
+  std::uint64_t strayFlipEvents = 0;          // events for no flip in flight (ignored)
+  std::uint64_t droppedWhileFlipOverdue = 0;  // frames drawn while a flip was overdue
+  std::uint64_t lostFlips = 0;                // overdue beyond 2 s: the mode was set again
   bool atomic = false;
+  bool outFence = false;  // atomic flips come with an out-fence
   bool connected = false;
 };
 
@@ -46,6 +59,9 @@ class KmsBackend final : public Backend {
   Size size() const override;
   Result<void> beginFrame() override;
   Result<void> present() override;
+  int completionFd() const noexcept override;
+  Result<void> onCompletionReady() override;
+  bool presentPending() const noexcept override;
   KmsCounters counters() const;
   // e.g. "/dev/dri/card0 HDMI-A-1 1920x1080@60 atomic"
   std::string describe() const;

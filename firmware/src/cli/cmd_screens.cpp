@@ -5,6 +5,8 @@
 // `tandem screens --kms [--device PATH] [--connector NAME] [--seconds N]` shows them instead on the
 // attached screen, N seconds each, so that a technician can check the screen and its mode.
 
+#include <poll.h>
+
 #include <charconv>
 #include <chrono>
 #include <cstdio>
@@ -62,6 +64,18 @@ int showOnKms(const display::KmsConfig& config, const display::RendererOptions& 
     std::fflush(stdout);
     const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
     while (std::chrono::steady_clock::now() < until) {
+      // The last frame's flip: wait for its event on the DRM descriptor (as the frame loop does
+      // with its sensors beside it), at most a refresh at a time.
+      if (b.presentPending()) {
+        pollfd p{b.completionFd(), POLLIN, 0};
+        if (poll(&p, 1, 50) > 0) {
+          if (auto done = b.onCompletionReady(); !done) {
+            std::fprintf(stderr, "tandem screens: %s\n", done.error().message.c_str());
+            return kExitFailure;
+          }
+        }
+        continue;
+      }
       auto ok = b.beginFrame();
       if (ok) {
         (*renderer)->render(screen, b.size());
@@ -74,9 +88,13 @@ int showOnKms(const display::KmsConfig& config, const display::RendererOptions& 
     }
   }
   const display::KmsCounters c = b.counters();
-  std::printf("%llu flips, %llu modesets, %llu unplugs, %llu frames dropped while unplugged\n",
+  std::printf("%llu flips, %llu modesets, %llu unplugs, %llu frames dropped while unplugged, "
+              "%llu flip timeouts (%llu completed late)\n",
               static_cast<unsigned long long>(c.flips), static_cast<unsigned long long>(c.modesets),
-              static_cast<unsigned long long>(c.unplugs), static_cast<unsigned long long>(c.droppedWhileUnplugged));
+              static_cast<unsigned long long>(c.unplugs),
+              static_cast<unsigned long long>(c.droppedWhileUnplugged),
+              static_cast<unsigned long long>(c.flipTimeouts),
+              static_cast<unsigned long long>(c.lateFlipEvents));
   return kExitOk;
 }
 
