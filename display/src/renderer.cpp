@@ -152,20 +152,31 @@ Result<std::unique_ptr<Renderer>> Renderer::create(Size size, const RendererOpti
   std::unique_ptr<Renderer> r(new Renderer());
   Impl& m = *r->impl_;
   m.options = options;
-  m.atlasFrameHeight = static_cast<float>(size.height);
   m.viewport = size;
 
-  // Text sizes as fractions of the frame height; at 720 lines: 29, 40, 54, 76 and 245 px. Body
-  // text is ~5.5% of the screen's height: readable from 3 m on a 32-inch screen.
-  const float h = static_cast<float>(size.height);
-  const std::array<int, kTextSizeCount> px = {
-      static_cast<int>(std::lround(h * 0.040f)), static_cast<int>(std::lround(h * 0.056f)),
-      static_cast<int>(std::lround(h * 0.075f)), static_cast<int>(std::lround(h * 0.105f)),
-      static_cast<int>(std::lround(h * 0.34f))};
-  auto atlas = FontAtlas::build(fontPath(options.regularFont, "DejaVuSans.ttf"),
-                                fontPath(options.boldFont, "DejaVuSans-Bold.ttf"), px);
+  // The glyph atlas at this frame's text sizes, if it fits the GPU's largest texture; else at
+  // the sizes of a smaller frame (each try 7/8 of the last, down to a third), drawn magnified by
+  // textScale.
+  GLint maxTexture = 0;
+  glGetIntegerv(GL_MAX_TEXTURE_SIZE, &maxTexture);
+  if (maxTexture <= 0) {
+    return fail(ErrorCode::Unsupported, "no current GLES2 context (GL_MAX_TEXTURE_SIZE unknown)");
+  }
+  if (options.maxAtlasSide > 0) {
+    maxTexture = std::min(maxTexture, static_cast<GLint>(options.maxAtlasSide));
+  }
+  float atlasHeight = static_cast<float>(size.height);
+  Result<FontAtlas> atlas = fail(ErrorCode::Unsupported, "");
+  for (int attempt = 0; attempt < 8; ++attempt, atlasHeight *= 0.875f) {
+    atlas = FontAtlas::build(fontPath(options.regularFont, "DejaVuSans.ttf"),
+                             fontPath(options.boldFont, "DejaVuSans-Bold.ttf"),
+                             textPixelSizes(atlasHeight), maxTexture);
+    if (atlas || atlas.error().code != ErrorCode::Unsupported) break;
+  }
   if (!atlas) return std::unexpected(atlas.error());
   m.atlas = std::move(*atlas);
+  m.atlasFrameHeight = atlasHeight;
+  m.textScale = static_cast<float>(size.height) / atlasHeight;  // until begin() sets the frame's
 
   auto vs = compile(GL_VERTEX_SHADER, kVertexShader);
   if (!vs) return std::unexpected(vs.error());
@@ -219,6 +230,7 @@ Result<std::unique_ptr<Renderer>> Renderer::create(Size size, const RendererOpti
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
   glTexImage2D(GL_TEXTURE_2D, 0, GL_ALPHA, m.atlas.width(), m.atlas.height(), 0, GL_ALPHA,
                GL_UNSIGNED_BYTE, m.atlas.pixels().data());
+  m.atlas.releasePixels();  // the GPU holds it now
   if (const GLenum e = glGetError(); e != GL_NO_ERROR) {
     return fail(ErrorCode::Unsupported, "GL error " + std::to_string(e) + " making the renderer's buffers");
   }
@@ -407,6 +419,8 @@ void Renderer::end() noexcept {
 }
 
 FrameStats Renderer::lastFrame() const noexcept { return impl_->last; }
+
+Size Renderer::atlasSize() const noexcept { return {impl_->atlas.width(), impl_->atlas.height()}; }
 
 std::size_t Renderer::gpuBytes() const noexcept {
   const Impl& m = *impl_;

@@ -328,6 +328,25 @@ TEST(OffscreenBackend, RefusesAbsurdSizes) {
   EXPECT_EQ(b.error().code, ErrorCode::InvalidArgument);
 }
 
+// A GPU whose largest texture cannot hold the atlas for the frame's text sizes: the atlas is
+// made for smaller sizes, inside the limit, and text keeps its size on screen (drawn magnified).
+TEST_F(DisplayTest, AnAtlasBeyondTheTextureLimitFallsBackToSmallerGlyphs) {
+  constexpr Size k4k{3840, 2160};
+  auto full = Renderer::create(k4k);
+  ASSERT_TRUE(full) << full.error().message;
+  RendererOptions capped;
+  capped.maxAtlasSide = 2048;  // a 4K screen on a GPU whose textures stop at 2048
+  auto small = Renderer::create(k4k, capped);
+  ASSERT_TRUE(small) << small.error().message;
+  EXPECT_GT((*full)->atlasSize().height, 2048);
+  EXPECT_LE((*small)->atlasSize().width, 2048);
+  EXPECT_LE((*small)->atlasSize().height, 2048);
+  const float w = (*full)->textWidth("Session result 0123", TextSize::Body);
+  EXPECT_NEAR((*small)->textWidth("Session result 0123", TextSize::Body), w, 0.06f * w);
+  EXPECT_NEAR((*small)->lineHeight(TextSize::Title), (*full)->lineHeight(TextSize::Title),
+              0.06f * (*full)->lineHeight(TextSize::Title));
+}
+
 TEST(Renderer, MissingFontIsAClearError) {
   auto b = OffscreenBackend::create(kSize);
   if (!b) TANDEM_SKIP_OR_FAIL("display", "no off-screen EGL here: " << b.error().message);

@@ -43,6 +43,9 @@ struct RendererOptions {
   std::string regularFont;  // empty: DejaVuSans.ttf from TANDEM_FONT_DIR
   std::string boldFont;     // empty: DejaVuSans-Bold.ttf from TANDEM_FONT_DIR
   int maxQuads = 8192;      // vertex budget of one frame
+  // The glyph atlas's largest side: 0 for the GPU's GL_MAX_TEXTURE_SIZE. Where the atlas for the
+  // frame's text sizes does not fit, it is made for smaller sizes and drawn magnified.
+  int maxAtlasSide = 0;
 };
 
 struct FrameStats {
@@ -101,6 +104,8 @@ class Renderer {
   FrameStats lastFrame() const noexcept;
   // Bytes of GPU memory held: atlas, vertex and index buffers (fixed from create()).
   std::size_t gpuBytes() const noexcept;
+  // The glyph atlas texture's size (fixed from create()).
+  Size atlasSize() const noexcept;
 
  private:
   Renderer();
