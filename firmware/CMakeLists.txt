@@ -13,7 +13,6 @@ add_library(tandem_firmware
   src/io/text_file.cpp
   src/cli/cmd_sensors.cpp
   src/cli/cmd_simulate.cpp
-  src/io/png_file.cpp
 )
 target_include_directories(tandem_firmware PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_BINARY_DIR}/include
@@ -21,8 +20,7 @@ target_include_directories(tandem_firmware PUBLIC
 target_link_libraries(tandem_firmware PUBLIC tandem::core tandem::display)
 target_link_libraries(tandem_firmware PUBLIC tandem::virtual)
 tandem_warnings(tandem_firmware)
-find_package(PNG REQUIRED)
-target_link_libraries(tandem_firmware PUBLIC tandem::kinect_usb PRIVATE PNG::PNG)
+target_link_libraries(tandem_firmware PUBLIC tandem::kinect_usb)
 
 add_executable(tandem src/main.cpp)
 target_include_directories(tandem PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -245,27 +245,35 @@ bool KmsDevice::atomicProperties(AtomicProperties& q) {
     }
     drmModeFreePlaneResources(planes);
   }
-  const auto plane = [&](std::string_view name) {
-    return propertyId(fd, q.planeId, DRM_MODE_OBJECT_PLANE, name);
+  // The ids an atomic commit sets, by object and name (what the kernel calls them).
+  struct Wanted {
+    std::uint32_t AtomicProperties::*id;
+    std::uint32_t objectType;
+    const char* name;
   };
-  const auto crtc = [&](std::string_view name) {
-    return propertyId(fd, target.crtcId, DRM_MODE_OBJECT_CRTC, name);
+  static constexpr Wanted kWanted[] = {
+      {&AtomicProperties::connectorCrtcId, DRM_MODE_OBJECT_CONNECTOR, "CRTC_ID"},
+      {&AtomicProperties::crtcModeId, DRM_MODE_OBJECT_CRTC, "MODE_ID"},
+      {&AtomicProperties::crtcActive, DRM_MODE_OBJECT_CRTC, "ACTIVE"},
+      {&AtomicProperties::crtcOutFencePtr, DRM_MODE_OBJECT_CRTC, "OUT_FENCE_PTR"},
+      {&AtomicProperties::planeFbId, DRM_MODE_OBJECT_PLANE, "FB_ID"},
+      {&AtomicProperties::planeCrtcId, DRM_MODE_OBJECT_PLANE, "CRTC_ID"},
+      {&AtomicProperties::srcX, DRM_MODE_OBJECT_PLANE, "SRC_X"},
+      {&AtomicProperties::srcY, DRM_MODE_OBJECT_PLANE, "SRC_Y"},
+      {&AtomicProperties::srcW, DRM_MODE_OBJECT_PLANE, "SRC_W"},
+      {&AtomicProperties::srcH, DRM_MODE_OBJECT_PLANE, "SRC_H"},
+      {&AtomicProperties::crtcX, DRM_MODE_OBJECT_PLANE, "CRTC_X"},
+      {&AtomicProperties::crtcY, DRM_MODE_OBJECT_PLANE, "CRTC_Y"},
+      {&AtomicProperties::crtcW, DRM_MODE_OBJECT_PLANE, "CRTC_W"},
+      {&AtomicProperties::crtcH, DRM_MODE_OBJECT_PLANE, "CRTC_H"},
   };
   if (q.planeId != 0) {
-    q.connectorCrtcId = propertyId(fd, target.connectorId, DRM_MODE_OBJECT_CONNECTOR, "CRTC_ID");
-    q.crtcModeId = crtc("MODE_ID");
-    q.crtcActive = crtc("ACTIVE");
-    q.crtcOutFencePtr = crtc("OUT_FENCE_PTR");
-    q.planeFbId = plane("FB_ID");
-    q.planeCrtcId = plane("CRTC_ID");
-    q.srcX = plane("SRC_X");
-    q.srcY = plane("SRC_Y");
-    q.srcW = plane("SRC_W");
-    q.srcH = plane("SRC_H");
-    q.crtcX = plane("CRTC_X");
-    q.crtcY = plane("CRTC_Y");
-    q.crtcW = plane("CRTC_W");
-    q.crtcH = plane("CRTC_H");
+    for (const Wanted& w : kWanted) {
+      const std::uint32_t object = w.objectType == DRM_MODE_OBJECT_CONNECTOR ? target.connectorId
+                                   : w.objectType == DRM_MODE_OBJECT_CRTC    ? target.crtcId
+                                                                             : q.planeId;
+      q.*w.id = propertyId(fd, object, w.objectType, w.name);
+    }
   }
   if (!q.complete()) {
     drmSetClientCap(fd, DRM_CLIENT_CAP_ATOMIC, 0);

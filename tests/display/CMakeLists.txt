@@ -1,6 +1,6 @@
 # The renderer off-screen on Mesa's software rasteriser: pixels read back (SPEC §7, §10).
 tandem_test(test_display display
-  SOURCES renderer_test.cpp kms_backend_test.cpp font_atlas_test.cpp
+  SOURCES renderer_test.cpp kms_backend_test.cpp font_atlas_test.cpp png_writer_test.cpp
   LIBS tandem::display tandem_tier_skip
   ENVIRONMENT "LIBGL_ALWAYS_SOFTWARE=1")
 
@@ -27,3 +27,5 @@ target_include_directories(test_display_kms PRIVATE ${PROJECT_SOURCE_DIR}/displa
 # The glyph atlas is the renderer's own (display/src/font_atlas.hpp), tested without GL.
 target_include_directories(test_display PRIVATE ${PROJECT_SOURCE_DIR}/display/src)
 target_compile_definitions(test_display PRIVATE TANDEM_FONT_DIR="${TANDEM_FONT_DIR}")
+find_package(PNG REQUIRED)
+target_link_libraries(test_display PRIVATE PNG::PNG)

@@ -106,6 +106,12 @@ struct Rig {
   Scanout scanout;
 };
 
+// The first frame sets the mode, the second is flipped to and is then in flight.
+bool modesetThenFlip(Rig& r, Clock::time_point t) {
+  return r.scanout.present(true, t).shown == Shown::ModeSet &&
+         r.scanout.present(true, t).shown == Shown::Flipped;
+}
+
 class Flip : public ::testing::TestWithParam<bool> {};  // param: atomic
 
 TEST_P(Flip, FirstFrameSetsTheModeThenEachFrameFlipsAndReleasesOnItsEvent) {
@@ -141,8 +147,7 @@ TEST_P(Flip, FirstFrameSetsTheModeThenEachFrameFlipsAndReleasesOnItsEvent) {
 TEST_P(Flip, ALateEventAfterTheTimeoutCompletesTheFlipAndNothingIsReleasedEarly) {
   Rig r(GetParam());
   const auto t0 = Clock::now();
-  ASSERT_EQ(r.scanout.present(true, t0).shown, Shown::ModeSet);
-  ASSERT_EQ(r.scanout.present(true, t0).shown, Shown::Flipped);
+  ASSERT_TRUE(modesetThenFlip(r, t0));
 
   const auto late = t0 + Scanout::kFlipTimeout + 50ms;
   EXPECT_FALSE(r.scanout.pending(late)) << "an overdue flip no longer holds the frame loop";
@@ -171,8 +176,7 @@ TEST_P(Flip, ALateEventAfterTheTimeoutCompletesTheFlipAndNothingIsReleasedEarly)
 TEST_P(Flip, AnEventForNoFlipInFlightIsIgnored) {
   Rig r(GetParam());
   const auto t0 = Clock::now();
-  ASSERT_EQ(r.scanout.present(true, t0).shown, Shown::ModeSet);
-  ASSERT_EQ(r.scanout.present(true, t0).shown, Shown::Flipped);
+  ASSERT_TRUE(modesetThenFlip(r, t0));
   const std::uint64_t serial = r.scanout.tracker().inFlightSerial();
   r.drm.sendEvent(serial + 1000);  // not ours
   ASSERT_EQ(r.scanout.handleEvents(t0 + 1ms), 0);
@@ -190,8 +194,7 @@ TEST_P(Flip, AnEventForNoFlipInFlightIsIgnored) {
 TEST_P(Flip, ALostEventIsReplacedByAModesetAndItsLateEventIsStray) {
   Rig r(GetParam());
   const auto t0 = Clock::now();
-  ASSERT_EQ(r.scanout.present(true, t0).shown, Shown::ModeSet);
-  ASSERT_EQ(r.scanout.present(true, t0).shown, Shown::Flipped);
+  ASSERT_TRUE(modesetThenFlip(r, t0));
   const std::uint64_t lostSerial = r.scanout.tracker().inFlightSerial();
   r.drm.vblank(false);  // on screen, but the event never comes
   const auto much = t0 + Scanout::kFlipLost + 1ms;
@@ -234,8 +237,7 @@ TEST_P(Flip, NothingIsSwappedOrCommittedWhileUnplugged) {
 TEST_P(Flip, DroppingTheSurfacesGivesEveryBufferBackAndLaterEventsAreStray) {
   Rig r(GetParam());
   const auto t0 = Clock::now();
-  ASSERT_EQ(r.scanout.present(true, t0).shown, Shown::ModeSet);
-  ASSERT_EQ(r.scanout.present(true, t0).shown, Shown::Flipped);
+  ASSERT_TRUE(modesetThenFlip(r, t0));
   r.scanout.dropBuffers();
   EXPECT_EQ(r.buffers.lockedCount(), 0);
   r.drm.vblank();
@@ -301,8 +303,7 @@ TEST(AtomicFlip, TheRequestIsLaidOutOnceAndCarriesTheFramebufferAndTheSerial) {
 TEST(AtomicFlip, WithoutOutFencePtrTheFlipIsThePlaneAlone) {
   Rig r(true, false);
   const auto t0 = Clock::now();
-  ASSERT_EQ(r.scanout.present(true, t0).shown, Shown::ModeSet);
-  ASSERT_EQ(r.scanout.present(true, t0).shown, Shown::Flipped);
+  ASSERT_TRUE(modesetThenFlip(r, t0));
   EXPECT_EQ(r.drm.lastAtomicObjects, 1u);
   EXPECT_FALSE(r.scanout.outFenceHeld());
 }
@@ -310,8 +311,7 @@ TEST(AtomicFlip, WithoutOutFencePtrTheFlipIsThePlaneAlone) {
 TEST(AtomicFlip, TheOutFenceIsHeldUntilTheFlipCompletesThenClosed) {
   Rig r(true, true);
   const auto t0 = Clock::now();
-  ASSERT_EQ(r.scanout.present(true, t0).shown, Shown::ModeSet);
-  ASSERT_EQ(r.scanout.present(true, t0).shown, Shown::Flipped);
+  ASSERT_TRUE(modesetThenFlip(r, t0));
   const int fence = r.drm.lastFence;
   ASSERT_TRUE(fdOpen(fence));
   EXPECT_TRUE(r.scanout.outFenceHeld());
@@ -324,8 +324,7 @@ TEST(AtomicFlip, TheOutFenceIsHeldUntilTheFlipCompletesThenClosed) {
 TEST(AtomicFlip, AnOverdueFlipWhoseFenceSignalledIsCompletedByTheFence) {
   Rig r(true, true);
   const auto t0 = Clock::now();
-  ASSERT_EQ(r.scanout.present(true, t0).shown, Shown::ModeSet);
-  ASSERT_EQ(r.scanout.present(true, t0).shown, Shown::Flipped);
+  ASSERT_TRUE(modesetThenFlip(r, t0));
   const std::uint64_t serial = r.scanout.tracker().inFlightSerial();
   r.drm.vblank(false);  // scanned out, fence signalled, the event late
   ASSERT_EQ(r.scanout.handleEvents(t0 + 16ms), 0);

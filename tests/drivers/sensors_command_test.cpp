@@ -47,7 +47,7 @@ class SensorsCommand : public ::testing::Test {
   }
   static unsigned long long field(const std::string& json, const std::string& name) {
     std::smatch m;
-    const std::regex re("\"" + name + "\": ([0-9]+)");
+    const std::regex re("\"" + name + "\": ?([0-9]+)");
     if (!std::regex_search(json, m, re)) return ~0ull;
     return std::stoull(m[1]);
   }
@@ -59,7 +59,7 @@ class SensorsCommand : public ::testing::Test {
 TEST_F(SensorsCommand, NoKinectSaysSoAndFails) {
   std::string out;
   EXPECT_EQ(run({"--json"}, out), 1);
-  EXPECT_EQ(out, "{\"devices\": []}\n");
+  EXPECT_EQ(out, "{\"devices\":[]}\n");
 }
 
 TEST_F(SensorsCommand, StreamsReportsJsonAndSavesExactDepthPng) {
@@ -69,10 +69,10 @@ TEST_F(SensorsCommand, StreamsReportsJsonAndSavesExactDepthPng) {
   const std::string pngPath = png.string();
   std::string out;
   ASSERT_EQ(run({"--stream", "1.5", "--json", "--save-depth", pngPath}, out), 0) << out;
-  EXPECT_NE(out.find("\"model\": \"Kinect v1 (1414)\""), std::string::npos) << out;
-  EXPECT_NE(out.find("\"serial\": \"A00366A08793039A\""), std::string::npos) << out;
-  EXPECT_NE(out.find("\"bus\": \"1-1.1\""), std::string::npos) << out;
-  EXPECT_NE(out.find("\"accel\": [0.000, 9.807, 0.000]"), std::string::npos) << out;
+  EXPECT_NE(out.find("\"model\":\"Kinect v1 (1414)\""), std::string::npos) << out;
+  EXPECT_NE(out.find("\"serial\":\"A00366A08793039A\""), std::string::npos) << out;
+  EXPECT_NE(out.find("\"bus\":\"1-1.1\""), std::string::npos) << out;
+  EXPECT_NE(out.find("\"accel\":[0.000,9.807,0.000]"), std::string::npos) << out;
   EXPECT_GE(field(out, "frames"), 10u) << out;  // ~45 at 30 fps; loose for loaded machines
   EXPECT_EQ(field(out, "packet_errors"), 0u) << out;
   EXPECT_EQ(field(out, "reconnects"), 0u) << out;

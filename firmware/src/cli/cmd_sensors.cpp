@@ -2,10 +2,7 @@
 // Kinects, streams all of them for a while (through unplug and replug) and reports per device
 // frames, drops, packet errors, reconnects, the measured frame rate and the accelerometer.
 
-#include <png.h>
-
 #include <array>
-#include <bit>
 #include <chrono>
 #include <cstdio>
 #include <memory>
@@ -16,6 +13,8 @@
 
 #include "cli/args.hpp"
 #include "cli/command.hpp"
+#include "cli/json.hpp"
+#include "display/png_writer.hpp"
 #include "kinect/usb.hpp"
 
 namespace tandem::cli {
@@ -23,35 +22,6 @@ namespace tandem::cli {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-// A 16-bit greyscale PNG of millimetres (PNG stores 16-bit samples big-endian).
-Result<void> writeDepthPng(const std::string& path, const DepthImage& img) {
-  std::FILE* f = std::fopen(path.c_str(), "wb");
-  if (!f) return fail(ErrorCode::Io, "cannot write " + path);
-  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
-  png_infop info = png ? png_create_info_struct(png) : nullptr;
-  if (!png || !info || setjmp(png_jmpbuf(png))) {
-    png_destroy_write_struct(&png, &info);
-    std::fclose(f);
-    return fail(ErrorCode::Io, "PNG encoding failed for " + path);
-  }
-  const auto w = static_cast<png_uint_32>(img.intrinsics.width);
-  const auto h = static_cast<png_uint_32>(img.intrinsics.height);
-  png_init_io(png, f);
-  png_set_IHDR(png, info, w, h, 16, PNG_COLOR_TYPE_GRAY, PNG_INTERLACE_NONE,
-               PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
-  png_write_info(png, info);
-  if constexpr (std::endian::native == std::endian::little) png_set_swap(png);
-  for (png_uint_32 y = 0; y < h; ++y) {
-    auto* row =
-        const_cast<std::uint16_t*>(img.millimetres.data() + static_cast<std::size_t>(y) * w);
-    png_write_row(png, reinterpret_cast<png_bytep>(row));
-  }
-  png_write_end(png, nullptr);
-  png_destroy_write_struct(&png, &info);
-  if (std::fclose(f) != 0) return fail(ErrorCode::Io, "cannot write " + path);
-  return {};
-}
 
 const char* stateName(SensorState s) {
   switch (s) {
@@ -67,23 +37,6 @@ const char* stateName(SensorState s) {
       return "failed";
   }
   return "?";
-}
-
-std::string jsonString(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", c);
-      out += buf;
-    } else {
-      out += c;
-    }
-  }
-  return out + "\"";
 }
 
 std::string depthPath(const std::string& base, std::size_t index) {
@@ -135,7 +88,11 @@ int runSensors(std::span<const std::string_view> args) {
     return kExitFailure;
   }
   if (list->empty()) {
-    if (json) std::printf("{\"devices\": []}\n");
+    if (json) {
+      JsonWriter none;
+      none.beginObject().key("devices").beginArray().endArray().endObject();
+      std::printf("%s\n", none.str().c_str());
+    }
     std::fprintf(stderr,
                  "tandem sensors: no Kinect attached (looked for USB 045e:02ae and 045e:02bf; a "
                  "Kinect needs its 12 V supply to show its camera)\n");
@@ -210,7 +167,8 @@ int runSensors(std::span<const std::string_view> args) {
         continue;
       }
       const auto path = depthPath(*savePath, i);
-      if (auto r = writeDepthPng(path, d.frame); !r) {
+      const display::Size size{d.frame.intrinsics.width, d.frame.intrinsics.height};
+      if (auto r = display::writePngGray16(path, size, d.frame.millimetres); !r) {
         std::fprintf(stderr, "tandem sensors: %s\n", r.error().message.c_str());
         allOk = false;
       } else {
@@ -222,7 +180,8 @@ int runSensors(std::span<const std::string_view> args) {
   }
 
   // Report.
-  if (json) std::printf("{\"devices\": [");
+  JsonWriter j;
+  j.beginObject().key("devices").beginArray();
   for (std::size_t i = 0; i < devices.size(); ++i) {
     const auto& d = devices[i];
     const SensorCounters c = d.sensor ? d.sensor->counters() : SensorCounters{};
@@ -233,25 +192,27 @@ int runSensors(std::span<const std::string_view> args) {
       if (d.sensor->readMotorState()) g = d.sensor->gravity();
     }
     if (json) {
-      std::printf(
-          "%s{\"model\": %s, \"serial\": %s, \"bus\": %s, \"controller\": %s, "
-          "\"frames\": %llu, \"dropped\": %llu, \"packet_errors\": %llu, "
-          "\"reconnects\": %llu, \"fps\": %.2f, \"accel\": ",
-          i ? ", " : "", jsonString(kinect::modelName(d.desc.model)).c_str(),
-          jsonString(d.desc.serial).c_str(), jsonString(d.desc.bus).c_str(),
-          jsonString(d.desc.controller).c_str(), static_cast<unsigned long long>(c.frames),
-          static_cast<unsigned long long>(c.dropped),
-          static_cast<unsigned long long>(c.packetErrors),
-          static_cast<unsigned long long>(c.reconnects), fps);
+      j.beginObject();
+      j.key("model").value(kinect::modelName(d.desc.model));
+      j.key("serial").value(d.desc.serial);
+      j.key("bus").value(d.desc.bus);
+      j.key("controller").value(d.desc.controller);
+      j.key("frames").value(static_cast<std::size_t>(c.frames));
+      j.key("dropped").value(static_cast<std::size_t>(c.dropped));
+      j.key("packet_errors").value(static_cast<std::size_t>(c.packetErrors));
+      j.key("reconnects").value(static_cast<std::size_t>(c.reconnects));
+      j.key("fps").value(fps, 2);
+      j.key("accel");
       if (g) {
-        std::printf("[%.3f, %.3f, %.3f]", static_cast<double>(g->x()), static_cast<double>(g->y()),
-                    static_cast<double>(g->z()));
+        j.beginArray();
+        for (int k = 0; k < 3; ++k) j.value(static_cast<double>((*g)[k]), 3);
+        j.endArray();
       } else {
-        std::printf("null");
+        j.null();
       }
-      std::printf(", \"state\": \"%s\"", stateName(c.state));
-      if (!d.error.empty()) std::printf(", \"error\": %s", jsonString(d.error).c_str());
-      std::printf("}");
+      j.key("state").value(stateName(c.state));
+      if (!d.error.empty()) j.key("error").value(d.error);
+      j.endObject();
     } else if (stream) {
       std::printf(
           "%s: %llu frames, %llu dropped, %llu packet errors, %llu reconnects, %.2f fps, %s\n",
@@ -269,7 +230,8 @@ int runSensors(std::span<const std::string_view> args) {
       }
     }
   }
-  if (json) std::printf("]}\n");
+  j.endArray().endObject();
+  if (json) std::printf("%s\n", j.str().c_str());
   return allOk ? kExitOk : kExitFailure;
 }
 

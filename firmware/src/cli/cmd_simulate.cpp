@@ -19,7 +19,7 @@
 #include "cli/command.hpp"
 #include "core/colour_map.hpp"
 #include "core/skeleton_text.hpp"
-#include "io/png_file.hpp"
+#include "display/png_writer.hpp"
 #include "virtual_kinect/bvh.hpp"
 #include "virtual_kinect/virtual_kinect.hpp"
 
@@ -273,13 +273,16 @@ int runSimulate(std::span<const std::string_view> args) {
       sdk[i].push_back(s.sdkSkeleton());
       if (images) {
         const fs::path dir = root / s.placement().name;
-        auto d = io::writePngGray16((dir / "depth" / frameName(k)).string(), in.width, in.height,
-                                    s.renderer().millimetres());
+        const display::Size frameSize{in.width, in.height};
+        auto d = display::writePngGray16((dir / "depth" / frameName(k)).string(), frameSize,
+                                         s.renderer().millimetres());
         falseColour(s.renderer().millimetres(), rgb);
         if (overlay) drawOverlay(rgb, in, t);
-        auto c = d ? io::writePngRgb8((dir / "color" / frameName(k)).string(), in.width, in.height, rgb) : d;
+        auto c =
+            d ? display::writePngRgb8((dir / "color" / frameName(k)).string(), frameSize, rgb) : d;
         if (c && raw)
-          c = io::writePngGray16((dir / "raw" / frameName(k)).string(), in.width, in.height, s.renderer().raw());
+          c = display::writePngGray16((dir / "raw" / frameName(k)).string(), frameSize,
+                                      s.renderer().raw());
         if (!c) {
           std::fprintf(stderr, "tandem simulate: %s\n", c.error().message.c_str());
           return kExitFailure;

@@ -46,6 +46,23 @@ class JsonWriter {
     return *this;
   }
   JsonWriter& value(const char* s) { return value(std::string_view(s)); }
+  // A number with a fixed count of decimals (a measured rate, an acceleration), as printf's %.*f.
+  JsonWriter& value(double v, int decimals) {
+    separate();
+    if (!std::isfinite(v)) {
+      out_ += "null";
+    } else {
+      char buf[48];
+      std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+      out_ += buf;
+    }
+    return *this;
+  }
+  JsonWriter& null() {
+    separate();
+    out_ += "null";
+    return *this;
+  }
   const std::string& str() const { return out_; }
 
  private:
