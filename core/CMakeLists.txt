@@ -3,6 +3,7 @@ add_library(tandem_core
   src/body_frame.cpp
   src/calibration.cpp
   src/colour_map.cpp
+  src/feature_noise.cpp
   src/features.cpp
   src/grading.cpp
   src/idtw.cpp

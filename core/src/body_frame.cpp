@@ -4,15 +4,14 @@
 #include <vector>
 
 namespace tandem {
+namespace {
 
-Result<BodyFrame> bodyFrameFrom(const Skeleton& s, std::optional<Vec3> up) {
-  const Vec3 hips = s[index(Joint::HipRight)] - s[index(Joint::HipLeft)];
-  if (hips.norm() < 0.05f) {
+Result<BodyFrame> frameFromAxes(Vec3 across, Vec3 y, const Vec3& origin) {
+  if (across.norm() < 0.05f) {
     return fail(ErrorCode::Refused, "the hips are not apart: no body frame (is the person in view?)");
   }
-  const Vec3 x = hips.normalized();
-  Vec3 y = up ? *up : Vec3(s[index(Joint::ShoulderCenter)] - s[index(Joint::HipCenter)]);
-  y -= y.dot(x) * x;  // orthogonal to the hip vector
+  const Vec3 x = across.normalized();
+  y -= y.dot(x) * x;  // orthogonal to the body's width
   if (y.norm() < 1e-3f) {
     return fail(ErrorCode::Refused, "the up direction lies along the hips: no body frame");
   }
@@ -22,37 +21,146 @@ Result<BodyFrame> bodyFrameFrom(const Skeleton& s, std::optional<Vec3> up) {
   f.rotation.row(0) = x.transpose();
   f.rotation.row(1) = y.transpose();
   f.rotation.row(2) = z.transpose();
-  f.origin = s[index(Joint::HipCenter)];
+  f.origin = origin;
   return f;
+}
+
+bool tracked(const Skeleton& s, Joint j) { return s.state[index(j)] == TrackingState::Tracked; }
+
+float median(std::vector<float>& values) {
+  auto mid = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
+  std::nth_element(values.begin(), mid, values.end());
+  return *mid;
+}
+
+}  // namespace
+
+Result<BodyFrame> paperBodyFrameFrom(const Skeleton& s, std::optional<Vec3> up) {
+  const Vec3 hips = s[index(Joint::HipRight)] - s[index(Joint::HipLeft)];
+  const Vec3 y = up ? *up : Vec3(s[index(Joint::ShoulderCenter)] - s[index(Joint::HipCenter)]);
+  return frameFromAxes(hips, y, s[index(Joint::HipCenter)]);
+}
+
+Result<BodyFrame> bodyFrameFrom(const Skeleton& s, std::optional<Vec3> up) {
+  const Vec3 hips = s[index(Joint::HipRight)] - s[index(Joint::HipLeft)];
+  if (hips.norm() < 0.05f) return frameFromAxes(hips, Vec3::UnitY(), Vec3::Zero());
+  Vec3 across = hips.normalized();
+  if (tracked(s, Joint::ShoulderLeft) && tracked(s, Joint::ShoulderRight)) {
+    const Vec3 shoulders = s[index(Joint::ShoulderRight)] - s[index(Joint::ShoulderLeft)];
+    if (shoulders.norm() > 0.05f && shoulders.normalized().dot(across) > 0.5f) {
+      across += shoulders.normalized();
+    }
+  }
+  Vec3 y;
+  if (up) {
+    y = *up;
+  } else if (tracked(s, Joint::AnkleLeft) && tracked(s, Joint::AnkleRight) &&
+             tracked(s, Joint::ShoulderCenter)) {
+    y = s[index(Joint::ShoulderCenter)] -
+        0.5f * (s[index(Joint::AnkleLeft)] + s[index(Joint::AnkleRight)]);
+  } else {
+    y = s[index(Joint::ShoulderCenter)] - s[index(Joint::HipCenter)];
+  }
+  return frameFromAxes(across, y, s[index(Joint::HipCenter)]);
 }
 
 Skeleton medianSkeleton(std::span<const Skeleton> frames) {
   Skeleton out;
   if (frames.empty()) return out;
   std::vector<float> values(frames.size());
-  auto median = [&values]() {
-    auto mid = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
-    std::nth_element(values.begin(), mid, values.end());
-    return *mid;
-  };
   for (std::size_t j = 0; j < kJointCount; ++j) {
     for (int c = 0; c < 3; ++c) {
       for (std::size_t k = 0; k < frames.size(); ++k) values[k] = frames[k][j][c];
-      out.position[j][c] = median();
+      out.position[j][c] = median(values);
     }
-    const auto tracked = std::ranges::count_if(
+    const auto n = std::ranges::count_if(
         frames, [j](const Skeleton& f) { return f.state[j] == TrackingState::Tracked; });
-    out.state[j] = 2 * static_cast<std::size_t>(tracked) > frames.size() ? TrackingState::Tracked
-                                                                         : TrackingState::Inferred;
+    out.state[j] = 2 * static_cast<std::size_t>(n) > frames.size() ? TrackingState::Tracked
+                                                                   : TrackingState::Inferred;
   }
   out.timestampUs = frames.front().timestampUs;
   return out;
 }
 
+Skeleton trackedMedianSkeleton(std::span<const Skeleton> frames) {
+  Skeleton out = medianSkeleton(frames);
+  std::vector<float> values;
+  values.reserve(frames.size());
+  for (std::size_t j = 0; j < kJointCount; ++j) {
+    for (int c = 0; c < 3; ++c) {
+      values.clear();
+      for (const Skeleton& f : frames) {
+        if (f.state[j] == TrackingState::Tracked) values.push_back(f[j][c]);
+      }
+      if (!values.empty()) out.position[j][c] = median(values);
+    }
+    const bool any = std::ranges::any_of(
+        frames, [j](const Skeleton& f) { return f.state[j] == TrackingState::Tracked; });
+    out.state[j] = any ? TrackingState::Tracked : TrackingState::Inferred;
+  }
+  return out;
+}
+
+FrameRange stillestFrames(std::span<const Skeleton> frames, std::size_t length) {
+  if (frames.size() <= length) return {0, frames.size()};
+  // Per start frame (every 3rd: the window moves little in a tenth of a second), the mean over
+  // the joints Tracked throughout of their positional variance.
+  // Only the first half: recordings start in the exercise's start pose, facing the sensor, and a
+  // still hold later (a turned stance) would give a turned frame. Among those windows, the ones
+  // that see the most joints Tracked throughout (within one), then the least motion.
+  const std::size_t lastStart = std::max(frames.size() / 2, length) - length;
+  FrameRange best{0, length};
+  double bestMotion = -1;
+  int mostJoints = 0;
+  for (std::size_t b = 0; b <= lastStart; b += 3) {
+    int joints = 0;
+    for (std::size_t j = 0; j < kJointCount; ++j) {
+      bool all = true;
+      for (std::size_t k = b; k < b + length && all; ++k) all = frames[k].state[j] == TrackingState::Tracked;
+      joints += all ? 1 : 0;
+    }
+    mostJoints = std::max(mostJoints, joints);
+  }
+  for (std::size_t b = 0; b <= lastStart; b += 3) {
+    double motion = 0;
+    int joints = 0;
+    for (std::size_t j = 0; j < kJointCount; ++j) {
+      Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+      double sq = 0;
+      bool all = true;
+      for (std::size_t k = b; k < b + length && all; ++k) {
+        all = frames[k].state[j] == TrackingState::Tracked;
+        const Eigen::Vector3d p = frames[k][j].cast<double>();
+        sum += p;
+        sq += p.squaredNorm();
+      }
+      if (!all) continue;
+      const double n = static_cast<double>(length);
+      motion += sq / n - (sum / n).squaredNorm();
+      ++joints;
+    }
+    // A window that sees few joints says little about stillness.
+    if (joints < 10 || joints + 1 < mostJoints) continue;
+    motion /= joints;
+    if (bestMotion < 0 || motion < bestMotion) {
+      bestMotion = motion;
+      best = {b, length};
+    }
+  }
+  return best;
+}
+
+Result<BodyFrame> robustBodyFrameOfRecording(std::span<const Skeleton> frames,
+                                             std::optional<Vec3> up) {
+  if (frames.empty()) return fail(ErrorCode::BadInput, "the recording has no frames");
+  const FrameRange r = stillestFrames(frames);
+  return bodyFrameFrom(trackedMedianSkeleton(frames.subspan(r.begin, r.count)), up);
+}
+
 Result<BodyFrame> bodyFrameOfRecording(std::span<const Skeleton> frames,
                                        std::size_t leadingFrames) {
   if (frames.empty()) return fail(ErrorCode::BadInput, "the recording has no frames");
-  return bodyFrameFrom(medianSkeleton(frames.first(std::min(leadingFrames, frames.size()))));
+  return paperBodyFrameFrom(medianSkeleton(frames.first(std::min(leadingFrames, frames.size()))));
 }
 
 void toBodyFrame(const Skeleton& in, const BodyFrame& frame, Skeleton& out) noexcept {

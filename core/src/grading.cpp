@@ -1,67 +1,176 @@
 #include "core/grading.hpp"
 
-namespace tandem {
+#include <cmath>
+#include <limits>
 
-Result<void> Grader::configure(std::size_t capacityFrames, std::size_t window) {
-  return bank_.configure(capacityFrames, window);
+namespace tandem {
+namespace {
+
+constexpr std::size_t kHipL = index(Joint::HipLeft), kHipR = index(Joint::HipRight);
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+
+}  // namespace
+
+Result<void> Grader::configure(std::size_t capacityFrames, std::size_t window,
+                               GradingMethod method) {
+  method_ = method;
+  // Exponential forgetting per 30 Hz frame with the live time constant.
+  forget_ = std::exp(-1.0f / (30.0f * kLiveTimeConstantS));
+  return bank_.configure(capacityFrames, window,
+                         method == GradingMethod::Product ? WarpPath::Shared : WarpPath::PerJoint);
 }
 
-Result<void> Grader::setRoutine(std::span<const JointDirections> expert, const Sensitivity& nu) {
+Result<void> Grader::setRoutine(std::span<const JointDirections> expert, const Sensitivity& nu,
+                                std::span<const JointWeights> expertWeights,
+                                const FeatureNoise& expertNoise) {
   nu_ = nu;
-  auto r = bank_.setExpert(expert);
+  expertNoise_ = expertNoise;
+  auto r = bank_.setExpert(expert, method_ == GradingMethod::Product ? expertWeights
+                                                                     : std::span<const JointWeights>{});
+  setUserNoise(userNoise_);
   reset();
   return r;
+}
+
+void Grader::setUserNoise(const FeatureNoise& user) noexcept {
+  userNoise_ = user;
+  if (method_ == GradingMethod::Product) bank_.setDeadZone(deadZone(userNoise_, expertNoise_));
 }
 
 void Grader::reset() noexcept {
   bank_.reset();
   features_ = zeroJoints();
+  weights_.fill(0.0f);
   costs_ = JointCosts{};
   scores_.fill(1.0f);
+  liveSum_.fill(0.0f);
+  liveWeight_.fill(0.0f);
+  liveD_.fill(0.0f);
+  live_.fill(kNaN);
 }
 
 void Grader::push(const Skeleton& userInBodyFrame) noexcept {
   const JointDirections previous = features_;
-  jointDirections(userInBodyFrame, features_, &previous);
-  bank_.push(features_);
+  const bool first = bank_.userFrames() == 0;
+  if (method_ == GradingMethod::Paper) {
+    jointDirections(userInBodyFrame, features_, &previous);
+    bank_.push(features_);
+    costs_ = bank_.costs();
+    tandem::limbScores(costs_, nu_, scores_);
+    live_ = scores_;
+    liveD_ = costs_;
+    return;
+  }
+  productFeatures(userInBodyFrame, features_, weights_, first ? nullptr : &previous,
+                  &userNoise_.length);
+  bank_.push(features_, &weights_);
   costs_ = bank_.costs();
+  costs_[kHipR] = costs_[kHipL];  // the pelvis, graded once, shown on both hip limbs
   tandem::limbScores(costs_, nu_, scores_);
+
+  // Live: the local cost at the current best match, with exponential forgetting, normalised by
+  // the equally forgotten confidence (so a start or a stretch of guesses is not biased to 0).
+  const JointCosts c = bank_.localCosts(bank_.bestExpertFrame());
+  for (std::size_t i = 1; i < kJointCount; ++i) {
+    liveSum_[i] = forget_ * liveSum_[i] + c[i];
+    liveWeight_[i] = forget_ * liveWeight_[i] + weights_[i];
+    liveD_[i] = liveWeight_[i] > 0 ? liveSum_[i] / liveWeight_[i] : 0.0f;
+  }
+  liveD_[kHipR] = liveD_[kHipL];
+  tandem::limbScores(liveD_, nu_, live_);
+  for (std::size_t limb = 0; limb < kLimbCount; ++limb) {
+    const std::size_t i = limbChild(limb) == kHipR ? kHipL : limbChild(limb);
+    if (!(liveWeight_[i] > 0)) live_[limb] = kNaN;  // not graded yet: grey
+  }
 }
 
-Result<std::vector<JointDirections>> recordingFeatures(std::span<const Skeleton> frames) {
-  auto frame = bodyFrameOfRecording(frames);
+float Grader::costSum(const JointCosts& d) const noexcept {
+  const float sum = tandem::sessionCost(d);
+  return method_ == GradingMethod::Product ? sum - d[kHipR] : sum;
+}
+
+float Grader::sessionCost() const noexcept { return costSum(costs_); }
+
+JointCosts Grader::closedJointCosts() const noexcept {
+  if (method_ == GradingMethod::Paper) return costs_;
+  JointCosts d = bank_.closedCosts();
+  d[kHipR] = d[kHipL];
+  return d;
+}
+
+LimbScores Grader::closedLimbScores() const noexcept {
+  LimbScores z{};
+  tandem::limbScores(closedJointCosts(), nu_, z);
+  return z;
+}
+
+float Grader::closedSessionCost() const noexcept { return costSum(closedJointCosts()); }
+
+Result<RoutineFeatures> routineFeatures(std::span<const Skeleton> frames, GradingMethod method,
+                                        std::optional<Vec3> up) {
+  auto frame = method == GradingMethod::Paper ? bodyFrameOfRecording(frames)
+                                              : robustBodyFrameOfRecording(frames, up);
   if (!frame) return std::unexpected(frame.error());
-  std::vector<JointDirections> out(frames.size());
-  Skeleton body;
+  RoutineFeatures out;
+  out.frame = *frame;
+  out.features.resize(frames.size());
+  out.weights.resize(frames.size());
+  std::vector<Skeleton> body(frames.size());
+  for (std::size_t k = 0; k < frames.size(); ++k) toBodyFrame(frames[k], *frame, body[k]);
+  if (method == GradingMethod::Product) {
+    const FrameRange still = stillestFrames(frames);
+    out.noise = measureFeatureNoise(std::span(body).subspan(still.begin, still.count));
+  } else {
+    out.noise = typicalFeatureNoise();
+  }
   for (std::size_t k = 0; k < frames.size(); ++k) {
-    toBodyFrame(frames[k], *frame, body);
-    jointDirections(body, out[k], k > 0 ? &out[k - 1] : nullptr);
+    const JointDirections* previous = k > 0 ? &out.features[k - 1] : nullptr;
+    if (method == GradingMethod::Paper) {
+      jointDirections(body[k], out.features[k], previous);
+      out.weights[k].fill(1.0f);
+    } else {
+      productFeatures(body[k], out.features[k], out.weights[k], previous, &out.noise.length);
+    }
   }
   return out;
 }
 
+Result<std::vector<JointDirections>> recordingFeatures(std::span<const Skeleton> frames,
+                                                       GradingMethod method) {
+  auto r = routineFeatures(frames, method);
+  if (!r) return std::unexpected(r.error());
+  return std::move(r->features);
+}
+
 Result<GradeResult> gradeRecording(std::span<const Skeleton> expert, std::span<const Skeleton> user,
                                    const GradingOptions& options) {
-  auto expertFeatures = recordingFeatures(expert);
-  if (!expertFeatures) return fail(expertFeatures.error().code, "expert: " + expertFeatures.error().message);
-  auto userFrame = bodyFrameOfRecording(user);
-  if (!userFrame) return fail(userFrame.error().code, "user: " + userFrame.error().message);
+  auto ex = routineFeatures(expert, options.method, options.expertUp);
+  if (!ex) return fail(ex.error().code, "expert: " + ex.error().message);
+  auto us = routineFeatures(user, options.method, options.userUp);
+  if (!us) return fail(us.error().code, "user: " + us.error().message);
 
   Grader grader;
-  if (auto r = grader.configure(expertFeatures->size(), options.window); !r) {
+  if (auto r = grader.configure(ex->features.size(), options.window, options.method); !r) {
     return std::unexpected(r.error());
   }
-  if (auto r = grader.setRoutine(*expertFeatures, options.nu); !r) return std::unexpected(r.error());
+  if (auto r = grader.setRoutine(ex->features, options.nu, ex->weights, ex->noise); !r) {
+    return std::unexpected(r.error());
+  }
+  grader.setUserNoise(us->noise);
+  GradeResult out;
+  if (options.traceLive) out.live.reserve(user.size());
   Skeleton body;
   for (const Skeleton& s : user) {
-    toBodyFrame(s, *userFrame, body);
+    toBodyFrame(s, us->frame, body);
     grader.push(body);
+    if (options.traceLive) out.live.push_back(grader.liveScores());
   }
-  GradeResult out;
   out.frames = user.size();
-  out.jointCosts = grader.jointCosts();
-  out.limbScores = grader.limbScores();
-  out.sessionCost = grader.sessionCost();
+  out.jointCosts = grader.closedJointCosts();
+  out.limbScores = grader.closedLimbScores();
+  out.sessionCost = grader.closedSessionCost();
+  out.openSessionCost = grader.sessionCost();
+  out.liveScores = grader.liveScores();
   return out;
 }
 

@@ -8,6 +8,8 @@ namespace tandem {
 namespace {
 constexpr float kInf = std::numeric_limits<float>::infinity();
 constexpr std::size_t L = IdtwBank::kLanes;
+constexpr std::size_t kTotal = L - 1;  // Shared mode: the summed cost's lane
+constexpr std::size_t kStride = 4 * L;  // expert storage per frame: x, y, z, w
 
 // On x86-64 the column update is also compiled for AVX2 and picked at load time (the baseline
 // stays SSE2, so the binary runs anywhere); elsewhere (aarch64: NEON) it is compiled once. The
@@ -18,13 +20,15 @@ constexpr std::size_t L = IdtwBank::kLanes;
 #define TANDEM_VECTOR_CLONES
 #endif
 
-// G(a, b) for `count` expert frames from the band's start, in place; diag, left and colMin carry
-// G(a-1, b-1), G(a, b-1) and the column's minimum per lane.
+// PerJoint (paper eq. 5, each joint its own path): G(a, b) for `count` expert frames from the
+// band's start, in place; diag, left and colMin carry G(a-1, b-1), G(a, b-1) and the column's
+// minimum per lane.
 TANDEM_VECTOR_CLONES
-void updateBand(const float* __restrict e, float* __restrict g, std::size_t count,
-                const float* __restrict ux, const float* __restrict uy, const float* __restrict uz,
-                float* __restrict diag, float* __restrict left, float* __restrict colMin) noexcept {
-  for (std::size_t b = 0; b < count; ++b, e += 3 * L, g += L) {
+void updateBandPerJoint(const float* __restrict e, float* __restrict g, std::size_t count,
+                        const float* __restrict ux, const float* __restrict uy,
+                        const float* __restrict uz, float* __restrict diag,
+                        float* __restrict left, float* __restrict colMin) noexcept {
+  for (std::size_t b = 0; b < count; ++b, e += kStride, g += L) {
     for (std::size_t l = 0; l < L; ++l) {
       const float dx = ux[l] - e[l];
       const float dy = uy[l] - e[L + l];
@@ -40,50 +44,117 @@ void updateBand(const float* __restrict e, float* __restrict g, std::size_t coun
   }
 }
 
+// The weighted local cost with its dead zone, lane kTotal the sum of the others.
+inline void localCost(const float* __restrict e, const float* __restrict ux,
+                      const float* __restrict uy, const float* __restrict uz,
+                      const float* __restrict uw, const float* __restrict tau,
+                      float* __restrict c) noexcept {
+  float sum = 0.0f;
+  for (std::size_t l = 0; l < kTotal; ++l) {
+    const float dx = ux[l] - e[l];
+    const float dy = uy[l] - e[L + l];
+    const float dz = uz[l] - e[2 * L + l];
+    const float d = std::sqrt(dx * dx + dy * dy + dz * dz);
+    c[l] = uw[l] * e[3 * L + l] * std::max(0.0f, d - tau[l]);
+    sum += c[l];
+  }
+  c[kTotal] = sum;
+}
+
+// Shared: one path for all joints, chosen on the summed lane; every lane is carried along the
+// chosen predecessor. Returns the band's best cell (lowest total).
+TANDEM_VECTOR_CLONES
+std::size_t updateBandShared(const float* __restrict e, float* __restrict g, std::size_t count,
+                             const float* __restrict ux, const float* __restrict uy,
+                             const float* __restrict uz, const float* __restrict uw,
+                             const float* __restrict tau, float* __restrict diag,
+                             float* __restrict left) noexcept {
+  alignas(32) float c[L];
+  alignas(32) float next[L];
+  float bestTotal = kInf;
+  std::size_t best = 0;
+  for (std::size_t b = 0; b < count; ++b, e += kStride, g += L) {
+    localCost(e, ux, uy, uz, uw, tau, c);
+    // Ties go to the diagonal, then to the user's step (the expert's timing kept).
+    const float* pred = diag;
+    if (g[kTotal] < pred[kTotal]) pred = g;
+    if (left[kTotal] < pred[kTotal]) pred = left;
+    for (std::size_t l = 0; l < L; ++l) next[l] = c[l] + pred[l];
+    for (std::size_t l = 0; l < L; ++l) {
+      diag[l] = g[l];
+      left[l] = next[l];
+      g[l] = next[l];
+    }
+    if (next[kTotal] < bestTotal) {
+      bestTotal = next[kTotal];
+      best = b;
+    }
+  }
+  return best;
+}
+
 }  // namespace
 
-Result<void> IdtwBank::configure(std::size_t capacityFrames, std::size_t window) {
+Result<void> IdtwBank::configure(std::size_t capacityFrames, std::size_t window, WarpPath path) {
   if (capacityFrames == 0) return fail(ErrorCode::InvalidArgument, "IDTW capacity must be > 0");
   capacity_ = capacityFrames;
   window_ = window;
-  expert_.assign(capacity_ * 3 * L, 0.0f);
+  path_ = path;
+  expert_.assign(capacity_ * kStride, 0.0f);
   column_.assign(capacity_ * L, kInf);
   expertFrames_ = 0;
+  tau_.fill(0.0f);
   reset();
   return {};
 }
 
-Result<void> IdtwBank::setExpert(std::span<const JointDirections> expert) {
+Result<void> IdtwBank::setExpert(std::span<const JointDirections> expert,
+                                 std::span<const JointWeights> weights) {
   if (expert.empty()) return fail(ErrorCode::InvalidArgument, "the expert routine has no frames");
   if (expert.size() > capacity_) {
     return fail(ErrorCode::InvalidArgument,
                 "the routine has " + std::to_string(expert.size()) + " frames; this bank holds " +
                     std::to_string(capacity_));
   }
+  if (!weights.empty() && weights.size() != expert.size()) {
+    return fail(ErrorCode::InvalidArgument, "the expert's confidences do not match its frames");
+  }
   expertFrames_ = expert.size();
   for (std::size_t b = 0; b < expertFrames_; ++b) {
-    float* e = expert_.data() + b * 3 * L;
+    float* e = expert_.data() + b * kStride;
     for (std::size_t l = 0; l + 1 < L; ++l) {
       const Vec3& d = expert[b][l + 1];
       e[l] = d.x();
       e[L + l] = d.y();
       e[2 * L + l] = d.z();
+      e[3 * L + l] = weights.empty() ? 1.0f : std::clamp(weights[b][l + 1], 0.0f, 1.0f);
     }
-    e[L - 1] = e[2 * L - 1] = e[3 * L - 1] = 0.0f;
+    e[L - 1] = e[2 * L - 1] = e[3 * L - 1] = e[4 * L - 1] = 0.0f;
   }
   reset();
   return {};
 }
 
+void IdtwBank::setDeadZone(const JointCosts& tau) noexcept {
+  for (std::size_t l = 0; l + 1 < L; ++l) tau_[l] = std::max(0.0f, tau[l + 1]);
+  tau_[L - 1] = 0.0f;
+}
+
 void IdtwBank::reset() noexcept {
   std::fill(column_.begin(), column_.end(), kInf);
   columnMin_.fill(0.0f);
+  userWeight_.fill(0.0f);
+  ux_.fill(0.0f);
+  uy_.fill(0.0f);
+  uz_.fill(0.0f);
+  uw_.fill(0.0f);
   userFrames_ = 0;
   bandLo_ = bandHi_ = 0;
   centre_ = 0;
+  best_ = 0;
 }
 
-void IdtwBank::push(const JointDirections& user) noexcept {
+void IdtwBank::push(const JointDirections& user, const JointWeights* weights) noexcept {
   const std::size_t m = expertFrames_;
   if (m == 0) return;
 
@@ -96,13 +167,15 @@ void IdtwBank::push(const JointDirections& user) noexcept {
     hi = lo + window_ - 1;
   }
 
-  alignas(32) float ux[L], uy[L], uz[L];
+  const bool shared = path_ == WarpPath::Shared;
   for (std::size_t l = 0; l + 1 < L; ++l) {
-    ux[l] = user[l + 1].x();
-    uy[l] = user[l + 1].y();
-    uz[l] = user[l + 1].z();
+    ux_[l] = user[l + 1].x();
+    uy_[l] = user[l + 1].y();
+    uz_[l] = user[l + 1].z();
+    uw_[l] = shared && weights ? std::clamp((*weights)[l + 1], 0.0f, 1.0f) : 1.0f;
+    userWeight_[l + 1] += uw_[l];
   }
-  ux[L - 1] = uy[L - 1] = uz[L - 1] = 0.0f;
+  ux_[L - 1] = uy_[L - 1] = uz_[L - 1] = uw_[L - 1] = 0.0f;
 
   // diag = G(a-1, b-1), left = G(a, b-1); before the first frame a virtual G(0,0) = 0 starts the
   // path at (1,1). Cells outside the previous band are +inf (kept so below).
@@ -114,8 +187,15 @@ void IdtwBank::push(const JointDirections& user) noexcept {
     colMin[l] = kInf;
   }
 
-  updateBand(expert_.data() + lo * 3 * L, column_.data() + lo * L, hi - lo + 1, ux, uy, uz, diag,
-             left, colMin);
+  if (shared) {
+    best_ = lo + updateBandShared(expert_.data() + lo * kStride, column_.data() + lo * L,
+                                  hi - lo + 1, ux_.data(), uy_.data(), uz_.data(), uw_.data(),
+                                  tau_.data(), diag, left);
+  } else {
+    updateBandPerJoint(expert_.data() + lo * kStride, column_.data() + lo * L, hi - lo + 1,
+                       ux_.data(), uy_.data(), uz_.data(), diag, left, colMin);
+    for (std::size_t l = 0; l < L; ++l) columnMin_[l] = colMin[l];
+  }
 
   if (banded && userFrames_ > 0) {
     // Keep every cell outside the band at +inf for the next column.
@@ -125,9 +205,8 @@ void IdtwBank::push(const JointDirections& user) noexcept {
   }
   bandLo_ = lo;
   bandHi_ = hi;
-  for (std::size_t l = 0; l < L; ++l) columnMin_[l] = colMin[l];
   ++userFrames_;
-  if (banded) centre_ = argminOfSummedColumn(lo, hi);
+  if (banded) centre_ = shared ? best_ : argminOfSummedColumn(lo, hi);
 }
 
 std::size_t IdtwBank::argminOfSummedColumn(std::size_t lo, std::size_t hi) const noexcept {
@@ -147,16 +226,63 @@ std::size_t IdtwBank::argminOfSummedColumn(std::size_t lo, std::size_t hi) const
 
 std::size_t IdtwBank::bestExpertFrame() const noexcept {
   if (userFrames_ == 0) return 0;
+  if (path_ == WarpPath::Shared) return best_;
   if (window_ != 0 && window_ < expertFrames_) return centre_;
   return argminOfSummedColumn(bandLo_, bandHi_);
 }
 
-JointCosts IdtwBank::costs() const noexcept {
+JointCosts IdtwBank::normalised(const float* g) const noexcept {
   JointCosts d{};
-  if (userFrames_ == 0) return d;
-  const float n = static_cast<float>(userFrames_);
-  for (std::size_t l = 0; l + 1 < L; ++l) d[l + 1] = columnMin_[l] / n;
+  for (std::size_t l = 0; l + 1 < L; ++l) {
+    const float w = userWeight_[l + 1];
+    d[l + 1] = w > 0 && std::isfinite(g[l]) ? g[l] / w : 0.0f;
+  }
   return d;
+}
+
+JointCosts IdtwBank::costs() const noexcept {
+  if (userFrames_ == 0) return JointCosts{};
+  if (path_ == WarpPath::Shared) return normalised(column_.data() + best_ * L);
+  return normalised(columnMin_.data());
+}
+
+JointCosts IdtwBank::closedCosts() const noexcept {
+  if (userFrames_ == 0) return JointCosts{};
+  // G(N, b) beyond the band: only horizontal steps remain (the previous column is +inf there).
+  alignas(32) float g[L], c[L];
+  const float* last = column_.data() + bandHi_ * L;
+  std::copy_n(last, L, g);
+  const bool shared = path_ == WarpPath::Shared;
+  for (std::size_t b = bandHi_ + 1; b < expertFrames_; ++b) {
+    const float* e = expert_.data() + b * kStride;
+    if (shared) {
+      localCost(e, ux_.data(), uy_.data(), uz_.data(), uw_.data(), tau_.data(), c);
+    } else {
+      for (std::size_t l = 0; l < L; ++l) {
+        const float dx = ux_[l] - e[l], dy = uy_[l] - e[L + l], dz = uz_[l] - e[2 * L + l];
+        c[l] = std::sqrt(dx * dx + dy * dy + dz * dz);
+      }
+    }
+    for (std::size_t l = 0; l < L; ++l) g[l] += c[l];
+  }
+  return normalised(g);
+}
+
+JointCosts IdtwBank::localCosts(std::size_t expertFrame) const noexcept {
+  JointCosts out{};
+  if (userFrames_ == 0 || expertFrame >= expertFrames_) return out;
+  alignas(32) float c[L];
+  const float* e = expert_.data() + expertFrame * kStride;
+  if (path_ == WarpPath::Shared) {
+    localCost(e, ux_.data(), uy_.data(), uz_.data(), uw_.data(), tau_.data(), c);
+  } else {
+    for (std::size_t l = 0; l < L; ++l) {
+      const float dx = ux_[l] - e[l], dy = uy_[l] - e[L + l], dz = uz_[l] - e[2 * L + l];
+      c[l] = std::sqrt(dx * dx + dy * dy + dz * dz);
+    }
+  }
+  for (std::size_t l = 0; l + 1 < L; ++l) out[l + 1] = c[l];
+  return out;
 }
 
 }  // namespace tandem

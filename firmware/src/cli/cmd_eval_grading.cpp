@@ -1,0 +1,351 @@
+// tandem eval grading [--json] [--plot FILE.png] [--recordings DIR] [--people N] [--window W]
+// Grading evaluation (SPEC §13 "Grading"; paper III-B), both methods on the same performances:
+//  - default: virtual people (drivers/virtual, SDK-like skeletons of the front sensor) of several
+//    statures, tempos and a few degrees of trunk lean, each exercise correct and with its
+//    mistake, against a simulated expert (1.80 m);
+//  - --recordings DIR: labelled recordings, DIR/correct/* and DIR/incorrect/*; the first correct
+//    file (by name) is the expert.
+// Per exercise: session costs, AUC, the limb named worst, and SPEC §7.1's test (every mistaken
+// performance costs more than every correct one; correct: every limb Z >= 0.6 at the end and for
+// >= 95 % of graded frames live; mistaken: the worst limb one that the mistake moves, Z < 0.3).
+// Exit code 0 when the product method passes every check, 1 when it does not.
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cli/args.hpp"
+#include "cli/command.hpp"
+#include "cli/json.hpp"
+#include "cli/recording_input.hpp"
+#include "eval/grading_eval.hpp"
+#include "eval/grading_plot.hpp"
+#include "virtual_kinect/virtual_kinect.hpp"
+
+namespace tandem::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace tandem::virt;
+using eval::GroupResult;
+using eval::MethodResult;
+
+constexpr std::string_view kUsage =
+    "usage: tandem eval grading [--json] [--plot FILE.png] [--recordings DIR] [--people N]\n"
+    "                           [--window W] [--exercise NAME]\n"
+    "  virtual people (default): N people (default 5, 2-12) per exercise, correct and mistaken\n"
+    "  --recordings DIR: DIR/correct/* and DIR/incorrect/* skeleton files; the first correct\n"
+    "                    file is the expert\n"
+    "  exit 0 when the product grading passes every check, 1 when not, 2 on bad input\n";
+
+// Limbs by name groups (joints.hpp's limb indices).
+std::vector<std::size_t> limbsNamed(std::initializer_list<std::string_view> names) {
+  std::vector<std::size_t> out;
+  for (std::size_t k = 0; k < kLimbCount; ++k) {
+    for (std::string_view n : names) {
+      if (limbName(k).find(n) != std::string_view::npos) out.push_back(k);
+    }
+  }
+  return out;
+}
+
+// The limbs each mistake moves (motion.hpp describes the mistakes). A trunk that leans or rocks
+// turns the arms with it in the body frame.
+std::vector<std::size_t> movedBy(Exercise e) {
+  switch (e) {
+    case Exercise::BarCurl:  // the whole arm swings, the trunk rocks back
+    case Exercise::VerticalPress:  // the back inclines
+    case Exercise::BrushKnee:  // leans forward, the brushing hand stops at the belly
+      return limbsNamed({"spine", "neck", "collarbone", "arm", "forearm", "hand"});
+    case Exercise::Marching:  // stiff legs
+    case Exercise::HorseStance:  // feet too close, knees out
+      return limbsNamed({"thigh", "shin", "foot"});
+    case Exercise::HorseMane:  // no waist turn, no bow stance, the arm too high: everything
+      return limbsNamed({"spine", "neck", "collarbone", "arm", "forearm", "hand", "hip", "thigh",
+                         "shin", "foot"});
+  }
+  return {};
+}
+
+// One virtual person: statures and leans spread over the range, tempo and the rest from the seed.
+PersonVariation person(std::size_t k, std::size_t count) {
+  PersonVariation v = PersonVariation::fromSeed(2 + k);
+  const float t = count > 1 ? float(k) / float(count - 1) : 0.5f;
+  v.shape.stature = 1.55f + 0.40f * t;
+  // A few degrees of trunk lean, alternating forward and back, growing to 3 degrees.
+  v.posture.lean += (k % 2 ? -3.0f : 3.0f) * (0.4f + 0.6f * t);
+  return v;
+}
+
+// Two repetitions and the start delay, seen by the front sensor in skeleton-level mode
+// (visibility rendered at 320x240: the SDK model needs only visibility). up: minus gravity in
+// the sensor's frame (the accelerometer).
+std::vector<Skeleton> perform(Exercise e, bool mistake, const PersonVariation& v,
+                              std::uint64_t sensorSeed, Vec3& up) {
+  ManualClock clock;
+  auto perf = std::make_shared<Performance>(exerciseClip(e, mistake), v);
+  VirtualRoom room(perf, clock);
+  VirtualKinectOptions o;
+  o.placement = *namedPlacement("front");
+  o.seed = sensorSeed;
+  Intrinsics half = kinectV1Intrinsics();
+  half.width = 320;
+  half.height = 240;
+  half.fx = half.fy = half.fx / 2;
+  half.cx = 159.5f;
+  half.cy = 119.5f;
+  o.intrinsics = half;
+  VirtualKinect k(room, o);
+  up = -k.gravity().value_or(Vec3(0, -1, 0)).normalized();
+  const double cycle = exerciseClip(e, mistake).cycleSeconds() / v.tempo;
+  const auto frames = static_cast<std::uint64_t>((v.startDelay + 2.0 * cycle) * 30.0);
+  std::vector<Skeleton> out;
+  out.reserve(frames);
+  for (std::uint64_t f = 0; f < frames; ++f) {
+    k.renderFrame(f);
+    out.push_back(k.sdkSkeleton());
+  }
+  return out;
+}
+
+Result<GroupResult> runGroup(std::string name, const std::vector<Skeleton>& expert,
+                             std::optional<Vec3> expertUp,
+                             const std::vector<std::pair<std::string, bool>>& labels,
+                             const std::vector<std::vector<Skeleton>>& perfs,
+                             const std::vector<std::optional<Vec3>>& ups,
+                             std::vector<std::size_t> moved, std::size_t window) {
+  GroupResult g;
+  g.name = std::move(name);
+  g.movedLimbs = std::move(moved);
+  for (GradingMethod m : {GradingMethod::Paper, GradingMethod::Product}) {
+    MethodResult all;
+    // Per performance (each may have its own up).
+    std::vector<std::vector<Skeleton>> one(1);
+    std::vector<std::pair<std::string, bool>> oneLabel(1);
+    std::vector<float> correct, mistaken;
+    all.correctAllGood = all.mistakesNamed = true;
+    for (std::size_t k = 0; k < perfs.size(); ++k) {
+      GradingOptions o;
+      o.window = window;
+      o.method = m;
+      if (m == GradingMethod::Product) {
+        o.expertUp = expertUp;
+        o.userUp = ups[k];
+      }
+      one[0] = perfs[k];
+      oneLabel[0] = labels[k];
+      auto r = eval::evaluate(expert, oneLabel, one, g.movedLimbs, o);
+      if (!r) return std::unexpected(r.error());
+      all.performances.push_back(r->performances[0]);
+      all.correctAllGood = all.correctAllGood && r->correctAllGood;
+      all.mistakesNamed = all.mistakesNamed && r->mistakesNamed;
+      (labels[k].second ? mistaken : correct).push_back(r->performances[0].cost);
+    }
+    all.auc = eval::areaUnderCurve(correct, mistaken);
+    all.separated = !correct.empty() && !mistaken.empty() &&
+                    *std::ranges::min_element(mistaken) > *std::ranges::max_element(correct);
+    (m == GradingMethod::Paper ? g.paper : g.product) = std::move(all);
+  }
+  return g;
+}
+
+std::string limbStr(std::size_t limb) { return std::string(limbName(limb)); }
+
+void printText(const std::vector<GroupResult>& groups) {
+  for (const GroupResult& g : groups) {
+    std::printf("\n== %s ==\n", g.name.c_str());
+    for (const auto* m : {&g.paper, &g.product}) {
+      const bool product = m == &g.product;
+      std::printf("  %s method: AUC %.3f, %s; correct all limbs >= %.1f: %s; mistakes named: %s\n",
+                  product ? "product" : "paper  ", double(m->auc),
+                  m->separated ? "every mistake costs more" : "NOT separated", double(eval::kGoodLimb),
+                  m->correctAllGood ? "yes" : "NO", m->mistakesNamed ? "yes" : "NO");
+      for (const eval::Performance& p : m->performances) {
+        std::printf("    %-9s %-44s cost %8.4f  worst %-16s Z %.2f  live>=%.1f %5.1f%% (%s)\n",
+                    p.mistaken ? "mistaken" : "correct", p.who.c_str(), double(p.cost),
+                    limbStr(p.worstLimb).c_str(), double(p.finalScores[p.worstLimb]),
+                    double(eval::kGoodLimb), 100.0 * double(p.liveGoodShare),
+                    limbStr(p.liveWorstLimb).c_str());
+      }
+    }
+  }
+  std::printf("\n%-16s %9s %9s   %s\n", "", "AUC paper", "product", "product checks");
+  for (const GroupResult& g : groups) {
+    std::printf("%-16s %9.3f %9.3f   separated %s, correct good %s, mistakes named %s\n",
+                g.name.c_str(), double(g.paper.auc), double(g.product.auc),
+                g.product.separated ? "yes" : "NO", g.product.correctAllGood ? "yes" : "NO",
+                g.product.mistakesNamed ? "yes" : "NO");
+  }
+}
+
+void printJson(const std::vector<GroupResult>& groups) {
+  JsonWriter j;
+  j.beginObject().key("groups").beginArray();
+  for (const GroupResult& g : groups) {
+    j.beginObject().key("name").value(g.name).key("moved_limbs").beginArray();
+    for (std::size_t l : g.movedLimbs) j.value(limbName(l));
+    j.endArray();
+    for (const auto* m : {&g.paper, &g.product}) {
+      j.key(m == &g.paper ? "paper" : "product").beginObject();
+      j.key("auc").value(double(m->auc)).key("separated").value(m->separated ? "yes" : "no");
+      j.key("correct_all_good").value(m->correctAllGood ? "yes" : "no");
+      j.key("mistakes_named").value(m->mistakesNamed ? "yes" : "no");
+      j.key("performances").beginArray();
+      for (const eval::Performance& p : m->performances) {
+        j.beginObject().key("who").value(p.who).key("mistaken").value(p.mistaken ? 1 : 0);
+        j.key("cost").value(double(p.cost)).key("worst_limb").value(limbName(p.worstLimb));
+        j.key("worst_score").value(double(p.finalScores[p.worstLimb]));
+        j.key("live_good_share").value(double(p.liveGoodShare));
+        j.key("limbs").beginObject();
+        for (std::size_t k = 0; k < kLimbCount; ++k) j.key(limbName(k)).value(double(p.finalScores[k]));
+        j.endObject().endObject();
+      }
+      j.endArray().endObject();
+    }
+    j.endObject();
+  }
+  j.endArray().endObject();
+  std::printf("%s\n", j.str().c_str());
+}
+
+Result<std::vector<GroupResult>> virtualPeople(std::size_t people, std::size_t window,
+                                               std::optional<Exercise> only, bool quiet) {
+  std::vector<GroupResult> groups;
+  PersonVariation expertPerson = PersonVariation::fromSeed(1);
+  expertPerson.shape.stature = 1.80f;
+  for (Exercise e : kExercises) {
+    if (only && *only != e) continue;
+    if (!quiet) std::fprintf(stderr, "%.*s ...\n", int(exerciseName(e).size()), exerciseName(e).data());
+    Vec3 expertUp;
+    const auto expert = perform(e, false, expertPerson, 1, expertUp);
+    std::vector<std::pair<std::string, bool>> labels;
+    std::vector<std::vector<Skeleton>> perfs;
+    std::vector<std::optional<Vec3>> ups;
+    for (std::size_t k = 0; k < people; ++k) {
+      const PersonVariation v = person(k, people);
+      char who[96];
+      std::snprintf(who, sizeof who, "person %zu (%.2f m, tempo %.2f, lean %+.1f)", k + 2,
+                    double(v.shape.stature), double(v.tempo), double(v.posture.lean));
+      for (bool mistake : {false, true}) {
+        Vec3 up;
+        perfs.push_back(perform(e, mistake, v, (k + 2) * 7 + (mistake ? 1 : 0), up));
+        ups.emplace_back(up);
+        labels.emplace_back(who, mistake);
+      }
+    }
+    auto g = runGroup(std::string(exerciseName(e)), expert, expertUp, labels, perfs, ups,
+                      movedBy(e), window);
+    if (!g) return std::unexpected(g.error());
+    groups.push_back(std::move(*g));
+  }
+  return groups;
+}
+
+Result<std::vector<GroupResult>> recordings(const fs::path& dir, std::size_t window) {
+  std::vector<std::pair<fs::path, bool>> files;
+  for (auto [sub, mistaken] : {std::pair{"correct", false}, std::pair{"incorrect", true}}) {
+    std::error_code ec;
+    std::vector<fs::path> found;
+    for (const auto& e : fs::directory_iterator(dir / sub, ec)) {
+      if (e.is_regular_file() || e.is_symlink()) found.push_back(e.path());
+    }
+    if (ec) return fail(ErrorCode::BadInput, (dir / sub).string() + ": " + ec.message());
+    std::ranges::sort(found);
+    for (auto& f : found) files.emplace_back(f, mistaken);
+  }
+  const auto expertIt = std::ranges::find_if(files, [](const auto& f) { return !f.second; });
+  if (expertIt == files.end()) return fail(ErrorCode::BadInput, dir.string() + "/correct has no recording");
+  auto expert = loadRecording(expertIt->first.string(), std::nullopt);
+  if (!expert) return std::unexpected(expert.error());
+  std::vector<std::pair<std::string, bool>> labels;
+  std::vector<std::vector<Skeleton>> perfs;
+  std::vector<std::optional<Vec3>> ups;
+  for (const auto& [path, mistaken] : files) {
+    if (path == expertIt->first) continue;
+    auto r = loadRecording(path.string(), std::nullopt);
+    if (!r) return std::unexpected(r.error());
+    labels.emplace_back(path.filename().string(), mistaken);
+    perfs.push_back(std::move(*r));
+    ups.emplace_back(std::nullopt);
+  }
+  auto g = runGroup(dir.filename().string(), *expert, std::nullopt, labels, perfs, ups, {}, window);
+  if (!g) return std::unexpected(g.error());
+  return std::vector<GroupResult>{std::move(*g)};
+}
+
+}  // namespace
+
+int runEvalGrading(std::span<const std::string_view> argv) {
+  static constexpr std::array<std::string_view, 5> kValues = {"plot", "recordings", "people",
+                                                              "window", "exercise"};
+  static constexpr std::array<std::string_view, 2> kFlags = {"json", "help"};
+  auto args = Args::parse(argv, kValues, kFlags);
+  if (!args || !args->positionals().empty()) {
+    std::fprintf(stderr, "tandem eval grading: %s\n%.*s",
+                 args ? ("unexpected argument '" + args->positionals().front() + "'").c_str()
+                      : args.error().message.c_str(),
+                 int(kUsage.size()), kUsage.data());
+    return kExitBadInput;
+  }
+  if (args->flag("help")) {
+    std::printf("%.*s", int(kUsage.size()), kUsage.data());
+    return kExitOk;
+  }
+  auto whole = [&](std::string_view key, double fallback, double lo, double hi) -> Result<double> {
+    auto v = args->value(key);
+    if (!v) return fallback;
+    auto n = parseNumber(*v, "--" + std::string(key));
+    if (!n) return n;
+    if (*n < lo || *n > hi || std::floor(*n) != *n) {
+      return fail(ErrorCode::InvalidArgument, "--" + std::string(key) + " must be a whole number in " +
+                                                  std::to_string(int(lo)) + ".." + std::to_string(int(hi)));
+    }
+    return n;
+  };
+  auto people = whole("people", 5, 2, 12);
+  auto window = whole("window", 0, 0, 100000);
+  if (!people || !window) {
+    std::fprintf(stderr, "tandem eval grading: %s\n", (!people ? people : window).error().message.c_str());
+    return kExitBadInput;
+  }
+  std::optional<Exercise> only;
+  if (auto e = args->value("exercise")) {
+    only = exerciseByName(*e);
+    if (!only) {
+      std::fprintf(stderr, "tandem eval grading: unknown exercise '%s'\n", e->c_str());
+      return kExitBadInput;
+    }
+  }
+  const bool json = args->flag("json");
+  auto groups = args->value("recordings")
+                    ? recordings(*args->value("recordings"), std::size_t(*window))
+                    : virtualPeople(std::size_t(*people), std::size_t(*window), only, json);
+  if (!groups) {
+    std::fprintf(stderr, "tandem eval grading: %s\n", groups.error().message.c_str());
+    return groups.error().code == ErrorCode::BadInput ? kExitBadInput : kExitFailure;
+  }
+  if (json) {
+    printJson(*groups);
+  } else {
+    printText(*groups);
+  }
+  if (auto plotPath = args->value("plot")) {
+    if (auto r = eval::plotCosts(*groups, *plotPath); !r) {
+      std::fprintf(stderr, "tandem eval grading: %s\n", r.error().message.c_str());
+      return kExitFailure;
+    }
+    if (!json) std::printf("plot: %s\n", plotPath->c_str());
+  }
+  const bool pass = std::ranges::all_of(*groups, [](const GroupResult& g) {
+    return g.product.separated && g.product.correctAllGood &&
+           (g.movedLimbs.empty() || g.product.mistakesNamed);
+  });
+  return pass ? kExitOk : kExitFailure;
+}
+
+}  // namespace tandem::cli
