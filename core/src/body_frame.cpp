@@ -8,7 +8,8 @@ namespace {
 
 Result<BodyFrame> frameFromAxes(Vec3 across, Vec3 y, const Vec3& origin) {
   if (across.norm() < 0.05f) {
-    return fail(ErrorCode::Refused, "the hips are not apart: no body frame (is the person in view?)");
+    return fail(ErrorCode::Refused,
+                "the hips are not apart: no body frame (is the person in view?)");
   }
   const Vec3 x = across.normalized();
   y -= y.dot(x) * x;  // orthogonal to the body's width
@@ -25,7 +26,9 @@ Result<BodyFrame> frameFromAxes(Vec3 across, Vec3 y, const Vec3& origin) {
   return f;
 }
 
-bool tracked(const Skeleton& s, Joint j) { return s.state[index(j)] == TrackingState::Tracked; }
+bool tracked(const Skeleton& s, Joint j) {
+  return s.state[index(j)] == TrackingState::Tracked;
+}
 
 float median(std::vector<float>& values) {
   auto mid = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
@@ -116,7 +119,8 @@ FrameRange stillestFrames(std::span<const Skeleton> frames, std::size_t length) 
     int joints = 0;
     for (std::size_t j = 0; j < kJointCount; ++j) {
       bool all = true;
-      for (std::size_t k = b; k < b + length && all; ++k) all = frames[k].state[j] == TrackingState::Tracked;
+      for (std::size_t k = b; k < b + length && all; ++k)
+        all = frames[k].state[j] == TrackingState::Tracked;
       joints += all ? 1 : 0;
     }
     mostJoints = std::max(mostJoints, joints);

@@ -16,16 +16,17 @@ constexpr std::array<Rgb, 5> kBlueToRed = {{
     {0.0f, 0.0f, 1.0f},  // blue
 }};
 
-// Okabe-Ito hues: vermillion, orange, pale grey-yellow, sky blue, blue. The two ends differ in
-// hue along the blue-yellow axis that deuteranopes and protanopes keep, and in lightness.
+// Colour-blind safe: dark brown-red, vermillion, orange (Okabe-Ito), light sky blue, pale blue.
+// The hues run along the blue-yellow axis that deuteranopes and protanopes keep, and the CIE L*
+// lightness rises strictly from wrong to good (about 25, 54, 71, 79, 92, and monotonic between
+// the stops: tests/unit/colour_map_test.cpp), so the order reads even without any hue at all.
 constexpr std::array<Rgb, 5> kColourBlindSafe = {{
+    {0.450f, 0.100f, 0.050f},
     {0.835f, 0.369f, 0.000f},
     {0.902f, 0.624f, 0.000f},
-    {0.941f, 0.894f, 0.702f},
-    {0.337f, 0.706f, 0.914f},
-    {0.000f, 0.447f, 0.698f},
+    {0.550f, 0.800f, 0.950f},
+    {0.820f, 0.920f, 1.000f},
 }};
-
 }  // namespace
 
 Rgb colourForScore(float score, Palette palette) noexcept {

@@ -10,8 +10,8 @@ namespace {
 // Typical limb lengths (metres) of the Kinect v1 skeleton for a 1.75 m adult, by child joint;
 // the hip entries are the pelvis width (HipLeft to HipRight, see features.hpp).
 constexpr JointCosts kTypicalLength = {
-    0.0f,                      // HipCenter
-    0.10f, 0.30f, 0.16f,       // Spine, ShoulderCenter, Head
+    0.0f,                        // HipCenter
+    0.10f, 0.30f, 0.16f,         // Spine, ShoulderCenter, Head
     0.17f, 0.28f, 0.25f, 0.08f,  // left collarbone, upper arm, forearm, hand
     0.17f, 0.28f, 0.25f, 0.08f,  // right
     0.22f, 0.42f, 0.40f, 0.12f,  // pelvis, left thigh, shin, foot
@@ -23,7 +23,8 @@ constexpr float kTypicalJitterM = 0.004f;
 
 FeatureNoise typicalFeatureNoise() noexcept {
   FeatureNoise n;
-  for (std::size_t i = 1; i < kJointCount; ++i) n.sigma[i] = 2.0f * kTypicalJitterM / kTypicalLength[i];
+  for (std::size_t i = 1; i < kJointCount; ++i)
+    n.sigma[i] = 2.0f * kTypicalJitterM / kTypicalLength[i];
   return n;
 }
 
@@ -43,7 +44,8 @@ FeatureNoise measureFeatureNoise(std::span<const Skeleton> still) {
       if (w[i] < 1.0f && i != index(Joint::HipRight)) continue;
       if (i == index(Joint::HipRight) && w[index(Joint::HipLeft)] < 1.0f) continue;
       const bool pelvis = i == index(Joint::HipLeft) || i == index(Joint::HipRight);
-      const std::size_t from = pelvis ? index(Joint::HipLeft) : static_cast<std::size_t>(parentOf(i));
+      const std::size_t from =
+          pelvis ? index(Joint::HipLeft) : static_cast<std::size_t>(parentOf(i));
       const std::size_t to = pelvis ? index(Joint::HipRight) : i;
       lengths[i].push_back((still[k][to] - still[k][from]).norm());
       sum[i] += f[i];

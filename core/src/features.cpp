@@ -7,9 +7,12 @@ namespace tandem {
 
 float stateWeight(TrackingState s) noexcept {
   switch (s) {
-    case TrackingState::Tracked: return 1.0f;
-    case TrackingState::Inferred: return kInferredWeight;
-    case TrackingState::NotTracked: break;
+    case TrackingState::Tracked:
+      return 1.0f;
+    case TrackingState::Inferred:
+      return kInferredWeight;
+    case TrackingState::NotTracked:
+      break;
   }
   return 0.0f;
 }

@@ -25,8 +25,8 @@ Result<void> Grader::setRoutine(std::span<const JointDirections> expert, const S
                                 const FeatureNoise& expertNoise) {
   nu_ = nu;
   expertNoise_ = expertNoise;
-  auto r = bank_.setExpert(expert, method_ == GradingMethod::Product ? expertWeights
-                                                                     : std::span<const JointWeights>{});
+  auto r = bank_.setExpert(
+      expert, method_ == GradingMethod::Product ? expertWeights : std::span<const JointWeights>{});
   setUserNoise(userNoise_);
   reset();
   return r;
@@ -89,7 +89,9 @@ float Grader::costSum(const JointCosts& d) const noexcept {
   return method_ == GradingMethod::Product ? sum - d[kHipR] : sum;
 }
 
-float Grader::sessionCost() const noexcept { return costSum(costs_); }
+float Grader::sessionCost() const noexcept {
+  return costSum(costs_);
+}
 
 JointCosts Grader::closedJointCosts() const noexcept {
   if (method_ == GradingMethod::Paper) return costs_;
@@ -104,7 +106,9 @@ LimbScores Grader::closedLimbScores() const noexcept {
   return z;
 }
 
-float Grader::closedSessionCost() const noexcept { return costSum(closedJointCosts()); }
+float Grader::closedSessionCost() const noexcept {
+  return costSum(closedJointCosts());
+}
 
 Result<RoutineFeatures> routineFeatures(std::span<const Skeleton> frames, GradingMethod method,
                                         std::optional<Vec3> up) {

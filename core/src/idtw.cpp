@@ -8,13 +8,14 @@ namespace tandem {
 namespace {
 constexpr float kInf = std::numeric_limits<float>::infinity();
 constexpr std::size_t L = IdtwBank::kLanes;
-constexpr std::size_t kTotal = L - 1;  // Shared mode: the summed cost's lane
+constexpr std::size_t kTotal = L - 1;   // Shared mode: the summed cost's lane
 constexpr std::size_t kStride = 4 * L;  // expert storage per frame: x, y, z, w
 
 // On x86-64 the column update is also compiled for AVX2 and picked at load time (the baseline
 // stays SSE2, so the binary runs anywhere); elsewhere (aarch64: NEON) it is compiled once. The
 // same operations in the same order per lane: the clones give identical results.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && \
+    !defined(__SANITIZE_ADDRESS__)
 #define TANDEM_VECTOR_CLONES __attribute__((target_clones("avx2", "default")))
 #else
 #define TANDEM_VECTOR_CLONES
@@ -26,8 +27,8 @@ constexpr std::size_t kStride = 4 * L;  // expert storage per frame: x, y, z, w
 TANDEM_VECTOR_CLONES
 void updateBandPerJoint(const float* __restrict e, float* __restrict g, std::size_t count,
                         const float* __restrict ux, const float* __restrict uy,
-                        const float* __restrict uz, float* __restrict diag,
-                        float* __restrict left, float* __restrict colMin) noexcept {
+                        const float* __restrict uz, float* __restrict diag, float* __restrict left,
+                        float* __restrict colMin) noexcept {
   for (std::size_t b = 0; b < count; ++b, e += kStride, g += L) {
     for (std::size_t l = 0; l < L; ++l) {
       const float dx = ux[l] - e[l];
@@ -44,7 +45,14 @@ void updateBandPerJoint(const float* __restrict e, float* __restrict g, std::siz
   }
 }
 
-// The weighted local cost with its dead zone, lane kTotal the sum of the others.
+// Within the dead zone many cells cost exactly 0, and a path or a best match chosen among equal
+// zeros would lag at the first of them (a band stuck at the routine's start). The path is
+// therefore chosen on the summed cost plus this small share of the raw distances: inside the
+// noise floor it follows the closest match; outside, the graded costs dominate.
+constexpr float kPathTieBreak = 0.05f;
+
+// The weighted local cost with its dead zone; lane kTotal the sum of the others plus the tie
+// break (it only chooses the path; each joint's lane holds its graded cost).
 inline void localCost(const float* __restrict e, const float* __restrict ux,
                       const float* __restrict uy, const float* __restrict uz,
                       const float* __restrict uw, const float* __restrict tau,
@@ -55,8 +63,9 @@ inline void localCost(const float* __restrict e, const float* __restrict ux,
     const float dy = uy[l] - e[L + l];
     const float dz = uz[l] - e[2 * L + l];
     const float d = std::sqrt(dx * dx + dy * dy + dz * dz);
-    c[l] = uw[l] * e[3 * L + l] * std::max(0.0f, d - tau[l]);
-    sum += c[l];
+    const float w = uw[l] * e[3 * L + l];
+    c[l] = w * std::max(0.0f, d - tau[l]);
+    sum += c[l] + kPathTieBreak * w * d;
   }
   c[kTotal] = sum;
 }
@@ -112,9 +121,9 @@ Result<void> IdtwBank::setExpert(std::span<const JointDirections> expert,
                                  std::span<const JointWeights> weights) {
   if (expert.empty()) return fail(ErrorCode::InvalidArgument, "the expert routine has no frames");
   if (expert.size() > capacity_) {
-    return fail(ErrorCode::InvalidArgument,
-                "the routine has " + std::to_string(expert.size()) + " frames; this bank holds " +
-                    std::to_string(capacity_));
+    return fail(ErrorCode::InvalidArgument, "the routine has " + std::to_string(expert.size()) +
+                                                " frames; this bank holds " +
+                                                std::to_string(capacity_));
   }
   if (!weights.empty() && weights.size() != expert.size()) {
     return fail(ErrorCode::InvalidArgument, "the expert's confidences do not match its frames");

@@ -1,5 +1,6 @@
 #include "core/voting.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -66,7 +67,28 @@ SphereSolution sqpOnSphere(std::span<const Vec3> reported, std::span<const float
     if (step.head<3>().norm() < tolerance) break;
   }
   out.position = x.cast<float>();
+  out.lambda = lambda;
   return out;
+}
+
+bool isSphereMinimum(const SphereSolution& s, std::span<const Vec3> reported,
+                     std::span<const float> weights, const Vec3& centre, float radius) noexcept {
+  if (!s.position.allFinite() || !std::isfinite(s.lambda)) return false;
+  const Eigen::Vector3d x = s.position.cast<double>(), c = centre.cast<double>();
+  const Eigen::Vector3d r = x - c;
+  if (std::fabs(r.norm() - radius) > std::max(1e-3, 0.01 * radius)) return false;
+  double wsum = 0;
+  Eigen::Vector3d wp = Eigen::Vector3d::Zero();
+  for (std::size_t k = 0; k < reported.size(); ++k) {
+    wsum += weights[k];
+    wp += double(weights[k]) * reported[k].cast<double>();
+  }
+  // Stationary: grad f + 2 lambda r = 0, i.e. the gradient of f along r only (its tangential
+  // part small against its size).
+  const Eigen::Vector3d grad = 2 * (wsum * x - wp);
+  const Eigen::Vector3d tangential = grad - grad.dot(r) / r.squaredNorm() * r;
+  if (tangential.norm() > 1e-3 * std::max(1.0, grad.norm())) return false;
+  return wsum + s.lambda > 0;  // second order: 2 (W + lambda) > 0 on the tangent plane
 }
 
 void VotingSolver::configure(std::size_t sensorCount, const LimbLengths& limbLengths,
@@ -75,6 +97,7 @@ void VotingSolver::configure(std::size_t sensorCount, const LimbLengths& limbLen
   lengths_ = limbLengths;
   options_ = options;
   hasPrevious_ = false;
+  sqpFallbacks_ = 0;
   voted_ = Skeleton{};
 }
 
@@ -82,7 +105,18 @@ void VotingSolver::computeWeights(std::span<const Skeleton> perSensor) noexcept 
   const std::size_t S = sensorCount_;
   std::array<std::array<float, kJointCount>, kMaxSensors> d{};
   for (std::size_t s = 0; s < S; ++s) selfOcclusionDistances(perSensor[s], d[s]);
+  constexpr float kClear = kOcclusionClearM * kOcclusionClearM;
   for (std::size_t i = 0; i < kJointCount; ++i) {
+    // The clamps of eq. 1 (voting.hpp).
+    float trackedMin = kClear;
+    for (std::size_t s = 0; s < S; ++s) {
+      d[s][i] = std::min(d[s][i], kClear);
+      if (perSensor[s].state[i] == TrackingState::Tracked)
+        trackedMin = std::min(trackedMin, d[s][i]);
+    }
+    for (std::size_t s = 0; s < S; ++s) {
+      if (perSensor[s].state[i] == TrackingState::Inferred) d[s][i] = std::min(d[s][i], trackedMin);
+    }
     float dsum = 0;
     for (std::size_t s = 0; s < S; ++s) dsum += d[s][i];
     float qsum = 0;
@@ -125,14 +159,26 @@ const Skeleton& VotingSolver::vote(std::span<const Skeleton> perSensor) noexcept
       }
     }
     if (wsum <= 0) {
-      // Nobody reports the joint: keep the last voted position (or the first sensor's guess).
-      voted_.position[i] = hasPrevious_ ? previous[i] : perSensor[0][i];
+      // Nobody reports the joint: keep its last voted direction from the parent (or the first
+      // sensor's guess before any vote).
       voted_.state[i] = TrackingState::Inferred;
+      const int p = parentOf(i);
+      if (!hasPrevious_) {
+        voted_.position[i] = perSensor[0][i];
+      } else if (p == kNoParent || !(lengths_[i] > 0)) {
+        voted_.position[i] = previous[i];
+      } else {
+        const auto pj = static_cast<std::size_t>(p);
+        const Vec3 dir = previous[i] - previous[pj];
+        voted_.position[i] = dir.norm() > 1e-6f
+                                 ? Vec3(voted_.position[pj] + dir.normalized() * lengths_[i])
+                                 : previous[i];
+      }
       continue;
     }
     mean /= wsum;
     voted_.state[i] = perSensor[best].state[i] == TrackingState::Tracked ? TrackingState::Tracked
-                                                                          : TrackingState::Inferred;
+                                                                         : TrackingState::Inferred;
     const int parent = parentOf(i);
     const float length = parent == kNoParent ? 0.0f : lengths_[i];
     if (parent == kNoParent || !(length > 0)) {
@@ -149,8 +195,15 @@ const Skeleton& VotingSolver::vote(std::span<const Skeleton> perSensor) noexcept
       const SphereSolution sol =
           sqpOnSphere(std::span(reported.data(), S), std::span(weights.data(), S), centre, length,
                       start, options_.sqpToleranceM, options_.sqpMaxIterations);
-      voted_.position[i] = sol.position;
       iterations_[i] = sol.iterations;
+      const auto rep = std::span<const Vec3>(reported.data(), S);
+      const auto wts = std::span<const float>(weights.data(), S);
+      if (options_.sqpFallback && !isSphereMinimum(sol, rep, wts, centre, length)) {
+        voted_.position[i] = closestOnSphere(mean, centre, length, reported[best] - centre);
+        ++sqpFallbacks_;
+      } else {
+        voted_.position[i] = sol.position;
+      }
     }
   }
   hasPrevious_ = true;

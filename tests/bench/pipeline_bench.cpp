@@ -2,10 +2,16 @@
 //   voting (2 sensors) + IDTW (20 joints, M = 5,400, full width) + limb scores: well under
 //   100 us per frame, p99 included; with a window of 121 frames: under 20 us. One core.
 // Each frame-loop benchmark also reports the 99th percentile of single-frame times (p99_us).
+// BM_PaperRecomputedFrame is the paper's own per-frame method as its 3-4 ms figure implies: the
+// whole DTW matrix of every joint recomputed from the first user frame at every frame; it
+// reports the ratio to the product's frame (vote + incremental grading) at the same point of the
+// same session (speedup).
 
 #include <algorithm>
 #include <chrono>
+#include <limits>
 #include <random>
+#include <span>
 #include <vector>
 
 #include <benchmark/benchmark.h>
@@ -145,7 +151,7 @@ void BM_VoteAndGradeFrame(benchmark::State& state) {
       const Skeleton s[2] = {f.userA[k], f.userB[k]};
       toBodyFrame(v.vote(s), f.frame, body);
       grader.push(body);
-      benchmark::DoNotOptimize(grader.limbScores());
+      benchmark::DoNotOptimize(grader.liveScores());
     });
     k = (k + 1) % f.userA.size();
   }
@@ -154,6 +160,79 @@ void BM_VoteAndGradeFrame(benchmark::State& state) {
   state.counters["p99_us"] = times.percentile(0.99);
 }
 BENCHMARK(BM_VoteAndGradeFrame)->Arg(0)->Arg(121);
+
+// The paper's grading of one frame: user frames 1..N (here N = range(0), the session so far)
+// against the whole expert, every joint's open-end DTW from scratch (eq. 5), one column at a time
+// (the matrix is recomputed, its columns not kept).
+float paperRecompute(std::span<const JointDirections> user, std::span<const JointDirections> expert,
+                     std::vector<float>& column) {
+  const std::size_t m = expert.size();
+  float total = 0;
+  for (std::size_t i = 1; i < kJointCount; ++i) {
+    std::fill(column.begin(), column.end(), std::numeric_limits<float>::infinity());
+    float best = 0;
+    for (std::size_t a = 0; a < user.size(); ++a) {
+      float diag = a == 0 ? 0.0f : std::numeric_limits<float>::infinity();
+      float left = std::numeric_limits<float>::infinity();
+      best = std::numeric_limits<float>::infinity();
+      for (std::size_t b = 0; b < m; ++b) {
+        const float c = (user[a][i] - expert[b][i]).norm();
+        const float up = column[b];
+        const float g = c + std::min(std::min(up, diag), left);
+        diag = up;
+        left = g;
+        column[b] = g;
+        best = std::min(best, g);
+      }
+    }
+    total += best / float(user.size());
+  }
+  return total;
+}
+
+void BM_PaperRecomputedFrame(benchmark::State& state) {
+  const Fixture& f = fixture();
+  const auto n = static_cast<std::size_t>(state.range(0));
+  std::vector<JointDirections> user(n);
+  Skeleton body;
+  for (std::size_t k = 0; k < n; ++k) {
+    toBodyFrame(f.userA[k % f.userA.size()], f.frame, body);
+    jointDirections(body, user[k]);
+  }
+  const auto paperExpert =
+      *recordingFeatures(test::perform(test::marching, kExpertFrames), GradingMethod::Paper);
+  std::vector<float> column(kExpertFrames);
+  FrameTimes paper;
+  for (auto _ : state) {
+    paper.time([&] { benchmark::DoNotOptimize(paperRecompute(user, paperExpert, column)); });
+  }
+  // The product's frame at the same point: n frames into the session, full width.
+  VotingSolver v;
+  v.configure(2, f.lengths);
+  Grader grader;
+  (void)grader.configure(kExpertFrames, 0);
+  (void)grader.setRoutine(f.expert, defaultSensitivity());
+  FrameTimes product;
+  for (std::size_t k = 0; k < n + 200; ++k) {
+    const std::size_t j = k % f.userA.size();
+    const Skeleton s[2] = {f.userA[j], f.userB[j]};
+    auto step = [&] {
+      toBodyFrame(v.vote(s), f.frame, body);
+      grader.push(body);
+      benchmark::DoNotOptimize(grader.liveScores());
+    };
+    if (k < n)
+      step();
+    else
+      product.time(step);
+  }
+  state.counters["paper_ms"] = paper.percentile(0.5) / 1000.0;
+  state.counters["product_us"] = product.percentile(0.5);
+  state.counters["speedup"] = paper.percentile(0.5) / product.percentile(0.5);
+  state.SetLabel("user " + std::to_string(n) + " frames into a " + std::to_string(kExpertFrames) +
+                 "-frame routine, full width");
+}
+BENCHMARK(BM_PaperRecomputedFrame)->Arg(300)->Unit(benchmark::kMillisecond)->Iterations(5);
 
 }  // namespace
 }  // namespace tandem

@@ -12,8 +12,8 @@ namespace tandem {
 namespace {
 
 using test::armRaise;
-using test::posePerson;
 using test::PoseAngles;
+using test::posePerson;
 
 RigidTransform leftSensorPlacement() {
   // A sensor 45 degrees to the user's left, 1.9 m to the side, a little higher, tilted down.
@@ -33,7 +33,8 @@ float rotationErrorDeg(const Mat3& a, const Mat3& b) {
 struct Window {
   std::vector<Skeleton> main, other;
 };
-Window standingWindow(const RigidTransform& kToMain, std::size_t frames, float noiseM, unsigned seed) {
+Window standingWindow(const RigidTransform& kToMain, std::size_t frames, float noiseM,
+                      unsigned seed) {
   std::mt19937 rng(seed);
   std::normal_distribution<float> noise(0, noiseM);
   const RigidTransform mainToK = kToMain.inverse();
@@ -85,6 +86,27 @@ TEST(Kabsch, CorrectsAReflectionToAProperRotation) {
   const RigidTransform est = kabsch(a, b);
   EXPECT_NEAR(est.rotation.determinant(), 1.0f, 1e-5f);
   EXPECT_NEAR((est.rotation * est.rotation.transpose() - Mat3::Identity()).norm(), 0.0f, 1e-5f);
+}
+
+// The case the reflection correction exists for, with a known answer: coplanar points (a person
+// standing flat, the joints nearly in one plane). Their cross-covariance has rank 2, so the SVD's
+// third pair of singular vectors has an arbitrary sign and U V^T can be the reflection through
+// the plane; corrected, the fit must be exactly the rotation that moved them.
+TEST(Kabsch, CoplanarPointsGiveTheKnownRotationNotItsReflection) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(-1, 1);
+  const RigidTransform t = leftSensorPlacement();
+  for (int trial = 0; trial < 20; ++trial) {
+    std::vector<Vec3> a, b;
+    for (int k = 0; k < 12; ++k) {
+      a.emplace_back(u(rng), u(rng), 0.0f);  // all in the plane z = 0
+      b.push_back(t.apply(a.back()));
+    }
+    const RigidTransform est = kabsch(a, b);
+    EXPECT_NEAR(est.rotation.determinant(), 1.0f, 1e-4f) << "trial " << trial;
+    EXPECT_LT(rotationErrorDeg(est.rotation, t.rotation), 0.01f) << "trial " << trial;
+    EXPECT_LT((est.translation - t.translation).norm(), 1e-4f) << "trial " << trial;
+  }
 }
 
 TEST(Calibration, FindsTheSecondSensorsPlacementWithASmallResidual) {
@@ -167,7 +189,8 @@ TEST(Calibration, RefusesTooFewPairs) {
   o.fit.minPairs = 40;
   auto cal = calibratorFor(w).solve(o);
   ASSERT_FALSE(cal);
-  EXPECT_NE(cal.error().message.find("too few joint pairs"), std::string::npos) << cal.error().message;
+  EXPECT_NE(cal.error().message.find("too few joint pairs"), std::string::npos)
+      << cal.error().message;
 }
 
 TEST(Calibration, RefusesCollinearGeometry) {

@@ -33,11 +33,33 @@ TEST(ColourMap, ColourBlindPaletteDiffersAndAvoidsPureRedAndGreen) {
   for (float z : {0.0f, 0.25f, 0.5f, 0.75f, 1.0f}) {
     EXPECT_NE(colourForScore(z, Palette::ColourBlindSafe), colourForScore(z)) << z;
   }
-  // Its ends differ in lightness, so they stay apart without hue.
-  auto luma = [](Rgb c) { return 0.2126f * c.r + 0.7152f * c.g + 0.0722f * c.b; };
-  EXPECT_GT(std::abs(luma(colourForScore(0.5f, Palette::ColourBlindSafe)) -
-                     luma(colourForScore(1.0f, Palette::ColourBlindSafe))),
-            0.3f);
+}
+
+// CIE L* of an sRGB colour (D65): the lightness a viewer sees, with or without colour vision.
+float cieLightness(Rgb c) {
+  auto lin = [](float v) {
+    return v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f);
+  };
+  const float y = 0.2126f * lin(c.r) + 0.7152f * lin(c.g) + 0.0722f * lin(c.b);
+  const float f = y > 216.0f / 24389.0f ? std::cbrt(y) : (24389.0f / 27.0f * y + 16.0f) / 116.0f;
+  return 116.0f * f - 16.0f;
+}
+
+TEST(ColourMap, ColourBlindPaletteLightnessRisesFromWrongToGood) {
+  float previous = -1.0f;
+  for (int k = 0; k <= 400; ++k) {
+    const float z = float(k) / 400.0f;
+    const float l = cieLightness(colourForScore(z, Palette::ColourBlindSafe));
+    ASSERT_GT(l, previous) << "score " << z;
+    previous = l;
+  }
+  // The ends far apart (a third of the L* range at least), and "wrong" not lighter than the
+  // ungraded grey, which has no hue to tell them apart.
+  EXPECT_GT(cieLightness(colourForScore(1.0f, Palette::ColourBlindSafe)) -
+                cieLightness(colourForScore(0.0f, Palette::ColourBlindSafe)),
+            33.0f);
+  EXPECT_LT(cieLightness(colourForScore(0.0f, Palette::ColourBlindSafe)),
+            cieLightness(kUngradedGrey));
 }
 
 }  // namespace

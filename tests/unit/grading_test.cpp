@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 
 #include <cmath>
+#include <random>
 
 #include <gtest/gtest.h>
 
@@ -82,6 +83,92 @@ TEST(Grading, RefusesARecordingWithoutHips) {
   auto r = gradeRecording(empty, perform(armRaise, 20));
   ASSERT_FALSE(r);
   EXPECT_NE(r.error().message.find("expert"), std::string::npos);
+}
+
+// SDK-like jitter (4 mm per axis and joint, the Kinect v1 SDK's order of magnitude) on a
+// recording, seeded.
+std::vector<Skeleton> jittered(std::vector<Skeleton> frames, unsigned seed, float sigmaM = 0.004f) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<float> n(0, sigmaM);
+  for (Skeleton& s : frames) {
+    for (auto& p : s.position) p += Vec3(n(rng), n(rng), n(rng));
+  }
+  return frames;
+}
+
+// A correct performance by a smaller, slower person who leans 3 degrees forward throughout, with
+// jitter on both recordings: SPEC §7.1's test. No limb may turn yellow (Z >= 0.6, where the
+// colour map leaves green) at the end, nor live for more than 5 % of the graded frames (a few
+// noisy frames may flash; a limb that stays yellow is a wrong message).
+TEST(Grading, ANoisySlightlyLeaningCorrectPerformerSeesNoYellowLimb) {
+  const auto expert = jittered(perform(armRaise, 150), 1);
+  const auto user = jittered(perform(
+                                 [](float t) {
+                                   PoseAngles a = armRaise(t);
+                                   a.trunkLean = 0.052f;  // 3 degrees
+                                   return a;
+                                 },
+                                 170, 1.62f),
+                             2);
+  GradingOptions o;
+  o.traceLive = true;
+  auto r = gradeRecording(expert, user, o);
+  ASSERT_TRUE(r) << r.error().message;
+  for (std::size_t limb = 0; limb < kLimbCount; ++limb) {
+    EXPECT_GE(r->limbScores[limb], 0.6f) << limbName(limb);
+    std::size_t graded = 0, good = 0;
+    for (const LimbScores& z : r->live) {
+      if (std::isnan(z[limb])) continue;
+      ++graded;
+      good += z[limb] >= 0.6f ? 1 : 0;
+    }
+    EXPECT_EQ(graded, user.size()) << limbName(limb);
+    EXPECT_GE(double(good), 0.95 * double(graded)) << limbName(limb);
+  }
+  // The paper's formulas on the same recordings do show yellow or red limbs (why the product
+  // departs from them).
+  o.method = GradingMethod::Paper;
+  auto paper = gradeRecording(expert, user, o);
+  ASSERT_TRUE(paper);
+  EXPECT_LT(*std::ranges::min_element(paper->limbScores), 0.6f);
+}
+
+// A person who stands in the expert's first pose all session: the open end (eq. 5) calls that
+// nearly perfect; the product's session cost, closed at the expert's end, makes them pay more
+// than a correct performer.
+TEST(Grading, APerformerWhoStandsStillPays) {
+  const auto expert = jittered(perform(armRaise, 150), 3);
+  const auto correct = jittered(perform(armRaise, 160, 1.62f), 4);
+  auto still = jittered(perform([](float) { return armRaise(0.0f); }, 160, 1.62f), 5);
+  auto good = gradeRecording(expert, correct);
+  auto idle = gradeRecording(expert, still);
+  ASSERT_TRUE(good && idle);
+  EXPECT_GT(idle->sessionCost, 5.0f * good->sessionCost + 0.05f);
+  EXPECT_LT(idle->openSessionCost, 0.5f * idle->sessionCost);
+  EXPECT_LT(*std::ranges::min_element(idle->limbScores), 0.6f);
+}
+
+TEST(Grading, LimbsAreGreyUntilGraded) {
+  auto features = recordingFeatures(perform(armRaise, 60));
+  ASSERT_TRUE(features);
+  Grader g;
+  ASSERT_TRUE(g.configure(60, 0));
+  ASSERT_TRUE(g.setRoutine(*features, defaultSensitivity()));
+  for (std::size_t limb = 0; limb < kLimbCount; ++limb) EXPECT_FALSE(g.graded(limb));
+  EXPECT_TRUE(std::isnan(g.liveScores()[0]));
+  // A first frame whose left arm is not tracked: that arm stays grey, the rest is graded.
+  auto frames = perform(armRaise, 2, 1.7f);
+  Skeleton s;
+  toBodyFrame(frames[0], *bodyFrameOfRecording(frames), s);
+  for (Joint j : {Joint::ElbowLeft, Joint::WristLeft, Joint::HandLeft}) {
+    s.state[index(j)] = TrackingState::NotTracked;
+  }
+  g.push(s);
+  EXPECT_FALSE(g.graded(index(Joint::ElbowLeft) - 1));
+  EXPECT_FALSE(g.graded(index(Joint::HandLeft) - 1));
+  EXPECT_TRUE(g.graded(index(Joint::ElbowRight) - 1));
+  EXPECT_TRUE(g.graded(index(Joint::HipRight) - 1));  // the pelvis
+  EXPECT_FALSE(std::isnan(g.liveScores()[index(Joint::Head) - 1]));
 }
 
 }  // namespace

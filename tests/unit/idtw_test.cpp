@@ -58,8 +58,9 @@ std::vector<JointDirections> randomDirections(std::size_t frames, unsigned seed)
   return out;
 }
 
+// The paper's features: these tests check the paper's per-joint warping (eq. 5) literally.
 std::vector<JointDirections> features(const std::vector<Skeleton>& frames) {
-  auto f = recordingFeatures(frames);
+  auto f = recordingFeatures(frames, GradingMethod::Paper);
   EXPECT_TRUE(f) << f.error().message;
   return f ? *f : std::vector<JointDirections>{};
 }
@@ -95,11 +96,10 @@ TEST(Idtw, IncrementalEqualsBruteForceOnRealisticMotion) {
 
 TEST(Idtw, WindowEqualsFullWidthWhileTheBestPathStaysInside) {
   // A shorter, differently paced, differently sized user: the best path keeps near the diagonal
-  // of the time warp, well inside a band of 41 frames.
+  // of the time warp, well inside a band of 41 frames (each joint's own minimum, paper eq. 5).
   const auto expert = features(perform(marching, 240));
-  const auto user = features(perform(marching, 200, 1.58f, [](float t) {
-    return t + 0.05f * std::sin(6.2831853f * t);
-  }));
+  const auto user = features(
+      perform(marching, 200, 1.58f, [](float t) { return t + 0.05f * std::sin(6.2831853f * t); }));
   expectMatchesBruteForce(user, expert, 41);
 }
 
@@ -180,6 +180,44 @@ TEST(Idtw, ResetStartsANewSession) {
   EXPECT_EQ(bank.userFrames(), 0u);
   for (const auto& u : user) bank.push(u);
   EXPECT_EQ(bank.costs(), first);
+}
+
+// The product's shared path (SPEC §7.1): the band and the full width grade the same performance
+// alike, frame by frame and at the closed end, when the one path stays inside the band.
+TEST(IdtwShared, WindowEqualsFullWidthOnTheSamePerformance) {
+  auto expert = routineFeatures(perform(marching, 240));
+  auto user = routineFeatures(
+      perform(marching, 200, 1.58f, [](float t) { return t + 0.05f * std::sin(6.2831853f * t); }));
+  ASSERT_TRUE(expert && user);
+  IdtwBank full, band;
+  ASSERT_TRUE(full.configure(240, 0, WarpPath::Shared));
+  ASSERT_TRUE(band.configure(240, 81, WarpPath::Shared));
+  ASSERT_TRUE(full.setExpert(expert->features, expert->weights));
+  ASSERT_TRUE(band.setExpert(expert->features, expert->weights));
+  const JointCosts tau = deadZone(user->noise, expert->noise);
+  full.setDeadZone(tau);
+  band.setDeadZone(tau);
+  for (std::size_t a = 0; a < user->features.size(); ++a) {
+    full.push(user->features[a], &user->weights[a]);
+    band.push(user->features[a], &user->weights[a]);
+    ASSERT_EQ(full.bestExpertFrame(), band.bestExpertFrame()) << "frame " << a;
+    const JointCosts f = full.costs(), b = band.costs();
+    for (std::size_t i = 1; i < kJointCount; ++i) ASSERT_NEAR(f[i], b[i], 1e-6f) << a << " " << i;
+  }
+  const JointCosts f = full.closedCosts(), b = band.closedCosts();
+  for (std::size_t i = 1; i < kJointCount; ++i) EXPECT_NEAR(f[i], b[i], 1e-5f) << jointName(i);
+}
+
+// Closed at the expert's end: a user who stops half way owes the rest; the open end does not.
+TEST(IdtwShared, StoppingHalfWayCostsAtTheClosedEndOnly) {
+  const auto expert = features(perform(armRaise, 150));
+  IdtwBank bank;
+  ASSERT_TRUE(bank.configure(150, 0, WarpPath::Shared));
+  ASSERT_TRUE(bank.setExpert(expert));
+  for (std::size_t a = 0; a < 75; ++a) bank.push(expert[a]);  // the first half, perfectly
+  EXPECT_NEAR(sessionCost(bank.costs()), 0.0f, 1e-6f);
+  EXPECT_EQ(bank.bestExpertFrame(), 74u);
+  EXPECT_GT(sessionCost(bank.closedCosts()), 0.1f);
 }
 
 }  // namespace

@@ -11,8 +11,8 @@ namespace {
 
 using test::armRaise;
 using test::perform;
-using test::posePerson;
 using test::PoseAngles;
+using test::posePerson;
 
 LimbLengths lengthsOf(const Skeleton& s) {
   LimbLengths l{};
@@ -32,6 +32,51 @@ TEST(Voting, SelfOcclusionDistanceSkipsTheJointItselfAndItsNeighbours) {
   selfOcclusionDistances(s, d);
   EXPECT_NEAR(d[index(Joint::HandRight)], 1e-4f, 1e-6f);
   EXPECT_GT(d[index(Joint::Head)], 0.01f);
+}
+
+// Eq. 1 on a skeleton whose joints are all far apart but two: the left hand brought 5 cm from
+// its own wrist (connected: excluded) and 7 cm from the left hip (not connected: counted), so
+// the hand's d is exactly the squared hand-hip distance, and the wrist's its distance to the hip.
+TEST(Voting, SelfOcclusionDistanceIsTheNearestUnconnectedJointsExactSquaredDistance) {
+  Skeleton s;
+  for (std::size_t j = 0; j < kJointCount; ++j) {
+    s.position[j] = Vec3(float(j) * 1.0f, 0, 0);  // a metre apart
+    s.state[j] = TrackingState::Tracked;
+  }
+  const std::size_t hand = index(Joint::HandLeft), wrist = index(Joint::WristLeft),
+                    hip = index(Joint::HipLeft);
+  s.position[hip] = Vec3(50, 0, 0);
+  s.position[wrist] = s[hip] + Vec3(0, 0.12f, 0);
+  s.position[hand] = s[hip] + Vec3(0, 0.07f, 0);  // 5 cm from its wrist, 7 cm from the hip
+  std::array<float, kJointCount> d{};
+  selfOcclusionDistances(s, d);
+  EXPECT_FLOAT_EQ(d[hand], (s[hand] - s[hip]).squaredNorm());
+  EXPECT_FLOAT_EQ(d[wrist], (s[wrist] - s[hip]).squaredNorm());
+  // A NotTracked joint is no neighbour: the hip not tracked, the hand's nearest is 1 m or more.
+  s.state[hip] = TrackingState::NotTracked;
+  selfOcclusionDistances(s, d);
+  EXPECT_GE(d[hand], 1.0f);
+}
+
+TEST(Voting, AFarInferredJointCannotOutvoteATrackedOne) {
+  const Skeleton truth = posePerson(PoseAngles{});
+  Skeleton a = truth, b = truth;
+  // Sensor A tracks the right hand beside the hip (8 cm: close to the body, small d); sensor B's
+  // Inferred guess lies a metre away from everything (a huge d in eq. 1).
+  const std::size_t hand = index(Joint::HandRight);
+  a.position[hand] = truth[index(Joint::HipRight)] + Vec3(0.08f, 0, 0);
+  b.position[hand] = truth[index(Joint::HipRight)] + Vec3(1.2f, 0.3f, 0);
+  b.state[hand] = TrackingState::Inferred;
+  VotingSolver v;
+  v.configure(2, lengthsOf(truth));
+  const Skeleton both[2] = {a, b};
+  v.vote(both);
+  EXPECT_GT(v.weight(0, hand), 0.99f);  // theta's 9:1, fourth power: 6561:1 at equal d
+  // Without the clamp eq. 2-4 would have given B the vote.
+  std::array<float, kJointCount> da{}, db{};
+  selfOcclusionDistances(a, da);
+  selfOcclusionDistances(b, db);
+  EXPECT_GT(db[hand] * 0.1f, da[hand] * 0.9f);
 }
 
 TEST(Voting, WeightsFollowSteps1To4) {
@@ -93,20 +138,27 @@ TEST(Voting, VotedSkeletonKeepsTheCalibratedLimbLengths) {
   }
 }
 
-TEST(Voting, AJointNobodyReportsKeepsItsLastPositionAndIsInferred) {
+TEST(Voting, AJointNobodyReportsKeepsItsDirectionFromTheMovedParentAndIsInferred) {
   const Skeleton truth = posePerson(PoseAngles{});
+  const LimbLengths lengths = lengthsOf(truth);
   VotingSolver v;
-  v.configure(2, lengthsOf(truth));
+  v.configure(2, lengths);
+  const std::size_t knee = index(Joint::KneeLeft), hip = index(Joint::HipLeft);
   const Skeleton first[2] = {truth, truth};
-  const Vec3 before = v.vote(first)[index(Joint::KneeLeft)];
+  const Skeleton& once = v.vote(first);
+  const Vec3 thigh = (once[knee] - once[hip]).normalized();
+  // The person steps 20 cm to the side; the knee is lost by both sensors.
   Skeleton lost = truth;
-  lost.state[index(Joint::KneeLeft)] = TrackingState::NotTracked;
-  lost.position[index(Joint::KneeLeft)] = Vec3::Zero();
+  for (auto& p : lost.position) p += Vec3(0.2f, 0, 0);
+  lost.state[knee] = TrackingState::NotTracked;
+  lost.position[knee] = Vec3::Zero();
   const Skeleton second[2] = {lost, lost};
   const Skeleton& voted = v.vote(second);
-  EXPECT_EQ(v.weight(0, index(Joint::KneeLeft)), 0.0f);
-  EXPECT_EQ(voted.state[index(Joint::KneeLeft)], TrackingState::Inferred);
-  EXPECT_EQ(voted[index(Joint::KneeLeft)], before);
+  EXPECT_EQ(v.weight(0, knee), 0.0f);
+  EXPECT_EQ(voted.state[knee], TrackingState::Inferred);
+  EXPECT_NEAR((voted[knee] - voted[hip]).norm(), lengths[knee], 1e-5f);  // the limb stays whole
+  EXPECT_GT((voted[knee] - voted[hip]).normalized().dot(thigh), 0.99999f);
+  EXPECT_LT((voted[knee] - (truth[knee] + Vec3(0.2f, 0, 0))).norm(), 1e-4f);
 }
 
 TEST(Voting, OneSensorIsItsOwnVote) {
@@ -129,7 +181,8 @@ TEST(VotingSqp, AgreesWithTheClosedFormMinimum) {
   for (int k = 0; k < 2000; ++k) {
     const Vec3 c(u(rng), u(rng), u(rng));
     const float r = 0.05f + 0.4f * w(rng);
-    const Vec3 p[2] = {c + Vec3(u(rng), u(rng), u(rng)) * 0.6f, c + Vec3(u(rng), u(rng), u(rng)) * 0.6f};
+    const Vec3 p[2] = {c + Vec3(u(rng), u(rng), u(rng)) * 0.6f,
+                       c + Vec3(u(rng), u(rng), u(rng)) * 0.6f};
     float a = w(rng);
     const float wts[2] = {a, 1 - a};
     const Vec3 m = wts[0] * p[0] + wts[1] * p[1];
@@ -179,22 +232,31 @@ TEST(VotingSqp, PreviousVoteStartCanEndAtTheMaximumThePapersStartDoesNot) {
   const LimbLengths lengths = lengthsOf(a);
   const std::size_t wrist = index(Joint::WristRight), elbow = index(Joint::ElbowRight);
 
-  auto run = [&](SqpStart start) {
+  std::size_t fallbacks = 0;
+  auto run = [&](SqpStart start, bool fallback) {
     VotingOptions o;
     o.solve = VotingSolve::Sqp;
     o.sqpStart = start;
+    o.sqpFallback = fallback;
     VotingSolver v;
     v.configure(2, lengths, o);
     const Skeleton first[2] = {a, a};
     v.vote(first);
     const Skeleton second[2] = {b, b};
-    return v.vote(second);
+    Skeleton out = v.vote(second);
+    fallbacks = v.sqpFallbacks();
+    return out;
   };
 
-  const Skeleton paper = run(SqpStart::HighestWeightSensor);
+  const Skeleton paper = run(SqpStart::HighestWeightSensor, false);
   EXPECT_LT((paper[wrist] - b[wrist]).norm(), 1e-3f);
 
-  const Skeleton previous = run(SqpStart::PreviousVote);
+  // The check catches the maximum and falls back to the closed form: the minimum again.
+  const Skeleton checked = run(SqpStart::PreviousVote, true);
+  EXPECT_LT((checked[wrist] - b[wrist]).norm(), 1e-3f);
+  EXPECT_GE(fallbacks, 1u);
+
+  const Skeleton previous = run(SqpStart::PreviousVote, false);
   // The forearm points away from where both sensors saw it: the far side of the sphere around
   // the voted elbow, i.e. the maximum of the objective.
   const Vec3 reportedDir = (b[wrist] - previous[elbow]).normalized();

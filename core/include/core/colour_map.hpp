@@ -14,7 +14,7 @@ struct Rgb {
 
 enum class Palette : std::uint8_t {
   BlueToRed,        // the paper's blue-aqua-green-yellow-red
-  ColourBlindSafe,  // blue to orange through light grey-yellow: no red/green contrast needed
+  ColourBlindSafe,  // dark brown-red to pale blue, lightness rising with the score
 };
 
 inline constexpr Rgb kUngradedGrey{0.55f, 0.55f, 0.55f};

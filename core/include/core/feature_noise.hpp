@@ -21,7 +21,7 @@ namespace tandem {
 inline constexpr float kDeadZoneSigmas = 2.0f;
 
 struct FeatureNoise {
-  JointCosts sigma{};  // RMS direction deviation per joint's feature (radians, small angles)
+  JointCosts sigma{};   // RMS direction deviation per joint's feature (radians, small angles)
   JointCosts length{};  // median length of each feature's limb (metres; 0: unknown)
 };
 
@@ -32,8 +32,9 @@ FeatureNoise typicalFeatureNoise() noexcept;
 
 // Measured over skeletons (in the body frame) of a person standing still. A feature with fewer
 // than 10 Tracked frames keeps the typical value; every value is kept within [0.25, 4] times the
-// typical one, and the limb lengths are the median over Tracked frames (a window that was not still, or a perfectly noiseless source, must not switch the
-// dead zone off or make it swallow real errors).
+// typical one, and the limb lengths are the median over Tracked frames (a window that was not
+// still, or a perfectly noiseless source, must not switch the dead zone off or make it swallow real
+// errors).
 FeatureNoise measureFeatureNoise(std::span<const Skeleton> still);
 
 JointCosts deadZone(const FeatureNoise& user, const FeatureNoise& expert,

@@ -117,11 +117,11 @@ Result<std::vector<JointDirections>> recordingFeatures(
 
 struct GradeResult {
   std::size_t frames = 0;
-  float sessionCost = 0;     // closed at the expert's end (Product); the paper's open end (Paper)
-  JointCosts jointCosts{};   // the same, per joint
-  LimbScores limbScores{};   // the same, per limb
+  float sessionCost = 0;      // closed at the expert's end (Product); the paper's open end (Paper)
+  JointCosts jointCosts{};    // the same, per joint
+  LimbScores limbScores{};    // the same, per limb
   float openSessionCost = 0;  // the open end (eq. 5) at the last frame
-  LimbScores liveScores{};   // at the last frame
+  LimbScores liveScores{};    // at the last frame
   std::vector<LimbScores> live;  // per frame, with GradingOptions::traceLive
 };
 

@@ -45,7 +45,7 @@
 
 namespace tandem {
 
-using JointCosts = std::array<float, kJointCount>;    // D_i; [0], the root, is 0
+using JointCosts = std::array<float, kJointCount>;  // D_i; [0], the root, is 0
 
 enum class WarpPath : std::uint8_t { PerJoint, Shared };
 

@@ -58,11 +58,11 @@ std::vector<std::size_t> limbsNamed(std::initializer_list<std::string_view> name
 // turns the arms with it in the body frame.
 std::vector<std::size_t> movedBy(Exercise e) {
   switch (e) {
-    case Exercise::BarCurl:  // the whole arm swings, the trunk rocks back
+    case Exercise::BarCurl:        // the whole arm swings, the trunk rocks back
     case Exercise::VerticalPress:  // the back inclines
-    case Exercise::BrushKnee:  // leans forward, the brushing hand stops at the belly
+    case Exercise::BrushKnee:      // leans forward, the brushing hand stops at the belly
       return limbsNamed({"spine", "neck", "collarbone", "arm", "forearm", "hand"});
-    case Exercise::Marching:  // stiff legs
+    case Exercise::Marching:     // stiff legs
     case Exercise::HorseStance:  // feet too close, knees out
       return limbsNamed({"thigh", "shin", "foot"});
     case Exercise::HorseMane:  // no waist turn, no bow stance, the arm too high: everything
@@ -154,7 +154,9 @@ Result<GroupResult> runGroup(std::string name, const std::vector<Skeleton>& expe
   return g;
 }
 
-std::string limbStr(std::size_t limb) { return std::string(limbName(limb)); }
+std::string limbStr(std::size_t limb) {
+  return std::string(limbName(limb));
+}
 
 void printText(const std::vector<GroupResult>& groups) {
   for (const GroupResult& g : groups) {
@@ -163,8 +165,9 @@ void printText(const std::vector<GroupResult>& groups) {
       const bool product = m == &g.product;
       std::printf("  %s method: AUC %.3f, %s; correct all limbs >= %.1f: %s; mistakes named: %s\n",
                   product ? "product" : "paper  ", double(m->auc),
-                  m->separated ? "every mistake costs more" : "NOT separated", double(eval::kGoodLimb),
-                  m->correctAllGood ? "yes" : "NO", m->mistakesNamed ? "yes" : "NO");
+                  m->separated ? "every mistake costs more" : "NOT separated",
+                  double(eval::kGoodLimb), m->correctAllGood ? "yes" : "NO",
+                  m->mistakesNamed ? "yes" : "NO");
       for (const eval::Performance& p : m->performances) {
         std::printf("    %-9s %-44s cost %8.4f  worst %-16s Z %.2f  live>=%.1f %5.1f%% (%s)\n",
                     p.mistaken ? "mistaken" : "correct", p.who.c_str(), double(p.cost),
@@ -202,7 +205,8 @@ void printJson(const std::vector<GroupResult>& groups) {
         j.key("worst_score").value(double(p.finalScores[p.worstLimb]));
         j.key("live_good_share").value(double(p.liveGoodShare));
         j.key("limbs").beginObject();
-        for (std::size_t k = 0; k < kLimbCount; ++k) j.key(limbName(k)).value(double(p.finalScores[k]));
+        for (std::size_t k = 0; k < kLimbCount; ++k)
+          j.key(limbName(k)).value(double(p.finalScores[k]));
         j.endObject().endObject();
       }
       j.endArray().endObject();
@@ -220,7 +224,8 @@ Result<std::vector<GroupResult>> virtualPeople(std::size_t people, std::size_t w
   expertPerson.shape.stature = 1.80f;
   for (Exercise e : kExercises) {
     if (only && *only != e) continue;
-    if (!quiet) std::fprintf(stderr, "%.*s ...\n", int(exerciseName(e).size()), exerciseName(e).data());
+    if (!quiet)
+      std::fprintf(stderr, "%.*s ...\n", int(exerciseName(e).size()), exerciseName(e).data());
     Vec3 expertUp;
     const auto expert = perform(e, false, expertPerson, 1, expertUp);
     std::vector<std::pair<std::string, bool>> labels;
@@ -259,7 +264,8 @@ Result<std::vector<GroupResult>> recordings(const fs::path& dir, std::size_t win
     for (auto& f : found) files.emplace_back(f, mistaken);
   }
   const auto expertIt = std::ranges::find_if(files, [](const auto& f) { return !f.second; });
-  if (expertIt == files.end()) return fail(ErrorCode::BadInput, dir.string() + "/correct has no recording");
+  if (expertIt == files.end())
+    return fail(ErrorCode::BadInput, dir.string() + "/correct has no recording");
   auto expert = loadRecording(expertIt->first.string(), std::nullopt);
   if (!expert) return std::unexpected(expert.error());
   std::vector<std::pair<std::string, bool>> labels;
@@ -302,15 +308,17 @@ int runEvalGrading(std::span<const std::string_view> argv) {
     auto n = parseNumber(*v, "--" + std::string(key));
     if (!n) return n;
     if (*n < lo || *n > hi || std::floor(*n) != *n) {
-      return fail(ErrorCode::InvalidArgument, "--" + std::string(key) + " must be a whole number in " +
-                                                  std::to_string(int(lo)) + ".." + std::to_string(int(hi)));
+      return fail(ErrorCode::InvalidArgument,
+                  "--" + std::string(key) + " must be a whole number in " +
+                      std::to_string(int(lo)) + ".." + std::to_string(int(hi)));
     }
     return n;
   };
   auto people = whole("people", 5, 2, 12);
   auto window = whole("window", 0, 0, 100000);
   if (!people || !window) {
-    std::fprintf(stderr, "tandem eval grading: %s\n", (!people ? people : window).error().message.c_str());
+    std::fprintf(stderr, "tandem eval grading: %s\n",
+                 (!people ? people : window).error().message.c_str());
     return kExitBadInput;
   }
   std::optional<Exercise> only;

@@ -1,6 +1,7 @@
-// tandem score --expert FILE --user FILE [--window W] [--format F] [--json]
-// Grades one skeleton recording against another through the live system's body frame and
-// grading path (SPEC §7).
+// tandem score --expert FILE --user FILE [--window W] [--format F] [--method paper|product]
+// [--json] Grades one skeleton recording against another through the live system's body frame and
+// grading path (SPEC §7). --method product (the default) is the product's grading (SPEC §7.1:
+// the session cost closed at the expert's end); --method paper is SPEC §7's literal formulas.
 
 #include <algorithm>
 #include <array>
@@ -18,12 +19,14 @@ namespace {
 
 constexpr std::string_view kUsage =
     "usage: tandem score --expert FILE --user FILE [--window W] [--format csv|kinect-v1|kinect-v2] "
-    "[--json]\n";
+    "[--method paper|product] [--json]\n";
 
-void printText(const GradeResult& r, std::size_t expertFrames, std::size_t window) {
-  std::printf("session cost %.4f over %zu user frames against %zu expert frames (%s)\n",
+void printText(const GradeResult& r, std::size_t expertFrames, std::size_t window,
+               GradingMethod method) {
+  std::printf("session cost %.4f over %zu user frames against %zu expert frames (%s, %s method)\n",
               static_cast<double>(r.sessionCost), r.frames, expertFrames,
-              window ? ("window " + std::to_string(window)).c_str() : "full width");
+              window ? ("window " + std::to_string(window)).c_str() : "full width",
+              method == GradingMethod::Paper ? "paper" : "product");
   std::array<std::size_t, kLimbCount> order{};
   std::iota(order.begin(), order.end(), 0);
   std::ranges::sort(order, [&](auto a, auto b) { return r.limbScores[a] < r.limbScores[b]; });
@@ -35,9 +38,11 @@ void printText(const GradeResult& r, std::size_t expertFrames, std::size_t windo
   }
 }
 
-void printJson(const GradeResult& r) {
+void printJson(const GradeResult& r, GradingMethod method) {
   JsonWriter j;
   j.beginObject().key("session_cost").value(double(r.sessionCost)).key("frames").value(r.frames);
+  j.key("method").value(method == GradingMethod::Paper ? "paper" : "product");
+  j.key("open_session_cost").value(double(r.openSessionCost));
   j.key("joints").beginObject();
   for (std::size_t i = 0; i < kJointCount; ++i) j.key(jointName(i)).value(double(r.jointCosts[i]));
   j.endObject().key("limbs").beginObject();
@@ -49,7 +54,8 @@ void printJson(const GradeResult& r) {
 }  // namespace
 
 int runScore(std::span<const std::string_view> argv) {
-  static constexpr std::array<std::string_view, 4> kValues = {"expert", "user", "window", "format"};
+  static constexpr std::array<std::string_view, 5> kValues = {"expert", "user", "window", "format",
+                                                              "method"};
   static constexpr std::array<std::string_view, 2> kFlags = {"json", "help"};
   auto args = Args::parse(argv, kValues, kFlags);
   if (!args) {
@@ -71,7 +77,8 @@ int runScore(std::span<const std::string_view> argv) {
   if (auto f = args->value("format")) {
     format = formatByName(*f);
     if (!format) {
-      std::fprintf(stderr, "tandem score: unknown --format '%s' (csv, kinect-v1, kinect-v2)\n", f->c_str());
+      std::fprintf(stderr, "tandem score: unknown --format '%s' (csv, kinect-v1, kinect-v2)\n",
+                   f->c_str());
       return kExitBadInput;
     }
   }
@@ -83,6 +90,13 @@ int runScore(std::span<const std::string_view> argv) {
       return kExitBadInput;
     }
     options.window = static_cast<std::size_t>(*n);
+  }
+  if (auto m = args->value("method")) {
+    if (*m != "paper" && *m != "product") {
+      std::fprintf(stderr, "tandem score: unknown --method '%s' (paper, product)\n", m->c_str());
+      return kExitBadInput;
+    }
+    options.method = *m == "paper" ? GradingMethod::Paper : GradingMethod::Product;
   }
 
   auto expert = loadRecording(*expertPath, format);
@@ -103,9 +117,9 @@ int runScore(std::span<const std::string_view> argv) {
                : kExitFailure;
   }
   if (args->flag("json")) {
-    printJson(*result);
+    printJson(*result, options.method);
   } else {
-    printText(*result, expert->size(), options.window);
+    printText(*result, expert->size(), options.window, options.method);
   }
   return kExitOk;
 }

@@ -46,12 +46,13 @@ Result<MethodResult> evaluate(const std::vector<Skeleton>& expert,
     }
     if (p.mistaken) {
       mistaken.push_back(p.cost);
-      const bool moved = movedLimbs.empty() ||
-                         std::ranges::find(movedLimbs, p.worstLimb) != movedLimbs.end();
+      const bool moved =
+          movedLimbs.empty() || std::ranges::find(movedLimbs, p.worstLimb) != movedLimbs.end();
       out.mistakesNamed = out.mistakesNamed && moved && p.finalScores[p.worstLimb] < kWrongLimb;
     } else {
       correct.push_back(p.cost);
-      const bool allGood = std::ranges::all_of(p.finalScores, [](float z) { return z >= kGoodLimb; });
+      const bool allGood =
+          std::ranges::all_of(p.finalScores, [](float z) { return z >= kGoodLimb; });
       out.correctAllGood = out.correctAllGood && allGood && p.liveGoodShare >= kLiveShare;
     }
     out.performances.push_back(p);

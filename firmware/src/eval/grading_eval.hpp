@@ -19,7 +19,7 @@ inline constexpr float kWrongLimb = 0.3f;
 inline constexpr float kLiveShare = 0.95f;
 
 struct Performance {
-  std::string who;       // e.g. "person 2 (1.55 m, tempo 0.93, lean -3.0)"
+  std::string who;  // e.g. "person 2 (1.55 m, tempo 0.93, lean -3.0)"
   bool mistaken = false;
   float cost = 0;
   LimbScores finalScores{};
@@ -30,14 +30,14 @@ struct Performance {
 
 struct MethodResult {
   std::vector<Performance> performances;
-  float auc = 0;                  // P(mistaken costs more than correct), ties half
-  bool separated = false;         // every mistaken costs more than every correct
-  bool correctAllGood = false;    // every correct: every limb >= 0.6 at the end and live
-  bool mistakesNamed = false;     // every mistaken: worst limb among the moved ones, Z < 0.3
+  float auc = 0;                // P(mistaken costs more than correct), ties half
+  bool separated = false;       // every mistaken costs more than every correct
+  bool correctAllGood = false;  // every correct: every limb >= 0.6 at the end and live
+  bool mistakesNamed = false;   // every mistaken: worst limb among the moved ones, Z < 0.3
 };
 
 struct GroupResult {
-  std::string name;  // exercise or gesture
+  std::string name;                     // exercise or gesture
   std::vector<std::size_t> movedLimbs;  // limbs the mistake moves (empty: unknown)
   MethodResult paper, product;
 };

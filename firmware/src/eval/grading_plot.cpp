@@ -20,7 +20,8 @@ Result<void> plotCosts(const std::vector<GroupResult>& groups, const std::string
   Renderer& g = **renderer;
   g.begin(size, theme::kBackground);
   g.text({20, 14, float(size.width - 40), 40},
-         "Session cost per performance: correct (blue) and mistaken (orange); axis 0 to the row's largest",
+         "Session cost per performance: correct (blue) and mistaken (orange); axis 0 to the row's "
+         "largest",
          TextSize::Body, theme::kText);
   const Rgba correct = hex(0x56b4e9), mistaken = hex(0xe69f00);
   float y = float(top);
