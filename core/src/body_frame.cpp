@@ -110,11 +110,14 @@ FrameRange stillestFrames(std::span<const Skeleton> frames, std::size_t length) 
   // the joints Tracked throughout of their positional variance.
   // Only the first half: recordings start in the exercise's start pose, facing the sensor, and a
   // still hold later (a turned stance) would give a turned frame. Among those windows, the ones
-  // that see the most joints Tracked throughout (within one), then the least motion.
+  // that see the most joints Tracked throughout (within one), then the least motion; and of the
+  // windows nearly that still (within twice the least motion: jitter and sway set a floor that
+  // every hold shares), the earliest, which is the start pose.
   const std::size_t lastStart = std::max(frames.size() / 2, length) - length;
   FrameRange best{0, length};
   double bestMotion = -1;
   int mostJoints = 0;
+  std::vector<double> motions((lastStart / 3) + 1, -1.0);
   for (std::size_t b = 0; b <= lastStart; b += 3) {
     int joints = 0;
     for (std::size_t j = 0; j < kJointCount; ++j) {
@@ -146,10 +149,11 @@ FrameRange stillestFrames(std::span<const Skeleton> frames, std::size_t length) 
     // A window that sees few joints says little about stillness.
     if (joints < 10 || joints + 1 < mostJoints) continue;
     motion /= joints;
-    if (bestMotion < 0 || motion < bestMotion) {
-      bestMotion = motion;
-      best = {b, length};
-    }
+    motions[b / 3] = motion;
+    if (bestMotion < 0 || motion < bestMotion) bestMotion = motion;
+  }
+  for (std::size_t k = 0; k < motions.size(); ++k) {
+    if (motions[k] >= 0 && motions[k] <= 2.0 * bestMotion) return {3 * k, length};
   }
   return best;
 }

@@ -57,17 +57,21 @@ inline void localCost(const float* __restrict e, const float* __restrict ux,
                       const float* __restrict uy, const float* __restrict uz,
                       const float* __restrict uw, const float* __restrict tau,
                       float* __restrict c) noexcept {
-  float sum = 0.0f;
-  for (std::size_t l = 0; l < kTotal; ++l) {
+  alignas(32) float t[L];
+  for (std::size_t l = 0; l < L; ++l) {
     const float dx = ux[l] - e[l];
     const float dy = uy[l] - e[L + l];
     const float dz = uz[l] - e[2 * L + l];
     const float d = std::sqrt(dx * dx + dy * dy + dz * dz);
-    const float w = uw[l] * e[3 * L + l];
+    const float w = uw[l] * e[3 * L + l];  // 0 in the last lane (padding)
     c[l] = w * std::max(0.0f, d - tau[l]);
-    sum += c[l] + kPathTieBreak * w * d;
+    t[l] = c[l] + kPathTieBreak * w * d;
   }
-  c[kTotal] = sum;
+  // The sum as a tree over the 20 lanes (vector adds, not a chain of 19 dependent ones).
+  static_assert(L == 20);
+  for (std::size_t l = 0; l < 10; ++l) t[l] += t[l + 10];
+  for (std::size_t l = 0; l < 5; ++l) t[l] += t[l + 5];
+  c[kTotal] = (t[0] + t[1]) + (t[2] + t[3]) + t[4];
 }
 
 // Shared: one path for all joints, chosen on the summed lane; every lane is carried along the
@@ -76,28 +80,33 @@ TANDEM_VECTOR_CLONES
 std::size_t updateBandShared(const float* __restrict e, float* __restrict g, std::size_t count,
                              const float* __restrict ux, const float* __restrict uy,
                              const float* __restrict uz, const float* __restrict uw,
-                             const float* __restrict tau, float* __restrict diag,
-                             float* __restrict left) noexcept {
+                             const float* __restrict tau, const float* __restrict diag0,
+                             const float* __restrict left0) noexcept {
   alignas(32) float c[L];
-  alignas(32) float next[L];
+  // Two rows of saved G(a-1, .): the diagonal (b-1) and the one above (b), swapped per cell;
+  // the left neighbour G(a, b-1) is the row just written.
+  alignas(32) float bufA[L], bufB[L];
+  std::copy_n(diag0, L, bufA);
+  float* diag = bufA;
+  float* up = bufB;
+  const float* left = left0;
   float bestTotal = kInf;
   std::size_t best = 0;
   for (std::size_t b = 0; b < count; ++b, e += kStride, g += L) {
     localCost(e, ux, uy, uz, uw, tau, c);
+    for (std::size_t l = 0; l < L; ++l) up[l] = g[l];
     // Ties go to the diagonal, then to the user's step (the expert's timing kept).
     const float* pred = diag;
-    if (g[kTotal] < pred[kTotal]) pred = g;
+    if (up[kTotal] < pred[kTotal]) pred = up;
     if (left[kTotal] < pred[kTotal]) pred = left;
-    for (std::size_t l = 0; l < L; ++l) next[l] = c[l] + pred[l];
-    for (std::size_t l = 0; l < L; ++l) {
-      diag[l] = g[l];
-      left[l] = next[l];
-      g[l] = next[l];
-    }
-    if (next[kTotal] < bestTotal) {
-      bestTotal = next[kTotal];
+#pragma GCC ivdep
+    for (std::size_t l = 0; l < L; ++l) g[l] = c[l] + pred[l];
+    if (g[kTotal] < bestTotal) {
+      bestTotal = g[kTotal];
       best = b;
     }
+    left = g;
+    std::swap(diag, up);
   }
   return best;
 }

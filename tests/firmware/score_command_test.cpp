@@ -1,3 +1,5 @@
+#include <filesystem>
+
 #include <gtest/gtest.h>
 
 #include "core/skeleton_text.hpp"
@@ -33,7 +35,8 @@ class ScoreCommand : public ::testing::Test {
 };
 
 TEST_F(ScoreCommand, JsonHasTheSessionCostFramesJointsAndLimbs) {
-  const auto r = runTandem("score --expert " + dir_ + "/expert.csv --user " + dir_ + "/same.csv --json");
+  const auto r =
+      runTandem("score --expert " + dir_ + "/expert.csv --user " + dir_ + "/same.csv --json");
   ASSERT_EQ(r.exitCode, 0) << r.err;
   EXPECT_LT(jsonNumber(r.out, "session_cost"), 0.05);
   EXPECT_EQ(jsonNumber(r.out, "frames"), 120);
@@ -42,12 +45,15 @@ TEST_F(ScoreCommand, JsonHasTheSessionCostFramesJointsAndLimbs) {
 }
 
 TEST_F(ScoreCommand, AWrongForearmCostsMoreAndShowsFirstInTheTable) {
-  const auto good = runTandem("score --expert " + dir_ + "/expert.csv --user " + dir_ + "/same.csv --json");
-  const auto bad = runTandem("score --expert " + dir_ + "/expert.csv --user " + dir_ + "/wrong.csv --json");
+  const auto good =
+      runTandem("score --expert " + dir_ + "/expert.csv --user " + dir_ + "/same.csv --json");
+  const auto bad =
+      runTandem("score --expert " + dir_ + "/expert.csv --user " + dir_ + "/wrong.csv --json");
   ASSERT_EQ(bad.exitCode, 0) << bad.err;
   EXPECT_GT(jsonNumber(bad.out, "session_cost"), 5 * jsonNumber(good.out, "session_cost"));
   EXPECT_LT(jsonNumber(bad.out, "right forearm"), 0.6);
-  const auto text = runTandem("score --expert " + dir_ + "/expert.csv --user " + dir_ + "/wrong.csv");
+  const auto text =
+      runTandem("score --expert " + dir_ + "/expert.csv --user " + dir_ + "/wrong.csv");
   ASSERT_EQ(text.exitCode, 0);
   const auto table = text.out.find("limb");
   ASSERT_NE(table, std::string::npos);
@@ -57,7 +63,8 @@ TEST_F(ScoreCommand, AWrongForearmCostsMoreAndShowsFirstInTheTable) {
 }
 
 TEST_F(ScoreCommand, WindowedGradingAgreesOnAWellPacedUser) {
-  const auto full = runTandem("score --expert " + dir_ + "/expert.csv --user " + dir_ + "/same.csv --json");
+  const auto full =
+      runTandem("score --expert " + dir_ + "/expert.csv --user " + dir_ + "/same.csv --json");
   const auto band = runTandem("score --window 61 --expert " + dir_ + "/expert.csv --user " + dir_ +
                               "/same.csv --json");
   ASSERT_EQ(band.exitCode, 0) << band.err;
@@ -89,6 +96,45 @@ TEST_F(ScoreCommand, BadInputNamesFileAndLineAndExitsWithTwo) {
   EXPECT_EQ(r.exitCode, 2);
   r = runTandem("score --expert " + dir_ + "/expert.csv --user " + dir_ + "/same.csv --format xml");
   EXPECT_EQ(r.exitCode, 2);
+}
+
+TEST_F(ScoreCommand, PaperMethodIsSelectableAndNamed) {
+  const auto paper = runTandem("score --method paper --expert " + dir_ + "/expert.csv --user " +
+                               dir_ + "/wrong.csv --json");
+  const auto product =
+      runTandem("score --expert " + dir_ + "/expert.csv --user " + dir_ + "/wrong.csv --json");
+  ASSERT_EQ(paper.exitCode, 0) << paper.err;
+  EXPECT_NE(paper.out.find("\"method\":\"paper\""), std::string::npos) << paper.out;
+  EXPECT_NE(product.out.find("\"method\":\"product\""), std::string::npos) << product.out;
+  EXPECT_NE(jsonNumber(paper.out, "session_cost"), jsonNumber(product.out, "session_cost"));
+  EXPECT_EQ(runTandem("score --method best --expert " + dir_ + "/expert.csv --user " + dir_ +
+                      "/wrong.csv")
+                .exitCode,
+            2);
+}
+
+// tandem eval grading --recordings: labelled recordings in correct/ and incorrect/, the first
+// correct one the expert; the wrong elbow costs more than the other correct performer.
+TEST_F(ScoreCommand, EvalGradingOnLabelledRecordings) {
+  const std::string root = dir_ + "/labelled";
+  std::filesystem::create_directories(root + "/correct");
+  std::filesystem::create_directories(root + "/incorrect");
+  test::writeFile(root + "/correct/a-expert.csv",
+                  encodeTandemCsv(test::perform(test::armRaise, 150)));
+  test::writeFile(root + "/correct/b.csv",
+                  encodeTandemCsv(test::perform(test::armRaise, 120, 1.6f)));
+  test::writeFile(root + "/incorrect/c.csv", encodeTandemCsv(test::perform(
+                                                 [](float t) {
+                                                   auto a = test::armRaise(t);
+                                                   a.rightElbow = 1.5f;
+                                                   return a;
+                                                 },
+                                                 120, 1.6f)));
+  const auto r = runTandem("eval grading --json --recordings " + root);
+  EXPECT_EQ(r.exitCode, 0) << r.err << r.out;
+  EXPECT_NE(r.out.find("\"product\":{\"auc\":1,"), std::string::npos) << r.out;
+  EXPECT_EQ(runTandem("eval grading --recordings " + dir_ + "/nowhere").exitCode, 2);
+  EXPECT_EQ(runTandem("eval nothing").exitCode, 2);
 }
 
 TEST(TrendCommand, JsonOfThePapersFeedbackSeries) {
