@@ -10,7 +10,7 @@ namespace tandem::eval {
 
 Result<void> plotCosts(const std::vector<GroupResult>& groups, const std::string& pngPath) {
   using namespace tandem::display;
-  const int rowH = 56, top = 70, left = 330, right = 40;
+  const int rowH = 56, top = 70, left = 440, right = 40;
   const Size size{1280, top + rowH * 2 * int(std::max<std::size_t>(groups.size(), 1)) + 30};
   auto backend = OffscreenBackend::create(size);
   if (!backend) return std::unexpected(backend.error());
@@ -30,7 +30,7 @@ Result<void> plotCosts(const std::vector<GroupResult>& groups, const std::string
       char label[96];
       std::snprintf(label, sizeof label, "%s, %s (AUC %.2f)", grp.name.c_str(),
                     m == &grp.paper ? "paper" : "product", double(m->auc));
-      g.text({20, y + 12, float(left - 30), float(rowH)}, label, TextSize::Small, theme::kTextDim);
+      g.text({20, y + 12, float(left - 30), float(rowH)}, label, TextSize::Body, theme::kTextDim);
       const float x0 = float(left), x1 = float(size.width - right), yc = y + rowH / 2.0f;
       g.capsule({x0, yc}, {x1, yc}, 1.5f, theme::kPanel);
       float maxCost = 0;
