@@ -16,12 +16,12 @@ constexpr std::array<Rgb, 5> kBlueToRed = {{
     {0.0f, 0.0f, 1.0f},  // blue
 }};
 
-// Colour-blind safe: dark brown-red, vermillion, orange (Okabe-Ito), light sky blue, pale blue.
+// Colour-blind safe: dark brown, vermillion, orange (Okabe-Ito), light sky blue, pale blue.
 // The hues run along the blue-yellow axis that deuteranopes and protanopes keep, and the CIE L*
-// lightness rises strictly from wrong to good (about 25, 54, 71, 79, 92, and monotonic between
+// lightness rises strictly from wrong to good (about 27, 54, 71, 79, 92, and monotonic between
 // the stops: tests/unit/colour_map_test.cpp), so the order reads even without any hue at all.
 constexpr std::array<Rgb, 5> kColourBlindSafe = {{
-    {0.450f, 0.100f, 0.050f},
+    {0.380f, 0.200f, 0.100f},
     {0.835f, 0.369f, 0.000f},
     {0.902f, 0.624f, 0.000f},
     {0.550f, 0.800f, 0.950f},

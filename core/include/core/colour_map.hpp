@@ -14,7 +14,7 @@ struct Rgb {
 
 enum class Palette : std::uint8_t {
   BlueToRed,        // the paper's blue-aqua-green-yellow-red
-  ColourBlindSafe,  // dark brown-red to pale blue, lightness rising with the score
+  ColourBlindSafe,  // dark brown to pale blue, lightness rising with the score
 };
 
 inline constexpr Rgb kUngradedGrey{0.55f, 0.55f, 0.55f};
