@@ -1,0 +1,47 @@
+#pragma once
+// An expert routine (SPEC §9): the expert's fused skeletons in the expert's own body frame at
+// 30 Hz, with what a person and a technician need to know about it. A plain value; the codec in
+// routine_file.hpp turns it into bytes and back, validating everything.
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/limb_scores.hpp"
+#include "core/skeleton.hpp"
+
+namespace tandem {
+
+inline constexpr std::uint32_t kRoutineFormatVersion = 1;
+inline constexpr std::int64_t kRoutineFramePeriodUs = 33'333;  // 30 Hz (SPEC §1)
+
+// A named part of the routine (e.g. "step forward with the left foot", or a pause), frames
+// [firstFrame, lastFrame] inclusive. Steps are in order and do not overlap.
+struct RoutineStep {
+  std::uint32_t firstFrame = 0;
+  std::uint32_t lastFrame = 0;
+  std::string caption;
+
+  bool operator==(const RoutineStep&) const = default;
+};
+
+struct Routine {
+  std::uint32_t formatVersion = kRoutineFormatVersion;  // of the file it came from
+  std::uint32_t version = 1;  // of this routine: a newer recording of the same id has a higher one
+  std::string id;             // stable: lower-case letters, digits and '-', e.g. "bar-curl"
+  std::string name;           // shown on the screen, e.g. "Bar curl"
+  std::string description;    // may hold line breaks
+  std::string author;
+  std::string recorded;  // recording date, YYYY-MM-DD
+  std::vector<RoutineStep> steps;
+  Sensitivity nu = defaultSensitivity();  // per joint (SPEC §7, paper eq. 6)
+  // Voted skeletons in the expert's body frame, timestamps strictly increasing (about 30 Hz).
+  std::vector<Skeleton> frames;
+
+  // The step that frame k lies in, or nullptr between steps.
+  const RoutineStep* stepAt(std::size_t frame) const noexcept;
+  double durationSeconds() const noexcept;
+};
+
+}  // namespace tandem

@@ -1,0 +1,77 @@
+#pragma once
+// The routine file (SPEC §9): versioned, self-describing, a readable text header that a
+// technician can read with `head`, then the frames in binary, and a SHA-256 over both.
+//
+//   tandem-routine 1                          magic and format version (first line)
+//   id: bar-curl
+//   version: 3                                routine version (integer; for downgrade checks)
+//   name: Bar curl
+//   description: Curl the bar ...\nKeep ...   '\n' and '\\' escaped; no other control characters
+//   author: Tandem
+//   recorded: 2026-12-15
+//   nu: 10 10 10 ... (20 numbers, SPEC §2 joint order)
+//   step: 0 59 Lift the bar                   first and last frame (inclusive), caption
+//   frames: 240
+//   frame-layout: i64le-time-us 20x(f32le-x f32le-y f32le-z u8-state)
+//   sha256: <64 hex digits>                   over the header lines above it and the frame data
+//   end
+//   <frames x 268 bytes>                      nothing after them
+//
+// Keys appear once, in any order, except `step` (repeatable, in order); unknown keys are refused.
+// Decoding checks, before anything is used: the magic and a known format version, every key, the
+// limits below, the checksum, every number finite, coordinates within kMaxRoutineCoordinateM,
+// tracking states known, timestamps strictly increasing with no gap over kMaxRoutineGapUs,
+// plausible limb lengths (each limb's median over the frames in [kMinLimbMedianM,
+// kMaxLimbMedianM], no single frame's limb over kMaxLimbFrameM), steps inside the frames, in order
+// and not overlapping. Errors are BadInput, "line N: ..." in the header, "frame K: ..." in the
+// frames.
+//
+// Limits, and how they were chosen: the longest routine is 10 minutes (the paper's exercises take
+// under a minute; SPEC §11 benchmarks 3 minutes), which bounds the loop's memory; strings are
+// what fits on the screen (name, caption) or a page (description); lengths bound a human body
+// with the Kinect's joint noise (a forearm is ~0.25 m, a thigh ~0.45 m).
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "core/result.hpp"
+#include "core/routine.hpp"
+
+namespace tandem {
+
+inline constexpr std::size_t kMaxRoutineFrames = 10 * 60 * 30;
+inline constexpr std::size_t kMaxRoutineSteps = 64;
+inline constexpr std::size_t kMaxRoutineIdLength = 64;
+inline constexpr std::size_t kMaxRoutineNameLength = 80;
+inline constexpr std::size_t kMaxRoutineAuthorLength = 80;
+inline constexpr std::size_t kMaxRoutineDescriptionLength = 2000;
+inline constexpr std::size_t kMaxRoutineCaptionLength = 120;
+inline constexpr std::size_t kMaxRoutineHeaderBytes = 64 * 1024;
+inline constexpr std::size_t kRoutineFrameBytes = 8 + kJointCount * 13;
+inline constexpr std::size_t kMaxRoutineFileBytes =
+    kMaxRoutineHeaderBytes + kMaxRoutineFrames * kRoutineFrameBytes;
+inline constexpr float kMaxRoutineCoordinateM = 5.0f;  // from the expert's hip centre
+inline constexpr std::int64_t kMaxRoutineGapUs = 1'000'000;
+inline constexpr float kMinLimbMedianM = 0.02f;
+inline constexpr float kMaxLimbMedianM = 0.80f;
+inline constexpr float kMaxLimbFrameM = 1.20f;
+inline constexpr float kMaxSensitivity = 1000.0f;
+
+// The file's bytes. The routine must be valid (validateRoutine); encodeRoutine does not check.
+std::vector<std::byte> encodeRoutine(const Routine& routine);
+
+// Every check above; the routine on success.
+Result<Routine> decodeRoutine(std::span<const std::byte> bytes);
+
+// The checks of decodeRoutine on a value (for a routine made by a tool before it is written).
+Result<void> validateRoutine(const Routine& routine);
+
+// SHA-256 (64 lower-case hex digits) of the routine's content: exactly what the file's sha256
+// line holds, so equal content gives an equal hash whoever wrote the file. The session database
+// keys routines by it.
+std::string contentHash(const Routine& routine);
+
+}  // namespace tandem
