@@ -9,6 +9,9 @@ add_library(tandem_core
   src/joints.cpp
   src/limb_scores.cpp
   src/result.cpp
+  src/routine.cpp
+  src/routine_file.cpp
+  src/sha256.cpp
   src/skeleton.cpp
   src/skeleton_text.cpp
   src/trend.cpp

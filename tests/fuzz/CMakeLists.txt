@@ -9,3 +9,8 @@ function(tandem_fuzz name)
 endfunction()
 
 tandem_fuzz(skeleton_text LIBS tandem::core)
+
+# The routine file: its own driver (binary frames behind a checksum; see routine_mutation_driver).
+tandem_test(test_fuzz_routine_file fuzz
+  SOURCES fuzz_routine_file.cpp routine_mutation_driver.cpp
+  LIBS tandem::core tandem_test_support)

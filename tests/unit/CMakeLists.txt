@@ -8,3 +8,7 @@ tandem_test(test_core unit
           idtw_test.cpp grading_test.cpp trend_test.cpp calibration_test.cpp voting_test.cpp
           alloc_free_loop_test.cpp
   LIBS tandem_test_support tandem_alloc_counter)
+
+tandem_test(test_routine unit
+  SOURCES routine_file_test.cpp
+  LIBS tandem_test_support)

@@ -17,7 +17,10 @@
 //   end
 //   <frames x 268 bytes>                      nothing after them
 //
-// Keys appear once, in any order, except `step` (repeatable, in order); unknown keys are refused.
+// The lines come in exactly this order, each once, except `step` (none or more, in frame order);
+// anything else is refused. contentHash() is the SHA-256 of the canonical encoding (what
+// encodeRoutine writes), so it equals the sha256 line of every file the tools write, and equal
+// content gives an equal hash whoever wrote it.
 // Decoding checks, before anything is used: the magic and a known format version, every key, the
 // limits below, the checksum, every number finite, coordinates within kMaxRoutineCoordinateM,
 // tracking states known, timestamps strictly increasing with no gap over kMaxRoutineGapUs,
@@ -42,6 +45,7 @@
 
 namespace tandem {
 
+inline constexpr std::size_t kMinRoutineFrames = 30;  // one second: a body frame and a DTW need it
 inline constexpr std::size_t kMaxRoutineFrames = 10 * 60 * 30;
 inline constexpr std::size_t kMaxRoutineSteps = 64;
 inline constexpr std::size_t kMaxRoutineIdLength = 64;
