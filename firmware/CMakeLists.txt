@@ -29,3 +29,20 @@ target_include_directories(tandem PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(tandem PRIVATE tandem_firmware)
 tandem_warnings(tandem)
 install(TARGETS tandem RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# Configuration, routine library and the box's files (toml++ through pkg-config, so that the
+# cross build finds the sysroot's).
+pkg_check_modules(TOMLPLUSPLUS REQUIRED IMPORTED_TARGET tomlplusplus)
+target_sources(tandem_firmware PRIVATE
+  src/config/config.cpp
+  src/cli/state_options.cpp
+  src/cli/cmd_config.cpp
+  src/cli/cmd_routines.cpp
+  src/io/binary_file.cpp
+  src/routines/library.cpp
+  src/routines/shipped_routines.cpp
+)
+target_link_libraries(tandem_firmware PRIVATE PkgConfig::TOMLPLUSPLUS)
+# The six shipped routines (made by `tandem routines make --out firmware/routines`).
+install(DIRECTORY routines/ DESTINATION ${CMAKE_INSTALL_DATADIR}/tandem/routines
+        FILES_MATCHING PATTERN "*.routine")

@@ -20,6 +20,8 @@ packages=(
   libfreetype-dev libpng-dev fonts-dejavu-core
   # firmware: sessions, signatures, service manager
   libsqlite3-dev libsodium-dev libsystemd-dev
+  # firmware: configuration
+  libtomlplusplus-dev
 )
 
 if [ "${1:-}" = --list ]; then printf '%s\n' "${packages[@]}"; exit 0; fi

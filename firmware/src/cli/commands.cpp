@@ -11,6 +11,8 @@ int runVersion(std::span<const std::string_view> args);
 int runScreens(std::span<const std::string_view> args);
 int runSensors(std::span<const std::string_view> args);
 int runSimulate(std::span<const std::string_view> args);
+int runRoutines(std::span<const std::string_view> args);
+int runConfig(std::span<const std::string_view> args);
 
 std::span<const Command> commands() {
   static constexpr std::array kCommands = {
@@ -21,6 +23,8 @@ std::span<const Command> commands() {
       Command{"sensors", "list and stream the Kinects [--stream S] [--save-depth F.png] [--json]",
               runSensors},
       Command{"simulate", "render the virtual Kinect (exercise, sensors) to files", runSimulate},
+      Command{"routines", "list the routine library [--json]; make the shipped routines", runRoutines},
+      Command{"config", "check a configuration file: config check FILE", runConfig},
   };
   return kCommands;
 }

@@ -1,0 +1,175 @@
+// tandem routines [--json] [--config FILE] [--state DIR]
+//   What the box would offer: the routines of the shipped folder and of <state>/routines, with
+//   every refused file and its reason.
+// tandem routines make --out DIR [--exercise E]
+//   Records the shipped routines from the virtual Kinect (firmware/routines/ holds the result).
+// tandem routines show FILE
+//   The header of one routine file, checked.
+
+#include <array>
+#include <cstdio>
+#include <string>
+
+#include "cli/args.hpp"
+#include "cli/command.hpp"
+#include "cli/json.hpp"
+#include "cli/state_options.hpp"
+#include "core/routine_file.hpp"
+#include "io/binary_file.hpp"
+#include "routines/library.hpp"
+#include "routines/shipped_routines.hpp"
+
+namespace tandem::cli {
+namespace {
+
+constexpr std::string_view kUsage =
+    "usage: tandem routines [--json] [--config FILE] [--state DIR]\n"
+    "       tandem routines make --out DIR [--exercise E]\n"
+    "       tandem routines show FILE [--json]\n"
+    "  Lists the routines the box offers (the shipped folder, then <state>/routines), each with\n"
+    "  its frames and content hash; files that do not decode are listed with the reason.\n"
+    "  make: records the six exercises (or one) from the virtual Kinect into DIR.\n"
+    "  --json  [{\"name\", \"path\", \"frames\", \"hash\"}]\n";
+
+int usageError(const std::string& message) {
+  std::fprintf(stderr, "tandem routines: %s\n%.*s", message.c_str(),
+               static_cast<int>(kUsage.size()), kUsage.data());
+  return kExitBadInput;
+}
+
+int list(const Args& args) {
+  auto opts = loadStateOptions(args);
+  if (!opts) {
+    std::fprintf(stderr, "tandem routines: %s\n", opts.error().message.c_str());
+    return kExitBadInput;
+  }
+  const auto lib = routines::loadLibrary(routines::libraryFolders(
+      opts->config.paths.routinesDir, opts->config.paths.stateDir));
+  for (const auto& p : lib.refused) {
+    std::fprintf(stderr, "refused %s: %s\n", p.path.c_str(), p.reason.c_str());
+  }
+  for (const auto& p : lib.shadowed) {
+    std::fprintf(stderr, "not offered %s: %s\n", p.path.c_str(), p.reason.c_str());
+  }
+  if (args.flag("json")) {
+    JsonWriter j;
+    j.beginArray();
+    for (const auto& e : lib.routines) {
+      j.beginObject()
+          .key("name").value(e.routine.name)
+          .key("id").value(e.routine.id)
+          .key("version").value(static_cast<long long>(e.routine.version))
+          .key("path").value(e.path.string())
+          .key("frames").value(e.routine.frames.size())
+          .key("hash").value(e.hash)
+          .endObject();
+    }
+    j.endArray();
+    std::printf("%s\n", j.str().c_str());
+  } else {
+    if (lib.routines.empty()) std::printf("no routines\n");
+    for (const auto& e : lib.routines) {
+      std::printf("%-28s %-16s v%-3u %5zu frames %5.1f s  %.12s  %s\n", e.routine.name.c_str(),
+                  e.routine.id.c_str(), e.routine.version, e.routine.frames.size(),
+                  e.routine.durationSeconds(), e.hash.c_str(), e.path.c_str());
+    }
+  }
+  return lib.refused.empty() ? kExitOk : kExitFailure;
+}
+
+int make(const Args& args) {
+  const auto out = args.value("out");
+  if (!out) return usageError("make needs --out DIR");
+  std::vector<virt::Exercise> which(virt::kExercises.begin(), virt::kExercises.end());
+  if (auto e = args.value("exercise")) {
+    auto ex = virt::exerciseByName(*e);
+    if (!ex) return usageError("unknown exercise '" + *e + "'");
+    which = {*ex};
+  }
+  if (auto ok = io::makeFolders(*out); !ok) {
+    std::fprintf(stderr, "tandem routines: %s\n", ok.error().message.c_str());
+    return kExitFailure;
+  }
+  for (virt::Exercise e : which) {
+    auto r = routines::makeShippedRoutine(e);
+    if (!r) {
+      std::fprintf(stderr, "tandem routines: %s\n", r.error().message.c_str());
+      return kExitFailure;
+    }
+    const std::string path = *out + "/" + r->id + routines::kRoutineExtension;
+    if (auto ok = io::writeFileAtomically(path, encodeRoutine(*r)); !ok) {
+      std::fprintf(stderr, "tandem routines: %s\n", ok.error().message.c_str());
+      return kExitFailure;
+    }
+    std::printf("%s: %zu frames, %s\n", path.c_str(), r->frames.size(), contentHash(*r).c_str());
+  }
+  return kExitOk;
+}
+
+int show(const Args& args) {
+  if (args.positionals().size() != 2) return usageError("show needs one FILE");
+  const std::string& path = args.positionals()[1];
+  auto bytes = io::readBinaryFile(path, kMaxRoutineFileBytes);
+  if (!bytes) {
+    std::fprintf(stderr, "tandem routines: %s\n", bytes.error().message.c_str());
+    return bytes.error().code == ErrorCode::NotFound ? kExitFailure : kExitBadInput;
+  }
+  auto r = decodeRoutine(*bytes);
+  if (!r) {
+    std::fprintf(stderr, "%s: %s\n", path.c_str(), r.error().message.c_str());
+    return kExitBadInput;
+  }
+  if (args.flag("json")) {
+    JsonWriter j;
+    j.beginObject()
+        .key("id").value(r->id)
+        .key("version").value(static_cast<long long>(r->version))
+        .key("name").value(r->name)
+        .key("description").value(r->description)
+        .key("author").value(r->author)
+        .key("recorded").value(r->recorded)
+        .key("frames").value(r->frames.size())
+        .key("seconds").value(r->durationSeconds())
+        .key("hash").value(contentHash(*r))
+        .key("steps").beginArray();
+    for (const auto& s : r->steps) {
+      j.beginObject()
+          .key("first").value(static_cast<long long>(s.firstFrame))
+          .key("last").value(static_cast<long long>(s.lastFrame))
+          .key("caption").value(s.caption)
+          .endObject();
+    }
+    j.endArray().endObject();
+    std::printf("%s\n", j.str().c_str());
+    return kExitOk;
+  }
+  std::printf("%s (%s, version %u): %zu frames, %.1f s, by %s, recorded %s\n%s\n", r->name.c_str(),
+              r->id.c_str(), r->version, r->frames.size(), r->durationSeconds(), r->author.c_str(),
+              r->recorded.c_str(), r->description.c_str());
+  for (const auto& s : r->steps) {
+    std::printf("  frames %u-%u: %s\n", s.firstFrame, s.lastFrame, s.caption.c_str());
+  }
+  std::printf("sha256 %s\n", contentHash(*r).c_str());
+  return kExitOk;
+}
+
+}  // namespace
+
+int runRoutines(std::span<const std::string_view> argv) {
+  static constexpr std::array<std::string_view, 4> kValues = {"config", "state", "out", "exercise"};
+  static constexpr std::array<std::string_view, 2> kFlags = {"json", "help"};
+  auto args = Args::parse(argv, kValues, kFlags);
+  if (!args) return usageError(args.error().message);
+  if (args->flag("help")) {
+    std::printf("%.*s%.*s", static_cast<int>(kUsage.size()), kUsage.data(),
+                static_cast<int>(kStateOptionsUsage.size()), kStateOptionsUsage.data());
+    return kExitOk;
+  }
+  const auto& pos = args->positionals();
+  if (pos.empty()) return list(*args);
+  if (pos[0] == "make" && pos.size() == 1) return make(*args);
+  if (pos[0] == "show") return show(*args);
+  return usageError("unknown subcommand '" + pos[0] + "'");
+}
+
+}  // namespace tandem::cli
