@@ -1,6 +1,7 @@
 # core: the domain, pure C++ and Eigen. No I/O, no threads, no other library (DESIGN.md).
 add_library(tandem_core
   src/body_frame.cpp
+  src/buttons.cpp
   src/calibration.cpp
   src/colour_map.cpp
   src/features.cpp

@@ -50,3 +50,9 @@ kinect_usb_test(test_kinect_usb_alloc SOURCES kinect_usb_alloc_test.cpp LIBS tan
 # `tandem sensors` end to end on the same fake.
 kinect_usb_test(test_sensors_command SOURCES sensors_command_test.cpp
   LIBS tandem_firmware PNG::PNG)
+
+# The button backends through their interface (standard input and evdev on pipes, GPIO's
+# refusal without a chip); label unit, as they need no hardware.
+tandem_test(test_input unit
+  SOURCES input_test.cpp
+  LIBS tandem::input tandem_alloc_counter)

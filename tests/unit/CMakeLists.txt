@@ -12,3 +12,7 @@ tandem_test(test_core unit
 tandem_test(test_routine unit
   SOURCES routine_file_test.cpp
   LIBS tandem_test_support)
+
+tandem_test(test_buttons unit
+  SOURCES buttons_test.cpp
+  LIBS tandem::core)
