@@ -46,3 +46,12 @@ target_link_libraries(tandem_firmware PRIVATE PkgConfig::TOMLPLUSPLUS)
 # The six shipped routines (made by `tandem routines make --out firmware/routines`).
 install(DIRECTORY routines/ DESTINATION ${CMAKE_INSTALL_DATADIR}/tandem/routines
         FILES_MATCHING PATTERN "*.routine")
+
+# The service: sd_notify watchdog and the loop's log queue to the journal (libsystemd).
+pkg_check_modules(LIBSYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
+find_package(Threads REQUIRED)
+target_sources(tandem_firmware PRIVATE
+  src/service/watchdog.cpp
+  src/service/log_queue.cpp
+)
+target_link_libraries(tandem_firmware PRIVATE PkgConfig::LIBSYSTEMD Threads::Threads)

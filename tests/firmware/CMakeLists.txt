@@ -20,3 +20,9 @@ tandem_test(test_platform firmware
   LIBS tandem_firmware tandem_run_command tandem_test_support)
 target_include_directories(test_platform PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src)
 target_compile_definitions(test_platform PRIVATE TANDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The service wrappers: watchdog on a stand-in notification socket, the log queue.
+tandem_test(test_service firmware
+  SOURCES service_test.cpp
+  LIBS tandem_firmware tandem_run_command tandem_alloc_counter)
+target_include_directories(test_service PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src)
