@@ -26,3 +26,10 @@ tandem_test(test_service firmware
   SOURCES service_test.cpp
   LIBS tandem_firmware tandem_run_command tandem_alloc_counter)
 target_include_directories(test_service PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src)
+
+# The systemd unit: systemd-analyze verify and its security rating (2.0 or less: systemd's
+# "OK" band or better; skipped where systemd-analyze is absent).
+add_test(NAME systemd_unit_checks
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/check_systemd_unit.sh
+          ${PROJECT_SOURCE_DIR}/systemd/tandem.service $<TARGET_FILE:tandem> 20)
+set_tests_properties(systemd_unit_checks PROPERTIES LABELS firmware SKIP_RETURN_CODE 77)
