@@ -3,6 +3,7 @@ add_library(tandem_core
   src/body_frame.cpp
   src/buttons.cpp
   src/calibration.cpp
+  src/calibration_file.cpp
   src/colour_map.cpp
   src/features.cpp
   src/grading.cpp

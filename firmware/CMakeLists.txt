@@ -55,3 +55,6 @@ target_sources(tandem_firmware PRIVATE
   src/service/log_queue.cpp
 )
 target_link_libraries(tandem_firmware PRIVATE PkgConfig::LIBSYSTEMD Threads::Threads)
+
+# The calibration kept in the state folder.
+target_sources(tandem_firmware PRIVATE src/calibration/calibration_store.cpp)

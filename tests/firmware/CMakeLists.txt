@@ -17,6 +17,7 @@ target_include_directories(test_real_data PRIVATE ${PROJECT_SOURCE_DIR}/firmware
 # Configuration, routine library and their commands.
 tandem_test(test_platform firmware
   SOURCES config_test.cpp routine_library_test.cpp routines_command_test.cpp
+          calibration_store_test.cpp
   LIBS tandem_firmware tandem_run_command tandem_test_support)
 target_include_directories(test_platform PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src)
 target_compile_definitions(test_platform PRIVATE TANDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

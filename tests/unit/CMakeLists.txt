@@ -16,3 +16,7 @@ tandem_test(test_routine unit
 tandem_test(test_buttons unit
   SOURCES buttons_test.cpp
   LIBS tandem::core)
+
+tandem_test(test_calibration_file unit
+  SOURCES calibration_file_test.cpp
+  LIBS tandem::core)
