@@ -14,3 +14,12 @@ tandem_fuzz(skeleton_text LIBS tandem::core)
 tandem_test(test_fuzz_routine_file fuzz
   SOURCES fuzz_routine_file.cpp routine_mutation_driver.cpp
   LIBS tandem::core tandem_test_support)
+
+# The stored calibration and the configuration, each with its own mutation test in the file.
+tandem_test(test_fuzz_calibration_file fuzz
+  SOURCES fuzz_calibration_file.cpp
+  LIBS tandem::core)
+tandem_test(test_fuzz_config fuzz
+  SOURCES fuzz_config.cpp
+  LIBS tandem_firmware)
+target_include_directories(test_fuzz_config PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src)

@@ -23,7 +23,7 @@ std::span<const Command> commands() {
       Command{"sensors", "list and stream the Kinects [--stream S] [--save-depth F.png] [--json]",
               runSensors},
       Command{"simulate", "render the virtual Kinect (exercise, sensors) to files", runSimulate},
-      Command{"routines", "list the routine library [--json]; make the shipped routines", runRoutines},
+      Command{"routines", "list the routine library [--json]; make the shipped ones", runRoutines},
       Command{"config", "check a configuration file: config check FILE", runConfig},
   };
   return kCommands;

@@ -1,0 +1,98 @@
+// Fuzz target: the stored calibration's decoder (SPEC §5, §12), with its own deterministic
+// mutation test in the manner of mutation_driver.cpp (half the mutants resealed, so the checks
+// behind the checksum see hostile values too). Whatever decodes re-encodes to text that decodes
+// to the same encoding (numbers may have been written non-canonically, e.g. "1.50").
+
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <random>
+#include <string>
+
+#include "core/calibration_file.hpp"
+#include "core/sha256.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const std::string_view text(reinterpret_cast<const char*>(data), size);
+  auto c = tandem::decodeCalibration(text);
+  if (c) {
+    const std::string again = tandem::encodeCalibration(*c);
+    auto back = tandem::decodeCalibration(again);
+    if (!back || tandem::encodeCalibration(*back) != again) __builtin_trap();
+  } else if (c.error().message.empty()) {
+    __builtin_trap();
+  }
+  return 0;
+}
+
+namespace tandem {
+namespace {
+
+std::string seed() {
+  StoredCalibration c;
+  c.createdUnixSeconds = 1765771234;
+  c.sensors = {{"A00366A08819045A", "1-1.2", Vec3(0.1f, -9.8f, 0.3f)}, {"B1", "2-1", std::nullopt}};
+  c.calibration.sensorCount = 2;
+  c.calibration.sensorToMain[1].translation = Vec3(1.5f, 0, 0.9f);
+  c.calibration.residualMm[1] = 12;
+  c.calibration.pairs[1] = 300;
+  for (std::size_t j = 1; j < kJointCount; ++j) c.calibration.limbLengths[j] = 0.2f;
+  return encodeCalibration(c);
+}
+
+std::string resealed(std::string t) {
+  const std::size_t at = t.rfind("sha256: ");
+  if (at == std::string::npos || at + 72 > t.size()) return t;
+  Sha256 h;
+  h.update(std::string_view(t).substr(0, at));
+  t.replace(at + 8, 64, toHex(h.finish()));
+  return t;
+}
+
+TEST(FuzzCalibrationFile, SurvivesDeterministicMutationsOfAValidFile) {
+  std::mt19937 rng(20261216);
+  const std::string s = seed();
+  ASSERT_TRUE(decodeCalibration(s));
+  static const char* tokens[] = {"nan",
+                                 "inf",
+                                 "-1e39",
+                                 "1e308",
+                                 ",",
+                                 "=",
+                                 " ",
+                                 "\n",
+                                 "none",
+                                 "-",
+                                 "sensor: 0 serial=x port=y gravity=none\n",
+                                 "99999999999"};
+  for (int k = 0; k < 3000; ++k) {
+    std::string m = s;
+    const int edits = 1 + static_cast<int>(rng() % 6);
+    for (int e = 0; e < edits && !m.empty(); ++e) {
+      const std::size_t at = rng() % m.size();
+      switch (rng() % 5) {
+        case 0:
+          m[at] = static_cast<char>(m[at] ^ (1 << (rng() % 8)));
+          break;
+        case 1:
+          m.insert(at, tokens[rng() % std::size(tokens)]);
+          break;
+        case 2:
+          m.erase(at, 1 + rng() % 8);
+          break;
+        case 3:
+          m.resize(at);
+          break;
+        case 4:
+          m[at] = static_cast<char>('0' + rng() % 10);
+          break;
+      }
+    }
+    if (rng() % 2) m = resealed(m);
+    LLVMFuzzerTestOneInput(reinterpret_cast<const std::uint8_t*>(m.data()), m.size());
+  }
+  SUCCEED();
+}
+
+}  // namespace
+}  // namespace tandem
