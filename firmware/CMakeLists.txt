@@ -58,3 +58,6 @@ target_link_libraries(tandem_firmware PRIVATE PkgConfig::LIBSYSTEMD Threads::Thr
 
 # The calibration kept in the state folder.
 target_sources(tandem_firmware PRIVATE src/calibration/calibration_store.cpp)
+
+# The buttons' backends (drivers/input) for the frame loop.
+target_link_libraries(tandem_firmware PUBLIC tandem::input)

@@ -288,7 +288,7 @@ class HeaderReader {
   // The next line, without its '\n'; false at the end of the header text.
   bool next(std::string_view& line) {
     if (pos_ >= text_.size()) return false;
-    const std::size_t end = text_.find('\n', pos_);
+    const std::size_t end = std::min(text_.find('\n', pos_), text_.size());
     line = text_.substr(pos_, end - pos_);
     pos_ = end + 1;
     ++number_;
