@@ -171,6 +171,9 @@ TEST(Config, RefusesInconsistentValues) {
                 .find("box.toml:2: import.trusted_keys[0]: must be the absolute path"),
             std::string::npos);
   EXPECT_NE(errors("[colour]\n").find("box.toml:1: colour: unknown key"), std::string::npos);
+  EXPECT_NE(errors("[[sensors]]\nkind = \"kinect\"\nserial = \"A0 03\"\n")
+                .find("box.toml:3: sensors[0].serial: must be the Kinect's serial"),
+            std::string::npos);
 }
 
 TEST(Config, AMissingDefaultFileIsTheDefaultsAndANamedOneIsAnError) {

@@ -247,9 +247,12 @@ void readSensors(Checker& c, const toml::table& root, Config& cfg) {
         misplaced("placement", "kinect");
         misplaced("path", "kinect");
         if (s.serial.size() > 64 ||
-            s.serial.find_first_not_of("0123456789ABCDEFabcdef") != std::string::npos) {
-          c.problem(t.get("serial")->source(), prefix + ".serial",
-                    "must be the Kinect's serial (hex digits, as `tandem sensors` lists it)");
+            s.serial.find_first_not_of(
+                "0123456789ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz") !=
+                std::string::npos) {
+          c.problem(
+              t.get("serial")->source(), prefix + ".serial",
+              "must be the Kinect's serial (letters and digits, as `tandem sensors` lists it)");
         }
         break;
       case SensorKind::Virtual:
