@@ -13,3 +13,15 @@ tandem_test(test_core unit
 tandem_test(test_tier_skip unit
   SOURCES tier_skip_test.cpp
   LIBS tandem_tier_skip)
+
+tandem_test(test_routine unit
+  SOURCES routine_file_test.cpp
+  LIBS tandem_test_support)
+
+tandem_test(test_buttons unit
+  SOURCES buttons_test.cpp
+  LIBS tandem::core)
+
+tandem_test(test_calibration_file unit
+  SOURCES calibration_file_test.cpp
+  LIBS tandem::core)
