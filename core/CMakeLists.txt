@@ -13,6 +13,9 @@ add_library(tandem_core
   src/skeleton_text.cpp
   src/trend.cpp
   src/voting.cpp
+  src/tracking/body_model.cpp
+  src/tracking/body_tracker.cpp
+  src/tracking/segmentation.cpp
 )
 add_library(tandem::core ALIAS tandem_core)
 target_include_directories(tandem_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -14,6 +14,10 @@ add_library(tandem_firmware
   src/cli/cmd_sensors.cpp
   src/cli/cmd_simulate.cpp
   src/io/png_file.cpp
+  src/io/png_read.cpp
+  src/cli/cmd_track.cpp
+  src/cli/cmd_eval_tracking.cpp
+  src/cli/tracking_plot.cpp
 )
 target_include_directories(tandem_firmware PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_BINARY_DIR}/include

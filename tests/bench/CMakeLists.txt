@@ -20,3 +20,7 @@ target_include_directories(bench_kinect PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../d
 # The virtual Kinect: one 640x480 depth frame (body, floor, wall, projector shadow, disparity
 # quantisation, noise, edge holes). Budget: a few milliseconds on one core (issue 3).
 tandem_bench(bench_virtual_render SOURCES virtual_render_bench.cpp LIBS tandem::virtual)
+
+# Body tracking of one 640x480 frame (core/include/core/tracking/body_tracker.hpp). Budget: under
+# 5 ms per sensor frame on one core (SPEC §11), median and p99.
+tandem_bench(bench_tracking SOURCES tracking_bench.cpp LIBS tandem::virtual)

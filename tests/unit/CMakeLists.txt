@@ -8,3 +8,8 @@ tandem_test(test_core unit
           idtw_test.cpp grading_test.cpp trend_test.cpp calibration_test.cpp voting_test.cpp
           alloc_free_loop_test.cpp
   LIBS tandem_test_support tandem_alloc_counter)
+
+# Body tracking (core/tracking) on the virtual Kinect.
+tandem_test(test_tracking unit
+  SOURCES tracking_segmentation_test.cpp tracking_tracker_test.cpp
+  LIBS tandem::virtual tandem_alloc_counter)

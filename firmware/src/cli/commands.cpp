@@ -11,6 +11,8 @@ int runVersion(std::span<const std::string_view> args);
 int runScreens(std::span<const std::string_view> args);
 int runSensors(std::span<const std::string_view> args);
 int runSimulate(std::span<const std::string_view> args);
+int runTrack(std::span<const std::string_view> args);
+int runEvalTracking(std::span<const std::string_view> args);
 
 std::span<const Command> commands() {
   static constexpr std::array kCommands = {
@@ -21,6 +23,9 @@ std::span<const Command> commands() {
       Command{"sensors", "list and stream the Kinects [--stream S] [--save-depth F.png] [--json]",
               runSensors},
       Command{"simulate", "render the virtual Kinect (exercise, sensors) to files", runSimulate},
+      Command{"track", "body tracking over a folder of depth PNGs to a skeleton CSV", runTrack},
+      Command{"eval-tracking", "body tracking against the virtual Kinect's truth (also: eval tracking)", runEvalTracking},
+      Command{"eval", "evaluations: eval tracking [ARGS] (eval-tracking)", runEvalTracking},
   };
   return kCommands;
 }

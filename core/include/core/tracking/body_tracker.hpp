@@ -1,0 +1,130 @@
+#pragma once
+// Body tracking (SPEC §4): one depth frame (mm, with its intrinsics) and optionally gravity in,
+// the 20 Kinect v1 joints out, in the sensor's skeleton space (the Kinect SDK's and the virtual
+// Kinect's: metres, +x to the sensor's left, +y up, +z into the scene), each with an honest state.
+//
+// Method, in the spirit of Ganapathi et al. (ECCV 2012), model-based:
+//  1. segmentation (segmentation.hpp): the person's depth points;
+//  2. an articulated body (body_model.hpp: a torso cylinder, head, and two capsules per limb,
+//     lengths learned from this person when first found) fitted to those points: every point is
+//     assigned to its nearest part of the predicted pose (ICP's correspondence step), then the
+//     parts are fitted root outwards, each from its parent's end: the torso's centre and axes from
+//     its points (principal axes, the person facing the sensor within 90 degrees fixes left and
+//     right), each limb segment's direction as the principal direction of its points seen from its
+//     joint, its length held to the learned one; a few rounds of assignment and fit per frame;
+//  3. re-initialisation when the fit is lost (many points far from the model, or the person newly
+//     found): the standing pose placed on the person, the limbs then pointed at the geodesic
+//     extrema of the body's surface graph (Plagemann et al., ICRA 2010: hands, feet) found by
+//     Dijkstra from the torso over the person's grid cells;
+//  4. states: a joint is Tracked only when the depth shows a surface within its depth under the
+//     skin (plus 3 cm) near its image position and its body part is supported by enough points;
+//     otherwise Inferred (its limb keeps its last direction relative to the torso); all NotTracked
+//     with no person.
+// \context create() allocates every buffer (sized from the intrinsics); track() never allocates,
+// never throws; one tracker per sensor, one thread.
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "core/depth_frame.hpp"
+#include "core/result.hpp"
+#include "core/skeleton.hpp"
+#include "core/tracking/body_model.hpp"
+#include "core/tracking/segmentation.hpp"
+
+namespace tandem::tracking {
+
+struct TrackerConfig {
+  Intrinsics intrinsics;
+  SegmentationOptions segmentation;
+  std::size_t maxPoints = 3000;  // person points fitted per frame (evenly subsampled)
+  int fitIterations = 3;         // assignment + fit rounds per frame
+  float outlierM = 0.15f;        // a point farther than this from every part is unexplained
+  float lostFraction = 0.35f;    // more unexplained points than this: the fit is lost
+  float minSupport = 0.2f;       // share of a part's expected points needed to call it seen
+  float seenMarginM = 0.03f;     // surface within jointDepth + this of a joint: joint seen
+  int learnFrames = 15;          // frames after first sight that measure the torso's width
+};
+
+struct TrackerDiagnostics {
+  bool personFound = false;
+  std::size_t maskCells = 0;  // person cells on the segmentation grid
+  std::size_t pointsFitted = 0;
+  float fitResidualM = 0;  // mean distance of the explained points to the model
+  float unexplainedFraction = 0;
+  bool reinitialised = false;  // this frame started from a fresh pose
+  std::uint64_t reinitialisations = 0;
+  float statureM = 0;
+  std::array<float, kPartCount> support{};  // points / expected points per part
+};
+
+class BodyTracker {
+ public:
+  static Result<BodyTracker> create(const TrackerConfig& config);
+
+  // Gravity: the accelerometer's reading (m/s^2) in the sensor's skeleton space as
+  // DepthSensor::gravity() reports it (pointing down); a reading that only makes sense in the
+  // camera frame (x, y negated) is recognised (the sensor stands upright within 60 degrees).
+  const Skeleton& track(const DepthFrameView& frame, const std::optional<Vec3>& gravity) noexcept;
+  void reset() noexcept;
+
+  const Skeleton& skeleton() const { return out_; }
+  const TrackerDiagnostics& diagnostics() const { return diag_; }
+  const BodyModel& model() const { return model_; }
+  const Segmenter& segmenter() const { return seg_; }
+
+ private:
+  explicit BodyTracker(const TrackerConfig& config);
+  void gatherPoints() noexcept;
+  bool initialise() noexcept;
+  void assign() noexcept;
+  bool fitTorso() noexcept;
+  void fitHead() noexcept;
+  void fitChain(Part upper, Part lower, std::size_t root, std::size_t mid, std::size_t end,
+                std::size_t tip, bool arm) noexcept;
+  void placeTorsoJoints() noexcept;
+  void pointLimbsAtExtrema() noexcept;
+  void geodesicExtrema() noexcept;
+  void decideStates() noexcept;
+  void learnWidth() noexcept;
+  float partDistance(std::size_t part, const Vec3& p) const noexcept;
+  bool seen(std::size_t joint) const noexcept;
+
+  TrackerConfig config_;
+  Segmenter seg_;
+  BodyModel model_;
+
+  // Points of the person this frame (camera frame) and their assignment.
+  std::vector<Vec3> points_;
+  std::vector<std::int8_t> part_;
+  std::vector<float> dist_;
+  std::size_t count_ = 0;
+  float pointStride_ = 1;  // grid cells per fitted point along one axis (density)
+
+  // Geodesic search on the person's grid cells.
+  std::vector<float> geo_;
+  std::vector<std::int32_t> heap_;
+  std::vector<std::int32_t> heapPos_;
+  std::array<Vec3, 8> extrema_{};
+  std::size_t extremaCount_ = 0;
+
+  // Pose (camera frame): joints and the torso's axes.
+  std::array<Vec3, kJointCount> joint_{};
+  Vec3 up_ = Vec3(0, -1, 0), left_ = Vec3(1, 0, 0), fwd_ = Vec3(0, 0, -1);
+  Vec3 torsoOffset_ = Vec3::Zero();  // torso points' axis centre from HipCenter, torso frame
+  std::array<Vec3, kJointCount> localDir_{};  // limb directions in the torso frame
+  bool tracking_ = false;
+  bool haveModel_ = false;
+  int framesSinceInit_ = 0;
+  float widthSum_ = 0;
+  int widthFrames_ = 0;
+  std::array<std::size_t, kPartCount> partPoints_{};
+
+  Skeleton out_;
+  TrackerDiagnostics diag_;
+};
+
+}  // namespace tandem::tracking

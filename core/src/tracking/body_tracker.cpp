@@ -1,0 +1,754 @@
+#include "core/tracking/body_tracker.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/SVD>
+
+namespace tandem::tracking {
+
+namespace {
+
+using J = Joint;
+constexpr std::size_t idx(J j) {
+  return static_cast<std::size_t>(j);
+}
+
+// The mean of the visible half of a cylinder's surface, sampled evenly across the image, lies
+// (pi / 4) r in front of its axis: the axis is that far behind the points along the view ray.
+constexpr float kFrontHalfMean = 0.785398f;
+constexpr std::size_t kMinTorsoPoints = 24;
+
+struct Segment {
+  J a, b;
+};
+// Axis ends of each part (the torso's are computed from the hips and the shoulder centre).
+constexpr std::array<Segment, kPartCount> kPartAxis = {{
+    {J::HipCenter, J::ShoulderCenter},
+    {J::Head, J::Head},
+    {J::ShoulderLeft, J::ElbowLeft},
+    {J::ElbowLeft, J::HandLeft},
+    {J::ShoulderRight, J::ElbowRight},
+    {J::ElbowRight, J::HandRight},
+    {J::HipLeft, J::KneeLeft},
+    {J::KneeLeft, J::AnkleLeft},
+    {J::HipRight, J::KneeRight},
+    {J::KneeRight, J::AnkleRight},
+}};
+
+// The body parts each joint belongs to (for "the sensor sees that body part").
+constexpr std::uint32_t bit(Part p) {
+  return 1u << static_cast<unsigned>(p);
+}
+constexpr std::array<std::uint32_t, kJointCount> kJointParts = {
+    bit(Part::Torso),
+    bit(Part::Torso),
+    bit(Part::Torso) | bit(Part::Head),
+    bit(Part::Head),
+    bit(Part::Torso) | bit(Part::UpperArmL),
+    bit(Part::UpperArmL) | bit(Part::ForearmL),
+    bit(Part::ForearmL),
+    bit(Part::ForearmL),
+    bit(Part::Torso) | bit(Part::UpperArmR),
+    bit(Part::UpperArmR) | bit(Part::ForearmR),
+    bit(Part::ForearmR),
+    bit(Part::ForearmR),
+    bit(Part::Torso) | bit(Part::ThighL),
+    bit(Part::ThighL) | bit(Part::ShinL),
+    bit(Part::ShinL),
+    bit(Part::ShinL),
+    bit(Part::Torso) | bit(Part::ThighR),
+    bit(Part::ThighR) | bit(Part::ShinR),
+    bit(Part::ShinR),
+    bit(Part::ShinR),
+};
+
+float capsuleDistance(const Vec3& p, const Vec3& a, const Vec3& b, float r) {
+  const Vec3 ab = b - a;
+  const float len2 = ab.squaredNorm();
+  const float t = len2 > 1e-9f ? std::clamp((p - a).dot(ab) / len2, 0.0f, 1.0f) : 0.0f;
+  return std::fabs((p - (a + t * ab)).norm() - r);
+}
+
+// Principal direction of points q seen from o: the top eigenvector of sum (q - o)(q - o)^T,
+// pointing towards the points.
+bool directionFrom(const Vec3& o, const Mat3& scatter, const Vec3& sum, Vec3& dir) {
+  Eigen::SelfAdjointEigenSolver<Mat3> eig(scatter);
+  Vec3 d = eig.eigenvectors().col(2);
+  if (!d.allFinite()) return false;
+  if (d.dot(sum) < 0) d = -d;
+  (void)o;
+  dir = d.normalized();
+  return true;
+}
+
+Vec3 orthogonalised(const Vec3& v, const Vec3& axis) {
+  Vec3 w = v - axis * axis.dot(v);
+  const float n = w.norm();
+  return n > 1e-6f ? Vec3(w / n) : Vec3(axis.unitOrthogonal());
+}
+
+}  // namespace
+
+BodyTracker::BodyTracker(const TrackerConfig& config) : config_(config) {}
+
+Result<BodyTracker> BodyTracker::create(const TrackerConfig& config) {
+  const Intrinsics& in = config.intrinsics;
+  if (in.width < 32 || in.height < 24 || in.width > 4096 || in.height > 4096)
+    return fail(ErrorCode::InvalidArgument,
+                "tracking: image size must be within 32x24 .. 4096x4096");
+  if (!(in.fx > 1 && in.fy > 1) || !std::isfinite(in.cx) || !std::isfinite(in.cy))
+    return fail(ErrorCode::InvalidArgument, "tracking: focal lengths must be positive");
+  if (config.maxPoints < 200 || config.maxPoints > 100000)
+    return fail(ErrorCode::InvalidArgument, "tracking: maxPoints must be within 200..100000");
+  if (config.fitIterations < 1 || config.fitIterations > 20)
+    return fail(ErrorCode::InvalidArgument, "tracking: fitIterations must be within 1..20");
+  BodyTracker t(config);
+  t.seg_.configure(in, config.segmentation);
+  t.points_.assign(config.maxPoints, Vec3::Zero());
+  t.part_.assign(config.maxPoints, -1);
+  t.dist_.assign(config.maxPoints, 0.0f);
+  const auto cells =
+      static_cast<std::size_t>(t.seg_.gridWidth()) * static_cast<std::size_t>(t.seg_.gridHeight());
+  t.geo_.assign(cells, 0.0f);
+  t.heap_.assign(cells, 0);
+  t.heapPos_.assign(cells, -1);
+  t.reset();
+  return t;
+}
+
+void BodyTracker::reset() noexcept {
+  seg_.reset();
+  tracking_ = false;
+  haveModel_ = false;
+  framesSinceInit_ = 0;
+  widthSum_ = 0;
+  widthFrames_ = 0;
+  model_ = bodyModelForStature(1.70f);
+  diag_ = {};
+  out_ = Skeleton{};
+}
+
+void BodyTracker::gatherPoints() noexcept {
+  const auto cells = seg_.personCells();
+  const std::size_t k = (cells.size() + config_.maxPoints - 1) / config_.maxPoints;
+  const std::size_t step = std::max<std::size_t>(1, k);
+  count_ = 0;
+  for (std::size_t i = 0; i < cells.size() && count_ < config_.maxPoints; i += step)
+    points_[count_++] = seg_.point(cells[i]);
+  pointStride_ = static_cast<float>(seg_.stride()) * std::sqrt(static_cast<float>(step));
+}
+
+float BodyTracker::partDistance(std::size_t part, const Vec3& p) const noexcept {
+  if (part == static_cast<std::size_t>(Part::Torso)) {
+    const Vec3 base = joint_[idx(J::HipCenter)] - up_ * model_.hipDrop;
+    const Vec3 q = p - base;
+    const float along = q.dot(up_);
+    const float len = model_.partLength(Part::Torso);
+    const float over = std::max({0.0f, -along, along - len});
+    const float l = q.dot(left_), f = q.dot(fwd_);
+    const float rp = std::sqrt(l * l + f * f);
+    const float rho = std::sqrt((l / model_.torsoHalfWidth) * (l / model_.torsoHalfWidth) +
+                                (f / model_.torsoHalfDepth) * (f / model_.torsoHalfDepth));
+    const float radial = rho > 1e-6f ? rp - rp / rho : model_.torsoHalfDepth;
+    return std::sqrt(radial * radial + over * over);
+  }
+  if (part == static_cast<std::size_t>(Part::Head)) {
+    return std::fabs((p - joint_[idx(J::Head)]).norm() - model_.head);
+  }
+  const Segment s = kPartAxis[part];
+  return capsuleDistance(p, joint_[idx(s.a)], joint_[idx(s.b)],
+                         model_.partRadius(static_cast<Part>(part)));
+}
+
+void BodyTracker::assign() noexcept {
+  partPoints_.fill(0);
+  std::size_t unexplained = 0;
+  double residual = 0;
+  for (std::size_t i = 0; i < count_; ++i) {
+    float best = config_.outlierM;
+    std::int8_t bestPart = -1;
+    for (std::size_t k = 0; k < kPartCount; ++k) {
+      const float d = partDistance(k, points_[i]);
+      if (d < best) {
+        best = d;
+        bestPart = static_cast<std::int8_t>(k);
+      }
+    }
+    part_[i] = bestPart;
+    dist_[i] = best;
+    if (bestPart < 0) {
+      ++unexplained;
+    } else {
+      ++partPoints_[static_cast<std::size_t>(bestPart)];
+      residual += best;
+    }
+  }
+  const std::size_t explained = count_ - unexplained;
+  diag_.fitResidualM =
+      explained ? static_cast<float>(residual / static_cast<double>(explained)) : 0.0f;
+  diag_.unexplainedFraction =
+      count_ ? static_cast<float>(unexplained) / static_cast<float>(count_) : 1.0f;
+}
+
+void BodyTracker::placeTorsoJoints() noexcept {
+  const Vec3 hc = joint_[idx(J::HipCenter)];
+  joint_[idx(J::Spine)] = hc + up_ * model_.spineLower;
+  const Vec3 sc = joint_[idx(J::Spine)] + up_ * model_.spineUpper;
+  joint_[idx(J::ShoulderCenter)] = sc;
+  joint_[idx(J::ShoulderLeft)] = sc + left_ * model_.shoulderHalf - up_ * model_.shoulderDrop;
+  joint_[idx(J::ShoulderRight)] = sc - left_ * model_.shoulderHalf - up_ * model_.shoulderDrop;
+  joint_[idx(J::HipLeft)] = hc + left_ * model_.hipHalf - up_ * model_.hipDrop;
+  joint_[idx(J::HipRight)] = hc - left_ * model_.hipHalf - up_ * model_.hipDrop;
+}
+
+bool BodyTracker::fitTorso() noexcept {
+  // One step of robust point-to-model ICP of the rigid torso (an elliptic cylinder from the hips
+  // to the shoulders): each torso point is paired with the model's surface point under it, pairs
+  // weighted by a Cauchy kernel on their distance (points of a limb in front of the torso count
+  // little), and the rigid motion that best maps the model points onto the data (Kabsch, weighted)
+  // moves the torso.
+  const Vec3 base = joint_[idx(J::HipCenter)] - up_ * model_.hipDrop;
+  const float len = model_.partLength(Part::Torso);
+  const float w2 = model_.torsoHalfWidth, d2 = model_.torsoHalfDepth;
+  Vec3 pc = Vec3::Zero(), cc = Vec3::Zero();
+  double wsum = 0;
+  std::size_t n = 0;
+  auto modelPoint = [&](const Vec3& p) {
+    const Vec3 q = p - base;
+    const float a = std::clamp(q.dot(up_), 0.0f, len);
+    const float l = q.dot(left_), f = q.dot(fwd_);
+    const float rho = std::sqrt((l / w2) * (l / w2) + (f / d2) * (f / d2));
+    const float k = rho > 1e-6f ? 1.0f / rho : 0.0f;
+    return Vec3(base + up_ * a + left_ * (l * k) + fwd_ * (f * k));
+  };
+  auto weight = [](float d) { return 1.0f / (1.0f + (d / 0.03f) * (d / 0.03f)); };
+  for (std::size_t i = 0; i < count_; ++i) {
+    if (part_[i] != static_cast<std::int8_t>(Part::Torso)) continue;
+    const float w = weight(dist_[i]);
+    pc += w * points_[i];
+    cc += w * modelPoint(points_[i]);
+    wsum += w;
+    ++n;
+  }
+  if (n < kMinTorsoPoints || wsum <= 0) return false;
+  pc /= static_cast<float>(wsum);
+  cc /= static_cast<float>(wsum);
+  Mat3 h = Mat3::Zero();
+  for (std::size_t i = 0; i < count_; ++i) {
+    if (part_[i] != static_cast<std::int8_t>(Part::Torso)) continue;
+    const float w = weight(dist_[i]);
+    h += w * (modelPoint(points_[i]) - cc) * (points_[i] - pc).transpose();
+  }
+  Eigen::JacobiSVD<Mat3> svd(h, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Mat3 rot = svd.matrixV() * svd.matrixU().transpose();
+  if (rot.determinant() < 0) {
+    Mat3 v = svd.matrixV();
+    v.col(2) *= -1.0f;
+    rot = v * svd.matrixU().transpose();
+  }
+  if (!rot.allFinite()) rot = Mat3::Identity();
+  const Vec3 t = pc - rot * cc;
+  Vec3 hc = rot * joint_[idx(J::HipCenter)] + t;
+  Vec3 up = (rot * up_).normalized();
+  Vec3 left = orthogonalised(rot * left_, up);
+  // A person stands upright within 60 degrees; facing the sensor within 90 degrees, forward
+  // (left x up) points at the camera.
+  if (up.dot(seg_.up()) < 0.5f) up = up_;
+  left = orthogonalised(left, up);
+  if (left.cross(up).dot(-hc) < 0 && std::fabs(left.cross(up).dot(hc.normalized())) > 0.5f)
+    left = -left;
+  up_ = up;
+  left_ = left;
+  fwd_ = left_.cross(up_);
+  const Vec3 mean = hc;
+  // Height along the spine from the top of the head: the highest person points within 8 cm of
+  // the spine's line (across the view). The torso points' centre alone drifts (a torso placed low
+  // takes in thigh points and sinks further); the crown does not.
+  const Vec3 side = up_.cross(mean).normalized();
+  const float axis = side.dot(mean);
+  float top = -1e9f;
+  std::size_t near = 0;
+  for (std::size_t i = 0; i < count_; ++i) {
+    if (std::fabs(side.dot(points_[i]) - axis) > 0.08f) continue;
+    top = std::max(top, up_.dot(points_[i]));
+  }
+  for (std::size_t i = 0; i < count_; ++i)
+    if (std::fabs(side.dot(points_[i]) - axis) <= 0.08f && up_.dot(points_[i]) > top - 0.05f)
+      ++near;
+  const float expectTop = up_.dot(hc) + (model_.stature - model_.hipCentreHeight);
+  if (near >= 3 && std::fabs(top - expectTop) < 0.25f) hc += up_ * (top - expectTop);
+  joint_[idx(J::HipCenter)] = hc;
+  placeTorsoJoints();
+  return true;
+}
+
+void BodyTracker::fitHead() noexcept {
+  const float shift = kFrontHalfMean * model_.head;
+  Vec3 mean = Vec3::Zero();
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < count_; ++i) {
+    if (part_[i] != static_cast<std::int8_t>(Part::Head)) continue;
+    mean += points_[i] + points_[i].normalized() * shift;
+    ++n;
+  }
+  const Vec3 sc = joint_[idx(J::ShoulderCenter)];
+  Vec3 dir = up_;
+  if (n >= 8) {
+    const Vec3 d = (mean / static_cast<float>(n) - sc).normalized();
+    if (d.dot(up_) > 0.7f) dir = d;
+  }
+  joint_[idx(J::Head)] = sc + dir * model_.neck;
+}
+
+void BodyTracker::fitChain(Part upper, Part lower, std::size_t root, std::size_t mid,
+                           std::size_t end, std::size_t tip, bool arm) noexcept {
+  const Mat3 r = (Mat3() << left_, up_, fwd_).finished();
+  auto fitSegment = [&](Part part, const Vec3& from, std::size_t child, float length) {
+    const float shift = kFrontHalfMean * model_.partRadius(part);
+    Mat3 scatter = Mat3::Zero();
+    Vec3 sum = Vec3::Zero();
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < count_; ++i) {
+      if (part_[i] != static_cast<std::int8_t>(part)) continue;
+      const Vec3 q = points_[i] + points_[i].normalized() * shift - from;
+      const float w = 1.0f / (1.0f + (dist_[i] / 0.03f) * (dist_[i] / 0.03f));  // Cauchy kernel
+      scatter += w * q * q.transpose();
+      sum += w * q;
+      ++n;
+    }
+    Vec3 dir = r * localDir_[child];
+    if (n >= 6) {
+      Vec3 d;
+      if (directionFrom(from, scatter, sum, d)) dir = d;
+    }
+    localDir_[child] = r.transpose() * dir;
+    return Vec3(from + dir * length);
+  };
+  const Vec3 m = fitSegment(upper, joint_[root], mid, model_.partLength(upper));
+  joint_[mid] = m;
+  const float l2 = arm ? model_.forearm : model_.shin;
+  const Vec3 e = fitSegment(lower, m, end, l2);
+  joint_[end] = e;
+  const Vec3 d2 = (e - m) / l2;
+  if (arm) {
+    joint_[tip] = e + d2 * model_.hand;
+  } else {
+    // The foot points forwards and a little down from the ankle (15 degrees).
+    const Vec3 f = (fwd_ * 0.966f - up_ * 0.259f).normalized();
+    joint_[tip] = e + f * model_.foot;
+  }
+}
+
+bool BodyTracker::seen(std::size_t j) const noexcept {
+  const Vec3& p = joint_[j];
+  if (p.z() <= 0.1f) return false;
+  const Intrinsics& in = config_.intrinsics;
+  const float u = in.fx * p.x() / p.z() + in.cx, v = in.fy * p.y() / p.z() + in.cy;
+  const int s = seg_.stride();
+  const int gx = static_cast<int>(std::lround(u / static_cast<float>(s)));
+  const int gy = static_cast<int>(std::lround(v / static_cast<float>(s)));
+  const float near = model_.jointDepth(j) + config_.seenMarginM;
+  const int reach = std::max(1, 4 / s);
+  // Seen: surface near the joint that belongs to one of the joint's own parts (the nearest part
+  // of the model there), not to a part in front of it.
+  int agree = 0;
+  for (int dy = -reach; dy <= reach; ++dy) {
+    for (int dx = -reach; dx <= reach; ++dx) {
+      const int x = gx + dx, y = gy + dy;
+      if (x < 0 || y < 0 || x >= seg_.gridWidth() || y >= seg_.gridHeight()) continue;
+      const auto cell = static_cast<std::int32_t>(y * seg_.gridWidth() + x);
+      const Vec3& q = seg_.point(cell);
+      if (q.z() <= 0 || (q - p).norm() >= near || !seg_.isPerson(cell)) continue;
+      float best = 1e9f;
+      std::size_t bestPart = 0;
+      for (std::size_t k = 0; k < kPartCount; ++k) {
+        const float d = partDistance(k, q);
+        if (d < best) {
+          best = d;
+          bestPart = k;
+        }
+      }
+      if (kJointParts[j] & (1u << bestPart)) ++agree;
+    }
+  }
+  return agree >= 2;
+}
+
+void BodyTracker::decideStates() noexcept {
+  // Support of a part: its points against the points its visible area would give at its depth.
+  std::array<bool, kPartCount> ok{};
+  for (std::size_t k = 0; k < kPartCount; ++k) {
+    const auto part = static_cast<Part>(k);
+    const Segment s = kPartAxis[k];
+    const Vec3 c = 0.5f * (joint_[idx(s.a)] + joint_[idx(s.b)]);
+    const float z = std::max(0.3f, c.z());
+    const float footprint =
+        (z * pointStride_ / config_.intrinsics.fx) * (z * pointStride_ / config_.intrinsics.fy);
+    float area;
+    if (part == Part::Torso)
+      area = 2.0f * model_.torsoHalfWidth * model_.partLength(part);
+    else if (part == Part::Head)
+      area = 3.14159f * model_.head * model_.head;
+    else
+      area = 2.0f * model_.partRadius(part) * model_.partLength(part);
+    const float expected = area / footprint;
+    diag_.support[k] = static_cast<float>(partPoints_[k]) / expected;
+    ok[k] = diag_.support[k] >= config_.minSupport && partPoints_[k] >= 4;
+  }
+  auto any = [&](std::initializer_list<Part> parts) {
+    for (Part p : parts)
+      if (ok[static_cast<std::size_t>(p)]) return true;
+    return false;
+  };
+  std::array<bool, kJointCount> supported{};
+  supported[idx(J::HipCenter)] = supported[idx(J::Spine)] = supported[idx(J::ShoulderCenter)] =
+      any({Part::Torso});
+  supported[idx(J::Head)] = any({Part::Head});
+  supported[idx(J::ShoulderLeft)] = any({Part::Torso, Part::UpperArmL});
+  supported[idx(J::ElbowLeft)] = any({Part::UpperArmL, Part::ForearmL});
+  supported[idx(J::WristLeft)] = supported[idx(J::HandLeft)] = any({Part::ForearmL});
+  supported[idx(J::ShoulderRight)] = any({Part::Torso, Part::UpperArmR});
+  supported[idx(J::ElbowRight)] = any({Part::UpperArmR, Part::ForearmR});
+  supported[idx(J::WristRight)] = supported[idx(J::HandRight)] = any({Part::ForearmR});
+  supported[idx(J::HipLeft)] = any({Part::Torso, Part::ThighL});
+  supported[idx(J::KneeLeft)] = any({Part::ThighL, Part::ShinL});
+  supported[idx(J::AnkleLeft)] = supported[idx(J::FootLeft)] = any({Part::ShinL});
+  supported[idx(J::HipRight)] = any({Part::Torso, Part::ThighR});
+  supported[idx(J::KneeRight)] = any({Part::ThighR, Part::ShinR});
+  supported[idx(J::AnkleRight)] = supported[idx(J::FootRight)] = any({Part::ShinR});
+  for (std::size_t j = 0; j < kJointCount; ++j) {
+    out_.state[j] = supported[j] && seen(j) ? TrackingState::Tracked : TrackingState::Inferred;
+    out_.position[j] =
+        Vec3(-joint_[j].x(), -joint_[j].y(), joint_[j].z());  // camera -> skeleton space
+  }
+}
+
+void BodyTracker::learnWidth() noexcept {
+  // The torso's half-width: 1.7 standard deviations of its points across the spine (an evenly
+  // seen width w has sd w / sqrt(12); its half-width is sqrt(3) sd), averaged over the first
+  // frames.
+  double s = 0, s2 = 0;
+  std::size_t n = 0;
+  const Vec3 c = joint_[idx(J::Spine)];
+  for (std::size_t i = 0; i < count_; ++i) {
+    if (part_[i] != static_cast<std::int8_t>(Part::Torso)) continue;
+    const double l = static_cast<double>((points_[i] - c).dot(left_));
+    s += l;
+    s2 += l * l;
+    ++n;
+  }
+  if (n < kMinTorsoPoints) return;
+  const double mean = s / static_cast<double>(n);
+  const double sd = std::sqrt(std::max(0.0, s2 / static_cast<double>(n) - mean * mean));
+  widthSum_ += static_cast<float>(std::sqrt(3.0) * sd);
+  ++widthFrames_;
+}
+
+bool BodyTracker::initialise() noexcept {
+  if (count_ < 50) return false;
+  const Vec3 up = seg_.up();
+  // The head's top: the highest point near the body's vertical axis (raised hands beside the head
+  // do not count); across the view means orthogonal to up and to the line of sight.
+  Vec3 centre = Vec3::Zero();
+  for (std::size_t i = 0; i < count_; ++i) centre += points_[i];
+  centre /= static_cast<float>(count_);
+  const Vec3 across = up.cross(centre).normalized();
+  const float axis = across.dot(centre);
+  float top = -1e9f, topAbove = -1e9f, lowAbove = 1e9f;
+  for (std::size_t i = 0; i < count_; ++i) {
+    const float h = up.dot(points_[i]);
+    if (std::fabs(across.dot(points_[i]) - axis) < 0.08f) top = std::max(top, h);
+    if (seg_.floorFound()) {
+      const float f = seg_.heightAboveFloor(points_[i]);
+      if (std::fabs(across.dot(points_[i]) - axis) < 0.08f) topAbove = std::max(topAbove, f);
+      lowAbove = std::min(lowAbove, f);
+    }
+  }
+  if (top < -1e8f) return false;
+  if (!haveModel_) {
+    // Stature: the head's top above the floor when the person stands on a visible floor; else a
+    // typical adult's (1.70 m), placed from the top of the head.
+    float stature = 1.70f;
+    if (seg_.floorFound() && lowAbove < 0.25f && topAbove > 1.0f)
+      stature = std::clamp(topAbove + 0.01f, 1.0f, 2.2f);
+    model_ = bodyModelForStature(stature);
+    widthSum_ = 0;
+    widthFrames_ = 0;
+    haveModel_ = true;
+    framesSinceInit_ = 0;
+  }
+  diag_.statureM = model_.stature;
+  // Torso: the points between 0.55 and 0.8 of the stature below the head top give its centre.
+  const float hc = top - (model_.stature - model_.hipCentreHeight);
+  Vec3 mean = Vec3::Zero();
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < count_; ++i) {
+    const float h = up.dot(points_[i]);
+    if (h > top - 0.45f * model_.stature && h < top - 0.2f * model_.stature) {
+      mean += points_[i] + points_[i].normalized() * kFrontHalfMean * model_.torsoHalfDepth;
+      ++n;
+    }
+  }
+  if (n < kMinTorsoPoints) return false;
+  mean /= static_cast<float>(n);
+  up_ = up;
+  left_ = orthogonalised(Vec3(1, 0, 0), up_);
+  fwd_ = left_.cross(up_);
+  joint_[idx(J::HipCenter)] = mean + up_ * (hc - up_.dot(mean));
+  placeTorsoJoints();
+  const Mat3 r = (Mat3() << left_, up_, fwd_).finished();
+  // The standing pose: arms down, a little away from the body; legs straight down.
+  const float c10 = 0.985f, s10 = 0.174f;
+  localDir_.fill(Vec3(0, -1, 0));
+  localDir_[idx(J::ElbowLeft)] = localDir_[idx(J::WristLeft)] = Vec3(s10, -c10, 0);
+  localDir_[idx(J::ElbowRight)] = localDir_[idx(J::WristRight)] = Vec3(-s10, -c10, 0);
+  auto hang = [&](std::size_t root, std::size_t mid, std::size_t end, std::size_t tip, float l1,
+                  float l2, float l3, bool arm) {
+    joint_[mid] = joint_[root] + r * localDir_[mid] * l1;
+    joint_[end] = joint_[mid] + r * localDir_[end] * l2;
+    joint_[tip] = arm ? Vec3(joint_[end] + r * localDir_[end] * l3)
+                      : Vec3(joint_[end] + (fwd_ * 0.966f - up_ * 0.259f).normalized() * l3);
+  };
+  hang(idx(J::ShoulderLeft), idx(J::ElbowLeft), idx(J::WristLeft), idx(J::HandLeft),
+       model_.upperArm, model_.forearm, model_.hand, true);
+  hang(idx(J::ShoulderRight), idx(J::ElbowRight), idx(J::WristRight), idx(J::HandRight),
+       model_.upperArm, model_.forearm, model_.hand, true);
+  hang(idx(J::HipLeft), idx(J::KneeLeft), idx(J::AnkleLeft), idx(J::FootLeft), model_.thigh,
+       model_.shin, model_.foot, false);
+  hang(idx(J::HipRight), idx(J::KneeRight), idx(J::AnkleRight), idx(J::FootRight), model_.thigh,
+       model_.shin, model_.foot, false);
+  joint_[idx(J::Head)] = joint_[idx(J::ShoulderCenter)] + up_ * model_.neck;
+  // Limbs towards the geodesic extrema (raised or stretched limbs).
+  geodesicExtrema();
+  pointLimbsAtExtrema();
+  // The torso points' centre relative to HipCenter, in the torso frame, from this placement.
+  assign();
+  Vec3 m = Vec3::Zero();
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < count_; ++i) {
+    if (part_[i] != static_cast<std::int8_t>(Part::Torso)) continue;
+    m += points_[i] + points_[i].normalized() * kFrontHalfMean * model_.torsoHalfDepth;
+    ++k;
+  }
+  if (k < kMinTorsoPoints) return false;
+  m /= static_cast<float>(k);
+  torsoOffset_ = r.transpose() * (m - joint_[idx(J::HipCenter)]);
+  tracking_ = true;
+  ++diag_.reinitialisations;
+  diag_.reinitialised = true;
+  return true;
+}
+
+// Plagemann et al. (ICRA 2010): geodesic distances over the surface graph from the body's centre;
+// the farthest cell is an extremum; it joins the sources and the next farthest is found. Here on
+// the person's grid cells, 4-neighbours joined when their depths differ by less than 10 cm.
+void BodyTracker::geodesicExtrema() noexcept {
+  extremaCount_ = 0;
+  const int w = seg_.gridWidth(), h = seg_.gridHeight();
+  const auto cells = seg_.personCells();
+  if (cells.empty()) return;
+  constexpr float kInf = 1e30f;
+  for (std::int32_t c : cells) {
+    geo_[static_cast<std::size_t>(c)] = kInf;
+    heapPos_[static_cast<std::size_t>(c)] = -1;
+  }
+  // Source: the person cell nearest to the Spine joint's image position.
+  const Vec3 spine = joint_[idx(J::Spine)];
+  std::int32_t source = cells[0];
+  float bestD = kInf;
+  for (std::int32_t c : cells) {
+    const float d = (seg_.point(c) - spine).squaredNorm();
+    if (d < bestD) {
+      bestD = d;
+      source = c;
+    }
+  }
+  std::size_t heapSize = 0;
+  auto less = [&](std::int32_t a, std::int32_t b) {
+    return geo_[static_cast<std::size_t>(a)] < geo_[static_cast<std::size_t>(b)];
+  };
+  auto place = [&](std::size_t i, std::int32_t c) {
+    heap_[i] = c;
+    heapPos_[static_cast<std::size_t>(c)] = static_cast<std::int32_t>(i);
+  };
+  auto siftUp = [&](std::size_t i) {
+    const std::int32_t c = heap_[i];
+    while (i > 0) {
+      const std::size_t p = (i - 1) / 2;
+      if (!less(c, heap_[p])) break;
+      place(i, heap_[p]);
+      i = p;
+    }
+    place(i, c);
+  };
+  auto siftDown = [&](std::size_t i) {
+    const std::int32_t c = heap_[i];
+    for (;;) {
+      std::size_t l = 2 * i + 1;
+      if (l >= heapSize) break;
+      if (l + 1 < heapSize && less(heap_[l + 1], heap_[l])) ++l;
+      if (!less(heap_[l], c)) break;
+      place(i, heap_[l]);
+      i = l;
+    }
+    place(i, c);
+  };
+  auto run = [&](std::int32_t from) {
+    geo_[static_cast<std::size_t>(from)] = 0;
+    heapSize = 0;
+    place(heapSize++, from);
+    while (heapSize) {
+      const std::int32_t c = heap_[0];
+      heapPos_[static_cast<std::size_t>(c)] = -1;
+      --heapSize;
+      if (heapSize) {
+        place(0, heap_[heapSize]);
+        siftDown(0);
+      }
+      const Vec3& p = seg_.point(c);
+      const std::int32_t x = c % w, y = c / w;
+      const std::int32_t nb[4] = {x > 0 ? c - 1 : -1, x + 1 < w ? c + 1 : -1, y > 0 ? c - w : -1,
+                                  y + 1 < h ? c + w : -1};
+      for (std::int32_t k : nb) {
+        if (k < 0 || !seg_.isPerson(k)) continue;
+        const Vec3& q = seg_.point(k);
+        const float step = (q - p).norm();
+        if (step > 0.10f) continue;
+        const float nd = geo_[static_cast<std::size_t>(c)] + step;
+        if (nd >= geo_[static_cast<std::size_t>(k)]) continue;
+        geo_[static_cast<std::size_t>(k)] = nd;
+        const std::int32_t pos = heapPos_[static_cast<std::size_t>(k)];
+        if (pos < 0) {
+          place(heapSize++, k);
+          siftUp(heapSize - 1);
+        } else {
+          siftUp(static_cast<std::size_t>(pos));
+        }
+      }
+    }
+  };
+  run(source);
+  for (std::size_t e = 0; e < 5; ++e) {
+    float far = 0;
+    std::int32_t at = -1;
+    for (std::int32_t c : cells) {
+      const float g = geo_[static_cast<std::size_t>(c)];
+      if (g < kInf && g > far) {
+        far = g;
+        at = c;
+      }
+    }
+    // An extremum is at least a forearm's length of surface away from everything found so far.
+    if (at < 0 || far < 0.25f * model_.stature) break;
+    extrema_[extremaCount_++] = seg_.point(at);
+    run(at);
+  }
+}
+
+void BodyTracker::pointLimbsAtExtrema() noexcept {
+  const Mat3 r = (Mat3() << left_, up_, fwd_).finished();
+  const Vec3 hc = joint_[idx(J::HipCenter)];
+  const float shoulderH = model_.spineLower + model_.spineUpper;
+  for (std::size_t e = 0; e < extremaCount_; ++e) {
+    const Vec3 local = r.transpose() * (extrema_[e] - hc);
+    const float lateral = local.x(), height = local.y();
+    // The head: above the shoulders, near the spine's line.
+    if (height > shoulderH && std::fabs(lateral) < model_.shoulderHalf) continue;
+    const bool leftSide = lateral > 0;
+    // Hands reach no lower than about 0.3 H under HipCenter standing; feet lie far below it.
+    if (height > -0.3f * model_.stature) {
+      const std::size_t sh = leftSide ? idx(J::ShoulderLeft) : idx(J::ShoulderRight);
+      const Vec3 d = extrema_[e] - joint_[sh];
+      if (d.norm() < 0.1f || d.norm() > model_.upperArm + model_.forearm + model_.hand + 0.1f)
+        continue;
+      const Vec3 dl = r.transpose() * d.normalized();
+      const std::size_t el = sh + 1;
+      localDir_[el] = localDir_[el + 1] = dl;
+      joint_[el] = joint_[sh] + r * dl * model_.upperArm;
+      joint_[el + 1] = joint_[el] + r * dl * model_.forearm;
+      joint_[el + 2] = joint_[el + 1] + r * dl * model_.hand;
+    } else {
+      const std::size_t hip = leftSide ? idx(J::HipLeft) : idx(J::HipRight);
+      const Vec3 d = extrema_[e] - joint_[hip];
+      if (d.norm() < 0.2f || d.norm() > model_.thigh + model_.shin + 0.15f) continue;
+      const Vec3 dl = r.transpose() * d.normalized();
+      const std::size_t kn = hip + 1;
+      localDir_[kn] = localDir_[kn + 1] = dl;
+      joint_[kn] = joint_[hip] + r * dl * model_.thigh;
+      joint_[kn + 1] = joint_[kn] + r * dl * model_.shin;
+      joint_[kn + 2] = joint_[kn + 1] + (fwd_ * 0.966f - up_ * 0.259f).normalized() * model_.foot;
+    }
+  }
+}
+
+const Skeleton& BodyTracker::track(const DepthFrameView& frame,
+                                   const std::optional<Vec3>& gravity) noexcept {
+  diag_.reinitialised = false;
+  out_.timestampUs = frame.timestampUs;
+  std::optional<Vec3> up;
+  if (gravity && gravity->norm() > 1.0f) {
+    // Skeleton space -> camera frame (x, y negated); up is against gravity.
+    Vec3 u = -Vec3(-gravity->x(), -gravity->y(), gravity->z()).normalized();
+    if (u.y() > 0.5f) u = Vec3(-u.x(), -u.y(), u.z());  // it was given in the camera frame
+    if (u.y() < -0.5f) up = u;
+  }
+  const bool found = seg_.segment(frame, up);
+  diag_.personFound = found;
+  diag_.maskCells = seg_.personCells().size();
+  if (!found) {
+    tracking_ = false;
+    haveModel_ = false;  // whoever comes next is measured afresh
+    diag_.pointsFitted = 0;
+    diag_.statureM = 0;
+    for (std::size_t j = 0; j < kJointCount; ++j) {
+      out_.position[j] = Vec3::Zero();
+      out_.state[j] = TrackingState::NotTracked;
+    }
+    return out_;
+  }
+  gatherPoints();
+  diag_.pointsFitted = count_;
+  if (!tracking_ && !initialise()) {
+    for (std::size_t j = 0; j < kJointCount; ++j) {
+      out_.position[j] = Vec3::Zero();
+      out_.state[j] = TrackingState::NotTracked;
+    }
+    return out_;
+  }
+  bool lost = false;
+  for (int it = 0; it < config_.fitIterations + (diag_.reinitialised ? 2 : 0); ++it) {
+    assign();
+    if (!fitTorso()) {
+      lost = true;
+      break;
+    }
+    fitHead();
+    fitChain(Part::UpperArmL, Part::ForearmL, idx(J::ShoulderLeft), idx(J::ElbowLeft),
+             idx(J::WristLeft), idx(J::HandLeft), true);
+    fitChain(Part::UpperArmR, Part::ForearmR, idx(J::ShoulderRight), idx(J::ElbowRight),
+             idx(J::WristRight), idx(J::HandRight), true);
+    fitChain(Part::ThighL, Part::ShinL, idx(J::HipLeft), idx(J::KneeLeft), idx(J::AnkleLeft),
+             idx(J::FootLeft), false);
+    fitChain(Part::ThighR, Part::ShinR, idx(J::HipRight), idx(J::KneeRight), idx(J::AnkleRight),
+             idx(J::FootRight), false);
+  }
+  assign();
+  if (framesSinceInit_ < config_.learnFrames) {
+    learnWidth();
+    if (framesSinceInit_ + 1 == config_.learnFrames && widthFrames_ > 0) {
+      model_.setTorsoHalfWidth(widthSum_ / static_cast<float>(widthFrames_));
+    }
+  }
+  ++framesSinceInit_;
+  if (lost || diag_.unexplainedFraction > config_.lostFraction) tracking_ = false;
+  decideStates();
+  if (!tracking_) {
+    // The pose of a lost fit is a guess: nothing is Tracked; the next frame starts afresh.
+    for (std::size_t j = 0; j < kJointCount; ++j) out_.state[j] = TrackingState::Inferred;
+  }
+  return out_;
+}
+
+}  // namespace tandem::tracking

@@ -1,0 +1,324 @@
+#include "core/tracking/segmentation.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Eigenvalues>
+
+namespace tandem::tracking {
+
+namespace {
+
+constexpr std::uint16_t kBackgroundStableFrames = 15;  // half a second at 30 Hz before trusted
+constexpr std::size_t kFloorSamples = 1536;
+constexpr int kRansacIterations = 100;
+constexpr float kFloorInlierM = 0.03f;
+
+}  // namespace
+
+void Segmenter::configure(const Intrinsics& in, const SegmentationOptions& options) {
+  in_ = in;
+  options_ = options;
+  stride_ = std::max(1, (in.width + options.maxGridWidth - 1) / options.maxGridWidth);
+  gw_ = in.width / stride_;
+  gh_ = in.height / stride_;
+  const auto n = static_cast<std::size_t>(gw_) * static_cast<std::size_t>(gh_);
+  points_.assign(n, Vec3::Zero());
+  fg_.assign(n, 0);
+  label_.assign(n, 0);
+  stack_.assign(n, 0);
+  background_.assign(n, 0.0f);
+  nearCount_.assign(n, 0);
+  components_.assign(n / 2 + 2, Component{});
+  personCells_.assign(n, 0);
+  sample_.assign(kFloorSamples, 0);
+  reset();
+}
+
+void Segmenter::reset() noexcept {
+  std::fill(background_.begin(), background_.end(), 0.0f);
+  std::fill(nearCount_.begin(), nearCount_.end(), std::uint16_t{0});
+  personCount_ = 0;
+  componentCount_ = 0;
+  personLabel_ = -1;
+  havePrevious_ = false;
+  floorValid_ = false;
+  rng_ = 0x9e3779b9u;
+}
+
+void Segmenter::backProject(const DepthFrameView& frame) noexcept {
+  const float ifx = 1.0f / in_.fx, ify = 1.0f / in_.fy;
+  for (int gy = 0; gy < gh_; ++gy) {
+    const int v = gy * stride_;
+    const float ry = (static_cast<float>(v) - in_.cy) * ify;
+    const std::uint16_t* row = frame.millimetres.data() +
+                               static_cast<std::size_t>(v) * static_cast<std::size_t>(in_.width);
+    Vec3* out = points_.data() + static_cast<std::size_t>(gy) * static_cast<std::size_t>(gw_);
+    for (int gx = 0; gx < gw_; ++gx) {
+      const int u = gx * stride_;
+      const float z = static_cast<float>(row[u]) * 0.001f;
+      if (z < options_.minDepthM || z > options_.maxDepthM) {
+        out[gx] = Vec3::Zero();
+        continue;
+      }
+      out[gx] = Vec3((static_cast<float>(u) - in_.cx) * ifx * z, ry * z, z);
+    }
+  }
+}
+
+// RANSAC over a fixed sample of valid cells: planes whose normal lies near the prior up, scored by
+// their inliers, refined by least squares (the smallest principal axis of the inliers).
+void Segmenter::fitFloor(const std::optional<Vec3>& up) noexcept {
+  const Vec3 prior = up ? *up : Vec3(0, -1, 0);
+  const float cosMax =
+      up ? std::cos(10.0f * 3.14159265f / 180.0f) : std::cos(35.0f * 3.14159265f / 180.0f);
+  const std::size_t n = points_.size();
+  std::size_t count = 0;
+  // Deterministic spread sample: a fixed stride through the grid with a varying start.
+  const std::size_t step = std::max<std::size_t>(1, n / kFloorSamples);
+  for (std::size_t i = (rng_ % step); i < n && count < kFloorSamples; i += step) {
+    if (points_[i].z() > 0) sample_[count++] = static_cast<std::int32_t>(i);
+  }
+  auto next = [this]() {
+    rng_ ^= rng_ << 13;
+    rng_ ^= rng_ >> 17;
+    rng_ ^= rng_ << 5;
+    return rng_;
+  };
+  if (count < 64) {
+    floorValid_ = false;
+    return;
+  }
+  Vec3 bestN = Vec3::Zero();
+  float bestD = 0;
+  std::size_t bestScore = 0;
+  // The floor lies in the lower part of the image of an upright sensor: triples are drawn from the
+  // lower half of the sample (it is in raster order); the last frame's floor is a candidate too.
+  const std::size_t lower = count / 2;
+  for (int it = -1; it < kRansacIterations; ++it) {
+    Vec3 nn;
+    float d;
+    if (it < 0) {
+      if (!floorValid_) continue;
+      nn = floorNormal_;
+      d = floorOffset_;
+      if (nn.dot(prior) < cosMax) continue;
+    } else {
+      const Vec3& a = points_[static_cast<std::size_t>(sample_[lower + next() % (count - lower)])];
+      const Vec3& b = points_[static_cast<std::size_t>(sample_[lower + next() % (count - lower)])];
+      const Vec3& c = points_[static_cast<std::size_t>(sample_[lower + next() % (count - lower)])];
+      nn = (b - a).cross(c - a);
+      const float len = nn.norm();
+      if (len < 1e-6f) continue;
+      nn /= len;
+      if (nn.dot(prior) < 0) nn = -nn;
+      if (nn.dot(prior) < cosMax) continue;
+      d = -nn.dot(a);
+    }
+    std::size_t score = 0;
+    std::size_t below = 0;
+    for (std::size_t k = 0; k < count; ++k) {
+      const float h = nn.dot(points_[static_cast<std::size_t>(sample_[k])]) + d;
+      if (std::fabs(h) < kFloorInlierM)
+        ++score;
+      else if (h < -0.15f)
+        ++below;
+    }
+    // The floor has (almost) nothing under it.
+    if (below * 20 > count) continue;
+    if (score > bestScore) {
+      bestScore = score;
+      bestN = nn;
+      bestD = d;
+    }
+  }
+  if (bestScore < std::max<std::size_t>(48, count / 25)) {
+    floorValid_ = false;
+    return;
+  }
+  Vec3 mean = Vec3::Zero();
+  std::size_t m = 0;
+  float minX = 1e9f, maxX = -1e9f;
+  for (std::size_t k = 0; k < count; ++k) {
+    const Vec3& p = points_[static_cast<std::size_t>(sample_[k])];
+    if (std::fabs(bestN.dot(p) + bestD) < kFloorInlierM) {
+      mean += p;
+      ++m;
+      minX = std::min(minX, p.x());
+      maxX = std::max(maxX, p.x());
+    }
+  }
+  // A floor spans the view; a horizontal slice of a person (the soles) does not.
+  if (maxX - minX < 1.0f) {
+    floorValid_ = false;
+    return;
+  }
+  mean /= static_cast<float>(m);
+  Mat3 cov = Mat3::Zero();
+  for (std::size_t k = 0; k < count; ++k) {
+    const Vec3& p = points_[static_cast<std::size_t>(sample_[k])];
+    if (std::fabs(bestN.dot(p) + bestD) < kFloorInlierM) cov += (p - mean) * (p - mean).transpose();
+  }
+  Eigen::SelfAdjointEigenSolver<Mat3> eig(cov);
+  Vec3 nn = eig.eigenvectors().col(0);
+  if (nn.dot(prior) < 0) nn = -nn;
+  if (nn.dot(prior) < cosMax) nn = bestN;
+  floorNormal_ = nn;
+  floorOffset_ = -nn.dot(mean);
+  floorValid_ = true;
+}
+
+void Segmenter::label() noexcept {
+  std::fill(label_.begin(), label_.end(), 0);
+  componentCount_ = 0;
+  const std::size_t cap = components_.size();
+  const float cellX = static_cast<float>(stride_) / in_.fx,
+              cellY = static_cast<float>(stride_) / in_.fy;
+  std::int32_t next = 1;
+  const auto w = static_cast<std::int32_t>(gw_), h = static_cast<std::int32_t>(gh_);
+  for (std::int32_t start = 0; start < w * h; ++start) {
+    if (!fg_[static_cast<std::size_t>(start)] || label_[static_cast<std::size_t>(start)]) continue;
+    const std::int32_t lab = next++;
+    Component c;
+    c.label = lab;
+    c.boxMin = Vec3::Constant(1e9f);
+    c.boxMax = Vec3::Constant(-1e9f);
+    c.minUp = 1e9f;
+    c.maxUp = -1e9f;
+    std::size_t top = 0;
+    stack_[top++] = start;
+    label_[static_cast<std::size_t>(start)] = lab;
+    while (top) {
+      const std::int32_t i = stack_[--top];
+      const Vec3& p = points_[static_cast<std::size_t>(i)];
+      ++c.cells;
+      c.areaM2 += p.z() * p.z() * cellX * cellY;
+      c.centroid += p;
+      c.boxMin = c.boxMin.cwiseMin(p);
+      c.boxMax = c.boxMax.cwiseMax(p);
+      const float hu = up_.dot(p);
+      c.minUp = std::min(c.minUp, hu);
+      c.maxUp = std::max(c.maxUp, hu);
+      const float j = jump(p.z());
+      const std::int32_t x = i % w, y = i / w;
+      const std::int32_t nb[4] = {x > 0 ? i - 1 : -1, x + 1 < w ? i + 1 : -1, y > 0 ? i - w : -1,
+                                  y + 1 < h ? i + w : -1};
+      for (std::int32_t k : nb) {
+        if (k < 0) continue;
+        const auto ks = static_cast<std::size_t>(k);
+        if (!fg_[ks] || label_[ks]) continue;
+        if (std::fabs(points_[ks].z() - p.z()) > j) continue;
+        label_[ks] = lab;
+        stack_[top++] = k;
+      }
+    }
+    c.centroid /= static_cast<float>(c.cells);
+    if (componentCount_ < cap) components_[componentCount_++] = c;
+  }
+}
+
+void Segmenter::choosePerson() noexcept {
+  personLabel_ = -1;
+  float best = 0;
+  std::size_t bestIndex = 0;
+  for (std::size_t k = 0; k < componentCount_; ++k) {
+    const Component& c = components_[k];
+    if (c.areaM2 < options_.minPersonAreaM2) continue;
+    const float height = c.maxUp - c.minUp;
+    // Width across the view: the extent in the camera's x (the person stands roughly upright).
+    const float width = c.boxMax.x() - c.boxMin.x();
+    if (height < options_.minPersonHeightM || height > options_.maxPersonHeightM) continue;
+    if (width > options_.maxPersonWidthM) continue;
+    float score = c.areaM2;
+    if (havePrevious_ && (c.centroid - previousCentroid_).norm() < 0.6f) score *= 3.0f;
+    if (score > best) {
+      best = score;
+      bestIndex = k;
+      personLabel_ = c.label;
+    }
+  }
+  personCount_ = 0;
+  if (personLabel_ < 0) {
+    havePrevious_ = false;
+    return;
+  }
+  person_ = components_[bestIndex];
+  // Small regions within the person's bounds (a limb cut off by a depth jump) join the person.
+  const Vec3 lo = person_.boxMin - Vec3::Constant(0.12f),
+             hi = person_.boxMax + Vec3::Constant(0.12f);
+  for (std::size_t k = 0; k < componentCount_; ++k) {
+    Component& c = components_[k];
+    if (c.label == personLabel_ || c.areaM2 > 0.5f * person_.areaM2) continue;
+    if ((c.centroid.array() < lo.array()).any() || (c.centroid.array() > hi.array()).any())
+      continue;
+    c.label = -c.label;  // marked: joins
+  }
+  for (std::size_t i = 0; i < label_.size(); ++i) {
+    const std::int32_t l = label_[i];
+    if (l == 0) continue;
+    bool joins = l == personLabel_;
+    if (!joins) {
+      // Region labels are assigned in order, so components_[l - 1] is region l when stored.
+      const auto idx = static_cast<std::size_t>(l - 1);
+      joins = idx < componentCount_ && components_[idx].label == -l;
+    }
+    if (joins) {
+      label_[i] = personLabel_;
+      personCells_[personCount_++] = static_cast<std::int32_t>(i);
+    }
+  }
+  havePrevious_ = true;
+  previousCentroid_ = person_.centroid;
+}
+
+void Segmenter::updateBackground() noexcept {
+  for (std::size_t i = 0; i < points_.size(); ++i) {
+    const float z = points_[i].z();
+    if (z <= 0 || label_[i] == personLabel_) continue;
+    float& bg = background_[i];
+    const float tol = options_.backgroundTolM + 0.01f * z * z;
+    if (bg <= 0 || z > bg + tol) {
+      bg = z;  // farther than the model: what stood in front has gone
+      nearCount_[i] = 1;
+    } else if (z >= bg - tol) {
+      bg += options_.backgroundRate * (z - bg);
+      if (nearCount_[i] < kBackgroundStableFrames) ++nearCount_[i];
+    } else if (++nearCount_[i] > static_cast<std::uint16_t>(kBackgroundStableFrames +
+                                                            options_.backgroundAdoptFrames)) {
+      bg = z;  // a new object stood still long enough: it is background now
+      nearCount_[i] = kBackgroundStableFrames;
+    }
+  }
+}
+
+bool Segmenter::segment(const DepthFrameView& frame, const std::optional<Vec3>& up) noexcept {
+  if (frame.intrinsics.width != in_.width || frame.intrinsics.height != in_.height ||
+      frame.millimetres.size() <
+          static_cast<std::size_t>(in_.width) * static_cast<std::size_t>(in_.height)) {
+    personCount_ = 0;
+    return false;
+  }
+  backProject(frame);
+  fitFloor(up);
+  up_ = up ? *up : (floorValid_ ? floorNormal_ : Vec3(0, -1, 0));
+  for (std::size_t i = 0; i < points_.size(); ++i) {
+    const Vec3& p = points_[i];
+    const float z = p.z();
+    bool f = z > 0;
+    if (f && floorValid_) {
+      const float h = floorNormal_.dot(p) + floorOffset_;
+      f = h > options_.floorMarginM;
+    }
+    if (f && background_[i] > 0 && nearCount_[i] >= kBackgroundStableFrames) {
+      const float tol = options_.backgroundTolM + 0.01f * z * z;
+      f = z < background_[i] - tol;
+    }
+    fg_[i] = f ? 1 : 0;
+  }
+  label();
+  choosePerson();
+  updateBackground();
+  return personCount_ > 0;
+}
+
+}  // namespace tandem::tracking

@@ -1,0 +1,401 @@
+// tandem eval tracking: the paper's tracking experiment (III-A) in simulation (SPEC §13). The
+// virtual Kinect renders virtual people of different sizes and builds, facing the front sensor
+// within 45 degrees, doing each exercise; body tracking (core/tracking) turns every depth frame
+// into a skeleton, compared with the ground truth per joint. With two sensors the second stands
+// 45 degrees further round; the two tracked skeletons are calibrated against each other over the
+// first two seconds (core/calibration.hpp) and voted into one (core/voting.hpp), and the fused
+// skeleton is compared with the front sensor's truth, against the front sensor alone.
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cli/args.hpp"
+#include "cli/command.hpp"
+#include "cli/json.hpp"
+#include "cli/tracking_plot.hpp"
+#include "core/calibration.hpp"
+#include "core/tracking/body_tracker.hpp"
+#include "core/voting.hpp"
+#include "virtual_kinect/virtual_kinect.hpp"
+
+namespace tandem::cli {
+
+namespace {
+
+using namespace tandem::virt;
+
+void usage(std::FILE* out) {
+  std::fprintf(
+      out,
+      "usage: tandem eval tracking [--exercises all|NAME,...] [--sensors front|front,left45]\n"
+      "                            [--people N] [--seconds S] [--json] [--plot FILE.png]\n"
+      "runs virtual people (1..3: 1.58 m slim facing the sensor, 1.76 m average turned 30\n"
+      "degrees to their left, 1.92 m broad turned 40 degrees to their right) through body\n"
+      "tracking and prints per exercise and per joint: mean error of the joints visible to the\n"
+      "front sensor, the share of them within 10 cm, hidden joints reported Tracked, visible\n"
+      "joints not reported Tracked, Tracked joints within 10 cm, time per frame. With\n"
+      "front,left45 also the fused skeleton's error against the front sensor alone.\n");
+}
+
+int bad(const std::string& msg) {
+  std::fprintf(stderr, "tandem eval tracking: %s\n", msg.c_str());
+  return kExitBadInput;
+}
+
+struct VirtualPerson {
+  std::uint64_t seed;
+  float stature, breadth, facingDeg;  // facing: the front sensor's azimuth around the person
+};
+constexpr VirtualPerson kPeople[] = {
+    {11, 1.58f, 0.88f, 0.0f},
+    {23, 1.76f, 1.04f, 30.0f},
+    {37, 1.92f, 1.22f, -40.0f},
+};
+
+struct JointStats {
+  std::size_t visible = 0, visibleWithin10 = 0, visibleNotTracked = 0;
+  double visibleError = 0;
+  std::size_t hidden = 0, hiddenTracked = 0;
+  std::size_t tracked = 0, trackedWithin10 = 0;
+  // Over the frames after calibration, every joint: the front sensor alone and the fused one.
+  std::size_t compared = 0;
+  double singleError = 0, fusedError = 0;
+  void add(const JointStats& o) {
+    visible += o.visible;
+    visibleWithin10 += o.visibleWithin10;
+    visibleNotTracked += o.visibleNotTracked;
+    visibleError += o.visibleError;
+    hidden += o.hidden;
+    hiddenTracked += o.hiddenTracked;
+    tracked += o.tracked;
+    trackedWithin10 += o.trackedWithin10;
+    compared += o.compared;
+    singleError += o.singleError;
+    fusedError += o.fusedError;
+  }
+};
+
+struct ExerciseStats {
+  std::string name;
+  std::array<JointStats, kJointCount> joints{};
+  JointStats all() const {
+    JointStats s;
+    for (const auto& j : joints) s.add(j);
+    return s;
+  }
+  std::size_t frames = 0;
+  double trackSeconds = 0;
+  std::size_t calibrationsRefused = 0;
+  std::string calibrationNote;
+};
+
+double ratio(std::size_t a, std::size_t b) {
+  return b ? static_cast<double>(a) / static_cast<double>(b) : 0.0;
+}
+double mean(double s, std::size_t n) {
+  return n ? s / static_cast<double>(n) : 0.0;
+}
+
+Placement placementAt(float azimuthDeg, const std::string& name) {
+  const float a = azimuthDeg * 3.14159265f / 180.0f;
+  Placement p;
+  p.name = name;
+  p.position = Vec3(3.1f * std::sin(a), 1.0f, 3.1f * std::cos(a));
+  p.yawDeg = azimuthDeg;
+  return p;
+}
+
+void runPerson(Exercise ex, const VirtualPerson& vp, bool twoSensors, double seconds,
+               ExerciseStats& st, std::string& error) {
+  PersonVariation person = PersonVariation::fromSeed(vp.seed);
+  person.shape.stature = vp.stature;
+  person.shape.breadth = vp.breadth;
+  auto perf = std::make_shared<Performance>(exerciseClip(ex, false), person);
+  const double duration = seconds > 0 ? seconds : std::min(perf->cycleWallSeconds(), 20.0);
+  const auto frames = static_cast<std::uint64_t>(std::llround(duration * 30.0));
+  ManualClock clock;
+  VirtualRoom room(perf, clock);
+  const std::size_t sensorCount = twoSensors ? 2 : 1;
+  std::vector<std::unique_ptr<VirtualKinect>> sensors;
+  std::vector<tracking::BodyTracker> trackers;
+  for (std::size_t i = 0; i < sensorCount; ++i) {
+    VirtualKinectOptions o;
+    o.placement =
+        placementAt(vp.facingDeg + 45.0f * static_cast<float>(i), i == 0 ? "front" : "side");
+    o.seed = vp.seed * 131 + i + 1;
+    sensors.push_back(std::make_unique<VirtualKinect>(room, o));
+    tracking::TrackerConfig config;
+    config.intrinsics = o.intrinsics;
+    auto t = tracking::BodyTracker::create(config);
+    if (!t) {
+      error = t.error().message;
+      return;
+    }
+    trackers.push_back(std::move(*t));
+  }
+  constexpr std::uint64_t kCalibrationFrames = 60;  // two seconds (SPEC §5)
+  Calibrator calibrator(sensorCount, kCalibrationFrames);
+  std::optional<Calibration> calibration;
+  VotingSolver voting;
+  std::array<Skeleton, 2> tracked{};
+  std::array<Skeleton, 2> inMain{};
+  for (std::uint64_t k = 0; k < frames; ++k) {
+    for (std::size_t i = 0; i < sensorCount; ++i) {
+      VirtualKinect& s = *sensors[i];
+      s.renderFrame(k);
+      const DepthFrameView view{s.renderer().millimetres(), s.intrinsics(), s.truth().timestampUs,
+                                static_cast<std::uint32_t>(k)};
+      const auto t0 = std::chrono::steady_clock::now();
+      tracked[i] = trackers[i].track(view, s.gravity());
+      if (i == 0)
+        st.trackSeconds +=
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    }
+    ++st.frames;
+    const FrameTruth& truth = sensors[0]->truth();
+    const Skeleton& single = tracked[0];
+    for (std::size_t j = 0; j < kJointCount; ++j) {
+      JointStats& js = st.joints[j];
+      const double e = static_cast<double>((single.position[j] - truth.sensor[j]).norm());
+      const bool isTracked = single.state[j] == TrackingState::Tracked;
+      if (truth.visible[j]) {
+        ++js.visible;
+        js.visibleError += e;
+        js.visibleWithin10 += e < 0.10;
+        js.visibleNotTracked += !isTracked;
+      } else {
+        ++js.hidden;
+        js.hiddenTracked += isTracked;
+      }
+      if (isTracked) {
+        ++js.tracked;
+        js.trackedWithin10 += e < 0.10;
+      }
+    }
+    if (!twoSensors) continue;
+    if (k < kCalibrationFrames) {
+      calibrator.add(std::span<const Skeleton>(tracked.data(), 2));
+      if (k + 1 == kCalibrationFrames) {
+        auto c = calibrator.solve({}, Vec3(-sensors[0]->gravity()->normalized()));
+        if (c) {
+          calibration = *c;
+        } else {
+          // Refused: say so and use the true placement so that the voting is still measured.
+          ++st.calibrationsRefused;
+          st.calibrationNote = c.error().message;
+          Calibration truthCal;
+          truthCal.sensorCount = 2;
+          truthCal.sensorToMain[1] = RigidTransform{
+              sensors[0]->roomToSensor().rotation * sensors[1]->roomToSensor().inverse().rotation,
+              sensors[0]->roomToSensor().apply(sensors[1]->roomToSensor().inverse().translation)};
+          for (std::size_t j = 1; j < kJointCount; ++j)
+            truthCal.limbLengths[j] =
+                (truth.sensor[j] - truth.sensor[static_cast<std::size_t>(parentOf(j))]).norm();
+          calibration = truthCal;
+        }
+        voting.configure(2, calibration->limbLengths);
+      }
+      continue;
+    }
+    inMain[0] = tracked[0];
+    inMain[1] = transformed(tracked[1], calibration->sensorToMain[1]);
+    const Skeleton& fused = voting.vote(std::span<const Skeleton>(inMain.data(), 2));
+    for (std::size_t j = 0; j < kJointCount; ++j) {
+      JointStats& js = st.joints[j];
+      ++js.compared;
+      js.singleError += static_cast<double>((single.position[j] - truth.sensor[j]).norm());
+      js.fusedError += static_cast<double>((fused.position[j] - truth.sensor[j]).norm());
+    }
+  }
+}
+
+void printStats(const char* label, const JointStats& s, double msPerFrame, bool two) {
+  std::printf("%-16s %7.1f %8.1f %8.1f %8.1f %8.1f", label, 100.0 * mean(s.visibleError, s.visible),
+              100.0 * ratio(s.visibleWithin10, s.visible), 100.0 * ratio(s.hiddenTracked, s.hidden),
+              100.0 * ratio(s.visibleNotTracked, s.visible),
+              100.0 * ratio(s.trackedWithin10, s.tracked));
+  if (msPerFrame >= 0)
+    std::printf(" %7.2f", msPerFrame);
+  else
+    std::printf("        ");
+  if (two)
+    std::printf(" %8.1f %8.1f", 100.0 * mean(s.singleError, s.compared),
+                100.0 * mean(s.fusedError, s.compared));
+  std::printf("\n");
+}
+
+void jsonStats(JsonWriter& j, const JointStats& s, bool two) {
+  j.beginObject();
+  j.key("visible_mean_error_m").value(mean(s.visibleError, s.visible));
+  j.key("visible_within_10cm").value(ratio(s.visibleWithin10, s.visible));
+  j.key("hidden_reported_tracked").value(ratio(s.hiddenTracked, s.hidden));
+  j.key("visible_not_tracked").value(ratio(s.visibleNotTracked, s.visible));
+  j.key("tracked_within_10cm").value(ratio(s.trackedWithin10, s.tracked));
+  j.key("visible").value(s.visible);
+  j.key("hidden").value(s.hidden);
+  if (two) {
+    j.key("single_mean_error_m").value(mean(s.singleError, s.compared));
+    j.key("fused_mean_error_m").value(mean(s.fusedError, s.compared));
+  }
+  j.endObject();
+}
+
+}  // namespace
+
+int runEvalTracking(std::span<const std::string_view> args) {
+  // `tandem eval tracking ...` and `tandem eval-tracking ...` are the same command.
+  if (!args.empty() && args.front() == "tracking") args = args.subspan(1);
+  static constexpr std::string_view kValues[] = {"exercises", "sensors", "people", "seconds",
+                                                 "plot"};
+  static constexpr std::string_view kFlags[] = {"json", "help"};
+  auto parsed = Args::parse(args, kValues, kFlags);
+  if (!parsed) {
+    usage(stderr);
+    return bad(parsed.error().message);
+  }
+  const Args& a = *parsed;
+  if (a.flag("help")) {
+    usage(stdout);
+    return kExitOk;
+  }
+  if (!a.positionals().empty()) return bad("unexpected argument '" + a.positionals().front() + "'");
+  std::vector<Exercise> exercises;
+  const std::string exText = a.value("exercises").value_or("all");
+  if (exText == "all") {
+    exercises.assign(kExercises.begin(), kExercises.end());
+  } else {
+    std::size_t pos = 0;
+    while (pos <= exText.size()) {
+      const std::size_t comma = std::min(exText.find(',', pos), exText.size());
+      const std::string name = exText.substr(pos, comma - pos);
+      const auto ex = exerciseByName(name);
+      if (!ex) return bad("unknown exercise '" + name + "' (tandem simulate --list names them)");
+      exercises.push_back(*ex);
+      pos = comma + 1;
+    }
+  }
+  const std::string sensorsText = a.value("sensors").value_or("front");
+  if (sensorsText != "front" && sensorsText != "front,left45")
+    return bad("--sensors is front or front,left45");
+  const bool two = sensorsText == "front,left45";
+  std::size_t people = 3;
+  if (auto p = a.value("people")) {
+    auto v = parseNumber(*p, "--people");
+    if (!v) return bad(v.error().message);
+    if (*v < 1 || *v > 3 || std::floor(*v) != *v) return bad("--people must be 1, 2 or 3");
+    people = static_cast<std::size_t>(*v);
+  }
+  double seconds = -1;
+  if (auto s = a.value("seconds")) {
+    auto v = parseNumber(*s, "--seconds");
+    if (!v) return bad(v.error().message);
+    if (*v < 3 || *v > 120) return bad("--seconds must be within 3..120");
+    seconds = *v;
+  }
+  const auto plotPath = a.value("plot");
+  if (plotPath && !two)
+    return bad("--plot compares one sensor with two: give --sensors front,left45");
+
+  std::vector<ExerciseStats> stats;
+  for (Exercise ex : exercises) {
+    ExerciseStats st;
+    st.name = std::string(exerciseName(ex));
+    for (std::size_t p = 0; p < people; ++p) {
+      std::string error;
+      runPerson(ex, kPeople[p], two, seconds, st, error);
+      if (!error.empty()) {
+        std::fprintf(stderr, "tandem eval tracking: %s\n", error.c_str());
+        return kExitFailure;
+      }
+    }
+    stats.push_back(std::move(st));
+  }
+  std::array<JointStats, kJointCount> perJoint{};
+  JointStats total;
+  std::size_t frames = 0;
+  double seconds_ = 0;
+  for (const auto& st : stats) {
+    for (std::size_t j = 0; j < kJointCount; ++j) perJoint[j].add(st.joints[j]);
+    total.add(st.all());
+    frames += st.frames;
+    seconds_ += st.trackSeconds;
+  }
+  if (a.flag("json")) {
+    JsonWriter j;
+    j.beginObject();
+    j.key("sensors").value(sensorsText);
+    j.key("people").value(people);
+    j.key("frames").value(frames);
+    j.key("ms_per_frame").value(1000.0 * mean(seconds_, frames));
+    j.key("all");
+    jsonStats(j, total, two);
+    j.key("exercises").beginObject();
+    for (const auto& st : stats) {
+      j.key(st.name).beginObject();
+      j.key("frames").value(st.frames);
+      j.key("ms_per_frame").value(1000.0 * mean(st.trackSeconds, st.frames));
+      if (two) j.key("calibrations_refused").value(st.calibrationsRefused);
+      j.key("all");
+      jsonStats(j, st.all(), two);
+      j.key("joints").beginObject();
+      for (std::size_t k = 0; k < kJointCount; ++k) {
+        j.key(jointName(k));
+        jsonStats(j, st.joints[k], two);
+      }
+      j.endObject();
+      j.endObject();
+    }
+    j.endObject();
+    j.key("joints").beginObject();
+    for (std::size_t k = 0; k < kJointCount; ++k) {
+      j.key(jointName(k));
+      jsonStats(j, perJoint[k], two);
+    }
+    j.endObject();
+    j.endObject();
+    std::printf("%s\n", j.str().c_str());
+  } else {
+    std::printf("body tracking on the virtual Kinect: %zu people, sensors %s, %zu frames\n", people,
+                sensorsText.c_str(), frames);
+    std::printf(
+        "columns: visible-joint mean error (cm), visible within 10 cm (%%), hidden reported "
+        "Tracked (%%),\n"
+        "visible not Tracked (%%), Tracked within 10 cm (%%), ms per frame%s\n",
+        two ? ", all-joint mean error after calibration (cm): front sensor alone, fused" : "");
+    std::printf("%-16s %7s %8s %8s %8s %8s %7s%s\n", "", "err", "vis<10", "hid->T", "vis!T", "T<10",
+                "ms", two ? "   single    fused" : "");
+    for (const auto& st : stats) {
+      std::printf("== %s\n", st.name.c_str());
+      for (std::size_t k = 0; k < kJointCount; ++k)
+        printStats(std::string(jointName(k)).c_str(), st.joints[k], -1, two);
+      printStats("(all joints)", st.all(), 1000.0 * mean(st.trackSeconds, st.frames), two);
+      if (st.calibrationsRefused)
+        std::printf(
+            "   calibration refused for %zu of %zu people (%s): the true placement was used\n",
+            st.calibrationsRefused, people, st.calibrationNote.c_str());
+    }
+    std::printf("== all exercises\n");
+    for (std::size_t k = 0; k < kJointCount; ++k)
+      printStats(std::string(jointName(k)).c_str(), perJoint[k], -1, two);
+    printStats("(all joints)", total, 1000.0 * mean(seconds_, frames), two);
+  }
+  if (plotPath) {
+    std::array<float, kJointCount> single{}, fused{};
+    for (std::size_t k = 0; k < kJointCount; ++k) {
+      single[k] = static_cast<float>(mean(perJoint[k].singleError, perJoint[k].compared));
+      fused[k] = static_cast<float>(mean(perJoint[k].fusedError, perJoint[k].compared));
+    }
+    if (auto r = plotJointErrors(*plotPath, single, fused); !r) {
+      std::fprintf(stderr, "tandem eval tracking: --plot: %s\n", r.error().message.c_str());
+      return kExitFailure;
+    }
+  }
+  return kExitOk;
+}
+
+}  // namespace tandem::cli

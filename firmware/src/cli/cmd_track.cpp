@@ -1,0 +1,163 @@
+// tandem track: body tracking (SPEC §4) over a folder of 16-bit PNG depth frames in millimetres
+// (NNNNNN.png, as `tandem simulate` writes), one skeleton CSV row per frame in file order.
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "cli/args.hpp"
+#include "cli/command.hpp"
+#include "cli/json.hpp"
+#include "core/skeleton_text.hpp"
+#include "core/tracking/body_tracker.hpp"
+#include "io/png_read.hpp"
+
+namespace tandem::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+void usage(std::FILE* out) {
+  std::fprintf(
+      out,
+      "usage: tandem track --depth DIR [--intrinsics fx,fy,cx,cy] [--out FILE.csv] [--json]\n"
+      "tracks the 20 Kinect v1 joints in every NNNNNN.png of DIR (16-bit grey, mm, 0 = none;\n"
+      "the image size from the files), in file order; writes the skeleton CSV to FILE.csv\n"
+      "(or stdout). Default intrinsics: the Kinect v1's (f = 575.8 px at 640x480, centre in the\n"
+      "middle), scaled to the image width. --json prints a summary.\n");
+}
+
+int bad(const std::string& msg) {
+  std::fprintf(stderr, "tandem track: %s\n", msg.c_str());
+  return kExitBadInput;
+}
+
+bool frameFile(const fs::path& p) {
+  const std::string n = p.filename().string();
+  if (n.size() < 5 || n.substr(n.size() - 4) != ".png") return false;
+  return std::all_of(n.begin(), n.end() - 4, [](char c) { return c >= '0' && c <= '9'; });
+}
+
+}  // namespace
+
+int runTrack(std::span<const std::string_view> args) {
+  static constexpr std::string_view kValues[] = {"depth", "intrinsics", "out"};
+  static constexpr std::string_view kFlags[] = {"json", "help"};
+  auto parsed = Args::parse(args, kValues, kFlags);
+  if (!parsed) {
+    usage(stderr);
+    return bad(parsed.error().message);
+  }
+  const Args& a = *parsed;
+  if (a.flag("help")) {
+    usage(stdout);
+    return kExitOk;
+  }
+  if (!a.positionals().empty()) return bad("unexpected argument '" + a.positionals().front() + "'");
+  const auto dir = a.value("depth");
+  if (!dir) return bad("--depth DIR is required");
+  std::error_code ec;
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(*dir, ec))
+    if (e.is_regular_file() && frameFile(e.path())) files.push_back(e.path());
+  if (ec) return bad("cannot list " + *dir + ": " + ec.message());
+  if (files.empty()) return bad(*dir + ": no NNNNNN.png depth frames");
+  std::sort(files.begin(), files.end());
+
+  io::Gray16Image image;
+  if (auto r = io::readPngGray16(files.front().string(), image); !r) return bad(r.error().message);
+  Intrinsics in;
+  in.width = image.width;
+  in.height = image.height;
+  // The Kinect v1's focal length (protocol facts §4.3) scaled to the image's width.
+  const float scale = static_cast<float>(image.width) / 640.0f;
+  in.fx = in.fy = 575.8f * scale;
+  in.cx = (static_cast<float>(image.width) - 1.0f) * 0.5f;
+  in.cy = (static_cast<float>(image.height) - 1.0f) * 0.5f;
+  if (auto s = a.value("intrinsics")) {
+    float v[4];
+    std::size_t pos = 0;
+    for (int k = 0; k < 4; ++k) {
+      const std::size_t comma = k < 3 ? s->find(',', pos) : s->size();
+      if (comma == std::string::npos) return bad("--intrinsics wants fx,fy,cx,cy");
+      auto n = parseNumber(std::string_view(*s).substr(pos, comma - pos), "--intrinsics");
+      if (!n) return bad(n.error().message);
+      v[k] = static_cast<float>(*n);
+      pos = comma + 1;
+    }
+    if (pos <= s->size()) return bad("--intrinsics wants exactly fx,fy,cx,cy");
+    if (!(v[0] > 1 && v[1] > 1)) return bad("--intrinsics: fx and fy must be positive");
+    in.fx = v[0];
+    in.fy = v[1];
+    in.cx = v[2];
+    in.cy = v[3];
+  }
+  tracking::TrackerConfig config;
+  config.intrinsics = in;
+  auto tracker = tracking::BodyTracker::create(config);
+  if (!tracker) return bad(tracker.error().message);
+
+  std::vector<Skeleton> out;
+  out.reserve(files.size());
+  std::size_t withPerson = 0, trackedJoints = 0;
+  double seconds = 0;
+  for (std::size_t k = 0; k < files.size(); ++k) {
+    if (k > 0) {
+      if (auto r = io::readPngGray16(files[k].string(), image); !r) return bad(r.error().message);
+    }
+    if (image.width != in.width || image.height != in.height)
+      return bad(files[k].string() + ": size " + std::to_string(image.width) + "x" +
+                 std::to_string(image.height) + " differs from the first frame's");
+    DepthFrameView view{image.pixels, in, static_cast<std::int64_t>(k) * 33'333,
+                        static_cast<std::uint32_t>(k)};
+    const auto t0 = std::chrono::steady_clock::now();
+    Skeleton s = tracker->track(view, std::nullopt);
+    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    s.timestampUs = static_cast<std::int64_t>(k) * 33'333;
+    if (tracker->diagnostics().personFound) ++withPerson;
+    for (auto st : s.state) trackedJoints += st == TrackingState::Tracked;
+    out.push_back(s);
+  }
+  const std::string csv = encodeTandemCsv(out);
+  if (auto o = a.value("out")) {
+    std::ofstream f(*o, std::ios::binary);
+    f << csv;
+    if (!f) {
+      std::fprintf(stderr, "tandem track: cannot write %s\n", o->c_str());
+      return kExitFailure;
+    }
+  } else if (!a.flag("json")) {
+    std::fwrite(csv.data(), 1, csv.size(), stdout);
+  }
+  const double msPerFrame = 1000.0 * seconds / static_cast<double>(files.size());
+  if (a.flag("json")) {
+    JsonWriter j;
+    j.beginObject();
+    j.key("frames").value(files.size());
+    j.key("width").value(in.width);
+    j.key("height").value(in.height);
+    j.key("frames_with_person").value(withPerson);
+    j.key("tracked_joint_share")
+        .value(static_cast<double>(trackedJoints) /
+               static_cast<double>(files.size() * kJointCount));
+    j.key("stature_m").value(static_cast<double>(tracker->model().stature));
+    j.key("ms_per_frame").value(msPerFrame);
+    j.endObject();
+    std::printf("%s\n", j.str().c_str());
+  } else if (a.value("out")) {
+    std::printf(
+        "tracked %zu frames (%dx%d): a person in %zu, %.1f %% of joints Tracked, %.2f ms a frame\n",
+        files.size(), in.width, in.height, withPerson,
+        100.0 * static_cast<double>(trackedJoints) /
+            static_cast<double>(files.size() * kJointCount),
+        msPerFrame);
+  }
+  return kExitOk;
+}
+
+}  // namespace tandem::cli

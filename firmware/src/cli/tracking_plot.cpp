@@ -1,0 +1,66 @@
+#include "cli/tracking_plot.hpp"
+
+#include <algorithm>
+#include <cstdio>
+
+#include "display/offscreen_backend.hpp"
+#include "display/renderer.hpp"
+
+namespace tandem::cli {
+
+Result<void> plotJointErrors(const std::string& path, const std::array<float, kJointCount>& single,
+                             const std::array<float, kJointCount>& fused) {
+  using namespace tandem::display;
+  const Size size{1280, 720};
+  auto backend = OffscreenBackend::create(size);
+  if (!backend) return std::unexpected(backend.error());
+  auto renderer = Renderer::create(size);
+  if (!renderer) return std::unexpected(renderer.error());
+  if (auto r = (*backend)->beginFrame(); !r) return r;
+  Renderer& g = **renderer;
+  g.begin(size, theme::kBackground);
+  g.text({40, 20, 1200, 50}, "Body tracking: mean joint error, one sensor against two (cm)",
+         TextSize::Heading, theme::kText);
+  constexpr Rgba kSingle = hex(0xffc400), kFused = hex(0x4da3ff);
+  g.roundedRect({900, 80, 24, 24}, 4, kSingle);
+  g.text({935, 78, 320, 30}, "front sensor", TextSize::Body, theme::kText);
+  g.roundedRect({900, 115, 24, 24}, 4, kFused);
+  g.text({935, 113, 320, 30}, "two sensors, voted", TextSize::Body, theme::kText);
+  float top = 0.10f;
+  for (std::size_t j = 0; j < kJointCount; ++j) top = std::max({top, single[j], fused[j]});
+  const float x0 = 70, y0 = 600, plotH = 430,
+              slot = (1240.0f - x0) / static_cast<float>(kJointCount);
+  for (int cm = 0; cm <= static_cast<int>(top * 100.0f);
+       cm += std::max(1, static_cast<int>(top * 100.0f) / 5)) {
+    const float y = y0 - plotH * static_cast<float>(cm) / (top * 100.0f);
+    g.roundedRect({x0, y, 1240 - x0, 1}, 0, theme::kPanel);
+    char buf[16];
+    std::snprintf(buf, sizeof buf, "%d", cm);
+    g.text({10, y - 12, 50, 24}, buf, TextSize::Small, theme::kTextDim, Align::Right);
+  }
+  for (std::size_t j = 0; j < kJointCount; ++j) {
+    const float x = x0 + slot * static_cast<float>(j);
+    const float hs = plotH * single[j] / top, hf = plotH * fused[j] / top;
+    g.roundedRect({x + 0.12f * slot, y0 - hs, 0.36f * slot, hs}, 2, kSingle);
+    g.roundedRect({x + 0.52f * slot, y0 - hf, 0.36f * slot, hf}, 2, kFused);
+    // Short names: the joint's name with vowels after the first letter left out would be
+    // unreadable; two lines (name, side) fit a slot instead.
+    std::string name(jointName(j));
+    std::string side;
+    for (std::string_view s : {"Left", "Right"}) {
+      const auto p = name.find(s);
+      if (p != std::string::npos && p > 0) {
+        side = std::string(s);
+        name = name.substr(0, p);
+      }
+    }
+    g.text({x, y0 + 8, slot, 24}, name, TextSize::Small, theme::kTextDim, Align::Centre);
+    if (!side.empty())
+      g.text({x, y0 + 30, slot, 24}, side, TextSize::Small, theme::kTextDim, Align::Centre);
+  }
+  g.end();
+  if (auto r = (*backend)->present(); !r) return r;
+  return (*backend)->writePng(path);
+}
+
+}  // namespace tandem::cli

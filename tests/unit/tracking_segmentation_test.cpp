@@ -1,0 +1,79 @@
+// Person segmentation (core/tracking/segmentation.hpp): a person is found and nothing else is;
+// an empty room gives no person; input with the background already removed works.
+
+#include <gtest/gtest.h>
+
+#include "tracking_scene.hpp"
+
+namespace tandem::tracking {
+namespace {
+
+using namespace test;
+
+// Share of the person's true pixels (the renderer's part labels) covered by the person's cells,
+// and share of the person's cells that show the body.
+void overlap(const Segmenter& seg, const DepthRenderer& r, double& recall, double& precision) {
+  const int s = seg.stride();
+  std::size_t truthCells = 0, hit = 0, person = 0, right = 0;
+  for (int gy = 0; gy < seg.gridHeight(); ++gy) {
+    for (int gx = 0; gx < seg.gridWidth(); ++gx) {
+      const auto px = static_cast<std::size_t>(gy * s * r.intrinsics().width + gx * s);
+      const bool body = r.parts()[px] != BodyPart::None && r.millimetres()[px] != 0;
+      const bool p = seg.isPerson(gy * seg.gridWidth() + gx);
+      truthCells += body;
+      hit += body && p;
+      person += p;
+      right += body && p;
+    }
+  }
+  recall = truthCells ? static_cast<double>(hit) / static_cast<double>(truthCells) : 0;
+  precision = person ? static_cast<double>(right) / static_cast<double>(person) : 0;
+}
+
+TEST(TrackingSegmentation, FindsThePersonAndNotTheRoom) {
+  Scene scene(std::make_shared<PoseOverTime>(standing, BodyShape{1.7f, 1.0f}), sensorAt(0));
+  Segmenter seg;
+  seg.configure(kinectV1Intrinsics(), {});
+  for (std::uint64_t k = 0; k < 5; ++k) {
+    ASSERT_TRUE(seg.segment(scene.frame(k), std::nullopt)) << "frame " << k;
+    double recall = 0, precision = 0;
+    overlap(seg, scene.sensor->renderer(), recall, precision);
+    EXPECT_GT(recall, 0.85) << "frame " << k;
+    EXPECT_GT(precision, 0.97) << "frame " << k;
+  }
+  EXPECT_TRUE(seg.floorFound());
+  // The floor's normal is the room's up: in the camera frame of a level sensor, image up.
+  EXPECT_GT(seg.up().dot(Vec3(0, -1, 0)), 0.98f);
+}
+
+TEST(TrackingSegmentation, EmptyRoomHasNobody) {
+  EmptyRoom room(sensorAt(0));
+  Segmenter seg;
+  seg.configure(kinectV1Intrinsics(), {});
+  for (std::uint64_t k = 0; k < 20; ++k)
+    EXPECT_FALSE(seg.segment(room.frame(k), std::nullopt)) << "frame " << k;
+}
+
+TEST(TrackingSegmentation, BackgroundAlreadyRemoved) {
+  Scene scene(std::make_shared<PoseOverTime>(standing, BodyShape{1.85f, 1.2f}), sensorAt(20));
+  Segmenter seg;
+  seg.configure(kinectV1Intrinsics(), {});
+  std::vector<std::uint16_t> cut(640 * 480);
+  for (std::uint64_t k = 0; k < 3; ++k) {
+    const DepthFrameView f = scene.frame(k);
+    const auto parts = scene.sensor->renderer().parts();
+    for (std::size_t i = 0; i < cut.size(); ++i)
+      cut[i] = parts[i] == BodyPart::None ? 0 : f.millimetres[i];
+    DepthFrameView v = f;
+    v.millimetres = cut;
+    ASSERT_TRUE(seg.segment(v, std::nullopt));
+    EXPECT_FALSE(seg.floorFound());
+    double recall = 0, precision = 0;
+    overlap(seg, scene.sensor->renderer(), recall, precision);
+    EXPECT_GT(recall, 0.9);
+    EXPECT_GT(precision, 0.99);
+  }
+}
+
+}  // namespace
+}  // namespace tandem::tracking

@@ -1,0 +1,218 @@
+// Body tracking (core/tracking/body_tracker.hpp) on the virtual Kinect: the calibration pose is
+// tracked; the person leaving gives NotTracked and coming back is found again; a hidden arm is
+// reported Inferred; no left/right swap through a 60 degree turn; the same input gives the same
+// output; no allocation per frame.
+
+#include <gtest/gtest.h>
+
+#include "alloc_counter.hpp"
+#include "tracking_scene.hpp"
+
+namespace tandem::tracking {
+namespace {
+
+using namespace test;
+
+double visibleMeanError(const Skeleton& s, const FrameTruth& t, std::size_t& n) {
+  double e = 0;
+  n = 0;
+  for (std::size_t j = 0; j < kJointCount; ++j) {
+    if (!t.visible[j]) continue;
+    e += static_cast<double>((s.position[j] - t.sensor[j]).norm());
+    ++n;
+  }
+  return n ? e / static_cast<double>(n) : 0;
+}
+
+TEST(BodyTracker, TracksTheCalibrationPose) {
+  for (const BodyShape shape : {BodyShape{1.55f, 0.85f}, BodyShape{1.93f, 1.25f}}) {
+    Scene scene(std::make_shared<PoseOverTime>(standing, shape), sensorAt(0));
+    BodyTracker tracker = makeTracker();
+    for (std::uint64_t k = 0; k < 30; ++k) {
+      const Skeleton& s = tracker.track(scene.frame(k), scene.sensor->gravity());
+      if (k < 20) continue;
+      std::size_t n = 0;
+      EXPECT_LT(visibleMeanError(s, scene.sensor->truth(), n), 0.06) << "stature " << shape.stature;
+      EXPECT_GT(n, 15u);
+      for (std::size_t j = 0; j < kJointCount; ++j) {
+        if (s.state[j] == TrackingState::Tracked) {
+          EXPECT_LT((s.position[j] - scene.sensor->truth().sensor[j]).norm(), 0.10f)
+              << jointName(j);
+        }
+      }
+    }
+    EXPECT_NEAR(tracker.model().stature, shape.stature, 0.06f);
+  }
+}
+
+TEST(BodyTracker, NobodyIsNotTrackedAndAReturningPersonIsFoundAgain) {
+  Scene scene(std::make_shared<PoseOverTime>(standing, BodyShape{1.75f, 1.0f}), sensorAt(0));
+  EmptyRoom empty(sensorAt(0));
+  BodyTracker tracker = makeTracker();
+  auto allState = [](const Skeleton& s, TrackingState st) {
+    for (auto x : s.state)
+      if (x != st) return false;
+    return true;
+  };
+  auto trackedNear = [&](const Skeleton& s) {
+    std::size_t good = 0;
+    for (std::size_t j = 0; j < kJointCount; ++j)
+      good += s.state[j] == TrackingState::Tracked &&
+              (s.position[j] - scene.sensor->truth().sensor[j]).norm() < 0.1f;
+    return good;
+  };
+  for (std::uint64_t k = 0; k < 15; ++k) tracker.track(empty.frame(k), std::nullopt);
+  EXPECT_TRUE(allState(tracker.skeleton(), TrackingState::NotTracked));
+  for (std::uint64_t k = 15; k < 30; ++k) tracker.track(scene.frame(k), std::nullopt);
+  EXPECT_GE(trackedNear(tracker.skeleton()), 15u);
+  for (std::uint64_t k = 30; k < 45; ++k) {
+    tracker.track(empty.frame(k), std::nullopt);
+    EXPECT_TRUE(allState(tracker.skeleton(), TrackingState::NotTracked)) << "frame " << k;
+    EXPECT_FALSE(tracker.diagnostics().personFound);
+  }
+  for (std::uint64_t k = 45; k < 60; ++k) tracker.track(scene.frame(k), std::nullopt);
+  EXPECT_GE(trackedNear(tracker.skeleton()), 15u);
+}
+
+// The right arm behind the back, the sensor to the person's front-left: the right hand and wrist
+// are hidden by the body.
+PoseParams armBehind(double) {
+  PoseParams p;
+  p.armR.flex = -40;
+  p.armR.abd = 5;
+  p.armR.elbow = 100;
+  p.armR.twist = 80;
+  return p;
+}
+
+TEST(BodyTracker, HiddenArmIsInferred) {
+  Scene scene(std::make_shared<PoseOverTime>(armBehind, BodyShape{1.75f, 1.0f}), sensorAt(50));
+  BodyTracker tracker = makeTracker();
+  std::size_t hidden = 0, hiddenTracked = 0;
+  for (std::uint64_t k = 0; k < 40; ++k) {
+    const Skeleton& s = tracker.track(scene.frame(k), scene.sensor->gravity());
+    if (k < 10) continue;
+    for (std::size_t j :
+         {index(Joint::WristRight), index(Joint::HandRight), index(Joint::ElbowRight)}) {
+      if (scene.sensor->truth().visible[j]) continue;
+      ++hidden;
+      hiddenTracked += s.state[j] == TrackingState::Tracked;
+    }
+  }
+  ASSERT_GE(hidden, 25u) << "the scene should hide the right hand";
+  EXPECT_LE(static_cast<double>(hiddenTracked), 0.05 * static_cast<double>(hidden));
+}
+
+// Standing with the arms a little out, turning to the left by 60 degrees and back.
+PoseParams turning(double t) {
+  PoseParams p;
+  p.armL.abd = p.armR.abd = 25;
+  p.armL.elbow = p.armR.elbow = 30;
+  const double phase = std::min(1.0, std::max(0.0, (t - 0.5) / 3.0));  // 0.5 s still, 3 s there
+  const double back = std::min(1.0, std::max(0.0, (t - 4.0) / 3.0));
+  p.yaw = static_cast<float>(60.0 * (std::sin(phase * 1.5707963) - std::sin(back * 1.5707963)));
+  return p;
+}
+
+TEST(BodyTracker, NoLeftRightSwapThroughASixtyDegreeTurn) {
+  for (float yaw : {0.0f, 30.0f}) {  // from facing the sensor to 60 degrees; from -30 to +30
+    Scene scene(std::make_shared<PoseOverTime>(turning, BodyShape{1.7f, 1.0f}), sensorAt(yaw));
+    BodyTracker tracker = makeTracker();
+    std::size_t frames = 0, swapped = 0;
+    for (std::uint64_t k = 0; k < 7 * 30; k += 2) {  // 15 Hz: twice the motion per frame
+      const Skeleton& s = tracker.track(scene.frame(k), scene.sensor->gravity());
+      const auto& t = scene.sensor->truth().sensor;
+      for (auto [l, r] : {std::pair{Joint::HandLeft, Joint::HandRight},
+                          std::pair{Joint::ElbowLeft, Joint::ElbowRight},
+                          std::pair{Joint::KneeLeft, Joint::KneeRight},
+                          std::pair{Joint::ShoulderLeft, Joint::ShoulderRight}}) {
+        const Vec3& pl = s.position[index(l)];
+        const Vec3& pr = s.position[index(r)];
+        const float straight = (pl - t[index(l)]).norm() + (pr - t[index(r)]).norm();
+        const float crossed = (pl - t[index(r)]).norm() + (pr - t[index(l)]).norm();
+        ++frames;
+        swapped += crossed < straight;
+      }
+    }
+    EXPECT_EQ(swapped, 0u) << "of " << frames << " joint pairs, sensor at " << yaw;
+  }
+}
+
+TEST(BodyTracker, SameInputSameOutput) {
+  Scene scene(std::make_shared<PoseOverTime>(turning, BodyShape{1.8f, 1.1f}), sensorAt(10));
+  std::vector<std::vector<std::uint16_t>> frames;
+  for (std::uint64_t k = 0; k < 40; ++k) {
+    const DepthFrameView f = scene.frame(k * 3);
+    frames.emplace_back(f.millimetres.begin(), f.millimetres.end());
+  }
+  BodyTracker a = makeTracker(), b = makeTracker();
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    const DepthFrameView v{frames[k], kinectV1Intrinsics(), static_cast<std::int64_t>(k),
+                           static_cast<std::uint32_t>(k)};
+    const Skeleton sa = a.track(v, std::nullopt);
+    const Skeleton sb = b.track(v, std::nullopt);
+    for (std::size_t j = 0; j < kJointCount; ++j) {
+      EXPECT_EQ(sa.position[j], sb.position[j]);
+      EXPECT_EQ(sa.state[j], sb.state[j]);
+    }
+  }
+  // And after reset() the same again.
+  a.reset();
+  b.reset();
+  for (std::size_t k = 0; k < 5; ++k) {
+    const DepthFrameView v{frames[k], kinectV1Intrinsics(), 0, 0};
+    EXPECT_EQ(a.track(v, std::nullopt).position, b.track(v, std::nullopt).position);
+  }
+}
+
+TEST(BodyTracker, NoAllocationPerFrame) {
+  if (!tandem::test::allocationCountingAvailable())
+    GTEST_SKIP() << "allocation counting is unavailable under AddressSanitizer";
+  Scene scene(std::make_shared<PoseOverTime>(turning, BodyShape{1.7f, 1.0f}), sensorAt(0));
+  EmptyRoom empty(sensorAt(0));
+  BodyTracker tracker = makeTracker();
+  std::vector<std::vector<std::uint16_t>> frames;
+  for (std::uint64_t k = 0; k < 30; ++k) {
+    const DepthFrameView f = k >= 12 && k < 16 ? empty.frame(k) : scene.frame(k * 4);
+    frames.emplace_back(f.millimetres.begin(), f.millimetres.end());
+  }
+  const auto gravity = scene.sensor->gravity();
+  tandem::test::AllocationCounter counter;
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    const DepthFrameView v{frames[k], kinectV1Intrinsics(), 0, 0};
+    tracker.track(
+        v, k % 2 ? gravity : std::nullopt);  // first sight, loss, return, with and without gravity
+  }
+  EXPECT_EQ(counter.count(), 0u);
+}
+
+TEST(BodyTracker, OtherImageSizes) {
+  // 320x240 frames (every other pixel of the 640x480 render) with their own intrinsics.
+  Scene scene(std::make_shared<PoseOverTime>(standing, BodyShape{1.7f, 1.0f}), sensorAt(0));
+  Intrinsics half = kinectV1Intrinsics();
+  half.width = 320;
+  half.height = 240;
+  half.fx /= 2;
+  half.fy /= 2;
+  half.cx = (half.cx - 0.5f) / 2;
+  half.cy = (half.cy - 0.5f) / 2;
+  BodyTracker tracker = makeTracker(half);
+  std::vector<std::uint16_t> small(320 * 240);
+  for (std::uint64_t k = 0; k < 25; ++k) {
+    const DepthFrameView f = scene.frame(k);
+    for (int y = 0; y < 240; ++y)
+      for (int x = 0; x < 320; ++x)
+        small[static_cast<std::size_t>(y * 320 + x)] =
+            f.millimetres[static_cast<std::size_t>(2 * y * 640 + 2 * x)];
+    const Skeleton& s = tracker.track({small, half, 0, 0}, std::nullopt);
+    if (k < 15) continue;
+    std::size_t n = 0;
+    EXPECT_LT(visibleMeanError(s, scene.sensor->truth(), n), 0.07);
+  }
+  TrackerConfig tiny;
+  tiny.intrinsics = Intrinsics{10, 10, 5, 5, 5, 5};
+  EXPECT_FALSE(BodyTracker::create(tiny).has_value());
+}
+
+}  // namespace
+}  // namespace tandem::tracking
