@@ -86,7 +86,7 @@ PoseParams armBehind(double) {
 }
 
 TEST(BodyTracker, HiddenArmIsInferred) {
-  Scene scene(std::make_shared<PoseOverTime>(armBehind, BodyShape{1.75f, 1.0f}), sensorAt(50));
+  Scene scene(std::make_shared<PoseOverTime>(armBehind, BodyShape{1.75f, 1.0f}), sensorAt(40));
   BodyTracker tracker = makeTracker();
   std::size_t hidden = 0, hiddenTracked = 0;
   for (std::uint64_t k = 0; k < 40; ++k) {

@@ -259,6 +259,35 @@ bool BodyTracker::fitTorso() noexcept {
   left = orthogonalised(left, up);
   if (left.cross(up).dot(-hc) < 0 && std::fabs(left.cross(up).dot(hc.normalized())) > 0.5f)
     left = -left;
+  // The torso's turn (yaw) is weakly seen from the front of the torso alone: a turned ellipse's
+  // visible arc is fitted almost as well by a less turned one shifted sideways. The two thighs,
+  // when both hang down, give the pelvis's left-right line directly: their axes' centres.
+  Vec3 thighL = Vec3::Zero(), thighR = Vec3::Zero();
+  float wl = 0, wr = 0;
+  const auto tl = static_cast<std::int8_t>(Part::ThighL),
+             tr = static_cast<std::int8_t>(Part::ThighR);
+  const float shiftT = kFrontHalfMean * model_.thighRadius;
+  for (std::size_t i = 0; i < count_; ++i) {
+    if (part_[i] != tl && part_[i] != tr) continue;
+    const float w = weight(dist_[i]);
+    const Vec3 q = points_[i] + points_[i].normalized() * shiftT;
+    if (part_[i] == tl) {
+      thighL += w * q;
+      wl += w;
+    } else {
+      thighR += w * q;
+      wr += w;
+    }
+  }
+  const Vec3 dirL = (joint_[idx(J::KneeLeft)] - joint_[idx(J::HipLeft)]).normalized();
+  const Vec3 dirR = (joint_[idx(J::KneeRight)] - joint_[idx(J::HipRight)]).normalized();
+  // Only when both thighs are well seen (a thigh half hidden behind the other biases its centre).
+  const bool bothSeen = diag_.support[static_cast<std::size_t>(Part::ThighL)] > 0.5f &&
+                        diag_.support[static_cast<std::size_t>(Part::ThighR)] > 0.5f;
+  if (bothSeen && wl > 8 && wr > 8 && dirL.dot(-up) > 0.85f && dirR.dot(-up) > 0.85f) {
+    Vec3 lr = orthogonalised(thighL / wl - thighR / wr, up);
+    if (lr.dot(left) > 0.7f) left = orthogonalised(0.5f * left + 0.5f * lr, up);
+  }
   up_ = up;
   left_ = left;
   fwd_ = left_.cross(up_);
@@ -495,6 +524,57 @@ bool BodyTracker::initialise() noexcept {
   mean /= static_cast<float>(n);
   up_ = up;
   left_ = orthogonalised(Vec3(1, 0, 0), up_);
+  // The turn from the two shins (standing, they are apart): the points between 0.12 and 0.28 of
+  // the stature above the feet, split across their main horizontal direction; the line between
+  // the two halves' axes is the person's left-right line.
+  {
+    const float feet = top - model_.stature;
+    Vec3 c = Vec3::Zero();
+    std::size_t m = 0;
+    Mat3 cov = Mat3::Zero();
+    for (std::size_t i = 0; i < count_; ++i) {
+      const float h = up.dot(points_[i]) - feet;
+      if (h < 0.12f * model_.stature || h > 0.28f * model_.stature) continue;
+      c += points_[i];
+      ++m;
+    }
+    if (m >= 20) {
+      c /= static_cast<float>(m);
+      const Mat3 flat = Mat3::Identity() - up * up.transpose();
+      for (std::size_t i = 0; i < count_; ++i) {
+        const float h = up.dot(points_[i]) - feet;
+        if (h < 0.12f * model_.stature || h > 0.28f * model_.stature) continue;
+        const Vec3 d = flat * (points_[i] - c);
+        cov += d * d.transpose();
+      }
+      Eigen::SelfAdjointEigenSolver<Mat3> eig(cov);
+      const Vec3 e = eig.eigenvectors().col(2);
+      Vec3 a = Vec3::Zero(), b = Vec3::Zero();
+      std::size_t na = 0, nb = 0;
+      const float shift = kFrontHalfMean * model_.shinRadius;
+      for (std::size_t i = 0; i < count_; ++i) {
+        const float h = up.dot(points_[i]) - feet;
+        if (h < 0.12f * model_.stature || h > 0.28f * model_.stature) continue;
+        const Vec3 q = points_[i] + points_[i].normalized() * shift;
+        if ((points_[i] - c).dot(e) > 0) {
+          a += q;
+          ++na;
+        } else {
+          b += q;
+          ++nb;
+        }
+      }
+      if (na >= 8 && nb >= 8) {
+        Vec3 lr = a / static_cast<float>(na) - b / static_cast<float>(nb);
+        lr -= up * up.dot(lr);
+        if (lr.norm() > 0.08f) {
+          lr.normalize();
+          if (lr.cross(up).dot(-c) < 0) lr = -lr;  // facing the sensor
+          left_ = lr;
+        }
+      }
+    }
+  }
   fwd_ = left_.cross(up_);
   joint_[idx(J::HipCenter)] = mean + up_ * (hc - up_.dot(mean));
   placeTorsoJoints();
