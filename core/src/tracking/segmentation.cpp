@@ -43,6 +43,7 @@ void Segmenter::reset() noexcept {
   personLabel_ = -1;
   havePrevious_ = false;
   floorValid_ = false;
+  floorScore_ = 0;
   rng_ = 0x9e3779b9u;
 }
 
@@ -95,7 +96,17 @@ void Segmenter::fitFloor(const std::optional<Vec3>& up) noexcept {
   // The floor lies in the lower part of the image of an upright sensor: triples are drawn from the
   // lower half of the sample (it is in raster order); the last frame's floor is a candidate too.
   const std::size_t lower = count / 2;
-  for (int it = -1; it < kRansacIterations; ++it) {
+  // The floor does not move: while last frame's plane still holds most of its inliers only a few
+  // fresh hypotheses are tried.
+  int iterations = kRansacIterations;
+  if (floorValid_ && prior.dot(floorNormal_) >= cosMax) {
+    std::size_t held = 0;
+    for (std::size_t k = 0; k < count; ++k)
+      held += std::fabs(floorNormal_.dot(points_[static_cast<std::size_t>(sample_[k])]) +
+                        floorOffset_) < kFloorInlierM;
+    if (held * 10 >= floorScore_ * 8) iterations = 8;
+  }
+  for (int it = -1; it < iterations; ++it) {
     Vec3 nn;
     float d;
     if (it < 0) {
@@ -166,6 +177,7 @@ void Segmenter::fitFloor(const std::optional<Vec3>& up) noexcept {
   floorNormal_ = nn;
   floorOffset_ = -nn.dot(mean);
   floorValid_ = true;
+  floorScore_ = bestScore;
 }
 
 void Segmenter::label() noexcept {

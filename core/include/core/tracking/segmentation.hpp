@@ -102,6 +102,7 @@ class Segmenter {
   Vec3 floorNormal_ = Vec3(0, -1, 0);
   float floorOffset_ = 0;
   bool floorValid_ = false;
+  std::size_t floorScore_ = 0;
   std::uint32_t rng_ = 0x9e3779b9u;
 };
 
