@@ -13,3 +13,9 @@ tandem_test(test_real_data data
   LIBS tandem_firmware
   ENVIRONMENT "TANDEM_SHARED_DATA=${TANDEM_SHARED_DATA}")
 target_include_directories(test_real_data PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src)
+
+# tandem track on depth frames from tandem simulate (body tracking through the command).
+tandem_test(test_track_command firmware
+  SOURCES track_command_test.cpp
+  LIBS tandem_firmware)
+target_include_directories(test_track_command PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src)
