@@ -19,13 +19,12 @@ Result<void> plotJointErrors(const std::string& path, const std::array<float, kJ
   if (auto r = (*backend)->beginFrame(); !r) return r;
   Renderer& g = **renderer;
   g.begin(size, theme::kBackground);
-  g.text({40, 20, 1200, 50}, "Body tracking: mean joint error, one sensor against two (cm)",
-         TextSize::Heading, theme::kText);
+  g.text({40, 16, 900, 50}, "Joint error (cm)", TextSize::Heading, theme::kText);
   constexpr Rgba kSingle = hex(0xffc400), kFused = hex(0x4da3ff);
-  g.roundedRect({900, 80, 24, 24}, 4, kSingle);
-  g.text({935, 78, 320, 30}, "front sensor", TextSize::Body, theme::kText);
-  g.roundedRect({900, 115, 24, 24}, 4, kFused);
-  g.text({935, 113, 320, 30}, "two sensors, voted", TextSize::Body, theme::kText);
+  g.roundedRect({900, 28, 24, 24}, 4, kSingle);
+  g.text({932, 22, 150, 36}, "front", TextSize::Body, theme::kText);
+  g.roundedRect({1060, 28, 24, 24}, 4, kFused);
+  g.text({1092, 22, 180, 36}, "two", TextSize::Body, theme::kText);
   float top = 0.10f;
   for (std::size_t j = 0; j < kJointCount; ++j) top = std::max({top, single[j], fused[j]});
   const float x0 = 70, y0 = 600, plotH = 430,
@@ -43,20 +42,12 @@ Result<void> plotJointErrors(const std::string& path, const std::array<float, kJ
     const float hs = plotH * single[j] / top, hf = plotH * fused[j] / top;
     g.roundedRect({x + 0.12f * slot, y0 - hs, 0.36f * slot, hs}, 2, kSingle);
     g.roundedRect({x + 0.52f * slot, y0 - hf, 0.36f * slot, hf}, 2, kFused);
-    // Short names: the joint's name with vowels after the first letter left out would be
-    // unreadable; two lines (name, side) fit a slot instead.
-    std::string name(jointName(j));
-    std::string side;
-    for (std::string_view s : {"Left", "Right"}) {
-      const auto p = name.find(s);
-      if (p != std::string::npos && p > 0) {
-        side = std::string(s);
-        name = name.substr(0, p);
-      }
-    }
-    g.text({x, y0 + 8, slot, 24}, name, TextSize::Small, theme::kTextDim, Align::Centre);
-    if (!side.empty())
-      g.text({x, y0 + 30, slot, 24}, side, TextSize::Small, theme::kTextDim, Align::Centre);
+    // Short names fit a slot: HC Sp SC Hd, then shoulder, elbow, wrist, hand, hip, knee, ankle,
+    // foot with the side's letter.
+    static constexpr std::array<std::string_view, kJointCount> kShort = {
+        "HC",  "Sp",  "SC",  "Hd",  "ShL", "ElL", "WrL", "HaL", "ShR", "ElR",
+        "WrR", "HaR", "HiL", "KnL", "AnL", "FoL", "HiR", "KnR", "AnR", "FoR"};
+    g.text({x, y0 + 8, slot, 30}, kShort[j], TextSize::Small, theme::kTextDim, Align::Centre);
   }
   g.end();
   if (auto r = (*backend)->present(); !r) return r;
