@@ -17,6 +17,11 @@ add_library(tandem_firmware
   src/cli/cmd_eval_grading.cpp
   src/eval/grading_eval.cpp
   src/eval/grading_plot.cpp
+
+  src/io/png_read.cpp
+  src/cli/cmd_track.cpp
+  src/cli/cmd_eval_tracking.cpp
+  src/cli/tracking_plot.cpp
 )
 target_include_directories(tandem_firmware PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_BINARY_DIR}/include

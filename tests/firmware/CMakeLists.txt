@@ -34,3 +34,9 @@ add_test(NAME systemd_unit_checks
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/check_systemd_unit.sh
           ${PROJECT_SOURCE_DIR}/systemd/tandem.service $<TARGET_FILE:tandem> 20)
 set_tests_properties(systemd_unit_checks PROPERTIES LABELS firmware SKIP_RETURN_CODE 77)
+
+# tandem track on depth frames from tandem simulate (body tracking through the command).
+tandem_test(test_track_command firmware
+  SOURCES track_command_test.cpp
+  LIBS tandem_firmware)
+target_include_directories(test_track_command PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src)

@@ -25,3 +25,8 @@ tandem_test(test_buttons unit
 tandem_test(test_calibration_file unit
   SOURCES calibration_file_test.cpp
   LIBS tandem::core)
+
+# Body tracking (core/tracking) on the virtual Kinect.
+tandem_test(test_tracking unit
+  SOURCES tracking_segmentation_test.cpp tracking_tracker_test.cpp
+  LIBS tandem::virtual tandem_alloc_counter)

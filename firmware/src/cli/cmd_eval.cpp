@@ -9,6 +9,7 @@
 namespace tandem::cli {
 
 int runEvalGrading(std::span<const std::string_view> args);
+int runEvalTracking(std::span<const std::string_view> args);
 
 namespace {
 
@@ -16,6 +17,8 @@ namespace {
 constexpr std::array kEvaluations = {
     Command{"grading", "session costs, AUC and worst limbs of virtual (or labelled real) people",
             runEvalGrading},
+    Command{"tracking", "body tracking against the virtual Kinect's truth, one sensor or two",
+            runEvalTracking},
 };
 
 void usage(std::FILE* out) {

@@ -14,6 +14,7 @@ int runSimulate(std::span<const std::string_view> args);
 int runEval(std::span<const std::string_view> args);
 int runRoutines(std::span<const std::string_view> args);
 int runConfig(std::span<const std::string_view> args);
+int runTrack(std::span<const std::string_view> args);
 
 std::span<const Command> commands() {
   static constexpr std::array kCommands = {
@@ -24,9 +25,10 @@ std::span<const Command> commands() {
       Command{"sensors", "list and stream the Kinects [--stream S] [--save-depth F.png] [--json]",
               runSensors},
       Command{"simulate", "render the virtual Kinect (exercise, sensors) to files", runSimulate},
-      Command{"eval", "evaluations: grading (tandem eval NAME --help)", runEval},
+      Command{"eval", "evaluations: grading, tracking (tandem eval NAME --help)", runEval},
       Command{"routines", "list the routine library [--json]; make the shipped ones", runRoutines},
       Command{"config", "check a configuration file: config check FILE", runConfig},
+      Command{"track", "body tracking over a folder of depth PNGs to a skeleton CSV", runTrack},
   };
   return kCommands;
 }
