@@ -29,3 +29,27 @@ target_include_directories(tandem PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(tandem PRIVATE tandem_firmware)
 tandem_warnings(tandem)
 install(TARGETS tandem RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# The data side (SPEC §8, §9, §12): session database, profiles, progress, report export, signed
+# routine bundles and their import. Its own library so that its tests link only what they use.
+find_package(SQLite3 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
+add_library(tandem_store
+  src/io/atomic_file.cpp
+  src/store/session_row.cpp
+  src/store/session_db.cpp
+  src/store/session_writer.cpp
+  src/store/profile_roster.cpp
+  src/store/progress.cpp
+  src/store/report_export.cpp
+  src/bundle/manifest.cpp
+  src/bundle/keys.cpp
+  src/bundle/bundle_import.cpp
+  src/bundle/bundle_sign.cpp
+)
+target_include_directories(tandem_store PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(tandem_store PUBLIC tandem::core tandem::display PRIVATE SQLite::SQLite3
+  PkgConfig::SODIUM)
+tandem_warnings(tandem_store)
+target_link_libraries(tandem_firmware PUBLIC tandem_store)

@@ -1,0 +1,135 @@
+#include "store/report_export.hpp"
+
+#include <cstdio>
+#include <ctime>
+#include <map>
+
+#include "core/joints.hpp"
+
+namespace tandem::store {
+namespace {
+
+std::string cell(std::string_view s) {
+  std::string v(s);
+  if (!v.empty() && (v[0] == '=' || v[0] == '+' || v[0] == '-' || v[0] == '@')) v.insert(0, "'");
+  if (v.find_first_of(",\"\r\n") == std::string::npos) return v;
+  std::string q = "\"";
+  for (char c : v) {
+    if (c == '"') q += '"';
+    q += c;
+  }
+  return q + '"';
+}
+
+std::string number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+std::string isoTime(std::int64_t unixMs) {
+  const std::time_t t = static_cast<std::time_t>(unixMs / 1000);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+}  // namespace
+
+std::string reportFileName(const Profile& p, std::string_view routine) {
+  std::string name = std::to_string(p.id) + "-" + p.name + "-" + std::string(routine);
+  for (char& c : name) {
+    const bool ok = (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') ||
+                    c == '.' || c == '_' || c == '-';
+    if (!ok) c = '_';
+  }
+  return name + ".csv";
+}
+
+std::string reportHeader() {
+  std::string h = "session,profile,routine,routine_hash,start_utc,feedback,duration_s,session_cost";
+  for (std::size_t j = 0; j < kJointCount; ++j) h += ",cost_" + std::string(jointName(j));
+  for (std::size_t l = 0; l < kLimbCount; ++l) {
+    std::string n(limbName(l));
+    for (char& c : n) c = c == ' ' ? '_' : c;
+    h += ",score_" + n;
+  }
+  return h + "\r\n";
+}
+
+std::string reportRow(const StoredSession& s, const Profile& p) {
+  const SessionRecord& r = s.record;
+  std::string row = std::to_string(s.id) + "," + cell(p.name) + "," + cell(r.routine()) + "," +
+                    cell(r.hash()) + "," + isoTime(r.startUnixMs) + "," +
+                    (r.feedback ? "on" : "off") + "," + number(r.durationS) + "," +
+                    number(r.sessionCost);
+  for (float c : r.jointCosts) row += "," + number(c);
+  for (float z : r.limbScores) row += "," + number(z);
+  return row + "\r\n";
+}
+
+std::string reportReadme() {
+  return "Tandem session reports\r\n"
+         "======================\r\n\r\n"
+         "One CSV file per person (profile) and routine, named <profile "
+         "id>-<profile>-<routine>.csv,\r\n"
+         "with one row per session, oldest first. Columns:\r\n\r\n"
+         "  session       the session's number on this box\r\n"
+         "  profile       who trained (Guest: anyone who did not pick a name)\r\n"
+         "  routine       the expert routine followed\r\n"
+         "  routine_hash  the routine file's content hash: rows with different hashes were "
+         "graded\r\n"
+         "                against different versions of the routine\r\n"
+         "  start_utc     when the session started (UTC)\r\n"
+         "  feedback      on: limbs were coloured during the session; off: no live feedback\r\n"
+         "  duration_s    length of the session in seconds\r\n"
+         "  session_cost  how far the movement was from the expert's: the sum of the joint "
+         "costs;\r\n"
+         "                lower is better, 0 is a perfect copy\r\n"
+         "  cost_<joint>  the same per joint (the distance, after time alignment, between the\r\n"
+         "                person's and the expert's direction of the bone ending at that joint)\r\n"
+         "  score_<limb>  the final score of each limb, from 0 (wrong) to 1 (like the expert)\r\n";
+}
+
+Result<ExportSummary> exportReports(SessionDb& db, const io::DirFd& target) {
+  auto profiles = db.profiles();
+  if (!profiles) return std::unexpected(profiles.error());
+  auto sessions = db.sessions();
+  if (!sessions) return std::unexpected(sessions.error());
+  std::map<std::int64_t, const Profile*> byId;
+  for (const Profile& p : *profiles) byId[p.id] = &p;
+
+  // sessions() orders by profile, routine, start: each run of equal keys is one file.
+  ExportSummary out;
+  std::string text;
+  for (std::size_t i = 0; i < sessions->size(); ++i) {
+    const StoredSession& s = (*sessions)[i];
+    const auto p = byId.find(s.record.profileId);
+    if (p == byId.end()) {
+      return fail(ErrorCode::BadInput, "session row " + std::to_string(s.id) + ": profile " +
+                                           std::to_string(s.record.profileId) + " does not exist");
+    }
+    if (text.empty()) text = reportHeader();
+    text += reportRow(s, *p->second);
+    ++out.sessions;
+    const bool last = i + 1 == sessions->size() ||
+                      (*sessions)[i + 1].record.profileId != s.record.profileId ||
+                      (*sessions)[i + 1].record.routine() != s.record.routine();
+    if (last) {
+      const std::string name = reportFileName(*p->second, s.record.routine());
+      if (auto w = io::writeFileAtomically(target, name, text); !w)
+        return std::unexpected(w.error());
+      out.files.push_back(name);
+      text.clear();
+    }
+  }
+  if (auto w = io::writeFileAtomically(target, "README.txt", reportReadme()); !w) {
+    return std::unexpected(w.error());
+  }
+  if (auto s = io::syncFileSystem(target); !s) return std::unexpected(s.error());
+  return out;
+}
+
+}  // namespace tandem::store
