@@ -47,6 +47,7 @@ add_library(tandem_store
   src/bundle/keys.cpp
   src/bundle/bundle_import.cpp
   src/bundle/bundle_sign.cpp
+  src/bundle/routine_check.cpp
 )
 target_include_directories(tandem_store PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(tandem_store PUBLIC tandem::core tandem::display PRIVATE SQLite::SQLite3

@@ -7,6 +7,7 @@
 #   simulation grading end to end on simulated people doing every exercise (slow)
 #   fuzz      decoders on hostile input (a deterministic mutation driver)
 #   data      real recordings from TANDEM_SHARED_DATA (skipped, visibly, when absent)
+#   store     session database, profiles, export, signed routine import, power cuts
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
@@ -71,3 +72,4 @@ add_subdirectory(drivers)
 add_subdirectory(bench)
 add_subdirectory(display)
 add_subdirectory(virtual)
+add_subdirectory(store)

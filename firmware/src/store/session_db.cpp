@@ -181,6 +181,15 @@ int SessionDb::schemaVersion() const {
   return version_;
 }
 
+int SessionDb::synchronousLevel() {
+  Statement st;
+  if (sqlite3_prepare_v2(db_, "PRAGMA synchronous;", -1, &st.s, nullptr) != SQLITE_OK ||
+      sqlite3_step(st.s) != SQLITE_ROW) {
+    return -1;
+  }
+  return sqlite3_column_int(st.s, 0);
+}
+
 Result<std::string> SessionDb::integrityCheck() {
   Statement st;
   if (sqlite3_prepare_v2(db_, "PRAGMA integrity_check;", -1, &st.s, nullptr) != SQLITE_OK) {

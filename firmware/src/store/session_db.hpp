@@ -60,6 +60,8 @@ class SessionDb {
   ~SessionDb();
 
   int schemaVersion() const;
+  // This connection's PRAGMA synchronous (0 OFF, 1 NORMAL, 2 FULL, 3 EXTRA); -1 on error.
+  int synchronousLevel();
   // "ok" when SQLite's PRAGMA integrity_check finds nothing wrong, else its first findings.
   Result<std::string> integrityCheck();
 

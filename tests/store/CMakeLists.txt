@@ -1,0 +1,14 @@
+# Tier "store": the session database, profiles, progress, report export, signed routine bundles
+# and their import, and power cuts during writes (SPEC §8, §9, §12).
+add_library(tandem_store_fixtures STATIC store_fixtures.cpp)
+target_include_directories(tandem_store_fixtures PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(tandem_store_fixtures PUBLIC tandem_store tandem_test_support)
+tandem_warnings(tandem_store_fixtures)
+
+find_package(SQLite3 REQUIRED)
+tandem_test(test_store store
+  SOURCES session_db_test.cpp session_writer_test.cpp progress_test.cpp export_test.cpp
+  LIBS tandem_store_fixtures tandem_alloc_counter SQLite::SQLite3)
+tandem_test(test_bundle_import store
+  SOURCES bundle_import_test.cpp
+  LIBS tandem_store_fixtures)

@@ -1,0 +1,70 @@
+#include "store_fixtures.hpp"
+
+#include <fstream>
+#include <iterator>
+
+#include <unistd.h>
+
+#include "core/body_frame.hpp"
+#include "core/routine_file.hpp"
+#include "synthetic_person.hpp"
+
+namespace tandem::test {
+
+std::filesystem::path freshDir(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("tandem-store-" + std::to_string(::getpid()) + "-" + name);
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+Routine makeRoutine(const std::string& id, std::uint32_t version, std::size_t frames) {
+  Routine r;
+  r.id = id;
+  r.version = version;
+  r.name = "Routine " + id;
+  r.description = "version " + std::to_string(version);
+  r.author = "Tandem test";
+  r.recorded = "2026-12-15";
+  const auto sensor = perform(armRaise, frames);
+  const auto body = bodyFrameOfRecording(sensor);
+  r.frames.resize(sensor.size());
+  for (std::size_t k = 0; k < sensor.size(); ++k) toBodyFrame(sensor[k], *body, r.frames[k]);
+  return r;
+}
+
+std::string routineFile(const Routine& r) {
+  const auto b = encodeRoutine(r);
+  return std::string(reinterpret_cast<const char*>(b.data()), b.size());
+}
+
+void writeBytes(const std::filesystem::path& path, const std::string& bytes) {
+  std::ofstream(path, std::ios::binary) << bytes;
+}
+
+std::string readBytes(const std::filesystem::path& path) {
+  std::ifstream f(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
+}
+
+store::SessionRecord sessionNumber(std::uint64_t k, std::int64_t profileId,
+                                   const std::string& routine) {
+  store::SessionRecord s;
+  s.profileId = profileId;
+  store::SessionRecord::setText(s.routineId, routine);
+  store::SessionRecord::setText(s.routineHash, "hash-" + std::to_string(k % 7));
+  s.startUnixMs = 1'765'000'000'000 + static_cast<std::int64_t>(k) * 60'000;
+  s.feedback = k % 3 != 0;
+  s.durationS = 30.0f + static_cast<float>(k % 11);
+  s.sessionCost = 1.0f + 0.125f * static_cast<float>(k % 13);
+  for (std::size_t j = 0; j < s.jointCosts.size(); ++j) {
+    s.jointCosts[j] = j == 0 ? 0.0f : 0.01f * static_cast<float>((k + j) % 17);
+  }
+  for (std::size_t l = 0; l < s.limbScores.size(); ++l) {
+    s.limbScores[l] = static_cast<float>((k * 7 + l) % 101) / 100.0f;
+  }
+  return s;
+}
+
+}  // namespace tandem::test
