@@ -54,3 +54,11 @@ target_link_libraries(tandem_store PUBLIC tandem::core tandem::display PRIVATE S
   PkgConfig::SODIUM)
 tandem_warnings(tandem_store)
 target_link_libraries(tandem_firmware PUBLIC tandem_store)
+target_sources(tandem_firmware PRIVATE
+  src/cli/state_options.cpp
+  src/cli/cmd_users.cpp
+  src/cli/cmd_export.cpp
+  src/cli/cmd_keygen.cpp
+  src/cli/cmd_sign.cpp
+  src/cli/cmd_import.cpp
+)

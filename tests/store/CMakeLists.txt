@@ -12,3 +12,6 @@ tandem_test(test_store store
 tandem_test(test_bundle_import store
   SOURCES bundle_import_test.cpp
   LIBS tandem_store_fixtures)
+tandem_test(test_power_cut store
+  SOURCES power_cut_test.cpp
+  LIBS tandem_store_fixtures)

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
 #include <map>
 
 #include <dirent.h>
@@ -249,8 +250,10 @@ ImportReport importBundle(const std::string& stick, const ImportOptions& options
   if (!report.ok()) return report;
 
   // Install: each routine whole (temporary, fsync, rename, fsync the folder).
-  auto lib = io::DirFd::open(options.routinesDir, true);
-  if (!lib) return refuse(options.routinesDir, lib.error().message);
+  std::error_code ec;
+  std::filesystem::create_directories(options.routinesDir, ec);  // a first import on a new box
+  auto lib = io::DirFd::open(options.routinesDir);
+  if (!lib) return refuse("routines", lib.error().message);
   io::removeStaleTemporaries(*lib);
   for (const Ready& r : ready) {
     if (auto w = io::writeFileAtomically(*lib, r.id + options.routineExtension, r.bytes); !w) {

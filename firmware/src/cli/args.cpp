@@ -64,4 +64,12 @@ Result<double> parseNumber(std::string_view text, std::string_view what) {
   return v;
 }
 
+std::vector<std::string> Args::values(std::string_view key) const {
+  std::vector<std::string> out;
+  for (const auto& [k, v] : values_) {
+    if (k == key) out.push_back(v);
+  }
+  return out;
+}
+
 }  // namespace tandem::cli

@@ -20,6 +20,8 @@ class Args {
 
   bool flag(std::string_view key) const;
   std::optional<std::string> value(std::string_view key) const;
+  // Every value given for a repeatable option, in order.
+  std::vector<std::string> values(std::string_view key) const;
   const std::vector<std::string>& positionals() const { return positionals_; }
 
  private:

@@ -71,7 +71,8 @@ int runScore(std::span<const std::string_view> argv) {
   if (auto f = args->value("format")) {
     format = formatByName(*f);
     if (!format) {
-      std::fprintf(stderr, "tandem score: unknown --format '%s' (csv, kinect-v1, kinect-v2)\n", f->c_str());
+      std::fprintf(stderr, "tandem score: unknown --format '%s' (csv, kinect-v1, kinect-v2)\n",
+                   f->c_str());
       return kExitBadInput;
     }
   }

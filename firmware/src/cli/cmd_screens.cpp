@@ -28,23 +28,28 @@ Result<display::Size> parseSize(std::string_view text) {
     auto [p, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
     return ec == std::errc() && p == t.data() + t.size();
   };
-  if (x == std::string_view::npos || !num(text.substr(0, x), s.width) || !num(text.substr(x + 1), s.height) ||
-      s.width < 64 || s.height < 64 || s.width > 7680 || s.height > 4320) {
-    return fail(ErrorCode::InvalidArgument, "--size: '" + std::string(text) + "' is not WIDTHxHEIGHT (64..7680 x 64..4320)");
+  if (x == std::string_view::npos || !num(text.substr(0, x), s.width) ||
+      !num(text.substr(x + 1), s.height) || s.width < 64 || s.height < 64 || s.width > 7680 ||
+      s.height > 4320) {
+    return fail(ErrorCode::InvalidArgument,
+                "--size: '" + std::string(text) + "' is not WIDTHxHEIGHT (64..7680 x 64..4320)");
   }
   return s;
 }
 
 int usage(const std::string& why) {
-  std::fprintf(stderr, "tandem screens: %s\nusage: tandem screens --out DIR [--size 1280x720] "
+  std::fprintf(stderr,
+               "tandem screens: %s\nusage: tandem screens --out DIR [--size 1280x720] "
                "[--palette default|colour-blind] [--expert beside|ghost]\n"
-               "       tandem screens --kms [--device PATH] [--connector NAME] [--seconds N] [--palette ...] [--expert ...]\n",
+               "       tandem screens --kms [--device PATH] [--connector NAME] [--seconds N] "
+               "[--palette ...] [--expert ...]\n",
                why.c_str());
   return kExitBadInput;
 }
 
 // Every sample screen on the attached screen, page-flipped on vsync, `seconds` each.
-int showOnKms(const display::KmsConfig& config, const display::RendererOptions& options, double seconds) {
+int showOnKms(const display::KmsConfig& config, const display::RendererOptions& options,
+              double seconds) {
   auto kms = display::KmsBackend::create(config);
   if (!kms) {
     std::fprintf(stderr, "tandem screens: %s\n", kms.error().message.c_str());
@@ -76,14 +81,16 @@ int showOnKms(const display::KmsConfig& config, const display::RendererOptions& 
   const display::KmsCounters c = b.counters();
   std::printf("%llu flips, %llu modesets, %llu unplugs, %llu frames dropped while unplugged\n",
               static_cast<unsigned long long>(c.flips), static_cast<unsigned long long>(c.modesets),
-              static_cast<unsigned long long>(c.unplugs), static_cast<unsigned long long>(c.droppedWhileUnplugged));
+              static_cast<unsigned long long>(c.unplugs),
+              static_cast<unsigned long long>(c.droppedWhileUnplugged));
   return kExitOk;
 }
 
 }  // namespace
 
 int runScreens(std::span<const std::string_view> argv) {
-  static constexpr std::string_view kValues[] = {"out", "size", "palette", "expert", "device", "connector", "seconds"};
+  static constexpr std::string_view kValues[] = {"out",    "size",      "palette", "expert",
+                                                 "device", "connector", "seconds"};
   static constexpr std::string_view kFlags[] = {"kms"};
   auto args = Args::parse(argv, kValues, kFlags);
   if (!args) return usage(args.error().message);
@@ -93,25 +100,31 @@ int runScreens(std::span<const std::string_view> argv) {
   if (!size) return usage(size.error().message);
   display::RendererOptions options;
   const std::string palette = args->value("palette").value_or("default");
-  if (palette == "colour-blind") options.palette = Palette::ColourBlindSafe;
-  else if (palette != "default") return usage("--palette is default or colour-blind");
+  if (palette == "colour-blind")
+    options.palette = Palette::ColourBlindSafe;
+  else if (palette != "default")
+    return usage("--palette is default or colour-blind");
   const std::string expert = args->value("expert").value_or("beside");
-  if (expert == "ghost") options.expertStyle = display::ExpertStyle::Ghost;
-  else if (expert != "beside") return usage("--expert is beside or ghost");
+  if (expert == "ghost")
+    options.expertStyle = display::ExpertStyle::Ghost;
+  else if (expert != "beside")
+    return usage("--expert is beside or ghost");
   if (args->flag("kms")) {
     display::KmsConfig config;
     config.device = args->value("device").value_or("");
     config.connector = args->value("connector").value_or("");
     if (args->value("size")) config.mode = *size;
     auto seconds = parseNumber(args->value("seconds").value_or("3"), "--seconds");
-    if (!seconds || *seconds <= 0 || *seconds > 3600) return usage("--seconds is a number of seconds, 0 to 3600");
+    if (!seconds || *seconds <= 0 || *seconds > 3600)
+      return usage("--seconds is a number of seconds, 0 to 3600");
     return showOnKms(config, options, *seconds);
   }
 
   std::error_code ec;
   std::filesystem::create_directories(*out, ec);
   if (ec) {
-    std::fprintf(stderr, "tandem screens: cannot create %s: %s\n", out->c_str(), ec.message().c_str());
+    std::fprintf(stderr, "tandem screens: cannot create %s: %s\n", out->c_str(),
+                 ec.message().c_str());
     return kExitFailure;
   }
   auto backend = display::OffscreenBackend::create(*size);
@@ -151,15 +164,20 @@ int runScreens(std::span<const std::string_view> argv) {
   }
   // The session again in the other expert style and the other palette.
   const display::SessionScreen session = display::sampleSession();
-  r.setExpertStyle(options.expertStyle == display::ExpertStyle::Ghost ? display::ExpertStyle::Beside
-                                                                     : display::ExpertStyle::Ghost);
-  if (!write("06-session-" + std::string(options.expertStyle == display::ExpertStyle::Ghost ? "beside" : "ghost"),
-             session)) {
+  r.setExpertStyle(options.expertStyle == display::ExpertStyle::Ghost
+                       ? display::ExpertStyle::Beside
+                       : display::ExpertStyle::Ghost);
+  if (!write(
+          "06-session-" +
+              std::string(options.expertStyle == display::ExpertStyle::Ghost ? "beside" : "ghost"),
+          session)) {
     return kExitFailure;
   }
   r.setExpertStyle(options.expertStyle);
-  r.setPalette(options.palette == Palette::ColourBlindSafe ? Palette::BlueToRed : Palette::ColourBlindSafe);
-  if (!write(std::string("06-session-") + (options.palette == Palette::ColourBlindSafe ? "default-palette" : "colour-blind"),
+  r.setPalette(options.palette == Palette::ColourBlindSafe ? Palette::BlueToRed
+                                                           : Palette::ColourBlindSafe);
+  if (!write(std::string("06-session-") +
+                 (options.palette == Palette::ColourBlindSafe ? "default-palette" : "colour-blind"),
              session)) {
     return kExitFailure;
   }

@@ -31,14 +31,15 @@ namespace fs = std::filesystem;
 using namespace tandem::virt;
 
 void usage(std::FILE* out) {
-  std::fprintf(out,
-               "usage: tandem simulate --exercise NAME [--mistake] [--sensors front,left45]\n"
-               "                       [--seconds N] [--seed S] [--stature M] [--breadth B]\n"
-               "                       [--skew-us US] [--bvh FILE] [--overlay] [--raw] [--skeleton-only]\n"
-               "                       --out DIR\n"
-               "       tandem simulate --list\n"
-               "sensors: a placement name or x,y,z,yaw,pitch (metres, degrees; yaw = azimuth\n"
-               "around the person, 0 = in front of them, 90 = to their left)\n");
+  std::fprintf(
+      out,
+      "usage: tandem simulate --exercise NAME [--mistake] [--sensors front,left45]\n"
+      "                       [--seconds N] [--seed S] [--stature M] [--breadth B]\n"
+      "                       [--skew-us US] [--bvh FILE] [--overlay] [--raw] [--skeleton-only]\n"
+      "                       --out DIR\n"
+      "       tandem simulate --list\n"
+      "sensors: a placement name or x,y,z,yaw,pitch (metres, degrees; yaw = azimuth\n"
+      "around the person, 0 = in front of them, 90 = to their left)\n");
 }
 
 int bad(const std::string& msg) {
@@ -78,8 +79,8 @@ void drawOverlay(std::vector<std::uint8_t>& rgb, const Intrinsics& in, const Fra
     const int n = static_cast<int>(std::max(std::fabs(du), std::fabs(dv))) + 1;
     for (int k = 0; k <= n; ++k) {
       const float a = static_cast<float>(k) / static_cast<float>(n);
-      plot(rgb, in.width, in.height, static_cast<int>(t.u[p] + du * a), static_cast<int>(t.v[p] + dv * a),
-           255, 255, 255);
+      plot(rgb, in.width, in.height, static_cast<int>(t.u[p] + du * a),
+           static_cast<int>(t.v[p] + dv * a), 255, 255, 255);
     }
   }
   for (std::size_t j = 0; j < kJointCount; ++j) {
@@ -123,9 +124,10 @@ bool writeText(const fs::path& path, const std::string& text) {
 }  // namespace
 
 int runSimulate(std::span<const std::string_view> args) {
-  static constexpr std::string_view kValues[] = {"exercise", "sensors", "seconds", "seed", "stature",
-                                                 "breadth",  "out",     "skew-us", "bvh"};
-  static constexpr std::string_view kFlags[] = {"mistake", "list", "overlay", "raw", "skeleton-only", "help"};
+  static constexpr std::string_view kValues[] = {
+      "exercise", "sensors", "seconds", "seed", "stature", "breadth", "out", "skew-us", "bvh"};
+  static constexpr std::string_view kFlags[] = {"mistake", "list",          "overlay",
+                                                "raw",     "skeleton-only", "help"};
   auto parsed = Args::parse(args, kValues, kFlags);
   if (!parsed) {
     usage(stderr);
@@ -138,9 +140,11 @@ int runSimulate(std::span<const std::string_view> args) {
   }
   if (a.flag("list")) {
     std::printf("exercises:");
-    for (Exercise e : kExercises) std::printf(" %.*s", static_cast<int>(exerciseName(e).size()), exerciseName(e).data());
+    for (Exercise e : kExercises)
+      std::printf(" %.*s", static_cast<int>(exerciseName(e).size()), exerciseName(e).data());
     std::printf("\nsensors:");
-    for (std::string_view n : placementNames()) std::printf(" %.*s", static_cast<int>(n.size()), n.data());
+    for (std::string_view n : placementNames())
+      std::printf(" %.*s", static_cast<int>(n.size()), n.data());
     std::printf("\n");
     return kExitOk;
   }
@@ -156,8 +160,10 @@ int runSimulate(std::span<const std::string_view> args) {
   auto seed = number("seed", 1);
   auto seconds = number("seconds", -1);
   auto skew = number("skew-us", 0);
-  if (!seed || !seconds || !skew) return bad((!seed ? seed : !seconds ? seconds : skew).error().message);
-  if (*seed < 0 || *seed > 1e15 || std::floor(*seed) != *seed) return bad("--seed must be a whole number >= 0");
+  if (!seed || !seconds || !skew)
+    return bad((!seed ? seed : !seconds ? seconds : skew).error().message);
+  if (*seed < 0 || *seed > 1e15 || std::floor(*seed) != *seed)
+    return bad("--seed must be a whole number >= 0");
   if (*seconds > 600) return bad("--seconds must be at most 600");
   if (std::fabs(*skew) > 1e6) return bad("--skew-us must be within one second");
 
@@ -231,22 +237,27 @@ int runSimulate(std::span<const std::string_view> args) {
       if (raw) fs::create_directories(dir / "raw", ec);
     }
     if (ec) {
-      std::fprintf(stderr, "tandem simulate: cannot create %s: %s\n", dir.c_str(), ec.message().c_str());
+      std::fprintf(stderr, "tandem simulate: cannot create %s: %s\n", dir.c_str(),
+                   ec.message().c_str());
       return kExitFailure;
     }
   }
 
   std::vector<std::string> truthText(sensors.size());
   std::vector<std::vector<Skeleton>> sdk(sensors.size());
-  std::string roomText = "# tandem-virtual-truth 1\n# room frame: metres, +y up, +z the way the person faces at rest, +x their left\n" + truthHeader(false);
+  std::string roomText =
+      "# tandem-virtual-truth 1\n# room frame: metres, +y up, +z the way the person faces at rest, "
+      "+x their left\n" +
+      truthHeader(false);
   for (std::size_t i = 0; i < sensors.size(); ++i) {
     const Placement& p = sensors[i]->placement();
     char buf[200];
     std::snprintf(buf, sizeof buf,
                   "# tandem-virtual-truth 1\n# sensor %s at %.3f,%.3f,%.3f yaw %.1f pitch %.1f; "
                   "Kinect skeleton space; visible = surface seen near the joint\n",
-                  p.name.c_str(), static_cast<double>(p.position.x()), static_cast<double>(p.position.y()),
-                  static_cast<double>(p.position.z()), static_cast<double>(p.yawDeg), static_cast<double>(p.pitchDeg));
+                  p.name.c_str(), static_cast<double>(p.position.x()),
+                  static_cast<double>(p.position.y()), static_cast<double>(p.position.z()),
+                  static_cast<double>(p.yawDeg), static_cast<double>(p.pitchDeg));
     truthText[i] = std::string(buf) + truthHeader(true);
     sdk[i].reserve(frames);
   }
@@ -277,9 +288,12 @@ int runSimulate(std::span<const std::string_view> args) {
                                     s.renderer().millimetres());
         falseColour(s.renderer().millimetres(), rgb);
         if (overlay) drawOverlay(rgb, in, t);
-        auto c = d ? io::writePngRgb8((dir / "color" / frameName(k)).string(), in.width, in.height, rgb) : d;
+        auto c =
+            d ? io::writePngRgb8((dir / "color" / frameName(k)).string(), in.width, in.height, rgb)
+              : d;
         if (c && raw)
-          c = io::writePngGray16((dir / "raw" / frameName(k)).string(), in.width, in.height, s.renderer().raw());
+          c = io::writePngGray16((dir / "raw" / frameName(k)).string(), in.width, in.height,
+                                 s.renderer().raw());
         if (!c) {
           std::fprintf(stderr, "tandem simulate: %s\n", c.error().message.c_str());
           return kExitFailure;
@@ -299,17 +313,22 @@ int runSimulate(std::span<const std::string_view> args) {
     std::fprintf(stderr, "tandem simulate: cannot write %s\n", (root / "truth.csv").c_str());
     return kExitFailure;
   }
-  std::printf("simulated %s: %llu frames at 30 Hz (%.2f s), person seed %llu, stature %.2f m, breadth %.2f\n",
-              what.c_str(), static_cast<unsigned long long>(frames), static_cast<double>(frames) / 30.0,
-              static_cast<unsigned long long>(*seed), static_cast<double>(person.shape.stature),
-              static_cast<double>(person.shape.breadth));
+  std::printf(
+      "simulated %s: %llu frames at 30 Hz (%.2f s), person seed %llu, stature %.2f m, breadth "
+      "%.2f\n",
+      what.c_str(), static_cast<unsigned long long>(frames), static_cast<double>(frames) / 30.0,
+      static_cast<unsigned long long>(*seed), static_cast<double>(person.shape.stature),
+      static_cast<double>(person.shape.breadth));
   for (const auto& s : sensors) {
     const fs::path dir = root / s->placement().name;
     if (images) {
-      std::printf("  %s/depth/000000.png .. %s (16-bit mm)\n", dir.c_str(), frameName(frames - 1).c_str());
-      std::printf("  %s/color/000000.png .. %s (false colour%s)\n", dir.c_str(), frameName(frames - 1).c_str(),
-                  overlay ? ", true skeleton overlaid" : "");
-      if (raw) std::printf("  %s/raw/000000.png .. %s (11-bit disparity, 2047 = none)\n", dir.c_str(), frameName(frames - 1).c_str());
+      std::printf("  %s/depth/000000.png .. %s (16-bit mm)\n", dir.c_str(),
+                  frameName(frames - 1).c_str());
+      std::printf("  %s/color/000000.png .. %s (false colour%s)\n", dir.c_str(),
+                  frameName(frames - 1).c_str(), overlay ? ", true skeleton overlaid" : "");
+      if (raw)
+        std::printf("  %s/raw/000000.png .. %s (11-bit disparity, 2047 = none)\n", dir.c_str(),
+                    frameName(frames - 1).c_str());
     }
     std::printf("  %s/truth.csv (true joints, sensor frame, visibility)\n", dir.c_str());
     std::printf("  %s/skeleton.csv (SDK-like skeleton, tandem CSV)\n", dir.c_str());

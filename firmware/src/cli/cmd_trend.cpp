@@ -18,7 +18,8 @@ constexpr std::string_view kUsage =
     "usage: tandem trend [--json] [--alpha A] X1 X2 ...   (or the numbers on standard input)\n";
 
 // Numbers separated by white space or commas.
-Result<void> appendNumbers(std::string_view text, std::vector<double>& out, std::string_view where) {
+Result<void> appendNumbers(std::string_view text, std::vector<double>& out,
+                           std::string_view where) {
   std::size_t pos = 0;
   while (pos < text.size()) {
     const auto start = text.find_first_not_of(" \t\r\n,", pos);
@@ -84,20 +85,28 @@ int runTrend(std::span<const std::string_view> argv) {
   if (args->flag("json")) {
     JsonWriter j;
     j.beginObject()
-        .key("n").value(r.n)
-        .key("s").value(r.s)
-        .key("var_s").value(r.varS)
-        .key("z").value(r.z)
-        .key("p").value(r.p)
-        .key("sen_slope").value(r.senSlope)
-        .key("verdict").value(verdictText(r.verdict))
+        .key("n")
+        .value(r.n)
+        .key("s")
+        .value(r.s)
+        .key("var_s")
+        .value(r.varS)
+        .key("z")
+        .value(r.z)
+        .key("p")
+        .value(r.p)
+        .key("sen_slope")
+        .value(r.senSlope)
+        .key("verdict")
+        .value(verdictText(r.verdict))
         .endObject();
     std::printf("%s\n", j.str().c_str());
   } else {
-    std::printf("%.*s: Mann-Kendall S = %ld over %zu sessions, z = %.3f, p = %.4f; Sen's slope %.4g "
-                "per session\n",
-                static_cast<int>(verdictText(r.verdict).size()), verdictText(r.verdict).data(), r.s,
-                r.n, r.z, r.p, r.senSlope);
+    std::printf(
+        "%.*s: Mann-Kendall S = %ld over %zu sessions, z = %.3f, p = %.4f; Sen's slope %.4g "
+        "per session\n",
+        static_cast<int>(verdictText(r.verdict).size()), verdictText(r.verdict).data(), r.s, r.n,
+        r.z, r.p, r.senSlope);
   }
   return kExitOk;
 }

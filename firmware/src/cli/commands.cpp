@@ -11,6 +11,11 @@ int runVersion(std::span<const std::string_view> args);
 int runScreens(std::span<const std::string_view> args);
 int runSensors(std::span<const std::string_view> args);
 int runSimulate(std::span<const std::string_view> args);
+int runUsers(std::span<const std::string_view> args);
+int runExport(std::span<const std::string_view> args);
+int runKeygen(std::span<const std::string_view> args);
+int runSign(std::span<const std::string_view> args);
+int runImport(std::span<const std::string_view> args);
 
 std::span<const Command> commands() {
   static constexpr std::array kCommands = {
@@ -21,6 +26,11 @@ std::span<const Command> commands() {
       Command{"sensors", "list and stream the Kinects [--stream S] [--save-depth F.png] [--json]",
               runSensors},
       Command{"simulate", "render the virtual Kinect (exercise, sensors) to files", runSimulate},
+      Command{"users", "list, add or rename the kiosk's profiles", runUsers},
+      Command{"export", "session reports as CSV into a folder (a stick) --to DIR", runExport},
+      Command{"keygen", "an Ed25519 key pair for signing routines", runKeygen},
+      Command{"sign", "a signed routine bundle --secret FILE --out DIR ROUTINE...", runSign},
+      Command{"import", "install the signed routines of a stick --from STICK", runImport},
   };
   return kCommands;
 }

@@ -1,0 +1,71 @@
+// tandem keygen --secret FILE --public FILE
+// An Ed25519 key pair for signing routine bundles (SPEC §9), on the technician's laptop.
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+
+#include "bundle/keys.hpp"
+#include "cli/args.hpp"
+#include "cli/command.hpp"
+#include "cli/state_options.hpp"
+#include "io/atomic_file.hpp"
+
+namespace tandem::cli {
+namespace {
+constexpr std::string_view kUsage =
+    "usage: tandem keygen --secret FILE --public FILE\n"
+    "Writes a new Ed25519 key pair: the secret key (mode 0600; keep it on the laptop that signs)\n"
+    "and the public key (copy it to the box and list it in import.trusted_keys). Existing files\n"
+    "are never overwritten.\n";
+
+Result<void> writeNew(const std::string& path, const std::string& text, bool secret) {
+  std::error_code ec;
+  if (std::filesystem::exists(std::filesystem::symlink_status(path, ec))) {
+    return fail(ErrorCode::InvalidArgument, path + " exists; not overwritten");
+  }
+  const std::filesystem::path p(path);
+  const std::string parent = p.has_parent_path() ? p.parent_path().string() : ".";
+  auto dir = io::DirFd::open(parent);
+  if (!dir) return std::unexpected(dir.error());
+  return io::writeFileAtomically(*dir, p.filename().string(), text, secret);
+}
+}  // namespace
+
+int runKeygen(std::span<const std::string_view> argv) {
+  static constexpr std::array<std::string_view, 2> kValues = {"secret", "public"};
+  static constexpr std::array<std::string_view, 1> kFlags = {"help"};
+  auto args = Args::parse(argv, kValues, kFlags);
+  if (args && args->flag("help")) {
+    std::fputs(kUsage.data(), stdout);
+    return kExitOk;
+  }
+  if (!args || !args->value("secret") || !args->value("public") || !args->positionals().empty()) {
+    complain("keygen", args ? "--secret FILE and --public FILE are needed" : args.error().message);
+    std::fputs(kUsage.data(), stderr);
+    return kExitBadInput;
+  }
+  auto kp = bundle::generateKeyPair();
+  if (!kp) {
+    complain("keygen", kp.error().message);
+    return kExitFailure;
+  }
+  const std::string secretPath = *args->value("secret"), publicPath = *args->value("public");
+  if (std::filesystem::exists(publicPath)) {
+    complain("keygen", publicPath + " exists; not overwritten");
+    return kExitBadInput;
+  }
+  if (auto w = writeNew(secretPath, bundle::encodeSecretKey(kp->secretKey), true); !w) {
+    complain("keygen", w.error().message);
+    return w.error().code == ErrorCode::InvalidArgument ? kExitBadInput : kExitFailure;
+  }
+  if (auto w = writeNew(publicPath, bundle::encodePublicKey(kp->publicKey), false); !w) {
+    complain("keygen", w.error().message);
+    return kExitFailure;
+  }
+  std::printf("secret key: %s (keep it private)\npublic key: %s (%s)\n", secretPath.c_str(),
+              publicPath.c_str(), bundle::toHex(kp->publicKey).c_str());
+  return kExitOk;
+}
+
+}  // namespace tandem::cli
