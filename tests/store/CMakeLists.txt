@@ -15,3 +15,7 @@ tandem_test(test_bundle_import store
 tandem_test(test_power_cut store
   SOURCES power_cut_test.cpp
   LIBS tandem_store_fixtures)
+tandem_test(test_data_commands store
+  SOURCES data_commands_test.cpp
+  LIBS tandem_store_fixtures tandem_run_command)
+target_include_directories(test_data_commands PRIVATE ${PROJECT_SOURCE_DIR}/tests/firmware)

@@ -16,7 +16,7 @@ namespace {
 constexpr std::string_view kUsage =
     "usage: tandem export --to DIR [--json] [--state DIR] [--config FILE]\n"
     "Writes one CSV per profile and routine (one row per session) and README.txt into DIR\n"
-    "(created when missing), then syncs DIR's file system: when it says done, the stick may be\n"
+    "(created when missing; its parent, the stick, must exist), then syncs DIR's file system: when it says done, the stick may be\n"
     "removed.\n";
 }  // namespace
 
