@@ -20,6 +20,8 @@ packages=(
   libfreetype-dev libpng-dev fonts-dejavu-core
   # firmware: sessions, signatures, service manager
   libsqlite3-dev libsodium-dev libsystemd-dev
+  # fuzzing: libFuzzer through clang 19 (C++23 std::expected; tests/fuzz/run-libfuzzer.sh)
+  clang-19 libclang-rt-19-dev
 )
 
 if [ "${1:-}" = --list ]; then printf '%s\n' "${packages[@]}"; exit 0; fi

@@ -14,3 +14,34 @@ tandem_fuzz(skeleton_text LIBS tandem::core)
 tandem_test(test_fuzz_routine_file fuzz
   SOURCES fuzz_routine_file.cpp routine_mutation_driver.cpp
   LIBS tandem::core tandem_test_support)
+
+# Targets whose seeds are their committed corpus (tests/fuzz/corpus/<name>/), mutated
+# deterministically under CTest by corpus_mutation_driver.cpp.
+function(tandem_corpus_fuzz name)
+  cmake_parse_arguments(F "" "" "LIBS" ${ARGN})
+  tandem_test(test_fuzz_${name} fuzz
+    SOURCES fuzz_${name}.cpp corpus_mutation_driver.cpp
+    LIBS ${F_LIBS})
+  target_compile_definitions(test_fuzz_${name} PRIVATE
+    TANDEM_FUZZ_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name}")
+endfunction()
+
+tandem_corpus_fuzz(session_row LIBS tandem_store)
+tandem_corpus_fuzz(bundle_manifest LIBS tandem_store)
+
+# libFuzzer executables fuzz_<name> for every decoder (the `fuzz` preset: clang-19, whose
+# -fsanitize=fuzzer links libFuzzer; the whole build carries -fsanitize=fuzzer-no-link so that the
+# decoders' coverage guides it). tests/fuzz/run-libfuzzer.sh runs each for a bounded time.
+option(TANDEM_LIBFUZZER "Build the libFuzzer executables (needs clang)" OFF)
+if(TANDEM_LIBFUZZER)
+  foreach(entry skeleton_text:tandem::core routine_file:tandem::core session_row:tandem_store
+                bundle_manifest:tandem_store)
+    string(REPLACE ":" ";" parts ${entry})
+    list(GET parts 0 name)
+    list(GET parts 1 lib)
+    add_executable(fuzz_${name} fuzz_${name}.cpp)
+    target_link_libraries(fuzz_${name} PRIVATE ${lib})
+    target_compile_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
+    target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
+  endforeach()
+endif()
