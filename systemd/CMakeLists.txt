@@ -7,3 +7,5 @@ file(GLOB tandem_units CONFIGURE_DEPENDS *.service *.socket *.timer *.path)
 file(GLOB tandem_udev_rules CONFIGURE_DEPENDS *.rules)
 install(FILES ${tandem_units} DESTINATION ${TANDEM_SYSTEMD_UNITDIR})
 install(FILES ${tandem_udev_rules} DESTINATION ${TANDEM_UDEV_RULESDIR})
+# The USB stick handler that tandem-stick@.service runs.
+install(PROGRAMS tandem-stick DESTINATION lib/tandem)
