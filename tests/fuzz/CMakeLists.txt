@@ -34,9 +34,9 @@ tandem_corpus_fuzz(bundle_manifest LIBS tandem_store)
 # decoders' coverage guides it). tests/fuzz/run-libfuzzer.sh runs each for a bounded time.
 option(TANDEM_LIBFUZZER "Build the libFuzzer executables (needs clang)" OFF)
 if(TANDEM_LIBFUZZER)
-  foreach(entry skeleton_text:tandem::core routine_file:tandem::core session_row:tandem_store
-                bundle_manifest:tandem_store)
-    string(REPLACE ":" ";" parts ${entry})
+  foreach(entry skeleton_text=tandem_core routine_file=tandem_core session_row=tandem_store
+                bundle_manifest=tandem_store)
+    string(REPLACE "=" ";" parts ${entry})
     list(GET parts 0 name)
     list(GET parts 1 lib)
     add_executable(fuzz_${name} fuzz_${name}.cpp)

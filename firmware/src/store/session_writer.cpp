@@ -1,5 +1,6 @@
 #include "store/session_writer.hpp"
 
+#include <algorithm>
 #include <cstdio>
 
 namespace tandem::store {
@@ -50,6 +51,41 @@ void SessionWriter::drain() {
   }
 }
 
+void showProgress(const ProgressSnapshot& p, display::ResultScreen& screen) {
+  screen.costHistory.assign(p.history.begin(),
+                            p.history.begin() + static_cast<std::ptrdiff_t>(p.count));
+  screen.trendSlope = p.slope;
+  screen.trendIntercept = p.intercept;
+  screen.verdict = p.verdict;
+}
+
+bool SessionWriter::latestProgress(ProgressSnapshot& out) const noexcept {
+  std::unique_lock lock(progressLock_, std::try_to_lock);
+  if (!lock.owns_lock() || progress_.commits == 0) return false;
+  out = progress_;
+  return true;
+}
+
+void SessionWriter::publishProgress(const SessionRecord& s, std::uint64_t commits) {
+  auto p = progressFor(db_, s.profileId, s.routine());
+  if (!p) {
+    std::fprintf(stderr, "tandem: progress not computed: %s\n", p.error().message.c_str());
+    return;
+  }
+  ProgressSnapshot snap;
+  snap.commits = commits;
+  snap.profileId = s.profileId;
+  snap.routineId = s.routineId;
+  snap.count = std::min(p->costHistory.size(), snap.history.size());
+  std::copy_n(p->costHistory.end() - static_cast<std::ptrdiff_t>(snap.count), snap.count,
+              snap.history.begin());
+  snap.slope = p->slope;
+  snap.intercept = p->intercept;
+  snap.verdict = p->verdict;
+  std::lock_guard lock(progressLock_);
+  progress_ = snap;
+}
+
 void SessionWriter::run() {
   for (;;) {
     const std::uint32_t wake = wake_.load(std::memory_order_acquire);
@@ -63,8 +99,9 @@ void SessionWriter::run() {
     const SessionRecord s = slots_[head % slots_.size()];
     head_.store(head + 1, std::memory_order_release);
     if (auto id = db_.insertSession(s)) {
-      committed_.fetch_add(1);
+      const std::uint64_t n = committed_.fetch_add(1) + 1;
       if (onCommit_) onCommit_(*id, s);
+      publishProgress(s, n);
     } else {
       failed_.fetch_add(1);
       std::fprintf(stderr, "tandem: session not stored: %s\n", id.error().message.c_str());

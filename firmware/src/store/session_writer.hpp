@@ -6,18 +6,37 @@
 //
 // \context submit(): the frame loop only (one producer). Everything else: the owning thread.
 
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "core/result.hpp"
+#include "store/progress.hpp"
 #include "store/session_db.hpp"
 
 namespace tandem::store {
+
+// The progress of the profile and routine of the last committed session, computed by the writer
+// thread from the stored history after the commit, in fixed storage for the loop to copy.
+struct ProgressSnapshot {
+  std::uint64_t commits = 0;  // the writer's commit count it belongs to (0: none yet)
+  std::int64_t profileId = 0;
+  std::array<char, kRoutineIdCapacity> routineId{};
+  std::array<float, kTrendHistoryMax> history{};  // oldest first
+  std::size_t count = 0;
+  float slope = 0, intercept = 0;
+  display::TrendVerdict verdict = display::TrendVerdict::NotEnoughData;
+};
+
+// Into the result screen: the history, the trend line and the verdict. No allocation when the
+// screen's costHistory has kTrendHistoryMax reserved (the loop reserves it at start).
+void showProgress(const ProgressSnapshot& p, display::ResultScreen& screen);
 
 class SessionWriter {
  public:
@@ -38,6 +57,10 @@ class SessionWriter {
   // Waits until every record submitted so far is committed or has failed.
   void drain();
 
+  // Copies the latest progress snapshot; false when there is none yet or the writer is updating
+  // it this instant (try again next frame). Never blocks, never allocates.
+  bool latestProgress(ProgressSnapshot& out) const noexcept;
+
   std::uint64_t committed() const { return committed_.load(); }
   std::uint64_t failed() const { return failed_.load(); }
   std::uint64_t dropped() const { return dropped_.load(); }
@@ -45,6 +68,7 @@ class SessionWriter {
  private:
   SessionWriter(SessionDb db, std::size_t capacity, OnCommit onCommit);
   void run();
+  void publishProgress(const SessionRecord& s, std::uint64_t commits);
 
   SessionDb db_;
   std::vector<SessionRecord> slots_;
@@ -56,6 +80,8 @@ class SessionWriter {
   std::atomic<std::uint32_t> done_{0};  // records finished (committed or failed)
   std::atomic<bool> stop_{false};
   std::atomic<std::uint64_t> committed_{0}, failed_{0}, dropped_{0};
+  mutable std::mutex progressLock_;  // the loop only try_locks it
+  ProgressSnapshot progress_;
   std::thread thread_;
 };
 
