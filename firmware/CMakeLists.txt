@@ -30,6 +30,32 @@ target_link_libraries(tandem PRIVATE tandem_firmware)
 tandem_warnings(tandem)
 install(TARGETS tandem RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
+# Configuration, routine library and the box's files (toml++ through pkg-config, so that the
+# cross build finds the sysroot's).
+pkg_check_modules(TOMLPLUSPLUS REQUIRED IMPORTED_TARGET tomlplusplus)
+target_sources(tandem_firmware PRIVATE
+  src/config/config.cpp
+  src/cli/state_options.cpp
+  src/cli/cmd_config.cpp
+  src/cli/cmd_routines.cpp
+  src/io/binary_file.cpp
+  src/routines/library.cpp
+  src/routines/shipped_routines.cpp
+)
+target_link_libraries(tandem_firmware PRIVATE PkgConfig::TOMLPLUSPLUS)
+# The six shipped routines (made by `tandem routines make --out firmware/routines`).
+install(DIRECTORY routines/ DESTINATION ${CMAKE_INSTALL_DATADIR}/tandem/routines
+        FILES_MATCHING PATTERN "*.routine")
+
+# The service: sd_notify watchdog and the loop's log queue to the journal (libsystemd).
+pkg_check_modules(LIBSYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
+find_package(Threads REQUIRED)
+target_sources(tandem_firmware PRIVATE
+  src/service/watchdog.cpp
+  src/service/log_queue.cpp
+)
+target_link_libraries(tandem_firmware PRIVATE PkgConfig::LIBSYSTEMD Threads::Threads)
+
 # The data side (SPEC §8, §9, §12): session database, profiles, progress, report export, signed
 # routine bundles and their import. Its own library so that its tests link only what they use.
 find_package(SQLite3 REQUIRED)
@@ -55,7 +81,7 @@ target_link_libraries(tandem_store PUBLIC tandem::core tandem::display PRIVATE S
 tandem_warnings(tandem_store)
 target_link_libraries(tandem_firmware PUBLIC tandem_store)
 target_sources(tandem_firmware PRIVATE
-  src/cli/state_options.cpp
+  src/cli/data_options.cpp
   src/cli/cmd_users.cpp
   src/cli/cmd_export.cpp
   src/cli/cmd_keygen.cpp

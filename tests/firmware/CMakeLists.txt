@@ -13,3 +13,23 @@ tandem_test(test_real_data data
   LIBS tandem_firmware
   ENVIRONMENT "TANDEM_SHARED_DATA=${TANDEM_SHARED_DATA}")
 target_include_directories(test_real_data PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src)
+
+# Configuration, routine library and their commands.
+tandem_test(test_platform firmware
+  SOURCES config_test.cpp routine_library_test.cpp routines_command_test.cpp
+  LIBS tandem_firmware tandem_run_command tandem_test_support)
+target_include_directories(test_platform PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src)
+target_compile_definitions(test_platform PRIVATE TANDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The service wrappers: watchdog on a stand-in notification socket, the log queue.
+tandem_test(test_service firmware
+  SOURCES service_test.cpp
+  LIBS tandem_firmware tandem_run_command tandem_alloc_counter)
+target_include_directories(test_service PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src)
+
+# The systemd unit: systemd-analyze verify and its security rating (2.0 or less: systemd's
+# "OK" band or better; skipped where systemd-analyze is absent).
+add_test(NAME systemd_unit_checks
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/check_systemd_unit.sh
+          ${PROJECT_SOURCE_DIR}/systemd/tandem.service $<TARGET_FILE:tandem> 20)
+set_tests_properties(systemd_unit_checks PROPERTIES LABELS firmware SKIP_RETURN_CODE 77)

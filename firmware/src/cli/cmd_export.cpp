@@ -8,7 +8,7 @@
 #include "cli/args.hpp"
 #include "cli/command.hpp"
 #include "cli/json.hpp"
-#include "cli/state_options.hpp"
+#include "cli/data_options.hpp"
 #include "store/report_export.hpp"
 
 namespace tandem::cli {
@@ -33,8 +33,13 @@ int runExport(std::span<const std::string_view> argv) {
     std::fputs(kUsage.data(), stdout);
     return kExitOk;
   }
-  const StatePaths paths = statePaths(*args);
-  auto db = store::SessionDb::open(store::sessionDbPath(paths.stateDir),
+  auto opts = loadStateOptions(*args);
+  if (!opts) {
+    complain("export", opts.error().message);
+    return kExitBadInput;
+  }
+  const std::string& stateDir = opts->config.paths.stateDir;
+  auto db = store::SessionDb::open(store::sessionDbPath(stateDir),
                                    store::SessionDb::Mode::ReadOnly);
   if (!db) {
     complain("export", db.error().message);

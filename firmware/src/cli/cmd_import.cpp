@@ -9,7 +9,7 @@
 #include "cli/args.hpp"
 #include "cli/command.hpp"
 #include "cli/json.hpp"
-#include "cli/state_options.hpp"
+#include "cli/data_options.hpp"
 
 namespace tandem::cli {
 namespace {
@@ -36,14 +36,19 @@ int runImport(std::span<const std::string_view> argv) {
     std::fputs(kUsage.data(), stderr);
     return kExitBadInput;
   }
-  const StatePaths paths = statePaths(*args);
-  auto keys = trustedKeys(*args, paths);
+  auto opts = loadStateOptions(*args);
+  if (!opts) {
+    complain("import", opts.error().message);
+    return kExitBadInput;
+  }
+  const std::string& stateDir = opts->config.paths.stateDir;
+  auto keys = trustedKeys(*args, *opts);
   if (!keys) {
     complain("import", keys.error().message);
     return kExitBadInput;
   }
   const bundle::ImportOptions options = bundle::boxImportOptions(
-      paths.stateDir, args->value("shipped").value_or("/usr/share/tandem/routines"),
+      stateDir, args->value("shipped").value_or(opts->config.paths.routinesDir),
       std::move(*keys));
   const bundle::ImportReport r = bundle::importBundle(*args->value("from"), options);
   // The journal's lines (stderr under systemd), whatever the output format.

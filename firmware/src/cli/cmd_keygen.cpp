@@ -8,7 +8,7 @@
 #include "bundle/keys.hpp"
 #include "cli/args.hpp"
 #include "cli/command.hpp"
-#include "cli/state_options.hpp"
+#include "cli/data_options.hpp"
 #include "io/atomic_file.hpp"
 
 namespace tandem::cli {

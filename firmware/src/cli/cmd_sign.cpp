@@ -9,7 +9,7 @@
 #include "bundle/routine_check.hpp"
 #include "cli/args.hpp"
 #include "cli/command.hpp"
-#include "cli/state_options.hpp"
+#include "cli/data_options.hpp"
 #include "core/routine_file.hpp"
 
 namespace tandem::cli {

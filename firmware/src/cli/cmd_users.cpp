@@ -7,7 +7,7 @@
 #include "cli/args.hpp"
 #include "cli/command.hpp"
 #include "cli/json.hpp"
-#include "cli/state_options.hpp"
+#include "cli/data_options.hpp"
 #include "store/session_db.hpp"
 
 namespace tandem::cli {
@@ -59,9 +59,14 @@ int runUsers(std::span<const std::string_view> argv) {
     std::fputs(kUsage.data(), stderr);
     return kExitBadInput;
   }
-  const StatePaths paths = statePaths(*args);
+  auto opts = loadStateOptions(*args);
+  if (!opts) {
+    complain("users", opts.error().message);
+    return kExitBadInput;
+  }
+  const std::string& stateDir = opts->config.paths.stateDir;
   auto db = store::SessionDb::open(
-      store::sessionDbPath(paths.stateDir),
+      store::sessionDbPath(stateDir),
       verb == "list" ? store::SessionDb::Mode::ReadWrite : store::SessionDb::Mode::ReadWrite);
   if (!db) {
     complain("users", db.error().message);

@@ -1,30 +1,30 @@
 #pragma once
-// The options every command that touches the box's state takes: --state DIR (default
-// /var/lib/tandem) and --config FILE (default /etc/tandem/tandem.toml), and the trusted keys of
-// routine bundles (import.trusted_keys in the configuration, plus any --trusted-key FILE).
+// `--config FILE` and `--state DIR`, taken by every command that touches the box's state
+// (defaults /etc/tandem/tandem.toml and /var/lib/tandem). --state overrides the file's
+// paths.state_dir; a missing default file gives the defaults, a missing named one is an error.
 
+#include <array>
 #include <string>
 #include <string_view>
-#include <vector>
 
-#include "bundle/keys.hpp"
 #include "cli/args.hpp"
-#include "core/result.hpp"
+#include "config/config.hpp"
 
 namespace tandem::cli {
 
-struct StatePaths {
-  std::string stateDir;
+// The value options to add to a command's Args::parse list.
+inline constexpr std::array<std::string_view, 2> kStateOptionKeys = {"config", "state"};
+
+struct StateOptions {
   std::string configPath;
-  bool configNamed = false;  // --config given: a missing file is then an error
+  config::Config config;  // config.paths.stateDir is the state folder in use
 };
 
-StatePaths statePaths(const Args& args);
-// The public keys trusted for imports: every --trusted-key FILE, and the configuration's
-// import.trusted_keys.
-Result<std::vector<bundle::PublicKeyBytes>> trustedKeys(const Args& args, const StatePaths& paths);
+Result<StateOptions> loadStateOptions(const Args& args);
 
-// Prints "tandem NAME: message" to standard error.
-void complain(std::string_view command, std::string_view message);
+// The usage lines of the two options, for a command's --help.
+inline constexpr std::string_view kStateOptionsUsage =
+    "  --config FILE   the configuration (default /etc/tandem/tandem.toml)\n"
+    "  --state DIR     the box's state folder (default /var/lib/tandem, or paths.state_dir)\n";
 
 }  // namespace tandem::cli
