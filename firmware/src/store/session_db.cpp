@@ -2,6 +2,7 @@
 
 #include <array>
 #include <chrono>
+#include <filesystem>
 #include <utility>
 
 #include <sqlite3.h>
@@ -114,6 +115,10 @@ Result<void> SessionDb::exec(const char* sql) {
 
 Result<SessionDb> SessionDb::open(const std::string& path, Mode mode) {
   SessionDb d;
+  if (mode == Mode::ReadWrite) {  // a new state folder (a technician's --state, a first boot)
+    std::error_code ec;
+    std::filesystem::create_directories(std::filesystem::path(path).parent_path(), ec);
+  }
   const int flags =
       mode == Mode::ReadWrite ? SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE : SQLITE_OPEN_READONLY;
   if (sqlite3_open_v2(path.c_str(), &d.db_, flags | SQLITE_OPEN_NOMUTEX, nullptr) != SQLITE_OK) {
