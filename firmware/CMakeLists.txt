@@ -61,23 +61,30 @@ target_link_libraries(tandem_firmware PRIVATE PkgConfig::LIBSYSTEMD Threads::Thr
 find_package(SQLite3 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
-add_library(tandem_store
+# The decoders of what the box reads back or from a stick (session rows, bundle manifests, key
+# files): a small library of their own, which the fuzz targets link.
+add_library(tandem_data_codecs
   src/io/atomic_file.cpp
   src/store/session_row.cpp
+  src/bundle/manifest.cpp
+  src/bundle/keys.cpp
+)
+target_include_directories(tandem_data_codecs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(tandem_data_codecs PUBLIC tandem::core PRIVATE PkgConfig::SODIUM)
+tandem_warnings(tandem_data_codecs)
+add_library(tandem_store
   src/store/session_db.cpp
   src/store/session_writer.cpp
   src/store/profile_roster.cpp
   src/store/progress.cpp
   src/store/report_export.cpp
-  src/bundle/manifest.cpp
-  src/bundle/keys.cpp
   src/bundle/bundle_import.cpp
   src/bundle/bundle_sign.cpp
   src/bundle/routine_check.cpp
 )
 target_include_directories(tandem_store PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(tandem_store PUBLIC tandem::core tandem::display PRIVATE SQLite::SQLite3
-  PkgConfig::SODIUM)
+target_link_libraries(tandem_store PUBLIC tandem_data_codecs tandem::core tandem::display
+  PRIVATE SQLite::SQLite3 PkgConfig::SODIUM)
 tandem_warnings(tandem_store)
 target_link_libraries(tandem_firmware PUBLIC tandem_store)
 target_sources(tandem_firmware PRIVATE

@@ -26,16 +26,25 @@ function(tandem_corpus_fuzz name)
     TANDEM_FUZZ_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name}")
 endfunction()
 
-tandem_corpus_fuzz(session_row LIBS tandem_store)
-tandem_corpus_fuzz(bundle_manifest LIBS tandem_store)
+tandem_corpus_fuzz(session_row LIBS tandem_data_codecs)
+tandem_corpus_fuzz(bundle_manifest LIBS tandem_data_codecs)
+
+# The configuration decoder, compiled into its target with what it needs (not all of the firmware).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FUZZ_TOMLPLUSPLUS REQUIRED IMPORTED_TARGET tomlplusplus)
+add_library(tandem_fuzz_config_decoder STATIC ${PROJECT_SOURCE_DIR}/firmware/src/config/config.cpp)
+target_include_directories(tandem_fuzz_config_decoder PUBLIC ${PROJECT_SOURCE_DIR}/firmware/src)
+target_link_libraries(tandem_fuzz_config_decoder PUBLIC tandem::core tandem::virtual
+  PkgConfig::FUZZ_TOMLPLUSPLUS)
+tandem_corpus_fuzz(config LIBS tandem_fuzz_config_decoder)
 
 # libFuzzer executables fuzz_<name> for every decoder (the `fuzz` preset: clang-19, whose
 # -fsanitize=fuzzer links libFuzzer; the whole build carries -fsanitize=fuzzer-no-link so that the
 # decoders' coverage guides it). tests/fuzz/run-libfuzzer.sh runs each for a bounded time.
 option(TANDEM_LIBFUZZER "Build the libFuzzer executables (needs clang)" OFF)
 if(TANDEM_LIBFUZZER)
-  foreach(entry skeleton_text=tandem_core routine_file=tandem_core session_row=tandem_store
-                bundle_manifest=tandem_store)
+  foreach(entry skeleton_text=tandem_core routine_file=tandem_core session_row=tandem_data_codecs
+                bundle_manifest=tandem_data_codecs config=tandem_fuzz_config_decoder)
     string(REPLACE "=" ";" parts ${entry})
     list(GET parts 0 name)
     list(GET parts 1 lib)

@@ -8,7 +8,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 seconds="${1:-20}"
-targets=(skeleton_text routine_file session_row bundle_manifest)
+targets=(skeleton_text routine_file session_row bundle_manifest config)
 cmake --preset fuzz >/dev/null
 cmake --build --preset fuzz
 scratch="$(mktemp -d)"
