@@ -81,6 +81,7 @@ add_library(tandem_store
   src/bundle/bundle_import.cpp
   src/bundle/bundle_sign.cpp
   src/bundle/routine_check.cpp
+  src/record/routine_recorder.cpp
 )
 target_include_directories(tandem_store PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(tandem_store PUBLIC tandem_data_codecs tandem::core tandem::display
@@ -94,4 +95,5 @@ target_sources(tandem_firmware PRIVATE
   src/cli/cmd_keygen.cpp
   src/cli/cmd_sign.cpp
   src/cli/cmd_import.cpp
+  src/cli/cmd_record.cpp
 )

@@ -16,6 +16,7 @@ int runExport(std::span<const std::string_view> args);
 int runKeygen(std::span<const std::string_view> args);
 int runSign(std::span<const std::string_view> args);
 int runImport(std::span<const std::string_view> args);
+int runRecord(std::span<const std::string_view> args);
 int runRoutines(std::span<const std::string_view> args);
 int runConfig(std::span<const std::string_view> args);
 
@@ -33,6 +34,7 @@ std::span<const Command> commands() {
       Command{"keygen", "an Ed25519 key pair for signing routines", runKeygen},
       Command{"sign", "a signed routine bundle --secret FILE --out DIR ROUTINE...", runSign},
       Command{"import", "install the signed routines of a stick --from STICK", runImport},
+      Command{"record", "an expert's routine from a take --out FILE --name N", runRecord},
       Command{"routines", "list the routine library [--json]; make the shipped routines", runRoutines},
       Command{"config", "check a configuration file: config check FILE", runConfig},
   };
