@@ -47,9 +47,12 @@ fs::path scratch(const std::string& name) {
   return test::freshDir(name);
 }
 
-// Runs child() in a forked process, kills it after a random delay, and returns what it wrote to
-// the pipe before dying.
-std::string killAtRandom(std::mt19937& rng, int maxDelayUs, const std::function<void(int)>& child) {
+// Runs child() in a forked process and kills it after a random delay: counted from the fork, or,
+// when waitFor > 0, from the moment the child reported its first waitFor bytes (a commit or an
+// install done), so that kills land amid the writes however slow the machine is. Returns what the
+// child wrote to the pipe before dying.
+std::string killAtRandom(std::mt19937& rng, int maxDelayUs, std::size_t waitFor,
+                         const std::function<void(int)>& child) {
   int fds[2];
   if (::pipe(fds) != 0) return "pipe failed";
   const pid_t pid = ::fork();
@@ -59,13 +62,18 @@ std::string killAtRandom(std::mt19937& rng, int maxDelayUs, const std::function<
     ::_exit(0);
   }
   ::close(fds[1]);
+  std::string out;
+  char buf[4096];
+  while (out.size() < waitFor) {
+    const ssize_t n = ::read(fds[0], buf, waitFor - out.size());
+    if (n <= 0) break;
+    out.append(buf, static_cast<std::size_t>(n));
+  }
   std::uniform_int_distribution<int> delay(0, maxDelayUs);
   ::usleep(static_cast<useconds_t>(delay(rng)));
   ::kill(pid, SIGKILL);
   int status = 0;
   ::waitpid(pid, &status, 0);
-  std::string out;
-  char buf[4096];
   ssize_t n;
   while ((n = ::read(fds[0], buf, sizeof buf)) > 0) out.append(buf, static_cast<std::size_t>(n));
   ::close(fds[0]);
@@ -82,7 +90,7 @@ TEST(PowerCut, SessionsSurviveSigkillAtRandomMoments) {
   const auto t0 = std::chrono::steady_clock::now();
   for (int iteration = 0; iteration < kKills; ++iteration) {
     const std::uint64_t first = static_cast<std::uint64_t>(iteration) * 10'000;
-    const std::string heard = killAtRandom(rng, 8'000, [&](int out) {
+    const std::string heard = killAtRandom(rng, 8'000, iteration % 4 == 1 ? 8 : 0, [&](int out) {
       auto w =
           store::SessionWriter::start(path, 4, [out](std::int64_t, const store::SessionRecord& s) {
             // The session's number, once its commit returned.
@@ -124,7 +132,8 @@ TEST(PowerCut, SessionsSurviveSigkillAtRandomMoments) {
       "%d kills while writing sessions in %.1f s: %zu sessions reported committed, %zu rows, "
       "none lost or changed\n",
       kKills, seconds, reported.size(), rowsSeen);
-  EXPECT_GT(reported.size(), static_cast<std::size_t>(kKills) / 4) << "the child rarely committed";
+  // Every fourth kill waited for a commit, so at least that many were reported.
+  EXPECT_GE(reported.size(), static_cast<std::size_t>(kKills) / 4);
   fs::remove_all(dir);
 }
 
@@ -168,7 +177,7 @@ TEST(PowerCut, RoutineInstallsLeaveOnlyWholeValidRoutines) {
       lastSeen = 0;
       ++rounds;
     }
-    const std::string heard = killAtRandom(rng, 8'000, [&](int out) {
+    const std::string heard = killAtRandom(rng, 8'000, iteration % 4 == 1 ? 1 : 0, [&](int out) {
       for (std::uint32_t v = (from == kVersions ? 0 : from) + 1; v <= kVersions; ++v) {
         const auto r =
             bundle::importBundle((root / ("stick" + std::to_string(v))).string(), options);
@@ -203,7 +212,7 @@ TEST(PowerCut, RoutineInstallsLeaveOnlyWholeValidRoutines) {
       "%d kills while installing routines in %.1f s: %zu bundle installs completed, %zu "
       "rounds of %u upgrades, %zu temporary files left by kills (ignored, then removed)\n",
       kKills, seconds, installsHeard, rounds, kVersions, leftovers);
-  EXPECT_GT(installsHeard, static_cast<std::size_t>(kKills) / 4) << "the child rarely finished one";
+  EXPECT_GE(installsHeard, static_cast<std::size_t>(kKills) / 4);
   fs::remove_all(root);
 }
 
