@@ -68,3 +68,45 @@ target_sources(tandem_firmware PRIVATE src/calibration/calibration_store.cpp)
 
 # The buttons' backends (drivers/input) for the frame loop.
 target_link_libraries(tandem_firmware PUBLIC tandem::input)
+
+# The data side (SPEC §8, §9, §12): session database, profiles, progress, report export, signed
+# routine bundles and their import. Its own library so that its tests link only what they use.
+find_package(SQLite3 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
+# The decoders of what the box reads back or from a stick (session rows, bundle manifests, key
+# files): a small library of their own, which the fuzz targets link.
+add_library(tandem_data_codecs
+  src/io/atomic_file.cpp
+  src/store/session_row.cpp
+  src/bundle/manifest.cpp
+  src/bundle/keys.cpp
+)
+target_include_directories(tandem_data_codecs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(tandem_data_codecs PUBLIC tandem::core PRIVATE PkgConfig::SODIUM)
+tandem_warnings(tandem_data_codecs)
+add_library(tandem_store
+  src/store/session_db.cpp
+  src/store/session_writer.cpp
+  src/store/profile_roster.cpp
+  src/store/progress.cpp
+  src/store/report_export.cpp
+  src/bundle/bundle_import.cpp
+  src/bundle/bundle_sign.cpp
+  src/bundle/routine_check.cpp
+  src/record/routine_recorder.cpp
+)
+target_include_directories(tandem_store PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(tandem_store PUBLIC tandem_data_codecs tandem::core tandem::display
+  PRIVATE SQLite::SQLite3 PkgConfig::SODIUM)
+tandem_warnings(tandem_store)
+target_link_libraries(tandem_firmware PUBLIC tandem_store)
+target_sources(tandem_firmware PRIVATE
+  src/cli/data_options.cpp
+  src/cli/cmd_users.cpp
+  src/cli/cmd_export.cpp
+  src/cli/cmd_keygen.cpp
+  src/cli/cmd_sign.cpp
+  src/cli/cmd_import.cpp
+  src/cli/cmd_record.cpp
+)

@@ -13,3 +13,5 @@ set(TANDEM_SYSUSERSDIR "lib/sysusers.d" CACHE STRING "Where sysusers.d files are
 set(TANDEM_TMPFILESDIR "lib/tmpfiles.d" CACHE STRING "Where tmpfiles.d files are installed")
 install(FILES tandem.sysusers DESTINATION ${TANDEM_SYSUSERSDIR} RENAME tandem.conf)
 install(FILES tandem.tmpfiles DESTINATION ${TANDEM_TMPFILESDIR} RENAME tandem.conf)
+# The USB stick handler that tandem-stick@.service runs.
+install(PROGRAMS tandem-stick DESTINATION lib/tandem)

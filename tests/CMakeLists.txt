@@ -13,6 +13,8 @@
 # skips with the reason, unless the environment variable TANDEM_REQUIRE_TIERS, a comma-separated
 # list of labels (e.g. TANDEM_REQUIRE_TIERS=display,usb), names the label: then the test fails
 # with that reason. CI sets it where a tier must run, so a broken environment reads as a failure.
+
+#   store     session database, profiles, export, signed routine import, power cuts
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
@@ -81,3 +83,4 @@ add_subdirectory(drivers)
 add_subdirectory(bench)
 add_subdirectory(display)
 add_subdirectory(virtual)
+add_subdirectory(store)

@@ -12,6 +12,12 @@ int runScreens(std::span<const std::string_view> args);
 int runSensors(std::span<const std::string_view> args);
 int runSimulate(std::span<const std::string_view> args);
 int runEval(std::span<const std::string_view> args);
+int runUsers(std::span<const std::string_view> args);
+int runExport(std::span<const std::string_view> args);
+int runKeygen(std::span<const std::string_view> args);
+int runSign(std::span<const std::string_view> args);
+int runImport(std::span<const std::string_view> args);
+int runRecord(std::span<const std::string_view> args);
 int runRoutines(std::span<const std::string_view> args);
 int runConfig(std::span<const std::string_view> args);
 int runTrack(std::span<const std::string_view> args);
@@ -27,6 +33,13 @@ std::span<const Command> commands() {
       Command{"simulate", "render the virtual Kinect (exercise, sensors) to files", runSimulate},
       Command{"eval", "evaluations: grading, tracking (tandem eval NAME --help)", runEval},
       Command{"routines", "list the routine library [--json]; make the shipped ones", runRoutines},
+      Command{"users", "list, add or rename the kiosk's profiles", runUsers},
+      Command{"export", "session reports as CSV into a folder (a stick) --to DIR", runExport},
+      Command{"keygen", "an Ed25519 key pair for signing routines", runKeygen},
+      Command{"sign", "a signed routine bundle --secret FILE --out DIR ROUTINE...", runSign},
+      Command{"import", "install the signed routines of a stick --from STICK", runImport},
+      Command{"record", "an expert's routine from a take --out FILE --name N", runRecord},
+      Command{"routines", "list the routine library [--json]; make the shipped routines", runRoutines},
       Command{"config", "check a configuration file: config check FILE", runConfig},
       Command{"track", "body tracking over a folder of depth PNGs to a skeleton CSV", runTrack},
   };
