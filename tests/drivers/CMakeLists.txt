@@ -2,6 +2,10 @@
 tandem_test(test_kinect_protocol protocol
   SOURCES kinect_protocol_test.cpp
   LIBS tandem::kinect tandem_alloc_counter)
+# Sibling pairing and model rules on plain values (no USB).
+tandem_test(test_kinect_pairing protocol
+  SOURCES kinect_pairing_test.cpp
+  LIBS tandem::kinect)
 
 # The libusb transport against the fake Kinect (label usb). Each test runs in its own process with
 # umockdev's preload: natively through umockdev-wrapper (via umockdev-run.sh, which also lets ASan
@@ -18,6 +22,12 @@ if(UMOCKDEV_WRAPPER AND NOT CMAKE_CROSSCOMPILING)
     FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE
                      WORLD_READ WORLD_EXECUTE)
 elseif(NOT CMAKE_CROSSCOMPILING)
+  # TANDEM_REQUIRE_TIERS (e.g. "usb,display", set by CI): a named tier must run, not skip.
+  string(REPLACE "," ";" required_tiers "$ENV{TANDEM_REQUIRE_TIERS}")
+  if("usb" IN_LIST required_tiers)
+    message(FATAL_ERROR "umockdev-wrapper not found, and TANDEM_REQUIRE_TIERS requires the usb "
+      "tier: install the umockdev package (toolchain/install-deps.sh)")
+  endif()
   message(WARNING "umockdev-wrapper not found: the usb tests will be skipped")
 endif()
 
@@ -45,6 +55,9 @@ function(kinect_usb_test name)
 endfunction()
 
 kinect_usb_test(test_kinect_usb SOURCES kinect_usb_test.cpp LIBS tandem::kinect_usb)
+# Unplugs at any moment, slow cancels, refused resubmissions, replacement, counters exact.
+kinect_usb_test(test_kinect_usb_recovery SOURCES kinect_usb_recovery_test.cpp
+  LIBS tandem::kinect_usb)
 # No heap allocation on the USB event thread while streaming (own binary: it replaces malloc).
 kinect_usb_test(test_kinect_usb_alloc SOURCES kinect_usb_alloc_test.cpp LIBS tandem::kinect_usb)
 # `tandem sensors` end to end on the same fake.

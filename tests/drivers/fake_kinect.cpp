@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstddef>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -87,6 +88,19 @@ UMockdevTestbed* createTestbed() {
 }
 bool inMockEnvironment() {
   return umockdev_in_mock_environment() != FALSE;
+}
+bool tierRequired(const char* tier) {
+  const char* env = std::getenv("TANDEM_REQUIRE_TIERS");
+  if (!env) return false;
+  const std::string list = env;
+  const std::string want = tier;
+  std::size_t at = 0;
+  while (at <= list.size()) {
+    const auto comma = std::min(list.find(',', at), list.size());
+    if (list.compare(at, comma - at, want) == 0 && comma - at == want.size()) return true;
+    at = comma + 1;
+  }
+  return false;
 }
 void destroyTestbed(UMockdevTestbed* tb) {
   if (tb) g_object_unref(tb);
@@ -172,7 +186,7 @@ void FakeKinect::plugBackIn() {
   replug();
   // The kernel gives replugged devices new addresses. The handlers listen on the new nodes before
   // the devices appear, so that nobody opens a node that is not served yet.
-  constexpr int kShift = 10;
+  const int kShift = (++plugIns_ % 2) * 10;  // alternate between two addresses
   auto node = [&](int devnum) {
     char buf[64];
     std::snprintf(buf, sizeof buf, "/dev/bus/usb/%03d/%03d", config_.bus, devnum);
@@ -324,6 +338,61 @@ std::uint64_t FakeKinect::isoRefused() const {
   return isoRefused_;
 }
 
+void FakeKinect::corruptNextFlag(std::uint8_t flag) {
+  std::lock_guard lock(mutex_);
+  corruptFlag_ = flag;
+}
+void FakeKinect::failPackets(int count) {
+  std::lock_guard lock(mutex_);
+  failPackets_ = count;
+}
+void FakeKinect::refuseIsoSubmits(int count, int err) {
+  std::lock_guard lock(mutex_);
+  refuseSubmits_ = count;
+  refuseErrno_ = err;
+}
+void FakeKinect::holdCancels(bool hold) {
+  std::lock_guard lock(mutex_);
+  holdCancels_ = hold;
+  if (hold) return;
+  while (!cancelHeld_.empty()) {
+    done_[kCamera].push_back(cancelHeld_.front());
+    cancelHeld_.pop_front();
+  }
+}
+std::size_t FakeKinect::heldCancels() const {
+  std::lock_guard lock(mutex_);
+  return cancelHeld_.size();
+}
+std::uint64_t FakeKinect::framesDamaged() const {
+  std::lock_guard lock(mutex_);
+  return framesDamaged_;
+}
+std::string FakeKinect::serial() const {
+  std::lock_guard lock(mutex_);
+  return config_.serial;
+}
+void FakeKinect::setSerial(std::string serial) {
+  std::lock_guard lock(mutex_);
+  config_.serial = std::move(serial);
+}
+
+void FakeKinect::damage() {
+  if (lastDamaged_ == frame_) return;
+  lastDamaged_ = frame_;
+  ++framesDamaged_;
+}
+
+void FakeKinect::completeWith(Urb& u, int status) {
+  auto* urb = urbOf(u.urb);
+  urb->status = status;
+  urb->actual_length = 0;
+  for (int i = 0; i < urb->number_of_packets; ++i) {
+    urb->iso_frame_desc[i].actual_length = 0;
+    urb->iso_frame_desc[i].status = static_cast<unsigned>(status);
+  }
+}
+
 void FakeKinect::releaseBandwidth() {
   if (reserved_) {
     config_.sharedBus->reserved -= kIsoReserve;
@@ -335,17 +404,14 @@ void FakeKinect::unplug() {
   std::lock_guard lock(mutex_);
   unplugged_ = true;
   // facts §7.2: in-flight iso URBs come back with -ESHUTDOWN (libusb: TRANSFER_NO_DEVICE).
-  while (!isoPending_.empty()) {
-    Urb u = isoPending_.front();
-    isoPending_.pop_front();
-    auto* urb = urbOf(u.urb);
-    urb->status = -ESHUTDOWN;
-    urb->actual_length = 0;
-    for (int i = 0; i < urb->number_of_packets; ++i) {
-      urb->iso_frame_desc[i].actual_length = 0;
-      urb->iso_frame_desc[i].status = static_cast<unsigned>(-ESHUTDOWN);
+  // A cancel still pending in the kernel also ends with the device.
+  for (auto* queue : {&cancelHeld_, &isoPending_}) {
+    while (!queue->empty()) {
+      Urb u = queue->front();
+      queue->pop_front();
+      completeWith(u, -ESHUTDOWN);
+      done_[kCamera].push_back(u);
     }
-    done_[kCamera].push_back(u);
   }
   releaseBandwidth();
   pendingReply_.clear();
@@ -353,6 +419,7 @@ void FakeKinect::unplug() {
 
 void FakeKinect::replug() {
   std::lock_guard lock(mutex_);
+  if (unplugged_) ++generation_;
   unplugged_ = false;
   regs_.fill(0);
   pendingReply_.clear();
@@ -379,7 +446,7 @@ bool FakeKinect::handle(int dev, UMockdevIoctlClient* client) {
   bool gone, driver, busy;
   {
     std::lock_guard lock(mutex_);
-    gone = unplugged_;
+    gone = clientGone(client);
     driver = camera && kernelDriver_;
     busy = camera && claimBusy_;
   }
@@ -460,6 +527,18 @@ bool FakeKinect::handle(int dev, UMockdevIoctlClient* client) {
   }
 }
 
+// Like the kernel's usbfs: a file opened before an unplug answers ENODEV for good, even once the
+// device is back; the generation a client first showed up in is kept on the client object.
+bool FakeKinect::clientGone(UMockdevIoctlClient* client) {
+  static const char* const kKey = "tandem-fake-kinect-generation";
+  void* tag = g_object_get_data(G_OBJECT(client), kKey);
+  if (!tag) {
+    g_object_set_data(G_OBJECT(client), kKey, GINT_TO_POINTER(generation_ + 1));
+    return unplugged_;
+  }
+  return unplugged_ || GPOINTER_TO_INT(tag) - 1 != generation_;
+}
+
 void FakeKinect::releaseUrb(Urb& u) {
   if (u.buffer) g_object_unref(u.buffer);
   if (u.urb) g_object_unref(u.urb);
@@ -492,7 +571,7 @@ void FakeKinect::submit(int dev, UMockdevIoctlClient* client) {
   Urb u{client, urbData, buffer};
 
   std::lock_guard lock(mutex_);
-  if (unplugged_) {
+  if (clientGone(client)) {
     releaseUrb(u);
     umockdev_ioctl_client_complete(client, -1, ENODEV);
     return;
@@ -501,6 +580,13 @@ void FakeKinect::submit(int dev, UMockdevIoctlClient* client) {
     if (!camera || head.endpoint != 0x82) {
       releaseUrb(u);
       umockdev_ioctl_client_complete(client, -1, EINVAL);
+      return;
+    }
+    if (refuseSubmits_ > 0) {
+      --refuseSubmits_;
+      ++isoRefused_;
+      releaseUrb(u);
+      umockdev_ioctl_client_complete(client, -1, refuseErrno_);
       return;
     }
     if (!reserved_) {
@@ -578,14 +664,8 @@ void FakeKinect::discard(int dev, UMockdevIoctlClient* client) {
   }
   Urb u = *it;
   isoPending_.erase(it);
-  auto* urb = urbOf(u.urb);
-  urb->status = -ENOENT;
-  urb->actual_length = 0;
-  for (int i = 0; i < urb->number_of_packets; ++i) {
-    urb->iso_frame_desc[i].actual_length = 0;
-    urb->iso_frame_desc[i].status = static_cast<unsigned>(-ENOENT);
-  }
-  done_[kCamera].push_back(u);
+  completeWith(u, -ENOENT);
+  (holdCancels_ ? cancelHeld_ : done_[kCamera]).push_back(u);
   if (isoPending_.empty()) releaseBandwidth();
   umockdev_ioctl_client_complete(client, 0, 0);
 }
@@ -717,10 +797,25 @@ void FakeKinect::fillIso(Urb& u) {
     auto& d = urb->iso_frame_desc[i];
     std::size_t len = 0;
     const bool dataSlot = streaming && !stalled_ && packetIndex_ < kPackets && slot_ % 11 != 10;
-    if (dataSlot && losePackets_ > 0) {
-      --losePackets_;
+    if (dataSlot && (losePackets_ > 0 || failPackets_ > 0)) {
+      d.status = 0;
+      if (losePackets_ > 0) {
+        --losePackets_;
+      } else {
+        --failPackets_;
+        d.status = static_cast<unsigned>(-EPROTO);  // the host saw it go wrong (libusb: ERROR)
+      }
+      damage();
       ++seq_;
       if (++packetIndex_ == kPackets) ++framesSent_;
+      d.actual_length = 0;
+      offset += d.length;
+      if (++slot_ == kSlotsPerFrame) {
+        slot_ = 0;
+        packetIndex_ = 0;
+        ++frame_;
+      }
+      continue;
     } else if (dataSlot) {
       const auto& frame = packedFrames_[frame_ % kPatternFrames];
       const std::size_t begin = packetIndex_ * kPayload;
@@ -735,6 +830,12 @@ void FakeKinect::fillIso(Urb& u) {
       if (corruptMagic_) {
         buf[offset] = 'X';
         corruptMagic_ = false;
+        damage();
+      }
+      if (corruptFlag_ >= 0 && corruptFlag_ != flag) {
+        buf[offset + 3] = static_cast<std::uint8_t>(corruptFlag_);
+        corruptFlag_ = -1;
+        damage();
       }
       ++seq_;
       if (++packetIndex_ == kPackets) ++framesSent_;

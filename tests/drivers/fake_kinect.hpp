@@ -69,6 +69,14 @@ class FakeKinect {
   void junkReplies(int count);   // the next count IN reads return 512 junk bytes
   void losePackets(int count);   // skip count sequence numbers at the next chance
   void corruptNextMagic();
+  void corruptNextFlag(std::uint8_t flag);  // the next depth packet carries this flag
+  void failPackets(int count);  // the next count depth packets come back in error (-EPROTO)
+  // The next count iso submissions are refused with err (libusb: LIBUSB_ERROR_IO for EIO).
+  void refuseIsoSubmits(int count, int err);
+  // While held, cancelled iso URBs are not given back (a slow cancel); unholding gives them back.
+  // An unplug gives them back at once with -ESHUTDOWN, as the kernel does.
+  void holdCancels(bool hold);
+  std::size_t heldCancels() const;
   void stallFrames(bool stalled);  // stop sending depth packets (empty packets only)
   void unplug();                   // in-flight iso: -ESHUTDOWN; later submits: ENODEV
   void replug();                   // back, stream off, as after power-up
@@ -85,6 +93,10 @@ class FakeKinect {
   int altSetting() const;  // last SETINTERFACE alternate setting, -1 if none
   std::uint64_t isoRefused() const;
   std::uint64_t isoCompleted() const;  // iso URBs handed back with data slots filled
+  // Frames of which at least one packet was lost, corrupted or failed by a knob.
+  std::uint64_t framesDamaged() const;
+  std::string serial() const;
+  void setSerial(std::string serial);  // takes effect for the next string descriptor read
   std::string cameraNode() const { return cameraNode_; }
 
  private:
@@ -106,6 +118,9 @@ class FakeKinect {
   void cameraCommand(const std::uint8_t* data, std::size_t len);
   void fillIso(Urb& u);
   void releaseUrb(Urb& u);
+  bool clientGone(UMockdevIoctlClient* client);  // mutex_ held
+  void damage();                                 // mutex_ held: the frame being sent was damaged
+  static void completeWith(Urb& u, int status);
   void addSiblings(int devnumShift);
   std::string addDevice(const std::string& name, int devnum,
                         const std::vector<std::uint8_t>& descriptors, const char* vid,
@@ -126,6 +141,7 @@ class FakeKinect {
   mutable std::mutex mutex_;
   std::vector<std::vector<std::byte>> packedFrames_;  // kPatternFrames packed frames
   std::deque<Urb> isoPending_;
+  std::deque<Urb> cancelHeld_;
   std::deque<Urb> done_[3];  // [motor, camera, audio]
   std::vector<std::uint8_t> pendingReply_;
   std::array<std::uint16_t, 0x400> regs_{};
@@ -135,8 +151,17 @@ class FakeKinect {
   int junkReplies_ = 0;
   int losePackets_ = 0;
   bool corruptMagic_ = false;
+  int corruptFlag_ = -1;
+  int failPackets_ = 0;
+  int refuseSubmits_ = 0;
+  int refuseErrno_ = 0;
+  bool holdCancels_ = false;
+  std::uint64_t framesDamaged_ = 0;
+  std::uint64_t lastDamaged_ = ~std::uint64_t{0};
   bool stalled_ = false;
   bool unplugged_ = false;
+  int generation_ = 0;  // +1 per replug after an unplug
+  int plugIns_ = 0;
   bool reserved_ = false;
   bool kernelDriver_ = false;
   bool claimBusy_ = false;
@@ -158,6 +183,9 @@ class FakeKinect {
 // Creates the testbed; skips the test (GTEST_SKIP in the caller) when not under umockdev-wrapper.
 UMockdevTestbed* createTestbed();
 bool inMockEnvironment();
+// TANDEM_REQUIRE_TIERS (comma-separated labels, e.g. "usb,display") names tier: it must run, and a
+// missing umockdev is a failure rather than a skip.
+bool tierRequired(const char* tier);
 void destroyTestbed(UMockdevTestbed* tb);
 
 }  // namespace tandem::kinect::test

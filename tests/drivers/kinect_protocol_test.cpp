@@ -220,7 +220,9 @@ TEST(KinectAssembler, CorruptedMagicCountsAndLeavesAGap) {
   for (const auto& p : packets) done += a.push(p);
   ASSERT_EQ(done, 1);
   EXPECT_EQ(a.counters().badMagic, 1u);
-  EXPECT_EQ(a.counters().lostPackets, 1u);
+  EXPECT_EQ(a.counters().lostPackets, 0u);  // its gap is the same packet, counted once
+  EXPECT_EQ(a.counters().errors(), 1u);
+  EXPECT_EQ(a.counters().framesLost, 0u);
   EXPECT_EQ(a.completed()[10 * kDepthPayloadBytes], std::byte{0xFF});
 }
 
@@ -240,6 +242,74 @@ TEST(KinectAssembler, InconsistentFlagResyncs) {
   EXPECT_EQ(unpacked(a.completed()), raw2);
 }
 
+// One corrupt flag is one error and one lost frame, whatever the flag became: a start flag in
+// mid-frame is followed by the true start, which must not count as a second fault.
+TEST(KinectAssembler, ACorruptFlagIsOneErrorAndOneLostFrame) {
+  for (const std::uint8_t flag : {kFlagDepthStart, kFlagDepthEnd}) {
+    for (const std::size_t at : {std::size_t{0}, std::size_t{30}, kDepthPacketsPerFrame - 1}) {
+      if ((at == 0 && flag == kFlagDepthStart) ||
+          (at == kDepthPacketsPerFrame - 1 && flag == kFlagDepthEnd))
+        continue;
+      FrameAssembler a;
+      std::uint8_t seq = 0;
+      int done = 0;
+      for (int n = 0; n < 4; ++n) {
+        auto frame = packetise(pack11(patternFrame(n)), seq, 0);
+        seq = static_cast<std::uint8_t>(seq + kDepthPacketsPerFrame);
+        if (n == 1) frame[at][3] = std::byte{flag};
+        for (const auto& p : frame) done += a.push(p);
+      }
+      const auto& c = a.counters();
+      EXPECT_EQ(done, 3) << int{flag} << " at " << at;
+      EXPECT_EQ(c.errors(), 1u) << int{flag} << " at " << at;
+      EXPECT_EQ(c.framesLost, 1u) << int{flag} << " at " << at;
+    }
+  }
+}
+
+TEST(KinectAssembler, HostReportedPacketErrorsAreCountedOnce) {
+  Fixture f;
+  FrameAssembler a;
+  auto packets = packetise(f.packed, 0, 0);
+  int done = 0;
+  for (std::size_t i = 0; i < packets.size(); ++i) {
+    if (i == 50 || i == 51) {
+      a.pushError();  // the host lost them: their data never arrives
+      continue;
+    }
+    done += a.push(packets[i]);
+  }
+  EXPECT_EQ(done, 1);
+  EXPECT_EQ(a.counters().transportErrors, 2u);
+  EXPECT_EQ(a.counters().lostPackets, 0u);
+  EXPECT_EQ(a.counters().errors(), 2u);
+}
+
+// A long gap loses the frame in progress and every frame whose end went by in it.
+TEST(KinectAssembler, FramesLostInALongGapAreCountedPerFrame) {
+  struct Case {
+    std::size_t from, count;
+    std::uint64_t lostFrames;
+  };
+  for (const Case k : {Case{100, 20, 1}, Case{230, 20, 2}, Case{242, 242, 1}, Case{200, 100, 2}}) {
+    FrameAssembler a;
+    std::vector<std::vector<std::byte>> stream;
+    std::uint8_t seq = 0;
+    for (int n = 0; n < 4; ++n) {
+      auto frame = packetise(pack11(patternFrame(n)), seq, 0);
+      seq = static_cast<std::uint8_t>(seq + kDepthPacketsPerFrame);
+      for (auto& p : frame) stream.push_back(std::move(p));
+    }
+    stream.erase(stream.begin() + static_cast<std::ptrdiff_t>(k.from),
+                 stream.begin() + static_cast<std::ptrdiff_t>(k.from + k.count));
+    int done = 0;
+    for (const auto& p : stream) done += a.push(p);
+    EXPECT_EQ(a.counters().framesLost, k.lostFrames) << k.from << "+" << k.count;
+    EXPECT_EQ(static_cast<std::uint64_t>(done) + k.lostFrames, 4u) << k.from << "+" << k.count;
+    EXPECT_EQ(a.counters().lostPackets, k.count) << k.from << "+" << k.count;
+  }
+}
+
 TEST(KinectAssembler, OversizePacketIsDroppedWithoutAdvancingSequence) {
   Fixture f;
   FrameAssembler a;
@@ -249,7 +319,8 @@ TEST(KinectAssembler, OversizePacketIsDroppedWithoutAdvancingSequence) {
   for (const auto& p : packets) done += a.push(p);
   ASSERT_EQ(done, 1);
   EXPECT_EQ(a.counters().oversize, 1u);
-  EXPECT_EQ(a.counters().lostPackets, 1u);  // the next packet looks like one lost
+  EXPECT_EQ(a.counters().lostPackets, 0u);  // the next packet looks like one lost: the same one
+  EXPECT_EQ(a.counters().errors(), 1u);
   EXPECT_EQ(a.completed()[20 * kDepthPayloadBytes], std::byte{0xFF});
   EXPECT_EQ(a.completed()[21 * kDepthPayloadBytes], f.packed[21 * kDepthPayloadBytes]);
 }

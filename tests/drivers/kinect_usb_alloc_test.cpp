@@ -15,7 +15,7 @@
 #include "fake_kinect.hpp"
 #include "kinect/usb.hpp"
 
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
 #define TANDEM_COUNT 0
 #else
 #define TANDEM_COUNT 1
@@ -93,10 +93,12 @@ namespace {
 using namespace std::chrono_literals;
 
 TEST(KinectUsbAllocations, StreamingAllocatesNothingBeyondLibusbsUrbs) {
-  if (!TANDEM_COUNT) GTEST_SKIP() << "allocation counting is off under AddressSanitizer";
+  if (!TANDEM_COUNT)
+    GTEST_SKIP() << "allocation counting is off under the sanitizers (they own malloc)";
   UMockdevTestbed* tb = test::createTestbed();
   if (!test::inMockEnvironment()) {
     test::destroyTestbed(tb);
+    if (test::tierRequired("usb")) GTEST_FAIL() << "TANDEM_REQUIRE_TIERS names usb: no umockdev";
     GTEST_SKIP() << "not under umockdev-wrapper (libumockdev-preload not loaded)";
   }
   {

@@ -32,6 +32,7 @@ class SensorsCommand : public ::testing::Test {
   void SetUp() override {
     testbed_ = test::createTestbed();
     if (!test::inMockEnvironment()) {
+      if (test::tierRequired("usb")) GTEST_FAIL() << "TANDEM_REQUIRE_TIERS names usb: no umockdev";
       GTEST_SKIP() << "not under umockdev-wrapper (libumockdev-preload not loaded)";
     }
   }

@@ -164,8 +164,15 @@ FrameAssembler::FrameAssembler()
 
 void FrameAssembler::reset() noexcept {
   synced_ = false;
+  tentative_ = false;
+  explained_ = 0;
   index_ = 0;
   gaps_ = false;
+}
+
+void FrameAssembler::pushError() noexcept {
+  ++counters_.transportErrors;
+  if (synced_ && explained_ < 255) ++explained_;
 }
 
 void FrameAssembler::fillSlots(std::size_t from, std::size_t to) noexcept {
@@ -175,6 +182,7 @@ void FrameAssembler::fillSlots(std::size_t from, std::size_t to) noexcept {
 }
 
 void FrameAssembler::finishFrame() noexcept {
+  tentative_ = false;
   std::swap(filling_, completed_);
   completedHadGaps_ = gaps_;
   completedTimestamp_ = timestamp_;
@@ -191,6 +199,7 @@ bool FrameAssembler::push(std::span<const std::byte> packet) noexcept {
   const auto hdr = parsePacketHeader(packet);
   if (!hdr) {
     ++counters_.badMagic;
+    if (synced_ && explained_ < 255) ++explained_;
     return false;
   }
   ++counters_.packets;
@@ -198,6 +207,8 @@ bool FrameAssembler::push(std::span<const std::byte> packet) noexcept {
   // Waits for a start of frame; a start seen while resyncing is taken at once (facts §3.4 step 2).
   auto syncAt = [this](const PacketHeader& h) {
     synced_ = true;
+    tentative_ = false;
+    explained_ = 0;
     index_ = 0;
     gaps_ = false;
     expectedSeq_ = h.sequence;
@@ -209,9 +220,17 @@ bool FrameAssembler::push(std::span<const std::byte> packet) noexcept {
 
   bool done = false;
   const auto lost = static_cast<std::uint8_t>(hdr->sequence - expectedSeq_);
+  // Packets already counted as bad account for as many missing sequence numbers.
+  const auto unexplained = static_cast<std::uint8_t>(lost - std::min(lost, explained_));
+  explained_ = 0;
   if (lost != 0) {
-    counters_.lostPackets += lost;
+    counters_.lostPackets += unexplained;
     if (lost > kMaxLostBeforeResync) {
+      // The frame in progress is given up, and so is every frame whose end went by in the gap;
+      // this packet's own frame too unless it starts one (the gap is known modulo 256 packets).
+      const std::size_t crossed = (index_ + lost) / kDepthPacketsPerFrame;
+      counters_.framesLost +=
+          hdr->flag == kFlagDepthStart ? std::max<std::size_t>(1, crossed) : crossed + 1;
       ++counters_.resyncs;
       synced_ = false;
       if (hdr->flag != kFlagDepthStart) return false;
@@ -236,11 +255,22 @@ bool FrameAssembler::push(std::span<const std::byte> packet) noexcept {
                             : index_ == kDepthPacketsPerFrame - 1 ? kFlagDepthEnd
                                                                   : kFlagDepthMiddle;
   if (hdr->flag != want) {
-    ++counters_.badFlags;
-    ++counters_.resyncs;
+    // A start flag out of place is taken as a new frame (libfreenect's rule), tentatively: when it
+    // was one corrupt packet, the true start soon disagrees with it, and that second mismatch is
+    // the same fault, not another (one bad packet, one error, one frame lost).
+    if (!tentative_) {
+      ++counters_.badFlags;
+      ++counters_.resyncs;
+      ++counters_.framesLost;
+    }
+    const bool wasTentative = tentative_;
     synced_ = false;
-    if (hdr->flag != kFlagDepthStart) return done;
+    if (hdr->flag != kFlagDepthStart) {
+      tentative_ = false;
+      return done;
+    }
     syncAt(*hdr);
+    tentative_ = !wasTentative;
   }
 
   // Step 5: oversize packets are dropped without advancing the sequence.
@@ -249,6 +279,7 @@ bool FrameAssembler::push(std::span<const std::byte> packet) noexcept {
       index_ == kDepthPacketsPerFrame - 1 ? kDepthLastPayloadBytes : kDepthPayloadBytes;
   if (payload.size() > slot) {
     ++counters_.oversize;
+    explained_ = 1;  // its sequence number will look lost
     return done;
   }
   // Step 6: copy; a short payload leaves the rest of its slot as "no reading".

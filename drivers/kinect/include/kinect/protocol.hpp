@@ -110,18 +110,25 @@ struct PacketHeader {
 std::optional<PacketHeader> parsePacketHeader(std::span<const std::byte> packet) noexcept;
 
 struct AssemblerCounters {
+  // Each bad or missing packet is counted once, under the first thing that showed it: a packet
+  // with bad magic, an oversize one or one the host flagged (transportErrors) also leaves a gap in
+  // the sequence, which then is not counted again as lost.
   std::uint64_t packets = 0;  // packets with a valid header
   std::uint64_t empty = 0;    // shorter than a header (normal idle microframes)
   std::uint64_t badMagic = 0;
-  std::uint64_t lostPackets = 0;     // sequence gaps, summed
-  std::uint64_t resyncs = 0;         // times the assembler gave up a frame and waited for a start
-  std::uint64_t badFlags = 0;        // flag inconsistent with the position in the frame
-  std::uint64_t oversize = 0;        // more payload than the slot holds: dropped
-  std::uint64_t frames = 0;          // frames completed (with or without gaps)
-  std::uint64_t framesWithGaps = 0;  // completed frames in which lost packets were filled
+  std::uint64_t lostPackets = 0;      // sequence gaps not explained by a packet counted above
+  std::uint64_t resyncs = 0;          // frames given up (a gap too long, or a flag out of place)
+  std::uint64_t badFlags = 0;         // flag inconsistent with the position in the frame
+  std::uint64_t oversize = 0;         // more payload than the slot holds: dropped
+  std::uint64_t transportErrors = 0;  // packets the host reported in error (iso packet status)
+  std::uint64_t framesLost = 0;       // frames given up or never started, one per frame
+  std::uint64_t frames = 0;           // frames completed (with or without gaps)
+  std::uint64_t framesWithGaps = 0;   // completed frames in which lost packets were filled
 
-  // Everything that means "a packet was bad or missing".
-  std::uint64_t errors() const noexcept { return badMagic + lostPackets + badFlags + oversize; }
+  // Everything that means "a packet was bad or missing", one per packet.
+  std::uint64_t errors() const noexcept {
+    return badMagic + lostPackets + badFlags + oversize + transportErrors;
+  }
 };
 
 // Reassembles 11-bit depth frames from iso packets with libfreenect's resync rules (facts §3.4),
@@ -137,6 +144,9 @@ class FrameAssembler {
   // Feeds one packet (slot start, actual length). Returns true when it completed a frame; the frame
   // is then in completed() until the next true.
   bool push(std::span<const std::byte> packet) noexcept;
+  // A packet the host reported in error (no data): counted, and the gap it leaves in the sequence
+  // is not counted again.
+  void pushError() noexcept;
 
   std::span<const std::byte> completed() const noexcept { return completed_; }
   std::uint32_t completedTimestamp() const noexcept { return completedTimestamp_; }
@@ -157,6 +167,8 @@ class FrameAssembler {
   std::size_t index_ = 0;
   std::uint8_t expectedSeq_ = 0;
   bool synced_ = false;
+  bool tentative_ = false;      // synced on a start flag found out of place: maybe a corrupt packet
+  std::uint8_t explained_ = 0;  // bad packets counted since the last good one (they leave gaps)
   bool gaps_ = false;
   bool completedHadGaps_ = false;
   std::uint32_t timestamp_ = 0;

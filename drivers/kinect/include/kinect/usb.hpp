@@ -1,7 +1,11 @@
 #pragma once
 // The Kinect v1 transport on libusb-1.0: enumeration and sibling pairing, one event thread for all
 // devices, a fixed pool of isochronous transfers per depth stream, motor/LED/accelerometer on the
-// 1414, unplug and replug, and failures with a clear message and a distinct ErrorCode.
+// 1414, unplug and replug at any moment, and failures with a clear message and a distinct
+// ErrorCode. The parts live in drivers/kinect/src by role: usb_context.cpp (context, hotplug, the
+// event thread), enumeration.cpp and pairing.cpp (which devices make a Kinect), control.cpp
+// (camera control transfers), transfer_pool.cpp and depth_stream.cpp (the depth stream),
+// motor.cpp, and kinect_sensor.cpp (a sensor's life: open, start, stop, upkeep, replug).
 
 #include <array>
 #include <atomic>
@@ -16,45 +20,42 @@
 
 #include "core/result.hpp"
 #include "core/sensor.hpp"
+#include "kinect/pairing.hpp"
 #include "kinect/protocol.hpp"
 
 struct libusb_context;
-struct libusb_device;
-struct libusb_device_handle;
 struct libusb_transfer;
 
 namespace tandem::kinect {
 
-enum class Model : std::uint8_t { Kinect1414, Kinect1473, Kinect1517 };
-const char* modelName(Model m) noexcept;
+namespace detail {
+class CameraControl;
+class DeviceHandle;
+class TransferPool;
+}  // namespace detail
 
 // The udev rule that grants access to the sensors (systemd/60-tandem-kinect.rules).
 inline constexpr const char* kUdevRuleName = "60-tandem-kinect.rules";
-
-struct DeviceDescription {
-  Model model = Model::Kinect1414;
-  std::string serial;      // camera serial string (all zeros on 1473/1517, facts §1.1)
-  std::string bus;         // "BUS-PORT.PORT...", stable across replug on the same port
-  std::string controller;  // host controller the camera hangs off (PCI name when sysfs tells)
-  std::uint8_t busNumber = 0;
-  std::uint8_t address = 0;
-  bool hasMotor = false;  // a 02b0 sibling was paired (1414 only)
-  std::string motorBus;
-};
 
 struct KinectOptions {
   int transfers = 16;  // facts §3.1: Linux 16 x 16
   int packetsPerTransfer = 16;
   std::chrono::milliseconds controlTimeout{500};
   std::chrono::milliseconds stallAfter{2000};     // no frame for this long: Stalled
-  std::chrono::milliseconds reconnectEvery{500};  // replug polling when hotplug is absent
+  std::chrono::milliseconds reconnectEvery{500};  // replug polling, and the liveness probe while
+                                                  // stopped (when hotplug says nothing)
   std::chrono::milliseconds motorEvery{250};      // accelerometer refresh
+  // How long stop() waits for cancelled transfers to come back. Past it the pool (transfers,
+  // buffers, device handle) is handed to the UsbContext, which frees it once every callback ran.
+  std::chrono::milliseconds cancelTimeout{2000};
 };
 
 class KinectSensor;
 
 // Owns the libusb context and the one event thread that runs every sensor's callbacks and upkeep
-// (reconnect, stall detection, accelerometer). Create it before opening sensors, destroy it after.
+// (reconnect, stall detection, accelerometer), and keeps the transfer pools whose cancel outlived
+// their sensor's wait until the kernel has given every transfer back. Create it before opening
+// sensors; each sensor holds it, so it outlives them.
 // \context any thread may enumerate() and open(); the event thread is private.
 class UsbContext {
  public:
@@ -74,17 +75,27 @@ class UsbContext {
   bool hotplugAvailable() const noexcept { return hotplug_; }
   void requestRescan() noexcept { rescan_.store(true, std::memory_order_relaxed); }
 
+  // Pools handed over by a stream whose cancel was slow, still waiting for their transfers.
+  std::size_t pendingPools() const;
+  // Pools still in flight when a context was destroyed: deliberately never freed (the kernel may
+  // still write into them), process-wide.
+  static std::uint64_t leakedPools() noexcept;
+
  private:
   friend class KinectSensor;
   UsbContext() = default;
   void run();
   void attach(KinectSensor* s);
   void detach(KinectSensor* s);
+  void adopt(std::shared_ptr<detail::TransferPool> pool);
+  void reapPools() noexcept;  // event thread
 
   libusb_context* ctx_ = nullptr;
   std::weak_ptr<UsbContext> self_;
   std::mutex sensorsMutex_;
   std::vector<KinectSensor*> sensors_;
+  mutable std::mutex poolsMutex_;
+  std::vector<std::shared_ptr<detail::TransferPool>> pools_;
   std::atomic<bool> quit_{false};
   std::atomic<bool> rescan_{false};
   bool hotplug_ = false;
@@ -93,9 +104,27 @@ class UsbContext {
   std::thread::id eventThreadId_;
 };
 
+// What the depth stream did besides delivering frames: each figure counts events, one per event.
+struct StreamCounters {
+  std::uint64_t submitFailures = 0;  // iso submissions refused with anything but NO_DEVICE
+  std::uint64_t refills = 0;         // transfers put back into flight by the upkeep
+  std::uint64_t restarts = 0;        // stream stopped and started again (stall with transfers
+                                     // missing)
+  std::uint64_t transferErrors = 0;  // whole transfers completed with an error status
+  std::uint64_t replaced = 0;        // complete frames replaced before the loop took them
+  std::uint64_t lostFrames = 0;      // frames abandoned in assembly (a resync)
+  std::uint64_t wrongSize = 0;       // frames not delivered for a size mismatch
+  std::uint64_t abandonedPools = 0;  // stops whose cancel outlived cancelTimeout
+  std::uint64_t replacements = 0;    // replugs that brought a Kinect with another serial
+};
+
 // One Kinect camera (and its motor on a 1414) as a DepthSensor. Frames flow from the iso callback
 // (assembled, unpacked and converted to mm there) through a triple buffer to takeLatest(): the
 // newest complete frame wins, replaced frames count as dropped.
+// Unplugged (streaming or not), it goes Disconnected and lets go of the device; a replug on the
+// same port (hotplug or polling) opens it again, reads its serial and depth parameters again, and
+// resumes streaming if it was. A Kinect with another serial on that port is reported: replacedBy()
+// names it and calibrationInvalid() stays true until acknowledgeReplacement().
 // \context start()/stop()/setTilt()/setLed() from one control thread; takeLatest(), counters()
 // and gravity() from the frame loop (never block, never allocate); callbacks on the event thread.
 class KinectSensor final : public DepthSensor {
@@ -104,20 +133,30 @@ class KinectSensor final : public DepthSensor {
   KinectSensor(const KinectSensor&) = delete;
   KinectSensor& operator=(const KinectSensor&) = delete;
 
+  // The identity at open (the serial may since have changed: see replacedBy()).
   const SensorInfo& info() const override { return info_; }
-  Intrinsics intrinsics() const override { return intrinsics_; }
+  Intrinsics intrinsics() const override;
+  // Starts streaming; a sensor that was unplugged meanwhile is opened again first. A start that
+  // fails because the device is gone leaves the wish to stream: a replug resumes it.
   Result<void> start() override;
   void stop() override;
   bool takeLatest(DepthImage& out) noexcept override;
   SensorCounters counters() const noexcept override;
+  // Absent while disconnected, or when the last accelerometer read failed.
   std::optional<Vec3> gravity() const noexcept override;
 
-  const DeviceDescription& description() const noexcept { return desc_; }
-  const ZeroPlaneParams& zeroPlane() const noexcept { return zeroPlane_; }
-  bool usingFallbackDepth() const noexcept { return fallbackDepth_; }
+  DeviceDescription description() const;  // now: the address changes with each replug
+  ZeroPlaneParams zeroPlane() const;
+  bool usingFallbackDepth() const noexcept { return fallbackDepth_.load(); }
   AssemblerCounters assemblerCounters() const noexcept;
-  // The reason of the last fault (unplug, stall, failed restart); empty when none.
+  StreamCounters streamCounters() const noexcept;
+  // The reason of the last fault (unplug, stall, failed restart, replacement); empty when none.
   std::string lastFault() const;
+
+  // A replug brought a Kinect with another serial: its calibration does not apply.
+  bool calibrationInvalid() const noexcept { return calibrationInvalid_.load(); }
+  std::string replacedBy() const;  // the serial that took the port, empty when none
+  void acknowledgeReplacement();   // calibrated again: clears calibrationInvalid()
 
   Result<void> setTilt(double degrees);
   Result<void> setLed(Led led);
@@ -127,50 +166,56 @@ class KinectSensor final : public DepthSensor {
  private:
   friend class UsbContext;
   KinectSensor(std::shared_ptr<UsbContext> ctx, DeviceDescription desc, KinectOptions options);
+  // kinect_sensor.cpp; all with controlMutex_ held
   Result<void> openHandles();
-  void closeHandles() noexcept;
-  Result<void> claimCamera();
-  Result<std::size_t> command(Opcode op, std::span<const std::uint16_t> words,
-                              std::span<std::byte> payloadOut);
+  Result<void> reopen(bool checkIdentity);
+  void dropHandles() noexcept;
+  void goDisconnected(const char* why) noexcept;
   void readDepthParameters();
-  Result<void> startStream();  // submit + register sequence; controlMutex_ held
-  void stopStream(bool writeRegisters) noexcept;
-  Result<void> writeRegisterLocked(std::uint16_t reg, std::uint16_t value);  // controlMutex_ held
-  Result<MotorState> readMotorStateLocked();
-  bool waitTransfersIdle(std::chrono::milliseconds limit) noexcept;
-  void onTransfer(libusb_transfer* t) noexcept;
-  void publishFrame() noexcept;
+  void noteIdentity(const std::string& serial);
+  Result<void> probeCamera();
   void maintain(std::chrono::steady_clock::time_point now) noexcept;  // event thread
+  void maintainStream(std::chrono::steady_clock::time_point now) noexcept;
   void setFault(std::string why);
-  static void transferCallback(libusb_transfer* t);
+  Result<MotorState> readMotorStateLocked();
+  // depth_stream.cpp
+  Result<void> startStream();
+  void stopStream(bool writeRegisters) noexcept;
+  bool onPacketsForPool(const libusb_transfer& t) noexcept;  // event thread, pool lock held
+  void publishFrame() noexcept;
 
   std::shared_ptr<UsbContext> ctx_;
-  DeviceDescription desc_;
   KinectOptions options_;
   SensorInfo info_;
-  Intrinsics intrinsics_;
+  std::string openedSerial_;
+
+  mutable std::mutex infoMutex_;  // desc_, zeroPlane_, intrinsics_, replacedBy_
+  DeviceDescription desc_;
   ZeroPlaneParams zeroPlane_;
-  bool fallbackDepth_ = false;
+  Intrinsics intrinsics_;
+  std::string replacedBy_;
+  std::atomic<bool> fallbackDepth_{false};
+  std::atomic<bool> calibrationInvalid_{false};
+
+  // controlMutex_ held (or the event thread inside a callback, ordered by the pool's lock)
+  std::shared_ptr<detail::DeviceHandle> camera_;
+  std::shared_ptr<detail::DeviceHandle> motor_;
+  std::unique_ptr<detail::CameraControl> control_;
+  std::shared_ptr<detail::TransferPool> pool_;
+  std::string bus_;                       // desc_.bus, fixed: the port this sensor watches
+  std::string motorBus_;                  // desc_.motorBus
+  int packetSize_ = kMaxIsoPacket;        // of the open device
+  int streamPacketSize_ = kMaxIsoPacket;  // of the running pool (event thread reads it)
   DepthTable table_;
+  Intrinsics streamIntrinsics_;  // copied into every frame
 
-  libusb_device_handle* camera_ = nullptr;
-  libusb_device_handle* motor_ = nullptr;
-  bool reattachKernelDriver_ = false;
-  std::uint16_t tag_ = 0;
-  int packetSize_ = kMaxIsoPacket;
-
-  std::vector<libusb_transfer*> transfers_;    // fixed pool, allocated at open
-  std::vector<unsigned char> transferBuffer_;  // transfers x packets x packetSize
-  std::atomic<int> inFlight_{0};
-  std::atomic<bool> stopping_{false};
-  std::atomic<bool> dead_{false};
-
-  FrameAssembler assembler_;          // event thread only
+  FrameAssembler assembler_;          // event thread only (while a pool runs)
   mutable std::mutex snapshotMutex_;  // try_lock on the event thread: never waits there
   AssemblerCounters snapshot_;
   // Triple buffer of millimetre frames: back_ (event thread), front_ (loop), middle_ shared.
   struct Slot {
     std::vector<std::uint16_t> mm;
+    Intrinsics intrinsics;
     std::int64_t timestampUs = 0;
     std::uint32_t sequence = 0;
   };
@@ -181,18 +226,28 @@ class KinectSensor final : public DepthSensor {
   std::uint32_t frameSequence_ = 0;
 
   std::atomic<std::uint64_t> frames_{0};
-  std::atomic<std::uint64_t> dropped_{0};
-  std::atomic<std::uint64_t> resyncs_{0};
+  std::atomic<std::uint64_t> replaced_{0};
+  std::atomic<std::uint64_t> lostFrames_{0};
+  std::atomic<std::uint64_t> wrongSize_{0};
   std::atomic<std::uint64_t> packetErrors_{0};
-  std::atomic<std::uint64_t> transferErrors_{0};
   std::atomic<std::uint64_t> reconnects_{0};
+  std::atomic<std::uint64_t> restarts_{0};
+  std::atomic<std::uint64_t> refills_{0};
+  std::atomic<std::uint64_t> abandonedPools_{0};
+  std::atomic<std::uint64_t> replacements_{0};
+  std::uint64_t submitFailuresBefore_ = 0;  // of abandoned pools; controlMutex_ held
+  std::uint64_t transferErrorsBefore_ = 0;
+  std::atomic<std::uint64_t> submitFailures_{0};  // published copy for counters
+  std::atomic<std::uint64_t> transferErrors_{0};
   std::atomic<SensorState> state_{SensorState::Stopped};
   std::atomic<std::int64_t> lastFrameUs_{0};
   std::atomic<bool> wantStreaming_{false};
+  std::atomic<bool> dead_{false};
   std::atomic<bool> haveGravity_{false};
   std::array<std::atomic<float>, 3> gravity_{};
   std::chrono::steady_clock::time_point nextMotor_{};
   std::chrono::steady_clock::time_point nextReconnect_{};
+  std::chrono::steady_clock::time_point nextProbe_{};
   std::chrono::steady_clock::time_point nextStallRestart_{};
 
   mutable std::mutex controlMutex_;  // start/stop/maintain/commands
