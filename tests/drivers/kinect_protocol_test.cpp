@@ -457,6 +457,25 @@ TEST(KinectDepthTable, SpotValuesFromTheFacts) {
   EXPECT_EQ(t[2047], 0);
 }
 
+TEST(KinectDisparityModel, InverseTableAndRange) {
+  const ZeroPlaneParams p{};
+  for (double mm : {600.0, 1234.5, 2500.0, 3900.0}) {
+    EXPECT_NEAR(disparityToMm(mmToDisparity(mm, p), p), mm, 1e-6);
+  }
+  const auto t = DepthTable::fromZeroPlane(p);
+  bool pastTenMetres = false;
+  for (std::uint16_t r = 0; r < kRawNoValue; ++r) {
+    const double mm = disparityToMm(r, p);
+    if (mm > 0.0 && mm <= kMaxMillimetres) {
+      ASSERT_EQ(t[r], static_cast<std::uint16_t>(mm)) << r;
+    } else {
+      ASSERT_EQ(t[r], 0) << r;  // past the pole or beyond 10 m: no reading, never a capped 10 m
+      pastTenMetres = pastTenMetres || mm > kMaxMillimetres;
+    }
+  }
+  EXPECT_TRUE(pastTenMetres) << "the range check did not see a value beyond 10 m";
+}
+
 TEST(KinectDepthTable, ClampsBeyondThePoleAndRange) {
   const auto t = DepthTable::fromZeroPlane({});
   for (std::uint16_t r = 1100; r < 2048; ++r) EXPECT_EQ(t[r], 0) << r;

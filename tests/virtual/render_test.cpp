@@ -21,16 +21,11 @@ SceneBackground planeAt(float z) {
   return bg;
 }
 
-TEST(Disparity, TableMatchesLibfreenectSpotValues) {
+// The disparity model and its spot values are the driver's (tests/drivers/kinect_protocol_test.cpp).
+TEST(Disparity, IsTheDriversTable) {
+  const auto table = kinect::DepthTable::fromZeroPlane({});
   const auto t = rawToMmTable();
-  EXPECT_EQ(t[600], 705);
-  EXPECT_EQ(t[700], 887);
-  EXPECT_EQ(t[800], 1193);
-  EXPECT_EQ(t[900], 1824);
-  EXPECT_EQ(t[1000], 3864);
-  EXPECT_EQ(t[1050], 8767);
-  EXPECT_EQ(t[2047], 0);
-  for (double mm : {600.0, 1234.5, 2500.0, 3900.0}) EXPECT_NEAR(mmFromRaw(rawFromMm(mm)), mm, 1e-6);
+  EXPECT_TRUE(std::equal(t.begin(), t.end(), table.table().begin()));
 }
 
 TEST(DepthRenderer, PlaneAtKnownDistanceGivesItsMillimetresWithinOneStep) {

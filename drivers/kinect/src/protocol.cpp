@@ -347,16 +347,28 @@ std::optional<std::uint16_t> parseConstShift(std::span<const std::byte> payload)
   return v;
 }
 
+double disparityToMm(double raw, const ZeroPlaneParams& p) noexcept {
+  // facts §4.2: shift against the reference plane, in sensor pixels, then in mm on that plane.
+  const double x = (raw - 4.0 * p.constShift) / 4.0 - 0.375;
+  const double m = x * p.referencePixelSize;
+  const double e = p.dcmosEmitterDist;
+  if (e - m <= 0.0) return 0.0;  // at or past the pole: no reading
+  const double rd = p.referenceDistance;
+  return 10.0 * (m * rd / (e - m) + rd);  // = 10 rd e / (e - m)
+}
+
+double mmToDisparity(double mm, const ZeroPlaneParams& p) noexcept {
+  // Solving mm = 10 rd e / (e - m) for m, then x and raw as above.
+  const double e = p.dcmosEmitterDist;
+  const double m = e * (1.0 - 10.0 * p.referenceDistance / mm);
+  const double x = m / p.referencePixelSize;
+  return 4.0 * (x + 0.375) + 4.0 * p.constShift;
+}
+
 DepthTable DepthTable::fromZeroPlane(const ZeroPlaneParams& p) {
   DepthTable t;
-  const double rd = p.referenceDistance;
-  const double dist = p.dcmosEmitterDist;
   for (std::size_t r = 0; r < kRawNoValue; ++r) {
-    // facts §4.2: shift against the reference plane, in sensor pixels, then in mm on that plane.
-    const double x = (static_cast<double>(r) - 4.0 * p.constShift) / 4.0 - 0.375;
-    const double m = x * p.referencePixelSize;
-    if (dist - m <= 0.0) continue;  // at or past the pole: no reading
-    t.table_[r] = clampMillimetres(10.0 * (m * rd / (dist - m) + rd));
+    t.table_[r] = clampMillimetres(disparityToMm(static_cast<double>(r), p));
   }
   t.table_[kRawNoValue] = 0;
   return t;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <limits>
 
 namespace tandem::virt {
 
@@ -150,11 +151,10 @@ void DepthRenderer::render(const BodySurface& body, const SceneBackground& bg,
   if (imp_.projectorShadow) rasterise<true>(body, zProj_, kProjectorBaseline);
 
   // 3. What the sensor measures.
-  const double dp = imp_.disparity.referencePixelSize;
-  const auto rawA = static_cast<float>(4.0 * imp_.disparity.emitterDistance / dp + 1.5 +
-                                       4.0 * imp_.disparity.constShift);
-  const auto rawB = static_cast<float>(4.0 * imp_.disparity.emitterDistance * 10.0 *
-                                       imp_.disparity.referenceDistance / dp);
+  // The model's raw is linear in 1/mm: raw = rawA - rawB / mm (kinect::mmToDisparity).
+  const double rawInf = rawFromMm(std::numeric_limits<double>::infinity(), imp_.disparity);
+  const auto rawA = static_cast<float>(rawInf);
+  const auto rawB = static_cast<float>(rawInf - rawFromMm(1.0, imp_.disparity));
   const float fb = in_.fx * kProjectorBaseline;
   const std::uint64_t frameSeed = mix64(seed_ ^ (frameIndex * 0x9E3779B97F4A7C15ull));
   const auto edgeLimit = static_cast<std::uint32_t>(imp_.edgeDropout * 65536.0f);

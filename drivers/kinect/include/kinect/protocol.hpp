@@ -199,6 +199,14 @@ std::optional<ZeroPlaneParams> parseFixedParams(std::span<const std::byte> paylo
 // Parses const_shift from an opcode 0x16 param 0x00 reply payload (status, u16).
 std::optional<std::uint16_t> parseConstShift(std::span<const std::byte> payload) noexcept;
 
+// The disparity model (facts §4.2), the one model of the driver and of the virtual Kinect:
+// x = (raw - 4 const_shift) / 4 - 0.375, m = x ZPPS, mm = 10 ZPD e / (e - m). No clamping: 0 at
+// or past the pole (e - m <= 0).
+double disparityToMm(double raw, const ZeroPlaneParams& p) noexcept;
+// Its inverse, the fractional raw disparity the sensor measures at depth mm (> 0). Linear in 1/mm:
+// raw = mmToDisparity(inf) - (mmToDisparity(inf) - mmToDisparity(1)) / mm.
+double mmToDisparity(double mm, const ZeroPlaneParams& p) noexcept;
+
 // A 2048-entry raw-to-mm table. Values at or past the formula's pole, negative, or above
 // kMaxMillimetres become 0 (no reading); raw 2047 is 0.
 // \context build at configure time (allocates once); lookups from any thread.

@@ -1,32 +1,39 @@
 #pragma once
-// The Kinect v1's raw 11-bit disparity and its relation to millimetres (protocol facts §4.1, §4.2):
-// the virtual sensor quantises depth exactly where the real one does, so its depth error grows
-// with the square of the distance like the real sensor's.
+// The Kinect v1's raw 11-bit disparity and its relation to millimetres, as the virtual sensor uses
+// it: the driver's one model (kinect/protocol.hpp, protocol facts §4.1, §4.2), so that the virtual
+// sensor quantises depth exactly where the real one does, its depth error growing with the square
+// of the distance like the real sensor's, and its table is the driver's table.
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 
+#include "kinect/protocol.hpp"
+
 namespace tandem::virt {
 
-inline constexpr std::uint16_t kRawNoReading = 2047;  // protocol facts §3.5
-inline constexpr int kRawTableSize = 2048;
+inline constexpr std::uint16_t kRawNoReading = kinect::kRawNoValue;  // protocol facts §3.5
+inline constexpr int kRawTableSize = static_cast<int>(kinect::kRawRange);
 
-// The device's zero-plane parameters (protocol facts §4.1, typical values).
-struct DisparityParams {
-  double constShift = 200.0;
-  double referencePixelSize = 0.1042;  // ZPPS
-  double referenceDistance = 120.0;    // ZPD
-  double emitterDistance = 7.5;        // IR camera to projector (cm)
-};
+// The device's zero-plane parameters (protocol facts §4.1, typical values by default).
+using DisparityParams = kinect::ZeroPlaneParams;
 
-// raw -> mm by libfreenect's formula (protocol facts §4.2), without the table's u16 wrap: values at
-// or beyond the pole come back as 0.
-double mmFromRaw(double raw, const DisparityParams& p = {});
+// raw -> mm by the driver's model; 0 at or beyond the pole.
+inline double mmFromRaw(double raw, const DisparityParams& p = {}) {
+  return kinect::disparityToMm(raw, p);
+}
 // The inverse of mmFromRaw: the (fractional) raw disparity the sensor would measure at depth mm.
-double rawFromMm(double mm, const DisparityParams& p = {});
+inline double rawFromMm(double mm, const DisparityParams& p = {}) {
+  return kinect::mmToDisparity(mm, p);
+}
 
-// The 2048-entry raw -> mm table (FREENECT_DEPTH_MM): entry 2047 and pole entries are 0, values
-// capped at 10000 mm.
-std::array<std::uint16_t, kRawTableSize> rawToMmTable(const DisparityParams& p = {});
+// The driver's 2048-entry raw -> mm table: entry 2047, pole entries and entries beyond
+// kinect::kMaxMillimetres are 0 (no reading).
+inline std::array<std::uint16_t, kRawTableSize> rawToMmTable(const DisparityParams& p = {}) {
+  std::array<std::uint16_t, kRawTableSize> t{};
+  const auto table = kinect::DepthTable::fromZeroPlane(p);
+  std::copy(table.table().begin(), table.table().end(), t.begin());
+  return t;
+}
 
 }  // namespace tandem::virt
