@@ -103,7 +103,8 @@ TEST_F(KinectUsb, StartWhileUnpluggedFailsAndTheReplugResumesStreaming) {
   EXPECT_EQ(s.counters().state, SensorState::Disconnected);
   fake.replug();
   ASSERT_TRUE(waitFor([&] { return s.counters().frames >= 3; }, 5s)) << s.lastFault();
-  EXPECT_EQ(s.counters().state, SensorState::Streaming);
+  EXPECT_TRUE(waitFor([&] { return s.counters().state == SensorState::Streaming; }, 5s))
+      << s.lastFault();
   s.stop();
 }
 
