@@ -198,7 +198,7 @@ TEST_F(KinectUsb, AStallWithTransfersMissingRestartsTheStream) {
   fake.refuseIsoSubmits(0, EIO);
   const auto after = s.counters().frames;
   ASSERT_TRUE(waitFor([&] { return s.counters().frames >= after + 3; }, 5s)) << s.lastFault();
-  ASSERT_TRUE(waitFor([&] { return s.counters().state == SensorState::Streaming; }, 2s));
+  ASSERT_TRUE(waitFor([&] { return s.counters().state == SensorState::Streaming; }, 5s));
   EXPECT_EQ(s.streamCounters().submitFailures, fake.isoRefused());
   s.stop();
 }

@@ -117,7 +117,7 @@ TEST_F(SensorsCommand, KeepsStreamingThroughUnplugAndReplug) {
   auto& fake = *fakes_.back();
   std::thread plug([&] {
     // Unplug once the stream runs (slow sanitizer builds take a while to start it).
-    const auto deadline = std::chrono::steady_clock::now() + 3s;
+    const auto deadline = std::chrono::steady_clock::now() + 10s;
     while (fake.framesSent() < 5 && std::chrono::steady_clock::now() < deadline) {
       std::this_thread::sleep_for(10ms);
     }
