@@ -32,6 +32,7 @@ class SensorsCommand : public ::testing::Test {
   void SetUp() override {
     testbed_ = test::createTestbed();
     if (!test::inMockEnvironment()) {
+      if (test::tierRequired("usb")) GTEST_FAIL() << "TANDEM_REQUIRE_TIERS names usb: no umockdev";
       GTEST_SKIP() << "not under umockdev-wrapper (libumockdev-preload not loaded)";
     }
   }
@@ -116,7 +117,7 @@ TEST_F(SensorsCommand, KeepsStreamingThroughUnplugAndReplug) {
   auto& fake = *fakes_.back();
   std::thread plug([&] {
     // Unplug once the stream runs (slow sanitizer builds take a while to start it).
-    const auto deadline = std::chrono::steady_clock::now() + 3s;
+    const auto deadline = std::chrono::steady_clock::now() + 10s;
     while (fake.framesSent() < 5 && std::chrono::steady_clock::now() < deadline) {
       std::this_thread::sleep_for(10ms);
     }
