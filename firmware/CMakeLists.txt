@@ -29,3 +29,27 @@ target_include_directories(tandem PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(tandem PRIVATE tandem_firmware)
 tandem_warnings(tandem)
 install(TARGETS tandem RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# The frame loop, its sources and the kiosk state machine (SPEC §1, §10).
+target_sources(tandem_firmware PRIVATE
+  src/loop/clock.cpp
+  src/loop/virtual_source.cpp
+  src/loop/replay_source.cpp
+  src/loop/kinect_source.cpp
+  src/loop/tracking_stage.cpp
+  src/loop/pairing.cpp
+  src/loop/grading_stage.cpp
+  src/loop/calibration_worker.cpp
+  src/loop/frame_loop.cpp
+  src/loop/frame_loop_screens.cpp
+  src/loop/virtual_routine.cpp
+  src/kiosk/kiosk_machine.cpp
+)
+find_package(Threads REQUIRED)
+target_link_libraries(tandem_firmware PUBLIC Threads::Threads)
+target_sources(tandem_firmware PRIVATE
+  src/demo/demo_scene.cpp
+  src/demo/png_tap.cpp
+  src/demo/demo_run.cpp
+  src/cli/cmd_demo.cpp
+)

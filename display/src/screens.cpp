@@ -288,6 +288,11 @@ void drawSession(const Frame& f, const SessionScreen& s, Renderer& r) {
     r.text({l.caption.x, l.caption.y - 10 * f.u, l.caption.w, 36 * f.u}, s.routineName, TextSize::Small,
            theme::kTextDim, Align::Left);
   }
+  if (!s.notice.empty()) {
+    // Over the top right, in the accent colour: a state of the box, not an instruction.
+    r.text({l.caption.x, l.caption.y - 10 * f.u, l.caption.w, 36 * f.u}, s.notice, TextSize::Body,
+           theme::kAccent, Align::Right);
+  }
   textFit(r, {l.caption.x, l.caption.y + 12 * f.u, l.caption.w, l.caption.h - 12 * f.u}, s.stepCaption,
           {TextSize::Title, TextSize::Heading, TextSize::Body}, theme::kText, Align::Centre);
 

@@ -77,6 +77,8 @@ class Calibrator {
   // One skeleton per sensor, each in its own sensor's frame, taken at (about) the same time.
   void add(std::span<const Skeleton> perSensor);
   std::size_t frames() const { return frames_.size() / sensorCount_; }
+  // Forgets the collected frames and keeps the room for them (a new calibration window).
+  void clear() noexcept { frames_.clear(); }
 
   // `up` is the main sensor's up direction (minus gravity) when an accelerometer gives it.
   Result<Calibration> solve(const CalibrationOptions& options = {},

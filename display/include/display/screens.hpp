@@ -67,6 +67,7 @@ struct SessionScreen {
   std::string stepCaption;
   float progress = 0;   // 0..1 through the routine
   std::string worstLimb;  // words, e.g. "left forearm"; empty: nothing to point out
+  std::string notice;     // e.g. "Sensor 2 lost: going on with sensor 1"; empty: none
 };
 
 // The result (SPEC §8): session cost, the limbs to work on, the history with its trend.

@@ -11,6 +11,7 @@ int runVersion(std::span<const std::string_view> args);
 int runScreens(std::span<const std::string_view> args);
 int runSensors(std::span<const std::string_view> args);
 int runSimulate(std::span<const std::string_view> args);
+int runDemo(std::span<const std::string_view> args);
 
 std::span<const Command> commands() {
   static constexpr std::array kCommands = {
@@ -21,6 +22,7 @@ std::span<const Command> commands() {
       Command{"sensors", "list and stream the Kinects [--stream S] [--save-depth F.png] [--json]",
               runSensors},
       Command{"simulate", "render the virtual Kinect (exercise, sensors) to files", runSimulate},
+      Command{"demo", "the whole kiosk on two virtual Kinects, idle to result [--out DIR]", runDemo},
   };
   return kCommands;
 }

@@ -1,0 +1,123 @@
+// `tandem demo [--out DIR] [--exercise E] [--mistake] [--seconds S]`: the whole kiosk on two
+// virtual Kinects (front and left45) watching a virtual person, against the shipped routine of
+// the exercise, with the button pressed by a script: idle, calibration, countdown, the session,
+// the result. On the attached screen when there is one; otherwise off-screen, writing every Nth
+// frame to DIR as PNG, the result screen as DIR/result.png, and DIR/summary.json:
+//   {"exercise", "mistake", "session_cost", "worst_limbs": [worst first], "frames", "fps",
+//    "latency_ms": {"p50", "p99"}, "stages_us": {stage: {"p50", "p99"}}, ...}
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <string>
+
+#include "cli/args.hpp"
+#include "cli/command.hpp"
+#include "demo/demo_run.hpp"
+
+namespace tandem::cli {
+
+namespace {
+
+void usage(std::FILE* out) {
+  std::fprintf(out,
+               "usage: tandem demo [--out DIR] [--exercise NAME] [--mistake] [--seconds S]\n"
+               "                   [--every N] [--size WxH] [--person SEED] [--offscreen] [--fast]\n"
+               "  --out DIR       where PNGs and summary.json go (default ./tandem-demo)\n"
+               "  --exercise      bar-curl (default), horse-stance, marching, vertical-press,\n"
+               "                  brush-knee, horse-mane\n"
+               "  --mistake       the virtual person makes the exercise's typical mistake\n"
+               "  --seconds S     end the session after S seconds (default: the routine's end\n"
+               "                  plus a short grace)\n"
+               "  --every N       off-screen: write every Nth frame (default 10)\n"
+               "  --size WxH      off-screen frame size (default 1280x720)\n"
+               "  --person SEED   which virtual person (default 3; 0 is the expert)\n"
+               "  --offscreen     do not use the attached screen even when there is one\n"
+               "  --fast          run on a simulated clock, as fast as the machine goes (fps and\n"
+               "                  latency then measure the machine, not the kiosk at 30 Hz)\n");
+}
+
+int bad(const std::string& msg) {
+  std::fprintf(stderr, "tandem demo: %s\n", msg.c_str());
+  return kExitBadInput;
+}
+
+}  // namespace
+
+int runDemo(std::span<const std::string_view> args) {
+  static constexpr std::string_view kValues[] = {"out", "exercise", "seconds", "every", "size", "person"};
+  static constexpr std::string_view kFlags[] = {"mistake", "offscreen", "fast", "help"};
+  auto parsed = Args::parse(args, kValues, kFlags);
+  if (!parsed) {
+    usage(stderr);
+    return bad(parsed.error().message);
+  }
+  const Args& a = *parsed;
+  if (a.flag("help")) {
+    usage(stdout);
+    return kExitOk;
+  }
+  if (!a.positionals().empty()) return bad("unexpected argument '" + a.positionals().front() + "'");
+
+  demo::DemoOptions o;
+  o.outDir = a.value("out").value_or("tandem-demo");
+  const std::string exercise = a.value("exercise").value_or("bar-curl");
+  const auto ex = virt::exerciseByName(exercise);
+  if (!ex) return bad("unknown exercise '" + exercise + "'; `tandem simulate --list` names them");
+  o.exercise = *ex;
+  o.mistake = a.flag("mistake");
+  o.offscreenOnly = a.flag("offscreen");
+  o.fast = a.flag("fast");
+  if (auto s = a.value("seconds")) {
+    auto v = parseNumber(*s, "--seconds");
+    if (!v) return bad(v.error().message);
+    if (*v < 1 || *v > 600) return bad("--seconds must be within 1-600");
+    o.sessionSeconds = *v;
+  }
+  if (auto s = a.value("every")) {
+    auto v = parseNumber(*s, "--every");
+    if (!v || *v < 1 || *v > 10000) return bad("--every must be a whole number 1-10000");
+    o.everyNth = static_cast<int>(*v);
+  }
+  if (auto s = a.value("person")) {
+    auto v = parseNumber(*s, "--person");
+    if (!v || *v < 0 || *v > 1e9) return bad("--person must be a whole number >= 0");
+    o.person = static_cast<std::uint64_t>(*v);
+  }
+  if (auto s = a.value("size")) {
+    int w = 0, h = 0;
+    if (std::sscanf(s->c_str(), "%dx%d", &w, &h) != 2 || w < 320 || h < 180 || w > 3840 || h > 2160)
+      return bad("--size must be WIDTHxHEIGHT within 320x180..3840x2160");
+    o.size = {w, h};
+  }
+
+  std::error_code ec;
+  std::filesystem::create_directories(o.outDir, ec);
+  if (ec) {
+    std::fprintf(stderr, "tandem demo: cannot create %s: %s\n", o.outDir.c_str(), ec.message().c_str());
+    return kExitFailure;
+  }
+  auto r = demo::runDemoSession(o, stdout);
+  if (!r) {
+    std::fprintf(stderr, "tandem demo: %s\n", r.error().message.c_str());
+    return kExitFailure;
+  }
+  const std::string summaryPath = o.outDir + "/summary.json";
+  std::ofstream f(summaryPath, std::ios::binary);
+  f << r->summaryJson << "\n";
+  if (!f) {
+    std::fprintf(stderr, "tandem demo: cannot write %s\n", summaryPath.c_str());
+    return kExitFailure;
+  }
+  std::printf("%s\n", r->summaryJson.c_str());
+  if (r->offscreen) {
+    std::printf("frames: %s/frame-*.png (%llu written)\nresult: %s/result.png\nsummary: %s\n", o.outDir.c_str(),
+                static_cast<unsigned long long>(r->pngs), o.outDir.c_str(), summaryPath.c_str());
+  } else {
+    std::printf("shown on %s\nsummary: %s\n", r->screen.c_str(), summaryPath.c_str());
+  }
+  return r->completed ? kExitOk : kExitFailure;
+}
+
+}  // namespace tandem::cli

@@ -1,0 +1,219 @@
+#include "demo/demo_run.hpp"
+
+#include <cmath>
+#include <memory>
+
+#include "cli/json.hpp"
+#include "demo/demo_scene.hpp"
+#include "demo/png_tap.hpp"
+#include "demo/scripted_input.hpp"
+#include "display/kms_backend.hpp"
+#include "display/offscreen_backend.hpp"
+#include "display/renderer.hpp"
+#include "loop/gl_screen.hpp"
+#include "loop/virtual_routine.hpp"
+
+namespace tandem::demo {
+
+namespace {
+
+// Follows the run: starts the virtual person at the session's start, writes PNGs, watches the
+// sensor that vanishes. Everything it does per frame is fixed-size.
+class DemoObserver final : public loop::LoopObserver {
+ public:
+  DemoObserver(Scene& scene, PngTap* tap, int everyNth) : scene_(scene), tap_(tap), everyNth_(everyNth) {}
+
+  void onState(kiosk::State from, kiosk::State to, std::int64_t nowUs) noexcept override {
+    (void)from;
+    if (states_.size() < states_.capacity()) states_.push_back(to);
+    if (to == kiosk::State::Session) {
+      sessionStartUs_ = nowUs;
+      scene_.person().begin(static_cast<double>(nowUs) * 1e-6);
+    }
+    if (to == kiosk::State::Result) {
+      resultUs_ = nowUs;
+      scene_.person().standStill();
+    }
+  }
+  void onShown(std::uint64_t frame, kiosk::State state) noexcept override {
+    if (!tap_) return;
+    if (state == kiosk::State::Result && !resultWritten_) {
+      resultWritten_ = tap_->capture("result.png");
+    }
+    if (everyNth_ > 0 && frame % static_cast<std::uint64_t>(everyNth_) == 0) {
+      char name[32];
+      std::snprintf(name, sizeof name, "frame-%06llu.png", static_cast<unsigned long long>(frame));
+      tap_->capture(name);
+    }
+  }
+
+  std::vector<kiosk::State> states_ = [] {
+    std::vector<kiosk::State> v;
+    v.reserve(64);
+    return v;
+  }();
+  std::int64_t sessionStartUs_ = -1;
+  std::int64_t resultUs_ = -1;
+  bool resultWritten_ = false;
+
+ private:
+  Scene& scene_;
+  PngTap* tap_;
+  int everyNth_;
+};
+
+struct Quantiles {
+  double p50, p99;
+};
+Quantiles quantiles(const loop::Histogram& h, double scale) {
+  return {h.quantile(0.5) * scale, h.quantile(0.99) * scale};
+}
+
+}  // namespace
+
+Result<DemoOutcome> runDemoSession(const DemoOptions& o, std::FILE* log) {
+  DemoOutcome out;
+  std::unique_ptr<loop::Clock> clock;
+  if (o.fast) clock = std::make_unique<loop::SimulatedClock>();
+  else clock = std::make_unique<loop::SteadyClock>();
+
+  // The routine: the exercise made by the virtual Kinect's canonical expert.
+  std::vector<Routine> routines;
+  auto routine = loop::virtualRoutine(o.exercise);
+  if (!routine) return std::unexpected(routine.error());
+  routines.push_back(std::move(*routine));
+
+  SceneOptions so;
+  so.exercise = o.exercise;
+  so.mistake = o.mistake;
+  so.person = o.person;
+  auto scene = Scene::create(*clock, so);
+  if (!scene) return std::unexpected(scene.error());
+
+  // The attached screen when there is one, else off-screen.
+  std::unique_ptr<display::Backend> backend;
+  display::OffscreenBackend* offscreen = nullptr;
+  if (!o.offscreenOnly) {
+    auto kms = display::KmsBackend::create({});
+    if (kms) {
+      out.screen = (*kms)->describe();
+      backend = std::move(*kms);
+      out.offscreen = false;
+    } else if (log) {
+      std::fprintf(log, "no attached screen (%s): drawing off-screen\n", kms.error().message.c_str());
+    }
+  }
+  if (!backend) {
+    auto off = display::OffscreenBackend::create(o.size);
+    if (!off) return std::unexpected(off.error());
+    offscreen = off->get();
+    backend = std::move(*off);
+  }
+  auto renderer = display::Renderer::create(backend->size());
+  if (!renderer) return std::unexpected(renderer.error());
+  loop::GlScreen screen(*backend, **renderer);
+
+  std::unique_ptr<PngTap> tap;
+  if (offscreen && !o.outDir.empty()) tap = std::make_unique<PngTap>(*offscreen, o.outDir);
+  DemoObserver observer(**scene, tap.get(), o.everyNth);
+
+  ScriptedInput script;
+  const std::int64_t t0 = clock->nowUs();
+  script.add(t0 + static_cast<std::int64_t>(o.startPressS * 1e6), kiosk::Button::Start);
+  loop::InputPort* inputs[] = {&script};
+
+  loop::LoopSettings settings;
+  settings.feedback = o.feedback;
+  if (o.sessionSeconds > 0) settings.sessionLimitUs = static_cast<std::int64_t>(o.sessionSeconds * 1e6);
+  loop::LoopPorts ports;
+  ports.sources = (*scene)->sources();
+  ports.screen = &screen;
+  ports.inputs = inputs;
+  ports.observer = &observer;
+  auto created = loop::FrameLoop::create(*clock, ports, routines, settings);
+  if (!created) return std::unexpected(created.error());
+  loop::FrameLoop& fl = **created;
+  if (auto s = fl.start(); !s) return std::unexpected(s.error());
+
+  const std::int64_t limit = t0 + static_cast<std::int64_t>(o.limitS * 1e6);
+  const std::int64_t wall0 = loop::monotonicNowNs();
+  bool vanished = false, returned = false;
+  std::uint64_t fusedAtVanish = 0, fusedAtReturn = 0, sensorFramesAtReturn = 0;
+  for (;;) {
+    fl.step();
+    const std::int64_t now = clock->nowUs();
+    if (now >= limit) break;
+    if (observer.resultUs_ >= 0 && now >= observer.resultUs_ + static_cast<std::int64_t>(o.resultHoldS * 1e6) &&
+        (!tap || observer.resultWritten_))
+      break;
+    if (o.vanishSensor && observer.sessionStartUs_ >= 0 && observer.resultUs_ < 0) {
+      const double inSession = static_cast<double>(now - observer.sessionStartUs_) * 1e-6;
+      auto& sensor = (*scene)->sensor(*o.vanishSensor);
+      if (!vanished && inSession >= o.vanishFromS) {
+        sensor.setPresent(false);
+        vanished = true;
+        fusedAtVanish = fl.counters().fused;
+      }
+      if (vanished && !returned && inSession >= o.vanishUntilS) {
+        sensor.setPresent(true);
+        returned = true;
+        out.framesWhileVanished = fl.counters().fused - fusedAtVanish;
+        fusedAtReturn = fl.counters().fused;
+        sensorFramesAtReturn = fl.counters().framesPerSensor[*o.vanishSensor];
+      }
+    }
+    if (fl.kiosk().state() == kiosk::State::Session) {
+      const auto& ses = std::get<display::SessionScreen>(fl.currentScreen());
+      if (fl.kiosk().lostDuringSession() != 0 && ses.notice.find("lost") != std::string::npos) out.sawLostNotice = true;
+      if (ses.notice.find("back") != std::string::npos) out.sawBackNotice = true;
+    }
+  }
+  const double wall = static_cast<double>(loop::monotonicNowNs() - wall0) * 1e-9;
+  fl.stop();
+  if (returned) {
+    out.fusedAfterReturn = fl.counters().fused - fusedAtReturn;
+    out.returnedSensorFramesAfter = fl.counters().framesPerSensor[*o.vanishSensor] - sensorFramesAtReturn;
+  }
+  if (tap) {
+    tap->finish();  // writes what is queued
+    out.pngs = tap->written();
+  }
+
+  out.completed = observer.resultUs_ >= 0 && fl.lastSession().valid;
+  out.session = fl.lastSession();
+  out.counters = fl.counters();
+  out.timings = fl.timings();
+  out.states = observer.states_;
+  out.wallSeconds = wall;
+  out.fps = wall > 0 ? static_cast<double>(out.counters.shown) / wall : 0;
+  for (std::size_t i = 0; i < 3; ++i) out.worstLimbs[i] = std::string(limbName(out.session.worstLimbs[i]));
+
+  cli::JsonWriter j;
+  j.beginObject();
+  j.key("exercise").value(virt::exerciseName(o.exercise));
+  j.key("mistake").value(o.mistake);
+  j.key("session_cost").value(static_cast<double>(out.session.sessionCost));
+  j.key("worst_limbs").beginArray();
+  for (const auto& w : out.worstLimbs) j.value(w);
+  j.endArray();
+  j.key("frames").value(static_cast<long long>(out.counters.shown));
+  j.key("fps").value(out.fps);
+  const Quantiles lat = quantiles(out.timings.latency, 1e-3);
+  j.key("latency_ms").beginObject().key("p50").value(lat.p50).key("p99").value(lat.p99).endObject();
+  j.key("stages_us").beginObject();
+  for (std::size_t s = 0; s < loop::kStageCount; ++s) {
+    const Quantiles q = quantiles(out.timings.stages[s], 1.0);
+    j.key(loop::kStageNames[s]).beginObject().key("p50").value(q.p50).key("p99").value(q.p99).endObject();
+  }
+  j.endObject();
+  j.key("sensors").value("virtual Kinect, skeleton level: front, left45");
+  j.key("clock").value(o.fast ? "simulated" : "real time");
+  j.key("screen").value(out.offscreen ? "off-screen" : out.screen);
+  j.key("fused_frames").value(static_cast<long long>(out.counters.fused));
+  j.key("graded_frames").value(static_cast<long long>(out.counters.graded));
+  j.endObject();
+  out.summaryJson = j.str();
+  return out;
+}
+
+}  // namespace tandem::demo

@@ -1,0 +1,61 @@
+#pragma once
+// One scripted kiosk session on virtual sensors, from idle to result: what `tandem demo` runs, and
+// what the end-to-end tests run (with a simulated clock, a small frame and a sensor that
+// vanishes for a while).
+// \context the calling thread becomes the frame loop's thread for the run.
+
+#include <cstdio>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/result.hpp"
+#include "display/geometry.hpp"
+#include "loop/frame_loop.hpp"
+#include "virtual_kinect/motion.hpp"
+
+namespace tandem::demo {
+
+struct DemoOptions {
+  std::string outDir;  // "" : no PNGs
+  virt::Exercise exercise = virt::Exercise::BarCurl;
+  bool mistake = false;
+  std::uint64_t person = 3;
+  double sessionSeconds = 0;  // 0: the routine's end plus the grace
+  int everyNth = 10;
+  display::Size size{1280, 720};
+  bool offscreenOnly = false;
+  bool fast = false;  // simulated clock
+  bool feedback = true;
+  double startPressS = 1.0;  // when the script presses start (from the loop's start)
+  // Make this sensor vanish from `vanishFromS` to `vanishUntilS` seconds into the session.
+  std::optional<std::size_t> vanishSensor;
+  double vanishFromS = 2.0, vanishUntilS = 4.0;
+  double resultHoldS = 2.0;  // the result stays this long before the run ends
+  double limitS = 180.0;     // the whole run gives up after this (loop time)
+  std::string routinesDir;   // "" : make the routine with the virtual Kinect
+};
+
+struct DemoOutcome {
+  bool completed = false;  // reached the result
+  bool offscreen = true;
+  std::string screen;      // the attached screen's description, when used
+  std::uint64_t pngs = 0;
+  loop::SessionOutcome session;
+  loop::LoopCounters counters;
+  loop::LoopTimings timings;
+  double wallSeconds = 0;
+  double fps = 0;
+  // The screens seen (state changes) and notices seen during the session, for tests.
+  std::vector<kiosk::State> states;
+  bool sawLostNotice = false, sawBackNotice = false;
+  std::uint64_t framesWhileVanished = 0;  // fused frames while the sensor was away
+  std::uint64_t fusedAfterReturn = 0;
+  std::uint64_t returnedSensorFramesAfter = 0;
+  std::string worstLimbs[3];
+  std::string summaryJson;
+};
+
+Result<DemoOutcome> runDemoSession(const DemoOptions& options, std::FILE* log);
+
+}  // namespace tandem::demo

@@ -1,0 +1,25 @@
+#include "demo/demo_scene.hpp"
+
+namespace tandem::demo {
+
+Result<std::unique_ptr<Scene>> Scene::create(loop::Clock& clock, const SceneOptions& o) {
+  std::unique_ptr<Scene> s(new Scene());
+  s->roomClock_ = std::make_unique<loop::RoomClockOf>(clock);
+  auto perf = std::make_shared<virt::Performance>(virt::exerciseClip(o.exercise, o.mistake),
+                                                  virt::PersonVariation::fromSeed(o.person));
+  s->person_ = std::make_shared<WaitingPerson>(perf);
+  s->room_ = std::make_unique<virt::VirtualRoom>(s->person_, *s->roomClock_);
+  for (std::size_t i = 0; i < o.placements.size(); ++i) {
+    const auto p = virt::namedPlacement(o.placements[i]);
+    if (!p) return fail(ErrorCode::InvalidArgument, "unknown placement '" + o.placements[i] + "'");
+    virt::VirtualKinectOptions k;
+    k.placement = *p;
+    k.intrinsics = o.intrinsics;
+    k.seed = o.person * 131 + i + 1;
+    s->sensors_.push_back(std::make_unique<loop::VirtualSource>(*s->room_, k, o.level, clock));
+    s->pointers_.push_back(s->sensors_.back().get());
+  }
+  return s;
+}
+
+}  // namespace tandem::demo

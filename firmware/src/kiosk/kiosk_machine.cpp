@@ -1,0 +1,266 @@
+#include "kiosk/kiosk_machine.hpp"
+
+#include <algorithm>
+#include <limits>
+
+namespace tandem::kiosk {
+
+const char* stateName(State s) noexcept {
+  switch (s) {
+    case State::Idle: return "idle";
+    case State::Calibrating: return "calibrating";
+    case State::Countdown: return "countdown";
+    case State::Session: return "session";
+    case State::Result: return "result";
+    case State::Message: return "message";
+  }
+  return "?";
+}
+
+void KioskMachine::configure(const Timings& timings, std::size_t sensors, std::size_t routines,
+                             bool feedback) noexcept {
+  t_ = timings;
+  sensors_ = std::clamp<std::size_t>(sensors, 1, 32);
+  routines_ = std::max<std::size_t>(routines, 1);
+  feedback_ = feedback;
+  sessionFeedback_ = feedback;
+  present_ = allMask();
+  state_ = State::Idle;
+  selected_ = 0;
+  lostInSession_ = 0;
+}
+
+Actions KioskMachine::enter(State s, std::int64_t nowUs) noexcept {
+  Actions a;
+  state_ = s;
+  enteredUs_ = nowUs;
+  if (s == State::Session) {
+    sessionFeedback_ = feedback_;
+    lostInSession_ = allMask() & ~present_;
+    backUntilUs_ = 0;
+    a.add(Action::BeginSession);
+  }
+  return a;
+}
+
+Actions KioskMachine::beginCalibration(bool thenSession, std::int64_t nowUs) noexcept {
+  if (present_ == 0) return showMessage(MessageTopic::NoSensor, 0, nowUs);
+  if (!allPresent()) {
+    // Every sensor must see the user to be placed (SPEC §5): name the first missing one.
+    std::size_t missing = 0;
+    while (missing < sensors_ && (present_ & (1u << missing))) ++missing;
+    return showMessage(MessageTopic::SensorMissing, missing, nowUs);
+  }
+  Actions a = enter(State::Calibrating, nowUs);
+  calStep_ = CalibrationStep::Collecting;
+  stepUs_ = nowUs;
+  failure_ = FailureReason::None;
+  thenSession_ = thenSession;
+  a.add(Action::BeginCalibration);
+  return a;
+}
+
+Actions KioskMachine::failCalibration(FailureReason why, std::size_t sensor, std::int64_t nowUs) noexcept {
+  Actions a;
+  if (calStep_ == CalibrationStep::Collecting) a.add(Action::CancelCalibration);
+  calStep_ = CalibrationStep::Failed;
+  stepUs_ = nowUs;
+  failure_ = why;
+  failedSensor_ = sensor;
+  return a;
+}
+
+Actions KioskMachine::showMessage(MessageTopic topic, std::size_t sensor, std::int64_t nowUs) noexcept {
+  if (state_ != State::Message) messageReturn_ = state_;
+  topic_ = topic;
+  topicSensor_ = sensor;
+  state_ = State::Message;
+  enteredUs_ = nowUs;
+  return {};
+}
+
+Actions KioskMachine::startPressed(std::int64_t nowUs) noexcept {
+  if (present_ == 0) return showMessage(MessageTopic::NoSensor, 0, nowUs);
+  if (!calibrated_) return beginCalibration(true, nowUs);
+  return enter(State::Countdown, nowUs);
+}
+
+Actions KioskMachine::onButton(const ButtonEvent& e) noexcept {
+  const std::int64_t now = e.timeUs;
+  const bool isShort = e.press == Press::Short;
+  switch (state_) {
+    case State::Idle:
+      if (e.button == Button::Start) return isShort ? startPressed(now) : beginCalibration(false, now);
+      if (e.button == Button::Calibrate) return beginCalibration(false, now);
+      if (e.button == Button::Next) {
+        if (!isShort) {
+          feedback_ = !feedback_;
+          return {};
+        }
+        selected_ = (selected_ + 1) % routines_;
+        Actions a;
+        a.add(Action::NextRoutine);
+        return a;
+      }
+      return {};
+    case State::Calibrating: {
+      // A long start press (or calibrate) while a result is shown starts over; anything else cancels.
+      if (!isShort && e.button == Button::Start) return beginCalibration(thenSession_, now);
+      Actions a;
+      if (calStep_ == CalibrationStep::Collecting) a.add(Action::CancelCalibration);
+      if (calStep_ == CalibrationStep::Solving) a.add(Action::CancelCalibration);
+      Actions b = enter(State::Idle, now);
+      a.bits |= b.bits;
+      return a;
+    }
+    case State::Countdown:
+      return enter(State::Idle, now);
+    case State::Session:
+      if (e.button == Button::Start) {
+        Actions a = enter(State::Result, now);
+        a.add(Action::EndSession);
+        ++sessions_;
+        return a;
+      }
+      return {};
+    case State::Result:
+      if (e.button == Button::Start && !isShort) return beginCalibration(false, now);
+      return enter(State::Idle, now);
+    case State::Message:
+      return enter(messageReturn_ == State::Message ? State::Idle : messageReturn_, now);
+  }
+  return {};
+}
+
+Actions KioskMachine::onCalibrationCollected(std::int64_t nowUs) noexcept {
+  if (state_ != State::Calibrating || calStep_ != CalibrationStep::Collecting) return {};
+  calStep_ = CalibrationStep::Solving;
+  stepUs_ = nowUs;
+  Actions a;
+  a.add(Action::SolveCalibration);
+  return a;
+}
+
+Actions KioskMachine::onCalibrationSolved(bool ok, std::int64_t nowUs) noexcept {
+  if (state_ != State::Calibrating || calStep_ != CalibrationStep::Solving) return {};
+  if (!ok) return failCalibration(FailureReason::Refused, 0, nowUs);
+  calibrated_ = true;
+  calStep_ = CalibrationStep::Succeeded;
+  stepUs_ = nowUs;
+  return {};
+}
+
+Actions KioskMachine::onSensorLost(std::size_t sensor, std::int64_t nowUs) noexcept {
+  if (sensor >= sensors_) return {};
+  const std::uint32_t bit = 1u << sensor;
+  if (!(present_ & bit)) return {};
+  present_ &= ~bit;
+  switch (state_) {
+    case State::Session:
+      lostInSession_ |= bit;
+      if (present_ == 0) {  // nobody watches any more: close the session with what it has
+        Actions a = enter(State::Result, nowUs);
+        a.add(Action::EndSession);
+        ++sessions_;
+        return a;
+      }
+      return {};
+    case State::Calibrating:
+      if (calStep_ == CalibrationStep::Collecting || calStep_ == CalibrationStep::Solving)
+        return failCalibration(FailureReason::SensorLost, sensor, nowUs);
+      return {};
+    case State::Idle:
+    case State::Result:
+    case State::Message:
+      return showMessage(MessageTopic::SensorMissing, sensor, nowUs);
+    case State::Countdown:
+      return showMessage(MessageTopic::SensorMissing, sensor, nowUs);
+  }
+  return {};
+}
+
+Actions KioskMachine::onSensorBack(std::size_t sensor, std::int64_t nowUs) noexcept {
+  if (sensor >= sensors_) return {};
+  const std::uint32_t bit = 1u << sensor;
+  if (present_ & bit) return {};
+  present_ |= bit;
+  if (state_ == State::Session) {
+    lostInSession_ &= ~bit;
+    backSensor_ = sensor;
+    backUntilUs_ = nowUs + t_.noticeShowUs;
+    return {};
+  }
+  if (state_ == State::Calibrating) return {};
+  return showMessage(MessageTopic::SensorBack, sensor, nowUs);
+}
+
+bool KioskMachine::backNotice(std::int64_t nowUs, std::size_t& sensor) const noexcept {
+  if (state_ != State::Session || nowUs >= backUntilUs_) return false;
+  sensor = backSensor_;
+  return true;
+}
+
+int KioskMachine::countdownSecondsLeft(std::int64_t nowUs) const noexcept {
+  const std::int64_t left = t_.countdownUs - (nowUs - enteredUs_);
+  return static_cast<int>(std::max<std::int64_t>(0, (left + 999'999) / 1'000'000));
+}
+
+std::int64_t KioskMachine::sessionElapsedUs(std::int64_t nowUs) const noexcept {
+  return state_ == State::Session ? nowUs - enteredUs_ : 0;
+}
+
+std::int64_t KioskMachine::sessionLengthUs() const noexcept {
+  const std::int64_t natural = routineUs_ + t_.graceUs;
+  return sessionLimitUs_ > 0 ? std::min(natural, sessionLimitUs_) : natural;
+}
+
+std::int64_t KioskMachine::nextTimeoutUs() const noexcept {
+  switch (state_) {
+    case State::Idle: return std::numeric_limits<std::int64_t>::max();
+    case State::Calibrating:
+      switch (calStep_) {
+        case CalibrationStep::Collecting: return stepUs_ + t_.collectTimeoutUs;
+        case CalibrationStep::Solving: return std::numeric_limits<std::int64_t>::max();
+        case CalibrationStep::Succeeded: return stepUs_ + t_.calibratedShowUs;
+        case CalibrationStep::Failed: return stepUs_ + t_.failureShowUs;
+      }
+      break;
+    case State::Countdown: return enteredUs_ + t_.countdownUs;
+    case State::Session: return enteredUs_ + sessionLengthUs();
+    case State::Result: return enteredUs_ + t_.resultShowUs;
+    case State::Message: return enteredUs_ + t_.messageShowUs;
+  }
+  return std::numeric_limits<std::int64_t>::max();
+}
+
+Actions KioskMachine::tick(std::int64_t nowUs) noexcept {
+  if (nowUs < nextTimeoutUs()) return {};
+  switch (state_) {
+    case State::Idle: return {};
+    case State::Calibrating:
+      switch (calStep_) {
+        case CalibrationStep::Collecting: return failCalibration(FailureReason::NotSeen, 0, nowUs);
+        case CalibrationStep::Solving: return {};
+        case CalibrationStep::Succeeded:
+          return enter(thenSession_ ? State::Countdown : State::Idle, nowUs);
+        case CalibrationStep::Failed: return enter(State::Idle, nowUs);
+      }
+      return {};
+    case State::Countdown: return enter(State::Session, nowUs);
+    case State::Session: {
+      Actions a = enter(State::Result, nowUs);
+      a.add(Action::EndSession);
+      ++sessions_;
+      return a;
+    }
+    case State::Result: return enter(State::Idle, nowUs);
+    case State::Message: {
+      const State back = messageReturn_;
+      // Back to where it came from, unless that was a timed screen whose moment has passed.
+      return enter(back == State::Idle || back == State::Result ? back : State::Idle, nowUs);
+    }
+  }
+  return {};
+}
+
+}  // namespace tandem::kiosk

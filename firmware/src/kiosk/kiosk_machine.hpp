@@ -1,0 +1,143 @@
+#pragma once
+// The kiosk's states (SPEC §10) as a pure state machine: button events, facts from the frame
+// loop (a sensor lost or back, calibration collected or solved) and the time go in; the state
+// and the actions for the loop come out. No I/O, no clock of its own (tests drive it with
+// synthetic time), no allocation.
+//
+//   Idle --start--> Countdown (calibrated) or Calibrating (not yet; then Countdown)
+//   Idle --long start / calibrate--> Calibrating (then back to Idle)
+//   Idle --next--> Idle with the next routine; --long next--> feedback on/off for the next session
+//   Calibrating: Collecting --window full--> Solving --ok--> Succeeded (shown) --> Countdown/Idle
+//                                                    --refused--> Failed (reason shown) --> Idle
+//                Collecting too long (a sensor does not see the user) or a sensor lost: Failed
+//   Countdown --time--> Session; Session --routine end + grace, or start--> Result --> Idle
+//   Message (sensor missing, sensor back, no sensor, error) --time or any press--> where it came from
+// A sensor lost during a session does not stop it: the loop votes with the others and the
+// machine keeps a notice for the screen; the sensor rejoins when it is back. Every press
+// cancels what is under way outside a session (start in calibration or countdown goes to Idle).
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+
+namespace tandem::kiosk {
+
+enum class Button : std::uint8_t { Start, Calibrate, Next };
+enum class Press : std::uint8_t { Short, Long };
+struct ButtonEvent {
+  Button button = Button::Start;
+  Press press = Press::Short;
+  std::int64_t timeUs = 0;
+};
+
+enum class State : std::uint8_t { Idle, Calibrating, Countdown, Session, Result, Message };
+enum class CalibrationStep : std::uint8_t { Collecting, Solving, Succeeded, Failed };
+enum class MessageTopic : std::uint8_t { SensorMissing, SensorBack, NoSensor, Error };
+enum class FailureReason : std::uint8_t { None, Refused, NotSeen, SensorLost, SensorMissing };
+
+const char* stateName(State s) noexcept;
+
+// What the loop must do now (several at once are possible).
+enum class Action : std::uint8_t {
+  BeginCalibration = 1,   // reset the calibrator and collect
+  SolveCalibration = 2,   // the window is full: solve (off the loop)
+  CancelCalibration = 4,  // stop collecting, keep the previous calibration
+  BeginSession = 8,       // reset grading, start the routine
+  EndSession = 16,        // close the session cost, fill the result
+  NextRoutine = 32,       // select the next routine (selected() tells which)
+};
+struct Actions {
+  std::uint8_t bits = 0;
+  bool has(Action a) const noexcept { return (bits & static_cast<std::uint8_t>(a)) != 0; }
+  void add(Action a) noexcept { bits |= static_cast<std::uint8_t>(a); }
+  bool none() const noexcept { return bits == 0; }
+};
+
+// How long each screen stays; chosen for a person reading from 3 m (SPEC §10), not measured.
+struct Timings {
+  std::int64_t countdownUs = 3'000'000;
+  std::int64_t graceUs = 2'000'000;            // after the routine's end
+  std::int64_t collectTimeoutUs = 12'000'000;  // calibration gives up: the user is not seen
+  std::int64_t calibratedShowUs = 2'000'000;   // "calibrated" before going on
+  std::int64_t failureShowUs = 6'000'000;      // the reason, long enough to read
+  std::int64_t resultShowUs = 30'000'000;
+  std::int64_t messageShowUs = 4'000'000;
+  std::int64_t noticeShowUs = 4'000'000;       // "sensor back" during a session
+};
+
+class KioskMachine {
+ public:
+  void configure(const Timings& timings, std::size_t sensors, std::size_t routines, bool feedback) noexcept;
+
+  Actions onButton(const ButtonEvent& e) noexcept;
+  Actions onCalibrationCollected(std::int64_t nowUs) noexcept;
+  Actions onCalibrationSolved(bool ok, std::int64_t nowUs) noexcept;
+  Actions onSensorLost(std::size_t sensor, std::int64_t nowUs) noexcept;
+  Actions onSensorBack(std::size_t sensor, std::int64_t nowUs) noexcept;
+  Actions tick(std::int64_t nowUs) noexcept;
+
+  // The routine of the coming session (its length) and an optional cap on the session (0: none).
+  void setRoutineLength(std::int64_t us) noexcept { routineUs_ = us; }
+  void setSessionLimit(std::int64_t us) noexcept { sessionLimitUs_ = us; }
+  // A calibration restored from the store, or invalidated (a sensor moved or replaced).
+  void setCalibrated(bool calibrated) noexcept { calibrated_ = calibrated; }
+
+  State state() const noexcept { return state_; }
+  CalibrationStep calibrationStep() const noexcept { return calStep_; }
+  FailureReason failure() const noexcept { return failure_; }
+  std::size_t failedSensor() const noexcept { return failedSensor_; }
+  MessageTopic messageTopic() const noexcept { return topic_; }
+  std::size_t messageSensor() const noexcept { return topicSensor_; }
+  std::int64_t enteredUs() const noexcept { return enteredUs_; }
+  bool calibrated() const noexcept { return calibrated_; }
+  bool sessionAfterCalibration() const noexcept { return thenSession_; }
+  std::size_t selected() const noexcept { return selected_; }
+  bool feedbackNextSession() const noexcept { return feedback_; }
+  bool sessionFeedback() const noexcept { return sessionFeedback_; }
+  std::uint32_t present() const noexcept { return present_; }
+  // During a session: sensors lost now, and the one back recently (for a notice).
+  std::uint32_t lostDuringSession() const noexcept { return lostInSession_; }
+  bool backNotice(std::int64_t nowUs, std::size_t& sensor) const noexcept;
+  int countdownSecondsLeft(std::int64_t nowUs) const noexcept;
+  std::int64_t sessionElapsedUs(std::int64_t nowUs) const noexcept;
+  std::int64_t sessionLengthUs() const noexcept;
+  std::uint64_t sessionsCompleted() const noexcept { return sessions_; }
+  // The next time tick() may change something (for the loop's deadline).
+  std::int64_t nextTimeoutUs() const noexcept;
+
+ private:
+  Actions enter(State s, std::int64_t nowUs) noexcept;
+  Actions startPressed(std::int64_t nowUs) noexcept;
+  Actions beginCalibration(bool thenSession, std::int64_t nowUs) noexcept;
+  Actions failCalibration(FailureReason why, std::size_t sensor, std::int64_t nowUs) noexcept;
+  Actions showMessage(MessageTopic topic, std::size_t sensor, std::int64_t nowUs) noexcept;
+  bool allPresent() const noexcept { return present_ == allMask(); }
+  std::uint32_t allMask() const noexcept { return sensors_ >= 32 ? ~0u : (1u << sensors_) - 1u; }
+
+  Timings t_;
+  std::size_t sensors_ = 2;
+  std::size_t routines_ = 1;
+  State state_ = State::Idle;
+  State messageReturn_ = State::Idle;
+  CalibrationStep calStep_ = CalibrationStep::Collecting;
+  FailureReason failure_ = FailureReason::None;
+  std::size_t failedSensor_ = 0;
+  MessageTopic topic_ = MessageTopic::SensorMissing;
+  std::size_t topicSensor_ = 0;
+  std::int64_t enteredUs_ = 0;
+  std::int64_t stepUs_ = 0;  // when the calibration step began
+  std::int64_t routineUs_ = 0;
+  std::int64_t sessionLimitUs_ = 0;
+  bool calibrated_ = false;
+  bool thenSession_ = false;
+  bool feedback_ = true;
+  bool sessionFeedback_ = true;
+  std::size_t selected_ = 0;
+  std::uint32_t present_ = 0;
+  std::uint32_t lostInSession_ = 0;
+  std::size_t backSensor_ = 0;
+  std::int64_t backUntilUs_ = 0;
+  std::uint64_t sessions_ = 0;
+};
+
+}  // namespace tandem::kiosk

@@ -1,0 +1,367 @@
+#include "loop/frame_loop.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/body_frame.hpp"
+
+namespace tandem::loop {
+
+namespace {
+
+// Elapsed real time of a stage, for the counters (always real time, also under SimulatedClock).
+class StageTimer {
+ public:
+  explicit StageTimer(Histogram& h) noexcept : h_(h), t0_(monotonicNowNs()) {}
+  ~StageTimer() { h_.record(static_cast<double>(monotonicNowNs() - t0_) * 1e-3); }
+  StageTimer(const StageTimer&) = delete;
+  StageTimer& operator=(const StageTimer&) = delete;
+
+ private:
+  Histogram& h_;
+  std::int64_t t0_;
+};
+
+float angleDegrees(const Vec3& a, const Vec3& b) noexcept {
+  const float c = a.normalized().dot(b.normalized());
+  return std::acos(std::clamp(c, -1.0f, 1.0f)) * 57.29578f;
+}
+
+}  // namespace
+
+Result<std::unique_ptr<FrameLoop>> FrameLoop::create(Clock& clock, LoopPorts ports,
+                                                     std::span<const Routine> routines,
+                                                     const LoopSettings& settings) {
+  if (ports.sources.empty()) return fail(ErrorCode::InvalidArgument, "the loop needs at least one sensor");
+  if (ports.sources.size() > kMaxSensors)
+    return fail(ErrorCode::InvalidArgument, "at most " + std::to_string(kMaxSensors) + " sensors");
+  if (ports.screen == nullptr) return fail(ErrorCode::InvalidArgument, "the loop needs a screen");
+  std::unique_ptr<FrameLoop> loop(new FrameLoop(clock, std::move(ports), routines, settings));
+  if (auto c = loop->configure(); !c) return std::unexpected(c.error());
+  return loop;
+}
+
+FrameLoop::FrameLoop(Clock& clock, LoopPorts ports, std::span<const Routine> routines, const LoopSettings& s)
+    : clock_(clock), ports_(std::move(ports)), routines_(routines), settings_(s) {}
+
+FrameLoop::~FrameLoop() { stop(); }
+
+Result<void> FrameLoop::configure() {
+  sensors_ = ports_.sources.size();
+  frames_.resize(sensors_);
+  for (std::size_t s = 0; s < sensors_; ++s) {
+    const FrameSource& src = *ports_.sources[s];
+    auto t = TrackingStage::create(src);
+    if (!t) return std::unexpected(t.error());
+    tracking_.push_back(*t);
+    if (src.level() == SourceLevel::Depth) frames_[s].depth.configure(src.intrinsics());
+  }
+  if (auto g = grading_.configure(routines_, settings_.dtwWindow); !g) return g;
+  pairing_.configure(sensors_, settings_.framePeriodUs, settings_.pairingWaitUs);
+  calibrator_.emplace(sensors_, settings_.calibrationFrames);
+  worker_ = std::make_unique<CalibrationWorker>(ports_.storeCalibration);
+  calibrationReason_.reserve(256);
+  costHistory_.reserve(256);
+  kiosk_.configure(settings_.timings, sensors_, routines_.size(), settings_.feedback);
+  kiosk_.setSessionLimit(settings_.sessionLimitUs);
+  kiosk_.setRoutineLength(static_cast<std::int64_t>(routines_[0].frames.size()) * settings_.framePeriodUs);
+  reserveScreens();
+  return {};
+}
+
+Result<void> FrameLoop::start() {
+  for (std::size_t s = 0; s < sensors_; ++s) {
+    if (auto r = ports_.sources[s]->start(); !r) {
+      return fail(r.error().code, "sensor " + std::to_string(s + 1) + " (" + ports_.sources[s]->info().bus +
+                                      "): " + r.error().message);
+    }
+  }
+  const std::int64_t now = clock_.nowUs();
+  lastFrameUs_.fill(now);  // every sensor gets lostAfter to deliver its first frame
+  lastShownUs_ = now;
+  started_ = true;
+  if (ports_.watchdog) ports_.watchdog->ready();
+  return {};
+}
+
+void FrameLoop::stop() noexcept {
+  if (!started_) return;
+  if (ports_.watchdog) ports_.watchdog->stopping();
+  for (FrameSource* s : ports_.sources) s->stop();
+  started_ = false;
+}
+
+void FrameLoop::restoreCalibration(const Calibration& c, std::span<const std::optional<Vec3>> gravityThen) noexcept {
+  if (c.sensorCount != sensors_) return;
+  calibration_ = c;
+  voting_.configure(sensors_, c.limbLengths);
+  usable_ = (sensors_ >= 32 ? ~0u : (1u << sensors_) - 1u);
+  for (std::size_t s = 0; s < sensors_ && s < gravityThen.size(); ++s) gravityAtCalibration_[s] = gravityThen[s];
+  kiosk_.setCalibrated(true);
+}
+
+void FrameLoop::run(const std::atomic<bool>& quit) noexcept {
+  while (!quit.load(std::memory_order_relaxed)) step();
+}
+
+std::size_t FrameLoop::buildPollSet(std::int64_t nowUs, std::int64_t& deadlineUs) noexcept {
+  std::size_t n = 0;
+  auto add = [&](int fd, FdRole role) {
+    if (fd < 0 || n >= pollFds_.size()) return;
+    pollFds_[n] = {fd, POLLIN, 0};
+    pollRoles_[n] = role;
+    ++n;
+  };
+  deadlineUs = kNever;
+  for (FrameSource* s : ports_.sources) {
+    add(s->readyFd(), FdRole::Source);
+    deadlineUs = std::min(deadlineUs, s->nextDueUs(nowUs));
+  }
+  if (ports_.screen->busy()) add(ports_.screen->completionFd(), FdRole::Screen);
+  for (InputPort* in : ports_.inputs) {
+    add(in->fd(), FdRole::Input);
+    deadlineUs = std::min(deadlineUs, in->nextDueUs());
+  }
+  add(worker_->fd(), FdRole::Worker);
+  deadlineUs = std::min(deadlineUs, pairing_.deadlineUs());
+  deadlineUs = std::min(deadlineUs, kiosk_.nextTimeoutUs());
+  deadlineUs = std::min(deadlineUs, redrawDueUs());
+  for (std::size_t s = 0; s < sensors_; ++s) {
+    if (kiosk_.present() & (1u << s)) deadlineUs = std::min(deadlineUs, lastFrameUs_[s] + settings_.lostAfterUs);
+  }
+  return n;
+}
+
+void FrameLoop::step() noexcept {
+  ++counters_.iterations;
+  std::int64_t deadline = kNever;
+  const std::size_t n = buildPollSet(clock_.nowUs(), deadline);
+  const int ready = clock_.wait(std::span(pollFds_.data(), n), deadline);
+  if (ready < 0) ++counters_.pollErrors;
+  std::int64_t now = clock_.nowUs();
+
+  bool screenReady = false, workerReady = false;
+  for (std::size_t i = 0; i < n && ready > 0; ++i) {
+    if (!(pollFds_[i].revents & (POLLIN | POLLERR | POLLHUP))) continue;
+    if (pollRoles_[i] == FdRole::Screen) screenReady = true;
+    if (pollRoles_[i] == FdRole::Worker) workerReady = true;
+  }
+  if (screenReady && ports_.screen->onCompletion()) frameShown(now);
+
+  for (InputPort* in : ports_.inputs) {
+    kiosk::ButtonEvent e;
+    while (in->next(now, e)) apply(kiosk_.onButton(e), now);
+  }
+
+  takeFrames(now);
+  checkPresence(now);
+  if (pairing_.ready(kiosk_.present(), now)) processFused(now);
+  if (workerReady) handleCalibrationResult(now);
+  apply(kiosk_.tick(now), now);
+
+  now = clock_.nowUs();
+  const bool due = now >= redrawDueUs();
+  if ((dirty_ || due) && !ports_.screen->busy()) draw(now);
+  feedWatchdog(now);
+}
+
+std::int64_t FrameLoop::redrawDueUs() const noexcept {
+  // While sensor frames flow they pace the screen; without them (countdown, messages, no sensor)
+  // it is redrawn when a frame and a pairing wait went by with none.
+  return lastDrawUs_ + settings_.framePeriodUs + settings_.pairingWaitUs;
+}
+
+void FrameLoop::takeFrames(std::int64_t nowUs) noexcept {
+  for (std::size_t s = 0; s < sensors_; ++s) {
+    bool got = false;
+    {
+      StageTimer t(timings_[Stage::Sensors]);
+      got = ports_.sources[s]->take(frames_[s]);
+    }
+    if (!got) continue;
+    ++counters_.framesPerSensor[s];
+    lastFrameUs_[s] = nowUs;
+    if (!(kiosk_.present() & (1u << s))) {
+      // Back: it rejoins the voting unless it moved since the calibration (SPEC §5, §12).
+      const auto g = ports_.sources[s]->gravity();
+      if (g && gravityAtCalibration_[s] && angleDegrees(*g, *gravityAtCalibration_[s]) > settings_.movedDegrees) {
+        usable_ &= ~(1u << s);
+      }
+      apply(kiosk_.onSensorBack(s, nowUs), nowUs);
+    }
+    const Skeleton* skel = nullptr;
+    {
+      StageTimer t(timings_[Stage::Tracking]);
+      skel = &tracking_[s].skeletonOf(frames_[s], ports_.sources[s]->gravity());
+    }
+    lastSeen_[s] = *skel;
+    StageTimer t(timings_[Stage::Pairing]);
+    pairing_.offer(s, *skel, nowUs, frames_[s].arrivalNs);
+  }
+}
+
+void FrameLoop::checkPresence(std::int64_t nowUs) noexcept {
+  for (std::size_t s = 0; s < sensors_; ++s) {
+    if (!(kiosk_.present() & (1u << s))) continue;
+    const SensorState st = ports_.sources[s]->counters().state;
+    if (nowUs - lastFrameUs_[s] >= settings_.lostAfterUs || st == SensorState::Disconnected ||
+        st == SensorState::Failed) {
+      ++counters_.losses[s];
+      if (kiosk_.state() == kiosk::State::Session) outcome_.sensorsLost |= 1u << s;
+      apply(kiosk_.onSensorLost(s, nowUs), nowUs);
+    }
+  }
+}
+
+bool FrameLoop::sensorSeesUser(const Skeleton& s) const noexcept {
+  std::size_t tracked = 0;
+  for (TrackingState st : s.state) tracked += st == TrackingState::Tracked ? 1 : 0;
+  return tracked >= settings_.minTrackedJoints;
+}
+
+void FrameLoop::processFused(std::int64_t nowUs) noexcept {
+  std::uint32_t included = 0;
+  std::int64_t arrival = 0;
+  {
+    StageTimer t(timings_[Stage::Pairing]);
+    included = pairing_.take(std::span(perSensor_.data(), sensors_), arrival);
+    included &= kiosk_.present();
+  }
+  ++counters_.fused;
+  fusedArrivalNs_ = arrival;
+  dirty_ = true;
+
+  if (kiosk_.state() == kiosk::State::Calibrating && kiosk_.calibrationStep() == kiosk::CalibrationStep::Collecting) {
+    StageTimer t(timings_[Stage::Calibration]);
+    bool all = true;
+    for (std::size_t s = 0; s < sensors_; ++s) {
+      const bool sees = (included & (1u << s)) && sensorSeesUser(perSensor_[s]);
+      if (sees) ++seenFrames_[s];
+      all = all && sees;
+    }
+    if (all) calibrator_->add(std::span<const Skeleton>(perSensor_.data(), sensors_));
+    if (calibrator_->frames() >= settings_.calibrationFrames) apply(kiosk_.onCalibrationCollected(nowUs), nowUs);
+  }
+
+  if (!calibration_) return;
+  {
+    StageTimer t(timings_[Stage::Voting]);
+    for (std::size_t s = 0; s < sensors_; ++s) {
+      const bool use = (included & usable_ & (1u << s)) != 0;
+      inMain_[s] = use ? transformed(perSensor_[s], calibration_->sensorToMain[s]) : absentSkeleton();
+    }
+    const Skeleton& voted = voting_.vote(std::span<const Skeleton>(inMain_.data(), sensors_));
+    toBodyFrame(voted, calibration_->bodyFrame, user_);
+    haveUser_ = voted.anyTracked() || haveUser_;
+  }
+  if (kiosk_.state() == kiosk::State::Session) {
+    StageTimer t(timings_[Stage::Grading]);
+    grading_.push(user_);
+    ++counters_.graded;
+  }
+}
+
+void FrameLoop::handleCalibrationResult(std::int64_t nowUs) noexcept {
+  const Result<Calibration>* r = nullptr;
+  if (!worker_->takeResult(r)) return;
+  if (*r) {
+    calibration_ = **r;
+    voting_.configure(sensors_, calibration_->limbLengths);
+    usable_ = (sensors_ >= 32 ? ~0u : (1u << sensors_) - 1u);
+    lastResidualMm_ = 0;
+    for (std::size_t s = 1; s < sensors_; ++s) lastResidualMm_ = std::max(lastResidualMm_, calibration_->residualMm[s]);
+    for (std::size_t s = 0; s < sensors_; ++s) gravityAtCalibration_[s] = ports_.sources[s]->gravity();
+    apply(kiosk_.onCalibrationSolved(true, nowUs), nowUs);
+  } else {
+    const std::string& m = r->error().message;
+    calibrationReason_.assign(m, 0, std::min(m.size(), calibrationReason_.capacity()));
+    apply(kiosk_.onCalibrationSolved(false, nowUs), nowUs);
+  }
+}
+
+void FrameLoop::apply(kiosk::Actions a, std::int64_t nowUs) noexcept {
+  using kiosk::Action;
+  if (a.has(Action::CancelCalibration)) worker_->cancel();
+  if (a.has(Action::BeginCalibration)) {
+    if (worker_->busy()) worker_->cancel();
+    calibrator_->clear();
+    seenFrames_.fill(0);
+    calibrationReason_.clear();
+  }
+  if (a.has(Action::SolveCalibration)) {
+    std::optional<Vec3> up;
+    if (auto g = ports_.sources[0]->gravity(); g && g->norm() > 1.0f) up = -g->normalized();
+    worker_->solve(*calibrator_, settings_.calibration, up);
+  }
+  if (a.has(Action::NextRoutine)) {
+    selected_ = kiosk_.selected();
+    grading_.select(selected_);
+    kiosk_.setRoutineLength(static_cast<std::int64_t>(routines_[selected_].frames.size()) * settings_.framePeriodUs);
+  }
+  if (a.has(Action::BeginSession)) {
+    grading_.reset();
+    outcome_ = SessionOutcome{};
+    outcome_.feedback = kiosk_.sessionFeedback();
+    outcome_.sensorsLost = (sensors_ >= 32 ? ~0u : (1u << sensors_) - 1u) & ~kiosk_.present();
+  }
+  if (a.has(Action::EndSession)) endSession();
+  if (kiosk_.state() != lastState_) {
+    if (ports_.observer) ports_.observer->onState(lastState_, kiosk_.state(), nowUs);
+    lastState_ = kiosk_.state();
+    dirty_ = true;
+  }
+}
+
+void FrameLoop::endSession() noexcept {
+  outcome_.valid = grading_.pushed() > 0;
+  outcome_.sessionCost = grading_.sessionCost();
+  outcome_.frames = grading_.pushed();
+  grading_.worstLimbs(outcome_.worstLimbs);
+  if (outcome_.valid && costHistory_.size() < costHistory_.capacity()) costHistory_.push_back(outcome_.sessionCost);
+}
+
+void FrameLoop::draw(std::int64_t nowUs) noexcept {
+  const display::Screen* screen = nullptr;
+  {
+    StageTimer t(timings_[Stage::Screen]);
+    screen = &fillScreen(nowUs);
+  }
+  // The frame carries the newest sensor frame processed: its latency ends at this frame's flip.
+  drawnArrivalNs_ = dirty_ && fusedArrivalNs_ != kNever ? fusedArrivalNs_ : 0;
+  fusedArrivalNs_ = kNever;
+  bool onScreen = false;
+  {
+    StageTimer t(timings_[Stage::Render]);
+    onScreen = ports_.screen->show(*screen);
+  }
+  ++counters_.drawn;
+  lastDrawUs_ = nowUs;
+  dirty_ = false;
+  pendingArrivalNs_ = drawnArrivalNs_;
+  if (onScreen) frameShown(clock_.nowUs());
+}
+
+void FrameLoop::frameShown(std::int64_t nowUs) noexcept {
+  ++counters_.shown;
+  lastShownUs_ = nowUs;
+  if (pendingArrivalNs_ > 0) {
+    timings_.latency.record(static_cast<double>(monotonicNowNs() - pendingArrivalNs_) * 1e-3);
+    pendingArrivalNs_ = 0;
+  }
+  if (ports_.observer) ports_.observer->onShown(counters_.shown, kiosk_.state());
+}
+
+void FrameLoop::feedWatchdog(std::int64_t nowUs) noexcept {
+  if (!ports_.watchdog) return;
+  // Fed only while frames reach the screen (SPEC §10, §12): a stalled loop, a screen that never
+  // completes a flip, or a hung renderer stop the feeding and systemd restarts the service.
+  if (nowUs - lastShownUs_ > settings_.watchdogWindowUs) return;
+  if (nowUs - lastFedUs_ < settings_.watchdogWindowUs / 4) return;
+  ports_.watchdog->feed();
+  lastFedUs_ = nowUs;
+  ++counters_.watchdogFeeds;
+}
+
+const display::Screen& FrameLoop::currentScreen() const noexcept { return screens_[current_]; }
+
+}  // namespace tandem::loop

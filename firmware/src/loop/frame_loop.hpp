@@ -1,0 +1,195 @@
+#pragma once
+// The frame loop (SPEC §1, DESIGN.md "Data flow" and "Threads"): one thread, one poll() over the
+// sensors' frame-ready descriptors, the screen's completion, the inputs, the calibration worker
+// and the clock's timer; per sensor frame: body tracking -> pairing by timestamp -> calibration
+// (collecting) -> voting -> grading -> the kiosk's screen, drawn and submitted without waiting
+// for the flip. The kiosk state machine (kiosk/kiosk_machine.hpp) decides what the screen shows.
+//
+// Memory: everything is sized in create() from the sources, the routines (the longest) and the
+// settings; step() allocates nothing and never blocks on anything but the poll (sources render
+// on their own threads, the calibration solve and its store run on a worker). Errors on the frame
+// path are counted, never thrown.
+//
+// Budget (SPEC §11): well under one frame period (33 ms) per frame, most of it the renderer on
+// llvmpipe; latency from a sensor frame's completion to its flip under one period.
+// \context create(), start(), stop() from the control thread; step() and run() from the loop
+// thread; the accessors from the loop thread or after it stopped.
+
+#include <array>
+#include <atomic>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "core/calibration.hpp"
+#include "core/routine.hpp"
+#include "core/voting.hpp"
+#include "display/screens.hpp"
+#include "kiosk/kiosk_machine.hpp"
+#include "loop/calibration_worker.hpp"
+#include "loop/clock.hpp"
+#include "loop/frame_source.hpp"
+#include "loop/grading_stage.hpp"
+#include "loop/loop_ports.hpp"
+#include "loop/pairing.hpp"
+#include "loop/stage_timing.hpp"
+#include "loop/tracking_stage.hpp"
+
+namespace tandem::loop {
+
+struct LoopSettings {
+  std::int64_t framePeriodUs = 33'333;  // 30 Hz (SPEC §1)
+  std::int64_t pairingWaitUs = 16'667;  // half a period: a late sensor holds the others back no more
+  // No frame for this long: the sensor is lost (15 frames; a USB hiccup of a few frames is not).
+  std::int64_t lostAfterUs = 500'000;
+  std::size_t calibrationFrames = 60;   // about two seconds (SPEC §5)
+  std::size_t minTrackedJoints = 15;    // a sensor "sees" the user for calibration with this many
+  std::size_t dtwWindow = 0;            // 0: full width
+  float movedDegrees = 3.0f;  // gravity turned by more: the sensor moved, its calibration is void
+  std::int64_t watchdogWindowUs = 1'000'000;  // fed while a frame reached the screen this recently
+  bool feedback = true;
+  std::int64_t sessionLimitUs = 0;  // 0: the routine's length plus the grace
+  kiosk::Timings timings;
+  CalibrationOptions calibration;
+};
+
+struct LoopPorts {
+  std::span<FrameSource* const> sources;  // the first is the main sensor
+  ScreenSink* screen = nullptr;
+  std::span<InputPort* const> inputs;
+  WatchdogPort* watchdog = nullptr;  // may be null
+  LoopObserver* observer = nullptr;  // may be null
+  std::function<void(const Calibration&)> storeCalibration;  // on the worker; may be empty
+};
+
+struct LoopCounters {
+  std::uint64_t iterations = 0;
+  std::uint64_t fused = 0;        // fused frames made
+  std::uint64_t shown = 0;        // screen frames on the screen
+  std::uint64_t drawn = 0;        // screen frames submitted
+  std::uint64_t graded = 0;       // frames pushed to grading
+  std::uint64_t pollErrors = 0;
+  std::uint64_t watchdogFeeds = 0;
+  std::array<std::uint64_t, kMaxSensors> framesPerSensor{};
+  std::array<std::uint64_t, kMaxSensors> losses{};
+};
+
+// What the last session came to (for the result screen, the demo's summary and tests).
+struct SessionOutcome {
+  bool valid = false;
+  float sessionCost = 0;
+  std::array<std::size_t, 3> worstLimbs{};  // limb indices, worst first
+  std::size_t frames = 0;
+  bool feedback = true;
+  std::uint32_t sensorsLost = 0;  // sensors that were lost at some moment of it
+};
+
+class FrameLoop {
+ public:
+  static Result<std::unique_ptr<FrameLoop>> create(Clock& clock, LoopPorts ports,
+                                                   std::span<const Routine> routines,
+                                                   const LoopSettings& settings);
+  ~FrameLoop();
+  FrameLoop(const FrameLoop&) = delete;
+  FrameLoop& operator=(const FrameLoop&) = delete;
+
+  Result<void> start();
+  void stop() noexcept;
+  void step() noexcept;
+  void run(const std::atomic<bool>& quit) noexcept;
+
+  // A calibration restored from the store, with the gravity each sensor read then (for the
+  // moved-sensor check; nullopt where unknown).
+  void restoreCalibration(const Calibration& c, std::span<const std::optional<Vec3>> gravityThen) noexcept;
+
+  const kiosk::KioskMachine& kiosk() const noexcept { return kiosk_; }
+  const LoopTimings& timings() const noexcept { return timings_; }
+  const LoopCounters& counters() const noexcept { return counters_; }
+  const std::optional<Calibration>& calibration() const noexcept { return calibration_; }
+  const SessionOutcome& lastSession() const noexcept { return outcome_; }
+  const display::Screen& currentScreen() const noexcept;
+  std::uint32_t presentMask() const noexcept { return kiosk_.present(); }
+  const Skeleton& userInBodyFrame() const noexcept { return user_; }
+
+ private:
+  FrameLoop(Clock& clock, LoopPorts ports, std::span<const Routine> routines, const LoopSettings& s);
+  Result<void> configure();
+
+  std::size_t buildPollSet(std::int64_t nowUs, std::int64_t& deadlineUs) noexcept;
+  std::int64_t redrawDueUs() const noexcept;
+  void takeFrames(std::int64_t nowUs) noexcept;
+  void checkPresence(std::int64_t nowUs) noexcept;
+  void processFused(std::int64_t nowUs) noexcept;
+  void apply(kiosk::Actions a, std::int64_t nowUs) noexcept;
+  void handleCalibrationResult(std::int64_t nowUs) noexcept;
+  void endSession() noexcept;
+  void draw(std::int64_t nowUs) noexcept;
+  void frameShown(std::int64_t nowUs) noexcept;
+  void feedWatchdog(std::int64_t nowUs) noexcept;
+  bool sensorSeesUser(const Skeleton& s) const noexcept;
+
+  // Screens (frame_loop_screens.cpp): filled in place within capacities reserved at configure.
+  void reserveScreens();
+  const display::Screen& fillScreen(std::int64_t nowUs) noexcept;
+  void fillIdle() noexcept;
+  void fillCalibration(std::int64_t nowUs) noexcept;
+  void fillCountdown(std::int64_t nowUs) noexcept;
+  void fillSession(std::int64_t nowUs) noexcept;
+  void fillResult() noexcept;
+  void fillMessage() noexcept;
+
+  Clock& clock_;
+  LoopPorts ports_;
+  std::span<const Routine> routines_;
+  LoopSettings settings_;
+  std::size_t sensors_ = 0;
+
+  std::vector<SensorFrame> frames_;               // one per sensor, sized at configure
+  std::vector<TrackingStage> tracking_;
+  std::array<Skeleton, kMaxSensors> perSensor_{};  // the fused set, each in its own frame
+  std::array<Skeleton, kMaxSensors> inMain_{};     // the same in the main sensor's frame
+  std::array<Skeleton, kMaxSensors> lastSeen_{};   // each sensor's latest (calibration screen)
+  std::array<std::int64_t, kMaxSensors> lastFrameUs_{};
+  std::array<std::size_t, kMaxSensors> seenFrames_{};  // calibration: frames that saw the user
+  std::array<std::optional<Vec3>, kMaxSensors> gravityAtCalibration_{};
+  std::uint32_t usable_ = 0;  // sensors whose calibration holds (not moved since)
+  FramePairing pairing_;
+
+  std::optional<Calibrator> calibrator_;
+  std::unique_ptr<CalibrationWorker> worker_;
+  std::optional<Calibration> calibration_;
+  float lastResidualMm_ = 0;
+  std::string calibrationReason_;
+  VotingSolver voting_;
+  Skeleton user_;  // voted, in the body frame
+  bool haveUser_ = false;
+  GradingStage grading_;
+  std::size_t selected_ = 0;
+  SessionOutcome outcome_;
+  std::vector<float> costHistory_;  // this routine's sessions since start (capacity fixed)
+
+  kiosk::KioskMachine kiosk_;
+  kiosk::State lastState_ = kiosk::State::Idle;
+
+  std::array<display::Screen, 6> screens_;
+  std::size_t current_ = 0;
+  bool dirty_ = true;
+  std::int64_t lastDrawUs_ = 0;
+  std::int64_t lastShownUs_ = 0;
+  std::int64_t lastFedUs_ = -1'000'000'000;
+  std::int64_t drawnArrivalNs_ = 0;    // arrival of the newest sensor frame in the drawn frame
+  std::int64_t pendingArrivalNs_ = 0;  // the same for the frame awaiting its flip
+  std::int64_t fusedArrivalNs_ = 0;    // the latest fused frame's earliest arrival
+
+  std::array<pollfd, 32> pollFds_{};
+  enum class FdRole : std::uint8_t { Source, Screen, Input, Worker };
+  std::array<FdRole, 32> pollRoles_{};
+  LoopTimings timings_;
+  LoopCounters counters_;
+  bool started_ = false;
+};
+
+}  // namespace tandem::loop

@@ -1,0 +1,60 @@
+#pragma once
+// The one interface the frame loop sees for every sensor (SPEC §1 step 1, §3): the libusb Kinect,
+// the virtual Kinect at depth or at skeleton level, replay of recordings. The loop does not care
+// which: it polls readyFd() with its other descriptors (or, for a source without one, wakes at
+// nextDueUs()), takes the newest frame, and hands depth frames to body tracking.
+// \context start()/stop() from the control thread; readyFd(), nextDueUs(), take(), counters() and
+// gravity() from the loop thread: they never block and never allocate.
+
+#include <cstdint>
+#include <optional>
+
+#include "core/depth_frame.hpp"
+#include "core/result.hpp"
+#include "core/sensor.hpp"
+#include "core/skeleton.hpp"
+#include "loop/clock.hpp"
+
+namespace tandem::loop {
+
+enum class SourceLevel : std::uint8_t {
+  Depth,     // depth frames in millimetres: body tracking makes the skeleton
+  Skeleton,  // ready skeletons (skeleton-level virtual sensor, imported recordings)
+};
+
+// One frame as a source hands it over. depth is configured (sized) only for depth-level sources.
+struct SensorFrame {
+  DepthImage depth;
+  Skeleton skeleton;            // in the sensor's frame (skeleton space: x left, y up, z out)
+  std::int64_t timestampUs = 0; // when the sensor took it, on the sensors' common clock
+  std::int64_t arrivalNs = 0;   // CLOCK_MONOTONIC when it was complete (latency is measured from here)
+  std::uint32_t sequence = 0;
+};
+
+class FrameSource {
+ public:
+  virtual ~FrameSource() = default;
+  virtual const SensorInfo& info() const = 0;
+  virtual SourceLevel level() const noexcept = 0;
+  virtual Intrinsics intrinsics() const noexcept = 0;
+  virtual Result<void> start() = 0;
+  virtual void stop() noexcept = 0;
+
+  // Readable (POLLIN) when a new frame may be taken; -1 when the source has none (nextDueUs()).
+  virtual int readyFd() const noexcept = 0;
+  // For sources without a descriptor: when to look again (loop clock); kNever otherwise.
+  virtual std::int64_t nextDueUs(std::int64_t nowUs) const noexcept {
+    (void)nowUs;
+    return kNever;
+  }
+  // Copies the newest frame since the last call into out (its depth sized for intrinsics() when
+  // depth-level); false when none arrived. Clears the readiness of readyFd().
+  virtual bool take(SensorFrame& out) noexcept = 0;
+  virtual SensorCounters counters() const noexcept = 0;
+  // Gravity in the sensor's frame (m/s^2), when an accelerometer gives it.
+  virtual std::optional<Vec3> gravity() const noexcept { return std::nullopt; }
+};
+
+std::int64_t monotonicNowNs() noexcept;
+
+}  // namespace tandem::loop

@@ -1,0 +1,18 @@
+#pragma once
+// An expert routine made by the virtual Kinect (SPEC §9: "the six exercises ship as routines made
+// by the virtual Kinect"): the canonical virtual person (seed 0: 1.75 m, no time warp) performing
+// one exercise, seen by the front sensor at skeleton level, turned into its own body frame.
+// \context control thread (renders and allocates).
+
+#include "core/routine.hpp"
+#include "virtual_kinect/motion.hpp"
+
+namespace tandem::loop {
+
+// seconds <= 0: one repetition of the exercise.
+Result<Routine> virtualRoutine(virt::Exercise exercise, double seconds = 0);
+
+// What to do in each exercise, for the step caption.
+std::string_view exerciseCaption(virt::Exercise exercise);
+
+}  // namespace tandem::loop
