@@ -13,3 +13,9 @@ tandem_test(test_real_data data
   LIBS tandem_firmware
   ENVIRONMENT "TANDEM_SHARED_DATA=${TANDEM_SHARED_DATA}")
 target_include_directories(test_real_data PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src)
+
+# The frame loop and the kiosk: state machine, loop, end to end on virtual sensors.
+tandem_test(test_kiosk firmware
+  SOURCES kiosk_machine_test.cpp frame_loop_test.cpp kiosk_end_to_end_test.cpp
+  LIBS tandem_firmware tandem_alloc_counter)
+target_include_directories(test_kiosk PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src)

@@ -21,21 +21,22 @@ namespace tandem::cli {
 namespace {
 
 void usage(std::FILE* out) {
-  std::fprintf(out,
-               "usage: tandem demo [--out DIR] [--exercise NAME] [--mistake] [--seconds S]\n"
-               "                   [--every N] [--size WxH] [--person SEED] [--offscreen] [--fast]\n"
-               "  --out DIR       where PNGs and summary.json go (default ./tandem-demo)\n"
-               "  --exercise      bar-curl (default), horse-stance, marching, vertical-press,\n"
-               "                  brush-knee, horse-mane\n"
-               "  --mistake       the virtual person makes the exercise's typical mistake\n"
-               "  --seconds S     end the session after S seconds (default: the routine's end\n"
-               "                  plus a short grace)\n"
-               "  --every N       off-screen: write every Nth frame (default 10)\n"
-               "  --size WxH      off-screen frame size (default 1280x720)\n"
-               "  --person SEED   which virtual person (default 3; 0 is the expert)\n"
-               "  --offscreen     do not use the attached screen even when there is one\n"
-               "  --fast          run on a simulated clock, as fast as the machine goes (fps and\n"
-               "                  latency then measure the machine, not the kiosk at 30 Hz)\n");
+  std::fprintf(
+      out,
+      "usage: tandem demo [--out DIR] [--exercise NAME] [--mistake] [--seconds S]\n"
+      "                   [--every N] [--size WxH] [--person SEED] [--offscreen] [--fast]\n"
+      "  --out DIR       where PNGs and summary.json go (default ./tandem-demo)\n"
+      "  --exercise      bar-curl (default), horse-stance, marching, vertical-press,\n"
+      "                  brush-knee, horse-mane\n"
+      "  --mistake       the virtual person makes the exercise's typical mistake\n"
+      "  --seconds S     end the session after S seconds (default: the routine's end\n"
+      "                  plus a short grace)\n"
+      "  --every N       off-screen: write every Nth frame (default 10)\n"
+      "  --size WxH      off-screen frame size (default 1280x720)\n"
+      "  --person SEED   which virtual person (default 3; 0 is the expert)\n"
+      "  --offscreen     do not use the attached screen even when there is one\n"
+      "  --fast          run on a simulated clock, as fast as the machine goes (fps and\n"
+      "                  latency then measure the machine, not the kiosk at 30 Hz)\n");
 }
 
 int bad(const std::string& msg) {
@@ -46,7 +47,8 @@ int bad(const std::string& msg) {
 }  // namespace
 
 int runDemo(std::span<const std::string_view> args) {
-  static constexpr std::string_view kValues[] = {"out", "exercise", "seconds", "every", "size", "person"};
+  static constexpr std::string_view kValues[] = {"out",   "exercise", "seconds",
+                                                 "every", "size",     "person"};
   static constexpr std::string_view kFlags[] = {"mistake", "offscreen", "fast", "help"};
   auto parsed = Args::parse(args, kValues, kFlags);
   if (!parsed) {
@@ -95,7 +97,8 @@ int runDemo(std::span<const std::string_view> args) {
   std::error_code ec;
   std::filesystem::create_directories(o.outDir, ec);
   if (ec) {
-    std::fprintf(stderr, "tandem demo: cannot create %s: %s\n", o.outDir.c_str(), ec.message().c_str());
+    std::fprintf(stderr, "tandem demo: cannot create %s: %s\n", o.outDir.c_str(),
+                 ec.message().c_str());
     return kExitFailure;
   }
   auto r = demo::runDemoSession(o, stdout);
@@ -112,8 +115,9 @@ int runDemo(std::span<const std::string_view> args) {
   }
   std::printf("%s\n", r->summaryJson.c_str());
   if (r->offscreen) {
-    std::printf("frames: %s/frame-*.png (%llu written)\nresult: %s/result.png\nsummary: %s\n", o.outDir.c_str(),
-                static_cast<unsigned long long>(r->pngs), o.outDir.c_str(), summaryPath.c_str());
+    std::printf("frames: %s/frame-*.png (%llu written)\nresult: %s/result.png\nsummary: %s\n",
+                o.outDir.c_str(), static_cast<unsigned long long>(r->pngs), o.outDir.c_str(),
+                summaryPath.c_str());
   } else {
     std::printf("shown on %s\nsummary: %s\n", r->screen.c_str(), summaryPath.c_str());
   }

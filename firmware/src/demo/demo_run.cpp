@@ -21,7 +21,8 @@ namespace {
 // sensor that vanishes. Everything it does per frame is fixed-size.
 class DemoObserver final : public loop::LoopObserver {
  public:
-  DemoObserver(Scene& scene, PngTap* tap, int everyNth) : scene_(scene), tap_(tap), everyNth_(everyNth) {}
+  DemoObserver(Scene& scene, PngTap* tap, int everyNth)
+      : scene_(scene), tap_(tap), everyNth_(everyNth) {}
 
   void onState(kiosk::State from, kiosk::State to, std::int64_t nowUs) noexcept override {
     (void)from;
@@ -71,11 +72,24 @@ Quantiles quantiles(const loop::Histogram& h, double scale) {
 
 }  // namespace
 
+Intrinsics halfResolution(const Intrinsics& in) {
+  Intrinsics h = in;
+  h.width = in.width / 2;
+  h.height = in.height / 2;
+  h.fx = in.fx / 2;
+  h.fy = in.fy / 2;
+  h.cx = (in.cx + 0.5f) / 2 - 0.5f;
+  h.cy = (in.cy + 0.5f) / 2 - 0.5f;
+  return h;
+}
+
 Result<DemoOutcome> runDemoSession(const DemoOptions& o, std::FILE* log) {
   DemoOutcome out;
   std::unique_ptr<loop::Clock> clock;
-  if (o.fast) clock = std::make_unique<loop::SimulatedClock>();
-  else clock = std::make_unique<loop::SteadyClock>();
+  if (o.fast)
+    clock = std::make_unique<loop::SimulatedClock>();
+  else
+    clock = std::make_unique<loop::SteadyClock>();
 
   // The routine: the exercise made by the virtual Kinect's canonical expert.
   std::vector<Routine> routines;
@@ -87,6 +101,7 @@ Result<DemoOutcome> runDemoSession(const DemoOptions& o, std::FILE* log) {
   so.exercise = o.exercise;
   so.mistake = o.mistake;
   so.person = o.person;
+  so.intrinsics = o.sensorIntrinsics;
   auto scene = Scene::create(*clock, so);
   if (!scene) return std::unexpected(scene.error());
 
@@ -100,7 +115,8 @@ Result<DemoOutcome> runDemoSession(const DemoOptions& o, std::FILE* log) {
       backend = std::move(*kms);
       out.offscreen = false;
     } else if (log) {
-      std::fprintf(log, "no attached screen (%s): drawing off-screen\n", kms.error().message.c_str());
+      std::fprintf(log, "no attached screen (%s): drawing off-screen\n",
+                   kms.error().message.c_str());
     }
   }
   if (!backend) {
@@ -124,7 +140,8 @@ Result<DemoOutcome> runDemoSession(const DemoOptions& o, std::FILE* log) {
 
   loop::LoopSettings settings;
   settings.feedback = o.feedback;
-  if (o.sessionSeconds > 0) settings.sessionLimitUs = static_cast<std::int64_t>(o.sessionSeconds * 1e6);
+  if (o.sessionSeconds > 0)
+    settings.sessionLimitUs = static_cast<std::int64_t>(o.sessionSeconds * 1e6);
   loop::LoopPorts ports;
   ports.sources = (*scene)->sources();
   ports.screen = &screen;
@@ -143,7 +160,8 @@ Result<DemoOutcome> runDemoSession(const DemoOptions& o, std::FILE* log) {
     fl.step();
     const std::int64_t now = clock->nowUs();
     if (now >= limit) break;
-    if (observer.resultUs_ >= 0 && now >= observer.resultUs_ + static_cast<std::int64_t>(o.resultHoldS * 1e6) &&
+    if (observer.resultUs_ >= 0 &&
+        now >= observer.resultUs_ + static_cast<std::int64_t>(o.resultHoldS * 1e6) &&
         (!tap || observer.resultWritten_))
       break;
     if (o.vanishSensor && observer.sessionStartUs_ >= 0 && observer.resultUs_ < 0) {
@@ -164,7 +182,8 @@ Result<DemoOutcome> runDemoSession(const DemoOptions& o, std::FILE* log) {
     }
     if (fl.kiosk().state() == kiosk::State::Session) {
       const auto& ses = std::get<display::SessionScreen>(fl.currentScreen());
-      if (fl.kiosk().lostDuringSession() != 0 && ses.notice.find("lost") != std::string::npos) out.sawLostNotice = true;
+      if (fl.kiosk().lostDuringSession() != 0 && ses.notice.find("lost") != std::string::npos)
+        out.sawLostNotice = true;
       if (ses.notice.find("back") != std::string::npos) out.sawBackNotice = true;
     }
   }
@@ -172,7 +191,8 @@ Result<DemoOutcome> runDemoSession(const DemoOptions& o, std::FILE* log) {
   fl.stop();
   if (returned) {
     out.fusedAfterReturn = fl.counters().fused - fusedAtReturn;
-    out.returnedSensorFramesAfter = fl.counters().framesPerSensor[*o.vanishSensor] - sensorFramesAtReturn;
+    out.returnedSensorFramesAfter =
+        fl.counters().framesPerSensor[*o.vanishSensor] - sensorFramesAtReturn;
   }
   if (tap) {
     tap->finish();  // writes what is queued
@@ -186,7 +206,8 @@ Result<DemoOutcome> runDemoSession(const DemoOptions& o, std::FILE* log) {
   out.states = observer.states_;
   out.wallSeconds = wall;
   out.fps = wall > 0 ? static_cast<double>(out.counters.shown) / wall : 0;
-  for (std::size_t i = 0; i < 3; ++i) out.worstLimbs[i] = std::string(limbName(out.session.worstLimbs[i]));
+  for (std::size_t i = 0; i < 3; ++i)
+    out.worstLimbs[i] = std::string(limbName(out.session.worstLimbs[i]));
 
   cli::JsonWriter j;
   j.beginObject();
@@ -203,7 +224,13 @@ Result<DemoOutcome> runDemoSession(const DemoOptions& o, std::FILE* log) {
   j.key("stages_us").beginObject();
   for (std::size_t s = 0; s < loop::kStageCount; ++s) {
     const Quantiles q = quantiles(out.timings.stages[s], 1.0);
-    j.key(loop::kStageNames[s]).beginObject().key("p50").value(q.p50).key("p99").value(q.p99).endObject();
+    j.key(loop::kStageNames[s])
+        .beginObject()
+        .key("p50")
+        .value(q.p50)
+        .key("p99")
+        .value(q.p99)
+        .endObject();
   }
   j.endObject();
   j.key("sensors").value("virtual Kinect, skeleton level: front, left45");

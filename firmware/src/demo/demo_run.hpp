@@ -12,6 +12,7 @@
 #include "core/result.hpp"
 #include "display/geometry.hpp"
 #include "loop/frame_loop.hpp"
+#include "virtual_kinect/camera.hpp"
 #include "virtual_kinect/motion.hpp"
 
 namespace tandem::demo {
@@ -34,12 +35,18 @@ struct DemoOptions {
   double resultHoldS = 2.0;  // the result stays this long before the run ends
   double limitS = 180.0;     // the whole run gives up after this (loop time)
   std::string routinesDir;   // "" : make the routine with the virtual Kinect
+  // The virtual sensors' depth image (their skeletons need it only for visibility): tests use a
+  // quarter of the pixels to run quickly.
+  Intrinsics sensorIntrinsics = virt::kinectV1Intrinsics();
 };
+
+// The Kinect v1's camera at half the resolution (same field of view).
+Intrinsics halfResolution(const Intrinsics& in);
 
 struct DemoOutcome {
   bool completed = false;  // reached the result
   bool offscreen = true;
-  std::string screen;      // the attached screen's description, when used
+  std::string screen;  // the attached screen's description, when used
   std::uint64_t pngs = 0;
   loop::SessionOutcome session;
   loop::LoopCounters counters;

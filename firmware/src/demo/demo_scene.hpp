@@ -30,7 +30,8 @@ struct SceneOptions {
 // A performance that waits: the start pose until begin(), then the clip from its beginning.
 class WaitingPerson final : public virt::MotionSource {
  public:
-  explicit WaitingPerson(std::shared_ptr<const virt::Performance> performance) : perf_(std::move(performance)) {}
+  explicit WaitingPerson(std::shared_ptr<const virt::Performance> performance)
+      : perf_(std::move(performance)) {}
   std::array<Vec3, kJointCount> jointsAt(double seconds) const noexcept override {
     const double start = startS_.load(std::memory_order_relaxed);
     return perf_->jointsAt(seconds < start ? 0.0 : seconds - start);

@@ -7,13 +7,17 @@
 
 namespace tandem::demo {
 
-PngTap::PngTap(display::OffscreenBackend& backend, std::string dir) : backend_(backend), dir_(std::move(dir)) {
-  const auto bytes = static_cast<std::size_t>(backend.size().width) * static_cast<std::size_t>(backend.size().height) * 4;
+PngTap::PngTap(display::OffscreenBackend& backend, std::string dir)
+    : backend_(backend), dir_(std::move(dir)) {
+  const auto bytes = static_cast<std::size_t>(backend.size().width) *
+                     static_cast<std::size_t>(backend.size().height) * 4;
   for (Job& j : jobs_) j.rgba.resize(bytes);
   thread_ = std::thread([this] { run(); });
 }
 
-PngTap::~PngTap() { finish(); }
+PngTap::~PngTap() {
+  finish();
+}
 
 void PngTap::finish() {
   if (!thread_.joinable()) return;
@@ -67,8 +71,10 @@ void PngTap::run() {
     lock.unlock();
     const auto ok = display::writePng(dir_ + "/" + job->name.data(), backend_.size(), job->rgba);
     lock.lock();
-    if (ok) ++written_;
-    else ++failed_;
+    if (ok)
+      ++written_;
+    else
+      ++failed_;
     job->queued = false;
   }
 }

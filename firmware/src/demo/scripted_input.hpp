@@ -16,7 +16,9 @@ class ScriptedInput final : public loop::InputPort {
     events_[count_++] = {b, p, timeUs};
     return true;
   }
-  std::int64_t nextDueUs() const noexcept override { return next_ < count_ ? events_[next_].timeUs : loop::kNever; }
+  std::int64_t nextDueUs() const noexcept override {
+    return next_ < count_ ? events_[next_].timeUs : loop::kNever;
+  }
   bool next(std::int64_t nowUs, kiosk::ButtonEvent& out) noexcept override {
     if (next_ >= count_ || events_[next_].timeUs > nowUs) return false;
     out = events_[next_++];

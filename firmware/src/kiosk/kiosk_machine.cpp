@@ -7,12 +7,18 @@ namespace tandem::kiosk {
 
 const char* stateName(State s) noexcept {
   switch (s) {
-    case State::Idle: return "idle";
-    case State::Calibrating: return "calibrating";
-    case State::Countdown: return "countdown";
-    case State::Session: return "session";
-    case State::Result: return "result";
-    case State::Message: return "message";
+    case State::Idle:
+      return "idle";
+    case State::Calibrating:
+      return "calibrating";
+    case State::Countdown:
+      return "countdown";
+    case State::Session:
+      return "session";
+    case State::Result:
+      return "result";
+    case State::Message:
+      return "message";
   }
   return "?";
 }
@@ -60,7 +66,8 @@ Actions KioskMachine::beginCalibration(bool thenSession, std::int64_t nowUs) noe
   return a;
 }
 
-Actions KioskMachine::failCalibration(FailureReason why, std::size_t sensor, std::int64_t nowUs) noexcept {
+Actions KioskMachine::failCalibration(FailureReason why, std::size_t sensor,
+                                      std::int64_t nowUs) noexcept {
   Actions a;
   if (calStep_ == CalibrationStep::Collecting) a.add(Action::CancelCalibration);
   calStep_ = CalibrationStep::Failed;
@@ -70,7 +77,8 @@ Actions KioskMachine::failCalibration(FailureReason why, std::size_t sensor, std
   return a;
 }
 
-Actions KioskMachine::showMessage(MessageTopic topic, std::size_t sensor, std::int64_t nowUs) noexcept {
+Actions KioskMachine::showMessage(MessageTopic topic, std::size_t sensor,
+                                  std::int64_t nowUs) noexcept {
   if (state_ != State::Message) messageReturn_ = state_;
   topic_ = topic;
   topicSensor_ = sensor;
@@ -90,7 +98,8 @@ Actions KioskMachine::onButton(const ButtonEvent& e) noexcept {
   const bool isShort = e.press == Press::Short;
   switch (state_) {
     case State::Idle:
-      if (e.button == Button::Start) return isShort ? startPressed(now) : beginCalibration(false, now);
+      if (e.button == Button::Start)
+        return isShort ? startPressed(now) : beginCalibration(false, now);
       if (e.button == Button::Calibrate) return beginCalibration(false, now);
       if (e.button == Button::Next) {
         if (!isShort) {
@@ -104,7 +113,8 @@ Actions KioskMachine::onButton(const ButtonEvent& e) noexcept {
       }
       return {};
     case State::Calibrating: {
-      // A long start press (or calibrate) while a result is shown starts over; anything else cancels.
+      // A long start press (or calibrate) while a result is shown starts over; anything else
+      // cancels.
       if (!isShort && e.button == Button::Start) return beginCalibration(thenSession_, now);
       Actions a;
       if (calStep_ == CalibrationStep::Collecting) a.add(Action::CancelCalibration);
@@ -216,19 +226,28 @@ std::int64_t KioskMachine::sessionLengthUs() const noexcept {
 
 std::int64_t KioskMachine::nextTimeoutUs() const noexcept {
   switch (state_) {
-    case State::Idle: return std::numeric_limits<std::int64_t>::max();
+    case State::Idle:
+      return std::numeric_limits<std::int64_t>::max();
     case State::Calibrating:
       switch (calStep_) {
-        case CalibrationStep::Collecting: return stepUs_ + t_.collectTimeoutUs;
-        case CalibrationStep::Solving: return std::numeric_limits<std::int64_t>::max();
-        case CalibrationStep::Succeeded: return stepUs_ + t_.calibratedShowUs;
-        case CalibrationStep::Failed: return stepUs_ + t_.failureShowUs;
+        case CalibrationStep::Collecting:
+          return stepUs_ + t_.collectTimeoutUs;
+        case CalibrationStep::Solving:
+          return std::numeric_limits<std::int64_t>::max();
+        case CalibrationStep::Succeeded:
+          return stepUs_ + t_.calibratedShowUs;
+        case CalibrationStep::Failed:
+          return stepUs_ + t_.failureShowUs;
       }
       break;
-    case State::Countdown: return enteredUs_ + t_.countdownUs;
-    case State::Session: return enteredUs_ + sessionLengthUs();
-    case State::Result: return enteredUs_ + t_.resultShowUs;
-    case State::Message: return enteredUs_ + t_.messageShowUs;
+    case State::Countdown:
+      return enteredUs_ + t_.countdownUs;
+    case State::Session:
+      return enteredUs_ + sessionLengthUs();
+    case State::Result:
+      return enteredUs_ + t_.resultShowUs;
+    case State::Message:
+      return enteredUs_ + t_.messageShowUs;
   }
   return std::numeric_limits<std::int64_t>::max();
 }
@@ -236,24 +255,30 @@ std::int64_t KioskMachine::nextTimeoutUs() const noexcept {
 Actions KioskMachine::tick(std::int64_t nowUs) noexcept {
   if (nowUs < nextTimeoutUs()) return {};
   switch (state_) {
-    case State::Idle: return {};
+    case State::Idle:
+      return {};
     case State::Calibrating:
       switch (calStep_) {
-        case CalibrationStep::Collecting: return failCalibration(FailureReason::NotSeen, 0, nowUs);
-        case CalibrationStep::Solving: return {};
+        case CalibrationStep::Collecting:
+          return failCalibration(FailureReason::NotSeen, 0, nowUs);
+        case CalibrationStep::Solving:
+          return {};
         case CalibrationStep::Succeeded:
           return enter(thenSession_ ? State::Countdown : State::Idle, nowUs);
-        case CalibrationStep::Failed: return enter(State::Idle, nowUs);
+        case CalibrationStep::Failed:
+          return enter(State::Idle, nowUs);
       }
       return {};
-    case State::Countdown: return enter(State::Session, nowUs);
+    case State::Countdown:
+      return enter(State::Session, nowUs);
     case State::Session: {
       Actions a = enter(State::Result, nowUs);
       a.add(Action::EndSession);
       ++sessions_;
       return a;
     }
-    case State::Result: return enter(State::Idle, nowUs);
+    case State::Result:
+      return enter(State::Idle, nowUs);
     case State::Message: {
       const State back = messageReturn_;
       // Back to where it came from, unless that was a timed screen whose moment has passed.

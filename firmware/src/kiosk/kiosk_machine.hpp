@@ -11,7 +11,8 @@
 //                                                    --refused--> Failed (reason shown) --> Idle
 //                Collecting too long (a sensor does not see the user) or a sensor lost: Failed
 //   Countdown --time--> Session; Session --routine end + grace, or start--> Result --> Idle
-//   Message (sensor missing, sensor back, no sensor, error) --time or any press--> where it came from
+//   Message (sensor missing, sensor back, no sensor, error) --time or any press--> where it came
+//   from
 // A sensor lost during a session does not stop it: the loop votes with the others and the
 // machine keeps a notice for the screen; the sensor rejoins when it is back. Every press
 // cancels what is under way outside a session (start in calibration or countdown goes to Idle).
@@ -62,12 +63,13 @@ struct Timings {
   std::int64_t failureShowUs = 6'000'000;      // the reason, long enough to read
   std::int64_t resultShowUs = 30'000'000;
   std::int64_t messageShowUs = 4'000'000;
-  std::int64_t noticeShowUs = 4'000'000;       // "sensor back" during a session
+  std::int64_t noticeShowUs = 4'000'000;  // "sensor back" during a session
 };
 
 class KioskMachine {
  public:
-  void configure(const Timings& timings, std::size_t sensors, std::size_t routines, bool feedback) noexcept;
+  void configure(const Timings& timings, std::size_t sensors, std::size_t routines,
+                 bool feedback) noexcept;
 
   Actions onButton(const ButtonEvent& e) noexcept;
   Actions onCalibrationCollected(std::int64_t nowUs) noexcept;

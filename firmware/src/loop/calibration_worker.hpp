@@ -26,7 +26,8 @@ class CalibrationWorker {
   CalibrationWorker& operator=(const CalibrationWorker&) = delete;
 
   // Starts solving; the calibrator must not be touched until the result was taken.
-  void solve(const Calibrator& calibrator, const CalibrationOptions& options, std::optional<Vec3> up) noexcept;
+  void solve(const Calibrator& calibrator, const CalibrationOptions& options,
+             std::optional<Vec3> up) noexcept;
   int fd() const noexcept { return eventFd_; }
   bool busy() const noexcept { return busy_.load(); }
   // After fd() was readable: the result (the loop copies what it needs). False when none.

@@ -21,13 +21,16 @@ std::int64_t monotonicNs() noexcept {
 }  // namespace
 
 SteadyClock::SteadyClock()
-    : originNs_(monotonicNs()), timerFd_(timerfd_create(CLOCK_MONOTONIC, TFD_CLOEXEC | TFD_NONBLOCK)) {}
+    : originNs_(monotonicNs()),
+      timerFd_(timerfd_create(CLOCK_MONOTONIC, TFD_CLOEXEC | TFD_NONBLOCK)) {}
 
 SteadyClock::~SteadyClock() {
   if (timerFd_ >= 0) close(timerFd_);
 }
 
-std::int64_t SteadyClock::nowUs() const noexcept { return (monotonicNs() - originNs_) / 1000; }
+std::int64_t SteadyClock::nowUs() const noexcept {
+  return (monotonicNs() - originNs_) / 1000;
+}
 
 int SteadyClock::wait(std::span<pollfd> fds, std::int64_t deadlineUs) noexcept {
   const std::size_t n = std::min(fds.size(), fds_.size() - 1);
@@ -45,7 +48,8 @@ int SteadyClock::wait(std::span<pollfd> fds, std::int64_t deadlineUs) noexcept {
       timerfd_settime(timerFd_, TFD_TIMER_ABSTIME, &spec, nullptr);
       timer.fd = timerFd_;
     } else {
-      timeoutMs = static_cast<int>(std::clamp<std::int64_t>((deadlineUs - nowUs() + 999) / 1000, 0, 1000));
+      timeoutMs =
+          static_cast<int>(std::clamp<std::int64_t>((deadlineUs - nowUs() + 999) / 1000, 0, 1000));
     }
   }
   int r = poll(fds_.data(), static_cast<nfds_t>(n + 1), timeoutMs);
@@ -90,7 +94,8 @@ void SimulatedClock::unregisterProducer(int token) noexcept {
   cv_.notify_all();
 }
 
-bool SimulatedClock::sleepUntil(int token, std::int64_t us, const std::atomic<bool>& stop) noexcept {
+bool SimulatedClock::sleepUntil(int token, std::int64_t us,
+                                const std::atomic<bool>& stop) noexcept {
   if (token < 0) return false;
   const auto k = static_cast<std::size_t>(token);
   std::unique_lock lock(mutex_);

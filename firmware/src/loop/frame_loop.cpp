@@ -32,7 +32,8 @@ float angleDegrees(const Vec3& a, const Vec3& b) noexcept {
 Result<std::unique_ptr<FrameLoop>> FrameLoop::create(Clock& clock, LoopPorts ports,
                                                      std::span<const Routine> routines,
                                                      const LoopSettings& settings) {
-  if (ports.sources.empty()) return fail(ErrorCode::InvalidArgument, "the loop needs at least one sensor");
+  if (ports.sources.empty())
+    return fail(ErrorCode::InvalidArgument, "the loop needs at least one sensor");
   if (ports.sources.size() > kMaxSensors)
     return fail(ErrorCode::InvalidArgument, "at most " + std::to_string(kMaxSensors) + " sensors");
   if (ports.screen == nullptr) return fail(ErrorCode::InvalidArgument, "the loop needs a screen");
@@ -41,10 +42,13 @@ Result<std::unique_ptr<FrameLoop>> FrameLoop::create(Clock& clock, LoopPorts por
   return loop;
 }
 
-FrameLoop::FrameLoop(Clock& clock, LoopPorts ports, std::span<const Routine> routines, const LoopSettings& s)
+FrameLoop::FrameLoop(Clock& clock, LoopPorts ports, std::span<const Routine> routines,
+                     const LoopSettings& s)
     : clock_(clock), ports_(std::move(ports)), routines_(routines), settings_(s) {}
 
-FrameLoop::~FrameLoop() { stop(); }
+FrameLoop::~FrameLoop() {
+  stop();
+}
 
 Result<void> FrameLoop::configure() {
   sensors_ = ports_.sources.size();
@@ -64,7 +68,8 @@ Result<void> FrameLoop::configure() {
   costHistory_.reserve(256);
   kiosk_.configure(settings_.timings, sensors_, routines_.size(), settings_.feedback);
   kiosk_.setSessionLimit(settings_.sessionLimitUs);
-  kiosk_.setRoutineLength(static_cast<std::int64_t>(routines_[0].frames.size()) * settings_.framePeriodUs);
+  kiosk_.setRoutineLength(static_cast<std::int64_t>(routines_[0].frames.size()) *
+                          settings_.framePeriodUs);
   reserveScreens();
   return {};
 }
@@ -72,8 +77,8 @@ Result<void> FrameLoop::configure() {
 Result<void> FrameLoop::start() {
   for (std::size_t s = 0; s < sensors_; ++s) {
     if (auto r = ports_.sources[s]->start(); !r) {
-      return fail(r.error().code, "sensor " + std::to_string(s + 1) + " (" + ports_.sources[s]->info().bus +
-                                      "): " + r.error().message);
+      return fail(r.error().code, "sensor " + std::to_string(s + 1) + " (" +
+                                      ports_.sources[s]->info().bus + "): " + r.error().message);
     }
   }
   const std::int64_t now = clock_.nowUs();
@@ -91,12 +96,14 @@ void FrameLoop::stop() noexcept {
   started_ = false;
 }
 
-void FrameLoop::restoreCalibration(const Calibration& c, std::span<const std::optional<Vec3>> gravityThen) noexcept {
+void FrameLoop::restoreCalibration(const Calibration& c,
+                                   std::span<const std::optional<Vec3>> gravityThen) noexcept {
   if (c.sensorCount != sensors_) return;
   calibration_ = c;
   voting_.configure(sensors_, c.limbLengths);
   usable_ = (sensors_ >= 32 ? ~0u : (1u << sensors_) - 1u);
-  for (std::size_t s = 0; s < sensors_ && s < gravityThen.size(); ++s) gravityAtCalibration_[s] = gravityThen[s];
+  for (std::size_t s = 0; s < sensors_ && s < gravityThen.size(); ++s)
+    gravityAtCalibration_[s] = gravityThen[s];
   kiosk_.setCalibrated(true);
 }
 
@@ -125,9 +132,11 @@ std::size_t FrameLoop::buildPollSet(std::int64_t nowUs, std::int64_t& deadlineUs
   add(worker_->fd(), FdRole::Worker);
   deadlineUs = std::min(deadlineUs, pairing_.deadlineUs());
   deadlineUs = std::min(deadlineUs, kiosk_.nextTimeoutUs());
-  deadlineUs = std::min(deadlineUs, redrawDueUs());
+  // While a flip is pending its completion wakes the loop; a redraw deadline would only spin.
+  if (!ports_.screen->busy()) deadlineUs = std::min(deadlineUs, redrawDueUs());
   for (std::size_t s = 0; s < sensors_; ++s) {
-    if (kiosk_.present() & (1u << s)) deadlineUs = std::min(deadlineUs, lastFrameUs_[s] + settings_.lostAfterUs);
+    if (kiosk_.present() & (1u << s))
+      deadlineUs = std::min(deadlineUs, lastFrameUs_[s] + settings_.lostAfterUs);
   }
   return n;
 }
@@ -184,7 +193,8 @@ void FrameLoop::takeFrames(std::int64_t nowUs) noexcept {
     if (!(kiosk_.present() & (1u << s))) {
       // Back: it rejoins the voting unless it moved since the calibration (SPEC §5, §12).
       const auto g = ports_.sources[s]->gravity();
-      if (g && gravityAtCalibration_[s] && angleDegrees(*g, *gravityAtCalibration_[s]) > settings_.movedDegrees) {
+      if (g && gravityAtCalibration_[s] &&
+          angleDegrees(*g, *gravityAtCalibration_[s]) > settings_.movedDegrees) {
         usable_ &= ~(1u << s);
       }
       apply(kiosk_.onSensorBack(s, nowUs), nowUs);
@@ -231,7 +241,8 @@ void FrameLoop::processFused(std::int64_t nowUs) noexcept {
   fusedArrivalNs_ = arrival;
   dirty_ = true;
 
-  if (kiosk_.state() == kiosk::State::Calibrating && kiosk_.calibrationStep() == kiosk::CalibrationStep::Collecting) {
+  if (kiosk_.state() == kiosk::State::Calibrating &&
+      kiosk_.calibrationStep() == kiosk::CalibrationStep::Collecting) {
     StageTimer t(timings_[Stage::Calibration]);
     bool all = true;
     for (std::size_t s = 0; s < sensors_; ++s) {
@@ -240,7 +251,8 @@ void FrameLoop::processFused(std::int64_t nowUs) noexcept {
       all = all && sees;
     }
     if (all) calibrator_->add(std::span<const Skeleton>(perSensor_.data(), sensors_));
-    if (calibrator_->frames() >= settings_.calibrationFrames) apply(kiosk_.onCalibrationCollected(nowUs), nowUs);
+    if (calibrator_->frames() >= settings_.calibrationFrames)
+      apply(kiosk_.onCalibrationCollected(nowUs), nowUs);
   }
 
   if (!calibration_) return;
@@ -248,7 +260,8 @@ void FrameLoop::processFused(std::int64_t nowUs) noexcept {
     StageTimer t(timings_[Stage::Voting]);
     for (std::size_t s = 0; s < sensors_; ++s) {
       const bool use = (included & usable_ & (1u << s)) != 0;
-      inMain_[s] = use ? transformed(perSensor_[s], calibration_->sensorToMain[s]) : absentSkeleton();
+      inMain_[s] =
+          use ? transformed(perSensor_[s], calibration_->sensorToMain[s]) : absentSkeleton();
     }
     const Skeleton& voted = voting_.vote(std::span<const Skeleton>(inMain_.data(), sensors_));
     toBodyFrame(voted, calibration_->bodyFrame, user_);
@@ -269,8 +282,10 @@ void FrameLoop::handleCalibrationResult(std::int64_t nowUs) noexcept {
     voting_.configure(sensors_, calibration_->limbLengths);
     usable_ = (sensors_ >= 32 ? ~0u : (1u << sensors_) - 1u);
     lastResidualMm_ = 0;
-    for (std::size_t s = 1; s < sensors_; ++s) lastResidualMm_ = std::max(lastResidualMm_, calibration_->residualMm[s]);
-    for (std::size_t s = 0; s < sensors_; ++s) gravityAtCalibration_[s] = ports_.sources[s]->gravity();
+    for (std::size_t s = 1; s < sensors_; ++s)
+      lastResidualMm_ = std::max(lastResidualMm_, calibration_->residualMm[s]);
+    for (std::size_t s = 0; s < sensors_; ++s)
+      gravityAtCalibration_[s] = ports_.sources[s]->gravity();
     apply(kiosk_.onCalibrationSolved(true, nowUs), nowUs);
   } else {
     const std::string& m = r->error().message;
@@ -296,7 +311,8 @@ void FrameLoop::apply(kiosk::Actions a, std::int64_t nowUs) noexcept {
   if (a.has(Action::NextRoutine)) {
     selected_ = kiosk_.selected();
     grading_.select(selected_);
-    kiosk_.setRoutineLength(static_cast<std::int64_t>(routines_[selected_].frames.size()) * settings_.framePeriodUs);
+    kiosk_.setRoutineLength(static_cast<std::int64_t>(routines_[selected_].frames.size()) *
+                            settings_.framePeriodUs);
   }
   if (a.has(Action::BeginSession)) {
     grading_.reset();
@@ -317,7 +333,8 @@ void FrameLoop::endSession() noexcept {
   outcome_.sessionCost = grading_.sessionCost();
   outcome_.frames = grading_.pushed();
   grading_.worstLimbs(outcome_.worstLimbs);
-  if (outcome_.valid && costHistory_.size() < costHistory_.capacity()) costHistory_.push_back(outcome_.sessionCost);
+  if (outcome_.valid && costHistory_.size() < costHistory_.capacity())
+    costHistory_.push_back(outcome_.sessionCost);
 }
 
 void FrameLoop::draw(std::int64_t nowUs) noexcept {
@@ -362,6 +379,8 @@ void FrameLoop::feedWatchdog(std::int64_t nowUs) noexcept {
   ++counters_.watchdogFeeds;
 }
 
-const display::Screen& FrameLoop::currentScreen() const noexcept { return screens_[current_]; }
+const display::Screen& FrameLoop::currentScreen() const noexcept {
+  return screens_[current_];
+}
 
 }  // namespace tandem::loop

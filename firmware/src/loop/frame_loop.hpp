@@ -42,12 +42,13 @@ namespace tandem::loop {
 
 struct LoopSettings {
   std::int64_t framePeriodUs = 33'333;  // 30 Hz (SPEC §1)
-  std::int64_t pairingWaitUs = 16'667;  // half a period: a late sensor holds the others back no more
+  std::int64_t pairingWaitUs =
+      16'667;  // half a period: a late sensor holds the others back no more
   // No frame for this long: the sensor is lost (15 frames; a USB hiccup of a few frames is not).
   std::int64_t lostAfterUs = 500'000;
-  std::size_t calibrationFrames = 60;   // about two seconds (SPEC §5)
-  std::size_t minTrackedJoints = 15;    // a sensor "sees" the user for calibration with this many
-  std::size_t dtwWindow = 0;            // 0: full width
+  std::size_t calibrationFrames = 60;  // about two seconds (SPEC §5)
+  std::size_t minTrackedJoints = 15;   // a sensor "sees" the user for calibration with this many
+  std::size_t dtwWindow = 0;           // 0: full width
   float movedDegrees = 3.0f;  // gravity turned by more: the sensor moved, its calibration is void
   std::int64_t watchdogWindowUs = 1'000'000;  // fed while a frame reached the screen this recently
   bool feedback = true;
@@ -60,17 +61,17 @@ struct LoopPorts {
   std::span<FrameSource* const> sources;  // the first is the main sensor
   ScreenSink* screen = nullptr;
   std::span<InputPort* const> inputs;
-  WatchdogPort* watchdog = nullptr;  // may be null
-  LoopObserver* observer = nullptr;  // may be null
+  WatchdogPort* watchdog = nullptr;                          // may be null
+  LoopObserver* observer = nullptr;                          // may be null
   std::function<void(const Calibration&)> storeCalibration;  // on the worker; may be empty
 };
 
 struct LoopCounters {
   std::uint64_t iterations = 0;
-  std::uint64_t fused = 0;        // fused frames made
-  std::uint64_t shown = 0;        // screen frames on the screen
-  std::uint64_t drawn = 0;        // screen frames submitted
-  std::uint64_t graded = 0;       // frames pushed to grading
+  std::uint64_t fused = 0;   // fused frames made
+  std::uint64_t shown = 0;   // screen frames on the screen
+  std::uint64_t drawn = 0;   // screen frames submitted
+  std::uint64_t graded = 0;  // frames pushed to grading
   std::uint64_t pollErrors = 0;
   std::uint64_t watchdogFeeds = 0;
   std::array<std::uint64_t, kMaxSensors> framesPerSensor{};
@@ -103,7 +104,8 @@ class FrameLoop {
 
   // A calibration restored from the store, with the gravity each sensor read then (for the
   // moved-sensor check; nullopt where unknown).
-  void restoreCalibration(const Calibration& c, std::span<const std::optional<Vec3>> gravityThen) noexcept;
+  void restoreCalibration(const Calibration& c,
+                          std::span<const std::optional<Vec3>> gravityThen) noexcept;
 
   const kiosk::KioskMachine& kiosk() const noexcept { return kiosk_; }
   const LoopTimings& timings() const noexcept { return timings_; }
@@ -115,7 +117,8 @@ class FrameLoop {
   const Skeleton& userInBodyFrame() const noexcept { return user_; }
 
  private:
-  FrameLoop(Clock& clock, LoopPorts ports, std::span<const Routine> routines, const LoopSettings& s);
+  FrameLoop(Clock& clock, LoopPorts ports, std::span<const Routine> routines,
+            const LoopSettings& s);
   Result<void> configure();
 
   std::size_t buildPollSet(std::int64_t nowUs, std::int64_t& deadlineUs) noexcept;
@@ -147,7 +150,7 @@ class FrameLoop {
   LoopSettings settings_;
   std::size_t sensors_ = 0;
 
-  std::vector<SensorFrame> frames_;               // one per sensor, sized at configure
+  std::vector<SensorFrame> frames_;  // one per sensor, sized at configure
   std::vector<TrackingStage> tracking_;
   std::array<Skeleton, kMaxSensors> perSensor_{};  // the fused set, each in its own frame
   std::array<Skeleton, kMaxSensors> inMain_{};     // the same in the main sensor's frame

@@ -28,7 +28,8 @@ void put(std::string& s, const char* fmt, ...) noexcept {
   va_start(ap, fmt);
   const int n = std::vsnprintf(buf, sizeof buf, fmt, ap);
   va_end(ap);
-  const std::size_t len = n < 0 ? 0 : std::min({static_cast<std::size_t>(n), kTextRoom, s.capacity()});
+  const std::size_t len =
+      n < 0 ? 0 : std::min({static_cast<std::size_t>(n), kTextRoom, s.capacity()});
   s.assign(buf, len);
 }
 
@@ -55,10 +56,12 @@ void FrameLoop::reserveScreens() {
   for (const Routine& r : routines_) {
     RoutineEntry e;
     e.name = r.name;
-    const double seconds = static_cast<double>(r.frames.size()) * static_cast<double>(settings_.framePeriodUs) * 1e-6;
+    const double seconds =
+        static_cast<double>(r.frames.size()) * static_cast<double>(settings_.framePeriodUs) * 1e-6;
     char buf[64];
     std::snprintf(buf, sizeof buf, "%d:%02d · %zu step%s", static_cast<int>(seconds) / 60,
-                  static_cast<int>(std::lround(seconds)) % 60, r.steps.size(), r.steps.size() == 1 ? "" : "s");
+                  static_cast<int>(std::lround(seconds)) % 60, r.steps.size(),
+                  r.steps.size() == 1 ? "" : "s");
     e.detail = buf;
     idle.routines.push_back(std::move(e));
   }
@@ -70,7 +73,8 @@ void FrameLoop::reserveScreens() {
   cal.reason.reserve(kTextRoom);
   cal.sensors.resize(sensors_);
   for (std::size_t s = 0; s < sensors_; ++s) {
-    cal.sensors[s].name = "Sensor " + std::to_string(s + 1) + " (" + ports_.sources[s]->info().bus + ")";
+    cal.sensors[s].name =
+        "Sensor " + std::to_string(s + 1) + " (" + ports_.sources[s]->info().bus + ")";
   }
   screens_[kCalibration] = std::move(cal);
 
@@ -102,12 +106,30 @@ void FrameLoop::reserveScreens() {
 
 const display::Screen& FrameLoop::fillScreen(std::int64_t nowUs) noexcept {
   switch (kiosk_.state()) {
-    case kiosk::State::Idle: fillIdle(); current_ = kIdle; break;
-    case kiosk::State::Calibrating: fillCalibration(nowUs); current_ = kCalibration; break;
-    case kiosk::State::Countdown: fillCountdown(nowUs); current_ = kCountdown; break;
-    case kiosk::State::Session: fillSession(nowUs); current_ = kSession; break;
-    case kiosk::State::Result: fillResult(); current_ = kResult; break;
-    case kiosk::State::Message: fillMessage(); current_ = kMessage; break;
+    case kiosk::State::Idle:
+      fillIdle();
+      current_ = kIdle;
+      break;
+    case kiosk::State::Calibrating:
+      fillCalibration(nowUs);
+      current_ = kCalibration;
+      break;
+    case kiosk::State::Countdown:
+      fillCountdown(nowUs);
+      current_ = kCountdown;
+      break;
+    case kiosk::State::Session:
+      fillSession(nowUs);
+      current_ = kSession;
+      break;
+    case kiosk::State::Result:
+      fillResult();
+      current_ = kResult;
+      break;
+    case kiosk::State::Message:
+      fillMessage();
+      current_ = kMessage;
+      break;
   }
   return screens_[current_];
 }
@@ -125,8 +147,9 @@ void FrameLoop::fillCalibration(std::int64_t) noexcept {
     s.sensors[k].connected = (kiosk_.present() & (1u << k)) != 0;
     turnForScreen(lastSeen_[k], s.sensors[k].skeleton);
   }
-  s.progress = std::min(1.0f, static_cast<float>(calibrator_->frames()) /
-                                  static_cast<float>(std::max<std::size_t>(settings_.calibrationFrames, 1)));
+  s.progress =
+      std::min(1.0f, static_cast<float>(calibrator_->frames()) /
+                         static_cast<float>(std::max<std::size_t>(settings_.calibrationFrames, 1)));
   switch (kiosk_.calibrationStep()) {
     case kiosk::CalibrationStep::Collecting:
       s.phase = CalibrationPhase::Collecting;
@@ -146,14 +169,15 @@ void FrameLoop::fillCalibration(std::int64_t) noexcept {
       put(s.instruction, "Calibration did not work");
       switch (kiosk_.failure()) {
         case kiosk::FailureReason::Refused:
-          put(s.reason, "%s. Stand in view of every sensor and try again.", calibrationReason_.c_str());
+          put(s.reason, "%s. Stand in view of every sensor and try again.",
+              calibrationReason_.c_str());
           break;
         case kiosk::FailureReason::NotSeen: {
           std::size_t worst = 0;
           for (std::size_t k = 1; k < sensors_; ++k)
             if (seenFrames_[k] < seenFrames_[worst]) worst = k;
-          put(s.reason, "Sensor %zu (%s) does not see you. Step into its view and try again.", worst + 1,
-              ports_.sources[worst]->info().bus.c_str());
+          put(s.reason, "Sensor %zu (%s) does not see you. Step into its view and try again.",
+              worst + 1, ports_.sources[worst]->info().bus.c_str());
           break;
         }
         case kiosk::FailureReason::SensorLost:
@@ -182,7 +206,8 @@ void FrameLoop::fillSession(std::int64_t nowUs) noexcept {
   const Routine& r = routines_[selected_];
   const std::int64_t elapsed = kiosk_.sessionElapsedUs(nowUs);
   const std::size_t k = std::min<std::size_t>(
-      r.frames.size() - 1, static_cast<std::size_t>(std::max<std::int64_t>(0, elapsed) / settings_.framePeriodUs));
+      r.frames.size() - 1,
+      static_cast<std::size_t>(std::max<std::int64_t>(0, elapsed) / settings_.framePeriodUs));
   s.user = user_;
   s.expert = r.frames[k];  // the expert plays the routine in time: a ghost to follow
   s.showExpert = true;
@@ -190,17 +215,23 @@ void FrameLoop::fillSession(std::int64_t nowUs) noexcept {
   const RoutineStep* step = nullptr;
   for (const RoutineStep& st : r.steps)
     if (k >= st.firstFrame && k <= st.lastFrame) step = &st;
-  if (step) putView(s.stepCaption, step->caption);
-  else put(s.stepCaption, "%s", elapsed >= static_cast<std::int64_t>(r.frames.size()) * settings_.framePeriodUs
-                                     ? "Well done: relax" : "Follow the expert");
-  s.progress = std::clamp(static_cast<float>(elapsed) /
-                              static_cast<float>(static_cast<std::int64_t>(r.frames.size()) * settings_.framePeriodUs),
-                          0.0f, 1.0f);
+  if (step)
+    putView(s.stepCaption, step->caption);
+  else
+    put(s.stepCaption, "%s",
+        elapsed >= static_cast<std::int64_t>(r.frames.size()) * settings_.framePeriodUs
+            ? "Well done: relax"
+            : "Follow the expert");
+  s.progress = std::clamp(
+      static_cast<float>(elapsed) /
+          static_cast<float>(static_cast<std::int64_t>(r.frames.size()) * settings_.framePeriodUs),
+      0.0f, 1.0f);
   s.worstLimb.clear();
   if (kiosk_.sessionFeedback()) {
     grading_.liveScores(s.limbScores);
     std::array<std::size_t, 1> worst{};
-    if (grading_.pushed() >= 15 && grading_.worstLimbs(worst) == 1 && s.limbScores[worst[0]] < kPointOutBelow)
+    if (grading_.pushed() >= 15 && grading_.worstLimbs(worst) == 1 &&
+        s.limbScores[worst[0]] < kPointOutBelow)
       putView(s.worstLimb, limbName(worst[0]));
   } else {
     s.limbScores.fill(display::kUngraded);  // the paper's control condition: no colours
@@ -224,7 +255,8 @@ void FrameLoop::fillResult() noexcept {
   auto& s = as<display::ResultScreen>(screens_[kResult]);
   putView(s.routineName, routines_[selected_].name);
   s.sessionCost = outcome_.sessionCost;
-  for (std::size_t i = 0; i < s.worstLimbs.size(); ++i) putView(s.worstLimbs[i], limbName(outcome_.worstLimbs[i]));
+  for (std::size_t i = 0; i < s.worstLimbs.size(); ++i)
+    putView(s.worstLimbs[i], limbName(outcome_.worstLimbs[i]));
   s.costHistory.assign(costHistory_.begin(), costHistory_.end());
   s.verdict = display::TrendVerdict::NotEnoughData;
 }

@@ -25,9 +25,10 @@ enum class SourceLevel : std::uint8_t {
 // One frame as a source hands it over. depth is configured (sized) only for depth-level sources.
 struct SensorFrame {
   DepthImage depth;
-  Skeleton skeleton;            // in the sensor's frame (skeleton space: x left, y up, z out)
-  std::int64_t timestampUs = 0; // when the sensor took it, on the sensors' common clock
-  std::int64_t arrivalNs = 0;   // CLOCK_MONOTONIC when it was complete (latency is measured from here)
+  Skeleton skeleton;             // in the sensor's frame (skeleton space: x left, y up, z out)
+  std::int64_t timestampUs = 0;  // when the sensor took it, on the sensors' common clock
+  std::int64_t arrivalNs =
+      0;  // CLOCK_MONOTONIC when it was complete (latency is measured from here)
   std::uint32_t sequence = 0;
 };
 

@@ -12,7 +12,8 @@ namespace tandem::loop {
 
 class GlScreen final : public ScreenSink {
  public:
-  GlScreen(display::Backend& backend, display::Renderer& renderer) : backend_(backend), renderer_(renderer) {}
+  GlScreen(display::Backend& backend, display::Renderer& renderer)
+      : backend_(backend), renderer_(renderer) {}
 
   bool busy() const noexcept override { return backend_.presentPending(); }
   int completionFd() const noexcept override { return backend_.completionFd(); }

@@ -2,7 +2,8 @@
 
 namespace tandem::loop {
 
-KinectSource::KinectSource(std::unique_ptr<kinect::KinectSensor> sensor) : sensor_(std::move(sensor)) {}
+KinectSource::KinectSource(std::unique_ptr<kinect::KinectSensor> sensor)
+    : sensor_(std::move(sensor)) {}
 
 bool KinectSource::take(SensorFrame& out) noexcept {
   if (!sensor_->takeLatest(out.depth)) return false;
@@ -13,7 +14,8 @@ bool KinectSource::take(SensorFrame& out) noexcept {
   return true;
 }
 
-Result<std::vector<std::unique_ptr<FrameSource>>> openKinects(kinect::UsbContext& usb, std::size_t wanted) {
+Result<std::vector<std::unique_ptr<FrameSource>>> openKinects(kinect::UsbContext& usb,
+                                                              std::size_t wanted) {
   auto devices = usb.enumerate();
   if (!devices) return std::unexpected(devices.error());
   if (devices->empty()) return fail(ErrorCode::NotFound, "no Kinect v1 camera on the USB bus");

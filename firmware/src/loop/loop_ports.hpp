@@ -53,7 +53,9 @@ class LoopObserver {
   virtual void onState(kiosk::State from, kiosk::State to, std::int64_t nowUs) noexcept {
     (void)from, (void)to, (void)nowUs;
   }
-  virtual void onShown(std::uint64_t frame, kiosk::State state) noexcept { (void)frame, (void)state; }
+  virtual void onShown(std::uint64_t frame, kiosk::State state) noexcept {
+    (void)frame, (void)state;
+  }
 };
 
 }  // namespace tandem::loop

@@ -11,7 +11,8 @@ const Skeleton& absentSkeleton() noexcept {
   return s;
 }
 
-void FramePairing::configure(std::size_t sensors, std::int64_t periodUs, std::int64_t waitUs) noexcept {
+void FramePairing::configure(std::size_t sensors, std::int64_t periodUs,
+                             std::int64_t waitUs) noexcept {
   sensors_ = std::min(sensors, kMaxSensors);
   periodUs_ = periodUs;
   waitUs_ = waitUs;
@@ -52,7 +53,8 @@ std::int64_t FramePairing::deadlineUs() const noexcept {
   return firstSeen == kNever ? kNever : firstSeen + waitUs_;
 }
 
-std::uint32_t FramePairing::take(std::span<Skeleton> out, std::int64_t& earliestArrivalNs) noexcept {
+std::uint32_t FramePairing::take(std::span<Skeleton> out,
+                                 std::int64_t& earliestArrivalNs) noexcept {
   std::int64_t newest = std::numeric_limits<std::int64_t>::min();
   for (std::size_t s = 0; s < sensors_; ++s)
     if (latest_[s].fresh) newest = std::max(newest, latest_[s].skeleton.timestampUs);

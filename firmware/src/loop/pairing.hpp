@@ -20,7 +20,8 @@ class FramePairing {
   void configure(std::size_t sensors, std::int64_t periodUs, std::int64_t waitUs) noexcept;
 
   // A new skeleton of sensor s (its timestamp on the sensors' clock), seen at loop time nowUs.
-  void offer(std::size_t s, const Skeleton& skeleton, std::int64_t nowUs, std::int64_t arrivalNs) noexcept;
+  void offer(std::size_t s, const Skeleton& skeleton, std::int64_t nowUs,
+             std::int64_t arrivalNs) noexcept;
 
   // present: which sensors count as there (bit s).
   bool ready(std::uint32_t present, std::int64_t nowUs) const noexcept;

@@ -8,18 +8,21 @@
 
 namespace tandem::loop {
 
-ReplaySource::ReplaySource(std::vector<Skeleton> frames, SensorInfo info, const Clock& clock, bool repeat)
+ReplaySource::ReplaySource(std::vector<Skeleton> frames, SensorInfo info, const Clock& clock,
+                           bool repeat)
     : frames_(std::move(frames)), info_(std::move(info)), clock_(clock), repeat_(repeat) {}
 
 std::int64_t ReplaySource::durationUs() const noexcept {
   if (frames_.empty()) return 0;
   // One frame period after the last, so that a repeated recording keeps its rhythm.
   const std::int64_t span = frames_.back().timestampUs - frames_.front().timestampUs;
-  return span + (frames_.size() > 1 ? span / static_cast<std::int64_t>(frames_.size() - 1) : 33'333);
+  return span +
+         (frames_.size() > 1 ? span / static_cast<std::int64_t>(frames_.size() - 1) : 33'333);
 }
 
 Result<void> ReplaySource::start() {
-  if (frames_.empty()) return fail(ErrorCode::BadInput, info_.bus + ": the recording has no frames");
+  if (frames_.empty())
+    return fail(ErrorCode::BadInput, info_.bus + ": the recording has no frames");
   startUs_ = clock_.nowUs();
   next_ = 0;
   pass_ = 0;
@@ -71,9 +74,9 @@ SensorCounters ReplaySource::counters() const noexcept {
   SensorCounters c;
   c.frames = delivered_;
   c.dropped = dropped_;
-  c.state = !started_ ? SensorState::Stopped
+  c.state = !started_                               ? SensorState::Stopped
             : (!repeat_ && next_ >= frames_.size()) ? SensorState::Stopped
-                                                     : SensorState::Streaming;
+                                                    : SensorState::Streaming;
   return c;
 }
 
@@ -84,7 +87,9 @@ Result<std::unique_ptr<FrameSource>> openFile(const std::filesystem::path& file,
   auto text = io::readTextFile(file.string());
   if (!text) return std::unexpected(text.error());
   const auto format = detectSkeletonFormat(*text);
-  if (!format) return fail(ErrorCode::BadInput, file.string() + ": not a skeleton recording of a known format");
+  if (!format)
+    return fail(ErrorCode::BadInput,
+                file.string() + ": not a skeleton recording of a known format");
   auto frames = decodeSkeletonText(*text, *format);
   if (!frames) return fail(ErrorCode::BadInput, file.string() + ": " + frames.error().message);
   if (frames->empty()) return fail(ErrorCode::BadInput, file.string() + ": no frames");
@@ -94,8 +99,8 @@ Result<std::unique_ptr<FrameSource>> openFile(const std::filesystem::path& file,
 
 }  // namespace
 
-Result<std::vector<std::unique_ptr<FrameSource>>> openReplay(const std::string& path, const Clock& clock,
-                                                             bool repeat) {
+Result<std::vector<std::unique_ptr<FrameSource>>> openReplay(const std::string& path,
+                                                             const Clock& clock, bool repeat) {
   namespace fs = std::filesystem;
   std::vector<std::unique_ptr<FrameSource>> out;
   std::error_code ec;
@@ -111,7 +116,8 @@ Result<std::vector<std::unique_ptr<FrameSource>>> openReplay(const std::string& 
   }
   if (ec) return fail(ErrorCode::Io, path + ": " + ec.message());
   std::sort(sensors.begin(), sensors.end());
-  if (sensors.empty()) return fail(ErrorCode::NotFound, path + ": no SENSOR/skeleton.csv in this folder");
+  if (sensors.empty())
+    return fail(ErrorCode::NotFound, path + ": no SENSOR/skeleton.csv in this folder");
   for (const auto& dir : sensors) {
     auto s = openFile(dir / "skeleton.csv", dir.filename().string(), clock, repeat);
     if (!s) return std::unexpected(s.error());

@@ -40,13 +40,13 @@ class ReplaySource final : public FrameSource {
   bool repeat_;
   bool started_ = false;
   std::int64_t startUs_ = 0;
-  std::size_t next_ = 0;      // next frame not yet taken
-  std::uint64_t pass_ = 0;    // repetitions done
+  std::size_t next_ = 0;    // next frame not yet taken
+  std::uint64_t pass_ = 0;  // repetitions done
   std::uint64_t delivered_ = 0, dropped_ = 0;
 };
 
 // One source per recording: a file, or a `tandem simulate` output folder.
-Result<std::vector<std::unique_ptr<FrameSource>>> openReplay(const std::string& path, const Clock& clock,
-                                                             bool repeat);
+Result<std::vector<std::unique_ptr<FrameSource>>> openReplay(const std::string& path,
+                                                             const Clock& clock, bool repeat);
 
 }  // namespace tandem::loop

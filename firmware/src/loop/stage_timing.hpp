@@ -50,7 +50,16 @@ class Histogram {
 };
 
 // The loop's stages, in the order of a frame (SPEC §1).
-enum class Stage : std::uint8_t { Sensors, Tracking, Pairing, Calibration, Voting, Grading, Screen, Render };
+enum class Stage : std::uint8_t {
+  Sensors,
+  Tracking,
+  Pairing,
+  Calibration,
+  Voting,
+  Grading,
+  Screen,
+  Render
+};
 inline constexpr std::size_t kStageCount = 8;
 inline constexpr std::array<std::string_view, kStageCount> kStageNames = {
     "sensors", "tracking", "pairing", "calibration", "voting", "grading", "screen", "render"};
@@ -59,7 +68,9 @@ struct LoopTimings {
   std::array<Histogram, kStageCount> stages;
   Histogram latency;  // sensor frame complete -> its screen frame shown (page flip), us
   Histogram& operator[](Stage s) noexcept { return stages[static_cast<std::size_t>(s)]; }
-  const Histogram& operator[](Stage s) const noexcept { return stages[static_cast<std::size_t>(s)]; }
+  const Histogram& operator[](Stage s) const noexcept {
+    return stages[static_cast<std::size_t>(s)];
+  }
 };
 
 }  // namespace tandem::loop

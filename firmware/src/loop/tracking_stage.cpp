@@ -15,7 +15,8 @@ Result<TrackingStage> TrackingStage::create(const FrameSource& source) {
   return stage;
 }
 
-const Skeleton& TrackingStage::skeletonOf(const SensorFrame& frame, const std::optional<Vec3>&) noexcept {
+const Skeleton& TrackingStage::skeletonOf(const SensorFrame& frame,
+                                          const std::optional<Vec3>&) noexcept {
   return frame.skeleton;
 }
 

@@ -11,24 +11,33 @@ namespace tandem::loop {
 std::string_view exerciseCaption(virt::Exercise e) {
   using virt::Exercise;
   switch (e) {
-    case Exercise::BarCurl: return "Curl the bar to your chest, elbows at your sides";
-    case Exercise::HorseStance: return "Feet wide, sink into the horse stance";
-    case Exercise::Marching: return "March on the spot, knees up to hip height";
-    case Exercise::VerticalPress: return "Press both arms straight up, back upright";
-    case Exercise::BrushKnee: return "Brush the knee, push forward with the other hand";
-    case Exercise::HorseMane: return "Step and turn, part the horse's mane";
+    case Exercise::BarCurl:
+      return "Curl the bar to your chest, elbows at your sides";
+    case Exercise::HorseStance:
+      return "Feet wide, sink into the horse stance";
+    case Exercise::Marching:
+      return "March on the spot, knees up to hip height";
+    case Exercise::VerticalPress:
+      return "Press both arms straight up, back upright";
+    case Exercise::BrushKnee:
+      return "Brush the knee, push forward with the other hand";
+    case Exercise::HorseMane:
+      return "Step and turn, part the horse's mane";
   }
   return "Follow the expert";
 }
 
-Result<Routine> virtualRoutine(virt::Exercise exercise, double seconds) {
+Result<Routine> virtualRoutine(virt::Exercise exercise, double seconds,
+                               const Intrinsics& intrinsics) {
   using namespace virt;
   ManualClock clock;
-  auto perf = std::make_shared<Performance>(exerciseClip(exercise, false), PersonVariation::fromSeed(0));
+  auto perf =
+      std::make_shared<Performance>(exerciseClip(exercise, false), PersonVariation::fromSeed(0));
   VirtualRoom room(perf, clock);
   VirtualKinectOptions o;
   o.placement = *namedPlacement("front");
   o.seed = 0x5e11;
+  o.intrinsics = intrinsics;
   VirtualKinect k(room, o);
   const double length = seconds > 0 ? seconds : perf->cycleWallSeconds();
   const auto n = static_cast<std::size_t>(std::lround(length * 30.0));
@@ -43,7 +52,8 @@ Result<Routine> virtualRoutine(virt::Exercise exercise, double seconds) {
   Routine r;
   r.id = std::string(exerciseName(exercise));
   r.name = r.id;
-  if (!r.name.empty()) r.name[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(r.name[0])));
+  if (!r.name.empty())
+    r.name[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(r.name[0])));
   for (char& c : r.name)
     if (c == '-') c = ' ';
   r.description = "Made by the virtual Kinect: the canonical virtual expert, front sensor.";

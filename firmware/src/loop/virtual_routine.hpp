@@ -5,12 +5,15 @@
 // \context control thread (renders and allocates).
 
 #include "core/routine.hpp"
+#include "virtual_kinect/camera.hpp"
 #include "virtual_kinect/motion.hpp"
 
 namespace tandem::loop {
 
-// seconds <= 0: one repetition of the exercise.
-Result<Routine> virtualRoutine(virt::Exercise exercise, double seconds = 0);
+// seconds <= 0: one repetition of the exercise. The depth image serves only the SDK model's
+// visibility: a smaller one (tests) gives nearly the same skeletons, faster.
+Result<Routine> virtualRoutine(virt::Exercise exercise, double seconds = 0,
+                               const Intrinsics& intrinsics = virt::kinectV1Intrinsics());
 
 // What to do in each exercise, for the step caption.
 std::string_view exerciseCaption(virt::Exercise exercise);

@@ -16,8 +16,9 @@ std::int64_t monotonicNowNs() noexcept {
   return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
 }
 
-VirtualSource::VirtualSource(const virt::VirtualRoom& room, const virt::VirtualKinectOptions& options,
-                             SourceLevel level, Clock& clock)
+VirtualSource::VirtualSource(const virt::VirtualRoom& room,
+                             const virt::VirtualKinectOptions& options, SourceLevel level,
+                             Clock& clock)
     : kinect_(room, options), level_(level), clock_(clock), gravity_(kinect_.gravity()) {
   const Intrinsics in = kinect_.intrinsics();
   slot_.configure([&](SensorFrame& f) {
@@ -51,7 +52,9 @@ void VirtualSource::stop() noexcept {
   state_.store(SensorState::Stopped);
 }
 
-void VirtualSource::setPresent(bool present) noexcept { present_.store(present); }
+void VirtualSource::setPresent(bool present) noexcept {
+  present_.store(present);
+}
 
 void VirtualSource::run(int token) noexcept {
   const std::int64_t now = clock_.nowUs();
@@ -102,7 +105,8 @@ bool VirtualSource::take(SensorFrame& out) noexcept {
   const SensorFrame& f = slot_.front();
   out.skeleton = f.skeleton;
   if (level_ == SourceLevel::Depth && out.depth.millimetres.size() == f.depth.millimetres.size()) {
-    std::copy(f.depth.millimetres.begin(), f.depth.millimetres.end(), out.depth.millimetres.begin());
+    std::copy(f.depth.millimetres.begin(), f.depth.millimetres.end(),
+              out.depth.millimetres.begin());
     out.depth.intrinsics = f.depth.intrinsics;
     out.depth.timestampUs = f.depth.timestampUs;
     out.depth.sequence = f.depth.sequence;

@@ -1,0 +1,298 @@
+// The frame loop itself on a simulated clock: zero heap allocations per frame in the steady state
+// with two sensors, the watchdog fed only while frames reach the screen, replay sources, pairing,
+// the refusal of depth-level sources while there is no body tracker, the timing counters.
+
+#include <gtest/gtest.h>
+#include <sys/eventfd.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "alloc_counter.hpp"
+#include "core/skeleton_text.hpp"
+#include "demo/demo_run.hpp"
+#include "demo/demo_scene.hpp"
+#include "demo/scripted_input.hpp"
+#include "display/offscreen_backend.hpp"
+#include "display/renderer.hpp"
+#include "loop/frame_loop.hpp"
+#include "loop/pairing.hpp"
+#include "loop/replay_source.hpp"
+#include "loop/virtual_routine.hpp"
+
+namespace tandem::loop {
+namespace {
+
+constexpr std::int64_t kS = 1'000'000;
+
+// Lays every screen out with the real renderer (when EGL is there) but leaves out the GL driver's
+// draw, whose allocations are Mesa's (tests/display/alloc_test.cpp measures them).
+class LayoutOnlyScreen final : public ScreenSink {
+ public:
+  LayoutOnlyScreen() {
+    auto b = display::OffscreenBackend::create({320, 180});
+    if (!b) return;
+    backend_ = std::move(*b);
+    auto r = display::Renderer::create({320, 180});
+    if (r) renderer_ = std::move(*r);
+  }
+  bool busy() const noexcept override { return false; }
+  int completionFd() const noexcept override { return -1; }
+  bool show(const display::Screen& s) noexcept override {
+    if (renderer_) renderer_->record(s, {320, 180});
+    ++shown_;
+    return true;
+  }
+  bool onCompletion() noexcept override { return true; }
+  std::uint64_t failures() const noexcept override { return 0; }
+  bool laysOut() const { return renderer_ != nullptr; }
+  std::uint64_t shown_ = 0;
+
+ private:
+  std::unique_ptr<display::OffscreenBackend> backend_;
+  std::unique_ptr<display::Renderer> renderer_;
+};
+
+// A screen whose flips stop completing after `completeFirst` frames (a hung display or driver).
+class StallingScreen final : public ScreenSink {
+ public:
+  explicit StallingScreen(std::uint64_t completeFirst)
+      : limit_(completeFirst), fd_(eventfd(0, EFD_NONBLOCK)) {}
+  ~StallingScreen() override { close(fd_); }
+  bool busy() const noexcept override { return pending_; }
+  int completionFd() const noexcept override { return fd_; }
+  bool show(const display::Screen&) noexcept override {
+    if (++shown_ <= limit_) return true;
+    pending_ = true;  // never completes: the fd is never written
+    return false;
+  }
+  bool onCompletion() noexcept override { return false; }
+  std::uint64_t failures() const noexcept override { return 0; }
+
+ private:
+  std::uint64_t limit_, shown_ = 0;
+  int fd_;
+  bool pending_ = false;
+};
+
+class CountingWatchdog final : public WatchdogPort {
+ public:
+  explicit CountingWatchdog(const Clock& c) : clock_(c) {}
+  void ready() noexcept override { readied = true; }
+  void feed() noexcept override {
+    ++feeds;
+    lastFeedUs = clock_.nowUs();
+  }
+  void stopping() noexcept override {}
+  bool readied = false;
+  std::uint64_t feeds = 0;
+  std::int64_t lastFeedUs = -1;
+
+ private:
+  const Clock& clock_;
+};
+
+Routine standingRoutine(std::size_t frames) {
+  Routine r;
+  r.id = "stand";
+  r.name = "Stand";
+  Skeleton s;
+  for (std::size_t j = 0; j < kJointCount; ++j) {
+    s.position[j] = Vec3(0.01f * static_cast<float>(j % 5), 0.05f * static_cast<float>(j), 0.0f);
+    s.state[j] = TrackingState::Tracked;
+  }
+  for (std::size_t k = 0; k < frames; ++k) {
+    s.timestampUs = static_cast<std::int64_t>(k) * 33'333;
+    r.frames.push_back(s);
+  }
+  return r;
+}
+
+std::vector<Skeleton> standingRecording(std::size_t frames) {
+  std::vector<Skeleton> out = standingRoutine(frames).frames;
+  for (auto& s : out)
+    for (auto& p : s.position) p.z() += 2.5f;
+  return out;
+}
+
+TEST(FrameLoop, SteadyStateFramesAllocateNothingWithTwoSensors) {
+  if (!test::allocationCountingAvailable())
+    GTEST_SKIP() << "allocation counting is off under AddressSanitizer";
+  SimulatedClock clock;
+  demo::SceneOptions so;
+  so.intrinsics = demo::halfResolution(virt::kinectV1Intrinsics());
+  auto scene = demo::Scene::create(clock, so);
+  ASSERT_TRUE(scene) << scene.error().message;
+  auto routine = virtualRoutine(virt::Exercise::BarCurl, 20.0, so.intrinsics);  // 600 frames
+  ASSERT_TRUE(routine) << routine.error().message;
+  std::vector<Routine> routines{std::move(*routine)};
+  LayoutOnlyScreen screen;
+  demo::ScriptedInput script;
+  script.add(kS / 2, kiosk::Button::Start);
+  InputPort* inputs[] = {&script};
+  LoopPorts ports;
+  ports.sources = (*scene)->sources();
+  ports.screen = &screen;
+  ports.inputs = inputs;
+  auto fl = FrameLoop::create(clock, ports, routines, {});
+  ASSERT_TRUE(fl) << fl.error().message;
+  ASSERT_TRUE((*fl)->start());
+  while ((*fl)->kiosk().state() != kiosk::State::Session && clock.nowUs() < 30 * kS) (*fl)->step();
+  ASSERT_EQ((*fl)->kiosk().state(), kiosk::State::Session);
+  (*scene)->person().begin(static_cast<double>(clock.nowUs()) * 1e-6);
+  for (int i = 0; i < 60; ++i) (*fl)->step();  // warm-up
+  const std::uint64_t fused0 = (*fl)->counters().fused, graded0 = (*fl)->counters().graded;
+  std::size_t allocations = 0;
+  {
+    test::AllocationCounter counter;
+    while ((*fl)->counters().fused < fused0 + 300 &&
+           (*fl)->kiosk().state() == kiosk::State::Session)
+      (*fl)->step();
+    allocations = counter.count();
+  }
+  (*fl)->stop();
+  EXPECT_GE((*fl)->counters().fused, fused0 + 300);
+  EXPECT_GE((*fl)->counters().graded, graded0 + 290) << "the frames counted were not graded";
+  EXPECT_EQ(
+      (*fl)->counters().framesPerSensor[0] > 300 && (*fl)->counters().framesPerSensor[1] > 300,
+      true);
+  EXPECT_EQ(allocations, 0u);
+  if (!screen.laysOut()) std::printf("no EGL: the screens were filled but not laid out\n");
+}
+
+TEST(FrameLoop, WatchdogIsFedOnlyWhileFramesReachTheScreen) {
+  SimulatedClock clock;
+  ReplaySource a(standingRecording(300), {"replay", "a", "a"}, clock, true);
+  ReplaySource b(standingRecording(300), {"replay", "b", "b"}, clock, true);
+  FrameSource* sources[] = {&a, &b};
+  std::vector<Routine> routines{standingRoutine(60)};
+  CountingWatchdog dog(clock);
+
+  // Flowing: fed all along.
+  {
+    LayoutOnlyScreen screen;
+    LoopPorts ports;
+    ports.sources = sources;
+    ports.screen = &screen;
+    ports.watchdog = &dog;
+    auto fl = FrameLoop::create(clock, ports, routines, {});
+    ASSERT_TRUE(fl) << fl.error().message;
+    ASSERT_TRUE((*fl)->start());
+    EXPECT_TRUE(dog.readied);
+    const std::int64_t until = clock.nowUs() + 5 * kS;
+    while (clock.nowUs() < until) (*fl)->step();
+    (*fl)->stop();
+    EXPECT_GE(dog.feeds, 15u);  // about four a second
+    EXPECT_GE(dog.lastFeedUs, until - kS / 2);
+  }
+  // The screen stops completing frames after one second: the feeding stops within the window.
+  {
+    dog.feeds = 0;
+    StallingScreen screen(30);
+    LoopPorts ports;
+    ports.sources = sources;
+    ports.screen = &screen;
+    ports.watchdog = &dog;
+    LoopSettings settings;
+    auto fl = FrameLoop::create(clock, ports, routines, settings);
+    ASSERT_TRUE(fl);
+    ASSERT_TRUE((*fl)->start());
+    const std::int64_t t0 = clock.nowUs();
+    while (clock.nowUs() < t0 + 6 * kS) (*fl)->step();
+    (*fl)->stop();
+    EXPECT_GT(dog.feeds, 0u);
+    const std::int64_t lastShown = t0 + 30 * 50'000;  // 30 frames at most ~50 ms apart
+    EXPECT_LE(dog.lastFeedUs, lastShown + settings.watchdogWindowUs);
+    EXPECT_LT(dog.lastFeedUs, t0 + 6 * kS - 3 * kS)
+        << "the watchdog was still fed after the screen stalled";
+    EXPECT_GT((*fl)->counters().fused, 100u)
+        << "sensor frames kept flowing; only the screen stalled";
+  }
+}
+
+TEST(FrameLoop, DepthSourcesAreRefusedUntilBodyTrackingLands) {
+  SimulatedClock clock;
+  demo::SceneOptions so;
+  so.level = SourceLevel::Depth;
+  so.placements = {"front"};
+  so.intrinsics = demo::halfResolution(virt::kinectV1Intrinsics());
+  auto scene = demo::Scene::create(clock, so);
+  ASSERT_TRUE(scene);
+  LayoutOnlyScreen screen;
+  LoopPorts ports;
+  ports.sources = (*scene)->sources();
+  ports.screen = &screen;
+  std::vector<Routine> routines{standingRoutine(60)};
+  auto fl = FrameLoop::create(clock, ports, routines, {});
+  ASSERT_FALSE(fl);
+  EXPECT_EQ(fl.error().code, ErrorCode::Unsupported);
+  EXPECT_NE(fl.error().message.find("body tracker"), std::string::npos) << fl.error().message;
+  EXPECT_NE(fl.error().message.find("front"), std::string::npos) << fl.error().message;
+}
+
+TEST(ReplaySource, ASimulateFolderReplaysAsOneSensorPerSubfolderAtItsTimes) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("tandem-replay-" + std::to_string(getpid()));
+  fs::create_directories(dir / "front");
+  fs::create_directories(dir / "left45");
+  const auto frames = standingRecording(30);
+  for (const char* s : {"front", "left45"})
+    std::ofstream(dir / s / "skeleton.csv") << encodeTandemCsv(frames);
+  SimulatedClock clock;
+  auto sources = openReplay(dir.string(), clock, false);
+  ASSERT_TRUE(sources) << sources.error().message;
+  ASSERT_EQ(sources->size(), 2u);
+  EXPECT_EQ((*sources)[0]->info().bus, "front");
+  EXPECT_EQ((*sources)[1]->info().bus, "left45");
+  FrameSource& s = *(*sources)[0];
+  ASSERT_TRUE(s.start());
+  SensorFrame f;
+  EXPECT_TRUE(s.take(f));  // frame 0 is due at once
+  EXPECT_FALSE(s.take(f));
+  EXPECT_EQ(s.nextDueUs(clock.nowUs()), clock.nowUs() + 33'333);
+  pollfd none{};
+  clock.wait(std::span(&none, 0), 100'000);  // 3 frames later: the newest wins, two dropped
+  EXPECT_TRUE(s.take(f));
+  EXPECT_EQ(f.sequence, 3u);
+  EXPECT_EQ(s.counters().dropped, 2u);
+  fs::remove_all(dir);
+
+  auto missing = openReplay((dir / "nothing").string(), clock, false);
+  ASSERT_FALSE(missing);
+}
+
+TEST(FramePairing, WaitsForEverySensorPresentOrHalfAPeriod) {
+  FramePairing p;
+  p.configure(2, 33'333, 16'667);
+  Skeleton a, b;
+  a.timestampUs = 1'000'000;
+  b.timestampUs = 1'005'000;
+  p.offer(0, a, 100, 1);
+  EXPECT_FALSE(p.ready(3, 100));
+  EXPECT_EQ(p.deadlineUs(), 100 + 16'667);
+  EXPECT_TRUE(p.ready(1, 100));  // sensor 2 is not present: no need to wait
+  EXPECT_TRUE(p.ready(3, 100 + 16'667));
+  p.offer(1, b, 200, 2);
+  EXPECT_TRUE(p.ready(3, 200));
+  std::array<Skeleton, 2> out;
+  std::int64_t arrival = 0;
+  EXPECT_EQ(p.take(out, arrival), 3u);
+  EXPECT_EQ(arrival, 1);
+  // Sensor 2's frame is now more than a period older than sensor 1's new one: left out.
+  a.timestampUs = 1'050'000;
+  p.offer(0, a, 300, 3);
+  EXPECT_EQ(p.take(out, arrival), 1u);
+  EXPECT_EQ(out[1].state[0], TrackingState::NotTracked);
+}
+
+TEST(LoopTimings, HistogramQuantilesWithinABucket) {
+  Histogram h;
+  for (int i = 1; i <= 1000; ++i) h.record(static_cast<double>(i));
+  EXPECT_NEAR(h.quantile(0.5), 500, 500 * 0.1);
+  EXPECT_NEAR(h.quantile(0.99), 990, 990 * 0.1);
+  EXPECT_EQ(h.count(), 1000u);
+}
+
+}  // namespace
+}  // namespace tandem::loop

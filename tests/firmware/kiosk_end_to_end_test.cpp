@@ -1,0 +1,97 @@
+// The whole kiosk end to end on two virtual Kinects (front, left45; skeleton level), from idle to
+// result through a scripted start press, on a simulated clock (faster than real time) and the
+// off-screen renderer at a small size: a correct session and a mistaken one by another virtual
+// person than the expert; a sensor vanishing mid-session and coming back.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <string_view>
+
+#include "demo/demo_run.hpp"
+#include "display/offscreen_backend.hpp"
+
+namespace tandem::demo {
+namespace {
+
+bool haveEgl() {
+  static const bool ok = display::OffscreenBackend::create({64, 64}).has_value();
+  return ok;
+}
+
+DemoOptions quick(bool mistake) {
+  DemoOptions o;
+  o.exercise = virt::Exercise::BarCurl;
+  o.mistake = mistake;
+  o.person = 3;
+  o.fast = true;
+  o.offscreenOnly = true;
+  o.size = {320, 180};
+  o.everyNth = 0;
+  o.sensorIntrinsics = halfResolution(virt::kinectV1Intrinsics());
+  o.resultHoldS = 0.2;
+  return o;
+}
+
+bool visited(const DemoOutcome& r, kiosk::State s) {
+  return std::find(r.states.begin(), r.states.end(), s) != r.states.end();
+}
+
+TEST(KioskEndToEnd, AMistakeCostsMoreAndTheResultNamesALimbItMoves) {
+  if (!haveEgl()) GTEST_SKIP() << "no off-screen EGL here";
+  auto good = runDemoSession(quick(false), nullptr);
+  auto bad = runDemoSession(quick(true), nullptr);
+  ASSERT_TRUE(good) << good.error().message;
+  ASSERT_TRUE(bad) << bad.error().message;
+  for (const DemoOutcome* r : {&*good, &*bad}) {
+    EXPECT_TRUE(r->completed);
+    EXPECT_TRUE(visited(*r, kiosk::State::Calibrating));
+    EXPECT_TRUE(visited(*r, kiosk::State::Countdown));
+    EXPECT_TRUE(visited(*r, kiosk::State::Session));
+    EXPECT_TRUE(visited(*r, kiosk::State::Result));
+    EXPECT_GT(r->session.frames, 90u);  // seconds of graded frames
+  }
+  std::printf("correct %.3f (%s), mistake %.3f (%s, %s, %s)\n",
+              static_cast<double>(good->session.sessionCost), good->worstLimbs[0].c_str(),
+              static_cast<double>(bad->session.sessionCost), bad->worstLimbs[0].c_str(),
+              bad->worstLimbs[1].c_str(), bad->worstLimbs[2].c_str());
+  EXPECT_GT(bad->session.sessionCost, good->session.sessionCost);
+  // The bar curl's mistake swings the whole arm forward and rocks the trunk (motion.hpp).
+  constexpr std::string_view kMoved[] = {"left upper arm",
+                                         "left forearm",
+                                         "left hand",
+                                         "right upper arm",
+                                         "right forearm",
+                                         "right hand",
+                                         "left collarbone",
+                                         "right collarbone",
+                                         "lower spine",
+                                         "upper spine",
+                                         "neck"};
+  EXPECT_NE(std::find(std::begin(kMoved), std::end(kMoved), bad->worstLimbs[0]), std::end(kMoved))
+      << "worst limb of the mistake: " << bad->worstLimbs[0];
+}
+
+TEST(KioskEndToEnd, ASensorVanishingMidSessionAndReturningDoesNotStopIt) {
+  if (!haveEgl()) GTEST_SKIP() << "no off-screen EGL here";
+  DemoOptions o = quick(false);
+  o.vanishSensor = 1;
+  o.vanishFromS = 1.0;
+  o.vanishUntilS = 2.5;
+  auto r = runDemoSession(o, nullptr);
+  ASSERT_TRUE(r) << r.error().message;
+  EXPECT_TRUE(r->completed);
+  EXPECT_EQ(r->session.sensorsLost & 2u, 2u);
+  EXPECT_GE(r->counters.losses[1], 1u);
+  EXPECT_TRUE(r->sawLostNotice) << "the session screen did not say the sensor was lost";
+  EXPECT_TRUE(r->sawBackNotice) << "the session screen did not say the sensor is back";
+  EXPECT_GT(r->framesWhileVanished, 20u) << "fused frames stopped while one sensor was away";
+  EXPECT_GT(r->returnedSensorFramesAfter, 20u) << "the returned sensor's frames do not flow again";
+  EXPECT_GT(r->fusedAfterReturn, 20u);
+  EXPECT_FALSE(std::find(r->states.begin(), r->states.end(), kiosk::State::Message) !=
+               r->states.end())
+      << "a lost sensor mid-session must not leave the session";
+}
+
+}  // namespace
+}  // namespace tandem::demo
