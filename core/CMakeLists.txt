@@ -1,6 +1,7 @@
 # core: the domain, pure C++ and Eigen. No I/O, no threads, no other library (DESIGN.md).
 add_library(tandem_core
   src/body_frame.cpp
+  src/buttons.cpp
   src/calibration.cpp
   src/colour_map.cpp
   src/features.cpp
@@ -9,6 +10,9 @@ add_library(tandem_core
   src/joints.cpp
   src/limb_scores.cpp
   src/result.cpp
+  src/routine.cpp
+  src/routine_file.cpp
+  src/sha256.cpp
   src/skeleton.cpp
   src/skeleton_text.cpp
   src/trend.cpp

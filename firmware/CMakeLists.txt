@@ -53,3 +53,28 @@ target_sources(tandem_firmware PRIVATE
   src/demo/demo_run.cpp
   src/cli/cmd_demo.cpp
 )
+# Configuration, routine library and the box's files (toml++ through pkg-config, so that the
+# cross build finds the sysroot's).
+pkg_check_modules(TOMLPLUSPLUS REQUIRED IMPORTED_TARGET tomlplusplus)
+target_sources(tandem_firmware PRIVATE
+  src/config/config.cpp
+  src/cli/state_options.cpp
+  src/cli/cmd_config.cpp
+  src/cli/cmd_routines.cpp
+  src/io/binary_file.cpp
+  src/routines/library.cpp
+  src/routines/shipped_routines.cpp
+)
+target_link_libraries(tandem_firmware PRIVATE PkgConfig::TOMLPLUSPLUS)
+# The six shipped routines (made by `tandem routines make --out firmware/routines`).
+install(DIRECTORY routines/ DESTINATION ${CMAKE_INSTALL_DATADIR}/tandem/routines
+        FILES_MATCHING PATTERN "*.routine")
+
+# The service: sd_notify watchdog and the loop's log queue to the journal (libsystemd).
+pkg_check_modules(LIBSYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
+find_package(Threads REQUIRED)
+target_sources(tandem_firmware PRIVATE
+  src/service/watchdog.cpp
+  src/service/log_queue.cpp
+)
+target_link_libraries(tandem_firmware PRIVATE PkgConfig::LIBSYSTEMD Threads::Threads)
