@@ -78,3 +78,12 @@ target_sources(tandem_firmware PRIVATE
   src/service/log_queue.cpp
 )
 target_link_libraries(tandem_firmware PRIVATE PkgConfig::LIBSYSTEMD Threads::Threads)
+target_sources(tandem_firmware PRIVATE
+  src/loop/realtime.cpp
+  src/cli/cmd_kiosk.cpp
+)
+target_link_libraries(tandem_firmware PUBLIC tandem::input)
+# Routines shipped in this tree, for runs from a build folder (the package installs them to
+# /usr/share/tandem/routines, which is looked at first).
+target_compile_definitions(tandem_firmware PRIVATE
+  TANDEM_SOURCE_ROUTINES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/routines")

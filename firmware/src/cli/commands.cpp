@@ -12,6 +12,7 @@ int runScreens(std::span<const std::string_view> args);
 int runSensors(std::span<const std::string_view> args);
 int runSimulate(std::span<const std::string_view> args);
 int runDemo(std::span<const std::string_view> args);
+int runKiosk(std::span<const std::string_view> args);
 int runRoutines(std::span<const std::string_view> args);
 int runConfig(std::span<const std::string_view> args);
 
@@ -25,6 +26,7 @@ std::span<const Command> commands() {
               runSensors},
       Command{"simulate", "render the virtual Kinect (exercise, sensors) to files", runSimulate},
       Command{"demo", "the whole kiosk on two virtual Kinects, idle to result [--out DIR]", runDemo},
+      Command{"kiosk", "the kiosk service: sensors, buttons, screen [--config FILE] [--state DIR]", runKiosk},
       Command{"routines", "list the routine library [--json]; make the shipped routines", runRoutines},
       Command{"config", "check a configuration file: config check FILE", runConfig},
   };

@@ -1,6 +1,7 @@
 #include "demo/demo_run.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <memory>
 
 #include "cli/json.hpp"
@@ -12,6 +13,8 @@
 #include "display/renderer.hpp"
 #include "loop/gl_screen.hpp"
 #include "loop/virtual_routine.hpp"
+#include "config/config.hpp"
+#include "routines/library.hpp"
 
 namespace tandem::demo {
 
@@ -91,11 +94,29 @@ Result<DemoOutcome> runDemoSession(const DemoOptions& o, std::FILE* log) {
   else
     clock = std::make_unique<loop::SteadyClock>();
 
-  // The routine: the exercise made by the virtual Kinect's canonical expert.
+  // The shipped routine of the exercise (installed, or this source tree's when run from a build
+  // folder); failing both, the same made here by the virtual Kinect's canonical expert.
   std::vector<Routine> routines;
-  auto routine = loop::virtualRoutine(o.exercise);
-  if (!routine) return std::unexpected(routine.error());
-  routines.push_back(std::move(*routine));
+  std::vector<std::filesystem::path> folders;
+  if (!o.routinesDir.empty()) folders.push_back(o.routinesDir);
+  folders.push_back(config::kDefaultRoutinesDir);
+#ifdef TANDEM_SOURCE_ROUTINES_DIR
+  folders.push_back(TANDEM_SOURCE_ROUTINES_DIR);
+#endif
+  for (const auto& dir : folders) {
+    const routines::Library lib = routines::loadLibrary({dir});
+    if (const auto* e = lib.find(virt::exerciseName(o.exercise))) {
+      routines.push_back(e->routine);
+      out.routineSource = e->path.string();
+      break;
+    }
+  }
+  if (routines.empty()) {
+    auto routine = loop::virtualRoutine(o.exercise);
+    if (!routine) return std::unexpected(routine.error());
+    routines.push_back(std::move(*routine));
+    out.routineSource = "made now by the virtual Kinect";
+  }
 
   SceneOptions so;
   so.exercise = o.exercise;
@@ -233,6 +254,7 @@ Result<DemoOutcome> runDemoSession(const DemoOptions& o, std::FILE* log) {
         .endObject();
   }
   j.endObject();
+  j.key("routine").value(out.routineSource);
   j.key("sensors").value("virtual Kinect, skeleton level: front, left45");
   j.key("clock").value(o.fast ? "simulated" : "real time");
   j.key("screen").value(out.offscreen ? "off-screen" : out.screen);

@@ -34,7 +34,7 @@ struct DemoOptions {
   double vanishFromS = 2.0, vanishUntilS = 4.0;
   double resultHoldS = 2.0;  // the result stays this long before the run ends
   double limitS = 180.0;     // the whole run gives up after this (loop time)
-  std::string routinesDir;   // "" : make the routine with the virtual Kinect
+  std::string routinesDir;   // looked at first for the exercise's routine ("" : the shipped ones)
   // The virtual sensors' depth image (their skeletons need it only for visibility): tests use a
   // quarter of the pixels to run quickly.
   Intrinsics sensorIntrinsics = virt::kinectV1Intrinsics();
@@ -60,6 +60,7 @@ struct DemoOutcome {
   std::uint64_t fusedAfterReturn = 0;
   std::uint64_t returnedSensorFramesAfter = 0;
   std::string worstLimbs[3];
+  std::string routineSource;  // the routine file used, or how it was made
   std::string summaryJson;
 };
 

@@ -95,7 +95,7 @@ Actions KioskMachine::startPressed(std::int64_t nowUs) noexcept {
 
 Actions KioskMachine::onButton(const ButtonEvent& e) noexcept {
   const std::int64_t now = e.timeUs;
-  const bool isShort = e.press == Press::Short;
+  const bool isShort = e.kind == Press::Short;
   switch (state_) {
     case State::Idle:
       if (e.button == Button::Start)

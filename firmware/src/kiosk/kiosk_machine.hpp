@@ -21,15 +21,14 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "core/buttons.hpp"
+
 namespace tandem::kiosk {
 
-enum class Button : std::uint8_t { Start, Calibrate, Next };
-enum class Press : std::uint8_t { Short, Long };
-struct ButtonEvent {
-  Button button = Button::Start;
-  Press press = Press::Short;
-  std::int64_t timeUs = 0;
-};
+// The buttons and their presses as core's ButtonLogic classifies them (core/buttons.hpp).
+using Button = ::tandem::Button;
+using Press = ::tandem::PressKind;
+using ButtonEvent = ::tandem::ButtonEvent;
 
 enum class State : std::uint8_t { Idle, Calibrating, Countdown, Session, Result, Message };
 enum class CalibrationStep : std::uint8_t { Collecting, Solving, Succeeded, Failed };

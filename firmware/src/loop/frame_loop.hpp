@@ -37,6 +37,7 @@
 #include "loop/pairing.hpp"
 #include "loop/stage_timing.hpp"
 #include "loop/tracking_stage.hpp"
+#include "service/log_queue.hpp"
 
 namespace tandem::loop {
 
@@ -64,6 +65,7 @@ struct LoopPorts {
   WatchdogPort* watchdog = nullptr;                          // may be null
   LoopObserver* observer = nullptr;                          // may be null
   std::function<void(const Calibration&)> storeCalibration;  // on the worker; may be empty
+  service::LogQueue* log = nullptr;  // fixed records, drained off the loop; may be null
 };
 
 struct LoopCounters {
