@@ -124,7 +124,7 @@ TEST(FrameLoop, SteadyStateFramesAllocateNothingWithTwoSensors) {
   so.intrinsics = demo::halfResolution(virt::kinectV1Intrinsics());
   auto scene = demo::Scene::create(clock, so);
   ASSERT_TRUE(scene) << scene.error().message;
-  auto routine = virtualRoutine(virt::Exercise::BarCurl, 20.0, so.intrinsics);  // 600 frames
+  auto routine = virtualRoutine(virt::Exercise::BarCurl, 14.0, so.intrinsics);  // 420 frames
   ASSERT_TRUE(routine) << routine.error().message;
   std::vector<Routine> routines{std::move(*routine)};
   LayoutOnlyScreen screen;

@@ -70,6 +70,8 @@ TEST(KioskEndToEnd, AMistakeCostsMoreAndTheResultNamesALimbItMoves) {
                                          "neck"};
   EXPECT_NE(std::find(std::begin(kMoved), std::end(kMoved), bad->worstLimbs[0]), std::end(kMoved))
       << "worst limb of the mistake: " << bad->worstLimbs[0];
+  // The result screen names it (only limbs that were off are named there).
+  EXPECT_LT(bad->session.worstScores[0], 0.375f);
 }
 
 TEST(KioskEndToEnd, ASensorVanishingMidSessionAndReturningDoesNotStopIt) {

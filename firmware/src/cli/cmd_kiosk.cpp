@@ -83,7 +83,8 @@ class ServiceWatchdog final : public loop::WatchdogPort {
 // off-screen kiosk writes every Nth frame to its folder.
 class KioskObserver final : public loop::LoopObserver {
  public:
-  KioskObserver(demo::Scene* scene, demo::PngTap* tap, int everyNth) : scene_(scene), tap_(tap), every_(everyNth) {}
+  KioskObserver(demo::Scene* scene, demo::PngTap* tap, int everyNth)
+      : scene_(scene), tap_(tap), every_(everyNth) {}
   void onState(kiosk::State, kiosk::State to, std::int64_t nowUs) noexcept override {
     if (!scene_) return;
     if (to == kiosk::State::Session) scene_->person().begin(static_cast<double>(nowUs) * 1e-6);
@@ -122,7 +123,8 @@ int runKiosk(std::span<const std::string_view> args) {
     return kExitOk;
   }
   if (!parsed->positionals().empty()) {
-    std::fprintf(stderr, "tandem kiosk: unexpected argument '%s'\n", parsed->positionals().front().c_str());
+    std::fprintf(stderr, "tandem kiosk: unexpected argument '%s'\n",
+                 parsed->positionals().front().c_str());
     return kExitBadInput;
   }
   auto opts = loadStateOptions(*parsed);
@@ -142,9 +144,13 @@ int runKiosk(std::span<const std::string_view> args) {
 
   loop::SteadyClock clock;
   // The routine library: the shipped folder, then the box's own.
-  auto lib = routines::loadLibrary(routines::libraryFolders(cfg.paths.routinesDir, cfg.paths.stateDir));
-  for (const auto& p : lib.refused) log.write(LogLevel::Warning, "routine " + p.path.string() + " refused: " + p.reason);
-  if (lib.routines.empty()) return failed("no routine in " + cfg.paths.routinesDir + " or " + cfg.paths.stateDir + "/routines");
+  auto lib =
+      routines::loadLibrary(routines::libraryFolders(cfg.paths.routinesDir, cfg.paths.stateDir));
+  for (const auto& p : lib.refused)
+    log.write(LogLevel::Warning, "routine " + p.path.string() + " refused: " + p.reason);
+  if (lib.routines.empty())
+    return failed("no routine in " + cfg.paths.routinesDir + " or " + cfg.paths.stateDir +
+                  "/routines");
   std::vector<Routine> routineList;
   for (auto& e : lib.routines) routineList.push_back(e.routine);
 
@@ -153,7 +159,8 @@ int runKiosk(std::span<const std::string_view> args) {
   std::vector<std::unique_ptr<loop::FrameSource>> owned;
   std::vector<std::string> virtualPlacements;
   for (const auto& s : cfg.sensors) {
-    if (s.kind == config::SensorKind::Virtual) virtualPlacements.push_back(s.placement.empty() ? "front" : s.placement);
+    if (s.kind == config::SensorKind::Virtual)
+      virtualPlacements.push_back(s.placement.empty() ? "front" : s.placement);
   }
   std::unique_ptr<demo::Scene> scene;
   if (!virtualPlacements.empty()) {
@@ -187,7 +194,8 @@ int runKiosk(std::span<const std::string_view> args) {
       const kinect::DeviceDescription* pick = nullptr;
       for (const auto& d : *devices) {
         bool taken = false;
-        for (const auto* src : sources) taken = taken || (src->info().serial == d.serial && src->info().bus == d.bus);
+        for (const auto* src : sources)
+          taken = taken || (src->info().serial == d.serial && src->info().bus == d.bus);
         if (!taken && (s.serial.empty() || s.serial == d.serial)) {
           pick = &d;
           break;
@@ -195,7 +203,8 @@ int runKiosk(std::span<const std::string_view> args) {
       }
       if (!pick) {
         return failed("sensors[" + std::to_string(i) + "]: no Kinect v1" +
-                      (s.serial.empty() ? std::string() : " with serial " + s.serial) + " on the USB bus");
+                      (s.serial.empty() ? std::string() : " with serial " + s.serial) +
+                      " on the USB bus");
       }
       auto k = usb->open(*pick);
       if (!k) return failed("Kinect on " + pick->bus + ": " + k.error().message);
@@ -227,33 +236,46 @@ int runKiosk(std::span<const std::string_view> args) {
   if (!renderer) return failed("renderer: " + renderer.error().message);
   loop::GlScreen screen(*backend, **renderer);
   std::unique_ptr<demo::PngTap> tap;
-  if (offscreen && !cfg.screen.outDir.empty()) tap = std::make_unique<demo::PngTap>(*offscreen, cfg.screen.outDir);
+  if (offscreen && !cfg.screen.outDir.empty())
+    tap = std::make_unique<demo::PngTap>(*offscreen, cfg.screen.outDir);
 
   // The buttons: every configured backend; one that cannot open is reported and left out.
-  const ButtonTiming timing{cfg.inputs.gpio.debounceMs * 1000LL, cfg.inputs.gpio.longPressMs * 1000LL};
+  const ButtonTiming timing{cfg.inputs.gpio.debounceMs * 1000LL,
+                            cfg.inputs.gpio.longPressMs * 1000LL};
   std::vector<std::unique_ptr<loop::ButtonPort>> buttons;
   if (cfg.inputs.gpio.enabled) {
     input::GpioOptions g;
     g.chip = cfg.inputs.gpio.chip;
     g.activeLow = cfg.inputs.gpio.activeLow;
-    if (cfg.inputs.gpio.startLine >= 0) g.lines.push_back({Button::Start, static_cast<unsigned>(cfg.inputs.gpio.startLine)});
-    if (cfg.inputs.gpio.calibrateLine >= 0) g.lines.push_back({Button::Calibrate, static_cast<unsigned>(cfg.inputs.gpio.calibrateLine)});
-    if (cfg.inputs.gpio.nextLine >= 0) g.lines.push_back({Button::Next, static_cast<unsigned>(cfg.inputs.gpio.nextLine)});
+    if (cfg.inputs.gpio.startLine >= 0)
+      g.lines.push_back({Button::Start, static_cast<unsigned>(cfg.inputs.gpio.startLine)});
+    if (cfg.inputs.gpio.calibrateLine >= 0)
+      g.lines.push_back({Button::Calibrate, static_cast<unsigned>(cfg.inputs.gpio.calibrateLine)});
+    if (cfg.inputs.gpio.nextLine >= 0)
+      g.lines.push_back({Button::Next, static_cast<unsigned>(cfg.inputs.gpio.nextLine)});
     auto in = input::openGpioButtons(g);
-    if (in) buttons.push_back(std::make_unique<loop::ButtonPort>(std::move(*in), timing, clock));
-    else log.write(LogLevel::Warning, "GPIO buttons: " + in.error().message);
+    if (in)
+      buttons.push_back(std::make_unique<loop::ButtonPort>(std::move(*in), timing, clock));
+    else
+      log.write(LogLevel::Warning, "GPIO buttons: " + in.error().message);
   }
   if (!cfg.inputs.evdev.device.empty()) {
     input::EvdevOptions e;
     e.device = cfg.inputs.evdev.device;
-    e.keys = {{Button::Start, cfg.inputs.evdev.startKey}, {Button::Calibrate, cfg.inputs.evdev.calibrateKey},
+    e.keys = {{Button::Start, cfg.inputs.evdev.startKey},
+              {Button::Calibrate, cfg.inputs.evdev.calibrateKey},
               {Button::Next, cfg.inputs.evdev.nextKey}};
     auto in = input::openEvdevButtons(e);
-    if (in) buttons.push_back(std::make_unique<loop::ButtonPort>(std::move(*in), timing, clock));
-    else log.write(LogLevel::Warning, "evdev keys: " + in.error().message);
+    if (in)
+      buttons.push_back(std::make_unique<loop::ButtonPort>(std::move(*in), timing, clock));
+    else
+      log.write(LogLevel::Warning, "evdev keys: " + in.error().message);
   }
-  if (cfg.inputs.stdinKeys) buttons.push_back(std::make_unique<loop::ButtonPort>(input::stdinButtons(0, timing), timing, clock));
-  if (buttons.empty()) log.write(LogLevel::Warning, "no button works: the kiosk cannot be started by anyone");
+  if (cfg.inputs.stdinKeys)
+    buttons.push_back(
+        std::make_unique<loop::ButtonPort>(input::stdinButtons(0, timing), timing, clock));
+  if (buttons.empty())
+    log.write(LogLevel::Warning, "no button works: the kiosk cannot be started by anyone");
   std::vector<loop::InputPort*> inputs{&signals};
   for (auto& b : buttons) inputs.push_back(b.get());
 
@@ -264,7 +286,8 @@ int runKiosk(std::span<const std::string_view> args) {
   loop::LoopSettings settings;
   settings.dtwWindow = cfg.grading.window;
   settings.feedback = cfg.grading.feedback;
-  if (watchdog.watchdogEnabled()) settings.watchdogWindowUs = std::min<std::int64_t>(1'000'000, watchdog.intervalUs() / 2);
+  if (watchdog.watchdogEnabled())
+    settings.watchdogWindowUs = std::min<std::int64_t>(1'000'000, watchdog.intervalUs() / 2);
   loop::LoopPorts ports;
   ports.sources = sources;
   ports.screen = &screen;
@@ -276,13 +299,15 @@ int runKiosk(std::span<const std::string_view> args) {
   if (!fl) return failed(fl.error().message);
 
   const auto rt = loop::applyRealtime(cfg.realtime.schedFifoPriority, cfg.realtime.mlockall);
-  for (const auto& m : rt.messages) log.write(rt.fifo || rt.locked ? LogLevel::Info : LogLevel::Warning, m);
+  for (const auto& m : rt.messages)
+    log.write(rt.fifo || rt.locked ? LogLevel::Info : LogLevel::Warning, m);
   if (auto s = (*fl)->start(); !s) return failed(s.error().message);
   log.write(LogLevel::Notice, "kiosk running: " + std::to_string(sources.size()) + " sensors, " +
                                   std::to_string(routineList.size()) + " routines");
   while (!signals.quit.load()) (*fl)->step();
   (*fl)->stop();
-  log.write(LogLevel::Notice, "kiosk stopped after " + std::to_string((*fl)->counters().shown) + " frames");
+  log.write(LogLevel::Notice,
+            "kiosk stopped after " + std::to_string((*fl)->counters().shown) + " frames");
   return kExitOk;
 }
 

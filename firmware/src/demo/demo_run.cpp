@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "cli/json.hpp"
+#include "config/config.hpp"
 #include "demo/demo_scene.hpp"
 #include "demo/png_tap.hpp"
 #include "demo/scripted_input.hpp"
@@ -13,7 +14,6 @@
 #include "display/renderer.hpp"
 #include "loop/gl_screen.hpp"
 #include "loop/virtual_routine.hpp"
-#include "config/config.hpp"
 #include "routines/library.hpp"
 
 namespace tandem::demo {

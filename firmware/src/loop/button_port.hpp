@@ -24,8 +24,10 @@ class ButtonPort final : public InputPort {
 
   int fd() const noexcept override { return input_->pollFd(); }
   std::int64_t nextDueUs() const noexcept override {
-    const bool held = logic_.held(Button::Start) || logic_.held(Button::Calibrate) || logic_.held(Button::Next);
-    return held || pendingEdges_ ? clock_.nowUs() + std::min(kHeldPollUs, timing_.debounceUs) : kNever;
+    const bool held =
+        logic_.held(Button::Start) || logic_.held(Button::Calibrate) || logic_.held(Button::Next);
+    return held || pendingEdges_ ? clock_.nowUs() + std::min(kHeldPollUs, timing_.debounceUs)
+                                 : kNever;
   }
   bool next(std::int64_t nowUs, kiosk::ButtonEvent& out) noexcept override {
     std::array<ButtonEdge, 16> edges;

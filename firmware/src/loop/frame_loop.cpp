@@ -197,7 +197,9 @@ void FrameLoop::takeFrames(std::int64_t nowUs) noexcept {
           angleDegrees(*g, *gravityAtCalibration_[s]) > settings_.movedDegrees) {
         usable_ &= ~(1u << s);
       }
-      if (ports_.log) ports_.log->log(service::LogLevel::Notice, "sensor {} ({}) is back", s + 1, ports_.sources[s]->info().bus);
+      if (ports_.log)
+        ports_.log->log(service::LogLevel::Notice, "sensor {} ({}) is back", s + 1,
+                        ports_.sources[s]->info().bus);
       apply(kiosk_.onSensorBack(s, nowUs), nowUs);
     }
     const Skeleton* skel = nullptr;
@@ -218,7 +220,9 @@ void FrameLoop::checkPresence(std::int64_t nowUs) noexcept {
     if (nowUs - lastFrameUs_[s] >= settings_.lostAfterUs || st == SensorState::Disconnected ||
         st == SensorState::Failed) {
       ++counters_.losses[s];
-      if (ports_.log) ports_.log->log(service::LogLevel::Warning, "sensor {} ({}) lost: no frame for {} ms", s + 1, ports_.sources[s]->info().bus, (nowUs - lastFrameUs_[s]) / 1000);
+      if (ports_.log)
+        ports_.log->log(service::LogLevel::Warning, "sensor {} ({}) lost: no frame for {} ms",
+                        s + 1, ports_.sources[s]->info().bus, (nowUs - lastFrameUs_[s]) / 1000);
       if (kiosk_.state() == kiosk::State::Session) outcome_.sensorsLost |= 1u << s;
       apply(kiosk_.onSensorLost(s, nowUs), nowUs);
     }
@@ -288,12 +292,16 @@ void FrameLoop::handleCalibrationResult(std::int64_t nowUs) noexcept {
       lastResidualMm_ = std::max(lastResidualMm_, calibration_->residualMm[s]);
     for (std::size_t s = 0; s < sensors_; ++s)
       gravityAtCalibration_[s] = ports_.sources[s]->gravity();
-    if (ports_.log) ports_.log->log(service::LogLevel::Notice, "calibrated: residual {} mm", static_cast<double>(lastResidualMm_));
+    if (ports_.log)
+      ports_.log->log(service::LogLevel::Notice, "calibrated: residual {} mm",
+                      static_cast<double>(lastResidualMm_));
     apply(kiosk_.onCalibrationSolved(true, nowUs), nowUs);
   } else {
     const std::string& m = r->error().message;
     calibrationReason_.assign(m, 0, std::min(m.size(), calibrationReason_.capacity()));
-    if (ports_.log) ports_.log->log(service::LogLevel::Warning, "calibration refused: {}", std::string_view(calibrationReason_));
+    if (ports_.log)
+      ports_.log->log(service::LogLevel::Warning, "calibration refused: {}",
+                      std::string_view(calibrationReason_));
     apply(kiosk_.onCalibrationSolved(false, nowUs), nowUs);
   }
 }
@@ -337,6 +345,8 @@ void FrameLoop::endSession() noexcept {
   outcome_.sessionCost = grading_.sessionCost();
   outcome_.frames = grading_.pushed();
   grading_.worstLimbs(outcome_.worstLimbs);
+  for (std::size_t i = 0; i < outcome_.worstLimbs.size(); ++i)
+    outcome_.worstScores[i] = grading_.limbScores()[outcome_.worstLimbs[i]];
   if (outcome_.valid && costHistory_.size() < costHistory_.capacity())
     costHistory_.push_back(outcome_.sessionCost);
 }

@@ -85,6 +85,7 @@ struct SessionOutcome {
   bool valid = false;
   float sessionCost = 0;
   std::array<std::size_t, 3> worstLimbs{};  // limb indices, worst first
+  std::array<float, 3> worstScores{};       // their final scores Z
   std::size_t frames = 0;
   bool feedback = true;
   std::uint32_t sensorsLost = 0;  // sensors that were lost at some moment of it
@@ -174,7 +175,8 @@ class FrameLoop {
   GradingStage grading_;
   std::size_t selected_ = 0;
   SessionOutcome outcome_;
-  std::vector<float> costHistory_;  // this routine's sessions since start (capacity fixed)
+  std::vector<float> costHistory_;           // this routine's sessions since start (capacity fixed)
+  std::vector<std::string> spareLimbNames_;  // result screen strings not shown now
 
   kiosk::KioskMachine kiosk_;
   kiosk::State lastState_ = kiosk::State::Idle;

@@ -15,9 +15,10 @@ namespace {
 constexpr std::size_t kTextRoom = 200;
 constexpr std::size_t kWorstShown = 3;
 constexpr std::size_t kMessageLines = 2;
-// A limb is pointed out during the session only when it is this bad: below the middle of the
-// colour scale (green), where its colour already says "off" (SPEC §7 colour stops).
-constexpr float kPointOutBelow = 0.5f;
+// A limb is pointed out (during the session, and on the result) only when it is this bad:
+// past the midpoint between the green (0.5) and yellow (0.25) stops of the colour scale (SPEC §7),
+// where its colour itself says "off". A correct performer is then told nothing wrong.
+constexpr float kPointOutBelow = 0.375f;
 
 enum ScreenIndex : std::size_t { kIdle, kCalibration, kCountdown, kSession, kResult, kMessage };
 
@@ -95,6 +96,7 @@ void FrameLoop::reserveScreens() {
   res.worstLimbs.resize(kWorstShown);
   for (auto& w : res.worstLimbs) w.reserve(kTextRoom);
   res.costHistory.reserve(costHistory_.capacity());
+  spareLimbNames_.reserve(kWorstShown);
   screens_[kResult] = std::move(res);
 
   MessageScreen msg;
@@ -255,6 +257,18 @@ void FrameLoop::fillResult() noexcept {
   auto& s = as<display::ResultScreen>(screens_[kResult]);
   putView(s.routineName, routines_[selected_].name);
   s.sessionCost = outcome_.sessionCost;
+  // Only the limbs that were off are named. The strings move between the list and a spare
+  // list (their buffers with them), so that neither shrinking nor growing allocates.
+  std::size_t bad = 0;
+  while (bad < outcome_.worstLimbs.size() && outcome_.worstScores[bad] < kPointOutBelow) ++bad;
+  while (s.worstLimbs.size() > bad) {
+    spareLimbNames_.push_back(std::move(s.worstLimbs.back()));
+    s.worstLimbs.pop_back();
+  }
+  while (s.worstLimbs.size() < bad && !spareLimbNames_.empty()) {
+    s.worstLimbs.push_back(std::move(spareLimbNames_.back()));
+    spareLimbNames_.pop_back();
+  }
   for (std::size_t i = 0; i < s.worstLimbs.size(); ++i)
     putView(s.worstLimbs[i], limbName(outcome_.worstLimbs[i]));
   s.costHistory.assign(costHistory_.begin(), costHistory_.end());

@@ -30,7 +30,8 @@ RealtimeOutcome applyRealtime(int fifoPriority, bool lockMemory) {
       out.messages.push_back("frame loop: memory locked (mlockall)");
     } else {
       const int e = errno;
-      out.messages.push_back(std::string("frame loop: mlockall not permitted (") + std::strerror(e) +
+      out.messages.push_back(std::string("frame loop: mlockall not permitted (") +
+                             std::strerror(e) +
                              "): it needs CAP_IPC_LOCK or a large enough RLIMIT_MEMLOCK "
                              "(LimitMEMLOCK= in the unit); memory may be paged");
     }
