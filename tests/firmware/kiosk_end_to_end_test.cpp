@@ -79,7 +79,7 @@ TEST(KioskEndToEnd, ASensorVanishingMidSessionAndReturningDoesNotStopIt) {
   DemoOptions o = quick(false);
   o.vanishSensor = 1;
   o.vanishFromS = 1.0;
-  o.vanishUntilS = 2.5;
+  o.vanishUntilS = 3.0;
   auto r = runDemoSession(o, nullptr);
   ASSERT_TRUE(r) << r.error().message;
   EXPECT_TRUE(r->completed);

@@ -177,9 +177,18 @@ Result<DemoOutcome> runDemoSession(const DemoOptions& o, std::FILE* log) {
   const std::int64_t wall0 = loop::monotonicNowNs();
   bool vanished = false, returned = false;
   std::uint64_t fusedAtVanish = 0, fusedAtReturn = 0, sensorFramesAtReturn = 0;
+  int presses = 1;
   for (;;) {
     fl.step();
     const std::int64_t now = clock->nowUs();
+    // A calibration that did not work (the person is told why) ends in idle: press again, as the
+    // person would, a few times.
+    if (fl.kiosk().state() == kiosk::State::Idle && observer.sessionStartUs_ < 0 && presses < 4 &&
+        now > t0 + static_cast<std::int64_t>(o.startPressS * 1e6) &&
+        script.nextDueUs() == loop::kNever) {
+      script.add(now + 1'000'000, kiosk::Button::Start);
+      ++presses;
+    }
     if (now >= limit) break;
     if (observer.resultUs_ >= 0 &&
         now >= observer.resultUs_ + static_cast<std::int64_t>(o.resultHoldS * 1e6) &&

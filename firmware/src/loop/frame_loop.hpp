@@ -45,8 +45,10 @@ struct LoopSettings {
   std::int64_t framePeriodUs = 33'333;  // 30 Hz (SPEC §1)
   std::int64_t pairingWaitUs =
       16'667;  // half a period: a late sensor holds the others back no more
-  // No frame for this long: the sensor is lost (15 frames; a USB hiccup of a few frames is not).
-  std::int64_t lostAfterUs = 500'000;
+  // No frame for this long: the sensor is lost. An unplugged Kinect says so at once (its state);
+  // this catches a source gone silent, and is long (30 frames) so that a busy machine starving a
+  // source's thread for a few hundred milliseconds is not taken for an unplug.
+  std::int64_t lostAfterUs = 1'000'000;
   std::size_t calibrationFrames = 60;  // about two seconds (SPEC §5)
   std::size_t minTrackedJoints = 15;   // a sensor "sees" the user for calibration with this many
   std::size_t dtwWindow = 0;           // 0: full width
