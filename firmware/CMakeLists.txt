@@ -87,3 +87,10 @@ target_link_libraries(tandem_firmware PUBLIC tandem::input)
 # /usr/share/tandem/routines, which is looked at first).
 target_compile_definitions(tandem_firmware PRIVATE
   TANDEM_SOURCE_ROUTINES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/routines")
+
+
+# The calibration kept in the state folder.
+target_sources(tandem_firmware PRIVATE src/calibration/calibration_store.cpp)
+
+# The buttons' backends (drivers/input) for the frame loop.
+target_link_libraries(tandem_firmware PUBLIC tandem::input)

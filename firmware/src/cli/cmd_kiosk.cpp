@@ -10,10 +10,12 @@
 
 #include <atomic>
 #include <cstdio>
+#include <ctime>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "calibration/calibration_store.hpp"
 #include "cli/args.hpp"
 #include "cli/command.hpp"
 #include "cli/state_options.hpp"
@@ -283,7 +285,23 @@ int runKiosk(std::span<const std::string_view> args) {
   ServiceWatchdog dog(watchdog, clock);
   KioskObserver cue(scene.get(), tap.get(), cfg.screen.everyNth);
 
+  // The stored calibration, reused while the same sensors sit on the same ports, unmoved; a new
+  // one is stored (atomically, on the calibration worker's thread) whenever calibration succeeds.
+  calibration::CalibrationStore store(cfg.paths.stateDir);
+  std::vector<SensorIdentity> identities;
+  std::vector<std::optional<Vec3>> gravities;
+  for (const auto* src : sources) {
+    identities.push_back({src->info().serial, src->info().bus, src->gravity()});
+    gravities.push_back(src->gravity());
+  }
+  auto storeCalibration = [&store, &log, identities](const Calibration& c) {
+    StoredCalibration sc{static_cast<std::int64_t>(std::time(nullptr)), identities, c};
+    if (auto ok = store.save(sc); !ok)
+      log.write(LogLevel::Warning, "calibration not stored: " + ok.error().message);
+  };
+
   loop::LoopSettings settings;
+  settings.movedDegrees = kDefaultMaxTiltDeg;
   settings.dtwWindow = cfg.grading.window;
   settings.feedback = cfg.grading.feedback;
   if (watchdog.watchdogEnabled())
@@ -295,8 +313,15 @@ int runKiosk(std::span<const std::string_view> args) {
   ports.watchdog = &dog;
   ports.observer = &cue;
   ports.log = &logQueue;
+  ports.storeCalibration = storeCalibration;
   auto fl = loop::FrameLoop::create(clock, ports, routineList, settings);
   if (!fl) return failed(fl.error().message);
+  if (auto reused = store.reuse(identities); reused) {
+    (*fl)->restoreCalibration(*reused, gravities);
+    log.write(LogLevel::Info, "calibration reused from " + store.path());
+  } else {
+    log.write(LogLevel::Info, "calibration not reused: " + reused.error().message);
+  }
 
   const auto rt = loop::applyRealtime(cfg.realtime.schedFifoPriority, cfg.realtime.mlockall);
   for (const auto& m : rt.messages)

@@ -27,7 +27,7 @@ std::span<const Command> commands() {
       Command{"simulate", "render the virtual Kinect (exercise, sensors) to files", runSimulate},
       Command{"demo", "the whole kiosk on two virtual Kinects, idle to result [--out DIR]", runDemo},
       Command{"kiosk", "the kiosk service: sensors, buttons, screen [--config FILE] [--state DIR]", runKiosk},
-      Command{"routines", "list the routine library [--json]; make the shipped routines", runRoutines},
+      Command{"routines", "list the routine library [--json]; make the shipped ones", runRoutines},
       Command{"config", "check a configuration file: config check FILE", runConfig},
   };
   return kCommands;
