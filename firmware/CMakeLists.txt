@@ -37,6 +37,29 @@ target_link_libraries(tandem PRIVATE tandem_firmware)
 tandem_warnings(tandem)
 install(TARGETS tandem RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
+# The frame loop, its sources and the kiosk state machine (SPEC §1, §10).
+target_sources(tandem_firmware PRIVATE
+  src/loop/clock.cpp
+  src/loop/virtual_source.cpp
+  src/loop/replay_source.cpp
+  src/loop/kinect_source.cpp
+  src/loop/tracking_stage.cpp
+  src/loop/pairing.cpp
+  src/loop/grading_stage.cpp
+  src/loop/calibration_worker.cpp
+  src/loop/frame_loop.cpp
+  src/loop/frame_loop_screens.cpp
+  src/loop/virtual_routine.cpp
+  src/kiosk/kiosk_machine.cpp
+)
+find_package(Threads REQUIRED)
+target_link_libraries(tandem_firmware PUBLIC Threads::Threads)
+target_sources(tandem_firmware PRIVATE
+  src/demo/demo_scene.cpp
+  src/demo/png_tap.cpp
+  src/demo/demo_run.cpp
+  src/cli/cmd_demo.cpp
+)
 # Configuration, routine library and the box's files (toml++ through pkg-config, so that the
 # cross build finds the sysroot's).
 pkg_check_modules(TOMLPLUSPLUS REQUIRED IMPORTED_TARGET tomlplusplus)
@@ -62,6 +85,16 @@ target_sources(tandem_firmware PRIVATE
   src/service/log_queue.cpp
 )
 target_link_libraries(tandem_firmware PRIVATE PkgConfig::LIBSYSTEMD Threads::Threads)
+target_sources(tandem_firmware PRIVATE
+  src/loop/realtime.cpp
+  src/cli/cmd_kiosk.cpp
+)
+target_link_libraries(tandem_firmware PUBLIC tandem::input)
+# Routines shipped in this tree, for runs from a build folder (the package installs them to
+# /usr/share/tandem/routines, which is looked at first).
+target_compile_definitions(tandem_firmware PRIVATE
+  TANDEM_SOURCE_ROUTINES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/routines")
+
 
 # The calibration kept in the state folder.
 target_sources(tandem_firmware PRIVATE src/calibration/calibration_store.cpp)

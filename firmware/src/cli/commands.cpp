@@ -18,6 +18,8 @@ int runKeygen(std::span<const std::string_view> args);
 int runSign(std::span<const std::string_view> args);
 int runImport(std::span<const std::string_view> args);
 int runRecord(std::span<const std::string_view> args);
+int runDemo(std::span<const std::string_view> args);
+int runKiosk(std::span<const std::string_view> args);
 int runRoutines(std::span<const std::string_view> args);
 int runConfig(std::span<const std::string_view> args);
 int runTrack(std::span<const std::string_view> args);
@@ -32,6 +34,8 @@ std::span<const Command> commands() {
               runSensors},
       Command{"simulate", "render the virtual Kinect (exercise, sensors) to files", runSimulate},
       Command{"eval", "evaluations: grading, tracking (tandem eval NAME --help)", runEval},
+      Command{"demo", "the whole kiosk on two virtual Kinects, idle to result [--out DIR]", runDemo},
+      Command{"kiosk", "the kiosk service: sensors, buttons, screen [--config FILE] [--state DIR]", runKiosk},
       Command{"routines", "list the routine library [--json]; make the shipped ones", runRoutines},
       Command{"users", "list, add or rename the kiosk's profiles", runUsers},
       Command{"export", "session reports as CSV into a folder (a stick) --to DIR", runExport},
@@ -39,7 +43,6 @@ std::span<const Command> commands() {
       Command{"sign", "a signed routine bundle --secret FILE --out DIR ROUTINE...", runSign},
       Command{"import", "install the signed routines of a stick --from STICK", runImport},
       Command{"record", "an expert's routine from a take --out FILE --name N", runRecord},
-      Command{"routines", "list the routine library [--json]; make the shipped routines", runRoutines},
       Command{"config", "check a configuration file: config check FILE", runConfig},
       Command{"track", "body tracking over a folder of depth PNGs to a skeleton CSV", runTrack},
   };

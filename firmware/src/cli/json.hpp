@@ -63,6 +63,11 @@ class JsonWriter {
     out_ += "null";
     return *this;
   }
+  JsonWriter& value(bool b) {
+    separate();
+    out_ += b ? "true" : "false";
+    return *this;
+  }
   const std::string& str() const { return out_; }
 
  private:
