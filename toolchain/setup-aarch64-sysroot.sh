@@ -37,7 +37,10 @@ fi
 # 2. What the sysroot holds: the target's C and C++ runtime for development, the host's -dev list
 # (so that a library added to install-deps.sh reaches the cross build without a second list), and
 # what tests load at run time under qemu: umockdev's arm64 preload (in the umockdev package).
-mapfile -t dev_packages < <("${repo}/toolchain/install-deps.sh" --list | grep -- '-dev$' | sort -u)
+# The host's compiler runtimes (clang's libFuzzer and sanitizers, for the fuzz preset) are not the
+# box's libraries and stay out.
+mapfile -t dev_packages < <("${repo}/toolchain/install-deps.sh" --list | grep -- '-dev$' |
+  grep -v -- '^libclang-rt-' | sort -u)
 packages=(libc6-dev libstdc++-12-dev umockdev "${dev_packages[@]}")
 
 stamp_file=${sysroot}/.tandem-sysroot

@@ -1,6 +1,6 @@
 // The frame loop itself on a simulated clock: zero heap allocations per frame in the steady state
 // with two sensors, the watchdog fed only while frames reach the screen, replay sources, pairing,
-// the refusal of depth-level sources while there is no body tracker, the timing counters.
+// depth-level sources through the body tracker, the timing counters.
 
 #include <gtest/gtest.h>
 #include <sys/eventfd.h>
@@ -211,7 +211,7 @@ TEST(FrameLoop, WatchdogIsFedOnlyWhileFramesReachTheScreen) {
   }
 }
 
-TEST(FrameLoop, DepthSourcesAreRefusedUntilBodyTrackingLands) {
+TEST(FrameLoop, DepthSourcesGoThroughBodyTrackingIntoFusedFrames) {
   SimulatedClock clock;
   demo::SceneOptions so;
   so.level = SourceLevel::Depth;
@@ -225,10 +225,12 @@ TEST(FrameLoop, DepthSourcesAreRefusedUntilBodyTrackingLands) {
   ports.screen = &screen;
   std::vector<Routine> routines{standingRoutine(60)};
   auto fl = FrameLoop::create(clock, ports, routines, {});
-  ASSERT_FALSE(fl);
-  EXPECT_EQ(fl.error().code, ErrorCode::Unsupported);
-  EXPECT_NE(fl.error().message.find("body tracker"), std::string::npos) << fl.error().message;
-  EXPECT_NE(fl.error().message.find("front"), std::string::npos) << fl.error().message;
+  ASSERT_TRUE(fl) << fl.error().message;
+  ASSERT_TRUE((*fl)->start());
+  const std::int64_t t0 = clock.nowUs();
+  while (clock.nowUs() < t0 + 3 * kS) (*fl)->step();
+  (*fl)->stop();
+  EXPECT_GT((*fl)->counters().fused, 0u) << "no depth frame reached the fused skeleton";
 }
 
 TEST(ReplaySource, ASimulateFolderReplaysAsOneSensorPerSubfolderAtItsTimes) {

@@ -35,6 +35,8 @@
 #include "routines/library.hpp"
 #include "service/log_queue.hpp"
 #include "service/watchdog.hpp"
+#include "store/session_db.hpp"
+#include "store/session_writer.hpp"
 
 namespace tandem::cli {
 
@@ -306,6 +308,12 @@ int runKiosk(std::span<const std::string_view> args) {
   settings.feedback = cfg.grading.feedback;
   if (watchdog.watchdogEnabled())
     settings.watchdogWindowUs = std::min<std::int64_t>(1'000'000, watchdog.intervalUs() / 2);
+  // Every finished session goes to <state>/sessions.db on the writer's thread (SPEC §8). Without
+  // a database the kiosk still coaches; the journal says why nothing is kept.
+  auto sessions = store::SessionWriter::start(store::sessionDbPath(cfg.paths.stateDir));
+  if (!sessions)
+    log.write(LogLevel::Error, "sessions will not be stored: " + sessions.error().message);
+
   loop::LoopPorts ports;
   ports.sources = sources;
   ports.screen = &screen;
@@ -314,6 +322,7 @@ int runKiosk(std::span<const std::string_view> args) {
   ports.observer = &cue;
   ports.log = &logQueue;
   ports.storeCalibration = storeCalibration;
+  ports.sessions = sessions ? sessions->get() : nullptr;
   auto fl = loop::FrameLoop::create(clock, ports, routineList, settings);
   if (!fl) return failed(fl.error().message);
   if (auto reused = store.reuse(identities); reused) {

@@ -1,9 +1,11 @@
 #include "loop/frame_loop.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 #include "core/body_frame.hpp"
+#include "core/routine_file.hpp"
 
 namespace tandem::loop {
 
@@ -57,7 +59,7 @@ Result<void> FrameLoop::configure() {
     const FrameSource& src = *ports_.sources[s];
     auto t = TrackingStage::create(src);
     if (!t) return std::unexpected(t.error());
-    tracking_.push_back(*t);
+    tracking_.push_back(std::move(*t));
     if (src.level() == SourceLevel::Depth) frames_[s].depth.configure(src.intrinsics());
   }
   if (auto g = grading_.configure(routines_, settings_.dtwWindow); !g) return g;
@@ -66,6 +68,8 @@ Result<void> FrameLoop::configure() {
   worker_ = std::make_unique<CalibrationWorker>(ports_.storeCalibration);
   calibrationReason_.reserve(256);
   costHistory_.reserve(256);
+  routineHashes_.clear();
+  for (const Routine& r : routines_) routineHashes_.push_back(contentHash(r));
   kiosk_.configure(settings_.timings, sensors_, routines_.size(), settings_.feedback);
   kiosk_.setSessionLimit(settings_.sessionLimitUs);
   kiosk_.setRoutineLength(static_cast<std::int64_t>(routines_[0].frames.size()) *
@@ -330,6 +334,10 @@ void FrameLoop::apply(kiosk::Actions a, std::int64_t nowUs) noexcept {
     grading_.reset();
     outcome_ = SessionOutcome{};
     outcome_.feedback = kiosk_.sessionFeedback();
+    sessionStartUs_ = nowUs;
+    sessionStartUnixMs_ = std::chrono::duration_cast<std::chrono::milliseconds>(
+                              std::chrono::system_clock::now().time_since_epoch())
+                              .count();
     outcome_.sensorsLost = (sensors_ >= 32 ? ~0u : (1u << sensors_) - 1u) & ~kiosk_.present();
   }
   if (a.has(Action::EndSession)) endSession();
@@ -342,6 +350,7 @@ void FrameLoop::apply(kiosk::Actions a, std::int64_t nowUs) noexcept {
 
 void FrameLoop::endSession() noexcept {
   outcome_.valid = grading_.pushed() > 0;
+  grading_.finish();
   outcome_.sessionCost = grading_.sessionCost();
   outcome_.frames = grading_.pushed();
   grading_.worstLimbs(outcome_.worstLimbs);
@@ -349,6 +358,25 @@ void FrameLoop::endSession() noexcept {
     outcome_.worstScores[i] = grading_.limbScores()[outcome_.worstLimbs[i]];
   if (outcome_.valid && costHistory_.size() < costHistory_.capacity())
     costHistory_.push_back(outcome_.sessionCost);
+  if (outcome_.valid && ports_.sessions) storeSession();
+}
+
+// Hands the finished session to the database writer (SPEC §8): a fixed-size record, queued
+// without allocating or waiting; the writer thread commits it and computes the trend.
+void FrameLoop::storeSession() noexcept {
+  store::SessionRecord r;
+  r.profileId = ports_.profileId;
+  (void)store::SessionRecord::setText(r.routineId, routines_[selected_].id);
+  (void)store::SessionRecord::setText(r.routineHash, routineHashes_[selected_]);
+  r.startUnixMs = sessionStartUnixMs_;
+  r.feedback = outcome_.feedback;
+  r.durationS = static_cast<float>(clock_.nowUs() - sessionStartUs_) * 1e-6f;
+  r.sessionCost = outcome_.sessionCost;
+  r.jointCosts = grading_.jointCosts();
+  r.limbScores = grading_.limbScores();
+  if (!ports_.sessions->submit(r) && ports_.log) {
+    (void)ports_.log->log(service::LogLevel::Warning, "session not stored: the writer's queue is full");
+  }
 }
 
 void FrameLoop::draw(std::int64_t nowUs) noexcept {

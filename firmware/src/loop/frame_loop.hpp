@@ -32,6 +32,7 @@
 #include "loop/calibration_worker.hpp"
 #include "loop/clock.hpp"
 #include "loop/frame_source.hpp"
+#include "store/session_writer.hpp"
 #include "loop/grading_stage.hpp"
 #include "loop/loop_ports.hpp"
 #include "loop/pairing.hpp"
@@ -68,6 +69,9 @@ struct LoopPorts {
   LoopObserver* observer = nullptr;                          // may be null
   std::function<void(const Calibration&)> storeCalibration;  // on the worker; may be empty
   service::LogQueue* log = nullptr;  // fixed records, drained off the loop; may be null
+  // Stores every finished session off the loop (SPEC §8) and gives back the trend; may be null.
+  store::SessionWriter* sessions = nullptr;
+  std::int64_t profileId = store::kGuestProfileId;  // who trains (the result's trend is theirs)
 };
 
 struct LoopCounters {
@@ -134,6 +138,7 @@ class FrameLoop {
   void apply(kiosk::Actions a, std::int64_t nowUs) noexcept;
   void handleCalibrationResult(std::int64_t nowUs) noexcept;
   void endSession() noexcept;
+  void storeSession() noexcept;
   void draw(std::int64_t nowUs) noexcept;
   void frameShown(std::int64_t nowUs) noexcept;
   void feedWatchdog(std::int64_t nowUs) noexcept;
@@ -177,6 +182,9 @@ class FrameLoop {
   GradingStage grading_;
   std::size_t selected_ = 0;
   SessionOutcome outcome_;
+  std::vector<std::string> routineHashes_;  // contentHash() of each routine, made at create
+  std::int64_t sessionStartUnixMs_ = 0, sessionStartUs_ = 0;
+  store::ProgressSnapshot progress_;  // the trend of the last stored session, copied on the loop
   std::vector<float> costHistory_;           // this routine's sessions since start (capacity fixed)
   std::vector<std::string> spareLimbNames_;  // result screen strings not shown now
 

@@ -232,7 +232,7 @@ void FrameLoop::fillSession(std::int64_t nowUs) noexcept {
   if (kiosk_.sessionFeedback()) {
     grading_.liveScores(s.limbScores);
     std::array<std::size_t, 1> worst{};
-    if (grading_.pushed() >= 15 && grading_.worstLimbs(worst) == 1 &&
+    if (grading_.pushed() >= 15 && grading_.worstLiveLimbs(worst) == 1 &&
         s.limbScores[worst[0]] < kPointOutBelow)
       putView(s.worstLimb, limbName(worst[0]));
   } else {
@@ -271,6 +271,14 @@ void FrameLoop::fillResult() noexcept {
   }
   for (std::size_t i = 0; i < s.worstLimbs.size(); ++i)
     putView(s.worstLimbs[i], limbName(outcome_.worstLimbs[i]));
+  // The stored history's trend (SPEC §8) once the writer has committed this session; until then,
+  // and without a database, this run's own sessions.
+  if (ports_.sessions && ports_.sessions->latestProgress(progress_) &&
+      progress_.profileId == ports_.profileId &&
+      std::string_view(progress_.routineId.data()) == routines_[selected_].id) {
+    store::showProgress(progress_, s);
+    return;
+  }
   s.costHistory.assign(costHistory_.begin(), costHistory_.end());
   s.verdict = display::TrendVerdict::NotEnoughData;
 }

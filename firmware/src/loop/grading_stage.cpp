@@ -1,6 +1,7 @@
 #include "loop/grading_stage.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 
 #include "display/screens.hpp"
@@ -14,12 +15,13 @@ Result<void> GradingStage::configure(std::span<const Routine> routines, std::siz
   nu_.clear();
   for (const Routine& r : routines) {
     if (r.frames.empty()) return fail(ErrorCode::BadInput, "routine '" + r.id + "' has no frames");
-    // The frames are already in the expert's body frame (SPEC §9): features straight away.
-    std::vector<JointDirections> f(r.frames.size());
-    for (std::size_t k = 0; k < r.frames.size(); ++k)
-      jointDirections(r.frames[k], f[k], k > 0 ? &f[k - 1] : nullptr);
-    longest = std::max(longest, f.size());
-    features_.push_back(std::move(f));
+    // The frames are in the expert's body frame (SPEC §9), so the frame found again here is the
+    // identity; the same call as `tandem score` gives the product features, their confidences
+    // and the expert's noise floor from the stillest second.
+    auto f = routineFeatures(r.frames);
+    if (!f) return fail(f.error().code, "routine '" + r.id + "': " + f.error().message);
+    longest = std::max(longest, f->features.size());
+    features_.push_back(std::move(*f));
     nu_.push_back(r.nu);
   }
   if (auto c = grader_.configure(longest, window); !c) return c;
@@ -30,13 +32,23 @@ Result<void> GradingStage::configure(std::span<const Routine> routines, std::siz
 void GradingStage::select(std::size_t routine) noexcept {
   selected_ = std::min(routine, features_.size() - 1);
   // Within the capacity configured for the longest routine: no allocation, cannot fail.
-  (void)grader_.setRoutine(features_[selected_], nu_[selected_]);
+  const RoutineFeatures& f = features_[selected_];
+  (void)grader_.setRoutine(f.features, nu_[selected_], f.weights, f.noise);
   pushed_ = 0;
 }
 
 void GradingStage::reset() noexcept {
   grader_.reset();
   pushed_ = 0;
+  closed_.fill(0.0f);
+  closedD_.fill(0.0f);
+  closedCost_ = 0;
+}
+
+void GradingStage::finish() noexcept {
+  closed_ = grader_.closedLimbScores();
+  closedD_ = grader_.closedJointCosts();
+  closedCost_ = grader_.closedSessionCost();
 }
 
 void GradingStage::push(const Skeleton& userInBodyFrame) noexcept {
@@ -49,20 +61,34 @@ void GradingStage::liveScores(std::array<float, kLimbCount>& out) const noexcept
     out.fill(display::kUngraded);
     return;
   }
-  const LimbScores& z = grader_.limbScores();
+  const LimbScores& z = grader_.liveScores();
   std::copy(z.begin(), z.end(), out.begin());
 }
 
-std::size_t GradingStage::worstLimbs(std::span<std::size_t> out) const noexcept {
+namespace {
+
+// The limbs in order of score, worst first, those without a score (NaN) left out.
+std::size_t worstOf(const LimbScores& z, std::span<std::size_t> out) noexcept {
   std::array<std::size_t, kLimbCount> order{};
-  std::iota(order.begin(), order.end(), std::size_t{0});
-  const LimbScores& z = grader_.limbScores();
+  std::size_t graded = 0;
+  for (std::size_t l = 0; l < kLimbCount; ++l)
+    if (!std::isnan(z[l])) order[graded++] = l;
   // std::sort (not stable_sort, which may take a heap buffer); ties in limb order.
-  std::sort(order.begin(), order.end(),
+  std::sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(graded),
             [&](std::size_t a, std::size_t b) { return z[a] < z[b] || (z[a] == z[b] && a < b); });
-  const std::size_t n = std::min(out.size(), order.size());
+  const std::size_t n = std::min(out.size(), graded);
   std::copy_n(order.begin(), n, out.begin());
   return n;
+}
+
+}  // namespace
+
+std::size_t GradingStage::worstLiveLimbs(std::span<std::size_t> out) const noexcept {
+  return worstOf(grader_.liveScores(), out);
+}
+
+std::size_t GradingStage::worstLimbs(std::span<std::size_t> out) const noexcept {
+  return worstOf(closed_, out);
 }
 
 }  // namespace tandem::loop

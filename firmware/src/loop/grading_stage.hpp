@@ -1,7 +1,9 @@
 #pragma once
-// Grading in the loop (SPEC §1 step 6, §7): the one place the loop uses core/grading.hpp, so a
-// rework of the grader (live scores, grey until graded) changes this file only. Every routine's
-// expert features are made at configure; a session then resets the grader and selects one.
+// Grading in the loop (SPEC §1 step 6, §7.1): the one place the loop uses core/grading.hpp. Every
+// routine's expert features (product features, confidences and noise floor) are made at
+// configure; a session then resets the grader and selects one. The colours are the live scores
+// (open end, forgetting factor; grey until graded); the result is closed at the expert's end by
+// finish().
 // Budget (SPEC §11): full-width IDTW over 5,400 expert frames plus limb scores well under 100 us.
 // \context configure() at start (allocates); the rest from the loop (no allocation).
 
@@ -23,20 +25,29 @@ class GradingStage {
   void push(const Skeleton& userInBodyFrame) noexcept;
 
   std::size_t pushed() const noexcept { return pushed_; }
-  // Scores to colour the user by; kUngraded (NaN) before any frame was graded.
+  // Scores to colour the user by; kUngraded (NaN) where a limb was not graded yet.
   void liveScores(std::array<float, kLimbCount>& out) const noexcept;
-  float sessionCost() const noexcept { return grader_.sessionCost(); }
-  const LimbScores& limbScores() const noexcept { return grader_.limbScores(); }
-  // The n lowest-scoring limbs, worst first.
+  // The n lowest live scores among the graded limbs, worst first (the session's hint).
+  std::size_t worstLiveLimbs(std::span<std::size_t> out) const noexcept;
+  // Closes the session at the expert's end (SPEC §7.1): sessionCost(), limbScores() and
+  // worstLimbs() are the closed values from then on.
+  void finish() noexcept;
+  float sessionCost() const noexcept { return closedCost_; }
+  const LimbScores& limbScores() const noexcept { return closed_; }
+  const JointCosts& jointCosts() const noexcept { return closedD_; }
+  // The n lowest closed scores, worst first.
   std::size_t worstLimbs(std::span<std::size_t> out) const noexcept;
   std::size_t matchedExpertFrame() const noexcept { return grader_.idtw().bestExpertFrame(); }
 
  private:
   Grader grader_;
-  std::vector<std::vector<JointDirections>> features_;  // per routine
+  std::vector<RoutineFeatures> features_;  // per routine
   std::vector<Sensitivity> nu_;
   std::size_t selected_ = 0;
   std::size_t pushed_ = 0;
+  LimbScores closed_{};
+  JointCosts closedD_{};
+  float closedCost_ = 0;
 };
 
 }  // namespace tandem::loop

@@ -1,16 +1,14 @@
 #pragma once
 // Depth to skeleton, one per sensor (SPEC §1 step 2, §4): the only place the loop meets body
-// tracking. A skeleton-level source passes its skeleton through; a depth-level source needs the
-// body tracker (tandem::tracking::BodyTracker, core/tracking), which this build does not have yet,
-// so create() refuses it with the reason. When the tracker lands: hold a
-// std::optional<tracking::BodyTracker>, make it in create() from
-// TrackerConfig{source.intrinsics()}, and return tracker_->track(frame.depth.view(), gravity)
-// from skeletonOf().
+// tracking. A skeleton-level source passes its skeleton through; a depth-level source goes
+// through its own body tracker (tandem::tracking::BodyTracker, core/tracking), sized at create()
+// from the source's intrinsics.
 // Budget (SPEC §11): pass-through is a copy; the tracker's own budget is under 5 ms per frame.
 // \context create() at configure; skeletonOf() from the loop (no allocation).
 
 #include <optional>
 
+#include "core/tracking/body_tracker.hpp"
 #include "loop/frame_source.hpp"
 
 namespace tandem::loop {
@@ -20,10 +18,13 @@ class TrackingStage {
   static Result<TrackingStage> create(const FrameSource& source);
 
   const Skeleton& skeletonOf(const SensorFrame& frame, const std::optional<Vec3>& gravity) noexcept;
+  // Forgets the person (a sensor that left and came back starts from the calibration pose).
+  void reset() noexcept;
 
  private:
   TrackingStage() = default;
   SourceLevel level_ = SourceLevel::Skeleton;
+  std::optional<tracking::BodyTracker> tracker_;  // depth-level sources only
 };
 
 }  // namespace tandem::loop
