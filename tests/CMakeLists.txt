@@ -14,7 +14,8 @@
 # list of labels (e.g. TANDEM_REQUIRE_TIERS=display,usb), names the label: then the test fails
 # with that reason. CI sets it where a tier must run, so a broken environment reads as a failure.
 
-#   store     session database, profiles, export, signed routine import, power cuts
+#   store     session database, profiles, export, signed routine import
+#   powercut  the database and the routine library under SIGKILL at random moments (slow)
 find_package(GTest REQUIRED)
 include(GoogleTest)
 

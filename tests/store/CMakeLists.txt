@@ -13,7 +13,9 @@ tandem_test(test_store store
 tandem_test(test_bundle_import store
   SOURCES bundle_import_test.cpp
   LIBS tandem_store_fixtures)
-tandem_test(test_power_cut store
+# Its own tier: a thousand SIGKILLs per case, run natively (skipped under qemu-user, see the
+# aarch64 preset).
+tandem_test(test_power_cut powercut
   SOURCES power_cut_test.cpp
   LIBS tandem_store_fixtures)
 tandem_test(test_data_commands store

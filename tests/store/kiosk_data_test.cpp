@@ -32,10 +32,10 @@ TEST(KioskData, FiveImprovingSessionsReadImprovingAndExportFiveRows) {
   ASSERT_TRUE(writer);
   std::vector<float> costs;
   for (int visit = 0; visit < 5; ++visit) {
-    // Visit k lifts the arms to (0.6 + 0.1 k) of the expert's raise: a smaller mistake each time,
-    // the last like the expert's. (Below about 0.6 the cost saturates: the alignment then finds
-    // the expert's low frames and more mistake costs little more.)
-    const float reach = 0.6f + 0.1f * static_cast<float>(visit);
+    // Visit k lifts the arms to (0.1 + 0.15 k) of the expert's raise: a smaller mistake each time,
+    // the last still short of the expert's by more than the grading's noise floor, so that each
+    // visit is measurably better than the one before (equal costs would be ties, not a trend).
+    const float reach = 0.1f + 0.15f * static_cast<float>(visit);
     const test::Motion motion = [reach](float phase) {
       test::PoseAngles a = test::armRaise(phase);
       a.leftArmRaise *= reach;
@@ -58,7 +58,7 @@ TEST(KioskData, FiveImprovingSessionsReadImprovingAndExportFiveRows) {
     ASSERT_TRUE((*writer)->submit(s));
     (*writer)->drain();
   }
-  ASSERT_TRUE(std::ranges::is_sorted(costs, std::greater<>()))
+  ASSERT_TRUE(std::ranges::adjacent_find(costs, std::less_equal<>()) == costs.end())
       << "the visits did not improve: " << costs[0] << " " << costs[1] << " " << costs[2] << " "
       << costs[3] << " " << costs[4];
 
