@@ -375,7 +375,8 @@ void FrameLoop::storeSession() noexcept {
   r.jointCosts = grading_.jointCosts();
   r.limbScores = grading_.limbScores();
   if (!ports_.sessions->submit(r) && ports_.log) {
-    (void)ports_.log->log(service::LogLevel::Warning, "session not stored: the writer's queue is full");
+    (void)ports_.log->log(service::LogLevel::Warning,
+                          "session not stored: the writer's queue is full");
   }
 }
 

@@ -10,8 +10,8 @@ Result<TrackingStage> TrackingStage::create(const FrameSource& source) {
     config.intrinsics = source.intrinsics();
     auto tracker = tracking::BodyTracker::create(config);
     if (!tracker) {
-      return fail(tracker.error().code, "sensor '" + source.info().bus +
-                                            "': body tracking: " + tracker.error().message);
+      return fail(tracker.error().code,
+                  "sensor '" + source.info().bus + "': body tracking: " + tracker.error().message);
     }
     stage.tracker_.emplace(std::move(*tracker));
   }
