@@ -425,8 +425,9 @@ void KinectSensor::maintainStream(Clock::time_point now) noexcept {
     return;
   }
   if (state_.load() != SensorState::Stalled) {
-    state_.store(SensorState::Stalled);
+    // The reason first, then the state: whoever sees Stalled can read why.
     setFault("the Kinect at " + bus_ + " stopped sending frames");
+    state_.store(SensorState::Stalled);
   }
   if (now < nextStallRestart_) return;
   nextStallRestart_ = now + options_.stallAfter;
