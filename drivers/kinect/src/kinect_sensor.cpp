@@ -417,14 +417,17 @@ void KinectSensor::maintainStream(Clock::time_point now) noexcept {
   const auto silentUs = nowUs() - lastFrameUs_.load(std::memory_order_relaxed);
   const auto limitUs =
       std::chrono::duration_cast<std::chrono::microseconds>(options_.stallAfter).count();
-  if (silentUs <= limitUs) {
-    if (state_.load() == SensorState::Stalled) {
+  const bool quiet = silentUs > limitUs;
+  if (state_.load() == SensorState::Stalled) {
+    // A restart resets the silence clock; only a frame that arrived since the stall ends it.
+    if (!quiet && frames_.load(std::memory_order_relaxed) != framesAtStall_) {
       state_.store(SensorState::Streaming);
       if (!calibrationInvalid_.load()) setFault({});
+      return;
     }
-    return;
-  }
-  if (state_.load() != SensorState::Stalled) {
+  } else {
+    if (!quiet) return;
+    framesAtStall_ = frames_.load(std::memory_order_relaxed);
     // The reason first, then the state: whoever sees Stalled can read why.
     setFault("the Kinect at " + bus_ + " stopped sending frames");
     state_.store(SensorState::Stalled);
@@ -435,16 +438,19 @@ void KinectSensor::maintainStream(Clock::time_point now) noexcept {
     // Transfers missing that refill cannot bring back: stop and start the stream again.
     restarts_.fetch_add(1);
     stopStream(true);
-    if (auto r = startStream(); !r) {
-      if (r.error().code == ErrorCode::Disconnected) {
-        dead_.store(true);
-        return;
-      }
-      stopStream(false);
-      state_.store(SensorState::Stalled);  // still wanted: tried again after stallAfter
-      setFault("the Kinect at " + bus_ + " stalled and could not restart: " + r.error().message);
-      lastFrameUs_.store(nowUs() - limitUs - 1);
+    auto r = startStream();
+    if (r) {
+      state_.store(SensorState::Stalled);  // restarted, but stalled until its first frame
+      return;
     }
+    if (r.error().code == ErrorCode::Disconnected) {
+      dead_.store(true);
+      return;
+    }
+    stopStream(false);
+    state_.store(SensorState::Stalled);  // still wanted: tried again after stallAfter
+    setFault("the Kinect at " + bus_ + " stalled and could not restart: " + r.error().message);
+    lastFrameUs_.store(nowUs() - limitUs - 1);
     return;
   }
   // Every transfer is out and nothing comes: nudge it, write the start sequence again.

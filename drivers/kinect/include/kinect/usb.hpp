@@ -249,6 +249,7 @@ class KinectSensor final : public DepthSensor {
   std::chrono::steady_clock::time_point nextReconnect_{};
   std::chrono::steady_clock::time_point nextProbe_{};
   std::chrono::steady_clock::time_point nextStallRestart_{};
+  std::uint64_t framesAtStall_ = 0;  // a stall ends only when a frame arrives after it began
 
   mutable std::mutex controlMutex_;  // start/stop/maintain/commands
   mutable std::mutex faultMutex_;
