@@ -1,4 +1,5 @@
-// The whole kiosk end to end on two virtual Kinects (front, left45; skeleton level), from idle to
+// The whole kiosk end to end on two virtual Kinects (front, left45; skeleton level, and once at
+// depth level through body tracking), from idle to
 // result through a scripted start press, on a simulated clock (faster than real time) and the
 // off-screen renderer at a small size: a correct session and a mistaken one by another virtual
 // person than the expert; a sensor vanishing mid-session and coming back.
@@ -33,6 +34,19 @@ DemoOptions quick(bool mistake) {
   return o;
 }
 
+// The bar curl's mistake swings the whole arm forward and rocks the trunk (motion.hpp).
+constexpr std::string_view kMoved[] = {"left upper arm",
+                                       "left forearm",
+                                       "left hand",
+                                       "right upper arm",
+                                       "right forearm",
+                                       "right hand",
+                                       "left collarbone",
+                                       "right collarbone",
+                                       "lower spine",
+                                       "upper spine",
+                                       "neck"};
+
 bool visited(const DemoOutcome& r, kiosk::State s) {
   return std::find(r.states.begin(), r.states.end(), s) != r.states.end();
 }
@@ -56,22 +70,36 @@ TEST(KioskEndToEnd, AMistakeCostsMoreAndTheResultNamesALimbItMoves) {
               static_cast<double>(bad->session.sessionCost), bad->worstLimbs[0].c_str(),
               bad->worstLimbs[1].c_str(), bad->worstLimbs[2].c_str());
   EXPECT_GT(bad->session.sessionCost, good->session.sessionCost);
-  // The bar curl's mistake swings the whole arm forward and rocks the trunk (motion.hpp).
-  constexpr std::string_view kMoved[] = {"left upper arm",
-                                         "left forearm",
-                                         "left hand",
-                                         "right upper arm",
-                                         "right forearm",
-                                         "right hand",
-                                         "left collarbone",
-                                         "right collarbone",
-                                         "lower spine",
-                                         "upper spine",
-                                         "neck"};
   EXPECT_NE(std::find(std::begin(kMoved), std::end(kMoved), bad->worstLimbs[0]), std::end(kMoved))
       << "worst limb of the mistake: " << bad->worstLimbs[0];
   // The result screen names it (only limbs that were off are named there).
   EXPECT_LT(bad->session.worstScores[0], 0.375f);
+}
+
+// The same kiosk on the virtual Kinects' depth images: the loop's body tracker makes the skeletons,
+// as it does for a real Kinect. Tracking adds its own error to both people alike, so what is
+// asserted is the product's promise: the session completes and the mistake costs more.
+TEST(KioskEndToEnd, OnDepthThroughBodyTrackingTheMistakeStillCostsMore) {
+  if (!haveEgl()) GTEST_SKIP() << "no off-screen EGL here";
+  DemoOptions goodOptions = quick(false);
+  goodOptions.level = loop::SourceLevel::Depth;
+  DemoOptions badOptions = quick(true);
+  badOptions.level = loop::SourceLevel::Depth;
+  auto good = runDemoSession(goodOptions, nullptr);
+  auto bad = runDemoSession(badOptions, nullptr);
+  ASSERT_TRUE(good) << good.error().message;
+  ASSERT_TRUE(bad) << bad.error().message;
+  for (const DemoOutcome* r : {&*good, &*bad}) {
+    EXPECT_TRUE(r->completed);
+    EXPECT_TRUE(visited(*r, kiosk::State::Result));
+    EXPECT_GT(r->session.frames, 90u);
+  }
+  std::printf("depth: correct %.3f (%s), mistake %.3f (%s)\n",
+              static_cast<double>(good->session.sessionCost), good->worstLimbs[0].c_str(),
+              static_cast<double>(bad->session.sessionCost), bad->worstLimbs[0].c_str());
+  EXPECT_GT(bad->session.sessionCost, good->session.sessionCost);
+  EXPECT_NE(std::find(std::begin(kMoved), std::end(kMoved), bad->worstLimbs[0]), std::end(kMoved))
+      << "worst limb of the mistake: " << bad->worstLimbs[0];
 }
 
 TEST(KioskEndToEnd, ASensorVanishingMidSessionAndReturningDoesNotStopIt) {

@@ -123,6 +123,7 @@ Result<DemoOutcome> runDemoSession(const DemoOptions& o, std::FILE* log) {
   so.mistake = o.mistake;
   so.person = o.person;
   so.intrinsics = o.sensorIntrinsics;
+  so.level = o.level;
   auto scene = Scene::create(*clock, so);
   if (!scene) return std::unexpected(scene.error());
 
@@ -264,7 +265,9 @@ Result<DemoOutcome> runDemoSession(const DemoOptions& o, std::FILE* log) {
   }
   j.endObject();
   j.key("routine").value(out.routineSource);
-  j.key("sensors").value("virtual Kinect, skeleton level: front, left45");
+  j.key("sensors").value(o.level == loop::SourceLevel::Depth
+                             ? "virtual Kinect, depth through body tracking: front, left45"
+                             : "virtual Kinect, skeleton level: front, left45");
   j.key("clock").value(o.fast ? "simulated" : "real time");
   j.key("screen").value(out.offscreen ? "off-screen" : out.screen);
   j.key("fused_frames").value(static_cast<long long>(out.counters.fused));

@@ -38,6 +38,9 @@ struct DemoOptions {
   // The virtual sensors' depth image (their skeletons need it only for visibility): tests use a
   // quarter of the pixels to run quickly.
   Intrinsics sensorIntrinsics = virt::kinectV1Intrinsics();
+  // Skeleton level: the virtual Kinect's SDK-like skeletons. Depth level: its depth images go
+  // through body tracking, as a real Kinect's do.
+  loop::SourceLevel level = loop::SourceLevel::Skeleton;
 };
 
 // The Kinect v1's camera at half the resolution (same field of view).

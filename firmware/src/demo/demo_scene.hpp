@@ -1,8 +1,8 @@
 #pragma once
 // The demo's room (and the end-to-end tests'): one virtual person, several virtual Kinects
-// around them, at skeleton level until body tracking lands. The person stands in the start pose
-// (the calibration pose) until told to begin, then performs the exercise (correctly or with its
-// mistake) in loop time: they react to the countdown as a person would.
+// around them, at skeleton level or at depth level (then through body tracking). The person stands
+// in the start pose (the calibration pose) until told to begin, then performs the exercise
+// (correctly or with its mistake) in loop time: they react to the countdown as a person would.
 // \context create() and the setters from the control thread or the loop thread (an atomic);
 // the sources' frames come from their own threads.
 
