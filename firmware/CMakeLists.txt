@@ -122,6 +122,7 @@ add_library(tandem_store
   src/store/session_db.cpp
   src/store/session_writer.cpp
   src/store/profile_roster.cpp
+  src/store/roster_watch.cpp
   src/store/progress.cpp
   src/store/report_export.cpp
   src/bundle/bundle_import.cpp

@@ -22,3 +22,7 @@ tandem_test(test_data_commands store
   SOURCES data_commands_test.cpp
   LIBS tandem_store_fixtures tandem_run_command)
 target_include_directories(test_data_commands PRIVATE ${PROJECT_SOURCE_DIR}/tests/firmware)
+# The idle screen's roster, reloaded off the loop, and the last pick kept.
+tandem_test(test_roster_watch store
+  SOURCES roster_watch_test.cpp
+  LIBS tandem_store_fixtures)

@@ -195,6 +195,15 @@ int SessionDb::synchronousLevel() {
   return sqlite3_column_int(st.s, 0);
 }
 
+Result<std::int64_t> SessionDb::dataVersion() {
+  Statement st;
+  if (sqlite3_prepare_v2(db_, "PRAGMA data_version;", -1, &st.s, nullptr) != SQLITE_OK ||
+      sqlite3_step(st.s) != SQLITE_ROW) {
+    return std::unexpected(sqlError("data_version"));
+  }
+  return sqlite3_column_int64(st.s, 0);
+}
+
 Result<std::string> SessionDb::integrityCheck() {
   Statement st;
   if (sqlite3_prepare_v2(db_, "PRAGMA integrity_check;", -1, &st.s, nullptr) != SQLITE_OK) {

@@ -65,6 +65,9 @@ class SessionDb {
   // "ok" when SQLite's PRAGMA integrity_check finds nothing wrong, else its first findings.
   Result<std::string> integrityCheck();
 
+  // PRAGMA data_version: changes when another connection committed since this one last looked.
+  Result<std::int64_t> dataVersion();
+
   Result<std::vector<Profile>> profiles();  // the guest first, then by name
   Result<Profile> addProfile(std::string_view name);
   Result<void> renameProfile(std::string_view oldName, std::string_view newName);
