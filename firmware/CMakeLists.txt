@@ -47,6 +47,7 @@ target_sources(tandem_firmware PRIVATE
   src/loop/pairing.cpp
   src/loop/grading_stage.cpp
   src/loop/calibration_worker.cpp
+  src/loop/recording_saver.cpp
   src/loop/frame_loop.cpp
   src/loop/frame_loop_screens.cpp
   src/loop/virtual_routine.cpp

@@ -144,6 +144,12 @@ std::vector<std::pair<std::string, Screen>> sampleScreens() {
   out.emplace_back("10-message-exported",
                    MessageScreen{MessageKind::Success, "Reports saved to the USB stick",
                                  {"42 sessions in tandem-sessions.csv", "You can take the stick out now."}});
+  // Last, so that the others keep their places: the idle screen asking who is there.
+  IdleScreen who = idle;
+  who.profiles = {"Guest", "Ana", "Ben", "Margaret"};
+  who.profile = 3;
+  who.askProfile = true;
+  out.emplace_back("11-idle-who", who);
   return out;
 }
 

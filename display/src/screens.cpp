@@ -129,50 +129,59 @@ void progressBar(Renderer& r, Rect box, float progress, Rgba fill) {
 void drawIdle(const Frame& f, const IdleScreen& s) {
   Renderer& r = f.r;
   const float m = 30 * f.u;
+  const bool ask = s.askProfile && !s.profiles.empty();
   float nameW = 0;
-  if (!s.userName.empty()) {
+  if (!s.userName.empty() && !ask) {
     nameW = std::min(f.w * 0.4f, r.textWidth(s.userName, TextSize::Body));
     textMiddle(r, {f.w - m - nameW, m, nameW, 90 * f.u}, s.userName, TextSize::Body, theme::kTextDim,
                Align::Right);
   }
   const Rect title{m, m, f.w - 3 * m - nameW, 90 * f.u};
-  textFit(r, title, "Choose your exercise", {TextSize::Title, TextSize::Heading}, theme::kText, Align::Left);
+  textFit(r, title, ask ? "Who are you?" : "Choose your exercise", {TextSize::Title, TextSize::Heading},
+          theme::kText, Align::Left);
   const float top = 134 * f.u, rowH = 86 * f.u, gap = 12 * f.u;
   const float listBottom = f.h - 190 * f.u;
   const auto rows = static_cast<std::size_t>(std::max(1.0f, std::floor((listBottom - top + gap) / (rowH + gap))));
-  const std::size_t n = s.routines.size();
+  // The list: the profiles while asking who is there, else the routines.
+  const std::size_t n = ask ? s.profiles.size() : s.routines.size();
+  const std::size_t selected = ask ? s.profile : s.selected;
   if (n == 0) {
     textMiddle(r, {m, top, f.w - 2 * m, listBottom - top}, "No exercises installed yet", TextSize::Heading,
                theme::kTextDim, Align::Centre);
   }
-  // Scroll so that the selected routine is always in view.
+  // Scroll so that the selected row is always in view.
   std::size_t first = 0;
-  if (n > rows && s.selected >= rows / 2) first = std::min(s.selected - rows / 2, n - rows);
+  if (n > rows && selected >= rows / 2) first = std::min(selected - rows / 2, n - rows);
+  static const std::string kNoDetail;
   for (std::size_t i = first; i < std::min(n, first + rows); ++i) {
     const Rect row{m, top + static_cast<float>(i - first) * (rowH + gap), f.w - 2 * m, rowH};
-    const bool sel = i == s.selected;
+    const bool sel = i == selected;
+    const std::string& name = ask ? s.profiles[i] : s.routines[i].name;
+    const std::string& detail = ask ? kNoDetail : s.routines[i].detail;
     r.roundedRect(row, 18 * f.u, sel ? theme::kAccent : theme::kPanel);
     const Rgba fg = sel ? kDarkText : theme::kText;
     // The detail keeps its width; the name takes the rest of the row.
     const float pad = 28 * f.u;
-    const float detailW = std::min(row.w * 0.4f, r.textWidth(s.routines[i].detail, TextSize::Body));
+    const float detailW = detail.empty() ? 0.0f : std::min(row.w * 0.4f, r.textWidth(detail, TextSize::Body));
     const Rect nameBox{row.x + pad, row.y, row.w - 3 * pad - detailW, row.h};
-    textFit(r, nameBox, s.routines[i].name, {TextSize::Heading, TextSize::Body, TextSize::Small}, fg,
-            Align::Left);
-    const Rect detailBox{row.x + row.w - pad - detailW, row.y, detailW, row.h};
-    textMiddle(r, detailBox, s.routines[i].detail, TextSize::Body, sel ? kDarkText : theme::kTextDim,
-               Align::Right);
+    textFit(r, nameBox, name, {TextSize::Heading, TextSize::Body, TextSize::Small}, fg, Align::Left);
+    if (!detail.empty()) {
+      const Rect detailBox{row.x + row.w - pad - detailW, row.y, detailW, row.h};
+      textMiddle(r, detailBox, detail, TextSize::Body, sel ? kDarkText : theme::kTextDim, Align::Right);
+    }
   }
   if (n > rows) {  // more below or above: say so, quietly
     char more[48];
-    std::snprintf(more, sizeof more, "%zu of %zu", s.selected + 1, n);
+    std::snprintf(more, sizeof more, "%zu of %zu", selected + 1, n);
     r.text({m, listBottom, f.w - 2 * m, 40 * f.u}, more, TextSize::Small, theme::kTextDim, Align::Right);
   }
   const Rect button{f.w * 0.22f, f.h - 150 * f.u, f.w * 0.56f, 100 * f.u};
   r.roundedRect(button, button.h / 2, theme::kText);
-  textMiddle(r, button, "Press START", TextSize::Title, kDarkText, Align::Centre);
-  const char* hint = s.calibrated ? "NEXT changes the exercise"
-                                  : "START measures you first (stand still 2 seconds)";
+  textFit(r, button, ask ? "START: that's me" : "Press START", {TextSize::Title, TextSize::Heading}, kDarkText,
+          Align::Centre);
+  const char* hint = ask            ? "NEXT shows the next name"
+                     : s.calibrated ? "NEXT changes the exercise"
+                                    : "START measures you first (stand still 2 seconds)";
   r.text({m, f.h - 44 * f.u, f.w - 2 * m, 40 * f.u}, hint, TextSize::Small, theme::kTextDim, Align::Centre);
 }
 
@@ -391,12 +400,12 @@ void drawResult(const Frame& f, const ResultScreen& s, Renderer& r) {
   r.text({box.x, box.y - 44 * f.u, box.w, 40 * f.u}, "Your sessions, oldest to today", TextSize::Small,
          theme::kTextDim);
   chart(r, box, s, f.u);
-  const char* verdict = "Not enough sessions yet for a trend";
+  const char* verdict = trendWords(s.verdict);
   Rgba vc = theme::kTextDim;
   switch (s.verdict) {
-    case TrendVerdict::Improving: verdict = "You are improving"; vc = kInfo; break;
-    case TrendVerdict::NoClearTrend: verdict = "No clear trend yet"; vc = theme::kText; break;
-    case TrendVerdict::GettingWorse: verdict = "Getting worse"; vc = kWarning; break;
+    case TrendVerdict::Improving: vc = kInfo; break;
+    case TrendVerdict::NoClearTrend: vc = theme::kText; break;
+    case TrendVerdict::GettingWorse: vc = kWarning; break;
     case TrendVerdict::NotEnoughData: break;
   }
   const TextSize vs = fitting(r, verdict, box.w, {TextSize::Title, TextSize::Heading, TextSize::Body});
@@ -454,6 +463,16 @@ void drawScreen(Renderer& r, const Screen& screen, Size viewport) noexcept {
         else drawMessage(f, s, r);
       },
       screen);
+}
+
+const char* trendWords(TrendVerdict v) noexcept {
+  switch (v) {
+    case TrendVerdict::Improving: return "You are improving";
+    case TrendVerdict::NoClearTrend: return "No clear trend yet";
+    case TrendVerdict::GettingWorse: return "Getting worse";
+    case TrendVerdict::NotEnoughData: break;
+  }
+  return "Not enough sessions yet for a trend";
 }
 
 }  // namespace tandem::display

@@ -45,3 +45,15 @@ tandem_test(test_track_command firmware
   SOURCES track_command_test.cpp
   LIBS tandem_firmware)
 target_include_directories(test_track_command PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src)
+
+# Profiles picked on the idle screen and the technician mode: the state machine, through the
+# loop, and the whole kiosk training one profile five times (trend, export).
+tandem_test(test_kiosk_profiles firmware
+  SOURCES kiosk_profiles_test.cpp kiosk_profiles_loop_test.cpp kiosk_trend_test.cpp
+  LIBS tandem_firmware tandem_alloc_counter)
+target_include_directories(test_kiosk_profiles PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src)
+# tandem record --source virtual (an expert recorded without a Kinect).
+tandem_test(test_record_command firmware
+  SOURCES record_command_test.cpp
+  LIBS tandem_firmware tandem_run_command)
+target_include_directories(test_record_command PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src)

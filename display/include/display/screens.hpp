@@ -31,6 +31,11 @@ struct IdleScreen {
   std::size_t selected = 0;
   std::string userName;     // empty: nobody signed in
   bool calibrated = false;  // false: start will calibrate first (shown as a hint)
+  // "Who are you?" (SPEC §10): the profiles (the guest first), the one picked, and whether the
+  // screen asks for it now (next: someone else, start: that's me) instead of the routine.
+  std::vector<std::string> profiles;
+  std::size_t profile = 0;
+  bool askProfile = false;
 };
 
 // Calibration: what to do, each sensor's live skeleton, then the result or why it failed (SPEC §5).
@@ -72,6 +77,10 @@ struct SessionScreen {
 
 // The result (SPEC §8): session cost, the limbs to work on, the history with its trend.
 enum class TrendVerdict : std::uint8_t { Improving, NoClearTrend, GettingWorse, NotEnoughData };
+
+// The words the result screen shows for a verdict (SPEC §8: "improving", "no clear trend",
+// "getting worse").
+const char* trendWords(TrendVerdict v) noexcept;
 
 struct ResultScreen {
   std::string routineName;

@@ -36,6 +36,7 @@
 #include "service/log_queue.hpp"
 #include "service/watchdog.hpp"
 #include "store/session_db.hpp"
+#include "store/roster_watch.hpp"
 #include "store/session_writer.hpp"
 
 namespace tandem::cli {
@@ -314,6 +315,21 @@ int runKiosk(std::span<const std::string_view> args) {
   if (!sessions)
     log.write(LogLevel::Error, "sessions will not be stored: " + sessions.error().message);
 
+  // The profiles for the idle screen, reloaded off the loop when `tandem users` changes them;
+  // takes of the technician mode go to the box's own routine folder.
+  std::unique_ptr<store::RosterWatch> roster;
+  if (sessions) {
+    auto r =
+        store::RosterWatch::start(store::sessionDbPath(cfg.paths.stateDir), cfg.paths.stateDir);
+    if (r)
+      roster = std::move(*r);
+    else
+      log.write(LogLevel::Warning, "profiles not offered: " + r.error().message);
+  }
+  settings.nextButton = (cfg.inputs.gpio.enabled && cfg.inputs.gpio.nextLine >= 0) ||
+                        !cfg.inputs.evdev.device.empty() || cfg.inputs.stdinKeys;
+  settings.recordFolder = cfg.paths.stateDir + "/routines";
+
   loop::LoopPorts ports;
   ports.sources = sources;
   ports.screen = &screen;
@@ -323,6 +339,7 @@ int runKiosk(std::span<const std::string_view> args) {
   ports.log = &logQueue;
   ports.storeCalibration = storeCalibration;
   ports.sessions = sessions ? sessions->get() : nullptr;
+  ports.roster = roster.get();
   auto fl = loop::FrameLoop::create(clock, ports, routineList, settings);
   if (!fl) return failed(fl.error().message);
   if (auto reused = store.reuse(identities); reused) {

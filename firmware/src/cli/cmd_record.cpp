@@ -1,7 +1,10 @@
-// tandem record --out FILE --name N --source replay RECORDING [--start S] [--stop S]
+// tandem record --out FILE --name N --source replay RECORDING | --source virtual --exercise E
+//               [--start S] [--stop S]
 //               [--mark S]... [--caption C]... [--id ID] [--version V] [--author A]
 //               [--description D]
-// Records an expert's routine (SPEC §9) from a replayed skeleton recording: trimmed by start
+// Records an expert's routine (SPEC §9) from a replayed skeleton recording, or from the virtual
+// expert (--source virtual: the virtual Kinect's canonical person, front sensor, skeleton level;
+// for a laptop or a box without a Kinect, and for tests): trimmed by start
 // and stop, steps begun at each mark (the next button's presses, seconds from the recording's
 // start), in the expert's body frame, saved as a routine file. A routine recorded on the box is
 // trusted on that box only: to bring it to another box, sign it (`tandem sign`).
@@ -16,15 +19,18 @@
 #include "cli/recording_input.hpp"
 #include "core/routine_file.hpp"
 #include "io/atomic_file.hpp"
+#include "loop/virtual_routine.hpp"
 #include "record/routine_recorder.hpp"
 
 namespace tandem::cli {
 namespace {
 constexpr std::string_view kUsage =
     "usage: tandem record --out FILE --name NAME --source replay RECORDING\n"
+    "                     | --source virtual --exercise E [--seconds S]\n"
     "                     [--start S] [--stop S] [--mark S]... [--caption TEXT]...\n"
     "                     [--id ID] [--version V] [--author A] [--description D]\n"
     "RECORDING: a skeleton file (tandem CSV or Kinect SDK text) of the expert, one sensor.\n"
+    "virtual: the virtual expert doing E (bar-curl, marching, ...) for S seconds (one rep).\n"
     "--start/--stop trim the take (seconds from its first frame); each --mark begins a step\n"
     "there, captioned by the --caption of the same rank. The expert stands still for the\n"
     "first second (the body frame is taken from it).\n";
@@ -40,27 +46,40 @@ Result<std::int64_t> seconds(const Args& a, std::string_view key, std::int64_t t
 }  // namespace
 
 int runRecord(std::span<const std::string_view> argv) {
-  static constexpr std::array<std::string_view, 12> kValues = {
-      "out",     "name", "source",  "start",  "stop",        "mark",
-      "caption", "id",   "version", "author", "description", "format"};
+  static constexpr std::array<std::string_view, 14> kValues = {
+      "out",     "name", "source",  "start",  "stop",        "mark",     "caption",
+      "id",      "version", "author", "description", "format", "exercise", "seconds"};
   static constexpr std::array<std::string_view, 1> kFlags = {"help"};
   auto args = Args::parse(argv, kValues, kFlags);
   if (args && args->flag("help")) {
     std::fputs(kUsage.data(), stdout);
     return kExitOk;
   }
+  const bool isVirtual = args && args->value("source").value_or("") == "virtual";
   if (!args || !args->value("out") || !args->value("name") ||
-      args->value("source").value_or("") != "replay" || args->positionals().size() != 1) {
+      (isVirtual ? !args->value("exercise") || !args->positionals().empty()
+            : args->value("source").value_or("") != "replay" || args->positionals().size() != 1)) {
     complain("record", !args ? args.error().message
-                       : args->value("source").value_or("replay") != "replay"
-                           ? "only --source replay RECORDING is available here; live "
+                       : !isVirtual && args->value("source").value_or("replay") != "replay"
+                           ? "--source is replay RECORDING or virtual --exercise E; live "
                              "takes are the kiosk's technician mode"
-                           : "--out FILE, --name NAME and --source replay RECORDING "
-                             "are needed");
+                           : "--out FILE, --name NAME and --source replay RECORDING (or "
+                             "virtual --exercise E) are needed");
     std::fputs(kUsage.data(), stderr);
     return kExitBadInput;
   }
-  auto frames = loadRecording(args->positionals()[0], std::nullopt);
+  const auto exercise = virt::exerciseByName(args->value("exercise").value_or(""));
+  if (isVirtual && !exercise) {
+    complain("record", "unknown exercise '" + *args->value("exercise") + "'");
+    return kExitBadInput;
+  }
+  auto secs = parseNumber(args->value("seconds").value_or("0"), "--seconds");
+  if (!secs) {
+    complain("record", secs.error().message);
+    return kExitBadInput;
+  }
+  auto frames = isVirtual ? loop::virtualTake(*exercise, *secs)
+                          : loadRecording(args->positionals()[0], std::nullopt);
   if (!frames) {
     complain("record", frames.error().message);
     return kExitBadInput;

@@ -19,6 +19,8 @@ const char* stateName(State s) noexcept {
       return "result";
     case State::Message:
       return "message";
+    case State::Technician:
+      return "technician";
   }
   return "?";
 }
@@ -34,10 +36,33 @@ void KioskMachine::configure(const Timings& timings, std::size_t sensors, std::s
   state_ = State::Idle;
   selected_ = 0;
   lostInSession_ = 0;
+  idleStep_ = firstIdleStep();
+  pressedInIdle_ = false;
+}
+
+void KioskMachine::setProfiles(std::size_t count, std::size_t current) noexcept {
+  profiles_ = std::max<std::size_t>(count, 1);
+  profile_ = std::min(current, profiles_ - 1);
+  // Before anyone pressed anything the idle screen opens on its first step; a roster arriving
+  // (or changing) then may add or remove the "who are you?" step.
+  if (state_ == State::Idle && (!pressedInIdle_ || !profileStepOffered()))
+    idleStep_ = firstIdleStep();
+}
+
+void KioskMachine::setNextButton(bool present) noexcept {
+  hasNext_ = present;
+  if (state_ == State::Idle && (!pressedInIdle_ || !profileStepOffered()))
+    idleStep_ = firstIdleStep();
 }
 
 Actions KioskMachine::enter(State s, std::int64_t nowUs) noexcept {
   Actions a;
+  // Idle opens on its first step, except when coming back from a message over it.
+  if (s == State::Idle && state_ != State::Message) {
+    idleStep_ = firstIdleStep();
+    pressedInIdle_ = false;
+    lastPressUs_ = nowUs;
+  }
   state_ = s;
   enteredUs_ = nowUs;
   if (s == State::Session) {
@@ -62,6 +87,7 @@ Actions KioskMachine::beginCalibration(bool thenSession, std::int64_t nowUs) noe
   stepUs_ = nowUs;
   failure_ = FailureReason::None;
   thenSession_ = thenSession;
+  thenRecord_ = false;
   a.add(Action::BeginCalibration);
   return a;
 }
@@ -98,20 +124,7 @@ Actions KioskMachine::onButton(const ButtonEvent& e) noexcept {
   const bool isShort = e.kind == Press::Short;
   switch (state_) {
     case State::Idle:
-      if (e.button == Button::Start)
-        return isShort ? startPressed(now) : beginCalibration(false, now);
-      if (e.button == Button::Calibrate) return beginCalibration(false, now);
-      if (e.button == Button::Next) {
-        if (!isShort) {
-          feedback_ = !feedback_;
-          return {};
-        }
-        selected_ = (selected_ + 1) % routines_;
-        Actions a;
-        a.add(Action::NextRoutine);
-        return a;
-      }
-      return {};
+      return idlePressed(e);
     case State::Calibrating: {
       // A long start press (or calibrate) while a result is shown starts over; anything else
       // cancels.
@@ -138,8 +151,117 @@ Actions KioskMachine::onButton(const ButtonEvent& e) noexcept {
       return enter(State::Idle, now);
     case State::Message:
       return enter(messageReturn_ == State::Message ? State::Idle : messageReturn_, now);
+    case State::Technician:
+      return technicianPressed(e);
   }
   return {};
+}
+
+Actions KioskMachine::idlePressed(const ButtonEvent& e) noexcept {
+  const std::int64_t now = e.timeUs;
+  const bool isShort = e.kind == Press::Short;
+  pressedInIdle_ = true;
+  lastPressUs_ = now;
+  if (e.button == Button::Start) {
+    if (!isShort) return beginCalibration(false, now);
+    // "That's me": on to the routine, or straight on when there is only one routine to take.
+    if (idleStep_ == IdleStep::Profile && routines_ > 1) {
+      idleStep_ = IdleStep::Routine;
+      return {};
+    }
+    return startPressed(now);
+  }
+  if (e.button == Button::Calibrate) {
+    if (!isShort && recordingAvailable_) return enterTechnician(RecordStep::Ready, now);
+    return beginCalibration(false, now);
+  }
+  if (e.button == Button::Next) {
+    if (!isShort) {
+      feedback_ = !feedback_;
+      return {};
+    }
+    Actions a;
+    if (idleStep_ == IdleStep::Profile) {
+      profile_ = (profile_ + 1) % profiles_;
+      a.add(Action::NextProfile);
+    } else {
+      selected_ = (selected_ + 1) % routines_;
+      a.add(Action::NextRoutine);
+    }
+    return a;
+  }
+  return {};
+}
+
+Actions KioskMachine::enterTechnician(RecordStep step, std::int64_t nowUs) noexcept {
+  Actions a = enter(State::Technician, nowUs);
+  recStep_ = step;
+  recStepUs_ = nowUs;
+  if (step == RecordStep::Recording) {
+    marks_ = 0;
+    a.add(Action::BeginRecording);
+  }
+  return a;
+}
+
+Actions KioskMachine::technicianPressed(const ButtonEvent& e) noexcept {
+  const std::int64_t now = e.timeUs;
+  const bool isShort = e.kind == Press::Short;
+  switch (recStep_) {
+    case RecordStep::Ready:
+      if (e.button == Button::Start && isShort) {
+        if (present_ == 0) return showMessage(MessageTopic::NoSensor, 0, now);
+        if (!calibrated_) {
+          Actions a = beginCalibration(false, now);
+          thenRecord_ = state_ == State::Calibrating;
+          return a;
+        }
+        return enterTechnician(RecordStep::Countdown, now);
+      }
+      if (e.button == Button::Start) return {};  // a long start here means nothing
+      return enter(State::Idle, now);              // next or calibrate: leave
+    case RecordStep::Countdown:
+      return enterTechnician(RecordStep::Ready, now);  // any press cancels the countdown
+    case RecordStep::Recording: {
+      Actions a;
+      if (e.button == Button::Next && isShort) {
+        ++marks_;
+        a.add(Action::MarkStep);
+        return a;
+      }
+      if (e.button != Button::Start) return {};
+      if (!isShort) {  // discard the take
+        a = enterTechnician(RecordStep::Ready, now);
+        a.add(Action::CancelRecording);
+        return a;
+      }
+      a = enterTechnician(RecordStep::Saving, now);
+      a.add(Action::EndRecording);
+      return a;
+    }
+    case RecordStep::Saving:
+      return {};  // the file is being written: nothing to cancel
+    case RecordStep::Saved:
+    case RecordStep::Failed:
+      return enter(State::Idle, now);
+  }
+  return {};
+}
+
+Actions KioskMachine::onRecordingFull(std::int64_t nowUs) noexcept {
+  if (state_ != State::Technician || recStep_ != RecordStep::Recording) return {};
+  Actions a = enterTechnician(RecordStep::Saving, nowUs);
+  a.add(Action::EndRecording);
+  return a;
+}
+
+Actions KioskMachine::onRecordingSaved(bool ok, std::int64_t nowUs) noexcept {
+  if (state_ != State::Technician || recStep_ != RecordStep::Saving) return {};
+  return enterTechnician(ok ? RecordStep::Saved : RecordStep::Failed, nowUs);
+}
+
+std::int64_t KioskMachine::recordingElapsedUs(std::int64_t nowUs) const noexcept {
+  return state_ == State::Technician && recStep_ == RecordStep::Recording ? nowUs - recStepUs_ : 0;
 }
 
 Actions KioskMachine::onCalibrationCollected(std::int64_t nowUs) noexcept {
@@ -185,6 +307,16 @@ Actions KioskMachine::onSensorLost(std::size_t sensor, std::int64_t nowUs) noexc
       return showMessage(MessageTopic::SensorMissing, sensor, nowUs);
     case State::Countdown:
       return showMessage(MessageTopic::SensorMissing, sensor, nowUs);
+    case State::Technician:
+      if (recStep_ == RecordStep::Recording) {  // the others go on; nobody left: keep the take
+        if (present_ != 0) return {};
+        Actions a = enterTechnician(RecordStep::Saving, nowUs);
+        a.add(Action::EndRecording);
+        return a;
+      }
+      if (recStep_ == RecordStep::Saving) return {};
+      if (recStep_ == RecordStep::Countdown) recStep_ = RecordStep::Ready;
+      return showMessage(MessageTopic::SensorMissing, sensor, nowUs);
   }
   return {};
 }
@@ -201,6 +333,9 @@ Actions KioskMachine::onSensorBack(std::size_t sensor, std::int64_t nowUs) noexc
     return {};
   }
   if (state_ == State::Calibrating) return {};
+  if (state_ == State::Technician &&
+      (recStep_ == RecordStep::Recording || recStep_ == RecordStep::Saving))
+    return {};
   return showMessage(MessageTopic::SensorBack, sensor, nowUs);
 }
 
@@ -227,7 +362,9 @@ std::int64_t KioskMachine::sessionLengthUs() const noexcept {
 std::int64_t KioskMachine::nextTimeoutUs() const noexcept {
   switch (state_) {
     case State::Idle:
-      return std::numeric_limits<std::int64_t>::max();
+      return idleStep_ == IdleStep::Routine && profileStepOffered()
+                 ? lastPressUs_ + t_.pickTimeoutUs
+                 : std::numeric_limits<std::int64_t>::max();
     case State::Calibrating:
       switch (calStep_) {
         case CalibrationStep::Collecting:
@@ -248,6 +385,21 @@ std::int64_t KioskMachine::nextTimeoutUs() const noexcept {
       return enteredUs_ + t_.resultShowUs;
     case State::Message:
       return enteredUs_ + t_.messageShowUs;
+    case State::Technician:
+      switch (recStep_) {
+        case RecordStep::Ready:
+          return recStepUs_ + t_.technicianIdleUs;
+        case RecordStep::Countdown:
+          return recStepUs_ + t_.countdownUs;
+        case RecordStep::Recording:
+        case RecordStep::Saving:
+          return std::numeric_limits<std::int64_t>::max();
+        case RecordStep::Saved:
+          return recStepUs_ + t_.resultShowUs;
+        case RecordStep::Failed:
+          return recStepUs_ + t_.failureShowUs;
+      }
+      break;
   }
   return std::numeric_limits<std::int64_t>::max();
 }
@@ -256,6 +408,9 @@ Actions KioskMachine::tick(std::int64_t nowUs) noexcept {
   if (nowUs < nextTimeoutUs()) return {};
   switch (state_) {
     case State::Idle:
+      // Nobody chose an exercise for a while: ask who is there again (the pick stays).
+      idleStep_ = IdleStep::Profile;
+      pressedInIdle_ = false;
       return {};
     case State::Calibrating:
       switch (calStep_) {
@@ -264,6 +419,7 @@ Actions KioskMachine::tick(std::int64_t nowUs) noexcept {
         case CalibrationStep::Solving:
           return {};
         case CalibrationStep::Succeeded:
+          if (thenRecord_) return enterTechnician(RecordStep::Countdown, nowUs);
           return enter(thenSession_ ? State::Countdown : State::Idle, nowUs);
         case CalibrationStep::Failed:
           return enter(State::Idle, nowUs);
@@ -279,6 +435,9 @@ Actions KioskMachine::tick(std::int64_t nowUs) noexcept {
     }
     case State::Result:
       return enter(State::Idle, nowUs);
+    case State::Technician:
+      if (recStep_ == RecordStep::Countdown) return enterTechnician(RecordStep::Recording, nowUs);
+      return enter(State::Idle, nowUs);  // left alone, saved or failed: back to the users
     case State::Message: {
       const State back = messageReturn_;
       // Back to where it came from, unless that was a timed screen whose moment has passed.

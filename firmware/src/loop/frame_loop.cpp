@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <thread>
 
 #include "core/body_frame.hpp"
 #include "core/routine_file.hpp"
@@ -71,9 +72,25 @@ Result<void> FrameLoop::configure() {
   routineHashes_.clear();
   for (const Routine& r : routines_) routineHashes_.push_back(contentHash(r));
   kiosk_.configure(settings_.timings, sensors_, routines_.size(), settings_.feedback);
+  kiosk_.setNextButton(settings_.nextButton);
+  profileId_ = ports_.profileId;
+  if (ports_.roster) {
+    // Loaded before the roster watch returned from start(); the lock is only held while it
+    // replaces the snapshot, so a few tries see it.
+    for (int i = 0; i < 1000 && !ports_.roster->latest(roster_, 0); ++i) std::this_thread::yield();
+    profileId_ = roster_.lastPicked;
+    const std::size_t at = roster_.indexOf(profileId_);
+    profileId_ = roster_.count > 0 ? roster_.profiles[at].id : store::kGuestProfileId;
+    kiosk_.setProfiles(roster_.count, at);
+  }
   kiosk_.setSessionLimit(settings_.sessionLimitUs);
   kiosk_.setRoutineLength(static_cast<std::int64_t>(routines_[0].frames.size()) *
                           settings_.framePeriodUs);
+  if (!settings_.recordFolder.empty()) {
+    if (auto r = recorder_.configure(settings_.recordMaxFrames); !r) return r;
+    saver_ = std::make_unique<RecordingSaver>(settings_.recordFolder);
+    kiosk_.setRecordingAvailable(true);
+  }
   reserveScreens();
   return {};
 }
@@ -134,6 +151,7 @@ std::size_t FrameLoop::buildPollSet(std::int64_t nowUs, std::int64_t& deadlineUs
     deadlineUs = std::min(deadlineUs, in->nextDueUs());
   }
   add(worker_->fd(), FdRole::Worker);
+  if (saver_) add(saver_->fd(), FdRole::Saver);
   deadlineUs = std::min(deadlineUs, pairing_.deadlineUs());
   deadlineUs = std::min(deadlineUs, kiosk_.nextTimeoutUs());
   // While a flip is pending its completion wakes the loop; a redraw deadline would only spin.
@@ -153,23 +171,29 @@ void FrameLoop::step() noexcept {
   if (ready < 0) ++counters_.pollErrors;
   std::int64_t now = clock_.nowUs();
 
-  bool screenReady = false, workerReady = false;
+  bool screenReady = false, workerReady = false, saverReady = false;
   for (std::size_t i = 0; i < n && ready > 0; ++i) {
     if (!(pollFds_[i].revents & (POLLIN | POLLERR | POLLHUP))) continue;
     if (pollRoles_[i] == FdRole::Screen) screenReady = true;
     if (pollRoles_[i] == FdRole::Worker) workerReady = true;
+    if (pollRoles_[i] == FdRole::Saver) saverReady = true;
   }
   if (screenReady && ports_.screen->onCompletion()) frameShown(now);
 
   for (InputPort* in : ports_.inputs) {
     kiosk::ButtonEvent e;
-    while (in->next(now, e)) apply(kiosk_.onButton(e), now);
+    while (in->next(now, e)) {
+      apply(kiosk_.onButton(e), now);
+      dirty_ = true;  // a press may change what the screen shows within a state (idle's steps)
+    }
   }
+  takeRoster();
 
   takeFrames(now);
   checkPresence(now);
   if (pairing_.ready(kiosk_.present(), now)) processFused(now);
   if (workerReady) handleCalibrationResult(now);
+  if (saverReady) handleSavedTake(now);
   apply(kiosk_.tick(now), now);
 
   now = clock_.nowUs();
@@ -182,6 +206,17 @@ std::int64_t FrameLoop::redrawDueUs() const noexcept {
   // While sensor frames flow they pace the screen; without them (countdown, messages, no sensor)
   // it is redrawn when a frame and a pairing wait went by with none.
   return lastDrawUs_ + settings_.framePeriodUs + settings_.pairingWaitUs;
+}
+
+// A roster changed off the loop (a profile added or renamed): copied in fixed storage, the pick
+// kept by its id (the guest when it is gone).
+void FrameLoop::takeRoster() noexcept {
+  if (!ports_.roster || ports_.roster->version() == roster_.version) return;
+  if (!ports_.roster->latest(roster_, roster_.version)) return;
+  const std::size_t at = roster_.indexOf(profileId_);
+  profileId_ = roster_.count > 0 ? roster_.profiles[at].id : store::kGuestProfileId;
+  kiosk_.setProfiles(roster_.count, at);
+  dirty_ = true;
 }
 
 void FrameLoop::takeFrames(std::int64_t nowUs) noexcept {
@@ -276,6 +311,14 @@ void FrameLoop::processFused(std::int64_t nowUs) noexcept {
     const Skeleton& voted = voting_.vote(std::span<const Skeleton>(inMain_.data(), sensors_));
     toBodyFrame(voted, calibration_->bodyFrame, user_);
     haveUser_ = voted.anyTracked() || haveUser_;
+    if (recorder_.recording()) {
+      // The take in the main sensor's frame, timed by the loop's clock (the main sensor may be
+      // the one missing, and the marks and the stop are the loop's times).
+      Skeleton frame = voted;
+      frame.timestampUs = nowUs;
+      recorder_.push(frame);
+      if (recorder_.overflowed()) apply(kiosk_.onRecordingFull(nowUs), nowUs);
+    }
   }
   if (kiosk_.state() == kiosk::State::Session) {
     StageTimer t(timings_[Stage::Grading]);
@@ -330,6 +373,10 @@ void FrameLoop::apply(kiosk::Actions a, std::int64_t nowUs) noexcept {
     kiosk_.setRoutineLength(static_cast<std::int64_t>(routines_[selected_].frames.size()) *
                             settings_.framePeriodUs);
   }
+  if (a.has(Action::NextProfile) && roster_.count > 0) {
+    profileId_ = roster_.profiles[std::min(kiosk_.profile(), roster_.count - 1)].id;
+    if (ports_.roster) ports_.roster->remember(profileId_);
+  }
   if (a.has(Action::BeginSession)) {
     grading_.reset();
     outcome_ = SessionOutcome{};
@@ -341,11 +388,38 @@ void FrameLoop::apply(kiosk::Actions a, std::int64_t nowUs) noexcept {
     outcome_.sensorsLost = (sensors_ >= 32 ? ~0u : (1u << sensors_) - 1u) & ~kiosk_.present();
   }
   if (a.has(Action::EndSession)) endSession();
+  if (a.has(Action::BeginRecording)) {
+    recorder_.start(nowUs);
+    recordStartUs_ = nowUs;
+  }
+  if (a.has(Action::MarkStep)) recorder_.markStep(nowUs);
+  if (a.has(Action::CancelRecording)) recorder_.stop(nowUs);
+  if (a.has(Action::EndRecording) && saver_) {
+    recorder_.stop(nowUs);
+    saver_->save(recorder_);  // the recorder is left alone until the saver's answer
+  }
+  if (!a.none()) dirty_ = true;  // e.g. a profile or routine picked, a take's step
   if (kiosk_.state() != lastState_) {
     if (ports_.observer) ports_.observer->onState(lastState_, kiosk_.state(), nowUs);
     lastState_ = kiosk_.state();
     dirty_ = true;
   }
+}
+
+void FrameLoop::handleSavedTake(std::int64_t nowUs) noexcept {
+  const SavedTake* t = nullptr;
+  if (!saver_ || !saver_->takeResult(t)) return;
+  take_ = *t;
+  if (ports_.log) {
+    if (take_.ok)
+      ports_.log->log(service::LogLevel::Notice, "recorded routine saved to {}",
+                      std::string_view(take_.where.data()));
+    else
+      ports_.log->log(service::LogLevel::Warning, "recorded routine not saved: {}",
+                      std::string_view(take_.where.data()));
+  }
+  apply(kiosk_.onRecordingSaved(take_.ok, nowUs), nowUs);
+  dirty_ = true;  // the screen says where it went
 }
 
 void FrameLoop::endSession() noexcept {
@@ -365,7 +439,7 @@ void FrameLoop::endSession() noexcept {
 // without allocating or waiting; the writer thread commits it and computes the trend.
 void FrameLoop::storeSession() noexcept {
   store::SessionRecord r;
-  r.profileId = ports_.profileId;
+  r.profileId = profileId_;
   (void)store::SessionRecord::setText(r.routineId, routines_[selected_].id);
   (void)store::SessionRecord::setText(r.routineHash, routineHashes_[selected_]);
   r.startUnixMs = sessionStartUnixMs_;

@@ -26,16 +26,20 @@
 
 #include "core/calibration.hpp"
 #include "core/routine.hpp"
+#include "core/routine_file.hpp"
 #include "core/voting.hpp"
 #include "display/screens.hpp"
 #include "kiosk/kiosk_machine.hpp"
 #include "loop/calibration_worker.hpp"
 #include "loop/clock.hpp"
 #include "loop/frame_source.hpp"
+#include "store/roster_watch.hpp"
 #include "store/session_writer.hpp"
 #include "loop/grading_stage.hpp"
 #include "loop/loop_ports.hpp"
 #include "loop/pairing.hpp"
+#include "loop/recording_saver.hpp"
+#include "record/routine_recorder.hpp"
 #include "loop/stage_timing.hpp"
 #include "loop/tracking_stage.hpp"
 #include "service/log_queue.hpp"
@@ -56,7 +60,13 @@ struct LoopSettings {
   float movedDegrees = 3.0f;  // gravity turned by more: the sensor moved, its calibration is void
   std::int64_t watchdogWindowUs = 1'000'000;  // fed while a frame reached the screen this recently
   bool feedback = true;
+  bool nextButton = true;  // false: only start (and calibrate): the idle screen asks nothing
   std::int64_t sessionLimitUs = 0;  // 0: the routine's length plus the grace
+  // Technician mode (SPEC §9): takes are saved as routines into this folder, the box's own
+  // (<state>/routines); "" : no technician mode. A take holds at most recordMaxFrames (the
+  // routine file's limit, 10 minutes; the storage is allocated at create when the mode is on).
+  std::string recordFolder;
+  std::size_t recordMaxFrames = kMaxRoutineFrames;
   kiosk::Timings timings;
   CalibrationOptions calibration;
 };
@@ -71,7 +81,11 @@ struct LoopPorts {
   service::LogQueue* log = nullptr;  // fixed records, drained off the loop; may be null
   // Stores every finished session off the loop (SPEC §8) and gives back the trend; may be null.
   store::SessionWriter* sessions = nullptr;
-  std::int64_t profileId = store::kGuestProfileId;  // who trains (the result's trend is theirs)
+  // Who trains when there is no roster (the result's trend is theirs).
+  std::int64_t profileId = store::kGuestProfileId;
+  // The profiles picked on the idle screen (SPEC §10), kept current off the loop; may be null.
+  // With a roster the first pick is the one last picked (kept in the state folder).
+  store::RosterWatch* roster = nullptr;
 };
 
 struct LoopCounters {
@@ -121,9 +135,12 @@ class FrameLoop {
   const LoopCounters& counters() const noexcept { return counters_; }
   const std::optional<Calibration>& calibration() const noexcept { return calibration_; }
   const SessionOutcome& lastSession() const noexcept { return outcome_; }
+  // The last take of the technician mode, once saved or refused (ok, where, or why not).
+  const SavedTake& lastTake() const noexcept { return take_; }
   const display::Screen& currentScreen() const noexcept;
   std::uint32_t presentMask() const noexcept { return kiosk_.present(); }
   const Skeleton& userInBodyFrame() const noexcept { return user_; }
+  std::int64_t profileId() const noexcept { return profileId_; }  // who trains now
 
  private:
   FrameLoop(Clock& clock, LoopPorts ports, std::span<const Routine> routines,
@@ -139,6 +156,9 @@ class FrameLoop {
   void handleCalibrationResult(std::int64_t nowUs) noexcept;
   void endSession() noexcept;
   void storeSession() noexcept;
+  void takeRoster() noexcept;
+  void handleSavedTake(std::int64_t nowUs) noexcept;
+  void fillTechnician(std::int64_t nowUs) noexcept;
   void draw(std::int64_t nowUs) noexcept;
   void frameShown(std::int64_t nowUs) noexcept;
   void feedWatchdog(std::int64_t nowUs) noexcept;
@@ -187,6 +207,14 @@ class FrameLoop {
   store::ProgressSnapshot progress_;  // the trend of the last stored session, copied on the loop
   std::vector<float> costHistory_;           // this routine's sessions since start (capacity fixed)
   std::vector<std::string> spareLimbNames_;  // result screen strings not shown now
+  store::RosterSnapshot roster_;              // the loop's copy (count 0: no roster)
+  std::int64_t profileId_ = store::kGuestProfileId;
+  std::vector<std::string> spareProfileNames_;  // idle screen strings not shown now
+
+  record::RoutineRecorder recorder_;        // technician mode: the take, in fixed storage
+  std::unique_ptr<RecordingSaver> saver_;    // null: no technician mode
+  SavedTake take_;
+  std::int64_t recordStartUs_ = 0;
 
   kiosk::KioskMachine kiosk_;
   kiosk::State lastState_ = kiosk::State::Idle;
@@ -202,7 +230,7 @@ class FrameLoop {
   std::int64_t fusedArrivalNs_ = 0;    // the latest fused frame's earliest arrival
 
   std::array<pollfd, 32> pollFds_{};
-  enum class FdRole : std::uint8_t { Source, Screen, Input, Worker };
+  enum class FdRole : std::uint8_t { Source, Screen, Input, Worker, Saver };
   std::array<FdRole, 32> pollRoles_{};
   LoopTimings timings_;
   LoopCounters counters_;

@@ -2,6 +2,7 @@
 // screens is given its room in reserveScreens(); filling assigns within it (text longer than the
 // room is cut), so a frame allocates nothing.
 
+#include <algorithm>
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
@@ -67,6 +68,13 @@ void FrameLoop::reserveScreens() {
     idle.routines.push_back(std::move(e));
   }
   idle.userName.reserve(kTextRoom);
+  // Room for a full roster: the names shown now in the list, the others kept aside.
+  idle.profiles.reserve(store::kRosterMax);
+  spareProfileNames_.reserve(store::kRosterMax);
+  for (std::size_t i = 0; i < store::kRosterMax; ++i) {
+    spareProfileNames_.emplace_back();
+    spareProfileNames_.back().reserve(store::kProfileNameMax);
+  }
   screens_[kIdle] = std::move(idle);
 
   CalibrationScreen cal;
@@ -132,6 +140,9 @@ const display::Screen& FrameLoop::fillScreen(std::int64_t nowUs) noexcept {
       fillMessage();
       current_ = kMessage;
       break;
+    case kiosk::State::Technician:
+      fillTechnician(nowUs);
+      break;
   }
   return screens_[current_];
 }
@@ -140,6 +151,25 @@ void FrameLoop::fillIdle() noexcept {
   auto& s = as<display::IdleScreen>(screens_[kIdle]);
   s.selected = selected_;
   s.calibrated = kiosk_.calibrated();
+  // The profiles (SPEC §10): the list while asking "who are you?", the name on the routine step.
+  const std::size_t n = roster_.count;
+  while (s.profiles.size() > n) {
+    spareProfileNames_.push_back(std::move(s.profiles.back()));
+    s.profiles.pop_back();
+  }
+  while (s.profiles.size() < n && !spareProfileNames_.empty()) {
+    s.profiles.push_back(std::move(spareProfileNames_.back()));
+    spareProfileNames_.pop_back();
+  }
+  for (std::size_t i = 0; i < s.profiles.size(); ++i)
+    putView(s.profiles[i], roster_.profiles[i].view());
+  s.profile = n > 0 ? std::min(kiosk_.profile(), n - 1) : 0;
+  s.askProfile = kiosk_.state() == kiosk::State::Idle &&
+                 kiosk_.idleStep() == kiosk::IdleStep::Profile && n > 1;
+  if (n > 1)
+    putView(s.userName, roster_.profiles[s.profile].view());
+  else
+    s.userName.clear();
 }
 
 void FrameLoop::fillCalibration(std::int64_t) noexcept {
@@ -274,7 +304,7 @@ void FrameLoop::fillResult() noexcept {
   // The stored history's trend (SPEC §8) once the writer has committed this session; until then,
   // and without a database, this run's own sessions.
   if (ports_.sessions && ports_.sessions->latestProgress(progress_) &&
-      progress_.profileId == ports_.profileId &&
+      progress_.profileId == profileId_ &&
       std::string_view(progress_.routineId.data()) == routines_[selected_].id) {
     store::showProgress(progress_, s);
     return;
@@ -312,6 +342,69 @@ void FrameLoop::fillMessage() noexcept {
       put(s.title, "Something went wrong");
       put(s.lines[0], "Press start to go on.");
       s.lines[1].clear();
+      break;
+  }
+}
+
+// Technician mode (SPEC §9): what to press, the take as it is recorded, and where it went.
+void FrameLoop::fillTechnician(std::int64_t nowUs) noexcept {
+  using display::MessageKind;
+  using kiosk::RecordStep;
+  const RecordStep step = kiosk_.recordStep();
+  if (step == RecordStep::Countdown) {
+    auto& c = as<display::CountdownScreen>(screens_[kCountdown]);
+    const std::int64_t left = settings_.timings.countdownUs - (nowUs - kiosk_.enteredUs());
+    c.secondsLeft = static_cast<int>(std::max<std::int64_t>(0, (left + 999'999) / 1'000'000));
+    put(c.routineName, "Recording an expert");
+    put(c.hint, "Expert: stand still in the start pose for the first second");
+    current_ = kCountdown;
+    return;
+  }
+  if (step == RecordStep::Recording) {
+    auto& s = as<display::SessionScreen>(screens_[kSession]);
+    const std::int64_t elapsed = kiosk_.recordingElapsedUs(nowUs);
+    s.user = user_;
+    s.showExpert = false;
+    s.limbScores.fill(display::kUngraded);
+    put(s.routineName, "Recording");
+    put(s.stepCaption, "Step %zu. NEXT: a new step begins. START: stop", kiosk_.stepsMarked() + 1);
+    const auto room = static_cast<float>(std::max<std::size_t>(settings_.recordMaxFrames, 1));
+    s.progress = std::clamp(static_cast<float>(recorder_.frames()) / room, 0.0f, 1.0f);
+    s.worstLimb.clear();
+    put(s.notice, "%lld s recorded", static_cast<long long>(elapsed / 1'000'000));
+    current_ = kSession;
+    return;
+  }
+  auto& m = as<display::MessageScreen>(screens_[kMessage]);
+  current_ = kMessage;
+  switch (step) {
+    case RecordStep::Ready:
+      m.kind = MessageKind::Info;
+      put(m.title, "Technician: record an expert");
+      put(m.lines[0], "START: record after a countdown. NEXT: a step. START again: stop.");
+      put(m.lines[1], "NEXT now: leave. Saved into %s", settings_.recordFolder.c_str());
+      break;
+    case RecordStep::Saving:
+      m.kind = MessageKind::Info;
+      put(m.title, "Saving the recording...");
+      put(m.lines[0], "%zu frames", recorder_.frames());
+      m.lines[1].clear();
+      break;
+    case RecordStep::Saved:
+      m.kind = MessageKind::Success;
+      put(m.title, "Saved: %s", take_.name.data());
+      put(m.lines[0], "%.1f s, %zu step%s, in %s", take_.seconds, take_.steps,
+          take_.steps == 1 ? "" : "s", take_.where.data());
+      put(m.lines[1], "%s", "Listed after the next restart. Trusted on this box only.");
+      break;
+    case RecordStep::Failed:
+      m.kind = MessageKind::Error;
+      put(m.title, "The recording was not saved");
+      put(m.lines[0], "%s", take_.where.data());
+      put(m.lines[1], "Press a button to go back.");
+      break;
+    case RecordStep::Countdown:
+    case RecordStep::Recording:
       break;
   }
 }

@@ -27,26 +27,35 @@ std::string_view exerciseCaption(virt::Exercise e) {
   return "Follow the expert";
 }
 
-Result<Routine> virtualRoutine(virt::Exercise exercise, double seconds,
-                               const Intrinsics& intrinsics) {
+Result<std::vector<Skeleton>> virtualTake(virt::Exercise exercise, double seconds,
+                                          std::uint64_t person, const Intrinsics& intrinsics) {
   using namespace virt;
   ManualClock clock;
-  auto perf =
-      std::make_shared<Performance>(exerciseClip(exercise, false), PersonVariation::fromSeed(0));
+  auto perf = std::make_shared<Performance>(exerciseClip(exercise, false),
+                                            PersonVariation::fromSeed(person));
   VirtualRoom room(perf, clock);
   VirtualKinectOptions o;
   o.placement = *namedPlacement("front");
-  o.seed = 0x5e11;
+  o.seed = 0x5e11 + person;
   o.intrinsics = intrinsics;
   VirtualKinect k(room, o);
   const double length = seconds > 0 ? seconds : perf->cycleWallSeconds();
   const auto n = static_cast<std::size_t>(std::lround(length * 30.0));
-  if (n < 30) return fail(ErrorCode::InvalidArgument, "a routine needs at least one second");
+  if (n < 30) return fail(ErrorCode::InvalidArgument, "a take needs at least one second");
   std::vector<Skeleton> sensor(n);
   for (std::size_t f = 0; f < n; ++f) {
     k.renderFrame(f);
     sensor[f] = k.sdkSkeleton();
   }
+  return sensor;
+}
+
+Result<Routine> virtualRoutine(virt::Exercise exercise, double seconds,
+                               const Intrinsics& intrinsics) {
+  auto take = virtualTake(exercise, seconds, 0, intrinsics);
+  if (!take) return fail(take.error().code, "a routine needs at least one second");
+  const std::vector<Skeleton>& sensor = *take;
+  const std::size_t n = sensor.size();
   auto frame = bodyFrameOfRecording(sensor);
   if (!frame) return std::unexpected(frame.error());
   Routine r;

@@ -1,0 +1,55 @@
+// `tandem record --source virtual`: an expert's routine recorded without a Kinect (the virtual
+// Kinect's canonical person), trimmed, with steps at the marks, as a person runs the command.
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "core/routine_file.hpp"
+#include "run_command.hpp"
+
+namespace tandem {
+namespace {
+
+TEST(RecordCommand, RecordsTheVirtualExpertTrimmedWithItsSteps) {
+  const std::string d = test::scratchDir("record-virtual");
+  auto r = test::runTandem("record --out " + d +
+                           "/take.routine --name 'Bar curl take' "
+                           "--source virtual --exercise bar-curl --seconds 4 --start 0.5 "
+                           "--stop 3.5 --mark 1.5 --caption Lift --caption Lower");
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_NE(r.out.find("bar-curl-take"), std::string::npos) << r.out;
+  std::ifstream in(d + "/take.routine", std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string bytes = ss.str();
+  auto routine = decodeRoutine(std::as_bytes(std::span(bytes.data(), bytes.size())));
+  ASSERT_TRUE(routine) << routine.error().message;
+  EXPECT_EQ(routine->id, "bar-curl-take");
+  EXPECT_NEAR(static_cast<double>(routine->frames.size()), 3.0 * 30, 2);
+  ASSERT_EQ(routine->steps.size(), 2u);
+  EXPECT_EQ(routine->steps[0].caption, "Lift");
+  EXPECT_EQ(routine->steps[1].caption, "Lower");
+  EXPECT_NEAR(static_cast<double>(routine->steps[1].firstFrame), 1.0 * 30, 2);
+}
+
+TEST(RecordCommand, TheVirtualSourceNeedsAKnownExerciseAndNoRecording) {
+  const std::string d = test::scratchDir("record-virtual-bad");
+  auto unknown = test::runTandem("record --out " + d +
+                                 "/t.routine --name T --source virtual "
+                                 "--exercise cartwheel");
+  EXPECT_EQ(unknown.exitCode, 2);
+  EXPECT_NE(unknown.err.find("unknown exercise 'cartwheel'"), std::string::npos) << unknown.err;
+  auto missing = test::runTandem("record --out " + d + "/t.routine --name T --source virtual");
+  EXPECT_EQ(missing.exitCode, 2);
+  EXPECT_NE(missing.err.find("virtual --exercise E"), std::string::npos) << missing.err;
+  auto other = test::runTandem("record --out " + d + "/t.routine --name T --source kinect");
+  EXPECT_EQ(other.exitCode, 2);
+  EXPECT_NE(other.err.find("--source is replay RECORDING or virtual --exercise E"),
+            std::string::npos)
+      << other.err;
+}
+
+}  // namespace
+}  // namespace tandem
