@@ -409,15 +409,7 @@ void FrameLoop::apply(kiosk::Actions a, std::int64_t nowUs) noexcept {
 void FrameLoop::handleSavedTake(std::int64_t nowUs) noexcept {
   const SavedTake* t = nullptr;
   if (!saver_ || !saver_->takeResult(t)) return;
-  take_ = *t;
-  if (ports_.log) {
-    if (take_.ok)
-      ports_.log->log(service::LogLevel::Notice, "recorded routine saved to {}",
-                      std::string_view(take_.where.data()));
-    else
-      ports_.log->log(service::LogLevel::Warning, "recorded routine not saved: {}",
-                      std::string_view(take_.where.data()));
-  }
+  take_ = *t;  // the saver's thread told the journal (a path outgrows a log record's text)
   apply(kiosk_.onRecordingSaved(take_.ok, nowUs), nowUs);
   dirty_ = true;  // the screen says where it went
 }

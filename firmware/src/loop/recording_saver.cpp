@@ -3,6 +3,7 @@
 #include <sys/eventfd.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <ctime>
 #include <filesystem>
 
@@ -114,6 +115,10 @@ void RecordingSaver::run() {
     } catch (const std::exception& e) {
       t = refused("", e.what());
     }
+    if (t.ok)
+      std::fprintf(stderr, "tandem: recorded routine saved to %s\n", t.where.data());
+    else
+      std::fprintf(stderr, "tandem: recorded routine not saved: %s\n", t.where.data());
     lock.lock();
     result_ = t;
     done_.store(true);
