@@ -47,6 +47,7 @@ target_sources(tandem_firmware PRIVATE
   src/loop/pairing.cpp
   src/loop/grading_stage.cpp
   src/loop/calibration_worker.cpp
+  src/loop/recording_saver.cpp
   src/loop/frame_loop.cpp
   src/loop/frame_loop_screens.cpp
   src/loop/virtual_routine.cpp
@@ -122,6 +123,7 @@ add_library(tandem_store
   src/store/session_db.cpp
   src/store/session_writer.cpp
   src/store/profile_roster.cpp
+  src/store/roster_watch.cpp
   src/store/progress.cpp
   src/store/report_export.cpp
   src/bundle/bundle_import.cpp
