@@ -3,7 +3,6 @@
 configure_file(include/firmware/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/include/firmware/version.hpp)
 
 add_library(tandem_firmware
-  src/cli/args.cpp
   src/cli/commands.cpp
   src/cli/cmd_score.cpp
   src/cli/cmd_trend.cpp
@@ -143,3 +142,18 @@ target_sources(tandem_firmware PRIVATE
   src/cli/cmd_import.cpp
   src/cli/cmd_record.cpp
 )
+
+# The command line: CLI11 (header-only, read by src/cli/command_line.cpp alone) through its CMake
+# package; where a sysroot holds the header without the package file, through the header.
+find_package(CLI11 2.1 CONFIG QUIET)
+if(NOT TARGET CLI11::CLI11)
+  find_path(TANDEM_CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
+  add_library(CLI11::CLI11 INTERFACE IMPORTED)
+  target_include_directories(CLI11::CLI11 INTERFACE ${TANDEM_CLI11_INCLUDE_DIR})
+endif()
+target_sources(tandem_firmware PRIVATE
+  src/cli/command_line.cpp
+  src/cli/dispatch.cpp
+  src/cli/number.cpp
+)
+target_link_libraries(tandem_firmware PRIVATE CLI11::CLI11)

@@ -22,6 +22,8 @@ packages=(
   libsqlite3-dev libsodium-dev libsystemd-dev
   # firmware: configuration
   libtomlplusplus-dev
+  # firmware: the command line
+  libcli11-dev
   # fuzzing: libFuzzer through clang 19 (C++23 std::expected; tests/fuzz/run-libfuzzer.sh)
   clang-19 libclang-rt-19-dev
 )

@@ -45,3 +45,8 @@ tandem_test(test_track_command firmware
   SOURCES track_command_test.cpp
   LIBS tandem_firmware)
 target_include_directories(test_track_command PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src)
+
+# The command line: --help on every command, --flag=value, --, unknown options (exit 2).
+tandem_test(test_command_line firmware
+  SOURCES command_line_test.cpp
+  LIBS tandem_firmware tandem_run_command)

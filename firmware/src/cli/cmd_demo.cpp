@@ -12,82 +12,56 @@
 #include <memory>
 #include <string>
 
-#include "cli/args.hpp"
 #include "cli/command.hpp"
+#include "cli/command_line.hpp"
+#include "cli/number.hpp"
 #include "demo/demo_run.hpp"
 
 namespace tandem::cli {
 
-namespace {
-
-void usage(std::FILE* out) {
-  std::fprintf(
-      out,
-      "usage: tandem demo [--out DIR] [--exercise NAME] [--mistake] [--seconds S]\n"
-      "                   [--every N] [--size WxH] [--person SEED] [--offscreen] [--fast]\n"
-      "  --out DIR       where PNGs and summary.json go (default ./tandem-demo)\n"
-      "  --exercise      bar-curl (default), horse-stance, marching, vertical-press,\n"
-      "                  brush-knee, horse-mane\n"
-      "  --mistake       the virtual person makes the exercise's typical mistake\n"
-      "  --seconds S     end the session after S seconds (default: the routine's end\n"
-      "                  plus a short grace)\n"
-      "  --every N       off-screen: write every Nth frame (default 10)\n"
-      "  --size WxH      off-screen frame size (default 1280x720)\n"
-      "  --person SEED   which virtual person (default 3; 0 is the expert)\n"
-      "  --offscreen     do not use the attached screen even when there is one\n"
-      "  --fast          run on a simulated clock, as fast as the machine goes (fps and\n"
-      "                  latency then measure the machine, not the kiosk at 30 Hz)\n");
-}
-
-int bad(const std::string& msg) {
-  std::fprintf(stderr, "tandem demo: %s\n", msg.c_str());
-  return kExitBadInput;
-}
-
-}  // namespace
-
 int runDemo(std::span<const std::string_view> args) {
-  static constexpr std::string_view kValues[] = {"out",   "exercise", "seconds",
-                                                 "every", "size",     "person"};
-  static constexpr std::string_view kFlags[] = {"mistake", "offscreen", "fast", "help"};
-  auto parsed = Args::parse(args, kValues, kFlags);
-  if (!parsed) {
-    usage(stderr);
-    return bad(parsed.error().message);
-  }
-  const Args& a = *parsed;
-  if (a.flag("help")) {
-    usage(stdout);
-    return kExitOk;
-  }
-  if (!a.positionals().empty()) return bad("unexpected argument '" + a.positionals().front() + "'");
-
+  CommandLine line("demo", "The whole kiosk on two virtual Kinects, from idle to the result.");
+  std::optional<std::string> out, exercise, seconds, every, size, person;
   demo::DemoOptions o;
-  o.outDir = a.value("out").value_or("tandem-demo");
-  const std::string exercise = a.value("exercise").value_or("bar-curl");
-  const auto ex = virt::exerciseByName(exercise);
-  if (!ex) return bad("unknown exercise '" + exercise + "'; `tandem simulate --list` names them");
+  line.value("out", "DIR", out, "where PNGs and summary.json go (default ./tandem-demo)")
+      .value("exercise", "NAME", exercise,
+             "bar-curl (default), horse-stance, marching, vertical-press, brush-knee, horse-mane")
+      .flag("mistake", o.mistake, "the virtual person makes the exercise's typical mistake")
+      .value("seconds", "S", seconds,
+             "end the session after S seconds (default: the routine's end plus a short grace)")
+      .value("every", "N", every, "off-screen: write every Nth frame (default 10)")
+      .value("size", "WxH", size, "off-screen frame size (default 1280x720)")
+      .value("person", "SEED", person, "which virtual person (default 3; 0 is the expert)")
+      .flag("offscreen", o.offscreenOnly, "do not use the attached screen even when there is one")
+      .flag("fast", o.fast,
+            "run on a simulated clock, as fast as the machine goes (fps and latency then measure "
+            "the machine, not the kiosk at 30 Hz)");
+  if (auto exit = line.parse(args)) return *exit;
+  const auto bad = [&](const std::string& msg) { return line.usageError(msg); };
+
+  o.outDir = out.value_or("tandem-demo");
+  const std::string exerciseName = exercise.value_or("bar-curl");
+  const auto ex = virt::exerciseByName(exerciseName);
+  if (!ex)
+    return bad("unknown exercise '" + exerciseName + "'; `tandem simulate --list` names them");
   o.exercise = *ex;
-  o.mistake = a.flag("mistake");
-  o.offscreenOnly = a.flag("offscreen");
-  o.fast = a.flag("fast");
-  if (auto s = a.value("seconds")) {
+  if (auto& s = seconds) {
     auto v = parseNumber(*s, "--seconds");
     if (!v) return bad(v.error().message);
     if (*v < 1 || *v > 600) return bad("--seconds must be within 1-600");
     o.sessionSeconds = *v;
   }
-  if (auto s = a.value("every")) {
+  if (auto& s = every) {
     auto v = parseNumber(*s, "--every");
     if (!v || *v < 1 || *v > 10000) return bad("--every must be a whole number 1-10000");
     o.everyNth = static_cast<int>(*v);
   }
-  if (auto s = a.value("person")) {
+  if (auto& s = person) {
     auto v = parseNumber(*s, "--person");
     if (!v || *v < 0 || *v > 1e9) return bad("--person must be a whole number >= 0");
     o.person = static_cast<std::uint64_t>(*v);
   }
-  if (auto s = a.value("size")) {
+  if (auto& s = size) {
     int w = 0, h = 0;
     if (std::sscanf(s->c_str(), "%dx%d", &w, &h) != 2 || w < 320 || h < 180 || w > 3840 || h > 2160)
       return bad("--size must be WIDTHxHEIGHT within 320x180..3840x2160");

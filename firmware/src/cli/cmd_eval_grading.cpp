@@ -19,9 +19,10 @@
 #include <string>
 #include <vector>
 
-#include "cli/args.hpp"
 #include "cli/command.hpp"
+#include "cli/command_line.hpp"
 #include "cli/json.hpp"
+#include "cli/number.hpp"
 #include "cli/recording_input.hpp"
 #include "eval/grading_eval.hpp"
 #include "eval/grading_plot.hpp"
@@ -34,14 +35,6 @@ namespace fs = std::filesystem;
 using namespace tandem::virt;
 using eval::GroupResult;
 using eval::MethodResult;
-
-constexpr std::string_view kUsage =
-    "usage: tandem eval grading [--json] [--plot FILE.png] [--recordings DIR] [--people N]\n"
-    "                           [--window W] [--exercise NAME]\n"
-    "  virtual people (default): N people (default 5, 2-12) per exercise, correct and mistaken\n"
-    "  --recordings DIR: DIR/correct/* and DIR/incorrect/* skeleton files; the first correct\n"
-    "                    file is the expert\n"
-    "  exit 0 when the product grading passes every check, 1 when not, 2 on bad input\n";
 
 // Limbs by name groups (joints.hpp's limb indices).
 std::vector<std::size_t> limbsNamed(std::initializer_list<std::string_view> names) {
@@ -287,23 +280,22 @@ Result<std::vector<GroupResult>> recordings(const fs::path& dir, std::size_t win
 }  // namespace
 
 int runEvalGrading(std::span<const std::string_view> argv) {
-  static constexpr std::array<std::string_view, 5> kValues = {"plot", "recordings", "people",
-                                                              "window", "exercise"};
-  static constexpr std::array<std::string_view, 2> kFlags = {"json", "help"};
-  auto args = Args::parse(argv, kValues, kFlags);
-  if (!args || !args->positionals().empty()) {
-    std::fprintf(stderr, "tandem eval grading: %s\n%.*s",
-                 args ? ("unexpected argument '" + args->positionals().front() + "'").c_str()
-                      : args.error().message.c_str(),
-                 int(kUsage.size()), kUsage.data());
-    return kExitBadInput;
-  }
-  if (args->flag("help")) {
-    std::printf("%.*s", int(kUsage.size()), kUsage.data());
-    return kExitOk;
-  }
-  auto whole = [&](std::string_view key, double fallback, double lo, double hi) -> Result<double> {
-    auto v = args->value(key);
+  CommandLine line("eval grading",
+                   "Session costs, AUC and worst limbs of virtual (or labelled real) people.");
+  std::optional<std::string> plotPath, recordingsDir, peopleText, windowText, exerciseText;
+  bool json = false;
+  line.flag("json", json, "print JSON")
+      .value("plot", "FILE.png", plotPath, "plot the session costs")
+      .value("recordings", "DIR", recordingsDir,
+             "DIR/correct/* and DIR/incorrect/* skeleton files instead of virtual people; the "
+             "first correct file is the expert")
+      .value("people", "N", peopleText, "virtual people per exercise, 2-12 (default 5)")
+      .value("window", "W", windowText, "the DTW band in expert frames (default 0: full width)")
+      .value("exercise", "NAME", exerciseText, "only this exercise")
+      .notes("Exit 0 when the product grading passes every check, 1 when not, 2 on bad input.");
+  if (auto exit = line.parse(argv)) return *exit;
+  auto whole = [&](const std::optional<std::string>& v, std::string_view key, double fallback,
+                   double lo, double hi) -> Result<double> {
     if (!v) return fallback;
     auto n = parseNumber(*v, "--" + std::string(key));
     if (!n) return n;
@@ -314,24 +306,20 @@ int runEvalGrading(std::span<const std::string_view> argv) {
     }
     return n;
   };
-  auto people = whole("people", 5, 2, 12);
-  auto window = whole("window", 0, 0, 100000);
+  auto people = whole(peopleText, "people", 5, 2, 12);
+  auto window = whole(windowText, "window", 0, 0, 100000);
   if (!people || !window) {
-    std::fprintf(stderr, "tandem eval grading: %s\n",
-                 (!people ? people : window).error().message.c_str());
-    return kExitBadInput;
+    return line.usageError((!people ? people : window).error().message);
   }
   std::optional<Exercise> only;
-  if (auto e = args->value("exercise")) {
+  if (auto& e = exerciseText) {
     only = exerciseByName(*e);
     if (!only) {
-      std::fprintf(stderr, "tandem eval grading: unknown exercise '%s'\n", e->c_str());
-      return kExitBadInput;
+      return line.usageError("unknown exercise '" + *e + "'");
     }
   }
-  const bool json = args->flag("json");
-  auto groups = args->value("recordings")
-                    ? recordings(*args->value("recordings"), std::size_t(*window))
+  auto groups = recordingsDir
+                    ? recordings(*recordingsDir, std::size_t(*window))
                     : virtualPeople(std::size_t(*people), std::size_t(*window), only, json);
   if (!groups) {
     std::fprintf(stderr, "tandem eval grading: %s\n", groups.error().message.c_str());
@@ -342,7 +330,7 @@ int runEvalGrading(std::span<const std::string_view> argv) {
   } else {
     printText(*groups);
   }
-  if (auto plotPath = args->value("plot")) {
+  if (plotPath) {
     if (auto r = eval::plotCosts(*groups, *plotPath); !r) {
       std::fprintf(stderr, "tandem eval grading: %s\n", r.error().message.c_str());
       return kExitFailure;

@@ -14,9 +14,10 @@
 #include <string>
 #include <vector>
 
-#include "cli/args.hpp"
 #include "cli/command.hpp"
+#include "cli/command_line.hpp"
 #include "cli/json.hpp"
+#include "cli/number.hpp"
 #include "cli/tracking_plot.hpp"
 #include "core/calibration.hpp"
 #include "core/tracking/body_tracker.hpp"
@@ -28,24 +29,6 @@ namespace tandem::cli {
 namespace {
 
 using namespace tandem::virt;
-
-void usage(std::FILE* out) {
-  std::fprintf(
-      out,
-      "usage: tandem eval tracking [--exercises all|NAME,...] [--sensors front|front,left45]\n"
-      "                            [--people N] [--seconds S] [--json] [--plot FILE.png]\n"
-      "runs virtual people (1..3: 1.58 m slim facing the sensor, 1.76 m average turned 30\n"
-      "degrees to their left, 1.92 m broad turned 40 degrees to their right) through body\n"
-      "tracking and prints per exercise and per joint: mean error of the joints visible to the\n"
-      "front sensor, the share of them within 10 cm, hidden joints reported Tracked, visible\n"
-      "joints not reported Tracked, Tracked joints within 10 cm, time per frame. With\n"
-      "front,left45 also the fused skeleton's error against the front sensor alone.\n");
-}
-
-int bad(const std::string& msg) {
-  std::fprintf(stderr, "tandem eval tracking: %s\n", msg.c_str());
-  return kExitBadInput;
-}
 
 struct VirtualPerson {
   std::uint64_t seed;
@@ -248,22 +231,28 @@ void jsonStats(JsonWriter& j, const JointStats& s, bool two) {
 }  // namespace
 
 int runEvalTracking(std::span<const std::string_view> args) {
-  static constexpr std::string_view kValues[] = {"exercises", "sensors", "people", "seconds",
-                                                 "plot"};
-  static constexpr std::string_view kFlags[] = {"json", "help"};
-  auto parsed = Args::parse(args, kValues, kFlags);
-  if (!parsed) {
-    usage(stderr);
-    return bad(parsed.error().message);
-  }
-  const Args& a = *parsed;
-  if (a.flag("help")) {
-    usage(stdout);
-    return kExitOk;
-  }
-  if (!a.positionals().empty()) return bad("unexpected argument '" + a.positionals().front() + "'");
+  CommandLine line("eval tracking",
+                   "Body tracking against the virtual Kinect's truth, one sensor or two.");
+  std::optional<std::string> exercisesText, sensorsOption, peopleText, secondsText, plotPath;
+  bool json = false;
+  line.value("exercises", "all|NAME,...", exercisesText, "which exercises (default all)")
+      .value("sensors", "front|front,left45", sensorsOption, "one sensor or two (default front)")
+      .value("people", "N", peopleText, "how many of the three virtual people (default 3)")
+      .value("seconds", "S", secondsText,
+             "seconds per performance, 3..120 (default one cycle, at most 20)")
+      .flag("json", json, "print JSON")
+      .value("plot", "FILE.png", plotPath, "plot one sensor against two (needs front,left45)")
+      .notes(
+          "The people: 1.58 m slim facing the sensor, 1.76 m average turned 30 degrees to their\n"
+          "left, 1.92 m broad turned 40 degrees to their right. Per exercise and per joint: mean\n"
+          "error of the joints visible to the front sensor, the share of them within 10 cm,\n"
+          "hidden joints reported Tracked, visible joints not reported Tracked, Tracked joints\n"
+          "within 10 cm, time per frame. With front,left45 also the fused skeleton's error\n"
+          "against the front sensor alone.");
+  if (auto exit = line.parse(args)) return *exit;
+  const auto bad = [&](const std::string& msg) { return line.usageError(msg); };
   std::vector<Exercise> exercises;
-  const std::string exText = a.value("exercises").value_or("all");
+  const std::string exText = exercisesText.value_or("all");
   if (exText == "all") {
     exercises.assign(kExercises.begin(), kExercises.end());
   } else {
@@ -277,25 +266,24 @@ int runEvalTracking(std::span<const std::string_view> args) {
       pos = comma + 1;
     }
   }
-  const std::string sensorsText = a.value("sensors").value_or("front");
+  const std::string sensorsText = sensorsOption.value_or("front");
   if (sensorsText != "front" && sensorsText != "front,left45")
     return bad("--sensors is front or front,left45");
   const bool two = sensorsText == "front,left45";
   std::size_t people = 3;
-  if (auto p = a.value("people")) {
+  if (auto& p = peopleText) {
     auto v = parseNumber(*p, "--people");
     if (!v) return bad(v.error().message);
     if (*v < 1 || *v > 3 || std::floor(*v) != *v) return bad("--people must be 1, 2 or 3");
     people = static_cast<std::size_t>(*v);
   }
   double seconds = -1;
-  if (auto s = a.value("seconds")) {
+  if (auto& s = secondsText) {
     auto v = parseNumber(*s, "--seconds");
     if (!v) return bad(v.error().message);
     if (*v < 3 || *v > 120) return bad("--seconds must be within 3..120");
     seconds = *v;
   }
-  const auto plotPath = a.value("plot");
   if (plotPath && !two)
     return bad("--plot compares one sensor with two: give --sensors front,left45");
 
@@ -323,7 +311,7 @@ int runEvalTracking(std::span<const std::string_view> args) {
     frames += st.frames;
     seconds_ += st.trackSeconds;
   }
-  if (a.flag("json")) {
+  if (json) {
     JsonWriter j;
     j.beginObject();
     j.key("sensors").value(sensorsText);

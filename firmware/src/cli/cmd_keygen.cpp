@@ -1,24 +1,17 @@
 // tandem keygen --secret FILE --public FILE
 // An Ed25519 key pair for signing routine bundles (SPEC §9), on the technician's laptop.
 
-#include <array>
 #include <cstdio>
 #include <filesystem>
 
 #include "bundle/keys.hpp"
-#include "cli/args.hpp"
 #include "cli/command.hpp"
+#include "cli/command_line.hpp"
 #include "cli/data_options.hpp"
 #include "io/atomic_file.hpp"
 
 namespace tandem::cli {
 namespace {
-constexpr std::string_view kUsage =
-    "usage: tandem keygen --secret FILE --public FILE\n"
-    "Writes a new Ed25519 key pair: the secret key (mode 0600; keep it on the laptop that signs)\n"
-    "and the public key (copy it to the box and list it in import.trusted_keys). Existing files\n"
-    "are never overwritten.\n";
-
 Result<void> writeNew(const std::string& path, const std::string& text, bool secret) {
   std::error_code ec;
   if (std::filesystem::exists(std::filesystem::symlink_status(path, ec))) {
@@ -33,24 +26,19 @@ Result<void> writeNew(const std::string& path, const std::string& text, bool sec
 }  // namespace
 
 int runKeygen(std::span<const std::string_view> argv) {
-  static constexpr std::array<std::string_view, 2> kValues = {"secret", "public"};
-  static constexpr std::array<std::string_view, 1> kFlags = {"help"};
-  auto args = Args::parse(argv, kValues, kFlags);
-  if (args && args->flag("help")) {
-    std::fputs(kUsage.data(), stdout);
-    return kExitOk;
-  }
-  if (!args || !args->value("secret") || !args->value("public") || !args->positionals().empty()) {
-    complain("keygen", args ? "--secret FILE and --public FILE are needed" : args.error().message);
-    std::fputs(kUsage.data(), stderr);
-    return kExitBadInput;
-  }
+  CommandLine line("keygen", "An Ed25519 key pair for signing routine bundles.");
+  std::string secretPath, publicPath;
+  line.requiredValue("secret", "FILE", secretPath,
+                     "the secret key (mode 0600; keep it on the laptop that signs)")
+      .requiredValue("public", "FILE", publicPath,
+                     "the public key (copy it to the box and list it in import.trusted_keys)")
+      .notes("Existing files are never overwritten.");
+  if (auto exit = line.parse(argv)) return *exit;
   auto kp = bundle::generateKeyPair();
   if (!kp) {
     complain("keygen", kp.error().message);
     return kExitFailure;
   }
-  const std::string secretPath = *args->value("secret"), publicPath = *args->value("public");
   if (std::filesystem::exists(publicPath)) {
     complain("keygen", publicPath + " exists; not overwritten");
     return kExitBadInput;

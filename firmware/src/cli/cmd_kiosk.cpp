@@ -16,8 +16,8 @@
 #include <vector>
 
 #include "calibration/calibration_store.hpp"
-#include "cli/args.hpp"
 #include "cli/command.hpp"
+#include "cli/command_line.hpp"
 #include "cli/state_options.hpp"
 #include "demo/demo_scene.hpp"
 #include "demo/png_tap.hpp"
@@ -107,31 +107,14 @@ class KioskObserver final : public loop::LoopObserver {
   int every_;
 };
 
-void usage(std::FILE* out) {
-  std::fprintf(out, "usage: tandem kiosk [--config FILE] [--state DIR]\n%.*s",
-               static_cast<int>(kStateOptionsUsage.size()), kStateOptionsUsage.data());
-}
-
 }  // namespace
 
 int runKiosk(std::span<const std::string_view> args) {
-  static constexpr std::string_view kFlags[] = {"help"};
-  auto parsed = Args::parse(args, kStateOptionKeys, kFlags);
-  if (!parsed) {
-    usage(stderr);
-    std::fprintf(stderr, "tandem kiosk: %s\n", parsed.error().message.c_str());
-    return kExitBadInput;
-  }
-  if (parsed->flag("help")) {
-    usage(stdout);
-    return kExitOk;
-  }
-  if (!parsed->positionals().empty()) {
-    std::fprintf(stderr, "tandem kiosk: unexpected argument '%s'\n",
-                 parsed->positionals().front().c_str());
-    return kExitBadInput;
-  }
-  auto opts = loadStateOptions(*parsed);
+  CommandLine line("kiosk", "The kiosk service: sensors, buttons, screen, until SIGTERM.");
+  StateArgs state;
+  addStateOptions(line, state);
+  if (auto exit = line.parse(args)) return *exit;
+  auto opts = loadStateOptions(state);
   if (!opts) {
     std::fprintf(stderr, "tandem kiosk: %s\n", opts.error().message.c_str());
     return kExitBadInput;

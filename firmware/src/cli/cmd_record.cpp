@@ -6,13 +6,13 @@
 // start), in the expert's body frame, saved as a routine file. A routine recorded on the box is
 // trusted on that box only: to bring it to another box, sign it (`tandem sign`).
 
-#include <array>
 #include <cstdio>
 #include <filesystem>
 
-#include "cli/args.hpp"
 #include "cli/command.hpp"
+#include "cli/command_line.hpp"
 #include "cli/data_options.hpp"
+#include "cli/number.hpp"
 #include "cli/recording_input.hpp"
 #include "core/routine_file.hpp"
 #include "io/atomic_file.hpp"
@@ -20,18 +20,8 @@
 
 namespace tandem::cli {
 namespace {
-constexpr std::string_view kUsage =
-    "usage: tandem record --out FILE --name NAME --source replay RECORDING\n"
-    "                     [--start S] [--stop S] [--mark S]... [--caption TEXT]...\n"
-    "                     [--id ID] [--version V] [--author A] [--description D]\n"
-    "RECORDING: a skeleton file (tandem CSV or Kinect SDK text) of the expert, one sensor.\n"
-    "--start/--stop trim the take (seconds from its first frame); each --mark begins a step\n"
-    "there, captioned by the --caption of the same rank. The expert stands still for the\n"
-    "first second (the body frame is taken from it).\n";
-
-Result<std::int64_t> seconds(const Args& a, std::string_view key, std::int64_t t0,
-                             std::int64_t fallback) {
-  auto v = a.value(key);
+Result<std::int64_t> seconds(const std::optional<std::string>& v, std::string_view key,
+                             std::int64_t t0, std::int64_t fallback) {
   if (!v) return fallback;
   auto s = parseNumber(*v, "--" + std::string(key));
   if (!s) return std::unexpected(s.error());
@@ -40,27 +30,40 @@ Result<std::int64_t> seconds(const Args& a, std::string_view key, std::int64_t t
 }  // namespace
 
 int runRecord(std::span<const std::string_view> argv) {
-  static constexpr std::array<std::string_view, 12> kValues = {
-      "out",     "name", "source",  "start",  "stop",        "mark",
-      "caption", "id",   "version", "author", "description", "format"};
-  static constexpr std::array<std::string_view, 1> kFlags = {"help"};
-  auto args = Args::parse(argv, kValues, kFlags);
-  if (args && args->flag("help")) {
-    std::fputs(kUsage.data(), stdout);
-    return kExitOk;
+  CommandLine line("record", "An expert's routine from a take, saved as a routine file.");
+  std::string out, name, source, recording;
+  std::optional<std::string> start, stop, id, version, author, description, format;
+  std::vector<std::string> marks, captions;
+  line.requiredValue("out", "FILE", out, "the routine file to write")
+      .requiredValue("name", "NAME", name, "the routine's name")
+      .requiredValue("source", "replay", source, "where the take comes from: replay RECORDING")
+      .requiredPositional(
+          "RECORDING", recording,
+          "a skeleton file (tandem CSV or Kinect SDK text) of the expert, one sensor")
+      .value("start", "S", start, "trim the take: seconds from its first frame")
+      .value("stop", "S", stop, "trim the take: seconds from its first frame")
+      .values("mark", "S", marks, "a step begins here (seconds from the first frame)")
+      .values("caption", "TEXT", captions, "the caption of the step of the same rank")
+      .value("id", "ID", id, "the routine's id (default: from the name)")
+      .value("version", "V", version, "the routine's version, a whole number >= 1")
+      .value("author", "A", author, "the routine's author (default technician)")
+      .value("description", "D", description, "the routine's description")
+      .value("format", "csv|kinect-v1|kinect-v2", format,
+             "the recording's format (default: detected)")
+      .notes("The expert stands still for the first second (the body frame is taken from it).");
+  if (auto exit = line.parse(argv)) return *exit;
+  if (source != "replay") {
+    return line.usageError(
+        "only --source replay RECORDING is available here; live takes are the kiosk's "
+        "technician mode");
   }
-  if (!args || !args->value("out") || !args->value("name") ||
-      args->value("source").value_or("") != "replay" || args->positionals().size() != 1) {
-    complain("record", !args ? args.error().message
-                       : args->value("source").value_or("replay") != "replay"
-                           ? "only --source replay RECORDING is available here; live "
-                             "takes are the kiosk's technician mode"
-                           : "--out FILE, --name NAME and --source replay RECORDING "
-                             "are needed");
-    std::fputs(kUsage.data(), stderr);
-    return kExitBadInput;
+  std::optional<SkeletonFormat> recordingFormat;
+  if (format) {
+    recordingFormat = formatByName(*format);
+    if (!recordingFormat)
+      return line.usageError("unknown --format '" + *format + "' (csv, kinect-v1, kinect-v2)");
   }
-  auto frames = loadRecording(args->positionals()[0], std::nullopt);
+  auto frames = loadRecording(recording, recordingFormat);
   if (!frames) {
     complain("record", frames.error().message);
     return kExitBadInput;
@@ -70,10 +73,10 @@ int runRecord(std::span<const std::string_view> argv) {
     return kExitBadInput;
   }
   const std::int64_t t0 = frames->front().timestampUs;
-  auto start = seconds(*args, "start", t0, t0);
-  auto stop = seconds(*args, "stop", t0, frames->back().timestampUs);
-  if (!start || !stop) {
-    complain("record", (!start ? start.error() : stop.error()).message);
+  auto startUs = seconds(start, "start", t0, t0);
+  auto stopUs = seconds(stop, "stop", t0, frames->back().timestampUs);
+  if (!startUs || !stopUs) {
+    complain("record", (!startUs ? startUs.error() : stopUs.error()).message);
     return kExitBadInput;
   }
   record::RoutineRecorder rec;
@@ -81,31 +84,31 @@ int runRecord(std::span<const std::string_view> argv) {
     complain("record", c.error().message);
     return kExitFailure;
   }
-  std::vector<std::int64_t> marks;
-  for (const std::string& m : args->values("mark")) {
+  std::vector<std::int64_t> marksUs;
+  for (const std::string& m : marks) {
     auto s = parseNumber(m, "--mark");
     if (!s) {
       complain("record", s.error().message);
       return kExitBadInput;
     }
-    marks.push_back(t0 + static_cast<std::int64_t>(*s * 1e6));
+    marksUs.push_back(t0 + static_cast<std::int64_t>(*s * 1e6));
   }
   // The take as the loop would feed it: start, frames with the marks as they come, stop.
-  rec.start(*start);
+  rec.start(*startUs);
   std::size_t nextMark = 0;
   for (const Skeleton& f : *frames) {
-    while (nextMark < marks.size() && marks[nextMark] <= f.timestampUs)
-      rec.markStep(marks[nextMark++]);
+    while (nextMark < marksUs.size() && marksUs[nextMark] <= f.timestampUs)
+      rec.markStep(marksUs[nextMark++]);
     rec.push(f);
   }
-  rec.stop(*stop);
+  rec.stop(*stopUs);
   record::RoutineInfo info;
-  info.name = *args->value("name");
-  info.id = args->value("id").value_or("");
-  info.author = args->value("author").value_or("technician");
-  info.description = args->value("description").value_or("");
-  info.captions = args->values("caption");
-  if (auto v = args->value("version")) {
+  info.name = name;
+  info.id = id.value_or("");
+  info.author = author.value_or("technician");
+  info.description = description.value_or("");
+  info.captions = captions;
+  if (auto& v = version) {
     auto n = parseNumber(*v, "--version");
     if (!n || *n < 1 || *n > 1e9 || *n != static_cast<double>(static_cast<std::uint32_t>(*n))) {
       complain("record", "--version must be a whole number >= 1");
@@ -118,20 +121,20 @@ int runRecord(std::span<const std::string_view> argv) {
     complain("record", routine.error().message);
     return kExitBadInput;
   }
-  const std::filesystem::path out(*args->value("out"));
-  auto dir = io::DirFd::open(out.has_parent_path() ? out.parent_path().string() : ".");
+  const std::filesystem::path outPath(out);
+  auto dir = io::DirFd::open(outPath.has_parent_path() ? outPath.parent_path().string() : ".");
   if (!dir) {
     complain("record", dir.error().message);
     return kExitFailure;
   }
-  if (auto w = io::writeFileAtomically(*dir, out.filename().string(), encodeRoutine(*routine));
+  if (auto w = io::writeFileAtomically(*dir, outPath.filename().string(), encodeRoutine(*routine));
       !w) {
     complain("record", w.error().message);
     return kExitFailure;
   }
   std::printf("recorded %s (id %s, version %u): %zu frames, %.1f s, %zu steps -> %s\n",
               routine->name.c_str(), routine->id.c_str(), routine->version, routine->frames.size(),
-              routine->durationSeconds(), routine->steps.size(), out.c_str());
+              routine->durationSeconds(), routine->steps.size(), outPath.c_str());
   return kExitOk;
 }
 

@@ -6,12 +6,11 @@
 // tandem routines show FILE
 //   The header of one routine file, checked.
 
-#include <array>
 #include <cstdio>
 #include <string>
 
-#include "cli/args.hpp"
 #include "cli/command.hpp"
+#include "cli/command_line.hpp"
 #include "cli/json.hpp"
 #include "cli/state_options.hpp"
 #include "core/routine_file.hpp"
@@ -22,46 +21,37 @@
 namespace tandem::cli {
 namespace {
 
-constexpr std::string_view kUsage =
-    "usage: tandem routines [--json] [--config FILE] [--state DIR]\n"
-    "       tandem routines make --out DIR [--exercise E]\n"
-    "       tandem routines show FILE [--json]\n"
-    "  Lists the routines the box offers (the shipped folder, then <state>/routines), each with\n"
-    "  its frames and content hash; files that do not decode are listed with the reason.\n"
-    "  make: records the six exercises (or one) from the virtual Kinect into DIR.\n"
-    "  --json  [{\"name\", \"path\", \"frames\", \"hash\"}]\n";
-
-int usageError(const std::string& message) {
-  std::fprintf(stderr, "tandem routines: %s\n%.*s", message.c_str(),
-               static_cast<int>(kUsage.size()), kUsage.data());
-  return kExitBadInput;
-}
-
-int list(const Args& args) {
-  auto opts = loadStateOptions(args);
+int list(const StateArgs& state, bool json) {
+  auto opts = loadStateOptions(state);
   if (!opts) {
     std::fprintf(stderr, "tandem routines: %s\n", opts.error().message.c_str());
     return kExitBadInput;
   }
-  const auto lib = routines::loadLibrary(routines::libraryFolders(
-      opts->config.paths.routinesDir, opts->config.paths.stateDir));
+  const auto lib = routines::loadLibrary(
+      routines::libraryFolders(opts->config.paths.routinesDir, opts->config.paths.stateDir));
   for (const auto& p : lib.refused) {
     std::fprintf(stderr, "refused %s: %s\n", p.path.c_str(), p.reason.c_str());
   }
   for (const auto& p : lib.shadowed) {
     std::fprintf(stderr, "not offered %s: %s\n", p.path.c_str(), p.reason.c_str());
   }
-  if (args.flag("json")) {
+  if (json) {
     JsonWriter j;
     j.beginArray();
     for (const auto& e : lib.routines) {
       j.beginObject()
-          .key("name").value(e.routine.name)
-          .key("id").value(e.routine.id)
-          .key("version").value(static_cast<long long>(e.routine.version))
-          .key("path").value(e.path.string())
-          .key("frames").value(e.routine.frames.size())
-          .key("hash").value(e.hash)
+          .key("name")
+          .value(e.routine.name)
+          .key("id")
+          .value(e.routine.id)
+          .key("version")
+          .value(static_cast<long long>(e.routine.version))
+          .key("path")
+          .value(e.path.string())
+          .key("frames")
+          .value(e.routine.frames.size())
+          .key("hash")
+          .value(e.hash)
           .endObject();
     }
     j.endArray();
@@ -77,16 +67,15 @@ int list(const Args& args) {
   return lib.refused.empty() ? kExitOk : kExitFailure;
 }
 
-int make(const Args& args) {
-  const auto out = args.value("out");
-  if (!out) return usageError("make needs --out DIR");
+int makeShipped(const CommandLine& line, const std::string& out,
+                const std::optional<std::string>& exercise) {
   std::vector<virt::Exercise> which(virt::kExercises.begin(), virt::kExercises.end());
-  if (auto e = args.value("exercise")) {
+  if (auto& e = exercise) {
     auto ex = virt::exerciseByName(*e);
-    if (!ex) return usageError("unknown exercise '" + *e + "'");
+    if (!ex) return line.usageError("unknown exercise '" + *e + "'");
     which = {*ex};
   }
-  if (auto ok = io::makeFolders(*out); !ok) {
+  if (auto ok = io::makeFolders(out); !ok) {
     std::fprintf(stderr, "tandem routines: %s\n", ok.error().message.c_str());
     return kExitFailure;
   }
@@ -96,7 +85,7 @@ int make(const Args& args) {
       std::fprintf(stderr, "tandem routines: %s\n", r.error().message.c_str());
       return kExitFailure;
     }
-    const std::string path = *out + "/" + r->id + routines::kRoutineExtension;
+    const std::string path = out + "/" + r->id + routines::kRoutineExtension;
     if (auto ok = io::writeFileAtomically(path, encodeRoutine(*r)); !ok) {
       std::fprintf(stderr, "tandem routines: %s\n", ok.error().message.c_str());
       return kExitFailure;
@@ -106,9 +95,7 @@ int make(const Args& args) {
   return kExitOk;
 }
 
-int show(const Args& args) {
-  if (args.positionals().size() != 2) return usageError("show needs one FILE");
-  const std::string& path = args.positionals()[1];
+int showFile(const std::string& path, bool json) {
   auto bytes = io::readBinaryFile(path, kMaxRoutineFileBytes);
   if (!bytes) {
     std::fprintf(stderr, "tandem routines: %s\n", bytes.error().message.c_str());
@@ -119,24 +106,37 @@ int show(const Args& args) {
     std::fprintf(stderr, "%s: %s\n", path.c_str(), r.error().message.c_str());
     return kExitBadInput;
   }
-  if (args.flag("json")) {
+  if (json) {
     JsonWriter j;
     j.beginObject()
-        .key("id").value(r->id)
-        .key("version").value(static_cast<long long>(r->version))
-        .key("name").value(r->name)
-        .key("description").value(r->description)
-        .key("author").value(r->author)
-        .key("recorded").value(r->recorded)
-        .key("frames").value(r->frames.size())
-        .key("seconds").value(r->durationSeconds())
-        .key("hash").value(contentHash(*r))
-        .key("steps").beginArray();
+        .key("id")
+        .value(r->id)
+        .key("version")
+        .value(static_cast<long long>(r->version))
+        .key("name")
+        .value(r->name)
+        .key("description")
+        .value(r->description)
+        .key("author")
+        .value(r->author)
+        .key("recorded")
+        .value(r->recorded)
+        .key("frames")
+        .value(r->frames.size())
+        .key("seconds")
+        .value(r->durationSeconds())
+        .key("hash")
+        .value(contentHash(*r))
+        .key("steps")
+        .beginArray();
     for (const auto& s : r->steps) {
       j.beginObject()
-          .key("first").value(static_cast<long long>(s.firstFrame))
-          .key("last").value(static_cast<long long>(s.lastFrame))
-          .key("caption").value(s.caption)
+          .key("first")
+          .value(static_cast<long long>(s.firstFrame))
+          .key("last")
+          .value(static_cast<long long>(s.lastFrame))
+          .key("caption")
+          .value(s.caption)
           .endObject();
     }
     j.endArray().endObject();
@@ -156,20 +156,27 @@ int show(const Args& args) {
 }  // namespace
 
 int runRoutines(std::span<const std::string_view> argv) {
-  static constexpr std::array<std::string_view, 4> kValues = {"config", "state", "out", "exercise"};
-  static constexpr std::array<std::string_view, 2> kFlags = {"json", "help"};
-  auto args = Args::parse(argv, kValues, kFlags);
-  if (!args) return usageError(args.error().message);
-  if (args->flag("help")) {
-    std::printf("%.*s%.*s", static_cast<int>(kUsage.size()), kUsage.data(),
-                static_cast<int>(kStateOptionsUsage.size()), kStateOptionsUsage.data());
-    return kExitOk;
-  }
-  const auto& pos = args->positionals();
-  if (pos.empty()) return list(*args);
-  if (pos[0] == "make" && pos.size() == 1) return make(*args);
-  if (pos[0] == "show") return show(*args);
-  return usageError("unknown subcommand '" + pos[0] + "'");
+  CommandLine line("routines", "The routine library: what the box offers, shipped routines made.");
+  bool json = false;
+  StateArgs state;
+  line.flag("json", json,
+            "print [{\"name\", \"id\", \"version\", \"path\", \"frames\", \"hash\"}]");
+  addStateOptions(line, state);
+  line.notes(
+      "Lists the routines the box offers (the shipped folder, then <state>/routines), each with\n"
+      "its frames and content hash; files that do not decode are listed with the reason.");
+  std::string out, file;
+  std::optional<std::string> exercise;
+  CommandLine& make =
+      line.subcommand("make", "records the six exercises (or one) from the virtual Kinect");
+  make.requiredValue("out", "DIR", out, "the folder for the routine files")
+      .value("exercise", "E", exercise, "only this exercise");
+  CommandLine& show = line.subcommand("show", "the header of one routine file, checked");
+  show.requiredPositional("FILE", file, "the routine file");
+  if (auto exit = line.parse(argv)) return *exit;
+  if (make.given()) return makeShipped(line, out, exercise);
+  if (show.given()) return showFile(file, json);
+  return list(state, json);
 }
 
 }  // namespace tandem::cli

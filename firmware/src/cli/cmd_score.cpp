@@ -8,18 +8,19 @@
 #include <cstdio>
 #include <numeric>
 
-#include "cli/args.hpp"
 #include "cli/command.hpp"
+#include "cli/command_line.hpp"
 #include "cli/json.hpp"
+#include "cli/number.hpp"
 #include "cli/recording_input.hpp"
 #include "core/grading.hpp"
 
 namespace tandem::cli {
 namespace {
 
-constexpr std::string_view kUsage =
-    "usage: tandem score --expert FILE --user FILE [--window W] [--format csv|kinect-v1|kinect-v2] "
-    "[--method paper|product] [--json]\n";
+constexpr std::string_view kNotes =
+    "--method product (the default) closes the session cost at the expert's end (SPEC 7.1);\n"
+    "--method paper is SPEC 7's literal formulas.";
 
 void printText(const GradeResult& r, std::size_t expertFrames, std::size_t window,
                GradingMethod method) {
@@ -54,57 +55,48 @@ void printJson(const GradeResult& r, GradingMethod method) {
 }  // namespace
 
 int runScore(std::span<const std::string_view> argv) {
-  static constexpr std::array<std::string_view, 5> kValues = {"expert", "user", "window", "format",
-                                                              "method"};
-  static constexpr std::array<std::string_view, 2> kFlags = {"json", "help"};
-  auto args = Args::parse(argv, kValues, kFlags);
-  if (!args) {
-    std::fprintf(stderr, "tandem score: %s\n%.*s", args.error().message.c_str(),
-                 static_cast<int>(kUsage.size()), kUsage.data());
-    return kExitBadInput;
-  }
-  if (args->flag("help")) {
-    std::printf("%.*s", static_cast<int>(kUsage.size()), kUsage.data());
-    return kExitOk;
-  }
-  const auto expertPath = args->value("expert"), userPath = args->value("user");
-  if (!expertPath || !userPath || !args->positionals().empty()) {
-    std::fprintf(stderr, "tandem score: --expert and --user are required\n%.*s",
-                 static_cast<int>(kUsage.size()), kUsage.data());
-    return kExitBadInput;
-  }
+  CommandLine line("score", "Grades one skeleton recording against an expert's.");
+  std::string expertPath, userPath;
+  std::optional<std::string> windowText, formatText, methodText;
+  bool json = false;
+  line.requiredValue("expert", "FILE", expertPath, "the expert's recording")
+      .requiredValue("user", "FILE", userPath, "the user's recording")
+      .value("window", "W", windowText,
+             "a DTW band of W expert frames around the best match (default: full width)")
+      .value("format", "csv|kinect-v1|kinect-v2", formatText,
+             "the recordings' format (default: detected)")
+      .value("method", "paper|product", methodText, "the grading (default product)")
+      .flag("json", json, "print JSON")
+      .notes(kNotes);
+  if (auto exit = line.parse(argv)) return *exit;
   std::optional<SkeletonFormat> format;
-  if (auto f = args->value("format")) {
+  if (auto& f = formatText) {
     format = formatByName(*f);
     if (!format) {
-      std::fprintf(stderr, "tandem score: unknown --format '%s' (csv, kinect-v1, kinect-v2)\n",
-                   f->c_str());
-      return kExitBadInput;
+      return line.usageError("unknown --format '" + *f + "' (csv, kinect-v1, kinect-v2)");
     }
   }
   GradingOptions options;
-  if (auto w = args->value("window")) {
+  if (auto& w = windowText) {
     auto n = parseNumber(*w, "--window");
     if (!n || *n < 1 || *n != static_cast<double>(static_cast<std::size_t>(*n))) {
-      std::fprintf(stderr, "tandem score: --window must be a whole number of frames >= 1\n");
-      return kExitBadInput;
+      return line.usageError("--window must be a whole number of frames >= 1");
     }
     options.window = static_cast<std::size_t>(*n);
   }
-  if (auto m = args->value("method")) {
+  if (auto& m = methodText) {
     if (*m != "paper" && *m != "product") {
-      std::fprintf(stderr, "tandem score: unknown --method '%s' (paper, product)\n", m->c_str());
-      return kExitBadInput;
+      return line.usageError("unknown --method '" + *m + "' (paper, product)");
     }
     options.method = *m == "paper" ? GradingMethod::Paper : GradingMethod::Product;
   }
 
-  auto expert = loadRecording(*expertPath, format);
+  auto expert = loadRecording(expertPath, format);
   if (!expert) {
     std::fprintf(stderr, "tandem score: %s\n", expert.error().message.c_str());
     return kExitBadInput;
   }
-  auto user = loadRecording(*userPath, format);
+  auto user = loadRecording(userPath, format);
   if (!user) {
     std::fprintf(stderr, "tandem score: %s\n", user.error().message.c_str());
     return kExitBadInput;
@@ -116,7 +108,7 @@ int runScore(std::span<const std::string_view> argv) {
                ? kExitBadInput
                : kExitFailure;
   }
-  if (args->flag("json")) {
+  if (json) {
     printJson(*result, options.method);
   } else {
     printText(*result, expert->size(), options.window, options.method);

@@ -13,8 +13,9 @@
 #include <filesystem>
 #include <string>
 
-#include "cli/args.hpp"
 #include "cli/command.hpp"
+#include "cli/command_line.hpp"
+#include "cli/number.hpp"
 #include "display/kms_backend.hpp"
 #include "display/offscreen_backend.hpp"
 #include "display/renderer.hpp"
@@ -37,16 +38,6 @@ Result<display::Size> parseSize(std::string_view text) {
                 "--size: '" + std::string(text) + "' is not WIDTHxHEIGHT (64..7680 x 64..4320)");
   }
   return s;
-}
-
-int usage(const std::string& why) {
-  std::fprintf(stderr,
-               "tandem screens: %s\nusage: tandem screens --out DIR [--size 1280x720] "
-               "[--palette default|colour-blind] [--expert beside|ghost]\n"
-               "       tandem screens --kms [--device PATH] [--connector NAME] [--seconds N] "
-               "[--palette ...] [--expert ...]\n",
-               why.c_str());
-  return kExitBadInput;
 }
 
 // Every sample screen on the attached screen, page-flipped on vsync, `seconds` each.
@@ -93,48 +84,61 @@ int showOnKms(const display::KmsConfig& config, const display::RendererOptions& 
     }
   }
   const display::KmsCounters c = b.counters();
-  std::printf("%llu flips, %llu modesets, %llu unplugs, %llu frames dropped while unplugged, "
-              "%llu flip timeouts (%llu completed late)\n",
-              static_cast<unsigned long long>(c.flips), static_cast<unsigned long long>(c.modesets),
-              static_cast<unsigned long long>(c.unplugs),
-              static_cast<unsigned long long>(c.droppedWhileUnplugged),
-              static_cast<unsigned long long>(c.flipTimeouts),
-              static_cast<unsigned long long>(c.lateFlipEvents));
+  std::printf(
+      "%llu flips, %llu modesets, %llu unplugs, %llu frames dropped while unplugged, "
+      "%llu flip timeouts (%llu completed late)\n",
+      static_cast<unsigned long long>(c.flips), static_cast<unsigned long long>(c.modesets),
+      static_cast<unsigned long long>(c.unplugs),
+      static_cast<unsigned long long>(c.droppedWhileUnplugged),
+      static_cast<unsigned long long>(c.flipTimeouts),
+      static_cast<unsigned long long>(c.lateFlipEvents));
   return kExitOk;
 }
 
 }  // namespace
 
 int runScreens(std::span<const std::string_view> argv) {
-  static constexpr std::string_view kValues[] = {"out",    "size",      "palette", "expert",
-                                                 "device", "connector", "seconds"};
-  static constexpr std::string_view kFlags[] = {"kms"};
-  auto args = Args::parse(argv, kValues, kFlags);
-  if (!args) return usage(args.error().message);
-  const auto out = args->value("out");
-  if (!out && !args->flag("kms")) return usage("--out DIR (or --kms) is required");
-  auto size = parseSize(args->value("size").value_or("1280x720"));
+  CommandLine line("screens", "Every kiosk screen with sample states: to PNG, or on the screen.");
+  std::optional<std::string> out, sizeText, paletteText, expertText, device, connector, seconds;
+  bool kms = false;
+  line.value("out", "DIR", out, "write the screens as PNG files into DIR")
+      .value("size", "WxH", sizeText,
+             "the frame size (default 1280x720); with --kms the mode (default: preferred)")
+      .value("palette", "default|colour-blind", paletteText, "the limb colours (default default)")
+      .value("expert", "beside|ghost", expertText, "how the expert is drawn (default beside)")
+      .flag("kms", kms, "show them on the attached screen instead, page-flipped on vsync")
+      .value("device", "PATH", device,
+             "--kms: the DRM device (default: the first that has a screen)")
+      .value("connector", "NAME", connector, "--kms: the connector (default: the first connected)")
+      .value("seconds", "N", seconds, "--kms: seconds each screen is shown (default 3)")
+      .notes(
+          "The session screen is also written in the other expert style and in the other "
+          "palette.");
+  if (auto exit = line.parse(argv)) return *exit;
+  const auto usage = [&](const std::string& why) { return line.usageError(why); };
+  if (!out && !kms) return usage("--out DIR (or --kms) is required");
+  auto size = parseSize(sizeText.value_or("1280x720"));
   if (!size) return usage(size.error().message);
   display::RendererOptions options;
-  const std::string palette = args->value("palette").value_or("default");
+  const std::string palette = paletteText.value_or("default");
   if (palette == "colour-blind")
     options.palette = Palette::ColourBlindSafe;
   else if (palette != "default")
     return usage("--palette is default or colour-blind");
-  const std::string expert = args->value("expert").value_or("beside");
+  const std::string expert = expertText.value_or("beside");
   if (expert == "ghost")
     options.expertStyle = display::ExpertStyle::Ghost;
   else if (expert != "beside")
     return usage("--expert is beside or ghost");
-  if (args->flag("kms")) {
+  if (kms) {
     display::KmsConfig config;
-    config.device = args->value("device").value_or("");
-    config.connector = args->value("connector").value_or("");
-    if (args->value("size")) config.mode = *size;
-    auto seconds = parseNumber(args->value("seconds").value_or("3"), "--seconds");
-    if (!seconds || *seconds <= 0 || *seconds > 3600)
+    config.device = device.value_or("");
+    config.connector = connector.value_or("");
+    if (sizeText) config.mode = *size;
+    auto each = parseNumber(seconds.value_or("3"), "--seconds");
+    if (!each || *each <= 0 || *each > 3600)
       return usage("--seconds is a number of seconds, 0 to 3600");
-    return showOnKms(config, options, *seconds);
+    return showOnKms(config, options, *each);
   }
 
   std::error_code ec;

@@ -2,7 +2,6 @@
 // Kinects, streams all of them for a while (through unplug and replug) and reports per device
 // frames, drops, packet errors, reconnects, the measured frame rate and the accelerometer.
 
-#include <array>
 #include <chrono>
 #include <cstdio>
 #include <memory>
@@ -11,9 +10,10 @@
 #include <thread>
 #include <vector>
 
-#include "cli/args.hpp"
 #include "cli/command.hpp"
+#include "cli/command_line.hpp"
 #include "cli/json.hpp"
+#include "cli/number.hpp"
 #include "display/png_writer.hpp"
 #include "kinect/usb.hpp"
 
@@ -58,24 +58,25 @@ struct Device {
 }  // namespace
 
 int runSensors(std::span<const std::string_view> args) {
-  constexpr std::array<std::string_view, 2> valueKeys = {"stream", "save-depth"};
-  constexpr std::array<std::string_view, 1> flagKeys = {"json"};
-  auto parsed = Args::parse(args, valueKeys, flagKeys);
-  if (!parsed) {
-    std::fprintf(stderr, "tandem sensors: %s\n", parsed.error().message.c_str());
-    return kExitBadInput;
-  }
+  CommandLine line("sensors", "Lists the attached Kinects and streams them for a while.");
+  std::optional<std::string> streamText, savePath;
+  bool json = false;
+  line.value("stream", "SECONDS", streamText,
+             "stream every Kinect for SECONDS (0 to 86400; through unplug and replug)")
+      .value("save-depth", "FILE.png", savePath,
+             "save a depth frame of each (FILE-2.png for the second, ...)")
+      .flag("json", json, "print the report as JSON")
+      .notes(
+          "Per device: frames, drops, packet errors, reconnects, the measured frame rate and the\n"
+          "accelerometer.");
+  if (auto exit = line.parse(args)) return *exit;
   double seconds = 0.0;
-  if (auto s = parsed->value("stream")) {
+  if (auto& s = streamText) {
     auto n = parseNumber(*s, "--stream");
-    if (!n || *n < 0.0 || *n > 86400.0) {
-      std::fprintf(stderr, "tandem sensors: --stream takes seconds, 0 to 86400\n");
-      return kExitBadInput;
-    }
+    if (!n || *n < 0.0 || *n > 86400.0)
+      return line.usageError("--stream takes seconds, 0 to 86400");
     seconds = *n;
   }
-  const auto savePath = parsed->value("save-depth");
-  const bool json = parsed->flag("json");
 
   auto ctx = kinect::UsbContext::create();
   if (!ctx) {

@@ -15,8 +15,9 @@
 #include <string>
 #include <vector>
 
-#include "cli/args.hpp"
 #include "cli/command.hpp"
+#include "cli/command_line.hpp"
+#include "cli/number.hpp"
 #include "core/colour_map.hpp"
 #include "core/skeleton_text.hpp"
 #include "display/png_writer.hpp"
@@ -29,23 +30,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using namespace tandem::virt;
-
-void usage(std::FILE* out) {
-  std::fprintf(
-      out,
-      "usage: tandem simulate --exercise NAME [--mistake] [--sensors front,left45]\n"
-      "                       [--seconds N] [--seed S] [--stature M] [--breadth B]\n"
-      "                       [--skew-us US] [--bvh FILE] [--overlay] [--raw] [--skeleton-only]\n"
-      "                       --out DIR\n"
-      "       tandem simulate --list\n"
-      "sensors: a placement name or x,y,z,yaw,pitch (metres, degrees; yaw = azimuth\n"
-      "around the person, 0 = in front of them, 90 = to their left)\n");
-}
-
-int bad(const std::string& msg) {
-  std::fprintf(stderr, "tandem simulate: %s\n", msg.c_str());
-  return kExitBadInput;
-}
 
 void falseColour(std::span<const std::uint16_t> mm, std::vector<std::uint8_t>& rgb) {
   for (std::size_t i = 0; i < mm.size(); ++i) {
@@ -124,21 +108,31 @@ bool writeText(const fs::path& path, const std::string& text) {
 }  // namespace
 
 int runSimulate(std::span<const std::string_view> args) {
-  static constexpr std::string_view kValues[] = {
-      "exercise", "sensors", "seconds", "seed", "stature", "breadth", "out", "skew-us", "bvh"};
-  static constexpr std::string_view kFlags[] = {"mistake", "list",          "overlay",
-                                                "raw",     "skeleton-only", "help"};
-  auto parsed = Args::parse(args, kValues, kFlags);
-  if (!parsed) {
-    usage(stderr);
-    return bad(parsed.error().message);
-  }
-  const Args& a = *parsed;
-  if (a.flag("help")) {
-    usage(stdout);
-    return kExitOk;
-  }
-  if (a.flag("list")) {
+  CommandLine command("simulate", "The virtual Kinect to files: depth, colour, truth, skeletons.");
+  std::optional<std::string> exerciseText, sensorsText, secondsText, seedText, statureText,
+      breadthText, outDir, skewText, bvhPath;
+  bool mistake = false, list = false, overlay = false, rawImages = false, skeletonOnly = false;
+  command.value("exercise", "NAME", exerciseText, "the exercise (--list names them)")
+      .flag("mistake", mistake, "the exercise's typical mistake")
+      .value("sensors", "front,left45", sensorsText,
+             "the sensors, each a placement name or x,y,z,yaw,pitch (default front,left45)")
+      .value("seconds", "N", secondsText, "how long (default: one cycle of the exercise)")
+      .value("seed", "S", seedText, "which virtual person (default 1)")
+      .value("stature", "M", statureText, "the person's stature, 1.40-2.10 m")
+      .value("breadth", "B", breadthText, "the person's breadth, 0.7-1.4")
+      .value("skew-us", "US", skewText, "sensor k's timestamps offset by k times US microseconds")
+      .value("bvh", "FILE", bvhPath, "a BVH motion instead of an exercise")
+      .flag("overlay", overlay, "draw the true skeleton on the colour images")
+      .flag("raw", rawImages, "also write the 11-bit disparity images")
+      .flag("skeleton-only", skeletonOnly, "write no image")
+      .value("out", "DIR", outDir, "the folder (required)")
+      .flag("list", list, "name the exercises and sensor placements")
+      .notes(
+          "sensors: a placement name or x,y,z,yaw,pitch (metres, degrees; yaw = azimuth around\n"
+          "the person, 0 = in front of them, 90 = to their left)");
+  if (auto exit = command.parse(args)) return *exit;
+  const auto bad = [&](const std::string& msg) { return command.usageError(msg); };
+  if (list) {
     std::printf("exercises:");
     for (Exercise e : kExercises)
       std::printf(" %.*s", static_cast<int>(exerciseName(e).size()), exerciseName(e).data());
@@ -148,18 +142,16 @@ int runSimulate(std::span<const std::string_view> args) {
     std::printf("\n");
     return kExitOk;
   }
-  if (!a.positionals().empty()) return bad("unexpected argument '" + a.positionals().front() + "'");
-  const auto outDir = a.value("out");
   if (!outDir) return bad("--out DIR is required");
 
-  auto number = [&](std::string_view key, double fallback) -> Result<double> {
-    auto v = a.value(key);
+  auto number = [&](const std::optional<std::string>& v, std::string_view key,
+                    double fallback) -> Result<double> {
     if (!v) return fallback;
     return parseNumber(*v, "--" + std::string(key));
   };
-  auto seed = number("seed", 1);
-  auto seconds = number("seconds", -1);
-  auto skew = number("skew-us", 0);
+  auto seed = number(seedText, "seed", 1);
+  auto seconds = number(secondsText, "seconds", -1);
+  auto skew = number(skewText, "skew-us", 0);
   if (!seed || !seconds || !skew)
     return bad((!seed ? seed : !seconds ? seconds : skew).error().message);
   if (*seed < 0 || *seed > 1e15 || std::floor(*seed) != *seed)
@@ -168,13 +160,13 @@ int runSimulate(std::span<const std::string_view> args) {
   if (std::fabs(*skew) > 1e6) return bad("--skew-us must be within one second");
 
   PersonVariation person = PersonVariation::fromSeed(static_cast<std::uint64_t>(*seed));
-  if (auto s = a.value("stature")) {
+  if (auto& s = statureText) {
     auto v = parseNumber(*s, "--stature");
     if (!v) return bad(v.error().message);
     if (*v < 1.4 || *v > 2.1) return bad("--stature must be within 1.40-2.10 m");
     person.shape.stature = static_cast<float>(*v);
   }
-  if (auto s = a.value("breadth")) {
+  if (auto& s = breadthText) {
     auto v = parseNumber(*s, "--breadth");
     if (!v) return bad(v.error().message);
     if (*v < 0.7 || *v > 1.4) return bad("--breadth must be within 0.7-1.4");
@@ -184,7 +176,7 @@ int runSimulate(std::span<const std::string_view> args) {
   std::shared_ptr<const MotionSource> motion;
   double cycle = 10.0;
   std::string what;
-  if (auto bvhPath = a.value("bvh")) {
+  if (bvhPath) {
     std::ifstream f(*bvhPath, std::ios::binary);
     if (!f) return bad("cannot read " + *bvhPath);
     std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
@@ -196,20 +188,20 @@ int runSimulate(std::span<const std::string_view> args) {
     motion = std::make_shared<BvhMotion>(std::move(*m));
     what = "BVH " + *bvhPath;
   } else {
-    const auto name = a.value("exercise");
+    const auto& name = exerciseText;
     if (!name) return bad("--exercise NAME (or --bvh FILE) is required; --list names them");
     const auto ex = exerciseByName(*name);
     if (!ex) return bad("unknown exercise '" + *name + "'; --list names them");
-    auto perf = std::make_shared<Performance>(exerciseClip(*ex, a.flag("mistake")), person);
+    auto perf = std::make_shared<Performance>(exerciseClip(*ex, mistake), person);
     cycle = perf->cycleWallSeconds();
     motion = perf;
-    what = *name + (a.flag("mistake") ? " (mistake)" : "");
+    what = *name + (mistake ? " (mistake)" : "");
   }
   const double duration = *seconds > 0 ? *seconds : cycle;
   const auto frames = static_cast<std::uint64_t>(std::llround(duration * 30.0));
   if (frames == 0) return bad("--seconds gives no frame");
 
-  auto placements = parsePlacements(a.value("sensors").value_or("front,left45"));
+  auto placements = parsePlacements(sensorsText.value_or("front,left45"));
   if (!placements) return bad(placements.error().message);
 
   ManualClock clock;
@@ -223,9 +215,8 @@ int runSimulate(std::span<const std::string_view> args) {
     sensors.push_back(std::make_unique<VirtualKinect>(room, o));
   }
 
-  const bool images = !a.flag("skeleton-only");
-  const bool overlay = a.flag("overlay");
-  const bool raw = images && a.flag("raw");
+  const bool images = !skeletonOnly;
+  const bool raw = images && rawImages;
   const fs::path root(*outDir);
   std::error_code ec;
   for (const auto& s : sensors) {

@@ -9,9 +9,10 @@
 #include <string>
 #include <vector>
 
-#include "cli/args.hpp"
 #include "cli/command.hpp"
+#include "cli/command_line.hpp"
 #include "cli/json.hpp"
+#include "cli/number.hpp"
 #include "core/skeleton_text.hpp"
 #include "core/tracking/body_tracker.hpp"
 #include "io/png_read.hpp"
@@ -21,16 +22,6 @@ namespace tandem::cli {
 namespace {
 
 namespace fs = std::filesystem;
-
-void usage(std::FILE* out) {
-  std::fprintf(
-      out,
-      "usage: tandem track --depth DIR [--intrinsics fx,fy,cx,cy] [--out FILE.csv] [--json]\n"
-      "tracks the 20 Kinect v1 joints in every NNNNNN.png of DIR (16-bit grey, mm, 0 = none;\n"
-      "the image size from the files), in file order; writes the skeleton CSV to FILE.csv\n"
-      "(or stdout). Default intrinsics: the Kinect v1's (f = 575.8 px at 640x480, centre in the\n"
-      "middle), scaled to the image width. --json prints a summary.\n");
-}
 
 int bad(const std::string& msg) {
   std::fprintf(stderr, "tandem track: %s\n", msg.c_str());
@@ -46,27 +37,26 @@ bool frameFile(const fs::path& p) {
 }  // namespace
 
 int runTrack(std::span<const std::string_view> args) {
-  static constexpr std::string_view kValues[] = {"depth", "intrinsics", "out"};
-  static constexpr std::string_view kFlags[] = {"json", "help"};
-  auto parsed = Args::parse(args, kValues, kFlags);
-  if (!parsed) {
-    usage(stderr);
-    return bad(parsed.error().message);
-  }
-  const Args& a = *parsed;
-  if (a.flag("help")) {
-    usage(stdout);
-    return kExitOk;
-  }
-  if (!a.positionals().empty()) return bad("unexpected argument '" + a.positionals().front() + "'");
-  const auto dir = a.value("depth");
-  if (!dir) return bad("--depth DIR is required");
+  CommandLine line("track", "Body tracking over a folder of depth PNGs, to a skeleton CSV.");
+  std::string dir;
+  std::optional<std::string> intrinsics, outPath;
+  bool json = false;
+  line.requiredValue("depth", "DIR", dir, "the NNNNNN.png depth frames (16-bit grey, mm, 0 = none)")
+      .value("intrinsics", "fx,fy,cx,cy", intrinsics,
+             "the camera (default: the Kinect v1's, f = 575.8 px at 640x480, centre in the "
+             "middle, scaled to the image width)")
+      .value("out", "FILE.csv", outPath, "where the skeleton CSV goes (default standard output)")
+      .flag("json", json, "print a summary as JSON")
+      .notes(
+          "Tracks the 20 Kinect v1 joints in every frame, in file order; the image size comes\n"
+          "from the files.");
+  if (auto exit = line.parse(args)) return *exit;
   std::error_code ec;
   std::vector<fs::path> files;
-  for (const auto& e : fs::directory_iterator(*dir, ec))
+  for (const auto& e : fs::directory_iterator(dir, ec))
     if (e.is_regular_file() && frameFile(e.path())) files.push_back(e.path());
-  if (ec) return bad("cannot list " + *dir + ": " + ec.message());
-  if (files.empty()) return bad(*dir + ": no NNNNNN.png depth frames");
+  if (ec) return bad("cannot list " + dir + ": " + ec.message());
+  if (files.empty()) return bad(dir + ": no NNNNNN.png depth frames");
   std::sort(files.begin(), files.end());
 
   io::Gray16Image image;
@@ -79,19 +69,19 @@ int runTrack(std::span<const std::string_view> args) {
   in.fx = in.fy = 575.8f * scale;
   in.cx = (static_cast<float>(image.width) - 1.0f) * 0.5f;
   in.cy = (static_cast<float>(image.height) - 1.0f) * 0.5f;
-  if (auto s = a.value("intrinsics")) {
+  if (auto& s = intrinsics) {
     float v[4];
     std::size_t pos = 0;
     for (int k = 0; k < 4; ++k) {
       const std::size_t comma = k < 3 ? s->find(',', pos) : s->size();
-      if (comma == std::string::npos) return bad("--intrinsics wants fx,fy,cx,cy");
+      if (comma == std::string::npos) return line.usageError("--intrinsics wants fx,fy,cx,cy");
       auto n = parseNumber(std::string_view(*s).substr(pos, comma - pos), "--intrinsics");
-      if (!n) return bad(n.error().message);
+      if (!n) return line.usageError(n.error().message);
       v[k] = static_cast<float>(*n);
       pos = comma + 1;
     }
-    if (pos <= s->size()) return bad("--intrinsics wants exactly fx,fy,cx,cy");
-    if (!(v[0] > 1 && v[1] > 1)) return bad("--intrinsics: fx and fy must be positive");
+    if (pos <= s->size()) return line.usageError("--intrinsics wants exactly fx,fy,cx,cy");
+    if (!(v[0] > 1 && v[1] > 1)) return line.usageError("--intrinsics: fx and fy must be positive");
     in.fx = v[0];
     in.fy = v[1];
     in.cx = v[2];
@@ -124,18 +114,18 @@ int runTrack(std::span<const std::string_view> args) {
     out.push_back(s);
   }
   const std::string csv = encodeTandemCsv(out);
-  if (auto o = a.value("out")) {
+  if (auto& o = outPath) {
     std::ofstream f(*o, std::ios::binary);
     f << csv;
     if (!f) {
       std::fprintf(stderr, "tandem track: cannot write %s\n", o->c_str());
       return kExitFailure;
     }
-  } else if (!a.flag("json")) {
+  } else if (!json) {
     std::fwrite(csv.data(), 1, csv.size(), stdout);
   }
   const double msPerFrame = 1000.0 * seconds / static_cast<double>(files.size());
-  if (a.flag("json")) {
+  if (json) {
     JsonWriter j;
     j.beginObject();
     j.key("frames").value(files.size());
@@ -149,7 +139,7 @@ int runTrack(std::span<const std::string_view> args) {
     j.key("ms_per_frame").value(msPerFrame);
     j.endObject();
     std::printf("%s\n", j.str().c_str());
-  } else if (a.value("out")) {
+  } else if (outPath) {
     std::printf(
         "tracked %zu frames (%dx%d): a person in %zu, %.1f %% of joints Tracked, %.2f ms a frame\n",
         files.size(), in.width, in.height, withPerson,

@@ -6,16 +6,14 @@
 #include <string>
 #include <vector>
 
-#include "cli/args.hpp"
 #include "cli/command.hpp"
+#include "cli/command_line.hpp"
 #include "cli/json.hpp"
+#include "cli/number.hpp"
 #include "core/trend.hpp"
 
 namespace tandem::cli {
 namespace {
-
-constexpr std::string_view kUsage =
-    "usage: tandem trend [--json] [--alpha A] X1 X2 ...   (or the numbers on standard input)\n";
 
 // Numbers separated by white space or commas.
 Result<void> appendNumbers(std::string_view text, std::vector<double>& out,
@@ -37,35 +35,30 @@ Result<void> appendNumbers(std::string_view text, std::vector<double>& out,
 }  // namespace
 
 int runTrend(std::span<const std::string_view> argv) {
-  static constexpr std::array<std::string_view, 1> kValues = {"alpha"};
-  static constexpr std::array<std::string_view, 2> kFlags = {"json", "help"};
-  auto args = Args::parse(argv, kValues, kFlags);
-  if (!args) {
-    std::fprintf(stderr, "tandem trend: %s\n%.*s", args.error().message.c_str(),
-                 static_cast<int>(kUsage.size()), kUsage.data());
-    return kExitBadInput;
-  }
-  if (args->flag("help")) {
-    std::printf("%.*s", static_cast<int>(kUsage.size()), kUsage.data());
-    return kExitOk;
-  }
+  CommandLine line("trend",
+                   "The Mann-Kendall trend of a series of session costs, with Sen's slope.");
+  std::optional<std::string> alphaText;
+  std::vector<std::string> numbers;
+  bool json = false;
+  line.value("alpha", "A", alphaText, "the significance level (default 0.05)")
+      .flag("json", json, "print JSON")
+      .positionals("X", numbers, "session costs, oldest first (default: read from standard input)")
+      .notes("Numbers are separated by white space or commas.");
+  if (auto exit = line.parse(argv)) return *exit;
   double alpha = 0.05;
-  if (auto a = args->value("alpha")) {
+  if (auto& a = alphaText) {
     auto v = parseNumber(*a, "--alpha");
-    if (!v || *v <= 0 || *v >= 1) {
-      std::fprintf(stderr, "tandem trend: --alpha must lie between 0 and 1\n");
-      return kExitBadInput;
-    }
+    if (!v || *v <= 0 || *v >= 1) return line.usageError("--alpha must lie between 0 and 1");
     alpha = *v;
   }
   std::vector<double> x;
-  for (const std::string& p : args->positionals()) {
+  for (const std::string& p : numbers) {
     if (auto r = appendNumbers(p, x, "argument"); !r) {
       std::fprintf(stderr, "tandem trend: %s\n", r.error().message.c_str());
       return kExitBadInput;
     }
   }
-  if (args->positionals().empty()) {
+  if (numbers.empty()) {
     std::string input;
     char buf[4096];
     std::size_t got;
@@ -82,7 +75,7 @@ int runTrend(std::span<const std::string_view> argv) {
     return kExitBadInput;
   }
   const TrendResult r = mannKendall(x, alpha);
-  if (args->flag("json")) {
+  if (json) {
     JsonWriter j;
     j.beginObject()
         .key("n")

@@ -1,24 +1,16 @@
 // tandem users list|add NAME|rename OLD NEW [--json] [--state DIR] [--config FILE]
 // The profiles a kiosk offers on its idle screen (SPEC §0, §8), for the technician.
 
-#include <array>
 #include <cstdio>
 
-#include "cli/args.hpp"
 #include "cli/command.hpp"
-#include "cli/json.hpp"
+#include "cli/command_line.hpp"
 #include "cli/data_options.hpp"
+#include "cli/json.hpp"
 #include "store/session_db.hpp"
 
 namespace tandem::cli {
 namespace {
-
-constexpr std::string_view kUsage =
-    "usage: tandem users list [--json]\n"
-    "       tandem users add NAME\n"
-    "       tandem users rename OLD NEW\n"
-    "       (each also takes --state DIR, default /var/lib/tandem, and --config FILE)\n"
-    "The guest profile always exists and keeps its name; names are 1..40 printable bytes.\n";
 
 void printProfiles(const std::vector<store::Profile>& profiles, bool json) {
   if (json) {
@@ -37,29 +29,25 @@ void printProfiles(const std::vector<store::Profile>& profiles, bool json) {
 }  // namespace
 
 int runUsers(std::span<const std::string_view> argv) {
-  static constexpr std::array<std::string_view, 2> kValues = {"state", "config"};
-  static constexpr std::array<std::string_view, 2> kFlags = {"json", "help"};
-  auto args = Args::parse(argv, kValues, kFlags);
-  if (!args) {
-    complain("users", args.error().message);
-    std::fputs(kUsage.data(), stderr);
-    return kExitBadInput;
-  }
-  if (args->flag("help")) {
-    std::fputs(kUsage.data(), stdout);
-    return kExitOk;
-  }
-  const auto& pos = args->positionals();
-  const std::string verb = pos.empty() ? "" : pos[0];
-  const bool known = (verb == "list" && pos.size() == 1) || (verb == "add" && pos.size() == 2) ||
-                     (verb == "rename" && pos.size() == 3);
-  if (!known) {
-    complain("users", pos.empty() ? "say list, add NAME or rename OLD NEW"
-                                  : "unknown or incomplete: " + verb);
-    std::fputs(kUsage.data(), stderr);
-    return kExitBadInput;
-  }
-  auto opts = loadStateOptions(*args);
+  CommandLine line("users", "The kiosk's profiles: list, add or rename.");
+  bool json = false;
+  StateArgs state;
+  line.flag("json", json, "print the profiles (or the one added) as JSON");
+  addStateOptions(line, state);
+  line.notes(
+      "Each sub-command also takes the options above. The guest profile always exists and\n"
+      "keeps its name; names are 1..40 printable bytes.");
+  std::string name, oldName, newName;
+  CommandLine& list = line.subcommand("list", "the profiles, id and name");
+  CommandLine& add = line.subcommand("add", "a new profile");
+  add.requiredPositional("NAME", name, "its name");
+  CommandLine& rename = line.subcommand("rename", "a profile's new name");
+  rename.requiredPositional("OLD", oldName, "its name now")
+      .requiredPositional("NEW", newName, "its new name");
+  line.requireSubcommand();
+  if (auto exit = line.parse(argv)) return *exit;
+  const std::string verb = list.given() ? "list" : add.given() ? "add" : "rename";
+  auto opts = loadStateOptions(state);
   if (!opts) {
     complain("users", opts.error().message);
     return kExitBadInput;
@@ -73,12 +61,12 @@ int runUsers(std::span<const std::string_view> argv) {
     return kExitFailure;
   }
   if (verb == "add") {
-    auto p = db->addProfile(pos[1]);
+    auto p = db->addProfile(name);
     if (!p) {
       complain("users", p.error().message);
       return p.error().code == ErrorCode::InvalidArgument ? kExitBadInput : kExitFailure;
     }
-    if (args->flag("json")) {
+    if (json) {
       JsonWriter j;
       j.beginObject().key("id").value(p->id).key("name").value(p->name).endObject();
       std::printf("%s\n", j.str().c_str());
@@ -88,18 +76,18 @@ int runUsers(std::span<const std::string_view> argv) {
     return kExitOk;
   }
   if (verb == "rename") {
-    if (auto r = db->renameProfile(pos[1], pos[2]); !r) {
+    if (auto r = db->renameProfile(oldName, newName); !r) {
       complain("users", r.error().message);
       return r.error().code == ErrorCode::Io ? kExitFailure : kExitBadInput;
     }
-    if (!args->flag("json")) std::printf("renamed %s to %s\n", pos[1].c_str(), pos[2].c_str());
+    if (!json) std::printf("renamed %s to %s\n", oldName.c_str(), newName.c_str());
   }
-  auto list = db->profiles();
-  if (!list) {
-    complain("users", list.error().message);
+  auto profiles = db->profiles();
+  if (!profiles) {
+    complain("users", profiles.error().message);
     return kExitFailure;
   }
-  if (verb == "list" || args->flag("json")) printProfiles(*list, args->flag("json"));
+  if (verb == "list" || json) printProfiles(*profiles, json);
   return kExitOk;
 }
 

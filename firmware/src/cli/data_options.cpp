@@ -4,9 +4,10 @@
 
 namespace tandem::cli {
 
-Result<std::vector<bundle::PublicKeyBytes>> trustedKeys(const Args& args, const StateOptions& o) {
+Result<std::vector<bundle::PublicKeyBytes>> trustedKeys(const std::vector<std::string>& given,
+                                                        const StateOptions& o) {
   std::vector<std::string> files = o.config.import.trustedKeys;
-  for (const std::string& f : args.values("trusted-key")) files.push_back(f);
+  for (const std::string& f : given) files.push_back(f);
   std::vector<bundle::PublicKeyBytes> keys;
   for (const std::string& f : files) {
     auto k = bundle::loadPublicKey(f);

@@ -2,16 +2,21 @@
 
 namespace tandem::cli {
 
-Result<StateOptions> loadStateOptions(const Args& args) {
+void addStateOptions(CommandLine& line, StateArgs& into) {
+  line.value("config", "FILE", into.config, "the configuration (default /etc/tandem/tandem.toml)")
+      .value("state", "DIR", into.state,
+             "the box's state folder (default /var/lib/tandem, or paths.state_dir)");
+}
+
+Result<StateOptions> loadStateOptions(const StateArgs& args) {
   StateOptions o;
-  const auto named = args.value("config");
-  o.configPath = named ? *named : std::string(config::kDefaultConfigPath);
-  auto cfg = config::loadConfig(o.configPath, named.has_value());
+  o.configPath = args.config ? *args.config : std::string(config::kDefaultConfigPath);
+  auto cfg = config::loadConfig(o.configPath, args.config.has_value());
   if (!cfg) return std::unexpected(cfg.error());
   o.config = std::move(*cfg);
-  if (auto state = args.value("state")) {
-    if (state->empty()) return fail(ErrorCode::InvalidArgument, "--state needs a folder");
-    o.config.paths.stateDir = *state;
+  if (args.state) {
+    if (args.state->empty()) return fail(ErrorCode::InvalidArgument, "--state needs a folder");
+    o.config.paths.stateDir = *args.state;
   }
   return o;
 }

@@ -3,28 +3,28 @@
 // (defaults /etc/tandem/tandem.toml and /var/lib/tandem). --state overrides the file's
 // paths.state_dir; a missing default file gives the defaults, a missing named one is an error.
 
-#include <array>
+#include <optional>
 #include <string>
-#include <string_view>
 
-#include "cli/args.hpp"
+#include "cli/command_line.hpp"
 #include "config/config.hpp"
 
 namespace tandem::cli {
 
-// The value options to add to a command's Args::parse list.
-inline constexpr std::array<std::string_view, 2> kStateOptionKeys = {"config", "state"};
+// The two options as given on the command line.
+struct StateArgs {
+  std::optional<std::string> config;
+  std::optional<std::string> state;
+};
+
+// Declares --config FILE and --state DIR on a command.
+void addStateOptions(CommandLine& line, StateArgs& into);
 
 struct StateOptions {
   std::string configPath;
   config::Config config;  // config.paths.stateDir is the state folder in use
 };
 
-Result<StateOptions> loadStateOptions(const Args& args);
-
-// The usage lines of the two options, for a command's --help.
-inline constexpr std::string_view kStateOptionsUsage =
-    "  --config FILE   the configuration (default /etc/tandem/tandem.toml)\n"
-    "  --state DIR     the box's state folder (default /var/lib/tandem, or paths.state_dir)\n";
+Result<StateOptions> loadStateOptions(const StateArgs& args);
 
 }  // namespace tandem::cli
