@@ -31,18 +31,18 @@ Result<std::int64_t> seconds(const std::optional<std::string>& v, std::string_vi
 
 int runRecord(std::span<const std::string_view> argv) {
   CommandLine line("record", "An expert's routine from a take, saved as a routine file.");
-  std::string out, name, source, recording;
-  std::optional<std::string> start, stop, id, version, author, description, format;
-  std::vector<std::string> marks, captions;
-  line.requiredValue("out", "FILE", out, "the routine file to write")
+  std::string outFile, name, source, recording;
+  std::optional<std::string> startText, stopText, id, version, author, description, format;
+  std::vector<std::string> markTexts, captions;
+  line.requiredValue("out", "FILE", outFile, "the routine file to write")
       .requiredValue("name", "NAME", name, "the routine's name")
       .requiredValue("source", "replay", source, "where the take comes from: replay RECORDING")
       .requiredPositional(
           "RECORDING", recording,
           "a skeleton file (tandem CSV or Kinect SDK text) of the expert, one sensor")
-      .value("start", "S", start, "trim the take: seconds from its first frame")
-      .value("stop", "S", stop, "trim the take: seconds from its first frame")
-      .values("mark", "S", marks, "a step begins here (seconds from the first frame)")
+      .value("start", "S", startText, "trim the take: seconds from its first frame")
+      .value("stop", "S", stopText, "trim the take: seconds from its first frame")
+      .values("mark", "S", markTexts, "a step begins here (seconds from the first frame)")
       .values("caption", "TEXT", captions, "the caption of the step of the same rank")
       .value("id", "ID", id, "the routine's id (default: from the name)")
       .value("version", "V", version, "the routine's version, a whole number >= 1")
@@ -73,10 +73,10 @@ int runRecord(std::span<const std::string_view> argv) {
     return kExitBadInput;
   }
   const std::int64_t t0 = frames->front().timestampUs;
-  auto startUs = seconds(start, "start", t0, t0);
-  auto stopUs = seconds(stop, "stop", t0, frames->back().timestampUs);
-  if (!startUs || !stopUs) {
-    complain("record", (!startUs ? startUs.error() : stopUs.error()).message);
+  auto start = seconds(startText, "start", t0, t0);
+  auto stop = seconds(stopText, "stop", t0, frames->back().timestampUs);
+  if (!start || !stop) {
+    complain("record", (!start ? start.error() : stop.error()).message);
     return kExitBadInput;
   }
   record::RoutineRecorder rec;
@@ -84,24 +84,24 @@ int runRecord(std::span<const std::string_view> argv) {
     complain("record", c.error().message);
     return kExitFailure;
   }
-  std::vector<std::int64_t> marksUs;
-  for (const std::string& m : marks) {
+  std::vector<std::int64_t> marks;
+  for (const std::string& m : markTexts) {
     auto s = parseNumber(m, "--mark");
     if (!s) {
       complain("record", s.error().message);
       return kExitBadInput;
     }
-    marksUs.push_back(t0 + static_cast<std::int64_t>(*s * 1e6));
+    marks.push_back(t0 + static_cast<std::int64_t>(*s * 1e6));
   }
   // The take as the loop would feed it: start, frames with the marks as they come, stop.
-  rec.start(*startUs);
+  rec.start(*start);
   std::size_t nextMark = 0;
   for (const Skeleton& f : *frames) {
-    while (nextMark < marksUs.size() && marksUs[nextMark] <= f.timestampUs)
-      rec.markStep(marksUs[nextMark++]);
+    while (nextMark < marks.size() && marks[nextMark] <= f.timestampUs)
+      rec.markStep(marks[nextMark++]);
     rec.push(f);
   }
-  rec.stop(*stopUs);
+  rec.stop(*stop);
   record::RoutineInfo info;
   info.name = name;
   info.id = id.value_or("");
@@ -121,20 +121,20 @@ int runRecord(std::span<const std::string_view> argv) {
     complain("record", routine.error().message);
     return kExitBadInput;
   }
-  const std::filesystem::path outPath(out);
-  auto dir = io::DirFd::open(outPath.has_parent_path() ? outPath.parent_path().string() : ".");
+  const std::filesystem::path out(outFile);
+  auto dir = io::DirFd::open(out.has_parent_path() ? out.parent_path().string() : ".");
   if (!dir) {
     complain("record", dir.error().message);
     return kExitFailure;
   }
-  if (auto w = io::writeFileAtomically(*dir, outPath.filename().string(), encodeRoutine(*routine));
+  if (auto w = io::writeFileAtomically(*dir, out.filename().string(), encodeRoutine(*routine));
       !w) {
     complain("record", w.error().message);
     return kExitFailure;
   }
   std::printf("recorded %s (id %s, version %u): %zu frames, %.1f s, %zu steps -> %s\n",
               routine->name.c_str(), routine->id.c_str(), routine->version, routine->frames.size(),
-              routine->durationSeconds(), routine->steps.size(), outPath.c_str());
+              routine->durationSeconds(), routine->steps.size(), out.c_str());
   return kExitOk;
 }
 

@@ -39,20 +39,17 @@ int list(const StateArgs& state, bool json) {
     JsonWriter j;
     j.beginArray();
     for (const auto& e : lib.routines) {
+      // One key and its value a line.
+      // clang-format off
       j.beginObject()
-          .key("name")
-          .value(e.routine.name)
-          .key("id")
-          .value(e.routine.id)
-          .key("version")
-          .value(static_cast<long long>(e.routine.version))
-          .key("path")
-          .value(e.path.string())
-          .key("frames")
-          .value(e.routine.frames.size())
-          .key("hash")
-          .value(e.hash)
+          .key("name").value(e.routine.name)
+          .key("id").value(e.routine.id)
+          .key("version").value(static_cast<long long>(e.routine.version))
+          .key("path").value(e.path.string())
+          .key("frames").value(e.routine.frames.size())
+          .key("hash").value(e.hash)
           .endObject();
+      // clang-format on
     }
     j.endArray();
     std::printf("%s\n", j.str().c_str());
@@ -108,36 +105,28 @@ int showFile(const std::string& path, bool json) {
   }
   if (json) {
     JsonWriter j;
+    // One key and its value a line.
+    // clang-format off
     j.beginObject()
-        .key("id")
-        .value(r->id)
-        .key("version")
-        .value(static_cast<long long>(r->version))
-        .key("name")
-        .value(r->name)
-        .key("description")
-        .value(r->description)
-        .key("author")
-        .value(r->author)
-        .key("recorded")
-        .value(r->recorded)
-        .key("frames")
-        .value(r->frames.size())
-        .key("seconds")
-        .value(r->durationSeconds())
-        .key("hash")
-        .value(contentHash(*r))
-        .key("steps")
-        .beginArray();
+        .key("id").value(r->id)
+        .key("version").value(static_cast<long long>(r->version))
+        .key("name").value(r->name)
+        .key("description").value(r->description)
+        .key("author").value(r->author)
+        .key("recorded").value(r->recorded)
+        .key("frames").value(r->frames.size())
+        .key("seconds").value(r->durationSeconds())
+        .key("hash").value(contentHash(*r))
+        .key("steps").beginArray();
+    // clang-format on
     for (const auto& s : r->steps) {
+      // clang-format off
       j.beginObject()
-          .key("first")
-          .value(static_cast<long long>(s.firstFrame))
-          .key("last")
-          .value(static_cast<long long>(s.lastFrame))
-          .key("caption")
-          .value(s.caption)
+          .key("first").value(static_cast<long long>(s.firstFrame))
+          .key("last").value(static_cast<long long>(s.lastFrame))
+          .key("caption").value(s.caption)
           .endObject();
+      // clang-format on
     }
     j.endArray().endObject();
     std::printf("%s\n", j.str().c_str());
