@@ -57,3 +57,7 @@ tandem_test(test_record_command firmware
   SOURCES record_command_test.cpp
   LIBS tandem_firmware tandem_run_command)
 target_include_directories(test_record_command PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src)
+# The command line: --help on every command, --flag=value, --, unknown options (exit 2).
+tandem_test(test_command_line firmware
+  SOURCES command_line_test.cpp
+  LIBS tandem_firmware tandem_run_command)

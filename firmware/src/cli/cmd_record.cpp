@@ -1,21 +1,19 @@
-// tandem record --out FILE --name N --source replay RECORDING | --source virtual --exercise E
-//               [--start S] [--stop S]
-//               [--mark S]... [--caption C]... [--id ID] [--version V] [--author A]
-//               [--description D]
+// tandem record --out FILE --name N (--source replay RECORDING | --source virtual --exercise E
+//               [--seconds S]) [--start S] [--stop S] [--mark S]... [--caption C]... [--id ID]
+//               [--version V] [--author A] [--description D]
 // Records an expert's routine (SPEC §9) from a replayed skeleton recording, or from the virtual
-// expert (--source virtual: the virtual Kinect's canonical person, front sensor, skeleton level;
-// for a laptop or a box without a Kinect, and for tests): trimmed by start
+// expert (a take without a Kinect, for trying the recorder and for tests): trimmed by start
 // and stop, steps begun at each mark (the next button's presses, seconds from the recording's
 // start), in the expert's body frame, saved as a routine file. A routine recorded on the box is
 // trusted on that box only: to bring it to another box, sign it (`tandem sign`).
 
-#include <array>
 #include <cstdio>
 #include <filesystem>
 
-#include "cli/args.hpp"
 #include "cli/command.hpp"
+#include "cli/command_line.hpp"
 #include "cli/data_options.hpp"
+#include "cli/number.hpp"
 #include "cli/recording_input.hpp"
 #include "core/routine_file.hpp"
 #include "io/atomic_file.hpp"
@@ -24,20 +22,8 @@
 
 namespace tandem::cli {
 namespace {
-constexpr std::string_view kUsage =
-    "usage: tandem record --out FILE --name NAME --source replay RECORDING\n"
-    "                     | --source virtual --exercise E [--seconds S]\n"
-    "                     [--start S] [--stop S] [--mark S]... [--caption TEXT]...\n"
-    "                     [--id ID] [--version V] [--author A] [--description D]\n"
-    "RECORDING: a skeleton file (tandem CSV or Kinect SDK text) of the expert, one sensor.\n"
-    "virtual: the virtual expert doing E (bar-curl, marching, ...) for S seconds (one rep).\n"
-    "--start/--stop trim the take (seconds from its first frame); each --mark begins a step\n"
-    "there, captioned by the --caption of the same rank. The expert stands still for the\n"
-    "first second (the body frame is taken from it).\n";
-
-Result<std::int64_t> seconds(const Args& a, std::string_view key, std::int64_t t0,
-                             std::int64_t fallback) {
-  auto v = a.value(key);
+Result<std::int64_t> seconds(const std::optional<std::string>& v, std::string_view key,
+                             std::int64_t t0, std::int64_t fallback) {
   if (!v) return fallback;
   auto s = parseNumber(*v, "--" + std::string(key));
   if (!s) return std::unexpected(s.error());
@@ -46,40 +32,59 @@ Result<std::int64_t> seconds(const Args& a, std::string_view key, std::int64_t t
 }  // namespace
 
 int runRecord(std::span<const std::string_view> argv) {
-  static constexpr std::array<std::string_view, 14> kValues = {
-      "out",     "name", "source",  "start",  "stop",        "mark",     "caption",
-      "id",      "version", "author", "description", "format", "exercise", "seconds"};
-  static constexpr std::array<std::string_view, 1> kFlags = {"help"};
-  auto args = Args::parse(argv, kValues, kFlags);
-  if (args && args->flag("help")) {
-    std::fputs(kUsage.data(), stdout);
-    return kExitOk;
+  CommandLine line("record", "An expert's routine from a take, saved as a routine file.");
+  std::string outFile, name, source;
+  std::optional<std::string> recording, startText, stopText, id, version, author, description,
+      format, exerciseName, secondsText;
+  std::vector<std::string> markTexts, captions;
+  line.requiredValue("out", "FILE", outFile, "the routine file to write")
+      .requiredValue("name", "NAME", name, "the routine's name")
+      .requiredValue("source", "replay|virtual", source,
+                     "where the take comes from: replay RECORDING, or virtual --exercise E")
+      .positional("RECORDING", recording,
+                  "with replay: a skeleton file (tandem CSV or Kinect SDK text) of the expert, "
+                  "one sensor")
+      .value("exercise", "E", exerciseName,
+             "with virtual: the virtual expert's exercise (bar-curl, marching, ...)")
+      .value("seconds", "S", secondsText,
+             "with virtual: the take's length (default: one repetition)")
+      .value("start", "S", startText, "trim the take: seconds from its first frame")
+      .value("stop", "S", stopText, "trim the take: seconds from its first frame")
+      .values("mark", "S", markTexts, "a step begins here (seconds from the first frame)")
+      .values("caption", "TEXT", captions, "the caption of the step of the same rank")
+      .value("id", "ID", id, "the routine's id (default: from the name)")
+      .value("version", "V", version, "the routine's version, a whole number >= 1")
+      .value("author", "A", author, "the routine's author (default technician)")
+      .value("description", "D", description, "the routine's description")
+      .value("format", "csv|kinect-v1|kinect-v2", format,
+             "the recording's format (default: detected)")
+      .notes("The expert stands still for the first second (the body frame is taken from it).");
+  if (auto exit = line.parse(argv)) return *exit;
+  const bool isVirtual = source == "virtual";
+  if (source != "replay" && !isVirtual) {
+    return line.usageError(
+        "--source is replay RECORDING or virtual --exercise E; live takes are the kiosk's "
+        "technician mode");
   }
-  const bool isVirtual = args && args->value("source").value_or("") == "virtual";
-  if (!args || !args->value("out") || !args->value("name") ||
-      (isVirtual ? !args->value("exercise") || !args->positionals().empty()
-            : args->value("source").value_or("") != "replay" || args->positionals().size() != 1)) {
-    complain("record", !args ? args.error().message
-                       : !isVirtual && args->value("source").value_or("replay") != "replay"
-                           ? "--source is replay RECORDING or virtual --exercise E; live "
-                             "takes are the kiosk's technician mode"
-                           : "--out FILE, --name NAME and --source replay RECORDING (or "
-                             "virtual --exercise E) are needed");
-    std::fputs(kUsage.data(), stderr);
-    return kExitBadInput;
+  if (isVirtual ? !exerciseName || recording : !recording) {
+    return line.usageError(isVirtual ? "--source virtual --exercise E takes no RECORDING file"
+                                     : "--source replay needs the RECORDING file");
   }
-  const auto exercise = virt::exerciseByName(args->value("exercise").value_or(""));
-  if (isVirtual && !exercise) {
-    complain("record", "unknown exercise '" + *args->value("exercise") + "'");
-    return kExitBadInput;
+  std::optional<virt::Exercise> exercise;
+  if (isVirtual) {
+    exercise = virt::exerciseByName(*exerciseName);
+    if (!exercise) return line.usageError("unknown exercise '" + *exerciseName + "'");
   }
-  auto secs = parseNumber(args->value("seconds").value_or("0"), "--seconds");
-  if (!secs) {
-    complain("record", secs.error().message);
-    return kExitBadInput;
+  auto takeSeconds = parseNumber(secondsText.value_or("0"), "--seconds");
+  if (!takeSeconds) return line.usageError(takeSeconds.error().message);
+  std::optional<SkeletonFormat> recordingFormat;
+  if (format) {
+    recordingFormat = formatByName(*format);
+    if (!recordingFormat)
+      return line.usageError("unknown --format '" + *format + "' (csv, kinect-v1, kinect-v2)");
   }
-  auto frames = isVirtual ? loop::virtualTake(*exercise, *secs)
-                          : loadRecording(args->positionals()[0], std::nullopt);
+  auto frames = isVirtual ? loop::virtualTake(*exercise, *takeSeconds)
+                          : loadRecording(*recording, recordingFormat);
   if (!frames) {
     complain("record", frames.error().message);
     return kExitBadInput;
@@ -89,8 +94,8 @@ int runRecord(std::span<const std::string_view> argv) {
     return kExitBadInput;
   }
   const std::int64_t t0 = frames->front().timestampUs;
-  auto start = seconds(*args, "start", t0, t0);
-  auto stop = seconds(*args, "stop", t0, frames->back().timestampUs);
+  auto start = seconds(startText, "start", t0, t0);
+  auto stop = seconds(stopText, "stop", t0, frames->back().timestampUs);
   if (!start || !stop) {
     complain("record", (!start ? start.error() : stop.error()).message);
     return kExitBadInput;
@@ -101,7 +106,7 @@ int runRecord(std::span<const std::string_view> argv) {
     return kExitFailure;
   }
   std::vector<std::int64_t> marks;
-  for (const std::string& m : args->values("mark")) {
+  for (const std::string& m : markTexts) {
     auto s = parseNumber(m, "--mark");
     if (!s) {
       complain("record", s.error().message);
@@ -119,12 +124,12 @@ int runRecord(std::span<const std::string_view> argv) {
   }
   rec.stop(*stop);
   record::RoutineInfo info;
-  info.name = *args->value("name");
-  info.id = args->value("id").value_or("");
-  info.author = args->value("author").value_or("technician");
-  info.description = args->value("description").value_or("");
-  info.captions = args->values("caption");
-  if (auto v = args->value("version")) {
+  info.name = name;
+  info.id = id.value_or("");
+  info.author = author.value_or("technician");
+  info.description = description.value_or("");
+  info.captions = captions;
+  if (auto& v = version) {
     auto n = parseNumber(*v, "--version");
     if (!n || *n < 1 || *n > 1e9 || *n != static_cast<double>(static_cast<std::uint32_t>(*n))) {
       complain("record", "--version must be a whole number >= 1");
@@ -137,7 +142,7 @@ int runRecord(std::span<const std::string_view> argv) {
     complain("record", routine.error().message);
     return kExitBadInput;
   }
-  const std::filesystem::path out(*args->value("out"));
+  const std::filesystem::path out(outFile);
   auto dir = io::DirFd::open(out.has_parent_path() ? out.parent_path().string() : ".");
   if (!dir) {
     complain("record", dir.error().message);
