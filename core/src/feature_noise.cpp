@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <vector>
 
 namespace tandem {
 namespace {
@@ -28,7 +27,7 @@ FeatureNoise typicalFeatureNoise() noexcept {
   return n;
 }
 
-FeatureNoise measureFeatureNoise(std::span<const Skeleton> still) {
+FeatureNoise measureFeatureNoise(std::span<const Skeleton> still) noexcept {
   const FeatureNoise typical = typicalFeatureNoise();
   FeatureNoise out = typical;
   JointDirections f = zeroJoints(), previous = zeroJoints();
@@ -36,7 +35,10 @@ FeatureNoise measureFeatureNoise(std::span<const Skeleton> still) {
   std::array<Vec3, kJointCount> sum = zeroJoints();
   std::array<double, kJointCount> sq{};
   std::array<int, kJointCount> n{};
-  std::array<std::vector<float>, kJointCount> lengths;
+  // Fixed storage (no allocation: the frame loop measures at the start of a session); the
+  // lengths' median is taken over the first kNoiseLengthSamples Tracked frames.
+  std::array<std::array<float, kNoiseLengthSamples>, kJointCount> lengths;
+  std::array<std::size_t, kJointCount> kept{};
   for (std::size_t k = 0; k < still.size(); ++k) {
     productFeatures(still[k], f, w, k ? &previous : nullptr);
     previous = f;
@@ -47,7 +49,8 @@ FeatureNoise measureFeatureNoise(std::span<const Skeleton> still) {
       const std::size_t from =
           pelvis ? index(Joint::HipLeft) : static_cast<std::size_t>(parentOf(i));
       const std::size_t to = pelvis ? index(Joint::HipRight) : i;
-      lengths[i].push_back((still[k][to] - still[k][from]).norm());
+      if (kept[i] < kNoiseLengthSamples)
+        lengths[i][kept[i]++] = (still[k][to] - still[k][from]).norm();
       sum[i] += f[i];
       sq[i] += f[i].squaredNorm();
       ++n[i];
@@ -55,8 +58,9 @@ FeatureNoise measureFeatureNoise(std::span<const Skeleton> still) {
   }
   for (std::size_t i = 1; i < kJointCount; ++i) {
     if (n[i] < 10) continue;
-    auto mid = lengths[i].begin() + static_cast<std::ptrdiff_t>(lengths[i].size() / 2);
-    std::nth_element(lengths[i].begin(), mid, lengths[i].end());
+    const auto first = lengths[i].begin();
+    const auto mid = first + static_cast<std::ptrdiff_t>(kept[i] / 2);
+    std::nth_element(first, mid, first + static_cast<std::ptrdiff_t>(kept[i]));
     out.length[i] = *mid;
     const double m = n[i];
     const double var = std::max(0.0, sq[i] / m - (sum[i].cast<double>() / m).squaredNorm());

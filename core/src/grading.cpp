@@ -16,6 +16,7 @@ Result<void> Grader::configure(std::size_t capacityFrames, std::size_t window,
   method_ = method;
   // Exponential forgetting per 30 Hz frame with the live time constant.
   forget_ = std::exp(-1.0f / (30.0f * kLiveTimeConstantS));
+  tolerance_.assign(capacityFrames, JointCosts{});
   return bank_.configure(capacityFrames, window,
                          method == GradingMethod::Product ? WarpPath::Shared : WarpPath::PerJoint);
 }
@@ -25,8 +26,35 @@ Result<void> Grader::setRoutine(std::span<const JointDirections> expert, const S
                                 const FeatureNoise& expertNoise) {
   nu_ = nu;
   expertNoise_ = expertNoise;
-  auto r = bank_.setExpert(
-      expert, method_ == GradingMethod::Product ? expertWeights : std::span<const JointWeights>{});
+  if (method_ != GradingMethod::Product) {
+    auto r = bank_.setExpert(expert);
+    reset();
+    return r;
+  }
+  // The range-of-motion tolerance: per expert frame and feature, a share of how far the expert's
+  // limb has turned from its start pose (the weighted mean of the routine's first frames; SPEC
+  // §9: a routine starts in its start pose). Fixed storage from configure(): no allocation.
+  const std::size_t m = std::min(expert.size(), tolerance_.size());
+  const bool weighted = expertWeights.size() == expert.size();
+  JointDirections start = zeroJoints();
+  for (std::size_t b = 0; b < std::min(m, kStartPoseFrames); ++b) {
+    for (std::size_t i = 1; i < kJointCount; ++i)
+      start[i] += (weighted ? expertWeights[b][i] : 1.0f) * expert[b][i];
+  }
+  for (std::size_t i = 1; i < kJointCount; ++i) {
+    const float n = start[i].norm();
+    start[i] = n > 0 ? Vec3(start[i] / n) : Vec3::Zero();
+  }
+  for (std::size_t b = 0; b < m; ++b) {
+    tolerance_[b][0] = 0.0f;
+    for (std::size_t i = 1; i < kJointCount; ++i)
+      tolerance_[b][i] =
+          start[i].isZero() ? 0.0f : kRangeTolerance * (expert[b][i] - start[i]).norm();
+  }
+  auto r = bank_.setExpert(expert, expertWeights,
+                           expert.size() <= tolerance_.size()
+                               ? std::span<const JointCosts>(tolerance_.data(), expert.size())
+                               : std::span<const JointCosts>{});
   setUserNoise(userNoise_);
   reset();
   return r;

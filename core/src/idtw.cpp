@@ -1,7 +1,10 @@
 #include "core/idtw.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 
 namespace tandem {
@@ -9,7 +12,22 @@ namespace {
 constexpr float kInf = std::numeric_limits<float>::infinity();
 constexpr std::size_t L = IdtwBank::kLanes;
 constexpr std::size_t kTotal = L - 1;   // Shared mode: the summed cost's lane
-constexpr std::size_t kStride = 4 * L;  // expert storage per frame: x, y, z, w
+constexpr std::size_t kStride = 5 * L;  // expert storage per frame: x, y, z, w, dead zone
+
+// Four lanes as one vector (GCC/Clang vector extensions: SSE on x86-64, NEON on aarch64); the 20
+// lanes are five of them.
+using V4 = float __attribute__((vector_size(16)));
+using I4 = std::int32_t __attribute__((vector_size(16)));
+static_assert(L % 4 == 0);
+constexpr std::size_t kVecs = L / 4;
+inline V4 load4(const float* p) noexcept {
+  V4 v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+inline void store4(float* p, V4 v) noexcept {
+  std::memcpy(p, &v, sizeof v);
+}
 
 // On x86-64 the column update is also compiled for AVX2 and picked at load time (the baseline
 // stays SSE2, so the binary runs anywhere); elsewhere (aarch64: NEON) it is compiled once. The
@@ -55,8 +73,8 @@ constexpr float kPathTieBreak = 0.05f;
 // break (it only chooses the path; each joint's lane holds its graded cost).
 inline void localCost(const float* __restrict e, const float* __restrict ux,
                       const float* __restrict uy, const float* __restrict uz,
-                      const float* __restrict uw, const float* __restrict tau,
-                      float* __restrict c) noexcept {
+                      const float* __restrict uw, float* __restrict c) noexcept {
+  const float* __restrict tau = e + 4 * L;  // this expert frame's dead zone
   alignas(32) float t[L];
   for (std::size_t l = 0; l < L; ++l) {
     const float dx = ux[l] - e[l];
@@ -76,37 +94,52 @@ inline void localCost(const float* __restrict e, const float* __restrict ux,
 
 // Shared: one path for all joints, chosen on the summed lane; every lane is carried along the
 // chosen predecessor. Returns the band's best cell (lowest total).
+// The choice of predecessor is the one serial dependency from cell to cell; it runs on the
+// scalar totals held in registers (compare, select, add), and the 20 lanes follow it by
+// branchless masks over five 4-float vectors (GCC/Clang vector extensions: SSE and NEON alike),
+// so the chain is not lengthened by a store and reload of the previous cell.
 TANDEM_VECTOR_CLONES
 std::size_t updateBandShared(const float* __restrict e, float* __restrict g, std::size_t count,
                              const float* __restrict ux, const float* __restrict uy,
                              const float* __restrict uz, const float* __restrict uw,
-                             const float* __restrict tau, const float* __restrict diag0,
+                             const float* __restrict diag0,
                              const float* __restrict left0) noexcept {
   alignas(32) float c[L];
-  // Two rows of saved G(a-1, .): the diagonal (b-1) and the one above (b), swapped per cell;
-  // the left neighbour G(a, b-1) is the row just written.
-  alignas(32) float bufA[L], bufB[L];
-  std::copy_n(diag0, L, bufA);
-  float* diag = bufA;
-  float* up = bufB;
-  const float* left = left0;
+  V4 diag[kVecs], left[kVecs];
+  for (std::size_t k = 0; k < kVecs; ++k) {
+    diag[k] = load4(diag0 + 4 * k);
+    left[k] = load4(left0 + 4 * k);
+  }
+  float diagT = diag0[kTotal], leftT = left0[kTotal];
   float bestTotal = kInf;
   std::size_t best = 0;
   for (std::size_t b = 0; b < count; ++b, e += kStride, g += L) {
-    localCost(e, ux, uy, uz, uw, tau, c);
-    for (std::size_t l = 0; l < L; ++l) up[l] = g[l];
+    localCost(e, ux, uy, uz, uw, c);
+    V4 up[kVecs];
+    for (std::size_t k = 0; k < kVecs; ++k) up[k] = load4(g + 4 * k);
+    const float upT = g[kTotal];
     // Ties go to the diagonal, then to the user's step (the expert's timing kept).
-    const float* pred = diag;
-    if (up[kTotal] < pred[kTotal]) pred = up;
-    if (left[kTotal] < pred[kTotal]) pred = left;
-#pragma GCC ivdep
-    for (std::size_t l = 0; l < L; ++l) g[l] = c[l] + pred[l];
-    if (g[kTotal] < bestTotal) {
-      bestTotal = g[kTotal];
+    const bool takeUp = upT < diagT;
+    const float t = takeUp ? upT : diagT;
+    const bool takeLeft = leftT < t;
+    const float predT = takeLeft ? leftT : t;
+    const I4 mLeft = I4{} - std::int32_t(takeLeft);
+    const I4 mUp = I4{} - std::int32_t(takeUp && !takeLeft);
+    const I4 mDiag = ~(mLeft | mUp);
+    for (std::size_t k = 0; k < kVecs; ++k) {
+      const I4 p = (std::bit_cast<I4>(diag[k]) & mDiag) | (std::bit_cast<I4>(up[k]) & mUp) |
+                   (std::bit_cast<I4>(left[k]) & mLeft);
+      const V4 next = load4(c + 4 * k) + std::bit_cast<V4>(p);
+      store4(g + 4 * k, next);
+      diag[k] = up[k];
+      left[k] = next;
+    }
+    diagT = upT;
+    leftT = c[kTotal] + predT;  // the same sum as the total lane just stored
+    if (leftT < bestTotal) {
+      bestTotal = leftT;
       best = b;
     }
-    left = g;
-    std::swap(diag, up);
   }
   return best;
 }
@@ -119,6 +152,7 @@ Result<void> IdtwBank::configure(std::size_t capacityFrames, std::size_t window,
   window_ = window;
   path_ = path;
   expert_.assign(capacity_ * kStride, 0.0f);
+  tolerance_.assign(capacity_ * L, 0.0f);
   column_.assign(capacity_ * L, kInf);
   expertFrames_ = 0;
   tau_.fill(0.0f);
@@ -127,7 +161,8 @@ Result<void> IdtwBank::configure(std::size_t capacityFrames, std::size_t window,
 }
 
 Result<void> IdtwBank::setExpert(std::span<const JointDirections> expert,
-                                 std::span<const JointWeights> weights) {
+                                 std::span<const JointWeights> weights,
+                                 std::span<const JointCosts> tolerance) {
   if (expert.empty()) return fail(ErrorCode::InvalidArgument, "the expert routine has no frames");
   if (expert.size() > capacity_) {
     return fail(ErrorCode::InvalidArgument, "the routine has " + std::to_string(expert.size()) +
@@ -137,7 +172,11 @@ Result<void> IdtwBank::setExpert(std::span<const JointDirections> expert,
   if (!weights.empty() && weights.size() != expert.size()) {
     return fail(ErrorCode::InvalidArgument, "the expert's confidences do not match its frames");
   }
+  if (!tolerance.empty() && tolerance.size() != expert.size()) {
+    return fail(ErrorCode::InvalidArgument, "the expert's tolerances do not match its frames");
+  }
   expertFrames_ = expert.size();
+  std::fill_n(tolerance_.begin(), expertFrames_ * L, 0.0f);
   for (std::size_t b = 0; b < expertFrames_; ++b) {
     float* e = expert_.data() + b * kStride;
     for (std::size_t l = 0; l + 1 < L; ++l) {
@@ -146,9 +185,11 @@ Result<void> IdtwBank::setExpert(std::span<const JointDirections> expert,
       e[L + l] = d.y();
       e[2 * L + l] = d.z();
       e[3 * L + l] = weights.empty() ? 1.0f : std::clamp(weights[b][l + 1], 0.0f, 1.0f);
+      if (!tolerance.empty()) tolerance_[b * L + l] = std::max(0.0f, tolerance[b][l + 1]);
     }
     e[L - 1] = e[2 * L - 1] = e[3 * L - 1] = e[4 * L - 1] = 0.0f;
   }
+  applyDeadZone();
   reset();
   return {};
 }
@@ -156,6 +197,16 @@ Result<void> IdtwBank::setExpert(std::span<const JointDirections> expert,
 void IdtwBank::setDeadZone(const JointCosts& tau) noexcept {
   for (std::size_t l = 0; l + 1 < L; ++l) tau_[l] = std::max(0.0f, tau[l + 1]);
   tau_[L - 1] = 0.0f;
+  applyDeadZone();
+}
+
+void IdtwBank::applyDeadZone() noexcept {
+  // Each expert frame's dead zone: the noise floor plus that frame's tolerance (O(M), at the
+  // start of a session).
+  for (std::size_t b = 0; b < expertFrames_; ++b) {
+    float* t = expert_.data() + b * kStride + 4 * L;
+    for (std::size_t l = 0; l < L; ++l) t[l] = tau_[l] + tolerance_[b * L + l];
+  }
 }
 
 void IdtwBank::reset() noexcept {
@@ -206,9 +257,9 @@ void IdtwBank::push(const JointDirections& user, const JointWeights* weights) no
   }
 
   if (shared) {
-    best_ = lo + updateBandShared(expert_.data() + lo * kStride, column_.data() + lo * L,
-                                  hi - lo + 1, ux_.data(), uy_.data(), uz_.data(), uw_.data(),
-                                  tau_.data(), diag, left);
+    best_ =
+        lo + updateBandShared(expert_.data() + lo * kStride, column_.data() + lo * L, hi - lo + 1,
+                              ux_.data(), uy_.data(), uz_.data(), uw_.data(), diag, left);
   } else {
     updateBandPerJoint(expert_.data() + lo * kStride, column_.data() + lo * L, hi - lo + 1,
                        ux_.data(), uy_.data(), uz_.data(), diag, left, colMin);
@@ -274,7 +325,7 @@ JointCosts IdtwBank::closedCosts() const noexcept {
   for (std::size_t b = bandHi_ + 1; b < expertFrames_; ++b) {
     const float* e = expert_.data() + b * kStride;
     if (shared) {
-      localCost(e, ux_.data(), uy_.data(), uz_.data(), uw_.data(), tau_.data(), c);
+      localCost(e, ux_.data(), uy_.data(), uz_.data(), uw_.data(), c);
     } else {
       for (std::size_t l = 0; l < L; ++l) {
         const float dx = ux_[l] - e[l], dy = uy_[l] - e[L + l], dz = uz_[l] - e[2 * L + l];
@@ -292,7 +343,7 @@ JointCosts IdtwBank::localCosts(std::size_t expertFrame) const noexcept {
   alignas(32) float c[L];
   const float* e = expert_.data() + expertFrame * kStride;
   if (path_ == WarpPath::Shared) {
-    localCost(e, ux_.data(), uy_.data(), uz_.data(), uw_.data(), tau_.data(), c);
+    localCost(e, ux_.data(), uy_.data(), uz_.data(), uw_.data(), c);
   } else {
     for (std::size_t l = 0; l < L; ++l) {
       const float dx = ux_[l] - e[l], dy = uy_[l] - e[L + l], dz = uz_[l] - e[2 * L + l];

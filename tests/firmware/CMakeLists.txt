@@ -45,3 +45,9 @@ tandem_test(test_track_command firmware
   SOURCES track_command_test.cpp
   LIBS tandem_firmware)
 target_include_directories(test_track_command PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src)
+
+# The loop's grading stage: the session's noise floor from the countdown's frames.
+tandem_test(test_grading_stage firmware
+  SOURCES grading_stage_test.cpp
+  LIBS tandem_firmware tandem_test_support)
+target_include_directories(test_grading_stage PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src)

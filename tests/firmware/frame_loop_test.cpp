@@ -161,6 +161,41 @@ TEST(FrameLoop, SteadyStateFramesAllocateNothingWithTwoSensors) {
   if (!screen.laysOut()) std::printf("no EGL: the screens were filled but not laid out\n");
 }
 
+// The countdown's frames (the person standing in the start pose, voted and in the body frame)
+// reach the grading stage, which measures the session's noise floor on them when it begins.
+TEST(FrameLoop, TheSessionsNoiseFloorIsMeasuredOnTheCountdown) {
+  SimulatedClock clock;
+  demo::SceneOptions so;
+  so.intrinsics = demo::halfResolution(virt::kinectV1Intrinsics());
+  auto scene = demo::Scene::create(clock, so);
+  ASSERT_TRUE(scene) << scene.error().message;
+  auto routine = virtualRoutine(virt::Exercise::BarCurl, 6.0, so.intrinsics);
+  ASSERT_TRUE(routine) << routine.error().message;
+  std::vector<Routine> routines{std::move(*routine)};
+  LayoutOnlyScreen screen;
+  demo::ScriptedInput script;
+  script.add(kS / 2, kiosk::Button::Start);
+  InputPort* inputs[] = {&script};
+  LoopPorts ports;
+  ports.sources = (*scene)->sources();
+  ports.screen = &screen;
+  ports.inputs = inputs;
+  auto fl = FrameLoop::create(clock, ports, routines, {});
+  ASSERT_TRUE(fl) << fl.error().message;
+  ASSERT_TRUE((*fl)->start());
+  while ((*fl)->kiosk().state() != kiosk::State::Session && clock.nowUs() < 30 * kS) (*fl)->step();
+  ASSERT_EQ((*fl)->kiosk().state(), kiosk::State::Session);
+  (*fl)->stop();
+  // Measured (a limb length is known only where Tracked still frames were seen), and not the
+  // typical model's value.
+  const FeatureNoise& n = (*fl)->grading().userNoise();
+  const FeatureNoise typical = typicalFeatureNoise();
+  std::size_t measured = 0;
+  for (std::size_t i = 1; i < kJointCount; ++i)
+    measured += n.length[i] > 0 && n.sigma[i] != typical.sigma[i] ? 1 : 0;
+  EXPECT_GE(measured, 15u) << "of 19 features";
+}
+
 TEST(FrameLoop, WatchdogIsFedOnlyWhileFramesReachTheScreen) {
   SimulatedClock clock;
   ReplaySource a(standingRecording(300), {"replay", "a", "a"}, clock, true);

@@ -1,5 +1,7 @@
 #include "core/idtw.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -206,6 +208,105 @@ TEST(IdtwShared, WindowEqualsFullWidthOnTheSamePerformance) {
   }
   const JointCosts f = full.closedCosts(), b = band.closedCosts();
   for (std::size_t i = 1; i < kJointCount; ++i) EXPECT_NEAR(f[i], b[i], 1e-5f) << jointName(i);
+}
+
+// The shared path on the full grid, written out cell by cell from idtw.hpp's definition (single
+// precision, the same operations in the same order as the bank: the weighted local cost with its
+// dead zone, the total with its 5 % tie break summed as the same tree, the predecessor with the
+// lowest total, ties to the diagonal, then the user's step). Per user frame: D_i at the best cell
+// and that cell.
+struct SharedReference {
+  std::vector<JointCosts> costs;
+  std::vector<std::size_t> best;
+};
+SharedReference sharedReference(const std::vector<JointDirections>& user,
+                                const std::vector<JointWeights>& userW,
+                                const std::vector<JointDirections>& expert,
+                                const std::vector<JointWeights>& expertW, const JointCosts& tau) {
+  constexpr std::size_t L = kJointCount;
+  const float inf = std::numeric_limits<float>::infinity();
+  const std::size_t n = user.size(), m = expert.size();
+  std::vector<std::array<float, L>> prev(m), cur(m);
+  for (auto& r : prev) r.fill(inf);
+  std::array<float, L> origin{};  // the virtual G(0, 0) = 0
+  JointWeights summed{};
+  SharedReference out;
+  for (std::size_t a = 0; a < n; ++a) {
+    for (std::size_t i = 1; i < L; ++i) summed[i] += std::clamp(userW[a][i], 0.0f, 1.0f);
+    float bestTotal = inf;
+    std::size_t best = 0;
+    for (std::size_t b = 0; b < m; ++b) {
+      std::array<float, L> c{}, t{};
+      for (std::size_t l = 0; l + 1 < L; ++l) {
+        const Vec3& u = user[a][l + 1];
+        const Vec3& e = expert[b][l + 1];
+        const float dx = u.x() - e.x(), dy = u.y() - e.y(), dz = u.z() - e.z();
+        const float d = std::sqrt(dx * dx + dy * dy + dz * dz);
+        const float w =
+            std::clamp(userW[a][l + 1], 0.0f, 1.0f) * std::clamp(expertW[b][l + 1], 0.0f, 1.0f);
+        c[l] = w * std::max(0.0f, d - std::max(0.0f, tau[l + 1]));
+        t[l] = c[l] + 0.05f * w * d;
+      }
+      for (std::size_t l = 0; l < 10; ++l) t[l] += t[l + 10];
+      for (std::size_t l = 0; l < 5; ++l) t[l] += t[l + 5];
+      c[L - 1] = (t[0] + t[1]) + (t[2] + t[3]) + t[4];
+      std::array<float, L> none;
+      none.fill(inf);
+      const std::array<float, L>& diag = b > 0 ? prev[b - 1] : (a == 0 ? origin : none);
+      const std::array<float, L>& up = prev[b];
+      const std::array<float, L>& left = b > 0 ? cur[b - 1] : none;
+      const std::array<float, L>* pred = &diag;
+      if (up[L - 1] < (*pred)[L - 1]) pred = &up;
+      if (left[L - 1] < (*pred)[L - 1]) pred = &left;
+      for (std::size_t l = 0; l < L; ++l) cur[b][l] = c[l] + (*pred)[l];
+      if (cur[b][L - 1] < bestTotal) {
+        bestTotal = cur[b][L - 1];
+        best = b;
+      }
+    }
+    JointCosts d{};
+    for (std::size_t l = 0; l + 1 < L; ++l) {
+      const float w = summed[l + 1];
+      d[l + 1] = w > 0 && std::isfinite(cur[best][l]) ? cur[best][l] / w : 0.0f;
+    }
+    out.costs.push_back(d);
+    out.best.push_back(best);
+    std::swap(prev, cur);
+  }
+  return out;
+}
+
+// The full-width shared update (vectorised, the predecessor chosen on registers) gives the
+// reference's values exactly, frame by frame, on realistic motion with noise-floor plateaus and
+// on random confidences (Inferred and lost joints).
+TEST(IdtwShared, FullWidthEqualsTheCellByCellDefinitionExactly) {
+  auto expert = routineFeatures(perform(marching, 180));
+  auto user = routineFeatures(
+      perform(marching, 150, 1.62f, [](float t) { return t + 0.04f * std::sin(6.2831853f * t); }));
+  ASSERT_TRUE(expert && user);
+  std::mt19937 rng(11);
+  std::uniform_int_distribution<int> pick(0, 9);
+  for (auto* w : {&expert->weights, &user->weights}) {
+    for (JointWeights& f : *w) {
+      for (std::size_t i = 1; i < kJointCount; ++i) {
+        const int p = pick(rng);
+        if (p == 0) f[i] = 0.0f;
+        if (p == 1) f[i] = kInferredWeight;
+      }
+    }
+  }
+  const JointCosts tau = deadZone(user->noise, expert->noise);
+  const SharedReference ref =
+      sharedReference(user->features, user->weights, expert->features, expert->weights, tau);
+  IdtwBank bank;
+  ASSERT_TRUE(bank.configure(180, 0, WarpPath::Shared));
+  ASSERT_TRUE(bank.setExpert(expert->features, expert->weights));
+  bank.setDeadZone(tau);
+  for (std::size_t a = 0; a < user->features.size(); ++a) {
+    bank.push(user->features[a], &user->weights[a]);
+    ASSERT_EQ(bank.bestExpertFrame(), ref.best[a]) << "frame " << a;
+    ASSERT_EQ(bank.costs(), ref.costs[a]) << "frame " << a;
+  }
 }
 
 // Closed at the expert's end: a user who stops half way owes the rest; the open end does not.

@@ -34,8 +34,10 @@ FeatureNoise typicalFeatureNoise() noexcept;
 // than 10 Tracked frames keeps the typical value; every value is kept within [0.25, 4] times the
 // typical one, and the limb lengths are the median over Tracked frames (a window that was not
 // still, or a perfectly noiseless source, must not switch the dead zone off or make it swallow real
-// errors).
-FeatureNoise measureFeatureNoise(std::span<const Skeleton> still);
+// errors). No allocation (the frame loop calls it at the start of a session); the lengths are the
+// median of the first kNoiseLengthSamples Tracked frames.
+inline constexpr std::size_t kNoiseLengthSamples = 128;
+FeatureNoise measureFeatureNoise(std::span<const Skeleton> still) noexcept;
 
 JointCosts deadZone(const FeatureNoise& user, const FeatureNoise& expert,
                     float sigmas = kDeadZoneSigmas) noexcept;

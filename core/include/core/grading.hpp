@@ -43,6 +43,17 @@ enum class GradingMethod : std::uint8_t { Paper, Product };
 // within a repetition of a typical exercise (bar curl, press: 3-5 s).
 inline constexpr float kLiveTimeConstantS = 3.0f;
 
+// The range-of-motion tolerance (Product): people differ in how far they take a movement (SPEC
+// §3.2's per-run amplitude), and a coach judges its shape. A limb that the expert turns away
+// from the start pose by a chord x (unit directions) may differ by kRangeTolerance * x beyond
+// the noise floor without cost: a 12 % larger or smaller range on a 90-degree movement. A limb
+// the expert keeps still gets no allowance, so a mistake that moves it (a trunk that rocks or
+// inclines, an arm that swings, knees that turn out) costs in full; a movement left out
+// (a stiff knee) still costs the other 88 % of it.
+// The start pose: the confidence-weighted mean of the routine's first kStartPoseFrames.
+inline constexpr float kRangeTolerance = 0.12f;
+inline constexpr std::size_t kStartPoseFrames = 10;
+
 class Grader {
  public:
   Result<void> configure(std::size_t capacityFrames, std::size_t window,
@@ -55,6 +66,7 @@ class Grader {
   // The user's measured noise (calibration window); typical until called. Takes effect at once
   // (call it before the first push of a session).
   void setUserNoise(const FeatureNoise& user) noexcept;
+  const FeatureNoise& userNoise() const noexcept { return userNoise_; }
   void reset() noexcept;
 
   // One user frame, already in the user's body frame.
@@ -85,6 +97,7 @@ class Grader {
   float forget_ = 1.0f;
   JointDirections features_ = zeroJoints();
   JointWeights weights_{};
+  std::vector<JointCosts> tolerance_;  // per expert frame (capacity from configure())
   JointCosts costs_{};
   LimbScores scores_{};
   JointCosts liveSum_{}, liveWeight_{}, liveD_{};

@@ -14,8 +14,9 @@
 //    of step, and makes the band (which can only follow one timing) grade differently from the
 //    full width. With one path the band equals the full width whenever that path stays inside.
 //    Here the local cost is weighted and has a dead zone (noise floor) per joint:
-//      c_i(a,b) = w_i(a) w_i(b) max(0, ||J_i(U_a) - J_i(E_b)|| - tau_i),
-//    w the tracking confidence of the user's and the expert's frame, and D_i divides by the
+//      c_i(a,b) = w_i(a) w_i(b) max(0, ||J_i(U_a) - J_i(E_b)|| - tau_i(b)),
+//    w the tracking confidence of the user's and the expert's frame, tau_i(b) the noise floor
+//    plus expert frame b's tolerance, and D_i divides by the
 //    user's summed confidence sum_a w_i(a) instead of N.
 // Each push() updates one column of G in place: O(M) per joint at full width, O(W) with a band of
 // W expert frames around the current best match (in the spirit of Dixon's on-line time warping).
@@ -58,10 +59,13 @@ class IdtwBank {
   Result<void> configure(std::size_t capacityFrames, std::size_t window,
                          WarpPath path = WarpPath::PerJoint);
   // Copies the expert's features (and per-frame confidences, default 1) into the fixed storage
-  // and resets.
+  // and resets. tolerance (Shared mode; default 0): per expert frame and joint, an allowance
+  // added to that frame's dead zone (the grader's range-of-motion tolerance, grading.hpp).
   Result<void> setExpert(std::span<const JointDirections> expert,
-                         std::span<const JointWeights> weights = {});
-  // The dead zone tau_i per joint (Shared mode; 0 by default).
+                         std::span<const JointWeights> weights = {},
+                         std::span<const JointCosts> tolerance = {});
+  // The dead zone tau_i per joint (Shared mode; 0 by default); each expert frame's dead zone is
+  // tau_i plus its tolerance.
   void setDeadZone(const JointCosts& tau) noexcept;
 
   void reset() noexcept;
@@ -91,6 +95,7 @@ class IdtwBank {
 
  private:
   std::size_t argminOfSummedColumn(std::size_t lo, std::size_t hi) const noexcept;
+  void applyDeadZone() noexcept;
   JointCosts normalised(const float* g) const noexcept;
 
   WarpPath path_ = WarpPath::PerJoint;
@@ -101,8 +106,9 @@ class IdtwBank {
   std::size_t bandLo_ = 0, bandHi_ = 0;
   std::size_t centre_ = 0;
   std::size_t best_ = 0;
-  std::vector<float> expert_;  // [b][x|y|z|w][lane]
-  std::vector<float> column_;  // G(a, b) for the latest a: [b][lane]
+  std::vector<float> expert_;     // [b][x|y|z|w|dead zone][lane]
+  std::vector<float> tolerance_;  // [b][lane]
+  std::vector<float> column_;     // G(a, b) for the latest a: [b][lane]
   std::array<float, kLanes> columnMin_{};
   std::array<float, kLanes> tau_{};
   // The latest user frame (for the closed end and the local costs).

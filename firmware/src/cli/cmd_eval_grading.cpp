@@ -102,8 +102,14 @@ std::vector<Skeleton> perform(Exercise e, bool mistake, const PersonVariation& v
   o.intrinsics = half;
   VirtualKinect k(room, o);
   up = -k.gravity().value_or(Vec3(0, -1, 0)).normalized();
-  const double cycle = exerciseClip(e, mistake).cycleSeconds() / v.tempo;
-  const auto frames = static_cast<std::uint64_t>((v.startDelay + 2.0 * cycle) * 30.0);
+  // Until the person has performed both repetitions (performance time, after their own time
+  // warp), as the kiosk's session lasts the routine and a grace period: a recording cut at a
+  // wall-clock length would stop some people before the last step, and the cost closed at the
+  // expert's end charges that to them.
+  const double clipEnd = 2.0 * exerciseClip(e, mistake).cycleSeconds();
+  std::uint64_t frames = 0;
+  while (frames < 30 * 120 && v.warp(double(frames) / 30.0 - v.startDelay) < clipEnd) ++frames;
+  ++frames;  // the frame at the end itself
   std::vector<Skeleton> out;
   out.reserve(frames);
   for (std::uint64_t f = 0; f < frames; ++f) {

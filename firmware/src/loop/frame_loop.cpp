@@ -282,6 +282,9 @@ void FrameLoop::processFused(std::int64_t nowUs) noexcept {
     grading_.push(user_);
     ++counters_.graded;
   }
+  // The countdown's frames: the user stands in the start pose, and the session's noise floor is
+  // measured on them when it begins (GradingStage::reset).
+  if (kiosk_.state() == kiosk::State::Countdown) grading_.observeStill(user_);
 }
 
 void FrameLoop::handleCalibrationResult(std::int64_t nowUs) noexcept {

@@ -121,6 +121,7 @@ class FrameLoop {
   const LoopCounters& counters() const noexcept { return counters_; }
   const std::optional<Calibration>& calibration() const noexcept { return calibration_; }
   const SessionOutcome& lastSession() const noexcept { return outcome_; }
+  const GradingStage& grading() const noexcept { return grading_; }
   const display::Screen& currentScreen() const noexcept;
   std::uint32_t presentMask() const noexcept { return kiosk_.present(); }
   const Skeleton& userInBodyFrame() const noexcept { return user_; }

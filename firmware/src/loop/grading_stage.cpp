@@ -24,6 +24,8 @@ Result<void> GradingStage::configure(std::span<const Routine> routines, std::siz
     nu_.push_back(r.nu);
   }
   if (auto c = grader_.configure(longest, window); !c) return c;
+  still_.assign(kStillFrames, Skeleton{});
+  stillNext_ = stillCount_ = 0;
   select(0);
   return {};
 }
@@ -36,7 +38,42 @@ void GradingStage::select(std::size_t routine) noexcept {
   pushed_ = 0;
 }
 
+void GradingStage::observeStill(const Skeleton& userInBodyFrame) noexcept {
+  if (still_.empty()) return;
+  still_[stillNext_] = userInBodyFrame;
+  stillNext_ = (stillNext_ + 1) % still_.size();
+  stillCount_ = std::min(stillCount_ + 1, still_.size());
+}
+
+void GradingStage::measureUserNoise() noexcept {
+  if (stillCount_ == 0) {
+    grader_.setUserNoise(typicalFeatureNoise());
+    return;
+  }
+  // Oldest first (in place: no allocation).
+  const auto begin = still_.begin();
+  if (stillCount_ == still_.size())
+    std::rotate(begin, begin + static_cast<std::ptrdiff_t>(stillNext_), still_.end());
+  const std::span<const Skeleton> frames(still_.data(), stillCount_);
+  // Per feature the least noise over the one-second windows (the person may shift or settle
+  // during part of the countdown; sway and steps only add to the spread).
+  constexpr std::size_t kSecond = 30;
+  FeatureNoise best = measureFeatureNoise(frames.first(std::min(kSecond, frames.size())));
+  for (std::size_t from = kSecond; from + kSecond <= frames.size(); from += kSecond) {
+    const FeatureNoise n = measureFeatureNoise(frames.subspan(from, kSecond));
+    for (std::size_t i = 1; i < kJointCount; ++i) {
+      if (n.length[i] > 0 && (best.length[i] <= 0 || n.sigma[i] < best.sigma[i])) {
+        best.sigma[i] = n.sigma[i];
+        best.length[i] = n.length[i];
+      }
+    }
+  }
+  grader_.setUserNoise(best);
+  stillNext_ = stillCount_ = 0;
+}
+
 void GradingStage::reset() noexcept {
+  measureUserNoise();
   grader_.reset();
   pushed_ = 0;
   closed_.fill(0.0f);

@@ -21,7 +21,16 @@ class GradingStage {
   Result<void> configure(std::span<const Routine> routines, std::size_t window);
   // Selects a routine for the next session and resets the grader.
   void select(std::size_t routine) noexcept;
+  // A frame of the countdown (the user standing in the start pose, in the body frame); the last
+  // kStillFrames are kept. reset() measures the session's noise floor on them (SPEC §7.1: what
+  // sensor noise does to each limb, measured on this user standing still): per feature, the
+  // stillest of their one-second windows. Without such frames the typical noise is used.
+  static constexpr std::size_t kStillFrames = 90;  // the 3 s countdown at 30 Hz
+  void observeStill(const Skeleton& userInBodyFrame) noexcept;
+  // Starts a session: the noise floor from the frames observed since the last reset, then a
+  // fresh grader.
   void reset() noexcept;
+  const FeatureNoise& userNoise() const noexcept { return grader_.userNoise(); }
   void push(const Skeleton& userInBodyFrame) noexcept;
 
   std::size_t pushed() const noexcept { return pushed_; }
@@ -40,11 +49,15 @@ class GradingStage {
   std::size_t matchedExpertFrame() const noexcept { return grader_.idtw().bestExpertFrame(); }
 
  private:
+  void measureUserNoise() noexcept;
+
   Grader grader_;
   std::vector<RoutineFeatures> features_;  // per routine
   std::vector<Sensitivity> nu_;
   std::size_t selected_ = 0;
   std::size_t pushed_ = 0;
+  std::vector<Skeleton> still_;  // ring of the countdown's frames (capacity kStillFrames)
+  std::size_t stillNext_ = 0, stillCount_ = 0;
   LimbScores closed_{};
   JointCosts closedD_{};
   float closedCost_ = 0;
