@@ -1,10 +1,7 @@
 #include "core/idtw.hpp"
 
 #include <algorithm>
-#include <bit>
 #include <cmath>
-#include <cstdint>
-#include <cstring>
 #include <limits>
 
 namespace tandem {
@@ -13,21 +10,6 @@ constexpr float kInf = std::numeric_limits<float>::infinity();
 constexpr std::size_t L = IdtwBank::kLanes;
 constexpr std::size_t kTotal = L - 1;   // Shared mode: the summed cost's lane
 constexpr std::size_t kStride = 5 * L;  // expert storage per frame: x, y, z, w, dead zone
-
-// Four lanes as one vector (GCC/Clang vector extensions: SSE on x86-64, NEON on aarch64); the 20
-// lanes are five of them.
-using V4 = float __attribute__((vector_size(16)));
-using I4 = std::int32_t __attribute__((vector_size(16)));
-static_assert(L % 4 == 0);
-constexpr std::size_t kVecs = L / 4;
-inline V4 load4(const float* p) noexcept {
-  V4 v;
-  std::memcpy(&v, p, sizeof v);
-  return v;
-}
-inline void store4(float* p, V4 v) noexcept {
-  std::memcpy(p, &v, sizeof v);
-}
 
 // On x86-64 the column update is also compiled for AVX2 and picked at load time (the baseline
 // stays SSE2, so the binary runs anywhere); elsewhere (aarch64: NEON) it is compiled once. The
@@ -94,10 +76,6 @@ inline void localCost(const float* __restrict e, const float* __restrict ux,
 
 // Shared: one path for all joints, chosen on the summed lane; every lane is carried along the
 // chosen predecessor. Returns the band's best cell (lowest total).
-// The choice of predecessor is the one serial dependency from cell to cell; it runs on the
-// scalar totals held in registers (compare, select, add), and the 20 lanes follow it by
-// branchless masks over five 4-float vectors (GCC/Clang vector extensions: SSE and NEON alike),
-// so the chain is not lengthened by a store and reload of the previous cell.
 TANDEM_VECTOR_CLONES
 std::size_t updateBandShared(const float* __restrict e, float* __restrict g, std::size_t count,
                              const float* __restrict ux, const float* __restrict uy,
@@ -105,41 +83,37 @@ std::size_t updateBandShared(const float* __restrict e, float* __restrict g, std
                              const float* __restrict diag0,
                              const float* __restrict left0) noexcept {
   alignas(32) float c[L];
-  V4 diag[kVecs], left[kVecs];
-  for (std::size_t k = 0; k < kVecs; ++k) {
-    diag[k] = load4(diag0 + 4 * k);
-    left[k] = load4(left0 + 4 * k);
-  }
+  // Two rows of saved G(a-1, .): the diagonal (b-1) and the one above (b), swapped per cell;
+  // the left neighbour G(a, b-1) is the row just written.
+  alignas(32) float bufA[L], bufB[L];
+  std::copy_n(diag0, L, bufA);
+  float* diag = bufA;
+  float* up = bufB;
+  const float* left = left0;
+  // The totals of the three candidates in registers: the choice, the one serial dependency
+  // from cell to cell, then does not wait for a store and reload of the row just written.
   float diagT = diag0[kTotal], leftT = left0[kTotal];
   float bestTotal = kInf;
   std::size_t best = 0;
   for (std::size_t b = 0; b < count; ++b, e += kStride, g += L) {
     localCost(e, ux, uy, uz, uw, c);
-    V4 up[kVecs];
-    for (std::size_t k = 0; k < kVecs; ++k) up[k] = load4(g + 4 * k);
-    const float upT = g[kTotal];
+    for (std::size_t l = 0; l < L; ++l) up[l] = g[l];
+    const float upT = up[kTotal];
     // Ties go to the diagonal, then to the user's step (the expert's timing kept).
-    const bool takeUp = upT < diagT;
-    const float t = takeUp ? upT : diagT;
-    const bool takeLeft = leftT < t;
-    const float predT = takeLeft ? leftT : t;
-    const I4 mLeft = I4{} - std::int32_t(takeLeft);
-    const I4 mUp = I4{} - std::int32_t(takeUp && !takeLeft);
-    const I4 mDiag = ~(mLeft | mUp);
-    for (std::size_t k = 0; k < kVecs; ++k) {
-      const I4 p = (std::bit_cast<I4>(diag[k]) & mDiag) | (std::bit_cast<I4>(up[k]) & mUp) |
-                   (std::bit_cast<I4>(left[k]) & mLeft);
-      const V4 next = load4(c + 4 * k) + std::bit_cast<V4>(p);
-      store4(g + 4 * k, next);
-      diag[k] = up[k];
-      left[k] = next;
-    }
-    diagT = upT;
+    const float* pred = diag;
+    float predT = diagT;
+    if (upT < predT) pred = up, predT = upT;
+    if (leftT < predT) pred = left, predT = leftT;
+#pragma GCC ivdep
+    for (std::size_t l = 0; l < L; ++l) g[l] = c[l] + pred[l];
     leftT = c[kTotal] + predT;  // the same sum as the total lane just stored
     if (leftT < bestTotal) {
       bestTotal = leftT;
       best = b;
     }
+    diagT = upT;
+    left = g;
+    std::swap(diag, up);
   }
   return best;
 }

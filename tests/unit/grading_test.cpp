@@ -148,6 +148,40 @@ TEST(Grading, APerformerWhoStandsStillPays) {
   EXPECT_LT(*std::ranges::min_element(idle->limbScores), 0.6f);
 }
 
+// The range-of-motion tolerance (grading.hpp): a person who raises the arms 10 % further than
+// the expert (0.14 rad more at the top of an 80-degree raise) sees no yellow limb, while the same
+// 0.14 rad on a limb the expert keeps still (the trunk leaning back throughout) is not
+// tolerated: it costs that limb several times what the larger range costs the arms.
+TEST(Grading, ALargerRangeOfMotionIsToleratedAndTheSameAngleOnAStillLimbIsNot) {
+  const auto expert = jittered(perform(armRaise, 150), 6);
+  const auto further = jittered(perform(
+                                    [](float t) {
+                                      PoseAngles a = armRaise(t);
+                                      a.leftArmRaise = a.rightArmRaise =
+                                          0.15f + 1.1f * (a.leftArmRaise - 0.15f);
+                                      return a;
+                                    },
+                                    160, 1.66f),
+                                7);
+  const auto leaning = jittered(perform(
+                                    [](float t) {
+                                      PoseAngles a = armRaise(t);
+                                      a.trunkLean = -0.14f;
+                                      return a;
+                                    },
+                                    160, 1.66f),
+                                8);
+  GradingOptions o;  // up from gravity (+y here), as the kiosk's accelerometer gives it
+  o.expertUp = o.userUp = Vec3::UnitY();
+  auto a = gradeRecording(expert, further, o);
+  auto b = gradeRecording(expert, leaning, o);
+  ASSERT_TRUE(a && b);
+  for (std::size_t limb = 0; limb < kLimbCount; ++limb)
+    EXPECT_GE(a->limbScores[limb], 0.6f) << limbName(limb);
+  constexpr std::size_t kUpperArmL = index(Joint::ElbowLeft), kSpine = index(Joint::ShoulderCenter);
+  EXPECT_GT(b->jointCosts[kSpine], 3.0f * a->jointCosts[kUpperArmL] + 0.02f);
+}
+
 TEST(Grading, LimbsAreGreyUntilGraded) {
   auto features = recordingFeatures(perform(armRaise, 60));
   ASSERT_TRUE(features);
