@@ -44,12 +44,13 @@ enum class GradingMethod : std::uint8_t { Paper, Product };
 inline constexpr float kLiveTimeConstantS = 3.0f;
 
 // The range-of-motion tolerance (Product): people differ in how far they take a movement (SPEC
-// §3.2's per-run amplitude), and a coach judges its shape. A limb that the expert turns away
-// from the start pose by a chord x (unit directions) may differ by kRangeTolerance * x beyond
-// the noise floor without cost: a 12 % larger or smaller range on a 90-degree movement. A limb
-// the expert keeps still gets no allowance, so a mistake that moves it (a trunk that rocks or
-// inclines, an arm that swings, knees that turn out) costs in full; a movement left out
-// (a stiff knee) still costs the other 88 % of it.
+// §3.2's per-run amplitude; the virtual people draw it from 0.90-1.08), and a coach judges its
+// shape. A limb that the expert turns away from the start pose by a chord x (unit directions)
+// may differ by kRangeTolerance * x beyond the noise floor without cost: 0.17 rad at the top of a
+// 90-degree movement (chord 1.41), an 11 % larger or smaller range. A limb the expert keeps still
+// gets no allowance, so a mistake that moves it (a trunk that rocks or inclines, an arm that
+// swings, knees that turn out) costs in full; a movement left out (a stiff knee) still costs the
+// other 88 % of it.
 // The start pose: the confidence-weighted mean of the routine's first kStartPoseFrames.
 inline constexpr float kRangeTolerance = 0.12f;
 inline constexpr std::size_t kStartPoseFrames = 10;
