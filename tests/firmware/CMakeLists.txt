@@ -61,3 +61,8 @@ target_include_directories(test_record_command PRIVATE ${PROJECT_SOURCE_DIR}/fir
 tandem_test(test_command_line firmware
   SOURCES command_line_test.cpp
   LIBS tandem_firmware tandem_run_command)
+# The loop's grading stage: the session's noise floor from the countdown's frames.
+tandem_test(test_grading_stage firmware
+  SOURCES grading_stage_test.cpp
+  LIBS tandem_firmware tandem_test_support)
+target_include_directories(test_grading_stage PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src)

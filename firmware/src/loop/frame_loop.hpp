@@ -137,6 +137,7 @@ class FrameLoop {
   const SessionOutcome& lastSession() const noexcept { return outcome_; }
   // The last take of the technician mode, once saved or refused (ok, where, or why not).
   const SavedTake& lastTake() const noexcept { return take_; }
+  const GradingStage& grading() const noexcept { return grading_; }
   const display::Screen& currentScreen() const noexcept;
   std::uint32_t presentMask() const noexcept { return kiosk_.present(); }
   const Skeleton& userInBodyFrame() const noexcept { return user_; }
