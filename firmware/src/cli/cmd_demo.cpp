@@ -1,5 +1,5 @@
-// `tandem demo [--out DIR] [--exercise E] [--mistake] [--seconds S]`: the whole kiosk on two
-// virtual Kinects (front and left45) watching a virtual person, against the shipped routine of
+// `tandem demo [--out DIR] [--exercise E] [--mistake] [--seconds S] [--depth]`: the whole kiosk on
+// two virtual Kinects (front and left45) watching a virtual person, against the shipped routine of
 // the exercise, with the button pressed by a script: idle, calibration, countdown, the session,
 // the result. On the attached screen when there is one; otherwise off-screen, writing every Nth
 // frame to DIR as PNG, the result screen as DIR/result.png, and DIR/summary.json:
@@ -23,6 +23,7 @@ int runDemo(std::span<const std::string_view> args) {
   CommandLine line("demo", "The whole kiosk on two virtual Kinects, from idle to the result.");
   std::optional<std::string> out, exercise, seconds, every, size, person;
   demo::DemoOptions o;
+  bool depth = false;
   line.value("out", "DIR", out, "where PNGs and summary.json go (default ./tandem-demo)")
       .value("exercise", "NAME", exercise,
              "bar-curl (default), horse-stance, marching, vertical-press, brush-knee, horse-mane")
@@ -32,6 +33,9 @@ int runDemo(std::span<const std::string_view> args) {
       .value("every", "N", every, "off-screen: write every Nth frame (default 10)")
       .value("size", "WxH", size, "off-screen frame size (default 1280x720)")
       .value("person", "SEED", person, "which virtual person (default 3; 0 is the expert)")
+      .flag("depth", depth,
+            "the virtual Kinects send depth images, which the loop's body tracker turns into "
+            "skeletons as it does a real Kinect's (default: their SDK-like skeletons)")
       .flag("offscreen", o.offscreenOnly, "do not use the attached screen even when there is one")
       .flag("fast", o.fast,
             "run on a simulated clock, as fast as the machine goes (fps and latency then measure "
@@ -40,6 +44,7 @@ int runDemo(std::span<const std::string_view> args) {
   const auto bad = [&](const std::string& msg) { return line.usageError(msg); };
 
   o.outDir = out.value_or("tandem-demo");
+  if (depth) o.level = loop::SourceLevel::Depth;
   const std::string exerciseName = exercise.value_or("bar-curl");
   const auto ex = virt::exerciseByName(exerciseName);
   if (!ex)
