@@ -19,6 +19,10 @@ constexpr std::size_t idx(J j) {
 // (pi / 4) r in front of its axis: the axis is that far behind the points along the view ray.
 constexpr float kFrontHalfMean = 0.785398f;
 constexpr std::size_t kMinTorsoPoints = 24;
+constexpr float kMaxFoldCos = -0.866f;  // cos 150 degrees: the most a knee or elbow folds
+// cos 125 degrees: a thigh rises at most 125 degrees from hanging (hip flexion, knee bent:
+// Kapandji 120-140); beyond it the fit has flipped the thigh up into the torso.
+constexpr float kMinThighDown = -0.574f;
 
 struct Segment {
   J a, b;
@@ -109,6 +113,8 @@ Result<BodyTracker> BodyTracker::create(const TrackerConfig& config) {
   t.points_.assign(config.maxPoints, Vec3::Zero());
   t.part_.assign(config.maxPoints, -1);
   t.dist_.assign(config.maxPoints, 0.0f);
+  t.near_.assign(config.maxPoints, 0);
+  t.nearOther_.assign(config.maxPoints, 0.0f);
   const auto cells =
       static_cast<std::size_t>(t.seg_.gridWidth()) * static_cast<std::size_t>(t.seg_.gridHeight());
   t.geo_.assign(cells, 0.0f);
@@ -334,7 +340,13 @@ void BodyTracker::fitHead() noexcept {
 void BodyTracker::fitChain(Part upper, Part lower, std::size_t root, std::size_t mid,
                            std::size_t end, std::size_t tip, bool arm) noexcept {
   const Mat3 r = (Mat3() << left_, up_, fwd_).finished();
-  auto fitSegment = [&](Part part, const Vec3& from, std::size_t child, float length) {
+  // parent: the direction of the segment before this one (zero for the first), whose fold
+  // against this one is limited: a knee or an elbow bends at most ~150 degrees (Kapandji, "The
+  // Physiology of the Joints": knee flexion 140-160, elbow 145-160); a fit beyond it has taken the
+  // parent's points and flipped. A direction beyond the limit is not taken: the last one holds,
+  // brought within it.
+  auto fitSegment = [&](Part part, const Vec3& from, std::size_t child, float length,
+                        const Vec3& parent, float minCos) {
     const float shift = kFrontHalfMean * model_.partRadius(part);
     Mat3 scatter = Mat3::Zero();
     Vec3 sum = Vec3::Zero();
@@ -348,17 +360,25 @@ void BodyTracker::fitChain(Part upper, Part lower, std::size_t root, std::size_t
       ++n;
     }
     Vec3 dir = r * localDir_[child];
+    const bool limited = parent.squaredNorm() > 0.5f;
+    auto folds = [&](const Vec3& d) { return limited && d.dot(parent) < minCos; };
     if (n >= 6) {
       Vec3 d;
-      if (directionFrom(from, scatter, sum, d)) dir = d;
+      if (directionFrom(from, scatter, sum, d)) {
+        if (!folds(d)) dir = d;  // else the last direction holds
+      }
     }
+    if (folds(dir)) dir = (dir - parent * (dir.dot(parent) - minCos)).normalized();
     localDir_[child] = r.transpose() * dir;
     return Vec3(from + dir * length);
   };
-  const Vec3 m = fitSegment(upper, joint_[root], mid, model_.partLength(upper));
+  // The thigh's limit is the fold against the torso's down direction, taken as its parent.
+  const Vec3 m =
+      fitSegment(upper, joint_[root], mid, model_.partLength(upper),
+                 arm ? Vec3(Vec3::Zero()) : Vec3(-up_), arm ? kMaxFoldCos : kMinThighDown);
   joint_[mid] = m;
   const float l2 = arm ? model_.forearm : model_.shin;
-  const Vec3 e = fitSegment(lower, m, end, l2);
+  const Vec3 e = fitSegment(lower, m, end, l2, (m - joint_[root]).normalized(), kMaxFoldCos);
   joint_[end] = e;
   const Vec3 d2 = (e - m) / l2;
   if (arm) {
@@ -763,6 +783,147 @@ void BodyTracker::pointLimbsAtExtrema() noexcept {
   }
 }
 
+namespace {
+
+struct Chain {
+  Part upper, lower;
+  J root, mid, end, tip;
+  bool arm;
+};
+constexpr std::array<Chain, 4> kChains = {{
+    {Part::UpperArmL, Part::ForearmL, J::ShoulderLeft, J::ElbowLeft, J::WristLeft, J::HandLeft,
+     true},
+    {Part::UpperArmR, Part::ForearmR, J::ShoulderRight, J::ElbowRight, J::WristRight, J::HandRight,
+     true},
+    {Part::ThighL, Part::ShinL, J::HipLeft, J::KneeLeft, J::AnkleLeft, J::FootLeft, false},
+    {Part::ThighR, Part::ShinR, J::HipRight, J::KneeRight, J::AnkleRight, J::FootRight, false},
+}};
+
+}  // namespace
+
+void BodyTracker::recoverLimbs() noexcept {
+  // A limb that lost its points (a fast arm, a leg fitted into the other) does not come back by
+  // local fitting: its far end is searched for afresh among the geodesic extrema of the body's
+  // surface (Plagemann et al.), as on re-initialisation, but limb by limb, and a new placement is
+  // taken only where it explains clearly more of the depth than the current one.
+  bool weak = false;
+  for (const Chain& c : kChains)
+    weak = weak || diag_.support[static_cast<std::size_t>(c.upper)] < config_.recoverSupport ||
+           diag_.support[static_cast<std::size_t>(c.lower)] < config_.recoverSupport;
+  if (!weak) return;
+  assign();
+  geodesicExtrema();
+  for (std::size_t k = 0; k < kChains.size(); ++k) {
+    const Chain& c = kChains[k];
+    if (diag_.support[static_cast<std::size_t>(c.upper)] < config_.recoverSupport ||
+        diag_.support[static_cast<std::size_t>(c.lower)] < config_.recoverSupport)
+      recoverChain(k);
+  }
+}
+
+bool BodyTracker::recoverChain(std::size_t chain) noexcept {
+  const Chain& c = kChains[chain];
+  const std::size_t root = idx(c.root), mid = idx(c.mid), end = idx(c.end), tip = idx(c.tip);
+  const float l1 = model_.partLength(c.upper);
+  const float l2 = c.arm ? model_.forearm : model_.shin;
+  const float r1 = model_.partRadius(c.upper), r2 = model_.partRadius(c.lower);
+  const Vec3 s = joint_[root];
+  // Far end beyond the last joint on the surface: the fingertips (a whole hand, 2x the wrist to
+  // palm-centre length) or the sole under the ankle.
+  const float beyond = c.arm ? 2.0f * model_.hand : 0.6f * model_.foot;
+  const float reach = l1 + l2 + beyond + 0.05f;
+  // The points within reach and their distance to the rest of the body (the other parts).
+  const auto upper = static_cast<std::int8_t>(c.upper), lower = static_cast<std::int8_t>(c.lower);
+  nearCount_ = 0;
+  for (std::size_t i = 0; i < count_; ++i) {
+    if ((points_[i] - s).squaredNorm() > reach * reach) continue;
+    float other = 1e9f;
+    if (part_[i] >= 0 && part_[i] != upper && part_[i] != lower) {
+      other = dist_[i];
+    } else {
+      for (std::size_t k = 0; k < kPartCount; ++k) {
+        if (k == static_cast<std::size_t>(c.upper) || k == static_cast<std::size_t>(c.lower))
+          continue;
+        other = std::min(other, partDistance(k, points_[i]));
+      }
+    }
+    near_[nearCount_] = static_cast<std::int32_t>(i);
+    nearOther_[nearCount_++] = other;
+  }
+  constexpr float kNear = 0.03f;  // a point within 3 cm of a limb's surface is explained by it
+  auto score = [&](const Vec3& m, const Vec3& e, const Vec3& t) {
+    std::size_t n = 0;
+    for (std::size_t q = 0; q < nearCount_; ++q) {
+      if (nearOther_[q] < kNear) continue;  // the torso's, the other limbs'
+      const Vec3& p = points_[static_cast<std::size_t>(near_[q])];
+      // The model's lower part spans the elbow to the hand, the knee to the ankle.
+      const float d =
+          std::min(capsuleDistance(p, s, m, r1), capsuleDistance(p, m, c.arm ? t : e, r2));
+      n += d < kNear;
+    }
+    return static_cast<float>(n);
+  };
+  const Vec3 footDir = (fwd_ * 0.966f - up_ * 0.259f).normalized();
+  auto tipOf = [&](const Vec3& m, const Vec3& e) {
+    return c.arm ? Vec3(e + (e - m).normalized() * model_.hand) : Vec3(e + footDir * model_.foot);
+  };
+  const float current = score(joint_[mid], joint_[end], joint_[tip]);
+  float best = current + std::max(8.0f, 0.25f * std::fabs(current));  // clearly better
+  bool found = false;
+  Vec3 bestM = Vec3::Zero(), bestE = Vec3::Zero();
+  const Mat3 r = (Mat3() << left_, up_, fwd_).finished();
+  for (std::size_t x = 0; x < extremaCount_; ++x) {
+    // The surface point lies a limb's radius in front of the axis, along the view ray.
+    const Vec3 ext = extrema_[x] + extrema_[x].normalized() * r2;
+    const Vec3 d = ext - s;
+    const float dn = d.norm();
+    if (dn > reach || dn < 0.1f) continue;
+    // Of the other limbs' extrema: skip ones that lie on another part already (hands on hips).
+    float other = 1e9f;
+    for (std::size_t k = 0; k < kPartCount; ++k) {
+      if (k == static_cast<std::size_t>(c.upper) || k == static_cast<std::size_t>(c.lower))
+        continue;
+      other = std::min(other, partDistance(k, extrema_[x]));
+    }
+    if (other < kNear) continue;
+    // The last joint (wrist, ankle) a far end's length back towards the root.
+    const Vec3 u = d / dn;
+    const float de = std::clamp(dn - beyond, 0.05f, l1 + l2 - 1e-3f);
+    const Vec3 e = s + u * de;
+    // The middle joint on the circle of points l1 from the root and l2 from the end (two-bone
+    // inverse kinematics); the bend's direction is tried every 45 degrees and scored on the depth.
+    const float a = (l1 * l1 - l2 * l2 + de * de) / (2.0f * de);
+    const float h = std::sqrt(std::max(0.0f, l1 * l1 - a * a));
+    const Vec3 b1 = orthogonalised(c.arm ? Vec3(-up_) : Vec3(fwd_), u);
+    const Vec3 b2 = u.cross(b1);
+    for (int k = 0; k < 8; ++k) {
+      const float ang = static_cast<float>(k) * 0.7853982f;
+      const Vec3 m = s + u * a + (b1 * std::cos(ang) + b2 * std::sin(ang)) * h;
+      if (!c.arm) {
+        // A knee bends backwards only: the shin's direction against the thigh's forward side;
+        // the thigh rises no higher than the hip's flexion allows.
+        const Vec3 thigh = (m - s).normalized(), shin = (e - m).normalized();
+        if (shin.dot(orthogonalised(fwd_, thigh)) > 0.26f || thigh.dot(-up_) < kMinThighDown)
+          continue;
+      }
+      const float sc = score(m, e, tipOf(m, e));
+      if (sc > best) {
+        best = sc;
+        bestM = m;
+        bestE = e;
+        found = true;
+      }
+    }
+  }
+  if (!found) return false;
+  joint_[mid] = bestM;
+  joint_[end] = bestE;
+  joint_[tip] = tipOf(bestM, bestE);
+  localDir_[mid] = r.transpose() * (bestM - s).normalized();
+  localDir_[end] = r.transpose() * (bestE - bestM).normalized();
+  return true;
+}
+
 const Skeleton& BodyTracker::track(const DepthFrameView& frame,
                                    const std::optional<Vec3>& gravity) noexcept {
   diag_.reinitialised = false;
@@ -798,6 +959,7 @@ const Skeleton& BodyTracker::track(const DepthFrameView& frame,
     return out_;
   }
   bool lost = false;
+  if (!diag_.reinitialised) recoverLimbs();
   for (int it = 0; it < config_.fitIterations + (diag_.reinitialised ? 2 : 0); ++it) {
     assign();
     if (!fitTorso()) {
@@ -822,8 +984,8 @@ const Skeleton& BodyTracker::track(const DepthFrameView& frame,
     }
   }
   ++framesSinceInit_;
-  if (lost || diag_.unexplainedFraction > config_.lostFraction) tracking_ = false;
   decideStates();
+  if (lost || diag_.unexplainedFraction > config_.lostFraction) tracking_ = false;
   if (!tracking_) {
     // The pose of a lost fit is a guess: nothing is Tracked; the next frame starts afresh.
     for (std::size_t j = 0; j < kJointCount; ++j) out_.state[j] = TrackingState::Inferred;

@@ -46,6 +46,7 @@ struct TrackerConfig {
   float lostFraction = 0.35f;    // more unexplained points than this: the fit is lost
   float minSupport = 0.2f;       // share of a part's expected points needed to call it seen
   float seenMarginM = 0.03f;     // surface within jointDepth + this of a joint: joint seen
+  float recoverSupport = 0.3f;   // a limb segment seen less than this is searched for afresh
   int learnFrames = 15;          // frames after first sight that measure the torso's width
 };
 
@@ -88,6 +89,8 @@ class BodyTracker {
   void placeTorsoJoints() noexcept;
   void pointLimbsAtExtrema() noexcept;
   void geodesicExtrema() noexcept;
+  void recoverLimbs() noexcept;
+  bool recoverChain(std::size_t chain) noexcept;
   void decideStates() noexcept;
   void learnWidth() noexcept;
   float partDistance(std::size_t part, const Vec3& p) const noexcept;
@@ -110,6 +113,10 @@ class BodyTracker {
   std::vector<std::int32_t> heapPos_;
   std::array<Vec3, 8> extrema_{};
   std::size_t extremaCount_ = 0;
+  // Limb recovery: the points within reach of one limb and their distance to the rest of the body.
+  std::vector<std::int32_t> near_;
+  std::vector<float> nearOther_;
+  std::size_t nearCount_ = 0;
 
   // Pose (camera frame): joints and the torso's axes.
   std::array<Vec3, kJointCount> joint_{};
