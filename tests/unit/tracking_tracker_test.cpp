@@ -214,5 +214,49 @@ TEST(BodyTracker, OtherImageSizes) {
   EXPECT_FALSE(BodyTracker::create(tiny).has_value());
 }
 
+// The calibration pose with the arms a little away from the body.
+PoseParams calibrationPose(double) {
+  PoseParams p;
+  p.armL.abd = p.armR.abd = 15;
+  return p;
+}
+
+// Arms longer and shorter than the average proportions: the tracker measures them in the first
+// two seconds instead of assuming them, and the wrists and hands follow (closer than with the
+// proportional arms). The measured length runs a few percent short: the fingertips' extent is
+// measured against Winter's whole hand (0.108 H), longer than the virtual body's.
+TEST(BodyTracker, LearnsTheArmLengthOfThePersonInView) {
+  for (const float armScale : {0.88f, 1.15f}) {
+    BodyShape shape{1.75f, 1.0f};
+    shape.armScale = armScale;
+    Scene scene(std::make_shared<PoseOverTime>(calibrationPose, shape), sensorAt(10));
+    BodyTracker learning = makeTracker();
+    TrackerConfig fixedConfig;
+    fixedConfig.intrinsics = kinectV1Intrinsics();
+    fixedConfig.learnArmFrames = 0;  // proportional arms
+    BodyTracker fixed = std::move(*BodyTracker::create(fixedConfig));
+    double learnedError = 0, fixedError = 0;
+    std::size_t n = 0;
+    for (std::uint64_t k = 0; k < 75; ++k) {
+      const Skeleton& a = learning.track(scene.frame(k), scene.sensor->gravity());
+      const Skeleton& b = fixed.track(scene.frame(k), scene.sensor->gravity());
+      if (k < 65) continue;
+      for (std::size_t j : {index(Joint::WristLeft), index(Joint::HandLeft),
+                            index(Joint::WristRight), index(Joint::HandRight)}) {
+        const Vec3& t = scene.sensor->truth().sensor[j];
+        learnedError += static_cast<double>((a.position[j] - t).norm());
+        fixedError += static_cast<double>((b.position[j] - t).norm());
+        ++n;
+      }
+    }
+    learnedError /= static_cast<double>(n);
+    fixedError /= static_cast<double>(n);
+    EXPECT_NEAR(learning.diagnostics().armScale, armScale, 0.07f);
+    EXPECT_FLOAT_EQ(fixed.diagnostics().armScale, 1.0f);
+    EXPECT_LT(learnedError, 0.06) << "arm scale " << armScale;
+    EXPECT_LT(learnedError, fixedError) << "arm scale " << armScale;
+  }
+}
+
 }  // namespace
 }  // namespace tandem::tracking

@@ -131,6 +131,8 @@ void BodyTracker::reset() noexcept {
   framesSinceInit_ = 0;
   widthSum_ = 0;
   widthFrames_ = 0;
+  armSampleCount_ = 0;
+  armScale_ = 1.0f;
   model_ = bodyModelForStature(1.70f);
   diag_ = {};
   out_ = Skeleton{};
@@ -495,6 +497,45 @@ void BodyTracker::learnWidth() noexcept {
   ++widthFrames_;
 }
 
+void BodyTracker::learnArmLength() noexcept {
+  // Each arm seen straight and whole (both segments well supported, its points close to one line
+  // from the shoulder) gives one sample: the farthest of its points along that line (the
+  // fingertips) from the shoulder joint, against the model's shoulder-to-fingertip length
+  // (upper arm + forearm + the whole hand, Winter's 0.108 H = twice the wrist-to-palm length).
+  const float modelReach = model_.upperArm + model_.forearm + 2.0f * model_.hand;
+  for (const bool left : {true, false}) {
+    const Part upper = left ? Part::UpperArmL : Part::UpperArmR;
+    const Part lower = left ? Part::ForearmL : Part::ForearmR;
+    if (diag_.support[static_cast<std::size_t>(upper)] < 0.5f ||
+        diag_.support[static_cast<std::size_t>(lower)] < 0.5f)
+      continue;
+    const Vec3 s = joint_[idx(left ? J::ShoulderLeft : J::ShoulderRight)];
+    const auto pu = static_cast<std::int8_t>(upper), pl = static_cast<std::int8_t>(lower);
+    Vec3 centre = Vec3::Zero();
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < count_; ++i) {
+      if (part_[i] != pu && part_[i] != pl) continue;
+      centre += points_[i];
+      ++n;
+    }
+    if (n < 20) continue;
+    const Vec3 u = (centre / static_cast<float>(n) - s).normalized();
+    float far = 0, perpSum = 0;
+    for (std::size_t i = 0; i < count_; ++i) {
+      if (part_[i] != pu && part_[i] != pl) continue;
+      const Vec3 q = points_[i] - s;
+      const float t = q.dot(u);
+      const float perp = (q - t * u).norm();
+      perpSum += perp;
+      if (perp < 2.5f * model_.upperArmRadius) far = std::max(far, t);
+    }
+    // Straight: the points stay within about an arm's girth of the line (a bent elbow puts the
+    // forearm's points well off the shoulder-to-centre line).
+    if (perpSum / static_cast<float>(n) > 2.0f * model_.upperArmRadius) continue;
+    if (armSampleCount_ < armSamples_.size()) armSamples_[armSampleCount_++] = far / modelReach;
+  }
+}
+
 bool BodyTracker::initialise() noexcept {
   if (count_ < 50) return false;
   const Vec3 up = seg_.up();
@@ -525,6 +566,9 @@ bool BodyTracker::initialise() noexcept {
     model_ = bodyModelForStature(stature);
     widthSum_ = 0;
     widthFrames_ = 0;
+    armSampleCount_ = 0;
+    armScale_ = 1.0f;
+    diag_.armScale = 1.0f;
     haveModel_ = true;
     framesSinceInit_ = 0;
   }
@@ -983,8 +1027,23 @@ const Skeleton& BodyTracker::track(const DepthFrameView& frame,
       model_.setTorsoHalfWidth(widthSum_ / static_cast<float>(widthFrames_));
     }
   }
-  ++framesSinceInit_;
   decideStates();
+  if (framesSinceInit_ < config_.learnArmFrames) {
+    learnArmLength();
+    if (framesSinceInit_ + 1 == config_.learnArmFrames && armSampleCount_ >= 5) {
+      // Robust median over the window; a measured arm beyond +-25 % of the proportional one is
+      // taken as a failed measurement's bound, not as the person.
+      std::nth_element(armSamples_.begin(),
+                       armSamples_.begin() + static_cast<std::ptrdiff_t>(armSampleCount_ / 2),
+                       armSamples_.begin() + static_cast<std::ptrdiff_t>(armSampleCount_));
+      armScale_ = std::clamp(armSamples_[armSampleCount_ / 2], 0.75f, 1.25f);
+      model_.upperArm *= armScale_;
+      model_.forearm *= armScale_;
+      model_.hand *= armScale_;
+      diag_.armScale = armScale_;
+    }
+  }
+  ++framesSinceInit_;
   if (lost || diag_.unexplainedFraction > config_.lostFraction) tracking_ = false;
   if (!tracking_) {
     // The pose of a lost fit is a guess: nothing is Tracked; the next frame starts afresh.

@@ -24,9 +24,9 @@ BodyDimensions dimensionsFor(const BodyShape& shape) {
   d.neckHead = 0.112f * h;
   d.shoulderHalfWidth = 0.105f * h * (0.7f + 0.3f * b);
   d.shoulderDrop = 0.012f * h;
-  d.upperArm = 0.186f * h;
-  d.forearm = 0.146f * h;
-  d.hand = 0.055f * h;
+  d.upperArm = 0.186f * h * shape.armScale;
+  d.forearm = 0.146f * h * shape.armScale;
+  d.hand = 0.055f * h * shape.armScale;
   return d;
 }
 
@@ -135,7 +135,7 @@ void buildSurface(const std::array<Vec3, kJointCount>& j, const BodyShape& shape
     addSphere(s, sh + upHigh * (0.004f * h), 0.029f * h * g, sd.ua);  // deltoid
     addLimb(s, sh, el, 0.026f * h * g, 0.018f * h * g, 0.004f * h * g, 0.45f, sd.ua);
     addLimb(s, el, wr, 0.018f * h * g, 0.012f * h * g, 0.003f * h * g, 0.25f, sd.fa);
-    const Vec3 handTip = hd + (hd - wr).normalized() * (0.03f * h);
+    const Vec3 handTip = hd + (hd - wr).normalized() * (0.03f * h * shape.armScale);
     addLimb(s, wr, handTip, 0.013f * h, 0.010f * h, 0.0015f * h, 0.4f, sd.hand);
 
     // Legs: thigh with a quadriceps bulge, shin with a calf bulge, foot from heel to toes.

@@ -48,6 +48,7 @@ struct TrackerConfig {
   float seenMarginM = 0.03f;     // surface within jointDepth + this of a joint: joint seen
   float recoverSupport = 0.3f;   // a limb segment seen less than this is searched for afresh
   int learnFrames = 15;          // frames after first sight that measure the torso's width
+  int learnArmFrames = 60;       // frames after first sight that measure the arms' length (2 s)
 };
 
 struct TrackerDiagnostics {
@@ -59,6 +60,7 @@ struct TrackerDiagnostics {
   bool reinitialised = false;  // this frame started from a fresh pose
   std::uint64_t reinitialisations = 0;
   float statureM = 0;
+  float armScale = 1;  // learned arm length against the proportional one (1 until learned)
   std::array<float, kPartCount> support{};  // points / expected points per part
 };
 
@@ -93,6 +95,7 @@ class BodyTracker {
   bool recoverChain(std::size_t chain) noexcept;
   void decideStates() noexcept;
   void learnWidth() noexcept;
+  void learnArmLength() noexcept;
   float partDistance(std::size_t part, const Vec3& p) const noexcept;
   bool seen(std::size_t joint) const noexcept;
 
@@ -129,6 +132,11 @@ class BodyTracker {
   float widthSum_ = 0;
   int widthFrames_ = 0;
   std::array<std::size_t, kPartCount> partPoints_{};
+  // Arm length samples (shoulder to fingertips over the model's, one per straight, well seen arm
+  // and frame) of the learning window; their median scales the arms.
+  std::array<float, 128> armSamples_{};
+  std::size_t armSampleCount_ = 0;
+  float armScale_ = 1.0f;
 
   Skeleton out_;
   TrackerDiagnostics diag_;

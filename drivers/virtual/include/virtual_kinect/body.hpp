@@ -19,6 +19,10 @@ namespace tandem::virt {
 struct BodyShape {
   float stature = 1.75f;
   float breadth = 1.0f;
+  // Arm length against the anthropometric one (upper arm, forearm and hand together): people
+  // differ from the average proportions by a few percent of the stature; a tracker must measure
+  // them, not assume them.
+  float armScale = 1.0f;
 };
 
 // Segment lengths (metres) of one body, as the 20-joint skeleton sees them.
