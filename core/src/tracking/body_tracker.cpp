@@ -133,6 +133,7 @@ void BodyTracker::reset() noexcept {
   widthFrames_ = 0;
   armSampleCount_ = 0;
   armScale_ = 1.0f;
+  recoverTick_ = 0;
   model_ = bodyModelForStature(1.70f);
   diag_ = {};
   out_ = Skeleton{};
@@ -854,7 +855,9 @@ void BodyTracker::recoverLimbs() noexcept {
   for (const Chain& c : kChains)
     weak = weak || diag_.support[static_cast<std::size_t>(c.upper)] < config_.recoverSupport ||
            diag_.support[static_cast<std::size_t>(c.lower)] < config_.recoverSupport;
-  if (!weak) return;
+  // Searching costs a few geodesic passes: a limb that stays weak (hidden behind the body) is
+  // searched for every other frame, not every frame.
+  if (!weak || (recoverTick_++ & 1u) != 0) return;
   assign();
   geodesicExtrema();
   for (std::size_t k = 0; k < kChains.size(); ++k) {

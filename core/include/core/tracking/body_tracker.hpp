@@ -120,6 +120,7 @@ class BodyTracker {
   std::vector<std::int32_t> near_;
   std::vector<float> nearOther_;
   std::size_t nearCount_ = 0;
+  std::uint32_t recoverTick_ = 0;
 
   // Pose (camera frame): joints and the torso's axes.
   std::array<Vec3, kJointCount> joint_{};
