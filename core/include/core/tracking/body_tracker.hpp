@@ -11,11 +11,15 @@
 //     parts are fitted root outwards, each from its parent's end: the torso's centre and axes from
 //     its points (principal axes, the person facing the sensor within 90 degrees fixes left and
 //     right), each limb segment's direction as the principal direction of its points seen from its
-//     joint, its length held to the learned one; a few rounds of assignment and fit per frame;
+//     joint, its length held to the learned one, knees and elbows within their range of motion;
+//     a few rounds of assignment and fit per frame. The arms' length is measured from the person
+//     in the first 2 s (straight, well seen arms), the torso's width in the first 0.5 s;
 //  3. re-initialisation when the fit is lost (many points far from the model, or the person newly
 //     found): the standing pose placed on the person, the limbs then pointed at the geodesic
 //     extrema of the body's surface graph (Plagemann et al., ICRA 2010: hands, feet) found by
-//     Dijkstra from the torso over the person's grid cells;
+//     Dijkstra from the torso over the person's grid cells; a single limb that lost its points is
+//     searched for the same way (two-bone inverse kinematics to an extremum, the bend scored on
+//     the depth) and replaced when the new placement explains clearly more points;
 //  4. states: a joint is Tracked only when the depth shows a surface within its depth under the
 //     skin (plus 3 cm) near its image position and its body part is supported by enough points;
 //     otherwise Inferred (its limb keeps its last direction relative to the torso); all NotTracked
