@@ -11,11 +11,15 @@
 //     parts are fitted root outwards, each from its parent's end: the torso's centre and axes from
 //     its points (principal axes, the person facing the sensor within 90 degrees fixes left and
 //     right), each limb segment's direction as the principal direction of its points seen from its
-//     joint, its length held to the learned one; a few rounds of assignment and fit per frame;
+//     joint, its length held to the learned one, knees and elbows within their range of motion;
+//     a few rounds of assignment and fit per frame. The arms' length is measured from the person
+//     in the first 2 s (straight, well seen arms), the torso's width in the first 0.5 s;
 //  3. re-initialisation when the fit is lost (many points far from the model, or the person newly
 //     found): the standing pose placed on the person, the limbs then pointed at the geodesic
 //     extrema of the body's surface graph (Plagemann et al., ICRA 2010: hands, feet) found by
-//     Dijkstra from the torso over the person's grid cells;
+//     Dijkstra from the torso over the person's grid cells; a single limb that lost its points is
+//     searched for the same way (two-bone inverse kinematics to an extremum, the bend scored on
+//     the depth) and replaced when the new placement explains clearly more points;
 //  4. states: a joint is Tracked only when the depth shows a surface within its depth under the
 //     skin (plus 3 cm) near its image position and its body part is supported by enough points;
 //     otherwise Inferred (its limb keeps its last direction relative to the torso); all NotTracked
@@ -46,7 +50,9 @@ struct TrackerConfig {
   float lostFraction = 0.35f;    // more unexplained points than this: the fit is lost
   float minSupport = 0.2f;       // share of a part's expected points needed to call it seen
   float seenMarginM = 0.03f;     // surface within jointDepth + this of a joint: joint seen
+  float recoverSupport = 0.3f;   // a limb segment seen less than this is searched for afresh
   int learnFrames = 15;          // frames after first sight that measure the torso's width
+  int learnArmFrames = 60;       // frames after first sight that measure the arms' length (2 s)
 };
 
 struct TrackerDiagnostics {
@@ -58,6 +64,7 @@ struct TrackerDiagnostics {
   bool reinitialised = false;  // this frame started from a fresh pose
   std::uint64_t reinitialisations = 0;
   float statureM = 0;
+  float armScale = 1;  // learned arm length against the proportional one (1 until learned)
   std::array<float, kPartCount> support{};  // points / expected points per part
 };
 
@@ -88,8 +95,11 @@ class BodyTracker {
   void placeTorsoJoints() noexcept;
   void pointLimbsAtExtrema() noexcept;
   void geodesicExtrema() noexcept;
+  void recoverLimbs() noexcept;
+  bool recoverChain(std::size_t chain) noexcept;
   void decideStates() noexcept;
   void learnWidth() noexcept;
+  void learnArmLength() noexcept;
   float partDistance(std::size_t part, const Vec3& p) const noexcept;
   bool seen(std::size_t joint) const noexcept;
 
@@ -110,6 +120,11 @@ class BodyTracker {
   std::vector<std::int32_t> heapPos_;
   std::array<Vec3, 8> extrema_{};
   std::size_t extremaCount_ = 0;
+  // Limb recovery: the points within reach of one limb and their distance to the rest of the body.
+  std::vector<std::int32_t> near_;
+  std::vector<float> nearOther_;
+  std::size_t nearCount_ = 0;
+  std::uint32_t recoverTick_ = 0;
 
   // Pose (camera frame): joints and the torso's axes.
   std::array<Vec3, kJointCount> joint_{};
@@ -122,6 +137,11 @@ class BodyTracker {
   float widthSum_ = 0;
   int widthFrames_ = 0;
   std::array<std::size_t, kPartCount> partPoints_{};
+  // Arm length samples (shoulder to fingertips over the model's, one per straight, well seen arm
+  // and frame) of the learning window; their median scales the arms.
+  std::array<float, 128> armSamples_{};
+  std::size_t armSampleCount_ = 0;
+  float armScale_ = 1.0f;
 
   Skeleton out_;
   TrackerDiagnostics diag_;
