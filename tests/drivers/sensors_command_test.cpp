@@ -5,7 +5,6 @@
 
 #include <cstdio>
 #include <filesystem>
-#include <regex>
 #include <span>
 #include <string>
 #include <string_view>
@@ -46,11 +45,15 @@ class SensorsCommand : public ::testing::Test {
     out = testing::internal::GetCapturedStdout();
     return rc;
   }
+  // The first `"name": N` in the JSON (the key followed by optional blanks and digits).
   static unsigned long long field(const std::string& json, const std::string& name) {
-    std::smatch m;
-    const std::regex re("\"" + name + "\": ?([0-9]+)");
-    if (!std::regex_search(json, m, re)) return ~0ull;
-    return std::stoull(m[1]);
+    const std::string key = "\"" + name + "\":";
+    const auto at = json.find(key);
+    if (at == std::string::npos) return ~0ull;
+    std::size_t i = at + key.size();
+    while (i < json.size() && json[i] == ' ') ++i;
+    if (i >= json.size() || json[i] < '0' || json[i] > '9') return ~0ull;
+    return std::stoull(json.substr(i));
   }
 
   UMockdevTestbed* testbed_ = nullptr;
