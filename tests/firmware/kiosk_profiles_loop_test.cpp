@@ -198,7 +198,7 @@ TEST(KioskProfiles, PickingAndARosterChangeAllocateNothingOnTheLoop) {
   ASSERT_TRUE(db->addProfile("Cy"));
   (*roster)->reloadNow();
   for (std::int64_t t : {kS / 2, kS, 3 * kS / 2}) rig.press(t, Button::Next);
-  rig.press(2 * kS);                   // that's me
+  rig.press(2 * kS);                    // that's me
   rig.press(5 * kS / 2, Button::Next);  // the second routine
   const std::uint64_t shown0 = rig.screen.shown;
   std::size_t allocations = 0;

@@ -35,8 +35,8 @@
 #include "routines/library.hpp"
 #include "service/log_queue.hpp"
 #include "service/watchdog.hpp"
-#include "store/session_db.hpp"
 #include "store/roster_watch.hpp"
+#include "store/session_db.hpp"
 #include "store/session_writer.hpp"
 
 namespace tandem::cli {

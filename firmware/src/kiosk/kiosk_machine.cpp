@@ -219,7 +219,7 @@ Actions KioskMachine::technicianPressed(const ButtonEvent& e) noexcept {
         return enterTechnician(RecordStep::Countdown, now);
       }
       if (e.button == Button::Start) return {};  // a long start here means nothing
-      return enter(State::Idle, now);              // next or calibrate: leave
+      return enter(State::Idle, now);            // next or calibrate: leave
     case RecordStep::Countdown:
       return enterTechnician(RecordStep::Ready, now);  // any press cancels the countdown
     case RecordStep::Recording: {

@@ -60,17 +60,17 @@ const char* stateName(State s) noexcept;
 
 // What the loop must do now (several at once are possible).
 enum class Action : std::uint16_t {
-  BeginCalibration = 1,   // reset the calibrator and collect
-  SolveCalibration = 2,   // the window is full: solve (off the loop)
-  CancelCalibration = 4,  // stop collecting, keep the previous calibration
-  BeginSession = 8,       // reset grading, start the routine
-  EndSession = 16,        // close the session cost, fill the result
-  NextRoutine = 32,       // select the next routine (selected() tells which)
-  NextProfile = 64,       // who trains changed (profile() tells which)
-  BeginRecording = 128,   // technician: the take starts (the recorder's start)
-  MarkStep = 256,         // technician: a step of the routine begins now
-  EndRecording = 512,     // technician: the take ends; trim, name and save it (off the loop)
-  CancelRecording = 1024, // technician: the take is discarded
+  BeginCalibration = 1,    // reset the calibrator and collect
+  SolveCalibration = 2,    // the window is full: solve (off the loop)
+  CancelCalibration = 4,   // stop collecting, keep the previous calibration
+  BeginSession = 8,        // reset grading, start the routine
+  EndSession = 16,         // close the session cost, fill the result
+  NextRoutine = 32,        // select the next routine (selected() tells which)
+  NextProfile = 64,        // who trains changed (profile() tells which)
+  BeginRecording = 128,    // technician: the take starts (the recorder's start)
+  MarkStep = 256,          // technician: a step of the routine begins now
+  EndRecording = 512,      // technician: the take ends; trim, name and save it (off the loop)
+  CancelRecording = 1024,  // technician: the take is discarded
 };
 enum class IdleStep : std::uint8_t { Profile, Routine };
 struct Actions {

@@ -33,16 +33,16 @@
 #include "loop/calibration_worker.hpp"
 #include "loop/clock.hpp"
 #include "loop/frame_source.hpp"
-#include "store/roster_watch.hpp"
-#include "store/session_writer.hpp"
 #include "loop/grading_stage.hpp"
 #include "loop/loop_ports.hpp"
 #include "loop/pairing.hpp"
 #include "loop/recording_saver.hpp"
-#include "record/routine_recorder.hpp"
 #include "loop/stage_timing.hpp"
 #include "loop/tracking_stage.hpp"
+#include "record/routine_recorder.hpp"
 #include "service/log_queue.hpp"
+#include "store/roster_watch.hpp"
+#include "store/session_writer.hpp"
 
 namespace tandem::loop {
 
@@ -206,14 +206,14 @@ class FrameLoop {
   std::vector<std::string> routineHashes_;  // contentHash() of each routine, made at create
   std::int64_t sessionStartUnixMs_ = 0, sessionStartUs_ = 0;
   store::ProgressSnapshot progress_;  // the trend of the last stored session, copied on the loop
-  std::vector<float> costHistory_;           // this routine's sessions since start (capacity fixed)
+  std::vector<float> costHistory_;    // this routine's sessions since start (capacity fixed)
   std::vector<std::string> spareLimbNames_;  // result screen strings not shown now
-  store::RosterSnapshot roster_;              // the loop's copy (count 0: no roster)
+  store::RosterSnapshot roster_;             // the loop's copy (count 0: no roster)
   std::int64_t profileId_ = store::kGuestProfileId;
   std::vector<std::string> spareProfileNames_;  // idle screen strings not shown now
 
-  record::RoutineRecorder recorder_;        // technician mode: the take, in fixed storage
-  std::unique_ptr<RecordingSaver> saver_;    // null: no technician mode
+  record::RoutineRecorder recorder_;       // technician mode: the take, in fixed storage
+  std::unique_ptr<RecordingSaver> saver_;  // null: no technician mode
   SavedTake take_;
   std::int64_t recordStartUs_ = 0;
 
