@@ -16,6 +16,7 @@
 #include "demo/scripted_input.hpp"
 #include "display/offscreen_backend.hpp"
 #include "display/renderer.hpp"
+#include "kiosk_harness.hpp"
 #include "loop/frame_loop.hpp"
 #include "loop/pairing.hpp"
 #include "loop/replay_source.hpp"
@@ -93,24 +94,8 @@ class CountingWatchdog final : public WatchdogPort {
   const Clock& clock_;
 };
 
-Routine standingRoutine(std::size_t frames) {
-  Routine r;
-  r.id = "stand";
-  r.name = "Stand";
-  Skeleton s;
-  for (std::size_t j = 0; j < kJointCount; ++j) {
-    s.position[j] = Vec3(0.01f * static_cast<float>(j % 5), 0.05f * static_cast<float>(j), 0.0f);
-    s.state[j] = TrackingState::Tracked;
-  }
-  for (std::size_t k = 0; k < frames; ++k) {
-    s.timestampUs = static_cast<std::int64_t>(k) * 33'333;
-    r.frames.push_back(s);
-  }
-  return r;
-}
-
 std::vector<Skeleton> standingRecording(std::size_t frames) {
-  std::vector<Skeleton> out = standingRoutine(frames).frames;
+  std::vector<Skeleton> out = test::standingRoutine("stand", frames).frames;
   for (auto& s : out)
     for (auto& p : s.position) p.z() += 2.5f;
   return out;
@@ -201,7 +186,7 @@ TEST(FrameLoop, WatchdogIsFedOnlyWhileFramesReachTheScreen) {
   ReplaySource a(standingRecording(300), {"replay", "a", "a"}, clock, true);
   ReplaySource b(standingRecording(300), {"replay", "b", "b"}, clock, true);
   FrameSource* sources[] = {&a, &b};
-  std::vector<Routine> routines{standingRoutine(60)};
+  std::vector<Routine> routines{test::standingRoutine("stand", 60)};
   CountingWatchdog dog(clock);
 
   // Flowing: fed all along.
@@ -258,7 +243,7 @@ TEST(FrameLoop, DepthSourcesGoThroughBodyTrackingIntoFusedFrames) {
   LoopPorts ports;
   ports.sources = (*scene)->sources();
   ports.screen = &screen;
-  std::vector<Routine> routines{standingRoutine(60)};
+  std::vector<Routine> routines{test::standingRoutine("stand", 60)};
   auto fl = FrameLoop::create(clock, ports, routines, {});
   ASSERT_TRUE(fl) << fl.error().message;
   ASSERT_TRUE((*fl)->start());
