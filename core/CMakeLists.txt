@@ -9,6 +9,7 @@ add_library(tandem_core
   src/features.cpp
   src/grading.cpp
   src/idtw.cpp
+  src/idtw_shared.cpp
   src/joints.cpp
   src/limb_scores.cpp
   src/result.cpp
@@ -30,3 +31,8 @@ tandem_warnings(tandem_core)
 # The hot kernels (IDTW's column update) vectorise only when sqrt need not set errno; core never
 # reads errno from maths.
 target_compile_options(tandem_core PRIVATE -fno-math-errno)
+# IDTW's column updates are compiled for several instruction sets (idtw.cpp, idtw_shared.cpp);
+# without contraction into fused multiply-adds every variant, and the arm64 build, computes the
+# same costs bit for bit.
+set_source_files_properties(src/idtw.cpp src/idtw_shared.cpp PROPERTIES COMPILE_OPTIONS
+  -ffp-contract=off)

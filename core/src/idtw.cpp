@@ -1,19 +1,24 @@
 #include "core/idtw.hpp"
 
+#include "idtw_kernels.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
 namespace tandem {
 namespace {
-constexpr float kInf = std::numeric_limits<float>::infinity();
-constexpr std::size_t L = IdtwBank::kLanes;
-constexpr std::size_t kTotal = L - 1;   // Shared mode: the summed cost's lane
-constexpr std::size_t kStride = 5 * L;  // expert storage per frame: x, y, z, w, dead zone
+using idtw::kInf;
+using idtw::kStride;
+using idtw::kTotal;
+using idtw::L;
+using idtw::localCost;
+using idtw::updateBandShared;
 
-// On x86-64 the column update is also compiled for AVX2 and picked at load time (the baseline
-// stays SSE2, so the binary runs anywhere); elsewhere (aarch64: NEON) it is compiled once. The
-// same operations in the same order per lane: the clones give identical results.
+// On x86-64 the per-joint column update is also compiled for AVX2 and picked at load time (the
+// baseline stays SSE2, so the binary runs anywhere); elsewhere (aarch64: NEON) it is compiled
+// once. The same operations in the same order per lane, without fused multiply-adds (see
+// core/CMakeLists.txt): the clones give identical results.
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && \
     !defined(__SANITIZE_ADDRESS__)
 #define TANDEM_VECTOR_CLONES __attribute__((target_clones("avx2", "default")))
@@ -43,79 +48,6 @@ void updateBandPerJoint(const float* __restrict e, float* __restrict g, std::siz
       colMin[l] = std::min(colMin[l], next);
     }
   }
-}
-
-// Within the dead zone many cells cost exactly 0, and a path or a best match chosen among equal
-// zeros would lag at the first of them (a band stuck at the routine's start). The path is
-// therefore chosen on the summed cost plus this small share of the raw distances: inside the
-// noise floor it follows the closest match; outside, the graded costs dominate.
-constexpr float kPathTieBreak = 0.05f;
-
-// The weighted local cost with its dead zone; lane kTotal the sum of the others plus the tie
-// break (it only chooses the path; each joint's lane holds its graded cost).
-inline void localCost(const float* __restrict e, const float* __restrict ux,
-                      const float* __restrict uy, const float* __restrict uz,
-                      const float* __restrict uw, float* __restrict c) noexcept {
-  const float* __restrict tau = e + 4 * L;  // this expert frame's dead zone
-  alignas(32) float t[L];
-  for (std::size_t l = 0; l < L; ++l) {
-    const float dx = ux[l] - e[l];
-    const float dy = uy[l] - e[L + l];
-    const float dz = uz[l] - e[2 * L + l];
-    const float d = std::sqrt(dx * dx + dy * dy + dz * dz);
-    const float w = uw[l] * e[3 * L + l];  // 0 in the last lane (padding)
-    c[l] = w * std::max(0.0f, d - tau[l]);
-    t[l] = c[l] + kPathTieBreak * w * d;
-  }
-  // The sum as a tree over the 20 lanes (vector adds, not a chain of 19 dependent ones).
-  static_assert(L == 20);
-  for (std::size_t l = 0; l < 10; ++l) t[l] += t[l + 10];
-  for (std::size_t l = 0; l < 5; ++l) t[l] += t[l + 5];
-  c[kTotal] = (t[0] + t[1]) + (t[2] + t[3]) + t[4];
-}
-
-// Shared: one path for all joints, chosen on the summed lane; every lane is carried along the
-// chosen predecessor. Returns the band's best cell (lowest total).
-TANDEM_VECTOR_CLONES
-std::size_t updateBandShared(const float* __restrict e, float* __restrict g, std::size_t count,
-                             const float* __restrict ux, const float* __restrict uy,
-                             const float* __restrict uz, const float* __restrict uw,
-                             const float* __restrict diag0,
-                             const float* __restrict left0) noexcept {
-  alignas(32) float c[L];
-  // Two rows of saved G(a-1, .): the diagonal (b-1) and the one above (b), swapped per cell;
-  // the left neighbour G(a, b-1) is the row just written.
-  alignas(32) float bufA[L], bufB[L];
-  std::copy_n(diag0, L, bufA);
-  float* diag = bufA;
-  float* up = bufB;
-  const float* left = left0;
-  // The totals of the three candidates in registers: the choice, the one serial dependency
-  // from cell to cell, then does not wait for a store and reload of the row just written.
-  float diagT = diag0[kTotal], leftT = left0[kTotal];
-  float bestTotal = kInf;
-  std::size_t best = 0;
-  for (std::size_t b = 0; b < count; ++b, e += kStride, g += L) {
-    localCost(e, ux, uy, uz, uw, c);
-    for (std::size_t l = 0; l < L; ++l) up[l] = g[l];
-    const float upT = up[kTotal];
-    // Ties go to the diagonal, then to the user's step (the expert's timing kept).
-    const float* pred = diag;
-    float predT = diagT;
-    if (upT < predT) pred = up, predT = upT;
-    if (leftT < predT) pred = left, predT = leftT;
-#pragma GCC ivdep
-    for (std::size_t l = 0; l < L; ++l) g[l] = c[l] + pred[l];
-    leftT = c[kTotal] + predT;  // the same sum as the total lane just stored
-    if (leftT < bestTotal) {
-      bestTotal = leftT;
-      best = b;
-    }
-    diagT = upT;
-    left = g;
-    std::swap(diag, up);
-  }
-  return best;
 }
 
 }  // namespace

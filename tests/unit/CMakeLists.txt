@@ -9,6 +9,13 @@ tandem_test(test_core unit
           alloc_free_loop_test.cpp
   LIBS tandem_test_support tandem_alloc_counter)
 
+# IDTW's column kernels against each other (an internal header of core).
+tandem_test(test_idtw_kernels unit
+  SOURCES idtw_kernels_test.cpp
+  LIBS tandem::core)
+target_include_directories(test_idtw_kernels PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
+set_source_files_properties(idtw_kernels_test.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+
 # The strict-tier helper (tests/support/tier_skip.hpp).
 tandem_test(test_tier_skip unit
   SOURCES tier_skip_test.cpp

@@ -247,9 +247,10 @@ SharedReference sharedReference(const std::vector<JointDirections>& user,
         c[l] = w * std::max(0.0f, d - std::max(0.0f, tau[l + 1]));
         t[l] = c[l] + 0.05f * w * d;
       }
-      for (std::size_t l = 0; l < 10; ++l) t[l] += t[l + 10];
-      for (std::size_t l = 0; l < 5; ++l) t[l] += t[l + 5];
-      c[L - 1] = (t[0] + t[1]) + (t[2] + t[3]) + t[4];
+      for (std::size_t l = 0; l < 8; ++l) t[l] += t[l + 8];
+      for (std::size_t l = 0; l < 4; ++l) t[l] += t[l + 16];
+      for (std::size_t l = 0; l < 4; ++l) t[l] += t[l + 4];
+      c[L - 1] = (t[0] + t[2]) + (t[1] + t[3]);
       std::array<float, L> none;
       none.fill(inf);
       const std::array<float, L>& diag = b > 0 ? prev[b - 1] : (a == 0 ? origin : none);
