@@ -18,6 +18,42 @@ constexpr JointCosts kTypicalLength = {
 };
 constexpr float kTypicalJitterM = 0.004f;
 
+// The median of values (reordered in place).
+float median(std::span<float> values) noexcept {
+  const auto mid = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
+  std::nth_element(values.begin(), mid, values.end());
+  return *mid;
+}
+
+// The RMS deviation from their mean of a window's still directions (feature_noise.hpp): the
+// window less the frames at its end that lie further from its component-wise median direction
+// than noise could take them. scratch holds at least d.size() floats.
+float stillSpread(std::span<const Vec3> d, std::span<float> scratch, float typicalSigma) noexcept {
+  const std::size_t n = d.size();
+  const std::span<float> v = scratch.first(n);
+  Vec3 centre;
+  for (int c = 0; c < 3; ++c) {
+    for (std::size_t k = 0; k < n; ++k) v[k] = d[k][c];
+    centre[c] = median(v);
+  }
+  for (std::size_t k = 0; k < n; ++k) v[k] = (d[k] - centre).norm();
+  // The deviation of a noisy direction from its true one is near enough 2-D Gaussian and its
+  // norm Rayleigh: median sigma_axis sqrt(2 ln 2), RMS sigma_axis sqrt(2).
+  const float robustRms = median(v) * std::sqrt(2.0f) / std::sqrt(2.0f * std::log(2.0f));
+  const float limit = kMotionSigmas * std::max(robustRms, typicalSigma);
+  std::size_t last = n;
+  while (last > 0 && (d[last - 1] - centre).norm() > limit) --last;
+  if (last < kMinNoiseSamples) last = n;
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  double sq = 0;
+  for (std::size_t k = 0; k < last; ++k) {
+    sum += d[k].cast<double>();
+    sq += d[k].cast<double>().squaredNorm();
+  }
+  const double m = static_cast<double>(last);
+  return static_cast<float>(std::sqrt(std::max(0.0, sq / m - (sum / m).squaredNorm())));
+}
+
 }  // namespace
 
 FeatureNoise typicalFeatureNoise() noexcept {
@@ -32,11 +68,9 @@ FeatureNoise measureFeatureNoise(std::span<const Skeleton> still) noexcept {
   FeatureNoise out = typical;
   JointDirections f = zeroJoints(), previous = zeroJoints();
   JointWeights w{};
-  std::array<Vec3, kJointCount> sum = zeroJoints();
-  std::array<double, kJointCount> sq{};
-  std::array<int, kJointCount> n{};
-  // Fixed storage (no allocation: the frame loop measures at the start of a session); the
-  // lengths' median is taken over the first kNoiseLengthSamples Tracked frames.
+  // Fixed storage (no allocation: the frame loop measures at the start of a session): per
+  // feature its direction and limb length in the first kNoiseLengthSamples Tracked frames.
+  std::array<std::array<Vec3, kNoiseLengthSamples>, kJointCount> dirs;
   std::array<std::array<float, kNoiseLengthSamples>, kJointCount> lengths;
   std::array<std::size_t, kJointCount> kept{};
   for (std::size_t k = 0; k < still.size(); ++k) {
@@ -45,27 +79,22 @@ FeatureNoise measureFeatureNoise(std::span<const Skeleton> still) noexcept {
     for (std::size_t i = 1; i < kJointCount; ++i) {
       if (w[i] < 1.0f && i != index(Joint::HipRight)) continue;
       if (i == index(Joint::HipRight) && w[index(Joint::HipLeft)] < 1.0f) continue;
+      if (kept[i] == kNoiseLengthSamples) continue;
       const bool pelvis = i == index(Joint::HipLeft) || i == index(Joint::HipRight);
       const std::size_t from =
           pelvis ? index(Joint::HipLeft) : static_cast<std::size_t>(parentOf(i));
       const std::size_t to = pelvis ? index(Joint::HipRight) : i;
-      if (kept[i] < kNoiseLengthSamples)
-        lengths[i][kept[i]++] = (still[k][to] - still[k][from]).norm();
-      sum[i] += f[i];
-      sq[i] += f[i].squaredNorm();
-      ++n[i];
+      lengths[i][kept[i]] = (still[k][to] - still[k][from]).norm();
+      dirs[i][kept[i]++] = f[i];
     }
   }
+  std::array<float, kNoiseLengthSamples> scratch;
   for (std::size_t i = 1; i < kJointCount; ++i) {
-    if (n[i] < 10) continue;
-    const auto first = lengths[i].begin();
-    const auto mid = first + static_cast<std::ptrdiff_t>(kept[i] / 2);
-    std::nth_element(first, mid, first + static_cast<std::ptrdiff_t>(kept[i]));
-    out.length[i] = *mid;
-    const double m = n[i];
-    const double var = std::max(0.0, sq[i] / m - (sum[i].cast<double>() / m).squaredNorm());
-    const float s = static_cast<float>(std::sqrt(var));
-    out.sigma[i] = std::clamp(s, 0.25f * typical.sigma[i], 4.0f * typical.sigma[i]);
+    const std::size_t n = kept[i];
+    if (n < kMinNoiseSamples) continue;
+    out.length[i] = median(std::span(lengths[i].data(), n));
+    out.sigma[i] = std::clamp(stillSpread(std::span(dirs[i].data(), n), scratch, typical.sigma[i]),
+                              0.25f * typical.sigma[i], 4.0f * typical.sigma[i]);
   }
   return out;
 }

@@ -96,6 +96,38 @@ std::vector<Skeleton> jittered(std::vector<Skeleton> frames, unsigned seed, floa
   return frames;
 }
 
+// The noise floor counts only the still frames of its window (feature_noise.hpp). An expert
+// who stands for 22 frames and lifts the left knee in the window's last 8: the thigh's sigma is
+// that of the 22 still frames (the whole window's spread would be motion, clamped at 4x the
+// typical). A mistracked frame in the middle of a still window stays counted (it is the sensor's
+// noise), and a window that moves from its first frame to its last keeps its whole spread.
+TEST(FeatureNoise, AMovementThatBeginsInTheStillWindowIsNotCountedAsNoise) {
+  constexpr std::size_t kThighL = index(Joint::KneeLeft), kFootL = index(Joint::FootLeft);
+  constexpr std::size_t kForearmL = index(Joint::WristLeft);
+  const FeatureNoise typical = typicalFeatureNoise();
+  std::vector<Skeleton> lift;
+  for (std::size_t k = 0; k < 30; ++k) {
+    PoseAngles a = armRaise(0.0f);
+    a.leftHip = a.leftKnee = k < 22 ? 0.0f : 0.15f * float(k - 21);  // to 1.2 rad (69 degrees)
+    lift.push_back(test::posePerson(a, 1.75f, Vec3::Zero()));
+  }
+  lift = jittered(lift, 11);
+  const FeatureNoise window = measureFeatureNoise(lift);
+  const FeatureNoise still = measureFeatureNoise(std::span(lift).first(22));
+  EXPECT_LE(window.sigma[kThighL], 1.2f * still.sigma[kThighL]);
+  EXPECT_LT(window.sigma[kThighL], 1.5f * typical.sigma[kThighL]);
+
+  auto standing = jittered(std::vector<Skeleton>(30, test::posePerson(armRaise(0.0f))), 12);
+  const FeatureNoise clean = measureFeatureNoise(standing);
+  standing[12].position[kFootL] += Vec3(0.05f, 0.0f, 0.0f);  // 5 cm off for one frame
+  EXPECT_GT(measureFeatureNoise(standing).sigma[kFootL], 1.25f * clean.sigma[kFootL]);
+
+  // The arm raised over the whole window (as a recording trimmed to the movement).
+  const auto raising = jittered(perform(armRaise, 60), 13);
+  EXPECT_GE(measureFeatureNoise(std::span(raising).first(30)).sigma[kForearmL],
+            3.0f * typical.sigma[kForearmL]);
+}
+
 // A correct performance by a smaller, slower person who leans 3 degrees forward throughout, with
 // jitter on both recordings: SPEC §7.1's test. No limb may turn yellow (Z >= 0.6, where the
 // colour map leaves green) at the end, nor live for more than 5 % of the graded frames (a few

@@ -30,13 +30,28 @@ struct FeatureNoise {
 // the limb).
 FeatureNoise typicalFeatureNoise() noexcept;
 
-// Measured over skeletons (in the body frame) of a person standing still. A feature with fewer
-// than 10 Tracked frames keeps the typical value; every value is kept within [0.25, 4] times the
-// typical one, and the limb lengths are the median over Tracked frames (a window that was not
-// still, or a perfectly noiseless source, must not switch the dead zone off or make it swallow real
-// errors). No allocation (the frame loop calls it at the start of a session); the lengths are the
-// median of the first kNoiseLengthSamples Tracked frames.
+// Measured over skeletons (in the body frame) of a person standing still, per feature over its
+// Tracked frames. Only the still frames count. The window is the start pose (a countdown, or the
+// earliest stillest second of a recording, which begins in its start pose: SPEC §9), and where it
+// holds the pose for less than its length the routine's first movement enters it at its end
+// (an expert who stands for 0.4 s and then lifts a knee). So the frames at the window's end that
+// lie further from the window's median direction than noise could take them are left out:
+// further than kMotionSigmas times the larger of the robust RMS (from the median deviation, as a
+// Rayleigh distribution relates the two) and the typical sigma. Noise alone goes that far with
+// probability exp(-9) = 1e-4 per frame; the typical floor keeps a drift of a few degrees that a
+// very steady sensor cannot tell from noise (a trunk settling as an arm rises) counted as noise,
+// as before. Frames in the middle of the window always count: an isolated mistracked frame is the
+// sensor's noise. Where the movement fills more than half the window (a recording that moves
+// from its first frame) noise and movement cannot be told apart and the whole window counts (a
+// large dead zone errs towards the person). A feature with fewer than kMinNoiseSamples Tracked
+// frames keeps the typical value; every value is kept within [0.25, 4] times the typical one,
+// and the limb lengths are the median over Tracked frames (a window that was not still, or a
+// perfectly noiseless source, must not switch the dead zone off or make it swallow real errors).
+// No allocation (the frame loop calls it at the start of a session); only the first
+// kNoiseLengthSamples Tracked frames of each feature count.
 inline constexpr std::size_t kNoiseLengthSamples = 128;
+inline constexpr std::size_t kMinNoiseSamples = 10;
+inline constexpr float kMotionSigmas = 3.0f;
 FeatureNoise measureFeatureNoise(std::span<const Skeleton> still) noexcept;
 
 JointCosts deadZone(const FeatureNoise& user, const FeatureNoise& expert,
