@@ -38,10 +38,11 @@ FeatureNoise typicalFeatureNoise() noexcept;
 // lie further from the window's median direction than noise could take them are left out:
 // further than kMotionSigmas times the larger of the robust RMS (from the median deviation, as a
 // Rayleigh distribution relates the two) and the typical sigma. Noise alone goes that far with
-// probability exp(-9) = 1e-4 per frame; the typical floor keeps a drift of a few degrees that a
-// very steady sensor cannot tell from noise (a trunk settling as an arm rises) counted as noise,
-// as before. Frames in the middle of the window always count: an isolated mistracked frame is the
-// sensor's noise. Where the movement fills more than half the window (a recording that moves
+// probability exp(-9) = 1e-4 per frame. The typical floor: a departure that the sensor's typical
+// noise could make is no clear movement (a very steady sensor's robust RMS lies below the typical
+// one, and a trunk settling by 2 degrees as an arm rises stays counted, as before). Frames before
+// the end always count: an isolated mistracked frame, or a recording's glitchy first frames, are
+// the sensor's noise. Where the movement fills more than half the window (a recording that moves
 // from its first frame) noise and movement cannot be told apart and the whole window counts (a
 // large dead zone errs towards the person). A feature with fewer than kMinNoiseSamples Tracked
 // frames keeps the typical value; every value is kept within [0.25, 4] times the typical one,
