@@ -1,7 +1,9 @@
 #include "core/tracking/body_tracker.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
@@ -115,6 +117,8 @@ Result<BodyTracker> BodyTracker::create(const TrackerConfig& config) {
   t.dist_.assign(config.maxPoints, 0.0f);
   t.near_.assign(config.maxPoints, 0);
   t.nearOther_.assign(config.maxPoints, 0.0f);
+  t.coords_.assign(3 * config.maxPoints, 0.0f);
+  t.partDist_.assign(config.maxPoints, 0.0f);
   const auto cells =
       static_cast<std::size_t>(t.seg_.gridWidth()) * static_cast<std::size_t>(t.seg_.gridHeight());
   t.geo_.assign(cells, 0.0f);
@@ -139,59 +143,174 @@ void BodyTracker::reset() noexcept {
   out_ = Skeleton{};
 }
 
+namespace {
+
+// The parts' distance functions on plain floats, shared by partDistance() and assign()'s loops over
+// all points (which the compiler vectorises): the same operations in the same order as the Eigen
+// expressions they stand for (Eigen sums a 3-vector's dot product as x + (y + z)), so a point gets
+// the same distance either way, bit for bit.
+inline float dot3(float ax, float ay, float az, float bx, float by, float bz) {
+  return ax * bx + (ay * by + az * bz);
+}
+
+// c ? a : b on the bits: both values are computed on every lane and one is kept. (A plain select
+// lets the compiler move a value's arithmetic under the condition, which then keeps the loop from
+// vectorising.)
+inline float pick(bool c, float a, float b) {
+  const std::uint32_t m = 0u - static_cast<std::uint32_t>(c);
+  return std::bit_cast<float>((std::bit_cast<std::uint32_t>(a) & m) |
+                              (std::bit_cast<std::uint32_t>(b) & ~m));
+}
+
+// The torso: an elliptic cylinder from base along up, half-axes hw (left) and hd (forward).
+struct TorsoShape {
+  float bx, by, bz, ux, uy, uz, lx, ly, lz, fx, fy, fz, len, hw, hd;
+};
+// A capsule: the segment a + t ab (t in [0, 1]) and its radius.
+struct CapsuleShape {
+  float ax, ay, az, abx, aby, abz, len2, r;
+};
+struct SphereShape {
+  float cx, cy, cz, r;
+};
+
+TorsoShape torsoShape(const Vec3& hipCentre, const Vec3& up, const Vec3& left, const Vec3& fwd,
+                      const BodyModel& m) {
+  const Vec3 base = hipCentre - up * m.hipDrop;
+  return {base.x(),
+          base.y(),
+          base.z(),
+          up.x(),
+          up.y(),
+          up.z(),
+          left.x(),
+          left.y(),
+          left.z(),
+          fwd.x(),
+          fwd.y(),
+          fwd.z(),
+          m.partLength(Part::Torso),
+          m.torsoHalfWidth,
+          m.torsoHalfDepth};
+}
+
+CapsuleShape capsuleShape(const Vec3& a, const Vec3& b, float r) {
+  const Vec3 ab = b - a;
+  return {a.x(), a.y(), a.z(), ab.x(), ab.y(), ab.z(), ab.squaredNorm(), r};
+}
+
+// Distance to the elliptic cylinder's surface: radially, the point's distance from the axis less
+// the ellipse's radius in its direction; beyond the ends, the distance past them.
+inline float torsoDistance(const TorsoShape& s, float x, float y, float z) {
+  const float qx = x - s.bx, qy = y - s.by, qz = z - s.bz;
+  const float along = dot3(qx, qy, qz, s.ux, s.uy, s.uz);
+  const float over = std::max(std::max(0.0f, -along), along - s.len);
+  const float l = dot3(qx, qy, qz, s.lx, s.ly, s.lz), f = dot3(qx, qy, qz, s.fx, s.fy, s.fz);
+  const float rp = std::sqrt(l * l + f * f);
+  const float el = l / s.hw, ef = f / s.hd;
+  const float rho = std::sqrt(el * el + ef * ef);
+  const bool off = rho > 1e-6f;  // off the axis (on it, the division is by 1 and not kept)
+  const float radial = pick(off, rp - rp / pick(off, rho, 1.0f), s.hd);
+  return std::sqrt(radial * radial + over * over);
+}
+
+inline float capsuleDistance(const CapsuleShape& c, float x, float y, float z) {
+  const float px = x - c.ax, py = y - c.ay, pz = z - c.az;
+  const bool line = c.len2 > 1e-9f;
+  const float along = dot3(px, py, pz, c.abx, c.aby, c.abz) / pick(line, c.len2, 1.0f);
+  const float low = along < 0.0f ? 0.0f : along;  // std::clamp(along, 0, 1)
+  const float t = pick(line, 1.0f < low ? 1.0f : low, 0.0f);
+  const float dx = x - (c.ax + t * c.abx), dy = y - (c.ay + t * c.aby), dz = z - (c.az + t * c.abz);
+  return std::fabs(std::sqrt(dot3(dx, dy, dz, dx, dy, dz)) - c.r);
+}
+
+inline float sphereDistance(const SphereShape& s, float x, float y, float z) {
+  const float dx = x - s.cx, dy = y - s.cy, dz = z - s.cz;
+  return std::fabs(std::sqrt(dot3(dx, dy, dz, dx, dy, dz)) - s.r);
+}
+
+// Per point, the nearest part so far (parts taken in order, a later one only when strictly nearer):
+// this part's distances, then the nearer points' part, then their distance, in three loops, each
+// of which the compiler vectorises (not when one loop selects two values on one condition).
+template <class Distance>
+void keepNearest(const Distance& distance, const float* __restrict x, const float* __restrict y,
+                 const float* __restrict z, float* __restrict d, float* __restrict best,
+                 std::int8_t* __restrict part, std::size_t n, std::int8_t k) {
+  for (std::size_t i = 0; i < n; ++i) d[i] = distance(x[i], y[i], z[i]);
+  for (std::size_t i = 0; i < n; ++i) part[i] = d[i] < best[i] ? k : part[i];
+  for (std::size_t i = 0; i < n; ++i) best[i] = d[i] < best[i] ? d[i] : best[i];
+}
+
+}  // namespace
+
 void BodyTracker::gatherPoints() noexcept {
   const auto cells = seg_.personCells();
   const std::size_t k = (cells.size() + config_.maxPoints - 1) / config_.maxPoints;
   const std::size_t step = std::max<std::size_t>(1, k);
   count_ = 0;
-  for (std::size_t i = 0; i < cells.size() && count_ < config_.maxPoints; i += step)
-    points_[count_++] = seg_.point(cells[i]);
+  float* x = coords_.data();
+  float* y = x + config_.maxPoints;
+  float* z = y + config_.maxPoints;
+  for (std::size_t i = 0; i < cells.size() && count_ < config_.maxPoints; i += step) {
+    const Vec3& p = seg_.point(cells[i]);
+    x[count_] = p.x();
+    y[count_] = p.y();
+    z[count_] = p.z();
+    points_[count_++] = p;
+  }
   pointStride_ = static_cast<float>(seg_.stride()) * std::sqrt(static_cast<float>(step));
 }
 
 float BodyTracker::partDistance(std::size_t part, const Vec3& p) const noexcept {
-  if (part == static_cast<std::size_t>(Part::Torso)) {
-    const Vec3 base = joint_[idx(J::HipCenter)] - up_ * model_.hipDrop;
-    const Vec3 q = p - base;
-    const float along = q.dot(up_);
-    const float len = model_.partLength(Part::Torso);
-    const float over = std::max({0.0f, -along, along - len});
-    const float l = q.dot(left_), f = q.dot(fwd_);
-    const float rp = std::sqrt(l * l + f * f);
-    const float rho = std::sqrt((l / model_.torsoHalfWidth) * (l / model_.torsoHalfWidth) +
-                                (f / model_.torsoHalfDepth) * (f / model_.torsoHalfDepth));
-    const float radial = rho > 1e-6f ? rp - rp / rho : model_.torsoHalfDepth;
-    return std::sqrt(radial * radial + over * over);
-  }
+  if (part == static_cast<std::size_t>(Part::Torso))
+    return torsoDistance(torsoShape(joint_[idx(J::HipCenter)], up_, left_, fwd_, model_), p.x(),
+                         p.y(), p.z());
   if (part == static_cast<std::size_t>(Part::Head)) {
-    return std::fabs((p - joint_[idx(J::Head)]).norm() - model_.head);
+    const Vec3& h = joint_[idx(J::Head)];
+    return sphereDistance({h.x(), h.y(), h.z(), model_.head}, p.x(), p.y(), p.z());
   }
   const Segment s = kPartAxis[part];
-  return capsuleDistance(p, joint_[idx(s.a)], joint_[idx(s.b)],
-                         model_.partRadius(static_cast<Part>(part)));
+  return capsuleDistance(
+      capsuleShape(joint_[idx(s.a)], joint_[idx(s.b)], model_.partRadius(static_cast<Part>(part))),
+      p.x(), p.y(), p.z());
 }
 
 void BodyTracker::assign() noexcept {
+  // Part by part over all points (vector loops), then the nearest part per point; the same result
+  // as taking each point's parts in turn.
   partPoints_.fill(0);
+  const std::size_t n = count_;
+  const float* x = coords_.data();
+  const float* y = x + config_.maxPoints;
+  const float* z = y + config_.maxPoints;
+  float* d = partDist_.data();
+  float* best = dist_.data();
+  std::int8_t* part = part_.data();
+  std::fill_n(best, n, config_.outlierM);
+  std::fill_n(part, n, std::int8_t{-1});
+  const TorsoShape torso = torsoShape(joint_[idx(J::HipCenter)], up_, left_, fwd_, model_);
+  keepNearest([&](float px, float py, float pz) { return torsoDistance(torso, px, py, pz); }, x, y,
+              z, d, best, part, n, static_cast<std::int8_t>(Part::Torso));
+  const Vec3& h = joint_[idx(J::Head)];
+  const SphereShape head{h.x(), h.y(), h.z(), model_.head};
+  keepNearest([&](float px, float py, float pz) { return sphereDistance(head, px, py, pz); }, x, y,
+              z, d, best, part, n, static_cast<std::int8_t>(Part::Head));
+  for (std::size_t k = static_cast<std::size_t>(Part::Head) + 1; k < kPartCount; ++k) {
+    const Segment s = kPartAxis[k];
+    const CapsuleShape c =
+        capsuleShape(joint_[idx(s.a)], joint_[idx(s.b)], model_.partRadius(static_cast<Part>(k)));
+    keepNearest([&](float px, float py, float pz) { return capsuleDistance(c, px, py, pz); }, x, y,
+                z, d, best, part, n, static_cast<std::int8_t>(k));
+  }
   std::size_t unexplained = 0;
   double residual = 0;
-  for (std::size_t i = 0; i < count_; ++i) {
-    float best = config_.outlierM;
-    std::int8_t bestPart = -1;
-    for (std::size_t k = 0; k < kPartCount; ++k) {
-      const float d = partDistance(k, points_[i]);
-      if (d < best) {
-        best = d;
-        bestPart = static_cast<std::int8_t>(k);
-      }
-    }
-    part_[i] = bestPart;
-    dist_[i] = best;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::int8_t bestPart = part_[i];
     if (bestPart < 0) {
       ++unexplained;
     } else {
       ++partPoints_[static_cast<std::size_t>(bestPart)];
-      residual += best;
+      residual += dist_[i];
     }
   }
   const std::size_t explained = count_ - unexplained;

@@ -113,6 +113,10 @@ class BodyTracker {
   std::vector<float> dist_;
   std::size_t count_ = 0;
   float pointStride_ = 1;  // grid cells per fitted point along one axis (density)
+  // The same points by coordinate (x, y, z blocks of maxPoints) and one part's distance to each:
+  // assign() runs a part over all points in vector loops.
+  std::vector<float> coords_;
+  std::vector<float> partDist_;
 
   // Geodesic search on the person's grid cells.
   std::vector<float> geo_;
