@@ -4,6 +4,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
@@ -122,8 +123,9 @@ Result<BodyTracker> BodyTracker::create(const TrackerConfig& config) {
   const auto cells =
       static_cast<std::size_t>(t.seg_.gridWidth()) * static_cast<std::size_t>(t.seg_.gridHeight());
   t.geo_.assign(cells, 0.0f);
-  t.heap_.assign(cells, 0);
+  t.heap_.assign(cells, HeapEntry{});
   t.heapPos_.assign(cells, -1);
+  t.edge_.assign(4 * cells, 0.0f);
   t.reset();
   return t;
 }
@@ -818,6 +820,29 @@ void BodyTracker::geodesicExtrema() noexcept {
     geo_[static_cast<std::size_t>(c)] = kInf;
     heapPos_[static_cast<std::size_t>(c)] = -1;
   }
+  // The graph's edges, once for all passes: per person cell the surface step to its left, right,
+  // upper and lower neighbour, infinite where that is no person cell (or off the grid). A step is
+  // the same length from either end (the difference negated), so each is computed once.
+  const auto edge = [this](std::int32_t c, int dir) -> float& {
+    return edge_[4 * static_cast<std::size_t>(c) + static_cast<std::size_t>(dir)];
+  };
+  for (std::int32_t c : cells)
+    for (int dir = 0; dir < 4; ++dir) edge(c, dir) = std::numeric_limits<float>::infinity();
+  for (std::int32_t c : cells) {
+    const std::int32_t x = c % w, y = c / w;
+    const Vec3& p = seg_.point(c);
+    if (x + 1 < w && seg_.isPerson(c + 1)) {
+      const float step = (seg_.point(c + 1) - p).norm();
+      edge(c, 1) = step;
+      edge(c + 1, 0) = step;
+    }
+    if (y + 1 < h && seg_.isPerson(c + w)) {
+      const float step = (seg_.point(c + w) - p).norm();
+      edge(c, 3) = step;
+      edge(c + w, 2) = step;
+    }
+  }
+  const std::int32_t offset[4] = {-1, 1, -w, w};
   // Source: the person cell nearest to the Spine joint's image position.
   const Vec3 spine = joint_[idx(J::Spine)];
   std::int32_t source = cells[0];
@@ -829,65 +854,60 @@ void BodyTracker::geodesicExtrema() noexcept {
       source = c;
     }
   }
+  // A binary heap of (distance, cell) with each cell's place in it (decrease-key); the distance
+  // is kept in the entry (it equals geo_ of the cell) so that sifting reads the heap alone.
   std::size_t heapSize = 0;
-  auto less = [&](std::int32_t a, std::int32_t b) {
-    return geo_[static_cast<std::size_t>(a)] < geo_[static_cast<std::size_t>(b)];
-  };
-  auto place = [&](std::size_t i, std::int32_t c) {
-    heap_[i] = c;
-    heapPos_[static_cast<std::size_t>(c)] = static_cast<std::int32_t>(i);
+  auto place = [&](std::size_t i, const HeapEntry& e) {
+    heap_[i] = e;
+    heapPos_[static_cast<std::size_t>(e.cell)] = static_cast<std::int32_t>(i);
   };
   auto siftUp = [&](std::size_t i) {
-    const std::int32_t c = heap_[i];
+    const HeapEntry e = heap_[i];
     while (i > 0) {
       const std::size_t p = (i - 1) / 2;
-      if (!less(c, heap_[p])) break;
+      if (!(e.key < heap_[p].key)) break;
       place(i, heap_[p]);
       i = p;
     }
-    place(i, c);
+    place(i, e);
   };
   auto siftDown = [&](std::size_t i) {
-    const std::int32_t c = heap_[i];
+    const HeapEntry e = heap_[i];
     for (;;) {
       std::size_t l = 2 * i + 1;
       if (l >= heapSize) break;
-      if (l + 1 < heapSize && less(heap_[l + 1], heap_[l])) ++l;
-      if (!less(heap_[l], c)) break;
+      if (l + 1 < heapSize && heap_[l + 1].key < heap_[l].key) ++l;
+      if (!(heap_[l].key < e.key)) break;
       place(i, heap_[l]);
       i = l;
     }
-    place(i, c);
+    place(i, e);
   };
   auto run = [&](std::int32_t from) {
     geo_[static_cast<std::size_t>(from)] = 0;
     heapSize = 0;
-    place(heapSize++, from);
+    place(heapSize++, {0.0f, from});
     while (heapSize) {
-      const std::int32_t c = heap_[0];
+      const std::int32_t c = heap_[0].cell;
       heapPos_[static_cast<std::size_t>(c)] = -1;
       --heapSize;
       if (heapSize) {
         place(0, heap_[heapSize]);
         siftDown(0);
       }
-      const Vec3& p = seg_.point(c);
-      const std::int32_t x = c % w, y = c / w;
-      const std::int32_t nb[4] = {x > 0 ? c - 1 : -1, x + 1 < w ? c + 1 : -1, y > 0 ? c - w : -1,
-                                  y + 1 < h ? c + w : -1};
-      for (std::int32_t k : nb) {
-        if (k < 0 || !seg_.isPerson(k)) continue;
-        const Vec3& q = seg_.point(k);
-        const float step = (q - p).norm();
-        if (step > 0.10f) continue;
+      for (int dir = 0; dir < 4; ++dir) {
+        const float step = edge(c, dir);
+        if (step > 0.10f) continue;  // no neighbour there, or across a depth jump
+        const std::int32_t k = c + offset[dir];
         const float nd = geo_[static_cast<std::size_t>(c)] + step;
         if (nd >= geo_[static_cast<std::size_t>(k)]) continue;
         geo_[static_cast<std::size_t>(k)] = nd;
         const std::int32_t pos = heapPos_[static_cast<std::size_t>(k)];
         if (pos < 0) {
-          place(heapSize++, k);
+          place(heapSize++, {nd, k});
           siftUp(heapSize - 1);
         } else {
+          heap_[static_cast<std::size_t>(pos)].key = nd;
           siftUp(static_cast<std::size_t>(pos));
         }
       }

@@ -120,8 +120,13 @@ class BodyTracker {
 
   // Geodesic search on the person's grid cells.
   std::vector<float> geo_;
-  std::vector<std::int32_t> heap_;
+  struct HeapEntry {
+    float key = 0;  // the cell's distance
+    std::int32_t cell = 0;
+  };
+  std::vector<HeapEntry> heap_;
   std::vector<std::int32_t> heapPos_;
+  std::vector<float> edge_;  // per cell, its step to the left, right, upper, lower neighbour
   std::array<Vec3, 8> extrema_{};
   std::size_t extremaCount_ = 0;
   // Limb recovery: the points within reach of one limb and their distance to the rest of the body.
