@@ -47,22 +47,26 @@ void Segmenter::reset() noexcept {
   rng_ = 0x9e3779b9u;
 }
 
+// The per-cell loops below read the members they need into locals first: the stores through the
+// buffers could otherwise alias them, and every cell would reload them.
 void Segmenter::backProject(const DepthFrameView& frame) noexcept {
   const float ifx = 1.0f / in_.fx, ify = 1.0f / in_.fy;
+  const float cx = in_.cx, minZ = options_.minDepthM, maxZ = options_.maxDepthM;
+  const int gw = gw_, stride = stride_;
   for (int gy = 0; gy < gh_; ++gy) {
-    const int v = gy * stride_;
+    const int v = gy * stride;
     const float ry = (static_cast<float>(v) - in_.cy) * ify;
     const std::uint16_t* row = frame.millimetres.data() +
                                static_cast<std::size_t>(v) * static_cast<std::size_t>(in_.width);
-    Vec3* out = points_.data() + static_cast<std::size_t>(gy) * static_cast<std::size_t>(gw_);
-    for (int gx = 0; gx < gw_; ++gx) {
-      const int u = gx * stride_;
+    Vec3* out = points_.data() + static_cast<std::size_t>(gy) * static_cast<std::size_t>(gw);
+    for (int gx = 0; gx < gw; ++gx) {
+      const int u = gx * stride;
       const float z = static_cast<float>(row[u]) * 0.001f;
-      if (z < options_.minDepthM || z > options_.maxDepthM) {
+      if (z < minZ || z > maxZ) {
         out[gx] = Vec3::Zero();
         continue;
       }
-      out[gx] = Vec3((static_cast<float>(u) - in_.cx) * ifx * z, ry * z, z);
+      out[gx] = Vec3((static_cast<float>(u) - cx) * ifx * z, ry * z, z);
     }
   }
 }
@@ -188,8 +192,17 @@ void Segmenter::label() noexcept {
               cellY = static_cast<float>(stride_) / in_.fy;
   std::int32_t next = 1;
   const auto w = static_cast<std::int32_t>(gw_), h = static_cast<std::int32_t>(gh_);
+  const Vec3* points = points_.data();
+  const std::uint8_t* fg = fg_.data();
+  std::int32_t* label = label_.data();
+  std::int32_t* stack = stack_.data();
+  const Vec3 up = up_;
+  // Neighbours join when their depths differ by less than this (the sensor's step grows with z^2).
+  const auto jump = [jumpM = options_.jumpM, jumpPerM2 = options_.jumpPerM2](float z) {
+    return jumpM + jumpPerM2 * z * z;
+  };
   for (std::int32_t start = 0; start < w * h; ++start) {
-    if (!fg_[static_cast<std::size_t>(start)] || label_[static_cast<std::size_t>(start)]) continue;
+    if (!fg[start] || label[start]) continue;
     const std::int32_t lab = next++;
     Component c;
     c.label = lab;
@@ -198,17 +211,17 @@ void Segmenter::label() noexcept {
     c.minUp = 1e9f;
     c.maxUp = -1e9f;
     std::size_t top = 0;
-    stack_[top++] = start;
-    label_[static_cast<std::size_t>(start)] = lab;
+    stack[top++] = start;
+    label[start] = lab;
     while (top) {
-      const std::int32_t i = stack_[--top];
-      const Vec3& p = points_[static_cast<std::size_t>(i)];
+      const std::int32_t i = stack[--top];
+      const Vec3& p = points[i];
       ++c.cells;
       c.areaM2 += p.z() * p.z() * cellX * cellY;
       c.centroid += p;
       c.boxMin = c.boxMin.cwiseMin(p);
       c.boxMax = c.boxMax.cwiseMax(p);
-      const float hu = up_.dot(p);
+      const float hu = up.dot(p);
       c.minUp = std::min(c.minUp, hu);
       c.maxUp = std::max(c.maxUp, hu);
       const float j = jump(p.z());
@@ -217,11 +230,10 @@ void Segmenter::label() noexcept {
                                   y + 1 < h ? i + w : -1};
       for (std::int32_t k : nb) {
         if (k < 0) continue;
-        const auto ks = static_cast<std::size_t>(k);
-        if (!fg_[ks] || label_[ks]) continue;
-        if (std::fabs(points_[ks].z() - p.z()) > j) continue;
-        label_[ks] = lab;
-        stack_[top++] = k;
+        if (!fg[k] || label[k]) continue;
+        if (std::fabs(points[k].z() - p.z()) > j) continue;
+        label[k] = lab;
+        stack[top++] = k;
       }
     }
     c.centroid /= static_cast<float>(c.cells);
@@ -265,40 +277,54 @@ void Segmenter::choosePerson() noexcept {
       continue;
     c.label = -c.label;  // marked: joins
   }
-  for (std::size_t i = 0; i < label_.size(); ++i) {
-    const std::int32_t l = label_[i];
+  std::int32_t* label = label_.data();
+  std::int32_t* cells = personCells_.data();
+  const Component* components = components_.data();
+  const std::int32_t person = personLabel_;
+  const std::size_t stored = componentCount_;
+  std::size_t count = 0;
+  for (std::size_t i = 0, n = label_.size(); i < n; ++i) {
+    const std::int32_t l = label[i];
     if (l == 0) continue;
-    bool joins = l == personLabel_;
+    bool joins = l == person;
     if (!joins) {
       // Region labels are assigned in order, so components_[l - 1] is region l when stored.
       const auto idx = static_cast<std::size_t>(l - 1);
-      joins = idx < componentCount_ && components_[idx].label == -l;
+      joins = idx < stored && components[idx].label == -l;
     }
     if (joins) {
-      label_[i] = personLabel_;
-      personCells_[personCount_++] = static_cast<std::int32_t>(i);
+      label[i] = person;
+      cells[count++] = static_cast<std::int32_t>(i);
     }
   }
+  personCount_ = count;
   havePrevious_ = true;
   previousCentroid_ = person_.centroid;
 }
 
 void Segmenter::updateBackground() noexcept {
-  for (std::size_t i = 0; i < points_.size(); ++i) {
-    const float z = points_[i].z();
-    if (z <= 0 || label_[i] == personLabel_) continue;
-    float& bg = background_[i];
-    const float tol = options_.backgroundTolM + 0.01f * z * z;
+  const Vec3* points = points_.data();
+  const std::int32_t* label = label_.data();
+  float* background = background_.data();
+  std::uint16_t* nearCount = nearCount_.data();
+  const std::int32_t person = personLabel_;
+  const float tolM = options_.backgroundTolM, rate = options_.backgroundRate;
+  const auto adopt =
+      static_cast<std::uint16_t>(kBackgroundStableFrames + options_.backgroundAdoptFrames);
+  for (std::size_t i = 0, n = points_.size(); i < n; ++i) {
+    const float z = points[i].z();
+    if (z <= 0 || label[i] == person) continue;
+    float& bg = background[i];
+    const float tol = tolM + 0.01f * z * z;
     if (bg <= 0 || z > bg + tol) {
       bg = z;  // farther than the model: what stood in front has gone
-      nearCount_[i] = 1;
+      nearCount[i] = 1;
     } else if (z >= bg - tol) {
-      bg += options_.backgroundRate * (z - bg);
-      if (nearCount_[i] < kBackgroundStableFrames) ++nearCount_[i];
-    } else if (++nearCount_[i] > static_cast<std::uint16_t>(kBackgroundStableFrames +
-                                                            options_.backgroundAdoptFrames)) {
+      bg += rate * (z - bg);
+      if (nearCount[i] < kBackgroundStableFrames) ++nearCount[i];
+    } else if (++nearCount[i] > adopt) {
       bg = z;  // a new object stood still long enough: it is background now
-      nearCount_[i] = kBackgroundStableFrames;
+      nearCount[i] = kBackgroundStableFrames;
     }
   }
 }
@@ -313,19 +339,27 @@ bool Segmenter::segment(const DepthFrameView& frame, const std::optional<Vec3>& 
   backProject(frame);
   fitFloor(up);
   up_ = up ? *up : (floorValid_ ? floorNormal_ : Vec3(0, -1, 0));
-  for (std::size_t i = 0; i < points_.size(); ++i) {
-    const Vec3& p = points_[i];
+  const Vec3* points = points_.data();
+  const float* background = background_.data();
+  const std::uint16_t* nearCount = nearCount_.data();
+  std::uint8_t* fg = fg_.data();
+  const bool floorValid = floorValid_;
+  const Vec3 floorNormal = floorNormal_;
+  const float floorOffset = floorOffset_, floorMargin = options_.floorMarginM,
+              tolM = options_.backgroundTolM;
+  for (std::size_t i = 0, n = points_.size(); i < n; ++i) {
+    const Vec3& p = points[i];
     const float z = p.z();
     bool f = z > 0;
-    if (f && floorValid_) {
-      const float h = floorNormal_.dot(p) + floorOffset_;
-      f = h > options_.floorMarginM;
+    if (f && floorValid) {
+      const float h = floorNormal.dot(p) + floorOffset;
+      f = h > floorMargin;
     }
-    if (f && background_[i] > 0 && nearCount_[i] >= kBackgroundStableFrames) {
-      const float tol = options_.backgroundTolM + 0.01f * z * z;
-      f = z < background_[i] - tol;
+    if (f && background[i] > 0 && nearCount[i] >= kBackgroundStableFrames) {
+      const float tol = tolM + 0.01f * z * z;
+      f = z < background[i] - tol;
     }
-    fg_[i] = f ? 1 : 0;
+    fg[i] = f ? 1 : 0;
   }
   label();
   choosePerson();

@@ -79,7 +79,6 @@ class Segmenter {
   void label() noexcept;
   void choosePerson() noexcept;
   void updateBackground() noexcept;
-  float jump(float z) const { return options_.jumpM + options_.jumpPerM2 * z * z; }
 
   Intrinsics in_;
   SegmentationOptions options_;
