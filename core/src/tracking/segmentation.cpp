@@ -210,11 +210,15 @@ void Segmenter::label() noexcept {
     c.boxMax = Vec3::Constant(-1e9f);
     c.minUp = 1e9f;
     c.maxUp = -1e9f;
+    // The stack holds cells as (y << 16) | x (a grid is far under 32768 cells a side; the tracker
+    // takes at most 4096): no division per cell.
     std::size_t top = 0;
-    stack[top++] = start;
+    stack[top++] = ((start / w) << 16) | (start % w);
     label[start] = lab;
     while (top) {
-      const std::int32_t i = stack[--top];
+      const std::int32_t xy = stack[--top];
+      const std::int32_t x = xy & 0xffff, y = xy >> 16;
+      const std::int32_t i = y * w + x;
       const Vec3& p = points[i];
       ++c.cells;
       c.areaM2 += p.z() * p.z() * cellX * cellY;
@@ -225,15 +229,16 @@ void Segmenter::label() noexcept {
       c.minUp = std::min(c.minUp, hu);
       c.maxUp = std::max(c.maxUp, hu);
       const float j = jump(p.z());
-      const std::int32_t x = i % w, y = i / w;
       const std::int32_t nb[4] = {x > 0 ? i - 1 : -1, x + 1 < w ? i + 1 : -1, y > 0 ? i - w : -1,
                                   y + 1 < h ? i + w : -1};
-      for (std::int32_t k : nb) {
+      const std::int32_t nxy[4] = {xy - 1, xy + 1, xy - (1 << 16), xy + (1 << 16)};
+      for (int n = 0; n < 4; ++n) {
+        const std::int32_t k = nb[n];
         if (k < 0) continue;
         if (!fg[k] || label[k]) continue;
         if (std::fabs(points[k].z() - p.z()) > j) continue;
         label[k] = lab;
-        stack[top++] = k;
+        stack[top++] = nxy[n];
       }
     }
     c.centroid /= static_cast<float>(c.cells);
