@@ -854,8 +854,10 @@ void BodyTracker::geodesicExtrema() noexcept {
       source = c;
     }
   }
-  // A binary heap of (distance, cell) with each cell's place in it (decrease-key); the distance
-  // is kept in the entry (it equals geo_ of the cell) so that sifting reads the heap alone.
+  // A 4-ary heap (half the levels of a binary one) of (distance, cell) with each cell's place in it
+  // (decrease-key); the distance is kept in the entry (it equals geo_ of the cell) so that sifting
+  // reads the heap alone. Cells of equal distance may leave it in another order than from a binary
+  // heap; the distances found do not depend on that order (each is its neighbours' least sum).
   std::size_t heapSize = 0;
   auto place = [&](std::size_t i, const HeapEntry& e) {
     heap_[i] = e;
@@ -864,7 +866,7 @@ void BodyTracker::geodesicExtrema() noexcept {
   auto siftUp = [&](std::size_t i) {
     const HeapEntry e = heap_[i];
     while (i > 0) {
-      const std::size_t p = (i - 1) / 2;
+      const std::size_t p = (i - 1) / 4;
       if (!(e.key < heap_[p].key)) break;
       place(i, heap_[p]);
       i = p;
@@ -874,9 +876,11 @@ void BodyTracker::geodesicExtrema() noexcept {
   auto siftDown = [&](std::size_t i) {
     const HeapEntry e = heap_[i];
     for (;;) {
-      std::size_t l = 2 * i + 1;
-      if (l >= heapSize) break;
-      if (l + 1 < heapSize && heap_[l + 1].key < heap_[l].key) ++l;
+      const std::size_t first = 4 * i + 1;
+      if (first >= heapSize) break;
+      std::size_t l = first;
+      for (std::size_t j = first + 1; j < std::min(first + 4, heapSize); ++j)
+        if (heap_[j].key < heap_[l].key) l = j;
       if (!(heap_[l].key < e.key)) break;
       place(i, heap_[l]);
       i = l;
