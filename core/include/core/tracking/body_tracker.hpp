@@ -113,11 +113,20 @@ class BodyTracker {
   std::vector<float> dist_;
   std::size_t count_ = 0;
   float pointStride_ = 1;  // grid cells per fitted point along one axis (density)
+  // The same points by coordinate (x, y, z blocks of maxPoints) and one part's distance to each:
+  // assign() runs a part over all points in vector loops.
+  std::vector<float> coords_;
+  std::vector<float> partDist_;
 
   // Geodesic search on the person's grid cells.
   std::vector<float> geo_;
-  std::vector<std::int32_t> heap_;
+  struct HeapEntry {
+    float key = 0;  // the cell's distance
+    std::int32_t cell = 0;
+  };
+  std::vector<HeapEntry> heap_;
   std::vector<std::int32_t> heapPos_;
+  std::vector<float> edge_;  // per cell, its step to the left, right, upper, lower neighbour
   std::array<Vec3, 8> extrema_{};
   std::size_t extremaCount_ = 0;
   // Limb recovery: the points within reach of one limb and their distance to the rest of the body.
