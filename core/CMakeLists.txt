@@ -22,6 +22,7 @@ add_library(tandem_core
   src/tracking/body_model.cpp
   src/tracking/body_tracker.cpp
   src/tracking/segmentation.cpp
+  src/tracking/visibility.cpp
 )
 add_library(tandem::core ALIAS tandem_core)
 target_include_directories(tandem_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -1,7 +1,7 @@
 // Body tracking (core/tracking/body_tracker.hpp) on the virtual Kinect: the calibration pose is
 // tracked; the person leaving gives NotTracked and coming back is found again; a hidden arm is
 // reported Inferred; no left/right swap through a 60 degree turn; the same input gives the same
-// output; no allocation per frame.
+// output; no allocation per frame; an arm behind the torso is Inferred and in front Tracked.
 
 #include <gtest/gtest.h>
 
@@ -255,6 +255,62 @@ TEST(BodyTracker, LearnsTheArmLengthOfThePersonInView) {
     EXPECT_FLOAT_EQ(fixed.diagnostics().armScale, 1.0f);
     EXPECT_LT(learnedError, 0.06) << "arm scale " << armScale;
     EXPECT_LT(learnedError, fixedError) << "arm scale " << armScale;
+  }
+}
+
+// The right forearm held across the body, behind the back or in front of the belly, the sensor
+// 30 degrees to the person's right: the same arm is hidden by the torso in one and in plain view
+// in the other.
+PoseParams forearmAcross(bool behind) {
+  PoseParams p;
+  p.armR.flex = behind ? -20 : 35;
+  p.armR.abd = 10;
+  p.armR.elbow = behind ? 100 : 95;
+  p.armR.twist = behind ? -85 : 85;
+  return p;
+}
+PoseParams forearmBehind(double) {
+  return forearmAcross(true);
+}
+PoseParams forearmInFront(double) {
+  return forearmAcross(false);
+}
+
+// A joint is Tracked only where the sensor sees its body part: the fitted model is drawn as the
+// sensor would see it, and the measured depth must show the joint's part there, not the torso in
+// front of it. (Judged by the fit's own assignment of points to parts instead, the hidden hand
+// placed on the back's surface was reported Tracked in 15 of these 40 joint-frames.)
+TEST(BodyTracker, AnArmBehindTheTorsoIsInferredAndInFrontIsTracked) {
+  const std::array<std::size_t, 2> forearm = {index(Joint::WristRight), index(Joint::HandRight)};
+  for (const bool behind : {true, false}) {
+    Scene scene(std::make_shared<PoseOverTime>(behind ? forearmBehind : forearmInFront,
+                                               BodyShape{1.6f, 1.0f}),
+                sensorAt(-30));
+    BodyTracker tracker = makeTracker();
+    std::size_t hidden = 0, hiddenTracked = 0, visible = 0, visibleTracked = 0, trackedFar = 0;
+    for (std::uint64_t k = 0; k < 30; ++k) {
+      const Skeleton& s = tracker.track(scene.frame(k), scene.sensor->gravity());
+      if (k < 10) continue;
+      for (std::size_t j : forearm) {
+        const bool tracked = s.state[j] == TrackingState::Tracked;
+        if (scene.sensor->truth().visible[j]) {
+          ++visible;
+          visibleTracked += tracked;
+        } else {
+          ++hidden;
+          hiddenTracked += tracked;
+        }
+        trackedFar += tracked && (s.position[j] - scene.sensor->truth().sensor[j]).norm() > 0.1f;
+      }
+    }
+    if (behind) {
+      ASSERT_EQ(hidden, 40u) << "the torso should hide the right wrist and hand";
+      EXPECT_LE(hiddenTracked, 2u);
+    } else {
+      ASSERT_EQ(visible, 40u) << "the right wrist and hand should be in view";
+      EXPECT_GE(visibleTracked, 32u);
+      EXPECT_EQ(trackedFar, 0u);
+    }
   }
 }
 

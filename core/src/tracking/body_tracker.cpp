@@ -110,6 +110,7 @@ Result<BodyTracker> BodyTracker::create(const TrackerConfig& config) {
     return fail(ErrorCode::InvalidArgument, "tracking: fitIterations must be within 1..20");
   BodyTracker t(config);
   t.seg_.configure(in, config.segmentation);
+  t.view_.configure(in, t.seg_.stride(), t.seg_.gridWidth(), t.seg_.gridHeight());
   t.points_.assign(config.maxPoints, Vec3::Zero());
   t.part_.assign(config.maxPoints, -1);
   t.dist_.assign(config.maxPoints, 0.0f);
@@ -393,41 +394,6 @@ void BodyTracker::fitChain(Part upper, Part lower, std::size_t root, std::size_t
   }
 }
 
-bool BodyTracker::seen(std::size_t j) const noexcept {
-  const Vec3& p = joint_[j];
-  if (p.z() <= 0.1f) return false;
-  const Intrinsics& in = config_.intrinsics;
-  const float u = in.fx * p.x() / p.z() + in.cx, v = in.fy * p.y() / p.z() + in.cy;
-  const int s = seg_.stride();
-  const int gx = static_cast<int>(std::lround(u / static_cast<float>(s)));
-  const int gy = static_cast<int>(std::lround(v / static_cast<float>(s)));
-  const float near = model_.jointDepth(j) + config_.seenMarginM;
-  const int reach = std::max(1, 4 / s);
-  // Seen: surface near the joint that belongs to one of the joint's own parts (the nearest part
-  // of the model there), not to a part in front of it.
-  int agree = 0;
-  for (int dy = -reach; dy <= reach; ++dy) {
-    for (int dx = -reach; dx <= reach; ++dx) {
-      const int x = gx + dx, y = gy + dy;
-      if (x < 0 || y < 0 || x >= seg_.gridWidth() || y >= seg_.gridHeight()) continue;
-      const auto cell = static_cast<std::int32_t>(y * seg_.gridWidth() + x);
-      const Vec3& q = seg_.point(cell);
-      if (q.z() <= 0 || (q - p).norm() >= near || !seg_.isPerson(cell)) continue;
-      float best = 1e9f;
-      std::size_t bestPart = 0;
-      for (std::size_t k = 0; k < kPartCount; ++k) {
-        const float d = partDistance(k, q);
-        if (d < best) {
-          best = d;
-          bestPart = k;
-        }
-      }
-      if (kJointParts[j] & (1u << bestPart)) ++agree;
-    }
-  }
-  return agree >= 2;
-}
-
 void BodyTracker::decideStates() noexcept {
   // Support of a part: its points against the points its visible area would give at its depth.
   std::array<bool, kPartCount> ok{};
@@ -470,8 +436,15 @@ void BodyTracker::decideStates() noexcept {
   supported[idx(J::HipRight)] = any({Part::Torso, Part::ThighR});
   supported[idx(J::KneeRight)] = any({Part::ThighR, Part::ShinR});
   supported[idx(J::AnkleRight)] = supported[idx(J::FootRight)] = any({Part::ShinR});
+  // Seen: the joint's part is what the sensor sees there, by the observed depth against the
+  // model's rendered surface (visibility.hpp), over the same neighbourhood as the tracker's grid
+  // covers of about 4 pixels.
+  view_.drawBody(model_, joint_, up_, left_, fwd_);
+  const int reach = std::max(1, 4 / seg_.stride());
   for (std::size_t j = 0; j < kJointCount; ++j) {
-    out_.state[j] = supported[j] && seen(j) ? TrackingState::Tracked : TrackingState::Inferred;
+    const auto ev = view_.evidence(joint_[j], kJointParts[j], seg_, reach, config_.agreement);
+    const bool shown = ev.agree >= 2 && ev.agree >= ev.disagree;
+    out_.state[j] = supported[j] && shown ? TrackingState::Tracked : TrackingState::Inferred;
     out_.position[j] =
         Vec3(-joint_[j].x(), -joint_[j].y(), joint_[j].z());  // camera -> skeleton space
   }

@@ -20,10 +20,12 @@
 //     Dijkstra from the torso over the person's grid cells; a single limb that lost its points is
 //     searched for the same way (two-bone inverse kinematics to an extremum, the bend scored on
 //     the depth) and replaced when the new placement explains clearly more points;
-//  4. states: a joint is Tracked only when the depth shows a surface within its depth under the
-//     skin (plus 3 cm) near its image position and its body part is supported by enough points;
-//     otherwise Inferred (its limb keeps its last direction relative to the torso); all NotTracked
-//     with no person.
+//  4. states: a joint is Tracked only when its body part is supported by enough points and the
+//     sensor sees that part at the joint: the fitted model drawn as the sensor sees it
+//     (visibility.hpp), one of the joint's parts is the front-most surface around its image
+//     position and the measured depth there agrees with that surface (not with the part behind
+//     it) in at least as many cells as it contradicts it; otherwise Inferred (its limb keeps its
+//     last direction relative to the torso); all NotTracked with no person.
 // \context create() allocates every buffer (sized from the intrinsics); track() never allocates,
 // never throws; one tracker per sensor, one thread.
 
@@ -38,6 +40,7 @@
 #include "core/skeleton.hpp"
 #include "core/tracking/body_model.hpp"
 #include "core/tracking/segmentation.hpp"
+#include "core/tracking/visibility.hpp"
 
 namespace tandem::tracking {
 
@@ -49,10 +52,10 @@ struct TrackerConfig {
   float outlierM = 0.15f;        // a point farther than this from every part is unexplained
   float lostFraction = 0.35f;    // more unexplained points than this: the fit is lost
   float minSupport = 0.2f;       // share of a part's expected points needed to call it seen
-  float seenMarginM = 0.03f;     // surface within jointDepth + this of a joint: joint seen
   float recoverSupport = 0.3f;   // a limb segment seen less than this is searched for afresh
   int learnFrames = 15;          // frames after first sight that measure the torso's width
   int learnArmFrames = 60;       // frames after first sight that measure the arms' length (2 s)
+  DepthAgreement agreement;      // measured depth on the model's surface (visibility.hpp)
 };
 
 struct TrackerDiagnostics {
@@ -101,11 +104,11 @@ class BodyTracker {
   void learnWidth() noexcept;
   void learnArmLength() noexcept;
   float partDistance(std::size_t part, const Vec3& p) const noexcept;
-  bool seen(std::size_t joint) const noexcept;
 
   TrackerConfig config_;
   Segmenter seg_;
   BodyModel model_;
+  ModelDepth view_;  // the fitted model as the sensor sees it, for the tracking states
 
   // Points of the person this frame (camera frame) and their assignment.
   std::vector<Vec3> points_;

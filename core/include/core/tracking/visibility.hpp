@@ -1,0 +1,84 @@
+#pragma once
+// What the sensor would see of the fitted body (SPEC §4 "Tracked only where the sensor sees that
+// body part"): the model's parts ray-cast into a z-buffer on the segmentation grid, keeping per
+// cell the front-most part with its depth and the nearest surface of another part behind it.
+// A joint is then judged against the observed depth alone, not against the fit's own assignment
+// of points to parts: its part must be the front-most model surface around its image position,
+// the depth measured there must agree with that surface (within the margin of SPEC §4's sensor
+// noise, see DepthAgreement), and must not agree as well with the part behind it (a limb laid
+// onto the torso's surface explains nothing the torso does not).
+// \context configure() allocates; clear(), add*() and the queries allocate nothing. One per
+// tracker, one thread.
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "core/depth_frame.hpp"
+#include "core/skeleton.hpp"
+#include "core/tracking/body_model.hpp"
+
+namespace tandem::tracking {
+
+class Segmenter;
+
+// How far the measured depth may lie from the model's surface and still be that surface: the fit's
+// own tolerance plus three standard deviations of the Kinect v1's depth noise, which grows with
+// the square of the range (Khoshelham & Oude Elberink, Sensors 2012: sigma ~ 1.4 mm z^2, z in m).
+struct DepthAgreement {
+  float fitM = 0.03f;          // the model's surface is itself approximate (radii from proportions)
+  float noisePerM2 = 0.0045f;  // 3 sigma of the depth noise per m^2 of range
+  float at(float z) const { return fitM + noisePerM2 * z * z; }
+};
+
+class ModelDepth {
+ public:
+  static constexpr std::int8_t kNone = -1;
+
+  void configure(const Intrinsics& in, int stride, int gridWidth, int gridHeight);
+  // Forgets the last render (only the cells it touched).
+  void clear() noexcept;
+  // A capsule: the segment a-b swept by radius r (a == b: a sphere). Camera frame, metres.
+  void addCapsule(std::int8_t part, const Vec3& a, const Vec3& b, float r) noexcept;
+  // An elliptic cylinder from base along unit axis for length len, half-axes halfA along unit
+  // axisA and halfB along unit axisB (both orthogonal to axis), with flat ends.
+  void addEllipticCylinder(std::int8_t part, const Vec3& base, const Vec3& axis, float len,
+                           const Vec3& axisA, float halfA, const Vec3& axisB, float halfB) noexcept;
+
+  // Observed support of a joint belonging to the parts in partMask (bit k: part k), from the
+  // person cells within reach (grid cells) of its image position: cells where one of its parts is
+  // the front-most model surface and the measured depth agrees with it and not with the surface
+  // behind count for it; cells where its part is in front but the depth disagrees count against.
+  struct Evidence {
+    int agree = 0, disagree = 0;
+  };
+  Evidence evidence(const Vec3& joint, std::uint32_t partMask, const Segmenter& seg, int reach,
+                    const DepthAgreement& margin) const noexcept;
+
+  // The tracker's parts (body_model.hpp) in the pose given by its joints and torso axes (camera
+  // frame): the torso an elliptic cylinder from below the hips to the shoulders, the head a
+  // sphere, each limb segment a capsule, as the tracker fits them.
+  void drawBody(const BodyModel& model, const std::array<Vec3, kJointCount>& joint, const Vec3& up,
+                const Vec3& left, const Vec3& fwd) noexcept;
+
+  std::int8_t frontPart(std::size_t cell) const { return front_[cell]; }
+  float frontDepth(std::size_t cell) const { return z1_[cell]; }
+  float behindDepth(std::size_t cell) const { return z2_[cell]; }
+
+ private:
+  struct Box {
+    int x0, y0, x1, y1;  // inclusive grid cells
+  };
+  bool boxOf(const Vec3& a, const Vec3& b, float r, Box& box) noexcept;  // and marks it dirty
+  Vec3 ray(int gx, int gy) const noexcept;  // unit direction through a grid cell's pixel
+  void put(std::size_t cell, std::int8_t part, float z) noexcept;
+
+  Intrinsics in_;
+  int stride_ = 1, gw_ = 0, gh_ = 0;
+  std::vector<std::int8_t> front_;
+  std::vector<float> z1_, z2_;  // front-most depth; nearest other part's depth behind it
+  Box dirty_{0, 0, -1, -1};
+};
+
+}  // namespace tandem::tracking

@@ -1,0 +1,215 @@
+#include "core/tracking/visibility.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/tracking/segmentation.hpp"
+
+namespace tandem::tracking {
+
+namespace {
+
+constexpr float kFar = 1e9f;
+constexpr float kNearestZ = 0.1f;  // parts closer than this to the sensor are not drawn
+
+// First hit of the ray t * d (unit d, from the optical centre) with a sphere; < 0 when missed.
+float hitSphere(const Vec3& d, const Vec3& c, float r) {
+  const float b = d.dot(c), h = b * b - (c.squaredNorm() - r * r);
+  return h > 0 ? b - std::sqrt(h) : -1.0f;
+}
+
+// First hit with a capsule (the segment a-b swept by r): the infinite cylinder around a-b, taken
+// where the hit lies between the ends, else the end sphere on that side.
+float hitCapsule(const Vec3& d, const Vec3& a, const Vec3& b, float r) {
+  const Vec3 ba = b - a, oa = -a;
+  const float baba = ba.dot(ba), bard = ba.dot(d), baoa = ba.dot(oa);
+  const float qa = baba - bard * bard;
+  if (baba < 1e-10f || qa < 1e-9f * baba)  // a sphere, or seen along its axis
+    return hitSphere(d, a.z() < b.z() ? a : b, r);
+  const float qb = baba * d.dot(oa) - baoa * bard;
+  const float qc = baba * oa.dot(oa) - baoa * baoa - r * r * baba;
+  const float h = qb * qb - qa * qc;
+  if (h < 0) return -1;  // the capsule lies inside the cylinder: missed
+  const float t = (-qb - std::sqrt(h)) / qa;
+  const float y = baoa + t * bard;
+  if (y > 0 && y < baba) return t;
+  return hitSphere(d, y <= 0 ? a : b, r);
+}
+
+}  // namespace
+
+void ModelDepth::configure(const Intrinsics& in, int stride, int gridWidth, int gridHeight) {
+  in_ = in;
+  stride_ = std::max(1, stride);
+  gw_ = gridWidth;
+  gh_ = gridHeight;
+  const auto n = static_cast<std::size_t>(gw_) * static_cast<std::size_t>(gh_);
+  front_.assign(n, kNone);
+  z1_.assign(n, kFar);
+  z2_.assign(n, kFar);
+  dirty_ = {0, 0, gw_ - 1, gh_ - 1};
+  clear();
+}
+
+void ModelDepth::clear() noexcept {
+  for (int y = dirty_.y0; y <= dirty_.y1; ++y) {
+    const auto row = static_cast<std::size_t>(y) * static_cast<std::size_t>(gw_);
+    for (int x = dirty_.x0; x <= dirty_.x1; ++x) {
+      const std::size_t c = row + static_cast<std::size_t>(x);
+      front_[c] = kNone;
+      z1_[c] = z2_[c] = kFar;
+    }
+  }
+  dirty_ = {gw_, gh_, -1, -1};
+}
+
+Vec3 ModelDepth::ray(int gx, int gy) const noexcept {
+  const float u = static_cast<float>(gx * stride_), v = static_cast<float>(gy * stride_);
+  return Vec3((u - in_.cx) / in_.fx, (v - in_.cy) / in_.fy, 1.0f).normalized();
+}
+
+bool ModelDepth::boxOf(const Vec3& a, const Vec3& b, float r, Box& box) noexcept {
+  if (a.z() - r < kNearestZ || b.z() - r < kNearestZ) return false;
+  const float s = static_cast<float>(stride_);
+  // Both ends' projections, widened by the radius at the nearer end's depth.
+  const float zn = std::min(a.z(), b.z()) - r;
+  const float pu = r * in_.fx / zn, pv = r * in_.fy / zn;
+  const float ua = in_.fx * a.x() / a.z() + in_.cx, va = in_.fy * a.y() / a.z() + in_.cy;
+  const float ub = in_.fx * b.x() / b.z() + in_.cx, vb = in_.fy * b.y() / b.z() + in_.cy;
+  const float u0 = (std::min(ua, ub) - pu) / s, u1 = (std::max(ua, ub) + pu) / s;
+  const float v0 = (std::min(va, vb) - pv) / s, v1 = (std::max(va, vb) + pv) / s;
+  if (!(u1 >= 0 && v1 >= 0 && u0 < static_cast<float>(gw_) && v0 < static_cast<float>(gh_)))
+    return false;
+  box.x0 = std::max(0, static_cast<int>(std::floor(u0)));
+  box.y0 = std::max(0, static_cast<int>(std::floor(v0)));
+  box.x1 = std::min(gw_ - 1, static_cast<int>(std::ceil(u1)));
+  box.y1 = std::min(gh_ - 1, static_cast<int>(std::ceil(v1)));
+  dirty_.x0 = std::min(dirty_.x0, box.x0);
+  dirty_.y0 = std::min(dirty_.y0, box.y0);
+  dirty_.x1 = std::max(dirty_.x1, box.x1);
+  dirty_.y1 = std::max(dirty_.y1, box.y1);
+  return true;
+}
+
+void ModelDepth::put(std::size_t cell, std::int8_t part, float z) noexcept {
+  // Each part is drawn once, so the two layers always hold two different parts.
+  if (z < z1_[cell]) {
+    z2_[cell] = z1_[cell];
+    z1_[cell] = z;
+    front_[cell] = part;
+  } else if (z < z2_[cell]) {
+    z2_[cell] = z;
+  }
+}
+
+void ModelDepth::addCapsule(std::int8_t part, const Vec3& a, const Vec3& b, float r) noexcept {
+  Box box{};
+  if (!boxOf(a, b, r, box)) return;
+  for (int y = box.y0; y <= box.y1; ++y) {
+    for (int x = box.x0; x <= box.x1; ++x) {
+      const Vec3 d = ray(x, y);
+      const float t = hitCapsule(d, a, b, r);
+      if (t <= 0) continue;
+      put(static_cast<std::size_t>(y) * static_cast<std::size_t>(gw_) + static_cast<std::size_t>(x),
+          part, t * d.z());
+    }
+  }
+}
+
+void ModelDepth::addEllipticCylinder(std::int8_t part, const Vec3& base, const Vec3& axis,
+                                     float len, const Vec3& axisA, float halfA, const Vec3& axisB,
+                                     float halfB) noexcept {
+  Box box{};
+  const Vec3 top = base + axis * len;
+  if (!boxOf(base, top, std::max(halfA, halfB), box)) return;
+  // In the cylinder's frame scaled to a unit circle: (o + t d) . (A / a, B / b) on the circle.
+  const Vec3 o = -base;
+  const float oa = o.dot(axisA) / halfA, ob = o.dot(axisB) / halfB, oh = o.dot(axis);
+  for (int y = box.y0; y <= box.y1; ++y) {
+    for (int x = box.x0; x <= box.x1; ++x) {
+      const Vec3 d = ray(x, y);
+      const float da = d.dot(axisA) / halfA, db = d.dot(axisB) / halfB, dh = d.dot(axis);
+      float t = -1;
+      const float qa = da * da + db * db, qb = oa * da + ob * db, qc = oa * oa + ob * ob - 1;
+      const float h = qb * qb - qa * qc;
+      if (h >= 0 && qa > 1e-12f) {
+        const float ts = (-qb - std::sqrt(h)) / qa;
+        const float along = oh + ts * dh;
+        if (along >= 0 && along <= len) t = ts;
+      }
+      if (t < 0 && std::fabs(dh) > 1e-6f) {
+        // The ends: the nearer of the two planes whose hit lies inside the ellipse.
+        for (const float at : {0.0f, len}) {
+          const float tp = (at - oh) / dh;
+          const float pa = oa + tp * da, pb = ob + tp * db;
+          if (tp > 0 && pa * pa + pb * pb <= 1 && (t < 0 || tp < t)) t = tp;
+        }
+      }
+      if (t <= 0) continue;
+      put(static_cast<std::size_t>(y) * static_cast<std::size_t>(gw_) + static_cast<std::size_t>(x),
+          part, t * d.z());
+    }
+  }
+}
+
+void ModelDepth::drawBody(const BodyModel& model, const std::array<Vec3, kJointCount>& joint,
+                          const Vec3& up, const Vec3& left, const Vec3& fwd) noexcept {
+  clear();
+  auto at = [&](Joint j) { return joint[static_cast<std::size_t>(j)]; };
+  auto part = [](Part p) { return static_cast<std::int8_t>(p); };
+  addEllipticCylinder(part(Part::Torso), at(Joint::HipCenter) - up * model.hipDrop, up,
+                      model.partLength(Part::Torso), left, model.torsoHalfWidth, fwd,
+                      model.torsoHalfDepth);
+  addCapsule(part(Part::Head), at(Joint::Head), at(Joint::Head), model.head);
+  struct Limb {
+    Part part;
+    Joint a, b;
+  };
+  // The limb capsules' axes, as the tracker's (the forearm reaches to the hand joint).
+  constexpr std::array<Limb, 8> kLimbs = {{
+      {Part::UpperArmL, Joint::ShoulderLeft, Joint::ElbowLeft},
+      {Part::ForearmL, Joint::ElbowLeft, Joint::HandLeft},
+      {Part::UpperArmR, Joint::ShoulderRight, Joint::ElbowRight},
+      {Part::ForearmR, Joint::ElbowRight, Joint::HandRight},
+      {Part::ThighL, Joint::HipLeft, Joint::KneeLeft},
+      {Part::ShinL, Joint::KneeLeft, Joint::AnkleLeft},
+      {Part::ThighR, Joint::HipRight, Joint::KneeRight},
+      {Part::ShinR, Joint::KneeRight, Joint::AnkleRight},
+  }};
+  for (const Limb& l : kLimbs) addCapsule(part(l.part), at(l.a), at(l.b), model.partRadius(l.part));
+}
+
+ModelDepth::Evidence ModelDepth::evidence(const Vec3& joint, std::uint32_t partMask,
+                                          const Segmenter& seg, int reach,
+                                          const DepthAgreement& margin) const noexcept {
+  Evidence ev;
+  if (joint.z() <= kNearestZ) return ev;
+  const float s = static_cast<float>(stride_);
+  const int gx = static_cast<int>(std::lround((in_.fx * joint.x() / joint.z() + in_.cx) / s));
+  const int gy = static_cast<int>(std::lround((in_.fy * joint.y() / joint.z() + in_.cy) / s));
+  for (int y = std::max(0, gy - reach); y <= std::min(gh_ - 1, gy + reach); ++y) {
+    for (int x = std::max(0, gx - reach); x <= std::min(gw_ - 1, gx + reach); ++x) {
+      const std::size_t c =
+          static_cast<std::size_t>(y) * static_cast<std::size_t>(gw_) + static_cast<std::size_t>(x);
+      const std::int8_t p = front_[c];
+      if (p == kNone || (partMask & (1u << static_cast<unsigned>(p))) == 0) continue;
+      const auto cell = static_cast<std::int32_t>(c);
+      const Vec3& q = seg.point(cell);
+      if (q.z() <= 0 || !seg.isPerson(cell)) {
+        ++ev.disagree;  // the model's part where the sensor sees no person: free space
+        continue;
+      }
+      const float tol = margin.at(q.z());
+      const float front = std::fabs(q.z() - z1_[c]);
+      const float behind = std::fabs(q.z() - z2_[c]);
+      if (front <= tol && behind > front) {
+        ++ev.agree;
+      } else if (front > tol) {
+        ++ev.disagree;
+      }
+    }
+  }
+  return ev;
+}
+
+}  // namespace tandem::tracking
