@@ -1,7 +1,8 @@
 // Body tracking (core/tracking/body_tracker.hpp) on the virtual Kinect: the calibration pose is
 // tracked; the person leaving gives NotTracked and coming back is found again; a hidden arm is
 // reported Inferred; no left/right swap through a 60 degree turn; the same input gives the same
-// output; no allocation per frame; an arm behind the torso is Inferred and in front Tracked.
+// output; no allocation per frame; an arm behind the torso is Inferred and in front Tracked; a
+// partial frame holds the last pose.
 
 #include <gtest/gtest.h>
 
@@ -312,6 +313,34 @@ TEST(BodyTracker, AnArmBehindTheTorsoIsInferredAndInFrontIsTracked) {
       EXPECT_EQ(trackedFar, 0u);
     }
   }
+}
+
+// A frame in which the segmentation keeps only part of the person (here the depth above the hips
+// is lost) does not drag the torso onto what remains: the last pose is held, reported Inferred,
+// and the next whole frames are tracked as before.
+TEST(BodyTracker, APartialFrameHoldsTheLastPose) {
+  Scene scene(std::make_shared<PoseOverTime>(standing, BodyShape{1.75f, 1.0f}), sensorAt(0));
+  BodyTracker tracker = makeTracker();
+  for (std::uint64_t k = 0; k < 20; ++k) tracker.track(scene.frame(k), scene.sensor->gravity());
+  const Skeleton before = tracker.skeleton();
+  const DepthFrameView whole = scene.frame(20);
+  std::vector<std::uint16_t> cut(whole.millimetres.begin(), whole.millimetres.end());
+  const float hipV = scene.sensor->truth().v[index(Joint::HipCenter)];
+  for (std::size_t i = 0; i < static_cast<std::size_t>(hipV) * 640; ++i) cut[i] = 0;
+  const Skeleton& held =
+      tracker.track({cut, whole.intrinsics, whole.timestampUs, 20}, scene.sensor->gravity());
+  for (std::size_t j = 0; j < kJointCount; ++j) {
+    EXPECT_EQ(held.state[j], TrackingState::Inferred) << jointName(j);
+    EXPECT_EQ(held.position[j], before.position[j]) << jointName(j);
+  }
+  std::size_t n = 0;
+  for (std::uint64_t k = 21; k < 25; ++k) {
+    const Skeleton& s = tracker.track(scene.frame(k), scene.sensor->gravity());
+    EXPECT_LT(visibleMeanError(s, scene.sensor->truth(), n), 0.06);
+  }
+  std::size_t tracked = 0;
+  for (auto st : tracker.skeleton().state) tracked += st == TrackingState::Tracked;
+  EXPECT_GE(tracked, 15u);
 }
 
 }  // namespace

@@ -108,6 +108,9 @@ Result<BodyTracker> BodyTracker::create(const TrackerConfig& config) {
     return fail(ErrorCode::InvalidArgument, "tracking: maxPoints must be within 200..100000");
   if (config.fitIterations < 1 || config.fitIterations > 20)
     return fail(ErrorCode::InvalidArgument, "tracking: fitIterations must be within 1..20");
+  if (!(config.partialArea >= 0 && config.partialArea < 1) || config.partialHoldFrames < 0)
+    return fail(ErrorCode::InvalidArgument,
+                "tracking: partialArea must be within 0..1 and partialHoldFrames >= 0");
   BodyTracker t(config);
   t.seg_.configure(in, config.segmentation);
   t.view_.configure(in, t.seg_.stride(), t.seg_.gridWidth(), t.seg_.gridHeight());
@@ -135,6 +138,8 @@ void BodyTracker::reset() noexcept {
   armSampleCount_ = 0;
   armScale_ = 1.0f;
   recoverTick_ = 0;
+  areaMean_ = 0;
+  heldFrames_ = 0;
   model_ = bodyModelForStature(1.70f);
   diag_ = {};
   out_ = Skeleton{};
@@ -969,6 +974,20 @@ const Skeleton& BodyTracker::track(const DepthFrameView& frame,
     }
     return out_;
   }
+  // A frame whose person region suddenly shrinks to a fraction of what it was (the segmentation
+  // kept only part of the body, split off by a depth jump) would pull the torso onto the part
+  // that remains: the last pose is held, all Inferred, for a few frames; a lasting change (the
+  // person sits, walks away, is partly occluded) is then taken as it is.
+  const auto cellsNow = static_cast<float>(diag_.maskCells);
+  if (tracking_ && areaMean_ > 0 && cellsNow < config_.partialArea * areaMean_ &&
+      heldFrames_ < config_.partialHoldFrames) {
+    ++heldFrames_;
+    for (std::size_t j = 0; j < kJointCount; ++j) out_.state[j] = TrackingState::Inferred;
+    return out_;
+  }
+  if (heldFrames_ > 0 || !tracking_) areaMean_ = cellsNow;
+  heldFrames_ = 0;
+  areaMean_ += 0.1f * (cellsNow - areaMean_);  // about the last 10 frames
   gatherPoints();
   diag_.pointsFitted = count_;
   if (!tracking_ && !initialise()) {

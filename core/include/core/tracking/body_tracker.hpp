@@ -56,6 +56,8 @@ struct TrackerConfig {
   int learnFrames = 15;          // frames after first sight that measure the torso's width
   int learnArmFrames = 60;       // frames after first sight that measure the arms' length (2 s)
   DepthAgreement agreement;      // measured depth on the model's surface (visibility.hpp)
+  float partialArea = 0.6f;      // person region under this share of its recent mean: partial
+  int partialHoldFrames = 5;     // a partial region holds the last pose at most this many frames
 };
 
 struct TrackerDiagnostics {
@@ -128,6 +130,10 @@ class BodyTracker {
   std::vector<float> nearOther_;
   std::size_t nearCount_ = 0;
   std::uint32_t recoverTick_ = 0;
+  // The person region's recent mean size (grid cells) and the frames the pose has been held
+  // because the region shrank suddenly (a partial segmentation).
+  float areaMean_ = 0;
+  int heldFrames_ = 0;
 
   // Pose (camera frame): joints and the torso's axes.
   std::array<Vec3, kJointCount> joint_{};
