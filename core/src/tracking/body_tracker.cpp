@@ -138,6 +138,7 @@ void BodyTracker::reset() noexcept {
   armSampleCount_ = 0;
   armScale_ = 1.0f;
   recoverTick_ = 0;
+  partShown_.fill(1.0f);
   areaMean_ = 0;
   heldFrames_ = 0;
   model_ = bodyModelForStature(1.70f);
@@ -446,6 +447,7 @@ void BodyTracker::decideStates() noexcept {
   // covers of about 4 pixels.
   view_.drawBody(model_, joint_, up_, left_, fwd_);
   const int reach = std::max(1, 4 / seg_.stride());
+  view_.partAgreement(seg_, config_.agreement, 8, partShown_);  // 8 cells: a hand's worth
   for (std::size_t j = 0; j < kJointCount; ++j) {
     const auto ev = view_.evidence(joint_[j], kJointParts[j], seg_, reach, config_.agreement);
     const bool shown = ev.agree >= 2 && ev.agree >= ev.disagree;
@@ -829,10 +831,15 @@ void BodyTracker::recoverLimbs() noexcept {
   // local fitting: its far end is searched for afresh among the geodesic extrema of the body's
   // surface (Plagemann et al.), as on re-initialisation, but limb by limb, and a new placement is
   // taken only where it explains clearly more of the depth than the current one.
+  // Weak: too few of its points, or its drawn surface mostly contradicted by the depth in the
+  // last frame (fitted into free space or onto another surface; visibility.hpp).
+  auto lost = [&](const Chain& c) {
+    const auto u = static_cast<std::size_t>(c.upper), l = static_cast<std::size_t>(c.lower);
+    return diag_.support[u] < config_.recoverSupport || diag_.support[l] < config_.recoverSupport ||
+           partShown_[u] < config_.recoverShown || partShown_[l] < config_.recoverShown;
+  };
   bool weak = false;
-  for (const Chain& c : kChains)
-    weak = weak || diag_.support[static_cast<std::size_t>(c.upper)] < config_.recoverSupport ||
-           diag_.support[static_cast<std::size_t>(c.lower)] < config_.recoverSupport;
+  for (const Chain& c : kChains) weak = weak || lost(c);
   // Searching costs a few geodesic passes: a limb that stays weak (hidden behind the body) is
   // searched for every other frame, not every frame.
   if (!weak || (recoverTick_++ & 1u) != 0) return;
@@ -840,9 +847,7 @@ void BodyTracker::recoverLimbs() noexcept {
   geodesicExtrema();
   for (std::size_t k = 0; k < kChains.size(); ++k) {
     const Chain& c = kChains[k];
-    if (diag_.support[static_cast<std::size_t>(c.upper)] < config_.recoverSupport ||
-        diag_.support[static_cast<std::size_t>(c.lower)] < config_.recoverSupport)
-      recoverChain(k);
+    if (lost(c)) recoverChain(k);
   }
 }
 

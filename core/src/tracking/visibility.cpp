@@ -212,4 +212,26 @@ ModelDepth::Evidence ModelDepth::evidence(const Vec3& joint, std::uint32_t partM
   return ev;
 }
 
+void ModelDepth::partAgreement(const Segmenter& seg, const DepthAgreement& margin, int minCells,
+                               std::array<float, kPartCount>& share) const noexcept {
+  std::array<int, kPartCount> agree{}, all{};
+  for (int y = dirty_.y0; y <= dirty_.y1; ++y) {
+    for (int x = dirty_.x0; x <= dirty_.x1; ++x) {
+      const std::size_t c =
+          static_cast<std::size_t>(y) * static_cast<std::size_t>(gw_) + static_cast<std::size_t>(x);
+      const std::int8_t p = front_[c];
+      if (p == kNone) continue;
+      const auto k = static_cast<std::size_t>(p);
+      ++all[k];
+      const auto cell = static_cast<std::int32_t>(c);
+      const Vec3& q = seg.point(cell);
+      if (q.z() > 0 && seg.isPerson(cell) && std::fabs(q.z() - z1_[c]) <= margin.at(q.z()))
+        ++agree[k];
+    }
+  }
+  for (std::size_t k = 0; k < kPartCount; ++k)
+    share[k] =
+        all[k] >= minCells ? static_cast<float>(agree[k]) / static_cast<float>(all[k]) : 1.0f;
+}
+
 }  // namespace tandem::tracking

@@ -17,9 +17,10 @@
 //  3. re-initialisation when the fit is lost (many points far from the model, or the person newly
 //     found): the standing pose placed on the person, the limbs then pointed at the geodesic
 //     extrema of the body's surface graph (Plagemann et al., ICRA 2010: hands, feet) found by
-//     Dijkstra from the torso over the person's grid cells; a single limb that lost its points is
-//     searched for the same way (two-bone inverse kinematics to an extremum, the bend scored on
-//     the depth) and replaced when the new placement explains clearly more points;
+//     Dijkstra from the torso over the person's grid cells; a single limb that lost its points
+//     (or whose drawn surface, step 4, the depth mostly contradicts) is searched for the same
+//     way (two-bone inverse kinematics to an extremum, the bend scored on the depth) and
+//     replaced when the new placement explains clearly more points;
 //  4. states: a joint is Tracked only when its body part is supported by enough points and the
 //     sensor sees that part at the joint: the fitted model drawn as the sensor sees it
 //     (visibility.hpp), one of the joint's parts is the front-most surface around its image
@@ -53,6 +54,7 @@ struct TrackerConfig {
   float lostFraction = 0.35f;    // more unexplained points than this: the fit is lost
   float minSupport = 0.2f;       // share of a part's expected points needed to call it seen
   float recoverSupport = 0.3f;   // a limb segment seen less than this is searched for afresh
+  float recoverShown = 0.5f;     // ... or whose drawn surface the depth confirms in fewer cells
   int learnFrames = 15;          // frames after first sight that measure the torso's width
   int learnArmFrames = 60;       // frames after first sight that measure the arms' length (2 s)
   DepthAgreement agreement;      // measured depth on the model's surface (visibility.hpp)
@@ -111,6 +113,7 @@ class BodyTracker {
   Segmenter seg_;
   BodyModel model_;
   ModelDepth view_;  // the fitted model as the sensor sees it, for the tracking states
+  std::array<float, kPartCount> partShown_{};  // last frame's depth agreement per part
 
   // Points of the person this frame (camera frame) and their assignment.
   std::vector<Vec3> points_;

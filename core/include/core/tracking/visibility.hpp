@@ -62,6 +62,12 @@ class ModelDepth {
   void drawBody(const BodyModel& model, const std::array<Vec3, kJointCount>& joint, const Vec3& up,
                 const Vec3& left, const Vec3& fwd) noexcept;
 
+  // Per part, the share of the cells where it is the front-most surface in which the measured
+  // depth agrees with it (a person cell within the margin): low for a part fitted into free
+  // space or onto another surface. Parts with fewer than minCells such cells get 1 (unknown).
+  void partAgreement(const Segmenter& seg, const DepthAgreement& margin, int minCells,
+                     std::array<float, kPartCount>& share) const noexcept;
+
   std::int8_t frontPart(std::size_t cell) const { return front_[cell]; }
   float frontDepth(std::size_t cell) const { return z1_[cell]; }
   float behindDepth(std::size_t cell) const { return z2_[cell]; }
