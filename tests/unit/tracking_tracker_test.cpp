@@ -1,7 +1,8 @@
 // Body tracking (core/tracking/body_tracker.hpp) on the virtual Kinect: the calibration pose is
 // tracked; the person leaving gives NotTracked and coming back is found again; a hidden arm is
 // reported Inferred; no left/right swap through a 60 degree turn; the same input gives the same
-// output; no allocation per frame.
+// output; no allocation per frame; an arm behind the torso is Inferred and in front Tracked; a
+// partial frame holds the last pose.
 
 #include <gtest/gtest.h>
 
@@ -256,6 +257,90 @@ TEST(BodyTracker, LearnsTheArmLengthOfThePersonInView) {
     EXPECT_LT(learnedError, 0.06) << "arm scale " << armScale;
     EXPECT_LT(learnedError, fixedError) << "arm scale " << armScale;
   }
+}
+
+// The right forearm held across the body, behind the back or in front of the belly, the sensor
+// 30 degrees to the person's right: the same arm is hidden by the torso in one and in plain view
+// in the other.
+PoseParams forearmAcross(bool behind) {
+  PoseParams p;
+  p.armR.flex = behind ? -20 : 35;
+  p.armR.abd = 10;
+  p.armR.elbow = behind ? 100 : 95;
+  p.armR.twist = behind ? -85 : 85;
+  return p;
+}
+PoseParams forearmBehind(double) {
+  return forearmAcross(true);
+}
+PoseParams forearmInFront(double) {
+  return forearmAcross(false);
+}
+
+// A joint is Tracked only where the sensor sees its body part: the fitted model is drawn as the
+// sensor would see it, and the measured depth must show the joint's part there, not the torso in
+// front of it. (Judged by the fit's own assignment of points to parts instead, the hidden hand
+// placed on the back's surface was reported Tracked in 15 of these 40 joint-frames.)
+TEST(BodyTracker, AnArmBehindTheTorsoIsInferredAndInFrontIsTracked) {
+  const std::array<std::size_t, 2> forearm = {index(Joint::WristRight), index(Joint::HandRight)};
+  for (const bool behind : {true, false}) {
+    Scene scene(std::make_shared<PoseOverTime>(behind ? forearmBehind : forearmInFront,
+                                               BodyShape{1.6f, 1.0f}),
+                sensorAt(-30));
+    BodyTracker tracker = makeTracker();
+    std::size_t hidden = 0, hiddenTracked = 0, visible = 0, visibleTracked = 0, trackedFar = 0;
+    for (std::uint64_t k = 0; k < 30; ++k) {
+      const Skeleton& s = tracker.track(scene.frame(k), scene.sensor->gravity());
+      if (k < 10) continue;
+      for (std::size_t j : forearm) {
+        const bool tracked = s.state[j] == TrackingState::Tracked;
+        if (scene.sensor->truth().visible[j]) {
+          ++visible;
+          visibleTracked += tracked;
+        } else {
+          ++hidden;
+          hiddenTracked += tracked;
+        }
+        trackedFar += tracked && (s.position[j] - scene.sensor->truth().sensor[j]).norm() > 0.1f;
+      }
+    }
+    if (behind) {
+      ASSERT_EQ(hidden, 40u) << "the torso should hide the right wrist and hand";
+      EXPECT_LE(hiddenTracked, 2u);
+    } else {
+      ASSERT_EQ(visible, 40u) << "the right wrist and hand should be in view";
+      EXPECT_GE(visibleTracked, 32u);
+      EXPECT_EQ(trackedFar, 0u);
+    }
+  }
+}
+
+// A frame in which the segmentation keeps only part of the person (here the depth above the hips
+// is lost) does not drag the torso onto what remains: the last pose is held, reported Inferred,
+// and the next whole frames are tracked as before.
+TEST(BodyTracker, APartialFrameHoldsTheLastPose) {
+  Scene scene(std::make_shared<PoseOverTime>(standing, BodyShape{1.75f, 1.0f}), sensorAt(0));
+  BodyTracker tracker = makeTracker();
+  for (std::uint64_t k = 0; k < 20; ++k) tracker.track(scene.frame(k), scene.sensor->gravity());
+  const Skeleton before = tracker.skeleton();
+  const DepthFrameView whole = scene.frame(20);
+  std::vector<std::uint16_t> cut(whole.millimetres.begin(), whole.millimetres.end());
+  const float hipV = scene.sensor->truth().v[index(Joint::HipCenter)];
+  for (std::size_t i = 0; i < static_cast<std::size_t>(hipV) * 640; ++i) cut[i] = 0;
+  const Skeleton& held =
+      tracker.track({cut, whole.intrinsics, whole.timestampUs, 20}, scene.sensor->gravity());
+  for (std::size_t j = 0; j < kJointCount; ++j) {
+    EXPECT_EQ(held.state[j], TrackingState::Inferred) << jointName(j);
+    EXPECT_EQ(held.position[j], before.position[j]) << jointName(j);
+  }
+  std::size_t n = 0;
+  for (std::uint64_t k = 21; k < 25; ++k) {
+    const Skeleton& s = tracker.track(scene.frame(k), scene.sensor->gravity());
+    EXPECT_LT(visibleMeanError(s, scene.sensor->truth(), n), 0.06);
+  }
+  std::size_t tracked = 0;
+  for (auto st : tracker.skeleton().state) tracked += st == TrackingState::Tracked;
+  EXPECT_GE(tracked, 15u);
 }
 
 }  // namespace

@@ -111,8 +111,12 @@ Result<BodyTracker> BodyTracker::create(const TrackerConfig& config) {
     return fail(ErrorCode::InvalidArgument, "tracking: maxPoints must be within 200..100000");
   if (config.fitIterations < 1 || config.fitIterations > 20)
     return fail(ErrorCode::InvalidArgument, "tracking: fitIterations must be within 1..20");
+  if (!(config.partialArea >= 0 && config.partialArea < 1) || config.partialHoldFrames < 0)
+    return fail(ErrorCode::InvalidArgument,
+                "tracking: partialArea must be within 0..1 and partialHoldFrames >= 0");
   BodyTracker t(config);
   t.seg_.configure(in, config.segmentation);
+  t.view_.configure(in, t.seg_.stride(), t.seg_.gridWidth(), t.seg_.gridHeight());
   t.points_.assign(config.maxPoints, Vec3::Zero());
   t.part_.assign(config.maxPoints, -1);
   t.dist_.assign(config.maxPoints, 0.0f);
@@ -140,6 +144,9 @@ void BodyTracker::reset() noexcept {
   armSampleCount_ = 0;
   armScale_ = 1.0f;
   recoverTick_ = 0;
+  partShown_.fill(1.0f);
+  areaMean_ = 0;
+  heldFrames_ = 0;
   model_ = bodyModelForStature(1.70f);
   diag_ = {};
   out_ = Skeleton{};
@@ -514,41 +521,6 @@ void BodyTracker::fitChain(Part upper, Part lower, std::size_t root, std::size_t
   }
 }
 
-bool BodyTracker::seen(std::size_t j) const noexcept {
-  const Vec3& p = joint_[j];
-  if (p.z() <= 0.1f) return false;
-  const Intrinsics& in = config_.intrinsics;
-  const float u = in.fx * p.x() / p.z() + in.cx, v = in.fy * p.y() / p.z() + in.cy;
-  const int s = seg_.stride();
-  const int gx = static_cast<int>(std::lround(u / static_cast<float>(s)));
-  const int gy = static_cast<int>(std::lround(v / static_cast<float>(s)));
-  const float near = model_.jointDepth(j) + config_.seenMarginM;
-  const int reach = std::max(1, 4 / s);
-  // Seen: surface near the joint that belongs to one of the joint's own parts (the nearest part
-  // of the model there), not to a part in front of it.
-  int agree = 0;
-  for (int dy = -reach; dy <= reach; ++dy) {
-    for (int dx = -reach; dx <= reach; ++dx) {
-      const int x = gx + dx, y = gy + dy;
-      if (x < 0 || y < 0 || x >= seg_.gridWidth() || y >= seg_.gridHeight()) continue;
-      const auto cell = static_cast<std::int32_t>(y * seg_.gridWidth() + x);
-      const Vec3& q = seg_.point(cell);
-      if (q.z() <= 0 || (q - p).norm() >= near || !seg_.isPerson(cell)) continue;
-      float best = 1e9f;
-      std::size_t bestPart = 0;
-      for (std::size_t k = 0; k < kPartCount; ++k) {
-        const float d = partDistance(k, q);
-        if (d < best) {
-          best = d;
-          bestPart = k;
-        }
-      }
-      if (kJointParts[j] & (1u << bestPart)) ++agree;
-    }
-  }
-  return agree >= 2;
-}
-
 void BodyTracker::decideStates() noexcept {
   // Support of a part: its points against the points its visible area would give at its depth.
   std::array<bool, kPartCount> ok{};
@@ -591,8 +563,16 @@ void BodyTracker::decideStates() noexcept {
   supported[idx(J::HipRight)] = any({Part::Torso, Part::ThighR});
   supported[idx(J::KneeRight)] = any({Part::ThighR, Part::ShinR});
   supported[idx(J::AnkleRight)] = supported[idx(J::FootRight)] = any({Part::ShinR});
+  // Seen: the joint's part is what the sensor sees there, by the observed depth against the
+  // model's rendered surface (visibility.hpp), over the same neighbourhood as the tracker's grid
+  // covers of about 4 pixels.
+  view_.drawBody(model_, joint_, up_, left_, fwd_);
+  const int reach = std::max(1, 4 / seg_.stride());
+  view_.partAgreement(seg_, config_.agreement, 8, partShown_);  // 8 cells: a hand's worth
   for (std::size_t j = 0; j < kJointCount; ++j) {
-    out_.state[j] = supported[j] && seen(j) ? TrackingState::Tracked : TrackingState::Inferred;
+    const auto ev = view_.evidence(joint_[j], kJointParts[j], seg_, reach, config_.agreement);
+    const bool shown = ev.agree >= 2 && ev.agree >= ev.disagree;
+    out_.state[j] = supported[j] && shown ? TrackingState::Tracked : TrackingState::Inferred;
     out_.position[j] =
         Vec3(-joint_[j].x(), -joint_[j].y(), joint_[j].z());  // camera -> skeleton space
   }
@@ -994,10 +974,15 @@ void BodyTracker::recoverLimbs() noexcept {
   // local fitting: its far end is searched for afresh among the geodesic extrema of the body's
   // surface (Plagemann et al.), as on re-initialisation, but limb by limb, and a new placement is
   // taken only where it explains clearly more of the depth than the current one.
+  // Weak: too few of its points, or its drawn surface mostly contradicted by the depth in the
+  // last frame (fitted into free space or onto another surface; visibility.hpp).
+  auto lost = [&](const Chain& c) {
+    const auto u = static_cast<std::size_t>(c.upper), l = static_cast<std::size_t>(c.lower);
+    return diag_.support[u] < config_.recoverSupport || diag_.support[l] < config_.recoverSupport ||
+           partShown_[u] < config_.recoverShown || partShown_[l] < config_.recoverShown;
+  };
   bool weak = false;
-  for (const Chain& c : kChains)
-    weak = weak || diag_.support[static_cast<std::size_t>(c.upper)] < config_.recoverSupport ||
-           diag_.support[static_cast<std::size_t>(c.lower)] < config_.recoverSupport;
+  for (const Chain& c : kChains) weak = weak || lost(c);
   // Searching costs a few geodesic passes: a limb that stays weak (hidden behind the body) is
   // searched for every other frame, not every frame.
   if (!weak || (recoverTick_++ & 1u) != 0) return;
@@ -1005,9 +990,7 @@ void BodyTracker::recoverLimbs() noexcept {
   geodesicExtrema();
   for (std::size_t k = 0; k < kChains.size(); ++k) {
     const Chain& c = kChains[k];
-    if (diag_.support[static_cast<std::size_t>(c.upper)] < config_.recoverSupport ||
-        diag_.support[static_cast<std::size_t>(c.lower)] < config_.recoverSupport)
-      recoverChain(k);
+    if (lost(c)) recoverChain(k);
   }
 }
 
@@ -1139,6 +1122,20 @@ const Skeleton& BodyTracker::track(const DepthFrameView& frame,
     }
     return out_;
   }
+  // A frame whose person region suddenly shrinks to a fraction of what it was (the segmentation
+  // kept only part of the body, split off by a depth jump) would pull the torso onto the part
+  // that remains: the last pose is held, all Inferred, for a few frames; a lasting change (the
+  // person sits, walks away, is partly occluded) is then taken as it is.
+  const auto cellsNow = static_cast<float>(diag_.maskCells);
+  if (tracking_ && areaMean_ > 0 && cellsNow < config_.partialArea * areaMean_ &&
+      heldFrames_ < config_.partialHoldFrames) {
+    ++heldFrames_;
+    for (std::size_t j = 0; j < kJointCount; ++j) out_.state[j] = TrackingState::Inferred;
+    return out_;
+  }
+  if (heldFrames_ > 0 || !tracking_) areaMean_ = cellsNow;
+  heldFrames_ = 0;
+  areaMean_ += 0.1f * (cellsNow - areaMean_);  // about the last 10 frames
   gatherPoints();
   diag_.pointsFitted = count_;
   if (!tracking_ && !initialise()) {

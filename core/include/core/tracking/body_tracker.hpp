@@ -17,13 +17,16 @@
 //  3. re-initialisation when the fit is lost (many points far from the model, or the person newly
 //     found): the standing pose placed on the person, the limbs then pointed at the geodesic
 //     extrema of the body's surface graph (Plagemann et al., ICRA 2010: hands, feet) found by
-//     Dijkstra from the torso over the person's grid cells; a single limb that lost its points is
-//     searched for the same way (two-bone inverse kinematics to an extremum, the bend scored on
-//     the depth) and replaced when the new placement explains clearly more points;
-//  4. states: a joint is Tracked only when the depth shows a surface within its depth under the
-//     skin (plus 3 cm) near its image position and its body part is supported by enough points;
-//     otherwise Inferred (its limb keeps its last direction relative to the torso); all NotTracked
-//     with no person.
+//     Dijkstra from the torso over the person's grid cells; a single limb that lost its points
+//     (or whose drawn surface, step 4, the depth mostly contradicts) is searched for the same
+//     way (two-bone inverse kinematics to an extremum, the bend scored on the depth) and
+//     replaced when the new placement explains clearly more points;
+//  4. states: a joint is Tracked only when its body part is supported by enough points and the
+//     sensor sees that part at the joint: the fitted model drawn as the sensor sees it
+//     (visibility.hpp), one of the joint's parts is the front-most surface around its image
+//     position and the measured depth there agrees with that surface (not with the part behind
+//     it) in at least as many cells as it contradicts it; otherwise Inferred (its limb keeps its
+//     last direction relative to the torso); all NotTracked with no person.
 // \context create() allocates every buffer (sized from the intrinsics); track() never allocates,
 // never throws; one tracker per sensor, one thread.
 
@@ -38,6 +41,7 @@
 #include "core/skeleton.hpp"
 #include "core/tracking/body_model.hpp"
 #include "core/tracking/segmentation.hpp"
+#include "core/tracking/visibility.hpp"
 
 namespace tandem::tracking {
 
@@ -49,10 +53,13 @@ struct TrackerConfig {
   float outlierM = 0.15f;        // a point farther than this from every part is unexplained
   float lostFraction = 0.35f;    // more unexplained points than this: the fit is lost
   float minSupport = 0.2f;       // share of a part's expected points needed to call it seen
-  float seenMarginM = 0.03f;     // surface within jointDepth + this of a joint: joint seen
   float recoverSupport = 0.3f;   // a limb segment seen less than this is searched for afresh
+  float recoverShown = 0.5f;     // ... or whose drawn surface the depth confirms in fewer cells
   int learnFrames = 15;          // frames after first sight that measure the torso's width
   int learnArmFrames = 60;       // frames after first sight that measure the arms' length (2 s)
+  DepthAgreement agreement;      // measured depth on the model's surface (visibility.hpp)
+  float partialArea = 0.6f;      // person region under this share of its recent mean: partial
+  int partialHoldFrames = 5;     // a partial region holds the last pose at most this many frames
 };
 
 struct TrackerDiagnostics {
@@ -101,11 +108,12 @@ class BodyTracker {
   void learnWidth() noexcept;
   void learnArmLength() noexcept;
   float partDistance(std::size_t part, const Vec3& p) const noexcept;
-  bool seen(std::size_t joint) const noexcept;
 
   TrackerConfig config_;
   Segmenter seg_;
   BodyModel model_;
+  ModelDepth view_;  // the fitted model as the sensor sees it, for the tracking states
+  std::array<float, kPartCount> partShown_{};  // last frame's depth agreement per part
 
   // Points of the person this frame (camera frame) and their assignment.
   std::vector<Vec3> points_;
@@ -134,6 +142,10 @@ class BodyTracker {
   std::vector<float> nearOther_;
   std::size_t nearCount_ = 0;
   std::uint32_t recoverTick_ = 0;
+  // The person region's recent mean size (grid cells) and the frames the pose has been held
+  // because the region shrank suddenly (a partial segmentation).
+  float areaMean_ = 0;
+  int heldFrames_ = 0;
 
   // Pose (camera frame): joints and the torso's axes.
   std::array<Vec3, kJointCount> joint_{};
