@@ -5,7 +5,8 @@
 // BM_PaperRecomputedFrame is the paper's own per-frame method as its 3-4 ms figure implies: the
 // whole DTW matrix of every joint recomputed from the first user frame at every frame; it
 // reports the ratio to the product's frame (vote + incremental grading) at the same point of the
-// same session (speedup).
+// same session (speedup). BM_FixedWorkFrame measures the machine's own jitter on a frame of
+// fixed work of about the same length, against which the p99 figures are read.
 
 #include <algorithm>
 #include <chrono>
@@ -233,6 +234,28 @@ void BM_PaperRecomputedFrame(benchmark::State& state) {
                  "-frame routine, full width");
 }
 BENCHMARK(BM_PaperRecomputedFrame)->Arg(300)->Unit(benchmark::kMillisecond)->Iterations(5);
+
+// The machine's own jitter, to read the frame's p99 against: a frame of fixed work (a chain of
+// dependent multiply-adds, no memory, no branches that depend on data) whose length is set
+// (range(0), in multiply-adds) near the full-width frame's p50. Its p99 above its p50 is what
+// preemption, interrupts and a virtual machine's host add to any frame of that length here.
+void BM_FixedWorkFrame(benchmark::State& state) {
+  const auto n = static_cast<int>(state.range(0));
+  FrameTimes times;
+  double x = 1.0;
+  for (auto _ : state) {
+    times.time([&] {
+      for (int i = 0; i < n; ++i) {
+        x = x * 1.0000001 + 1e-9;
+        benchmark::DoNotOptimize(x);
+      }
+    });
+  }
+  state.counters["p50_us"] = times.percentile(0.50);
+  state.counters["p99_us"] = times.percentile(0.99);
+  state.SetLabel("fixed work, the machine's jitter");
+}
+BENCHMARK(BM_FixedWorkFrame)->Arg(13500);
 
 }  // namespace
 }  // namespace tandem
