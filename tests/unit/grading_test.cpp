@@ -102,7 +102,7 @@ std::vector<Skeleton> jittered(std::vector<Skeleton> frames, unsigned seed, floa
 // typical). A mistracked frame in the middle of a still window stays counted (it is the sensor's
 // noise), and a window that moves from its first frame to its last keeps its whole spread.
 TEST(FeatureNoise, AMovementThatBeginsInTheStillWindowIsNotCountedAsNoise) {
-  constexpr std::size_t kThighL = index(Joint::KneeLeft), kFootL = index(Joint::FootLeft);
+  constexpr std::size_t kThighL = index(Joint::KneeLeft);
   constexpr std::size_t kForearmL = index(Joint::WristLeft);
   const FeatureNoise typical = typicalFeatureNoise();
   std::vector<Skeleton> lift;
@@ -119,8 +119,14 @@ TEST(FeatureNoise, AMovementThatBeginsInTheStillWindowIsNotCountedAsNoise) {
 
   auto standing = jittered(std::vector<Skeleton>(30, test::posePerson(armRaise(0.0f))), 12);
   const FeatureNoise clean = measureFeatureNoise(standing);
-  standing[12].position[kFootL] += Vec3(0.05f, 0.0f, 0.0f);  // 5 cm off for one frame
-  EXPECT_GT(measureFeatureNoise(standing).sigma[kFootL], 1.25f * clean.sigma[kFootL]);
+  // One mistracked frame (the knee 5 cm off) counts as noise inside the window, and is left out
+  // at its end, where a movement would begin. The thigh: its clean spread lies far below the
+  // 4x-typical clamp, so the frame's share shows (the jitter's values differ between libms).
+  auto mistracked = standing, atTheEnd = standing;
+  mistracked[12].position[kThighL] += Vec3(0.05f, 0.0f, 0.0f);
+  atTheEnd[29].position[kThighL] += Vec3(0.05f, 0.0f, 0.0f);
+  EXPECT_GT(measureFeatureNoise(mistracked).sigma[kThighL], 1.25f * clean.sigma[kThighL]);
+  EXPECT_LT(measureFeatureNoise(atTheEnd).sigma[kThighL], 1.1f * clean.sigma[kThighL]);
 
   // The arm raised over the whole window (as a recording trimmed to the movement).
   const auto raising = jittered(perform(armRaise, 60), 13);
