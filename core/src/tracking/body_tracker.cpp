@@ -27,23 +27,6 @@ constexpr float kMaxFoldCos = -0.866f;  // cos 150 degrees: the most a knee or e
 // Kapandji 120-140); beyond it the fit has flipped the thigh up into the torso.
 constexpr float kMinThighDown = -0.574f;
 
-struct Segment {
-  J a, b;
-};
-// Axis ends of each part (the torso's are computed from the hips and the shoulder centre).
-constexpr std::array<Segment, kPartCount> kPartAxis = {{
-    {J::HipCenter, J::ShoulderCenter},
-    {J::Head, J::Head},
-    {J::ShoulderLeft, J::ElbowLeft},
-    {J::ElbowLeft, J::HandLeft},
-    {J::ShoulderRight, J::ElbowRight},
-    {J::ElbowRight, J::HandRight},
-    {J::HipLeft, J::KneeLeft},
-    {J::KneeLeft, J::AnkleLeft},
-    {J::HipRight, J::KneeRight},
-    {J::KneeRight, J::AnkleRight},
-}};
-
 // The body parts each joint belongs to (for "the sensor sees that body part").
 constexpr std::uint32_t bit(Part p) {
   return 1u << static_cast<unsigned>(p);
@@ -70,13 +53,6 @@ constexpr std::array<std::uint32_t, kJointCount> kJointParts = {
     bit(Part::ShinR),
     bit(Part::ShinR),
 };
-
-float capsuleDistance(const Vec3& p, const Vec3& a, const Vec3& b, float r) {
-  const Vec3 ab = b - a;
-  const float len2 = ab.squaredNorm();
-  const float t = len2 > 1e-9f ? std::clamp((p - a).dot(ab) / len2, 0.0f, 1.0f) : 0.0f;
-  return std::fabs((p - (a + t * ab)).norm() - r);
-}
 
 // Principal direction of points q seen from o: the top eigenvector of sum (q - o)(q - o)^T,
 // pointing towards the points.
@@ -278,7 +254,7 @@ float BodyTracker::partDistance(std::size_t part, const Vec3& p) const noexcept 
     const Vec3& h = joint_[idx(J::Head)];
     return sphereDistance({h.x(), h.y(), h.z(), model_.head}, p.x(), p.y(), p.z());
   }
-  const Segment s = kPartAxis[part];
+  const PartAxis s = kPartAxis[part];
   return capsuleDistance(
       capsuleShape(joint_[idx(s.a)], joint_[idx(s.b)], model_.partRadius(static_cast<Part>(part))),
       p.x(), p.y(), p.z());
@@ -305,7 +281,7 @@ void BodyTracker::assign() noexcept {
   keepNearest([&](float px, float py, float pz) { return sphereDistance(head, px, py, pz); }, x, y,
               z, d, best, part, n, static_cast<std::int8_t>(Part::Head));
   for (std::size_t k = static_cast<std::size_t>(Part::Head) + 1; k < kPartCount; ++k) {
-    const Segment s = kPartAxis[k];
+    const PartAxis s = kPartAxis[k];
     const CapsuleShape c =
         capsuleShape(joint_[idx(s.a)], joint_[idx(s.b)], model_.partRadius(static_cast<Part>(k)));
     keepNearest([&](float px, float py, float pz) { return capsuleDistance(c, px, py, pz); }, x, y,
@@ -526,7 +502,7 @@ void BodyTracker::decideStates() noexcept {
   std::array<bool, kPartCount> ok{};
   for (std::size_t k = 0; k < kPartCount; ++k) {
     const auto part = static_cast<Part>(k);
-    const Segment s = kPartAxis[k];
+    const PartAxis s = kPartAxis[k];
     const Vec3 c = 0.5f * (joint_[idx(s.a)] + joint_[idx(s.b)]);
     const float z = std::max(0.3f, c.z());
     const float footprint =
@@ -1025,13 +1001,15 @@ bool BodyTracker::recoverChain(std::size_t chain) noexcept {
   }
   constexpr float kNear = 0.03f;  // a point within 3 cm of a limb's surface is explained by it
   auto score = [&](const Vec3& m, const Vec3& e, const Vec3& t) {
+    // The model's lower part spans the elbow to the hand, the knee to the ankle.
+    const CapsuleShape upperCapsule = capsuleShape(s, m, r1);
+    const CapsuleShape lowerCapsule = capsuleShape(m, c.arm ? t : e, r2);
     std::size_t n = 0;
     for (std::size_t q = 0; q < nearCount_; ++q) {
       if (nearOther_[q] < kNear) continue;  // the torso's, the other limbs'
       const Vec3& p = points_[static_cast<std::size_t>(near_[q])];
-      // The model's lower part spans the elbow to the hand, the knee to the ankle.
-      const float d =
-          std::min(capsuleDistance(p, s, m, r1), capsuleDistance(p, m, c.arm ? t : e, r2));
+      const float d = std::min(capsuleDistance(upperCapsule, p.x(), p.y(), p.z()),
+                               capsuleDistance(lowerCapsule, p.x(), p.y(), p.z()));
       n += d < kNear;
     }
     return static_cast<float>(n);

@@ -161,22 +161,11 @@ void ModelDepth::drawBody(const BodyModel& model, const std::array<Vec3, kJointC
                       model.partLength(Part::Torso), left, model.torsoHalfWidth, fwd,
                       model.torsoHalfDepth);
   addCapsule(part(Part::Head), at(Joint::Head), at(Joint::Head), model.head);
-  struct Limb {
-    Part part;
-    Joint a, b;
-  };
-  // The limb capsules' axes, as the tracker's (the forearm reaches to the hand joint).
-  constexpr std::array<Limb, 8> kLimbs = {{
-      {Part::UpperArmL, Joint::ShoulderLeft, Joint::ElbowLeft},
-      {Part::ForearmL, Joint::ElbowLeft, Joint::HandLeft},
-      {Part::UpperArmR, Joint::ShoulderRight, Joint::ElbowRight},
-      {Part::ForearmR, Joint::ElbowRight, Joint::HandRight},
-      {Part::ThighL, Joint::HipLeft, Joint::KneeLeft},
-      {Part::ShinL, Joint::KneeLeft, Joint::AnkleLeft},
-      {Part::ThighR, Joint::HipRight, Joint::KneeRight},
-      {Part::ShinR, Joint::KneeRight, Joint::AnkleRight},
-  }};
-  for (const Limb& l : kLimbs) addCapsule(part(l.part), at(l.a), at(l.b), model.partRadius(l.part));
+  // Each limb segment's capsule on its axis (body_model.hpp), as the tracker fits it.
+  for (std::size_t k = static_cast<std::size_t>(Part::Head) + 1; k < kPartCount; ++k) {
+    const auto p = static_cast<Part>(k);
+    addCapsule(part(p), at(kPartAxis[k].a), at(kPartAxis[k].b), model.partRadius(p));
+  }
 }
 
 ModelDepth::Evidence ModelDepth::evidence(const Vec3& joint, std::uint32_t partMask,

@@ -28,6 +28,26 @@ enum class Part : std::uint8_t {
 };
 inline constexpr std::size_t kPartCount = 10;
 
+// Each part's axis ends: a limb's capsule runs between its two joints (the forearm to the hand
+// joint), the head is a sphere at its joint; the torso's axis is computed from the hips and the
+// shoulder centre (its entry names them). The fit and the drawing of what the sensor sees
+// (visibility.hpp) both take the parts from here.
+struct PartAxis {
+  Joint a, b;
+};
+inline constexpr std::array<PartAxis, kPartCount> kPartAxis = {{
+    {Joint::HipCenter, Joint::ShoulderCenter},
+    {Joint::Head, Joint::Head},
+    {Joint::ShoulderLeft, Joint::ElbowLeft},
+    {Joint::ElbowLeft, Joint::HandLeft},
+    {Joint::ShoulderRight, Joint::ElbowRight},
+    {Joint::ElbowRight, Joint::HandRight},
+    {Joint::HipLeft, Joint::KneeLeft},
+    {Joint::KneeLeft, Joint::AnkleLeft},
+    {Joint::HipRight, Joint::KneeRight},
+    {Joint::KneeRight, Joint::AnkleRight},
+}};
+
 struct BodyModel {
   float stature = 1.70f;
   // Lengths (m) along the kinematic tree (SPEC §2).
