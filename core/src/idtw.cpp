@@ -1,10 +1,9 @@
 #include "core/idtw.hpp"
 
-#include "idtw_kernels.hpp"
-
 #include <algorithm>
 #include <cmath>
-#include <limits>
+
+#include "idtw_kernels.hpp"
 
 namespace tandem {
 namespace {

@@ -4,8 +4,9 @@
 // needs (diagonal, above, left) stay in registers and the predecessor is chosen by masks,
 // neither by a branch nor by reloading the row just written. Elsewhere a portable kernel.
 // Each width does the same operations in the same order per lane as localCost (no fused
-// multiply-adds: core/CMakeLists.txt), so every variant gives the same values bit for bit;
-// tests/unit/idtw_test.cpp compares them with a cell-by-cell reference.
+// multiply-adds: core/CMakeLists.txt), so every variant gives the same values bit for bit
+// (tests/unit/idtw_kernels_test.cpp compares them; idtw_test.cpp compares the bank with a
+// cell-by-cell reference).
 
 #include <array>
 #include <cstdint>
