@@ -58,8 +58,10 @@ kinect_usb_test(test_kinect_usb SOURCES kinect_usb_test.cpp LIBS tandem::kinect_
 # Unplugs at any moment, slow cancels, refused resubmissions, replacement, counters exact.
 kinect_usb_test(test_kinect_usb_recovery SOURCES kinect_usb_recovery_test.cpp
   LIBS tandem::kinect_usb)
-# No heap allocation on the USB event thread while streaming (own binary: it replaces malloc).
-kinect_usb_test(test_kinect_usb_alloc SOURCES kinect_usb_alloc_test.cpp LIBS tandem::kinect_usb)
+# No heap allocation on the USB event thread while streaming (own binary: the counter replaces
+# malloc).
+kinect_usb_test(test_kinect_usb_alloc SOURCES kinect_usb_alloc_test.cpp
+  LIBS tandem::kinect_usb tandem_alloc_counter)
 # `tandem sensors` end to end on the same fake.
 kinect_usb_test(test_sensors_command SOURCES sensors_command_test.cpp
   LIBS tandem_firmware PNG::PNG)

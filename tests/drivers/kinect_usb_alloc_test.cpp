@@ -1,99 +1,29 @@
 // The frame path of the libusb transport allocates nothing of its own (DESIGN.md "Memory"): counts
 // every heap allocation made on the USB event thread while a fake Kinect streams (label "usb").
-// This binary replaces malloc and operator new; the count is kept only for the event thread, whose
-// identity the driver's own UsbContext::onEventThread() tells.
+// The count is kept only for the event thread, whose identity the driver's own
+// UsbContext::onEventThread() tells.
 
-#include <atomic>
 #include <chrono>
 #include <cstdio>
-#include <cstdlib>
-#include <new>
 #include <thread>
 
 #include <gtest/gtest.h>
 
+#include "alloc_counter.hpp"
 #include "fake_kinect.hpp"
 #include "kinect/usb.hpp"
-
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-#define TANDEM_COUNT 0
-#else
-#define TANDEM_COUNT 1
-#endif
-
-namespace {
-std::atomic<const tandem::kinect::UsbContext*> gContext{nullptr};
-std::atomic<bool> gArmed{false};
-std::atomic<std::size_t> gEventThreadAllocations{0};
-
-[[maybe_unused]] void note() {
-  if (!gArmed.load(std::memory_order_relaxed)) return;
-  const auto* c = gContext.load(std::memory_order_relaxed);
-  if (c && c->onEventThread()) gEventThreadAllocations.fetch_add(1, std::memory_order_relaxed);
-}
-}  // namespace
-
-#if TANDEM_COUNT
-extern "C" void* __libc_malloc(std::size_t);
-extern "C" void* __libc_calloc(std::size_t, std::size_t);
-extern "C" void* __libc_realloc(void*, std::size_t);
-extern "C" void* __libc_memalign(std::size_t, std::size_t);
-extern "C" void __libc_free(void*);
-extern "C" void* malloc(std::size_t size) {
-  note();
-  return __libc_malloc(size);
-}
-extern "C" void* calloc(std::size_t n, std::size_t size) {
-  note();
-  return __libc_calloc(n, size);
-}
-extern "C" void* realloc(void* p, std::size_t size) {
-  note();
-  return __libc_realloc(p, size);
-}
-extern "C" void free(void* p) {
-  __libc_free(p);
-}
-extern "C" int posix_memalign(void** out, std::size_t alignment, std::size_t size) {
-  note();
-  void* p = __libc_memalign(alignment, size);
-  if (p == nullptr) return 12;  // ENOMEM
-  *out = p;
-  return 0;
-}
-extern "C" void* aligned_alloc(std::size_t alignment, std::size_t size) {
-  note();
-  return __libc_memalign(alignment, size);
-}
-void* operator new(std::size_t size) {
-  void* p = malloc(size == 0 ? 1 : size);
-  if (p == nullptr) throw std::bad_alloc();
-  return p;
-}
-void* operator new[](std::size_t size) {
-  return operator new(size);
-}
-void operator delete(void* p) noexcept {
-  free(p);
-}
-void operator delete[](void* p) noexcept {
-  free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  free(p);
-}
-#endif
 
 namespace tandem::kinect {
 namespace {
 
 using namespace std::chrono_literals;
 
+bool onEventThread(const void* context) {
+  return static_cast<const UsbContext*>(context)->onEventThread();
+}
+
 TEST(KinectUsbAllocations, StreamingAllocatesNothingBeyondLibusbsUrbs) {
-  if (!TANDEM_COUNT)
+  if (!tandem::test::allocationCountingAvailable())
     GTEST_SKIP() << "allocation counting is off under the sanitizers (they own malloc)";
   UMockdevTestbed* tb = test::createTestbed();
   if (!test::inMockEnvironment()) {
@@ -122,9 +52,9 @@ TEST(KinectUsbAllocations, StreamingAllocatesNothingBeyondLibusbsUrbs) {
       std::this_thread::sleep_for(5ms);
     }
     ASSERT_GE(s.counters().frames, 3u) << "the stream did not start";
-    gContext.store(ctx->get());
+    tandem::test::WatchedThreadAllocations eventThread(onEventThread, ctx->get());
     const auto isoBefore = fake.isoCompleted();
-    gArmed.store(true);
+    eventThread.arm();
     const auto before = s.counters().frames;
     std::size_t taken = 0;
     const auto end = std::chrono::steady_clock::now() + 1500ms;
@@ -132,11 +62,11 @@ TEST(KinectUsbAllocations, StreamingAllocatesNothingBeyondLibusbsUrbs) {
       taken += s.takeLatest(img) ? 1 : 0;
       std::this_thread::sleep_for(5ms);
     }
-    gArmed.store(false);
+    eventThread.disarm();
     const auto frames = s.counters().frames - before;
     const auto transfers = fake.isoCompleted() - isoBefore;
     std::printf("%zu allocations on the event thread for %llu transfers, %llu frames\n",
-                gEventThreadAllocations.load(), static_cast<unsigned long long>(transfers),
+                eventThread.count(), static_cast<unsigned long long>(transfers),
                 static_cast<unsigned long long>(frames));
     EXPECT_GE(frames, 10u);
     EXPECT_GE(taken, 10u);
@@ -144,21 +74,20 @@ TEST(KinectUsbAllocations, StreamingAllocatesNothingBeyondLibusbsUrbs) {
     // exactly 2 per transfer, which the driver cannot avoid short of raw usbfs. Anything of ours
     // (one per frame: +40, one per packet: +10,000) shows above that. The slack covers transfers
     // resubmitted in the window but reaped by the fake outside it.
-    EXPECT_LE(gEventThreadAllocations.load(), 2 * transfers + 8)
+    EXPECT_LE(eventThread.count(), 2 * transfers + 8)
         << "heap allocations beyond libusb's own on the USB event thread during " << frames
         << " frames";
     // The check can fail: a stall makes the event thread format a fault message, which counts.
-    gArmed.store(true);
+    eventThread.arm();
     fake.stallFrames(true);
     const auto stallDeadline = std::chrono::steady_clock::now() + 5s;
     while (s.counters().state != SensorState::Stalled &&
            std::chrono::steady_clock::now() < stallDeadline) {
       std::this_thread::sleep_for(5ms);
     }
-    gArmed.store(false);
+    eventThread.disarm();
     EXPECT_EQ(s.counters().state, SensorState::Stalled);
-    EXPECT_GT(gEventThreadAllocations.load(), 0u) << "the counter does not see the event thread";
-    gContext.store(nullptr);
+    EXPECT_GT(eventThread.count(), 0u) << "the counter does not see the event thread";
     s.stop();
   }
   test::destroyTestbed(tb);
