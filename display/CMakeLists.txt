@@ -6,6 +6,7 @@ find_package(PNG REQUIRED)
 
 add_library(tandem_display
   src/egl_util.cpp
+  src/figure.cpp
   src/font_atlas.cpp
   src/kms_backend.cpp
   src/kms_atomic.cpp
