@@ -1,5 +1,5 @@
 // Runs the routine file's fuzz entry point on deterministic mutations of valid routine files, in
-// the manner of mutation_driver.cpp. Half of the mutants get their sha256 line recomputed, so that
+// the manner of mutation.hpp. Half of the mutants get their sha256 line recomputed, so that
 // the checks behind the checksum (limits, numbers, steps, frames) see hostile input too.
 
 #include <gtest/gtest.h>
@@ -8,14 +8,15 @@
 #include <cstring>
 #include <random>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include "core/body_frame.hpp"
 #include "core/routine_file.hpp"
 #include "core/sha256.hpp"
+#include "mutation.hpp"
 #include "synthetic_person.hpp"
-
-extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size);
 
 namespace tandem {
 namespace {
@@ -46,47 +47,29 @@ std::string resealed(std::string file) {
   return file;
 }
 
+using namespace std::string_view_literals;
+
+constexpr std::string_view kTokens[] = {"nan"sv,
+                                        "inf"sv,
+                                        "-1e39"sv,
+                                        "1e308"sv,
+                                        "\n"sv,
+                                        "\\"sv,
+                                        "\\n"sv,
+                                        ": "sv,
+                                        "step: 0 5 x\n"sv,
+                                        "frames: 18001"sv,
+                                        "99999999999999999999"sv,
+                                        "-"sv,
+                                        "\xff\xff\xff\x7f"sv,
+                                        "\x00\x00\xc0\x7f"sv,
+                                        "end\n"sv,
+                                        " "sv};
+
+// Up to 6 edits, no splices from the other seed: the mutants stay close enough to valid that
+// after resealing they reach the checks behind the checksum.
 std::string mutate(std::string s, std::mt19937& rng) {
-  static const char* tokens[] = {"nan",
-                                 "inf",
-                                 "-1e39",
-                                 "1e308",
-                                 "\n",
-                                 "\\",
-                                 "\\n",
-                                 ": ",
-                                 "step: 0 5 x\n",
-                                 "frames: 18001",
-                                 "99999999999999999999",
-                                 "-",
-                                 "\xff\xff\xff\x7f",
-                                 "\x00\x00\xc0\x7f",
-                                 "end\n",
-                                 " "};
-  const int edits = 1 + static_cast<int>(rng() % 6);
-  for (int e = 0; e < edits && !s.empty(); ++e) {
-    const std::size_t at = rng() % s.size();
-    switch (rng() % 6) {
-      case 0:
-        s[at] = static_cast<char>(s[at] ^ (1 << (rng() % 8)));
-        break;
-      case 1:
-        s[at] = static_cast<char>(rng() % 256);
-        break;
-      case 2:
-        s.insert(at, tokens[rng() % std::size(tokens)]);
-        break;
-      case 3:
-        s.erase(at, 1 + rng() % 16);
-        break;
-      case 4:
-        s.resize(at);
-        break;
-      case 5:
-        s.insert(at, s.substr(rng() % s.size(), 1 + rng() % 64));
-        break;
-    }
-  }
+  s = test::mutate(std::move(s), rng, test::MutationRules{kTokens, 6, {}});
   return rng() % 2 ? resealed(s) : s;
 }
 
@@ -96,11 +79,10 @@ TEST(FuzzRoutineFile, SurvivesDeterministicMutationsOfValidFiles) {
                                            seed(test::marching, 45, false)};
   for (const std::string& s : inputs) {
     ASSERT_TRUE(decodeRoutine(std::as_bytes(std::span(s.data(), s.size()))));
-    LLVMFuzzerTestOneInput(reinterpret_cast<const std::uint8_t*>(s.data()), s.size());
+    test::feed(s);
   }
   for (int k = 0; k < 3000; ++k) {
-    const std::string m = mutate(inputs[static_cast<std::size_t>(k) % inputs.size()], rng);
-    LLVMFuzzerTestOneInput(reinterpret_cast<const std::uint8_t*>(m.data()), m.size());
+    test::feed(mutate(inputs[static_cast<std::size_t>(k) % inputs.size()], rng));
   }
   SUCCEED() << "3000 mutations decoded or refused without a crash";
 }
