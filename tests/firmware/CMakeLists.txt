@@ -66,3 +66,8 @@ tandem_test(test_grading_stage firmware
   SOURCES grading_stage_test.cpp
   LIBS tandem_firmware tandem_test_support)
 target_include_directories(test_grading_stage PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src)
+
+# tandem eval tracking on depth as other recordings bring it (half resolution, no background).
+tandem_test(test_eval_tracking_command firmware
+  SOURCES eval_tracking_command_test.cpp
+  LIBS tandem_firmware)

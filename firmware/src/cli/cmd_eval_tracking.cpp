@@ -84,6 +84,27 @@ double mean(double s, std::size_t n) {
   return n ? s / static_cast<double>(n) : 0.0;
 }
 
+// How the depth reaches the tracker: the Kinect v1's 640x480 with the room in view, or as other
+// recordings come (another resolution, the background already removed).
+struct DepthInput {
+  int width = 640, height = 480;  // the intrinsics scale with the image (320x240: exactly half)
+  bool personOnly = false;        // every pixel that does not show the person reads 0
+};
+
+Intrinsics scaledIntrinsics(const DepthInput& input) {
+  Intrinsics in = kinectV1Intrinsics();
+  const float sx = static_cast<float>(input.width) / static_cast<float>(in.width);
+  const float sy = static_cast<float>(input.height) / static_cast<float>(in.height);
+  // Pixel centres: the image's (cx + 0.5) scales, not cx itself.
+  in.fx *= sx;
+  in.fy *= sy;
+  in.cx = (in.cx + 0.5f) * sx - 0.5f;
+  in.cy = (in.cy + 0.5f) * sy - 0.5f;
+  in.width = input.width;
+  in.height = input.height;
+  return in;
+}
+
 Placement placementAt(float azimuthDeg, const std::string& name) {
   const float a = azimuthDeg * 3.14159265f / 180.0f;
   Placement p;
@@ -94,7 +115,7 @@ Placement placementAt(float azimuthDeg, const std::string& name) {
 }
 
 void runPerson(Exercise ex, const VirtualPerson& vp, bool twoSensors, double seconds,
-               ExerciseStats& st, std::string& error) {
+               const DepthInput& input, ExerciseStats& st, std::string& error) {
   PersonVariation person = PersonVariation::fromSeed(vp.seed);
   person.shape.stature = vp.stature;
   person.shape.breadth = vp.breadth;
@@ -111,6 +132,7 @@ void runPerson(Exercise ex, const VirtualPerson& vp, bool twoSensors, double sec
     o.placement =
         placementAt(vp.facingDeg + 45.0f * static_cast<float>(i), i == 0 ? "front" : "side");
     o.seed = vp.seed * 131 + i + 1;
+    o.intrinsics = scaledIntrinsics(input);
     sensors.push_back(std::make_unique<VirtualKinect>(room, o));
     tracking::TrackerConfig config;
     config.intrinsics = o.intrinsics;
@@ -127,11 +149,20 @@ void runPerson(Exercise ex, const VirtualPerson& vp, bool twoSensors, double sec
   VotingSolver voting;
   std::array<Skeleton, 2> tracked{};
   std::array<Skeleton, 2> inMain{};
+  std::vector<std::uint16_t> personOnly;
   for (std::uint64_t k = 0; k < frames; ++k) {
     for (std::size_t i = 0; i < sensorCount; ++i) {
       VirtualKinect& s = *sensors[i];
       s.renderFrame(k);
-      const DepthFrameView view{s.renderer().millimetres(), s.intrinsics(), s.truth().timestampUs,
+      std::span<const std::uint16_t> depth = s.renderer().millimetres();
+      if (input.personOnly) {
+        const auto parts = s.renderer().parts();
+        personOnly.assign(depth.begin(), depth.end());
+        for (std::size_t c = 0; c < personOnly.size(); ++c)
+          if (parts[c] == BodyPart::None) personOnly[c] = 0;
+        depth = personOnly;
+      }
+      const DepthFrameView view{depth, s.intrinsics(), s.truth().timestampUs,
                                 static_cast<std::uint32_t>(k)};
       const auto t0 = std::chrono::steady_clock::now();
       tracked[i] = trackers[i].track(view, s.gravity());
@@ -233,13 +264,18 @@ void jsonStats(JsonWriter& j, const JointStats& s, bool two) {
 int runEvalTracking(std::span<const std::string_view> args) {
   CommandLine line("eval tracking",
                    "Body tracking against the virtual Kinect's truth, one sensor or two.");
-  std::optional<std::string> exercisesText, sensorsOption, peopleText, secondsText, plotPath;
-  bool json = false;
+  std::optional<std::string> exercisesText, sensorsOption, peopleText, secondsText, plotPath,
+      resolutionText;
+  bool json = false, personOnly = false;
   line.value("exercises", "all|NAME,...", exercisesText, "which exercises (default all)")
       .value("sensors", "front|front,left45", sensorsOption, "one sensor or two (default front)")
       .value("people", "N", peopleText, "how many of the three virtual people (default 3)")
       .value("seconds", "S", secondsText,
              "seconds per performance, 3..120 (default one cycle, at most 20)")
+      .value("resolution", "WxH", resolutionText,
+             "the depth image's size, 160x120..1280x960 (default 640x480)")
+      .flag("background-removed", personOnly,
+            "the depth outside the person reads 0, as in recordings cut to the person")
       .flag("json", json, "print JSON")
       .value("plot", "FILE.png", plotPath, "plot one sensor against two (needs front,left45)")
       .notes(
@@ -284,6 +320,18 @@ int runEvalTracking(std::span<const std::string_view> args) {
     if (*v < 3 || *v > 120) return bad("--seconds must be within 3..120");
     seconds = *v;
   }
+  DepthInput input;
+  input.personOnly = personOnly;
+  if (auto& r = resolutionText) {
+    const std::size_t x = r->find('x');
+    auto w = parseNumber(r->substr(0, x), "--resolution width");
+    auto h = x == std::string::npos ? w : parseNumber(r->substr(x + 1), "--resolution height");
+    if (x == std::string::npos || !w || !h || std::floor(*w) != *w || std::floor(*h) != *h ||
+        *w < 160 || *w > 1280 || *h < 120 || *h > 960)
+      return bad("--resolution is WxH, 160x120..1280x960, e.g. 320x240");
+    input.width = static_cast<int>(*w);
+    input.height = static_cast<int>(*h);
+  }
   if (plotPath && !two)
     return bad("--plot compares one sensor with two: give --sensors front,left45");
 
@@ -293,7 +341,7 @@ int runEvalTracking(std::span<const std::string_view> args) {
     st.name = std::string(exerciseName(ex));
     for (std::size_t p = 0; p < people; ++p) {
       std::string error;
-      runPerson(ex, kPeople[p], two, seconds, st, error);
+      runPerson(ex, kPeople[p], two, seconds, input, st, error);
       if (!error.empty()) {
         std::fprintf(stderr, "tandem eval tracking: %s\n", error.c_str());
         return kExitFailure;
@@ -316,6 +364,8 @@ int runEvalTracking(std::span<const std::string_view> args) {
     j.beginObject();
     j.key("sensors").value(sensorsText);
     j.key("people").value(people);
+    j.key("resolution").value(std::to_string(input.width) + "x" + std::to_string(input.height));
+    j.key("background_removed").value(input.personOnly);
     j.key("frames").value(frames);
     j.key("ms_per_frame").value(1000.0 * mean(seconds_, frames));
     j.key("all");
@@ -346,8 +396,11 @@ int runEvalTracking(std::span<const std::string_view> args) {
     j.endObject();
     std::printf("%s\n", j.str().c_str());
   } else {
-    std::printf("body tracking on the virtual Kinect: %zu people, sensors %s, %zu frames\n", people,
-                sensorsText.c_str(), frames);
+    std::printf(
+        "body tracking on the virtual Kinect: %zu people, sensors %s, %dx%d depth%s, %zu "
+        "frames\n",
+        people, sensorsText.c_str(), input.width, input.height,
+        input.personOnly ? " (background removed)" : "", frames);
     std::printf(
         "columns: visible-joint mean error (cm), visible within 10 cm (%%), hidden reported "
         "Tracked (%%),\n"
