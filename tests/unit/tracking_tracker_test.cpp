@@ -2,7 +2,8 @@
 // tracked; the person leaving gives NotTracked and coming back is found again; a hidden arm is
 // reported Inferred; no left/right swap through a 60 degree turn; the same input gives the same
 // output; no allocation per frame; an arm behind the torso is Inferred and in front Tracked; a
-// partial frame holds the last pose.
+// partial frame holds the last pose; without a floor the stature of a person whole in view is
+// measured.
 
 #include <gtest/gtest.h>
 
@@ -185,6 +186,40 @@ TEST(BodyTracker, NoAllocationPerFrame) {
         v, k % 2 ? gravity : std::nullopt);  // first sight, loss, return, with and without gravity
   }
   EXPECT_EQ(counter.count(), 0u);
+}
+
+// Depth whose background was removed (the pixels that do not show the person read 0) has no
+// floor: the stature is then measured from the whole person in view, head to soles, instead of
+// guessed; a person cut off at the hips keeps the typical adult's.
+TEST(BodyTracker, MeasuresTheStatureWithoutAFloorWhenThePersonIsWholeInView) {
+  for (const BodyShape shape : {BodyShape{1.55f, 0.85f}, BodyShape{1.93f, 1.25f}}) {
+    Scene scene(std::make_shared<PoseOverTime>(standing, shape), sensorAt(0));
+    BodyTracker tracker = makeTracker();
+    std::vector<std::uint16_t> person;
+    for (std::uint64_t k = 0; k < 5; ++k) {
+      const DepthFrameView f = scene.frame(k);
+      const auto parts = scene.sensor->renderer().parts();
+      person.assign(f.millimetres.begin(), f.millimetres.end());
+      for (std::size_t c = 0; c < person.size(); ++c)
+        if (parts[c] == BodyPart::None) person[c] = 0;
+      tracker.track({person, f.intrinsics, f.timestampUs, f.sequence}, scene.sensor->gravity());
+    }
+    EXPECT_NEAR(tracker.model().stature, shape.stature, 0.06f) << "stature " << shape.stature;
+  }
+  // Rows below 260 blank: the tall person ends at the hips, about a metre below the head.
+  Scene scene(std::make_shared<PoseOverTime>(standing, BodyShape{1.93f, 1.25f}), sensorAt(0));
+  BodyTracker tracker = makeTracker();
+  std::vector<std::uint16_t> cut;
+  for (std::uint64_t k = 0; k < 5; ++k) {
+    const DepthFrameView f = scene.frame(k);
+    const auto parts = scene.sensor->renderer().parts();
+    cut.assign(f.millimetres.begin(), f.millimetres.end());
+    const std::size_t width = static_cast<std::size_t>(f.intrinsics.width);
+    for (std::size_t c = 0; c < cut.size(); ++c)
+      if (parts[c] == BodyPart::None || c / width >= 260) cut[c] = 0;
+    tracker.track({cut, f.intrinsics, f.timestampUs, f.sequence}, scene.sensor->gravity());
+  }
+  EXPECT_NEAR(tracker.model().stature, 1.70f, 0.001f);
 }
 
 TEST(BodyTracker, OtherImageSizes) {

@@ -614,6 +614,17 @@ void BodyTracker::learnArmLength() noexcept {
   }
 }
 
+// No person cell on the grid's top or bottom two rows: neither the head nor the feet are cut off
+// by the image's edge.
+bool BodyTracker::wholePersonInView() const noexcept {
+  const int gw = seg_.gridWidth(), gh = seg_.gridHeight();
+  for (const std::int32_t c : seg_.personCells()) {
+    const int row = c / gw;
+    if (row < 2 || row >= gh - 2) return false;
+  }
+  return true;
+}
+
 bool BodyTracker::initialise() noexcept {
   if (count_ < 50) return false;
   const Vec3 up = seg_.up();
@@ -624,10 +635,11 @@ bool BodyTracker::initialise() noexcept {
   centre /= static_cast<float>(count_);
   const Vec3 across = up.cross(centre).normalized();
   const float axis = across.dot(centre);
-  float top = -1e9f, topAbove = -1e9f, lowAbove = 1e9f;
+  float top = -1e9f, low = 1e9f, topAbove = -1e9f, lowAbove = 1e9f;
   for (std::size_t i = 0; i < count_; ++i) {
     const float h = up.dot(points_[i]);
     if (std::fabs(across.dot(points_[i]) - axis) < 0.08f) top = std::max(top, h);
+    low = std::min(low, h);
     if (seg_.floorFound()) {
       const float f = seg_.heightAboveFloor(points_[i]);
       if (std::fabs(across.dot(points_[i]) - axis) < 0.08f) topAbove = std::max(topAbove, f);
@@ -636,11 +648,17 @@ bool BodyTracker::initialise() noexcept {
   }
   if (top < -1e8f) return false;
   if (!haveModel_) {
-    // Stature: the head's top above the floor when the person stands on a visible floor; else a
-    // typical adult's (1.70 m), placed from the top of the head.
+    // Stature: the head's top above the floor when the person stands on a visible floor; else,
+    // when the whole person is in view (depth whose background was removed has no floor), the
+    // head's top above the soles, the person's lowest point; else a typical adult's (1.70 m),
+    // placed from the top of the head. A person cut off at the hips or thighs (a desk, a depth
+    // cut) spans under 1.3 m, less than the shortest adult standing, and is not measured.
     float stature = 1.70f;
-    if (seg_.floorFound() && lowAbove < 0.25f && topAbove > 1.0f)
+    if (seg_.floorFound() && lowAbove < 0.25f && topAbove > 1.0f) {
       stature = std::clamp(topAbove + 0.01f, 1.0f, 2.2f);
+    } else if (!seg_.floorFound() && wholePersonInView() && top - low > 1.3f) {
+      stature = std::clamp(top - low + 0.01f, 1.0f, 2.2f);
+    }
     model_ = bodyModelForStature(stature);
     widthSum_ = 0;
     widthFrames_ = 0;

@@ -93,6 +93,7 @@ class BodyTracker {
  private:
   explicit BodyTracker(const TrackerConfig& config);
   void gatherPoints() noexcept;
+  bool wholePersonInView() const noexcept;
   bool initialise() noexcept;
   void assign() noexcept;
   bool fitTorso() noexcept;
