@@ -1,5 +1,6 @@
 // Person segmentation (core/tracking/segmentation.hpp): a person is found and nothing else is;
-// an empty room gives no person; input with the background already removed works.
+// an empty room gives no person; input with the background already removed works; a body cut
+// across by dropped readings is one person.
 
 #include <gtest/gtest.h>
 
@@ -72,6 +73,39 @@ TEST(TrackingSegmentation, BackgroundAlreadyRemoved) {
     overlap(seg, scene.sensor->renderer(), recall, precision);
     EXPECT_GT(recall, 0.9);
     EXPECT_GT(precision, 0.99);
+  }
+}
+
+// A line of dropped readings across the waist (as the sensor drops the edges of a forearm held
+// across it) cuts the body's region in two: both halves are the person, with the room in view and
+// with the background removed.
+TEST(TrackingSegmentation, ABodyCutAcrossByDroppedReadingsIsOnePerson) {
+  for (const bool backgroundRemoved : {false, true}) {
+    Scene scene(std::make_shared<PoseOverTime>(standing, BodyShape{1.7f, 1.0f}), sensorAt(0));
+    Segmenter seg;
+    seg.configure(kinectV1Intrinsics(), {});
+    std::vector<std::uint16_t> cut(640 * 480);
+    for (std::uint64_t k = 0; k < 20; ++k) {
+      const DepthFrameView f = scene.frame(k);
+      const auto parts = scene.sensor->renderer().parts();
+      for (std::size_t i = 0; i < cut.size(); ++i) {
+        const bool body = parts[i] != BodyPart::None;
+        cut[i] = backgroundRemoved && !body ? 0 : f.millimetres[i];
+        // Rows 262-263 (one grid row), from frame 15 on: the cut comes after the background is
+        // learned, as a forearm's would.
+        const std::size_t row = i / 640;
+        if (k >= 15 && body && (row == 262 || row == 263)) cut[i] = 0;
+      }
+      DepthFrameView v = f;
+      v.millimetres = cut;
+      ASSERT_TRUE(seg.segment(v, std::nullopt)) << "frame " << k;
+      if (k < 15) continue;
+      double recall = 0, precision = 0;
+      overlap(seg, scene.sensor->renderer(), recall, precision);
+      EXPECT_GT(recall, 0.85) << "frame " << k << (backgroundRemoved ? ", background removed" : "");
+      EXPECT_GT(precision, 0.97) << "frame " << k;
+      EXPECT_GT(seg.person().maxUp - seg.person().minUp, 1.5f) << "head to feet: one region";
+    }
   }
 }
 

@@ -30,6 +30,7 @@ void Segmenter::configure(const Intrinsics& in, const SegmentationOptions& optio
   background_.assign(n, 0.0f);
   nearCount_.assign(n, 0);
   components_.assign(n / 2 + 2, Component{});
+  groupOf_.assign(n / 2 + 2, 0);
   personCells_.assign(n, 0);
   sample_.assign(kFloorSamples, 0);
   reset();
@@ -246,6 +247,84 @@ void Segmenter::label() noexcept {
   }
 }
 
+// Regions of one body cut apart by a line of missing readings or a depth jump (a forearm across
+// the waist, whose edges the sensor drops) are joined when they touch across a gap of at most two
+// cells, their depths there differ by less than twice the joining jump, and the two together stay
+// a person's size. Regions are merged into the lower label, whose component then holds the sums.
+void Segmenter::joinTouching() noexcept {
+  const std::size_t stored = componentCount_;
+  if (stored < 2) return;
+  for (std::size_t k = 0; k < stored; ++k) groupOf_[k] = static_cast<std::int32_t>(k);
+  const auto root = [this](std::int32_t k) {
+    while (groupOf_[static_cast<std::size_t>(k)] != k) {
+      groupOf_[static_cast<std::size_t>(k)] =
+          groupOf_[static_cast<std::size_t>(groupOf_[static_cast<std::size_t>(k)])];
+      k = groupOf_[static_cast<std::size_t>(k)];
+    }
+    return k;
+  };
+  const auto w = static_cast<std::int32_t>(gw_), h = static_cast<std::int32_t>(gh_);
+  const std::int32_t* label = label_.data();
+  const Vec3* points = points_.data();
+  const float jumpM = options_.jumpM, jumpPerM2 = options_.jumpPerM2;
+  const float maxHeight = options_.maxPersonHeightM, maxWidth = options_.maxPersonWidthM;
+  std::size_t merges = 0;
+  for (std::int32_t y = 0; y < h; ++y) {
+    for (std::int32_t x = 0; x < w; ++x) {
+      const std::int32_t i = y * w + x;
+      const std::int32_t a = label[i];
+      if (a <= 0 || static_cast<std::size_t>(a - 1) >= stored) continue;
+      const float z = points[i].z();
+      const float touch = 2.0f * (jumpM + jumpPerM2 * z * z);
+      // Right and down, one and two cells on: every touching pair is seen once from one side.
+      const std::int32_t nb[4] = {x + 1 < w ? i + 1 : -1, x + 2 < w ? i + 2 : -1,
+                                  y + 1 < h ? i + w : -1, y + 2 < h ? i + 2 * w : -1};
+      for (const std::int32_t k : nb) {
+        if (k < 0) continue;
+        const std::int32_t b = label[k];
+        if (b <= 0 || b == a || static_cast<std::size_t>(b - 1) >= stored) continue;
+        if (std::fabs(points[k].z() - z) > touch) continue;
+        const std::int32_t ra = root(a - 1), rb = root(b - 1);
+        if (ra == rb) continue;
+        const Component& ca = components_[static_cast<std::size_t>(ra)];
+        const Component& cb = components_[static_cast<std::size_t>(rb)];
+        const Vec3 lo = ca.boxMin.cwiseMin(cb.boxMin), hi = ca.boxMax.cwiseMax(cb.boxMax);
+        const float minUp = std::min(ca.minUp, cb.minUp), maxUp = std::max(ca.maxUp, cb.maxUp);
+        if (maxUp - minUp > maxHeight || hi.x() - lo.x() > maxWidth) continue;
+        const std::int32_t keep = std::min(ra, rb), gone = std::max(ra, rb);
+        Component& into = components_[static_cast<std::size_t>(keep)];
+        const Component& from = components_[static_cast<std::size_t>(gone)];
+        const float n = static_cast<float>(into.cells + from.cells);
+        into.centroid = (into.centroid * static_cast<float>(into.cells) +
+                         from.centroid * static_cast<float>(from.cells)) /
+                        n;
+        into.cells += from.cells;
+        into.areaM2 += from.areaM2;
+        into.boxMin = lo;
+        into.boxMax = hi;
+        into.minUp = minUp;
+        into.maxUp = maxUp;
+        groupOf_[static_cast<std::size_t>(gone)] = keep;
+        ++merges;
+      }
+    }
+  }
+  if (merges == 0) return;
+  // Every cell takes its group's label; a merged-away component is left empty.
+  for (std::size_t k = 0; k < stored; ++k) {
+    if (root(static_cast<std::int32_t>(k)) != static_cast<std::int32_t>(k)) {
+      components_[k].cells = 0;
+      components_[k].areaM2 = 0;
+    }
+  }
+  std::int32_t* labels = label_.data();
+  for (std::size_t i = 0, n = label_.size(); i < n; ++i) {
+    const std::int32_t l = labels[i];
+    if (l <= 0 || static_cast<std::size_t>(l - 1) >= stored) continue;
+    labels[i] = root(l - 1) + 1;
+  }
+}
+
 void Segmenter::choosePerson() noexcept {
   personLabel_ = -1;
   float best = 0;
@@ -367,6 +446,7 @@ bool Segmenter::segment(const DepthFrameView& frame, const std::optional<Vec3>& 
     fg[i] = f ? 1 : 0;
   }
   label();
+  joinTouching();
   choosePerson();
   updateBackground();
   return personCount_ > 0;

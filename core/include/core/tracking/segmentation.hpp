@@ -8,7 +8,9 @@
 //    step (quadratic in depth, like the Kinect's) is foreground;
 //  - connected regions of foreground cells, neighbours joined when their depths differ by less
 //    than a jump; the person is the largest region of a person's size (a human's height and
-//    width), preferring the one tracked in the last frame; small regions lying inside the person's
+//    width), preferring the one tracked in the last frame; regions that touch across a gap of up
+//    to two cells at nearly the same depth are one region when together they are a person's size
+//    (a body cut across by a line of dropped readings); small regions lying inside the person's
 //    bounds (a forearm separated by a depth jump) join it.
 // Input whose background is already removed (zeros) works: no floor, no background, one region.
 // \context configure() allocates every buffer; segment() allocates nothing.
@@ -77,6 +79,7 @@ class Segmenter {
   void backProject(const DepthFrameView& frame) noexcept;
   void fitFloor(const std::optional<Vec3>& up) noexcept;
   void label() noexcept;
+  void joinTouching() noexcept;
   void choosePerson() noexcept;
   void updateBackground() noexcept;
 
@@ -90,6 +93,7 @@ class Segmenter {
   std::vector<float> background_;         // metres, 0 = unknown
   std::vector<std::uint16_t> nearCount_;  // frames a cell stayed in front of its background
   std::vector<Component> components_;
+  std::vector<std::int32_t> groupOf_;  // joinTouching()'s union-find over stored components
   std::vector<std::int32_t> personCells_;
   std::vector<std::int32_t> sample_;
   std::size_t personCount_ = 0, componentCount_ = 0;
