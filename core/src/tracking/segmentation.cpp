@@ -247,10 +247,15 @@ void Segmenter::label() noexcept {
   }
 }
 
-// Regions of one body cut apart by a line of missing readings or a depth jump (a forearm across
-// the waist, whose edges the sensor drops) are joined when they touch across a gap of at most two
-// cells, their depths there differ by less than twice the joining jump, and the two together stay
-// a person's size. Regions are merged into the lower label, whose component then holds the sums.
+// Regions of one body cut apart by missing readings (the sensor has no depth for a few pixels
+// along depth edges: between an arm and the torso's side, around a forearm held across the waist)
+// or by a depth step (a forearm in front of the hip, whose edge the sensor keeps) are joined when
+// they face each other directly or across a run of cells without depth no wider than bridgePx,
+// their depths differ by at most half again the step that joins neighbours (label(); measured on
+// the six exercises, 1.5 and 2 times join the same bodies, 3 times joins the person to the room),
+// and the two together stay a person's size. Regions are merged into the lower label, whose
+// component then holds the sums; this runs before the person is chosen, so a body cut in two halves
+// is chosen whole.
 void Segmenter::joinTouching() noexcept {
   const std::size_t stored = componentCount_;
   if (stored < 2) return;
@@ -263,49 +268,57 @@ void Segmenter::joinTouching() noexcept {
     }
     return k;
   };
+  const int gap = std::max(1, (options_.bridgePx + stride_ - 1) / stride_);
   const auto w = static_cast<std::int32_t>(gw_), h = static_cast<std::int32_t>(gh_);
   const std::int32_t* label = label_.data();
   const Vec3* points = points_.data();
   const float jumpM = options_.jumpM, jumpPerM2 = options_.jumpPerM2;
   const float maxHeight = options_.maxPersonHeightM, maxWidth = options_.maxPersonWidthM;
   std::size_t merges = 0;
+  const auto join = [&](std::int32_t a, std::int32_t b) {
+    const std::int32_t ra = root(a - 1), rb = root(b - 1);
+    if (ra == rb) return;
+    const Component& ca = components_[static_cast<std::size_t>(ra)];
+    const Component& cb = components_[static_cast<std::size_t>(rb)];
+    const Vec3 lo = ca.boxMin.cwiseMin(cb.boxMin), hi = ca.boxMax.cwiseMax(cb.boxMax);
+    const float minUp = std::min(ca.minUp, cb.minUp), maxUp = std::max(ca.maxUp, cb.maxUp);
+    if (maxUp - minUp > maxHeight || hi.x() - lo.x() > maxWidth) return;
+    const std::int32_t keep = std::min(ra, rb), gone = std::max(ra, rb);
+    Component& into = components_[static_cast<std::size_t>(keep)];
+    const Component& from = components_[static_cast<std::size_t>(gone)];
+    const float n = static_cast<float>(into.cells + from.cells);
+    into.centroid = (into.centroid * static_cast<float>(into.cells) +
+                     from.centroid * static_cast<float>(from.cells)) /
+                    n;
+    into.cells += from.cells;
+    into.areaM2 += from.areaM2;
+    into.boxMin = lo;
+    into.boxMax = hi;
+    into.minUp = minUp;
+    into.maxUp = maxUp;
+    groupOf_[static_cast<std::size_t>(gone)] = keep;
+    ++merges;
+  };
   for (std::int32_t y = 0; y < h; ++y) {
     for (std::int32_t x = 0; x < w; ++x) {
       const std::int32_t i = y * w + x;
       const std::int32_t a = label[i];
       if (a <= 0 || static_cast<std::size_t>(a - 1) >= stored) continue;
       const float z = points[i].z();
-      const float touch = 2.0f * (jumpM + jumpPerM2 * z * z);
-      // Right and down, one and two cells on: every touching pair is seen once from one side.
-      const std::int32_t nb[4] = {x + 1 < w ? i + 1 : -1, x + 2 < w ? i + 2 : -1,
-                                  y + 1 < h ? i + w : -1, y + 2 < h ? i + 2 * w : -1};
-      for (const std::int32_t k : nb) {
-        if (k < 0) continue;
-        const std::int32_t b = label[k];
-        if (b <= 0 || b == a || static_cast<std::size_t>(b - 1) >= stored) continue;
-        if (std::fabs(points[k].z() - z) > touch) continue;
-        const std::int32_t ra = root(a - 1), rb = root(b - 1);
-        if (ra == rb) continue;
-        const Component& ca = components_[static_cast<std::size_t>(ra)];
-        const Component& cb = components_[static_cast<std::size_t>(rb)];
-        const Vec3 lo = ca.boxMin.cwiseMin(cb.boxMin), hi = ca.boxMax.cwiseMax(cb.boxMax);
-        const float minUp = std::min(ca.minUp, cb.minUp), maxUp = std::max(ca.maxUp, cb.maxUp);
-        if (maxUp - minUp > maxHeight || hi.x() - lo.x() > maxWidth) continue;
-        const std::int32_t keep = std::min(ra, rb), gone = std::max(ra, rb);
-        Component& into = components_[static_cast<std::size_t>(keep)];
-        const Component& from = components_[static_cast<std::size_t>(gone)];
-        const float n = static_cast<float>(into.cells + from.cells);
-        into.centroid = (into.centroid * static_cast<float>(into.cells) +
-                         from.centroid * static_cast<float>(from.cells)) /
-                        n;
-        into.cells += from.cells;
-        into.areaM2 += from.areaM2;
-        into.boxMin = lo;
-        into.boxMax = hi;
-        into.minUp = minUp;
-        into.maxUp = maxUp;
-        groupOf_[static_cast<std::size_t>(gone)] = keep;
-        ++merges;
+      const float jump = jumpM + jumpPerM2 * z * z;
+      // Rightwards and downwards only: a pair facing each other is seen once, from its first cell.
+      for (const bool down : {false, true}) {
+        for (std::int32_t k = 1; k <= gap + 1; ++k) {
+          const std::int32_t nx = down ? x : x + k, ny = down ? y + k : y;
+          if (nx >= w || ny >= h) break;
+          const std::int32_t j = ny * w + nx;
+          if (points[j].z() <= 0) continue;  // still in the gap
+          const std::int32_t b = label[j];
+          if (b > 0 && b != a && static_cast<std::size_t>(b - 1) < stored &&
+              std::fabs(points[j].z() - z) <= 1.5f * jump)
+            join(a, b);
+          break;
+        }
       }
     }
   }

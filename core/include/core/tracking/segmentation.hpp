@@ -8,10 +8,11 @@
 //    step (quadratic in depth, like the Kinect's) is foreground;
 //  - connected regions of foreground cells, neighbours joined when their depths differ by less
 //    than a jump; the person is the largest region of a person's size (a human's height and
-//    width), preferring the one tracked in the last frame; regions that touch across a gap of up
-//    to two cells at nearly the same depth are one region when together they are a person's size
-//    (a body cut across by a line of dropped readings); small regions lying inside the person's
-//    bounds (a forearm separated by a depth jump) join it.
+//    width), preferring the one tracked in the last frame; regions that face each other across a
+//    few pixels without depth at nearly the same depth are one region when together they are a
+//    person's size (an arm cut off at the armpit, a body cut across by the dropped edges of a
+//    forearm); small regions lying inside the person's bounds (a forearm separated by a depth
+//    jump) join it.
 // Input whose background is already removed (zeros) works: no floor, no background, one region.
 // \context configure() allocates every buffer; segment() allocates nothing.
 
@@ -37,6 +38,9 @@ struct SegmentationOptions {
   int backgroundAdoptFrames = 150;  // a new static object becomes background after this (5 s)
   float minPersonHeightM = 0.45f, maxPersonHeightM = 2.5f, maxPersonWidthM = 1.7f;
   float minPersonAreaM2 = 0.05f;
+  // A region cut off from the person only by invalid pixels up to this wide joins it (the sensor
+  // drops a few pixels along depth edges: between an arm and the torso's side, the armpit).
+  int bridgePx = 6;
 };
 
 struct Component {
