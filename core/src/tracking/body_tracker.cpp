@@ -54,6 +54,25 @@ constexpr std::array<std::uint32_t, kJointCount> kJointParts = {
     bit(Part::ShinR),
 };
 
+// Each limb's joints from its root to its tip, and its parts from the root: a part's joints past
+// its root (first: the index of the first of them) lie beyond it. The forearm's capsule runs to
+// the hand joint, so the wrist lies on it.
+struct LimbParts {
+  std::array<J, 4> joints;
+  std::array<Part, 2> parts;
+  std::array<std::size_t, 2> first;
+};
+constexpr std::array<LimbParts, 4> kLimbParts = {{
+    {{J::ShoulderLeft, J::ElbowLeft, J::WristLeft, J::HandLeft},
+     {Part::UpperArmL, Part::ForearmL},
+     {1, 2}},
+    {{J::ShoulderRight, J::ElbowRight, J::WristRight, J::HandRight},
+     {Part::UpperArmR, Part::ForearmR},
+     {1, 2}},
+    {{J::HipLeft, J::KneeLeft, J::AnkleLeft, J::FootLeft}, {Part::ThighL, Part::ShinL}, {1, 2}},
+    {{J::HipRight, J::KneeRight, J::AnkleRight, J::FootRight}, {Part::ThighR, Part::ShinR}, {1, 2}},
+}};
+
 // Principal direction of points q seen from o: the top eigenvector of sum (q - o)(q - o)^T,
 // pointing towards the points.
 bool directionFrom(const Vec3& o, const Mat3& scatter, const Vec3& sum, Vec3& dir) {
@@ -545,13 +564,63 @@ void BodyTracker::decideStates() noexcept {
   view_.drawBody(model_, joint_, up_, left_, fwd_);
   const int reach = std::max(1, 4 / seg_.stride());
   view_.partAgreement(seg_, config_.agreement, 8, partShown_);  // 8 cells: a hand's worth
+  // A limb cut by the edge of the view: the joints past where it leaves the view are not seen,
+  // wherever the model puts them (the model's hand inside the view, on a forearm whose points run
+  // to the image's edge, is a guess).
+  const std::array<bool, kJointCount> cut = cutByTheView(reach);
   for (std::size_t j = 0; j < kJointCount; ++j) {
-    const auto ev = view_.evidence(joint_[j], kJointParts[j], seg_, reach, config_.agreement);
-    const bool shown = ev.agree >= 2 && ev.agree >= ev.disagree;
+    const auto ev = view_.evidence(joint_[j], model_.jointDepth(j), kJointParts[j], seg_, reach,
+                                   config_.agreement);
+    const bool shown = !cut[j] && ev.agree >= 2 && ev.agree >= ev.disagree + ev.covered;
     out_.state[j] = supported[j] && shown ? TrackingState::Tracked : TrackingState::Inferred;
     out_.position[j] =
         Vec3(-joint_[j].x(), -joint_[j].y(), joint_[j].z());  // camera -> skeleton space
   }
+}
+
+std::array<bool, kJointCount> BodyTracker::cutByTheView(int margin) const noexcept {
+  // The limb parts that person cells on the grid's edge belong to (nearest part, the torso and
+  // head included so that their cells are not given to a limb).
+  std::array<bool, kPartCount> partCut{};
+  const int w = seg_.gridWidth(), h = seg_.gridHeight();
+  auto mark = [&](int x, int y) {
+    const std::int32_t cell = y * w + x;
+    if (!seg_.isPerson(cell)) return;
+    const Vec3& p = seg_.point(cell);
+    float best = config_.outlierM;
+    std::size_t nearest = kPartCount;
+    for (std::size_t k = 0; k < kPartCount; ++k) {
+      const float d = partDistance(k, p);
+      if (d < best) {
+        best = d;
+        nearest = k;
+      }
+    }
+    if (nearest < kPartCount) partCut[nearest] = true;
+  };
+  for (int x = 0; x < w; ++x) {
+    mark(x, 0);
+    mark(x, h - 1);
+  }
+  for (int y = 1; y + 1 < h; ++y) {
+    mark(0, y);
+    mark(w - 1, y);
+  }
+  // Along each limb (root, middle, end, tip joints; its parts from root to tip), a cut part hides
+  // the joints beyond its root, unless the model too takes the limb out of the view (its tip
+  // outside) and the joint lies well inside it: then the joint is judged on the depth as any other.
+  std::array<bool, kJointCount> cut{};
+  for (const LimbParts& l : kLimbParts) {
+    const bool modelLeaves = !view_.inView(joint_[idx(l.joints[3])], 0);
+    for (std::size_t s = 0; s < l.parts.size(); ++s) {
+      if (!partCut[static_cast<std::size_t>(l.parts[s])]) continue;
+      for (std::size_t i = l.first[s]; i < 4; ++i) {
+        const std::size_t j = idx(l.joints[i]);
+        if (!(modelLeaves && view_.inView(joint_[j], margin))) cut[j] = true;
+      }
+    }
+  }
+  return cut;
 }
 
 void BodyTracker::learnWidth() noexcept {

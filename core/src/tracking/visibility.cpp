@@ -168,14 +168,12 @@ void ModelDepth::drawBody(const BodyModel& model, const std::array<Vec3, kJointC
   }
 }
 
-ModelDepth::Evidence ModelDepth::evidence(const Vec3& joint, std::uint32_t partMask,
+ModelDepth::Evidence ModelDepth::evidence(const Vec3& joint, float skin, std::uint32_t partMask,
                                           const Segmenter& seg, int reach,
                                           const DepthAgreement& margin) const noexcept {
   Evidence ev;
-  if (joint.z() <= kNearestZ) return ev;
-  const float s = static_cast<float>(stride_);
-  const int gx = static_cast<int>(std::lround((in_.fx * joint.x() / joint.z() + in_.cx) / s));
-  const int gy = static_cast<int>(std::lround((in_.fy * joint.y() / joint.z() + in_.cy) / s));
+  int gx = 0, gy = 0;
+  if (!cellOf(joint, gx, gy)) return ev;  // outside the view: nothing of it is seen
   for (int y = std::max(0, gy - reach); y <= std::min(gh_ - 1, gy + reach); ++y) {
     for (int x = std::max(0, gx - reach); x <= std::min(gw_ - 1, gx + reach); ++x) {
       const std::size_t c =
@@ -189,6 +187,12 @@ ModelDepth::Evidence ModelDepth::evidence(const Vec3& joint, std::uint32_t partM
         continue;
       }
       const float tol = margin.at(q.z());
+      if (q.z() < joint.z() - skin - tol) {
+        // A surface nearer than the joint's own skin: something covers the joint here (another
+        // limb, or its own part folded in front of it, as a raised thigh before the hip).
+        ++ev.covered;
+        continue;
+      }
       const float front = std::fabs(q.z() - z1_[c]);
       const float behind = std::fabs(q.z() - z2_[c]);
       if (front <= tol && behind > front) {
@@ -199,6 +203,20 @@ ModelDepth::Evidence ModelDepth::evidence(const Vec3& joint, std::uint32_t partM
     }
   }
   return ev;
+}
+
+bool ModelDepth::cellOf(const Vec3& p, int& gx, int& gy) const noexcept {
+  if (p.z() <= kNearestZ) return false;
+  const float s = static_cast<float>(stride_);
+  gx = static_cast<int>(std::lround((in_.fx * p.x() / p.z() + in_.cx) / s));
+  gy = static_cast<int>(std::lround((in_.fy * p.y() / p.z() + in_.cy) / s));
+  return gx >= 0 && gy >= 0 && gx < gw_ && gy < gh_;
+}
+
+bool ModelDepth::inView(const Vec3& p, int margin) const noexcept {
+  int gx = 0, gy = 0;
+  return cellOf(p, gx, gy) && gx >= margin && gy >= margin && gx < gw_ - margin &&
+         gy < gh_ - margin;
 }
 
 void ModelDepth::partAgreement(const Segmenter& seg, const DepthAgreement& margin, int minCells,

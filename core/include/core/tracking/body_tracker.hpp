@@ -25,8 +25,10 @@
 //     sensor sees that part at the joint: the fitted model drawn as the sensor sees it
 //     (visibility.hpp), one of the joint's parts is the front-most surface around its image
 //     position and the measured depth there agrees with that surface (not with the part behind
-//     it) in at least as many cells as it contradicts it; otherwise Inferred (its limb keeps its
-//     last direction relative to the torso); all NotTracked with no person.
+//     it) in at least as many cells as it contradicts it or shows a surface in front of the
+//     joint's own skin (covered), its image position lies inside the view, and its limb is not
+//     cut by the view's edge before it; otherwise Inferred (its limb keeps its last direction
+//     relative to the torso); all NotTracked with no person.
 // \context create() allocates every buffer (sized from the intrinsics); track() never allocates,
 // never throws; one tracker per sensor, one thread.
 
@@ -105,6 +107,7 @@ class BodyTracker {
   void recoverLimbs() noexcept;
   bool recoverChain(std::size_t chain) noexcept;
   void decideStates() noexcept;
+  std::array<bool, kJointCount> cutByTheView(int margin) const noexcept;
   void learnWidth() noexcept;
   void learnArmLength() noexcept;
   float partDistance(std::size_t part, const Vec3& p) const noexcept;

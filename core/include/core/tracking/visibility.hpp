@@ -46,15 +46,23 @@ class ModelDepth {
   void addEllipticCylinder(std::int8_t part, const Vec3& base, const Vec3& axis, float len,
                            const Vec3& axisA, float halfA, const Vec3& axisB, float halfB) noexcept;
 
-  // Observed support of a joint belonging to the parts in partMask (bit k: part k), from the
-  // person cells within reach (grid cells) of its image position: cells where one of its parts is
-  // the front-most model surface and the measured depth agrees with it and not with the surface
-  // behind count for it; cells where its part is in front but the depth disagrees count against.
+  // Observed support of a joint lying skin metres under its own surface and belonging to the
+  // parts in partMask (bit k: part k), from the person cells within reach (grid cells) of its
+  // image position: cells where one of its parts is the front-most model surface and the measured
+  // depth agrees with it and not with the surface behind count for it (agree); cells where its
+  // part is in front but the depth disagrees count against (disagree), and so do cells where the
+  // measured surface lies nearer than the joint's own skin by more than the margin (covered: a
+  // limb, or the joint's own part folded in front of it). A joint whose image position lies
+  // outside the view has no evidence.
   struct Evidence {
-    int agree = 0, disagree = 0;
+    int agree = 0, disagree = 0, covered = 0;
   };
-  Evidence evidence(const Vec3& joint, std::uint32_t partMask, const Segmenter& seg, int reach,
-                    const DepthAgreement& margin) const noexcept;
+  Evidence evidence(const Vec3& joint, float skin, std::uint32_t partMask, const Segmenter& seg,
+                    int reach, const DepthAgreement& margin) const noexcept;
+  // The grid cell a camera-frame point projects to; false when outside the view (or behind).
+  bool cellOf(const Vec3& p, int& gx, int& gy) const noexcept;
+  // Its image position lies inside the view, at least margin cells from the edge.
+  bool inView(const Vec3& p, int margin) const noexcept;
 
   // The tracker's parts (body_model.hpp) in the pose given by its joints and torso axes (camera
   // frame): the torso an elliptic cylinder from below the hips to the shoulders, the head a
