@@ -34,6 +34,7 @@ BodyModel bodyModelForStature(float h) {
   m.forearmRadius = 0.021f * h;
   m.thighRadius = 0.040f * h;
   m.shinRadius = 0.030f * h;
+  m.footRadius = 0.020f * h;  // half the foot's height at the ankle (Winter: ankle 0.039 H)
   return m;
 }
 
@@ -47,6 +48,7 @@ void BodyModel::setTorsoHalfWidth(float halfWidth) {
   forearmRadius *= k;
   thighRadius *= k;
   shinRadius *= k;
+  footRadius *= k;
 }
 
 float BodyModel::partRadius(Part p) const {
@@ -67,6 +69,9 @@ float BodyModel::partRadius(Part p) const {
     case Part::ShinL:
     case Part::ShinR:
       return shinRadius;
+    case Part::FootL:
+    case Part::FootR:
+      return footRadius;
   }
   return 0.05f;
 }
@@ -89,6 +94,9 @@ float BodyModel::partLength(Part p) const {
     case Part::ShinL:
     case Part::ShinR:
       return shin;
+    case Part::FootL:
+    case Part::FootR:
+      return foot;
   }
   return 0;
 }
@@ -118,6 +126,9 @@ float BodyModel::jointDepth(std::size_t j) const {
     case Joint::KneeLeft:
     case Joint::KneeRight:
       return thighRadius;
+    case Joint::FootLeft:
+    case Joint::FootRight:
+      return footRadius;
     default:
       return shinRadius;
   }

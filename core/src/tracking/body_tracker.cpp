@@ -46,31 +46,35 @@ constexpr std::array<std::uint32_t, kJointCount> kJointParts = {
     bit(Part::ForearmR),
     bit(Part::Torso) | bit(Part::ThighL),
     bit(Part::ThighL) | bit(Part::ShinL),
-    bit(Part::ShinL),
-    bit(Part::ShinL),
+    bit(Part::ShinL) | bit(Part::FootL),
+    bit(Part::FootL),
     bit(Part::Torso) | bit(Part::ThighR),
     bit(Part::ThighR) | bit(Part::ShinR),
-    bit(Part::ShinR),
-    bit(Part::ShinR),
+    bit(Part::ShinR) | bit(Part::FootR),
+    bit(Part::FootR),
 };
 
 // Each limb's joints from its root to its tip, and its parts from the root: a part's joints past
 // its root (first: the index of the first of them) lie beyond it. The forearm's capsule runs to
-// the hand joint, so the wrist lies on it.
+// the hand joint, so the wrist lies on it (an arm has two parts, its last one given twice).
 struct LimbParts {
   std::array<J, 4> joints;
-  std::array<Part, 2> parts;
-  std::array<std::size_t, 2> first;
+  std::array<Part, 3> parts;
+  std::array<std::size_t, 3> first;
 };
 constexpr std::array<LimbParts, 4> kLimbParts = {{
     {{J::ShoulderLeft, J::ElbowLeft, J::WristLeft, J::HandLeft},
-     {Part::UpperArmL, Part::ForearmL},
-     {1, 2}},
+     {Part::UpperArmL, Part::ForearmL, Part::ForearmL},
+     {1, 2, 2}},
     {{J::ShoulderRight, J::ElbowRight, J::WristRight, J::HandRight},
-     {Part::UpperArmR, Part::ForearmR},
-     {1, 2}},
-    {{J::HipLeft, J::KneeLeft, J::AnkleLeft, J::FootLeft}, {Part::ThighL, Part::ShinL}, {1, 2}},
-    {{J::HipRight, J::KneeRight, J::AnkleRight, J::FootRight}, {Part::ThighR, Part::ShinR}, {1, 2}},
+     {Part::UpperArmR, Part::ForearmR, Part::ForearmR},
+     {1, 2, 2}},
+    {{J::HipLeft, J::KneeLeft, J::AnkleLeft, J::FootLeft},
+     {Part::ThighL, Part::ShinL, Part::FootL},
+     {1, 2, 3}},
+    {{J::HipRight, J::KneeRight, J::AnkleRight, J::FootRight},
+     {Part::ThighR, Part::ShinR, Part::FootR},
+     {1, 2, 3}},
 }};
 
 // Principal direction of points q seen from o: the top eigenvector of sum (q - o)(q - o)^T,
@@ -516,6 +520,45 @@ void BodyTracker::fitChain(Part upper, Part lower, std::size_t root, std::size_t
   }
 }
 
+void BodyTracker::fitFoot(Part part, std::size_t knee, std::size_t ankle,
+                          std::size_t tip) noexcept {
+  // The foot from the ankle: the principal direction of its points seen from the ankle joint (the
+  // feet's cells near the floor are kept by the segmentation, segmentation.hpp), held within the
+  // ankle's range of motion against the shin (Kapandji, "The Physiology of the Joints": flexion
+  // 20-30 degrees, extension 30-50 degrees from the foot square to the shin); with too few points
+  // the last direction (in the torso's frame) holds.
+  const Mat3 r = (Mat3() << left_, up_, fwd_).finished();
+  const Vec3 a = joint_[ankle];
+  const Vec3 shin = (a - joint_[knee]).normalized();
+  // Standing, the forefoot joint lies 15 degrees under the ankle's horizontal (ankle 0.039 H,
+  // forefoot joint about half of it, 0.09 H ahead): 75 degrees from the shin's downward line.
+  const Vec3 neutral = (orthogonalised(fwd_, shin) * 0.966f + shin * 0.259f).normalized();
+  constexpr float kMostFlexed = -0.259f;   // cos 105 degrees: 30 degrees of flexion
+  constexpr float kMostExtended = 0.906f;  // cos 25 degrees: 50 degrees of extension
+  auto within = [&](const Vec3& d) {
+    const float c = d.dot(shin);
+    return c >= kMostFlexed && c <= kMostExtended;
+  };
+  Vec3 dir = r * localDir_[tip];
+  if (!(dir.squaredNorm() > 0.5f) || !within(dir)) dir = neutral;
+  const float shift = kFrontHalfMean * model_.footRadius;
+  Mat3 scatter = Mat3::Zero();
+  Vec3 sum = Vec3::Zero();
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < count_; ++i) {
+    if (part_[i] != static_cast<std::int8_t>(part)) continue;
+    const Vec3 q = points_[i] + points_[i].normalized() * shift - a;
+    const float w = 1.0f / (1.0f + (dist_[i] / 0.03f) * (dist_[i] / 0.03f));  // Cauchy kernel
+    scatter += w * q * q.transpose();
+    sum += w * q;
+    ++n;
+  }
+  Vec3 d;
+  if (n >= 6 && directionFrom(a, scatter, sum, d) && within(d)) dir = d;
+  localDir_[tip] = r.transpose() * dir;
+  joint_[tip] = a + dir * model_.foot;
+}
+
 void BodyTracker::decideStates() noexcept {
   // Support of a part: its points against the points its visible area would give at its depth.
   std::array<bool, kPartCount> ok{};
@@ -554,10 +597,12 @@ void BodyTracker::decideStates() noexcept {
   supported[idx(J::WristRight)] = supported[idx(J::HandRight)] = any({Part::ForearmR});
   supported[idx(J::HipLeft)] = any({Part::Torso, Part::ThighL});
   supported[idx(J::KneeLeft)] = any({Part::ThighL, Part::ShinL});
-  supported[idx(J::AnkleLeft)] = supported[idx(J::FootLeft)] = any({Part::ShinL});
+  supported[idx(J::AnkleLeft)] = any({Part::ShinL, Part::FootL});
+  supported[idx(J::FootLeft)] = any({Part::FootL});
   supported[idx(J::HipRight)] = any({Part::Torso, Part::ThighR});
   supported[idx(J::KneeRight)] = any({Part::ThighR, Part::ShinR});
-  supported[idx(J::AnkleRight)] = supported[idx(J::FootRight)] = any({Part::ShinR});
+  supported[idx(J::AnkleRight)] = any({Part::ShinR, Part::FootR});
+  supported[idx(J::FootRight)] = any({Part::FootR});
   // Seen: the joint's part is what the sensor sees there, by the observed depth against the
   // model's rendered surface (visibility.hpp), over the same neighbourhood as the tracker's grid
   // covers of about 4 pixels.
@@ -1209,6 +1254,8 @@ const Skeleton& BodyTracker::track(const DepthFrameView& frame,
              idx(J::FootLeft), false);
     fitChain(Part::ThighR, Part::ShinR, idx(J::HipRight), idx(J::KneeRight), idx(J::AnkleRight),
              idx(J::FootRight), false);
+    fitFoot(Part::FootL, idx(J::KneeLeft), idx(J::AnkleLeft), idx(J::FootLeft));
+    fitFoot(Part::FootR, idx(J::KneeRight), idx(J::AnkleRight), idx(J::FootRight));
   }
   assign();
   if (framesSinceInit_ < config_.learnFrames) {

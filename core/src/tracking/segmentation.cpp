@@ -180,6 +180,20 @@ void Segmenter::fitFloor(const std::optional<Vec3>& up) noexcept {
   if (nn.dot(prior) < cosMax) nn = bestN;
   floorNormal_ = nn;
   floorOffset_ = -nn.dot(mean);
+  // The inliers' spread along the normal: the smallest eigenvalue of their scatter (when the
+  // refined normal was not kept, their RMS height about it).
+  float spread2 = eig.eigenvalues()(0) / static_cast<float>(m);
+  if (nn == bestN) {
+    double s2 = 0;
+    for (std::size_t k = 0; k < count; ++k) {
+      const float hk = nn.dot(points_[static_cast<std::size_t>(sample_[k])]) + floorOffset_;
+      if (std::fabs(bestN.dot(points_[static_cast<std::size_t>(sample_[k])]) + bestD) <
+          kFloorInlierM)
+        s2 += static_cast<double>(hk * hk);
+    }
+    spread2 = static_cast<float>(s2 / static_cast<double>(m));
+  }
+  floorSpread_ = std::sqrt(std::max(0.0f, spread2));
   floorValid_ = true;
   floorScore_ = bestScore;
 }
@@ -305,6 +319,54 @@ void Segmenter::choosePerson() noexcept {
   personCount_ = count;
   havePrevious_ = true;
   previousCentroid_ = person_.centroid;
+  if (floorValid_) growFeet();
+}
+
+float Segmenter::footHeight() const {
+  return std::clamp(options_.floorSpreads * floorSpread_, options_.minFootHeightM,
+                    options_.floorMarginM);
+}
+
+void Segmenter::growFeet() noexcept {
+  // From the person's cells in the floor's band, into the band's other cells that stand above the
+  // floor's noise and whose depth continues the person's (the same jump as the regions): a foot
+  // joins, the floor under and around it (below footHeight()) does not. The background model is
+  // not asked: the floor behind a foot lies within its tolerance.
+  const float low = footHeight(), band = options_.footBandM;
+  const auto w = static_cast<std::int32_t>(gw_), h = static_cast<std::int32_t>(gh_);
+  const Vec3* points = points_.data();
+  std::int32_t* label = label_.data();
+  std::int32_t* stack = stack_.data();
+  std::int32_t* cells = personCells_.data();
+  const std::int32_t person = personLabel_;
+  const Vec3 normal = floorNormal_;
+  const float offset = floorOffset_, jumpM = options_.jumpM, jumpPerM2 = options_.jumpPerM2;
+  auto inBand = [&](std::int32_t i) {
+    const float z = points[i].z();
+    if (z <= 0) return false;
+    const float above = normal.dot(points[i]) + offset;
+    return above > low && above <= band;
+  };
+  std::size_t top = 0;
+  const std::size_t own = personCount_;
+  for (std::size_t k = 0; k < own; ++k)
+    if (normal.dot(points[cells[k]]) + offset <= band) stack[top++] = cells[k];
+  std::size_t count = personCount_;
+  while (top) {
+    const std::int32_t i = stack[--top];
+    const std::int32_t x = i % w, y = i / w;
+    const float z = points[i].z(), j = jumpM + jumpPerM2 * z * z;
+    const std::int32_t nb[4] = {x > 0 ? i - 1 : -1, x + 1 < w ? i + 1 : -1, y > 0 ? i - w : -1,
+                                y + 1 < h ? i + w : -1};
+    for (const std::int32_t k : nb) {
+      if (k < 0 || label[k] == person || !inBand(k)) continue;
+      if (std::fabs(points[k].z() - z) > j) continue;
+      label[k] = person;
+      cells[count++] = k;
+      stack[top++] = k;
+    }
+  }
+  personCount_ = count;
 }
 
 void Segmenter::updateBackground() noexcept {

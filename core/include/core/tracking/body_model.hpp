@@ -13,7 +13,8 @@
 
 namespace tandem::tracking {
 
-// Capsules and the torso's elliptic cylinder the depth points are fitted to.
+// Capsules and the torso's elliptic cylinder the depth points are fitted to (a foot: a capsule
+// from the ankle to the forefoot joint).
 enum class Part : std::uint8_t {
   Torso,
   Head,
@@ -25,8 +26,10 @@ enum class Part : std::uint8_t {
   ShinL,
   ThighR,
   ShinR,
+  FootL,
+  FootR,
 };
-inline constexpr std::size_t kPartCount = 10;
+inline constexpr std::size_t kPartCount = 12;
 
 // Each part's axis ends: a limb's capsule runs between its two joints (the forearm to the hand
 // joint), the head is a sphere at its joint; the torso's axis is computed from the hips and the
@@ -46,6 +49,8 @@ inline constexpr std::array<PartAxis, kPartCount> kPartAxis = {{
     {Joint::KneeLeft, Joint::AnkleLeft},
     {Joint::HipRight, Joint::KneeRight},
     {Joint::KneeRight, Joint::AnkleRight},
+    {Joint::AnkleLeft, Joint::FootLeft},
+    {Joint::AnkleRight, Joint::FootRight},
 }};
 
 struct BodyModel {
@@ -57,7 +62,7 @@ struct BodyModel {
   float thigh = 0, shin = 0, foot = 0;
   // Radii (m): the torso as an elliptic cylinder, limbs as capsules.
   float torsoHalfWidth = 0, torsoHalfDepth = 0, head = 0;
-  float upperArmRadius = 0, forearmRadius = 0, thighRadius = 0, shinRadius = 0;
+  float upperArmRadius = 0, forearmRadius = 0, thighRadius = 0, shinRadius = 0, footRadius = 0;
 
   float partRadius(Part p) const;
   float partLength(Part p) const;

@@ -101,6 +101,7 @@ class BodyTracker {
   void fitHead() noexcept;
   void fitChain(Part upper, Part lower, std::size_t root, std::size_t mid, std::size_t end,
                 std::size_t tip, bool arm) noexcept;
+  void fitFoot(Part part, std::size_t knee, std::size_t ankle, std::size_t tip) noexcept;
   void placeTorsoJoints() noexcept;
   void pointLimbsAtExtrema() noexcept;
   void geodesicExtrema() noexcept;

@@ -10,6 +10,8 @@
 //    than a jump; the person is the largest region of a person's size (a human's height and
 //    width), preferring the one tracked in the last frame; small regions lying inside the person's
 //    bounds (a forearm separated by a depth jump) join it.
+//  - the feet: the floor's band next to the person's own cells, above the floor's measured noise,
+//    joins the person (the floor margin alone would cut a standing foot away);
 // Input whose background is already removed (zeros) works: no floor, no background, one region.
 // \context configure() allocates every buffer; segment() allocates nothing.
 
@@ -35,6 +37,15 @@ struct SegmentationOptions {
   int backgroundAdoptFrames = 150;  // a new static object becomes background after this (5 s)
   float minPersonHeightM = 0.45f, maxPersonHeightM = 2.5f, maxPersonWidthM = 1.7f;
   float minPersonAreaM2 = 0.05f;
+  // Feet: the floor margin cuts a foot standing on the floor away (its top lies 3-5 cm above the
+  // floor). Cells of the floor's band up to footBandM, depth-connected to the person's own cells,
+  // join the person when they stand above the floor by more than floorSpreads times the floor's
+  // measured spread (its points' RMS height about the fitted plane; 3: all but 0.3 % of the floor's
+  // points under it, for normal noise), at least minFootHeightM.
+  float footBandM =
+      0.12f;  // the top of a foot: under the ankle joint (Winter 0.039 H) + its radius
+  float floorSpreads = 3.0f;
+  float minFootHeightM = 0.01f;
 };
 
 struct Component {
@@ -69,6 +80,10 @@ class Segmenter {
   bool floorFound() const { return floorValid_; }
   // Signed height above the floor (camera frame point), when the floor is known.
   float heightAboveFloor(const Vec3& p) const { return floorNormal_.dot(p) + floorOffset_; }
+  // The floor's points' RMS height about the fitted plane (m), when the floor is known.
+  float floorSpread() const { return floorSpread_; }
+  // Above this height a point near the floor is not floor (the feet's cells, see footBandM).
+  float footHeight() const;
   const Component& person() const { return person_; }
   std::size_t componentCount() const { return componentCount_; }
   std::span<const Component> components() const { return {components_.data(), componentCount_}; }
@@ -78,6 +93,7 @@ class Segmenter {
   void fitFloor(const std::optional<Vec3>& up) noexcept;
   void label() noexcept;
   void choosePerson() noexcept;
+  void growFeet() noexcept;
   void updateBackground() noexcept;
 
   Intrinsics in_;
@@ -100,6 +116,7 @@ class Segmenter {
   Vec3 up_ = Vec3(0, -1, 0);
   Vec3 floorNormal_ = Vec3(0, -1, 0);
   float floorOffset_ = 0;
+  float floorSpread_ = 0;
   bool floorValid_ = false;
   std::size_t floorScore_ = 0;
   std::uint32_t rng_ = 0x9e3779b9u;
