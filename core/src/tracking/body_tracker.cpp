@@ -54,6 +54,13 @@ constexpr std::array<std::uint32_t, kJointCount> kJointParts = {
     bit(Part::FootR),
 };
 
+// The legs' parts, which meet at the knee and the ankle: there the depth cannot tell the two
+// overlapping surfaces apart (visibility.hpp, overlapMask). Not the arms': a forearm folded onto
+// the upper arm lies less than the depth margin in front of it, and that test must stay (measured:
+// with the arms' parts too, hidden elbows reported Tracked rose from 3 to 16 %).
+constexpr std::uint32_t kLegOverlap = bit(Part::ThighL) | bit(Part::ShinL) | bit(Part::FootL) |
+                                      bit(Part::ThighR) | bit(Part::ShinR) | bit(Part::FootR);
+
 // Each limb's joints from its root to its tip, and its parts from the root: a part's joints past
 // its root (first: the index of the first of them) lie beyond it. The forearm's capsule runs to
 // the hand joint, so the wrist lies on it (an arm has two parts, its last one given twice).
@@ -614,8 +621,8 @@ void BodyTracker::decideStates() noexcept {
   // to the image's edge, is a guess).
   const std::array<bool, kJointCount> cut = cutByTheView(reach);
   for (std::size_t j = 0; j < kJointCount; ++j) {
-    const auto ev = view_.evidence(joint_[j], model_.jointDepth(j), kJointParts[j], seg_, reach,
-                                   config_.agreement);
+    const auto ev = view_.evidence(joint_[j], model_.jointDepth(j), kJointParts[j],
+                                   kJointParts[j] & kLegOverlap, seg_, reach, config_.agreement);
     const bool shown = !cut[j] && ev.agree >= 2 && ev.agree >= ev.disagree + ev.covered;
     out_.state[j] = supported[j] && shown ? TrackingState::Tracked : TrackingState::Inferred;
     out_.position[j] =

@@ -45,6 +45,7 @@ void ModelDepth::configure(const Intrinsics& in, int stride, int gridWidth, int 
   gh_ = gridHeight;
   const auto n = static_cast<std::size_t>(gw_) * static_cast<std::size_t>(gh_);
   front_.assign(n, kNone);
+  back_.assign(n, kNone);
   z1_.assign(n, kFar);
   z2_.assign(n, kFar);
   dirty_ = {0, 0, gw_ - 1, gh_ - 1};
@@ -56,7 +57,7 @@ void ModelDepth::clear() noexcept {
     const auto row = static_cast<std::size_t>(y) * static_cast<std::size_t>(gw_);
     for (int x = dirty_.x0; x <= dirty_.x1; ++x) {
       const std::size_t c = row + static_cast<std::size_t>(x);
-      front_[c] = kNone;
+      front_[c] = back_[c] = kNone;
       z1_[c] = z2_[c] = kFar;
     }
   }
@@ -95,10 +96,12 @@ void ModelDepth::put(std::size_t cell, std::int8_t part, float z) noexcept {
   // Each part is drawn once, so the two layers always hold two different parts.
   if (z < z1_[cell]) {
     z2_[cell] = z1_[cell];
+    back_[cell] = front_[cell];
     z1_[cell] = z;
     front_[cell] = part;
   } else if (z < z2_[cell]) {
     z2_[cell] = z;
+    back_[cell] = part;
   }
 }
 
@@ -169,8 +172,8 @@ void ModelDepth::drawBody(const BodyModel& model, const std::array<Vec3, kJointC
 }
 
 ModelDepth::Evidence ModelDepth::evidence(const Vec3& joint, float skin, std::uint32_t partMask,
-                                          const Segmenter& seg, int reach,
-                                          const DepthAgreement& margin) const noexcept {
+                                          std::uint32_t overlapMask, const Segmenter& seg,
+                                          int reach, const DepthAgreement& margin) const noexcept {
   Evidence ev;
   int gx = 0, gy = 0;
   if (!cellOf(joint, gx, gy)) return ev;  // outside the view: nothing of it is seen
@@ -183,7 +186,8 @@ ModelDepth::Evidence ModelDepth::evidence(const Vec3& joint, float skin, std::ui
       const auto cell = static_cast<std::int32_t>(c);
       const Vec3& q = seg.point(cell);
       if (q.z() <= 0 || !seg.isPerson(cell)) {
-        ++ev.disagree;  // the model's part where the sensor sees no person: free space
+        // The model's part where the sensor sees no person: free space (unless both are the floor).
+        if (!onTheFloor(x, y, c, q, seg, margin)) ++ev.disagree;
         continue;
       }
       const float tol = margin.at(q.z());
@@ -194,7 +198,13 @@ ModelDepth::Evidence ModelDepth::evidence(const Vec3& joint, float skin, std::ui
         continue;
       }
       const float front = std::fabs(q.z() - z1_[c]);
-      const float behind = std::fabs(q.z() - z2_[c]);
+      // The part behind does not count where it is one of the joint's overlapping parts and its
+      // surface lies within the margin of the front one: the shin and the foot at an ankle (the
+      // thigh and the shin at a knee) overlap there, the depth cannot tell them apart and both
+      // are the joint's.
+      const std::int8_t b = back_[c];
+      const bool own = b != kNone && (overlapMask & (1u << static_cast<unsigned>(b))) != 0;
+      const float behind = own && z2_[c] - z1_[c] <= tol ? kFar : std::fabs(q.z() - z2_[c]);
       if (front <= tol && behind > front) {
         ++ev.agree;
       } else if (front > tol) {
@@ -203,6 +213,19 @@ ModelDepth::Evidence ModelDepth::evidence(const Vec3& joint, float skin, std::ui
     }
   }
   return ev;
+}
+
+bool ModelDepth::onTheFloor(int gx, int gy, std::size_t cell, const Vec3& measured,
+                            const Segmenter& seg, const DepthAgreement& margin) const noexcept {
+  // The sensor sees the floor there, and the model's surface there lies within the floor's band
+  // that the segmentation cannot tell from the floor (a foot's sole, a capsule's underside): the
+  // cell says nothing about the part.
+  if (!seg.floorFound() || measured.z() <= 0) return false;
+  const float limit = seg.footHeight();
+  if (seg.heightAboveFloor(measured) > limit) return false;
+  const Vec3 d = ray(gx, gy);
+  const Vec3 surface = d * (z1_[cell] / d.z());
+  return seg.heightAboveFloor(surface) <= limit + margin.at(surface.z());
 }
 
 bool ModelDepth::cellOf(const Vec3& p, int& gx, int& gy) const noexcept {
@@ -229,11 +252,12 @@ void ModelDepth::partAgreement(const Segmenter& seg, const DepthAgreement& margi
       const std::int8_t p = front_[c];
       if (p == kNone) continue;
       const auto k = static_cast<std::size_t>(p);
-      ++all[k];
       const auto cell = static_cast<std::int32_t>(c);
       const Vec3& q = seg.point(cell);
-      if (q.z() > 0 && seg.isPerson(cell) && std::fabs(q.z() - z1_[c]) <= margin.at(q.z()))
-        ++agree[k];
+      const bool person = q.z() > 0 && seg.isPerson(cell);
+      if (!person && onTheFloor(x, y, c, q, seg, margin)) continue;
+      ++all[k];
+      if (person && std::fabs(q.z() - z1_[c]) <= margin.at(q.z())) ++agree[k];
     }
   }
   for (std::size_t k = 0; k < kPartCount; ++k)

@@ -57,8 +57,11 @@ class ModelDepth {
   struct Evidence {
     int agree = 0, disagree = 0, covered = 0;
   };
-  Evidence evidence(const Vec3& joint, float skin, std::uint32_t partMask, const Segmenter& seg,
-                    int reach, const DepthAgreement& margin) const noexcept;
+  // overlapMask: the joint's parts that meet and overlap at it, whose surfaces the depth cannot
+  // tell apart there (the part behind the front one is not asked about when it is one of them).
+  Evidence evidence(const Vec3& joint, float skin, std::uint32_t partMask,
+                    std::uint32_t overlapMask, const Segmenter& seg, int reach,
+                    const DepthAgreement& margin) const noexcept;
   // The grid cell a camera-frame point projects to; false when outside the view (or behind).
   bool cellOf(const Vec3& p, int& gx, int& gy) const noexcept;
   // Its image position lies inside the view, at least margin cells from the edge.
@@ -87,11 +90,13 @@ class ModelDepth {
   bool boxOf(const Vec3& a, const Vec3& b, float r, Box& box) noexcept;  // and marks it dirty
   Vec3 ray(int gx, int gy) const noexcept;  // unit direction through a grid cell's pixel
   void put(std::size_t cell, std::int8_t part, float z) noexcept;
+  bool onTheFloor(int gx, int gy, std::size_t cell, const Vec3& measured, const Segmenter& seg,
+                  const DepthAgreement& margin) const noexcept;
 
   Intrinsics in_;
   int stride_ = 1, gw_ = 0, gh_ = 0;
-  std::vector<std::int8_t> front_;
-  std::vector<float> z1_, z2_;  // front-most depth; nearest other part's depth behind it
+  std::vector<std::int8_t> front_, back_;  // the front-most part; the part behind it
+  std::vector<float> z1_, z2_;             // front-most depth; nearest other part's depth behind it
   Box dirty_{0, 0, -1, -1};
 };
 
