@@ -2,7 +2,8 @@
 // tracked; the person leaving gives NotTracked and coming back is found again; a hidden arm is
 // reported Inferred; no left/right swap through a 60 degree turn; the same input gives the same
 // output; no allocation per frame; an arm behind the torso is Inferred and in front Tracked; a
-// partial frame holds the last pose.
+// partial frame holds the last pose; feet on the floor are placed and Tracked; a hip behind the
+// raised thigh and hands above the view are not Tracked.
 
 #include <gtest/gtest.h>
 
@@ -341,6 +342,88 @@ TEST(BodyTracker, APartialFrameHoldsTheLastPose) {
   std::size_t tracked = 0;
   for (auto st : tracker.skeleton().state) tracked += st == TrackingState::Tracked;
   EXPECT_GE(tracked, 15u);
+}
+
+// Feet, the hips behind a raised thigh, and hands above the view (the foot part and the states'
+// cover and view-edge rules, body_tracker.hpp step 4).
+
+TEST(BodyTracker, FeetOnTheFloorArePlacedAndTrackedWhereSeen) {
+  // Standing on the floor the feet's cells lie within the floor margin; the segmentation keeps
+  // them and the foot part is fitted to them.
+  Scene scene(std::make_shared<PoseOverTime>(standing, BodyShape{1.75f, 1.0f}), sensorAt(20));
+  BodyTracker tracker = makeTracker();
+  std::size_t seen = 0, tracked = 0;
+  double error = 0;
+  for (std::uint64_t k = 0; k < 30; ++k) {
+    const Skeleton& s = tracker.track(scene.frame(k), scene.sensor->gravity());
+    if (k < 10) continue;
+    for (std::size_t j : {index(Joint::FootLeft), index(Joint::FootRight)}) {
+      if (!scene.sensor->truth().visible[j]) continue;
+      ++seen;
+      tracked += s.state[j] == TrackingState::Tracked;
+      error += static_cast<double>((s.position[j] - scene.sensor->truth().sensor[j]).norm());
+    }
+  }
+  ASSERT_GE(seen, 30u) << "both feet should be in view";
+  EXPECT_GE(static_cast<double>(tracked), 0.8 * static_cast<double>(seen));
+  EXPECT_LT(error / static_cast<double>(seen), 0.05);
+}
+
+// Marching's high knee: the left thigh raised towards the sensor, in front of the left hip.
+PoseParams kneeUp(double) {
+  PoseParams p;
+  p.legL.lift = 0.45f;
+  p.legL.fwd = 0.15f;
+  return p;
+}
+
+TEST(BodyTracker, AHipBehindTheRaisedThighIsInferred) {
+  Scene scene(std::make_shared<PoseOverTime>(kneeUp, BodyShape{1.75f, 1.0f}), sensorAt(0));
+  BodyTracker tracker = makeTracker();
+  std::size_t hidden = 0, hiddenTracked = 0;
+  for (std::uint64_t k = 0; k < 30; ++k) {
+    const Skeleton& s = tracker.track(scene.frame(k), scene.sensor->gravity());
+    if (k < 10) continue;
+    const std::size_t j = index(Joint::HipLeft);
+    if (scene.sensor->truth().visible[j]) continue;
+    ++hidden;
+    hiddenTracked += s.state[j] == TrackingState::Tracked;
+  }
+  ASSERT_GE(hidden, 15u) << "the raised thigh should hide the left hip";
+  // Before the cover rule: 14 of 20 hidden hip frames were Tracked (the thigh is the hip's part).
+  EXPECT_LE(static_cast<double>(hiddenTracked), 0.1 * static_cast<double>(hidden));
+}
+
+// Both arms raised forwards and up, elbows bent, the sensor close enough that the forearms run out
+// of the view's top.
+PoseParams armsUp(double) {
+  PoseParams p;
+  p.armL.flex = p.armR.flex = 130;
+  p.armL.abd = p.armR.abd = 30;
+  p.armL.elbow = p.armR.elbow = 50;
+  return p;
+}
+
+TEST(BodyTracker, HandsAboveTheViewAreNotTracked) {
+  Placement near = sensorAt(0);
+  near.position.z() = 1.9f;
+  Scene scene(std::make_shared<PoseOverTime>(armsUp, BodyShape{1.80f, 1.0f}), near);
+  BodyTracker tracker = makeTracker();
+  std::size_t hidden = 0, hiddenTracked = 0;
+  for (std::uint64_t k = 0; k < 30; ++k) {
+    const Skeleton& s = tracker.track(scene.frame(k), scene.sensor->gravity());
+    if (k < 10) continue;
+    for (std::size_t j : {index(Joint::HandLeft), index(Joint::HandRight), index(Joint::WristLeft),
+                          index(Joint::WristRight)}) {
+      if (scene.sensor->truth().visible[j]) continue;
+      ++hidden;
+      hiddenTracked += s.state[j] == TrackingState::Tracked;
+    }
+  }
+  ASSERT_GE(hidden, 30u) << "the hands should be above the view";
+  // Before the edge rule: 32 of 80 hidden wrist and hand frames were Tracked, now 10 (a wrist
+  // whose forearm the model ends inside the view can still pass).
+  EXPECT_LE(static_cast<double>(hiddenTracked), 0.2 * static_cast<double>(hidden));
 }
 
 }  // namespace
