@@ -46,13 +46,43 @@ constexpr std::array<std::uint32_t, kJointCount> kJointParts = {
     bit(Part::ForearmR),
     bit(Part::Torso) | bit(Part::ThighL),
     bit(Part::ThighL) | bit(Part::ShinL),
-    bit(Part::ShinL),
-    bit(Part::ShinL),
+    bit(Part::ShinL) | bit(Part::FootL),
+    bit(Part::FootL),
     bit(Part::Torso) | bit(Part::ThighR),
     bit(Part::ThighR) | bit(Part::ShinR),
-    bit(Part::ShinR),
-    bit(Part::ShinR),
+    bit(Part::ShinR) | bit(Part::FootR),
+    bit(Part::FootR),
 };
+
+// The legs' parts, which meet at the knee and the ankle: there the depth cannot tell the two
+// overlapping surfaces apart (visibility.hpp, overlapMask). Not the arms': a forearm folded onto
+// the upper arm lies less than the depth margin in front of it, and that test must stay (measured:
+// with the arms' parts too, hidden elbows reported Tracked rose from 3 to 16 %).
+constexpr std::uint32_t kLegOverlap = bit(Part::ThighL) | bit(Part::ShinL) | bit(Part::FootL) |
+                                      bit(Part::ThighR) | bit(Part::ShinR) | bit(Part::FootR);
+
+// Each limb's joints from its root to its tip, and its parts from the root: a part's joints past
+// its root (first: the index of the first of them) lie beyond it. The forearm's capsule runs to
+// the hand joint, so the wrist lies on it (an arm has two parts, its last one given twice).
+struct LimbParts {
+  std::array<J, 4> joints;
+  std::array<Part, 3> parts;
+  std::array<std::size_t, 3> first;
+};
+constexpr std::array<LimbParts, 4> kLimbParts = {{
+    {{J::ShoulderLeft, J::ElbowLeft, J::WristLeft, J::HandLeft},
+     {Part::UpperArmL, Part::ForearmL, Part::ForearmL},
+     {1, 2, 2}},
+    {{J::ShoulderRight, J::ElbowRight, J::WristRight, J::HandRight},
+     {Part::UpperArmR, Part::ForearmR, Part::ForearmR},
+     {1, 2, 2}},
+    {{J::HipLeft, J::KneeLeft, J::AnkleLeft, J::FootLeft},
+     {Part::ThighL, Part::ShinL, Part::FootL},
+     {1, 2, 3}},
+    {{J::HipRight, J::KneeRight, J::AnkleRight, J::FootRight},
+     {Part::ThighR, Part::ShinR, Part::FootR},
+     {1, 2, 3}},
+}};
 
 // Principal direction of points q seen from o: the top eigenvector of sum (q - o)(q - o)^T,
 // pointing towards the points.
@@ -497,6 +527,45 @@ void BodyTracker::fitChain(Part upper, Part lower, std::size_t root, std::size_t
   }
 }
 
+void BodyTracker::fitFoot(Part part, std::size_t knee, std::size_t ankle,
+                          std::size_t tip) noexcept {
+  // The foot from the ankle: the principal direction of its points seen from the ankle joint (the
+  // feet's cells near the floor are kept by the segmentation, segmentation.hpp), held within the
+  // ankle's range of motion against the shin (Kapandji, "The Physiology of the Joints": flexion
+  // 20-30 degrees, extension 30-50 degrees from the foot square to the shin); with too few points
+  // the last direction (in the torso's frame) holds.
+  const Mat3 r = (Mat3() << left_, up_, fwd_).finished();
+  const Vec3 a = joint_[ankle];
+  const Vec3 shin = (a - joint_[knee]).normalized();
+  // Standing, the forefoot joint lies 15 degrees under the ankle's horizontal (ankle 0.039 H,
+  // forefoot joint about half of it, 0.09 H ahead): 75 degrees from the shin's downward line.
+  const Vec3 neutral = (orthogonalised(fwd_, shin) * 0.966f + shin * 0.259f).normalized();
+  constexpr float kMostFlexed = -0.259f;   // cos 105 degrees: 30 degrees of flexion
+  constexpr float kMostExtended = 0.906f;  // cos 25 degrees: 50 degrees of extension
+  auto within = [&](const Vec3& d) {
+    const float c = d.dot(shin);
+    return c >= kMostFlexed && c <= kMostExtended;
+  };
+  Vec3 dir = r * localDir_[tip];
+  if (!(dir.squaredNorm() > 0.5f) || !within(dir)) dir = neutral;
+  const float shift = kFrontHalfMean * model_.footRadius;
+  Mat3 scatter = Mat3::Zero();
+  Vec3 sum = Vec3::Zero();
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < count_; ++i) {
+    if (part_[i] != static_cast<std::int8_t>(part)) continue;
+    const Vec3 q = points_[i] + points_[i].normalized() * shift - a;
+    const float w = 1.0f / (1.0f + (dist_[i] / 0.03f) * (dist_[i] / 0.03f));  // Cauchy kernel
+    scatter += w * q * q.transpose();
+    sum += w * q;
+    ++n;
+  }
+  Vec3 d;
+  if (n >= 6 && directionFrom(a, scatter, sum, d) && within(d)) dir = d;
+  localDir_[tip] = r.transpose() * dir;
+  joint_[tip] = a + dir * model_.foot;
+}
+
 void BodyTracker::decideStates() noexcept {
   // Support of a part: its points against the points its visible area would give at its depth.
   std::array<bool, kPartCount> ok{};
@@ -535,23 +604,75 @@ void BodyTracker::decideStates() noexcept {
   supported[idx(J::WristRight)] = supported[idx(J::HandRight)] = any({Part::ForearmR});
   supported[idx(J::HipLeft)] = any({Part::Torso, Part::ThighL});
   supported[idx(J::KneeLeft)] = any({Part::ThighL, Part::ShinL});
-  supported[idx(J::AnkleLeft)] = supported[idx(J::FootLeft)] = any({Part::ShinL});
+  supported[idx(J::AnkleLeft)] = any({Part::ShinL, Part::FootL});
+  supported[idx(J::FootLeft)] = any({Part::FootL});
   supported[idx(J::HipRight)] = any({Part::Torso, Part::ThighR});
   supported[idx(J::KneeRight)] = any({Part::ThighR, Part::ShinR});
-  supported[idx(J::AnkleRight)] = supported[idx(J::FootRight)] = any({Part::ShinR});
+  supported[idx(J::AnkleRight)] = any({Part::ShinR, Part::FootR});
+  supported[idx(J::FootRight)] = any({Part::FootR});
   // Seen: the joint's part is what the sensor sees there, by the observed depth against the
   // model's rendered surface (visibility.hpp), over the same neighbourhood as the tracker's grid
   // covers of about 4 pixels.
   view_.drawBody(model_, joint_, up_, left_, fwd_);
   const int reach = std::max(1, 4 / seg_.stride());
   view_.partAgreement(seg_, config_.agreement, 8, partShown_);  // 8 cells: a hand's worth
+  // A limb cut by the edge of the view: the joints past where it leaves the view are not seen,
+  // wherever the model puts them (the model's hand inside the view, on a forearm whose points run
+  // to the image's edge, is a guess).
+  const std::array<bool, kJointCount> cut = cutByTheView(reach);
   for (std::size_t j = 0; j < kJointCount; ++j) {
-    const auto ev = view_.evidence(joint_[j], kJointParts[j], seg_, reach, config_.agreement);
-    const bool shown = ev.agree >= 2 && ev.agree >= ev.disagree;
+    const auto ev = view_.evidence(joint_[j], model_.jointDepth(j), kJointParts[j],
+                                   kJointParts[j] & kLegOverlap, seg_, reach, config_.agreement);
+    const bool shown = !cut[j] && ev.agree >= 2 && ev.agree >= ev.disagree + ev.covered;
     out_.state[j] = supported[j] && shown ? TrackingState::Tracked : TrackingState::Inferred;
     out_.position[j] =
         Vec3(-joint_[j].x(), -joint_[j].y(), joint_[j].z());  // camera -> skeleton space
   }
+}
+
+std::array<bool, kJointCount> BodyTracker::cutByTheView(int margin) const noexcept {
+  // The limb parts that person cells on the grid's edge belong to (nearest part, the torso and
+  // head included so that their cells are not given to a limb).
+  std::array<bool, kPartCount> partCut{};
+  const int w = seg_.gridWidth(), h = seg_.gridHeight();
+  auto mark = [&](int x, int y) {
+    const std::int32_t cell = y * w + x;
+    if (!seg_.isPerson(cell)) return;
+    const Vec3& p = seg_.point(cell);
+    float best = config_.outlierM;
+    std::size_t nearest = kPartCount;
+    for (std::size_t k = 0; k < kPartCount; ++k) {
+      const float d = partDistance(k, p);
+      if (d < best) {
+        best = d;
+        nearest = k;
+      }
+    }
+    if (nearest < kPartCount) partCut[nearest] = true;
+  };
+  for (int x = 0; x < w; ++x) {
+    mark(x, 0);
+    mark(x, h - 1);
+  }
+  for (int y = 1; y + 1 < h; ++y) {
+    mark(0, y);
+    mark(w - 1, y);
+  }
+  // Along each limb (root, middle, end, tip joints; its parts from root to tip), a cut part hides
+  // the joints beyond its root, unless the model too takes the limb out of the view (its tip
+  // outside) and the joint lies well inside it: then the joint is judged on the depth as any other.
+  std::array<bool, kJointCount> cut{};
+  for (const LimbParts& l : kLimbParts) {
+    const bool modelLeaves = !view_.inView(joint_[idx(l.joints[3])], 0);
+    for (std::size_t s = 0; s < l.parts.size(); ++s) {
+      if (!partCut[static_cast<std::size_t>(l.parts[s])]) continue;
+      for (std::size_t i = l.first[s]; i < 4; ++i) {
+        const std::size_t j = idx(l.joints[i]);
+        if (!(modelLeaves && view_.inView(joint_[j], margin))) cut[j] = true;
+      }
+    }
+  }
+  return cut;
 }
 
 void BodyTracker::learnWidth() noexcept {
@@ -1158,6 +1279,8 @@ const Skeleton& BodyTracker::track(const DepthFrameView& frame,
              idx(J::FootLeft), false);
     fitChain(Part::ThighR, Part::ShinR, idx(J::HipRight), idx(J::KneeRight), idx(J::AnkleRight),
              idx(J::FootRight), false);
+    fitFoot(Part::FootL, idx(J::KneeLeft), idx(J::AnkleLeft), idx(J::FootLeft));
+    fitFoot(Part::FootR, idx(J::KneeRight), idx(J::AnkleRight), idx(J::FootRight));
   }
   assign();
   if (framesSinceInit_ < config_.learnFrames) {
