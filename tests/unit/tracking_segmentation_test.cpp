@@ -75,5 +75,38 @@ TEST(TrackingSegmentation, BackgroundAlreadyRemoved) {
   }
 }
 
+// Arms held out to the sides with the forearms up (the "goal post"): the sensor has no depth for a
+// few pixels where the upper arm meets the shoulder's side, which cut both arms off the body.
+// Before regions were joined across such gaps, none of the arms' pixels was the person's.
+PoseParams goalPost(double) {
+  PoseParams p;
+  p.armL = p.armR = ArmPose{10, 88, 90, 95};
+  return p;
+}
+
+TEST(TrackingSegmentation, ArmsCutOffByMissingDepthStayThePersons) {
+  Scene scene(std::make_shared<PoseOverTime>(goalPost, BodyShape{1.58f, 0.88f}), sensorAt(0));
+  Segmenter seg;
+  seg.configure(kinectV1Intrinsics(), {});
+  for (std::uint64_t k = 0; k < 3; ++k) {
+    ASSERT_TRUE(seg.segment(scene.frame(k), std::nullopt)) << "frame " << k;
+    const DepthRenderer& r = scene.sensor->renderer();
+    const int s = seg.stride();
+    std::size_t arm = 0, hit = 0;
+    for (int gy = 0; gy < seg.gridHeight(); ++gy) {
+      for (int gx = 0; gx < seg.gridWidth(); ++gx) {
+        const auto px = static_cast<std::size_t>(gy * s * r.intrinsics().width + gx * s);
+        const BodyPart b = r.parts()[px];
+        const bool isArm = b >= BodyPart::UpperArmLeft && b <= BodyPart::HandRight;
+        if (!isArm || r.millimetres()[px] == 0) continue;
+        ++arm;
+        hit += seg.isPerson(gy * seg.gridWidth() + gx);
+      }
+    }
+    ASSERT_GT(arm, 100u);
+    EXPECT_GT(static_cast<double>(hit) / static_cast<double>(arm), 0.9) << "frame " << k;
+  }
+}
+
 }  // namespace
 }  // namespace tandem::tracking

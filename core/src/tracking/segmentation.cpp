@@ -282,6 +282,7 @@ void Segmenter::choosePerson() noexcept {
       continue;
     c.label = -c.label;  // marked: joins
   }
+  joinAcrossGaps();
   std::int32_t* label = label_.data();
   std::int32_t* cells = personCells_.data();
   const Component* components = components_.data();
@@ -305,6 +306,44 @@ void Segmenter::choosePerson() noexcept {
   personCount_ = count;
   havePrevious_ = true;
   previousCentroid_ = person_.centroid;
+}
+
+void Segmenter::joinAcrossGaps() noexcept {
+  // A smaller region whose cell faces a person cell across a run of invalid cells (no depth) no
+  // wider than bridgePx joins, when the two depths differ as little as neighbours' may (label()).
+  // Kinect v1 depth has no value for a few pixels along depth edges (the projector's shadow, mixed
+  // pixels), which can cut a limb from the body where it meets the body's side.
+  const int gap = std::max(1, (options_.bridgePx + stride_ - 1) / stride_);
+  const auto w = static_cast<std::int32_t>(gw_), h = static_cast<std::int32_t>(gh_);
+  const Vec3* points = points_.data();
+  const std::int32_t* label = label_.data();
+  const std::int32_t person = personLabel_;
+  const std::size_t stored = componentCount_;
+  const float maxArea = 0.5f * person_.areaM2;
+  for (std::int32_t y = 0; y < h; ++y) {
+    for (std::int32_t x = 0; x < w; ++x) {
+      const std::int32_t i = y * w + x;
+      const std::int32_t l = label[i];
+      if (l <= 0 || l == person) continue;
+      const auto idx = static_cast<std::size_t>(l - 1);
+      if (idx >= stored) continue;
+      Component& c = components_[idx];
+      if (c.label != l || c.areaM2 > maxArea) continue;  // joins already, or too large
+      const float z = points[i].z();
+      const float jump = options_.jumpM + options_.jumpPerM2 * z * z;
+      const std::int32_t dx[4] = {-1, 1, 0, 0}, dy[4] = {0, 0, -1, 1};
+      for (int d = 0; d < 4 && c.label == l; ++d) {
+        for (int k = 1; k <= gap + 1; ++k) {
+          const std::int32_t nx = x + dx[d] * k, ny = y + dy[d] * k;
+          if (nx < 0 || ny < 0 || nx >= w || ny >= h) break;
+          const std::int32_t j = ny * w + nx;
+          if (points[j].z() <= 0) continue;  // still in the gap
+          if (k > 1 && label[j] == person && std::fabs(points[j].z() - z) <= jump) c.label = -l;
+          break;
+        }
+      }
+    }
+  }
 }
 
 void Segmenter::updateBackground() noexcept {

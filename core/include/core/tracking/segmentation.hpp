@@ -35,6 +35,9 @@ struct SegmentationOptions {
   int backgroundAdoptFrames = 150;  // a new static object becomes background after this (5 s)
   float minPersonHeightM = 0.45f, maxPersonHeightM = 2.5f, maxPersonWidthM = 1.7f;
   float minPersonAreaM2 = 0.05f;
+  // A region cut off from the person only by invalid pixels up to this wide joins it (the sensor
+  // drops a few pixels along depth edges: between an arm and the torso's side, the armpit).
+  int bridgePx = 6;
 };
 
 struct Component {
@@ -78,6 +81,7 @@ class Segmenter {
   void fitFloor(const std::optional<Vec3>& up) noexcept;
   void label() noexcept;
   void choosePerson() noexcept;
+  void joinAcrossGaps() noexcept;
   void updateBackground() noexcept;
 
   Intrinsics in_;
