@@ -2,7 +2,8 @@
 // tracked; the person leaving gives NotTracked and coming back is found again; a hidden arm is
 // reported Inferred; no left/right swap through a 60 degree turn; the same input gives the same
 // output; no allocation per frame; an arm behind the torso is Inferred and in front Tracked; a
-// partial frame holds the last pose.
+// partial frame holds the last pose; a bent arm is not learned as a short one; a recovered arm
+// must agree better with the depth.
 
 #include <gtest/gtest.h>
 
@@ -341,6 +342,61 @@ TEST(BodyTracker, APartialFrameHoldsTheLastPose) {
   std::size_t tracked = 0;
   for (auto st : tracker.skeleton().state) tracked += st == TrackingState::Tracked;
   EXPECT_GE(tracked, 15u);
+}
+
+// Arms out to the sides, forearms up (the "goal post"), held through the arm-learning window: the
+// arm's points lie close to the shoulder-to-centre line although the elbow is bent 95 degrees.
+// Taken as straight arms, they gave the clamp's lower bound (0.75), and the hands then sat 15 cm
+// short of the truth.
+PoseParams goalPostArms(double) {
+  PoseParams p;
+  p.armL = p.armR = ArmPose{10, 88, 90, 95};
+  return p;
+}
+
+TEST(BodyTracker, ABentArmIsNotLearnedAsAShortStraightOne) {
+  Scene scene(std::make_shared<PoseOverTime>(goalPostArms, BodyShape{1.76f, 1.04f}), sensorAt(0));
+  BodyTracker tracker = makeTracker();
+  double error = 0;
+  std::size_t n = 0;
+  for (std::uint64_t k = 0; k < 70; ++k) {
+    const Skeleton& s = tracker.track(scene.frame(k), scene.sensor->gravity());
+    if (k < 62) continue;
+    for (std::size_t j : {index(Joint::WristLeft), index(Joint::HandLeft), index(Joint::WristRight),
+                          index(Joint::HandRight)}) {
+      error += static_cast<double>((s.position[j] - scene.sensor->truth().sensor[j]).norm());
+      ++n;
+    }
+  }
+  EXPECT_NEAR(tracker.diagnostics().armScale, 1.0f, 0.07f);
+  EXPECT_LT(error / static_cast<double>(n), 0.06);
+}
+
+// Horse stance, fists chambered at the hips, the person turned 30 degrees to the left: the right
+// upper arm is behind the torso (weakly seen), so the limb is searched for afresh, and a placement
+// across the chest explained more points (the chest's, a few cm off the torso's model) than the
+// true one. It was taken at 2.6 s and held for the rest of the clip (wrist 40-52 cm off from 4 s to
+// 6.7 s). A new placement must now make the drawn body agree better with the depth.
+TEST(BodyTracker, ARecoveredArmMustAgreeBetterWithTheDepth) {
+  PersonVariation person = PersonVariation::fromSeed(23);
+  person.shape.stature = 1.76f;
+  person.shape.breadth = 1.04f;
+  Scene scene(std::make_shared<Performance>(exerciseClip(Exercise::HorseStance, false), person),
+              sensorAt(30), 23 * 131 + 1);
+  BodyTracker tracker = makeTracker();
+  double error = 0;
+  std::size_t n = 0;
+  for (std::uint64_t k = 0; k < 200; ++k) {
+    const Skeleton& s = tracker.track(scene.frame(k), scene.sensor->gravity());
+    if (k < 120) continue;
+    for (std::size_t j : {index(Joint::WristRight), index(Joint::HandRight)}) {
+      if (!scene.sensor->truth().visible[j]) continue;
+      error += static_cast<double>((s.position[j] - scene.sensor->truth().sensor[j]).norm());
+      ++n;
+    }
+  }
+  ASSERT_GT(n, 40u);
+  EXPECT_LT(error / static_cast<double>(n), 0.08);
 }
 
 }  // namespace

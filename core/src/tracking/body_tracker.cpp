@@ -106,6 +106,10 @@ Result<BodyTracker> BodyTracker::create(const TrackerConfig& config) {
   t.heap_.assign(cells, HeapEntry{});
   t.heapPos_.assign(cells, -1);
   t.edge_.assign(4 * cells, 0.0f);
+  t.hop_.assign(4 * cells, 1);
+  t.piece_.assign(cells, -1);
+  t.pieceSize_.assign(cells, 0);
+  t.stack_.assign(cells, 0);
   t.reset();
   return t;
 }
@@ -575,6 +579,16 @@ void BodyTracker::learnWidth() noexcept {
   ++widthFrames_;
 }
 
+bool BodyTracker::insideView(const Vec3& p) const noexcept {
+  // At least two grid cells inside the image (cells at the edge may be the cut-off body).
+  if (p.z() <= 0.1f) return false;
+  const Intrinsics& in = config_.intrinsics;
+  const float margin = 2.0f * static_cast<float>(seg_.stride());
+  const float u = in.fx * p.x() / p.z() + in.cx, v = in.fy * p.y() / p.z() + in.cy;
+  return u >= margin && v >= margin && u < static_cast<float>(in.width) - margin &&
+         v < static_cast<float>(in.height) - margin;
+}
+
 void BodyTracker::learnArmLength() noexcept {
   // Each arm seen straight and whole (both segments well supported, its points close to one line
   // from the shoulder) gives one sample: the farthest of its points along that line (the
@@ -588,6 +602,14 @@ void BodyTracker::learnArmLength() noexcept {
         diag_.support[static_cast<std::size_t>(lower)] < 0.5f)
       continue;
     const Vec3 s = joint_[idx(left ? J::ShoulderLeft : J::ShoulderRight)];
+    // Straight by the fit too: the elbow bent under 20 degrees (a bent arm's points lie close to
+    // the shoulder-to-centre line as well when the bend is in the view's plane: the "goal post").
+    const Vec3 elbow = joint_[idx(left ? J::ElbowLeft : J::ElbowRight)];
+    const Vec3 wrist = joint_[idx(left ? J::WristLeft : J::WristRight)];
+    if ((elbow - s).normalized().dot((wrist - elbow).normalized()) < 0.94f) continue;
+    // The fingertips within the view: a hand beyond the image's edge (raised overhead) is cut off,
+    // and its farthest point is not the fingertips.
+    if (!insideView(wrist + (wrist - elbow).normalized() * (2.0f * model_.hand))) continue;
     const auto pu = static_cast<std::int8_t>(upper), pl = static_cast<std::int8_t>(lower);
     Vec3 centre = Vec3::Zero();
     std::size_t n = 0;
@@ -782,8 +804,14 @@ void BodyTracker::geodesicExtrema() noexcept {
   const auto edge = [this](std::int32_t c, int dir) -> float& {
     return edge_[4 * static_cast<std::size_t>(c) + static_cast<std::size_t>(dir)];
   };
+  const auto hop = [this](std::int32_t c, int dir) -> std::uint8_t& {
+    return hop_[4 * static_cast<std::size_t>(c) + static_cast<std::size_t>(dir)];
+  };
   for (std::int32_t c : cells)
-    for (int dir = 0; dir < 4; ++dir) edge(c, dir) = std::numeric_limits<float>::infinity();
+    for (int dir = 0; dir < 4; ++dir) {
+      edge(c, dir) = std::numeric_limits<float>::infinity();
+      hop(c, dir) = 1;
+    }
   for (std::int32_t c : cells) {
     const std::int32_t x = c % w, y = c / w;
     const Vec3& p = seg_.point(c);
@@ -799,6 +827,78 @@ void BodyTracker::geodesicExtrema() noexcept {
     }
   }
   const std::int32_t offset[4] = {-1, 1, -w, w};
+  constexpr float kMaxStep = 0.10f;  // a longer step crosses a depth jump: no edge
+  // Pieces of the surface that no step joins (an arm cut off by the sensor's missing pixels at the
+  // shoulder, which the segmentation joined across the gap: SegmentationOptions::bridgePx) are
+  // joined by a step across the gap, to the person cell beyond it. Only between pieces: within one
+  // piece a step across a gap (a hand in front of the chest, outlined by missing pixels) would be a
+  // shortcut that the surface does not have.
+  std::int32_t pieces = 0;
+  for (std::int32_t c : cells) piece_[static_cast<std::size_t>(c)] = -1;
+  for (std::int32_t c : cells) {
+    if (piece_[static_cast<std::size_t>(c)] >= 0) continue;
+    std::size_t top = 0;
+    stack_[top++] = c;
+    piece_[static_cast<std::size_t>(c)] = pieces;
+    while (top) {
+      const std::int32_t q = stack_[--top];
+      for (int dir = 0; dir < 4; ++dir) {
+        if (!(edge(q, dir) <= kMaxStep)) continue;
+        const std::int32_t n = q + offset[dir];
+        if (piece_[static_cast<std::size_t>(n)] >= 0) continue;
+        piece_[static_cast<std::size_t>(n)] = pieces;
+        stack_[top++] = n;
+      }
+    }
+    ++pieces;
+  }
+  // The main piece (the most cells) and each piece's size: only a piece of at least a twentieth of
+  // the body (an arm; not a few stray cells, which would join other pieces as stepping stones)
+  // joins, and only to the main piece.
+  std::int32_t main = 0;
+  if (pieces > 1) {
+    const auto np = static_cast<std::size_t>(pieces);
+    for (std::size_t k = 0; k < np; ++k) pieceSize_[k] = 0;
+    for (std::int32_t c : cells)
+      ++pieceSize_[static_cast<std::size_t>(piece_[static_cast<std::size_t>(c)])];
+    for (std::size_t k = 1; k < np; ++k)
+      if (pieceSize_[k] > pieceSize_[static_cast<std::size_t>(main)])
+        main = static_cast<std::int32_t>(k);
+  }
+  const std::size_t minPiece = cells.size() / 20;
+  auto joins = [&](std::int32_t a, std::int32_t b) {
+    const std::int32_t pa = piece_[static_cast<std::size_t>(a)],
+                       pb = piece_[static_cast<std::size_t>(b)];
+    if (pa == pb || (pa != main && pb != main)) return false;
+    return pieceSize_[static_cast<std::size_t>(pa == main ? pb : pa)] >= minPiece;
+  };
+  if (pieces > 1) {
+    const int gap = std::min(
+        254, std::max(1, (config_.segmentation.bridgePx + seg_.stride() - 1) / seg_.stride()));
+    for (std::int32_t c : cells) {
+      const std::int32_t x = c % w, y = c / w;
+      const Vec3& p = seg_.point(c);
+      for (const int dir : {1, 3}) {
+        if (edge(c, dir) <= kMaxStep) continue;
+        const std::int32_t dx = dir == 1 ? 1 : 0, dy = dir == 3 ? 1 : 0;
+        for (int k = 2; k <= gap + 1; ++k) {
+          const std::int32_t nx = x + dx * k, ny = y + dy * k;
+          if (nx >= w || ny >= h) break;
+          const std::int32_t n = ny * w + nx;
+          if (seg_.isPerson(n)) {
+            const float step = (seg_.point(n) - p).norm();
+            if (joins(c, n) && step <= kMaxStep && !(edge(n, dir - 1) <= kMaxStep)) {
+              edge(c, dir) = step;
+              edge(n, dir - 1) = step;
+              hop(c, dir) = hop(n, dir - 1) = static_cast<std::uint8_t>(k);
+            }
+            break;
+          }
+          if (seg_.point(n).z() > 0) break;  // not a gap: some other surface
+        }
+      }
+    }
+  }
   // Source: the person cell nearest to the Spine joint's image position.
   const Vec3 spine = joint_[idx(J::Spine)];
   std::int32_t source = cells[0];
@@ -857,8 +957,8 @@ void BodyTracker::geodesicExtrema() noexcept {
       }
       for (int dir = 0; dir < 4; ++dir) {
         const float step = edge(c, dir);
-        if (step > 0.10f) continue;  // no neighbour there, or across a depth jump
-        const std::int32_t k = c + offset[dir];
+        if (step > kMaxStep) continue;  // no neighbour there, or across a depth jump
+        const std::int32_t k = c + offset[dir] * hop(c, dir);
         const float nd = geo_[static_cast<std::size_t>(c)] + step;
         if (nd >= geo_[static_cast<std::size_t>(k)]) continue;
         geo_[static_cast<std::size_t>(k)] = nd;
@@ -1067,12 +1167,74 @@ bool BodyTracker::recoverChain(std::size_t chain) noexcept {
     }
   }
   if (!found) return false;
-  joint_[mid] = bestM;
-  joint_[end] = bestE;
-  joint_[tip] = tipOf(bestM, bestE);
+  // The points near the new limb may be another part's surface that its own model does not quite
+  // reach (an arm laid across the chest takes the chest's points): the new placement is taken only
+  // when the whole body drawn with it agrees better with the measured depth, over the image region
+  // of both placements, than drawn with the current one (a real limb elsewhere left unexplained
+  // counts against it).
+  const std::array<Vec3, 3> was = {joint_[mid], joint_[end], joint_[tip]};
+  const std::array<Vec3, 3> now = {bestM, bestE, tipOf(bestM, bestE)};
+  GridBox region = gridBox(s, was, std::max(r1, r2));
+  region.extend(gridBox(s, now, std::max(r1, r2)));
+  const int before = depthAgreement(region);
+  joint_[mid] = now[0];
+  joint_[end] = now[1];
+  joint_[tip] = now[2];
+  if (depthAgreement(region) <= before) {
+    joint_[mid] = was[0];
+    joint_[end] = was[1];
+    joint_[tip] = was[2];
+    return false;
+  }
   localDir_[mid] = r.transpose() * (bestM - s).normalized();
   localDir_[end] = r.transpose() * (bestE - bestM).normalized();
   return true;
+}
+
+BodyTracker::GridBox BodyTracker::gridBox(const Vec3& root, const std::array<Vec3, 3>& joints,
+                                          float radius) const noexcept {
+  GridBox box;
+  const Intrinsics& in = config_.intrinsics;
+  const float s = static_cast<float>(seg_.stride());
+  auto add = [&](const Vec3& p) {
+    if (p.z() <= 0.1f) return;
+    const float u = (in.fx * p.x() / p.z() + in.cx) / s, v = (in.fy * p.y() / p.z() + in.cy) / s;
+    const float ru = radius * in.fx / (p.z() * s), rv = radius * in.fy / (p.z() * s);
+    box.x0 = std::min(box.x0, static_cast<int>(std::floor(u - ru)));
+    box.y0 = std::min(box.y0, static_cast<int>(std::floor(v - rv)));
+    box.x1 = std::max(box.x1, static_cast<int>(std::ceil(u + ru)));
+    box.y1 = std::max(box.y1, static_cast<int>(std::ceil(v + rv)));
+  };
+  add(root);
+  for (const Vec3& p : joints) add(p);
+  box.x0 = std::max(box.x0, 0);
+  box.y0 = std::max(box.y0, 0);
+  box.x1 = std::min(box.x1, seg_.gridWidth() - 1);
+  box.y1 = std::min(box.y1, seg_.gridHeight() - 1);
+  return box;
+}
+
+int BodyTracker::depthAgreement(const GridBox& box) noexcept {
+  // The body drawn as the sensor would see it (visibility.hpp); per grid cell of the box: +1 where
+  // the front-most model surface lies within the depth margin of a person point, -1 where it lies
+  // off it or over no person (free space), -1 for a person point that no part covers.
+  view_.drawBody(model_, joint_, up_, left_, fwd_);
+  int score = 0;
+  const int w = seg_.gridWidth();
+  for (int y = box.y0; y <= box.y1; ++y) {
+    for (int x = box.x0; x <= box.x1; ++x) {
+      const auto c = static_cast<std::int32_t>(y * w + x);
+      const bool person = seg_.isPerson(c) && seg_.point(c).z() > 0;
+      const auto cell = static_cast<std::size_t>(c);
+      if (view_.frontPart(cell) == ModelDepth::kNone) {
+        score -= person ? 1 : 0;
+        continue;
+      }
+      const float z = seg_.point(c).z();
+      score += person && std::fabs(z - view_.frontDepth(cell)) <= config_.agreement.at(z) ? 1 : -1;
+    }
+  }
+  return score;
 }
 
 const Skeleton& BodyTracker::track(const DepthFrameView& frame,

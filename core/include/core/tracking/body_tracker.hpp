@@ -30,6 +30,7 @@
 // \context create() allocates every buffer (sized from the intrinsics); track() never allocates,
 // never throws; one tracker per sensor, one thread.
 
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -107,6 +108,21 @@ class BodyTracker {
   void decideStates() noexcept;
   void learnWidth() noexcept;
   void learnArmLength() noexcept;
+  bool insideView(const Vec3& p) const noexcept;
+  // A region of the segmentation grid (inclusive cells; empty when x1 < x0).
+  struct GridBox {
+    int x0 = 1 << 20, y0 = 1 << 20, x1 = -1, y1 = -1;
+    void extend(const GridBox& o) {
+      x0 = std::min(x0, o.x0);
+      y0 = std::min(y0, o.y0);
+      x1 = std::max(x1, o.x1);
+      y1 = std::max(y1, o.y1);
+    }
+  };
+  // The grid cells a limb from root through joints covers, widened by its radius.
+  GridBox gridBox(const Vec3& root, const std::array<Vec3, 3>& joints, float radius) const noexcept;
+  // The drawn body's agreement with the measured depth over a region (see the definition).
+  int depthAgreement(const GridBox& box) noexcept;
   float partDistance(std::size_t part, const Vec3& p) const noexcept;
 
   TrackerConfig config_;
@@ -134,7 +150,11 @@ class BodyTracker {
   };
   std::vector<HeapEntry> heap_;
   std::vector<std::int32_t> heapPos_;
-  std::vector<float> edge_;  // per cell, its step to the left, right, upper, lower neighbour
+  std::vector<float> edge_;        // per cell, its step to the left, right, upper, lower neighbour
+  std::vector<std::uint8_t> hop_;  // per cell and direction, the cells to that neighbour (a gap)
+  std::vector<std::int32_t> piece_;     // per cell, its piece of the surface joined by steps
+  std::vector<std::int32_t> stack_;     // cells still to visit while finding the pieces
+  std::vector<std::size_t> pieceSize_;  // cells per piece
   std::array<Vec3, 8> extrema_{};
   std::size_t extremaCount_ = 0;
   // Limb recovery: the points within reach of one limb and their distance to the rest of the body.
