@@ -1215,10 +1215,31 @@ BodyTracker::GridBox BodyTracker::gridBox(const Vec3& root, const std::array<Vec
 }
 
 int BodyTracker::depthAgreement(const GridBox& box) noexcept {
-  // The body drawn as the sensor would see it (visibility.hpp); per grid cell of the box: +1 where
-  // the front-most model surface lies within the depth margin of a person point, -1 where it lies
+  // The body drawn as the sensor would see it (visibility.hpp: the same parts drawBody() draws,
+  // here only those whose image reaches the box); per grid cell of the box: +1 where the
+  // front-most model surface lies within the depth margin of a person point, -1 where it lies
   // off it or over no person (free space), -1 for a person point that no part covers.
-  view_.drawBody(model_, joint_, up_, left_, fwd_);
+  view_.clear();
+  auto overlaps = [&](const GridBox& b) {
+    return b.x0 <= box.x1 && box.x0 <= b.x1 && b.y0 <= box.y1 && box.y0 <= b.y1;
+  };
+  const Vec3 base = joint_[idx(J::HipCenter)] - up_ * model_.hipDrop;
+  const Vec3 top = base + up_ * model_.partLength(Part::Torso);
+  const float torsoR = std::max(model_.torsoHalfWidth, model_.torsoHalfDepth);
+  if (overlaps(gridBox(base, {top, top, top}, torsoR)))
+    view_.addEllipticCylinder(static_cast<std::int8_t>(Part::Torso), base, up_,
+                              model_.partLength(Part::Torso), left_, model_.torsoHalfWidth, fwd_,
+                              model_.torsoHalfDepth);
+  const Vec3& head = joint_[idx(J::Head)];
+  if (overlaps(gridBox(head, {head, head, head}, model_.head)))
+    view_.addCapsule(static_cast<std::int8_t>(Part::Head), head, head, model_.head);
+  for (std::size_t k = static_cast<std::size_t>(Part::Head) + 1; k < kPartCount; ++k) {
+    const auto p = static_cast<Part>(k);
+    const Vec3& a = joint_[idx(kPartAxis[k].a)];
+    const Vec3& b = joint_[idx(kPartAxis[k].b)];
+    if (overlaps(gridBox(a, {b, b, b}, model_.partRadius(p))))
+      view_.addCapsule(static_cast<std::int8_t>(k), a, b, model_.partRadius(p));
+  }
   int score = 0;
   const int w = seg_.gridWidth();
   for (int y = box.y0; y <= box.y1; ++y) {
