@@ -2,8 +2,8 @@
 // tracked; the person leaving gives NotTracked and coming back is found again; a hidden arm is
 // reported Inferred; no left/right swap through a 60 degree turn; the same input gives the same
 // output; no allocation per frame; an arm behind the torso is Inferred and in front Tracked; a
-// partial frame holds the last pose; a bent arm is not learned as a short one; a recovered arm
-// must agree better with the depth.
+// partial frame holds the last pose; a bent arm is not learned as a short one; arms cut off by
+// missing depth are found; a recovered arm must agree better with the depth.
 
 #include <gtest/gtest.h>
 
@@ -369,6 +369,27 @@ TEST(BodyTracker, ABentArmIsNotLearnedAsAShortStraightOne) {
     }
   }
   EXPECT_NEAR(tracker.diagnostics().armScale, 1.0f, 0.07f);
+  EXPECT_LT(error / static_cast<double>(n), 0.06);
+}
+
+// The same goal post on a slim person: the sensor's missing pixels at the shoulders cut both arms
+// off the body's surface. The segmentation joins them, and the geodesic search must step across
+// the gap too, or the hands are no extrema and the forearms, once wrong, are never searched for
+// there (they hung 30-55 cm off the raised hands for the whole clip).
+TEST(BodyTracker, ArmsCutOffByMissingDepthAreFound) {
+  Scene scene(std::make_shared<PoseOverTime>(goalPostArms, BodyShape{1.58f, 0.88f}), sensorAt(0));
+  BodyTracker tracker = makeTracker();
+  double error = 0;
+  std::size_t n = 0;
+  for (std::uint64_t k = 0; k < 30; ++k) {
+    const Skeleton& s = tracker.track(scene.frame(k), scene.sensor->gravity());
+    if (k < 10) continue;
+    for (std::size_t j : {index(Joint::WristLeft), index(Joint::HandLeft), index(Joint::WristRight),
+                          index(Joint::HandRight)}) {
+      error += static_cast<double>((s.position[j] - scene.sensor->truth().sensor[j]).norm());
+      ++n;
+    }
+  }
   EXPECT_LT(error / static_cast<double>(n), 0.06);
 }
 
