@@ -1,5 +1,5 @@
 // Fuzz target: the stored calibration's decoder (SPEC §5, §12), with its own deterministic
-// mutation test in the manner of mutation_driver.cpp (half the mutants resealed, so the checks
+// mutation test (mutation.hpp; half the mutants resealed, so the checks
 // behind the checksum see hostile values too). Whatever decodes re-encodes to text that decodes
 // to the same encoding (numbers may have been written non-canonically, e.g. "1.50").
 
@@ -8,9 +8,11 @@
 #include <cstdint>
 #include <random>
 #include <string>
+#include <string_view>
 
 #include "core/calibration_file.hpp"
 #include "core/sha256.hpp"
+#include "mutation.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);
@@ -53,43 +55,22 @@ TEST(FuzzCalibrationFile, SurvivesDeterministicMutationsOfAValidFile) {
   std::mt19937 rng(20261216);
   const std::string s = seed();
   ASSERT_TRUE(decodeCalibration(s));
-  static const char* tokens[] = {"nan",
-                                 "inf",
-                                 "-1e39",
-                                 "1e308",
-                                 ",",
-                                 "=",
-                                 " ",
-                                 "\n",
-                                 "none",
-                                 "-",
-                                 "sensor: 0 serial=x port=y gravity=none\n",
-                                 "99999999999"};
+  constexpr std::string_view kTokens[] = {"nan",
+                                          "inf",
+                                          "-1e39",
+                                          "1e308",
+                                          ",",
+                                          "=",
+                                          " ",
+                                          "\n",
+                                          "none",
+                                          "-",
+                                          "sensor: 0 serial=x port=y gravity=none\n",
+                                          "99999999999"};
+  const test::MutationRules rules{kTokens, 6, {}};
   for (int k = 0; k < 3000; ++k) {
-    std::string m = s;
-    const int edits = 1 + static_cast<int>(rng() % 6);
-    for (int e = 0; e < edits && !m.empty(); ++e) {
-      const std::size_t at = rng() % m.size();
-      switch (rng() % 5) {
-        case 0:
-          m[at] = static_cast<char>(m[at] ^ (1 << (rng() % 8)));
-          break;
-        case 1:
-          m.insert(at, tokens[rng() % std::size(tokens)]);
-          break;
-        case 2:
-          m.erase(at, 1 + rng() % 8);
-          break;
-        case 3:
-          m.resize(at);
-          break;
-        case 4:
-          m[at] = static_cast<char>('0' + rng() % 10);
-          break;
-      }
-    }
-    if (rng() % 2) m = resealed(m);
-    LLVMFuzzerTestOneInput(reinterpret_cast<const std::uint8_t*>(m.data()), m.size());
+    const std::string m = test::mutate(s, rng, rules);
+    test::feed(rng() % 2 ? resealed(m) : m);
   }
   SUCCEED();
 }
