@@ -34,6 +34,13 @@ inline PoseParams standing(double) {
   return PoseParams{};
 }
 
+// Arms held out to the sides with the forearms up (the "goal post" of the vertical press).
+inline PoseParams goalPost(double) {
+  PoseParams p;
+  p.armL = p.armR = ArmPose{10, 88, 90, 95};
+  return p;
+}
+
 inline Placement sensorAt(float azimuthDeg) {
   const float a = azimuthDeg * 3.14159265f / 180.0f;
   Placement p;

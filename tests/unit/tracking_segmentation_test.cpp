@@ -113,12 +113,6 @@ TEST(TrackingSegmentation, ABodyCutAcrossByDroppedReadingsIsOnePerson) {
 // Arms held out to the sides with the forearms up (the "goal post"): the sensor has no depth for a
 // few pixels where the upper arm meets the shoulder's side, which cut both arms off the body.
 // Before regions were joined across such gaps, none of the arms' pixels was the person's.
-PoseParams goalPost(double) {
-  PoseParams p;
-  p.armL = p.armR = ArmPose{10, 88, 90, 95};
-  return p;
-}
-
 TEST(TrackingSegmentation, ArmsCutOffByMissingDepthStayThePersons) {
   Scene scene(std::make_shared<PoseOverTime>(goalPost, BodyShape{1.58f, 0.88f}), sensorAt(0));
   Segmenter seg;

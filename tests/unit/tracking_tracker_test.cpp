@@ -466,14 +466,8 @@ TEST(BodyTracker, HandsAboveTheViewAreNotTracked) {
 // arm's points lie close to the shoulder-to-centre line although the elbow is bent 95 degrees.
 // Taken as straight arms, they gave the clamp's lower bound (0.75), and the hands then sat 15 cm
 // short of the truth.
-PoseParams goalPostArms(double) {
-  PoseParams p;
-  p.armL = p.armR = ArmPose{10, 88, 90, 95};
-  return p;
-}
-
 TEST(BodyTracker, ABentArmIsNotLearnedAsAShortStraightOne) {
-  Scene scene(std::make_shared<PoseOverTime>(goalPostArms, BodyShape{1.76f, 1.04f}), sensorAt(0));
+  Scene scene(std::make_shared<PoseOverTime>(goalPost, BodyShape{1.76f, 1.04f}), sensorAt(0));
   BodyTracker tracker = makeTracker();
   double error = 0;
   std::size_t n = 0;
@@ -495,7 +489,7 @@ TEST(BodyTracker, ABentArmIsNotLearnedAsAShortStraightOne) {
 // the gap too, or the hands are no extrema and the forearms, once wrong, are never searched for
 // there (they hung 30-55 cm off the raised hands for the whole clip).
 TEST(BodyTracker, ArmsCutOffByMissingDepthAreFound) {
-  Scene scene(std::make_shared<PoseOverTime>(goalPostArms, BodyShape{1.58f, 0.88f}), sensorAt(0));
+  Scene scene(std::make_shared<PoseOverTime>(goalPost, BodyShape{1.58f, 0.88f}), sensorAt(0));
   BodyTracker tracker = makeTracker();
   double error = 0;
   std::size_t n = 0;
