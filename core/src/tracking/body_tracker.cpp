@@ -478,6 +478,25 @@ void BodyTracker::fitHead() noexcept {
   joint_[idx(J::Head)] = sc + dir * model_.neck;
 }
 
+// The scatter and sum of a part's points seen from `from`, each point moved `shift` along its view
+// ray (onto the part's axis, behind the visible surface) and weighted by a Cauchy kernel of its
+// distance to the model; returns how many points the part has.
+std::size_t BodyTracker::weightedScatter(Part part, const Vec3& from, float shift, Mat3& scatter,
+                                         Vec3& sum) const noexcept {
+  scatter = Mat3::Zero();
+  sum = Vec3::Zero();
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < count_; ++i) {
+    if (part_[i] != static_cast<std::int8_t>(part)) continue;
+    const Vec3 q = points_[i] + points_[i].normalized() * shift - from;
+    const float w = 1.0f / (1.0f + (dist_[i] / 0.03f) * (dist_[i] / 0.03f));  // Cauchy kernel
+    scatter += w * q * q.transpose();
+    sum += w * q;
+    ++n;
+  }
+  return n;
+}
+
 void BodyTracker::fitChain(Part upper, Part lower, std::size_t root, std::size_t mid,
                            std::size_t end, std::size_t tip, bool arm) noexcept {
   const Mat3 r = (Mat3() << left_, up_, fwd_).finished();
@@ -489,17 +508,9 @@ void BodyTracker::fitChain(Part upper, Part lower, std::size_t root, std::size_t
   auto fitSegment = [&](Part part, const Vec3& from, std::size_t child, float length,
                         const Vec3& parent, float minCos) {
     const float shift = kFrontHalfMean * model_.partRadius(part);
-    Mat3 scatter = Mat3::Zero();
-    Vec3 sum = Vec3::Zero();
-    std::size_t n = 0;
-    for (std::size_t i = 0; i < count_; ++i) {
-      if (part_[i] != static_cast<std::int8_t>(part)) continue;
-      const Vec3 q = points_[i] + points_[i].normalized() * shift - from;
-      const float w = 1.0f / (1.0f + (dist_[i] / 0.03f) * (dist_[i] / 0.03f));  // Cauchy kernel
-      scatter += w * q * q.transpose();
-      sum += w * q;
-      ++n;
-    }
+    Mat3 scatter;
+    Vec3 sum;
+    const std::size_t n = weightedScatter(part, from, shift, scatter, sum);
     Vec3 dir = r * localDir_[child];
     const bool limited = parent.squaredNorm() > 0.5f;
     auto folds = [&](const Vec3& d) { return limited && d.dot(parent) < minCos; };
@@ -553,17 +564,9 @@ void BodyTracker::fitFoot(Part part, std::size_t knee, std::size_t ankle,
   Vec3 dir = r * localDir_[tip];
   if (!(dir.squaredNorm() > 0.5f) || !within(dir)) dir = neutral;
   const float shift = kFrontHalfMean * model_.footRadius;
-  Mat3 scatter = Mat3::Zero();
-  Vec3 sum = Vec3::Zero();
-  std::size_t n = 0;
-  for (std::size_t i = 0; i < count_; ++i) {
-    if (part_[i] != static_cast<std::int8_t>(part)) continue;
-    const Vec3 q = points_[i] + points_[i].normalized() * shift - a;
-    const float w = 1.0f / (1.0f + (dist_[i] / 0.03f) * (dist_[i] / 0.03f));  // Cauchy kernel
-    scatter += w * q * q.transpose();
-    sum += w * q;
-    ++n;
-  }
+  Mat3 scatter;
+  Vec3 sum;
+  const std::size_t n = weightedScatter(part, a, shift, scatter, sum);
   Vec3 d;
   if (n >= 6 && directionFrom(a, scatter, sum, d) && within(d)) dir = d;
   localDir_[tip] = r.transpose() * dir;

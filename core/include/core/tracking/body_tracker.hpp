@@ -101,6 +101,8 @@ class BodyTracker {
   void assign() noexcept;
   bool fitTorso() noexcept;
   void fitHead() noexcept;
+  std::size_t weightedScatter(Part part, const Vec3& from, float shift, Mat3& scatter,
+                              Vec3& sum) const noexcept;
   void fitChain(Part upper, Part lower, std::size_t root, std::size_t mid, std::size_t end,
                 std::size_t tip, bool arm) noexcept;
   void fitFoot(Part part, std::size_t knee, std::size_t ankle, std::size_t tip) noexcept;
