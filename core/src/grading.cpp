@@ -1,5 +1,6 @@
 #include "core/grading.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -17,6 +18,7 @@ Result<void> Grader::configure(std::size_t capacityFrames, std::size_t window,
   // Exponential forgetting per 30 Hz frame with the live time constant.
   forget_ = std::exp(-1.0f / (30.0f * kLiveTimeConstantS));
   tolerance_.assign(capacityFrames, JointCosts{});
+  holdLength_.assign(capacityFrames, {});
   return bank_.configure(capacityFrames, window,
                          method == GradingMethod::Product ? WarpPath::Shared : WarpPath::PerJoint);
 }
@@ -51,6 +53,7 @@ Result<void> Grader::setRoutine(std::span<const JointDirections> expert, const S
       tolerance_[b][i] =
           start[i].isZero() ? 0.0f : kRangeTolerance * (expert[b][i] - start[i]).norm();
   }
+  findHolds(expert.first(m), weighted ? expertWeights.first(m) : expertWeights, expertNoise);
   auto r = bank_.setExpert(expert, expertWeights,
                            expert.size() <= tolerance_.size()
                                ? std::span<const JointCosts>(tolerance_.data(), expert.size())
@@ -58,6 +61,45 @@ Result<void> Grader::setRoutine(std::span<const JointDirections> expert, const S
   setUserNoise(userNoise_);
   reset();
   return r;
+}
+
+void Grader::findHolds(std::span<const JointDirections> expert,
+                       std::span<const JointWeights> weights, const FeatureNoise& noise) noexcept {
+  const FeatureNoise typical = typicalFeatureNoise();
+  const bool weighted = weights.size() == expert.size();
+  const std::size_t m = expert.size();
+  for (std::size_t i = 1; i < kJointCount; ++i) {
+    // Two noisy readings of one direction differ by sqrt(2) sigma RMS (feature_noise.hpp).
+    const float limit =
+        kDeadZoneSigmas * std::sqrt(2.0f) * std::min(noise.sigma[i], typical.sigma[i]);
+    for (std::size_t b = 0; b < m; ++b) {
+      std::size_t held = 0, misses = 0;
+      for (std::size_t k = b + 1; k < m && k - b <= kLongestHoldFrames; ++k) {
+        const bool seen = !weighted || (weights[b][i] > 0 && weights[k][i] > 0);
+        if (!seen || (expert[k][i] - expert[b][i]).norm() <= limit) {
+          held = k - b;
+          misses = 0;
+        } else if (++misses > kHoldOutlierFrames) {
+          break;
+        }
+      }
+      holdLength_[b][i] = static_cast<std::uint16_t>(held);
+    }
+  }
+}
+
+JointCosts Grader::liveLocalCosts() const noexcept {
+  const std::size_t best = bank_.bestExpertFrame();
+  JointCosts c = bank_.localCosts(best);
+  const std::size_t m = bank_.expertFrames();
+  if (best >= m || best >= holdLength_.size()) return c;
+  for (std::size_t i = 1; i < kJointCount; ++i) {
+    if (holdLength_[best][i] < kLiveLookaheadFrames) continue;
+    const std::size_t from = best + holdLength_[best][i] + 1;
+    const std::size_t to = std::min(m, from + kLiveLookaheadFrames);
+    for (std::size_t b = from; b < to; ++b) c[i] = std::min(c[i], bank_.localJointCost(b, i));
+  }
+  return c;
 }
 
 void Grader::setUserNoise(const FeatureNoise& user) noexcept {
@@ -98,7 +140,7 @@ void Grader::push(const Skeleton& userInBodyFrame) noexcept {
 
   // Live: the local cost at the current best match, with exponential forgetting, normalised by
   // the equally forgotten confidence (so a start or a stretch of guesses is not biased to 0).
-  const JointCosts c = bank_.localCosts(bank_.bestExpertFrame());
+  const JointCosts c = liveLocalCosts();
   for (std::size_t i = 1; i < kJointCount; ++i) {
     liveSum_[i] = forget_ * liveSum_[i] + c[i];
     liveWeight_[i] = forget_ * liveWeight_[i] + weights_[i];

@@ -259,4 +259,17 @@ JointCosts IdtwBank::localCosts(std::size_t expertFrame) const noexcept {
   return out;
 }
 
+float IdtwBank::localJointCost(std::size_t expertFrame, std::size_t joint) const noexcept {
+  if (userFrames_ == 0 || expertFrame >= expertFrames_ || joint == 0 || joint >= kJointCount)
+    return 0.0f;
+  // The kernel's lane (idtw_kernels.hpp localCost), the same operations in the same order.
+  const std::size_t l = joint - 1;
+  const float* e = expert_.data() + expertFrame * kStride;
+  const float dx = ux_[l] - e[l], dy = uy_[l] - e[L + l], dz = uz_[l] - e[2 * L + l];
+  const float d = std::sqrt(dx * dx + dy * dy + dz * dz);
+  if (path_ != WarpPath::Shared) return d;
+  const float w = uw_[l] * e[3 * L + l];
+  return w * std::max(0.0f, d - e[4 * L + l]);
+}
+
 }  // namespace tandem

@@ -243,5 +243,56 @@ TEST(Grading, LimbsAreGreyUntilGraded) {
   EXPECT_FALSE(std::isnan(g.liveScores()[index(Joint::Head) - 1]));
 }
 
+// The live match in a hold (grading.hpp, kLiveLookaheadFrames): the expert sinks, holds and
+// rises, and during the hold its left arm rises by 9 degrees for a while. A slower user keeps the
+// arm where the expert first held it: over the hold the shared path stays at the hold's first
+// frames (the arm matches there), so when the user rises, the best match still shows the expert
+// sunk. The legs are the expert's throughout, so they must stay good live: the best match alone
+// gives the shins 87-89 % of frames good. A user whose right leg does not bend still sees it red
+// for most of the session after the sink.
+PoseAngles sinkHoldRise(float t, bool armSettles, float rightDepth) {
+  PoseAngles a;
+  const float s = t < 0.15f ? t / 0.15f : t < 0.7f ? 1.0f : t < 0.85f ? (0.85f - t) / 0.15f : 0.0f;
+  a.leftHip = 0.6f * s;
+  a.leftKnee = 1.1f * s;
+  a.rightHip = 0.6f * rightDepth * s;
+  a.rightKnee = 1.1f * rightDepth * s;
+  if (armSettles && t > 0.3f && t < 0.6f) a.leftArmRaise = 0.31f;
+  return a;
+}
+
+TEST(Grading, LiveColoursFollowAUserWhoLeavesAHoldTheSharedPathLagsIn) {
+  const auto expert =
+      jittered(perform([](float t) { return sinkHoldRise(t, true, 1.0f); }, 240), 11);
+  const auto correct = jittered(
+      perform([](float t) { return sinkHoldRise(t, false, 1.0f); }, 300, 1.68f), 12);
+  const auto stiff = jittered(
+      perform([](float t) { return sinkHoldRise(t, false, 0.0f); }, 300, 1.68f), 13);
+  GradingOptions o;
+  o.traceLive = true;
+  o.expertUp = o.userUp = Vec3::UnitY();
+  auto good = gradeRecording(expert, correct, o);
+  auto bad = gradeRecording(expert, stiff, o);
+  ASSERT_TRUE(good && bad);
+  // A limb's live share of frames at >= 0.6 among the frames from `from` on.
+  auto goodShare = [](const GradeResult& r, std::size_t limb, std::size_t from) {
+    std::size_t graded = 0, ok = 0;
+    for (std::size_t k = from; k < r.live.size(); ++k) {
+      if (std::isnan(r.live[k][limb])) continue;
+      ++graded;
+      ok += r.live[k][limb] >= 0.6f ? 1 : 0;
+    }
+    return graded ? double(ok) / double(graded) : 0.0;
+  };
+  for (Joint j : {Joint::KneeLeft, Joint::AnkleLeft, Joint::KneeRight, Joint::AnkleRight}) {
+    const std::size_t limb = index(j) - 1;
+    EXPECT_GE(goodShare(*good, limb, 0), 0.95) << limbName(limb);
+  }
+  for (Joint j : {Joint::KneeRight, Joint::AnkleRight}) {
+    const std::size_t limb = index(j) - 1;
+    EXPECT_LT(goodShare(*bad, limb, 60), 0.5) << limbName(limb);
+  }
+}
+
 }  // namespace
 }  // namespace tandem

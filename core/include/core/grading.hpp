@@ -22,7 +22,9 @@
 // \context configure() and setRoutine() at the start of a session (they may allocate);
 // push() and the accessors from the frame loop (no allocation).
 
+#include <array>
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <span>
 #include <vector>
@@ -42,6 +44,28 @@ enum class GradingMethod : std::uint8_t { Paper, Product };
 // one noisy frame does not flash a limb, short enough that a mistake late in a long routine shows
 // within a repetition of a typical exercise (bar curl, press: 3-5 s).
 inline constexpr float kLiveTimeConstantS = 3.0f;
+
+// Where the live colours compare each limb: the open end's best match lags behind the user in
+// the expert's holds. The path is one for the whole body, chosen on the summed cost, so while the
+// user holds a pose it stays at the expert frame that matches the user best over all limbs. Where
+// the expert's hold drifts in one limb for a while (an arm settling), that is the hold's first
+// frames, and the path crosses the rest of the hold only some time after the user has left it.
+// Measured (horse stance, a slow performer): the best match stayed 60-80 frames behind for 0.6 s,
+// comparing the legs of a user who had risen with the expert still sunk, so correct legs showed
+// red for the 3 s of forgetting after it (90 % of frames good). Inside a hold the expert's time
+// is undetermined for the limb held. So a limb that the expert holds at the best match for at
+// least kLiveLookaheadFrames (its run of frames within kDeadZoneSigmas * sqrt(2) sigma of the best
+// match's direction, sigma the expert's noise capped at the typical one, allowing
+// kHoldOutlierFrames outliers in a row) has as live cost the least of its local cost at the best
+// match and at the kLiveLookaheadFrames (0.5 s, about the measured lag) expert frames after the
+// hold's end; the frames inside the hold are the best match's direction within noise. 8 frames
+// gave the same figures. Only held limbs: looking ahead on a moving limb too let a marcher who
+// hardly lifts the knees match the expert's next lift on its way up (live good share 0.29 -> 1.00).
+// A limb that is wrong against the held pose and what follows it shows as before, and the session
+// cost keeps the path's own timing.
+inline constexpr std::size_t kLiveLookaheadFrames = 15;
+inline constexpr std::size_t kHoldOutlierFrames = 2;
+inline constexpr std::size_t kLongestHoldFrames = 150;  // 5 s: bounds setRoutine's search
 
 // The range-of-motion tolerance (Product): people differ in how far they take a movement (SPEC
 // §3.2's per-run amplitude; the virtual people draw it from 0.90-1.08), and a coach judges its
@@ -90,6 +114,9 @@ class Grader {
 
  private:
   float costSum(const JointCosts& d) const noexcept;
+  void findHolds(std::span<const JointDirections> expert, std::span<const JointWeights> weights,
+                 const FeatureNoise& noise) noexcept;
+  JointCosts liveLocalCosts() const noexcept;
 
   GradingMethod method_ = GradingMethod::Product;
   IdtwBank bank_;
@@ -99,6 +126,8 @@ class Grader {
   JointDirections features_ = zeroJoints();
   JointWeights weights_{};
   std::vector<JointCosts> tolerance_;  // per expert frame (capacity from configure())
+  // Per expert frame and joint: how many frames that joint's feature stays held after it.
+  std::vector<std::array<std::uint16_t, kJointCount>> holdLength_;
   JointCosts costs_{};
   LimbScores scores_{};
   JointCosts liveSum_{}, liveWeight_{}, liveD_{};

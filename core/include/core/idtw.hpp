@@ -79,6 +79,8 @@ class IdtwBank {
   JointCosts closedCosts() const noexcept;
   // The local cost c_i(N, b) of the latest user frame against expert frame b.
   JointCosts localCosts(std::size_t expertFrame) const noexcept;
+  // One joint's: localCosts(expertFrame)[joint], the same value, without the other lanes.
+  float localJointCost(std::size_t expertFrame, std::size_t joint) const noexcept;
   // The user's summed confidence per joint (N per joint in PerJoint mode).
   const JointWeights& userWeight() const noexcept { return userWeight_; }
 
