@@ -4,12 +4,18 @@
 
 namespace tandem {
 
-Sensitivity defaultSensitivity() noexcept {
+Sensitivity paperSensitivity() noexcept {
   Sensitivity nu{};
   for (std::size_t j = 0; j < kJointCount; ++j) {
     const bool hipsAndBelow = j == index(Joint::HipCenter) || j >= index(Joint::HipLeft);
     nu[j] = hipsAndBelow ? 30.0f : 10.0f;
   }
+  return nu;
+}
+
+Sensitivity defaultSensitivity() noexcept {
+  Sensitivity nu = paperSensitivity();
+  nu[index(Joint::Spine)] = nu[index(Joint::ShoulderCenter)] = 30.0f;
   return nu;
 }
 

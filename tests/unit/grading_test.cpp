@@ -21,7 +21,7 @@ TEST(LimbScores, FollowPaperEquation6WithRootCostZero) {
   d[index(Joint::ElbowLeft)] = 0.02f;
   d[index(Joint::WristLeft)] = 0.10f;
   d[index(Joint::KneeRight)] = 0.01f;
-  const Sensitivity nu = defaultSensitivity();
+  const Sensitivity nu = paperSensitivity();
   LimbScores z{};
   limbScores(d, nu, z);
   const std::size_t forearm = index(Joint::WristLeft) - 1;
@@ -33,10 +33,23 @@ TEST(LimbScores, FollowPaperEquation6WithRootCostZero) {
   EXPECT_EQ(worstLimb(z), forearm);
 }
 
-TEST(LimbScores, DefaultSensitivityIsTenAboveTheHipsAndThirtyBelow) {
-  const Sensitivity nu = defaultSensitivity();
+TEST(LimbScores, PaperSensitivityIsTenAboveTheHipsAndThirtyBelow) {
+  const Sensitivity nu = paperSensitivity();
   EXPECT_EQ(nu[index(Joint::Head)], 10.0f);
   EXPECT_EQ(nu[index(Joint::Spine)], 10.0f);
+  EXPECT_EQ(nu[index(Joint::HandRight)], 10.0f);
+  EXPECT_EQ(nu[index(Joint::HipLeft)], 30.0f);
+  EXPECT_EQ(nu[index(Joint::FootRight)], 30.0f);
+}
+
+// The product's default (limb_scores.hpp): the spine is as strict as the hips and legs, the head
+// and the arms keep the paper's 10.
+TEST(LimbScores, ProductSensitivityIsStrictOnTheBodysAxis) {
+  const Sensitivity nu = defaultSensitivity();
+  EXPECT_EQ(nu[index(Joint::Spine)], 30.0f);
+  EXPECT_EQ(nu[index(Joint::ShoulderCenter)], 30.0f);
+  EXPECT_EQ(nu[index(Joint::Head)], 10.0f);
+  EXPECT_EQ(nu[index(Joint::ElbowLeft)], 10.0f);
   EXPECT_EQ(nu[index(Joint::HandRight)], 10.0f);
   EXPECT_EQ(nu[index(Joint::HipLeft)], 30.0f);
   EXPECT_EQ(nu[index(Joint::FootRight)], 30.0f);
@@ -218,6 +231,33 @@ TEST(Grading, ALargerRangeOfMotionIsToleratedAndTheSameAngleOnAStillLimbIsNot) {
     EXPECT_GE(a->limbScores[limb], 0.6f) << limbName(limb);
   constexpr std::size_t kUpperArmL = index(Joint::ElbowLeft), kSpine = index(Joint::ShoulderCenter);
   EXPECT_GT(b->jointCosts[kSpine], 3.0f * a->jointCosts[kUpperArmL] + 0.02f);
+}
+
+// A performer who leans back as the arms rise, from upright to 14 degrees at the top (the
+// vertical press's mistake as the eval's forward-leaning people make it): the trunk is named worst
+// and red with the product's sensitivity, which is strict on the body's axis (measured 0.24);
+// with the paper's 10 above the hips the same lean ends at 0.63, which reads as nearly right.
+TEST(Grading, ATrunkThatLeansBackAsTheArmsRiseIsNamedAndRed) {
+  const auto expert = jittered(perform(armRaise, 150), 21);
+  const auto leaning = jittered(perform(
+                                    [](float t) {
+                                      PoseAngles a = armRaise(t);
+                                      a.trunkLean = -0.25f * std::sin(float(M_PI) * t);
+                                      return a;
+                                    },
+                                    160, 1.7f),
+                                22);
+  GradingOptions o;
+  o.expertUp = o.userUp = Vec3::UnitY();
+  auto product = gradeRecording(expert, leaning, o);
+  o.nu = paperSensitivity();
+  auto paperNu = gradeRecording(expert, leaning, o);
+  ASSERT_TRUE(product && paperNu);
+  const std::size_t worst = worstLimb(product->limbScores);
+  const std::size_t upperSpine = index(Joint::ShoulderCenter) - 1, neck = index(Joint::Head) - 1;
+  EXPECT_TRUE(worst == upperSpine || worst == neck) << limbName(worst);
+  EXPECT_LT(product->limbScores[worst], 0.3f);
+  EXPECT_GT(paperNu->limbScores[worst], 0.3f);
 }
 
 TEST(Grading, LimbsAreGreyUntilGraded) {

@@ -132,6 +132,7 @@ Result<GroupResult> runGroup(std::string name, const std::vector<Skeleton>& expe
       GradingOptions o;
       o.window = window;
       o.method = m;
+      o.nu = m == GradingMethod::Paper ? paperSensitivity() : defaultSensitivity();
       if (m == GradingMethod::Product) {
         o.expertUp = expertUp;
         o.userUp = ups[k];

@@ -89,6 +89,7 @@ int runScore(std::span<const std::string_view> argv) {
       return line.usageError("unknown --method '" + *m + "' (paper, product)");
     }
     options.method = *m == "paper" ? GradingMethod::Paper : GradingMethod::Product;
+    if (options.method == GradingMethod::Paper) options.nu = paperSensitivity();
   }
 
   auto expert = loadRecording(expertPath, format);
