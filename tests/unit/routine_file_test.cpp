@@ -122,7 +122,7 @@ TEST(RoutineFile, TheHeaderIsReadableText) {
   const std::string t = encodeAnyway(sampleRoutine());
   EXPECT_TRUE(t.starts_with("tandem-routine 1\nid: arm-raise\nversion: 3\nname: Arm raise\n"));
   EXPECT_NE(t.find("\nstep: 45 89 Arms down\n"), std::string::npos);
-  EXPECT_NE(t.find("\nnu: 30 10 10 12.5 "), std::string::npos);
+  EXPECT_NE(t.find("\nnu: 30 30 30 12.5 "), std::string::npos);
   EXPECT_NE(t.find("\nframes: 90\n"), std::string::npos);
 }
 
@@ -186,13 +186,13 @@ TEST(RoutineFile, RefusesHeadersOutOfOrderOrMalformed) {
             "line 7: recorded date '2026-02-30' is not a date");
   EXPECT_EQ(why("recorded: 2026-12-15", "recorded: 15.12.2026"),
             "line 7: recorded date '15.12.2026' is not YYYY-MM-DD");
-  EXPECT_EQ(why("nu: 30 10 10 12.5", "nu: 30 10 10 nan"),
+  EXPECT_EQ(why("nu: 30 30 30 12.5", "nu: 30 30 30 nan"),
             "line 8: nu of Head must be finite, above 0 and at most 1000");
-  EXPECT_EQ(why("nu: 30 10 10 12.5", "nu: 30 10 10"),
+  EXPECT_EQ(why("nu: 30 30 30 12.5", "nu: 30 30 30"),
             "line 8: nu must have 20 numbers, one per joint");
-  EXPECT_EQ(why("nu: 30 10 10 12.5", "nu: 30 10 10 12.5 7"),
+  EXPECT_EQ(why("nu: 30 30 30 12.5", "nu: 30 30 30 12.5 7"),
             "line 8: nu must have 20 numbers, one per joint");
-  EXPECT_EQ(why("nu: 30 10 10 12.5", "nu: 30 10 10 1e9"),
+  EXPECT_EQ(why("nu: 30 30 30 12.5", "nu: 30 30 30 1e9"),
             "line 8: nu of Head must be finite, above 0 and at most 1000");
   EXPECT_EQ(why("step: 0 44 Arms up", "step: zero 44 Arms up"),
             "line 9: step must read 'step: FIRST LAST caption'");
