@@ -136,8 +136,8 @@ void IdtwBank::push(const JointDirections& user, const JointWeights* weights) no
   std::size_t lo = 0, hi = m - 1;
   const bool banded = window_ != 0 && window_ < m;
   if (banded) {
-    const std::size_t half = window_ / 2;
-    lo = std::min(centre_ > half ? centre_ - half : 0, m - window_);
+    const std::size_t behind = window_ / 4;  // the best match lags (idtw.hpp)
+    lo = std::min(centre_ > behind ? centre_ - behind : 0, m - window_);
     hi = lo + window_ - 1;
   }
 
