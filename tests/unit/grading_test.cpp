@@ -304,10 +304,10 @@ PoseAngles sinkHoldRise(float t, bool armSettles, float rightDepth) {
 TEST(Grading, LiveColoursFollowAUserWhoLeavesAHoldTheSharedPathLagsIn) {
   const auto expert =
       jittered(perform([](float t) { return sinkHoldRise(t, true, 1.0f); }, 240), 11);
-  const auto correct = jittered(
-      perform([](float t) { return sinkHoldRise(t, false, 1.0f); }, 300, 1.68f), 12);
-  const auto stiff = jittered(
-      perform([](float t) { return sinkHoldRise(t, false, 0.0f); }, 300, 1.68f), 13);
+  const auto correct =
+      jittered(perform([](float t) { return sinkHoldRise(t, false, 1.0f); }, 300, 1.68f), 12);
+  const auto stiff =
+      jittered(perform([](float t) { return sinkHoldRise(t, false, 0.0f); }, 300, 1.68f), 13);
   GradingOptions o;
   o.traceLive = true;
   o.expertUp = o.userUp = Vec3::UnitY();
