@@ -137,6 +137,18 @@ TEST_F(ScoreCommand, EvalGradingOnLabelledRecordings) {
   EXPECT_EQ(runTandem("eval nothing").exitCode, 2);
 }
 
+// The band (--window) grades like the full width where the open end's best match lags in an
+// expert's hold and then jumps ahead (idtw.hpp: the band lies mostly ahead of the best match).
+// A band centred on the best match lost the horse stance's path at its holds: correct
+// performers ended with red legs (Z 0.00-0.12) and the check failed.
+TEST(EvalGradingCommand, TheBandPassesTheHorseStanceAsTheFullWidthDoes) {
+  const auto r = runTandem("eval grading --exercise horse-stance --people 2 --window 121 --json");
+  EXPECT_EQ(r.exitCode, 0) << r.err << r.out;
+  const std::size_t product = r.out.find("\"product\":{");
+  ASSERT_NE(product, std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"correct_all_good\":\"yes\"", product), std::string::npos) << r.out;
+}
+
 TEST(TrendCommand, JsonOfThePapersFeedbackSeries) {
   const auto r = runTandem(
       "trend --json 0.8043 0.6828 0.6454 0.6092 0.6618 0.5436 0.5662 0.4780 0.5222 0.4635");
