@@ -136,6 +136,22 @@ void BM_LimbScores(benchmark::State& state) {
 }
 BENCHMARK(BM_LimbScores);
 
+// The start of a session: the expert's features into the bank, the range tolerance and the holds
+// the live colours look past (grading.hpp). The hold search is longest on a routine that stands
+// still (every feature held up to kLongestHoldFrames): Arg(1), the routine's first frame repeated.
+void BM_SetRoutine(benchmark::State& state) {
+  const Fixture& f = fixture();
+  std::vector<JointDirections> expert = f.expert;
+  if (state.range(0) == 1) std::fill(expert.begin(), expert.end(), f.expert.front());
+  Grader grader;
+  (void)grader.configure(kExpertFrames, 0);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(grader.setRoutine(expert, defaultSensitivity()));
+  }
+  state.SetLabel(state.range(0) ? "5,400 frames standing still" : "5,400 frames of the routine");
+}
+BENCHMARK(BM_SetRoutine)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
 // The three together, as the frame loop runs them: vote, body frame, features, IDTW, scores.
 void BM_VoteAndGradeFrame(benchmark::State& state) {
   const Fixture& f = fixture();
