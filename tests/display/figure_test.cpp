@@ -6,28 +6,23 @@
 
 #include <array>
 #include <cstdlib>
-#include <cstring>
 #include <filesystem>
 #include <vector>
 
 #include "display/figure.hpp"
 #include "display/offscreen_backend.hpp"
 #include "display/renderer.hpp"
+#include "png_read.hpp"
 #include "tier_skip.hpp"
 
 namespace tandem::display {
 namespace {
 
 std::vector<std::uint8_t> readRgba(const std::string& path, Size& size) {
-  png_image image;
-  std::memset(&image, 0, sizeof image);
-  image.version = PNG_IMAGE_VERSION;
-  if (!png_image_begin_read_from_file(&image, path.c_str())) return {};
-  image.format = PNG_FORMAT_RGBA;
-  std::vector<std::uint8_t> out(PNG_IMAGE_SIZE(image));
-  if (!png_image_finish_read(&image, nullptr, out.data(), 0, nullptr)) return {};
-  size = {static_cast<int>(image.width), static_cast<int>(image.height)};
-  return out;
+  test::PngPixels px;
+  auto rgba = test::readPng<std::uint8_t>(path, PNG_FORMAT_RGBA, px);
+  size = {px.width, px.height};
+  return rgba;
 }
 
 TEST(Figure, IsTheBackgroundWithWhatWasDrawnAtItsSize) {

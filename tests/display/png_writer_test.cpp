@@ -4,25 +4,20 @@
 #include <gtest/gtest.h>
 #include <png.h>
 
-#include <cstring>
 #include <filesystem>
 #include <vector>
 
 #include "display/png_writer.hpp"
+#include "png_read.hpp"
 
 namespace tandem::display {
 namespace {
 
 std::vector<std::uint16_t> readGray16(const std::string& path, Size& size) {
-  png_image image;
-  std::memset(&image, 0, sizeof image);
-  image.version = PNG_IMAGE_VERSION;
-  if (!png_image_begin_read_from_file(&image, path.c_str())) return {};
-  image.format = PNG_FORMAT_LINEAR_Y;
-  std::vector<std::uint16_t> out(PNG_IMAGE_SIZE(image) / 2);
-  if (!png_image_finish_read(&image, nullptr, out.data(), 0, nullptr)) return {};
-  size = {static_cast<int>(image.width), static_cast<int>(image.height)};
-  return out;
+  test::PngPixels px;
+  auto grey = test::readPng<std::uint16_t>(path, PNG_FORMAT_LINEAR_Y, px);
+  size = {px.width, px.height};
+  return grey;
 }
 
 TEST(PngWriter, Gray16ReadsBackExactly) {
