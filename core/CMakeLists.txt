@@ -22,6 +22,7 @@ add_library(tandem_core
   src/voting.cpp
   src/tracking/body_model.cpp
   src/tracking/body_tracker.cpp
+  src/tracking/body_tracker_search.cpp
   src/tracking/segmentation.cpp
   src/tracking/visibility.cpp
 )

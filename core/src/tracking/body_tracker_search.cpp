@@ -1,0 +1,646 @@
+// The search half of the body tracker (body_tracker.hpp): finding the person when the fit has
+// nothing to start from (initialise), the geodesic extrema of the body's surface graph, and the
+// recovery of a limb the fit lost, kept only where the drawn body agrees better with the depth.
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+#include "body_tracker_parts.hpp"
+#include "core/tracking/body_tracker.hpp"
+
+namespace tandem::tracking {
+
+using namespace detail;
+
+bool BodyTracker::initialise() noexcept {
+  if (count_ < 50) return false;
+  const Vec3 up = seg_.up();
+  // The head's top: the highest point near the body's vertical axis (raised hands beside the head
+  // do not count); across the view means orthogonal to up and to the line of sight.
+  Vec3 centre = Vec3::Zero();
+  for (std::size_t i = 0; i < count_; ++i) centre += points_[i];
+  centre /= static_cast<float>(count_);
+  const Vec3 across = up.cross(centre).normalized();
+  const float axis = across.dot(centre);
+  float top = -1e9f, low = 1e9f, topAbove = -1e9f, lowAbove = 1e9f;
+  for (std::size_t i = 0; i < count_; ++i) {
+    const float h = up.dot(points_[i]);
+    if (std::fabs(across.dot(points_[i]) - axis) < 0.08f) top = std::max(top, h);
+    low = std::min(low, h);
+    if (seg_.floorFound()) {
+      const float f = seg_.heightAboveFloor(points_[i]);
+      if (std::fabs(across.dot(points_[i]) - axis) < 0.08f) topAbove = std::max(topAbove, f);
+      lowAbove = std::min(lowAbove, f);
+    }
+  }
+  if (top < -1e8f) return false;
+  if (!haveModel_) {
+    // Stature: the head's top above the floor when the person stands on a visible floor; else,
+    // when the whole person is in view (depth whose background was removed has no floor), the
+    // head's top above the soles, the person's lowest point; else a typical adult's (1.70 m),
+    // placed from the top of the head. A person cut off at the hips or thighs (a desk, a depth
+    // cut) spans under 1.3 m, less than the shortest adult standing, and is not measured.
+    float stature = 1.70f;
+    if (seg_.floorFound() && lowAbove < 0.25f && topAbove > 1.0f) {
+      stature = std::clamp(topAbove + 0.01f, 1.0f, 2.2f);
+    } else if (!seg_.floorFound() && wholePersonInView() && top - low > 1.3f) {
+      stature = std::clamp(top - low + 0.01f, 1.0f, 2.2f);
+    }
+    model_ = bodyModelForStature(stature);
+    widthSum_ = 0;
+    widthFrames_ = 0;
+    armSampleCount_ = 0;
+    armScale_ = 1.0f;
+    diag_.armScale = 1.0f;
+    haveModel_ = true;
+    framesSinceInit_ = 0;
+  }
+  diag_.statureM = model_.stature;
+  // Torso: the points between 0.55 and 0.8 of the stature below the head top give its centre.
+  const float hc = top - (model_.stature - model_.hipCentreHeight);
+  Vec3 mean = Vec3::Zero();
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < count_; ++i) {
+    const float h = up.dot(points_[i]);
+    if (h > top - 0.45f * model_.stature && h < top - 0.2f * model_.stature) {
+      mean += points_[i] + points_[i].normalized() * kFrontHalfMean * model_.torsoHalfDepth;
+      ++n;
+    }
+  }
+  if (n < kMinTorsoPoints) return false;
+  mean /= static_cast<float>(n);
+  up_ = up;
+  left_ = orthogonalised(Vec3(1, 0, 0), up_);
+  // The turn from the two shins (standing, they are apart): the points between 0.12 and 0.28 of
+  // the stature above the feet, split across their main horizontal direction; the line between
+  // the two halves' axes is the person's left-right line.
+  {
+    const float feet = top - model_.stature;
+    Vec3 c = Vec3::Zero();
+    std::size_t m = 0;
+    Mat3 cov = Mat3::Zero();
+    for (std::size_t i = 0; i < count_; ++i) {
+      const float h = up.dot(points_[i]) - feet;
+      if (h < 0.12f * model_.stature || h > 0.28f * model_.stature) continue;
+      c += points_[i];
+      ++m;
+    }
+    if (m >= 20) {
+      c /= static_cast<float>(m);
+      const Mat3 flat = Mat3::Identity() - up * up.transpose();
+      for (std::size_t i = 0; i < count_; ++i) {
+        const float h = up.dot(points_[i]) - feet;
+        if (h < 0.12f * model_.stature || h > 0.28f * model_.stature) continue;
+        const Vec3 d = flat * (points_[i] - c);
+        cov += d * d.transpose();
+      }
+      Eigen::SelfAdjointEigenSolver<Mat3> eig(cov);
+      const Vec3 e = eig.eigenvectors().col(2);
+      Vec3 a = Vec3::Zero(), b = Vec3::Zero();
+      std::size_t na = 0, nb = 0;
+      const float shift = kFrontHalfMean * model_.shinRadius;
+      for (std::size_t i = 0; i < count_; ++i) {
+        const float h = up.dot(points_[i]) - feet;
+        if (h < 0.12f * model_.stature || h > 0.28f * model_.stature) continue;
+        const Vec3 q = points_[i] + points_[i].normalized() * shift;
+        if ((points_[i] - c).dot(e) > 0) {
+          a += q;
+          ++na;
+        } else {
+          b += q;
+          ++nb;
+        }
+      }
+      if (na >= 8 && nb >= 8) {
+        Vec3 lr = a / static_cast<float>(na) - b / static_cast<float>(nb);
+        lr -= up * up.dot(lr);
+        if (lr.norm() > 0.08f) {
+          lr.normalize();
+          if (lr.cross(up).dot(-c) < 0) lr = -lr;  // facing the sensor
+          left_ = lr;
+        }
+      }
+    }
+  }
+  fwd_ = left_.cross(up_);
+  joint_[idx(J::HipCenter)] = mean + up_ * (hc - up_.dot(mean));
+  placeTorsoJoints();
+  const Mat3 r = (Mat3() << left_, up_, fwd_).finished();
+  // The standing pose: arms down, a little away from the body; legs straight down.
+  const float c10 = 0.985f, s10 = 0.174f;
+  localDir_.fill(Vec3(0, -1, 0));
+  localDir_[idx(J::ElbowLeft)] = localDir_[idx(J::WristLeft)] = Vec3(s10, -c10, 0);
+  localDir_[idx(J::ElbowRight)] = localDir_[idx(J::WristRight)] = Vec3(-s10, -c10, 0);
+  auto hang = [&](std::size_t root, std::size_t mid, std::size_t end, std::size_t tip, float l1,
+                  float l2, float l3, bool arm) {
+    joint_[mid] = joint_[root] + r * localDir_[mid] * l1;
+    joint_[end] = joint_[mid] + r * localDir_[end] * l2;
+    joint_[tip] = arm ? Vec3(joint_[end] + r * localDir_[end] * l3)
+                      : Vec3(joint_[end] + (fwd_ * 0.966f - up_ * 0.259f).normalized() * l3);
+  };
+  hang(idx(J::ShoulderLeft), idx(J::ElbowLeft), idx(J::WristLeft), idx(J::HandLeft),
+       model_.upperArm, model_.forearm, model_.hand, true);
+  hang(idx(J::ShoulderRight), idx(J::ElbowRight), idx(J::WristRight), idx(J::HandRight),
+       model_.upperArm, model_.forearm, model_.hand, true);
+  hang(idx(J::HipLeft), idx(J::KneeLeft), idx(J::AnkleLeft), idx(J::FootLeft), model_.thigh,
+       model_.shin, model_.foot, false);
+  hang(idx(J::HipRight), idx(J::KneeRight), idx(J::AnkleRight), idx(J::FootRight), model_.thigh,
+       model_.shin, model_.foot, false);
+  joint_[idx(J::Head)] = joint_[idx(J::ShoulderCenter)] + up_ * model_.neck;
+  // Limbs towards the geodesic extrema (raised or stretched limbs).
+  geodesicExtrema();
+  pointLimbsAtExtrema();
+  // The torso points' centre relative to HipCenter, in the torso frame, from this placement.
+  assign();
+  Vec3 m = Vec3::Zero();
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < count_; ++i) {
+    if (part_[i] != static_cast<std::int8_t>(Part::Torso)) continue;
+    m += points_[i] + points_[i].normalized() * kFrontHalfMean * model_.torsoHalfDepth;
+    ++k;
+  }
+  if (k < kMinTorsoPoints) return false;
+  m /= static_cast<float>(k);
+  torsoOffset_ = r.transpose() * (m - joint_[idx(J::HipCenter)]);
+  tracking_ = true;
+  ++diag_.reinitialisations;
+  diag_.reinitialised = true;
+  return true;
+}
+
+// Plagemann et al. (ICRA 2010): geodesic distances over the surface graph from the body's centre;
+// the farthest cell is an extremum; it joins the sources and the next farthest is found. Here on
+// the person's grid cells, 4-neighbours joined when their depths differ by less than 10 cm.
+void BodyTracker::geodesicExtrema() noexcept {
+  extremaCount_ = 0;
+  const int w = seg_.gridWidth(), h = seg_.gridHeight();
+  const auto cells = seg_.personCells();
+  if (cells.empty()) return;
+  constexpr float kInf = 1e30f;
+  for (std::int32_t c : cells) {
+    geo_[static_cast<std::size_t>(c)] = kInf;
+    heapPos_[static_cast<std::size_t>(c)] = -1;
+  }
+  // The graph's edges, once for all passes: per person cell the surface step to its left, right,
+  // upper and lower neighbour, infinite where that is no person cell (or off the grid). A step is
+  // the same length from either end (the difference negated), so each is computed once.
+  const auto edge = [this](std::int32_t c, int dir) -> float& {
+    return edge_[4 * static_cast<std::size_t>(c) + static_cast<std::size_t>(dir)];
+  };
+  const auto hop = [this](std::int32_t c, int dir) -> std::uint8_t& {
+    return hop_[4 * static_cast<std::size_t>(c) + static_cast<std::size_t>(dir)];
+  };
+  for (std::int32_t c : cells)
+    for (int dir = 0; dir < 4; ++dir) {
+      edge(c, dir) = std::numeric_limits<float>::infinity();
+      hop(c, dir) = 1;
+    }
+  for (std::int32_t c : cells) {
+    const std::int32_t x = c % w, y = c / w;
+    const Vec3& p = seg_.point(c);
+    if (x + 1 < w && seg_.isPerson(c + 1)) {
+      const float step = (seg_.point(c + 1) - p).norm();
+      edge(c, 1) = step;
+      edge(c + 1, 0) = step;
+    }
+    if (y + 1 < h && seg_.isPerson(c + w)) {
+      const float step = (seg_.point(c + w) - p).norm();
+      edge(c, 3) = step;
+      edge(c + w, 2) = step;
+    }
+  }
+  const std::int32_t offset[4] = {-1, 1, -w, w};
+  constexpr float kMaxStep = 0.10f;  // a longer step crosses a depth jump: no edge
+  // Pieces of the surface that no step joins (an arm cut off by the sensor's missing pixels at the
+  // shoulder, which the segmentation joined across the gap: SegmentationOptions::bridgePx) are
+  // joined by a step across the gap, to the person cell beyond it. Only between pieces: within one
+  // piece a step across a gap (a hand in front of the chest, outlined by missing pixels) would be a
+  // shortcut that the surface does not have.
+  std::int32_t pieces = 0;
+  for (std::int32_t c : cells) piece_[static_cast<std::size_t>(c)] = -1;
+  for (std::int32_t c : cells) {
+    if (piece_[static_cast<std::size_t>(c)] >= 0) continue;
+    std::size_t top = 0;
+    stack_[top++] = c;
+    piece_[static_cast<std::size_t>(c)] = pieces;
+    while (top) {
+      const std::int32_t q = stack_[--top];
+      for (int dir = 0; dir < 4; ++dir) {
+        if (!(edge(q, dir) <= kMaxStep)) continue;
+        const std::int32_t n = q + offset[dir];
+        if (piece_[static_cast<std::size_t>(n)] >= 0) continue;
+        piece_[static_cast<std::size_t>(n)] = pieces;
+        stack_[top++] = n;
+      }
+    }
+    ++pieces;
+  }
+  // The main piece (the most cells) and each piece's size: only a piece of at least a twentieth of
+  // the body (an arm; not a few stray cells, which would join other pieces as stepping stones)
+  // joins, and only to the main piece.
+  std::int32_t main = 0;
+  if (pieces > 1) {
+    const auto np = static_cast<std::size_t>(pieces);
+    for (std::size_t k = 0; k < np; ++k) pieceSize_[k] = 0;
+    for (std::int32_t c : cells)
+      ++pieceSize_[static_cast<std::size_t>(piece_[static_cast<std::size_t>(c)])];
+    for (std::size_t k = 1; k < np; ++k)
+      if (pieceSize_[k] > pieceSize_[static_cast<std::size_t>(main)])
+        main = static_cast<std::int32_t>(k);
+  }
+  const std::size_t minPiece = cells.size() / 20;
+  auto joins = [&](std::int32_t a, std::int32_t b) {
+    const std::int32_t pa = piece_[static_cast<std::size_t>(a)],
+                       pb = piece_[static_cast<std::size_t>(b)];
+    if (pa == pb || (pa != main && pb != main)) return false;
+    return pieceSize_[static_cast<std::size_t>(pa == main ? pb : pa)] >= minPiece;
+  };
+  if (pieces > 1) {
+    const int gap = std::min(
+        254, std::max(1, (config_.segmentation.bridgePx + seg_.stride() - 1) / seg_.stride()));
+    for (std::int32_t c : cells) {
+      const std::int32_t x = c % w, y = c / w;
+      const Vec3& p = seg_.point(c);
+      for (const int dir : {1, 3}) {
+        if (edge(c, dir) <= kMaxStep) continue;
+        const std::int32_t dx = dir == 1 ? 1 : 0, dy = dir == 3 ? 1 : 0;
+        for (int k = 2; k <= gap + 1; ++k) {
+          const std::int32_t nx = x + dx * k, ny = y + dy * k;
+          if (nx >= w || ny >= h) break;
+          const std::int32_t n = ny * w + nx;
+          if (seg_.isPerson(n)) {
+            const float step = (seg_.point(n) - p).norm();
+            if (joins(c, n) && step <= kMaxStep && !(edge(n, dir - 1) <= kMaxStep)) {
+              edge(c, dir) = step;
+              edge(n, dir - 1) = step;
+              hop(c, dir) = hop(n, dir - 1) = static_cast<std::uint8_t>(k);
+            }
+            break;
+          }
+          if (seg_.point(n).z() > 0) break;  // not a gap: some other surface
+        }
+      }
+    }
+  }
+  // Source: the person cell nearest to the Spine joint's image position.
+  const Vec3 spine = joint_[idx(J::Spine)];
+  std::int32_t source = cells[0];
+  float bestD = kInf;
+  for (std::int32_t c : cells) {
+    const float d = (seg_.point(c) - spine).squaredNorm();
+    if (d < bestD) {
+      bestD = d;
+      source = c;
+    }
+  }
+  // A 4-ary heap (half the levels of a binary one) of (distance, cell) with each cell's place in it
+  // (decrease-key); the distance is kept in the entry (it equals geo_ of the cell) so that sifting
+  // reads the heap alone. Cells of equal distance may leave it in another order than from a binary
+  // heap; the distances found do not depend on that order (each is its neighbours' least sum).
+  std::size_t heapSize = 0;
+  auto place = [&](std::size_t i, const HeapEntry& e) {
+    heap_[i] = e;
+    heapPos_[static_cast<std::size_t>(e.cell)] = static_cast<std::int32_t>(i);
+  };
+  auto siftUp = [&](std::size_t i) {
+    const HeapEntry e = heap_[i];
+    while (i > 0) {
+      const std::size_t p = (i - 1) / 4;
+      if (!(e.key < heap_[p].key)) break;
+      place(i, heap_[p]);
+      i = p;
+    }
+    place(i, e);
+  };
+  auto siftDown = [&](std::size_t i) {
+    const HeapEntry e = heap_[i];
+    for (;;) {
+      const std::size_t first = 4 * i + 1;
+      if (first >= heapSize) break;
+      std::size_t l = first;
+      for (std::size_t j = first + 1; j < std::min(first + 4, heapSize); ++j)
+        if (heap_[j].key < heap_[l].key) l = j;
+      if (!(heap_[l].key < e.key)) break;
+      place(i, heap_[l]);
+      i = l;
+    }
+    place(i, e);
+  };
+  auto run = [&](std::int32_t from) {
+    geo_[static_cast<std::size_t>(from)] = 0;
+    heapSize = 0;
+    place(heapSize++, {0.0f, from});
+    while (heapSize) {
+      const std::int32_t c = heap_[0].cell;
+      heapPos_[static_cast<std::size_t>(c)] = -1;
+      --heapSize;
+      if (heapSize) {
+        place(0, heap_[heapSize]);
+        siftDown(0);
+      }
+      for (int dir = 0; dir < 4; ++dir) {
+        const float step = edge(c, dir);
+        if (step > kMaxStep) continue;  // no neighbour there, or across a depth jump
+        const std::int32_t k = c + offset[dir] * hop(c, dir);
+        const float nd = geo_[static_cast<std::size_t>(c)] + step;
+        if (nd >= geo_[static_cast<std::size_t>(k)]) continue;
+        geo_[static_cast<std::size_t>(k)] = nd;
+        const std::int32_t pos = heapPos_[static_cast<std::size_t>(k)];
+        if (pos < 0) {
+          place(heapSize++, {nd, k});
+          siftUp(heapSize - 1);
+        } else {
+          heap_[static_cast<std::size_t>(pos)].key = nd;
+          siftUp(static_cast<std::size_t>(pos));
+        }
+      }
+    }
+  };
+  run(source);
+  for (std::size_t e = 0; e < 5; ++e) {
+    float far = 0;
+    std::int32_t at = -1;
+    for (std::int32_t c : cells) {
+      const float g = geo_[static_cast<std::size_t>(c)];
+      if (g < kInf && g > far) {
+        far = g;
+        at = c;
+      }
+    }
+    // An extremum is at least a forearm's length of surface away from everything found so far.
+    if (at < 0 || far < 0.25f * model_.stature) break;
+    extrema_[extremaCount_++] = seg_.point(at);
+    run(at);
+  }
+}
+
+void BodyTracker::pointLimbsAtExtrema() noexcept {
+  const Mat3 r = (Mat3() << left_, up_, fwd_).finished();
+  const Vec3 hc = joint_[idx(J::HipCenter)];
+  const float shoulderH = model_.spineLower + model_.spineUpper;
+  for (std::size_t e = 0; e < extremaCount_; ++e) {
+    const Vec3 local = r.transpose() * (extrema_[e] - hc);
+    const float lateral = local.x(), height = local.y();
+    // The head: above the shoulders, near the spine's line.
+    if (height > shoulderH && std::fabs(lateral) < model_.shoulderHalf) continue;
+    const bool leftSide = lateral > 0;
+    // Hands reach no lower than about 0.3 H under HipCenter standing; feet lie far below it.
+    if (height > -0.3f * model_.stature) {
+      const std::size_t sh = leftSide ? idx(J::ShoulderLeft) : idx(J::ShoulderRight);
+      const Vec3 d = extrema_[e] - joint_[sh];
+      if (d.norm() < 0.1f || d.norm() > model_.upperArm + model_.forearm + model_.hand + 0.1f)
+        continue;
+      const Vec3 dl = r.transpose() * d.normalized();
+      const std::size_t el = sh + 1;
+      localDir_[el] = localDir_[el + 1] = dl;
+      joint_[el] = joint_[sh] + r * dl * model_.upperArm;
+      joint_[el + 1] = joint_[el] + r * dl * model_.forearm;
+      joint_[el + 2] = joint_[el + 1] + r * dl * model_.hand;
+    } else {
+      const std::size_t hip = leftSide ? idx(J::HipLeft) : idx(J::HipRight);
+      const Vec3 d = extrema_[e] - joint_[hip];
+      if (d.norm() < 0.2f || d.norm() > model_.thigh + model_.shin + 0.15f) continue;
+      const Vec3 dl = r.transpose() * d.normalized();
+      const std::size_t kn = hip + 1;
+      localDir_[kn] = localDir_[kn + 1] = dl;
+      joint_[kn] = joint_[hip] + r * dl * model_.thigh;
+      joint_[kn + 1] = joint_[kn] + r * dl * model_.shin;
+      joint_[kn + 2] = joint_[kn + 1] + (fwd_ * 0.966f - up_ * 0.259f).normalized() * model_.foot;
+    }
+  }
+}
+
+namespace {
+
+struct Chain {
+  Part upper, lower;
+  J root, mid, end, tip;
+  bool arm;
+};
+constexpr std::array<Chain, 4> kChains = {{
+    {Part::UpperArmL, Part::ForearmL, J::ShoulderLeft, J::ElbowLeft, J::WristLeft, J::HandLeft,
+     true},
+    {Part::UpperArmR, Part::ForearmR, J::ShoulderRight, J::ElbowRight, J::WristRight, J::HandRight,
+     true},
+    {Part::ThighL, Part::ShinL, J::HipLeft, J::KneeLeft, J::AnkleLeft, J::FootLeft, false},
+    {Part::ThighR, Part::ShinR, J::HipRight, J::KneeRight, J::AnkleRight, J::FootRight, false},
+}};
+
+}  // namespace
+
+void BodyTracker::recoverLimbs() noexcept {
+  // A limb that lost its points (a fast arm, a leg fitted into the other) does not come back by
+  // local fitting: its far end is searched for afresh among the geodesic extrema of the body's
+  // surface (Plagemann et al.), as on re-initialisation, but limb by limb, and a new placement is
+  // taken only where it explains clearly more of the depth than the current one.
+  // Weak: too few of its points, or its drawn surface mostly contradicted by the depth in the
+  // last frame (fitted into free space or onto another surface; visibility.hpp).
+  auto lost = [&](const Chain& c) {
+    const auto u = static_cast<std::size_t>(c.upper), l = static_cast<std::size_t>(c.lower);
+    return diag_.support[u] < config_.recoverSupport || diag_.support[l] < config_.recoverSupport ||
+           partShown_[u] < config_.recoverShown || partShown_[l] < config_.recoverShown;
+  };
+  bool weak = false;
+  for (const Chain& c : kChains) weak = weak || lost(c);
+  // Searching costs a few geodesic passes: a limb that stays weak (hidden behind the body) is
+  // searched for every other frame, not every frame.
+  if (!weak || (recoverTick_++ & 1u) != 0) return;
+  assign();
+  geodesicExtrema();
+  for (std::size_t k = 0; k < kChains.size(); ++k) {
+    const Chain& c = kChains[k];
+    if (lost(c)) recoverChain(k);
+  }
+}
+
+bool BodyTracker::recoverChain(std::size_t chain) noexcept {
+  const Chain& c = kChains[chain];
+  const std::size_t root = idx(c.root), mid = idx(c.mid), end = idx(c.end), tip = idx(c.tip);
+  const float l1 = model_.partLength(c.upper);
+  const float l2 = c.arm ? model_.forearm : model_.shin;
+  const float r1 = model_.partRadius(c.upper), r2 = model_.partRadius(c.lower);
+  const Vec3 s = joint_[root];
+  // Far end beyond the last joint on the surface: the fingertips (a whole hand, 2x the wrist to
+  // palm-centre length) or the sole under the ankle.
+  const float beyond = c.arm ? 2.0f * model_.hand : 0.6f * model_.foot;
+  const float reach = l1 + l2 + beyond + 0.05f;
+  // The points within reach and their distance to the rest of the body (the other parts).
+  const auto upper = static_cast<std::int8_t>(c.upper), lower = static_cast<std::int8_t>(c.lower);
+  nearCount_ = 0;
+  for (std::size_t i = 0; i < count_; ++i) {
+    if ((points_[i] - s).squaredNorm() > reach * reach) continue;
+    float other = 1e9f;
+    if (part_[i] >= 0 && part_[i] != upper && part_[i] != lower) {
+      other = dist_[i];
+    } else {
+      for (std::size_t k = 0; k < kPartCount; ++k) {
+        if (k == static_cast<std::size_t>(c.upper) || k == static_cast<std::size_t>(c.lower))
+          continue;
+        other = std::min(other, partDistance(k, points_[i]));
+      }
+    }
+    near_[nearCount_] = static_cast<std::int32_t>(i);
+    nearOther_[nearCount_++] = other;
+  }
+  constexpr float kNear = 0.03f;  // a point within 3 cm of a limb's surface is explained by it
+  auto score = [&](const Vec3& m, const Vec3& e, const Vec3& t) {
+    // The model's lower part spans the elbow to the hand, the knee to the ankle.
+    const CapsuleShape upperCapsule = capsuleShape(s, m, r1);
+    const CapsuleShape lowerCapsule = capsuleShape(m, c.arm ? t : e, r2);
+    std::size_t n = 0;
+    for (std::size_t q = 0; q < nearCount_; ++q) {
+      if (nearOther_[q] < kNear) continue;  // the torso's, the other limbs'
+      const Vec3& p = points_[static_cast<std::size_t>(near_[q])];
+      const float d = std::min(capsuleDistance(upperCapsule, p.x(), p.y(), p.z()),
+                               capsuleDistance(lowerCapsule, p.x(), p.y(), p.z()));
+      n += d < kNear;
+    }
+    return static_cast<float>(n);
+  };
+  const Vec3 footDir = (fwd_ * 0.966f - up_ * 0.259f).normalized();
+  auto tipOf = [&](const Vec3& m, const Vec3& e) {
+    return c.arm ? Vec3(e + (e - m).normalized() * model_.hand) : Vec3(e + footDir * model_.foot);
+  };
+  const float current = score(joint_[mid], joint_[end], joint_[tip]);
+  float best = current + std::max(8.0f, 0.25f * std::fabs(current));  // clearly better
+  bool found = false;
+  Vec3 bestM = Vec3::Zero(), bestE = Vec3::Zero();
+  const Mat3 r = (Mat3() << left_, up_, fwd_).finished();
+  for (std::size_t x = 0; x < extremaCount_; ++x) {
+    // The surface point lies a limb's radius in front of the axis, along the view ray.
+    const Vec3 ext = extrema_[x] + extrema_[x].normalized() * r2;
+    const Vec3 d = ext - s;
+    const float dn = d.norm();
+    if (dn > reach || dn < 0.1f) continue;
+    // Of the other limbs' extrema: skip ones that lie on another part already (hands on hips).
+    float other = 1e9f;
+    for (std::size_t k = 0; k < kPartCount; ++k) {
+      if (k == static_cast<std::size_t>(c.upper) || k == static_cast<std::size_t>(c.lower))
+        continue;
+      other = std::min(other, partDistance(k, extrema_[x]));
+    }
+    if (other < kNear) continue;
+    // The last joint (wrist, ankle) a far end's length back towards the root.
+    const Vec3 u = d / dn;
+    const float de = std::clamp(dn - beyond, 0.05f, l1 + l2 - 1e-3f);
+    const Vec3 e = s + u * de;
+    // The middle joint on the circle of points l1 from the root and l2 from the end (two-bone
+    // inverse kinematics); the bend's direction is tried every 45 degrees and scored on the depth.
+    const float a = (l1 * l1 - l2 * l2 + de * de) / (2.0f * de);
+    const float h = std::sqrt(std::max(0.0f, l1 * l1 - a * a));
+    const Vec3 b1 = orthogonalised(c.arm ? Vec3(-up_) : Vec3(fwd_), u);
+    const Vec3 b2 = u.cross(b1);
+    for (int k = 0; k < 8; ++k) {
+      const float ang = static_cast<float>(k) * 0.7853982f;
+      const Vec3 m = s + u * a + (b1 * std::cos(ang) + b2 * std::sin(ang)) * h;
+      if (!c.arm) {
+        // A knee bends backwards only: the shin's direction against the thigh's forward side;
+        // the thigh rises no higher than the hip's flexion allows.
+        const Vec3 thigh = (m - s).normalized(), shin = (e - m).normalized();
+        if (shin.dot(orthogonalised(fwd_, thigh)) > 0.26f || thigh.dot(-up_) < kMinThighDown)
+          continue;
+      }
+      const float sc = score(m, e, tipOf(m, e));
+      if (sc > best) {
+        best = sc;
+        bestM = m;
+        bestE = e;
+        found = true;
+      }
+    }
+  }
+  if (!found) return false;
+  // The points near the new limb may be another part's surface that its own model does not quite
+  // reach (an arm laid across the chest takes the chest's points): the new placement is taken only
+  // when the whole body drawn with it agrees better with the measured depth, over the image region
+  // of both placements, than drawn with the current one (a real limb elsewhere left unexplained
+  // counts against it).
+  const std::array<Vec3, 3> was = {joint_[mid], joint_[end], joint_[tip]};
+  const std::array<Vec3, 3> now = {bestM, bestE, tipOf(bestM, bestE)};
+  GridBox region = gridBox(s, was, std::max(r1, r2));
+  region.extend(gridBox(s, now, std::max(r1, r2)));
+  const int before = depthAgreement(region);
+  joint_[mid] = now[0];
+  joint_[end] = now[1];
+  joint_[tip] = now[2];
+  if (depthAgreement(region) <= before) {
+    joint_[mid] = was[0];
+    joint_[end] = was[1];
+    joint_[tip] = was[2];
+    return false;
+  }
+  localDir_[mid] = r.transpose() * (bestM - s).normalized();
+  localDir_[end] = r.transpose() * (bestE - bestM).normalized();
+  return true;
+}
+
+BodyTracker::GridBox BodyTracker::gridBox(const Vec3& root, const std::array<Vec3, 3>& joints,
+                                          float radius) const noexcept {
+  GridBox box;
+  const Intrinsics& in = config_.intrinsics;
+  const float s = static_cast<float>(seg_.stride());
+  auto add = [&](const Vec3& p) {
+    if (p.z() <= 0.1f) return;
+    const float u = (in.fx * p.x() / p.z() + in.cx) / s, v = (in.fy * p.y() / p.z() + in.cy) / s;
+    const float ru = radius * in.fx / (p.z() * s), rv = radius * in.fy / (p.z() * s);
+    box.x0 = std::min(box.x0, static_cast<int>(std::floor(u - ru)));
+    box.y0 = std::min(box.y0, static_cast<int>(std::floor(v - rv)));
+    box.x1 = std::max(box.x1, static_cast<int>(std::ceil(u + ru)));
+    box.y1 = std::max(box.y1, static_cast<int>(std::ceil(v + rv)));
+  };
+  add(root);
+  for (const Vec3& p : joints) add(p);
+  box.x0 = std::max(box.x0, 0);
+  box.y0 = std::max(box.y0, 0);
+  box.x1 = std::min(box.x1, seg_.gridWidth() - 1);
+  box.y1 = std::min(box.y1, seg_.gridHeight() - 1);
+  return box;
+}
+
+int BodyTracker::depthAgreement(const GridBox& box) noexcept {
+  // The body drawn as the sensor would see it (visibility.hpp: the same parts drawBody() draws,
+  // here only those whose image reaches the box); per grid cell of the box: +1 where the
+  // front-most model surface lies within the depth margin of a person point, -1 where it lies
+  // off it or over no person (free space), -1 for a person point that no part covers.
+  view_.clear();
+  auto overlaps = [&](const GridBox& b) {
+    return b.x0 <= box.x1 && box.x0 <= b.x1 && b.y0 <= box.y1 && box.y0 <= b.y1;
+  };
+  const Vec3 base = joint_[idx(J::HipCenter)] - up_ * model_.hipDrop;
+  const Vec3 top = base + up_ * model_.partLength(Part::Torso);
+  const float torsoR = std::max(model_.torsoHalfWidth, model_.torsoHalfDepth);
+  if (overlaps(gridBox(base, {top, top, top}, torsoR)))
+    view_.addEllipticCylinder(static_cast<std::int8_t>(Part::Torso), base, up_,
+                              model_.partLength(Part::Torso), left_, model_.torsoHalfWidth, fwd_,
+                              model_.torsoHalfDepth);
+  const Vec3& head = joint_[idx(J::Head)];
+  if (overlaps(gridBox(head, {head, head, head}, model_.head)))
+    view_.addCapsule(static_cast<std::int8_t>(Part::Head), head, head, model_.head);
+  for (std::size_t k = static_cast<std::size_t>(Part::Head) + 1; k < kPartCount; ++k) {
+    const auto p = static_cast<Part>(k);
+    const Vec3& a = joint_[idx(kPartAxis[k].a)];
+    const Vec3& b = joint_[idx(kPartAxis[k].b)];
+    if (overlaps(gridBox(a, {b, b, b}, model_.partRadius(p))))
+      view_.addCapsule(static_cast<std::int8_t>(k), a, b, model_.partRadius(p));
+  }
+  int score = 0;
+  const int w = seg_.gridWidth();
+  for (int y = box.y0; y <= box.y1; ++y) {
+    for (int x = box.x0; x <= box.x1; ++x) {
+      const auto c = static_cast<std::int32_t>(y * w + x);
+      const bool person = seg_.isPerson(c) && seg_.point(c).z() > 0;
+      const auto cell = static_cast<std::size_t>(c);
+      if (view_.frontPart(cell) == ModelDepth::kNone) {
+        score -= person ? 1 : 0;
+        continue;
+      }
+      const float z = seg_.point(c).z();
+      score += person && std::fabs(z - view_.frontDepth(cell)) <= config_.agreement.at(z) ? 1 : -1;
+    }
+  }
+  return score;
+}
+
+}  // namespace tandem::tracking
