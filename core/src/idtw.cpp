@@ -11,6 +11,7 @@ using idtw::kInf;
 using idtw::kStride;
 using idtw::kTotal;
 using idtw::L;
+using idtw::laneDistance;
 using idtw::localCost;
 using idtw::updateBandShared;
 
@@ -35,10 +36,7 @@ void updateBandPerJoint(const float* __restrict e, float* __restrict g, std::siz
                         float* __restrict colMin) noexcept {
   for (std::size_t b = 0; b < count; ++b, e += kStride, g += L) {
     for (std::size_t l = 0; l < L; ++l) {
-      const float dx = ux[l] - e[l];
-      const float dy = uy[l] - e[L + l];
-      const float dz = uz[l] - e[2 * L + l];
-      const float c = std::sqrt(dx * dx + dy * dy + dz * dz);
+      const float c = laneDistance(e, ux, uy, uz, l);
       const float up = g[l];
       const float next = c + std::min(std::min(up, diag[l]), left[l]);
       diag[l] = up;
@@ -226,17 +224,8 @@ JointCosts IdtwBank::closedCosts() const noexcept {
   alignas(32) float g[L], c[L];
   const float* last = column_.data() + bandHi_ * L;
   std::copy_n(last, L, g);
-  const bool shared = path_ == WarpPath::Shared;
   for (std::size_t b = bandHi_ + 1; b < expertFrames_; ++b) {
-    const float* e = expert_.data() + b * kStride;
-    if (shared) {
-      localCost(e, ux_.data(), uy_.data(), uz_.data(), uw_.data(), c);
-    } else {
-      for (std::size_t l = 0; l < L; ++l) {
-        const float dx = ux_[l] - e[l], dy = uy_[l] - e[L + l], dz = uz_[l] - e[2 * L + l];
-        c[l] = std::sqrt(dx * dx + dy * dy + dz * dz);
-      }
-    }
+    localCostsAt(b, c);
     for (std::size_t l = 0; l < L; ++l) g[l] += c[l];
   }
   return normalised(g);
@@ -246,17 +235,19 @@ JointCosts IdtwBank::localCosts(std::size_t expertFrame) const noexcept {
   JointCosts out{};
   if (userFrames_ == 0 || expertFrame >= expertFrames_) return out;
   alignas(32) float c[L];
+  localCostsAt(expertFrame, c);
+  for (std::size_t l = 0; l + 1 < L; ++l) out[l + 1] = c[l];
+  return out;
+}
+
+void IdtwBank::localCostsAt(std::size_t expertFrame, float* c) const noexcept {
   const float* e = expert_.data() + expertFrame * kStride;
   if (path_ == WarpPath::Shared) {
     localCost(e, ux_.data(), uy_.data(), uz_.data(), uw_.data(), c);
   } else {
-    for (std::size_t l = 0; l < L; ++l) {
-      const float dx = ux_[l] - e[l], dy = uy_[l] - e[L + l], dz = uz_[l] - e[2 * L + l];
-      c[l] = std::sqrt(dx * dx + dy * dy + dz * dz);
-    }
+    for (std::size_t l = 0; l < L; ++l)
+      c[l] = laneDistance(e, ux_.data(), uy_.data(), uz_.data(), l);
   }
-  for (std::size_t l = 0; l + 1 < L; ++l) out[l + 1] = c[l];
-  return out;
 }
 
 float IdtwBank::localJointCost(std::size_t expertFrame, std::size_t joint) const noexcept {
@@ -265,8 +256,7 @@ float IdtwBank::localJointCost(std::size_t expertFrame, std::size_t joint) const
   // The kernel's lane (idtw_kernels.hpp localCost), the same operations in the same order.
   const std::size_t l = joint - 1;
   const float* e = expert_.data() + expertFrame * kStride;
-  const float dx = ux_[l] - e[l], dy = uy_[l] - e[L + l], dz = uz_[l] - e[2 * L + l];
-  const float d = std::sqrt(dx * dx + dy * dy + dz * dz);
+  const float d = laneDistance(e, ux_.data(), uy_.data(), uz_.data(), l);
   if (path_ != WarpPath::Shared) return d;
   const float w = uw_[l] * e[3 * L + l];
   return w * std::max(0.0f, d - e[4 * L + l]);

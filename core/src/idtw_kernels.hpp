@@ -25,6 +25,16 @@ static_assert(L == 20);
 // noise floor it follows the closest match; outside, the graded costs dominate.
 constexpr float kPathTieBreak = 0.05f;
 
+// One lane's distance ||J_i(U_a) - J_i(E_b)|| (paper eq. 5's local cost; e: expert frame b's
+// block, ux/uy/uz: the user's frame, lane l).
+inline float laneDistance(const float* e, const float* ux, const float* uy, const float* uz,
+                          std::size_t l) noexcept {
+  const float dx = ux[l] - e[l];
+  const float dy = uy[l] - e[L + l];
+  const float dz = uz[l] - e[2 * L + l];
+  return std::sqrt(dx * dx + dy * dy + dz * dz);
+}
+
 // The weighted local cost with its dead zone; lane kTotal the sum of the others plus the tie
 // break (it only chooses the path; each joint's lane holds its graded cost). The sum is a fixed
 // tree over the lanes (8 + 8, + the last 4, + the upper 4, then (0 + 2) + (1 + 3)), the same one
@@ -35,10 +45,7 @@ inline void localCost(const float* __restrict e, const float* __restrict ux,
   const float* __restrict tau = e + 4 * L;  // this expert frame's dead zone
   float t[L];
   for (std::size_t l = 0; l < L; ++l) {
-    const float dx = ux[l] - e[l];
-    const float dy = uy[l] - e[L + l];
-    const float dz = uz[l] - e[2 * L + l];
-    const float d = std::sqrt(dx * dx + dy * dy + dz * dz);
+    const float d = laneDistance(e, ux, uy, uz, l);
     const float w = uw[l] * e[3 * L + l];  // 0 in the last lane (padding)
     c[l] = w * std::max(0.0f, d - tau[l]);
     t[l] = c[l] + kPathTieBreak * w * d;

@@ -102,6 +102,8 @@ class IdtwBank {
 
  private:
   std::size_t argminOfSummedColumn(std::size_t lo, std::size_t hi) const noexcept;
+  // c_l(N, b) for every lane: Shared mode's weighted costs with the summed lane, else distances.
+  void localCostsAt(std::size_t expertFrame, float* c) const noexcept;
   void applyDeadZone() noexcept;
   JointCosts normalised(const float* g) const noexcept;
 
