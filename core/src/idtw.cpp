@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "idtw_kernels.hpp"
 
@@ -14,6 +15,11 @@ using idtw::L;
 using idtw::laneDistance;
 using idtw::localCost;
 using idtw::updateBandShared;
+
+constexpr std::size_t kPushedStride = 4 * L;  // a pushed user frame: x, y, z, w per lane
+// The replay's cell: the path's summed cost (lane kTotal of G), then per lane the sums along the
+// path of moving * c, moving * w and w (w the user's confidence).
+constexpr std::size_t kReplayStride = 1 + 3 * L;
 
 // On x86-64 the per-joint column update is also compiled for AVX2 and picked at load time (the
 // baseline stays SSE2, so the binary runs anywhere); elsewhere (aarch64: NEON) it is compiled
@@ -49,7 +55,8 @@ void updateBandPerJoint(const float* __restrict e, float* __restrict g, std::siz
 
 }  // namespace
 
-Result<void> IdtwBank::configure(std::size_t capacityFrames, std::size_t window, WarpPath path) {
+Result<void> IdtwBank::configure(std::size_t capacityFrames, std::size_t window, WarpPath path,
+                                 std::size_t userCapacityFrames) {
   if (capacityFrames == 0) return fail(ErrorCode::InvalidArgument, "IDTW capacity must be > 0");
   capacity_ = capacityFrames;
   window_ = window;
@@ -57,6 +64,11 @@ Result<void> IdtwBank::configure(std::size_t capacityFrames, std::size_t window,
   expert_.assign(capacity_ * kStride, 0.0f);
   tolerance_.assign(capacity_ * L, 0.0f);
   column_.assign(capacity_ * L, kInf);
+  const bool shared = path_ == WarpPath::Shared;
+  userCapacity_ = shared ? (userCapacityFrames ? userCapacityFrames : 2 * capacity_) : 0;
+  pushedFrames_.assign(userCapacity_ * kPushedStride, 0.0f);
+  bandLoOf_.assign(userCapacity_, 0);
+  replay_.assign(shared ? capacity_ * kReplayStride : 0, 0.0f);
   expertFrames_ = 0;
   tau_.fill(0.0f);
   reset();
@@ -148,6 +160,14 @@ void IdtwBank::push(const JointDirections& user, const JointWeights* weights) no
     userWeight_[l + 1] += uw_[l];
   }
   ux_[L - 1] = uy_[L - 1] = uz_[L - 1] = uw_[L - 1] = 0.0f;
+  if (userFrames_ < userCapacity_) {
+    float* kept = pushedFrames_.data() + userFrames_ * kPushedStride;
+    std::copy_n(ux_.data(), L, kept);
+    std::copy_n(uy_.data(), L, kept + L);
+    std::copy_n(uz_.data(), L, kept + 2 * L);
+    std::copy_n(uw_.data(), L, kept + 3 * L);
+    bandLoOf_[userFrames_] = static_cast<std::uint32_t>(lo);
+  }
 
   // diag = G(a-1, b-1), left = G(a, b-1); before the first frame a virtual G(0,0) = 0 starts the
   // path at (1,1). Cells outside the previous band are +inf (kept so below).
@@ -229,6 +249,82 @@ JointCosts IdtwBank::closedCosts() const noexcept {
     for (std::size_t l = 0; l < L; ++l) g[l] += c[l];
   }
   return normalised(g);
+}
+
+bool IdtwBank::closedMovementCosts(std::span<const JointCosts> moving, JointCosts& costs,
+                                   JointCosts& share) const noexcept {
+  costs = JointCosts{};
+  share = JointCosts{};
+  const std::size_t m = expertFrames_, n = userFrames_;
+  if (path_ != WarpPath::Shared || n == 0 || n > userCapacity_ || moving.size() < m) return false;
+  const bool banded = window_ != 0 && window_ < m;
+  const std::size_t width = banded ? window_ : m;
+  // One replay cell: r[0] the path's total, r[1 + l] sum moving * c, r[1 + L + l] sum moving * w,
+  // r[1 + 2L + l] sum w, for lane l. Cells outside the previous column's band are +inf in the
+  // total, as in push().
+  auto cell = [&](std::size_t b) { return replay_.data() + b * kReplayStride; };
+  for (std::size_t b = 0; b < m; ++b) cell(b)[0] = kInf;
+  alignas(32) float c[L];
+  // As update4 (idtw_shared.cpp): two saved rows of G(a-1, .), the diagonal and the one above,
+  // swapped per cell; the left neighbour is the cell just written.
+  float bufA[kReplayStride], bufB[kReplayStride];
+  float* diag = bufA;
+  float* up = bufB;
+  auto extend = [&](float* out, const float* pred, const float* w, std::size_t b) {
+    // The path's total: the same sum as the kernel's (c[kTotal] + the predecessor's total).
+    out[0] = c[kTotal] + pred[0];
+    for (std::size_t l = 0; l + 1 < L; ++l) {
+      const float mv = moving[b][l + 1];
+      out[1 + l] = pred[1 + l] + mv * c[l];
+      out[1 + L + l] = pred[1 + L + l] + mv * w[l];
+      out[1 + 2 * L + l] = pred[1 + 2 * L + l] + w[l];
+    }
+  };
+  std::size_t prevLo = 0, prevHi = 0;
+  const float* u = nullptr;
+  for (std::size_t a = 0; a < n; ++a) {
+    u = pushedFrames_.data() + a * kPushedStride;
+    const std::size_t lo = bandLoOf_[a], hi = lo + width - 1;
+    if (lo > 0) {
+      std::copy_n(cell(lo - 1), kReplayStride, diag);
+    } else {
+      std::fill_n(diag, kReplayStride, 0.0f);
+      diag[0] = a == 0 ? 0.0f : kInf;
+    }
+    const float* left = nullptr;  // G(a, lo - 1): outside the band, +inf
+    for (std::size_t b = lo; b <= hi; ++b) {
+      localCost(expert_.data() + b * kStride, u, u + L, u + 2 * L, u + 3 * L, c);
+      float* g = cell(b);
+      std::copy_n(g, kReplayStride, up);
+      // push()'s choice (idtw_shared.cpp): ties to the diagonal, then to the user's step.
+      const float* pred = up[0] < diag[0] ? up : diag;
+      if (left && left[0] < pred[0]) pred = left;
+      extend(g, pred, u + 3 * L, b);
+      left = g;
+      std::swap(diag, up);
+    }
+    if (banded && a > 0) {
+      for (std::size_t b = prevLo; b <= prevHi; ++b)
+        if (b < lo || b > hi) cell(b)[0] = kInf;
+    }
+    prevLo = lo;
+    prevHi = hi;
+  }
+  // Closed at the expert's end: horizontal steps from the band's end (closedCosts()).
+  float end[kReplayStride];
+  std::copy_n(cell(prevHi), kReplayStride, end);
+  for (std::size_t b = prevHi + 1; b < m; ++b) {
+    localCost(expert_.data() + b * kStride, u, u + L, u + 2 * L, u + 3 * L, c);
+    extend(end, end, u + 3 * L, b);
+  }
+  for (std::size_t l = 0; l + 1 < L; ++l) {
+    const float movingCost = end[1 + l], movingWeight = end[1 + L + l], weight = end[1 + 2 * L + l];
+    const float userWeight = userWeight_[l + 1];
+    if (!(movingWeight > 0) || !(userWeight > 0) || !std::isfinite(movingCost)) continue;
+    costs[l + 1] = movingCost / movingWeight * (weight / userWeight);
+    share[l + 1] = movingWeight / weight;
+  }
+  return true;
 }
 
 JointCosts IdtwBank::localCosts(std::size_t expertFrame) const noexcept {

@@ -215,6 +215,36 @@ TEST(IdtwShared, WindowEqualsFullWidthOnTheSamePerformance) {
 // dead zone, the total with its 5 % tie break summed as the same tree, the predecessor with the
 // lowest total, ties to the diagonal, then the user's step). Per user frame: D_i at the best cell
 // and that cell.
+struct Recordings {
+  const std::vector<JointDirections>& user;
+  const std::vector<JointWeights>& userW;
+  const std::vector<JointDirections>& expert;
+  const std::vector<JointWeights>& expertW;
+  const JointCosts& tau;
+};
+
+// c_l(a, b) per lane l (joint l + 1), and in the last lane the total the path is chosen on.
+std::array<float, kJointCount> referenceLocalCost(const Recordings& r, std::size_t a,
+                                                  std::size_t b) {
+  constexpr std::size_t L = kJointCount;
+  std::array<float, L> c{}, t{};
+  for (std::size_t l = 0; l + 1 < L; ++l) {
+    const Vec3& u = r.user[a][l + 1];
+    const Vec3& e = r.expert[b][l + 1];
+    const float dx = u.x() - e.x(), dy = u.y() - e.y(), dz = u.z() - e.z();
+    const float d = std::sqrt(dx * dx + dy * dy + dz * dz);
+    const float w =
+        std::clamp(r.userW[a][l + 1], 0.0f, 1.0f) * std::clamp(r.expertW[b][l + 1], 0.0f, 1.0f);
+    c[l] = w * std::max(0.0f, d - std::max(0.0f, r.tau[l + 1]));
+    t[l] = c[l] + 0.05f * w * d;
+  }
+  for (std::size_t l = 0; l < 8; ++l) t[l] += t[l + 8];
+  for (std::size_t l = 0; l < 4; ++l) t[l] += t[l + 16];
+  for (std::size_t l = 0; l < 4; ++l) t[l] += t[l + 4];
+  c[L - 1] = (t[0] + t[2]) + (t[1] + t[3]);
+  return c;
+}
+
 struct SharedReference {
   std::vector<JointCosts> costs;
   std::vector<std::size_t> best;
@@ -226,6 +256,7 @@ SharedReference sharedReference(const std::vector<JointDirections>& user,
   constexpr std::size_t L = kJointCount;
   const float inf = std::numeric_limits<float>::infinity();
   const std::size_t n = user.size(), m = expert.size();
+  const Recordings rec{user, userW, expert, expertW, tau};
   std::vector<std::array<float, L>> prev(m), cur(m);
   for (auto& r : prev) r.fill(inf);
   std::array<float, L> origin{};  // the virtual G(0, 0) = 0
@@ -236,21 +267,7 @@ SharedReference sharedReference(const std::vector<JointDirections>& user,
     float bestTotal = inf;
     std::size_t best = 0;
     for (std::size_t b = 0; b < m; ++b) {
-      std::array<float, L> c{}, t{};
-      for (std::size_t l = 0; l + 1 < L; ++l) {
-        const Vec3& u = user[a][l + 1];
-        const Vec3& e = expert[b][l + 1];
-        const float dx = u.x() - e.x(), dy = u.y() - e.y(), dz = u.z() - e.z();
-        const float d = std::sqrt(dx * dx + dy * dy + dz * dz);
-        const float w =
-            std::clamp(userW[a][l + 1], 0.0f, 1.0f) * std::clamp(expertW[b][l + 1], 0.0f, 1.0f);
-        c[l] = w * std::max(0.0f, d - std::max(0.0f, tau[l + 1]));
-        t[l] = c[l] + 0.05f * w * d;
-      }
-      for (std::size_t l = 0; l < 8; ++l) t[l] += t[l + 8];
-      for (std::size_t l = 0; l < 4; ++l) t[l] += t[l + 16];
-      for (std::size_t l = 0; l < 4; ++l) t[l] += t[l + 4];
-      c[L - 1] = (t[0] + t[2]) + (t[1] + t[3]);
+      const std::array<float, L> c = referenceLocalCost(rec, a, b);
       std::array<float, L> none;
       none.fill(inf);
       const std::array<float, L>& diag = b > 0 ? prev[b - 1] : (a == 0 ? origin : none);
@@ -308,6 +325,139 @@ TEST(IdtwShared, FullWidthEqualsTheCellByCellDefinitionExactly) {
     ASSERT_EQ(bank.bestExpertFrame(), ref.best[a]) << "frame " << a;
     ASSERT_EQ(bank.costs(), ref.costs[a]) << "frame " << a;
   }
+}
+
+// The closed path on the full grid from the same definition, traced back from (N, M) with the
+// same choices (the lowest total, ties to the diagonal, then the user's step), and along it, per
+// joint, the mean cost over the cells that `moving` marks, as a cost per user frame (idtw.hpp).
+JointCosts referenceOverMovement(const Recordings& r, const std::vector<JointCosts>& moving) {
+  constexpr std::size_t L = kJointCount;
+  const float inf = std::numeric_limits<float>::infinity();
+  const std::size_t n = r.user.size(), m = r.expert.size();
+  std::vector<float> total(n * m);
+  for (std::size_t a = 0; a < n; ++a) {
+    for (std::size_t b = 0; b < m; ++b) {
+      const float diag = a > 0 && b > 0 ? total[(a - 1) * m + b - 1] : (a == 0 && b == 0 ? 0 : inf);
+      const float up = a > 0 ? total[(a - 1) * m + b] : inf;
+      const float left = b > 0 ? total[a * m + b - 1] : inf;
+      float pred = diag;
+      if (up < pred) pred = up;
+      if (left < pred) pred = left;
+      total[a * m + b] = referenceLocalCost(r, a, b)[L - 1] + pred;
+    }
+  }
+  std::array<double, L> movingCost{}, movingWeight{}, weight{}, userWeight{};
+  for (std::size_t a = 0; a < n; ++a)
+    for (std::size_t i = 1; i < L; ++i) userWeight[i] += std::clamp(r.userW[a][i], 0.0f, 1.0f);
+  std::size_t a = n - 1, b = m - 1;
+  for (;;) {
+    const std::array<float, L> c = referenceLocalCost(r, a, b);
+    for (std::size_t i = 1; i < L; ++i) {
+      const float w = std::clamp(r.userW[a][i], 0.0f, 1.0f);
+      movingCost[i] += moving[b][i] * c[i - 1];
+      movingWeight[i] += moving[b][i] * w;
+      weight[i] += w;
+    }
+    if (a == 0 && b == 0) break;
+    const float diag = a > 0 && b > 0 ? total[(a - 1) * m + b - 1] : inf;
+    const float up = a > 0 ? total[(a - 1) * m + b] : inf;
+    const float left = b > 0 ? total[a * m + b - 1] : inf;
+    if (left < std::min(diag, up) || (a == 0)) {
+      --b;
+    } else if (up < diag || b == 0) {
+      --a;
+    } else {
+      --a;
+      --b;
+    }
+  }
+  JointCosts out{};
+  for (std::size_t i = 1; i < L; ++i) {
+    if (movingWeight[i] > 0)
+      out[i] = float(movingCost[i] / movingWeight[i] * (weight[i] / userWeight[i]));
+  }
+  return out;
+}
+
+// Over the movement (idtw.hpp): the replay at the end follows the closed path the bank chose,
+// cell for cell. With a mask over every cell it gives closedCosts(); with one over no cell, 0;
+// with a mask over some expert frames, the reference's mean over the path's cells among them, on
+// realistic motion with random confidences; and in the band it gives the band's closed cost.
+TEST(IdtwShared, OverTheMovementIsTheClosedPathsMeanOverTheMovingCells) {
+  auto expert = routineFeatures(perform(marching, 120));
+  auto user = routineFeatures(
+      perform(marching, 100, 1.62f, [](float t) { return t + 0.04f * std::sin(6.2831853f * t); }));
+  ASSERT_TRUE(expert && user);
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<int> pick(0, 9);
+  for (JointWeights& f : user->weights)
+    for (std::size_t i = 1; i < kJointCount; ++i)
+      if (pick(rng) == 0) f[i] = kInferredWeight;
+  const JointCosts tau = deadZone(user->noise, expert->noise);
+  // Joint 1: every frame; joint 2: none; the others: the expert frames of a random third.
+  std::vector<JointCosts> moving(expert->features.size());
+  for (JointCosts& f : moving) {
+    for (std::size_t i = 1; i < kJointCount; ++i) f[i] = pick(rng) < 3 ? 1.0f : 0.0f;
+    f[1] = 1.0f;
+    f[2] = 0.0f;
+  }
+  const Recordings rec{user->features, user->weights, expert->features, expert->weights, tau};
+  const JointCosts ref = referenceOverMovement(rec, moving);
+  for (std::size_t window : {std::size_t{0}, std::size_t{61}}) {
+    IdtwBank bank;
+    ASSERT_TRUE(bank.configure(120, window, WarpPath::Shared));
+    ASSERT_TRUE(bank.setExpert(expert->features, expert->weights));
+    bank.setDeadZone(tau);
+    for (std::size_t a = 0; a < user->features.size(); ++a)
+      bank.push(user->features[a], &user->weights[a]);
+    JointCosts over{}, share{};
+    ASSERT_TRUE(bank.closedMovementCosts(moving, over, share));
+    const JointCosts closed = bank.closedCosts();
+    EXPECT_NEAR(over[1], closed[1], 1e-6f * closed[1] + 1e-9f) << "window " << window;
+    EXPECT_FLOAT_EQ(share[1], 1.0f);
+    EXPECT_EQ(over[2], 0.0f);
+    EXPECT_EQ(share[2], 0.0f);
+    if (window == 0) {  // the reference is the full grid
+      for (std::size_t i = 3; i < kJointCount; ++i) {
+        EXPECT_NEAR(over[i], ref[i], 1e-5f * ref[i] + 1e-7f) << jointName(i);
+        EXPECT_GT(share[i], 0.0f) << jointName(i);
+        EXPECT_LT(share[i], 1.0f) << jointName(i);
+      }
+    }
+  }
+  // The band's path ends by horizontal steps from the band's end: a user who stops half way.
+  IdtwBank half;
+  ASSERT_TRUE(half.configure(120, 31, WarpPath::Shared));
+  ASSERT_TRUE(half.setExpert(expert->features, expert->weights));
+  for (std::size_t a = 0; a < 50; ++a) half.push(expert->features[a], &expert->weights[a]);
+  std::vector<JointCosts> all(moving.size());
+  for (JointCosts& f : all) f.fill(1.0f);
+  JointCosts over{}, share{};
+  ASSERT_TRUE(half.closedMovementCosts(all, over, share));
+  const JointCosts closed = half.closedCosts();
+  EXPECT_GT(sessionCost(closed), 0.1f);
+  for (std::size_t i = 1; i < kJointCount; ++i)
+    EXPECT_NEAR(over[i], closed[i], 1e-6f * closed[i] + 1e-9f) << jointName(i);
+}
+
+// The replay needs every frame of the session: one longer than the frames kept is refused (the
+// grader then grades over the whole path only), and nothing is read past the storage.
+TEST(IdtwShared, OverTheMovementRefusesASessionLongerThanTheFramesKept) {
+  const auto expert = features(perform(armRaise, 40));
+  IdtwBank bank;
+  ASSERT_TRUE(bank.configure(40, 0, WarpPath::Shared, 30));
+  ASSERT_TRUE(bank.setExpert(expert));
+  const std::vector<JointCosts> moving(40, [] {
+    JointCosts all;
+    all.fill(1.0f);
+    return all;
+  }());
+  JointCosts over{}, share{};
+  for (std::size_t a = 0; a < 30; ++a) bank.push(expert[a]);
+  EXPECT_TRUE(bank.closedMovementCosts(moving, over, share));
+  bank.push(expert[30]);
+  EXPECT_FALSE(bank.closedMovementCosts(moving, over, share));
+  EXPECT_EQ(over, JointCosts{});
 }
 
 // Closed at the expert's end: a user who stops half way owes the rest; the open end does not.

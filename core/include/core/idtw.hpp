@@ -32,6 +32,13 @@
 // finished by horizontal steps from the band's end when the band has not reached it, so that a
 // person who stops half way or stands still pays for the part of the routine never performed.
 //
+// Over the movement (closedMovementCosts(), Shared mode): along the same closed path, each joint's
+// mean cost over the cells where a given mask says the expert moves that limb. The bank keeps
+// every pushed user frame and its band (fixed storage from configure()) and replays the columns
+// once at the end: the same local costs and the same choices of predecessor as push(), so the
+// path is the one closedCosts() ends, and three sums are carried along it per joint. The replay
+// costs O(N W) once per session (N user frames; W the band, M at full width).
+//
 // The 19 graded joints are lanes of one vector (lane l grades joint l+1; the last lane pads in
 // PerJoint mode and holds the summed cost in Shared mode), so the column update vectorises
 // across joints on SSE and NEON alike.
@@ -43,6 +50,7 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -60,9 +68,10 @@ class IdtwBank {
   static constexpr std::size_t kLanes = kJointCount;  // 19 graded joints + 1 pad / total
 
   // capacityFrames: the longest routine this bank will hold. window: 0 for the full width, else
-  // the band width W in expert frames.
+  // the band width W in expert frames. userCapacityFrames (Shared mode): the longest session
+  // kept for closedMovementCosts() (0: twice capacityFrames); a longer one is graded without it.
   Result<void> configure(std::size_t capacityFrames, std::size_t window,
-                         WarpPath path = WarpPath::PerJoint);
+                         WarpPath path = WarpPath::PerJoint, std::size_t userCapacityFrames = 0);
   // Copies the expert's features (and per-frame confidences, default 1) into the fixed storage
   // and resets. tolerance (Shared mode; default 0): per expert frame and joint, an allowance
   // added to that frame's dead zone (the grader's range-of-motion tolerance, grading.hpp).
@@ -82,6 +91,15 @@ class IdtwBank {
   // Closed at the expert's end: D_i of the path ending at (N, M). O(M) when the band has not
   // reached the end: call it at the end of a session, not every frame.
   JointCosts closedCosts() const noexcept;
+  // Along the closed path, per joint: the mean local cost over the path's cells (a, b) where
+  // moving[b][joint] is 1, as a cost per user frame like closedCosts() (the mean per cell times
+  // the path's cells per user frame; it equals closedCosts() where moving is 1 everywhere).
+  // share[joint]: those cells' share of the path (weighted by the user's confidence). Both 0
+  // where no such cell lies on the path, and everywhere when the session outgrew the stored
+  // frames (then false is returned). moving: one row per expert frame (0 or 1 per joint).
+  // Shared mode; O(N W): once, at the end of a session.
+  bool closedMovementCosts(std::span<const JointCosts> moving, JointCosts& costs,
+                           JointCosts& share) const noexcept;
   // The local cost c_i(N, b) of the latest user frame against expert frame b.
   JointCosts localCosts(std::size_t expertFrame) const noexcept;
   // One joint's: localCosts(expertFrame)[joint], the same value, without the other lanes.
@@ -118,6 +136,12 @@ class IdtwBank {
   std::vector<float> expert_;     // [b][x|y|z|w|dead zone][lane]
   std::vector<float> tolerance_;  // [b][lane]
   std::vector<float> column_;     // G(a, b) for the latest a: [b][lane]
+  // closedMovementCosts(): every pushed user frame ([a][x|y|z|w][lane]) and its band's first
+  // expert frame, and the replay's column ([b][G total | moving cost | moving weight | weight]).
+  std::size_t userCapacity_ = 0;
+  std::vector<float> pushedFrames_;
+  std::vector<std::uint32_t> bandLoOf_;
+  mutable std::vector<float> replay_;
   std::array<float, kLanes> columnMin_{};
   std::array<float, kLanes> tau_{};
   // The latest user frame (for the closed end and the local costs).
