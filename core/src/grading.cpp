@@ -12,15 +12,17 @@ constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 
 }  // namespace
 
-Result<void> Grader::configure(std::size_t capacityFrames, std::size_t window,
-                               GradingMethod method) {
+Result<void> Grader::configure(std::size_t capacityFrames, std::size_t window, GradingMethod method,
+                               std::size_t userCapacityFrames) {
   method_ = method;
   // Exponential forgetting per 30 Hz frame with the live time constant.
   forget_ = std::exp(-1.0f / (30.0f * kLiveTimeConstantS));
   tolerance_.assign(capacityFrames, JointCosts{});
   holdLength_.assign(capacityFrames, {});
+  moving_.assign(capacityFrames, JointCosts{});
   return bank_.configure(capacityFrames, window,
-                         method == GradingMethod::Product ? WarpPath::Shared : WarpPath::PerJoint);
+                         method == GradingMethod::Product ? WarpPath::Shared : WarpPath::PerJoint,
+                         userCapacityFrames);
 }
 
 Result<void> Grader::setRoutine(std::span<const JointDirections> expert, const Sensitivity& nu,
@@ -53,6 +55,8 @@ Result<void> Grader::setRoutine(std::span<const JointDirections> expert, const S
       tolerance_[b][i] =
           start[i].isZero() ? 0.0f : kRangeTolerance * (expert[b][i] - start[i]).norm();
   }
+  findMovement(expert.first(m), weighted ? expertWeights.first(m) : expertWeights, start,
+               expertNoise);
   findHolds(expert.first(m), weighted ? expertWeights.first(m) : expertWeights, expertNoise);
   auto r = bank_.setExpert(expert, expertWeights,
                            expert.size() <= tolerance_.size()
@@ -61,6 +65,28 @@ Result<void> Grader::setRoutine(std::span<const JointDirections> expert, const S
   setUserNoise(userNoise_);
   reset();
   return r;
+}
+
+void Grader::findMovement(std::span<const JointDirections> expert,
+                          std::span<const JointWeights> weights, const JointDirections& start,
+                          const FeatureNoise& noise) noexcept {
+  const bool weighted = weights.size() == expert.size();
+  for (std::size_t i = 1; i < kJointCount; ++i) {
+    float range = 0.0f;
+    for (std::size_t b = 0; b < expert.size(); ++b) {
+      const bool seen = !weighted || weights[b][i] > 0;
+      if (seen && !start[i].isZero()) range = std::max(range, (expert[b][i] - start[i]).norm());
+    }
+    // Away beyond noise: two readings of one direction differ by sqrt(2) sigma RMS.
+    const float away = kMovingSigmas * std::sqrt(2.0f) * noise.sigma[i];
+    for (std::size_t b = 0; b < expert.size(); ++b) {
+      const bool seen = !weighted || weights[b][i] > 0;
+      moving_[b][i] = range >= kMovedLimbChord && seen && !start[i].isZero() &&
+                              (expert[b][i] - start[i]).norm() > away
+                          ? 1.0f
+                          : 0.0f;
+    }
+  }
 }
 
 void Grader::findHolds(std::span<const JointDirections> expert,
@@ -166,18 +192,21 @@ float Grader::sessionCost() const noexcept {
 JointCosts Grader::closedJointCosts() const noexcept {
   if (method_ == GradingMethod::Paper) return costs_;
   JointCosts d = bank_.closedCosts();
+  JointCosts overMovement{}, share{};
+  const std::size_t m = bank_.expertFrames();
+  if (m <= moving_.size() &&
+      bank_.closedMovementCosts(std::span(moving_).first(m), overMovement, share)) {
+    for (std::size_t i = 1; i < kJointCount; ++i)
+      if (share[i] >= kMinMovingShare) d[i] = std::max(d[i], overMovement[i]);
+  }
   d[kHipR] = d[kHipL];
   return d;
 }
 
-LimbScores Grader::closedLimbScores() const noexcept {
+LimbScores Grader::limbScoresOf(const JointCosts& d) const noexcept {
   LimbScores z{};
-  tandem::limbScores(closedJointCosts(), nu_, z);
+  tandem::limbScores(d, nu_, z);
   return z;
-}
-
-float Grader::closedSessionCost() const noexcept {
-  return costSum(closedJointCosts());
 }
 
 Result<RoutineFeatures> routineFeatures(std::span<const Skeleton> frames, GradingMethod method,
@@ -224,7 +253,8 @@ Result<GradeResult> gradeRecording(std::span<const Skeleton> expert, std::span<c
   if (!us) return fail(us.error().code, "user: " + us.error().message);
 
   Grader grader;
-  if (auto r = grader.configure(ex->features.size(), options.window, options.method); !r) {
+  if (auto r = grader.configure(ex->features.size(), options.window, options.method, user.size());
+      !r) {
     return std::unexpected(r.error());
   }
   if (auto r = grader.setRoutine(ex->features, options.nu, ex->weights, ex->noise); !r) {
@@ -241,8 +271,8 @@ Result<GradeResult> gradeRecording(std::span<const Skeleton> expert, std::span<c
   }
   out.frames = user.size();
   out.jointCosts = grader.closedJointCosts();
-  out.limbScores = grader.closedLimbScores();
-  out.sessionCost = grader.closedSessionCost();
+  out.limbScores = grader.limbScoresOf(out.jointCosts);
+  out.sessionCost = grader.sessionCostOf(out.jointCosts);
   out.openSessionCost = grader.sessionCost();
   out.liveScores = grader.liveScores();
   return out;

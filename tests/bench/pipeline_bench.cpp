@@ -2,6 +2,7 @@
 //   voting (2 sensors) + IDTW (20 joints, M = 5,400, full width) + limb scores: well under
 //   100 us per frame, p99 included; with a window of 121 frames: under 20 us. One core.
 // Each frame-loop benchmark also reports the 99th percentile of single-frame times (p99_us).
+// BM_CloseSession is the end of a session (the closed costs, once).
 // BM_PaperRecomputedFrame is the paper's own per-frame method as its 3-4 ms figure implies: the
 // whole DTW matrix of every joint recomputed from the first user frame at every frame; it
 // reports the ratio to the product's frame (vote + incremental grading) at the same point of the
@@ -151,6 +152,26 @@ void BM_SetRoutine(benchmark::State& state) {
   state.SetLabel(state.range(0) ? "5,400 frames standing still" : "5,400 frames of the routine");
 }
 BENCHMARK(BM_SetRoutine)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// The end of a session: the closed costs, with the replay of the session's columns that grades
+// each moved limb over its movement (grading.hpp, idtw.hpp): O(N W), once per session, at the
+// step from the coached session to the result screen. A whole routine performed (N = 5,400
+// user frames against M = 5,400), at full width and with the band.
+void BM_CloseSession(benchmark::State& state) {
+  const Fixture& f = fixture();
+  Grader grader;
+  (void)grader.configure(kExpertFrames, static_cast<std::size_t>(state.range(0)));
+  (void)grader.setRoutine(f.expert, defaultSensitivity());
+  Skeleton body;
+  for (std::size_t k = 0; k < kExpertFrames; ++k) {
+    toBodyFrame(f.userA[k % f.userA.size()], f.frame, body);
+    grader.push(body);
+  }
+  for (auto _ : state) benchmark::DoNotOptimize(grader.closedJointCosts());
+  state.SetLabel((state.range(0) ? "window " + std::to_string(state.range(0)) : "full width") +
+                 ", 5,400 user frames");
+}
+BENCHMARK(BM_CloseSession)->Arg(0)->Arg(121)->Unit(benchmark::kMillisecond);
 
 // The three together, as the frame loop runs them: vote, body frame, features, IDTW, scores.
 void BM_VoteAndGradeFrame(benchmark::State& state) {

@@ -233,6 +233,61 @@ TEST(Grading, ALargerRangeOfMotionIsToleratedAndTheSameAngleOnAStillLimbIsNot) {
   EXPECT_GT(b->jointCosts[kSpine], 3.0f * a->jointCosts[kUpperArmL] + 0.02f);
 }
 
+// Marching after a still second (the routine's start pose), the knees lifted to `lift` of the
+// expert's height (hip and knee flexion scaled).
+test::Motion marchingAfterAStill(float lift) {
+  return [lift](float t) {
+    constexpr float kStill = 0.15f;
+    PoseAngles a = test::marching(t < kStill ? 0.0f : (t - kStill) / (1.0f - kStill));
+    a.leftHip *= lift;
+    a.rightHip *= lift;
+    a.leftKnee *= lift;
+    a.rightKnee *= lift;
+    return a;
+  };
+}
+
+// A marcher who lifts the knees to about a third of the expert's height (hip and knee flexion
+// 0.57 of the expert's: 49 degrees instead of 86; grading.hpp, the cost over the movement). Each
+// leg is lifted in about a third of the frames, and the session's mean over every frame dilutes
+// the mistake (measured here: the worst leg limb at Z 0.33 from the whole path alone, yellow, as
+// the virtual marchers of `eval grading` were); over the expert's movement it is red (0.06) and
+// named, while a correct marcher of another stature and pace keeps every limb green (0.99).
+TEST(Grading, AMarcherWhoHardlyLiftsTheKneesIsNamedAndRedOverTheMovement) {
+  const auto expert = jittered(perform(marchingAfterAStill(1.0f), 240), 31);
+  const auto low = jittered(perform(marchingAfterAStill(0.57f), 240, 1.7f), 32);
+  const auto correct = jittered(perform(marchingAfterAStill(1.0f), 260, 1.62f), 33);
+  GradingOptions o;
+  o.expertUp = o.userUp = Vec3::UnitY();
+  auto bad = gradeRecording(expert, low, o);
+  auto good = gradeRecording(expert, correct, o);
+  ASSERT_TRUE(bad && good);
+  const std::size_t worst = worstLimb(bad->limbScores);
+  const std::string name(limbName(worst));
+  EXPECT_TRUE(name.ends_with("thigh") || name.ends_with("shin")) << name;
+  EXPECT_LT(bad->limbScores[worst], 0.3f) << name;
+  for (std::size_t limb = 0; limb < kLimbCount; ++limb)
+    EXPECT_GE(good->limbScores[limb], 0.6f) << limbName(limb);
+
+  // The same session over the whole path only (the bank's closed cost): yellow, not red.
+  auto ex = routineFeatures(expert, GradingMethod::Product, o.expertUp);
+  auto us = routineFeatures(low, GradingMethod::Product, o.userUp);
+  ASSERT_TRUE(ex && us);
+  Grader grader;
+  ASSERT_TRUE(grader.configure(ex->features.size(), 0));
+  ASSERT_TRUE(grader.setRoutine(ex->features, defaultSensitivity(), ex->weights, ex->noise));
+  grader.setUserNoise(us->noise);
+  Skeleton body;
+  for (const Skeleton& s : low) {
+    toBodyFrame(s, us->frame, body);
+    grader.push(body);
+  }
+  JointCosts whole = grader.idtw().closedCosts();
+  whole[index(Joint::HipRight)] = whole[index(Joint::HipLeft)];
+  EXPECT_EQ(grader.closedJointCosts(), bad->jointCosts);
+  EXPECT_GT(grader.limbScoresOf(whole)[worst], 0.3f) << name;
+}
+
 // A performer who leans back as the arms rise, from upright to 14 degrees at the top (the
 // vertical press's mistake as the eval's forward-leaning people make it): the trunk is named worst
 // and red with the product's sensitivity, which is strict on the body's axis (measured 0.24);

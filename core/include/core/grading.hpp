@@ -79,10 +79,35 @@ inline constexpr std::size_t kLongestHoldFrames = 150;  // 5 s: bounds setRoutin
 inline constexpr float kRangeTolerance = 0.12f;
 inline constexpr std::size_t kStartPoseFrames = 10;
 
+// The closed cost over the movement (Product). A limb that the exercise moves for only part of the
+// routine (a marcher's thigh is lifted in about a third of the frames, and rests in the others)
+// has its mistakes in those frames only, and the session's mean over every frame dilutes them:
+// knees lifted to 0.16 m instead of 0.43 m cost a shin no more than Z 0.33 (yellow). So a moved
+// limb's closed D is the larger of its mean over the whole closed path and its mean over the
+// path's cells where the expert has the limb away from its start pose: how well the movement
+// was done, beside how well the whole routine was. Where the expert's limb is away:
+//  - the limb is moved by the exercise: somewhere in the routine the expert turns it at least
+//    kMovedLimbChord from its start pose (25 degrees: a movement a coach teaches, well beyond the
+//    9-20 degrees an expert's arm was measured to drift while holding a horse stance; 20-30
+//    degrees gave the same figures);
+//  - in that expert frame it lies beyond kMovingSigmas * sqrt(2) sigma_expert from the start
+//    pose, twice the dead zone of two equally noisy readings (noise alone does not mark a frame:
+//    3 sigmas made real correct repetitions redder, 6 gave the same figures as 4);
+//  - at least kMinMovingShare of the path lies there (a mean over a handful of cells is noise).
+// A limb the exercise keeps still (a trunk held upright) is graded over the whole path, as a
+// still pose held wrong costs in every frame. For a correct performer the two means are alike
+// (measured: the lowest correct Z is unchanged); the live colours are unchanged.
+inline constexpr float kMovedLimbChord = 0.43f;  // 2 sin(12.5 degrees)
+inline constexpr float kMovingSigmas = 2.0f * kDeadZoneSigmas;
+inline constexpr float kMinMovingShare = 0.05f;
+
 class Grader {
  public:
+  // userCapacityFrames: the longest session graded over the movement (0: twice capacityFrames);
+  // a longer one is graded over the whole path only.
   Result<void> configure(std::size_t capacityFrames, std::size_t window,
-                         GradingMethod method = GradingMethod::Product);
+                         GradingMethod method = GradingMethod::Product,
+                         std::size_t userCapacityFrames = 0);
   // expertWeights: per frame confidences (empty: all 1); expertNoise: measured on the expert's
   // still window (default: typical).
   Result<void> setRoutine(std::span<const JointDirections> expert, const Sensitivity& nu,
@@ -104,16 +129,22 @@ class Grader {
   const LimbScores& liveScores() const noexcept { return live_; }
   const JointCosts& liveCosts() const noexcept { return liveD_; }
   bool graded(std::size_t limb) const noexcept { return !std::isnan(live_[limb]); }
-  // Closed at the expert's end (Product; open end under Paper, whose eq. 5 has none).
+  // Closed at the expert's end (Product; open end under Paper, whose eq. 5 has none), with the
+  // cost over the movement (kMovedLimbChord). O(N W) (a replay of the session's columns): call
+  // it once, at the end, and derive the scores and the session cost from it.
   JointCosts closedJointCosts() const noexcept;
-  LimbScores closedLimbScores() const noexcept;
-  float closedSessionCost() const noexcept;
+  LimbScores limbScoresOf(const JointCosts& d) const noexcept;
+  float sessionCostOf(const JointCosts& d) const noexcept { return costSum(d); }
+  LimbScores closedLimbScores() const noexcept { return limbScoresOf(closedJointCosts()); }
+  float closedSessionCost() const noexcept { return costSum(closedJointCosts()); }
 
   GradingMethod method() const noexcept { return method_; }
   const IdtwBank& idtw() const noexcept { return bank_; }
 
  private:
   float costSum(const JointCosts& d) const noexcept;
+  void findMovement(std::span<const JointDirections> expert, std::span<const JointWeights> weights,
+                    const JointDirections& start, const FeatureNoise& noise) noexcept;
   void findHolds(std::span<const JointDirections> expert, std::span<const JointWeights> weights,
                  const FeatureNoise& noise) noexcept;
   JointCosts liveLocalCosts() const noexcept;
@@ -126,6 +157,8 @@ class Grader {
   JointDirections features_ = zeroJoints();
   JointWeights weights_{};
   std::vector<JointCosts> tolerance_;  // per expert frame (capacity from configure())
+  // Per expert frame and joint: 1 where the expert has a moved limb away from its start pose.
+  std::vector<JointCosts> moving_;
   // Per expert frame and joint: how many frames that joint's feature stays held after it.
   std::vector<std::array<std::uint16_t, kJointCount>> holdLength_;
   JointCosts costs_{};

@@ -82,9 +82,9 @@ void GradingStage::reset() noexcept {
 }
 
 void GradingStage::finish() noexcept {
-  closed_ = grader_.closedLimbScores();
-  closedD_ = grader_.closedJointCosts();
-  closedCost_ = grader_.closedSessionCost();
+  closedD_ = grader_.closedJointCosts();  // once: a replay of the session (grading.hpp)
+  closed_ = grader_.limbScoresOf(closedD_);
+  closedCost_ = grader_.sessionCostOf(closedD_);
 }
 
 void GradingStage::push(const Skeleton& userInBodyFrame) noexcept {
