@@ -88,17 +88,21 @@ inline constexpr std::size_t kStartPoseFrames = 10;
 // was done, beside how well the whole routine was. Where the expert's limb is away:
 //  - the limb is moved by the exercise: somewhere in the routine the expert turns it at least
 //    kMovedLimbChord from its start pose (25 degrees: a movement a coach teaches, well beyond the
-//    9-20 degrees an expert's arm was measured to drift while holding a horse stance; 20-30
-//    degrees gave the same figures);
+//    9-20 degrees an expert's arm was measured to drift while holding a horse stance; 21 and 30
+//    degrees pass the same checks);
 //  - in that expert frame it lies beyond kMovingSigmas * sqrt(2) sigma_expert from the start
-//    pose, twice the dead zone of two equally noisy readings (noise alone does not mark a frame:
-//    3 sigmas made real correct repetitions redder, 6 gave the same figures as 4);
+//    pose, four times the dead zone of two equally noisy readings: clearly away, since sigma is
+//    measured in a still second and a moving limb is tracked worse. Measured on the real
+//    recordings (IntelliRehabDS, correct repetitions): with 1.5 dead zones 30 of 437 limbs end
+//    below 0.6 (21 before), with 2 and 3 the side tap's median incorrect / correct cost falls
+//    from 8.6 to 6.4 and 7.2; with 4 every real figure is as before or better (gesture 4:
+//    38.9 -> 39.8); every virtual check passes from 1.5 to 4;
 //  - at least kMinMovingShare of the path lies there (a mean over a handful of cells is noise).
 // A limb the exercise keeps still (a trunk held upright) is graded over the whole path, as a
 // still pose held wrong costs in every frame. For a correct performer the two means are alike
 // (measured: the lowest correct Z is unchanged); the live colours are unchanged.
 inline constexpr float kMovedLimbChord = 0.43f;  // 2 sin(12.5 degrees)
-inline constexpr float kMovingSigmas = 2.0f * kDeadZoneSigmas;
+inline constexpr float kMovingSigmas = 4.0f * kDeadZoneSigmas;
 inline constexpr float kMinMovingShare = 0.05f;
 
 class Grader {
