@@ -16,8 +16,8 @@
 //    setUserNoise(measureFeatureNoise(calibration window in the body frame)) after calibration;
 //  - per frame: push(voted skeleton in the body frame) (states included: they are the weights);
 //  - colours: liveScores()[limb] (NaN = not graded yet: grey, colourForScore does that);
-//  - result screen and the stored session: closedLimbScores(), closedJointCosts(),
-//    closedSessionCost() once at the end (O(M) with a band).
+//  - result screen and the stored session: closedJointCosts() once at the end (a replay of the
+//    session, O(N W): kMovedLimbChord), and limbScoresOf() / sessionCostOf() of it.
 // jointCosts(), limbScores() and sessionCost() stay the open-end values of eq. 5 and 6.
 // \context configure() and setRoutine() at the start of a session (they may allocate);
 // push() and the accessors from the frame loop (no allocation).

@@ -137,7 +137,8 @@ class IdtwBank {
   std::vector<float> tolerance_;  // [b][lane]
   std::vector<float> column_;     // G(a, b) for the latest a: [b][lane]
   // closedMovementCosts(): every pushed user frame ([a][x|y|z|w][lane]) and its band's first
-  // expert frame, and the replay's column ([b][G total | moving cost | moving weight | weight]).
+  // expert frame, and the replay's column ([b][G total | moving cost | moving weight | weight]),
+  // scratch that the const replay overwrites (the bank belongs to one thread, the frame loop).
   std::size_t userCapacity_ = 0;
   std::vector<float> pushedFrames_;
   std::vector<std::uint32_t> bandLoOf_;
