@@ -72,20 +72,18 @@ void Grader::findMovement(std::span<const JointDirections> expert,
                           const FeatureNoise& noise) noexcept {
   const bool weighted = weights.size() == expert.size();
   for (std::size_t i = 1; i < kJointCount; ++i) {
-    float range = 0.0f;
-    for (std::size_t b = 0; b < expert.size(); ++b) {
-      const bool seen = !weighted || weights[b][i] > 0;
-      if (seen && !start[i].isZero()) range = std::max(range, (expert[b][i] - start[i]).norm());
-    }
     // Away beyond noise: two readings of one direction differ by sqrt(2) sigma RMS.
     const float away = kMovingSigmas * std::sqrt(2.0f) * noise.sigma[i];
+    float range = 0.0f;
     for (std::size_t b = 0; b < expert.size(); ++b) {
-      const bool seen = !weighted || weights[b][i] > 0;
-      moving_[b][i] = range >= kMovedLimbChord && seen && !start[i].isZero() &&
-                              (expert[b][i] - start[i]).norm() > away
-                          ? 1.0f
-                          : 0.0f;
+      const bool seen = (!weighted || weights[b][i] > 0) && !start[i].isZero();
+      const float chord = seen ? (expert[b][i] - start[i]).norm() : 0.0f;
+      range = std::max(range, chord);
+      moving_[b][i] = chord > away ? 1.0f : 0.0f;
     }
+    // A limb the exercise keeps still is graded over the whole path.
+    if (range < kMovedLimbChord)
+      for (std::size_t b = 0; b < expert.size(); ++b) moving_[b][i] = 0.0f;
   }
 }
 
@@ -193,9 +191,7 @@ JointCosts Grader::closedJointCosts() const noexcept {
   if (method_ == GradingMethod::Paper) return costs_;
   JointCosts d = bank_.closedCosts();
   JointCosts overMovement{}, share{};
-  const std::size_t m = bank_.expertFrames();
-  if (m <= moving_.size() &&
-      bank_.closedMovementCosts(std::span(moving_).first(m), overMovement, share)) {
+  if (bank_.closedMovementCosts(moving_, overMovement, share)) {
     for (std::size_t i = 1; i < kJointCount; ++i)
       if (share[i] >= kMinMovingShare) d[i] = std::max(d[i], overMovement[i]);
   }

@@ -184,12 +184,19 @@ TEST(Idtw, ResetStartsANewSession) {
   EXPECT_EQ(bank.costs(), first);
 }
 
+// Marching by a person of another stature whose pace runs ahead of the expert's and behind it
+// (the phase t + wobble sin(2 pi t)), in the product's features.
+Result<RoutineFeatures> wobblingMarcher(std::size_t frames, float stature, float wobble) {
+  return routineFeatures(perform(marching, frames, stature, [wobble](float t) {
+    return t + wobble * std::sin(6.2831853f * t);
+  }));
+}
+
 // The product's shared path (SPEC §7.1): the band and the full width grade the same performance
 // alike, frame by frame and at the closed end, when the one path stays inside the band.
 TEST(IdtwShared, WindowEqualsFullWidthOnTheSamePerformance) {
   auto expert = routineFeatures(perform(marching, 240));
-  auto user = routineFeatures(
-      perform(marching, 200, 1.58f, [](float t) { return t + 0.05f * std::sin(6.2831853f * t); }));
+  auto user = wobblingMarcher(200, 1.58f, 0.05f);
   ASSERT_TRUE(expert && user);
   IdtwBank full, band;
   ASSERT_TRUE(full.configure(240, 0, WarpPath::Shared));
@@ -299,8 +306,7 @@ SharedReference sharedReference(const std::vector<JointDirections>& user,
 // on random confidences (Inferred and lost joints).
 TEST(IdtwShared, FullWidthEqualsTheCellByCellDefinitionExactly) {
   auto expert = routineFeatures(perform(marching, 180));
-  auto user = routineFeatures(
-      perform(marching, 150, 1.62f, [](float t) { return t + 0.04f * std::sin(6.2831853f * t); }));
+  auto user = wobblingMarcher(150, 1.62f, 0.04f);
   ASSERT_TRUE(expert && user);
   std::mt19937 rng(11);
   std::uniform_int_distribution<int> pick(0, 9);
@@ -385,8 +391,7 @@ JointCosts referenceOverMovement(const Recordings& r, const std::vector<JointCos
 // realistic motion with random confidences; and in the band it gives the band's closed cost.
 TEST(IdtwShared, OverTheMovementIsTheClosedPathsMeanOverTheMovingCells) {
   auto expert = routineFeatures(perform(marching, 120));
-  auto user = routineFeatures(
-      perform(marching, 100, 1.62f, [](float t) { return t + 0.04f * std::sin(6.2831853f * t); }));
+  auto user = wobblingMarcher(100, 1.62f, 0.04f);
   ASSERT_TRUE(expert && user);
   std::mt19937 rng(5);
   std::uniform_int_distribution<int> pick(0, 9);

@@ -96,7 +96,8 @@ class IdtwBank {
   // the path's cells per user frame; it equals closedCosts() where moving is 1 everywhere).
   // share[joint]: those cells' share of the path (weighted by the user's confidence). Both 0
   // where no such cell lies on the path, and everywhere when the session outgrew the stored
-  // frames (then false is returned). moving: one row per expert frame (0 or 1 per joint).
+  // frames (then false is returned). moving: a row per expert frame (0 or 1 per joint), at
+  // least expertFrames() rows.
   // Shared mode; O(N W): once, at the end of a session.
   bool closedMovementCosts(std::span<const JointCosts> moving, JointCosts& costs,
                            JointCosts& share) const noexcept;
