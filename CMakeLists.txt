@@ -13,6 +13,7 @@ option(TANDEM_BUILD_TESTS "Build tests and benchmarks" ON)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/toolchain/cmake)
 include(TandemWarnings)
+include(TandemCompilerCache)
 include(GNUInstallDirs)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
