@@ -1,13 +1,14 @@
 #!/usr/bin/env bash
 # Sets up the aarch64 cross build: Debian's cross compiler and qemu-user on the host, and a sysroot
-# of Debian arm64 packages in sysroot/aarch64 (or $TANDEM_AARCH64_SYSROOT), which
-# toolchain/aarch64-linux-gnu.cmake builds against.
+# of Debian arm64 packages in ~/.cache/tandem/sysroot-aarch64 (or $TANDEM_AARCH64_SYSROOT), which
+# toolchain/aarch64-linux-gnu.cmake builds against. It lives outside the checkout so that every
+# clone on the machine shares one sysroot, made once.
 #   toolchain/setup-aarch64-sysroot.sh           set up, or do nothing when already up to date
 #   toolchain/setup-aarch64-sysroot.sh --force   rebuild the sysroot (refreshes the package lists)
 #
 # The sysroot holds libc6-dev, libstdc++-12-dev and every -dev package that toolchain/install-deps.sh
 # installs on the host, with their whole dependency closure. It is made without touching the host's
-# dpkg database (no `dpkg --add-architecture`): a private apt state (sysroot/.apt-arm64: its own
+# dpkg database (no `dpkg --add-architecture`): a private apt state (.apt-arm64 beside the sysroot: its own
 # lists, empty status, .deb cache, architecture arm64) reads the host's own apt sources, resolves
 # and downloads the closure, and `dpkg-deb -x` unpacks each package. Absolute symlinks are made
 # relative so that they resolve inside the sysroot. It also records each package's `shlibs`, from
@@ -15,7 +16,7 @@
 set -euo pipefail
 
 repo=$(cd "$(dirname "$0")/.." && pwd)
-sysroot=${TANDEM_AARCH64_SYSROOT:-${repo}/sysroot/aarch64}
+sysroot=${TANDEM_AARCH64_SYSROOT:-${XDG_CACHE_HOME:-${HOME}/.cache}/tandem/sysroot-aarch64}
 aptdir=$(dirname "${sysroot}")/.apt-arm64
 force=0
 [ "${1:-}" = --force ] && force=1

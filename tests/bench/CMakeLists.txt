@@ -1,12 +1,15 @@
 # Google Benchmark, one per per-frame stage; each states its budget (SPEC §11). Run them from a
-# release build:  cmake --workflow --preset release && build/release/tests/bench/bench_pipeline
+# release build:  cmake --workflow --preset bench && build/release/tests/bench/bench_pipeline
+# (the `benchmarks` target builds them all).
 find_package(benchmark REQUIRED)
+add_custom_target(benchmarks)
 
 function(tandem_bench name)
   cmake_parse_arguments(B "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${B_SOURCES})
   target_link_libraries(${name} PRIVATE ${B_LIBS} benchmark::benchmark benchmark::benchmark_main)
   tandem_warnings(${name})
+  add_dependencies(benchmarks ${name})
 endfunction()
 
 # Voting, IDTW and limb scores, alone and as one frame (core/include/core/idtw.hpp).
