@@ -1,5 +1,7 @@
 #include "core/calibration.hpp"
 
+#include "core/base/statistics.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <random>
@@ -200,9 +202,7 @@ Result<Calibration> Calibrator::solve(const CalibrationOptions& o, std::optional
   for (std::size_t j = 1; j < kJointCount; ++j) {
     const auto p = static_cast<std::size_t>(parentOf(j));
     for (std::size_t f = 0; f < nFrames; ++f) lengths[f] = (fused[f][j] - fused[f][p]).norm();
-    auto mid = lengths.begin() + static_cast<std::ptrdiff_t>(nFrames / 2);
-    std::nth_element(lengths.begin(), mid, lengths.end());
-    cal.limbLengths[j] = *mid;
+    cal.limbLengths[j] = median(lengths);
     if (!(cal.limbLengths[j] >= o.minLimbLengthM && cal.limbLengths[j] <= o.maxLimbLengthM)) {
       return fail(ErrorCode::Refused, "implausible length of the " +
                                           std::string(limbName(j - 1)) + ": " +

@@ -1,5 +1,7 @@
 #include "core/trend.hpp"
 
+#include "core/base/statistics.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <vector>
@@ -43,15 +45,7 @@ TrendResult mannKendall(std::span<const double> x, double alpha) {
   }
   r.p = std::erfc(std::abs(r.z) / std::sqrt(2.0));  // = 2 (1 - Phi(|z|))
 
-  auto mid = slopes.begin() + static_cast<std::ptrdiff_t>(slopes.size() / 2);
-  std::nth_element(slopes.begin(), mid, slopes.end());
-  if (slopes.size() % 2 == 1) {
-    r.senSlope = *mid;
-  } else {
-    const double upper = *mid;
-    const double lower = *std::max_element(slopes.begin(), mid);
-    r.senSlope = (lower + upper) / 2;
-  }
+  r.senSlope = median(slopes);
 
   if (r.p < alpha && r.s < 0) r.verdict = TrendVerdict::Improving;
   if (r.p < alpha && r.s > 0) r.verdict = TrendVerdict::GettingWorse;

@@ -6,7 +6,7 @@ tandem_warnings(tandem_test_support)
 tandem_test(test_core unit
   SOURCES joints_test.cpp colour_map_test.cpp alloc_counter_test.cpp skeleton_text_test.cpp
           idtw_test.cpp grading_test.cpp trend_test.cpp calibration_test.cpp voting_test.cpp
-          alloc_free_loop_test.cpp
+          alloc_free_loop_test.cpp statistics_test.cpp
   LIBS tandem_test_support tandem_alloc_counter)
 
 # IDTW's column kernels against each other (an internal header of core).

@@ -1,5 +1,7 @@
 #include "store/progress.hpp"
 
+#include "core/base/statistics.hpp"
+
 #include <algorithm>
 
 namespace tandem::store {
@@ -26,10 +28,7 @@ Progress progressOf(std::span<const double> costs, double alpha) {
   for (std::size_t i = 0; i < costs.size(); ++i) {
     residual[i] = costs[i] - p.stats.senSlope * static_cast<double>(i);
   }
-  std::ranges::sort(residual);
-  const std::size_t m = residual.size() / 2;
-  p.intercept =
-      static_cast<float>(residual.size() % 2 ? residual[m] : (residual[m - 1] + residual[m]) / 2);
+  p.intercept = static_cast<float>(median(residual));
   if (costs.size() >= fewestSessionsForVerdict(alpha)) {
     switch (p.stats.verdict) {
       case TrendVerdict::Improving:
