@@ -5,6 +5,8 @@
 #   display   the renderer off-screen
 #   firmware  commands and the whole loop on virtual and replayed sensors
 #   simulation grading end to end on simulated people doing every exercise (slow)
+#   firmware-endtoend  the whole kiosk from idle to result over thousands of frames (slow; part
+#             of the firmware tier, since `-L firmware` is a regular expression)
 #   fuzz      decoders on hostile input (a deterministic mutation driver)
 #   data      real recordings from TANDEM_SHARED_DATA (skipped, visibly, when absent)
 #

@@ -16,9 +16,15 @@ target_include_directories(test_real_data PRIVATE ${PROJECT_SOURCE_DIR}/firmware
 
 # The frame loop and the kiosk: state machine, loop, end to end on virtual sensors.
 tandem_test(test_kiosk firmware
-  SOURCES kiosk_machine_test.cpp frame_loop_test.cpp kiosk_end_to_end_test.cpp
+  SOURCES kiosk_machine_test.cpp frame_loop_test.cpp
   LIBS tandem_firmware tandem_alloc_counter)
 target_include_directories(test_kiosk PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src)
+# The whole kiosk from idle to result, correct against mistaken, on skeletons and through body
+# tracking, and five visits of one profile (trend, export): thousands of frames each.
+tandem_test(test_kiosk_end_to_end firmware-endtoend
+  SOURCES kiosk_end_to_end_test.cpp kiosk_trend_test.cpp
+  LIBS tandem_firmware tandem_alloc_counter)
+target_include_directories(test_kiosk_end_to_end PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src)
 # Configuration, routine library and their commands.
 tandem_test(test_platform firmware
   SOURCES config_test.cpp routine_library_test.cpp routines_command_test.cpp
@@ -46,10 +52,10 @@ tandem_test(test_track_command firmware
   LIBS tandem_firmware)
 target_include_directories(test_track_command PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src)
 
-# Profiles picked on the idle screen and the technician mode: the state machine, through the
-# loop, and the whole kiosk training one profile five times (trend, export).
+# Profiles picked on the idle screen and the technician mode: the state machine and through the
+# loop.
 tandem_test(test_kiosk_profiles firmware
-  SOURCES kiosk_profiles_test.cpp kiosk_profiles_loop_test.cpp kiosk_trend_test.cpp
+  SOURCES kiosk_profiles_test.cpp kiosk_profiles_loop_test.cpp
   LIBS tandem_firmware tandem_alloc_counter)
 target_include_directories(test_kiosk_profiles PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src)
 # tandem record --source virtual (an expert recorded without a Kinect).
