@@ -9,7 +9,12 @@
 #include <algorithm>
 #include <string_view>
 
+#include "core/routine_file.hpp"
 #include "demo/demo_run.hpp"
+#include "io/binary_file.hpp"
+#include "kiosk_harness.hpp"
+#include "loop/virtual_routine.hpp"
+#include "store/session_db.hpp"
 #include "display/offscreen_backend.hpp"
 
 namespace tandem::demo {
@@ -121,6 +126,48 @@ TEST(KioskEndToEnd, ASensorVanishingMidSessionAndReturningDoesNotStopIt) {
   EXPECT_FALSE(std::find(r->states.begin(), r->states.end(), kiosk::State::Message) !=
                r->states.end())
       << "a lost sensor mid-session must not leave the session";
+}
+
+// `tandem demo --routine FILE --state DIR --profile NAME`: any routine file, the session stored
+// under that profile as the kiosk stores it, and the summary's loop figures.
+TEST(KioskEndToEnd, ADemoOnARoutineFileIsStoredUnderItsProfileWithTheLoopsFigures) {
+  if (!haveEgl()) GTEST_SKIP() << "no off-screen EGL here";
+  const auto dir = test::scratchDir("demo-state");
+  const std::string file = (dir / "stand.routine").string();
+  auto routine = loop::virtualRoutine(virt::Exercise::BarCurl, 8.0,
+                                      halfResolution(virt::kinectV1Intrinsics()));
+  ASSERT_TRUE(routine) << routine.error().message;
+  routine->id = "curl-file";
+  const std::vector<std::byte> bytes = encodeRoutine(*routine);
+  ASSERT_TRUE(io::writeFileAtomically(file, bytes));
+  DemoOptions o = quick(false);
+  o.routineFile = file;
+  o.stateDir = (dir / "state").string();
+  o.profile = "Alice";
+  auto r = runDemoSession(o, nullptr);
+  ASSERT_TRUE(r) << r.error().message;
+  EXPECT_TRUE(r->completed);
+  EXPECT_TRUE(r->stored);
+  EXPECT_EQ(r->routineSource, file);
+  EXPECT_GT(r->counters.longestStepUs, 0);
+  EXPECT_GT(r->counters.watchdogMaxGapUs, 0) << "the demo's watchdog was never fed twice";
+  EXPECT_NE(r->summaryJson.find("\"longest_step_ms\":"), std::string::npos);
+  EXPECT_NE(r->summaryJson.find("\"watchdog_max_gap_ms\":"), std::string::npos);
+
+  auto db = store::SessionDb::open(store::sessionDbPath(o.stateDir), store::SessionDb::Mode::ReadOnly);
+  ASSERT_TRUE(db) << db.error().message;
+  auto profiles = db->profiles();
+  ASSERT_TRUE(profiles);
+  std::int64_t alice = -1;
+  for (const auto& p : *profiles)
+    if (p.name == "Alice") alice = p.id;
+  ASSERT_GE(alice, 0);
+  EXPECT_EQ(r->profileId, alice);
+  auto stored = db->sessions(alice);
+  ASSERT_TRUE(stored) << stored.error().message;
+  ASSERT_EQ(stored->size(), 1u);
+  EXPECT_EQ((*stored)[0].record.routine(), "curl-file");
+  EXPECT_FLOAT_EQ((*stored)[0].record.sessionCost, r->session.sessionCost);
 }
 
 }  // namespace

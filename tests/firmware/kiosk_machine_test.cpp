@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "kiosk/kiosk_machine.hpp"
 
 namespace tandem::kiosk {
@@ -53,11 +55,30 @@ TEST_F(Kiosk, StartWhenUncalibratedCalibratesThenCountsDownThenRunsTheSession) {
   EXPECT_TRUE(m.tick(now + 10 * kS + t.graceUs - 1).none());
   const Actions end = m.tick(now + 10 * kS + t.graceUs);
   EXPECT_TRUE(end.has(Action::EndSession));
+  // Scored off the loop: presses and time change nothing until the loop says it is done.
+  EXPECT_EQ(m.state(), State::Scoring);
+  EXPECT_TRUE(m.onButton(press(now + 11 * kS + t.graceUs)).none());
+  EXPECT_TRUE(m.tick(now + 60 * kS).none());
+  EXPECT_EQ(m.state(), State::Scoring);
+  m.onSessionScored(now + 61 * kS);
   EXPECT_EQ(m.state(), State::Result);
   EXPECT_EQ(m.sessionsCompleted(), 1u);
   // The result goes back to idle by itself.
   m.tick(m.enteredUs() + t.resultShowUs);
   EXPECT_EQ(m.state(), State::Idle);
+}
+
+TEST_F(Kiosk, TheCountdownWaitsForTheGraderBeforeTheSessionBegins) {
+  m.setCalibrated(true);
+  m.onButton(press(kS));
+  ASSERT_EQ(m.state(), State::Countdown);
+  m.setGraderReady(false);  // a routine's hold search still runs off the loop
+  EXPECT_EQ(m.nextTimeoutUs(), std::numeric_limits<std::int64_t>::max());
+  EXPECT_TRUE(m.tick(kS + t.countdownUs).none());
+  EXPECT_EQ(m.state(), State::Countdown);
+  m.setGraderReady(true);
+  EXPECT_TRUE(m.tick(kS + t.countdownUs + 1).has(Action::BeginSession));
+  EXPECT_EQ(m.state(), State::Session);
 }
 
 TEST_F(Kiosk, StartWhenCalibratedGoesStraightToTheCountdown) {
@@ -129,6 +150,8 @@ TEST_F(Kiosk, StartDuringTheSessionEndsItWithAResult) {
   ASSERT_EQ(m.state(), State::Session);
   EXPECT_TRUE(m.onButton(press(5 * kS, Button::Next)).none());  // next does nothing in a session
   EXPECT_TRUE(m.onButton(press(6 * kS)).has(Action::EndSession));
+  EXPECT_EQ(m.state(), State::Scoring);
+  m.onSessionScored(6 * kS + 1);
   EXPECT_EQ(m.state(), State::Result);
   m.onButton(press(7 * kS));
   EXPECT_EQ(m.state(), State::Idle);
@@ -181,7 +204,7 @@ TEST_F(Kiosk, EverySensorLostEndsTheSession) {
   m.tick(t.countdownUs);
   m.onSensorLost(0, 5 * kS);
   EXPECT_TRUE(m.onSensorLost(1, 5 * kS).has(Action::EndSession));
-  EXPECT_EQ(m.state(), State::Result);
+  EXPECT_EQ(m.state(), State::Scoring);
 }
 
 TEST_F(Kiosk, MessagesForSensorsMissingAndBackInIdleThenReturn) {

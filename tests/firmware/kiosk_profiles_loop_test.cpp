@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 
 #include "alloc_counter.hpp"
@@ -66,6 +67,48 @@ struct Rig {
     return std::get_if<display::IdleScreen>(&loop->currentScreen());
   }
 };
+
+// The end of a session (a replay of it against the expert: O(N W), seconds for a long routine at
+// full width) runs off the loop: the step that ends the session returns with the kiosk scoring
+// and the screen saying so; the result follows from the worker, and the session is stored with
+// its own length (the scoring not counted).
+TEST(KioskProfiles, TheSessionsEndIsScoredOffTheLoopAndStored) {
+  const auto dir = test::scratchDir("scoring");
+  const std::string path = store::sessionDbPath(dir.string());
+  auto writer = store::SessionWriter::start(path);
+  ASSERT_TRUE(writer) << writer.error().message;
+  std::vector<Routine> routines{test::standingRoutine("stand-long", 5400)};  // 3 minutes
+  LoopPorts ports;
+  ports.sessions = writer->get();
+  LoopSettings settings;
+  settings.sessionLimitUs = 8 * kS;
+  Rig rig;
+  rig.create(ports, routines, settings);
+  FrameLoop& fl = *rig.loop;
+  rig.press(kS / 2);
+  ASSERT_TRUE(rig.runUntil([&] { return fl.kiosk().state() == State::Session; }, 60 * kS))
+      << "stuck in " << kiosk::stateName(fl.kiosk().state());
+  ASSERT_TRUE(rig.runUntil([&] { return fl.kiosk().state() != State::Session; }, 20 * kS));
+  EXPECT_EQ(fl.kiosk().state(), State::Scoring) << "the session was scored on the loop";
+  const auto* scoring = std::get_if<display::MessageScreen>(&fl.currentScreen());
+  ASSERT_NE(scoring, nullptr);
+  EXPECT_NE(scoring->title.find("Scoring"), std::string::npos) << scoring->title;
+  EXPECT_EQ((*writer)->committed(), 0u);
+
+  ASSERT_TRUE(rig.runUntil([&] { return fl.kiosk().state() == State::Result; }, 60 * kS));
+  ASSERT_TRUE(fl.lastSession().valid);
+  EXPECT_GT(fl.lastSession().frames, 200u);
+  EXPECT_TRUE(std::isfinite(fl.lastSession().sessionCost));
+  EXPECT_GT(fl.counters().longestStepUs, 0);
+  (*writer)->drain();
+  auto db = store::SessionDb::open(path, store::SessionDb::Mode::ReadOnly);
+  ASSERT_TRUE(db);
+  auto stored = db->sessions();
+  ASSERT_TRUE(stored) << stored.error().message;
+  ASSERT_EQ(stored->size(), 1u);
+  EXPECT_FLOAT_EQ((*stored)[0].record.sessionCost, fl.lastSession().sessionCost);
+  EXPECT_NEAR((*stored)[0].record.durationS, 8.0f, 0.2f);
+}
 
 TEST(KioskProfiles, TheStoredSessionCarriesTheProfilePickedWithTheButtons) {
   const auto dir = test::scratchDir("profiles");

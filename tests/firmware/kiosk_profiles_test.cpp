@@ -102,6 +102,8 @@ TEST_F(Profiles, TheRoutineStepAsksWhoAgainWhenLeftAloneAndAfterEachResult) {
   m.tick(now);
   ASSERT_EQ(m.state(), State::Session);
   m.onButton(press(now + 5 * kS));
+  ASSERT_EQ(m.state(), State::Scoring);
+  m.onSessionScored(now + 5 * kS + 1);
   ASSERT_EQ(m.state(), State::Result);
   m.onButton(press(now + 6 * kS));
   EXPECT_EQ(m.state(), State::Idle);

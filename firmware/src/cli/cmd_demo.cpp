@@ -4,7 +4,10 @@
 // the result. On the attached screen when there is one; otherwise off-screen, writing every Nth
 // frame to DIR as PNG, the result screen as DIR/result.png, and DIR/summary.json:
 //   {"exercise", "mistake", "session_cost", "worst_limbs": [worst first], "frames", "fps",
-//    "latency_ms": {"p50", "p99"}, "stages_us": {stage: {"p50", "p99"}}, ...}
+//    "latency_ms": {"p50", "p99"}, "stages_us": {stage: {"p50", "p99"}}, "longest_step_ms",
+//    "watchdog_max_gap_ms", ...}
+// `--routine FILE` grades against any routine file; `--state DIR [--profile NAME]` stores the
+// session in DIR/sessions.db as the kiosk does ("stored" in the summary says it was committed).
 
 #include <cstdio>
 #include <filesystem>
@@ -21,7 +24,8 @@ namespace tandem::cli {
 
 int runDemo(std::span<const std::string_view> args) {
   CommandLine line("demo", "The whole kiosk on two virtual Kinects, from idle to the result.");
-  std::optional<std::string> out, exercise, seconds, every, size, person;
+  std::optional<std::string> out, exercise, seconds, every, size, person, routine, stateDir,
+      profile;
   demo::DemoOptions o;
   bool depth = false;
   line.value("out", "DIR", out, "where PNGs and summary.json go (default ./tandem-demo)")
@@ -33,6 +37,14 @@ int runDemo(std::span<const std::string_view> args) {
       .value("every", "N", every, "off-screen: write every Nth frame (default 10)")
       .value("size", "WxH", size, "off-screen frame size (default 1280x720)")
       .value("person", "SEED", person, "which virtual person (default 3; 0 is the expert)")
+      .value("routine", "FILE", routine,
+             "grade against this routine file (e.g. from `tandem record`) instead of the "
+             "exercise's shipped one")
+      .value("state", "DIR", stateDir,
+             "store the session in DIR/sessions.db as the kiosk stores it (default: not stored)")
+      .value("profile", "NAME", profile,
+             "with --state: the profile the session is stored under (added when absent; default "
+             "the guest)")
       .flag("depth", depth,
             "the virtual Kinects send depth images, which the loop's body tracker turns into "
             "skeletons as it does a real Kinect's (default: their SDK-like skeletons)")
@@ -44,6 +56,10 @@ int runDemo(std::span<const std::string_view> args) {
   const auto bad = [&](const std::string& msg) { return line.usageError(msg); };
 
   o.outDir = out.value_or("tandem-demo");
+  o.routineFile = routine.value_or("");
+  o.stateDir = stateDir.value_or("");
+  o.profile = profile.value_or("");
+  if (!o.profile.empty() && o.stateDir.empty()) return bad("--profile needs --state DIR");
   if (depth) o.level = loop::SourceLevel::Depth;
   const std::string exerciseName = exercise.value_or("bar-curl");
   const auto ex = virt::exerciseByName(exerciseName);
@@ -99,6 +115,10 @@ int runDemo(std::span<const std::string_view> args) {
                 summaryPath.c_str());
   } else {
     std::printf("shown on %s\nsummary: %s\n", r->screen.c_str(), summaryPath.c_str());
+  }
+  if (!o.stateDir.empty() && !r->stored) {
+    std::fprintf(stderr, "tandem demo: the session was not stored in %s\n", o.stateDir.c_str());
+    return kExitFailure;
   }
   return r->completed ? kExitOk : kExitFailure;
 }

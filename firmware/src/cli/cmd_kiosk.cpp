@@ -93,7 +93,7 @@ class KioskObserver final : public loop::LoopObserver {
   void onState(kiosk::State, kiosk::State to, std::int64_t nowUs) noexcept override {
     if (!scene_) return;
     if (to == kiosk::State::Session) scene_->person().begin(static_cast<double>(nowUs) * 1e-6);
-    if (to == kiosk::State::Result) scene_->person().standStill();
+    if (to == kiosk::State::Scoring) scene_->person().standStill();
   }
   void onShown(std::uint64_t frame, kiosk::State) noexcept override {
     if (!tap_ || every_ <= 0 || frame % static_cast<std::uint64_t>(every_) != 0) return;

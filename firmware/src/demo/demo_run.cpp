@@ -1,5 +1,6 @@
 #include "demo/demo_run.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <memory>
@@ -12,9 +13,12 @@
 #include "display/kms_backend.hpp"
 #include "display/offscreen_backend.hpp"
 #include "display/renderer.hpp"
+#include "io/binary_file.hpp"
 #include "loop/gl_screen.hpp"
 #include "loop/virtual_routine.hpp"
 #include "routines/library.hpp"
+#include "store/session_db.hpp"
+#include "store/session_writer.hpp"
 
 namespace tandem::demo {
 
@@ -34,10 +38,8 @@ class DemoObserver final : public loop::LoopObserver {
       sessionStartUs_ = nowUs;
       scene_.person().begin(static_cast<double>(nowUs) * 1e-6);
     }
-    if (to == kiosk::State::Result) {
-      resultUs_ = nowUs;
-      scene_.person().standStill();
-    }
+    if (to == kiosk::State::Scoring) scene_.person().standStill();
+    if (to == kiosk::State::Result) resultUs_ = nowUs;
   }
   void onShown(std::uint64_t frame, kiosk::State state) noexcept override {
     if (!tap_) return;
@@ -65,6 +67,38 @@ class DemoObserver final : public loop::LoopObserver {
   PngTap* tap_;
   int everyNth_;
 };
+
+// The demo runs outside systemd: nothing to notify, but the loop feeds it as the kiosk's and
+// measures the gaps between feeds (LoopCounters::watchdogMaxGapUs).
+class UnsupervisedWatchdog final : public loop::WatchdogPort {
+ public:
+  void ready() noexcept override {}
+  void feed() noexcept override {}
+  void stopping() noexcept override {}
+};
+
+Result<Routine> readRoutine(const std::string& path) {
+  auto bytes = io::readBinaryFile(path, kMaxRoutineFileBytes);
+  if (!bytes) return std::unexpected(bytes.error());
+  auto r = decodeRoutine(*bytes);
+  if (!r) return fail(r.error().code, path + ": " + r.error().message);
+  return r;
+}
+
+// The profile of that name in the state folder's database, added when there is none.
+Result<std::int64_t> profileNamed(const std::string& stateDir, const std::string& name) {
+  if (name.empty()) return store::kGuestProfileId;
+  if (auto made = io::makeFolders(stateDir); !made) return std::unexpected(made.error());
+  auto db = store::SessionDb::open(store::sessionDbPath(stateDir));
+  if (!db) return std::unexpected(db.error());
+  auto all = db->profiles();
+  if (!all) return std::unexpected(all.error());
+  for (const auto& p : *all)
+    if (p.name == name) return p.id;
+  auto added = db->addProfile(name);
+  if (!added) return std::unexpected(added.error());
+  return added->id;
+}
 
 struct Quantiles {
   double p50, p99;
@@ -103,6 +137,13 @@ Result<DemoOutcome> runDemoSession(const DemoOptions& o, std::FILE* log) {
 #ifdef TANDEM_SOURCE_ROUTINES_DIR
   folders.push_back(TANDEM_SOURCE_ROUTINES_DIR);
 #endif
+  if (!o.routineFile.empty()) {
+    auto r = readRoutine(o.routineFile);
+    if (!r) return std::unexpected(r.error());
+    routines.push_back(std::move(*r));
+    out.routineSource = o.routineFile;
+    folders.clear();
+  }
   for (const auto& dir : folders) {
     const routines::Library lib = routines::loadLibrary({dir});
     if (const auto* e = lib.find(virt::exerciseName(o.exercise))) {
@@ -160,6 +201,17 @@ Result<DemoOutcome> runDemoSession(const DemoOptions& o, std::FILE* log) {
   script.add(t0 + static_cast<std::int64_t>(o.startPressS * 1e6), kiosk::Button::Start);
   loop::InputPort* inputs[] = {&script};
 
+  std::unique_ptr<store::SessionWriter> sessions;
+  if (!o.stateDir.empty()) {
+    auto id = profileNamed(o.stateDir, o.profile);
+    if (!id) return std::unexpected(id.error());
+    out.profileId = *id;
+    auto w = store::SessionWriter::start(store::sessionDbPath(o.stateDir));
+    if (!w) return std::unexpected(w.error());
+    sessions = std::move(*w);
+  }
+  UnsupervisedWatchdog watchdog;
+
   loop::LoopSettings settings;
   settings.feedback = o.feedback;
   if (o.sessionSeconds > 0)
@@ -169,12 +221,18 @@ Result<DemoOutcome> runDemoSession(const DemoOptions& o, std::FILE* log) {
   ports.screen = &screen;
   ports.inputs = inputs;
   ports.observer = &observer;
+  ports.watchdog = &watchdog;
+  ports.sessions = sessions.get();
+  ports.profileId = out.profileId;
   auto created = loop::FrameLoop::create(*clock, ports, routines, settings);
   if (!created) return std::unexpected(created.error());
   loop::FrameLoop& fl = **created;
   if (auto s = fl.start(); !s) return std::unexpected(s.error());
 
-  const std::int64_t limit = t0 + static_cast<std::int64_t>(o.limitS * 1e6);
+  // A long routine gets its length and two minutes (calibration, countdown, result) at least.
+  const double routineS = static_cast<double>(routines[0].frames.size()) / 30.0;
+  const std::int64_t limit =
+      t0 + static_cast<std::int64_t>(std::max(o.limitS, routineS + 120.0) * 1e6);
   const std::int64_t wall0 = loop::monotonicNowNs();
   bool vanished = false, returned = false;
   std::uint64_t fusedAtVanish = 0, fusedAtReturn = 0, sensorFramesAtReturn = 0;
@@ -225,6 +283,10 @@ Result<DemoOutcome> runDemoSession(const DemoOptions& o, std::FILE* log) {
     out.returnedSensorFramesAfter =
         fl.counters().framesPerSensor[*o.vanishSensor] - sensorFramesAtReturn;
   }
+  if (sessions) {
+    sessions->drain();
+    out.stored = sessions->committed() > 0;
+  }
   if (tap) {
     tap->finish();  // writes what is queued
     out.pngs = tap->written();
@@ -272,6 +334,15 @@ Result<DemoOutcome> runDemoSession(const DemoOptions& o, std::FILE* log) {
   j.key("screen").value(out.offscreen ? "off-screen" : out.screen);
   j.key("fused_frames").value(static_cast<long long>(out.counters.fused));
   j.key("graded_frames").value(static_cast<long long>(out.counters.graded));
+  // Real time: the longest single step of the loop (the session's end included) and the longest
+  // wait between two watchdog feeds (systemd restarts the kiosk past WatchdogSec).
+  j.key("longest_step_ms").value(static_cast<double>(out.counters.longestStepUs) * 1e-3);
+  j.key("watchdog_max_gap_ms").value(static_cast<double>(out.counters.watchdogMaxGapUs) * 1e-3);
+  j.key("dtw_window").value(0LL);
+  if (!o.stateDir.empty()) {
+    j.key("stored").value(out.stored);
+    j.key("profile_id").value(static_cast<long long>(out.profileId));
+  }
   j.endObject();
   out.summaryJson = j.str();
   return out;

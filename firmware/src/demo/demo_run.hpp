@@ -35,6 +35,11 @@ struct DemoOptions {
   double resultHoldS = 2.0;  // the result stays this long before the run ends
   double limitS = 180.0;     // the whole run gives up after this (loop time)
   std::string routinesDir;   // looked at first for the exercise's routine ("" : the shipped ones)
+  std::string routineFile;   // this routine file instead of the exercise's ("" : the exercise's)
+  // The session is stored in <stateDir>/sessions.db under this profile (added when absent), as
+  // the kiosk stores it ("" : not stored; an empty profile: the guest).
+  std::string stateDir;
+  std::string profile;
   // The virtual sensors' depth image (their skeletons need it only for visibility): tests use a
   // quarter of the pixels to run quickly.
   Intrinsics sensorIntrinsics = virt::kinectV1Intrinsics();
@@ -64,6 +69,8 @@ struct DemoOutcome {
   std::uint64_t returnedSensorFramesAfter = 0;
   std::string worstLimbs[3];
   std::string routineSource;  // the routine file used, or how it was made
+  bool stored = false;        // the session committed to <stateDir>/sessions.db
+  std::int64_t profileId = 0;
   std::string summaryJson;
 };
 

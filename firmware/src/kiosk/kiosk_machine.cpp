@@ -15,6 +15,8 @@ const char* stateName(State s) noexcept {
       return "countdown";
     case State::Session:
       return "session";
+    case State::Scoring:
+      return "scoring";
     case State::Result:
       return "result";
     case State::Message:
@@ -139,13 +141,10 @@ Actions KioskMachine::onButton(const ButtonEvent& e) noexcept {
     case State::Countdown:
       return enter(State::Idle, now);
     case State::Session:
-      if (e.button == Button::Start) {
-        Actions a = enter(State::Result, now);
-        a.add(Action::EndSession);
-        ++sessions_;
-        return a;
-      }
+      if (e.button == Button::Start) return endSession(now);
       return {};
+    case State::Scoring:
+      return {};  // the result comes in a moment
     case State::Result:
       if (e.button == Button::Start && !isShort) return beginCalibration(false, now);
       return enter(State::Idle, now);
@@ -264,6 +263,18 @@ std::int64_t KioskMachine::recordingElapsedUs(std::int64_t nowUs) const noexcept
   return state_ == State::Technician && recStep_ == RecordStep::Recording ? nowUs - recStepUs_ : 0;
 }
 
+Actions KioskMachine::endSession(std::int64_t nowUs) noexcept {
+  Actions a = enter(State::Scoring, nowUs);
+  a.add(Action::EndSession);
+  ++sessions_;
+  return a;
+}
+
+Actions KioskMachine::onSessionScored(std::int64_t nowUs) noexcept {
+  if (state_ != State::Scoring) return {};
+  return enter(State::Result, nowUs);
+}
+
 Actions KioskMachine::onCalibrationCollected(std::int64_t nowUs) noexcept {
   if (state_ != State::Calibrating || calStep_ != CalibrationStep::Collecting) return {};
   calStep_ = CalibrationStep::Solving;
@@ -290,12 +301,9 @@ Actions KioskMachine::onSensorLost(std::size_t sensor, std::int64_t nowUs) noexc
   switch (state_) {
     case State::Session:
       lostInSession_ |= bit;
-      if (present_ == 0) {  // nobody watches any more: close the session with what it has
-        Actions a = enter(State::Result, nowUs);
-        a.add(Action::EndSession);
-        ++sessions_;
-        return a;
-      }
+      if (present_ == 0) return endSession(nowUs);  // nobody watches: close with what it has
+      return {};
+    case State::Scoring:
       return {};
     case State::Calibrating:
       if (calStep_ == CalibrationStep::Collecting || calStep_ == CalibrationStep::Solving)
@@ -332,7 +340,7 @@ Actions KioskMachine::onSensorBack(std::size_t sensor, std::int64_t nowUs) noexc
     backUntilUs_ = nowUs + t_.noticeShowUs;
     return {};
   }
-  if (state_ == State::Calibrating) return {};
+  if (state_ == State::Calibrating || state_ == State::Scoring) return {};
   if (state_ == State::Technician &&
       (recStep_ == RecordStep::Recording || recStep_ == RecordStep::Saving))
     return {};
@@ -378,9 +386,11 @@ std::int64_t KioskMachine::nextTimeoutUs() const noexcept {
       }
       break;
     case State::Countdown:
-      return enteredUs_ + t_.countdownUs;
+      return graderReady_ ? enteredUs_ + t_.countdownUs : std::numeric_limits<std::int64_t>::max();
     case State::Session:
       return enteredUs_ + sessionLengthUs();
+    case State::Scoring:
+      return std::numeric_limits<std::int64_t>::max();
     case State::Result:
       return enteredUs_ + t_.resultShowUs;
     case State::Message:
@@ -426,13 +436,12 @@ Actions KioskMachine::tick(std::int64_t nowUs) noexcept {
       }
       return {};
     case State::Countdown:
+      if (!graderReady_) return {};  // the loop tells when it is (setGraderReady)
       return enter(State::Session, nowUs);
-    case State::Session: {
-      Actions a = enter(State::Result, nowUs);
-      a.add(Action::EndSession);
-      ++sessions_;
-      return a;
-    }
+    case State::Session:
+      return endSession(nowUs);
+    case State::Scoring:
+      return {};
     case State::Result:
       return enter(State::Idle, nowUs);
     case State::Technician:

@@ -15,7 +15,8 @@
 //   Calibrating: Collecting --window full--> Solving --ok--> Succeeded (shown) --> Countdown/Idle
 //                                                    --refused--> Failed (reason shown) --> Idle
 //                Collecting too long (a sensor does not see the user) or a sensor lost: Failed
-//   Countdown --time--> Session; Session --routine end + grace, or start--> Result --> Idle
+//   Countdown --time (and the grader ready)--> Session; Session --routine end + grace, or
+//   start--> Scoring (the session is closed off the loop) --scored--> Result --> Idle
 //   Message (sensor missing, sensor back, no sensor, error) --time or any press--> where it came
 //   from
 //   Idle --long calibrate--> Technician (SPEC §9, when the box keeps recordings): Ready --start-->
@@ -47,6 +48,7 @@ enum class State : std::uint8_t {
   Calibrating,
   Countdown,
   Session,
+  Scoring,
   Result,
   Message,
   Technician
@@ -110,6 +112,11 @@ class KioskMachine {
   // Technician mode: the recorder's storage is full (the take stops), the take saved or refused.
   Actions onRecordingFull(std::int64_t nowUs) noexcept;
   Actions onRecordingSaved(bool ok, std::int64_t nowUs) noexcept;
+  // The session's end was closed (off the loop): the result is there.
+  Actions onSessionScored(std::int64_t nowUs) noexcept;
+  // Whether the grader is the loop's (not busy off the loop selecting a routine or closing a
+  // session): a countdown does not begin the session before.
+  void setGraderReady(bool ready) noexcept { graderReady_ = ready; }
 
   // The routine of the coming session (its length) and an optional cap on the session (0: none).
   void setRoutineLength(std::int64_t us) noexcept { routineUs_ = us; }
@@ -164,6 +171,7 @@ class KioskMachine {
   Actions idlePressed(const ButtonEvent& e) noexcept;
   Actions technicianPressed(const ButtonEvent& e) noexcept;
   Actions enterTechnician(RecordStep step, std::int64_t nowUs) noexcept;
+  Actions endSession(std::int64_t nowUs) noexcept;
   IdleStep firstIdleStep() const noexcept {
     return profileStepOffered() ? IdleStep::Profile : IdleStep::Routine;
   }
@@ -185,6 +193,7 @@ class KioskMachine {
   std::int64_t routineUs_ = 0;
   std::int64_t sessionLimitUs_ = 0;
   bool calibrated_ = false;
+  bool graderReady_ = true;
   bool thenSession_ = false;
   bool feedback_ = true;
   bool sessionFeedback_ = true;

@@ -64,6 +64,7 @@ Result<void> FrameLoop::configure() {
     if (src.level() == SourceLevel::Depth) frames_[s].depth.configure(src.intrinsics());
   }
   if (auto g = grading_.configure(routines_, settings_.dtwWindow); !g) return g;
+  gradingWorker_ = std::make_unique<GradingWorker>(grading_);
   pairing_.configure(sensors_, settings_.framePeriodUs, settings_.pairingWaitUs);
   calibrator_.emplace(sensors_, settings_.calibrationFrames);
   worker_ = std::make_unique<CalibrationWorker>(ports_.storeCalibration);
@@ -151,6 +152,7 @@ std::size_t FrameLoop::buildPollSet(std::int64_t nowUs, std::int64_t& deadlineUs
     deadlineUs = std::min(deadlineUs, in->nextDueUs());
   }
   add(worker_->fd(), FdRole::Worker);
+  if (gradingWorker_->busy()) add(gradingWorker_->fd(), FdRole::Grading);
   if (saver_) add(saver_->fd(), FdRole::Saver);
   deadlineUs = std::min(deadlineUs, pairing_.deadlineUs());
   deadlineUs = std::min(deadlineUs, kiosk_.nextTimeoutUs());
@@ -168,15 +170,17 @@ void FrameLoop::step() noexcept {
   std::int64_t deadline = kNever;
   const std::size_t n = buildPollSet(clock_.nowUs(), deadline);
   const int ready = clock_.wait(std::span(pollFds_.data(), n), deadline);
+  const std::int64_t stepStartNs = monotonicNowNs();
   if (ready < 0) ++counters_.pollErrors;
   std::int64_t now = clock_.nowUs();
 
-  bool screenReady = false, workerReady = false, saverReady = false;
+  bool screenReady = false, workerReady = false, saverReady = false, gradingReady = false;
   for (std::size_t i = 0; i < n && ready > 0; ++i) {
     if (!(pollFds_[i].revents & (POLLIN | POLLERR | POLLHUP))) continue;
     if (pollRoles_[i] == FdRole::Screen) screenReady = true;
     if (pollRoles_[i] == FdRole::Worker) workerReady = true;
     if (pollRoles_[i] == FdRole::Saver) saverReady = true;
+    if (pollRoles_[i] == FdRole::Grading) gradingReady = true;
   }
   if (screenReady && ports_.screen->onCompletion()) frameShown(now);
 
@@ -194,12 +198,15 @@ void FrameLoop::step() noexcept {
   if (pairing_.ready(kiosk_.present(), now)) processFused(now);
   if (workerReady) handleCalibrationResult(now);
   if (saverReady) handleSavedTake(now);
+  if (gradingReady) handleGradingDone(now);
   apply(kiosk_.tick(now), now);
 
   now = clock_.nowUs();
   const bool due = now >= redrawDueUs();
   if ((dirty_ || due) && !ports_.screen->busy()) draw(now);
   feedWatchdog(now);
+  counters_.longestStepUs =
+      std::max(counters_.longestStepUs, (monotonicNowNs() - stepStartNs) / 1000);
 }
 
 std::int64_t FrameLoop::redrawDueUs() const noexcept {
@@ -372,7 +379,8 @@ void FrameLoop::apply(kiosk::Actions a, std::int64_t nowUs) noexcept {
   }
   if (a.has(Action::NextRoutine)) {
     selected_ = kiosk_.selected();
-    grading_.select(selected_);
+    selectWanted_ = true;  // the grader's hold search, off the loop
+    handOverGrading();
     kiosk_.setRoutineLength(static_cast<std::int64_t>(routines_[selected_].frames.size()) *
                             settings_.framePeriodUs);
   }
@@ -417,17 +425,36 @@ void FrameLoop::handleSavedTake(std::int64_t nowUs) noexcept {
   dirty_ = true;  // the screen says where it went
 }
 
+// The session is closed off the loop (a replay of it, GradingStage::finish); the kiosk shows
+// "scoring" until handleGradingDone() has the result.
 void FrameLoop::endSession() noexcept {
-  outcome_.valid = grading_.pushed() > 0;
-  grading_.finish();
-  outcome_.sessionCost = grading_.sessionCost();
   outcome_.frames = grading_.pushed();
-  grading_.worstLimbs(outcome_.worstLimbs);
-  for (std::size_t i = 0; i < outcome_.worstLimbs.size(); ++i)
-    outcome_.worstScores[i] = grading_.limbScores()[outcome_.worstLimbs[i]];
-  if (outcome_.valid && costHistory_.size() < costHistory_.capacity())
-    costHistory_.push_back(outcome_.sessionCost);
-  if (outcome_.valid && ports_.sessions) storeSession();
+  outcome_.valid = outcome_.frames > 0;
+  sessionEndUs_ = clock_.nowUs();
+  finishWanted_ = true;
+  handOverGrading();
+}
+
+// One job at a time: a session's close first (its result is awaited), then a routine picked.
+void FrameLoop::handOverGrading() noexcept {
+  if (finishWanted_ && gradingWorker_->finish()) finishWanted_ = false;
+  if (selectWanted_ && gradingWorker_->select(selected_)) selectWanted_ = false;
+  kiosk_.setGraderReady(!gradingWorker_->busy() && !finishWanted_ && !selectWanted_);
+}
+
+void FrameLoop::handleGradingDone(std::int64_t nowUs) noexcept {
+  const GradingWorker::Job job = gradingWorker_->takeDone();
+  if (job == GradingWorker::Job::Finish) {
+    outcome_.sessionCost = grading_.sessionCost();
+    grading_.worstLimbs(outcome_.worstLimbs);
+    for (std::size_t i = 0; i < outcome_.worstLimbs.size(); ++i)
+      outcome_.worstScores[i] = grading_.limbScores()[outcome_.worstLimbs[i]];
+    if (outcome_.valid && costHistory_.size() < costHistory_.capacity())
+      costHistory_.push_back(outcome_.sessionCost);
+    if (outcome_.valid && ports_.sessions) storeSession();
+    apply(kiosk_.onSessionScored(nowUs), nowUs);
+  }
+  handOverGrading();
 }
 
 // Hands the finished session to the database writer (SPEC §8): a fixed-size record, queued
@@ -439,7 +466,7 @@ void FrameLoop::storeSession() noexcept {
   (void)store::SessionRecord::setText(r.routineHash, routineHashes_[selected_]);
   r.startUnixMs = sessionStartUnixMs_;
   r.feedback = outcome_.feedback;
-  r.durationS = static_cast<float>(clock_.nowUs() - sessionStartUs_) * 1e-6f;
+  r.durationS = static_cast<float>(sessionEndUs_ - sessionStartUs_) * 1e-6f;
   r.sessionCost = outcome_.sessionCost;
   r.jointCosts = grading_.jointCosts();
   r.limbScores = grading_.limbScores();
@@ -488,6 +515,10 @@ void FrameLoop::feedWatchdog(std::int64_t nowUs) noexcept {
   if (nowUs - lastFedUs_ < settings_.watchdogWindowUs / 4) return;
   ports_.watchdog->feed();
   lastFedUs_ = nowUs;
+  const std::int64_t realNs = monotonicNowNs();
+  if (lastFedNs_ > 0)
+    counters_.watchdogMaxGapUs = std::max(counters_.watchdogMaxGapUs, (realNs - lastFedNs_) / 1000);
+  lastFedNs_ = realNs;
   ++counters_.watchdogFeeds;
 }
 

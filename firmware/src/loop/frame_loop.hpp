@@ -34,6 +34,7 @@
 #include "loop/clock.hpp"
 #include "loop/frame_source.hpp"
 #include "loop/grading_stage.hpp"
+#include "loop/grading_worker.hpp"
 #include "loop/loop_ports.hpp"
 #include "loop/pairing.hpp"
 #include "loop/recording_saver.hpp"
@@ -96,6 +97,10 @@ struct LoopCounters {
   std::uint64_t graded = 0;  // frames pushed to grading
   std::uint64_t pollErrors = 0;
   std::uint64_t watchdogFeeds = 0;
+  // The longest step (from the poll's return to the next wait), and the longest time between two
+  // watchdog feeds, in real time (CLOCK_MONOTONIC, also under SimulatedClock), microseconds.
+  std::int64_t longestStepUs = 0;
+  std::int64_t watchdogMaxGapUs = 0;
   std::array<std::uint64_t, kMaxSensors> framesPerSensor{};
   std::array<std::uint64_t, kMaxSensors> losses{};
 };
@@ -156,6 +161,8 @@ class FrameLoop {
   void apply(kiosk::Actions a, std::int64_t nowUs) noexcept;
   void handleCalibrationResult(std::int64_t nowUs) noexcept;
   void endSession() noexcept;
+  void handleGradingDone(std::int64_t nowUs) noexcept;
+  void handOverGrading() noexcept;
   void storeSession() noexcept;
   void takeRoster() noexcept;
   void handleSavedTake(std::int64_t nowUs) noexcept;
@@ -174,6 +181,7 @@ class FrameLoop {
   void fillSession(std::int64_t nowUs) noexcept;
   void fillResult() noexcept;
   void fillMessage() noexcept;
+  void fillScoring() noexcept;
 
   Clock& clock_;
   LoopPorts ports_;
@@ -201,10 +209,13 @@ class FrameLoop {
   Skeleton user_;  // voted, in the body frame
   bool haveUser_ = false;
   GradingStage grading_;
+  // Closes sessions and selects routines off the loop; grading_ is the worker's while busy().
+  std::unique_ptr<GradingWorker> gradingWorker_;
+  bool finishWanted_ = false, selectWanted_ = false;  // to hand over once the worker is free
   std::size_t selected_ = 0;
   SessionOutcome outcome_;
   std::vector<std::string> routineHashes_;  // contentHash() of each routine, made at create
-  std::int64_t sessionStartUnixMs_ = 0, sessionStartUs_ = 0;
+  std::int64_t sessionStartUnixMs_ = 0, sessionStartUs_ = 0, sessionEndUs_ = 0;
   store::ProgressSnapshot progress_;  // the trend of the last stored session, copied on the loop
   std::vector<float> costHistory_;    // this routine's sessions since start (capacity fixed)
   std::vector<std::string> spareLimbNames_;  // result screen strings not shown now
@@ -226,12 +237,13 @@ class FrameLoop {
   std::int64_t lastDrawUs_ = 0;
   std::int64_t lastShownUs_ = 0;
   std::int64_t lastFedUs_ = -1'000'000'000;
+  std::int64_t lastFedNs_ = 0;  // real time of the last feed (0: none yet)
   std::int64_t drawnArrivalNs_ = 0;    // arrival of the newest sensor frame in the drawn frame
   std::int64_t pendingArrivalNs_ = 0;  // the same for the frame awaiting its flip
   std::int64_t fusedArrivalNs_ = 0;    // the latest fused frame's earliest arrival
 
   std::array<pollfd, 32> pollFds_{};
-  enum class FdRole : std::uint8_t { Source, Screen, Input, Worker, Saver };
+  enum class FdRole : std::uint8_t { Source, Screen, Input, Worker, Saver, Grading };
   std::array<FdRole, 32> pollRoles_{};
   LoopTimings timings_;
   LoopCounters counters_;

@@ -132,6 +132,10 @@ const display::Screen& FrameLoop::fillScreen(std::int64_t nowUs) noexcept {
       fillSession(nowUs);
       current_ = kSession;
       break;
+    case kiosk::State::Scoring:
+      fillScoring();
+      current_ = kMessage;
+      break;
     case kiosk::State::Result:
       fillResult();
       current_ = kResult;
@@ -344,6 +348,15 @@ void FrameLoop::fillMessage() noexcept {
       s.lines[1].clear();
       break;
   }
+}
+
+// While the session is closed off the loop (a moment; seconds for a long routine on a slow box).
+void FrameLoop::fillScoring() noexcept {
+  auto& s = as<display::MessageScreen>(screens_[kMessage]);
+  s.kind = display::MessageKind::Info;
+  put(s.title, "Scoring your session...");
+  put(s.lines[0], "%zu frames graded. The result follows in a moment.", outcome_.frames);
+  s.lines[1].clear();
 }
 
 // Technician mode (SPEC §9): what to press, the take as it is recorded, and where it went.
