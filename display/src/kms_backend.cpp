@@ -46,6 +46,7 @@ struct KmsBackend::State final : ScanoutBuffers {
   std::unique_ptr<Scanout> scanout;
 
   bool connected = true;
+  bool dropped = false;  // the last present() dropped its frame behind an overdue flip
   Clock::time_point lastProbe{};
   std::uint64_t unplugs = 0, failedWhileUnplugged = 0;
 
@@ -204,6 +205,7 @@ Result<void> KmsBackend::beginFrame() {
 Result<void> KmsBackend::present() {
   State& s = *s_;
   const auto now = Clock::now();
+  s.dropped = false;
   // Unplug and replug: read the connector now and then, cheaply.
   if (now - s.lastProbe >= kProbeInterval) {
     s.lastProbe = now;
@@ -222,6 +224,7 @@ Result<void> KmsBackend::present() {
     }
   }
   const Scanout::Outcome out = s.scanout->present(s.connected, now);
+  s.dropped = out.shown == Scanout::Shown::DroppedPending;
   if (out.shown != Scanout::Shown::Failed) return {};
   if (out.error == 0)
     return fail(ErrorCode::Io, std::string("KMS on ") + s.dev.connector + ": " + out.what + " (" +
@@ -258,6 +261,10 @@ Result<void> KmsBackend::onCompletionReady() {
 
 bool KmsBackend::presentPending() const noexcept {
   return s_->scanout->pending(Clock::now());
+}
+
+bool KmsBackend::presentDropped() const noexcept {
+  return s_->dropped;
 }
 
 KmsCounters KmsBackend::counters() const {

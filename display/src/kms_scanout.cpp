@@ -85,13 +85,12 @@ Scanout::Outcome Scanout::present(bool connected, Clock::time_point now) noexcep
   (void)handleEvents(now);  // a late event is taken here too, if the loop did not poll for it
   if (tracker_.inFlight()) {
     if (tracker_.overdue(now)) tracker_.noteOverdue();
-    if (now - tracker_.submittedAt() < kFlipLost) {
-      ++counters_.droppedPending;  // the display still holds both buffers; this frame waits
-      return {Shown::DroppedPending};
+    if (now - tracker_.submittedAt() >= kFlipLost && !lostCounted_) {
+      ++counters_.lostFlips;
+      lostCounted_ = true;
     }
-    // Lost: a blocking modeset replaces the whole scan-out (FlipTracker::modeset).
-    ++counters_.lostFlips;
-    needModeset_ = true;
+    ++counters_.droppedPending;  // the display still holds both buffers; this frame waits
+    return {Shown::DroppedPending};
   }
   if (!connected) {
     ++counters_.droppedUnplugged;
@@ -123,6 +122,7 @@ Scanout::Outcome Scanout::present(bool connected, Clock::time_point now) noexcep
     return {Shown::Failed, rc, "page flip"};
   }
   tracker_.submitted(bo, now);
+  lostCounted_ = false;
   fence_ = fence;
   return {Shown::Flipped};
 }

@@ -37,8 +37,10 @@ class Scanout {
   // slowest mode a screen offers (24 Hz), far beyond any healthy flip, and short enough that a
   // person does not see the loop stop.
   static constexpr std::chrono::milliseconds kFlipTimeout{250};
-  // Overdue this long: the event is taken as lost and the next frame sets the mode again (a
-  // blocking modeset returns only once the display reads nothing older).
+  // Overdue this long: the flip is counted lost (the display or its driver is wedged). Frames
+  // go on being dropped; no mode is set again on the loop's thread (a blocking modeset on a
+  // wedged display may never return), and with nothing reaching the screen the loop stops
+  // feeding the watchdog.
   static constexpr std::chrono::milliseconds kFlipLost{2000};
 
   enum class Shown { Flipped, ModeSet, DroppedPending, DroppedUnplugged, Failed };
@@ -51,7 +53,7 @@ class Scanout {
     std::uint64_t modesets = 0;
     std::uint64_t droppedPending = 0;    // frames drawn while a flip was overdue
     std::uint64_t droppedUnplugged = 0;  // frames drawn while no screen was there
-    std::uint64_t lostFlips = 0;         // overdue beyond kFlipLost: replaced by a modeset
+    std::uint64_t lostFlips = 0;         // overdue beyond kFlipLost (each counted once)
   };
 
   Scanout(DrmIoctl& drm, ScanoutBuffers& buffers, std::unique_ptr<ScanoutCommit> commit) noexcept;
@@ -94,6 +96,7 @@ class Scanout {
   FlipTracker tracker_{kFlipTimeout};
   int fence_ = -1;  // the out-fence of the flip in flight, where the driver gives one
   bool needModeset_ = true;
+  bool lostCounted_ = false;  // the flip in flight was counted in lostFlips
   Counters counters_;
 };
 

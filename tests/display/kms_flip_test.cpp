@@ -191,22 +191,31 @@ TEST_P(Flip, AnEventForNoFlipInFlightIsIgnored) {
   EXPECT_EQ(r.buffers.doubleReleases, 0u);
 }
 
-TEST_P(Flip, ALostEventIsReplacedByAModesetAndItsLateEventIsStray) {
+// A flip event that never comes (a wedged display or driver): frames go on being dropped, the
+// loop's thread sets no mode (a blocking modeset may hang on such a display), the flip is counted
+// lost once, and an event that comes at last still completes it on live state.
+TEST_P(Flip, AFlipEventThatNeverComesSetsNoModeAndKeepsDroppingFrames) {
   Rig r(GetParam());
   const auto t0 = Clock::now();
   ASSERT_TRUE(modesetThenFlip(r, t0));
-  const std::uint64_t lostSerial = r.scanout.tracker().inFlightSerial();
-  r.drm.vblank(false);  // on screen, but the event never comes
-  const auto much = t0 + Scanout::kFlipLost + 1ms;
-  ASSERT_EQ(r.scanout.present(true, much).shown, Shown::ModeSet);
+  const std::uint64_t serial = r.scanout.tracker().inFlightSerial();
+  const std::uint64_t modesets = r.drm.modesets, ioctls = r.drm.ioctls;
+  for (int k = 1; k <= 300; ++k) {  // ten seconds of frames at 30 Hz
+    const auto t = t0 + std::chrono::milliseconds(33 * k);
+    EXPECT_EQ(r.scanout.present(true, t).shown, Shown::DroppedPending) << "frame " << k;
+  }
+  EXPECT_EQ(r.drm.modesets, modesets) << "a mode was set on the loop's thread";
+  EXPECT_EQ(r.drm.ioctls, ioctls) << "the wedged display was sent commits";
   EXPECT_EQ(r.scanout.counters().lostFlips, 1u);
-  // After the blocking modeset only the new buffer is on screen; the older two went back.
+  EXPECT_EQ(r.scanout.counters().droppedPending, 300u);
+  EXPECT_TRUE(r.buffers.locked[0]) << "still on scan-out";
+  EXPECT_TRUE(r.buffers.locked[1]) << "flip in flight";
+  r.drm.vblank();
+  ASSERT_EQ(r.scanout.handleEvents(t0 + 11s), 0);
+  EXPECT_EQ(r.scanout.tracker().inFlightSerial() == serial && r.scanout.tracker().inFlight(),
+            false);
   EXPECT_EQ(r.buffers.lockedCount(), 1);
-  EXPECT_EQ(r.drm.scannedOut, r.drm.lastModesetFb);
-  r.drm.sendEvent(lostSerial);
-  ASSERT_EQ(r.scanout.handleEvents(much + 1ms), 0);
-  EXPECT_EQ(r.scanout.tracker().counters().strayEvents, 1u);
-  EXPECT_EQ(r.buffers.lockedCount(), 1);
+  EXPECT_EQ(r.scanout.present(true, t0 + 11s).shown, Shown::Flipped);
   EXPECT_EQ(r.buffers.doubleReleases, 0u);
 }
 

@@ -71,3 +71,12 @@ target_include_directories(test_grading_stage PRIVATE ${PROJECT_SOURCE_DIR}/firm
 tandem_test(test_eval_tracking_command firmware
   SOURCES eval_tracking_command_test.cpp
   LIBS tandem_firmware)
+
+# The frame loop on the KMS flip path over the fake kernel (tests/display/fake_drm.hpp): a display
+# whose flips stop completing stops the watchdog and gets no modeset on the loop's thread.
+pkg_check_modules(TANDEM_FIRMWARE_TEST_DRM REQUIRED IMPORTED_TARGET libdrm)
+tandem_test(test_kiosk_screen firmware
+  SOURCES wedged_screen_test.cpp
+  LIBS tandem_firmware PkgConfig::TANDEM_FIRMWARE_TEST_DRM)
+target_include_directories(test_kiosk_screen PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src
+  ${PROJECT_SOURCE_DIR}/display/src ${PROJECT_SOURCE_DIR}/tests/display)

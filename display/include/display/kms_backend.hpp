@@ -8,8 +8,11 @@
 // present() submits the flip and returns; the flip's event arrives on completionFd() (the DRM
 // descriptor) and onCompletionReady() takes it. The buffer on scan-out stays locked until the
 // flip that replaces it has completed. A flip with no event in 250 ms is overdue: presentPending()
-// goes false, frames drawn meanwhile are dropped (counted), and its late event completes it as
-// usual; after 2 s the event is taken as lost and the mode is set again.
+// goes false, frames drawn meanwhile are dropped (counted, presentDropped()), and its late event
+// completes it as usual. One that never completes leaves the screen wedged: frames go on being
+// dropped, no mode is set on the frame loop's thread (a blocking modeset could hang it too), and
+// since nothing reaches the screen the loop stops feeding the watchdog: systemd restarts the
+// kiosk, which opens the card afresh.
 //
 // Unplug and replug: the connector's state is read (cheaply, without a probe) about once a second
 // and whenever a flip fails. While it is gone, frames are drawn and dropped (counted); when it is
@@ -62,6 +65,7 @@ class KmsBackend final : public Backend {
   int completionFd() const noexcept override;
   Result<void> onCompletionReady() override;
   bool presentPending() const noexcept override;
+  bool presentDropped() const noexcept override;
   KmsCounters counters() const;
   // e.g. "/dev/dri/card0 HDMI-A-1 1920x1080@60 atomic"
   std::string describe() const;

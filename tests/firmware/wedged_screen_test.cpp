@@ -1,0 +1,175 @@
+// The frame loop on the KMS flip path whose display stops completing flips (a wedged display or
+// driver): GlScreen and the real renderer (off-screen GL), the frames handed to the scan-out of
+// display/src/kms_scanout.hpp over the fake kernel of tests/display/fake_drm.hpp, whose flip
+// events stop coming. The watchdog must stop being fed (systemd then restarts the kiosk), no mode
+// may be set on the loop's thread, and the loop keeps running. Real time (the scan-out's timeouts
+// are on the steady clock): about three seconds.
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <chrono>
+
+#include "display/offscreen_backend.hpp"
+#include "display/renderer.hpp"
+#include "fake_drm.hpp"
+#include "kiosk_harness.hpp"
+#include "kms_commit.hpp"
+#include "kms_scanout.hpp"
+#include "loop/frame_loop.hpp"
+#include "loop/gl_screen.hpp"
+#include "loop/replay_source.hpp"
+
+namespace tandem::loop {
+namespace {
+
+constexpr std::int64_t kS = 1'000'000;
+
+// Four tokens as a GBM surface's buffers.
+class TokenBuffers final : public display::ScanoutBuffers {
+ public:
+  display::FlipTracker::Buffer swapAndLock() noexcept override {
+    for (std::size_t k = 0; k < slots_.size(); ++k) {
+      const std::size_t i = (next_ + k) % slots_.size();
+      if (!locked_[i]) {
+        locked_[i] = true;
+        next_ = i + 1;
+        return &slots_[i];
+      }
+    }
+    return nullptr;
+  }
+  void release(display::FlipTracker::Buffer b) noexcept override { locked_[index(b)] = false; }
+  std::uint32_t framebuffer(display::FlipTracker::Buffer b) noexcept override {
+    return 100 + static_cast<std::uint32_t>(index(b));
+  }
+
+ private:
+  std::size_t index(display::FlipTracker::Buffer b) const noexcept {
+    return static_cast<std::size_t>(static_cast<const int*>(b) - slots_.data());
+  }
+  std::array<int, 4> slots_{};
+  std::array<bool, 4> locked_{};
+  std::size_t next_ = 0;
+};
+
+// The KMS backend's frame path (KmsBackend::present, presentDropped) with GL drawn off-screen and
+// the flips committed to the fake kernel; the display completes each flip at once (its event
+// queued) until wedge() is called, then never again.
+class FakeKmsBackend final : public display::Backend {
+ public:
+  explicit FakeKmsBackend(std::unique_ptr<display::OffscreenBackend> gl)
+      : gl_(std::move(gl)),
+        scanout_(drm_, buffers_, display::makeLegacyCommit(drm_, target())) {}
+  display::Size size() const override { return gl_->size(); }
+  Result<void> beginFrame() override { return gl_->beginFrame(); }
+  Result<void> present() override {
+    const auto out = scanout_.present(true, display::Scanout::Clock::now());
+    dropped_ = out.shown == display::Scanout::Shown::DroppedPending;
+    if (out.shown == display::Scanout::Shown::Failed) return fail(ErrorCode::Io, out.what);
+    if (!wedged_) drm_.vblank();
+    return {};
+  }
+  int completionFd() const noexcept override { return drm_.eventFd(); }
+  Result<void> onCompletionReady() override {
+    if (scanout_.handleEvents(display::Scanout::Clock::now()) != 0)
+      return fail(ErrorCode::Io, "events");
+    return {};
+  }
+  bool presentPending() const noexcept override {
+    return scanout_.pending(display::Scanout::Clock::now());
+  }
+  bool presentDropped() const noexcept override { return dropped_; }
+
+  void wedge() noexcept { wedged_ = true; }
+  const display::test::FakeDrm& drm() const noexcept { return drm_; }
+  const display::Scanout& scanout() const noexcept { return scanout_; }
+
+ private:
+  static display::ScanoutTarget target() {
+    display::ScanoutTarget t;
+    t.connectorId = 7;
+    t.crtcId = 9;
+    t.mode.hdisplay = 320;
+    t.mode.vdisplay = 180;
+    return t;
+  }
+  std::unique_ptr<display::OffscreenBackend> gl_;
+  display::test::FakeDrm drm_;
+  TokenBuffers buffers_;
+  display::Scanout scanout_;
+  bool wedged_ = false;
+  bool dropped_ = false;
+};
+
+class FeedClock final : public WatchdogPort {
+ public:
+  explicit FeedClock(const Clock& c) : clock_(c) {}
+  void ready() noexcept override {}
+  void feed() noexcept override {
+    ++feeds;
+    lastFeedUs = clock_.nowUs();
+  }
+  void stopping() noexcept override {}
+  std::uint64_t feeds = 0;
+  std::int64_t lastFeedUs = -1;
+
+ private:
+  const Clock& clock_;
+};
+
+std::vector<Skeleton> standing(std::size_t frames) {
+  std::vector<Skeleton> out = test::standingRoutine("stand", frames).frames;
+  for (auto& s : out)
+    for (auto& p : s.position) p.z() += 2.5f;
+  return out;
+}
+
+TEST(WedgedScreen, AFlipThatNeverCompletesStopsTheWatchdogAndSetsNoModeOnTheLoop) {
+  auto gl = display::OffscreenBackend::create({320, 180});
+  if (!gl) GTEST_SKIP() << "no off-screen EGL here: " << gl.error().message;
+  FakeKmsBackend backend(std::move(*gl));
+  auto renderer = display::Renderer::create(backend.size());
+  ASSERT_TRUE(renderer) << renderer.error().message;
+  GlScreen screen(backend, **renderer);
+
+  SteadyClock clock;
+  ReplaySource a(standing(300), {"replay", "a", "a"}, clock, true);
+  ReplaySource b(standing(300), {"replay", "b", "b"}, clock, true);
+  FrameSource* sources[] = {&a, &b};
+  std::vector<Routine> routines{test::standingRoutine("stand", 60)};
+  FeedClock dog(clock);
+  LoopPorts ports;
+  ports.sources = sources;
+  ports.screen = &screen;
+  ports.watchdog = &dog;
+  LoopSettings settings;  // fed while a frame reached the screen within the last second
+  auto fl = FrameLoop::create(clock, ports, routines, settings);
+  ASSERT_TRUE(fl) << fl.error().message;
+  ASSERT_TRUE((*fl)->start());
+
+  const std::int64_t t0 = clock.nowUs();
+  while (clock.nowUs() < t0 + kS / 2) (*fl)->step();
+  const std::uint64_t flipsHealthy = backend.drm().flips;
+  ASSERT_GT(flipsHealthy, 5u) << "frames did not reach the fake display";
+  ASSERT_GT(dog.feeds, 0u);
+  const std::uint64_t modesets = backend.drm().modesets;
+  EXPECT_EQ(modesets, 1u);
+
+  backend.wedge();
+  const std::int64_t wedgedUs = clock.nowUs();
+  const std::uint64_t fused = (*fl)->counters().fused;
+  while (clock.nowUs() < wedgedUs + 3 * kS) (*fl)->step();
+  (*fl)->stop();
+
+  EXPECT_EQ(backend.drm().flips, flipsHealthy + 1) << "one flip submitted, never completed";
+  EXPECT_EQ(backend.drm().modesets, modesets) << "a mode was set on the loop's thread";
+  EXPECT_GT(backend.scanout().counters().droppedPending, 10u) << "the loop stopped drawing";
+  EXPECT_EQ(backend.scanout().counters().lostFlips, 1u);
+  EXPECT_LE(dog.lastFeedUs, wedgedUs + settings.watchdogWindowUs + kS / 4)
+      << "the watchdog was fed while the screen showed nothing";
+  EXPECT_GT((*fl)->counters().fused, fused + 60) << "the loop stopped taking sensor frames";
+}
+
+}  // namespace
+}  // namespace tandem::loop
