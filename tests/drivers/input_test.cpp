@@ -10,6 +10,9 @@
 #include <unistd.h>
 
 #include <array>
+#include <atomic>
+#include <chrono>
+#include <thread>
 #include <vector>
 
 #include "alloc_counter.hpp"
@@ -130,6 +133,54 @@ TEST(EvdevButtons, ReadingAllocatesNothing) {
     allocations += count.count();
   }
   EXPECT_EQ(allocations, 0u);
+}
+
+// Unplugged (here: the writer of a pipe gone, POLLHUP and end of file as an unplugged device's
+// descriptor gives), the input leaves the poll set instead of making poll() return at once
+// forever, says it is not healthy, and is opened again off the loop once it is back.
+TEST(EvdevButtons, AnUnpluggedDeviceLeavesThePollSetAndIsOpenedAgainWhenItIsBack) {
+  Pipe first, second;
+  std::atomic<bool> back{false};
+  std::atomic<int> tries{0};
+  auto in = evdevButtonsOnFd(
+      first.r, {{Button::Start, KEY_ENTER}},
+      [&] {
+        ++tries;
+        if (!back.load()) return -1;
+        const int fd = second.r;
+        second.r = -1;
+        return fd;
+      },
+      std::chrono::milliseconds(10));
+  first.r = -1;
+  std::array<ButtonEdge, 16> edges;
+  const auto press = key(KEY_ENTER, 1, 1'000'000);
+  first.put(&press, sizeof press);
+  EXPECT_EQ(in->readEdges(edges), 1u);
+  ASSERT_TRUE(in->healthy());
+
+  ::close(first.w);  // unplugged
+  first.w = -1;
+  EXPECT_EQ(in->readEdges(edges), 0u);
+  EXPECT_FALSE(in->healthy());
+  EXPECT_EQ(in->pollFd(), -1) << "a hung-up descriptor left in the poll set spins the loop";
+  for (int k = 0; k < 200 && tries.load() < 3; ++k)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  EXPECT_GE(tries.load(), 3) << "not retried while gone";
+  EXPECT_EQ(in->readEdges(edges), 0u);
+  EXPECT_FALSE(in->healthy());
+
+  back = true;  // plugged in again
+  for (int k = 0; k < 400 && !in->healthy(); ++k) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    (void)in->readEdges(edges);
+  }
+  ASSERT_TRUE(in->healthy());
+  EXPECT_GE(in->pollFd(), 0);
+  const auto again = key(KEY_ENTER, 0, 2'000'000);
+  second.put(&again, sizeof again);
+  ASSERT_EQ(in->readEdges(edges), 1u);
+  EXPECT_FALSE(edges[0].pressed);
 }
 
 TEST(EvdevButtons, AMissingDeviceIsRefusedWithItsPath) {

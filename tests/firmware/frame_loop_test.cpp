@@ -3,10 +3,16 @@
 // depth-level sources through the body tracker, the timing counters.
 
 #include <gtest/gtest.h>
+#include <fcntl.h>
 #include <sys/eventfd.h>
 #include <unistd.h>
 
+#include <linux/input.h>
+
+#include <atomic>
 #include <filesystem>
+#include <thread>
+#include <utility>
 #include <fstream>
 
 #include "alloc_counter.hpp"
@@ -16,7 +22,9 @@
 #include "demo/scripted_input.hpp"
 #include "display/offscreen_backend.hpp"
 #include "display/renderer.hpp"
+#include "input/button_inputs.hpp"
 #include "kiosk_harness.hpp"
+#include "loop/button_port.hpp"
 #include "loop/frame_loop.hpp"
 #include "loop/pairing.hpp"
 #include "loop/replay_source.hpp"
@@ -229,6 +237,96 @@ TEST(FrameLoop, WatchdogIsFedOnlyWhileFramesReachTheScreen) {
     EXPECT_GT((*fl)->counters().fused, 100u)
         << "sensor frames kept flowing; only the screen stalled";
   }
+}
+
+// A USB button through the real ButtonPort and evdev reader, on a pipe: unplugged (the pipe's
+// writer gone: POLLHUP and end of file, as an unplugged device gives), it leaves the loop's poll
+// set, the screen and the journal say so and the rest goes on; back, it is taken again.
+TEST(FrameLoop, AnUnpluggedButtonIsDroppedSaidOnTheScreenAndTakenBackWhenItReturns) {
+  int first[2], second[2];
+  ASSERT_EQ(pipe2(first, O_CLOEXEC | O_NONBLOCK), 0);
+  ASSERT_EQ(pipe2(second, O_CLOEXEC | O_NONBLOCK), 0);
+  std::atomic<bool> back{false};
+  SimulatedClock clock;
+  ButtonPort button(input::evdevButtonsOnFd(
+                        first[0], {{kiosk::Button::Start, KEY_ENTER}},
+                        [&] { return back.load() ? std::exchange(second[0], -1) : -1; },
+                        std::chrono::milliseconds(5)),
+                    {30'000, 1'500'000}, clock);
+  ReplaySource a(standingRecording(300), {"replay", "a", "a"}, clock, true);
+  FrameSource* sources[] = {&a};
+  std::vector<Routine> routines{test::standingRoutine("stand", 60)};
+  InputPort* inputs[] = {&button};
+  service::LogQueue log(64);
+  LayoutOnlyScreen screen;
+  LoopPorts ports;
+  ports.sources = sources;
+  ports.screen = &screen;
+  ports.inputs = inputs;
+  ports.log = &log;
+  auto fl = FrameLoop::create(clock, ports, routines, {});
+  ASSERT_TRUE(fl) << fl.error().message;
+  ASSERT_TRUE((*fl)->start());
+  const std::int64_t t0 = clock.nowUs();
+  while (clock.nowUs() < t0 + kS) (*fl)->step();
+  ASSERT_EQ((*fl)->kiosk().state(), kiosk::State::Idle);
+
+  close(first[1]);  // unplugged
+  const std::uint64_t iterations = (*fl)->counters().iterations;
+  const std::int64_t t1 = clock.nowUs();
+  for (int k = 0; k < 2000 && clock.nowUs() < t1 + kS / 2; ++k) (*fl)->step();
+  EXPECT_EQ((*fl)->counters().inputLosses, 1u);
+  EXPECT_FALSE(button.healthy());
+  EXPECT_EQ(button.fd(), -1);
+  EXPECT_EQ((*fl)->kiosk().state(), kiosk::State::Message);
+  EXPECT_EQ((*fl)->kiosk().messageTopic(), kiosk::MessageTopic::ButtonsLost);
+  const auto* m = std::get_if<display::MessageScreen>(&(*fl)->currentScreen());
+  ASSERT_NE(m, nullptr);
+  EXPECT_NE(m->title.find("unplugged"), std::string::npos) << m->title;
+  // A hung-up descriptor left in the poll set made every poll return at once: the loop spun.
+  EXPECT_LT((*fl)->counters().iterations - iterations, 200u) << "the loop spun";
+  bool told = false;
+  for (service::LogRecord r; log.pop(r);)
+    told = told || std::string_view(r.format).find("unplugged") != std::string_view::npos;
+  EXPECT_TRUE(told) << "the journal was not told";
+
+  back = true;  // plugged in again
+  for (int k = 0; k < 400 && !button.healthy(); ++k) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    (*fl)->step();
+  }
+  ASSERT_TRUE(button.healthy());
+  (*fl)->step();
+  EXPECT_EQ((*fl)->kiosk().messageTopic(), kiosk::MessageTopic::ButtonsBack);
+  (*fl)->stop();
+  close(second[1]);
+}
+
+// A press read inside its debounce window is not an event yet: the port must ask the loop to
+// look again (a wake-up), or the press waits for whatever wakes the loop next.
+TEST(ButtonPort, APressInsideTheDebounceWindowSchedulesAWakeUp) {
+  class OnePress final : public ButtonInput {
+   public:
+    int pollFd() const noexcept override { return -1; }
+    std::size_t readEdges(std::span<ButtonEdge> out) noexcept override {
+      if (given_ || out.empty()) return 0;
+      given_ = true;
+      out[0] = {Button::Start, true, monotonicNowNs() / 1000};
+      return 1;
+    }
+
+   private:
+    bool given_ = false;
+  };
+  SteadyClock clock;
+  ButtonPort port(std::make_unique<OnePress>(), {30'000, 1'500'000}, clock);
+  kiosk::ButtonEvent e;
+  EXPECT_FALSE(port.next(clock.nowUs(), e));  // read, not settled
+  EXPECT_NE(port.nextDueUs(), kNever) << "no wake-up for the press being debounced";
+  EXPECT_LE(port.nextDueUs(), clock.nowUs() + 30'000);
+  std::this_thread::sleep_for(std::chrono::milliseconds(40));
+  EXPECT_FALSE(port.next(clock.nowUs(), e));  // settled: held, a press to come on release
+  EXPECT_NE(port.nextDueUs(), kNever) << "held: the long press is watched";
 }
 
 TEST(FrameLoop, DepthSourcesGoThroughBodyTrackingIntoFusedFrames) {

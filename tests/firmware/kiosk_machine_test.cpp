@@ -81,6 +81,22 @@ TEST_F(Kiosk, TheCountdownWaitsForTheGraderBeforeTheSessionBegins) {
   EXPECT_EQ(m.state(), State::Session);
 }
 
+TEST_F(Kiosk, AnUnpluggedButtonIsSaidOutsideASessionOnly) {
+  m.onInputLost(0, kS);
+  EXPECT_EQ(m.state(), State::Message);
+  EXPECT_EQ(m.messageTopic(), MessageTopic::ButtonsLost);
+  m.onInputBack(0, 2 * kS);
+  EXPECT_EQ(m.messageTopic(), MessageTopic::ButtonsBack);
+  m.tick(2 * kS + t.messageShowUs);
+  EXPECT_EQ(m.state(), State::Idle);
+  m.setCalibrated(true);
+  m.onButton(press(10 * kS));
+  m.tick(10 * kS + t.countdownUs);
+  ASSERT_EQ(m.state(), State::Session);
+  EXPECT_TRUE(m.onInputLost(0, 11 * kS).none());
+  EXPECT_EQ(m.state(), State::Session) << "the session goes on (its time ends it)";
+}
+
 TEST_F(Kiosk, StartWhenCalibratedGoesStraightToTheCountdown) {
   m.setCalibrated(true);
   const Actions a = m.onButton(press(kS));

@@ -347,6 +347,16 @@ Actions KioskMachine::onSensorBack(std::size_t sensor, std::int64_t nowUs) noexc
   return showMessage(MessageTopic::SensorBack, sensor, nowUs);
 }
 
+Actions KioskMachine::onInputLost(std::size_t input, std::int64_t nowUs) noexcept {
+  if (state_ != State::Idle && state_ != State::Result && state_ != State::Message) return {};
+  return showMessage(MessageTopic::ButtonsLost, input, nowUs);
+}
+
+Actions KioskMachine::onInputBack(std::size_t input, std::int64_t nowUs) noexcept {
+  if (state_ != State::Idle && state_ != State::Result && state_ != State::Message) return {};
+  return showMessage(MessageTopic::ButtonsBack, input, nowUs);
+}
+
 bool KioskMachine::backNotice(std::int64_t nowUs, std::size_t& sensor) const noexcept {
   if (state_ != State::Session || nowUs >= backUntilUs_) return false;
   sensor = backSensor_;

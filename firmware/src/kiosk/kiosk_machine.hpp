@@ -55,7 +55,14 @@ enum class State : std::uint8_t {
 };
 enum class RecordStep : std::uint8_t { Ready, Countdown, Recording, Saving, Saved, Failed };
 enum class CalibrationStep : std::uint8_t { Collecting, Solving, Succeeded, Failed };
-enum class MessageTopic : std::uint8_t { SensorMissing, SensorBack, NoSensor, Error };
+enum class MessageTopic : std::uint8_t {
+  SensorMissing,
+  SensorBack,
+  NoSensor,
+  Error,
+  ButtonsLost,
+  ButtonsBack
+};
 enum class FailureReason : std::uint8_t { None, Refused, NotSeen, SensorLost, SensorMissing };
 
 const char* stateName(State s) noexcept;
@@ -108,6 +115,10 @@ class KioskMachine {
   Actions onCalibrationSolved(bool ok, std::int64_t nowUs) noexcept;
   Actions onSensorLost(std::size_t sensor, std::int64_t nowUs) noexcept;
   Actions onSensorBack(std::size_t sensor, std::int64_t nowUs) noexcept;
+  // A button input unplugged or back (input: its index): said on the screen outside a session
+  // and a take (during those the buttons only end them, and the time ends them too).
+  Actions onInputLost(std::size_t input, std::int64_t nowUs) noexcept;
+  Actions onInputBack(std::size_t input, std::int64_t nowUs) noexcept;
   Actions tick(std::int64_t nowUs) noexcept;
   // Technician mode: the recorder's storage is full (the take stops), the take saved or refused.
   Actions onRecordingFull(std::int64_t nowUs) noexcept;

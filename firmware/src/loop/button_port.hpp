@@ -5,6 +5,7 @@
 // Edge times are CLOCK_MONOTONIC; events are handed on in the loop clock's time.
 // \context the loop thread.
 
+#include <algorithm>
 #include <array>
 #include <memory>
 
@@ -32,18 +33,31 @@ class ButtonPort final : public InputPort {
   bool next(std::int64_t nowUs, kiosk::ButtonEvent& out) noexcept override {
     std::array<ButtonEdge, 16> edges;
     const std::size_t n = input_->readEdges(edges);
-    for (std::size_t i = 0; i < n; ++i) logic_.push(edges[i]);
+    for (std::size_t i = 0; i < n; ++i) {
+      logic_.push(edges[i]);
+      settledAtUs_ = std::max(settledAtUs_, edges[i].timeUs + timing_.debounceUs);
+    }
     if (n > 0) pendingEdges_ = true;
     const std::int64_t mono = monotonicNowNs() / 1000;
+    if (!input_->healthy()) {
+      // Unplugged with a button down: it is up now (no long press grows from a dead device).
+      for (Button b : {Button::Start, Button::Calibrate, Button::Next}) {
+        if (logic_.held(b)) {
+          logic_.push(ButtonEdge{b, false, mono});
+          pendingEdges_ = true;
+        }
+      }
+    }
     logic_.tick(mono);
     if (!logic_.pop(out)) {
-      pendingEdges_ = false;
+      // An edge still inside its debounce window keeps the wake-ups coming until it settles.
+      if (mono >= settledAtUs_) pendingEdges_ = false;
       return false;
     }
     out.timeUs = nowUs - (mono - out.timeUs);  // CLOCK_MONOTONIC to the loop's clock
     return true;
   }
-  bool healthy() const noexcept { return input_->healthy(); }
+  bool healthy() const noexcept override { return input_->healthy(); }
 
  private:
   std::unique_ptr<ButtonInput> input_;
@@ -51,6 +65,7 @@ class ButtonPort final : public InputPort {
   const Clock& clock_;
   ButtonTiming timing_;
   bool pendingEdges_ = false;
+  std::int64_t settledAtUs_ = 0;  // CLOCK_MONOTONIC: the last edge read has settled by then
 };
 
 }  // namespace tandem::loop

@@ -191,6 +191,7 @@ void FrameLoop::step() noexcept {
       dirty_ = true;  // a press may change what the screen shows within a state (idle's steps)
     }
   }
+  checkInputs(now);
   takeRoster();
 
   takeFrames(now);
@@ -213,6 +214,25 @@ std::int64_t FrameLoop::redrawDueUs() const noexcept {
   // While sensor frames flow they pace the screen; without them (countdown, messages, no sensor)
   // it is redrawn when a frame and a pairing wait went by with none.
   return lastDrawUs_ + settings_.framePeriodUs + settings_.pairingWaitUs;
+}
+
+// A button input whose device went away has left the poll set (its fd is -1 then); the journal
+// and the screen say so, and again when it is back.
+void FrameLoop::checkInputs(std::int64_t nowUs) noexcept {
+  for (std::size_t i = 0; i < ports_.inputs.size() && i < 32; ++i) {
+    const std::uint32_t bit = 1u << i;
+    const bool lost = !ports_.inputs[i]->healthy();
+    if (lost == ((inputsLost_ & bit) != 0)) continue;
+    inputsLost_ ^= bit;
+    if (lost) ++counters_.inputLosses;
+    if (ports_.log) {
+      ports_.log->log(lost ? service::LogLevel::Warning : service::LogLevel::Notice,
+                      lost ? "button input {} unplugged: opened again when it is back"
+                           : "button input {} is back",
+                      i + 1);
+    }
+    apply(lost ? kiosk_.onInputLost(i, nowUs) : kiosk_.onInputBack(i, nowUs), nowUs);
+  }
 }
 
 // A roster changed off the loop (a profile added or renamed): copied in fixed storage, the pick

@@ -96,6 +96,7 @@ struct LoopCounters {
   std::uint64_t drawn = 0;   // screen frames submitted
   std::uint64_t graded = 0;  // frames pushed to grading
   std::uint64_t pollErrors = 0;
+  std::uint64_t inputLosses = 0;  // button inputs unplugged
   std::uint64_t watchdogFeeds = 0;
   // The longest step (from the poll's return to the next wait), and the longest time between two
   // watchdog feeds, in real time (CLOCK_MONOTONIC, also under SimulatedClock), microseconds.
@@ -165,6 +166,7 @@ class FrameLoop {
   void handOverGrading() noexcept;
   void storeSession() noexcept;
   void takeRoster() noexcept;
+  void checkInputs(std::int64_t nowUs) noexcept;
   void handleSavedTake(std::int64_t nowUs) noexcept;
   void fillTechnician(std::int64_t nowUs) noexcept;
   void draw(std::int64_t nowUs) noexcept;
@@ -198,6 +200,7 @@ class FrameLoop {
   std::array<std::size_t, kMaxSensors> seenFrames_{};  // calibration: frames that saw the user
   std::array<std::optional<Vec3>, kMaxSensors> gravityAtCalibration_{};
   std::uint32_t usable_ = 0;  // sensors whose calibration holds (not moved since)
+  std::uint32_t inputsLost_ = 0;  // inputs whose device is gone (an unplugged button)
   FramePairing pairing_;
 
   std::optional<Calibrator> calibrator_;

@@ -341,6 +341,18 @@ void FrameLoop::fillMessage() noexcept {
       put(s.lines[0], "Connect the sensors, then press start.");
       s.lines[1].clear();
       break;
+    case kiosk::MessageTopic::ButtonsLost:
+      s.kind = MessageKind::Error;
+      put(s.title, "A button was unplugged");
+      put(s.lines[0], "Plug the button back in; it works again at once.");
+      put(s.lines[1], "Until then nothing can be started from it.");
+      break;
+    case kiosk::MessageTopic::ButtonsBack:
+      s.kind = MessageKind::Success;
+      put(s.title, "The button is back");
+      put(s.lines[0], "Press start to begin.");
+      s.lines[1].clear();
+      break;
     case kiosk::MessageTopic::Error:
       s.kind = MessageKind::Error;
       put(s.title, "Something went wrong");

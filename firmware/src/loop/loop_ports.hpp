@@ -21,6 +21,8 @@ class InputPort {
   virtual std::int64_t nextDueUs() const noexcept { return kNever; }  // e.g. a long-press timer
   // The next event at or before nowUs; false when there is none.
   virtual bool next(std::int64_t nowUs, kiosk::ButtonEvent& out) noexcept = 0;
+  // False while the device is gone (an unplugged USB button); it may come back.
+  virtual bool healthy() const noexcept { return true; }
 };
 
 // Where the screens go. show() draws and submits one frame; it is on the screen when show() or a

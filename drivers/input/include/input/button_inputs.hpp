@@ -7,6 +7,8 @@
 // \context Opened at start (may allocate, may fail with the reason); readEdges() from the frame
 // loop only: non-blocking, no allocation.
 
+#include <chrono>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -47,9 +49,18 @@ struct EvdevOptions {
   bool grab = true;  // keep the keys from reaching the console while the kiosk runs
 };
 
+// Unplugged (ENODEV, POLLHUP/POLLERR), the device leaves the poll set (pollFd() -1, healthy()
+// false) and is opened again, off the loop, once it is back.
 Result<std::unique_ptr<ButtonInput>> openEvdevButtons(const EvdevOptions& options);
-// On a descriptor already open (a pipe in tests, a device handed over); takes ownership.
-std::unique_ptr<ButtonInput> evdevButtonsOnFd(int fd, std::vector<KeyBinding> keys);
+// Opens the device again after an unplug: a descriptor, or -1 while it is not back. Called on
+// the input's own thread every `retry`.
+using EvdevReopen = std::function<int()>;
+// On a descriptor already open (a pipe in tests, a device handed over); takes ownership. Without
+// reopen, a device gone stays gone.
+std::unique_ptr<ButtonInput> evdevButtonsOnFd(int fd, std::vector<KeyBinding> keys,
+                                              EvdevReopen reopen = {},
+                                              std::chrono::milliseconds retry =
+                                                  std::chrono::seconds(1));
 
 // Keys on standard input (or fd; borrowed, not closed): s, c, n press start, calibrate, next
 // briefly; S, C, N hold them long. Each key becomes a press from the moment it was read (after
