@@ -80,3 +80,10 @@ tandem_test(test_kiosk_screen firmware
   LIBS tandem_firmware PkgConfig::TANDEM_FIRMWARE_TEST_DRM)
 target_include_directories(test_kiosk_screen PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src
   ${PROJECT_SOURCE_DIR}/display/src ${PROJECT_SOURCE_DIR}/tests/display)
+
+# The loop's workers and their handoffs (calibration, grading); label workers, which the tsan
+# test preset runs under ThreadSanitizer with the usb tier.
+tandem_test(test_loop_workers workers
+  SOURCES loop_workers_test.cpp
+  LIBS tandem_firmware)
+target_include_directories(test_loop_workers PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src)

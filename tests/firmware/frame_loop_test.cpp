@@ -29,6 +29,7 @@
 #include "loop/pairing.hpp"
 #include "loop/replay_source.hpp"
 #include "loop/virtual_routine.hpp"
+#include "store/session_writer.hpp"
 
 namespace tandem::loop {
 namespace {
@@ -327,6 +328,66 @@ TEST(ButtonPort, APressInsideTheDebounceWindowSchedulesAWakeUp) {
   std::this_thread::sleep_for(std::chrono::milliseconds(40));
   EXPECT_FALSE(port.next(clock.nowUs(), e));  // settled: held, a press to come on release
   EXPECT_NE(port.nextDueUs(), kNever) << "held: the long press is watched";
+}
+
+// Nobody in view during a session (a start press in an empty room, a person who walked away):
+// the frames without anyone are not graded (paused, said on the screen), and after the timeout
+// the session ends unstored with a screen that says so.
+TEST(FrameLoop, ASessionWithNobodyInViewPausesThenEndsUnstored) {
+  for (const std::size_t presentFrames : {std::size_t{0}, std::size_t{240}}) {
+    SCOPED_TRACE(presentFrames == 0 ? "an empty room" : "a person who walked away");
+    std::vector<Skeleton> frames = standingRecording(presentFrames + 1500);
+    for (std::size_t k = presentFrames; k < frames.size(); ++k)
+      frames[k].state.fill(TrackingState::NotTracked);
+    SimulatedClock clock;
+    ReplaySource a(frames, {"replay", "a", "a"}, clock, false);
+    ReplaySource b(frames, {"replay", "b", "b"}, clock, false);
+    FrameSource* sources[] = {&a, &b};
+    std::vector<Routine> routines{test::standingRoutine("stand", 3000)};
+    const auto dir = test::scratchDir("absent");
+    auto writer = store::SessionWriter::start(store::sessionDbPath(dir.string()));
+    ASSERT_TRUE(writer) << writer.error().message;
+    demo::ScriptedInput script;
+    script.add(kS / 2, kiosk::Button::Start);
+    InputPort* inputs[] = {&script};
+    LayoutOnlyScreen screen;
+    LoopPorts ports;
+    ports.sources = sources;
+    ports.screen = &screen;
+    ports.inputs = inputs;
+    ports.sessions = writer->get();
+    LoopSettings settings;
+    settings.timings.countdownUs = 0;
+    auto fl = FrameLoop::create(clock, ports, routines, settings);
+    ASSERT_TRUE(fl) << fl.error().message;
+    Calibration c;
+    c.sensorCount = 2;
+    (*fl)->restoreCalibration(c, {});
+    ASSERT_TRUE((*fl)->start());
+    const std::int64_t t0 = clock.nowUs();  // the replays' first frame
+    while ((*fl)->kiosk().state() != kiosk::State::Session && clock.nowUs() < 5 * kS) (*fl)->step();
+    ASSERT_EQ((*fl)->kiosk().state(), kiosk::State::Session);
+    const std::int64_t begun = clock.nowUs();
+    const std::int64_t away =
+        std::max(begun, t0 + static_cast<std::int64_t>(presentFrames) * 33'333);
+    bool sawPause = false;
+    while ((*fl)->kiosk().state() == kiosk::State::Session && clock.nowUs() < begun + 40 * kS) {
+      (*fl)->step();
+      if (const auto* ses = std::get_if<display::SessionScreen>(&(*fl)->currentScreen()))
+        sawPause = sawPause || ses->notice.find("nobody in view") != std::string::npos;
+    }
+    EXPECT_TRUE(sawPause) << "the session screen never said it paused";
+    EXPECT_EQ((*fl)->kiosk().state(), kiosk::State::Message);
+    EXPECT_EQ((*fl)->kiosk().messageTopic(), kiosk::MessageTopic::NobodyInView);
+    EXPECT_NEAR(static_cast<double>(clock.nowUs() - away), 15e6, 0.5e6);
+    EXPECT_EQ((*fl)->counters().abandoned, 1u);
+    EXPECT_LE((*fl)->counters().graded, presentFrames + 2) << "the empty room was graded";
+    EXPECT_GT((*fl)->counters().pausedFrames, 300u);
+    EXPECT_FALSE((*fl)->lastSession().valid);
+    (*fl)->stop();
+    (*writer)->drain();
+    EXPECT_EQ((*writer)->committed(), 0u) << "a session with nobody in view was stored";
+  }
 }
 
 TEST(FrameLoop, DepthSourcesGoThroughBodyTrackingIntoFusedFrames) {

@@ -97,6 +97,20 @@ TEST_F(Kiosk, AnUnpluggedButtonIsSaidOutsideASessionOnly) {
   EXPECT_EQ(m.state(), State::Session) << "the session goes on (its time ends it)";
 }
 
+// A sensor lost while the solve runs: the solve is cancelled (its result neither installed nor
+// stored), the screen says which sensor.
+TEST_F(Kiosk, ASensorLostWhileSolvingCancelsTheSolve) {
+  m.onButton(press(0));
+  ASSERT_EQ(m.state(), State::Calibrating);
+  ASSERT_TRUE(m.onCalibrationCollected(2 * kS).has(Action::SolveCalibration));
+  const Actions a = m.onSensorLost(1, 2 * kS + 1);
+  EXPECT_TRUE(a.has(Action::CancelCalibration));
+  EXPECT_EQ(m.calibrationStep(), CalibrationStep::Failed);
+  EXPECT_EQ(m.failure(), FailureReason::SensorLost);
+  m.onCalibrationSolved(true, 3 * kS);  // the late result changes nothing
+  EXPECT_FALSE(m.calibrated());
+}
+
 TEST_F(Kiosk, StartWhenCalibratedGoesStraightToTheCountdown) {
   m.setCalibrated(true);
   const Actions a = m.onButton(press(kS));

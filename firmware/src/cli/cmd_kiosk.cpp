@@ -280,8 +280,14 @@ int runKiosk(std::span<const std::string_view> args) {
     identities.push_back({src->info().serial, src->info().bus, src->gravity()});
     gravities.push_back(src->gravity());
   }
-  auto storeCalibration = [&store, &log, identities](const Calibration& c) {
-    StoredCalibration sc{static_cast<std::int64_t>(std::time(nullptr)), identities, c};
+  // The identities as the calibration found the sensors: their gravity then, not at start.
+  auto storeCalibration = [&store, &log, identities](
+                              const Calibration& c,
+                              std::span<const std::optional<Vec3>> gravityThen) {
+    std::vector<SensorIdentity> now = identities;
+    for (std::size_t s = 0; s < now.size() && s < gravityThen.size(); ++s)
+      now[s].gravity = gravityThen[s];
+    StoredCalibration sc{static_cast<std::int64_t>(std::time(nullptr)), now, c};
     if (auto ok = store.save(sc); !ok)
       log.write(LogLevel::Warning, "calibration not stored: " + ok.error().message);
   };

@@ -97,7 +97,9 @@ Actions KioskMachine::beginCalibration(bool thenSession, std::int64_t nowUs) noe
 Actions KioskMachine::failCalibration(FailureReason why, std::size_t sensor,
                                       std::int64_t nowUs) noexcept {
   Actions a;
-  if (calStep_ == CalibrationStep::Collecting) a.add(Action::CancelCalibration);
+  // Collecting stops; a solve in flight is dropped (neither installed nor stored).
+  if (calStep_ == CalibrationStep::Collecting || calStep_ == CalibrationStep::Solving)
+    a.add(Action::CancelCalibration);
   calStep_ = CalibrationStep::Failed;
   stepUs_ = nowUs;
   failure_ = why;
@@ -345,6 +347,14 @@ Actions KioskMachine::onSensorBack(std::size_t sensor, std::int64_t nowUs) noexc
       (recStep_ == RecordStep::Recording || recStep_ == RecordStep::Saving))
     return {};
   return showMessage(MessageTopic::SensorBack, sensor, nowUs);
+}
+
+Actions KioskMachine::onNobodyInView(std::int64_t nowUs) noexcept {
+  if (state_ != State::Session) return {};
+  Actions a = enter(State::Idle, nowUs);
+  a.bits |= showMessage(MessageTopic::NobodyInView, 0, nowUs).bits;
+  a.add(Action::AbandonSession);
+  return a;
 }
 
 Actions KioskMachine::onInputLost(std::size_t input, std::int64_t nowUs) noexcept {

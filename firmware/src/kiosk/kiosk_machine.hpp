@@ -61,7 +61,8 @@ enum class MessageTopic : std::uint8_t {
   NoSensor,
   Error,
   ButtonsLost,
-  ButtonsBack
+  ButtonsBack,
+  NobodyInView
 };
 enum class FailureReason : std::uint8_t { None, Refused, NotSeen, SensorLost, SensorMissing };
 
@@ -80,6 +81,7 @@ enum class Action : std::uint16_t {
   MarkStep = 256,          // technician: a step of the routine begins now
   EndRecording = 512,      // technician: the take ends; trim, name and save it (off the loop)
   CancelRecording = 1024,  // technician: the take is discarded
+  AbandonSession = 2048,   // nobody in view: the session ends unscored and is not stored
 };
 enum class IdleStep : std::uint8_t { Profile, Routine };
 struct Actions {
@@ -118,6 +120,9 @@ class KioskMachine {
   // A button input unplugged or back (input: its index): said on the screen outside a session
   // and a take (during those the buttons only end them, and the time ends them too).
   Actions onInputLost(std::size_t input, std::int64_t nowUs) noexcept;
+  // Nobody was in view for the loop's timeout during a session: it ends unstored, and the screen
+  // says why before the idle screen.
+  Actions onNobodyInView(std::int64_t nowUs) noexcept;
   Actions onInputBack(std::size_t input, std::int64_t nowUs) noexcept;
   Actions tick(std::int64_t nowUs) noexcept;
   // Technician mode: the recorder's storage is full (the take stops), the take saved or refused.

@@ -67,7 +67,8 @@ Result<void> FrameLoop::configure() {
   gradingWorker_ = std::make_unique<GradingWorker>(grading_);
   pairing_.configure(sensors_, settings_.framePeriodUs, settings_.pairingWaitUs);
   calibrator_.emplace(sensors_, settings_.calibrationFrames);
-  worker_ = std::make_unique<CalibrationWorker>(ports_.storeCalibration);
+  worker_ = std::make_unique<CalibrationWorker>(sensors_, settings_.calibrationFrames,
+                                                ports_.storeCalibration);
   calibrationReason_.reserve(256);
   costHistory_.reserve(256);
   routineHashes_.clear();
@@ -328,6 +329,7 @@ void FrameLoop::processFused(std::int64_t nowUs) noexcept {
   }
 
   if (!calibration_) return;
+  bool inView = false;
   {
     StageTimer t(timings_[Stage::Voting]);
     for (std::size_t s = 0; s < sensors_; ++s) {
@@ -336,8 +338,10 @@ void FrameLoop::processFused(std::int64_t nowUs) noexcept {
           use ? transformed(perSensor_[s], calibration_->sensorToMain[s]) : absentSkeleton();
     }
     const Skeleton& voted = voting_.vote(std::span<const Skeleton>(inMain_.data(), sensors_));
+    inView = voted.anyTracked();
+    if (inView) personSeenUs_ = nowUs;
     toBodyFrame(voted, calibration_->bodyFrame, user_);
-    haveUser_ = voted.anyTracked() || haveUser_;
+    haveUser_ = inView || haveUser_;
     if (recorder_.recording()) {
       // The take in the main sensor's frame, timed by the loop's clock (the main sensor may be
       // the one missing, and the marks and the stop are the loop's times).
@@ -348,6 +352,16 @@ void FrameLoop::processFused(std::int64_t nowUs) noexcept {
     }
   }
   if (kiosk_.state() == kiosk::State::Session) {
+    // Nobody in view: an empty room (or a frozen, all-Inferred skeleton) is not graded as a
+    // statue; after a while the session ends unstored.
+    if (nowUs - personSeenUs_ >= settings_.absentEndUs) {
+      apply(kiosk_.onNobodyInView(nowUs), nowUs);
+      return;
+    }
+    if (!inView) {
+      ++counters_.pausedFrames;
+      return;
+    }
     StageTimer t(timings_[Stage::Grading]);
     grading_.push(user_);
     ++counters_.graded;
@@ -360,6 +374,11 @@ void FrameLoop::processFused(std::int64_t nowUs) noexcept {
 void FrameLoop::handleCalibrationResult(std::int64_t nowUs) noexcept {
   const Result<Calibration>* r = nullptr;
   if (!worker_->takeResult(r)) return;
+  // A result nobody waits for any more (the calibration failed or was left meanwhile) is neither
+  // installed nor stored.
+  if (kiosk_.state() != kiosk::State::Calibrating ||
+      kiosk_.calibrationStep() != kiosk::CalibrationStep::Solving)
+    return;
   if (*r) {
     calibration_ = **r;
     voting_.configure(sensors_, calibration_->limbLengths);
@@ -369,6 +388,7 @@ void FrameLoop::handleCalibrationResult(std::int64_t nowUs) noexcept {
       lastResidualMm_ = std::max(lastResidualMm_, calibration_->residualMm[s]);
     for (std::size_t s = 0; s < sensors_; ++s)
       gravityAtCalibration_[s] = ports_.sources[s]->gravity();
+    worker_->store(*calibration_, std::span(gravityAtCalibration_.data(), sensors_));
     if (ports_.log)
       ports_.log->log(service::LogLevel::Notice, "calibrated: residual {} mm",
                       static_cast<double>(lastResidualMm_));
@@ -413,12 +433,21 @@ void FrameLoop::apply(kiosk::Actions a, std::int64_t nowUs) noexcept {
     outcome_ = SessionOutcome{};
     outcome_.feedback = kiosk_.sessionFeedback();
     sessionStartUs_ = nowUs;
+    personSeenUs_ = nowUs;  // who pressed start gets the absence's time to step into view
     sessionStartUnixMs_ = std::chrono::duration_cast<std::chrono::milliseconds>(
                               std::chrono::system_clock::now().time_since_epoch())
                               .count();
     outcome_.sensorsLost = (sensors_ >= 32 ? ~0u : (1u << sensors_) - 1u) & ~kiosk_.present();
   }
   if (a.has(Action::EndSession)) endSession();
+  if (a.has(Action::AbandonSession)) {
+    outcome_ = SessionOutcome{};  // nothing scored, nothing stored
+    ++counters_.abandoned;
+    if (ports_.log)
+      ports_.log->log(service::LogLevel::Notice,
+                      "session ended unstored: nobody in view for {} s",
+                      settings_.absentEndUs / 1'000'000);
+  }
   if (a.has(Action::BeginRecording)) {
     recorder_.start(nowUs);
     recordStartUs_ = nowUs;
@@ -540,6 +569,11 @@ void FrameLoop::feedWatchdog(std::int64_t nowUs) noexcept {
     counters_.watchdogMaxGapUs = std::max(counters_.watchdogMaxGapUs, (realNs - lastFedNs_) / 1000);
   lastFedNs_ = realNs;
   ++counters_.watchdogFeeds;
+}
+
+bool FrameLoop::pausedForAbsence(std::int64_t nowUs) const noexcept {
+  return kiosk_.state() == kiosk::State::Session &&
+         nowUs - personSeenUs_ >= settings_.absentPauseUs;
 }
 
 const display::Screen& FrameLoop::currentScreen() const noexcept {

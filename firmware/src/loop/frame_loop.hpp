@@ -60,6 +60,12 @@ struct LoopSettings {
   std::size_t dtwWindow = 0;           // 0: full width
   float movedDegrees = 3.0f;  // gravity turned by more: the sensor moved, its calibration is void
   std::int64_t watchdogWindowUs = 1'000'000;  // fed while a frame reached the screen this recently
+  // Nobody in view (no joint tracked by any sensor) during a session: grading pauses after
+  // absentPauseUs (a second: a person stepping behind another is not paused at once) and the
+  // session ends unstored after absentEndUs (long enough to fetch a towel, short enough that a
+  // walked-away session does not run out its routine). Chosen, not measured.
+  std::int64_t absentPauseUs = 1'000'000;
+  std::int64_t absentEndUs = 15'000'000;
   bool feedback = true;
   bool nextButton = true;  // false: only start (and calibrate): the idle screen asks nothing
   std::int64_t sessionLimitUs = 0;  // 0: the routine's length plus the grace
@@ -78,7 +84,9 @@ struct LoopPorts {
   std::span<InputPort* const> inputs;
   WatchdogPort* watchdog = nullptr;                          // may be null
   LoopObserver* observer = nullptr;                          // may be null
-  std::function<void(const Calibration&)> storeCalibration;  // on the worker; may be empty
+  // Stores each calibration the loop installed, with each sensor's gravity then; on the worker,
+  // may be empty.
+  CalibrationWorker::Store storeCalibration;
   service::LogQueue* log = nullptr;  // fixed records, drained off the loop; may be null
   // Stores every finished session off the loop (SPEC §8) and gives back the trend; may be null.
   store::SessionWriter* sessions = nullptr;
@@ -97,6 +105,8 @@ struct LoopCounters {
   std::uint64_t graded = 0;  // frames pushed to grading
   std::uint64_t pollErrors = 0;
   std::uint64_t inputLosses = 0;  // button inputs unplugged
+  std::uint64_t abandoned = 0;    // sessions ended unstored: nobody in view
+  std::uint64_t pausedFrames = 0;  // session frames not graded: nobody in view
   std::uint64_t watchdogFeeds = 0;
   // The longest step (from the poll's return to the next wait), and the longest time between two
   // watchdog feeds, in real time (CLOCK_MONOTONIC, also under SimulatedClock), microseconds.
@@ -147,6 +157,8 @@ class FrameLoop {
   const display::Screen& currentScreen() const noexcept;
   std::uint32_t presentMask() const noexcept { return kiosk_.present(); }
   const Skeleton& userInBodyFrame() const noexcept { return user_; }
+  // During a session: nobody has been in view for absentPauseUs (grading waits).
+  bool pausedForAbsence(std::int64_t nowUs) const noexcept;
   std::int64_t profileId() const noexcept { return profileId_; }  // who trains now
 
  private:
@@ -211,6 +223,7 @@ class FrameLoop {
   VotingSolver voting_;
   Skeleton user_;  // voted, in the body frame
   bool haveUser_ = false;
+  std::int64_t personSeenUs_ = 0;  // the last fused frame in which any joint was tracked
   GradingStage grading_;
   // Closes sessions and selects routines off the loop; grading_ is the worker's while busy().
   std::unique_ptr<GradingWorker> gradingWorker_;

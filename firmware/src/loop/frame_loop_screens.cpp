@@ -274,7 +274,9 @@ void FrameLoop::fillSession(std::int64_t nowUs) noexcept {
   }
   std::size_t back = 0;
   const std::uint32_t lost = kiosk_.lostDuringSession();
-  if (lost != 0) {
+  if (pausedForAbsence(nowUs)) {
+    put(s.notice, "Paused: nobody in view. Step in front of the sensors to go on");
+  } else if (lost != 0) {
     std::size_t gone = 0;
     while (gone < sensors_ && !(lost & (1u << gone))) ++gone;
     std::size_t still = 0;
@@ -352,6 +354,12 @@ void FrameLoop::fillMessage() noexcept {
       put(s.title, "The button is back");
       put(s.lines[0], "Press start to begin.");
       s.lines[1].clear();
+      break;
+    case kiosk::MessageTopic::NobodyInView:
+      s.kind = MessageKind::Info;
+      put(s.title, "Nobody in view");
+      put(s.lines[0], "The session was stopped and not kept.");
+      put(s.lines[1], "Press start to begin again.");
       break;
     case kiosk::MessageTopic::Error:
       s.kind = MessageKind::Error;
