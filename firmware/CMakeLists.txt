@@ -126,6 +126,7 @@ add_library(tandem_store
   src/store/roster_watch.cpp
   src/store/progress.cpp
   src/store/report_export.cpp
+  src/store/report_seal.cpp
   src/bundle/bundle_import.cpp
   src/bundle/bundle_sign.cpp
   src/bundle/routine_check.cpp
@@ -140,6 +141,7 @@ target_sources(tandem_firmware PRIVATE
   src/cli/data_options.cpp
   src/cli/cmd_users.cpp
   src/cli/cmd_export.cpp
+  src/cli/cmd_unseal.cpp
   src/cli/cmd_keygen.cpp
   src/cli/cmd_sign.cpp
   src/cli/cmd_import.cpp

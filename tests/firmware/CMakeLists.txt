@@ -87,3 +87,8 @@ tandem_test(test_loop_workers workers
   SOURCES loop_workers_test.cpp
   LIBS tandem_firmware)
 target_include_directories(test_loop_workers PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src)
+
+# The stick's script mounts only vfat and exfat.
+add_test(NAME stick_mounts_only_fat
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/check_stick_mount.sh ${PROJECT_SOURCE_DIR}/systemd/tandem-stick)
+set_tests_properties(stick_mounts_only_fat PROPERTIES LABELS firmware)

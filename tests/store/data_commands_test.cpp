@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+
 #include "run_command.hpp"
 #include "store/session_db.hpp"
 #include "store_fixtures.hpp"
@@ -65,13 +67,81 @@ TEST(DataCommands, UsersAndExport) {
     for (std::uint64_t k = 0; k < 3; ++k) ASSERT_TRUE(db->insertSession(test::sessionNumber(k, 2)));
   }
   fs::create_directories(dir / "stick");  // the mount point; export/ is made, a missing mount not
-  auto ex = test::runTandem("export --json --to " + dir.string() + "/stick/export " + state);
+  // By default health data leaves the box only sealed: with no recipient configured, refused,
+  // and nothing written.
+  const std::string none = (dir / "none.toml").string();
+  std::ofstream(none) << "# nothing about export\n";
+  auto refused = test::runTandem("export --to " + dir.string() + "/stick/export " + state +
+                                 " --config " + none);
+  EXPECT_EQ(refused.exitCode, 1);
+  EXPECT_NE(refused.err.find("refused: no [export] recipients"), std::string::npos) << refused.err;
+  EXPECT_FALSE(fs::exists(dir / "stick" / "export"));
+
+  const std::string plain = (dir / "plain.toml").string();
+  std::ofstream(plain) << "[export]\nplaintext = true\n";
+  auto ex = test::runTandem("export --json --to " + dir.string() + "/stick/export " + state +
+                            " --config " + plain);
   EXPECT_EQ(ex.exitCode, 0) << ex.err;
   EXPECT_EQ(ex.out, "{\"to\":\"" + dir.string() +
-                        "/stick/export\",\"sessions\":3,\"files\":[\"2-Maria_S.-arm-raise.csv\"],"
-                        "\"synced\":\"yes\"}\n");
+                        "/stick/export\",\"sessions\":3,\"sealed\":false,\"files\":[\"2-Maria_S.-"
+                        "arm-raise.csv\"],\"synced\":\"yes\"}\n");
   EXPECT_TRUE(fs::exists(dir / "stick" / "export" / "README.txt"));
   EXPECT_EQ(test::runTandem("export " + state).exitCode, 2);
+}
+
+// Sealed to the clinic's key: no byte of any file on the stick holds a profile's or a routine's
+// name; `tandem unseal` with the clinic's secret key gives back the plaintext export's CSV.
+TEST(DataCommands, ASealedExportIsUnreadableWithoutTheKeyAndUnsealsToTheCsv) {
+  const auto dir = test::freshDir("commands-sealed");
+  const std::string d = dir.string();
+  const std::string state = "--state " + d + "/state";
+  fs::create_directories(dir / "state");
+  ASSERT_EQ(test::runTandem("users add Maria " + state).exitCode, 0);
+  {
+    auto db = store::SessionDb::open(store::sessionDbPath((dir / "state").string()));
+    ASSERT_TRUE(db);
+    for (std::uint64_t k = 0; k < 3; ++k) ASSERT_TRUE(db->insertSession(test::sessionNumber(k, 2)));
+  }
+  ASSERT_EQ(test::runTandem("keygen --secret " + d + "/clinic.secret --public " + d +
+                            "/clinic.pub").exitCode,
+            0);
+  ASSERT_EQ(test::runTandem("keygen --secret " + d + "/other.secret --public " + d +
+                            "/other.pub").exitCode,
+            0);
+  std::ofstream(d + "/sealed.toml") << "[export]\nrecipients = [\"" << d << "/clinic.pub\"]\n";
+  std::ofstream(d + "/plain.toml") << "[export]\nplaintext = true\n";
+  fs::create_directories(dir / "stick");
+  auto ex = test::runTandem("export --json --to " + d + "/stick/export " + state + " --config " +
+                            d + "/sealed.toml");
+  ASSERT_EQ(ex.exitCode, 0) << ex.err;
+  EXPECT_NE(ex.out.find("\"sealed\":true,\"files\":[\"report-001.sealed\"]"), std::string::npos)
+      << ex.out;
+  std::size_t files = 0;
+  for (const auto& e : fs::recursive_directory_iterator(dir / "stick")) {
+    if (!e.is_regular_file()) continue;
+    ++files;
+    const std::string bytes = test::readBytes(e.path());
+    const std::string name = e.path().filename().string();
+    for (const std::string_view secret : {"Maria", "maria", "arm-raise", "arm_raise", "Guest"}) {
+      EXPECT_EQ(bytes.find(secret), std::string::npos) << name << " holds " << secret;
+      EXPECT_EQ(name.find(secret), std::string::npos) << name;
+    }
+  }
+  EXPECT_EQ(files, 2u);  // the sealed report and the README
+
+  auto wrong = test::runTandem("unseal --secret " + d + "/other.secret --out " + d + "/opened " +
+                               d + "/stick/export/report-001.sealed");
+  EXPECT_EQ(wrong.exitCode, 1);
+  EXPECT_NE(wrong.err.find("not sealed to this key"), std::string::npos) << wrong.err;
+  auto opened = test::runTandem("unseal --secret " + d + "/clinic.secret --out " + d +
+                                "/opened " + d + "/stick/export/report-001.sealed");
+  ASSERT_EQ(opened.exitCode, 0) << opened.err;
+  ASSERT_EQ(test::runTandem("export --to " + d + "/plain " + state + " --config " + d +
+                            "/plain.toml").exitCode,
+            0);
+  const std::string csv = test::readBytes(dir / "opened" / "2-Maria-arm-raise.csv");
+  EXPECT_FALSE(csv.empty());
+  EXPECT_EQ(csv, test::readBytes(dir / "plain" / "2-Maria-arm-raise.csv"));
 }
 
 }  // namespace

@@ -1,12 +1,16 @@
 // tandem export --to DIR [--json] [--state DIR] [--config FILE]
-// Session reports for a technician (SPEC §8): one CSV per profile and routine, one row per
-// session, and a README; written atomically, the target synced before "done".
+// Session reports for a technician (SPEC §8): one report per profile and routine, one row per
+// session, and a README; written atomically, the target synced before "done". Each report is
+// sealed to the public keys in [export] recipients (report-NNN.sealed, `tandem unseal` opens
+// them); with none configured the export is refused, and the CSV files are written in the clear
+// only with [export] plaintext = true.
 
 #include <cstdio>
 
 #include "cli/command.hpp"
 #include "cli/command_line.hpp"
 #include "cli/data_options.hpp"
+#include "bundle/keys.hpp"
 #include "cli/json.hpp"
 #include "store/report_export.hpp"
 
@@ -21,13 +25,33 @@ int runExport(std::span<const std::string_view> argv) {
       .flag("json", json, "print {\"to\", \"sessions\", \"files\", \"synced\"}");
   addStateOptions(line, state);
   line.notes(
-      "Writes one CSV per profile and routine (one row per session) and README.txt into DIR,\n"
-      "then syncs DIR's file system: when it says done, the stick may be removed.");
+      "Seals one report per profile and routine (one row per session) to each public key in\n"
+      "[export] recipients, as DIR/report-NNN.sealed (`tandem unseal` opens them), writes\n"
+      "README.txt, then syncs DIR's file system: when it says done, the stick may be removed.\n"
+      "Without recipients it refuses; [export] plaintext = true writes the CSV files readable.");
   if (auto exit = line.parse(argv)) return *exit;
   auto opts = loadStateOptions(state);
   if (!opts) {
     complain("export", opts.error().message);
     return kExitBadInput;
+  }
+  const config::ExportConfig& how = opts->config.exports;
+  // Health data leaves the box only sealed, unless the configuration says otherwise.
+  if (how.recipients.empty() && !how.plaintext) {
+    complain("export",
+             "refused: no [export] recipients in " + opts->configPath +
+                 " (the clinic's public keys, from `tandem keygen`); reports leave the box only "
+                 "sealed, or in the clear with [export] plaintext = true");
+    return kExitFailure;
+  }
+  std::vector<bundle::PublicKeyBytes> recipients;
+  for (const std::string& path : how.recipients) {
+    auto k = bundle::loadPublicKey(path);
+    if (!k) {
+      complain("export", "[export] recipients: " + k.error().message);
+      return kExitFailure;
+    }
+    recipients.push_back(*k);
   }
   const std::string& stateDir = opts->config.paths.stateDir;
   auto db =
@@ -41,7 +65,8 @@ int runExport(std::span<const std::string_view> argv) {
     complain("export", dir.error().message);
     return kExitFailure;
   }
-  auto summary = store::exportReports(*db, *dir);
+  auto summary = recipients.empty() ? store::exportReports(*db, *dir)
+                                    : store::exportSealedReports(*db, *dir, recipients);
   if (!summary) {
     complain("export", summary.error().message);
     return kExitFailure;
@@ -53,6 +78,8 @@ int runExport(std::span<const std::string_view> argv) {
         .value(to)
         .key("sessions")
         .value(summary->sessions)
+        .key("sealed")
+        .value(!recipients.empty())
         .key("files")
         .beginArray();
     for (const auto& f : summary->files) j.value(f);
@@ -60,8 +87,9 @@ int runExport(std::span<const std::string_view> argv) {
     std::printf("%s\n", j.str().c_str());
   } else {
     std::printf(
-        "exported %zu sessions in %zu files to %s; synced: done, the stick may be removed\n",
-        summary->sessions, summary->files.size(), to.c_str());
+        "exported %zu sessions in %zu %s files to %s; synced: done, the stick may be removed\n",
+        summary->sessions, summary->files.size(), recipients.empty() ? "plaintext" : "sealed",
+        to.c_str());
   }
   return kExitOk;
 }

@@ -15,6 +15,7 @@ int runEval(std::span<const std::string_view> args);
 int runUsers(std::span<const std::string_view> args);
 int runExport(std::span<const std::string_view> args);
 int runKeygen(std::span<const std::string_view> args);
+int runUnseal(std::span<const std::string_view> args);
 int runSign(std::span<const std::string_view> args);
 int runImport(std::span<const std::string_view> args);
 int runRecord(std::span<const std::string_view> args);
@@ -38,8 +39,10 @@ std::span<const Command> commands() {
       Command{"kiosk", "the kiosk service: sensors, buttons, screen [--config FILE] [--state DIR]", runKiosk},
       Command{"routines", "list the routine library [--json]; make the shipped ones", runRoutines},
       Command{"users", "list, add or rename the kiosk's profiles", runUsers},
-      Command{"export", "session reports as CSV into a folder (a stick) --to DIR", runExport},
-      Command{"keygen", "an Ed25519 key pair for signing routines", runKeygen},
+      Command{"export", "session reports, sealed to the clinic's keys, into a folder --to DIR",
+              runExport},
+      Command{"unseal", "sealed session reports back to CSV --secret KEY FILE...", runUnseal},
+      Command{"keygen", "an Ed25519 key pair: signing routines, opening sealed reports", runKeygen},
       Command{"sign", "a signed routine bundle --secret FILE --out DIR ROUTINE...", runSign},
       Command{"import", "install the signed routines of a stick --from STICK", runImport},
       Command{"record", "an expert's routine from a take --out FILE --name N", runRecord},

@@ -352,6 +352,28 @@ void readInputs(Checker& c, const toml::table& root, Config& cfg) {
   }
 }
 
+// A list of absolute public-key file paths.
+void keyFiles(Checker& c, const toml::table& t, const std::string& table, const char* key,
+              std::vector<std::string>& out) {
+  const toml::node* n = t.get(key);
+  if (n == nullptr) return;
+  const std::string name = table + "." + key;
+  const toml::array* a = n->as_array();
+  if (a == nullptr) {
+    c.problem(n->source(), name, "must be a list of public-key file paths");
+    return;
+  }
+  for (std::size_t k = 0; k < a->size(); ++k) {
+    auto v = a->at(k).value_exact<std::string>();
+    if (!v || v->empty() || v->front() != '/') {
+      c.problem(a->at(k).source(), name + "[" + std::to_string(k) + "]",
+                "must be the absolute path of a public-key file");
+    } else {
+      out.push_back(*v);
+    }
+  }
+}
+
 void readRest(Checker& c, const toml::table& root, Config& cfg) {
   if (const toml::table* g = c.table(root, "grading", "")) {
     c.onlyKeys(*g, "grading", {"window", "palette", "feedback"});
@@ -367,22 +389,12 @@ void readRest(Checker& c, const toml::table& root, Config& cfg) {
   }
   if (const toml::table* i = c.table(root, "import", "")) {
     c.onlyKeys(*i, "import", {"trusted_keys"});
-    if (const toml::node* n = i->get("trusted_keys")) {
-      const toml::array* a = n->as_array();
-      if (a == nullptr) {
-        c.problem(n->source(), "import.trusted_keys", "must be a list of public-key file paths");
-      } else {
-        for (std::size_t k = 0; k < a->size(); ++k) {
-          auto v = a->at(k).value_exact<std::string>();
-          if (!v || v->empty() || v->front() != '/') {
-            c.problem(a->at(k).source(), "import.trusted_keys[" + std::to_string(k) + "]",
-                      "must be the absolute path of a public-key file");
-          } else {
-            cfg.import.trustedKeys.push_back(*v);
-          }
-        }
-      }
-    }
+    keyFiles(c, *i, "import", "trusted_keys", cfg.import.trustedKeys);
+  }
+  if (const toml::table* e = c.table(root, "export", "")) {
+    c.onlyKeys(*e, "export", {"recipients", "plaintext"});
+    keyFiles(c, *e, "export", "recipients", cfg.exports.recipients);
+    c.boolean(*e, "plaintext", "export", cfg.exports.plaintext);
   }
   if (const toml::table* p = c.table(root, "paths", "")) {
     c.onlyKeys(*p, "paths", {"state_dir", "routines_dir"});
@@ -403,7 +415,8 @@ Result<Config> parseConfig(std::string_view text, std::string_view sourceName) {
                                          std::string(e.description()));
   }
   Checker c(sourceName);
-  c.onlyKeys(root, "", {"sensors", "screen", "inputs", "grading", "realtime", "import", "paths"});
+  c.onlyKeys(root, "",
+             {"sensors", "screen", "inputs", "grading", "realtime", "import", "export", "paths"});
   Config cfg;
   readSensors(c, root, cfg);
   readScreen(c, root, cfg);

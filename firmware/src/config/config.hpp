@@ -98,6 +98,14 @@ struct ImportConfig {
   std::vector<std::string> trustedKeys;  // public-key files (Ed25519) for routine bundles
 };
 
+// Session reports leave the box only sealed (SPEC §8): `tandem export` seals each report to
+// every recipient's public key (the clinic's, made with `tandem keygen`); with none it refuses,
+// and writes plaintext only when plaintext = true says so.
+struct ExportConfig {
+  std::vector<std::string> recipients;  // public-key files (tandem keygen --public)
+  bool plaintext = false;
+};
+
 struct PathsConfig {
   std::string stateDir = kDefaultStateDir;
   std::string routinesDir = kDefaultRoutinesDir;
@@ -110,6 +118,7 @@ struct Config {
   GradingConfig grading;
   RealtimeConfig realtime;
   ImportConfig import;
+  ExportConfig exports;
   PathsConfig paths;
 };
 

@@ -5,6 +5,7 @@
 #include <map>
 
 #include "core/joints.hpp"
+#include "store/report_seal.hpp"
 
 namespace tandem::store {
 namespace {
@@ -93,17 +94,24 @@ std::string reportReadme() {
          "  score_<limb>  the final score of each limb, from 0 (wrong) to 1 (like the expert)\r\n";
 }
 
-Result<ExportSummary> exportReports(SessionDb& db, const io::DirFd& target) {
+namespace {
+
+struct Report {
+  std::string name;  // reportFileName()
+  std::string text;  // header and rows
+  std::size_t sessions = 0;
+};
+
+// sessions() orders by profile, routine, start: each run of equal keys is one report.
+Result<std::vector<Report>> collectReports(SessionDb& db) {
   auto profiles = db.profiles();
   if (!profiles) return std::unexpected(profiles.error());
   auto sessions = db.sessions();
   if (!sessions) return std::unexpected(sessions.error());
   std::map<std::int64_t, const Profile*> byId;
   for (const Profile& p : *profiles) byId[p.id] = &p;
-
-  // sessions() orders by profile, routine, start: each run of equal keys is one file.
-  ExportSummary out;
-  std::string text;
+  std::vector<Report> out;
+  Report r;
   for (std::size_t i = 0; i < sessions->size(); ++i) {
     const StoredSession& s = (*sessions)[i];
     const auto p = byId.find(s.record.profileId);
@@ -111,21 +119,68 @@ Result<ExportSummary> exportReports(SessionDb& db, const io::DirFd& target) {
       return fail(ErrorCode::BadInput, "session row " + std::to_string(s.id) + ": profile " +
                                            std::to_string(s.record.profileId) + " does not exist");
     }
-    if (text.empty()) text = reportHeader();
-    text += reportRow(s, *p->second);
-    ++out.sessions;
+    if (r.text.empty()) r.text = reportHeader();
+    r.text += reportRow(s, *p->second);
+    ++r.sessions;
     const bool last = i + 1 == sessions->size() ||
                       (*sessions)[i + 1].record.profileId != s.record.profileId ||
                       (*sessions)[i + 1].record.routine() != s.record.routine();
     if (last) {
-      const std::string name = reportFileName(*p->second, s.record.routine());
-      if (auto w = io::writeFileAtomically(target, name, text); !w)
-        return std::unexpected(w.error());
-      out.files.push_back(name);
-      text.clear();
+      r.name = reportFileName(*p->second, s.record.routine());
+      out.push_back(std::move(r));
+      r = Report{};
     }
   }
+  return out;
+}
+
+}  // namespace
+
+Result<ExportSummary> exportReports(SessionDb& db, const io::DirFd& target) {
+  auto reports = collectReports(db);
+  if (!reports) return std::unexpected(reports.error());
+  ExportSummary out;
+  for (const Report& r : *reports) {
+    if (auto w = io::writeFileAtomically(target, r.name, r.text); !w)
+      return std::unexpected(w.error());
+    out.files.push_back(r.name);
+    out.sessions += r.sessions;
+  }
   if (auto w = io::writeFileAtomically(target, "README.txt", reportReadme()); !w) {
+    return std::unexpected(w.error());
+  }
+  if (auto s = io::syncFileSystem(target); !s) return std::unexpected(s.error());
+  return out;
+}
+
+std::string sealedReadme() {
+  return "Tandem session reports, sealed\r\n"
+         "==============================\r\n\r\n"
+         "Each report-NNN.sealed file holds one report (one person and routine), encrypted to\r\n"
+         "the clinic's keys: nothing in these files can be read without one of their secret\r\n"
+         "keys. Open them on the clinic's computer:\r\n\r\n"
+         "  tandem unseal --secret clinic.secret report-*.sealed\r\n\r\n"
+         "which writes each report as a CSV under its own name.\r\n";
+}
+
+Result<ExportSummary> exportSealedReports(SessionDb& db, const io::DirFd& target,
+                                          std::span<const bundle::PublicKeyBytes> recipients) {
+  if (recipients.empty()) return fail(ErrorCode::InvalidArgument, "no recipient to seal to");
+  auto reports = collectReports(db);
+  if (!reports) return std::unexpected(reports.error());
+  ExportSummary out;
+  for (std::size_t i = 0; i < reports->size(); ++i) {
+    const Report& r = (*reports)[i];
+    auto sealed = sealReport(r.name, r.text, recipients);
+    if (!sealed) return std::unexpected(sealed.error());
+    char name[48];
+    std::snprintf(name, sizeof name, "report-%03zu.sealed", i + 1);
+    if (auto w = io::writeFileAtomically(target, name, *sealed); !w)
+      return std::unexpected(w.error());
+    out.files.push_back(name);
+    out.sessions += r.sessions;
+  }
+  if (auto w = io::writeFileAtomically(target, "README.txt", sealedReadme()); !w) {
     return std::unexpected(w.error());
   }
   if (auto s = io::syncFileSystem(target); !s) return std::unexpected(s.error());
