@@ -97,6 +97,22 @@ TEST_F(BundleImport, AValidBundleFromATrustedKeyInstalls) {
   EXPECT_TRUE(import().ok());
 }
 
+// The import's clean-up of temporaries a power cut left in the routine folder spares the file
+// the kiosk's recorder is writing this moment (its writer, named in it, still runs).
+TEST_F(BundleImport, TheCleanUpSparesATemporaryWhoseWriterStillRuns) {
+  const fs::path lib = state_ / "routines";
+  const std::string inFlight = ".tmp-" + std::to_string(::getpid()) + "-0-recorded.routine";
+  const std::string leftOver = ".tmp-999999999-0-old.routine";  // no such process
+  test::writeBytes(lib / inFlight, "being written");
+  test::writeBytes(lib / leftOver, "left by a power cut");
+  const std::string src = source("arm-raise", 2);
+  sign(trusted_, {src});
+  ASSERT_TRUE(import().ok());
+  EXPECT_TRUE(fs::exists(lib / inFlight)) << "the recorder's file in flight was deleted";
+  EXPECT_FALSE(fs::exists(lib / leftOver));
+  fs::remove(lib / inFlight);
+}
+
 TEST_F(BundleImport, AValidBundleSignedByAnotherKeyDoesNot) {
   sign(stranger_, {source("arm-raise", 2)});
   expectRefused(import(), "manifest.sig",

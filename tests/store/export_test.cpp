@@ -47,6 +47,24 @@ TEST(ReportExport, OneFilePerProfileAndRoutineOneRowPerSession) {
   }
 }
 
+// A routine id of the longest length a routine file allows is kept whole in the stored session
+// (truncated, the result screen's trend and the report would not find the routine).
+TEST(ReportExport, TheLongestLegalRoutineIdIsStoredAndExportedWhole) {
+  const std::string id(kMaxRoutineIdLength, 'r');
+  SessionRecord r = test::sessionNumber(1, 1);
+  ASSERT_TRUE(SessionRecord::setText(r.routineId, id));
+  EXPECT_EQ(r.routine(), id);
+  const auto dir = test::freshDir("export-long-id");
+  std::filesystem::create_directories(dir / "state");
+  auto db = SessionDb::open(sessionDbPath((dir / "state").string()));
+  ASSERT_TRUE(db) << db.error().message;
+  ASSERT_TRUE(db->insertSession(r));
+  auto stored = db->sessions(1, id);
+  ASSERT_TRUE(stored) << stored.error().message;
+  ASSERT_EQ(stored->size(), 1u);
+  EXPECT_EQ((*stored)[0].record.routine(), id);
+}
+
 TEST(ReportExport, ACellThatASpreadsheetWouldRunIsDefused) {
   Profile p{3, "=HYPERLINK(\"x\")"};
   StoredSession s{9, test::sessionNumber(1, 3)};

@@ -250,8 +250,7 @@ ImportReport importBundle(const std::string& stick, const ImportOptions& options
   if (!report.ok()) return report;
 
   // Install: each routine whole (temporary, fsync, rename, fsync the folder).
-  std::error_code ec;
-  std::filesystem::create_directories(options.routinesDir, ec);  // a first import on a new box
+  (void)io::createFolders(options.routinesDir);  // a first import on a new box (synced)
   auto lib = io::DirFd::open(options.routinesDir);
   if (!lib) return refuse("routines", lib.error().message);
   io::removeStaleTemporaries(*lib);

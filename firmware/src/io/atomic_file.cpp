@@ -7,6 +7,7 @@
 
 #include <dirent.h>
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -32,11 +33,45 @@ Result<void> writeAll(int fd, std::span<const std::byte> bytes, const std::strin
   return {};
 }
 
+Result<void> fsyncParentOf(const std::string& path) {
+  std::string parent = path;
+  while (parent.size() > 1 && parent.back() == '/') parent.pop_back();
+  const auto slash = parent.rfind('/');
+  parent = slash == std::string::npos ? "." : (slash == 0 ? "/" : parent.substr(0, slash));
+  const int fd = ::open(parent.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) return std::unexpected(osError(parent + ": cannot open the folder"));
+  const bool ok = ::fsync(fd) == 0;
+  const int err = errno;
+  ::close(fd);
+  errno = err;
+  if (!ok) return std::unexpected(osError(parent + ": fsync"));
+  return {};
+}
+
+// The writer of ".tmp-<pid>-..." still runs (the recorder in the kiosk while `tandem import`
+// cleans the same folder): its file is in flight, not left by a power cut.
+bool writerRunning(std::string_view name) {
+  name.remove_prefix(kTemporaryPrefix.size());
+  std::uint64_t pid = 0;
+  std::size_t digits = 0;
+  while (digits < name.size() && digits < 10 && name[digits] >= '0' && name[digits] <= '9')
+    pid = pid * 10 + static_cast<std::uint64_t>(name[digits++] - '0');
+  if (digits == 0 || digits == name.size() || name[digits] != '-' || pid == 0 ||
+      pid > 0x3fffffff)
+    return false;
+  return ::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM;
+}
+
 }  // namespace
 
 Result<DirFd> DirFd::open(const std::string& path, bool create) {
-  if (create && ::mkdir(path.c_str(), 0755) != 0 && errno != EEXIST) {
-    return std::unexpected(osError(path + ": cannot create the folder"));
+  if (create) {
+    if (::mkdir(path.c_str(), 0755) == 0) {
+      // A new folder is durable only once its entry in the parent is.
+      if (auto synced = fsyncParentOf(path); !synced) return std::unexpected(synced.error());
+    } else if (errno != EEXIST) {
+      return std::unexpected(osError(path + ": cannot create the folder"));
+    }
   }
   const int fd = ::open(path.c_str(), O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
   if (fd < 0) return std::unexpected(osError(path + ": cannot open the folder"));
@@ -132,6 +167,22 @@ Result<std::string> readWholeFile(const std::string& path, std::size_t maxBytes)
   return r;
 }
 
+Result<void> createFolders(const std::string& path) {
+  std::string so_far;
+  std::size_t at = 0;
+  while (at <= path.size()) {
+    const std::size_t slash = path.find('/', at);
+    const std::size_t end = slash == std::string::npos ? path.size() : slash;
+    so_far = path.substr(0, end);
+    at = end + 1;
+    struct stat st {};
+    if (so_far.empty() || (::stat(so_far.c_str(), &st) == 0 && S_ISDIR(st.st_mode))) continue;
+    auto d = DirFd::open(so_far, true);
+    if (!d) return std::unexpected(d.error());
+  }
+  return {};
+}
+
 std::size_t removeStaleTemporaries(const DirFd& dir) {
   const int fd = ::dup(dir.fd());
   if (fd < 0) return 0;
@@ -143,7 +194,8 @@ std::size_t removeStaleTemporaries(const DirFd& dir) {
   ::rewinddir(d);
   std::size_t removed = 0;
   while (const dirent* e = ::readdir(d)) {
-    if (std::string_view(e->d_name).starts_with(kTemporaryPrefix) &&
+    const std::string_view n(e->d_name);
+    if (n.starts_with(kTemporaryPrefix) && !writerRunning(n) &&
         ::unlinkat(dir.fd(), e->d_name, 0) == 0) {
       ++removed;
     }

@@ -42,7 +42,10 @@ Result<void> fsyncDir(const DirFd& dir);
 Result<void> syncFileSystem(const DirFd& dir);
 // Reads a whole regular file of at most maxBytes (a named file the person gave: links followed).
 Result<std::string> readWholeFile(const std::string& path, std::size_t maxBytes);
-// Removes the ".tmp-*" files a power cut left in dir; returns how many.
+// mkdir -p, each folder it makes fsynced in its parent (a new folder is durable only then).
+Result<void> createFolders(const std::string& path);
+// Removes the ".tmp-*" files a power cut left in dir (not those of a writer still running: the
+// names carry the writer's pid); returns how many.
 std::size_t removeStaleTemporaries(const DirFd& dir);
 
 }  // namespace tandem::io

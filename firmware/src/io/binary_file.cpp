@@ -8,6 +8,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "io/atomic_file.hpp"
+
 namespace tandem::io {
 namespace {
 
@@ -97,10 +99,7 @@ Result<void> writeFileAtomically(const std::string& path, std::span<const std::b
 }
 
 Result<void> makeFolders(const std::string& path) {
-  std::error_code ec;
-  std::filesystem::create_directories(path, ec);
-  if (ec) return fail(ErrorCode::Io, path + ": " + ec.message());
-  return {};
+  return createFolders(path);
 }
 
 }  // namespace tandem::io

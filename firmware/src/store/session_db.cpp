@@ -7,6 +7,7 @@
 
 #include <sqlite3.h>
 
+#include "io/atomic_file.hpp"
 #include "store/session_row.hpp"
 
 namespace tandem::store {
@@ -116,8 +117,7 @@ Result<void> SessionDb::exec(const char* sql) {
 Result<SessionDb> SessionDb::open(const std::string& path, Mode mode) {
   SessionDb d;
   if (mode == Mode::ReadWrite) {  // a new state folder (a technician's --state, a first boot)
-    std::error_code ec;
-    std::filesystem::create_directories(std::filesystem::path(path).parent_path(), ec);
+    (void)io::createFolders(std::filesystem::path(path).parent_path().string());  // synced
   }
   const int flags =
       mode == Mode::ReadWrite ? SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE : SQLITE_OPEN_READONLY;

@@ -8,10 +8,12 @@
 #include <string_view>
 
 #include "core/joints.hpp"
+#include "core/routine_file.hpp"
 
 namespace tandem::store {
 
-inline constexpr std::size_t kRoutineIdCapacity = 64;    // bytes, NUL included
+// Every legal routine id whole (a truncated one would find no trend on the result screen).
+inline constexpr std::size_t kRoutineIdCapacity = kMaxRoutineIdLength + 1;  // bytes, NUL included
 inline constexpr std::size_t kRoutineHashCapacity = 72;  // hex digest, NUL included
 
 struct SessionRecord {
