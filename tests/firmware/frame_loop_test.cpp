@@ -10,7 +10,9 @@
 #include <linux/input.h>
 
 #include <atomic>
+#include <cmath>
 #include <filesystem>
+#include <limits>
 #include <thread>
 #include <utility>
 #include <fstream>
@@ -388,6 +390,52 @@ TEST(FrameLoop, ASessionWithNobodyInViewPausesThenEndsUnstored) {
     (*writer)->drain();
     EXPECT_EQ((*writer)->committed(), 0u) << "a session with nobody in view was stored";
   }
+}
+
+// A non-finite joint from a source or a tracker never reaches voting or the DTW: it comes out
+// of the tracking stage NotTracked, and a session whose frames all carry one is graded finitely.
+TEST(FrameLoop, NonFiniteJointsAreNotTrackedBeforeVotingAndGrading) {
+  std::vector<Skeleton> frames = standingRecording(900);
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    frames[k].position[k % kJointCount].x() = std::numeric_limits<float>::quiet_NaN();
+    frames[k].position[(k + 7) % kJointCount].z() = std::numeric_limits<float>::infinity();
+  }
+  SimulatedClock clock;
+  ReplaySource a(frames, {"replay", "a", "a"}, clock, true);
+  ReplaySource b(frames, {"replay", "b", "b"}, clock, true);
+  auto stage = TrackingStage::create(a);
+  ASSERT_TRUE(stage);
+  SensorFrame f;
+  f.skeleton = frames[3];
+  const Skeleton& out = stage->skeletonOf(f, std::nullopt);
+  for (std::size_t j = 0; j < kJointCount; ++j) EXPECT_TRUE(out.position[j].allFinite()) << j;
+  EXPECT_EQ(out.state[3], TrackingState::NotTracked);
+  EXPECT_EQ(out.state[10], TrackingState::NotTracked);
+  EXPECT_EQ(out.state[4], TrackingState::Tracked);
+  EXPECT_EQ(stage->nonFiniteJoints(), 2u);
+
+  FrameSource* sources[] = {&a, &b};
+  std::vector<Routine> routines{test::standingRoutine("stand", 120)};
+  demo::ScriptedInput script;
+  script.add(kS / 2, kiosk::Button::Start);
+  InputPort* inputs[] = {&script};
+  LayoutOnlyScreen screen;
+  LoopPorts ports;
+  ports.sources = sources;
+  ports.screen = &screen;
+  ports.inputs = inputs;
+  auto fl = FrameLoop::create(clock, ports, routines, {});
+  ASSERT_TRUE(fl) << fl.error().message;
+  Calibration c;
+  c.sensorCount = 2;
+  (*fl)->restoreCalibration(c, {});
+  ASSERT_TRUE((*fl)->start());
+  while ((*fl)->kiosk().state() != kiosk::State::Result && clock.nowUs() < 30 * kS) (*fl)->step();
+  (*fl)->stop();
+  ASSERT_EQ((*fl)->kiosk().state(), kiosk::State::Result);
+  ASSERT_TRUE((*fl)->lastSession().valid);
+  EXPECT_TRUE(std::isfinite((*fl)->lastSession().sessionCost));
+  for (const Vec3& p : (*fl)->userInBodyFrame().position) EXPECT_TRUE(p.allFinite());
 }
 
 TEST(FrameLoop, DepthSourcesGoThroughBodyTrackingIntoFusedFrames) {

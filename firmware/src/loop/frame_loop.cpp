@@ -267,6 +267,8 @@ void FrameLoop::takeFrames(std::int64_t nowUs) noexcept {
       if (ports_.log)
         ports_.log->log(service::LogLevel::Notice, "sensor {} ({}) is back", s + 1,
                         ports_.sources[s]->info().bus);
+      // Its tracker forgets the person it had: who stands there now starts afresh.
+      tracking_[s].reset();
       apply(kiosk_.onSensorBack(s, nowUs), nowUs);
     }
     const Skeleton* skel = nullptr;

@@ -9,8 +9,9 @@ bool KinectSource::take(SensorFrame& out) noexcept {
   if (!sensor_->takeLatest(out.depth)) return false;
   out.timestampUs = out.depth.timestampUs;
   out.sequence = out.depth.sequence;
-  // The driver keeps no arrival time: the loop's look is at most kPollUs after it.
-  out.arrivalNs = monotonicNowNs();
+  // The driver stamps each frame when its last packet completed, on the steady clock
+  // (CLOCK_MONOTONIC): the latency starts there, not when the loop looked (up to kPollUs later).
+  out.arrivalNs = out.depth.timestampUs * 1000;
   return true;
 }
 

@@ -20,8 +20,14 @@ Result<TrackingStage> TrackingStage::create(const FrameSource& source) {
 
 const Skeleton& TrackingStage::skeletonOf(const SensorFrame& frame,
                                           const std::optional<Vec3>& gravity) noexcept {
-  if (tracker_) return tracker_->track(frame.depth.view(), gravity);
-  return frame.skeleton;
+  out_ = tracker_ ? tracker_->track(frame.depth.view(), gravity) : frame.skeleton;
+  for (std::size_t j = 0; j < kJointCount; ++j) {
+    if (out_.position[j].allFinite()) continue;
+    out_.position[j] = Vec3::Zero();
+    out_.state[j] = TrackingState::NotTracked;
+    ++nonFinite_;
+  }
+  return out_;
 }
 
 void TrackingStage::reset() noexcept {

@@ -17,7 +17,10 @@ class TrackingStage {
  public:
   static Result<TrackingStage> create(const FrameSource& source);
 
+  // A joint whose position is not finite (a tracker's or a source's fault) comes out NotTracked
+  // at the origin: one NaN reaching voting or the DTW would spoil the whole session.
   const Skeleton& skeletonOf(const SensorFrame& frame, const std::optional<Vec3>& gravity) noexcept;
+  std::uint64_t nonFiniteJoints() const noexcept { return nonFinite_; }
   // Forgets the person (a sensor that left and came back starts from the calibration pose).
   void reset() noexcept;
 
@@ -25,6 +28,8 @@ class TrackingStage {
   TrackingStage() = default;
   SourceLevel level_ = SourceLevel::Skeleton;
   std::optional<tracking::BodyTracker> tracker_;  // depth-level sources only
+  Skeleton out_;
+  std::uint64_t nonFinite_ = 0;
 };
 
 }  // namespace tandem::loop
