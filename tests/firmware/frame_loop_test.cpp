@@ -438,6 +438,63 @@ TEST(FrameLoop, NonFiniteJointsAreNotTrackedBeforeVotingAndGrading) {
   for (const Vec3& p : (*fl)->userInBodyFrame().position) EXPECT_TRUE(p.allFinite());
 }
 
+// A source whose port may report a replaced sensor (the Kinect driver's calibrationInvalid()).
+class ReplaceableSource final : public FrameSource {
+ public:
+  ReplaceableSource(std::vector<Skeleton> frames, const Clock& clock)
+      : inner_(std::move(frames), {"replay", "b", "b"}, clock, true) {}
+  const SensorInfo& info() const override { return inner_.info(); }
+  SourceLevel level() const noexcept override { return inner_.level(); }
+  Intrinsics intrinsics() const noexcept override { return inner_.intrinsics(); }
+  Result<void> start() override { return inner_.start(); }
+  void stop() noexcept override { inner_.stop(); }
+  int readyFd() const noexcept override { return inner_.readyFd(); }
+  std::int64_t nextDueUs(std::int64_t nowUs) const noexcept override {
+    return inner_.nextDueUs(nowUs);
+  }
+  bool take(SensorFrame& out) noexcept override { return inner_.take(out); }
+  SensorCounters counters() const noexcept override { return inner_.counters(); }
+  bool calibrationInvalid() const noexcept override { return replaced; }
+  void acknowledgeCalibration() noexcept override { replaced = false; }
+  bool replaced = false;
+
+ private:
+  ReplaySource inner_;
+};
+
+// A sensor replaced on its port voids the calibration: the screen asks for a new one, the next
+// start calibrates first (not left out of the voting silently and for good).
+TEST(FrameLoop, AReplacedSensorVoidsTheCalibrationAndTheScreenAsksForANewOne) {
+  SimulatedClock clock;
+  ReplaySource a(standingRecording(300), {"replay", "a", "a"}, clock, true);
+  ReplaceableSource b(standingRecording(300), clock);
+  FrameSource* sources[] = {&a, &b};
+  std::vector<Routine> routines{test::standingRoutine("stand", 60)};
+  LayoutOnlyScreen screen;
+  LoopPorts ports;
+  ports.sources = sources;
+  ports.screen = &screen;
+  auto fl = FrameLoop::create(clock, ports, routines, {});
+  ASSERT_TRUE(fl) << fl.error().message;
+  Calibration c;
+  c.sensorCount = 2;
+  (*fl)->restoreCalibration(c, {});
+  ASSERT_TRUE((*fl)->start());
+  const std::int64_t t0 = clock.nowUs();
+  while (clock.nowUs() < t0 + kS) (*fl)->step();
+  ASSERT_TRUE((*fl)->kiosk().calibrated());
+  b.replaced = true;
+  while (clock.nowUs() < t0 + 2 * kS) (*fl)->step();
+  (*fl)->stop();
+  EXPECT_FALSE((*fl)->kiosk().calibrated()) << "the next start would not calibrate";
+  EXPECT_EQ((*fl)->kiosk().state(), kiosk::State::Message);
+  EXPECT_EQ((*fl)->kiosk().messageTopic(), kiosk::MessageTopic::Recalibrate);
+  EXPECT_EQ((*fl)->kiosk().messageSensor(), 1u);
+  const auto* m = std::get_if<display::MessageScreen>(&(*fl)->currentScreen());
+  ASSERT_NE(m, nullptr);
+  EXPECT_NE(m->title.find("moved or replaced"), std::string::npos) << m->title;
+}
+
 TEST(FrameLoop, DepthSourcesGoThroughBodyTrackingIntoFusedFrames) {
   SimulatedClock clock;
   demo::SceneOptions so;

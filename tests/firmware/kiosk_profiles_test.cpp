@@ -195,6 +195,27 @@ TEST_F(Technician, StartCountsDownRecordsMarksStepsStopsAndSaves) {
   EXPECT_EQ(m.sessionsCompleted(), 0u) << "a take is no session";
 }
 
+// A card that never answers the take's save: after the timeout the screen says the take failed
+// (GiveUpSaving) and the kiosk goes back to its users; the late answer changes nothing.
+TEST_F(Technician, ASaveThatDoesNotAnswerTimesOut) {
+  m.setCalibrated(true);
+  m.onButton(press(kS, Button::Calibrate, Press::Long));
+  m.onButton(press(2 * kS));
+  const std::int64_t now = 2 * kS + t.countdownUs;
+  m.tick(now);
+  ASSERT_TRUE(m.onButton(press(now + 5 * kS)).has(Action::EndRecording));
+  ASSERT_EQ(m.recordStep(), RecordStep::Saving);
+  EXPECT_EQ(m.nextTimeoutUs(), now + 5 * kS + t.savingTimeoutUs);
+  EXPECT_TRUE(m.tick(now + 5 * kS + t.savingTimeoutUs - 1).none());
+  const Actions a = m.tick(now + 5 * kS + t.savingTimeoutUs);
+  EXPECT_TRUE(a.has(Action::GiveUpSaving));
+  EXPECT_EQ(m.recordStep(), RecordStep::Failed);
+  m.onRecordingSaved(true, now + 6 * kS + t.savingTimeoutUs);
+  EXPECT_EQ(m.recordStep(), RecordStep::Failed);
+  m.onButton(press(now + 7 * kS + t.savingTimeoutUs));
+  EXPECT_EQ(m.state(), State::Idle);
+}
+
 TEST_F(Technician, UncalibratedStartCalibratesThenCountsDown) {
   m.onButton(press(kS, Button::Calibrate, Press::Long));
   EXPECT_TRUE(m.onButton(press(2 * kS)).has(Action::BeginCalibration));

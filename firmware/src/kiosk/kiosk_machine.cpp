@@ -349,6 +349,12 @@ Actions KioskMachine::onSensorBack(std::size_t sensor, std::int64_t nowUs) noexc
   return showMessage(MessageTopic::SensorBack, sensor, nowUs);
 }
 
+Actions KioskMachine::onCalibrationVoid(std::size_t sensor, std::int64_t nowUs) noexcept {
+  calibrated_ = false;
+  if (state_ != State::Idle && state_ != State::Result && state_ != State::Message) return {};
+  return showMessage(MessageTopic::Recalibrate, sensor, nowUs);
+}
+
 Actions KioskMachine::onNobodyInView(std::int64_t nowUs) noexcept {
   if (state_ != State::Session) return {};
   Actions a = enter(State::Idle, nowUs);
@@ -422,8 +428,9 @@ std::int64_t KioskMachine::nextTimeoutUs() const noexcept {
         case RecordStep::Countdown:
           return recStepUs_ + t_.countdownUs;
         case RecordStep::Recording:
-        case RecordStep::Saving:
           return std::numeric_limits<std::int64_t>::max();
+        case RecordStep::Saving:
+          return recStepUs_ + t_.savingTimeoutUs;
         case RecordStep::Saved:
           return recStepUs_ + t_.resultShowUs;
         case RecordStep::Failed:
@@ -466,6 +473,11 @@ Actions KioskMachine::tick(std::int64_t nowUs) noexcept {
       return enter(State::Idle, nowUs);
     case State::Technician:
       if (recStep_ == RecordStep::Countdown) return enterTechnician(RecordStep::Recording, nowUs);
+      if (recStep_ == RecordStep::Saving) {
+        Actions a = enterTechnician(RecordStep::Failed, nowUs);
+        a.add(Action::GiveUpSaving);
+        return a;
+      }
       return enter(State::Idle, nowUs);  // left alone, saved or failed: back to the users
     case State::Message: {
       const State back = messageReturn_;

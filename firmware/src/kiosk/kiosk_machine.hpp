@@ -22,7 +22,8 @@
 //   Idle --long calibrate--> Technician (SPEC §9, when the box keeps recordings): Ready --start-->
 //   (Calibrating, when not calibrated) --> Countdown --time--> Recording (next: a step begins,
 //   start: stop, long start: discard) --> Saving --saved or refused--> Saved / Failed (where it
-//   went, or why not) --time or a press--> Idle. Ready --next, calibrate or time--> Idle.
+//   went, or why not; Failed also when the save does not answer in savingTimeoutUs) --time or a
+//   press--> Idle. Ready --next, calibrate or time--> Idle.
 //   Long calibrate, because the calibrate button is the technician's one: the optional third
 //   button or a key of the keyboard a technician plugs in; a box's users have start (and next),
 //   whose long presses already mean recalibrate and feedback off.
@@ -62,7 +63,8 @@ enum class MessageTopic : std::uint8_t {
   Error,
   ButtonsLost,
   ButtonsBack,
-  NobodyInView
+  NobodyInView,
+  Recalibrate
 };
 enum class FailureReason : std::uint8_t { None, Refused, NotSeen, SensorLost, SensorMissing };
 
@@ -82,6 +84,7 @@ enum class Action : std::uint16_t {
   EndRecording = 512,      // technician: the take ends; trim, name and save it (off the loop)
   CancelRecording = 1024,  // technician: the take is discarded
   AbandonSession = 2048,   // nobody in view: the session ends unscored and is not stored
+  GiveUpSaving = 4096,     // technician: the take's save did not answer in time
 };
 enum class IdleStep : std::uint8_t { Profile, Routine };
 struct Actions {
@@ -105,6 +108,9 @@ struct Timings {
   // press next through it, short enough that the next member is not shown the last one's name.
   std::int64_t pickTimeoutUs = 60'000'000;
   std::int64_t technicianIdleUs = 120'000'000;  // technician mode left alone goes back to idle
+  // A take's save (a 10-minute take is a few MB on the card) not answered by then: the screen
+  // says so and the kiosk goes on; a slow or failing card must not freeze it.
+  std::int64_t savingTimeoutUs = 30'000'000;
 };
 
 class KioskMachine {
@@ -120,6 +126,9 @@ class KioskMachine {
   // A button input unplugged or back (input: its index): said on the screen outside a session
   // and a take (during those the buttons only end them, and the time ends them too).
   Actions onInputLost(std::size_t input, std::int64_t nowUs) noexcept;
+  // A sensor was moved or replaced: the calibration is void (the next start calibrates first);
+  // said at once outside a session, after it otherwise (the session goes on with the others).
+  Actions onCalibrationVoid(std::size_t sensor, std::int64_t nowUs) noexcept;
   // Nobody was in view for the loop's timeout during a session: it ends unstored, and the screen
   // says why before the idle screen.
   Actions onNobodyInView(std::int64_t nowUs) noexcept;

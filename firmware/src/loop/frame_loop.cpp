@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <thread>
 
@@ -201,6 +202,8 @@ void FrameLoop::step() noexcept {
   if (workerReady) handleCalibrationResult(now);
   if (saverReady) handleSavedTake(now);
   if (gradingReady) handleGradingDone(now);
+  // A take still being written (past its timeout) holds the recorder: no new take meanwhile.
+  if (saver_) kiosk_.setRecordingAvailable(!saver_->busy());
   apply(kiosk_.tick(now), now);
 
   now = clock_.nowUs();
@@ -257,12 +260,15 @@ void FrameLoop::takeFrames(std::int64_t nowUs) noexcept {
     if (!got) continue;
     ++counters_.framesPerSensor[s];
     lastFrameUs_[s] = nowUs;
+    // Replaced (another serial on its port): its calibration is void at once.
+    if ((usable_ & (1u << s)) && ports_.sources[s]->calibrationInvalid())
+      voidCalibration(s, "replaced", nowUs);
     if (!(kiosk_.present() & (1u << s))) {
       // Back: it rejoins the voting unless it moved since the calibration (SPEC §5, §12).
       const auto g = ports_.sources[s]->gravity();
-      if (g && gravityAtCalibration_[s] &&
+      if ((usable_ & (1u << s)) && g && gravityAtCalibration_[s] &&
           angleDegrees(*g, *gravityAtCalibration_[s]) > settings_.movedDegrees) {
-        usable_ &= ~(1u << s);
+        voidCalibration(s, "moved", nowUs);
       }
       if (ports_.log)
         ports_.log->log(service::LogLevel::Notice, "sensor {} ({}) is back", s + 1,
@@ -280,6 +286,16 @@ void FrameLoop::takeFrames(std::int64_t nowUs) noexcept {
     StageTimer t(timings_[Stage::Pairing]);
     pairing_.offer(s, *skel, nowUs, frames_[s].arrivalNs);
   }
+}
+
+// A moved or replaced sensor leaves the voting, and the box asks to be calibrated again (the next
+// start calibrates first), rather than going on silently without it for good.
+void FrameLoop::voidCalibration(std::size_t s, const char* why, std::int64_t nowUs) noexcept {
+  usable_ &= ~(1u << s);
+  if (ports_.log)
+    ports_.log->log(service::LogLevel::Warning, "sensor {} ({}) {}: the calibration is void", s + 1,
+                    ports_.sources[s]->info().bus, why);
+  apply(kiosk_.onCalibrationVoid(s, nowUs), nowUs);
 }
 
 void FrameLoop::checkPresence(std::int64_t nowUs) noexcept {
@@ -388,8 +404,10 @@ void FrameLoop::handleCalibrationResult(std::int64_t nowUs) noexcept {
     lastResidualMm_ = 0;
     for (std::size_t s = 1; s < sensors_; ++s)
       lastResidualMm_ = std::max(lastResidualMm_, calibration_->residualMm[s]);
-    for (std::size_t s = 0; s < sensors_; ++s)
+    for (std::size_t s = 0; s < sensors_; ++s) {
       gravityAtCalibration_[s] = ports_.sources[s]->gravity();
+      ports_.sources[s]->acknowledgeCalibration();  // a replaced sensor is calibrated now
+    }
     worker_->store(*calibration_, std::span(gravityAtCalibration_.data(), sensors_));
     if (ports_.log)
       ports_.log->log(service::LogLevel::Notice, "calibrated: residual {} mm",
@@ -456,6 +474,13 @@ void FrameLoop::apply(kiosk::Actions a, std::int64_t nowUs) noexcept {
   }
   if (a.has(Action::MarkStep)) recorder_.markStep(nowUs);
   if (a.has(Action::CancelRecording)) recorder_.stop(nowUs);
+  if (a.has(Action::GiveUpSaving)) {
+    take_ = SavedTake{};
+    std::snprintf(take_.where.data(), take_.where.size(),
+                  "the card did not finish writing within %lld s (the take may still appear)",
+                  static_cast<long long>(settings_.timings.savingTimeoutUs / 1'000'000));
+    if (ports_.log) ports_.log->log(service::LogLevel::Warning, "take not saved in time");
+  }
   if (a.has(Action::EndRecording) && saver_) {
     recorder_.stop(nowUs);
     saver_->save(recorder_);  // the recorder is left alone until the saver's answer

@@ -170,6 +170,7 @@ class FrameLoop {
   std::int64_t redrawDueUs() const noexcept;
   void takeFrames(std::int64_t nowUs) noexcept;
   void checkPresence(std::int64_t nowUs) noexcept;
+  void voidCalibration(std::size_t sensor, const char* why, std::int64_t nowUs) noexcept;
   void processFused(std::int64_t nowUs) noexcept;
   void apply(kiosk::Actions a, std::int64_t nowUs) noexcept;
   void handleCalibrationResult(std::int64_t nowUs) noexcept;

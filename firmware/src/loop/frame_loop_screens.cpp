@@ -355,6 +355,12 @@ void FrameLoop::fillMessage() noexcept {
       put(s.lines[0], "Press start to begin.");
       s.lines[1].clear();
       break;
+    case kiosk::MessageTopic::Recalibrate:
+      s.kind = MessageKind::Error;
+      put(s.title, "Sensor %zu was moved or replaced", k + 1);
+      put(s.lines[0], "Sensor %zu (%s) no longer matches the calibration.", k + 1, where);
+      put(s.lines[1], "Press start: the box calibrates again first.");
+      break;
     case kiosk::MessageTopic::NobodyInView:
       s.kind = MessageKind::Info;
       put(s.title, "Nobody in view");

@@ -54,6 +54,10 @@ class FrameSource {
   virtual SensorCounters counters() const noexcept = 0;
   // Gravity in the sensor's frame (m/s^2), when an accelerometer gives it.
   virtual std::optional<Vec3> gravity() const noexcept { return std::nullopt; }
+  // Another sensor came back on this one's port (a replaced Kinect): the calibration does not
+  // hold for it until the box is calibrated again, which acknowledges it.
+  virtual bool calibrationInvalid() const noexcept { return false; }
+  virtual void acknowledgeCalibration() noexcept {}
 };
 
 std::int64_t monotonicNowNs() noexcept;

@@ -29,6 +29,8 @@ class KinectSource final : public FrameSource {
   bool take(SensorFrame& out) noexcept override;
   SensorCounters counters() const noexcept override { return sensor_->counters(); }
   std::optional<Vec3> gravity() const noexcept override { return sensor_->gravity(); }
+  bool calibrationInvalid() const noexcept override { return sensor_->calibrationInvalid(); }
+  void acknowledgeCalibration() noexcept override { sensor_->acknowledgeReplacement(); }
 
  private:
   std::unique_ptr<kinect::KinectSensor> sensor_;
