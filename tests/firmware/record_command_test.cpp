@@ -43,7 +43,9 @@ TEST(RecordCommand, TheVirtualSourceNeedsAKnownExerciseAndNoRecording) {
   EXPECT_NE(unknown.err.find("unknown exercise 'cartwheel'"), std::string::npos) << unknown.err;
   auto missing = test::runTandem("record --out " + d + "/t.routine --name T --source virtual");
   EXPECT_EQ(missing.exitCode, 2);
-  EXPECT_NE(missing.err.find("virtual --exercise E"), std::string::npos) << missing.err;
+  // Said as what is missing (not as a RECORDING file that was never given).
+  EXPECT_NE(missing.err.find("--source virtual needs --exercise E"), std::string::npos)
+      << missing.err;
   auto other = test::runTandem("record --out " + d + "/t.routine --name T --source kinect");
   EXPECT_EQ(other.exitCode, 2);
   EXPECT_NE(other.err.find("--source is replay RECORDING or virtual --exercise E"),

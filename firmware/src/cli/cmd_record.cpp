@@ -66,7 +66,9 @@ int runRecord(std::span<const std::string_view> argv) {
         "--source is replay RECORDING or virtual --exercise E; live takes are the kiosk's "
         "technician mode");
   }
-  if (isVirtual ? !exerciseName || recording : !recording) {
+  if (isVirtual && !exerciseName && !recording)
+    return line.usageError("--source virtual needs --exercise E (bar-curl, marching, ...)");
+  if (isVirtual ? recording.has_value() : !recording) {
     return line.usageError(isVirtual ? "--source virtual --exercise E takes no RECORDING file"
                                      : "--source replay needs the RECORDING file");
   }
