@@ -77,3 +77,24 @@ target_include_directories(test_grading_stage PRIVATE ${PROJECT_SOURCE_DIR}/firm
 tandem_test(test_eval_tracking_command firmware
   SOURCES eval_tracking_command_test.cpp
   LIBS tandem_firmware)
+
+# The frame loop on the KMS flip path over the fake kernel (tests/display/fake_drm.hpp): a display
+# whose flips stop completing stops the watchdog and gets no modeset on the loop's thread.
+pkg_check_modules(TANDEM_FIRMWARE_TEST_DRM REQUIRED IMPORTED_TARGET libdrm)
+tandem_test(test_kiosk_screen firmware
+  SOURCES wedged_screen_test.cpp
+  LIBS tandem_firmware PkgConfig::TANDEM_FIRMWARE_TEST_DRM)
+target_include_directories(test_kiosk_screen PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src
+  ${PROJECT_SOURCE_DIR}/display/src ${PROJECT_SOURCE_DIR}/tests/display)
+
+# The loop's workers and their handoffs (calibration, grading); label workers, which the tsan
+# test preset runs under ThreadSanitizer with the usb tier.
+tandem_test(test_loop_workers workers
+  SOURCES loop_workers_test.cpp
+  LIBS tandem_firmware)
+target_include_directories(test_loop_workers PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src)
+
+# The stick's script mounts only vfat and exfat.
+add_test(NAME stick_mounts_only_fat
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/check_stick_mount.sh ${PROJECT_SOURCE_DIR}/systemd/tandem-stick)
+set_tests_properties(stick_mounts_only_fat PROPERTIES LABELS firmware)

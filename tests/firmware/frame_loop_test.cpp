@@ -3,10 +3,18 @@
 // depth-level sources through the body tracker, the timing counters.
 
 #include <gtest/gtest.h>
+#include <fcntl.h>
 #include <sys/eventfd.h>
 #include <unistd.h>
 
+#include <linux/input.h>
+
+#include <atomic>
+#include <cmath>
 #include <filesystem>
+#include <limits>
+#include <thread>
+#include <utility>
 #include <fstream>
 
 #include "alloc_counter.hpp"
@@ -16,11 +24,14 @@
 #include "demo/scripted_input.hpp"
 #include "display/offscreen_backend.hpp"
 #include "display/renderer.hpp"
+#include "input/button_inputs.hpp"
 #include "kiosk_harness.hpp"
+#include "loop/button_port.hpp"
 #include "loop/frame_loop.hpp"
 #include "loop/pairing.hpp"
 #include "loop/replay_source.hpp"
 #include "loop/virtual_routine.hpp"
+#include "store/session_writer.hpp"
 
 namespace tandem::loop {
 namespace {
@@ -229,6 +240,259 @@ TEST(FrameLoop, WatchdogIsFedOnlyWhileFramesReachTheScreen) {
     EXPECT_GT((*fl)->counters().fused, 100u)
         << "sensor frames kept flowing; only the screen stalled";
   }
+}
+
+// A USB button through the real ButtonPort and evdev reader, on a pipe: unplugged (the pipe's
+// writer gone: POLLHUP and end of file, as an unplugged device gives), it leaves the loop's poll
+// set, the screen and the journal say so and the rest goes on; back, it is taken again.
+TEST(FrameLoop, AnUnpluggedButtonIsDroppedSaidOnTheScreenAndTakenBackWhenItReturns) {
+  int first[2], second[2];
+  ASSERT_EQ(pipe2(first, O_CLOEXEC | O_NONBLOCK), 0);
+  ASSERT_EQ(pipe2(second, O_CLOEXEC | O_NONBLOCK), 0);
+  std::atomic<bool> back{false};
+  SimulatedClock clock;
+  ButtonPort button(input::evdevButtonsOnFd(
+                        first[0], {{kiosk::Button::Start, KEY_ENTER}},
+                        [&] { return back.load() ? std::exchange(second[0], -1) : -1; },
+                        std::chrono::milliseconds(5)),
+                    {30'000, 1'500'000}, clock);
+  ReplaySource a(standingRecording(300), {"replay", "a", "a"}, clock, true);
+  FrameSource* sources[] = {&a};
+  std::vector<Routine> routines{test::standingRoutine("stand", 60)};
+  InputPort* inputs[] = {&button};
+  service::LogQueue log(64);
+  LayoutOnlyScreen screen;
+  LoopPorts ports;
+  ports.sources = sources;
+  ports.screen = &screen;
+  ports.inputs = inputs;
+  ports.log = &log;
+  auto fl = FrameLoop::create(clock, ports, routines, {});
+  ASSERT_TRUE(fl) << fl.error().message;
+  ASSERT_TRUE((*fl)->start());
+  const std::int64_t t0 = clock.nowUs();
+  while (clock.nowUs() < t0 + kS) (*fl)->step();
+  ASSERT_EQ((*fl)->kiosk().state(), kiosk::State::Idle);
+
+  close(first[1]);  // unplugged
+  const std::uint64_t iterations = (*fl)->counters().iterations;
+  const std::int64_t t1 = clock.nowUs();
+  for (int k = 0; k < 2000 && clock.nowUs() < t1 + kS / 2; ++k) (*fl)->step();
+  EXPECT_EQ((*fl)->counters().inputLosses, 1u);
+  EXPECT_FALSE(button.healthy());
+  EXPECT_EQ(button.fd(), -1);
+  EXPECT_EQ((*fl)->kiosk().state(), kiosk::State::Message);
+  EXPECT_EQ((*fl)->kiosk().messageTopic(), kiosk::MessageTopic::ButtonsLost);
+  const auto* m = std::get_if<display::MessageScreen>(&(*fl)->currentScreen());
+  ASSERT_NE(m, nullptr);
+  EXPECT_NE(m->title.find("unplugged"), std::string::npos) << m->title;
+  // A hung-up descriptor left in the poll set made every poll return at once: the loop spun.
+  EXPECT_LT((*fl)->counters().iterations - iterations, 200u) << "the loop spun";
+  bool told = false;
+  for (service::LogRecord r; log.pop(r);)
+    told = told || std::string_view(r.format).find("unplugged") != std::string_view::npos;
+  EXPECT_TRUE(told) << "the journal was not told";
+
+  back = true;  // plugged in again
+  for (int k = 0; k < 400 && !button.healthy(); ++k) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    (*fl)->step();
+  }
+  ASSERT_TRUE(button.healthy());
+  (*fl)->step();
+  EXPECT_EQ((*fl)->kiosk().messageTopic(), kiosk::MessageTopic::ButtonsBack);
+  (*fl)->stop();
+  close(second[1]);
+}
+
+// A press read inside its debounce window is not an event yet: the port must ask the loop to
+// look again (a wake-up), or the press waits for whatever wakes the loop next.
+TEST(ButtonPort, APressInsideTheDebounceWindowSchedulesAWakeUp) {
+  class OnePress final : public ButtonInput {
+   public:
+    int pollFd() const noexcept override { return -1; }
+    std::size_t readEdges(std::span<ButtonEdge> out) noexcept override {
+      if (given_ || out.empty()) return 0;
+      given_ = true;
+      out[0] = {Button::Start, true, monotonicNowNs() / 1000};
+      return 1;
+    }
+
+   private:
+    bool given_ = false;
+  };
+  SteadyClock clock;
+  ButtonPort port(std::make_unique<OnePress>(), {30'000, 1'500'000}, clock);
+  kiosk::ButtonEvent e;
+  EXPECT_FALSE(port.next(clock.nowUs(), e));  // read, not settled
+  EXPECT_NE(port.nextDueUs(), kNever) << "no wake-up for the press being debounced";
+  EXPECT_LE(port.nextDueUs(), clock.nowUs() + 30'000);
+  std::this_thread::sleep_for(std::chrono::milliseconds(40));
+  EXPECT_FALSE(port.next(clock.nowUs(), e));  // settled: held, a press to come on release
+  EXPECT_NE(port.nextDueUs(), kNever) << "held: the long press is watched";
+}
+
+// Nobody in view during a session (a start press in an empty room, a person who walked away):
+// the frames without anyone are not graded (paused, said on the screen), and after the timeout
+// the session ends unstored with a screen that says so.
+TEST(FrameLoop, ASessionWithNobodyInViewPausesThenEndsUnstored) {
+  for (const std::size_t presentFrames : {std::size_t{0}, std::size_t{240}}) {
+    SCOPED_TRACE(presentFrames == 0 ? "an empty room" : "a person who walked away");
+    std::vector<Skeleton> frames = standingRecording(presentFrames + 1500);
+    for (std::size_t k = presentFrames; k < frames.size(); ++k)
+      frames[k].state.fill(TrackingState::NotTracked);
+    SimulatedClock clock;
+    ReplaySource a(frames, {"replay", "a", "a"}, clock, false);
+    ReplaySource b(frames, {"replay", "b", "b"}, clock, false);
+    FrameSource* sources[] = {&a, &b};
+    std::vector<Routine> routines{test::standingRoutine("stand", 3000)};
+    const auto dir = test::scratchDir("absent");
+    auto writer = store::SessionWriter::start(store::sessionDbPath(dir.string()));
+    ASSERT_TRUE(writer) << writer.error().message;
+    demo::ScriptedInput script;
+    script.add(kS / 2, kiosk::Button::Start);
+    InputPort* inputs[] = {&script};
+    LayoutOnlyScreen screen;
+    LoopPorts ports;
+    ports.sources = sources;
+    ports.screen = &screen;
+    ports.inputs = inputs;
+    ports.sessions = writer->get();
+    LoopSettings settings;
+    settings.timings.countdownUs = 0;
+    auto fl = FrameLoop::create(clock, ports, routines, settings);
+    ASSERT_TRUE(fl) << fl.error().message;
+    Calibration c;
+    c.sensorCount = 2;
+    (*fl)->restoreCalibration(c, {});
+    ASSERT_TRUE((*fl)->start());
+    const std::int64_t t0 = clock.nowUs();  // the replays' first frame
+    while ((*fl)->kiosk().state() != kiosk::State::Session && clock.nowUs() < 5 * kS) (*fl)->step();
+    ASSERT_EQ((*fl)->kiosk().state(), kiosk::State::Session);
+    const std::int64_t begun = clock.nowUs();
+    const std::int64_t away =
+        std::max(begun, t0 + static_cast<std::int64_t>(presentFrames) * 33'333);
+    bool sawPause = false;
+    while ((*fl)->kiosk().state() == kiosk::State::Session && clock.nowUs() < begun + 40 * kS) {
+      (*fl)->step();
+      if (const auto* ses = std::get_if<display::SessionScreen>(&(*fl)->currentScreen()))
+        sawPause = sawPause || ses->notice.find("nobody in view") != std::string::npos;
+    }
+    EXPECT_TRUE(sawPause) << "the session screen never said it paused";
+    EXPECT_EQ((*fl)->kiosk().state(), kiosk::State::Message);
+    EXPECT_EQ((*fl)->kiosk().messageTopic(), kiosk::MessageTopic::NobodyInView);
+    EXPECT_NEAR(static_cast<double>(clock.nowUs() - away), 15e6, 0.5e6);
+    EXPECT_EQ((*fl)->counters().abandoned, 1u);
+    EXPECT_LE((*fl)->counters().graded, presentFrames + 2) << "the empty room was graded";
+    EXPECT_GT((*fl)->counters().pausedFrames, 300u);
+    EXPECT_FALSE((*fl)->lastSession().valid);
+    (*fl)->stop();
+    (*writer)->drain();
+    EXPECT_EQ((*writer)->committed(), 0u) << "a session with nobody in view was stored";
+  }
+}
+
+// A non-finite joint from a source or a tracker never reaches voting or the DTW: it comes out
+// of the tracking stage NotTracked, and a session whose frames all carry one is graded finitely.
+TEST(FrameLoop, NonFiniteJointsAreNotTrackedBeforeVotingAndGrading) {
+  std::vector<Skeleton> frames = standingRecording(900);
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    frames[k].position[k % kJointCount].x() = std::numeric_limits<float>::quiet_NaN();
+    frames[k].position[(k + 7) % kJointCount].z() = std::numeric_limits<float>::infinity();
+  }
+  SimulatedClock clock;
+  ReplaySource a(frames, {"replay", "a", "a"}, clock, true);
+  ReplaySource b(frames, {"replay", "b", "b"}, clock, true);
+  auto stage = TrackingStage::create(a);
+  ASSERT_TRUE(stage);
+  SensorFrame f;
+  f.skeleton = frames[3];
+  const Skeleton& out = stage->skeletonOf(f, std::nullopt);
+  for (std::size_t j = 0; j < kJointCount; ++j) EXPECT_TRUE(out.position[j].allFinite()) << j;
+  EXPECT_EQ(out.state[3], TrackingState::NotTracked);
+  EXPECT_EQ(out.state[10], TrackingState::NotTracked);
+  EXPECT_EQ(out.state[4], TrackingState::Tracked);
+  EXPECT_EQ(stage->nonFiniteJoints(), 2u);
+
+  FrameSource* sources[] = {&a, &b};
+  std::vector<Routine> routines{test::standingRoutine("stand", 120)};
+  demo::ScriptedInput script;
+  script.add(kS / 2, kiosk::Button::Start);
+  InputPort* inputs[] = {&script};
+  LayoutOnlyScreen screen;
+  LoopPorts ports;
+  ports.sources = sources;
+  ports.screen = &screen;
+  ports.inputs = inputs;
+  auto fl = FrameLoop::create(clock, ports, routines, {});
+  ASSERT_TRUE(fl) << fl.error().message;
+  Calibration c;
+  c.sensorCount = 2;
+  (*fl)->restoreCalibration(c, {});
+  ASSERT_TRUE((*fl)->start());
+  while ((*fl)->kiosk().state() != kiosk::State::Result && clock.nowUs() < 30 * kS) (*fl)->step();
+  (*fl)->stop();
+  ASSERT_EQ((*fl)->kiosk().state(), kiosk::State::Result);
+  ASSERT_TRUE((*fl)->lastSession().valid);
+  EXPECT_TRUE(std::isfinite((*fl)->lastSession().sessionCost));
+  for (const Vec3& p : (*fl)->userInBodyFrame().position) EXPECT_TRUE(p.allFinite());
+}
+
+// A source whose port may report a replaced sensor (the Kinect driver's calibrationInvalid()).
+class ReplaceableSource final : public FrameSource {
+ public:
+  ReplaceableSource(std::vector<Skeleton> frames, const Clock& clock)
+      : inner_(std::move(frames), {"replay", "b", "b"}, clock, true) {}
+  const SensorInfo& info() const override { return inner_.info(); }
+  SourceLevel level() const noexcept override { return inner_.level(); }
+  Intrinsics intrinsics() const noexcept override { return inner_.intrinsics(); }
+  Result<void> start() override { return inner_.start(); }
+  void stop() noexcept override { inner_.stop(); }
+  int readyFd() const noexcept override { return inner_.readyFd(); }
+  std::int64_t nextDueUs(std::int64_t nowUs) const noexcept override {
+    return inner_.nextDueUs(nowUs);
+  }
+  bool take(SensorFrame& out) noexcept override { return inner_.take(out); }
+  SensorCounters counters() const noexcept override { return inner_.counters(); }
+  bool calibrationInvalid() const noexcept override { return replaced; }
+  void acknowledgeCalibration() noexcept override { replaced = false; }
+  bool replaced = false;
+
+ private:
+  ReplaySource inner_;
+};
+
+// A sensor replaced on its port voids the calibration: the screen asks for a new one, the next
+// start calibrates first (not left out of the voting silently and for good).
+TEST(FrameLoop, AReplacedSensorVoidsTheCalibrationAndTheScreenAsksForANewOne) {
+  SimulatedClock clock;
+  ReplaySource a(standingRecording(300), {"replay", "a", "a"}, clock, true);
+  ReplaceableSource b(standingRecording(300), clock);
+  FrameSource* sources[] = {&a, &b};
+  std::vector<Routine> routines{test::standingRoutine("stand", 60)};
+  LayoutOnlyScreen screen;
+  LoopPorts ports;
+  ports.sources = sources;
+  ports.screen = &screen;
+  auto fl = FrameLoop::create(clock, ports, routines, {});
+  ASSERT_TRUE(fl) << fl.error().message;
+  Calibration c;
+  c.sensorCount = 2;
+  (*fl)->restoreCalibration(c, {});
+  ASSERT_TRUE((*fl)->start());
+  const std::int64_t t0 = clock.nowUs();
+  while (clock.nowUs() < t0 + kS) (*fl)->step();
+  ASSERT_TRUE((*fl)->kiosk().calibrated());
+  b.replaced = true;
+  while (clock.nowUs() < t0 + 2 * kS) (*fl)->step();
+  (*fl)->stop();
+  EXPECT_FALSE((*fl)->kiosk().calibrated()) << "the next start would not calibrate";
+  EXPECT_EQ((*fl)->kiosk().state(), kiosk::State::Message);
+  EXPECT_EQ((*fl)->kiosk().messageTopic(), kiosk::MessageTopic::Recalibrate);
+  EXPECT_EQ((*fl)->kiosk().messageSensor(), 1u);
+  const auto* m = std::get_if<display::MessageScreen>(&(*fl)->currentScreen());
+  ASSERT_NE(m, nullptr);
+  EXPECT_NE(m->title.find("moved or replaced"), std::string::npos) << m->title;
 }
 
 TEST(FrameLoop, DepthSourcesGoThroughBodyTrackingIntoFusedFrames) {

@@ -15,13 +15,15 @@
 //   Calibrating: Collecting --window full--> Solving --ok--> Succeeded (shown) --> Countdown/Idle
 //                                                    --refused--> Failed (reason shown) --> Idle
 //                Collecting too long (a sensor does not see the user) or a sensor lost: Failed
-//   Countdown --time--> Session; Session --routine end + grace, or start--> Result --> Idle
+//   Countdown --time (and the grader ready)--> Session; Session --routine end + grace, or
+//   start--> Scoring (the session is closed off the loop) --scored--> Result --> Idle
 //   Message (sensor missing, sensor back, no sensor, error) --time or any press--> where it came
 //   from
 //   Idle --long calibrate--> Technician (SPEC §9, when the box keeps recordings): Ready --start-->
 //   (Calibrating, when not calibrated) --> Countdown --time--> Recording (next: a step begins,
 //   start: stop, long start: discard) --> Saving --saved or refused--> Saved / Failed (where it
-//   went, or why not) --time or a press--> Idle. Ready --next, calibrate or time--> Idle.
+//   went, or why not; Failed also when the save does not answer in savingTimeoutUs) --time or a
+//   press--> Idle. Ready --next, calibrate or time--> Idle.
 //   Long calibrate, because the calibrate button is the technician's one: the optional third
 //   button or a key of the keyboard a technician plugs in; a box's users have start (and next),
 //   whose long presses already mean recalibrate and feedback off.
@@ -47,13 +49,23 @@ enum class State : std::uint8_t {
   Calibrating,
   Countdown,
   Session,
+  Scoring,
   Result,
   Message,
   Technician
 };
 enum class RecordStep : std::uint8_t { Ready, Countdown, Recording, Saving, Saved, Failed };
 enum class CalibrationStep : std::uint8_t { Collecting, Solving, Succeeded, Failed };
-enum class MessageTopic : std::uint8_t { SensorMissing, SensorBack, NoSensor, Error };
+enum class MessageTopic : std::uint8_t {
+  SensorMissing,
+  SensorBack,
+  NoSensor,
+  Error,
+  ButtonsLost,
+  ButtonsBack,
+  NobodyInView,
+  Recalibrate
+};
 enum class FailureReason : std::uint8_t { None, Refused, NotSeen, SensorLost, SensorMissing };
 
 const char* stateName(State s) noexcept;
@@ -71,6 +83,8 @@ enum class Action : std::uint16_t {
   MarkStep = 256,          // technician: a step of the routine begins now
   EndRecording = 512,      // technician: the take ends; trim, name and save it (off the loop)
   CancelRecording = 1024,  // technician: the take is discarded
+  AbandonSession = 2048,   // nobody in view: the session ends unscored and is not stored
+  GiveUpSaving = 4096,     // technician: the take's save did not answer in time
 };
 enum class IdleStep : std::uint8_t { Profile, Routine };
 struct Actions {
@@ -94,6 +108,9 @@ struct Timings {
   // press next through it, short enough that the next member is not shown the last one's name.
   std::int64_t pickTimeoutUs = 60'000'000;
   std::int64_t technicianIdleUs = 120'000'000;  // technician mode left alone goes back to idle
+  // A take's save (a 10-minute take is a few MB on the card) not answered by then: the screen
+  // says so and the kiosk goes on; a slow or failing card must not freeze it.
+  std::int64_t savingTimeoutUs = 30'000'000;
 };
 
 class KioskMachine {
@@ -106,10 +123,25 @@ class KioskMachine {
   Actions onCalibrationSolved(bool ok, std::int64_t nowUs) noexcept;
   Actions onSensorLost(std::size_t sensor, std::int64_t nowUs) noexcept;
   Actions onSensorBack(std::size_t sensor, std::int64_t nowUs) noexcept;
+  // A button input unplugged or back (input: its index): said on the screen outside a session
+  // and a take (during those the buttons only end them, and the time ends them too).
+  Actions onInputLost(std::size_t input, std::int64_t nowUs) noexcept;
+  // A sensor was moved or replaced: the calibration is void (the next start calibrates first);
+  // said at once outside a session, after it otherwise (the session goes on with the others).
+  Actions onCalibrationVoid(std::size_t sensor, std::int64_t nowUs) noexcept;
+  // Nobody was in view for the loop's timeout during a session: it ends unstored, and the screen
+  // says why before the idle screen.
+  Actions onNobodyInView(std::int64_t nowUs) noexcept;
+  Actions onInputBack(std::size_t input, std::int64_t nowUs) noexcept;
   Actions tick(std::int64_t nowUs) noexcept;
   // Technician mode: the recorder's storage is full (the take stops), the take saved or refused.
   Actions onRecordingFull(std::int64_t nowUs) noexcept;
   Actions onRecordingSaved(bool ok, std::int64_t nowUs) noexcept;
+  // The session's end was closed (off the loop): the result is there.
+  Actions onSessionScored(std::int64_t nowUs) noexcept;
+  // Whether the grader is the loop's (not busy off the loop selecting a routine or closing a
+  // session): a countdown does not begin the session before.
+  void setGraderReady(bool ready) noexcept { graderReady_ = ready; }
 
   // The routine of the coming session (its length) and an optional cap on the session (0: none).
   void setRoutineLength(std::int64_t us) noexcept { routineUs_ = us; }
@@ -164,6 +196,7 @@ class KioskMachine {
   Actions idlePressed(const ButtonEvent& e) noexcept;
   Actions technicianPressed(const ButtonEvent& e) noexcept;
   Actions enterTechnician(RecordStep step, std::int64_t nowUs) noexcept;
+  Actions endSession(std::int64_t nowUs) noexcept;
   IdleStep firstIdleStep() const noexcept {
     return profileStepOffered() ? IdleStep::Profile : IdleStep::Routine;
   }
@@ -185,6 +218,7 @@ class KioskMachine {
   std::int64_t routineUs_ = 0;
   std::int64_t sessionLimitUs_ = 0;
   bool calibrated_ = false;
+  bool graderReady_ = true;
   bool thenSession_ = false;
   bool feedback_ = true;
   bool sessionFeedback_ = true;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <thread>
 
@@ -64,9 +65,11 @@ Result<void> FrameLoop::configure() {
     if (src.level() == SourceLevel::Depth) frames_[s].depth.configure(src.intrinsics());
   }
   if (auto g = grading_.configure(routines_, settings_.dtwWindow); !g) return g;
+  gradingWorker_ = std::make_unique<GradingWorker>(grading_);
   pairing_.configure(sensors_, settings_.framePeriodUs, settings_.pairingWaitUs);
   calibrator_.emplace(sensors_, settings_.calibrationFrames);
-  worker_ = std::make_unique<CalibrationWorker>(ports_.storeCalibration);
+  worker_ = std::make_unique<CalibrationWorker>(sensors_, settings_.calibrationFrames,
+                                                ports_.storeCalibration);
   calibrationReason_.reserve(256);
   costHistory_.reserve(256);
   routineHashes_.clear();
@@ -151,6 +154,7 @@ std::size_t FrameLoop::buildPollSet(std::int64_t nowUs, std::int64_t& deadlineUs
     deadlineUs = std::min(deadlineUs, in->nextDueUs());
   }
   add(worker_->fd(), FdRole::Worker);
+  if (gradingWorker_->busy()) add(gradingWorker_->fd(), FdRole::Grading);
   if (saver_) add(saver_->fd(), FdRole::Saver);
   deadlineUs = std::min(deadlineUs, pairing_.deadlineUs());
   deadlineUs = std::min(deadlineUs, kiosk_.nextTimeoutUs());
@@ -168,15 +172,17 @@ void FrameLoop::step() noexcept {
   std::int64_t deadline = kNever;
   const std::size_t n = buildPollSet(clock_.nowUs(), deadline);
   const int ready = clock_.wait(std::span(pollFds_.data(), n), deadline);
+  const std::int64_t stepStartNs = monotonicNowNs();
   if (ready < 0) ++counters_.pollErrors;
   std::int64_t now = clock_.nowUs();
 
-  bool screenReady = false, workerReady = false, saverReady = false;
+  bool screenReady = false, workerReady = false, saverReady = false, gradingReady = false;
   for (std::size_t i = 0; i < n && ready > 0; ++i) {
     if (!(pollFds_[i].revents & (POLLIN | POLLERR | POLLHUP))) continue;
     if (pollRoles_[i] == FdRole::Screen) screenReady = true;
     if (pollRoles_[i] == FdRole::Worker) workerReady = true;
     if (pollRoles_[i] == FdRole::Saver) saverReady = true;
+    if (pollRoles_[i] == FdRole::Grading) gradingReady = true;
   }
   if (screenReady && ports_.screen->onCompletion()) frameShown(now);
 
@@ -187,6 +193,7 @@ void FrameLoop::step() noexcept {
       dirty_ = true;  // a press may change what the screen shows within a state (idle's steps)
     }
   }
+  checkInputs(now);
   takeRoster();
 
   takeFrames(now);
@@ -194,18 +201,42 @@ void FrameLoop::step() noexcept {
   if (pairing_.ready(kiosk_.present(), now)) processFused(now);
   if (workerReady) handleCalibrationResult(now);
   if (saverReady) handleSavedTake(now);
+  if (gradingReady) handleGradingDone(now);
+  // A take still being written (past its timeout) holds the recorder: no new take meanwhile.
+  if (saver_) kiosk_.setRecordingAvailable(!saver_->busy());
   apply(kiosk_.tick(now), now);
 
   now = clock_.nowUs();
   const bool due = now >= redrawDueUs();
   if ((dirty_ || due) && !ports_.screen->busy()) draw(now);
   feedWatchdog(now);
+  counters_.longestStepUs =
+      std::max(counters_.longestStepUs, (monotonicNowNs() - stepStartNs) / 1000);
 }
 
 std::int64_t FrameLoop::redrawDueUs() const noexcept {
   // While sensor frames flow they pace the screen; without them (countdown, messages, no sensor)
   // it is redrawn when a frame and a pairing wait went by with none.
   return lastDrawUs_ + settings_.framePeriodUs + settings_.pairingWaitUs;
+}
+
+// A button input whose device went away has left the poll set (its fd is -1 then); the journal
+// and the screen say so, and again when it is back.
+void FrameLoop::checkInputs(std::int64_t nowUs) noexcept {
+  for (std::size_t i = 0; i < ports_.inputs.size() && i < 32; ++i) {
+    const std::uint32_t bit = 1u << i;
+    const bool lost = !ports_.inputs[i]->healthy();
+    if (lost == ((inputsLost_ & bit) != 0)) continue;
+    inputsLost_ ^= bit;
+    if (lost) ++counters_.inputLosses;
+    if (ports_.log) {
+      ports_.log->log(lost ? service::LogLevel::Warning : service::LogLevel::Notice,
+                      lost ? "button input {} unplugged: opened again when it is back"
+                           : "button input {} is back",
+                      i + 1);
+    }
+    apply(lost ? kiosk_.onInputLost(i, nowUs) : kiosk_.onInputBack(i, nowUs), nowUs);
+  }
 }
 
 // A roster changed off the loop (a profile added or renamed): copied in fixed storage, the pick
@@ -229,16 +260,21 @@ void FrameLoop::takeFrames(std::int64_t nowUs) noexcept {
     if (!got) continue;
     ++counters_.framesPerSensor[s];
     lastFrameUs_[s] = nowUs;
+    // Replaced (another serial on its port): its calibration is void at once.
+    if ((usable_ & (1u << s)) && ports_.sources[s]->calibrationInvalid())
+      voidCalibration(s, "replaced", nowUs);
     if (!(kiosk_.present() & (1u << s))) {
       // Back: it rejoins the voting unless it moved since the calibration (SPEC §5, §12).
       const auto g = ports_.sources[s]->gravity();
-      if (g && gravityAtCalibration_[s] &&
+      if ((usable_ & (1u << s)) && g && gravityAtCalibration_[s] &&
           angleDegrees(*g, *gravityAtCalibration_[s]) > settings_.movedDegrees) {
-        usable_ &= ~(1u << s);
+        voidCalibration(s, "moved", nowUs);
       }
       if (ports_.log)
         ports_.log->log(service::LogLevel::Notice, "sensor {} ({}) is back", s + 1,
                         ports_.sources[s]->info().bus);
+      // Its tracker forgets the person it had: who stands there now starts afresh.
+      tracking_[s].reset();
       apply(kiosk_.onSensorBack(s, nowUs), nowUs);
     }
     const Skeleton* skel = nullptr;
@@ -250,6 +286,16 @@ void FrameLoop::takeFrames(std::int64_t nowUs) noexcept {
     StageTimer t(timings_[Stage::Pairing]);
     pairing_.offer(s, *skel, nowUs, frames_[s].arrivalNs);
   }
+}
+
+// A moved or replaced sensor leaves the voting, and the box asks to be calibrated again (the next
+// start calibrates first), rather than going on silently without it for good.
+void FrameLoop::voidCalibration(std::size_t s, const char* why, std::int64_t nowUs) noexcept {
+  usable_ &= ~(1u << s);
+  if (ports_.log)
+    ports_.log->log(service::LogLevel::Warning, "sensor {} ({}) {}: the calibration is void", s + 1,
+                    ports_.sources[s]->info().bus, why);
+  apply(kiosk_.onCalibrationVoid(s, nowUs), nowUs);
 }
 
 void FrameLoop::checkPresence(std::int64_t nowUs) noexcept {
@@ -301,6 +347,7 @@ void FrameLoop::processFused(std::int64_t nowUs) noexcept {
   }
 
   if (!calibration_) return;
+  bool inView = false;
   {
     StageTimer t(timings_[Stage::Voting]);
     for (std::size_t s = 0; s < sensors_; ++s) {
@@ -309,8 +356,10 @@ void FrameLoop::processFused(std::int64_t nowUs) noexcept {
           use ? transformed(perSensor_[s], calibration_->sensorToMain[s]) : absentSkeleton();
     }
     const Skeleton& voted = voting_.vote(std::span<const Skeleton>(inMain_.data(), sensors_));
+    inView = voted.anyTracked();
+    if (inView) personSeenUs_ = nowUs;
     toBodyFrame(voted, calibration_->bodyFrame, user_);
-    haveUser_ = voted.anyTracked() || haveUser_;
+    haveUser_ = inView || haveUser_;
     if (recorder_.recording()) {
       // The take in the main sensor's frame, timed by the loop's clock (the main sensor may be
       // the one missing, and the marks and the stop are the loop's times).
@@ -321,6 +370,16 @@ void FrameLoop::processFused(std::int64_t nowUs) noexcept {
     }
   }
   if (kiosk_.state() == kiosk::State::Session) {
+    // Nobody in view: an empty room (or a frozen, all-Inferred skeleton) is not graded as a
+    // statue; after a while the session ends unstored.
+    if (nowUs - personSeenUs_ >= settings_.absentEndUs) {
+      apply(kiosk_.onNobodyInView(nowUs), nowUs);
+      return;
+    }
+    if (!inView) {
+      ++counters_.pausedFrames;
+      return;
+    }
     StageTimer t(timings_[Stage::Grading]);
     grading_.push(user_);
     ++counters_.graded;
@@ -333,6 +392,11 @@ void FrameLoop::processFused(std::int64_t nowUs) noexcept {
 void FrameLoop::handleCalibrationResult(std::int64_t nowUs) noexcept {
   const Result<Calibration>* r = nullptr;
   if (!worker_->takeResult(r)) return;
+  // A result nobody waits for any more (the calibration failed or was left meanwhile) is neither
+  // installed nor stored.
+  if (kiosk_.state() != kiosk::State::Calibrating ||
+      kiosk_.calibrationStep() != kiosk::CalibrationStep::Solving)
+    return;
   if (*r) {
     calibration_ = **r;
     voting_.configure(sensors_, calibration_->limbLengths);
@@ -340,8 +404,11 @@ void FrameLoop::handleCalibrationResult(std::int64_t nowUs) noexcept {
     lastResidualMm_ = 0;
     for (std::size_t s = 1; s < sensors_; ++s)
       lastResidualMm_ = std::max(lastResidualMm_, calibration_->residualMm[s]);
-    for (std::size_t s = 0; s < sensors_; ++s)
+    for (std::size_t s = 0; s < sensors_; ++s) {
       gravityAtCalibration_[s] = ports_.sources[s]->gravity();
+      ports_.sources[s]->acknowledgeCalibration();  // a replaced sensor is calibrated now
+    }
+    worker_->store(*calibration_, std::span(gravityAtCalibration_.data(), sensors_));
     if (ports_.log)
       ports_.log->log(service::LogLevel::Notice, "calibrated: residual {} mm",
                       static_cast<double>(lastResidualMm_));
@@ -372,7 +439,8 @@ void FrameLoop::apply(kiosk::Actions a, std::int64_t nowUs) noexcept {
   }
   if (a.has(Action::NextRoutine)) {
     selected_ = kiosk_.selected();
-    grading_.select(selected_);
+    selectWanted_ = true;  // the grader's hold search, off the loop
+    handOverGrading();
     kiosk_.setRoutineLength(static_cast<std::int64_t>(routines_[selected_].frames.size()) *
                             settings_.framePeriodUs);
   }
@@ -385,18 +453,34 @@ void FrameLoop::apply(kiosk::Actions a, std::int64_t nowUs) noexcept {
     outcome_ = SessionOutcome{};
     outcome_.feedback = kiosk_.sessionFeedback();
     sessionStartUs_ = nowUs;
+    personSeenUs_ = nowUs;  // who pressed start gets the absence's time to step into view
     sessionStartUnixMs_ = std::chrono::duration_cast<std::chrono::milliseconds>(
                               std::chrono::system_clock::now().time_since_epoch())
                               .count();
     outcome_.sensorsLost = (sensors_ >= 32 ? ~0u : (1u << sensors_) - 1u) & ~kiosk_.present();
   }
   if (a.has(Action::EndSession)) endSession();
+  if (a.has(Action::AbandonSession)) {
+    outcome_ = SessionOutcome{};  // nothing scored, nothing stored
+    ++counters_.abandoned;
+    if (ports_.log)
+      ports_.log->log(service::LogLevel::Notice,
+                      "session ended unstored: nobody in view for {} s",
+                      settings_.absentEndUs / 1'000'000);
+  }
   if (a.has(Action::BeginRecording)) {
     recorder_.start(nowUs);
     recordStartUs_ = nowUs;
   }
   if (a.has(Action::MarkStep)) recorder_.markStep(nowUs);
   if (a.has(Action::CancelRecording)) recorder_.stop(nowUs);
+  if (a.has(Action::GiveUpSaving)) {
+    take_ = SavedTake{};
+    std::snprintf(take_.where.data(), take_.where.size(),
+                  "the card did not finish writing within %lld s (the take may still appear)",
+                  static_cast<long long>(settings_.timings.savingTimeoutUs / 1'000'000));
+    if (ports_.log) ports_.log->log(service::LogLevel::Warning, "take not saved in time");
+  }
   if (a.has(Action::EndRecording) && saver_) {
     recorder_.stop(nowUs);
     saver_->save(recorder_);  // the recorder is left alone until the saver's answer
@@ -417,17 +501,36 @@ void FrameLoop::handleSavedTake(std::int64_t nowUs) noexcept {
   dirty_ = true;  // the screen says where it went
 }
 
+// The session is closed off the loop (a replay of it, GradingStage::finish); the kiosk shows
+// "scoring" until handleGradingDone() has the result.
 void FrameLoop::endSession() noexcept {
-  outcome_.valid = grading_.pushed() > 0;
-  grading_.finish();
-  outcome_.sessionCost = grading_.sessionCost();
   outcome_.frames = grading_.pushed();
-  grading_.worstLimbs(outcome_.worstLimbs);
-  for (std::size_t i = 0; i < outcome_.worstLimbs.size(); ++i)
-    outcome_.worstScores[i] = grading_.limbScores()[outcome_.worstLimbs[i]];
-  if (outcome_.valid && costHistory_.size() < costHistory_.capacity())
-    costHistory_.push_back(outcome_.sessionCost);
-  if (outcome_.valid && ports_.sessions) storeSession();
+  outcome_.valid = outcome_.frames > 0;
+  sessionEndUs_ = clock_.nowUs();
+  finishWanted_ = true;
+  handOverGrading();
+}
+
+// One job at a time: a session's close first (its result is awaited), then a routine picked.
+void FrameLoop::handOverGrading() noexcept {
+  if (finishWanted_ && gradingWorker_->finish()) finishWanted_ = false;
+  if (selectWanted_ && gradingWorker_->select(selected_)) selectWanted_ = false;
+  kiosk_.setGraderReady(!gradingWorker_->busy() && !finishWanted_ && !selectWanted_);
+}
+
+void FrameLoop::handleGradingDone(std::int64_t nowUs) noexcept {
+  const GradingWorker::Job job = gradingWorker_->takeDone();
+  if (job == GradingWorker::Job::Finish) {
+    outcome_.sessionCost = grading_.sessionCost();
+    grading_.worstLimbs(outcome_.worstLimbs);
+    for (std::size_t i = 0; i < outcome_.worstLimbs.size(); ++i)
+      outcome_.worstScores[i] = grading_.limbScores()[outcome_.worstLimbs[i]];
+    if (outcome_.valid && costHistory_.size() < costHistory_.capacity())
+      costHistory_.push_back(outcome_.sessionCost);
+    if (outcome_.valid && ports_.sessions) storeSession();
+    apply(kiosk_.onSessionScored(nowUs), nowUs);
+  }
+  handOverGrading();
 }
 
 // Hands the finished session to the database writer (SPEC §8): a fixed-size record, queued
@@ -439,7 +542,7 @@ void FrameLoop::storeSession() noexcept {
   (void)store::SessionRecord::setText(r.routineHash, routineHashes_[selected_]);
   r.startUnixMs = sessionStartUnixMs_;
   r.feedback = outcome_.feedback;
-  r.durationS = static_cast<float>(clock_.nowUs() - sessionStartUs_) * 1e-6f;
+  r.durationS = static_cast<float>(sessionEndUs_ - sessionStartUs_) * 1e-6f;
   r.sessionCost = outcome_.sessionCost;
   r.jointCosts = grading_.jointCosts();
   r.limbScores = grading_.limbScores();
@@ -488,7 +591,16 @@ void FrameLoop::feedWatchdog(std::int64_t nowUs) noexcept {
   if (nowUs - lastFedUs_ < settings_.watchdogWindowUs / 4) return;
   ports_.watchdog->feed();
   lastFedUs_ = nowUs;
+  const std::int64_t realNs = monotonicNowNs();
+  if (lastFedNs_ > 0)
+    counters_.watchdogMaxGapUs = std::max(counters_.watchdogMaxGapUs, (realNs - lastFedNs_) / 1000);
+  lastFedNs_ = realNs;
   ++counters_.watchdogFeeds;
+}
+
+bool FrameLoop::pausedForAbsence(std::int64_t nowUs) const noexcept {
+  return kiosk_.state() == kiosk::State::Session &&
+         nowUs - personSeenUs_ >= settings_.absentPauseUs;
 }
 
 const display::Screen& FrameLoop::currentScreen() const noexcept {

@@ -34,6 +34,7 @@
 #include "loop/clock.hpp"
 #include "loop/frame_source.hpp"
 #include "loop/grading_stage.hpp"
+#include "loop/grading_worker.hpp"
 #include "loop/loop_ports.hpp"
 #include "loop/pairing.hpp"
 #include "loop/recording_saver.hpp"
@@ -59,6 +60,12 @@ struct LoopSettings {
   std::size_t dtwWindow = 0;           // 0: full width
   float movedDegrees = 3.0f;  // gravity turned by more: the sensor moved, its calibration is void
   std::int64_t watchdogWindowUs = 1'000'000;  // fed while a frame reached the screen this recently
+  // Nobody in view (no joint tracked by any sensor) during a session: grading pauses after
+  // absentPauseUs (a second: a person stepping behind another is not paused at once) and the
+  // session ends unstored after absentEndUs (long enough to fetch a towel, short enough that a
+  // walked-away session does not run out its routine). Chosen, not measured.
+  std::int64_t absentPauseUs = 1'000'000;
+  std::int64_t absentEndUs = 15'000'000;
   bool feedback = true;
   bool nextButton = true;  // false: only start (and calibrate): the idle screen asks nothing
   std::int64_t sessionLimitUs = 0;  // 0: the routine's length plus the grace
@@ -77,7 +84,9 @@ struct LoopPorts {
   std::span<InputPort* const> inputs;
   WatchdogPort* watchdog = nullptr;                          // may be null
   LoopObserver* observer = nullptr;                          // may be null
-  std::function<void(const Calibration&)> storeCalibration;  // on the worker; may be empty
+  // Stores each calibration the loop installed, with each sensor's gravity then; on the worker,
+  // may be empty.
+  CalibrationWorker::Store storeCalibration;
   service::LogQueue* log = nullptr;  // fixed records, drained off the loop; may be null
   // Stores every finished session off the loop (SPEC §8) and gives back the trend; may be null.
   store::SessionWriter* sessions = nullptr;
@@ -95,7 +104,14 @@ struct LoopCounters {
   std::uint64_t drawn = 0;   // screen frames submitted
   std::uint64_t graded = 0;  // frames pushed to grading
   std::uint64_t pollErrors = 0;
+  std::uint64_t inputLosses = 0;  // button inputs unplugged
+  std::uint64_t abandoned = 0;    // sessions ended unstored: nobody in view
+  std::uint64_t pausedFrames = 0;  // session frames not graded: nobody in view
   std::uint64_t watchdogFeeds = 0;
+  // The longest step (from the poll's return to the next wait), and the longest time between two
+  // watchdog feeds, in real time (CLOCK_MONOTONIC, also under SimulatedClock), microseconds.
+  std::int64_t longestStepUs = 0;
+  std::int64_t watchdogMaxGapUs = 0;
   std::array<std::uint64_t, kMaxSensors> framesPerSensor{};
   std::array<std::uint64_t, kMaxSensors> losses{};
 };
@@ -141,6 +157,8 @@ class FrameLoop {
   const display::Screen& currentScreen() const noexcept;
   std::uint32_t presentMask() const noexcept { return kiosk_.present(); }
   const Skeleton& userInBodyFrame() const noexcept { return user_; }
+  // During a session: nobody has been in view for absentPauseUs (grading waits).
+  bool pausedForAbsence(std::int64_t nowUs) const noexcept;
   std::int64_t profileId() const noexcept { return profileId_; }  // who trains now
 
  private:
@@ -152,12 +170,16 @@ class FrameLoop {
   std::int64_t redrawDueUs() const noexcept;
   void takeFrames(std::int64_t nowUs) noexcept;
   void checkPresence(std::int64_t nowUs) noexcept;
+  void voidCalibration(std::size_t sensor, const char* why, std::int64_t nowUs) noexcept;
   void processFused(std::int64_t nowUs) noexcept;
   void apply(kiosk::Actions a, std::int64_t nowUs) noexcept;
   void handleCalibrationResult(std::int64_t nowUs) noexcept;
   void endSession() noexcept;
+  void handleGradingDone(std::int64_t nowUs) noexcept;
+  void handOverGrading() noexcept;
   void storeSession() noexcept;
   void takeRoster() noexcept;
+  void checkInputs(std::int64_t nowUs) noexcept;
   void handleSavedTake(std::int64_t nowUs) noexcept;
   void fillTechnician(std::int64_t nowUs) noexcept;
   void draw(std::int64_t nowUs) noexcept;
@@ -174,6 +196,7 @@ class FrameLoop {
   void fillSession(std::int64_t nowUs) noexcept;
   void fillResult() noexcept;
   void fillMessage() noexcept;
+  void fillScoring() noexcept;
 
   Clock& clock_;
   LoopPorts ports_;
@@ -190,6 +213,7 @@ class FrameLoop {
   std::array<std::size_t, kMaxSensors> seenFrames_{};  // calibration: frames that saw the user
   std::array<std::optional<Vec3>, kMaxSensors> gravityAtCalibration_{};
   std::uint32_t usable_ = 0;  // sensors whose calibration holds (not moved since)
+  std::uint32_t inputsLost_ = 0;  // inputs whose device is gone (an unplugged button)
   FramePairing pairing_;
 
   std::optional<Calibrator> calibrator_;
@@ -200,11 +224,15 @@ class FrameLoop {
   VotingSolver voting_;
   Skeleton user_;  // voted, in the body frame
   bool haveUser_ = false;
+  std::int64_t personSeenUs_ = 0;  // the last fused frame in which any joint was tracked
   GradingStage grading_;
+  // Closes sessions and selects routines off the loop; grading_ is the worker's while busy().
+  std::unique_ptr<GradingWorker> gradingWorker_;
+  bool finishWanted_ = false, selectWanted_ = false;  // to hand over once the worker is free
   std::size_t selected_ = 0;
   SessionOutcome outcome_;
   std::vector<std::string> routineHashes_;  // contentHash() of each routine, made at create
-  std::int64_t sessionStartUnixMs_ = 0, sessionStartUs_ = 0;
+  std::int64_t sessionStartUnixMs_ = 0, sessionStartUs_ = 0, sessionEndUs_ = 0;
   store::ProgressSnapshot progress_;  // the trend of the last stored session, copied on the loop
   std::vector<float> costHistory_;    // this routine's sessions since start (capacity fixed)
   std::vector<std::string> spareLimbNames_;  // result screen strings not shown now
@@ -226,12 +254,13 @@ class FrameLoop {
   std::int64_t lastDrawUs_ = 0;
   std::int64_t lastShownUs_ = 0;
   std::int64_t lastFedUs_ = -1'000'000'000;
+  std::int64_t lastFedNs_ = 0;  // real time of the last feed (0: none yet)
   std::int64_t drawnArrivalNs_ = 0;    // arrival of the newest sensor frame in the drawn frame
   std::int64_t pendingArrivalNs_ = 0;  // the same for the frame awaiting its flip
   std::int64_t fusedArrivalNs_ = 0;    // the latest fused frame's earliest arrival
 
   std::array<pollfd, 32> pollFds_{};
-  enum class FdRole : std::uint8_t { Source, Screen, Input, Worker, Saver };
+  enum class FdRole : std::uint8_t { Source, Screen, Input, Worker, Saver, Grading };
   std::array<FdRole, 32> pollRoles_{};
   LoopTimings timings_;
   LoopCounters counters_;

@@ -132,6 +132,10 @@ const display::Screen& FrameLoop::fillScreen(std::int64_t nowUs) noexcept {
       fillSession(nowUs);
       current_ = kSession;
       break;
+    case kiosk::State::Scoring:
+      fillScoring();
+      current_ = kMessage;
+      break;
     case kiosk::State::Result:
       fillResult();
       current_ = kResult;
@@ -270,7 +274,9 @@ void FrameLoop::fillSession(std::int64_t nowUs) noexcept {
   }
   std::size_t back = 0;
   const std::uint32_t lost = kiosk_.lostDuringSession();
-  if (lost != 0) {
+  if (pausedForAbsence(nowUs)) {
+    put(s.notice, "Paused: nobody in view. Step in front of the sensors to go on");
+  } else if (lost != 0) {
     std::size_t gone = 0;
     while (gone < sensors_ && !(lost & (1u << gone))) ++gone;
     std::size_t still = 0;
@@ -337,6 +343,30 @@ void FrameLoop::fillMessage() noexcept {
       put(s.lines[0], "Connect the sensors, then press start.");
       s.lines[1].clear();
       break;
+    case kiosk::MessageTopic::ButtonsLost:
+      s.kind = MessageKind::Error;
+      put(s.title, "A button was unplugged");
+      put(s.lines[0], "Plug the button back in; it works again at once.");
+      put(s.lines[1], "Until then nothing can be started from it.");
+      break;
+    case kiosk::MessageTopic::ButtonsBack:
+      s.kind = MessageKind::Success;
+      put(s.title, "The button is back");
+      put(s.lines[0], "Press start to begin.");
+      s.lines[1].clear();
+      break;
+    case kiosk::MessageTopic::Recalibrate:
+      s.kind = MessageKind::Error;
+      put(s.title, "Sensor %zu was moved or replaced", k + 1);
+      put(s.lines[0], "Sensor %zu (%s) no longer matches the calibration.", k + 1, where);
+      put(s.lines[1], "Press start: the box calibrates again first.");
+      break;
+    case kiosk::MessageTopic::NobodyInView:
+      s.kind = MessageKind::Info;
+      put(s.title, "Nobody in view");
+      put(s.lines[0], "The session was stopped and not kept.");
+      put(s.lines[1], "Press start to begin again.");
+      break;
     case kiosk::MessageTopic::Error:
       s.kind = MessageKind::Error;
       put(s.title, "Something went wrong");
@@ -344,6 +374,15 @@ void FrameLoop::fillMessage() noexcept {
       s.lines[1].clear();
       break;
   }
+}
+
+// While the session is closed off the loop (a moment; seconds for a long routine on a slow box).
+void FrameLoop::fillScoring() noexcept {
+  auto& s = as<display::MessageScreen>(screens_[kMessage]);
+  s.kind = display::MessageKind::Info;
+  put(s.title, "Scoring your session...");
+  put(s.lines[0], "%zu frames graded. The result follows in a moment.", outcome_.frames);
+  s.lines[1].clear();
 }
 
 // Technician mode (SPEC §9): what to press, the take as it is recorded, and where it went.
