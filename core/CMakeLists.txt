@@ -12,6 +12,8 @@ add_library(tandem_core
   src/idtw_shared.cpp
   src/joints.cpp
   src/limb_scores.cpp
+  src/range_of_motion.cpp
+  src/repetitions.cpp
   src/result.cpp
   src/routine.cpp
   src/routine_file.cpp

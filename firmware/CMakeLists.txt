@@ -16,6 +16,8 @@ add_library(tandem_firmware
   src/cli/cmd_eval_grading.cpp
   src/eval/grading_eval.cpp
   src/eval/grading_plot.cpp
+  src/cli/cmd_eval_reps.cpp
+  src/eval/reps_eval.cpp
 
   src/io/png_read.cpp
   src/cli/cmd_track.cpp

@@ -6,6 +6,7 @@ add_library(tandem_virtual
   src/camera.cpp
   src/depth_renderer.cpp
   src/motion.cpp
+  src/repetition_truth.cpp
   src/sdk_skeleton.cpp
   src/virtual_kinect.cpp
 )

@@ -416,9 +416,13 @@ PersonVariation PersonVariation::fromSeed(std::uint64_t seed) {
 Performance::Performance(KeyframeClip clip, const PersonVariation& person)
     : clip_(std::move(clip)), person_(person), dims_(dimensionsFor(person.shape)) {}
 
+double Performance::performanceSeconds(double wallSeconds) const noexcept {
+  const double t = wallSeconds - person_.startDelay;
+  return t <= 0.0 ? 0.0 : person_.warp(t);
+}
+
 PoseParams Performance::poseAt(double seconds) const noexcept {
-  const double t = seconds - person_.startDelay;
-  const double tau = t <= 0.0 ? 0.0 : person_.warp(t);
+  const double tau = performanceSeconds(seconds);
   PoseParams p = scaledAbout(clip_.at(tau), clip_.startPose(), person_.amplitude);
   p = plus(p, person_.posture);
   const auto phase = static_cast<double>(person_.seed % 1000) * 0.01;

@@ -10,6 +10,7 @@ namespace tandem::cli {
 
 int runEvalGrading(std::span<const std::string_view> args);
 int runEvalTracking(std::span<const std::string_view> args);
+int runEvalReps(std::span<const std::string_view> args);
 
 namespace {
 
@@ -19,6 +20,8 @@ constexpr std::array kEvaluations = {
             runEvalGrading},
     Command{"tracking", "body tracking against the virtual Kinect's truth, one sensor or two",
             runEvalTracking},
+    Command{"reps", "repetitions and range of motion of virtual (or real, played in a row) people",
+            runEvalReps},
 };
 
 }  // namespace

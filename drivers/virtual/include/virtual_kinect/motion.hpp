@@ -129,6 +129,10 @@ class Performance final : public MotionSource {
   const BodyDimensions& dimensions() const { return dims_; }
   // Wall time of the whole clip once with this person's tempo and delay (approximately).
   double cycleWallSeconds() const;
+  // The clip's own length, and how far into the clip (its cycles one after another) the person
+  // is at a wall time.
+  double clipCycleSeconds() const { return clip_.cycleSeconds(); }
+  double performanceSeconds(double wallSeconds) const noexcept;
 
  private:
   KeyframeClip clip_;

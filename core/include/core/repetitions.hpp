@@ -1,0 +1,127 @@
+#pragma once
+// Repetitions (SPEC §8, §7.2): the expert's movement cycles found in the routine's recording, and
+// a user's counted against them, with the range of motion of each counted repetition.
+//
+// A pose is its limb directions (features.hpp, the product's: the pelvis for the hips). An
+// excursion is a stretch where the pose leaves the start pose and comes back.
+//  - The expert (at load): the distance from the start pose (the first kStartPoseFrames' mean
+//    direction per limb), summed over the limbs as one vector; an excursion rises beyond
+//    kExpertPeakShare of the recording's largest distance and ends below kExpertReturnShare of
+//    it. One repetition is the shortest run of excursions that repeats: marching's left lift and
+//    right lift, or brush knee's two mirrored sides, make one repetition of two excursions, since
+//    the left lift's peak pose is unlike the right's (their distance beyond kSamePeakShare of
+//    their distances from the start pose). A recording whose excursions do not repeat is one
+//    repetition. Each excursion of the repetition gives an axis: the mean over the repetitions of
+//    its peak pose minus the start pose.
+//  - The user (per frame): the progress along each axis, the projection of the pose minus the
+//    user's own start pose onto it, 1 at the expert's peak. An excursion counts once its progress
+//    has passed kCountedProgress and fallen back below kReturnedProgress (hysteresis: jitter and
+//    pauses at the top or the bottom count nothing); a repetition counts once its excursions
+//    have been done in their order (starting with any of them). A half repetition stays below
+//    kCountedProgress and is not counted; a limb moved the wrong way projects little.
+//  - Range of motion (range_of_motion.hpp): per counted repetition, each angle's range over the
+//    frames since the previous repetition was counted (so the rest before it is included); the
+//    target is the same measured on the expert's own recording, mean over its repetitions. The
+//    angles the exercise works are those whose target is at least kWorkedRangeDeg.
+// \context findRepetitions() at the start of a session (allocates); RepetitionCounter::push()
+// per frame (allocates nothing, never throws).
+
+#include <array>
+#include <cstddef>
+#include <span>
+#include <vector>
+
+#include "core/body_frame.hpp"
+#include "core/features.hpp"
+#include "core/range_of_motion.hpp"
+#include "core/result.hpp"
+
+namespace tandem {
+
+inline constexpr std::size_t kRepStartPoseFrames = 10;
+inline constexpr float kExpertPeakShare = 0.5f;
+inline constexpr float kExpertReturnShare = 0.3f;
+inline constexpr float kSamePeakShare = 0.5f;
+inline constexpr float kCountedProgress = 0.6f;
+inline constexpr float kWorkedRangeDeg = 20.0f;
+// Excursions per repetition and repetitions in an expert recording that are told apart.
+inline constexpr std::size_t kMaxRepetitionPhases = 8;
+
+struct RepetitionRange {
+  std::size_t first = 0, last = 0;  // frames, inclusive
+  MotionAngles range{};             // degrees, per angle
+};
+
+struct RepetitionModel {
+  std::size_t phases = 0;  // excursions per repetition
+  std::array<JointDirections, kMaxRepetitionPhases> axis{};
+  std::array<float, kMaxRepetitionPhases> axisPeak{};  // the expert's farthest projection
+  float returnDistance = 0;  // back at the start pose: kExpertReturnShare of the largest distance
+  std::vector<RepetitionRange> expert;  // the expert's repetitions
+  MotionAngles target{};                // mean range per repetition over the expert's
+  std::array<bool, kMotionAngleCount> worked{};
+  std::size_t mainAngle = 0;  // the worked angle of the largest target
+
+  std::size_t repetitions() const noexcept { return expert.size(); }
+};
+
+// The start pose of a recording in the body frame: the mean direction per limb of its first
+// frames.
+JointDirections startPose(std::span<const JointDirections> features) noexcept;
+
+// Features of a recording already in its body frame.
+std::vector<JointDirections> poseFeatures(std::span<const Skeleton> inBodyFrame);
+
+// The body frame of a repetition recording: from its start pose (the joint-wise median of the
+// first kRepStartPoseFrames), where the person stands before the movement; the stillest second
+// of a short repetition can be its bottom.
+Result<BodyFrame> startBodyFrame(std::span<const Skeleton> frames);
+
+// The expert's repetitions, their axes and targets, from the routine's frames (body frame).
+Result<RepetitionModel> findRepetitions(std::span<const Skeleton> expertInBodyFrame);
+
+// A whole recording's repetitions (its body frame from its start, startBodyFrame()).
+struct RecordingRepetitions {
+  std::size_t count = 0;
+  std::vector<RepetitionRange> repetitions;
+  MotionAngles meanRange{};
+};
+Result<RepetitionModel> expertRepetitions(std::span<const Skeleton> expertRecording);
+Result<RecordingRepetitions> countRepetitions(const RepetitionModel& model,
+                                              std::span<const Skeleton> userRecording);
+
+// Counts a user's repetitions live.
+class RepetitionCounter {
+ public:
+  // Keeps the ranges of up to maxRecorded repetitions (more are counted, not kept).
+  void configure(const RepetitionModel& model, std::size_t maxRecorded);
+  void reset() noexcept;
+  // One user frame in the user's body frame.
+  void push(const Skeleton& userInBodyFrame) noexcept;
+
+  std::size_t count() const noexcept { return count_; }
+  std::span<const RepetitionRange> repetitions() const noexcept {
+    return {recorded_.data(), recorded_.size()};
+  }
+  // The mean range per angle over the counted repetitions (0 where none was counted).
+  MotionAngles meanRange() const noexcept;
+  // Progress of the excursion under way (0 at the start pose, 1 at the expert's peak).
+  float progress() const noexcept { return progress_; }
+
+ private:
+  bool excursionDone(std::size_t phase) noexcept;  // true when it completes a repetition
+
+  const RepetitionModel* model_ = nullptr;
+  std::vector<RepetitionRange> recorded_;  // capacity from configure()
+  JointDirections start_{}, last_{};
+  JointWeights weights_{};
+  std::size_t frame_ = 0, count_ = 0, phasesDone_ = 0, nextPhase_ = 0, repFirst_ = 0;
+  bool away_ = false;  // in an excursion that has passed kCountedProgress
+  std::array<float, kMaxRepetitionPhases> peak_{};  // per axis, the excursion's largest progress
+  float progress_ = 0;
+  AngleSmoother smoother_;
+  AngleExtent extent_;
+  MotionAngles rangeSum_{};
+};
+
+}  // namespace tandem

@@ -1,0 +1,96 @@
+#include "core/range_of_motion.hpp"
+
+#include <algorithm>
+#include <numbers>
+
+namespace tandem {
+namespace {
+
+constexpr float kDegrees = 180.0f / std::numbers::pi_v<float>;
+const Vec3 kUp = Vec3::UnitY();
+const Vec3 kForward = -Vec3::UnitZ();
+const Vec3 kRight = Vec3::UnitX();
+
+Vec3 bone(const Skeleton& s, Joint from, Joint to) { return s[index(to)] - s[index(from)]; }
+
+float between(const Vec3& a, const Vec3& b) {
+  const float n = a.norm() * b.norm();
+  if (n <= 0) return std::numeric_limits<float>::quiet_NaN();
+  return std::acos(std::clamp(a.dot(b) / n, -1.0f, 1.0f)) * kDegrees;
+}
+
+// The angle of v from straight down towards `toward`, in the plane of up and `toward`.
+float fromDown(const Vec3& v, const Vec3& toward) {
+  const float a = v.dot(toward), d = -v.dot(kUp);
+  const float n = v.norm();
+  if (n <= 0 || std::hypot(a, d) < kPlaneShare * n) return std::numeric_limits<float>::quiet_NaN();
+  return std::atan2(a, d) * kDegrees;
+}
+
+}  // namespace
+
+std::optional<std::size_t> motionAngleByName(std::string_view name) {
+  for (std::size_t a = 0; a < kMotionAngleCount; ++a)
+    if (kMotionAngleNames[a] == name) return a;
+  return std::nullopt;
+}
+
+MotionAngles motionAngles(const Skeleton& s) noexcept {
+  MotionAngles out;
+  auto set = [&](MotionAngle a, float v) { out[static_cast<std::size_t>(a)] = v; };
+  // Outwards is -x on the left side and +x on the right.
+  for (float side : {-1.0f, 1.0f}) {
+    const bool left = side < 0;
+    const Joint sh = left ? Joint::ShoulderLeft : Joint::ShoulderRight;
+    const Joint el = left ? Joint::ElbowLeft : Joint::ElbowRight;
+    const Joint wr = left ? Joint::WristLeft : Joint::WristRight;
+    const Joint hp = left ? Joint::HipLeft : Joint::HipRight;
+    const Joint kn = left ? Joint::KneeLeft : Joint::KneeRight;
+    const Joint an = left ? Joint::AnkleLeft : Joint::AnkleRight;
+    const Vec3 upperArm = bone(s, sh, el), thigh = bone(s, hp, kn);
+    set(left ? MotionAngle::ElbowFlexionLeft : MotionAngle::ElbowFlexionRight,
+        between(upperArm, bone(s, el, wr)));
+    set(left ? MotionAngle::KneeFlexionLeft : MotionAngle::KneeFlexionRight,
+        between(thigh, bone(s, kn, an)));
+    set(left ? MotionAngle::ShoulderFlexionLeft : MotionAngle::ShoulderFlexionRight,
+        fromDown(upperArm, kForward));
+    set(left ? MotionAngle::ShoulderAbductionLeft : MotionAngle::ShoulderAbductionRight,
+        fromDown(upperArm, side * kRight));
+    set(left ? MotionAngle::HipFlexionLeft : MotionAngle::HipFlexionRight,
+        fromDown(thigh, kForward));
+  }
+  const Vec3 spine = bone(s, Joint::HipCenter, Joint::ShoulderCenter);
+  set(MotionAngle::TrunkLean, -fromDown(-spine, kForward));
+  const Vec3 shoulders = bone(s, Joint::ShoulderLeft, Joint::ShoulderRight);
+  const float across = shoulders.dot(kRight), ahead = shoulders.dot(kForward);
+  set(MotionAngle::TrunkRotation, std::hypot(across, ahead) < kPlaneShare * shoulders.norm()
+                                      ? std::numeric_limits<float>::quiet_NaN()
+                                      : std::atan2(ahead, across) * kDegrees);
+  return out;
+}
+
+MotionAngles AngleSmoother::push(const MotionAngles& a) noexcept {
+  last_[next_] = a;
+  next_ = (next_ + 1) % kAngleMedianFrames;
+  filled_ = std::min(filled_ + 1, kAngleMedianFrames);
+  MotionAngles out;
+  for (std::size_t k = 0; k < kMotionAngleCount; ++k) {
+    std::array<float, kAngleMedianFrames> v{};
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < filled_; ++i) {
+      const float x = last_[i][k];
+      if (std::isnan(x)) continue;
+      std::size_t j = n++;  // insertion into the sorted prefix
+      for (; j > 0 && v[j - 1] > x; --j) v[j] = v[j - 1];
+      v[j] = x;
+    }
+    if (n == 0) {
+      out[k] = std::numeric_limits<float>::quiet_NaN();
+      continue;
+    }
+    out[k] = n % 2 ? v[n / 2] : 0.5f * (v[n / 2 - 1] + v[n / 2]);
+  }
+  return out;
+}
+
+}  // namespace tandem

@@ -1,0 +1,179 @@
+#include "eval/reps_eval.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <memory>
+
+#include "cli/recording_input.hpp"
+#include "core/routine.hpp"
+#include "virtual_kinect/repetition_truth.hpp"
+#include "virtual_kinect/virtual_kinect.hpp"
+
+namespace tandem::eval {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace tandem::virt;
+
+struct VirtualRecording {
+  std::vector<Skeleton> skeletons;
+  RepetitionTruth truth;
+};
+
+// `cycles` whole cycles of the exercise after the person's start delay, seen by the front
+// sensor's SDK-like skeleton (320x240 visibility, as eval grading), and the truth of them.
+VirtualRecording perform(Exercise e, bool mistake, const PersonVariation& v, double cycles,
+                         std::uint64_t sensorSeed) {
+  ManualClock clock;
+  auto perf = std::make_shared<Performance>(exerciseClip(e, mistake), v);
+  VirtualRoom room(perf, clock);
+  VirtualKinectOptions o;
+  o.placement = *namedPlacement("front");
+  o.seed = sensorSeed;
+  Intrinsics half = kinectV1Intrinsics();
+  half.width = 320;
+  half.height = 240;
+  half.fx = half.fy = half.fx / 2;
+  half.cx = 159.5f;
+  half.cy = 119.5f;
+  o.intrinsics = half;
+  VirtualKinect k(room, o);
+  const double clipEnd = cycles * perf->clipCycleSeconds();
+  std::uint64_t frames = 0;
+  while (frames < 30 * 120 && perf->performanceSeconds(double(k.frameTimeUs(frames)) * 1e-6) < clipEnd)
+    ++frames;
+  frames += 15;  // half a second standing after the last cycle
+  VirtualRecording r;
+  std::vector<std::int64_t> times;
+  r.skeletons.reserve(frames);
+  for (std::uint64_t f = 0; f < frames; ++f) {
+    k.renderFrame(f);
+    r.skeletons.push_back(k.sdkSkeleton());
+    times.push_back(k.frameTimeUs(f));
+  }
+  r.truth = repetitionTruth(*perf, times);
+  return r;
+}
+
+PersonVariation person(std::size_t k, std::size_t count) {
+  PersonVariation v = PersonVariation::fromSeed(2 + k);
+  const float t = count > 1 ? float(k) / float(count - 1) : 0.5f;
+  v.shape.stature = 1.55f + 0.40f * t;
+  v.posture.lean += (k % 2 ? -3.0f : 3.0f) * (0.4f + 0.6f * t);
+  return v;
+}
+
+}  // namespace
+
+Result<std::vector<VirtualRepGroup>> evaluateVirtualRepetitions(std::size_t people) {
+  std::vector<VirtualRepGroup> groups;
+  PersonVariation expertPerson = PersonVariation::fromSeed(1);
+  expertPerson.shape.stature = 1.80f;
+  for (Exercise e : kExercises) {
+    VirtualRepGroup g;
+    g.exercise = std::string(exerciseName(e));
+    const VirtualRecording expert = perform(e, false, expertPerson, 2, 1);
+    auto model = expertRepetitions(expert.skeletons);
+    if (!model) return fail(model.error().code, g.exercise + ": " + model.error().message);
+    g.expertRepetitions = model->repetitions();
+    g.phases = model->phases;
+    g.worked = model->worked;
+    g.target = model->target;
+    for (std::size_t k = 0; k < people; ++k) {
+      const PersonVariation v = person(k, people);
+      for (bool mistake : {false, true}) {
+        // Whole performances of two to four repetitions.
+        const double cycles = double(2 + (k + (mistake ? 1 : 0)) % 3);
+        const VirtualRecording rec = perform(e, mistake, v, cycles, (k + 2) * 7 + (mistake ? 1 : 0));
+        auto counted = countRepetitions(*model, rec.skeletons);
+        if (!counted) return fail(counted.error().code, g.exercise + ": " + counted.error().message);
+        VirtualRepCheck c;
+        char who[96];
+        std::snprintf(who, sizeof who, "person %zu (%.2f m, tempo %.2f)", k + 2,
+                      double(v.shape.stature), double(v.tempo));
+        c.who = who;
+        c.mistaken = mistake;
+        c.truth = rec.truth.repetitions.size();
+        c.counted = counted->count;
+        c.worstError.fill(std::nanf(""));
+        if (c.truth == c.counted) {
+          for (std::size_t a = 0; a < kMotionAngleCount; ++a) {
+            float worst = 0;
+            for (std::size_t r = 0; r < c.truth; ++r)
+              worst = std::max(worst, std::fabs(counted->repetitions[r].range[a] -
+                                                rec.truth.repetitions[r].range[a]));
+            c.worstError[a] = worst;
+          }
+        }
+        g.checks.push_back(c);
+      }
+    }
+    groups.push_back(std::move(g));
+  }
+  return groups;
+}
+
+Result<std::vector<SequenceCount>> evaluateRepeatedRecordings(const std::string& dir,
+                                                              std::size_t maxRepetitions) {
+  std::map<std::string, std::vector<Skeleton>> cache;
+  auto load = [&](const fs::path& p) -> Result<const std::vector<Skeleton>*> {
+    auto it = cache.find(p.string());
+    if (it == cache.end()) {
+      auto r = cli::loadRecording(p.string(), SkeletonFormat::KinectV1Text);
+      if (!r) return std::unexpected(r.error());
+      it = cache.emplace(p.string(), std::move(*r)).first;
+    }
+    return &it->second;
+  };
+  auto fileOf = [&](int m, bool correct, int subject, int take) {
+    char name[64];
+    std::snprintf(name, sizeof name, "m%02d/%s/m%02d_s%02d_e%02d.txt", m,
+                  correct ? "correct" : "incorrect", m, subject, take);
+    return fs::path(dir) / name;
+  };
+  std::vector<SequenceCount> out;
+  for (int m = 1; m <= 99; ++m) {
+    char movement[8];
+    std::snprintf(movement, sizeof movement, "m%02d", m);
+    if (!fs::is_directory(fs::path(dir) / movement)) continue;
+    for (int subject = 1; subject <= 99; ++subject) {
+      if (!fs::exists(fileOf(m, true, subject, 1))) continue;
+      // One repetition of another person as the expert.
+      const int expertSubject = subject == 1 ? 2 : 1;
+      if (!fs::exists(fileOf(m, true, expertSubject, 1))) continue;
+      auto expertFrames = load(fileOf(m, true, expertSubject, 1));
+      if (!expertFrames) return std::unexpected(expertFrames.error());
+      auto model = expertRepetitions(**expertFrames);
+      if (!model) return fail(model.error().code, std::string(movement) + ": " + model.error().message);
+      for (bool correct : {true, false}) {
+        for (int offset : {0, 4}) {
+          for (std::size_t k = 1; k <= maxRepetitions; ++k) {
+            std::vector<Skeleton> played;
+            bool complete = true;
+            for (std::size_t i = 0; i < k && complete; ++i) {
+              const fs::path p = fileOf(m, correct, subject, offset + 1 + int(i));
+              if (!fs::exists(p)) {
+                complete = false;
+                break;
+              }
+              auto f = load(p);
+              if (!f) return std::unexpected(f.error());
+              played.insert(played.end(), (*f)->begin(), (*f)->end());
+            }
+            if (!complete) continue;
+            for (std::size_t t = 0; t < played.size(); ++t)
+              played[t].timestampUs = std::int64_t(t) * kRoutineFramePeriodUs;
+            auto counted = countRepetitions(*model, played);
+            if (!counted) return std::unexpected(counted.error());
+            out.push_back({movement, subject, correct, k, counted->count});
+          }
+        }
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace tandem::eval

@@ -1,0 +1,46 @@
+#pragma once
+// The repetition evaluation (SPEC §13 "repetitions on real repetitions played in a row"):
+//  - virtual people (drivers/virtual) doing whole performances of each exercise, correct and with
+//    its mistake, counted against a virtual expert's recording and checked against the truth
+//    (repetition_truth.hpp): the count exactly, and each worked angle's range per repetition;
+//  - real recordings of one repetition per file (UI-PRMD's layout, mXX/{correct,incorrect}/
+//    mXX_sYY_eZZ.txt): k files of one person and movement played one after another are k
+//    repetitions, counted against one repetition of another person.
+
+#include <string>
+#include <vector>
+
+#include "core/repetitions.hpp"
+
+namespace tandem::eval {
+
+struct VirtualRepCheck {
+  std::string who;
+  bool mistaken = false;
+  std::size_t truth = 0, counted = 0;
+  MotionAngles worstError{};  // per angle, the largest |measured - true| range over repetitions
+};
+
+struct VirtualRepGroup {
+  std::string exercise;
+  std::size_t expertRepetitions = 0, phases = 0;
+  std::array<bool, kMotionAngleCount> worked{};
+  MotionAngles target{};
+  std::vector<VirtualRepCheck> checks;
+};
+
+// people: virtual people per exercise, each correct and mistaken.
+Result<std::vector<VirtualRepGroup>> evaluateVirtualRepetitions(std::size_t people);
+
+struct SequenceCount {
+  std::string movement;
+  int subject = 0;
+  bool correct = true;
+  std::size_t truth = 0, counted = 0;
+};
+
+// dir: the folder of mXX/{correct,incorrect}; k = 1..maxRepetitions files per sequence.
+Result<std::vector<SequenceCount>> evaluateRepeatedRecordings(const std::string& dir,
+                                                              std::size_t maxRepetitions = 6);
+
+}  // namespace tandem::eval
