@@ -8,9 +8,37 @@ namespace tandem {
 namespace {
 
 // The limbs a pose is made of: every feature but the HipRight one, which repeats the pelvis
-// direction (features.hpp).
+// direction (features.hpp), and the hands and feet: 8 cm limbs whose jitter turns them by tens of
+// degrees, and whose movement the forearm and shin carry.
 constexpr bool counted(std::size_t joint) {
-  return joint != kRootJoint && joint != index(Joint::HipRight);
+  return joint != kRootJoint && joint != index(Joint::HipRight) &&
+         joint != index(Joint::HandLeft) && joint != index(Joint::HandRight) &&
+         joint != index(Joint::FootLeft) && joint != index(Joint::FootRight);
+}
+
+// The same displacement of the other side of the body: left and right limbs exchanged, the body
+// frame's x (across) reversed. The pelvis feature (HipLeft to HipRight) also turns end for end.
+JointDirections mirrored(const JointDirections& d) noexcept {
+  constexpr std::array<std::size_t, kJointCount> kOther = {0,  1,  2,  3,  8,  9,  10, 11, 4,  5,
+                                                           6,  7,  16, 17, 18, 19, 12, 13, 14, 15};
+  JointDirections out = zeroJoints();
+  for (std::size_t i = 1; i < kJointCount; ++i) {
+    const Vec3& v = d[kOther[i]];
+    out[i] = Vec3(-v.x(), v.y(), v.z());
+  }
+  out[index(Joint::HipLeft)] = Vec3(d[index(Joint::HipLeft)].x(), -d[index(Joint::HipLeft)].y(),
+                                    -d[index(Joint::HipLeft)].z());
+  out[index(Joint::HipRight)] = Vec3::Zero();
+  return out;
+}
+
+// The median of a few values (sorted by insertion in place).
+float medianOf(std::span<float> v) noexcept {
+  for (std::size_t i = 1; i < v.size(); ++i)
+    for (std::size_t j = i; j > 0 && v[j - 1] > v[j]; --j) std::swap(v[j - 1], v[j]);
+  if (v.empty()) return 0;
+  const std::size_t h = v.size() / 2;
+  return v.size() % 2 ? v[h] : 0.5f * (v[h - 1] + v[h]);
 }
 
 float distance2(const JointDirections& a, const JointDirections& b) noexcept {
@@ -24,27 +52,34 @@ struct Excursion {
   std::size_t first = 0, last = 0;
   JointDirections away = zeroJoints();  // the mean displacement from the start pose, far part
   float awayNorm = 0;
+  std::vector<std::size_t> far;  // the far part's frames
 };
 
 // Excursions of the distance from the start pose, each with its mean displacement over its
 // frames beyond kExpertPeakShare (a plateau of several poses at about the same distance, as a
 // horse stance's steps and its hold, gives the same mean in every repetition, where its single
 // farthest frame may fall on any of them).
-std::vector<Excursion> excursions(std::span<const JointDirections> f, const JointDirections& start) {
-  std::vector<float> d(f.size());
-  float largest = 0;
+std::vector<Excursion> excursions(std::span<const JointDirections> f, const JointDirections& start,
+                                  float& largest) {
+  std::vector<float> raw(f.size()), d(f.size());
+  largest = 0;
   for (std::size_t t = 0; t < f.size(); ++t) {
-    d[t] = std::sqrt(distance2(f[t], start));
+    raw[t] = std::sqrt(distance2(f[t], start));
+    // The running median, as the counter reads it.
+    std::array<float, kSignalMedianFrames> v{};
+    const std::size_t n = std::min(t + 1, kSignalMedianFrames);
+    for (std::size_t i = 0; i < n; ++i) v[i] = raw[t - i];
+    d[t] = medianOf(std::span(v).first(n));
     largest = std::max(largest, d[t]);
   }
   std::vector<Excursion> out;
   if (largest <= 0) return out;
   bool inside = false;
   Excursion e;
-  std::size_t lastLow = 0, far = 0;
+  std::size_t lastLow = 0;
   auto close = [&](std::size_t last) {
     e.last = last;
-    for (std::size_t i = 1; i < kJointCount; ++i) e.away[i] /= float(far);
+    for (std::size_t i = 1; i < kJointCount; ++i) e.away[i] /= float(e.far.size());
     e.awayNorm = std::sqrt(distance2(e.away, zeroJoints()));
     out.push_back(e);
     inside = false;
@@ -54,13 +89,12 @@ std::vector<Excursion> excursions(std::span<const JointDirections> f, const Join
       inside = true;
       e = {};
       e.first = lastLow;
-      far = 0;
     }
     if (inside) {
       if (d[t] > kExpertPeakShare * largest) {
         for (std::size_t i = 1; i < kJointCount; ++i)
           if (counted(i)) e.away[i] += f[t][i] - start[i];
-        ++far;
+        e.far.push_back(t);
       }
       if (d[t] < kExpertReturnShare * largest) close(t);
     }
@@ -88,12 +122,16 @@ std::size_t period(const std::vector<Excursion>& ex) {
 }  // namespace
 
 JointDirections startPose(std::span<const JointDirections> features) noexcept {
+  const std::size_t n = std::min(features.size(), kRepStartPoseFrames);
   JointDirections start = zeroJoints();
-  for (std::size_t t = 0; t < std::min(features.size(), kRepStartPoseFrames); ++t)
-    for (std::size_t i = 1; i < kJointCount; ++i) start[i] += features[t][i];
+  std::array<float, kRepStartPoseFrames> v{};
   for (std::size_t i = 1; i < kJointCount; ++i) {
-    const float n = start[i].norm();
-    start[i] = n > 0 ? Vec3(start[i] / n) : Vec3::Zero();
+    for (int c = 0; c < 3; ++c) {
+      for (std::size_t t = 0; t < n; ++t) v[t] = features[t][i][c];
+      start[i][c] = medianOf(std::span(v).first(n));
+    }
+    const float norm = start[i].norm();
+    start[i] = norm > 0 ? Vec3(start[i] / norm) : Vec3::Zero();
   }
   return start;
 }
@@ -112,29 +150,19 @@ Result<BodyFrame> startBodyFrame(std::span<const Skeleton> frames) {
       trackedMedianSkeleton(frames.first(std::min(frames.size(), kRepStartPoseFrames))));
 }
 
-Result<RepetitionModel> findRepetitions(std::span<const Skeleton> expert) {
-  if (expert.size() < 2 * kRepStartPoseFrames)
-    return fail(ErrorCode::BadInput, "the expert's recording is too short for repetitions");
-  const std::vector<JointDirections> f = poseFeatures(expert);
-  const JointDirections start = startPose(f);
-  const std::vector<Excursion> ex = excursions(f, start);
-  if (ex.empty()) return fail(ErrorCode::Refused, "the expert does not move: no repetition");
-  float largest = 0;
-  for (const JointDirections& pose : f) largest = std::max(largest, distance2(pose, start));
-  const std::size_t p = period(ex);
-  if (p > kMaxRepetitionPhases)
-    return fail(ErrorCode::Refused, "the expert's movement has more than " +
-                                        std::to_string(kMaxRepetitionPhases) +
-                                        " parts that do not repeat");
-  RepetitionModel m;
+namespace {
+
+// The axes of a model of `p` excursions per repetition: each excursion's mean displacement over
+// its far part, averaged over the repetitions, scaled so that the expert's farthest frame along
+// it is 1 (the mean over its repetitions).
+void setAxes(RepetitionModel& m, std::span<const JointDirections> f, const JointDirections& start,
+             const std::vector<Excursion>& ex, std::size_t p) {
   m.phases = p;
-  m.returnDistance = kExpertReturnShare * std::sqrt(largest);
   const std::size_t reps = ex.size() / p;
   for (std::size_t k = 0; k < p; ++k) {
     JointDirections axis = zeroJoints();
     for (std::size_t r = 0; r < reps; ++r)
       for (std::size_t i = 0; i < kJointCount; ++i) axis[i] += ex[r * p + k].away[i] / float(reps);
-    // Scaled so that the expert's farthest frame along it is 1 (the mean over its repetitions).
     float peak = 0;
     for (std::size_t r = 0; r < reps; ++r) {
       const Excursion& e = ex[r * p + k];
@@ -148,16 +176,64 @@ Result<RepetitionModel> findRepetitions(std::span<const Skeleton> expert) {
       peak += most / float(reps);
     }
     m.axis[k] = axis;
+    m.mirroredAxis[k] = mirrored(axis);
     m.axisPeak[k] = peak;
   }
-  // The expert's repetitions and their ranges, measured as a user's are.
-  RepetitionCounter counter;
-  counter.configure(m, reps + 1);
-  for (const Skeleton& s : expert) counter.push(s);
-  if (counter.count() == 0)
-    return fail(ErrorCode::Refused, "the expert's repetitions could not be told apart");
-  m.expert.assign(counter.repetitions().begin(), counter.repetitions().end());
-  m.target = counter.meanRange();
+}
+
+}  // namespace
+
+Result<RepetitionModel> findRepetitions(std::span<const Skeleton> expert) {
+  if (expert.size() < 2 * kRepStartPoseFrames)
+    return fail(ErrorCode::BadInput, "the expert's recording is too short for repetitions");
+  const std::vector<JointDirections> f = poseFeatures(expert);
+  const JointDirections start = startPose(f);
+  float largest = 0;
+  const std::vector<Excursion> ex = excursions(f, start, largest);
+  if (ex.empty()) return fail(ErrorCode::Refused, "the expert does not move: no repetition");
+  RepetitionModel m;
+  m.returnDistance = kExpertReturnShare * largest;
+  const std::size_t p = period(ex);
+  bool whole = p > kMaxRepetitionPhases;
+  if (!whole) {
+    // The expert's repetitions and their ranges, measured as a user's are; where the counter
+    // does not find the repetitions the excursions make (a noisy recording's excursions that do
+    // not repeat), the recording is one repetition.
+    setAxes(m, f, start, ex, p);
+    whole = true;
+    // Back near the start pose where that finds every repetition of the expert's, each ended
+    // inside the recording; else also back along the axis (a recording cut before the return,
+    // as one repetition cut from a longer take).
+    for (bool alongAxis : {true, false}) {
+      m.backAlongAxis = alongAxis;
+      RepetitionCounter counter;
+      counter.configure(m, ex.size() + 1);
+      for (const Skeleton& s : expert) counter.push(s);
+      const bool cut = counter.finish(true);  // the expert's recording holds whole repetitions
+      if (counter.count() == ex.size() / p && (alongAxis || !cut)) {
+        whole = false;
+        m.expert.assign(counter.repetitions().begin(), counter.repetitions().end());
+        m.target = counter.meanRange();
+        break;
+      }
+    }
+  }
+  if (whole) {
+    Excursion all = ex.front();
+    all.last = ex.back().last;
+    for (std::size_t k = 1; k < ex.size(); ++k)
+      for (std::size_t i = 1; i < kJointCount; ++i) all.away[i] += ex[k].away[i];
+    for (std::size_t i = 1; i < kJointCount; ++i) all.away[i] /= float(ex.size());
+    for (std::size_t k = 1; k < ex.size(); ++k)
+      all.far.insert(all.far.end(), ex[k].far.begin(), ex[k].far.end());
+    setAxes(m, f, start, {all}, 1);
+    m.backAlongAxis = true;
+    AngleSmoother smoother;
+    AngleExtent extent;
+    for (const Skeleton& s : expert) extent.add(smoother.push(motionAngles(s)));
+    m.expert = {{0, expert.size() - 1, extent.ranges()}};
+    m.target = extent.ranges();
+  }
   float widest = -1;
   for (std::size_t a = 0; a < kMotionAngleCount; ++a) {
     m.worked[a] = m.target[a] >= kWorkedRangeDeg;
@@ -194,6 +270,7 @@ Result<RecordingRepetitions> countRepetitions(const RepetitionModel& model,
   RepetitionCounter counter;
   counter.configure(model, user.size() / 2 + 1);
   for (const Skeleton& s : *body) counter.push(s);
+  counter.finish();
   RecordingRepetitions out;
   out.count = counter.count();
   out.repetitions.assign(counter.repetitions().begin(), counter.repetitions().end());
@@ -216,6 +293,8 @@ void RepetitionCounter::reset() noexcept {
   peak_.fill(0);
   progress_ = 0;
   smoother_.reset();
+  signalFilled_ = signalNext_ = 0;
+  recentCount_ = recentNext_ = 0;
   extent_.reset();
   rangeSum_.fill(0);
 }
@@ -229,23 +308,39 @@ void RepetitionCounter::push(const Skeleton& s) noexcept {
   extent_.add(smoothed);
   const std::size_t t = frame_++;
   if (t < kRepStartPoseFrames) {
-    for (std::size_t i = 1; i < kJointCount; ++i) start_[i] += f[i];
-    if (t + 1 == kRepStartPoseFrames) {
-      for (std::size_t i = 1; i < kJointCount; ++i) {
-        const float n = start_[i].norm();
-        start_[i] = n > 0 ? Vec3(start_[i] / n) : Vec3::Zero();
-      }
-    }
+    first_[t] = f;
+    if (t + 1 == kRepStartPoseFrames) start_ = startPose(first_);
     return;
   }
+  // The signals, each its running median over kSignalMedianFrames: distance, then the axes.
+  // Signals: [0] the distance, [1, P] the progress along each axis, [P + 1, 2P] along each
+  // mirrored axis.
+  const std::size_t p = model_->phases;
+  Signals raw{};
+  raw[0] = std::sqrt(distance2(f, start_));
+  for (std::size_t k = 0; k < p; ++k) {
+    float dot = 0, other = 0;
+    for (std::size_t i = 0; i < kJointCount; ++i) {
+      if (!counted(i)) continue;
+      dot += (f[i] - start_[i]).dot(model_->axis[k][i]);
+      other += (f[i] - start_[i]).dot(model_->mirroredAxis[k][i]);
+    }
+    raw[k + 1] = model_->axisPeak[k] > 0 ? dot / model_->axisPeak[k] : 0.0f;
+    raw[p + k + 1] = model_->axisPeak[k] > 0 ? other / model_->axisPeak[k] : 0.0f;
+  }
+  signals_[signalNext_] = raw;
+  signalNext_ = (signalNext_ + 1) % kSignalMedianFrames;
+  signalFilled_ = std::min(signalFilled_ + 1, kSignalMedianFrames);
+  Signals now{};
+  for (std::size_t k = 0; k <= 2 * p; ++k) {
+    std::array<float, kSignalMedianFrames> v{};
+    for (std::size_t i = 0; i < signalFilled_; ++i) v[i] = signals_[i][k];
+    now[k] = medianOf(std::span(v).first(signalFilled_));
+  }
   float best = 0;
-  for (std::size_t k = 0; k < model_->phases; ++k) {
-    float dot = 0;
-    for (std::size_t i = 0; i < kJointCount; ++i)
-      if (counted(i)) dot += (f[i] - start_[i]).dot(model_->axis[k][i]);
-    const float p = model_->axisPeak[k] > 0 ? dot / model_->axisPeak[k] : 0.0f;
-    peak_[k] = std::max(peak_[k], p);
-    best = std::max(best, p);
+  for (std::size_t k = 0; k < 2 * p; ++k) {
+    peak_[k] = std::max(peak_[k], now[k + 1]);
+    best = std::max(best, now[k + 1]);
   }
   progress_ = best;
   if (!away_) {
@@ -253,20 +348,56 @@ void RepetitionCounter::push(const Skeleton& s) noexcept {
     if (!away_) peak_.fill(0);  // an excursion's peaks are those since it left
     return;
   }
-  if (std::sqrt(distance2(f, start_)) >= model_->returnDistance) return;
-  away_ = false;
-  const auto phase = static_cast<std::size_t>(
-      std::distance(peak_.begin(), std::max_element(peak_.begin(), peak_.begin() + model_->phases)));
-  peak_.fill(0);
-  if (excursionDone(phase)) {  // the next repetition starts from here
+  // Back: near the start pose, or (a person who rests elsewhere between repetitions) gone back
+  // along the axis by kReturnDrop of the expert's excursion from the furthest point.
+  float furthest = 0;
+  for (std::size_t k = 0; k < 2 * p; ++k) furthest = std::max(furthest, peak_[k]);
+  const bool back = now[0] < model_->returnDistance ||
+                    (model_->backAlongAxis && best <= kBackShare * furthest);
+  if (!back) return;
+  if (closeExcursion()) {  // the next repetition's range starts from here
     extent_.reset();
     extent_.add(smoothed);
   }
 }
 
-bool RepetitionCounter::excursionDone(std::size_t phase) noexcept {
+bool RepetitionCounter::closeExcursion() noexcept {
+  away_ = false;
+  // The excursion is the axis it went furthest along; the mirrored side only where it went
+  // clearly further (marching's left lift is also the mirror of its right lift).
   const std::size_t p = model_->phases;
-  if (phasesDone_ == 0 || phase != nextPhase_) phasesDone_ = 0;  // (re)start with this one
+  const auto direct = static_cast<std::size_t>(
+      std::distance(peak_.begin(), std::max_element(peak_.begin(), peak_.begin() + p)));
+  const auto other = static_cast<std::size_t>(std::distance(
+      peak_.begin(), std::max_element(peak_.begin() + p, peak_.begin() + 2 * p)));
+  const bool mirror = peak_[other] > kMirrorFactor * peak_[direct];
+  const float furthest = std::max(peak_[direct], peak_[other]);
+  peak_.fill(0);
+  // A half repetition: short of kHalfShare of this person's own recent excursions.
+  std::array<float, kTypicalExcursions> recent{};
+  std::copy(recentPeaks_.begin(), recentPeaks_.end(), recent.begin());
+  const float typical = recentCount_ ? medianOf(std::span(recent).first(recentCount_)) : 0.0f;
+  if (furthest < kHalfShare * typical) {
+    phasesDone_ = 0;
+    return false;
+  }
+  recentPeaks_[recentNext_] = furthest;
+  recentNext_ = (recentNext_ + 1) % kTypicalExcursions;
+  recentCount_ = std::min(recentCount_ + 1, kTypicalExcursions);
+  return excursionDone(mirror ? other - p : direct, mirror);
+}
+
+bool RepetitionCounter::finish(bool countUnderWay) noexcept {
+  if (!away_ || !(countUnderWay || progress_ < kCountedProgress)) return false;
+  closeExcursion();
+  return true;
+}
+
+bool RepetitionCounter::excursionDone(std::size_t phase, bool mirror) noexcept {
+  const std::size_t p = model_->phases;
+  // (Re)start with this one where it is not the next of the repetition under way.
+  if (phasesDone_ == 0 || phase != nextPhase_ || mirror != mirror_) phasesDone_ = 0;
+  mirror_ = mirror;
   ++phasesDone_;
   nextPhase_ = (phase + 1) % p;
   if (phasesDone_ < p) return false;

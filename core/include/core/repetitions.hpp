@@ -42,8 +42,15 @@ inline constexpr std::size_t kRepStartPoseFrames = 10;
 inline constexpr float kExpertPeakShare = 0.5f;
 inline constexpr float kExpertReturnShare = 0.3f;
 inline constexpr float kSamePeakShare = 0.5f;
-inline constexpr float kCountedProgress = 0.6f;
+inline constexpr float kCountedProgress = 0.5f;
+inline constexpr float kBackShare = 0.4f;
+inline constexpr float kHalfShare = 0.6f;
 inline constexpr float kWorkedRangeDeg = 20.0f;
+inline constexpr float kMirrorFactor = 1.5f;
+// The distance and progress signals are each the running median of this many frames (a sixth
+// of a second): a single mistracked frame is neither a peak nor a return.
+inline constexpr std::size_t kSignalMedianFrames = 5;
+inline constexpr std::size_t kTypicalExcursions = 5;
 // Excursions per repetition and repetitions in an expert recording that are told apart.
 inline constexpr std::size_t kMaxRepetitionPhases = 8;
 
@@ -55,7 +62,12 @@ struct RepetitionRange {
 struct RepetitionModel {
   std::size_t phases = 0;  // excursions per repetition
   std::array<JointDirections, kMaxRepetitionPhases> axis{};
+  std::array<JointDirections, kMaxRepetitionPhases> mirroredAxis{};  // the other side's
   std::array<float, kMaxRepetitionPhases> axisPeak{};  // the expert's farthest projection
+  // Back from an excursion also where the progress has fallen to kBackShare of its peak: true
+  // where that finds the expert's own repetitions (not for excursions of several poses, whose
+  // progress along the one axis dips between them).
+  bool backAlongAxis = true;
   float returnDistance = 0;  // back at the start pose: kExpertReturnShare of the largest distance
   std::vector<RepetitionRange> expert;  // the expert's repetitions
   MotionAngles target{};                // mean range per repetition over the expert's
@@ -98,6 +110,11 @@ class RepetitionCounter {
   void reset() noexcept;
   // One user frame in the user's body frame.
   void push(const Skeleton& userInBodyFrame) noexcept;
+  // The session's end: an excursion that has passed kCountedProgress and come back below it
+  // (on its way back to the start pose when the recording stops) counts.
+  // countUnderWay: any excursion under way counts (the expert's recording, whole by definition).
+  // True when it closed one.
+  bool finish(bool countUnderWay = false) noexcept;
 
   std::size_t count() const noexcept { return count_; }
   std::span<const RepetitionRange> repetitions() const noexcept {
@@ -109,7 +126,8 @@ class RepetitionCounter {
   float progress() const noexcept { return progress_; }
 
  private:
-  bool excursionDone(std::size_t phase) noexcept;  // true when it completes a repetition
+  bool closeExcursion() noexcept;  // true when it completes a repetition
+  bool excursionDone(std::size_t phase, bool mirror) noexcept;  // true when it completes a repetition
 
   const RepetitionModel* model_ = nullptr;
   std::vector<RepetitionRange> recorded_;  // capacity from configure()
@@ -117,9 +135,17 @@ class RepetitionCounter {
   JointWeights weights_{};
   std::size_t frame_ = 0, count_ = 0, phasesDone_ = 0, nextPhase_ = 0, repFirst_ = 0;
   bool away_ = false;  // in an excursion that has passed kCountedProgress
-  std::array<float, kMaxRepetitionPhases> peak_{};  // per axis, the excursion's largest progress
+  bool mirror_ = false;  // the repetition under way is the expert's mirrored
+  // Per axis (then per mirrored axis), the excursion's largest progress.
+  std::array<float, 2 * kMaxRepetitionPhases> peak_{};
   float progress_ = 0;
   AngleSmoother smoother_;
+  std::array<JointDirections, kRepStartPoseFrames> first_{};
+  using Signals = std::array<float, 2 * kMaxRepetitionPhases + 1>;
+  std::array<Signals, kSignalMedianFrames> signals_{};
+  std::size_t signalFilled_ = 0, signalNext_ = 0;
+  std::array<float, kTypicalExcursions> recentPeaks_{};
+  std::size_t recentCount_ = 0, recentNext_ = 0;
   AngleExtent extent_;
   MotionAngles rangeSum_{};
 };

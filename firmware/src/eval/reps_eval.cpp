@@ -1,5 +1,6 @@
 #include "eval/reps_eval.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -140,10 +141,18 @@ Result<std::vector<SequenceCount>> evaluateRepeatedRecordings(const std::string&
     if (!fs::is_directory(fs::path(dir) / movement)) continue;
     for (int subject = 1; subject <= 99; ++subject) {
       if (!fs::exists(fileOf(m, true, subject, 1))) continue;
-      // One repetition of another person as the expert.
+      // One repetition of another person as the expert: of their correct takes, the one of the
+      // median length (a take cut short or drawn out is not what an expert records).
       const int expertSubject = subject == 1 ? 2 : 1;
-      if (!fs::exists(fileOf(m, true, expertSubject, 1))) continue;
-      auto expertFrames = load(fileOf(m, true, expertSubject, 1));
+      std::vector<std::pair<std::size_t, int>> takes;
+      for (int take = 1; fs::exists(fileOf(m, true, expertSubject, take)); ++take) {
+        auto f = load(fileOf(m, true, expertSubject, take));
+        if (!f) return std::unexpected(f.error());
+        takes.emplace_back((*f)->size(), take);
+      }
+      if (takes.empty()) continue;
+      std::ranges::sort(takes);
+      auto expertFrames = load(fileOf(m, true, expertSubject, takes[(takes.size() - 1) / 2].second));
       if (!expertFrames) return std::unexpected(expertFrames.error());
       auto model = expertRepetitions(**expertFrames);
       if (!model) return fail(model.error().code, std::string(movement) + ": " + model.error().message);
