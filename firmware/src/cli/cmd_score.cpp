@@ -14,6 +14,7 @@
 #include "cli/number.hpp"
 #include "cli/recording_input.hpp"
 #include "core/grading.hpp"
+#include "core/repetitions.hpp"
 
 namespace tandem::cli {
 namespace {
@@ -39,7 +40,56 @@ void printText(const GradeResult& r, std::size_t expertFrames, std::size_t windo
   }
 }
 
-void printJson(const GradeResult& r, GradingMethod method) {
+// Repetitions and range of motion (core/repetitions.hpp), where the expert's recording has any.
+struct Repetitions {
+  RepetitionModel model;
+  RecordingRepetitions user;
+};
+
+std::optional<Repetitions> repetitionsOf(std::span<const Skeleton> expert,
+                                         std::span<const Skeleton> user) {
+  auto model = expertRepetitions(expert);
+  if (!model) return std::nullopt;
+  auto counted = countRepetitions(*model, user);
+  if (!counted) return std::nullopt;
+  return Repetitions{std::move(*model), std::move(*counted)};
+}
+
+void printRepetitionsText(const std::optional<Repetitions>& reps) {
+  if (!reps) {
+    std::printf("\nrepetitions: none found in the expert's recording\n");
+    return;
+  }
+  std::printf("\nrepetitions %zu of %zu\n", reps->user.count, reps->model.repetitions());
+  for (std::size_t a = 0; a < kMotionAngleCount; ++a) {
+    if (!reps->model.worked[a]) continue;
+    std::printf("%-26.*s %6.1f deg of %6.1f\n", int(motionAngleName(a).size()),
+                motionAngleName(a).data(), double(reps->user.meanRange[a]),
+                double(reps->model.target[a]));
+  }
+}
+
+void addRepetitionsJson(JsonWriter& j, const std::optional<Repetitions>& reps) {
+  if (!reps) {
+    j.key("reps").value(0).key("reps_target").value(0);  // the expert does not repeat a movement
+    j.key("rom").beginObject().endObject();
+    return;
+  }
+  j.key("reps").value(reps->user.count).key("reps_target").value(reps->model.repetitions());
+  j.key("rom").beginObject();
+  for (std::size_t a = 0; a < kMotionAngleCount; ++a) {
+    if (!reps->model.worked[a]) continue;
+    j.key(motionAngleName(a)).beginObject();
+    j.key("reached").value(double(reps->user.meanRange[a]), 1);
+    j.key("target").value(double(reps->model.target[a]), 1);
+    j.key("per_repetition").beginArray();
+    for (const RepetitionRange& r : reps->user.repetitions) j.value(double(r.range[a]), 1);
+    j.endArray().endObject();
+  }
+  j.endObject();
+}
+
+void printJson(const GradeResult& r, GradingMethod method, const std::optional<Repetitions>& reps) {
   JsonWriter j;
   j.beginObject().key("session_cost").value(double(r.sessionCost)).key("frames").value(r.frames);
   j.key("method").value(method == GradingMethod::Paper ? "paper" : "product");
@@ -48,7 +98,9 @@ void printJson(const GradeResult& r, GradingMethod method) {
   for (std::size_t i = 0; i < kJointCount; ++i) j.key(jointName(i)).value(double(r.jointCosts[i]));
   j.endObject().key("limbs").beginObject();
   for (std::size_t k = 0; k < kLimbCount; ++k) j.key(limbName(k)).value(double(r.limbScores[k]));
-  j.endObject().endObject();
+  j.endObject();
+  addRepetitionsJson(j, reps);
+  j.endObject();
   std::printf("%s\n", j.str().c_str());
 }
 
@@ -109,10 +161,12 @@ int runScore(std::span<const std::string_view> argv) {
                ? kExitBadInput
                : kExitFailure;
   }
+  const auto reps = repetitionsOf(*expert, *user);
   if (json) {
-    printJson(*result, options.method);
+    printJson(*result, options.method, reps);
   } else {
     printText(*result, expert->size(), options.window, options.method);
+    printRepetitionsText(reps);
   }
   return kExitOk;
 }

@@ -5,7 +5,10 @@
 //   DIR/SENSOR/truth.csv          true joints in that sensor's frame with visibility
 //   DIR/SENSOR/skeleton.csv       the SDK-like skeleton, the project's skeleton CSV
 //   DIR/SENSOR/raw/NNNNNN.png     with --raw: the 11-bit disparity values (2047 = no reading)
-// and DIR/truth.csv, the true joints in the room frame.
+// and DIR/truth.csv, the true joints in the room frame; for an exercise DIR/truth.json, the true
+// repetitions (whole cycles of the exercise) and joint angles (virtual_kinect/repetition_truth.hpp):
+//   {"exercise", "mistake", "cycle_seconds", "repetitions", "repetition_frames": [[first, last]],
+//    "rom": {angle: [range per repetition]}, "angles": {angle: [degrees per frame]}}
 
 #include <cmath>
 #include <cstdio>
@@ -17,11 +20,13 @@
 
 #include "cli/command.hpp"
 #include "cli/command_line.hpp"
+#include "cli/json.hpp"
 #include "cli/number.hpp"
 #include "core/colour_map.hpp"
 #include "core/skeleton_text.hpp"
 #include "display/png_writer.hpp"
 #include "virtual_kinect/bvh.hpp"
+#include "virtual_kinect/repetition_truth.hpp"
 #include "virtual_kinect/virtual_kinect.hpp"
 
 namespace tandem::cli {
@@ -99,6 +104,29 @@ std::string truthHeader(bool withVisibility) {
   return h + "\n";
 }
 
+std::string truthJson(const std::string& exercise, bool mistake, const RepetitionTruth& t) {
+  JsonWriter j;
+  j.beginObject().key("exercise").value(exercise).key("mistake").value(mistake ? 1 : 0);
+  j.key("cycle_seconds").value(t.cycleSeconds, 3).key("repetitions").value(t.repetitions.size());
+  j.key("repetition_frames").beginArray();
+  for (const RepetitionRange& r : t.repetitions)
+    j.beginArray().value(r.first).value(r.last).endArray();
+  j.endArray().key("rom").beginObject();
+  for (std::size_t a = 0; a < kMotionAngleCount; ++a) {
+    j.key(motionAngleName(a)).beginArray();
+    for (const RepetitionRange& r : t.repetitions) j.value(double(r.range[a]), 2);
+    j.endArray();
+  }
+  j.endObject().key("angles").beginObject();
+  for (std::size_t a = 0; a < kMotionAngleCount; ++a) {
+    j.key(motionAngleName(a)).beginArray();
+    for (const MotionAngles& m : t.angles) j.value(double(m[a]), 2);
+    j.endArray();
+  }
+  j.endObject().endObject();
+  return j.str() + "\n";
+}
+
 bool writeText(const fs::path& path, const std::string& text) {
   std::ofstream f(path, std::ios::binary);
   f << text;
@@ -174,6 +202,7 @@ int runSimulate(std::span<const std::string_view> args) {
   }
 
   std::shared_ptr<const MotionSource> motion;
+  std::shared_ptr<const Performance> performance;  // an exercise's, for truth.json
   double cycle = 10.0;
   std::string what;
   if (bvhPath) {
@@ -195,6 +224,7 @@ int runSimulate(std::span<const std::string_view> args) {
     auto perf = std::make_shared<Performance>(exerciseClip(*ex, mistake), person);
     cycle = perf->cycleWallSeconds();
     motion = perf;
+    performance = perf;
     what = *name + (mistake ? " (mistake)" : "");
   }
   const double duration = *seconds > 0 ? *seconds : cycle;
@@ -235,6 +265,8 @@ int runSimulate(std::span<const std::string_view> args) {
   }
 
   std::vector<std::string> truthText(sensors.size());
+  std::vector<std::int64_t> frameTimes;
+  frameTimes.reserve(frames);
   std::vector<std::vector<Skeleton>> sdk(sensors.size());
   std::string roomText =
       "# tandem-virtual-truth 1\n# room frame: metres, +y up, +z the way the person faces at rest, "
@@ -268,6 +300,7 @@ int runSimulate(std::span<const std::string_view> args) {
       }
       truthText[i] += line + "\n";
       if (i == 0) {
+        frameTimes.push_back(t.timestampUs);
         std::string r = buf;
         for (std::size_t j = 0; j < kJointCount; ++j) appendCoords(r, t.room[j]);
         roomText += r + "\n";
@@ -304,6 +337,12 @@ int runSimulate(std::span<const std::string_view> args) {
     std::fprintf(stderr, "tandem simulate: cannot write %s\n", (root / "truth.csv").c_str());
     return kExitFailure;
   }
+  if (performance &&
+      !writeText(root / "truth.json", truthJson(*exerciseText, mistake,
+                                                repetitionTruth(*performance, frameTimes)))) {
+    std::fprintf(stderr, "tandem simulate: cannot write %s\n", (root / "truth.json").c_str());
+    return kExitFailure;
+  }
   std::printf(
       "simulated %s: %llu frames at 30 Hz (%.2f s), person seed %llu, stature %.2f m, breadth "
       "%.2f\n",
@@ -325,6 +364,8 @@ int runSimulate(std::span<const std::string_view> args) {
     std::printf("  %s/skeleton.csv (SDK-like skeleton, tandem CSV)\n", dir.c_str());
   }
   std::printf("  %s (true joints, room frame)\n", (root / "truth.csv").c_str());
+  if (performance)
+    std::printf("  %s (true repetitions and joint angles)\n", (root / "truth.json").c_str());
   return kExitOk;
 }
 
