@@ -17,3 +17,8 @@ tandem_test(test_simulate_command firmware
   SOURCES simulate_command_test.cpp
   LIBS tandem_firmware)
 target_include_directories(test_simulate_command PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src)
+
+# Repetitions and range of motion on the virtual person's true joints.
+tandem_test(test_repetitions unit
+  SOURCES repetitions_test.cpp
+  LIBS tandem::virtual tandem_alloc_counter)

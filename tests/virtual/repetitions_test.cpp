@@ -1,0 +1,154 @@
+// Repetitions and range of motion (core/repetitions.hpp) on the virtual person's true joints:
+// whole cycles are counted, a half repetition and a cut last cycle are not, a pause changes
+// nothing, the ranges match the truth, and counting allocates nothing per frame.
+
+#include "core/repetitions.hpp"
+
+#include <cmath>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "alloc_counter.hpp"
+#include "virtual_kinect/repetition_truth.hpp"
+
+namespace tandem::virt {
+namespace {
+
+constexpr double kPeriod = 1.0 / 30.0;
+
+// The true skeleton at each frame, the person's pose optionally replaced (half a cycle, a pause).
+struct Take {
+  std::vector<Skeleton> frames;
+  std::vector<std::int64_t> times;
+};
+
+template <class PoseAt>
+Take record(const Performance& p, double seconds, PoseAt poseAt) {
+  Take t;
+  const Vec3 origin = p.jointsAt(0)[index(Joint::HipCenter)];
+  for (double s = 0; s < seconds; s += kPeriod) {
+    t.frames.push_back(trueBodySkeleton(poseJoints(poseAt(s), p.dimensions()), origin));
+    t.times.push_back(std::llround(s * 1e6));
+  }
+  return t;
+}
+
+Take whole(const Performance& p, double cycles) {
+  const double end = cycles * p.clipCycleSeconds();
+  double seconds = 0;
+  while (p.performanceSeconds(seconds) < end) seconds += kPeriod;
+  return record(p, seconds + 0.5, [&](double s) { return p.poseAt(s); });
+}
+
+RepetitionModel expertOf(Exercise e) {
+  PersonVariation v = PersonVariation::fromSeed(1);
+  v.shape.stature = 1.80f;
+  const Performance expert(exerciseClip(e, false), v);
+  auto m = expertRepetitions(whole(expert, 2).frames);
+  EXPECT_TRUE(m.has_value());
+  return m ? *m : RepetitionModel{};
+}
+
+TEST(Repetitions, TheExpertsTwoCyclesAreTwoRepetitionsOfEveryExercise) {
+  for (Exercise e : kExercises) {
+    const RepetitionModel m = expertOf(e);
+    EXPECT_EQ(m.repetitions(), 2u) << exerciseName(e);
+    // Marching's left and right lifts, and the forms' two mirrored sides, are one repetition.
+    const bool twoSided = e == Exercise::Marching || e == Exercise::BrushKnee ||
+                          e == Exercise::HorseMane;
+    EXPECT_EQ(m.phases, twoSided ? 2u : 1u) << exerciseName(e);
+  }
+}
+
+TEST(Repetitions, EveryWholeCycleIsCountedAndItsRangeIsTheTruths) {
+  for (Exercise e : kExercises) {
+    const RepetitionModel model = expertOf(e);
+    for (bool mistake : {false, true}) {
+      const Performance user(exerciseClip(e, mistake), PersonVariation::fromSeed(4));
+      const Take take = whole(user, 3);
+      const RepetitionTruth truth = repetitionTruth(user, take.times);
+      ASSERT_EQ(truth.repetitions.size(), 3u);
+      auto counted = countRepetitions(model, take.frames);
+      ASSERT_TRUE(counted.has_value());
+      EXPECT_EQ(counted->count, 3u) << exerciseName(e) << (mistake ? " mistaken" : "");
+      if (counted->count != 3u) continue;
+      for (std::size_t r = 0; r < 3; ++r) {
+        for (std::size_t a = 0; a < kMotionAngleCount; ++a) {
+          if (!model.worked[a]) continue;
+          EXPECT_NEAR(counted->repetitions[r].range[a], truth.repetitions[r].range[a], 2.0)
+              << exerciseName(e) << " " << motionAngleName(a) << " repetition " << r;
+        }
+      }
+    }
+  }
+}
+
+TEST(Repetitions, AHalfRepetitionIsNotCounted) {
+  const RepetitionModel model = expertOf(Exercise::BarCurl);
+  const Performance user(exerciseClip(Exercise::BarCurl, false), PersonVariation::fromSeed(4));
+  const PoseParams start = user.poseAt(0);
+  const double cycle = user.clipCycleSeconds();
+  double end = 0;
+  while (user.performanceSeconds(end) < 3 * cycle) end += kPeriod;
+  // The second of three curls goes half way up and back.
+  const Take take = record(user, end + 0.5, [&](double s) {
+    const double tau = user.performanceSeconds(s);
+    const PoseParams p = user.poseAt(s);
+    return tau >= cycle && tau < 2 * cycle ? scaledAbout(p, start, 0.5f) : p;
+  });
+  auto counted = countRepetitions(model, take.frames);
+  ASSERT_TRUE(counted.has_value());
+  EXPECT_EQ(counted->count, 2u);
+}
+
+TEST(Repetitions, ACycleCutShortIsNotCounted) {
+  const RepetitionModel model = expertOf(Exercise::BarCurl);
+  const Performance user(exerciseClip(Exercise::BarCurl, false), PersonVariation::fromSeed(4));
+  // Two whole curls, then the recording stops at the top of the third.
+  double end = 0;
+  while (user.performanceSeconds(end) < 2.6 * user.clipCycleSeconds()) end += kPeriod;
+  const Take take = record(user, end, [&](double s) { return user.poseAt(s); });
+  EXPECT_EQ(repetitionTruth(user, take.times).repetitions.size(), 2u);
+  auto counted = countRepetitions(model, take.frames);
+  ASSERT_TRUE(counted.has_value());
+  EXPECT_EQ(counted->count, 2u);
+}
+
+TEST(Repetitions, APauseAtTheTopChangesNothing) {
+  const RepetitionModel model = expertOf(Exercise::VerticalPress);
+  const Performance user(exerciseClip(Exercise::VerticalPress, false),
+                         PersonVariation::fromSeed(5));
+  const double cycle = user.clipCycleSeconds();
+  double end = 0;
+  while (user.performanceSeconds(end) < 2 * cycle) end += kPeriod;
+  // Three seconds held at the top of the first press (performance time frozen there).
+  double top = 0;
+  while (user.performanceSeconds(top) < 0.6 * cycle) top += kPeriod;
+  const Take take = record(user, end + 3.5, [&](double s) {
+    return user.poseAt(s < top ? s : s < top + 3.0 ? top : s - 3.0);
+  });
+  auto counted = countRepetitions(model, take.frames);
+  ASSERT_TRUE(counted.has_value());
+  EXPECT_EQ(counted->count, 2u);
+}
+
+TEST(Repetitions, CountingAllocatesNothingPerFrame) {
+  if (!test::allocationCountingAvailable()) GTEST_SKIP() << "allocation counting unavailable";
+  const RepetitionModel model = expertOf(Exercise::Marching);
+  const Performance user(exerciseClip(Exercise::Marching, false), PersonVariation::fromSeed(3));
+  const Take take = whole(user, 3);
+  RepetitionCounter counter;
+  counter.configure(model, 16);
+  std::size_t allocations = 0;
+  {
+    test::AllocationCounter c;
+    for (const Skeleton& s : take.frames) counter.push(s);
+    allocations = c.count();
+  }
+  EXPECT_EQ(allocations, 0u);
+  EXPECT_EQ(counter.count(), 3u);
+}
+
+}  // namespace
+}  // namespace tandem::virt
