@@ -67,6 +67,38 @@ TEST(SimulateCommand, WritesDepthColourTruthAndSkeletonsPerSensor) {
   fs::remove_all(dir);
 }
 
+// The number after "key": in a JSON text (-1 when absent).
+double jsonNumberAfter(const std::string& json, const std::string& key) {
+  const auto at = json.find("\"" + key + "\":");
+  return at == std::string::npos ? -1 : std::stod(json.substr(at + key.size() + 3));
+}
+
+TEST(SimulateCommand, TruthJsonHoldsTheRepetitionsThatScoreCounts) {
+  const fs::path dir = fs::temp_directory_path() / "tandem-simulate-reps";
+  fs::remove_all(dir);
+  const std::string expertDir = (dir / "expert").string(), userDir = (dir / "user").string();
+  ASSERT_EQ(simulate({"--exercise", "bar-curl", "--seconds", "10", "--skeleton-only", "--sensors",
+                      "front", "--seed", "1", "--out", expertDir}),
+            cli::kExitOk);
+  ASSERT_EQ(simulate({"--exercise", "bar-curl", "--seconds", "13", "--skeleton-only", "--sensors",
+                      "front", "--seed", "3", "--out", userDir}),
+            cli::kExitOk);
+  const std::string truth = readAll(dir / "user" / "truth.json");
+  const double reps = jsonNumberAfter(truth, "repetitions");
+  EXPECT_GE(reps, 2);  // 13 s of curls of 3.4-5 s each, the last one cut short
+  EXPECT_NE(truth.find("\"left elbow flexion\":["), std::string::npos);
+  const std::string e = (dir / "expert" / "front" / "skeleton.csv").string();
+  const std::string u = (dir / "user" / "front" / "skeleton.csv").string();
+  std::vector<std::string_view> score = {"--expert", e, "--user", u, "--json"};
+  testing::internal::CaptureStdout();
+  EXPECT_EQ(cli::runScore(score), cli::kExitOk);
+  const std::string json = testing::internal::GetCapturedStdout();
+  EXPECT_EQ(jsonNumberAfter(json, "reps"), reps) << json;
+  EXPECT_NE(json.find("\"rom\":{\"left elbow flexion\":{\"reached\":"), std::string::npos)
+      << json;
+  fs::remove_all(dir);
+}
+
 TEST(SimulateCommand, ListsAndRefusesBadArguments) {
   EXPECT_EQ(simulate({"--list"}), cli::kExitOk);
   EXPECT_EQ(simulate({"--exercise", "moonwalk", "--out", "/tmp/x"}), cli::kExitBadInput);
