@@ -2,23 +2,32 @@
 // Repetitions (SPEC §8, §7.2): the expert's movement cycles found in the routine's recording, and
 // a user's counted against them, with the range of motion of each counted repetition.
 //
-// A pose is its limb directions (features.hpp, the product's: the pelvis for the hips). An
-// excursion is a stretch where the pose leaves the start pose and comes back.
-//  - The expert (at load): the distance from the start pose (the first kStartPoseFrames' mean
-//    direction per limb), summed over the limbs as one vector; an excursion rises beyond
-//    kExpertPeakShare of the recording's largest distance and ends below kExpertReturnShare of
-//    it. One repetition is the shortest run of excursions that repeats: marching's left lift and
-//    right lift, or brush knee's two mirrored sides, make one repetition of two excursions, since
-//    the left lift's peak pose is unlike the right's (their distance beyond kSamePeakShare of
-//    their distances from the start pose). A recording whose excursions do not repeat is one
-//    repetition. Each excursion of the repetition gives an axis: the mean over the repetitions of
-//    its peak pose minus the start pose.
-//  - The user (per frame): the progress along each axis, the projection of the pose minus the
-//    user's own start pose onto it, 1 at the expert's peak. An excursion counts once its progress
-//    has passed kCountedProgress and fallen back below kReturnedProgress (hysteresis: jitter and
-//    pauses at the top or the bottom count nothing); a repetition counts once its excursions
-//    have been done in their order (starting with any of them). A half repetition stays below
-//    kCountedProgress and is not counted; a limb moved the wrong way projects little.
+// A pose is its limb directions (features.hpp, the product's: the pelvis for the hips; the hands
+// and feet left out, 8 cm limbs that jitter by tens of degrees). An excursion is a stretch where
+// the pose leaves the start pose (the component-wise median of the first kRepStartPoseFrames)
+// and comes back.
+//  - The expert (at load): the distance from the start pose over all limbs as one vector (its
+//    running median over kSignalMedianFrames); an excursion rises beyond kExpertPeakShare of the
+//    recording's largest distance and ends below kExpertReturnShare of it. One repetition is the
+//    shortest run of excursions that repeats: marching's left and right lifts, or brush knee's
+//    two mirrored sides, make one repetition of two excursions, since their mean displacements
+//    over their far parts differ by more than kSamePeakShare of their lengths. A recording whose
+//    excursions do not repeat is one repetition. Each excursion of the repetition gives an axis:
+//    its mean displacement over the far part, averaged over the repetitions, scaled so that the
+//    expert's furthest frame along it is 1.
+//  - The user (per frame): the progress along each axis and along its mirror (the other side of
+//    the body), the projection of the pose minus the user's own start pose, each signal its
+//    running median. An excursion starts once a progress passes kCountedProgress and ends when
+//    the pose is back within kExpertReturnShare of the expert's largest distance, or, where
+//    that finds the expert's own repetitions (RepetitionModel::backAlongAxis), when the
+//    progress has fallen to kBackShare of the excursion's peak: a person who rests a little
+//    away from where they started. Its phase is the axis it went furthest along (the mirrored
+//    one only beyond kMirrorFactor times further). An excursion short of kHalfShare of the
+//    median peak of the person's last kTypicalExcursions is a half repetition: not counted. A
+//    repetition counts once its excursions have been done in their order (from any of them).
+//    Jitter and pauses at the top or the bottom count nothing (hysteresis and medians).
+//    Constants chosen on UI-PRMD subjects 1-2 among those that count every virtual performance
+//    exactly (README "Repetitions and range of motion").
 //  - Range of motion (range_of_motion.hpp): per counted repetition, each angle's range over the
 //    frames since the previous repetition was counted (so the rest before it is included); the
 //    target is the same measured on the expert's own recording, mean over its repetitions. The
