@@ -33,7 +33,7 @@ std::span<const Command> commands() {
       Command{"sensors", "list and stream the Kinects [--stream S] [--save-depth F.png] [--json]",
               runSensors},
       Command{"simulate", "render the virtual Kinect (exercise, sensors) to files", runSimulate},
-      Command{"eval", "evaluations: grading, tracking (tandem eval NAME --help)", runEval},
+      Command{"eval", "evaluations: grading, tracking, reps (tandem eval NAME --help)", runEval},
       Command{"demo", "the whole kiosk on two virtual Kinects, idle to result [--out DIR]", runDemo},
       Command{"kiosk", "the kiosk service: sensors, buttons, screen [--config FILE] [--state DIR]", runKiosk},
       Command{"routines", "list the routine library [--json]; make the shipped ones", runRoutines},
