@@ -1,0 +1,162 @@
+#pragma once
+// Repetitions (SPEC §8, §7.2): the expert's movement cycles found in the routine's recording, and
+// a user's counted against them, with the range of motion of each counted repetition.
+//
+// A pose is its limb directions (features.hpp, the product's: the pelvis for the hips; the hands
+// and feet left out, 8 cm limbs that jitter by tens of degrees). An excursion is a stretch where
+// the pose leaves the start pose (the component-wise median of the first kRepStartPoseFrames)
+// and comes back.
+//  - The expert (at load): the distance from the start pose over all limbs as one vector (its
+//    running median over kSignalMedianFrames); an excursion rises beyond kExpertPeakShare of the
+//    recording's largest distance and ends below kExpertReturnShare of it. One repetition is the
+//    shortest run of excursions that repeats: marching's left and right lifts, or brush knee's
+//    two mirrored sides, make one repetition of two excursions, since their mean displacements
+//    over their far parts differ by more than kSamePeakShare of their lengths. A recording whose
+//    excursions do not repeat is one repetition. Each excursion of the repetition gives an axis:
+//    its mean displacement over the far part, averaged over the repetitions, scaled so that the
+//    expert's furthest frame along it is 1.
+//  - The user (per frame): the progress along each axis and along its mirror (the other side of
+//    the body), the projection of the pose minus the user's own start pose, each signal its
+//    running median. An excursion starts once a progress passes kCountedProgress and ends when
+//    the pose is back within kExpertReturnShare of the expert's largest distance, or, where
+//    that finds the expert's own repetitions (RepetitionModel::backAlongAxis), when the
+//    progress has fallen to kBackShare of the excursion's peak: a person who rests a little
+//    away from where they started. Its phase is the axis it went furthest along (the mirrored
+//    one only beyond kMirrorFactor times further). An excursion short of kHalfShare of the
+//    median peak of the person's last kTypicalExcursions is a half repetition: not counted. A
+//    repetition counts once its excursions have been done in their order (from any of them).
+//    Jitter and pauses at the top or the bottom count nothing (hysteresis and medians).
+//    Constants chosen on UI-PRMD subjects 1-2 among those that count every virtual performance
+//    exactly (README "Repetitions and range of motion").
+//  - Range of motion (range_of_motion.hpp): per counted repetition, each angle's range over the
+//    frames since the previous repetition was counted (so the rest before it is included); the
+//    target is the same measured on the expert's own recording, mean over its repetitions. The
+//    angles the exercise works are those whose target is at least kWorkedRangeDeg.
+// \context findRepetitions() at the start of a session (allocates); RepetitionCounter::push()
+// per frame (allocates nothing, never throws).
+
+#include <array>
+#include <cstddef>
+#include <span>
+#include <vector>
+
+#include "core/body_frame.hpp"
+#include "core/features.hpp"
+#include "core/range_of_motion.hpp"
+#include "core/result.hpp"
+
+namespace tandem {
+
+inline constexpr std::size_t kRepStartPoseFrames = 10;
+inline constexpr float kExpertPeakShare = 0.5f;
+inline constexpr float kExpertReturnShare = 0.3f;
+inline constexpr float kSamePeakShare = 0.5f;
+inline constexpr float kCountedProgress = 0.5f;
+inline constexpr float kBackShare = 0.4f;
+inline constexpr float kHalfShare = 0.6f;
+inline constexpr float kWorkedRangeDeg = 20.0f;
+inline constexpr float kMirrorFactor = 1.5f;
+// The distance and progress signals are each the running median of this many frames (a sixth
+// of a second): a single mistracked frame is neither a peak nor a return.
+inline constexpr std::size_t kSignalMedianFrames = 5;
+inline constexpr std::size_t kTypicalExcursions = 5;
+// Excursions per repetition and repetitions in an expert recording that are told apart.
+inline constexpr std::size_t kMaxRepetitionPhases = 8;
+
+struct RepetitionRange {
+  std::size_t first = 0, last = 0;  // frames, inclusive
+  MotionAngles range{};             // degrees, per angle
+};
+
+struct RepetitionModel {
+  std::size_t phases = 0;  // excursions per repetition
+  std::array<JointDirections, kMaxRepetitionPhases> axis{};
+  std::array<JointDirections, kMaxRepetitionPhases> mirroredAxis{};  // the other side's
+  std::array<float, kMaxRepetitionPhases> axisPeak{};  // the expert's farthest projection
+  // Back from an excursion also where the progress has fallen to kBackShare of its peak: true
+  // where that finds the expert's own repetitions (not for excursions of several poses, whose
+  // progress along the one axis dips between them).
+  bool backAlongAxis = true;
+  float returnDistance = 0;  // back at the start pose: kExpertReturnShare of the largest distance
+  std::vector<RepetitionRange> expert;  // the expert's repetitions
+  MotionAngles target{};                // mean range per repetition over the expert's
+  std::array<bool, kMotionAngleCount> worked{};
+  std::size_t mainAngle = 0;  // the worked angle of the largest target
+
+  std::size_t repetitions() const noexcept { return expert.size(); }
+};
+
+// The start pose of a recording in the body frame: the mean direction per limb of its first
+// frames.
+JointDirections startPose(std::span<const JointDirections> features) noexcept;
+
+// Features of a recording already in its body frame.
+std::vector<JointDirections> poseFeatures(std::span<const Skeleton> inBodyFrame);
+
+// The body frame of a repetition recording: from its start pose (the joint-wise median of the
+// first kRepStartPoseFrames), where the person stands before the movement; the stillest second
+// of a short repetition can be its bottom.
+Result<BodyFrame> startBodyFrame(std::span<const Skeleton> frames);
+
+// The expert's repetitions, their axes and targets, from the routine's frames (body frame).
+Result<RepetitionModel> findRepetitions(std::span<const Skeleton> expertInBodyFrame);
+
+// A whole recording's repetitions (its body frame from its start, startBodyFrame()).
+struct RecordingRepetitions {
+  std::size_t count = 0;
+  std::vector<RepetitionRange> repetitions;
+  MotionAngles meanRange{};
+};
+Result<RepetitionModel> expertRepetitions(std::span<const Skeleton> expertRecording);
+Result<RecordingRepetitions> countRepetitions(const RepetitionModel& model,
+                                              std::span<const Skeleton> userRecording);
+
+// Counts a user's repetitions live.
+class RepetitionCounter {
+ public:
+  // Keeps the ranges of up to maxRecorded repetitions (more are counted, not kept).
+  void configure(const RepetitionModel& model, std::size_t maxRecorded);
+  void reset() noexcept;
+  // One user frame in the user's body frame.
+  void push(const Skeleton& userInBodyFrame) noexcept;
+  // The session's end: an excursion that has passed kCountedProgress and come back below it
+  // (on its way back to the start pose when the recording stops) counts.
+  // countUnderWay: any excursion under way counts (the expert's recording, whole by definition).
+  // True when it closed one.
+  bool finish(bool countUnderWay = false) noexcept;
+
+  std::size_t count() const noexcept { return count_; }
+  std::span<const RepetitionRange> repetitions() const noexcept {
+    return {recorded_.data(), recorded_.size()};
+  }
+  // The mean range per angle over the counted repetitions (0 where none was counted).
+  MotionAngles meanRange() const noexcept;
+  // Progress of the excursion under way (0 at the start pose, 1 at the expert's peak).
+  float progress() const noexcept { return progress_; }
+
+ private:
+  bool closeExcursion() noexcept;  // true when it completes a repetition
+  bool excursionDone(std::size_t phase, bool mirror) noexcept;  // true when it completes a repetition
+
+  const RepetitionModel* model_ = nullptr;
+  std::vector<RepetitionRange> recorded_;  // capacity from configure()
+  JointDirections start_{}, last_{};
+  JointWeights weights_{};
+  std::size_t frame_ = 0, count_ = 0, phasesDone_ = 0, nextPhase_ = 0, repFirst_ = 0;
+  bool away_ = false;  // in an excursion that has passed kCountedProgress
+  bool mirror_ = false;  // the repetition under way is the expert's mirrored
+  // Per axis (then per mirrored axis), the excursion's largest progress.
+  std::array<float, 2 * kMaxRepetitionPhases> peak_{};
+  float progress_ = 0;
+  AngleSmoother smoother_;
+  std::array<JointDirections, kRepStartPoseFrames> first_{};
+  using Signals = std::array<float, 2 * kMaxRepetitionPhases + 1>;
+  std::array<Signals, kSignalMedianFrames> signals_{};
+  std::size_t signalFilled_ = 0, signalNext_ = 0;
+  std::array<float, kTypicalExcursions> recentPeaks_{};
+  std::size_t recentCount_ = 0, recentNext_ = 0;
+  AngleExtent extent_;
+  MotionAngles rangeSum_{};
+};
+
+}  // namespace tandem

@@ -1,0 +1,420 @@
+#include "core/repetitions.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+namespace tandem {
+namespace {
+
+// The limbs a pose is made of: every feature but the HipRight one, which repeats the pelvis
+// direction (features.hpp), and the hands and feet: 8 cm limbs whose jitter turns them by tens of
+// degrees, and whose movement the forearm and shin carry.
+constexpr bool counted(std::size_t joint) {
+  return joint != kRootJoint && joint != index(Joint::HipRight) &&
+         joint != index(Joint::HandLeft) && joint != index(Joint::HandRight) &&
+         joint != index(Joint::FootLeft) && joint != index(Joint::FootRight);
+}
+
+// The same displacement of the other side of the body: left and right limbs exchanged, the body
+// frame's x (across) reversed. The pelvis feature (HipLeft to HipRight) also turns end for end.
+JointDirections mirrored(const JointDirections& d) noexcept {
+  constexpr std::array<std::size_t, kJointCount> kOther = {0,  1,  2,  3,  8,  9,  10, 11, 4,  5,
+                                                           6,  7,  16, 17, 18, 19, 12, 13, 14, 15};
+  JointDirections out = zeroJoints();
+  for (std::size_t i = 1; i < kJointCount; ++i) {
+    const Vec3& v = d[kOther[i]];
+    out[i] = Vec3(-v.x(), v.y(), v.z());
+  }
+  out[index(Joint::HipLeft)] = Vec3(d[index(Joint::HipLeft)].x(), -d[index(Joint::HipLeft)].y(),
+                                    -d[index(Joint::HipLeft)].z());
+  out[index(Joint::HipRight)] = Vec3::Zero();
+  return out;
+}
+
+// The median of a few values (sorted by insertion in place).
+float medianOf(std::span<float> v) noexcept {
+  for (std::size_t i = 1; i < v.size(); ++i)
+    for (std::size_t j = i; j > 0 && v[j - 1] > v[j]; --j) std::swap(v[j - 1], v[j]);
+  if (v.empty()) return 0;
+  const std::size_t h = v.size() / 2;
+  return v.size() % 2 ? v[h] : 0.5f * (v[h - 1] + v[h]);
+}
+
+float distance2(const JointDirections& a, const JointDirections& b) noexcept {
+  float d = 0;
+  for (std::size_t i = 0; i < kJointCount; ++i)
+    if (counted(i)) d += (a[i] - b[i]).squaredNorm();
+  return d;
+}
+
+struct Excursion {
+  std::size_t first = 0, last = 0;
+  JointDirections away = zeroJoints();  // the mean displacement from the start pose, far part
+  float awayNorm = 0;
+  std::vector<std::size_t> far;  // the far part's frames
+};
+
+// Excursions of the distance from the start pose, each with its mean displacement over its
+// frames beyond kExpertPeakShare (a plateau of several poses at about the same distance, as a
+// horse stance's steps and its hold, gives the same mean in every repetition, where its single
+// farthest frame may fall on any of them).
+std::vector<Excursion> excursions(std::span<const JointDirections> f, const JointDirections& start,
+                                  float& largest) {
+  std::vector<float> raw(f.size()), d(f.size());
+  largest = 0;
+  for (std::size_t t = 0; t < f.size(); ++t) {
+    raw[t] = std::sqrt(distance2(f[t], start));
+    // The running median, as the counter reads it.
+    std::array<float, kSignalMedianFrames> v{};
+    const std::size_t n = std::min(t + 1, kSignalMedianFrames);
+    for (std::size_t i = 0; i < n; ++i) v[i] = raw[t - i];
+    d[t] = medianOf(std::span(v).first(n));
+    largest = std::max(largest, d[t]);
+  }
+  std::vector<Excursion> out;
+  if (largest <= 0) return out;
+  bool inside = false;
+  Excursion e;
+  std::size_t lastLow = 0;
+  auto close = [&](std::size_t last) {
+    e.last = last;
+    for (std::size_t i = 1; i < kJointCount; ++i) e.away[i] /= float(e.far.size());
+    e.awayNorm = std::sqrt(distance2(e.away, zeroJoints()));
+    out.push_back(e);
+    inside = false;
+  };
+  for (std::size_t t = 0; t < f.size(); ++t) {
+    if (!inside && d[t] > kExpertPeakShare * largest) {
+      inside = true;
+      e = {};
+      e.first = lastLow;
+    }
+    if (inside) {
+      if (d[t] > kExpertPeakShare * largest) {
+        for (std::size_t i = 1; i < kJointCount; ++i)
+          if (counted(i)) e.away[i] += f[t][i] - start[i];
+        e.far.push_back(t);
+      }
+      if (d[t] < kExpertReturnShare * largest) close(t);
+    }
+    if (!inside && d[t] < kExpertReturnShare * largest) lastLow = t;
+  }
+  if (inside) close(f.size() - 1);  // the recording ends on the way back
+  return out;
+}
+
+// The shortest run of excursions that repeats (their far poses alike), or all of them.
+std::size_t period(const std::vector<Excursion>& ex) {
+  const std::size_t n = ex.size();
+  for (std::size_t p = 1; p < n; ++p) {
+    if (n % p != 0) continue;
+    bool repeats = true;
+    for (std::size_t i = 0; i + p < n && repeats; ++i) {
+      const float apart = std::sqrt(distance2(ex[i].away, ex[i + p].away));
+      repeats = apart <= kSamePeakShare * std::min(ex[i].awayNorm, ex[i + p].awayNorm);
+    }
+    if (repeats) return p;
+  }
+  return n;
+}
+
+}  // namespace
+
+JointDirections startPose(std::span<const JointDirections> features) noexcept {
+  const std::size_t n = std::min(features.size(), kRepStartPoseFrames);
+  JointDirections start = zeroJoints();
+  std::array<float, kRepStartPoseFrames> v{};
+  for (std::size_t i = 1; i < kJointCount; ++i) {
+    for (int c = 0; c < 3; ++c) {
+      for (std::size_t t = 0; t < n; ++t) v[t] = features[t][i][c];
+      start[i][c] = medianOf(std::span(v).first(n));
+    }
+    const float norm = start[i].norm();
+    start[i] = norm > 0 ? Vec3(start[i] / norm) : Vec3::Zero();
+  }
+  return start;
+}
+
+std::vector<JointDirections> poseFeatures(std::span<const Skeleton> frames) {
+  std::vector<JointDirections> out(frames.size(), zeroJoints());
+  JointWeights w{};
+  for (std::size_t t = 0; t < frames.size(); ++t)
+    productFeatures(frames[t], out[t], w, t > 0 ? &out[t - 1] : nullptr);
+  return out;
+}
+
+Result<BodyFrame> startBodyFrame(std::span<const Skeleton> frames) {
+  if (frames.empty()) return fail(ErrorCode::BadInput, "no frames");
+  return bodyFrameFrom(
+      trackedMedianSkeleton(frames.first(std::min(frames.size(), kRepStartPoseFrames))));
+}
+
+namespace {
+
+// The axes of a model of `p` excursions per repetition: each excursion's mean displacement over
+// its far part, averaged over the repetitions, scaled so that the expert's farthest frame along
+// it is 1 (the mean over its repetitions).
+void setAxes(RepetitionModel& m, std::span<const JointDirections> f, const JointDirections& start,
+             const std::vector<Excursion>& ex, std::size_t p) {
+  m.phases = p;
+  const std::size_t reps = ex.size() / p;
+  for (std::size_t k = 0; k < p; ++k) {
+    JointDirections axis = zeroJoints();
+    for (std::size_t r = 0; r < reps; ++r)
+      for (std::size_t i = 0; i < kJointCount; ++i) axis[i] += ex[r * p + k].away[i] / float(reps);
+    float peak = 0;
+    for (std::size_t r = 0; r < reps; ++r) {
+      const Excursion& e = ex[r * p + k];
+      float most = 0;
+      for (std::size_t t = e.first; t <= e.last; ++t) {
+        float dot = 0;
+        for (std::size_t i = 0; i < kJointCount; ++i)
+          if (counted(i)) dot += (f[t][i] - start[i]).dot(axis[i]);
+        most = std::max(most, dot);
+      }
+      peak += most / float(reps);
+    }
+    m.axis[k] = axis;
+    m.mirroredAxis[k] = mirrored(axis);
+    m.axisPeak[k] = peak;
+  }
+}
+
+}  // namespace
+
+Result<RepetitionModel> findRepetitions(std::span<const Skeleton> expert) {
+  if (expert.size() < 2 * kRepStartPoseFrames)
+    return fail(ErrorCode::BadInput, "the expert's recording is too short for repetitions");
+  const std::vector<JointDirections> f = poseFeatures(expert);
+  const JointDirections start = startPose(f);
+  float largest = 0;
+  const std::vector<Excursion> ex = excursions(f, start, largest);
+  if (ex.empty()) return fail(ErrorCode::Refused, "the expert does not move: no repetition");
+  RepetitionModel m;
+  m.returnDistance = kExpertReturnShare * largest;
+  const std::size_t p = period(ex);
+  bool whole = p > kMaxRepetitionPhases;
+  if (!whole) {
+    // The expert's repetitions and their ranges, measured as a user's are; where the counter
+    // does not find the repetitions the excursions make (a noisy recording's excursions that do
+    // not repeat), the recording is one repetition.
+    setAxes(m, f, start, ex, p);
+    whole = true;
+    // Back near the start pose where that finds every repetition of the expert's, each ended
+    // inside the recording; else also back along the axis (a recording cut before the return,
+    // as one repetition cut from a longer take).
+    for (bool alongAxis : {true, false}) {
+      m.backAlongAxis = alongAxis;
+      RepetitionCounter counter;
+      counter.configure(m, ex.size() + 1);
+      for (const Skeleton& s : expert) counter.push(s);
+      const bool cut = counter.finish(true);  // the expert's recording holds whole repetitions
+      if (counter.count() == ex.size() / p && (alongAxis || !cut)) {
+        whole = false;
+        m.expert.assign(counter.repetitions().begin(), counter.repetitions().end());
+        m.target = counter.meanRange();
+        break;
+      }
+    }
+  }
+  if (whole) {
+    Excursion all = ex.front();
+    all.last = ex.back().last;
+    for (std::size_t k = 1; k < ex.size(); ++k)
+      for (std::size_t i = 1; i < kJointCount; ++i) all.away[i] += ex[k].away[i];
+    for (std::size_t i = 1; i < kJointCount; ++i) all.away[i] /= float(ex.size());
+    for (std::size_t k = 1; k < ex.size(); ++k)
+      all.far.insert(all.far.end(), ex[k].far.begin(), ex[k].far.end());
+    setAxes(m, f, start, {all}, 1);
+    m.backAlongAxis = true;
+    AngleSmoother smoother;
+    AngleExtent extent;
+    for (const Skeleton& s : expert) extent.add(smoother.push(motionAngles(s)));
+    m.expert = {{0, expert.size() - 1, extent.ranges()}};
+    m.target = extent.ranges();
+  }
+  float widest = -1;
+  for (std::size_t a = 0; a < kMotionAngleCount; ++a) {
+    m.worked[a] = m.target[a] >= kWorkedRangeDeg;
+    if (m.worked[a] && m.target[a] > widest) {
+      widest = m.target[a];
+      m.mainAngle = a;
+    }
+  }
+  return m;
+}
+
+namespace {
+
+Result<std::vector<Skeleton>> inStartBodyFrame(std::span<const Skeleton> frames) {
+  auto frame = startBodyFrame(frames);
+  if (!frame) return std::unexpected(frame.error());
+  std::vector<Skeleton> body(frames.size());
+  for (std::size_t k = 0; k < frames.size(); ++k) toBodyFrame(frames[k], *frame, body[k]);
+  return body;
+}
+
+}  // namespace
+
+Result<RepetitionModel> expertRepetitions(std::span<const Skeleton> expert) {
+  auto body = inStartBodyFrame(expert);
+  if (!body) return std::unexpected(body.error());
+  return findRepetitions(*body);
+}
+
+Result<RecordingRepetitions> countRepetitions(const RepetitionModel& model,
+                                              std::span<const Skeleton> user) {
+  auto body = inStartBodyFrame(user);
+  if (!body) return std::unexpected(body.error());
+  RepetitionCounter counter;
+  counter.configure(model, user.size() / 2 + 1);
+  for (const Skeleton& s : *body) counter.push(s);
+  counter.finish();
+  RecordingRepetitions out;
+  out.count = counter.count();
+  out.repetitions.assign(counter.repetitions().begin(), counter.repetitions().end());
+  out.meanRange = counter.meanRange();
+  return out;
+}
+
+void RepetitionCounter::configure(const RepetitionModel& model, std::size_t maxRecorded) {
+  model_ = &model;
+  recorded_.clear();
+  recorded_.reserve(maxRecorded);
+  reset();
+}
+
+void RepetitionCounter::reset() noexcept {
+  recorded_.clear();
+  start_ = last_ = zeroJoints();
+  frame_ = count_ = phasesDone_ = nextPhase_ = repFirst_ = 0;
+  away_ = false;
+  peak_.fill(0);
+  progress_ = 0;
+  smoother_.reset();
+  signalFilled_ = signalNext_ = 0;
+  recentCount_ = recentNext_ = 0;
+  extent_.reset();
+  rangeSum_.fill(0);
+}
+
+void RepetitionCounter::push(const Skeleton& s) noexcept {
+  if (!model_ || model_->phases == 0) return;
+  JointDirections f;
+  productFeatures(s, f, weights_, frame_ > 0 ? &last_ : nullptr);
+  last_ = f;
+  const MotionAngles smoothed = smoother_.push(motionAngles(s));
+  extent_.add(smoothed);
+  const std::size_t t = frame_++;
+  if (t < kRepStartPoseFrames) {
+    first_[t] = f;
+    if (t + 1 == kRepStartPoseFrames) start_ = startPose(first_);
+    return;
+  }
+  // The signals, each its running median over kSignalMedianFrames: distance, then the axes.
+  // Signals: [0] the distance, [1, P] the progress along each axis, [P + 1, 2P] along each
+  // mirrored axis.
+  const std::size_t p = model_->phases;
+  Signals raw{};
+  raw[0] = std::sqrt(distance2(f, start_));
+  for (std::size_t k = 0; k < p; ++k) {
+    float dot = 0, other = 0;
+    for (std::size_t i = 0; i < kJointCount; ++i) {
+      if (!counted(i)) continue;
+      dot += (f[i] - start_[i]).dot(model_->axis[k][i]);
+      other += (f[i] - start_[i]).dot(model_->mirroredAxis[k][i]);
+    }
+    raw[k + 1] = model_->axisPeak[k] > 0 ? dot / model_->axisPeak[k] : 0.0f;
+    raw[p + k + 1] = model_->axisPeak[k] > 0 ? other / model_->axisPeak[k] : 0.0f;
+  }
+  signals_[signalNext_] = raw;
+  signalNext_ = (signalNext_ + 1) % kSignalMedianFrames;
+  signalFilled_ = std::min(signalFilled_ + 1, kSignalMedianFrames);
+  Signals now{};
+  for (std::size_t k = 0; k <= 2 * p; ++k) {
+    std::array<float, kSignalMedianFrames> v{};
+    for (std::size_t i = 0; i < signalFilled_; ++i) v[i] = signals_[i][k];
+    now[k] = medianOf(std::span(v).first(signalFilled_));
+  }
+  float best = 0;
+  for (std::size_t k = 0; k < 2 * p; ++k) {
+    peak_[k] = std::max(peak_[k], now[k + 1]);
+    best = std::max(best, now[k + 1]);
+  }
+  progress_ = best;
+  if (!away_) {
+    if (best >= kCountedProgress) away_ = true;
+    if (!away_) peak_.fill(0);  // an excursion's peaks are those since it left
+    return;
+  }
+  // Back: near the start pose, or (a person who rests elsewhere between repetitions) gone back
+  // along the axis by kReturnDrop of the expert's excursion from the furthest point.
+  float furthest = 0;
+  for (std::size_t k = 0; k < 2 * p; ++k) furthest = std::max(furthest, peak_[k]);
+  const bool back = now[0] < model_->returnDistance ||
+                    (model_->backAlongAxis && best <= kBackShare * furthest);
+  if (!back) return;
+  if (closeExcursion()) {  // the next repetition's range starts from here
+    extent_.reset();
+    extent_.add(smoothed);
+  }
+}
+
+bool RepetitionCounter::closeExcursion() noexcept {
+  away_ = false;
+  // The excursion is the axis it went furthest along; the mirrored side only where it went
+  // clearly further (marching's left lift is also the mirror of its right lift).
+  const std::size_t p = model_->phases;
+  const auto direct = static_cast<std::size_t>(
+      std::distance(peak_.begin(), std::max_element(peak_.begin(), peak_.begin() + p)));
+  const auto other = static_cast<std::size_t>(std::distance(
+      peak_.begin(), std::max_element(peak_.begin() + p, peak_.begin() + 2 * p)));
+  const bool mirror = peak_[other] > kMirrorFactor * peak_[direct];
+  const float furthest = std::max(peak_[direct], peak_[other]);
+  peak_.fill(0);
+  // A half repetition: short of kHalfShare of this person's own recent excursions.
+  std::array<float, kTypicalExcursions> recent{};
+  std::copy(recentPeaks_.begin(), recentPeaks_.end(), recent.begin());
+  const float typical = recentCount_ ? medianOf(std::span(recent).first(recentCount_)) : 0.0f;
+  if (furthest < kHalfShare * typical) {
+    phasesDone_ = 0;
+    return false;
+  }
+  recentPeaks_[recentNext_] = furthest;
+  recentNext_ = (recentNext_ + 1) % kTypicalExcursions;
+  recentCount_ = std::min(recentCount_ + 1, kTypicalExcursions);
+  return excursionDone(mirror ? other - p : direct, mirror);
+}
+
+bool RepetitionCounter::finish(bool countUnderWay) noexcept {
+  if (!away_ || !(countUnderWay || progress_ < kCountedProgress)) return false;
+  closeExcursion();
+  return true;
+}
+
+bool RepetitionCounter::excursionDone(std::size_t phase, bool mirror) noexcept {
+  const std::size_t p = model_->phases;
+  // (Re)start with this one where it is not the next of the repetition under way.
+  if (phasesDone_ == 0 || phase != nextPhase_ || mirror != mirror_) phasesDone_ = 0;
+  mirror_ = mirror;
+  ++phasesDone_;
+  nextPhase_ = (phase + 1) % p;
+  if (phasesDone_ < p) return false;
+  phasesDone_ = 0;
+  ++count_;
+  const MotionAngles r = extent_.ranges();
+  for (std::size_t a = 0; a < kMotionAngleCount; ++a) rangeSum_[a] += r[a];
+  if (recorded_.size() < recorded_.capacity()) recorded_.push_back({repFirst_, frame_ - 1, r});
+  repFirst_ = frame_;
+  return true;
+}
+
+MotionAngles RepetitionCounter::meanRange() const noexcept {
+  MotionAngles m{};
+  for (std::size_t a = 0; a < kMotionAngleCount; ++a)
+    m[a] = count_ > 0 ? rangeSum_[a] / float(count_) : 0.0f;
+  return m;
+}
+
+}  // namespace tandem
