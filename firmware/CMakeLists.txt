@@ -21,6 +21,7 @@ add_library(tandem_firmware
   src/cli/cmd_track.cpp
   src/cli/cmd_eval_tracking.cpp
   src/cli/tracking_plot.cpp
+  src/eval/tracking_real.cpp
 )
 target_include_directories(tandem_firmware PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_BINARY_DIR}/include

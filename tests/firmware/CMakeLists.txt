@@ -71,3 +71,11 @@ target_include_directories(test_grading_stage PRIVATE ${PROJECT_SOURCE_DIR}/firm
 tandem_test(test_eval_tracking_command firmware
   SOURCES eval_tracking_command_test.cpp
   LIBS tandem_firmware)
+target_include_directories(test_eval_tracking_command PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src)
+
+# Body tracking on real depth against the Kinect SDK's skeleton (UTD-MHAD, from TANDEM_SHARED_DATA).
+tandem_test(test_real_tracking data
+  SOURCES real_tracking_test.cpp
+  LIBS tandem_firmware
+  ENVIRONMENT "TANDEM_SHARED_DATA=${TANDEM_SHARED_DATA}")
+target_include_directories(test_real_tracking PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src)

@@ -3,10 +3,14 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
 #include "cli/command.hpp"
+#include "eval/tracking_real.hpp"
 
 namespace tandem::cli {
 int runEvalTracking(std::span<const std::string_view> args);
@@ -46,6 +50,42 @@ TEST(EvalTrackingCommand, RefusesAResolutionOutsideItsRange) {
   EXPECT_EQ(run({"--resolution", "100x80"}), cli::kExitBadInput);
   EXPECT_EQ(run({"--resolution", "640"}), cli::kExitBadInput);
   EXPECT_EQ(run({"--resolution", "640x480.5"}), cli::kExitBadInput);
+}
+
+// The SDK's rows come into our skeleton space: x negated, the dataset's left joints are our right
+// ones (data/README.md); a row with a missing coordinate is refused with its line.
+TEST(EvalTrackingCommand, RealReferenceRowsAreMirroredAndTheirSidesExchanged) {
+  const auto path = std::filesystem::temp_directory_path() / "tandem_utd_reference.txt";
+  {
+    std::ofstream f(path);
+    f << "0";
+    for (int j = 0; j < 20; ++j) f << " " << 0.01 * j << " " << 0.1 + j << " " << 2.5;
+    f << "\n";
+  }
+  auto rows = eval::readUtdMhadReference(path.string());
+  ASSERT_TRUE(rows) << rows.error().message;
+  ASSERT_EQ(rows->size(), 1u);
+  const Skeleton& s = rows->front();
+  // The dataset's ShoulderLeft (its 5th joint, x 0.04) is our ShoulderRight, x negated.
+  EXPECT_FLOAT_EQ(s.position[index(Joint::ShoulderRight)].x(), -0.04f);
+  EXPECT_FLOAT_EQ(s.position[index(Joint::ShoulderRight)].y(), 4.1f);
+  EXPECT_FLOAT_EQ(s.position[index(Joint::ShoulderLeft)].x(), -0.08f);
+  EXPECT_FLOAT_EQ(s.position[index(Joint::FootLeft)].y(), 19.1f);
+  EXPECT_FLOAT_EQ(s.position[index(Joint::Head)].x(), -0.03f);
+  {
+    std::ofstream f(path, std::ios::app);
+    f << "1 0.1 0.2\n";
+  }
+  auto bad = eval::readUtdMhadReference(path.string());
+  ASSERT_FALSE(bad);
+  EXPECT_NE(bad.error().message.find(":2:"), std::string::npos) << bad.error().message;
+  std::filesystem::remove(path);
+}
+
+TEST(EvalTrackingCommand, RealOptionsAreChecked) {
+  EXPECT_EQ(run({"--subjects", "1"}), cli::kExitBadInput);  // without --real
+  EXPECT_EQ(run({"--real", "/nonexistent/utd-mhad"}), cli::kExitBadInput);
+  EXPECT_EQ(run({"--real", "/tmp", "--subjects", "1.5"}), cli::kExitBadInput);
 }
 
 }  // namespace

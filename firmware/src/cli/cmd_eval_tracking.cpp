@@ -22,6 +22,7 @@
 #include "core/calibration.hpp"
 #include "core/tracking/body_tracker.hpp"
 #include "core/voting.hpp"
+#include "eval/tracking_real.hpp"
 #include "virtual_kinect/virtual_kinect.hpp"
 
 namespace tandem::cli {
@@ -259,13 +260,115 @@ void jsonStats(JsonWriter& j, const JointStats& s, bool two) {
   j.endObject();
 }
 
+std::string percent(double r) {
+  char b[16];
+  std::snprintf(b, sizeof b, "%.1f", 100.0 * r);
+  return b;
+}
+
+void jsonReal(JsonWriter& j, const eval::JointFigures& f) {
+  j.beginObject();
+  j.key("frames").value(f.frames);
+  j.key("within_10cm").value(f.ratio());
+  j.key("median_error_m").value(static_cast<double>(f.medianErrorM));
+  j.key("mean_offset_m").beginArray();
+  for (int a = 0; a < 3; ++a) j.value(static_cast<double>(f.meanOffsetM[a]));
+  j.endArray();
+  j.key("offset_spread_m").beginArray();
+  for (int a = 0; a < 3; ++a) j.value(static_cast<double>(f.offsetSpreadM[a]));
+  j.endArray();
+  j.endObject();
+}
+
+// --real DIR: the tracker against the Kinect SDK's skeleton on UTD-MHAD's depth
+// (eval/tracking_real.hpp).
+int runRealTracking(const std::string& dir, const std::vector<int>& subjects,
+                    const std::vector<int>& actions, bool json) {
+  auto sequences = eval::listUtdMhad(dir, subjects, actions);
+  if (!sequences) {
+    std::fprintf(stderr, "tandem eval tracking: --real: %s\n", sequences.error().message.c_str());
+    return kExitBadInput;
+  }
+  if (sequences->empty()) {
+    std::fprintf(stderr, "tandem eval tracking: --real: no aA_sS_tT sequences%s in %s\n",
+                 subjects.empty() && actions.empty() ? "" : " of those subjects and actions",
+                 dir.c_str());
+    return kExitBadInput;
+  }
+  auto report = eval::evaluateRealTracking(*sequences);
+  if (!report) {
+    std::fprintf(stderr, "tandem eval tracking: --real: %s\n", report.error().message.c_str());
+    return kExitFailure;
+  }
+  const eval::RealTrackingReport& r = *report;
+  if (json) {
+    JsonWriter j;
+    j.beginObject();
+    j.key("sequences").value(r.sequences);
+    j.key("frames").value(r.frames);
+    j.key("ms_per_frame").value(r.msPerFrame);
+    j.key("all");
+    jsonReal(j, r.all);
+    j.key("joints").beginObject();
+    for (std::size_t k = 0; k < kJointCount; ++k) {
+      j.key(jointName(k));
+      jsonReal(j, r.joints[k]);
+    }
+    j.endObject();
+    for (const auto* group : {&r.actions, &r.subjects}) {
+      j.key(group == &r.actions ? "actions" : "subjects").beginObject();
+      for (const auto& f : *group) j.key(f.name).value(f.ratio());
+      j.endObject();
+    }
+    j.key("still_jitter_rms_m").beginObject();
+    j.key("torso").value(r.jitter.torsoM);
+    j.key("hands").value(r.jitter.handsM);
+    j.key("sdk_torso").value(r.jitter.sdkTorsoM);
+    j.key("sdk_hands").value(r.jitter.sdkHandsM);
+    j.key("joints").beginObject();
+    for (std::size_t k = 0; k < kJointCount; ++k) j.key(jointName(k)).value(r.jitter.jointM[k]);
+    j.endObject();
+    j.endObject();
+    j.endObject();
+    std::printf("%s\n", j.str().c_str());
+    return kExitOk;
+  }
+  std::printf(
+      "body tracking on real depth against the Kinect SDK's skeleton: %zu sequences, %zu "
+      "frames, %.2f ms per frame\n",
+      r.sequences, r.frames, r.msPerFrame);
+  std::printf(
+      "columns: within 10 cm (%%), median error (cm), mean offset in the body frame (cm: left, "
+      "up,\n"
+      "forward) and its spread (cm, standard deviation per axis)\n");
+  auto row = [](const char* name, const eval::JointFigures& f) {
+    std::printf("%-16s %6s %6.1f   %6.1f %6.1f %6.1f   %5.1f %5.1f %5.1f\n", name,
+                percent(f.ratio()).c_str(), 100.0 * f.medianErrorM, 100.0 * f.meanOffsetM.x(),
+                100.0 * f.meanOffsetM.y(), 100.0 * f.meanOffsetM.z(), 100.0 * f.offsetSpreadM.x(),
+                100.0 * f.offsetSpreadM.y(), 100.0 * f.offsetSpreadM.z());
+  };
+  for (std::size_t k = 0; k < kJointCount; ++k) row(std::string(jointName(k)).c_str(), r.joints[k]);
+  row("(all joints)", r.all);
+  std::printf("== all joints within 10 cm, per action\n");
+  for (const auto& f : r.actions)
+    std::printf("%-20s %6s\n", f.name.c_str(), percent(f.ratio()).c_str());
+  std::printf("== per subject\n");
+  for (const auto& f : r.subjects)
+    std::printf("%-20s %6s\n", f.name.c_str(), percent(f.ratio()).c_str());
+  std::printf(
+      "== still person (the first second of each sequence), RMS jitter (cm): ours, the SDK's\n");
+  std::printf("torso %.2f %.2f, hands and wrists %.2f %.2f\n", 100.0 * r.jitter.torsoM,
+              100.0 * r.jitter.sdkTorsoM, 100.0 * r.jitter.handsM, 100.0 * r.jitter.sdkHandsM);
+  return kExitOk;
+}
+
 }  // namespace
 
 int runEvalTracking(std::span<const std::string_view> args) {
   CommandLine line("eval tracking",
                    "Body tracking against the virtual Kinect's truth, one sensor or two.");
   std::optional<std::string> exercisesText, sensorsOption, peopleText, secondsText, plotPath,
-      resolutionText;
+      resolutionText, realDir, subjectsText, actionsText;
   bool json = false, personOnly = false;
   line.value("exercises", "all|NAME,...", exercisesText, "which exercises (default all)")
       .value("sensors", "front|front,left45", sensorsOption, "one sensor or two (default front)")
@@ -278,15 +381,48 @@ int runEvalTracking(std::span<const std::string_view> args) {
             "the depth outside the person reads 0, as in recordings cut to the person")
       .flag("json", json, "print JSON")
       .value("plot", "FILE.png", plotPath, "plot one sensor against two (needs front,left45)")
+      .value("real", "DIR", realDir,
+             "instead, real depth against the Kinect SDK's skeleton: a UTD-MHAD folder "
+             "(aA_sS_tT/depth, reference.txt; e.g. ../shared/data/utd-mhad)")
+      .value("subjects", "N,...", subjectsText, "with --real: only these subjects (default all)")
+      .value("actions", "N,...", actionsText,
+             "with --real: only these actions, 1..27 (default all)")
       .notes(
           "The people: 1.58 m slim facing the sensor, 1.76 m average turned 30 degrees to their\n"
           "left, 1.92 m broad turned 40 degrees to their right. Per exercise and per joint: mean\n"
           "error of the joints visible to the front sensor, the share of them within 10 cm,\n"
           "hidden joints reported Tracked, visible joints not reported Tracked, Tracked joints\n"
           "within 10 cm, time per frame. With front,left45 also the fused skeleton's error\n"
-          "against the front sensor alone.");
+          "against the front sensor alone.\n"
+          "With --real DIR: per joint the share within 10 cm of the SDK's joint, the median\n"
+          "error and the signed mean offset in the body frame with its spread; per action and\n"
+          "per subject the share of all joints; a still person's jitter (each first second).");
   if (auto exit = line.parse(args)) return *exit;
   const auto bad = [&](const std::string& msg) { return line.usageError(msg); };
+  if ((subjectsText || actionsText) && !realDir)
+    return bad("--subjects and --actions go with --real");
+  if (realDir) {
+    // A list of whole numbers 1..99 separated by commas.
+    auto numbers = [&](const std::optional<std::string>& text, const char* option,
+                       std::vector<int>& out) {
+      if (!text) return true;
+      std::size_t pos = 0;
+      while (pos <= text->size()) {
+        const std::size_t comma = std::min(text->find(',', pos), text->size());
+        auto v = parseNumber(text->substr(pos, comma - pos), option);
+        if (!v || *v < 1 || *v > 99 || std::floor(*v) != *v) return false;
+        out.push_back(static_cast<int>(*v));
+        pos = comma + 1;
+      }
+      return true;
+    };
+    std::vector<int> subjects, actions;
+    if (!numbers(subjectsText, "--subjects", subjects))
+      return bad("--subjects are whole numbers 1..99 separated by commas, e.g. 1,2");
+    if (!numbers(actionsText, "--actions", actions))
+      return bad("--actions are whole numbers 1..99 separated by commas, e.g. 5,12");
+    return runRealTracking(*realDir, subjects, actions, json);
+  }
   std::vector<Exercise> exercises;
   const std::string exText = exercisesText.value_or("all");
   if (exText == "all") {

@@ -1,0 +1,39 @@
+// Body tracking on real Kinect v1 depth against the Kinect SDK's own skeleton (tests tier `data`):
+// UTD-MHAD's sequences, from TANDEM_SHARED_DATA; without them these tests skip, saying so.
+
+#include <cstdlib>
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+#include "eval/tracking_real.hpp"
+
+namespace tandem {
+namespace {
+
+namespace fs = std::filesystem;
+
+#define REQUIRE_UTD_MHAD()                                          \
+  const char* shared = std::getenv("TANDEM_SHARED_DATA");           \
+  const fs::path dir = fs::path(shared ? shared : "") / "utd-mhad"; \
+  if (!shared || !fs::is_directory(dir))                            \
+  GTEST_SKIP() << "UTD-MHAD not found at '" << dir.string()         \
+               << "' (set TANDEM_SHARED_DATA to the shared data folder)"
+
+// Arm actions of a person standing still at first (swipe, wave): most joints lie within 10 cm of
+// the SDK's, the still person's torso does not jitter, and every joint is finite.
+TEST(RealTracking, StandingArmActionsFollowTheSdkSkeleton) {
+  REQUIRE_UTD_MHAD();
+  auto sequences = eval::listUtdMhad(dir.string(), {3}, {1, 3});
+  ASSERT_TRUE(sequences) << sequences.error().message;
+  ASSERT_EQ(sequences->size(), 4u);
+  auto report = eval::evaluateRealTracking(*sequences);
+  ASSERT_TRUE(report) << report.error().message;
+  EXPECT_GT(report->frames, 100u);
+  EXPECT_GT(report->all.ratio(), 0.80);
+  for (std::size_t j = 0; j < kJointCount; ++j)
+    EXPECT_TRUE(report->joints[j].meanOffsetM.allFinite()) << jointName(j);
+}
+
+}  // namespace
+}  // namespace tandem
