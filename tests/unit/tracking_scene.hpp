@@ -96,6 +96,7 @@ struct EmptyRoom {
 inline BodyTracker makeTracker(const Intrinsics& in = kinectV1Intrinsics()) {
   TrackerConfig c;
   c.intrinsics = in;
+  c.joints = JointDefinition::Model;  // as the virtual Kinect's truth places them
   return std::move(*BodyTracker::create(c));
 }
 

@@ -272,6 +272,7 @@ TEST(BodyTracker, LearnsTheArmLengthOfThePersonInView) {
     TrackerConfig fixedConfig;
     fixedConfig.intrinsics = kinectV1Intrinsics();
     fixedConfig.learnArmFrames = 0;  // proportional arms
+    fixedConfig.joints = JointDefinition::Model;
     BodyTracker fixed = std::move(*BodyTracker::create(fixedConfig));
     double learnedError = 0, fixedError = 0;
     std::size_t n = 0;

@@ -65,6 +65,8 @@ void BodyTracker::reset() noexcept {
   tracking_ = false;
   haveModel_ = false;
   framesSinceInit_ = 0;
+  statureMeasured_ = false;
+  outsideFrames_ = 0;
   widthSum_ = 0;
   widthFrames_ = 0;
   armSampleCount_ = 0;
@@ -443,13 +445,16 @@ void BodyTracker::decideStates() noexcept {
   // wherever the model puts them (the model's hand inside the view, on a forearm whose points run
   // to the image's edge, is a guess).
   const std::array<bool, kJointCount> cut = cutByTheView(reach);
+  const std::array<Vec3, kJointCount> reported =
+      config_.joints == JointDefinition::KinectSdk ? sdkJoints(joint_, model_, left_, up_, fwd_)
+                                                   : joint_;
   for (std::size_t j = 0; j < kJointCount; ++j) {
     const auto ev = view_.evidence(joint_[j], model_.jointDepth(j), kJointParts[j],
                                    kJointParts[j] & kLegOverlap, seg_, reach, config_.agreement);
     const bool shown = !cut[j] && ev.agree >= 2 && ev.agree >= ev.disagree + ev.covered;
     out_.state[j] = supported[j] && shown ? TrackingState::Tracked : TrackingState::Inferred;
     out_.position[j] =
-        Vec3(-joint_[j].x(), -joint_[j].y(), joint_[j].z());  // camera -> skeleton space
+        Vec3(-reported[j].x(), -reported[j].y(), reported[j].z());  // camera -> skeleton space
   }
 }
 
@@ -576,6 +581,46 @@ void BodyTracker::learnArmLength() noexcept {
   }
 }
 
+bool BodyTracker::bodyBeyondThePerson() const noexcept {
+  // Along the vertical, the person's points span from the soles to the head's top (or a raised
+  // hand); no part of the fitted body can lie above or below them, unless the image's edge cuts
+  // the person off there.
+  const Vec3 up = seg_.up();
+  float top = -1e9f, low = 1e9f;
+  for (std::size_t i = 0; i < count_; ++i) {
+    const float h = up.dot(points_[i]);
+    top = std::max(top, h);
+    low = std::min(low, h);
+  }
+  if (top < low) return false;
+  float modelTop = up.dot(joint_[idx(J::Head)]) + model_.head, modelLow = 1e9f;
+  for (const J j : {J::AnkleLeft, J::AnkleRight, J::FootLeft, J::FootRight})
+    modelLow = std::min(modelLow, up.dot(joint_[idx(j)]) - model_.footRadius);
+  const int gw = seg_.gridWidth(), gh = seg_.gridHeight();
+  bool cutAbove = false, cutBelow = false;
+  for (const std::int32_t c : seg_.personCells()) {
+    const int row = c / gw;
+    cutAbove = cutAbove || row < 2;
+    cutBelow = cutBelow || row >= gh - 2;
+  }
+  const float margin = config_.beyondPersonM;
+  return (!cutAbove && modelTop > top + margin) || (!cutBelow && modelLow < low - margin);
+}
+
+bool BodyTracker::statureOutgrown() const noexcept {
+  if (framesSinceInit_ < config_.learnFrames) return false;
+  const std::optional<float> now = measureStature();
+  if (!now) return false;
+  if (statureMeasured_ || std::fabs(*now - model_.stature) < config_.statureGrowthM) return false;
+  // The top is the head's, not a hand raised over it: both hands below the shoulders, the person
+  // upright (within 20 degrees).
+  const Vec3 up = seg_.up();
+  const float shoulders = up.dot(joint_[idx(J::ShoulderCenter)]);
+  if (up.dot(joint_[idx(J::HandLeft)]) > shoulders || up.dot(joint_[idx(J::HandRight)]) > shoulders)
+    return false;
+  return up_.dot(up) >= 0.94f;
+}
+
 // No person cell on the grid's top or bottom two rows: neither the head nor the feet are cut off
 // by the image's edge.
 bool BodyTracker::wholePersonInView() const noexcept {
@@ -679,6 +724,16 @@ const Skeleton& BodyTracker::track(const DepthFrameView& frame,
     }
   }
   ++framesSinceInit_;
+  // The body drawn beyond the person's height, frame after frame: it has slid (a person who rose
+  // from a chair or a bow faster than the fit followed); start afresh.
+  outsideFrames_ = bodyBeyondThePerson() ? outsideFrames_ + 1 : 0;
+  if (outsideFrames_ >= config_.outsideFrames) lost = true;
+  // A person first seen seated or crouching was not measured (a typical adult's stature stands
+  // in): seen whole and standing, they are measured.
+  if (statureOutgrown()) {
+    haveModel_ = false;
+    lost = true;
+  }
   if (lost || diag_.unexplainedFraction > config_.lostFraction) tracking_ = false;
   if (!tracking_) {
     // The pose of a lost fit is a guess: nothing is Tracked; the next frame starts afresh.

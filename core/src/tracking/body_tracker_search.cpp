@@ -24,31 +24,14 @@ bool BodyTracker::initialise() noexcept {
   centre /= static_cast<float>(count_);
   const Vec3 across = up.cross(centre).normalized();
   const float axis = across.dot(centre);
-  float top = -1e9f, low = 1e9f, topAbove = -1e9f, lowAbove = 1e9f;
-  for (std::size_t i = 0; i < count_; ++i) {
-    const float h = up.dot(points_[i]);
-    if (std::fabs(across.dot(points_[i]) - axis) < 0.08f) top = std::max(top, h);
-    low = std::min(low, h);
-    if (seg_.floorFound()) {
-      const float f = seg_.heightAboveFloor(points_[i]);
-      if (std::fabs(across.dot(points_[i]) - axis) < 0.08f) topAbove = std::max(topAbove, f);
-      lowAbove = std::min(lowAbove, f);
-    }
-  }
+  float top = -1e9f;
+  for (std::size_t i = 0; i < count_; ++i)
+    if (std::fabs(across.dot(points_[i]) - axis) < 0.08f) top = std::max(top, up.dot(points_[i]));
   if (top < -1e8f) return false;
   if (!haveModel_) {
-    // Stature: the head's top above the floor when the person stands on a visible floor; else,
-    // when the whole person is in view (depth whose background was removed has no floor), the
-    // head's top above the soles, the person's lowest point; else a typical adult's (1.70 m),
-    // placed from the top of the head. A person cut off at the hips or thighs (a desk, a depth
-    // cut) spans under 1.3 m, less than the shortest adult standing, and is not measured.
-    float stature = 1.70f;
-    if (seg_.floorFound() && lowAbove < 0.25f && topAbove > 1.0f) {
-      stature = std::clamp(topAbove + 0.01f, 1.0f, 2.2f);
-    } else if (!seg_.floorFound() && wholePersonInView() && top - low > 1.3f) {
-      stature = std::clamp(top - low + 0.01f, 1.0f, 2.2f);
-    }
-    model_ = bodyModelForStature(stature);
+    const std::optional<float> measured = measureStature();
+    statureMeasured_ = measured.has_value();
+    model_ = bodyModelForStature(measured.value_or(1.70f));
     widthSum_ = 0;
     widthFrames_ = 0;
     armSampleCount_ = 0;
@@ -168,6 +151,40 @@ bool BodyTracker::initialise() noexcept {
   ++diag_.reinitialisations;
   diag_.reinitialised = true;
   return true;
+}
+
+std::optional<float> BodyTracker::measureStature() const noexcept {
+  // Stature: the head's top above the floor when the person stands on a visible floor; else,
+  // when the whole person is in view (depth whose background was removed has no floor), the
+  // head's top above the soles, the person's lowest point; else unknown. A person cut off at the
+  // hips or thighs (a desk, a depth cut), or seated, spans under 1.3 m, less than the shortest
+  // adult standing, and is not measured. The head's top: the highest point near the body's
+  // vertical axis (raised hands beside the head do not count).
+  if (count_ < 50) return std::nullopt;
+  const Vec3 up = seg_.up();
+  Vec3 centre = Vec3::Zero();
+  for (std::size_t i = 0; i < count_; ++i) centre += points_[i];
+  centre /= static_cast<float>(count_);
+  const Vec3 across = up.cross(centre).normalized();
+  const float axis = across.dot(centre);
+  float top = -1e9f, low = 1e9f, topAbove = -1e9f, lowAbove = 1e9f;
+  for (std::size_t i = 0; i < count_; ++i) {
+    const bool onAxis = std::fabs(across.dot(points_[i]) - axis) < 0.08f;
+    const float h = up.dot(points_[i]);
+    if (onAxis) top = std::max(top, h);
+    low = std::min(low, h);
+    if (seg_.floorFound()) {
+      const float f = seg_.heightAboveFloor(points_[i]);
+      if (onAxis) topAbove = std::max(topAbove, f);
+      lowAbove = std::min(lowAbove, f);
+    }
+  }
+  if (top < -1e8f) return std::nullopt;
+  if (seg_.floorFound() && lowAbove < 0.25f && topAbove > 1.0f)
+    return std::clamp(topAbove + 0.01f, 1.0f, 2.2f);
+  if (!seg_.floorFound() && wholePersonInView() && top - low > 1.3f)
+    return std::clamp(top - low + 0.01f, 1.0f, 2.2f);
+  return std::nullopt;
 }
 
 // Plagemann et al. (ICRA 2010): geodesic distances over the surface graph from the body's centre;

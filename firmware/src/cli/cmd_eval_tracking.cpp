@@ -137,6 +137,9 @@ void runPerson(Exercise ex, const VirtualPerson& vp, bool twoSensors, double sec
     sensors.push_back(std::make_unique<VirtualKinect>(room, o));
     tracking::TrackerConfig config;
     config.intrinsics = o.intrinsics;
+    // The virtual Kinect's truth places the joints where the body model does (Winter's
+    // proportions), not where the Kinect SDK reports them.
+    config.joints = tracking::JointDefinition::Model;
     auto t = tracking::BodyTracker::create(config);
     if (!t) {
       error = t.error().message;

@@ -43,6 +43,7 @@
 #include "core/result.hpp"
 #include "core/skeleton.hpp"
 #include "core/tracking/body_model.hpp"
+#include "core/tracking/sdk_joints.hpp"
 #include "core/tracking/segmentation.hpp"
 #include "core/tracking/visibility.hpp"
 
@@ -50,6 +51,7 @@ namespace tandem::tracking {
 
 struct TrackerConfig {
   Intrinsics intrinsics;
+  JointDefinition joints = JointDefinition::KinectSdk;  // where the reported joints lie
   SegmentationOptions segmentation;
   std::size_t maxPoints = 3000;  // person points fitted per frame (evenly subsampled)
   int fitIterations = 3;         // assignment + fit rounds per frame
@@ -63,6 +65,9 @@ struct TrackerConfig {
   DepthAgreement agreement;      // measured depth on the model's surface (visibility.hpp)
   float partialArea = 0.6f;      // person region under this share of its recent mean: partial
   int partialHoldFrames = 5;     // a partial region holds the last pose at most this many frames
+  float beyondPersonM = 0.15f;   // the body drawn this far above or below the person's points ...
+  int outsideFrames = 2;         // ... in this many frames in a row: the fit is lost
+  float statureGrowthM = 0.08f;  // an unmeasured person's stature this far off the typical one
 };
 
 struct TrackerDiagnostics {
@@ -98,6 +103,9 @@ class BodyTracker {
   void gatherPoints() noexcept;
   bool wholePersonInView() const noexcept;
   bool initialise() noexcept;
+  std::optional<float> measureStature() const noexcept;
+  bool statureOutgrown() const noexcept;
+  bool bodyBeyondThePerson() const noexcept;
   void assign() noexcept;
   bool fitTorso() noexcept;
   void fitHead() noexcept;
@@ -181,6 +189,8 @@ class BodyTracker {
   std::array<Vec3, kJointCount> localDir_{};  // limb directions in the torso frame
   bool tracking_ = false;
   bool haveModel_ = false;
+  bool statureMeasured_ = false;  // false: a typical adult's, until the person is seen whole
+  int outsideFrames_ = 0;         // consecutive frames of bodyBeyondThePerson()
   int framesSinceInit_ = 0;
   float widthSum_ = 0;
   int widthFrames_ = 0;

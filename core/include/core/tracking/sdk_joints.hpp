@@ -1,0 +1,65 @@
+#pragma once
+// Where the Kinect SDK puts its joints, against the body model's own (body_model.hpp: Winter's
+// joint centres, the virtual Kinect's truth). The SDK's skeletons of standing people (UTD-MHAD,
+// UTKinect-Action3D and NW-UCLA agree within a few thousandths of the stature) place the
+// shoulders lower under ShoulderCenter (0.064 H against the model's 0.012 H), Spine higher above
+// HipCenter's, the hand joint nearer the wrist (0.037 H against 0.054 H) and the foot joint
+// nearer the ankle (0.047 H against 0.091 H). The torso's joints are moved by their offset in
+// the person's body frame (left, up, forward to the sensor; fractions of the stature H, left and
+// right mirror images), the wrist and the foot along their limb. Offsets: the median over the
+// first ten frames of the arm actions of UTD-MHAD subjects 1 and 2 (model joint minus the SDK's),
+// with the whole skeleton's sideways shift left out (a shift of every joint is the recording's
+// registration of depth and skeleton, not where a joint lies).
+
+#include <array>
+
+#include "core/skeleton.hpp"
+#include "core/tracking/body_model.hpp"
+
+namespace tandem::tracking {
+
+enum class JointDefinition : std::uint8_t {
+  KinectSdk,  // as the Kinect SDK reports them (recordings, the real reference skeletons)
+  Model,      // the body model's joint centres (as the virtual Kinect's truth places them)
+};
+
+struct SdkOffset {
+  float outward, up, forward;  // model minus SDK, fractions of the stature; outward: to its side
+};
+
+// Per joint (the model's minus the SDK's); zero for the joints moved along their limb or left as
+// fitted.
+inline constexpr std::array<SdkOffset, kJointCount> kSdkOffset = {{
+    {0.0f, -0.030f, 0.018f},     // HipCenter
+    {0.0f, 0.028f, 0.040f},      // Spine
+    {0.0f, -0.017f, 0.003f},     // ShoulderCenter
+    {0.0f, -0.030f, 0.001f},     // Head
+    {0.0045f, 0.041f, 0.0085f},  // ShoulderLeft
+    {},
+    {},
+    {},
+    {0.0045f, 0.041f, 0.0085f},  // ShoulderRight
+    {},
+    {},
+    {},
+    {0.0075f, -0.016f, 0.019f},  // HipLeft
+    {},
+    {},
+    {},
+    {0.0075f, -0.016f, 0.019f},  // HipRight
+    {},
+    {},
+    {},
+}};
+
+// The SDK's wrist-to-hand and ankle-to-foot lengths (fractions of H, the three recordings'
+// medians, UTD-MHAD subjects 1-2 chosen) against the model's.
+inline constexpr float kSdkHandLength = 0.037f;
+inline constexpr float kSdkFootLength = 0.047f;
+
+// The model's joints (camera frame, the torso's axes left, up, forward) as the SDK places them.
+std::array<Vec3, kJointCount> sdkJoints(const std::array<Vec3, kJointCount>& joint,
+                                        const BodyModel& model, const Vec3& left, const Vec3& up,
+                                        const Vec3& forward);
+
+}  // namespace tandem::tracking
