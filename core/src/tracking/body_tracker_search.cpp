@@ -459,17 +459,52 @@ void BodyTracker::recoverLimbs() noexcept {
     return diag_.support[u] < config_.recoverSupport || diag_.support[l] < config_.recoverSupport ||
            partShown_[u] < config_.recoverShown || partShown_[l] < config_.recoverShown;
   };
+  // An arm whose depth the model leaves unexplained (an arm stretched towards the sensor, in
+  // front of the torso: more than outlierM from every part as the model stands) is searched for
+  // too, with the farthest of those points from its shoulder, on its side of the body, as one
+  // more extremum.
+  assign();
+  std::array<Vec3, 2> farthest = {Vec3::Zero(), Vec3::Zero()};
+  std::array<std::size_t, 2> unexplained{};
+  std::array<float, 2> far2{};
+  for (std::size_t a = 0; a < 2; ++a) {
+    const Chain& c = kChains[a];
+    const Vec3 s = joint_[idx(c.root)];
+    const float reach = model_.upperArm + model_.forearm + 2.0f * model_.hand;
+    const Vec3 outward = a == 0 ? left_ : Vec3(-left_);
+    const Vec3 centre = joint_[idx(J::ShoulderCenter)];
+    for (std::size_t i = 0; i < count_; ++i) {
+      if (part_[i] >= 0 || (points_[i] - centre).dot(outward) < 0) continue;
+      const float d2 = (points_[i] - s).squaredNorm();
+      if (d2 > reach * reach) continue;
+      ++unexplained[a];
+      if (d2 > far2[a]) {
+        far2[a] = d2;
+        farthest[a] = points_[i];
+      }
+    }
+  }
+  // A hand's worth of points at the arm's distance (the grid's points per square metre there).
+  const float z = std::max(0.5f, joint_[idx(J::ShoulderCenter)].z());
+  const float perSquareM = config_.intrinsics.fx * config_.intrinsics.fy / (z * z) /
+                           (pointStride_ * pointStride_);
+  const auto handPoints =
+      static_cast<std::size_t>(std::max(8.0f, 0.5f * perSquareM * model_.hand * model_.hand));
+  std::array<bool, 4> search{};
   bool weak = false;
-  for (const Chain& c : kChains) weak = weak || lost(c);
+  for (std::size_t k = 0; k < kChains.size(); ++k) {
+    search[k] = lost(kChains[k]) || (k < 2 && unexplained[k] >= handPoints);
+    weak = weak || search[k];
+  }
   // Searching costs a few geodesic passes: a limb that stays weak (hidden behind the body) is
   // searched for every other frame, not every frame.
   if (!weak || (recoverTick_++ & 1u) != 0) return;
-  assign();
   geodesicExtrema();
-  for (std::size_t k = 0; k < kChains.size(); ++k) {
-    const Chain& c = kChains[k];
-    if (lost(c)) recoverChain(k);
-  }
+  for (std::size_t a = 0; a < 2; ++a)
+    if (unexplained[a] >= handPoints && extremaCount_ < extrema_.size())
+      extrema_[extremaCount_++] = farthest[a];
+  for (std::size_t k = 0; k < kChains.size(); ++k)
+    if (search[k]) recoverChain(k);
 }
 
 bool BodyTracker::recoverChain(std::size_t chain) noexcept {

@@ -312,6 +312,10 @@ int runRealTracking(const std::string& dir, const std::vector<int>& subjects,
     j.key("ms_per_frame").value(r.msPerFrame);
     j.key("all");
     jsonReal(j, r.all);
+    j.key("same_index_within_10cm").value(r.sameIndex.ratio());
+    j.key("sequences_by_lag").beginArray();
+    for (const std::size_t n : r.lagSequences) j.value(n);
+    j.endArray();
     j.key("joints").beginObject();
     for (std::size_t k = 0; k < kJointCount; ++k) {
       j.key(jointName(k));
@@ -352,6 +356,11 @@ int runRealTracking(const std::string& dir, const std::vector<int>& subjects,
   };
   for (std::size_t k = 0; k < kJointCount; ++k) row(std::string(jointName(k)).c_str(), r.joints[k]);
   row("(all joints)", r.all);
+  std::printf(
+      "the SDK's stream lags the depth by 0 / 1 / 2 frames in %zu / %zu / %zu sequences (taken as "
+      "it lags); depth frame k against the SDK's row k: %s %% of all joints within 10 cm\n",
+      r.lagSequences[0], r.lagSequences[1], r.lagSequences[2],
+      percent(r.sameIndex.ratio()).c_str());
   std::printf("== all joints within 10 cm, per action\n");
   for (const auto& f : r.actions)
     std::printf("%-20s %6s\n", f.name.c_str(), percent(f.ratio()).c_str());

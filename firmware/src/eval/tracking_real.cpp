@@ -31,6 +31,7 @@ Intrinsics utdMhadIntrinsics() {
 
 constexpr double kWithin = 0.10;          // the target's radius around the SDK's joint
 constexpr std::size_t kStillFrames = 30;  // the first second at 30 Hz
+constexpr std::size_t kMaxLag = 2;        // data/README.md: the streams may lie 1-2 frames apart
 
 // UTD-MHAD's 27 actions (data/README.md), a1 first.
 constexpr std::array<const char*, 27> kActionNames = {
@@ -105,6 +106,25 @@ struct Accumulator {
     return f;
   }
 };
+
+std::size_t streamLag(const std::vector<Skeleton>& tracked, const std::vector<Skeleton>& reference,
+                      std::size_t n) {
+  std::size_t best = 0;
+  double bestError = 1e30;
+  for (std::size_t lag = 0; lag <= kMaxLag && lag < n; ++lag) {
+    double sum = 0;
+    for (std::size_t k = lag; k < n; ++k)
+      for (std::size_t j = 0; j < kJointCount; ++j)
+        sum += std::min(0.3, static_cast<double>(
+                                 (tracked[k].position[j] - reference[k - lag].position[j]).norm()));
+    const double mean = sum / static_cast<double>((n - lag) * kJointCount);
+    if (mean < bestError) {
+      bestError = mean;
+      best = lag;
+    }
+  }
+  return best;
+}
 
 // Sum of squared distances from the mean over the first second, per joint.
 void addJitter(const std::vector<Skeleton>& frames, std::size_t count,
@@ -245,7 +265,21 @@ Result<RealTrackingReport> evaluateRealTracking(const std::vector<RealSequence>&
       const Skeleton& s = tracker.track(view, std::nullopt);
       seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       tracked.push_back(s);
-      const Skeleton& ref = (*reference)[k];
+    }
+    // The SDK's skeleton stream lags the depth by up to kMaxLag frames, by sequence: the lag that
+    // brings the two closest (mean error over every joint, each capped at 30 cm so that a lost
+    // frame weighs no more than a bad one) is taken, and said.
+    const std::size_t lag = streamLag(tracked, *reference, n);
+    ++report.lagSequences[lag];
+    for (std::size_t k = 0; k < n; ++k) {
+      const Skeleton& s = tracked[k];
+      for (std::size_t j = 0; j < kJointCount; ++j) {
+        const double e = static_cast<double>((s.position[j] - (*reference)[k].position[j]).norm());
+        report.sameIndex.within10 += e < kWithin;
+        ++report.sameIndex.joints;
+      }
+      if (k < lag) continue;
+      const Skeleton& ref = (*reference)[k - lag];
       const Mat3 body = bodyFrame(ref);
       for (std::size_t j = 0; j < kJointCount; ++j) {
         const Vec3 d = s.position[j] - ref.position[j];

@@ -66,13 +66,16 @@ struct RealTrackingReport {
   std::size_t sequences = 0, frames = 0;
   double msPerFrame = 0;
   JointFigures all;
+  ShareFigures sameIndex;                     // all joints, depth frame k against the SDK's row k
+  std::array<std::size_t, 3> lagSequences{};  // sequences whose SDK stream lags 0, 1, 2 frames
   std::array<JointFigures, kJointCount> joints{};
   std::vector<ShareFigures> actions, subjects;
   JitterFigures jitter;
 };
 
-// Tracks every sequence from its first frame with a fresh tracker and compares frame k with the
-// SDK's row k (the two streams may lie 1-2 frames apart; the figures take them as they are).
+// Tracks every sequence from its first frame with a fresh tracker and compares depth frame k with
+// the SDK's row k - lag: the SDK's stream lags the depth by 0-2 frames (data/README.md), the lag
+// that brings them closest is taken per sequence (sameIndex keeps the figure without it).
 Result<RealTrackingReport> evaluateRealTracking(const std::vector<RealSequence>& sequences);
 
 // The joints the jitter target calls torso and hands.
