@@ -78,6 +78,7 @@ void BodyTracker::reset() noexcept {
   model_ = bodyModelForStature(1.70f);
   diag_ = {};
   out_ = Skeleton{};
+  lastFinite_ = zeroJoints();
 }
 
 void BodyTracker::gatherPoints() noexcept {
@@ -739,6 +740,17 @@ const Skeleton& BodyTracker::track(const DepthFrameView& frame,
     // The pose of a lost fit is a guess: nothing is Tracked; the next frame starts afresh.
     for (std::size_t j = 0; j < kJointCount; ++j) out_.state[j] = TrackingState::Inferred;
   }
+  // A degenerate fit (no finite direction from its points) never reaches the output: the last
+  // finite skeleton is held, Inferred, and the next frame starts afresh.
+  bool finite = true;
+  for (const Vec3& p : out_.position) finite = finite && p.allFinite();
+  for (const Vec3& p : joint_) finite = finite && p.allFinite();
+  if (!finite) {
+    tracking_ = false;
+    out_.position = lastFinite_;
+    for (std::size_t j = 0; j < kJointCount; ++j) out_.state[j] = TrackingState::Inferred;
+  }
+  lastFinite_ = out_.position;
   return out_;
 }
 

@@ -634,13 +634,19 @@ BodyTracker::GridBox BodyTracker::gridBox(const Vec3& root, const std::array<Vec
   const Intrinsics& in = config_.intrinsics;
   const float s = static_cast<float>(seg_.stride());
   auto add = [&](const Vec3& p) {
-    if (p.z() <= 0.1f) return;
+    if (!(p.z() > 0.1f)) return;
     const float u = (in.fx * p.x() / p.z() + in.cx) / s, v = (in.fy * p.y() / p.z() + in.cy) / s;
     const float ru = radius * in.fx / (p.z() * s), rv = radius * in.fy / (p.z() * s);
-    box.x0 = std::min(box.x0, static_cast<int>(std::floor(u - ru)));
-    box.y0 = std::min(box.y0, static_cast<int>(std::floor(v - rv)));
-    box.x1 = std::max(box.x1, static_cast<int>(std::ceil(u + ru)));
-    box.y1 = std::max(box.y1, static_cast<int>(std::ceil(v + rv)));
+    if (!(std::isfinite(u) && std::isfinite(v) && std::isfinite(ru) && std::isfinite(rv))) return;
+    // Clamped as floats (one cell beyond the grid either side) before becoming ints: a far-off
+    // projection does not fit an int.
+    auto cell = [](float c, int size) {
+      return static_cast<int>(std::clamp(c, -1.0f, static_cast<float>(size)));
+    };
+    box.x0 = std::min(box.x0, cell(std::floor(u - ru), seg_.gridWidth()));
+    box.y0 = std::min(box.y0, cell(std::floor(v - rv), seg_.gridHeight()));
+    box.x1 = std::max(box.x1, cell(std::ceil(u + ru), seg_.gridWidth()));
+    box.y1 = std::max(box.y1, cell(std::ceil(v + rv), seg_.gridHeight()));
   };
   add(root);
   for (const Vec3& p : joints) add(p);

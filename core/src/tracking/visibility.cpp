@@ -12,6 +12,11 @@ namespace {
 constexpr float kFar = 1e9f;
 constexpr float kNearestZ = 0.1f;  // parts closer than this to the sensor are not drawn
 
+// A grid coordinate (a finite float) clamped into 0..size-1 before it becomes an int.
+int gridIndex(float c, int size) {
+  return static_cast<int>(std::clamp(c, 0.0f, static_cast<float>(size - 1)));
+}
+
 // First hit of the ray t * d (unit d, from the optical centre) with a sphere; < 0 when missed.
 float hitSphere(const Vec3& d, const Vec3& c, float r) {
   const float b = d.dot(c), h = b * b - (c.squaredNorm() - r * r);
@@ -79,12 +84,14 @@ bool ModelDepth::boxOf(const Vec3& a, const Vec3& b, float r, Box& box) noexcept
   const float ub = in_.fx * b.x() / b.z() + in_.cx, vb = in_.fy * b.y() / b.z() + in_.cy;
   const float u0 = (std::min(ua, ub) - pu) / s, u1 = (std::max(ua, ub) + pu) / s;
   const float v0 = (std::min(va, vb) - pv) / s, v1 = (std::max(va, vb) + pv) / s;
+  // Also false for a non-finite projection (every comparison with NaN fails).
   if (!(u1 >= 0 && v1 >= 0 && u0 < static_cast<float>(gw_) && v0 < static_cast<float>(gh_)))
     return false;
-  box.x0 = std::max(0, static_cast<int>(std::floor(u0)));
-  box.y0 = std::max(0, static_cast<int>(std::floor(v0)));
-  box.x1 = std::min(gw_ - 1, static_cast<int>(std::ceil(u1)));
-  box.y1 = std::min(gh_ - 1, static_cast<int>(std::ceil(v1)));
+  // Clamped to the grid as floats: a far-off projection does not fit an int.
+  box.x0 = gridIndex(std::floor(u0), gw_);
+  box.y0 = gridIndex(std::floor(v0), gh_);
+  box.x1 = gridIndex(std::ceil(u1), gw_);
+  box.y1 = gridIndex(std::ceil(v1), gh_);
   dirty_.x0 = std::min(dirty_.x0, box.x0);
   dirty_.y0 = std::min(dirty_.y0, box.y0);
   dirty_.x1 = std::max(dirty_.x1, box.x1);
@@ -229,11 +236,16 @@ bool ModelDepth::onTheFloor(int gx, int gy, std::size_t cell, const Vec3& measur
 }
 
 bool ModelDepth::cellOf(const Vec3& p, int& gx, int& gy) const noexcept {
-  if (p.z() <= kNearestZ) return false;
+  if (!p.allFinite() || p.z() <= kNearestZ) return false;
   const float s = static_cast<float>(stride_);
-  gx = static_cast<int>(std::lround((in_.fx * p.x() / p.z() + in_.cx) / s));
-  gy = static_cast<int>(std::lround((in_.fy * p.y() / p.z() + in_.cy) / s));
-  return gx >= 0 && gy >= 0 && gx < gw_ && gy < gh_;
+  const float u = std::round((in_.fx * p.x() / p.z() + in_.cx) / s);
+  const float v = std::round((in_.fy * p.y() / p.z() + in_.cy) / s);
+  // Checked as floats before the conversion: a far-off or non-finite projection is outside.
+  if (!(u >= 0 && v >= 0 && u < static_cast<float>(gw_) && v < static_cast<float>(gh_)))
+    return false;
+  gx = static_cast<int>(u);
+  gy = static_cast<int>(v);
+  return true;
 }
 
 bool ModelDepth::inView(const Vec3& p, int margin) const noexcept {

@@ -202,6 +202,7 @@ class BodyTracker {
   float armScale_ = 1.0f;
 
   Skeleton out_;
+  std::array<Vec3, kJointCount> lastFinite_ = zeroJoints();  // the last output, all finite
   TrackerDiagnostics diag_;
 };
 
