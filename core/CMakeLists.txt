@@ -24,6 +24,7 @@ add_library(tandem_core
   src/tracking/body_tracker.cpp
   src/tracking/body_tracker_search.cpp
   src/tracking/sdk_joints.cpp
+  src/tracking/joint_smoother.cpp
   src/tracking/segmentation.cpp
   src/tracking/visibility.cpp
 )

@@ -20,7 +20,8 @@ namespace tandem::tracking {
 
 using namespace detail;
 
-BodyTracker::BodyTracker(const TrackerConfig& config) : config_(config) {}
+BodyTracker::BodyTracker(const TrackerConfig& config)
+    : config_(config), smoother_(config.smoothing) {}
 
 Result<BodyTracker> BodyTracker::create(const TrackerConfig& config) {
   const Intrinsics& in = config.intrinsics;
@@ -79,6 +80,7 @@ void BodyTracker::reset() noexcept {
   diag_ = {};
   out_ = Skeleton{};
   lastFinite_ = zeroJoints();
+  smoother_.reset();
 }
 
 void BodyTracker::gatherPoints() noexcept {
@@ -650,6 +652,7 @@ const Skeleton& BodyTracker::track(const DepthFrameView& frame,
   if (!found) {
     tracking_ = false;
     haveModel_ = false;  // whoever comes next is measured afresh
+    smoother_.reset();
     diag_.pointsFitted = 0;
     diag_.statureM = 0;
     for (std::size_t j = 0; j < kJointCount; ++j) {
@@ -740,6 +743,9 @@ const Skeleton& BodyTracker::track(const DepthFrameView& frame,
     // The pose of a lost fit is a guess: nothing is Tracked; the next frame starts afresh.
     for (std::size_t j = 0; j < kJointCount; ++j) out_.state[j] = TrackingState::Inferred;
   }
+  // Over time as the SDK smooths its joints, afresh from a new pose.
+  if (diag_.reinitialised) smoother_.reset();
+  smoother_.apply(out_);
   // A degenerate fit (no finite direction from its points) never reaches the output: the last
   // finite skeleton is held, Inferred, and the next frame starts afresh.
   bool finite = true;

@@ -327,7 +327,8 @@ int runRealTracking(const std::string& dir, const std::vector<int>& subjects,
       for (const auto& f : *group) j.key(f.name).value(f.ratio());
       j.endObject();
     }
-    j.key("still_jitter_rms_m").beginObject();
+    j.key("jitter_rms_m").beginObject();
+    j.key("sequences").value(r.jitter.sequences);
     j.key("torso").value(r.jitter.torsoM);
     j.key("hands").value(r.jitter.handsM);
     j.key("sdk_torso").value(r.jitter.sdkTorsoM);
@@ -368,7 +369,9 @@ int runRealTracking(const std::string& dir, const std::vector<int>& subjects,
   for (const auto& f : r.subjects)
     std::printf("%-20s %6s\n", f.name.c_str(), percent(f.ratio()).c_str());
   std::printf(
-      "== still person (the first second of each sequence), RMS jitter (cm): ours, the SDK's\n");
+      "== jitter: frame-to-frame noise over the first second of %zu sequences, RMS (cm): ours, "
+      "the SDK's\n",
+      r.jitter.sequences);
   std::printf("torso %.2f %.2f, hands and wrists %.2f %.2f\n", 100.0 * r.jitter.torsoM,
               100.0 * r.jitter.sdkTorsoM, 100.0 * r.jitter.handsM, 100.0 * r.jitter.sdkHandsM);
   return kExitOk;
@@ -408,7 +411,8 @@ int runEvalTracking(std::span<const std::string_view> args) {
           "against the front sensor alone.\n"
           "With --real DIR: per joint the share within 10 cm of the SDK's joint, the median\n"
           "error and the signed mean offset in the body frame with its spread; per action and\n"
-          "per subject the share of all joints; a still person's jitter (each first second).");
+          "per subject the share of all joints; the joints' frame-to-frame noise (jitter) over "
+          "each first second.");
   if (auto exit = line.parse(args)) return *exit;
   const auto bad = [&](const std::string& msg) { return line.usageError(msg); };
   if ((subjectsText || actionsText) && !realDir)

@@ -126,19 +126,17 @@ std::size_t streamLag(const std::vector<Skeleton>& tracked, const std::vector<Sk
   return best;
 }
 
-// Sum of squared distances from the mean over the first second, per joint.
-void addJitter(const std::vector<Skeleton>& frames, std::size_t count,
-               std::array<double, kJointCount>& squares, std::array<std::size_t, kJointCount>& n) {
-  const std::size_t k = std::min(count, kStillFrames);
-  if (k < 2) return;
-  for (std::size_t j = 0; j < kJointCount; ++j) {
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    for (std::size_t f = 0; f < k; ++f) mean += frames[f].position[j].cast<double>();
-    mean /= static_cast<double>(k);
-    for (std::size_t f = 0; f < k; ++f)
-      squares[j] += (frames[f].position[j].cast<double>() - mean).squaredNorm();
-    n[j] += k;
-  }
+// Per joint, over frames 1..k-2, the squared deviations from the midpoint of the neighbouring
+// frames, times 2/3: white noise of deviation sigma gives sigma^2 per frame (the deviation's
+// variance is 1.5 sigma^2), smooth motion little (a hand accelerating at 10 m/s^2: 0.5 cm).
+std::array<double, kJointCount> noiseSquares(const std::vector<Skeleton>& frames, std::size_t k) {
+  std::array<double, kJointCount> squares{};
+  for (std::size_t j = 0; j < kJointCount; ++j)
+    for (std::size_t f = 1; f + 1 < k; ++f) {
+      const Vec3 mid = 0.5f * (frames[f - 1].position[j] + frames[f + 1].position[j]);
+      squares[j] += (2.0 / 3.0) * static_cast<double>((frames[f].position[j] - mid).squaredNorm());
+    }
+  return squares;
 }
 
 }  // namespace
@@ -235,7 +233,7 @@ Result<RealTrackingReport> evaluateRealTracking(const std::vector<RealSequence>&
   std::array<Accumulator, kJointCount> joints;
   std::map<int, ShareFigures> actions, subjects;
   std::array<double, kJointCount> ours2{}, sdk2{};
-  std::array<std::size_t, kJointCount> oursN{}, sdkN{};
+  std::array<std::size_t, kJointCount> oursN{};
   io::Gray16Image image;
   std::vector<Skeleton> tracked;
   double seconds = 0;
@@ -292,8 +290,18 @@ Result<RealTrackingReport> evaluateRealTracking(const std::vector<RealSequence>&
         ++sub.joints;
       }
     }
-    addJitter(tracked, n, ours2, oursN);
-    addJitter(*reference, n, sdk2, sdkN);
+    // Jitter: the frame-to-frame noise over the first second (noiseSquares), ours and the SDK's.
+    const std::size_t first = std::min(n, kStillFrames);
+    if (first >= 3) {
+      const auto ours = noiseSquares(tracked, first);
+      const auto sdk = noiseSquares(*reference, first);
+      for (std::size_t j = 0; j < kJointCount; ++j) {
+        ours2[j] += ours[j];
+        sdk2[j] += sdk[j];
+        oursN[j] += first - 2;
+      }
+      ++report.jitter.sequences;
+    }
     ++report.sequences;
     report.frames += n;
   }
@@ -317,7 +325,7 @@ Result<RealTrackingReport> evaluateRealTracking(const std::vector<RealSequence>&
   std::size_t tn = 0, hn = 0;
   for (std::size_t j = 0; j < kJointCount; ++j) {
     jit.jointM[j] = oursN[j] ? std::sqrt(ours2[j] / static_cast<double>(oursN[j])) : 0.0;
-    jit.sdkJointM[j] = sdkN[j] ? std::sqrt(sdk2[j] / static_cast<double>(sdkN[j])) : 0.0;
+    jit.sdkJointM[j] = oursN[j] ? std::sqrt(sdk2[j] / static_cast<double>(oursN[j])) : 0.0;
     if (isTorsoJoint(j)) {
       t2 += ours2[j];
       st2 += sdk2[j];

@@ -9,8 +9,10 @@
 // mean offset and its spread in the person's body frame (from the SDK's skeleton: across from
 // the hips and shoulders, up along the spine, forward towards the sensor): a joint placed by
 // another definition than the SDK's shows as an offset, a tracking failure as spread. Per action
-// and per subject the share of all joints within 10 cm. Still-person jitter: over the first
-// second of each sequence, each joint's RMS distance from its mean there (ours and the SDK's).
+// and per subject the share of all joints within 10 cm. Jitter: the people start their action
+// at once (no sequence's first second is still: the SDK's hands move 10-40 cm in it), so each
+// joint's frame-to-frame noise over the first second is measured instead of its spread: its
+// deviation from the midpoint of the frames before and after (ours and the SDK's).
 
 #include <array>
 #include <cstddef>
@@ -57,7 +59,8 @@ struct ShareFigures {
 };
 
 struct JitterFigures {
-  // RMS over the first second's frames of each sequence, pooled (m): ours and the SDK's.
+  std::size_t sequences = 0;
+  // The frame-to-frame noise over each first second, RMS pooled (m): ours and the SDK's.
   double torsoM = 0, handsM = 0, sdkTorsoM = 0, sdkHandsM = 0;
   std::array<double, kJointCount> jointM{}, sdkJointM{};
 };

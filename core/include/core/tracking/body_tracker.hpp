@@ -43,6 +43,7 @@
 #include "core/result.hpp"
 #include "core/skeleton.hpp"
 #include "core/tracking/body_model.hpp"
+#include "core/tracking/joint_smoother.hpp"
 #include "core/tracking/sdk_joints.hpp"
 #include "core/tracking/segmentation.hpp"
 #include "core/tracking/visibility.hpp"
@@ -52,6 +53,7 @@ namespace tandem::tracking {
 struct TrackerConfig {
   Intrinsics intrinsics;
   JointDefinition joints = JointDefinition::KinectSdk;  // where the reported joints lie
+  SmoothingOptions smoothing;  // the reported joints over time (joint_smoother.hpp)
   SegmentationOptions segmentation;
   std::size_t maxPoints = 3000;  // person points fitted per frame (evenly subsampled)
   int fitIterations = 3;         // assignment + fit rounds per frame
@@ -203,6 +205,7 @@ class BodyTracker {
 
   Skeleton out_;
   std::array<Vec3, kJointCount> lastFinite_ = zeroJoints();  // the last output, all finite
+  JointSmoother smoother_;
   TrackerDiagnostics diag_;
 };
 
