@@ -39,13 +39,16 @@ bool frameFile(const fs::path& p) {
 int runTrack(std::span<const std::string_view> args) {
   CommandLine line("track", "Body tracking over a folder of depth PNGs, to a skeleton CSV.");
   std::string dir;
-  std::optional<std::string> intrinsics, outPath;
+  std::optional<std::string> intrinsics, outPath, jointsText;
   bool json = false;
   line.requiredValue("depth", "DIR", dir, "the NNNNNN.png depth frames (16-bit grey, mm, 0 = none)")
       .value("intrinsics", "fx,fy,cx,cy", intrinsics,
              "the camera (default: the Kinect v1's, f = 575.8 px at 640x480, centre in the "
              "middle, scaled to the image width)")
       .value("out", "FILE.csv", outPath, "where the skeleton CSV goes (default standard output)")
+      .value("joints", "sdk|model", jointsText,
+             "where the joints lie: as the Kinect SDK reports them (default), or the body "
+             "model's joint centres (as the virtual Kinect's truth and the shipped routines)")
       .flag("json", json, "print a summary as JSON")
       .notes(
           "Tracks the 20 Kinect v1 joints in every frame, in file order; the image size comes\n"
@@ -89,6 +92,10 @@ int runTrack(std::span<const std::string_view> args) {
   }
   tracking::TrackerConfig config;
   config.intrinsics = in;
+  const std::string joints = jointsText.value_or("sdk");
+  if (joints != "sdk" && joints != "model") return line.usageError("--joints is sdk or model");
+  config.joints =
+      joints == "sdk" ? tracking::JointDefinition::KinectSdk : tracking::JointDefinition::Model;
   auto tracker = tracking::BodyTracker::create(config);
   if (!tracker) return bad(tracker.error().message);
 

@@ -227,6 +227,7 @@ Result<RealTrackingReport> evaluateRealTracking(const std::vector<RealSequence>&
   RealTrackingReport report;
   tracking::TrackerConfig config;
   config.intrinsics = utdMhadIntrinsics();
+  config.joints = tracking::JointDefinition::KinectSdk;  // the reference is the SDK's
   auto created = tracking::BodyTracker::create(config);
   if (!created) return fail(created.error().code, created.error().message);
   tracking::BodyTracker& tracker = *created;

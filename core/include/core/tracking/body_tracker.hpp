@@ -52,7 +52,9 @@ namespace tandem::tracking {
 
 struct TrackerConfig {
   Intrinsics intrinsics;
-  JointDefinition joints = JointDefinition::KinectSdk;  // where the reported joints lie
+  // Where the reported joints lie: the model's (the virtual Kinect's, and the shipped routines'
+  // recorded from it: a skeleton is graded against one of the same definition), or the SDK's.
+  JointDefinition joints = JointDefinition::Model;
   SmoothingOptions smoothing;  // the reported joints over time (joint_smoother.hpp)
   SegmentationOptions segmentation;
   std::size_t maxPoints = 3000;  // person points fitted per frame (evenly subsampled)
