@@ -611,7 +611,7 @@ bool BodyTracker::bodyBeyondThePerson() const noexcept {
 }
 
 bool BodyTracker::statureOutgrown() const noexcept {
-  if (framesSinceInit_ < config_.learnFrames) return false;
+  if (statureMeasured_ || framesSinceInit_ < config_.learnFrames) return false;
   const std::optional<float> now = measureStature();
   if (!now) return false;
   if (statureMeasured_ || std::fabs(*now - model_.stature) < config_.statureGrowthM) return false;
@@ -685,9 +685,11 @@ const Skeleton& BodyTracker::track(const DepthFrameView& frame,
     return out_;
   }
   bool lost = false;
-  if (!diag_.reinitialised) recoverLimbs();
+  // recoverLimbs() assigns the points to the pose: unless it moved a limb, the first round of
+  // the fit starts from that assignment.
+  const bool assigned = !diag_.reinitialised && !recoverLimbs();
   for (int it = 0; it < config_.fitIterations + (diag_.reinitialised ? 2 : 0); ++it) {
-    assign();
+    if (it > 0 || !assigned) assign();
     if (!fitTorso()) {
       lost = true;
       break;

@@ -447,7 +447,7 @@ constexpr std::array<Chain, 4> kChains = {{
 
 }  // namespace
 
-void BodyTracker::recoverLimbs() noexcept {
+bool BodyTracker::recoverLimbs() noexcept {
   // A limb that lost its points (a fast arm, a leg fitted into the other) does not come back by
   // local fitting: its far end is searched for afresh among the geodesic extrema of the body's
   // surface (Plagemann et al.), as on re-initialisation, but limb by limb, and a new placement is
@@ -498,13 +498,15 @@ void BodyTracker::recoverLimbs() noexcept {
   }
   // Searching costs a few geodesic passes: a limb that stays weak (hidden behind the body) is
   // searched for every other frame, not every frame.
-  if (!weak || (recoverTick_++ & 1u) != 0) return;
+  if (!weak || (recoverTick_++ & 1u) != 0) return false;
   geodesicExtrema();
   for (std::size_t a = 0; a < 2; ++a)
     if (unexplained[a] >= handPoints && extremaCount_ < extrema_.size())
       extrema_[extremaCount_++] = farthest[a];
+  bool moved = false;
   for (std::size_t k = 0; k < kChains.size(); ++k)
-    if (search[k]) recoverChain(k);
+    if (search[k]) moved = recoverChain(k) || moved;
+  return moved;
 }
 
 bool BodyTracker::recoverChain(std::size_t chain) noexcept {

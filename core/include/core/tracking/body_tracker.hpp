@@ -121,7 +121,8 @@ class BodyTracker {
   void placeTorsoJoints() noexcept;
   void pointLimbsAtExtrema() noexcept;
   void geodesicExtrema() noexcept;
-  void recoverLimbs() noexcept;
+  // Leaves the points assigned to the pose; true when it moved a limb (then they are stale).
+  bool recoverLimbs() noexcept;
   bool recoverChain(std::size_t chain) noexcept;
   void decideStates() noexcept;
   std::array<bool, kJointCount> cutByTheView(int margin) const noexcept;

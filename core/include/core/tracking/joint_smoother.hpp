@@ -22,11 +22,11 @@ namespace tandem::tracking {
 
 struct SmoothingOptions {
   bool enabled = true;
-  float smoothing = 0.5f;   // weight of the forecast against the new measurement, 0..1
-  float correction = 0.5f;  // weight of the newest change in the trend, 0..1
-  float prediction = 0.5f;  // how many trends ahead the output forecasts
-  float jitterRadiusM = 0.05f;
-  float maxDeviationM = 0.04f;
+  float smoothing = 0.6f;   // weight of the forecast against the new measurement, 0..1
+  float correction = 0.4f;  // weight of the newest change in the trend, 0..1
+  float prediction = 0.4f;  // how many trends ahead the output forecasts
+  float jitterRadiusM = 0.10f;
+  float maxDeviationM = 0.05f;
 };
 
 class JointSmoother {
