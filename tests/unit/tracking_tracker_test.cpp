@@ -49,6 +49,51 @@ TEST(BodyTracker, TracksTheCalibrationPose) {
   }
 }
 
+// A person standing still (the virtual Kinect's depth noise on a motionless body): each joint's
+// RMS distance from its mean over two seconds stays under 1 cm on the torso and 2 cm on the
+// wrists and hands (the smoothing's job, joint_smoother.hpp); without smoothing it is larger.
+TEST(BodyTracker, AStillPersonsJointsDoNotJitter) {
+  auto jitter = [](bool smoothing, double& torso, double& hands) {
+    Scene scene(std::make_shared<PoseOverTime>(standing, BodyShape{1.70f, 1.0f}), sensorAt(0));
+    TrackerConfig c;
+    c.intrinsics = kinectV1Intrinsics();
+    c.smoothing.enabled = smoothing;
+    BodyTracker tracker = std::move(*BodyTracker::create(c));
+    std::vector<Skeleton> frames;
+    for (std::uint64_t k = 0; k < 90; ++k) {
+      const Skeleton& s = tracker.track(scene.frame(k), scene.sensor->gravity());
+      if (k >= 30) frames.push_back(s);
+    }
+    const std::array<Joint, 7> torsoJoints = {
+        Joint::HipCenter,     Joint::Spine,   Joint::ShoulderCenter, Joint::ShoulderLeft,
+        Joint::ShoulderRight, Joint::HipLeft, Joint::HipRight};
+    const std::array<Joint, 4> handJoints = {Joint::WristLeft, Joint::HandLeft, Joint::WristRight,
+                                             Joint::HandRight};
+    auto rms = [&](auto joints) {
+      double sum = 0;
+      std::size_t n = 0;
+      for (const Joint j : joints) {
+        Vec3 mean = Vec3::Zero();
+        for (const Skeleton& f : frames) mean += f.position[index(j)];
+        mean /= static_cast<float>(frames.size());
+        for (const Skeleton& f : frames) {
+          sum += static_cast<double>((f.position[index(j)] - mean).squaredNorm());
+          ++n;
+        }
+      }
+      return std::sqrt(sum / static_cast<double>(n));
+    };
+    torso = rms(torsoJoints);
+    hands = rms(handJoints);
+  };
+  double torso = 0, hands = 0, rawTorso = 0, rawHands = 0;
+  jitter(true, torso, hands);
+  jitter(false, rawTorso, rawHands);
+  EXPECT_LT(torso, 0.01);
+  EXPECT_LT(hands, 0.02);
+  EXPECT_LT(torso + hands, rawTorso + rawHands);
+}
+
 TEST(BodyTracker, NobodyIsNotTrackedAndAReturningPersonIsFoundAgain) {
   Scene scene(std::make_shared<PoseOverTime>(standing, BodyShape{1.75f, 1.0f}), sensorAt(0));
   EmptyRoom empty(sensorAt(0));
