@@ -28,7 +28,9 @@
 //     it) in at least as many cells as it contradicts it or shows a surface in front of the
 //     joint's own skin (covered), its image position lies inside the view, and its limb is not
 //     cut by the view's edge before it; otherwise Inferred (its limb keeps its last direction
-//     relative to the torso); all NotTracked with no person.
+//     relative to the torso); all NotTracked with no person;
+//  5. output: the joints where TrackerConfig::joints says (the model's, or the Kinect SDK's:
+//     sdk_joints.hpp), smoothed over time as the SDK smooths them (joint_smoother.hpp).
 // \context create() allocates every buffer (sized from the intrinsics); track() never allocates,
 // never throws; one tracker per sensor, one thread.
 
