@@ -25,6 +25,8 @@ add_library(tandem_core
   src/tracking/body_model.cpp
   src/tracking/body_tracker.cpp
   src/tracking/body_tracker_search.cpp
+  src/tracking/sdk_joints.cpp
+  src/tracking/joint_smoother.cpp
   src/tracking/segmentation.cpp
   src/tracking/visibility.cpp
 )

@@ -24,31 +24,14 @@ bool BodyTracker::initialise() noexcept {
   centre /= static_cast<float>(count_);
   const Vec3 across = up.cross(centre).normalized();
   const float axis = across.dot(centre);
-  float top = -1e9f, low = 1e9f, topAbove = -1e9f, lowAbove = 1e9f;
-  for (std::size_t i = 0; i < count_; ++i) {
-    const float h = up.dot(points_[i]);
-    if (std::fabs(across.dot(points_[i]) - axis) < 0.08f) top = std::max(top, h);
-    low = std::min(low, h);
-    if (seg_.floorFound()) {
-      const float f = seg_.heightAboveFloor(points_[i]);
-      if (std::fabs(across.dot(points_[i]) - axis) < 0.08f) topAbove = std::max(topAbove, f);
-      lowAbove = std::min(lowAbove, f);
-    }
-  }
+  float top = -1e9f;
+  for (std::size_t i = 0; i < count_; ++i)
+    if (std::fabs(across.dot(points_[i]) - axis) < 0.08f) top = std::max(top, up.dot(points_[i]));
   if (top < -1e8f) return false;
   if (!haveModel_) {
-    // Stature: the head's top above the floor when the person stands on a visible floor; else,
-    // when the whole person is in view (depth whose background was removed has no floor), the
-    // head's top above the soles, the person's lowest point; else a typical adult's (1.70 m),
-    // placed from the top of the head. A person cut off at the hips or thighs (a desk, a depth
-    // cut) spans under 1.3 m, less than the shortest adult standing, and is not measured.
-    float stature = 1.70f;
-    if (seg_.floorFound() && lowAbove < 0.25f && topAbove > 1.0f) {
-      stature = std::clamp(topAbove + 0.01f, 1.0f, 2.2f);
-    } else if (!seg_.floorFound() && wholePersonInView() && top - low > 1.3f) {
-      stature = std::clamp(top - low + 0.01f, 1.0f, 2.2f);
-    }
-    model_ = bodyModelForStature(stature);
+    const std::optional<float> measured = measureStature();
+    statureMeasured_ = measured.has_value();
+    model_ = bodyModelForStature(measured.value_or(1.70f));
     widthSum_ = 0;
     widthFrames_ = 0;
     armSampleCount_ = 0;
@@ -168,6 +151,40 @@ bool BodyTracker::initialise() noexcept {
   ++diag_.reinitialisations;
   diag_.reinitialised = true;
   return true;
+}
+
+std::optional<float> BodyTracker::measureStature() const noexcept {
+  // Stature: the head's top above the floor when the person stands on a visible floor; else,
+  // when the whole person is in view (depth whose background was removed has no floor), the
+  // head's top above the soles, the person's lowest point; else unknown. A person cut off at the
+  // hips or thighs (a desk, a depth cut), or seated, spans under 1.3 m, less than the shortest
+  // adult standing, and is not measured. The head's top: the highest point near the body's
+  // vertical axis (raised hands beside the head do not count).
+  if (count_ < 50) return std::nullopt;
+  const Vec3 up = seg_.up();
+  Vec3 centre = Vec3::Zero();
+  for (std::size_t i = 0; i < count_; ++i) centre += points_[i];
+  centre /= static_cast<float>(count_);
+  const Vec3 across = up.cross(centre).normalized();
+  const float axis = across.dot(centre);
+  float top = -1e9f, low = 1e9f, topAbove = -1e9f, lowAbove = 1e9f;
+  for (std::size_t i = 0; i < count_; ++i) {
+    const bool onAxis = std::fabs(across.dot(points_[i]) - axis) < 0.08f;
+    const float h = up.dot(points_[i]);
+    if (onAxis) top = std::max(top, h);
+    low = std::min(low, h);
+    if (seg_.floorFound()) {
+      const float f = seg_.heightAboveFloor(points_[i]);
+      if (onAxis) topAbove = std::max(topAbove, f);
+      lowAbove = std::min(lowAbove, f);
+    }
+  }
+  if (top < -1e8f) return std::nullopt;
+  if (seg_.floorFound() && lowAbove < 0.25f && topAbove > 1.0f)
+    return std::clamp(topAbove + 0.01f, 1.0f, 2.2f);
+  if (!seg_.floorFound() && wholePersonInView() && top - low > 1.3f)
+    return std::clamp(top - low + 0.01f, 1.0f, 2.2f);
+  return std::nullopt;
 }
 
 // Plagemann et al. (ICRA 2010): geodesic distances over the surface graph from the body's centre;
@@ -430,7 +447,7 @@ constexpr std::array<Chain, 4> kChains = {{
 
 }  // namespace
 
-void BodyTracker::recoverLimbs() noexcept {
+bool BodyTracker::recoverLimbs() noexcept {
   // A limb that lost its points (a fast arm, a leg fitted into the other) does not come back by
   // local fitting: its far end is searched for afresh among the geodesic extrema of the body's
   // surface (Plagemann et al.), as on re-initialisation, but limb by limb, and a new placement is
@@ -442,17 +459,54 @@ void BodyTracker::recoverLimbs() noexcept {
     return diag_.support[u] < config_.recoverSupport || diag_.support[l] < config_.recoverSupport ||
            partShown_[u] < config_.recoverShown || partShown_[l] < config_.recoverShown;
   };
+  // An arm whose depth the model leaves unexplained (an arm stretched towards the sensor, in
+  // front of the torso: more than outlierM from every part as the model stands) is searched for
+  // too, with the farthest of those points from its shoulder, on its side of the body, as one
+  // more extremum.
+  assign();
+  std::array<Vec3, 2> farthest = {Vec3::Zero(), Vec3::Zero()};
+  std::array<std::size_t, 2> unexplained{};
+  std::array<float, 2> far2{};
+  for (std::size_t a = 0; a < 2; ++a) {
+    const Chain& c = kChains[a];
+    const Vec3 s = joint_[idx(c.root)];
+    const float reach = model_.upperArm + model_.forearm + 2.0f * model_.hand;
+    const Vec3 outward = a == 0 ? left_ : Vec3(-left_);
+    const Vec3 centre = joint_[idx(J::ShoulderCenter)];
+    for (std::size_t i = 0; i < count_; ++i) {
+      if (part_[i] >= 0 || (points_[i] - centre).dot(outward) < 0) continue;
+      const float d2 = (points_[i] - s).squaredNorm();
+      if (d2 > reach * reach) continue;
+      ++unexplained[a];
+      if (d2 > far2[a]) {
+        far2[a] = d2;
+        farthest[a] = points_[i];
+      }
+    }
+  }
+  // A hand's worth of points at the arm's distance (the grid's points per square metre there).
+  const float z = std::max(0.5f, joint_[idx(J::ShoulderCenter)].z());
+  const float perSquareM = config_.intrinsics.fx * config_.intrinsics.fy / (z * z) /
+                           (pointStride_ * pointStride_);
+  const auto handPoints =
+      static_cast<std::size_t>(std::max(8.0f, 0.5f * perSquareM * model_.hand * model_.hand));
+  std::array<bool, 4> search{};
   bool weak = false;
-  for (const Chain& c : kChains) weak = weak || lost(c);
+  for (std::size_t k = 0; k < kChains.size(); ++k) {
+    search[k] = lost(kChains[k]) || (k < 2 && unexplained[k] >= handPoints);
+    weak = weak || search[k];
+  }
   // Searching costs a few geodesic passes: a limb that stays weak (hidden behind the body) is
   // searched for every other frame, not every frame.
-  if (!weak || (recoverTick_++ & 1u) != 0) return;
-  assign();
+  if (!weak || (recoverTick_++ & 1u) != 0) return false;
   geodesicExtrema();
-  for (std::size_t k = 0; k < kChains.size(); ++k) {
-    const Chain& c = kChains[k];
-    if (lost(c)) recoverChain(k);
-  }
+  for (std::size_t a = 0; a < 2; ++a)
+    if (unexplained[a] >= handPoints && extremaCount_ < extrema_.size())
+      extrema_[extremaCount_++] = farthest[a];
+  bool moved = false;
+  for (std::size_t k = 0; k < kChains.size(); ++k)
+    if (search[k]) moved = recoverChain(k) || moved;
+  return moved;
 }
 
 bool BodyTracker::recoverChain(std::size_t chain) noexcept {
@@ -582,13 +636,19 @@ BodyTracker::GridBox BodyTracker::gridBox(const Vec3& root, const std::array<Vec
   const Intrinsics& in = config_.intrinsics;
   const float s = static_cast<float>(seg_.stride());
   auto add = [&](const Vec3& p) {
-    if (p.z() <= 0.1f) return;
+    if (!(p.z() > 0.1f)) return;
     const float u = (in.fx * p.x() / p.z() + in.cx) / s, v = (in.fy * p.y() / p.z() + in.cy) / s;
     const float ru = radius * in.fx / (p.z() * s), rv = radius * in.fy / (p.z() * s);
-    box.x0 = std::min(box.x0, static_cast<int>(std::floor(u - ru)));
-    box.y0 = std::min(box.y0, static_cast<int>(std::floor(v - rv)));
-    box.x1 = std::max(box.x1, static_cast<int>(std::ceil(u + ru)));
-    box.y1 = std::max(box.y1, static_cast<int>(std::ceil(v + rv)));
+    if (!(std::isfinite(u) && std::isfinite(v) && std::isfinite(ru) && std::isfinite(rv))) return;
+    // Clamped as floats (one cell beyond the grid either side) before becoming ints: a far-off
+    // projection does not fit an int.
+    auto cell = [](float c, int size) {
+      return static_cast<int>(std::clamp(c, -1.0f, static_cast<float>(size)));
+    };
+    box.x0 = std::min(box.x0, cell(std::floor(u - ru), seg_.gridWidth()));
+    box.y0 = std::min(box.y0, cell(std::floor(v - rv), seg_.gridHeight()));
+    box.x1 = std::max(box.x1, cell(std::ceil(u + ru), seg_.gridWidth()));
+    box.y1 = std::max(box.y1, cell(std::ceil(v + rv), seg_.gridHeight()));
   };
   add(root);
   for (const Vec3& p : joints) add(p);

@@ -28,7 +28,9 @@
 //     it) in at least as many cells as it contradicts it or shows a surface in front of the
 //     joint's own skin (covered), its image position lies inside the view, and its limb is not
 //     cut by the view's edge before it; otherwise Inferred (its limb keeps its last direction
-//     relative to the torso); all NotTracked with no person.
+//     relative to the torso); all NotTracked with no person;
+//  5. output: the joints where TrackerConfig::joints says (the model's, or the Kinect SDK's:
+//     sdk_joints.hpp), smoothed over time as the SDK smooths them (joint_smoother.hpp).
 // \context create() allocates every buffer (sized from the intrinsics); track() never allocates,
 // never throws; one tracker per sensor, one thread.
 
@@ -43,6 +45,8 @@
 #include "core/result.hpp"
 #include "core/skeleton.hpp"
 #include "core/tracking/body_model.hpp"
+#include "core/tracking/joint_smoother.hpp"
+#include "core/tracking/sdk_joints.hpp"
 #include "core/tracking/segmentation.hpp"
 #include "core/tracking/visibility.hpp"
 
@@ -50,6 +54,10 @@ namespace tandem::tracking {
 
 struct TrackerConfig {
   Intrinsics intrinsics;
+  // Where the reported joints lie: the model's (the virtual Kinect's, and the shipped routines'
+  // recorded from it: a skeleton is graded against one of the same definition), or the SDK's.
+  JointDefinition joints = JointDefinition::Model;
+  SmoothingOptions smoothing;  // the reported joints over time (joint_smoother.hpp)
   SegmentationOptions segmentation;
   std::size_t maxPoints = 3000;  // person points fitted per frame (evenly subsampled)
   int fitIterations = 3;         // assignment + fit rounds per frame
@@ -63,6 +71,9 @@ struct TrackerConfig {
   DepthAgreement agreement;      // measured depth on the model's surface (visibility.hpp)
   float partialArea = 0.6f;      // person region under this share of its recent mean: partial
   int partialHoldFrames = 5;     // a partial region holds the last pose at most this many frames
+  float beyondPersonM = 0.15f;   // the body drawn this far above or below the person's points ...
+  int outsideFrames = 2;         // ... in this many frames in a row: the fit is lost
+  float statureGrowthM = 0.08f;  // an unmeasured person's stature this far off the typical one
 };
 
 struct TrackerDiagnostics {
@@ -98,6 +109,9 @@ class BodyTracker {
   void gatherPoints() noexcept;
   bool wholePersonInView() const noexcept;
   bool initialise() noexcept;
+  std::optional<float> measureStature() const noexcept;
+  bool statureOutgrown() const noexcept;
+  bool bodyBeyondThePerson() const noexcept;
   void assign() noexcept;
   bool fitTorso() noexcept;
   void fitHead() noexcept;
@@ -109,7 +123,8 @@ class BodyTracker {
   void placeTorsoJoints() noexcept;
   void pointLimbsAtExtrema() noexcept;
   void geodesicExtrema() noexcept;
-  void recoverLimbs() noexcept;
+  // Leaves the points assigned to the pose; true when it moved a limb (then they are stale).
+  bool recoverLimbs() noexcept;
   bool recoverChain(std::size_t chain) noexcept;
   void decideStates() noexcept;
   std::array<bool, kJointCount> cutByTheView(int margin) const noexcept;
@@ -181,6 +196,8 @@ class BodyTracker {
   std::array<Vec3, kJointCount> localDir_{};  // limb directions in the torso frame
   bool tracking_ = false;
   bool haveModel_ = false;
+  bool statureMeasured_ = false;  // false: a typical adult's, until the person is seen whole
+  int outsideFrames_ = 0;         // consecutive frames of bodyBeyondThePerson()
   int framesSinceInit_ = 0;
   float widthSum_ = 0;
   int widthFrames_ = 0;
@@ -192,6 +209,8 @@ class BodyTracker {
   float armScale_ = 1.0f;
 
   Skeleton out_;
+  std::array<Vec3, kJointCount> lastFinite_ = zeroJoints();  // the last output, all finite
+  JointSmoother smoother_;
   TrackerDiagnostics diag_;
 };
 
