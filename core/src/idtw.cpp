@@ -25,8 +25,10 @@ constexpr std::size_t kReplayStride = 1 + 3 * L;
 // baseline stays SSE2, so the binary runs anywhere); elsewhere (aarch64: NEON) it is compiled
 // once. The same operations in the same order per lane, without fused multiply-adds (see
 // core/CMakeLists.txt): the clones give identical results.
+// Not under the sanitizers: their instrumented load-time resolver would run before their runtime
+// is set up (ThreadSanitizer's crashes the program during relocation).
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && \
-    !defined(__SANITIZE_ADDRESS__)
+    !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
 #define TANDEM_VECTOR_CLONES __attribute__((target_clones("avx2", "default")))
 #else
 #define TANDEM_VECTOR_CLONES
