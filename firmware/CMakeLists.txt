@@ -16,6 +16,9 @@ add_library(tandem_firmware
   src/cli/cmd_eval_grading.cpp
   src/eval/grading_eval.cpp
   src/eval/grading_plot.cpp
+  src/eval/rank_stats.cpp
+  src/eval/real_sets.cpp
+  src/eval/real_grading.cpp
 
   src/io/png_read.cpp
   src/cli/cmd_track.cpp

@@ -37,3 +37,9 @@ tandem_test(test_calibration_file unit
 tandem_test(test_tracking unit
   SOURCES tracking_segmentation_test.cpp tracking_tracker_test.cpp
   LIBS tandem::virtual tandem_alloc_counter)
+
+# The grading evaluation's arithmetic (AUC, Spearman) and the real sets' layout, on made-up data.
+tandem_test(test_grading_eval_stats unit
+  SOURCES grading_eval_stats_test.cpp
+  LIBS tandem_firmware)
+target_include_directories(test_grading_eval_stats PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src)

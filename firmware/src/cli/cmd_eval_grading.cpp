@@ -1,10 +1,14 @@
-// tandem eval grading [--json] [--plot FILE.png] [--recordings DIR] [--people N] [--window W]
+// tandem eval grading [--json] [--plot FILE.png] [--recordings DIR [--subjects S]] [--people N]
+// [--window W]
 // Grading evaluation (SPEC §13 "Grading"; paper III-B), both methods on the same performances:
 //  - default: virtual people (drivers/virtual, SDK-like skeletons of the front sensor) of several
 //    statures, tempos and a few degrees of trunk lean, each exercise correct and with its
 //    mistake, against a simulated expert (1.80 m);
-//  - --recordings DIR: labelled recordings, DIR/correct/* and DIR/incorrect/*; the first correct
-//    file (by name) is the expert.
+//  - --recordings DIR with DIR/correct/* and DIR/incorrect/*: labelled recordings; the first
+//    correct file (by name) is the expert;
+//  - --recordings DIR holding ui-prmd/, irds/ or kimore/ (the shared data's layout,
+//    eval/real_sets.hpp): the real sets' figures per exercise and pooled (eval/real_grading.hpp),
+//    for the subjects --subjects keeps.
 // Per exercise: session costs, AUC, the limb named worst, and SPEC §7.1's test (every mistaken
 // performance costs more than every correct one; correct: every limb Z >= 0.6 at the end and for
 // >= 95 % of graded frames live; mistaken: the worst limb one that the mistake moves, Z < 0.3).
@@ -26,6 +30,7 @@
 #include "cli/recording_input.hpp"
 #include "eval/grading_eval.hpp"
 #include "eval/grading_plot.hpp"
+#include "eval/real_grading.hpp"
 #include "virtual_kinect/virtual_kinect.hpp"
 
 namespace tandem::cli {
@@ -284,18 +289,134 @@ Result<std::vector<GroupResult>> recordings(const fs::path& dir, std::size_t win
   return std::vector<GroupResult>{std::move(*g)};
 }
 
+
+bool isLabelledFolder(const fs::path& dir) {
+  return fs::is_directory(dir / "correct") && fs::is_directory(dir / "incorrect");
+}
+
+void printRealText(const std::vector<eval::ExerciseFigures>& figures,
+                   const std::vector<eval::GradedGroup>& graded, const eval::SubjectSplit& split) {
+  std::printf("subjects: %s\n", split.describe().c_str());
+  for (const eval::GradedGroup& g : graded) {
+    if (g.group->set == eval::RealSet::Kimore) continue;
+    std::printf("  %-8.*s %-10s %-4s AUC paper %.3f product %.3f\n",
+                int(eval::realSetName(g.group->set).size()), eval::realSetName(g.group->set).data(),
+                g.group->exercise.c_str(), g.group->expert.subject.c_str(),
+                double(eval::groupAuc(g, GradingMethod::Paper)),
+                double(eval::groupAuc(g, GradingMethod::Product)));
+  }
+  std::printf("\n%-8s %-10s | %-28s | %-28s\n", "set", "exercise", "paper", "product");
+  for (const eval::ExerciseFigures& f : figures) {
+    const auto set = eval::realSetName(f.set);
+    if (f.set == eval::RealSet::Kimore) {
+      std::printf("%-8.*s %-10s | -rho TS %5.2f PO %5.2f CF %5.2f | -rho TS %5.2f PO %5.2f CF %5.2f"
+                  "  (%zu takes)\n",
+                  int(set.size()), set.data(), f.exercise.c_str(), double(f.paperScored.rhoTotal),
+                  double(f.paperScored.rhoPosture), double(f.paperScored.rhoGoal),
+                  double(f.productScored.rhoTotal), double(f.productScored.rhoPosture),
+                  double(f.productScored.rhoGoal), f.productScored.takes);
+    } else {
+      auto cell = [](const eval::LabelledFigures& l) {
+        char b[64];
+        std::snprintf(b, sizeof b, "AUC %.3f, %2zu/%-2zu more, %2zu sep", double(l.meanAuc),
+                      l.ordered, l.groups, l.separated);
+        return std::string(b);
+      };
+      std::printf("%-8.*s %-10s | %-28s | %-28s\n", int(set.size()), set.data(),
+                  f.exercise.c_str(), cell(f.paperLabelled).c_str(),
+                  cell(f.productLabelled).c_str());
+    }
+  }
+}
+
+void printRealJson(const std::vector<eval::ExerciseFigures>& figures,
+                   const std::vector<eval::GradedGroup>& graded, const eval::SubjectSplit& split) {
+  JsonWriter j;
+  j.beginObject().key("subjects").value(split.describe()).key("exercises").beginArray();
+  for (const eval::ExerciseFigures& f : figures) {
+    j.beginObject().key("set").value(eval::realSetName(f.set)).key("exercise").value(f.exercise);
+    for (int m = 0; m < 2; ++m) {
+      j.key(m ? "product" : "paper").beginObject();
+      if (f.set == eval::RealSet::Kimore) {
+        const eval::ScoredFigures& s = m ? f.productScored : f.paperScored;
+        j.key("takes").value(s.takes).key("rho_ts").value(double(s.rhoTotal));
+        j.key("rho_po").value(double(s.rhoPosture)).key("rho_cf").value(double(s.rhoGoal));
+      } else {
+        const eval::LabelledFigures& l = m ? f.productLabelled : f.paperLabelled;
+        j.key("groups").value(l.groups).key("mistaken_cost_more").value(l.ordered);
+        j.key("separated").value(l.separated).key("mean_auc").value(double(l.meanAuc));
+      }
+      j.endObject();
+    }
+    j.endObject();
+  }
+  j.endArray().key("groups").beginArray();
+  for (const eval::GradedGroup& g : graded) {
+    j.beginObject().key("set").value(eval::realSetName(g.group->set));
+    j.key("exercise").value(g.group->exercise).key("expert").value(g.group->expert.path.string());
+    j.key("takes").beginArray();
+    for (const eval::GradedTake& t : g.takes) {
+      j.beginObject().key("file").value(t.take->path.filename().string());
+      j.key("subject").value(t.take->subject);
+      if (g.group->set == eval::RealSet::Kimore) {
+        j.key("ts").value(double(t.take->scores.total));
+      } else {
+        j.key("mistaken").value(t.take->mistaken ? 1 : 0);
+      }
+      j.key("paper").value(double(t.paperCost)).key("product").value(double(t.productCost));
+      j.endObject();
+    }
+    j.endArray().endObject();
+  }
+  j.endArray().endObject();
+  std::printf("%s\n", j.str().c_str());
+}
+
+int realSets(const fs::path& dir, const eval::SubjectSplit& split, std::size_t window, bool json) {
+  auto groups = eval::findRealSets(dir);
+  if (!groups) {
+    std::fprintf(stderr, "tandem eval grading: %s\n", groups.error().message.c_str());
+    return groups.error().code == ErrorCode::NotFound || groups.error().code == ErrorCode::BadInput
+               ? kExitBadInput
+               : kExitFailure;
+  }
+  for (eval::RealSet s : {eval::RealSet::UiPrmd, eval::RealSet::Irds, eval::RealSet::Kimore}) {
+    if (std::ranges::none_of(*groups, [&](const eval::RealGroup& g) { return g.set == s; })) {
+      std::fprintf(stderr, "tandem eval grading: %.*s: not found in %s, skipped\n",
+                   int(eval::realSetName(s).size()), eval::realSetName(s).data(),
+                   dir.string().c_str());
+    }
+  }
+  auto graded = eval::gradeRealGroups(*groups, split, window, !json);
+  if (!graded) {
+    std::fprintf(stderr, "tandem eval grading: %s\n", graded.error().message.c_str());
+    return graded.error().code == ErrorCode::BadInput ? kExitBadInput : kExitFailure;
+  }
+  const auto figures = eval::realFigures(*graded);
+  if (json) {
+    printRealJson(figures, *graded, split);
+  } else {
+    printRealText(figures, *graded, split);
+  }
+  return kExitOk;
+}
+
 }  // namespace
 
 int runEvalGrading(std::span<const std::string_view> argv) {
   CommandLine line("eval grading",
                    "Session costs, AUC and worst limbs of virtual (or labelled real) people.");
-  std::optional<std::string> plotPath, recordingsDir, peopleText, windowText, exerciseText;
+  std::optional<std::string> plotPath, recordingsDir, peopleText, windowText, exerciseText,
+      subjectsText;
   bool json = false;
   line.flag("json", json, "print JSON")
       .value("plot", "FILE.png", plotPath, "plot the session costs")
       .value("recordings", "DIR", recordingsDir,
-             "DIR/correct/* and DIR/incorrect/* skeleton files instead of virtual people; the "
-             "first correct file is the expert")
+             "real recordings instead of virtual people: DIR/correct/* and DIR/incorrect/* (the "
+             "first correct file the expert), or a folder holding ui-prmd/, irds/ or kimore/")
+      .value("subjects", "all|odd|even|LIST", subjectsText,
+             "with ui-prmd/, irds/, kimore/: grade only every other subject of each set (odd: "
+             "the 1st, 3rd, ...), or those named (e.g. s01,s03; default all)")
       .value("people", "N", peopleText, "virtual people per exercise, 2-12 (default 5)")
       .value("window", "W", windowText, "the DTW band in expert frames (default 0: full width)")
       .value("exercise", "NAME", exerciseText, "only this exercise")
@@ -325,6 +446,12 @@ int runEvalGrading(std::span<const std::string_view> argv) {
       return line.usageError("unknown exercise '" + *e + "'");
     }
   }
+  if (recordingsDir && !isLabelledFolder(*recordingsDir) && fs::is_directory(*recordingsDir)) {
+    auto split = eval::parseSubjectSplit(subjectsText.value_or("all"));
+    if (!split) return line.usageError(split.error().message);
+    return realSets(*recordingsDir, *split, std::size_t(*window), json);
+  }
+  if (subjectsText) return line.usageError("--subjects needs --recordings with the real sets");
   auto groups = recordingsDir
                     ? recordings(*recordingsDir, std::size_t(*window))
                     : virtualPeople(std::size_t(*people), std::size_t(*window), only, json);

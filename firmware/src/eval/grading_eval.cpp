@@ -5,15 +5,6 @@
 
 namespace tandem::eval {
 
-float areaUnderCurve(const std::vector<float>& correct, const std::vector<float>& mistaken) {
-  if (correct.empty() || mistaken.empty()) return std::nanf("");
-  double wins = 0;
-  for (float m : mistaken) {
-    for (float c : correct) wins += m > c ? 1.0 : m == c ? 0.5 : 0.0;
-  }
-  return static_cast<float>(wins / double(correct.size() * mistaken.size()));
-}
-
 Result<MethodResult> evaluate(const std::vector<Skeleton>& expert,
                               const std::vector<std::pair<std::string, bool>>& labels,
                               const std::vector<std::vector<Skeleton>>& performances,

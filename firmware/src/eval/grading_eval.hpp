@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/grading.hpp"
+#include "eval/rank_stats.hpp"
 
 namespace tandem::eval {
 
@@ -47,7 +48,5 @@ Result<MethodResult> evaluate(const std::vector<Skeleton>& expert,
                               const std::vector<std::pair<std::string, bool>>& labels,
                               const std::vector<std::vector<Skeleton>>& performances,
                               const std::vector<std::size_t>& movedLimbs, GradingOptions options);
-
-float areaUnderCurve(const std::vector<float>& correct, const std::vector<float>& mistaken);
 
 }  // namespace tandem::eval

@@ -1,0 +1,156 @@
+#include "eval/real_grading.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "cli/recording_input.hpp"
+#include "eval/rank_stats.hpp"
+
+namespace tandem::eval {
+namespace {
+
+float costOf(const GradedTake& t, GradingMethod m) {
+  return m == GradingMethod::Paper ? t.paperCost : t.productCost;
+}
+
+LabelledFigures labelled(const std::vector<const GradedGroup*>& groups, GradingMethod m) {
+  LabelledFigures f;
+  double sum = 0;
+  for (const GradedGroup* g : groups) {
+    std::vector<float> correct, mistaken;
+    for (const GradedTake& t : g->takes) (t.take->mistaken ? mistaken : correct).push_back(costOf(t, m));
+    const float auc = areaUnderCurve(correct, mistaken);
+    if (std::isnan(auc)) continue;
+    ++f.groups;
+    sum += double(auc);
+    const auto mean = [](const std::vector<float>& v) {
+      double total = 0;
+      for (float x : v) total += double(x);
+      return total / double(v.size());
+    };
+    f.ordered += mean(mistaken) > mean(correct) ? 1 : 0;
+    f.separated += *std::ranges::min_element(mistaken) > *std::ranges::max_element(correct) ? 1 : 0;
+  }
+  f.meanAuc = f.groups ? float(sum / double(f.groups)) : std::nanf("");
+  return f;
+}
+
+ScoredFigures scored(const GradedGroup& g, GradingMethod m) {
+  ScoredFigures f;
+  std::vector<float> cost, ts, po, cf;
+  for (const GradedTake& t : g.takes) {
+    cost.push_back(-costOf(t, m));
+    ts.push_back(t.take->scores.total);
+    po.push_back(t.take->scores.posture);
+    cf.push_back(t.take->scores.goal);
+  }
+  f.takes = cost.size();
+  f.rhoTotal = spearman(cost, ts);
+  f.rhoPosture = spearman(cost, po);
+  f.rhoGoal = spearman(cost, cf);
+  return f;
+}
+
+}  // namespace
+
+float groupAuc(const GradedGroup& g, GradingMethod method) {
+  std::vector<float> correct, mistaken;
+  for (const GradedTake& t : g.takes)
+    (t.take->mistaken ? mistaken : correct).push_back(costOf(t, method));
+  return areaUnderCurve(correct, mistaken);
+}
+
+Result<std::vector<GradedGroup>> gradeRealGroups(const std::vector<RealGroup>& groups,
+                                                 const SubjectSplit& subjects, std::size_t window,
+                                                 bool progress) {
+  std::vector<GradedGroup> out;
+  for (const RealGroup& g : groups) {
+    GradedGroup graded;
+    graded.group = &g;
+    if (std::ranges::none_of(g.takes, [&](const RealTake& t) { return subjects.keeps(t); }))
+      continue;
+    if (progress) {
+      std::fprintf(stderr, "%.*s %s %s ...\n", int(realSetName(g.set).size()),
+                   realSetName(g.set).data(), g.exercise.c_str(), g.expert.subject.c_str());
+    }
+    auto expert = cli::loadRecording(g.expert.path.string(), std::nullopt);
+    if (!expert) return std::unexpected(expert.error());
+    for (const RealTake& t : g.takes) {
+      if (!subjects.keeps(t)) continue;
+      auto user = cli::loadRecording(t.path.string(), std::nullopt);
+      if (!user) return std::unexpected(user.error());
+      GradedTake r;
+      r.take = &t;
+      for (GradingMethod m : {GradingMethod::Paper, GradingMethod::Product}) {
+        GradingOptions o;
+        o.window = window;
+        o.method = m;
+        o.nu = m == GradingMethod::Paper ? paperSensitivity() : defaultSensitivity();
+        auto cost = gradeRecording(*expert, *user, o);
+        if (!cost) return fail(cost.error().code, t.path.string() + ": " + cost.error().message);
+        (m == GradingMethod::Paper ? r.paperCost : r.productCost) = cost->sessionCost;
+      }
+      graded.takes.push_back(r);
+    }
+    out.push_back(std::move(graded));
+  }
+  return out;
+}
+
+std::vector<ExerciseFigures> realFigures(const std::vector<GradedGroup>& graded) {
+  std::vector<ExerciseFigures> out;
+  for (RealSet set : {RealSet::UiPrmd, RealSet::Irds, RealSet::Kimore}) {
+    std::vector<std::string> exercises;
+    for (const GradedGroup& g : graded) {
+      if (g.group->set == set && std::ranges::find(exercises, g.group->exercise) == exercises.end())
+        exercises.push_back(g.group->exercise);
+    }
+    if (exercises.empty()) continue;
+    std::vector<const GradedGroup*> all;
+    ExerciseFigures pooled;
+    pooled.set = set;
+    pooled.exercise = "pooled";
+    double rho[2][3] = {};
+    for (const std::string& e : exercises) {
+      std::vector<const GradedGroup*> these;
+      for (const GradedGroup& g : graded)
+        if (g.group->set == set && g.group->exercise == e) these.push_back(&g);
+      all.insert(all.end(), these.begin(), these.end());
+      ExerciseFigures f;
+      f.set = set;
+      f.exercise = e;
+      if (set == RealSet::Kimore) {
+        f.paperScored = scored(*these.front(), GradingMethod::Paper);
+        f.productScored = scored(*these.front(), GradingMethod::Product);
+        for (int m = 0; m < 2; ++m) {
+          const ScoredFigures& s = m ? f.productScored : f.paperScored;
+          rho[m][0] += double(s.rhoTotal);
+          rho[m][1] += double(s.rhoPosture);
+          rho[m][2] += double(s.rhoGoal);
+          (m ? pooled.productScored : pooled.paperScored).takes += s.takes;
+        }
+      } else {
+        f.paperLabelled = labelled(these, GradingMethod::Paper);
+        f.productLabelled = labelled(these, GradingMethod::Product);
+      }
+      out.push_back(std::move(f));
+    }
+    if (set == RealSet::Kimore) {
+      const double n = double(exercises.size());
+      for (int m = 0; m < 2; ++m) {
+        ScoredFigures& s = m ? pooled.productScored : pooled.paperScored;
+        s.rhoTotal = float(rho[m][0] / n);
+        s.rhoPosture = float(rho[m][1] / n);
+        s.rhoGoal = float(rho[m][2] / n);
+      }
+    } else {
+      pooled.paperLabelled = labelled(all, GradingMethod::Paper);
+      pooled.productLabelled = labelled(all, GradingMethod::Product);
+    }
+    out.push_back(std::move(pooled));
+  }
+  return out;
+}
+
+}  // namespace tandem::eval

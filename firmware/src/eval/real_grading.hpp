@@ -1,0 +1,61 @@
+#pragma once
+// Grading on real recordings (SPEC §13 "Grading"): every take of a group graded against the
+// group's expert recording by both methods, and the figures per exercise and pooled:
+//  - labelled sets (UI-PRMD, IntelliRehabDS): per group the AUC of the session costs (a mistaken
+//    take costing more than a correct one) and whether every mistaken take costs more than every
+//    correct one; per exercise and pooled, the mean AUC and how many groups have an AUC above
+//    where the mistaken takes cost more on average;
+//  - clinicians' scores (KIMORE): per exercise Spearman's rho between minus the session cost
+//    and the total score TS, the posture score PO and the goal score CF; pooled, the mean over
+//    the exercises.
+// Only the subjects the split keeps are graded; the expert recordings are kept in any case.
+
+#include <string>
+#include <vector>
+
+#include "core/grading.hpp"
+#include "eval/real_sets.hpp"
+
+namespace tandem::eval {
+
+struct GradedTake {
+  const RealTake* take = nullptr;
+  float paperCost = 0, productCost = 0;
+};
+
+struct GradedGroup {
+  const RealGroup* group = nullptr;
+  std::vector<GradedTake> takes;
+};
+
+// What one method gives over some groups.
+struct LabelledFigures {
+  std::size_t groups = 0;
+  std::size_t ordered = 0;    // groups where the mistaken takes' mean cost is the higher
+  std::size_t separated = 0;  // groups where every mistaken take costs more
+  float meanAuc = 0;
+};
+
+struct ScoredFigures {
+  std::size_t takes = 0;
+  float rhoTotal = 0, rhoPosture = 0, rhoGoal = 0;  // of minus the session cost
+};
+
+struct ExerciseFigures {
+  RealSet set = RealSet::UiPrmd;
+  std::string exercise;  // "pooled" for a whole set
+  LabelledFigures paperLabelled, productLabelled;
+  ScoredFigures paperScored, productScored;
+};
+
+Result<std::vector<GradedGroup>> gradeRealGroups(const std::vector<RealGroup>& groups,
+                                                 const SubjectSplit& subjects, std::size_t window,
+                                                 bool progress);
+
+// A group's AUC (labelled sets); NaN without both labels.
+float groupAuc(const GradedGroup& g, GradingMethod method);
+
+// Per exercise in the order found, each set followed by its pooled row.
+std::vector<ExerciseFigures> realFigures(const std::vector<GradedGroup>& graded);
+
+}  // namespace tandem::eval
