@@ -1,6 +1,7 @@
 #include "core/body_frame.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <vector>
 
 namespace tandem {
@@ -30,6 +31,19 @@ bool tracked(const Skeleton& s, Joint j) {
   return s.state[index(j)] == TrackingState::Tracked;
 }
 
+// The body's line needs both feet on the floor: the ankles Tracked and level along the line
+// (within kFeetLevelM). A raised foot (a leg raise, a step) in the pose lifts the mid-ankles
+// forward and tilts the line by tens of degrees; the spine then gives up.
+bool feetLevel(const Skeleton& s) {
+  if (!tracked(s, Joint::AnkleLeft) || !tracked(s, Joint::AnkleRight) ||
+      !tracked(s, Joint::ShoulderCenter)) {
+    return false;
+  }
+  const Vec3 l = s[index(Joint::AnkleLeft)], r = s[index(Joint::AnkleRight)];
+  const Vec3 line = s[index(Joint::ShoulderCenter)] - 0.5f * (l + r);
+  return line.norm() > 0.1f && std::fabs((l - r).dot(line.normalized())) < kFeetLevelM;
+}
+
 float median(std::vector<float>& values) {
   auto mid = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
   std::nth_element(values.begin(), mid, values.end());
@@ -57,8 +71,7 @@ Result<BodyFrame> bodyFrameFrom(const Skeleton& s, std::optional<Vec3> up) {
   Vec3 y;
   if (up) {
     y = *up;
-  } else if (tracked(s, Joint::AnkleLeft) && tracked(s, Joint::AnkleRight) &&
-             tracked(s, Joint::ShoulderCenter)) {
+  } else if (feetLevel(s)) {
     y = s[index(Joint::ShoulderCenter)] -
         0.5f * (s[index(Joint::AnkleLeft)] + s[index(Joint::AnkleRight)]);
   } else {

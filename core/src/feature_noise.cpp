@@ -51,7 +51,14 @@ float stillSpread(std::span<const Vec3> d, std::span<float> scratch, float typic
     sq += d[k].cast<double>().squaredNorm();
   }
   const double m = static_cast<double>(last);
-  return static_cast<float>(std::sqrt(std::max(0.0, sq / m - (sum / m).squaredNorm())));
+  const float spread =
+      static_cast<float>(std::sqrt(std::max(0.0, sq / m - (sum / m).squaredNorm())));
+  // Movement, not noise, where the spread is far beyond the frame-to-frame jitter.
+  double step = 0;
+  for (std::size_t k = 1; k < last; ++k) step += double((d[k] - d[k - 1]).squaredNorm());
+  const float jitter =
+      last > 1 ? static_cast<float>(std::sqrt(step / double(last - 1) / 2.0)) : spread;
+  return spread > kMovementSpreadRatio * jitter ? std::min(spread, typicalSigma) : spread;
 }
 
 }  // namespace

@@ -113,7 +113,9 @@ std::vector<Skeleton> jittered(std::vector<Skeleton> frames, unsigned seed, floa
 // who stands for 22 frames and lifts the left knee in the window's last 8: the thigh's sigma is
 // that of the 22 still frames (the whole window's spread would be motion, clamped at 4x the
 // typical). A mistracked frame in the middle of a still window stays counted (it is the sensor's
-// noise), and a window that moves from its first frame to its last keeps its whole spread.
+// noise). A window that moves from its first frame to its last (a clip of one repetition) is
+// told from noise by its smoothness and keeps at most the typical value, while a noisy sensor's
+// still window, whose spread is its frame-to-frame jitter, keeps its measured spread.
 TEST(FeatureNoise, AMovementThatBeginsInTheStillWindowIsNotCountedAsNoise) {
   constexpr std::size_t kThighL = index(Joint::KneeLeft);
   constexpr std::size_t kForearmL = index(Joint::WristLeft);
@@ -141,10 +143,34 @@ TEST(FeatureNoise, AMovementThatBeginsInTheStillWindowIsNotCountedAsNoise) {
   EXPECT_GT(measureFeatureNoise(mistracked).sigma[kThighL], 1.25f * clean.sigma[kThighL]);
   EXPECT_LT(measureFeatureNoise(atTheEnd).sigma[kThighL], 1.1f * clean.sigma[kThighL]);
 
-  // The arm raised over the whole window (as a recording trimmed to the movement).
+  // The arm raised over the whole window (as a recording trimmed to the movement): its spread
+  // is movement (it was kept, at 4x the typical, and swallowed the arm's errors).
   const auto raising = jittered(perform(armRaise, 60), 13);
-  EXPECT_GE(measureFeatureNoise(std::span(raising).first(30)).sigma[kForearmL],
-            3.0f * typical.sigma[kForearmL]);
+  EXPECT_LE(measureFeatureNoise(std::span(raising).first(30)).sigma[kForearmL],
+            typical.sigma[kForearmL]);
+  // Three times the typical jitter, standing still: all of it noise, and kept.
+  const auto noisy =
+      jittered(std::vector<Skeleton>(30, test::posePerson(armRaise(0.0f))), 14, 0.012f);
+  EXPECT_GT(measureFeatureNoise(noisy).sigma[kForearmL], 2.0f * typical.sigma[kForearmL]);
+}
+
+// The body's line (mid-ankles to ShoulderCenter) stands for up only with both feet on the floor
+// (body_frame.hpp). A person upright on one leg with the other raised straight forward (a straight
+// leg raise, 1.2 rad): the mid-ankles lie 40 cm forward and up, which tilted the frame by about
+// 15 degrees; the spine keeps it upright. Standing on both feet, the line is used as before.
+TEST(BodyFrame, UpIsTheSpineWhereAFootIsRaised) {
+  PoseAngles raised = armRaise(0.0f);
+  raised.leftHip = 1.2f;
+  auto frame = bodyFrameFrom(test::posePerson(raised));
+  ASSERT_TRUE(frame);
+  EXPECT_GT(frame->rotation.row(1).dot(Vec3::UnitY()), std::cos(0.02f));
+  PoseAngles leaning = armRaise(0.0f);
+  leaning.trunkLean = 0.1f;  // both feet down: the line tilts by less than the lean
+  auto both = bodyFrameFrom(test::posePerson(leaning));
+  ASSERT_TRUE(both);
+  const float tilt = std::acos(std::min(1.0f, float(both->rotation.row(1).dot(Vec3::UnitY()))));
+  EXPECT_GT(tilt, 0.005f);
+  EXPECT_LT(tilt, 0.5f * 0.1f + 0.005f);
 }
 
 // A correct performance by a smaller, slower person who leans 3 degrees forward throughout, with

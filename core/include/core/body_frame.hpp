@@ -7,7 +7,8 @@
 // made orthogonal to x, from the median of a recording's first frames.
 // The product's frame (SPEC §7.1): up from gravity (the accelerometer) or the floor where known,
 // else the whole body's line (mid-ankles to ShoulderCenter: a few degrees of trunk lean tilt it by
-// less than half of that, and the 10 cm lower spine's jitter not at all); yaw from the hips and
+// less than half of that, and the 10 cm lower spine's jitter not at all) where both feet are on
+// the floor (ankles level within kFeetLevelM along it), else the spine; yaw from the hips and
 // the shoulders together (twice the baseline of the hips alone); from the stillest second of a
 // recording, each joint's median over its Tracked frames only.
 
@@ -18,6 +19,10 @@
 #include "core/skeleton.hpp"
 
 namespace tandem {
+
+// Chosen on UI-PRMD's odd subjects (5 and 8 cm gave the same figures); a foot raised in a leg
+// raise lies 20-80 cm above the other, level feet within 1-2 cm.
+inline constexpr float kFeetLevelM = 0.05f;
 
 struct BodyFrame {
   Mat3 rotation = Mat3::Identity();  // rows: the body axes x, y, z in the sensor frame

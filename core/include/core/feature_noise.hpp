@@ -43,8 +43,15 @@ FeatureNoise typicalFeatureNoise() noexcept;
 // one, and a trunk settling by 2 degrees as an arm rises stays counted, as before). Frames before
 // the end always count: an isolated mistracked frame, or a recording's glitchy first frames, are
 // the sensor's noise. Where the movement fills more than half the window (a recording that moves
-// from its first frame) noise and movement cannot be told apart and the whole window counts (a
-// large dead zone errs towards the person). A feature with fewer than kMinNoiseSamples Tracked
+// from its first frame, as a clip of one repetition does) the trimming cannot find it, but the
+// movement's smoothness gives it away: sensor noise changes from one frame to the next by about
+// sqrt(2) times its RMS, a limb that turns over the window spreads far more than it changes per
+// frame. So where the spread exceeds kMovementSpreadRatio times the frame-to-frame jitter (the
+// RMS of successive differences over sqrt(2)) the window is not still, and the feature keeps at
+// most the typical value: a dead zone measured on a moving limb swallowed that limb's errors
+// (UI-PRMD's straight leg raise: the raised leg at 4 times the typical sigma, the cap). Tremor
+// and real jitter change from frame to frame and are kept. A feature with fewer than
+// kMinNoiseSamples Tracked
 // frames keeps the typical value; every value is kept within [0.25, 4] times the typical one,
 // and the limb lengths are the median over Tracked frames (a window that was not still, or a
 // perfectly noiseless source, must not switch the dead zone off or make it swallow real errors).
@@ -53,6 +60,7 @@ FeatureNoise typicalFeatureNoise() noexcept;
 inline constexpr std::size_t kNoiseLengthSamples = 128;
 inline constexpr std::size_t kMinNoiseSamples = 10;
 inline constexpr float kMotionSigmas = 3.0f;
+inline constexpr float kMovementSpreadRatio = 2.0f;
 FeatureNoise measureFeatureNoise(std::span<const Skeleton> still) noexcept;
 
 JointCosts deadZone(const FeatureNoise& user, const FeatureNoise& expert,

@@ -364,7 +364,10 @@ void printRealJson(const std::vector<eval::ExerciseFigures>& figures,
         j.key("mistaken").value(t.take->mistaken ? 1 : 0);
       }
       j.key("paper").value(double(t.paperCost)).key("product").value(double(t.productCost));
-      j.endObject();
+      j.key("product_joints").beginObject();
+      for (std::size_t i = 1; i < kJointCount; ++i)
+        j.key(jointName(i)).value(double(t.productJoints[i]));
+      j.endObject().endObject();
     }
     j.endArray().endObject();
   }

@@ -90,6 +90,7 @@ Result<std::vector<GradedGroup>> gradeRealGroups(const std::vector<RealGroup>& g
         auto cost = gradeRecording(*expert, *user, o);
         if (!cost) return fail(cost.error().code, t.path.string() + ": " + cost.error().message);
         (m == GradingMethod::Paper ? r.paperCost : r.productCost) = cost->sessionCost;
+        if (m == GradingMethod::Product) r.productJoints = cost->jointCosts;
       }
       graded.takes.push_back(r);
     }

@@ -21,6 +21,7 @@ namespace tandem::eval {
 struct GradedTake {
   const RealTake* take = nullptr;
   float paperCost = 0, productCost = 0;
+  JointCosts productJoints{};  // the product's D per joint
 };
 
 struct GradedGroup {
