@@ -274,4 +274,24 @@ Result<GradeResult> gradeRecording(std::span<const Skeleton> expert, std::span<c
   return out;
 }
 
+Result<GradeResult> gradeAgainstTakes(std::span<const std::vector<Skeleton>> takes,
+                                      std::span<const Skeleton> user,
+                                      const GradingOptions& options) {
+  if (takes.empty()) return fail(ErrorCode::InvalidArgument, "no take of the expert to grade against");
+  std::optional<GradeResult> nearest;
+  for (std::size_t k = 0; k < takes.size(); ++k) {
+    auto r = gradeRecording(takes[k], user, options);
+    if (!r) {
+      return takes.size() == 1 ? std::move(r)
+                               : fail(r.error().code, "take " + std::to_string(k + 1) + ": " +
+                                                          r.error().message);
+    }
+    if (!nearest || r->sessionCost < nearest->sessionCost) {
+      nearest = std::move(*r);
+      nearest->take = k;
+    }
+  }
+  return std::move(*nearest);
+}
+
 }  // namespace tandem

@@ -113,6 +113,26 @@ TEST_F(ScoreCommand, PaperMethodIsSelectableAndNamed) {
             2);
 }
 
+// --take: more takes of the expert; the user is graded against the nearest. With the wrong
+// elbow's recording as a second take, that performance is graded against it (its own timing
+// aside, nothing to correct), and the first take still grades a correct one.
+TEST_F(ScoreCommand, MoreTakesGradeAgainstTheNearest) {
+  const auto alone =
+      runTandem("score --expert " + dir_ + "/expert.csv --user " + dir_ + "/wrong.csv --json");
+  const auto two = runTandem("score --expert " + dir_ + "/expert.csv --take " + dir_ +
+                             "/wrong.csv --user " + dir_ + "/wrong.csv --json");
+  ASSERT_EQ(two.exitCode, 0) << two.err;
+  EXPECT_EQ(jsonNumber(two.out, "take"), 2);
+  EXPECT_LT(jsonNumber(two.out, "session_cost"), 0.1 * jsonNumber(alone.out, "session_cost"));
+  const auto correct = runTandem("score --expert " + dir_ + "/expert.csv --take " + dir_ +
+                                 "/wrong.csv --user " + dir_ + "/same.csv --json");
+  EXPECT_EQ(jsonNumber(correct.out, "take"), 1);
+  EXPECT_EQ(runTandem("score --expert " + dir_ + "/expert.csv --take " + dir_ +
+                      "/nowhere.csv --user " + dir_ + "/same.csv")
+                .exitCode,
+            2);
+}
+
 // tandem eval grading --recordings: labelled recordings in correct/ and incorrect/, the first
 // correct one the expert; the wrong elbow costs more than the other correct performer.
 TEST_F(ScoreCommand, EvalGradingOnLabelledRecordings) {

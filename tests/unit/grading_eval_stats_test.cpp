@@ -113,6 +113,21 @@ TEST_F(RealSetsLayout, FindsGroupsExpertsAndSubjects) {
   EXPECT_TRUE(named->keeps(kimore.takes[1]));
   EXPECT_FALSE(parseSubjectSplit("s01,,s02"));
   EXPECT_FALSE(findRealSets(root_ / "nowhere"));
+
+  // Routines of two takes: the first two correct repetitions (s02 has one: left out), the first
+  // two experts.
+  auto two = findRealSets(root_, 2);
+  ASSERT_TRUE(two) << two.error().message;
+  ASSERT_EQ(two->size(), 3u);
+  EXPECT_EQ((*two)[0].expert.path.filename(), "m01_s01_e01.txt");
+  ASSERT_EQ((*two)[0].moreExpertTakes.size(), 1u);
+  EXPECT_EQ((*two)[0].moreExpertTakes[0].path.filename(), "m01_s01_e02.txt");
+  ASSERT_EQ((*two)[0].takes.size(), 1u);
+  EXPECT_TRUE((*two)[0].takes[0].mistaken);
+  EXPECT_EQ((*two)[1].moreExpertTakes[0].path.filename(), "215_18_4_5_1_stand.txt");
+  EXPECT_EQ((*two)[2].moreExpertTakes[0].subject, "E_ID3");
+  ASSERT_EQ((*two)[2].takes.size(), 1u);
+  EXPECT_EQ((*two)[2].takes[0].subject, "P_ID5");
 }
 
 }  // namespace

@@ -154,6 +154,25 @@ TEST(FeatureNoise, AMovementThatBeginsInTheStillWindowIsNotCountedAsNoise) {
   EXPECT_GT(measureFeatureNoise(noisy).sigma[kForearmL], 2.0f * typical.sigma[kForearmL]);
 }
 
+// Several takes of the expert: the user is graded against each and the nearest is kept, with
+// the same result as grading against that take alone.
+TEST(Grading, AgainstSeveralTakesTheNearestIsKept) {
+  const auto raise = perform(armRaise, 150);
+  const auto march = perform(test::marching, 150);
+  const auto user = perform(armRaise, 120, 1.6f);
+  const std::vector<std::vector<Skeleton>> takes = {march, raise};
+  auto nearest = gradeAgainstTakes(takes, user);
+  auto alone = gradeRecording(raise, user);
+  ASSERT_TRUE(nearest && alone);
+  EXPECT_EQ(nearest->take, 1u);
+  EXPECT_EQ(nearest->sessionCost, alone->sessionCost);
+  EXPECT_EQ(nearest->limbScores, alone->limbScores);
+  auto other = gradeRecording(march, user);
+  ASSERT_TRUE(other);
+  EXPECT_GT(other->sessionCost, nearest->sessionCost);
+  EXPECT_FALSE(gradeAgainstTakes({}, user));
+}
+
 // The body's line (mid-ankles to ShoulderCenter) stands for up only with both feet on the floor
 // (body_frame.hpp). A person upright on one leg with the other raised straight forward (a straight
 // leg raise, 1.2 rad): the mid-ankles lie 40 cm forward and up, which tilted the frame by about

@@ -203,11 +203,20 @@ struct GradeResult {
   float openSessionCost = 0;  // the open end (eq. 5) at the last frame
   LimbScores liveScores{};    // at the last frame
   std::vector<LimbScores> live;  // per frame, with GradingOptions::traceLive
+  std::size_t take = 0;          // gradeAgainstTakes(): the take graded against
 };
 
 // Grades a whole user recording against an expert recording through the same per-frame path as
 // the live system.
 Result<GradeResult> gradeRecording(std::span<const Skeleton> expert, std::span<const Skeleton> user,
                                    const GradingOptions& options = {});
+
+// Against several takes of the expert: one recording is a noisy template (an expert's own
+// repetitions differ in range and timing as much as a correct user's do), so the user is graded
+// against each take and the nearest is kept, the one with the lowest session cost (ties: the
+// first). Every take through gradeRecording(); at least one take.
+Result<GradeResult> gradeAgainstTakes(std::span<const std::vector<Skeleton>> takes,
+                                      std::span<const Skeleton> user,
+                                      const GradingOptions& options = {});
 
 }  // namespace tandem

@@ -354,6 +354,7 @@ void printRealJson(const std::vector<eval::ExerciseFigures>& figures,
   for (const eval::GradedGroup& g : graded) {
     j.beginObject().key("set").value(eval::realSetName(g.group->set));
     j.key("exercise").value(g.group->exercise).key("expert").value(g.group->expert.path.string());
+    j.key("expert_takes").value(1 + g.group->moreExpertTakes.size());
     j.key("takes").beginArray();
     for (const eval::GradedTake& t : g.takes) {
       j.beginObject().key("file").value(t.take->path.filename().string());
@@ -375,8 +376,9 @@ void printRealJson(const std::vector<eval::ExerciseFigures>& figures,
   std::printf("%s\n", j.str().c_str());
 }
 
-int realSets(const fs::path& dir, const eval::SubjectSplit& split, std::size_t window, bool json) {
-  auto groups = eval::findRealSets(dir);
+int realSets(const fs::path& dir, const eval::SubjectSplit& split, std::size_t expertTakes,
+             std::size_t window, bool json) {
+  auto groups = eval::findRealSets(dir, expertTakes);
   if (!groups) {
     std::fprintf(stderr, "tandem eval grading: %s\n", groups.error().message.c_str());
     return groups.error().code == ErrorCode::NotFound || groups.error().code == ErrorCode::BadInput
@@ -410,7 +412,7 @@ int runEvalGrading(std::span<const std::string_view> argv) {
   CommandLine line("eval grading",
                    "Session costs, AUC and worst limbs of virtual (or labelled real) people.");
   std::optional<std::string> plotPath, recordingsDir, peopleText, windowText, exerciseText,
-      subjectsText;
+      subjectsText, takesText;
   bool json = false;
   line.flag("json", json, "print JSON")
       .value("plot", "FILE.png", plotPath, "plot the session costs")
@@ -420,6 +422,10 @@ int runEvalGrading(std::span<const std::string_view> argv) {
       .value("subjects", "all|odd|even|LIST", subjectsText,
              "with ui-prmd/, irds/, kimore/: grade only every other subject of each set (odd: "
              "the 1st, 3rd, ...), or those named (e.g. s01,s03; default all)")
+      .value("takes", "K", takesText,
+             "with ui-prmd/, irds/, kimore/: the routine holds the first K correct repetitions "
+             "(KIMORE: the first K experts' recordings), each take graded against the nearest "
+             "(1-5, default 1)")
       .value("people", "N", peopleText, "virtual people per exercise, 2-12 (default 5)")
       .value("window", "W", windowText, "the DTW band in expert frames (default 0: full width)")
       .value("exercise", "NAME", exerciseText, "only this exercise")
@@ -452,9 +458,12 @@ int runEvalGrading(std::span<const std::string_view> argv) {
   if (recordingsDir && !isLabelledFolder(*recordingsDir) && fs::is_directory(*recordingsDir)) {
     auto split = eval::parseSubjectSplit(subjectsText.value_or("all"));
     if (!split) return line.usageError(split.error().message);
-    return realSets(*recordingsDir, *split, std::size_t(*window), json);
+    auto takes = whole(takesText, "takes", 1, 1, 5);
+    if (!takes) return line.usageError(takes.error().message);
+    return realSets(*recordingsDir, *split, std::size_t(*takes), std::size_t(*window), json);
   }
-  if (subjectsText) return line.usageError("--subjects needs --recordings with the real sets");
+  if (subjectsText || takesText)
+    return line.usageError("--subjects and --takes need --recordings with the real sets");
   auto groups = recordingsDir
                     ? recordings(*recordingsDir, std::size_t(*window))
                     : virtualPeople(std::size_t(*people), std::size_t(*window), only, json);

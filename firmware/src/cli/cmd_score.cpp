@@ -1,12 +1,14 @@
-// tandem score --expert FILE --user FILE [--window W] [--format F] [--method paper|product]
-// [--json] Grades one skeleton recording against another through the live system's body frame and
-// grading path (SPEC §7). --method product (the default) is the product's grading (SPEC §7.1:
+// tandem score --expert FILE [--take FILE]... --user FILE [--window W] [--format F]
+// [--method paper|product] [--json] Grades one skeleton recording against another through the
+// live system's body frame and grading path (SPEC §7); with more takes of the expert, against
+// the nearest (gradeAgainstTakes). --method product (the default) is the product's grading (SPEC §7.1:
 // the session cost closed at the expert's end); --method paper is SPEC §7's literal formulas.
 
 #include <algorithm>
 #include <array>
 #include <cstdio>
 #include <numeric>
+#include <vector>
 
 #include "cli/command.hpp"
 #include "cli/command_line.hpp"
@@ -42,6 +44,7 @@ void printText(const GradeResult& r, std::size_t expertFrames, std::size_t windo
 void printJson(const GradeResult& r, GradingMethod method) {
   JsonWriter j;
   j.beginObject().key("session_cost").value(double(r.sessionCost)).key("frames").value(r.frames);
+  j.key("take").value(r.take + 1);
   j.key("method").value(method == GradingMethod::Paper ? "paper" : "product");
   j.key("open_session_cost").value(double(r.openSessionCost));
   j.key("joints").beginObject();
@@ -57,9 +60,12 @@ void printJson(const GradeResult& r, GradingMethod method) {
 int runScore(std::span<const std::string_view> argv) {
   CommandLine line("score", "Grades one skeleton recording against an expert's.");
   std::string expertPath, userPath;
+  std::vector<std::string> takePaths;
   std::optional<std::string> windowText, formatText, methodText;
   bool json = false;
   line.requiredValue("expert", "FILE", expertPath, "the expert's recording")
+      .values("take", "FILE", takePaths,
+              "another take of the expert (repeatable): the user is graded against the nearest")
       .requiredValue("user", "FILE", userPath, "the user's recording")
       .value("window", "W", windowText,
              "a DTW band of W expert frames around the best match (default: full width)")
@@ -92,17 +98,22 @@ int runScore(std::span<const std::string_view> argv) {
     if (options.method == GradingMethod::Paper) options.nu = paperSensitivity();
   }
 
-  auto expert = loadRecording(expertPath, format);
-  if (!expert) {
-    std::fprintf(stderr, "tandem score: %s\n", expert.error().message.c_str());
-    return kExitBadInput;
+  std::vector<std::vector<Skeleton>> takes;
+  takePaths.insert(takePaths.begin(), expertPath);
+  for (const std::string& path : takePaths) {
+    auto take = loadRecording(path, format);
+    if (!take) {
+      std::fprintf(stderr, "tandem score: %s\n", take.error().message.c_str());
+      return kExitBadInput;
+    }
+    takes.push_back(std::move(*take));
   }
   auto user = loadRecording(userPath, format);
   if (!user) {
     std::fprintf(stderr, "tandem score: %s\n", user.error().message.c_str());
     return kExitBadInput;
   }
-  auto result = gradeRecording(*expert, *user, options);
+  auto result = gradeAgainstTakes(takes, *user, options);
   if (!result) {
     std::fprintf(stderr, "tandem score: %s\n", result.error().message.c_str());
     return result.error().code == ErrorCode::BadInput || result.error().code == ErrorCode::Refused
@@ -112,7 +123,11 @@ int runScore(std::span<const std::string_view> argv) {
   if (json) {
     printJson(*result, options.method);
   } else {
-    printText(*result, expert->size(), options.window, options.method);
+    printText(*result, takes[result->take].size(), options.window, options.method);
+    if (takes.size() > 1) {
+      std::printf("\nnearest take: %s (%zu of %zu)\n", takePaths[result->take].c_str(),
+                  result->take + 1, takes.size());
+    }
   }
   return kExitOk;
 }

@@ -52,6 +52,12 @@ ScoredFigures scored(const GradedGroup& g, GradingMethod m) {
   return f;
 }
 
+std::vector<const RealTake*> expertTakes(const RealGroup& g) {
+  std::vector<const RealTake*> out{&g.expert};
+  for (const RealTake& t : g.moreExpertTakes) out.push_back(&t);
+  return out;
+}
+
 }  // namespace
 
 float groupAuc(const GradedGroup& g, GradingMethod method) {
@@ -74,8 +80,12 @@ Result<std::vector<GradedGroup>> gradeRealGroups(const std::vector<RealGroup>& g
       std::fprintf(stderr, "%.*s %s %s ...\n", int(realSetName(g.set).size()),
                    realSetName(g.set).data(), g.exercise.c_str(), g.expert.subject.c_str());
     }
-    auto expert = cli::loadRecording(g.expert.path.string(), std::nullopt);
-    if (!expert) return std::unexpected(expert.error());
+    std::vector<std::vector<Skeleton>> experts;
+    for (const RealTake* e : expertTakes(g)) {
+      auto r = cli::loadRecording(e->path.string(), std::nullopt);
+      if (!r) return std::unexpected(r.error());
+      experts.push_back(std::move(*r));
+    }
     for (const RealTake& t : g.takes) {
       if (!subjects.keeps(t)) continue;
       auto user = cli::loadRecording(t.path.string(), std::nullopt);
@@ -87,7 +97,7 @@ Result<std::vector<GradedGroup>> gradeRealGroups(const std::vector<RealGroup>& g
         o.window = window;
         o.method = m;
         o.nu = m == GradingMethod::Paper ? paperSensitivity() : defaultSensitivity();
-        auto cost = gradeRecording(*expert, *user, o);
+        auto cost = gradeAgainstTakes(experts, *user, o);
         if (!cost) return fail(cost.error().code, t.path.string() + ": " + cost.error().message);
         (m == GradingMethod::Paper ? r.paperCost : r.productCost) = cost->sessionCost;
         if (m == GradingMethod::Product) r.productJoints = cost->jointCosts;

@@ -8,7 +8,8 @@
 //  - clinicians' scores (KIMORE): per exercise Spearman's rho between minus the session cost
 //    and the total score TS, the posture score PO and the goal score CF; pooled, the mean over
 //    the exercises.
-// Only the subjects the split keeps are graded; the expert recordings are kept in any case.
+// Only the subjects the split keeps are graded; the expert recordings are kept in any case. A
+// routine of several takes grades each take against the nearest (gradeAgainstTakes).
 
 #include <string>
 #include <vector>

@@ -50,7 +50,21 @@ void numberSubjects(std::vector<RealTake*> takes) {
 }
 
 // ui-prmd/mXX/{correct,incorrect}/mXX_sYY_eZZ.txt
-void uiPrmd(const fs::path& root, std::vector<RealGroup>& out) {
+// The first `count` correct takes of g.takes become the expert's (the first in g.expert).
+bool takeExperts(RealGroup& g, std::size_t count) {
+  std::vector<RealTake> rest;
+  std::vector<RealTake> experts;
+  for (RealTake& t : g.takes) {
+    (!t.mistaken && experts.size() < count ? experts : rest).push_back(std::move(t));
+  }
+  g.takes = std::move(rest);
+  if (experts.size() < count || g.takes.empty()) return false;
+  g.expert = experts.front();
+  g.moreExpertTakes.assign(experts.begin() + 1, experts.end());
+  return true;
+}
+
+void uiPrmd(const fs::path& root, std::vector<RealGroup>& out, std::size_t expertTakes) {
   for (const fs::path& movement : foldersIn(root)) {
     std::map<std::string, RealGroup> bySubject;
     for (auto [sub, mistaken] : {std::pair{"correct", false}, std::pair{"incorrect", true}}) {
@@ -65,21 +79,18 @@ void uiPrmd(const fs::path& root, std::vector<RealGroup>& out) {
         RealGroup& g = bySubject[t.subject];
         g.set = RealSet::UiPrmd;
         g.exercise = movement.filename().string();
-        if (!mistaken && g.expert.path.empty()) {
-          g.expert = t;
-        } else {
-          g.takes.push_back(t);
-        }
+        g.takes.push_back(t);
       }
     }
     for (auto& [subject, g] : bySubject) {
-      if (!g.expert.path.empty() && !g.takes.empty()) out.push_back(std::move(g));
+      std::ranges::stable_sort(g.takes, {}, &RealTake::mistaken);  // correct ones first, by name
+      if (takeExperts(g, expertTakes)) out.push_back(std::move(g));
     }
   }
 }
 
 // irds/Subject_Date_Gesture_Rep_Label_Position.txt
-void irds(const fs::path& root, std::vector<RealGroup>& out) {
+void irds(const fs::path& root, std::vector<RealGroup>& out, std::size_t expertTakes) {
   struct Rep {
     std::string name;
     RealTake take;
@@ -100,21 +111,18 @@ void irds(const fs::path& root, std::vector<RealGroup>& out) {
   }
   for (auto& [key, reps] : byGesture) {
     std::ranges::sort(reps, {}, &Rep::name);
-    const auto expert = std::ranges::find_if(reps, [](const Rep& r) { return !r.take.mistaken; });
     const bool both = std::ranges::any_of(reps, [](const Rep& r) { return r.take.mistaken; });
-    if (expert == reps.end() || !both) continue;
+    if (!both) continue;
     RealGroup g;
     g.set = RealSet::Irds;
     g.exercise = "gesture " + std::to_string(key.second);
-    g.expert = expert->take;
-    for (const Rep& r : reps)
-      if (&r != &*expert) g.takes.push_back(r.take);
-    out.push_back(std::move(g));
+    for (const Rep& r : reps) g.takes.push_back(r.take);
+    if (takeExperts(g, expertTakes)) out.push_back(std::move(g));
   }
 }
 
 // kimore/scores.tsv: file, group, subject, exercise, TS, PO, CF (a header line first).
-Result<void> kimore(const fs::path& root, std::vector<RealGroup>& out) {
+Result<void> kimore(const fs::path& root, std::vector<RealGroup>& out, std::size_t expertTakes) {
   const fs::path table = root / "scores.tsv";
   auto text = io::readTextFile(table.string());
   if (!text) return std::unexpected(text.error());
@@ -147,13 +155,17 @@ Result<void> kimore(const fs::path& root, std::vector<RealGroup>& out) {
     std::vector<RealTake*> all;
     for (RealTake& t : g.takes) all.push_back(&t);
     numberSubjects(all);
-    // The routine: the recording of the first expert (group "E", ordinal 1).
-    const auto expert = std::ranges::find_if(g.takes, [](const RealTake& t) {
-      return t.subject.starts_with("E_") && t.ordinal == 1;
-    });
-    if (expert == g.takes.end()) continue;
-    g.expert = *expert;
-    g.takes.erase(expert);
+    // The routine: the recordings of the first experts (group "E", by ID).
+    std::vector<RealTake> experts, rest;
+    for (RealTake& t : g.takes) {
+      const bool expert = t.subject.starts_with("E_") && t.ordinal <= expertTakes;
+      (expert ? experts : rest).push_back(std::move(t));
+    }
+    std::ranges::sort(experts, {}, &RealTake::ordinal);
+    if (experts.size() < expertTakes || rest.empty()) continue;
+    g.takes = std::move(rest);
+    g.expert = experts.front();
+    g.moreExpertTakes.assign(experts.begin() + 1, experts.end());
     out.push_back(std::move(g));
   }
   return {};
@@ -173,33 +185,35 @@ std::string_view realSetName(RealSet s) noexcept {
   return "";
 }
 
-Result<std::vector<RealGroup>> findRealSets(const fs::path& dir) {
+Result<std::vector<RealGroup>> findRealSets(const fs::path& dir, std::size_t expertTakes) {
   std::vector<RealGroup> out;
   auto here = [&](std::string_view name) {
     return dir.filename() == name ? dir : dir / name;
   };
   if (fs::is_directory(here("ui-prmd"))) {
     const std::size_t first = out.size();
-    uiPrmd(here("ui-prmd"), out);
+    uiPrmd(here("ui-prmd"), out, expertTakes);
     std::vector<RealTake*> all;
     for (std::size_t k = first; k < out.size(); ++k) {
       all.push_back(&out[k].expert);
+      for (RealTake& t : out[k].moreExpertTakes) all.push_back(&t);
       for (RealTake& t : out[k].takes) all.push_back(&t);
     }
     numberSubjects(all);
   }
   if (fs::is_directory(here("irds"))) {
     const std::size_t first = out.size();
-    irds(here("irds"), out);
+    irds(here("irds"), out, expertTakes);
     std::vector<RealTake*> all;
     for (std::size_t k = first; k < out.size(); ++k) {
       all.push_back(&out[k].expert);
+      for (RealTake& t : out[k].moreExpertTakes) all.push_back(&t);
       for (RealTake& t : out[k].takes) all.push_back(&t);
     }
     numberSubjects(all);
   }
   if (fs::is_directory(here("kimore"))) {
-    if (auto r = kimore(here("kimore"), out); !r) return std::unexpected(r.error());
+    if (auto r = kimore(here("kimore"), out, expertTakes); !r) return std::unexpected(r.error());
   }
   if (out.empty()) {
     return fail(ErrorCode::NotFound,

@@ -34,17 +34,22 @@ struct RealTake {
   ClinicalScores scores;    // KIMORE
 };
 
-// Takes graded against one expert recording.
+// Takes graded against the expert's recordings (the routine's takes).
 struct RealGroup {
   RealSet set = RealSet::UiPrmd;
   std::string exercise;  // "m01", "gesture 2", "Es1"
-  RealTake expert;
+  RealTake expert;       // the first of the routine's takes
+  std::vector<RealTake> moreExpertTakes;
   std::vector<RealTake> takes;
 };
 
 // The groups of every set found in dir (dir holding ui-prmd/, irds/, kimore/, or being one of
-// them). NotFound when none is there; BadInput for a malformed scores.tsv.
-Result<std::vector<RealGroup>> findRealSets(const std::filesystem::path& dir);
+// them), each routine of expertTakes recordings: the first expertTakes correct repetitions
+// (UI-PRMD, IntelliRehabDS; a group with fewer, or with nothing left to grade, is left out),
+// the first expertTakes experts' recordings (KIMORE). NotFound when none is there; BadInput for
+// a malformed scores.tsv.
+Result<std::vector<RealGroup>> findRealSets(const std::filesystem::path& dir,
+                                            std::size_t expertTakes = 1);
 
 // Which subjects are graded: all, every other one (odd: the 1st, 3rd, ...; even: the 2nd, ...)
 // or those named ("s01,s03", "E_ID1").
