@@ -187,15 +187,26 @@ float Grader::sessionCost() const noexcept {
   return costSum(costs_);
 }
 
-JointCosts Grader::closedJointCosts() const noexcept {
-  if (method_ == GradingMethod::Paper) return costs_;
+JointCosts Grader::closedJointCosts(JointCosts* ranking) const noexcept {
+  if (method_ == GradingMethod::Paper) {
+    if (ranking) *ranking = costs_;
+    return costs_;
+  }
   JointCosts d = bank_.closedCosts();
   JointCosts overMovement{}, share{};
-  if (bank_.closedMovementCosts(moving_, overMovement, share)) {
-    for (std::size_t i = 1; i < kJointCount; ++i)
-      if (share[i] >= kMinMovingShare) d[i] = std::max(d[i], overMovement[i]);
+  IdtwBank::BareCosts bare;
+  const bool replayed = bank_.closedMovementCosts(moving_, overMovement, share, &bare);
+  JointCosts r = replayed ? bare.whole : d;
+  if (replayed) {
+    for (std::size_t i = 1; i < kJointCount; ++i) {
+      if (share[i] < kMinMovingShare) continue;
+      d[i] = std::max(d[i], overMovement[i]);
+      r[i] = std::max(r[i], bare.overMovement[i]);
+    }
   }
   d[kHipR] = d[kHipL];
+  r[kHipR] = r[kHipL];
+  if (ranking) *ranking = r;
   return d;
 }
 
@@ -266,9 +277,10 @@ Result<GradeResult> gradeRecording(std::span<const Skeleton> expert, std::span<c
     if (options.traceLive) out.live.push_back(grader.liveScores());
   }
   out.frames = user.size();
-  out.jointCosts = grader.closedJointCosts();
+  JointCosts ranking{};
+  out.jointCosts = grader.closedJointCosts(&ranking);
   out.limbScores = grader.limbScoresOf(out.jointCosts);
-  out.sessionCost = grader.sessionCostOf(out.jointCosts);
+  out.sessionCost = grader.sessionCostOf(ranking);
   out.openSessionCost = grader.sessionCost();
   out.liveScores = grader.liveScores();
   return out;

@@ -18,8 +18,9 @@ using idtw::updateBandShared;
 
 constexpr std::size_t kPushedStride = 4 * L;  // a pushed user frame: x, y, z, w per lane
 // The replay's cell: the path's summed cost (lane kTotal of G), then per lane the sums along the
-// path of moving * c, moving * w and w (w the user's confidence).
-constexpr std::size_t kReplayStride = 1 + 3 * L;
+// path of moving * c, moving * w and w (w the user's confidence), then of c0 and moving * c0 (c0 the
+// local cost with the noise floor alone as its dead zone, no tolerance).
+constexpr std::size_t kReplayStride = 1 + 5 * L;
 
 // On x86-64 the per-joint column update is also compiled for AVX2 and picked at load time (the
 // baseline stays SSE2, so the binary runs anywhere); elsewhere (aarch64: NEON) it is compiled
@@ -252,9 +253,10 @@ JointCosts IdtwBank::closedCosts() const noexcept {
 }
 
 bool IdtwBank::closedMovementCosts(std::span<const JointCosts> moving, JointCosts& costs,
-                                   JointCosts& share) const noexcept {
+                                   JointCosts& share, BareCosts* bare) const noexcept {
   costs = JointCosts{};
   share = JointCosts{};
+  if (bare) *bare = BareCosts{};
   const std::size_t m = expertFrames_, n = userFrames_;
   if (path_ != WarpPath::Shared || n == 0 || n > userCapacity_ || moving.size() < m) return false;
   const bool banded = window_ != 0 && window_ < m;
@@ -270,14 +272,20 @@ bool IdtwBank::closedMovementCosts(std::span<const JointCosts> moving, JointCost
   float bufA[kReplayStride], bufB[kReplayStride];
   float* diag = bufA;
   float* up = bufB;
-  auto extend = [&](float* out, const float* pred, const float* w, std::size_t b) {
+  auto extend = [&](float* out, const float* pred, const float* u, std::size_t b) {
     // The path's total: the same sum as the kernel's (c[kTotal] + the predecessor's total).
     out[0] = c[kTotal] + pred[0];
+    const float* e = expert_.data() + b * kStride;
+    const float* w = u + 3 * L;
     for (std::size_t l = 0; l + 1 < L; ++l) {
       const float mv = moving[b][l + 1];
       out[1 + l] = pred[1 + l] + mv * c[l];
       out[1 + L + l] = pred[1 + L + l] + mv * w[l];
       out[1 + 2 * L + l] = pred[1 + 2 * L + l] + w[l];
+      const float c0 =
+          w[l] * e[3 * L + l] * std::max(0.0f, laneDistance(e, u, u + L, u + 2 * L, l) - tau_[l]);
+      out[1 + 3 * L + l] = pred[1 + 3 * L + l] + c0;
+      out[1 + 4 * L + l] = pred[1 + 4 * L + l] + mv * c0;
     }
   };
   std::size_t prevLo = 0, prevHi = 0;
@@ -299,7 +307,7 @@ bool IdtwBank::closedMovementCosts(std::span<const JointCosts> moving, JointCost
       // push()'s choice (idtw_shared.cpp): ties to the diagonal, then to the user's step.
       const float* pred = up[0] < diag[0] ? up : diag;
       if (left && left[0] < pred[0]) pred = left;
-      extend(g, pred, u + 3 * L, b);
+      extend(g, pred, u, b);
       left = g;
       std::swap(diag, up);
     }
@@ -315,14 +323,18 @@ bool IdtwBank::closedMovementCosts(std::span<const JointCosts> moving, JointCost
   std::copy_n(cell(prevHi), kReplayStride, end);
   for (std::size_t b = prevHi + 1; b < m; ++b) {
     localCost(expert_.data() + b * kStride, u, u + L, u + 2 * L, u + 3 * L, c);
-    extend(end, end, u + 3 * L, b);
+    extend(end, end, u, b);
   }
   for (std::size_t l = 0; l + 1 < L; ++l) {
     const float movingCost = end[1 + l], movingWeight = end[1 + L + l], weight = end[1 + 2 * L + l];
     const float userWeight = userWeight_[l + 1];
+    if (bare && userWeight > 0 && std::isfinite(end[0]))
+      bare->whole[l + 1] = end[1 + 3 * L + l] / userWeight;
     if (!(movingWeight > 0) || !(userWeight > 0) || !std::isfinite(movingCost)) continue;
     costs[l + 1] = movingCost / movingWeight * (weight / userWeight);
     share[l + 1] = movingWeight / weight;
+    if (bare)
+      bare->overMovement[l + 1] = end[1 + 4 * L + l] / movingWeight * (weight / userWeight);
   }
   return true;
 }

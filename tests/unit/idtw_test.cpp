@@ -445,6 +445,44 @@ TEST(IdtwShared, OverTheMovementIsTheClosedPathsMeanOverTheMovingCells) {
     EXPECT_NEAR(over[i], closed[i], 1e-6f * closed[i] + 1e-9f) << jointName(i);
 }
 
+// The bare costs (idtw.hpp): along the closed path, the cost with the noise floor alone as the
+// dead zone. Without a tolerance they are the closed costs; with a tolerance wider than any
+// difference of unit directions the closed costs are 0 and the bare ones are not.
+TEST(IdtwShared, TheBareCostsAreTheClosedPathsCostWithoutTheTolerance) {
+  auto expert = routineFeatures(perform(marching, 120));
+  auto user = wobblingMarcher(100, 1.62f, 0.04f);
+  ASSERT_TRUE(expert && user);
+  const JointCosts tau = deadZone(user->noise, expert->noise);
+  std::vector<JointCosts> moving(expert->features.size());
+  for (std::size_t b = 0; b < moving.size(); ++b) moving[b].fill(b % 3 == 0 ? 1.0f : 0.0f);
+  std::vector<JointCosts> wide(expert->features.size());
+  for (JointCosts& f : wide) f.fill(3.0f);
+  for (bool tolerated : {false, true}) {
+    IdtwBank bank;
+    ASSERT_TRUE(bank.configure(120, 0, WarpPath::Shared));
+    ASSERT_TRUE(bank.setExpert(expert->features, expert->weights,
+                               tolerated ? std::span<const JointCosts>(wide)
+                                         : std::span<const JointCosts>{}));
+    bank.setDeadZone(tau);
+    for (std::size_t a = 0; a < user->features.size(); ++a)
+      bank.push(user->features[a], &user->weights[a]);
+    JointCosts over{}, share{};
+    IdtwBank::BareCosts bare;
+    ASSERT_TRUE(bank.closedMovementCosts(moving, over, share, &bare));
+    const JointCosts closed = bank.closedCosts();
+    if (!tolerated) {
+      for (std::size_t i = 1; i < kJointCount; ++i) {
+        EXPECT_NEAR(bare.whole[i], closed[i], 1e-5f * closed[i] + 1e-7f) << jointName(i);
+        EXPECT_NEAR(bare.overMovement[i], over[i], 1e-5f * over[i] + 1e-7f) << jointName(i);
+      }
+    } else {
+      EXPECT_EQ(sessionCost(closed), 0.0f);
+      EXPECT_GT(sessionCost(bare.whole), 0.005f);
+      EXPECT_GT(sessionCost(bare.overMovement), 0.005f);
+    }
+  }
+}
+
 // The replay needs every frame of the session: one longer than the frames kept is refused (the
 // grader then grades over the whole path only), and nothing is read past the storage.
 TEST(IdtwShared, OverTheMovementRefusesASessionLongerThanTheFramesKept) {

@@ -75,6 +75,9 @@ inline constexpr std::size_t kLongestHoldFrames = 150;  // 5 s: bounds setRoutin
 // gets no allowance, so a mistake that moves it (a trunk that rocks or inclines, an arm that
 // swings, knees that turn out) costs in full; a movement left out (a stiff knee) still costs the
 // other 88 % of it.
+// The allowance shapes the colours (live and the result's limb Z) only; the session cost that
+// ranks sessions and feeds the trend is the same closed path's cost without it, since many real
+// incorrect repetitions are a reduced or exaggerated range (closedJointCosts(ranking)).
 // The start pose: the confidence-weighted mean of the routine's first kStartPoseFrames.
 inline constexpr float kRangeTolerance = 0.12f;
 inline constexpr std::size_t kStartPoseFrames = 10;
@@ -136,11 +139,17 @@ class Grader {
   // Closed at the expert's end (Product; open end under Paper, whose eq. 5 has none), with the
   // cost over the movement (kMovedLimbChord). O(N W) (a replay of the session's columns): call
   // it once, at the end, and derive the scores and the session cost from it.
-  JointCosts closedJointCosts() const noexcept;
+  // ranking (optional): the same closed costs without the range-of-motion tolerance, for the
+  // session cost that ranks sessions and feeds the trend (kRangeTolerance).
+  JointCosts closedJointCosts(JointCosts* ranking = nullptr) const noexcept;
   LimbScores limbScoresOf(const JointCosts& d) const noexcept;
   float sessionCostOf(const JointCosts& d) const noexcept { return costSum(d); }
   LimbScores closedLimbScores() const noexcept { return limbScoresOf(closedJointCosts()); }
-  float closedSessionCost() const noexcept { return costSum(closedJointCosts()); }
+  float closedSessionCost() const noexcept {
+    JointCosts ranking{};
+    (void)closedJointCosts(&ranking);
+    return costSum(ranking);
+  }
 
   GradingMethod method() const noexcept { return method_; }
   const IdtwBank& idtw() const noexcept { return bank_; }

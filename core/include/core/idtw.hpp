@@ -98,9 +98,14 @@ class IdtwBank {
   // where no such cell lies on the path, and everywhere when the session outgrew the stored
   // frames (then false is returned). moving: a row per expert frame (0 or 1 per joint), at
   // least expertFrames() rows.
+  // bare (optional): the same closed path's costs with the noise floor alone as the dead zone (no
+  // tolerance), over the whole path and over the moving cells.
   // Shared mode; O(N W): once, at the end of a session.
+  struct BareCosts {
+    JointCosts whole{}, overMovement{};
+  };
   bool closedMovementCosts(std::span<const JointCosts> moving, JointCosts& costs,
-                           JointCosts& share) const noexcept;
+                           JointCosts& share, BareCosts* bare = nullptr) const noexcept;
   // The local cost c_i(N, b) of the latest user frame against expert frame b.
   JointCosts localCosts(std::size_t expertFrame) const noexcept;
   // One joint's: localCosts(expertFrame)[joint], the same value, without the other lanes.

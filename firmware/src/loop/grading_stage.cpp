@@ -82,9 +82,10 @@ void GradingStage::reset() noexcept {
 }
 
 void GradingStage::finish() noexcept {
-  closedD_ = grader_.closedJointCosts();  // once: a replay of the session (grading.hpp)
+  JointCosts ranking{};
+  closedD_ = grader_.closedJointCosts(&ranking);  // once: a replay of the session (grading.hpp)
   closed_ = grader_.limbScoresOf(closedD_);
-  closedCost_ = grader_.sessionCostOf(closedD_);
+  closedCost_ = grader_.sessionCostOf(ranking);
 }
 
 void GradingStage::push(const Skeleton& userInBodyFrame) noexcept {
