@@ -10,6 +10,12 @@ namespace {
 constexpr std::size_t kHipL = index(Joint::HipLeft), kHipR = index(Joint::HipRight);
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 
+// In the session cost (the ranking, not the colours), a limb the exercise keeps still counts half:
+// its cost on real people is mostly their own standing pose and tracking bias rather than how
+// they exercise (KIMORE's legs in the arm and trunk exercises: D about 1.2, ordering people
+// against the clinicians' scores). A still limb held wrong still costs, and is still coloured.
+constexpr float kStillLimbRankWeight = 0.5f;
+
 }  // namespace
 
 Result<void> Grader::configure(std::size_t capacityFrames, std::size_t window, GradingMethod method,
@@ -85,6 +91,12 @@ void Grader::findMovement(std::span<const JointDirections> expert,
     if (range < kMovedLimbChord)
       for (std::size_t b = 0; b < expert.size(); ++b) moving_[b][i] = 0.0f;
   }
+}
+
+bool Grader::movedByTheExercise(std::size_t joint) const noexcept {
+  for (std::size_t b = 0; b < bank_.expertFrames() && b < moving_.size(); ++b)
+    if (moving_[b][joint] > 0) return true;
+  return false;
 }
 
 void Grader::findHolds(std::span<const JointDirections> expert,
@@ -204,6 +216,8 @@ JointCosts Grader::closedJointCosts(JointCosts* ranking) const noexcept {
       r[i] = std::max(r[i], bare.overMovement[i]);
     }
   }
+  for (std::size_t i = 1; i < kJointCount; ++i)
+    if (!movedByTheExercise(i)) r[i] *= kStillLimbRankWeight;
   d[kHipR] = d[kHipL];
   r[kHipR] = r[kHipL];
   if (ranking) *ranking = r;

@@ -77,6 +77,27 @@ TEST(Grading, ALimbMovedWrongLowersThatLimbsScoreAndNotTheOthers) {
   EXPECT_EQ(r->frames, 130u);
 }
 
+// A leg the arm raise keeps still, held bent throughout (a person's own stance): the shin is
+// still coloured by its full cost, while the session cost that ranks sessions counts it half.
+TEST(Grading, ALimbTheExerciseKeepsStillCountsHalfInTheSessionCostOnly) {
+  const auto expert = perform(armRaise, 150);
+  const auto user = perform(
+      [](float t) {
+        PoseAngles a = armRaise(t);
+        a.leftKnee = 0.6f;
+        return a;
+      },
+      130, 1.62f);
+  auto r = gradeRecording(expert, user);
+  ASSERT_TRUE(r) << r.error().message;
+  const std::size_t shin = index(Joint::AnkleLeft) - 1;
+  EXPECT_EQ(worstLimb(r->limbScores), shin) << limbName(worstLimb(r->limbScores));
+  EXPECT_LT(r->limbScores[shin], 0.9f);
+  const float full = sessionCost(r->jointCosts) - r->jointCosts[index(Joint::HipRight)];
+  EXPECT_LT(r->sessionCost, 0.75f * full);
+  EXPECT_GT(r->sessionCost, 0.4f * full);
+}
+
 TEST(Grading, DifferentSensorPlacementsCompareThroughTheBodyFrame) {
   const auto expert = perform(armRaise, 150);
   // The user is seen by a sensor turned 35 degrees and raised: same motion, other frame.

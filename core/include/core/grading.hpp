@@ -140,7 +140,8 @@ class Grader {
   // cost over the movement (kMovedLimbChord). O(N W) (a replay of the session's columns): call
   // it once, at the end, and derive the scores and the session cost from it.
   // ranking (optional): the same closed costs without the range-of-motion tolerance, for the
-  // session cost that ranks sessions and feeds the trend (kRangeTolerance).
+  // session cost that ranks sessions and feeds the trend (kRangeTolerance), a limb the exercise
+  // keeps still counted half (grading.cpp kStillLimbRankWeight).
   JointCosts closedJointCosts(JointCosts* ranking = nullptr) const noexcept;
   LimbScores limbScoresOf(const JointCosts& d) const noexcept;
   float sessionCostOf(const JointCosts& d) const noexcept { return costSum(d); }
@@ -161,6 +162,8 @@ class Grader {
   void findHolds(std::span<const JointDirections> expert, std::span<const JointWeights> weights,
                  const FeatureNoise& noise) noexcept;
   JointCosts liveLocalCosts() const noexcept;
+  // findMovement(): the expert has this joint's limb away from its start pose somewhere.
+  bool movedByTheExercise(std::size_t joint) const noexcept;
 
   GradingMethod method_ = GradingMethod::Product;
   IdtwBank bank_;
