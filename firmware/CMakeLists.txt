@@ -18,6 +18,9 @@ add_library(tandem_firmware
   src/eval/grading_plot.cpp
   src/cli/cmd_eval_reps.cpp
   src/eval/reps_eval.cpp
+  src/eval/rank_stats.cpp
+  src/eval/real_sets.cpp
+  src/eval/real_grading.cpp
 
   src/io/png_read.cpp
   src/cli/cmd_track.cpp

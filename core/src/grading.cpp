@@ -10,6 +10,12 @@ namespace {
 constexpr std::size_t kHipL = index(Joint::HipLeft), kHipR = index(Joint::HipRight);
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 
+// In the session cost (the ranking, not the colours), a limb the exercise keeps still counts half:
+// its cost on real people is mostly their own standing pose and tracking bias rather than how
+// they exercise (KIMORE's legs in the arm and trunk exercises: D about 1.2, ordering people
+// against the clinicians' scores). A still limb held wrong still costs, and is still coloured.
+constexpr float kStillLimbRankWeight = 0.5f;
+
 }  // namespace
 
 Result<void> Grader::configure(std::size_t capacityFrames, std::size_t window, GradingMethod method,
@@ -85,6 +91,12 @@ void Grader::findMovement(std::span<const JointDirections> expert,
     if (range < kMovedLimbChord)
       for (std::size_t b = 0; b < expert.size(); ++b) moving_[b][i] = 0.0f;
   }
+}
+
+bool Grader::movedByTheExercise(std::size_t joint) const noexcept {
+  for (std::size_t b = 0; b < bank_.expertFrames() && b < moving_.size(); ++b)
+    if (moving_[b][joint] > 0) return true;
+  return false;
 }
 
 void Grader::findHolds(std::span<const JointDirections> expert,
@@ -187,15 +199,28 @@ float Grader::sessionCost() const noexcept {
   return costSum(costs_);
 }
 
-JointCosts Grader::closedJointCosts() const noexcept {
-  if (method_ == GradingMethod::Paper) return costs_;
+JointCosts Grader::closedJointCosts(JointCosts* ranking) const noexcept {
+  if (method_ == GradingMethod::Paper) {
+    if (ranking) *ranking = costs_;
+    return costs_;
+  }
   JointCosts d = bank_.closedCosts();
   JointCosts overMovement{}, share{};
-  if (bank_.closedMovementCosts(moving_, overMovement, share)) {
-    for (std::size_t i = 1; i < kJointCount; ++i)
-      if (share[i] >= kMinMovingShare) d[i] = std::max(d[i], overMovement[i]);
+  IdtwBank::BareCosts bare;
+  const bool replayed = bank_.closedMovementCosts(moving_, overMovement, share, &bare);
+  JointCosts r = replayed ? bare.whole : d;
+  if (replayed) {
+    for (std::size_t i = 1; i < kJointCount; ++i) {
+      if (share[i] < kMinMovingShare) continue;
+      d[i] = std::max(d[i], overMovement[i]);
+      r[i] = std::max(r[i], bare.overMovement[i]);
+    }
   }
+  for (std::size_t i = 1; i < kJointCount; ++i)
+    if (!movedByTheExercise(i)) r[i] *= kStillLimbRankWeight;
   d[kHipR] = d[kHipL];
+  r[kHipR] = r[kHipL];
+  if (ranking) *ranking = r;
   return d;
 }
 
@@ -266,12 +291,33 @@ Result<GradeResult> gradeRecording(std::span<const Skeleton> expert, std::span<c
     if (options.traceLive) out.live.push_back(grader.liveScores());
   }
   out.frames = user.size();
-  out.jointCosts = grader.closedJointCosts();
+  JointCosts ranking{};
+  out.jointCosts = grader.closedJointCosts(&ranking);
   out.limbScores = grader.limbScoresOf(out.jointCosts);
-  out.sessionCost = grader.sessionCostOf(out.jointCosts);
+  out.sessionCost = grader.sessionCostOf(ranking);
   out.openSessionCost = grader.sessionCost();
   out.liveScores = grader.liveScores();
   return out;
+}
+
+Result<GradeResult> gradeAgainstTakes(std::span<const std::vector<Skeleton>> takes,
+                                      std::span<const Skeleton> user,
+                                      const GradingOptions& options) {
+  if (takes.empty()) return fail(ErrorCode::InvalidArgument, "no take of the expert to grade against");
+  std::optional<GradeResult> nearest;
+  for (std::size_t k = 0; k < takes.size(); ++k) {
+    auto r = gradeRecording(takes[k], user, options);
+    if (!r) {
+      return takes.size() == 1 ? std::move(r)
+                               : fail(r.error().code, "take " + std::to_string(k + 1) + ": " +
+                                                          r.error().message);
+    }
+    if (!nearest || r->sessionCost < nearest->sessionCost) {
+      nearest = std::move(*r);
+      nearest->take = k;
+    }
+  }
+  return std::move(*nearest);
 }
 
 }  // namespace tandem

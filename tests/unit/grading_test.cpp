@@ -77,6 +77,27 @@ TEST(Grading, ALimbMovedWrongLowersThatLimbsScoreAndNotTheOthers) {
   EXPECT_EQ(r->frames, 130u);
 }
 
+// A leg the arm raise keeps still, held bent throughout (a person's own stance): the shin is
+// still coloured by its full cost, while the session cost that ranks sessions counts it half.
+TEST(Grading, ALimbTheExerciseKeepsStillCountsHalfInTheSessionCostOnly) {
+  const auto expert = perform(armRaise, 150);
+  const auto user = perform(
+      [](float t) {
+        PoseAngles a = armRaise(t);
+        a.leftKnee = 0.6f;
+        return a;
+      },
+      130, 1.62f);
+  auto r = gradeRecording(expert, user);
+  ASSERT_TRUE(r) << r.error().message;
+  const std::size_t shin = index(Joint::AnkleLeft) - 1;
+  EXPECT_EQ(worstLimb(r->limbScores), shin) << limbName(worstLimb(r->limbScores));
+  EXPECT_LT(r->limbScores[shin], 0.9f);
+  const float full = sessionCost(r->jointCosts) - r->jointCosts[index(Joint::HipRight)];
+  EXPECT_LT(r->sessionCost, 0.75f * full);
+  EXPECT_GT(r->sessionCost, 0.4f * full);
+}
+
 TEST(Grading, DifferentSensorPlacementsCompareThroughTheBodyFrame) {
   const auto expert = perform(armRaise, 150);
   // The user is seen by a sensor turned 35 degrees and raised: same motion, other frame.
@@ -113,7 +134,9 @@ std::vector<Skeleton> jittered(std::vector<Skeleton> frames, unsigned seed, floa
 // who stands for 22 frames and lifts the left knee in the window's last 8: the thigh's sigma is
 // that of the 22 still frames (the whole window's spread would be motion, clamped at 4x the
 // typical). A mistracked frame in the middle of a still window stays counted (it is the sensor's
-// noise), and a window that moves from its first frame to its last keeps its whole spread.
+// noise). A window that moves from its first frame to its last (a clip of one repetition) is
+// told from noise by its smoothness and keeps at most the typical value, while a noisy sensor's
+// still window, whose spread is its frame-to-frame jitter, keeps its measured spread.
 TEST(FeatureNoise, AMovementThatBeginsInTheStillWindowIsNotCountedAsNoise) {
   constexpr std::size_t kThighL = index(Joint::KneeLeft);
   constexpr std::size_t kForearmL = index(Joint::WristLeft);
@@ -141,10 +164,53 @@ TEST(FeatureNoise, AMovementThatBeginsInTheStillWindowIsNotCountedAsNoise) {
   EXPECT_GT(measureFeatureNoise(mistracked).sigma[kThighL], 1.25f * clean.sigma[kThighL]);
   EXPECT_LT(measureFeatureNoise(atTheEnd).sigma[kThighL], 1.1f * clean.sigma[kThighL]);
 
-  // The arm raised over the whole window (as a recording trimmed to the movement).
+  // The arm raised over the whole window (as a recording trimmed to the movement): its spread
+  // is movement (it was kept, at 4x the typical, and swallowed the arm's errors).
   const auto raising = jittered(perform(armRaise, 60), 13);
-  EXPECT_GE(measureFeatureNoise(std::span(raising).first(30)).sigma[kForearmL],
-            3.0f * typical.sigma[kForearmL]);
+  EXPECT_LE(measureFeatureNoise(std::span(raising).first(30)).sigma[kForearmL],
+            typical.sigma[kForearmL]);
+  // Three times the typical jitter, standing still: all of it noise, and kept.
+  const auto noisy =
+      jittered(std::vector<Skeleton>(30, test::posePerson(armRaise(0.0f))), 14, 0.012f);
+  EXPECT_GT(measureFeatureNoise(noisy).sigma[kForearmL], 2.0f * typical.sigma[kForearmL]);
+}
+
+// Several takes of the expert: the user is graded against each and the nearest is kept, with
+// the same result as grading against that take alone.
+TEST(Grading, AgainstSeveralTakesTheNearestIsKept) {
+  const auto raise = perform(armRaise, 150);
+  const auto march = perform(test::marching, 150);
+  const auto user = perform(armRaise, 120, 1.6f);
+  const std::vector<std::vector<Skeleton>> takes = {march, raise};
+  auto nearest = gradeAgainstTakes(takes, user);
+  auto alone = gradeRecording(raise, user);
+  ASSERT_TRUE(nearest && alone);
+  EXPECT_EQ(nearest->take, 1u);
+  EXPECT_EQ(nearest->sessionCost, alone->sessionCost);
+  EXPECT_EQ(nearest->limbScores, alone->limbScores);
+  auto other = gradeRecording(march, user);
+  ASSERT_TRUE(other);
+  EXPECT_GT(other->sessionCost, nearest->sessionCost);
+  EXPECT_FALSE(gradeAgainstTakes({}, user));
+}
+
+// The body's line (mid-ankles to ShoulderCenter) stands for up only with both feet on the floor
+// (body_frame.hpp). A person upright on one leg with the other raised straight forward (a straight
+// leg raise, 1.2 rad): the mid-ankles lie 40 cm forward and up, which tilted the frame by about
+// 15 degrees; the spine keeps it upright. Standing on both feet, the line is used as before.
+TEST(BodyFrame, UpIsTheSpineWhereAFootIsRaised) {
+  PoseAngles raised = armRaise(0.0f);
+  raised.leftHip = 1.2f;
+  auto frame = bodyFrameFrom(test::posePerson(raised));
+  ASSERT_TRUE(frame);
+  EXPECT_GT(frame->rotation.row(1).dot(Vec3::UnitY()), std::cos(0.02f));
+  PoseAngles leaning = armRaise(0.0f);
+  leaning.trunkLean = 0.1f;  // both feet down: the line tilts by less than the lean
+  auto both = bodyFrameFrom(test::posePerson(leaning));
+  ASSERT_TRUE(both);
+  const float tilt = std::acos(std::min(1.0f, float(both->rotation.row(1).dot(Vec3::UnitY()))));
+  EXPECT_GT(tilt, 0.005f);
+  EXPECT_LT(tilt, 0.5f * 0.1f + 0.005f);
 }
 
 // A correct performance by a smaller, slower person who leans 3 degrees forward throughout, with
