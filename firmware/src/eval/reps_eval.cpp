@@ -136,7 +136,7 @@ Result<std::vector<SequenceCount>> evaluateRepeatedRecordings(const std::string&
   };
   std::vector<SequenceCount> out;
   for (int m = 1; m <= 99; ++m) {
-    char movement[8];
+    char movement[16];
     std::snprintf(movement, sizeof movement, "m%02d", m);
     if (!fs::is_directory(fs::path(dir) / movement)) continue;
     for (int subject = 1; subject <= 99; ++subject) {
