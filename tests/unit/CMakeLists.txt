@@ -9,6 +9,11 @@ tandem_test(test_core unit
           alloc_free_loop_test.cpp statistics_test.cpp
   LIBS tandem_test_support tandem_alloc_counter)
 
+# The IDTW tests compare the kernels with a cell-by-cell reference exactly: the reference is
+# computed without fused multiply-adds too (as core's IDTW sources are), or on arm64, where the
+# compiler contracts by default, the two round differently.
+set_source_files_properties(idtw_test.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+
 # IDTW's column kernels against each other (an internal header of core).
 tandem_test(test_idtw_kernels unit
   SOURCES idtw_kernels_test.cpp
