@@ -3,6 +3,8 @@
 // depth-level sources through the body tracker, the timing counters.
 
 #include <gtest/gtest.h>
+
+#include <chrono>
 #include <fcntl.h>
 #include <sys/eventfd.h>
 #include <unistd.h>
@@ -430,7 +432,14 @@ TEST(FrameLoop, NonFiniteJointsAreNotTrackedBeforeVotingAndGrading) {
   c.sensorCount = 2;
   (*fl)->restoreCalibration(c, {});
   ASSERT_TRUE((*fl)->start());
-  while ((*fl)->kiosk().state() != kiosk::State::Result && clock.nowUs() < 30 * kS) (*fl)->step();
+  // The session is scored on the grading worker in real time while the simulated clock runs on:
+  // past 30 simulated seconds, scoring may still take real time (long under emulation).
+  const auto scoringDeadline = std::chrono::steady_clock::now() + std::chrono::minutes(2);
+  while ((*fl)->kiosk().state() != kiosk::State::Result &&
+         (clock.nowUs() < 30 * kS || ((*fl)->kiosk().state() == kiosk::State::Scoring &&
+                                      std::chrono::steady_clock::now() < scoringDeadline))) {
+    (*fl)->step();
+  }
   (*fl)->stop();
   ASSERT_EQ((*fl)->kiosk().state(), kiosk::State::Result);
   ASSERT_TRUE((*fl)->lastSession().valid);
