@@ -28,6 +28,7 @@
 #include "cli/json.hpp"
 #include "cli/number.hpp"
 #include "cli/recording_input.hpp"
+#include "demo/demo_run.hpp"
 #include "eval/grading_eval.hpp"
 #include "eval/grading_plot.hpp"
 #include "eval/real_grading.hpp"
@@ -91,13 +92,7 @@ std::vector<Skeleton> perform(Exercise e, bool mistake, const PersonVariation& v
   VirtualKinectOptions o;
   o.placement = *namedPlacement("front");
   o.seed = sensorSeed;
-  Intrinsics half = kinectV1Intrinsics();
-  half.width = 320;
-  half.height = 240;
-  half.fx = half.fy = half.fx / 2;
-  half.cx = 159.5f;
-  half.cy = 119.5f;
-  o.intrinsics = half;
+  o.intrinsics = demo::halfResolution(kinectV1Intrinsics());
   VirtualKinect k(room, o);
   up = -k.gravity().value_or(Vec3(0, -1, 0)).normalized();
   // Until the person has performed both repetitions (performance time, after their own time

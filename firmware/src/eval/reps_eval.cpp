@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "cli/recording_input.hpp"
+#include "demo/demo_run.hpp"
 #include "core/routine.hpp"
 #include "virtual_kinect/repetition_truth.hpp"
 #include "virtual_kinect/virtual_kinect.hpp"
@@ -33,13 +34,7 @@ VirtualRecording perform(Exercise e, bool mistake, const PersonVariation& v, dou
   VirtualKinectOptions o;
   o.placement = *namedPlacement("front");
   o.seed = sensorSeed;
-  Intrinsics half = kinectV1Intrinsics();
-  half.width = 320;
-  half.height = 240;
-  half.fx = half.fy = half.fx / 2;
-  half.cx = 159.5f;
-  half.cy = 119.5f;
-  o.intrinsics = half;
+  o.intrinsics = demo::halfResolution(kinectV1Intrinsics());
   VirtualKinect k(room, o);
   const double clipEnd = cycles * perf->clipCycleSeconds();
   std::uint64_t frames = 0;
