@@ -24,7 +24,9 @@ add_library(tandem_core
   src/voting.cpp
   src/tracking/body_model.cpp
   src/tracking/body_tracker.cpp
-  src/tracking/body_tracker_search.cpp
+  src/tracking/limb_lengths.cpp
+  src/tracking/limb_search.cpp
+  src/tracking/model_fit.cpp
   src/tracking/sdk_joints.cpp
   src/tracking/joint_smoother.cpp
   src/tracking/segmentation.cpp

@@ -1,6 +1,6 @@
 #pragma once
-// The body tracker's internal shapes and constants (body_tracker.cpp fits the parts,
-// body_tracker_search.cpp finds the person's limbs): not part of the interface.
+// The body tracker's internal shapes and constants, shared by its rooms (model_fit.cpp,
+// limb_search.cpp, limb_lengths.cpp, body_tracker.cpp): not part of the interface.
 
 #include <algorithm>
 #include <array>
@@ -10,7 +10,8 @@
 
 #include <Eigen/Eigenvalues>
 
-#include "core/tracking/body_tracker.hpp"
+#include "core/skeleton.hpp"
+#include "core/tracking/body_model.hpp"
 
 namespace tandem::tracking::detail {
 
@@ -57,8 +58,8 @@ constexpr std::array<std::uint32_t, kJointCount> kJointParts = {
 
 // The legs' parts, which meet at the knee and the ankle: there the depth cannot tell the two
 // overlapping surfaces apart (visibility.hpp, overlapMask). Not the arms': a forearm folded onto
-// the upper arm lies less than the depth margin in front of it, and that test must stay (measured:
-// with the arms' parts too, hidden elbows reported Tracked rose from 3 to 16 %).
+// the upper arm lies less than the depth margin in front of it, and that test must stay
+// (doc/tuning.md).
 constexpr std::uint32_t kLegOverlap = bit(Part::ThighL) | bit(Part::ShinL) | bit(Part::FootL) |
                                       bit(Part::ThighR) | bit(Part::ShinR) | bit(Part::FootR);
 

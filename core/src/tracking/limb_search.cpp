@@ -1,94 +1,100 @@
-// The search half of the body tracker (body_tracker.hpp): finding the person when the fit has
-// nothing to start from (initialise), the geodesic extrema of the body's surface graph, and the
-// recovery of a limb the fit lost, kept only where the drawn body agrees better with the depth.
+// The search for the person's limbs (limb_search.hpp).
+
+#include "core/tracking/limb_search.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <span>
+
+#include <Eigen/Eigenvalues>
 
 #include "body_tracker_parts.hpp"
-#include "core/tracking/body_tracker.hpp"
+#include "core/tracking/model_fit.hpp"
+#include "core/tracking/segmentation.hpp"
 
 namespace tandem::tracking {
 
 using namespace detail;
 
-bool BodyTracker::initialise() noexcept {
-  if (count_ < 50) return false;
-  const Vec3 up = seg_.up();
-  // The head's top: the highest point near the body's vertical axis (raised hands beside the head
-  // do not count); across the view means orthogonal to up and to the line of sight.
-  Vec3 centre = Vec3::Zero();
-  for (std::size_t i = 0; i < count_; ++i) centre += points_[i];
-  centre /= static_cast<float>(count_);
-  const Vec3 across = up.cross(centre).normalized();
-  const float axis = across.dot(centre);
-  float top = -1e9f;
-  for (std::size_t i = 0; i < count_; ++i)
-    if (std::fabs(across.dot(points_[i]) - axis) < 0.08f) top = std::max(top, up.dot(points_[i]));
-  if (top < -1e8f) return false;
-  if (!haveModel_) {
-    const std::optional<float> measured = measureStature();
-    statureMeasured_ = measured.has_value();
-    model_ = bodyModelForStature(measured.value_or(1.70f));
-    widthSum_ = 0;
-    widthFrames_ = 0;
-    armSampleCount_ = 0;
-    armScale_ = 1.0f;
-    diag_.armScale = 1.0f;
-    haveModel_ = true;
-    framesSinceInit_ = 0;
-  }
-  diag_.statureM = model_.stature;
+void LimbSearch::configure(const Intrinsics& in, const Segmenter& seg, std::size_t maxPoints,
+                           const RecoveryOptions& options) {
+  in_ = in;
+  options_ = options;
+  near_.assign(maxPoints, 0);
+  nearOther_.assign(maxPoints, 0.0f);
+  const auto cells =
+      static_cast<std::size_t>(seg.gridWidth()) * static_cast<std::size_t>(seg.gridHeight());
+  geo_.assign(cells, 0.0f);
+  heap_.assign(cells, HeapEntry{});
+  heapPos_.assign(cells, -1);
+  edge_.assign(4 * cells, 0.0f);
+  hop_.assign(4 * cells, 1);
+  piece_.assign(cells, -1);
+  pieceSize_.assign(cells, 0);
+  stack_.assign(cells, 0);
+}
+
+void LimbSearch::reset() noexcept {
+  recoverTick_ = 0;
+  extremaCount_ = 0;
+}
+
+bool LimbSearch::placePerson(ModelFit& fit, const Segmenter& seg, float top) noexcept {
+  BodyPose& pose = fit.pose();
+  const BodyModel& model = fit.model();
+  const std::span<const Vec3> points = fit.points();
+  const std::span<const std::int8_t> parts = fit.parts();
+  const Vec3 up = seg.up();
   // Torso: the points between 0.55 and 0.8 of the stature below the head top give its centre.
-  const float hc = top - (model_.stature - model_.hipCentreHeight);
+  const float hc = top - (model.stature - model.hipCentreHeight);
   Vec3 mean = Vec3::Zero();
   std::size_t n = 0;
-  for (std::size_t i = 0; i < count_; ++i) {
-    const float h = up.dot(points_[i]);
-    if (h > top - 0.45f * model_.stature && h < top - 0.2f * model_.stature) {
-      mean += points_[i] + points_[i].normalized() * kFrontHalfMean * model_.torsoHalfDepth;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const float h = up.dot(points[i]);
+    if (h > top - 0.45f * model.stature && h < top - 0.2f * model.stature) {
+      mean += points[i] + points[i].normalized() * kFrontHalfMean * model.torsoHalfDepth;
       ++n;
     }
   }
   if (n < kMinTorsoPoints) return false;
   mean /= static_cast<float>(n);
-  up_ = up;
-  left_ = orthogonalised(Vec3(1, 0, 0), up_);
+  pose.up = up;
+  pose.left = orthogonalised(Vec3(1, 0, 0), pose.up);
   // The turn from the two shins (standing, they are apart): the points between 0.12 and 0.28 of
   // the stature above the feet, split across their main horizontal direction; the line between
   // the two halves' axes is the person's left-right line.
   {
-    const float feet = top - model_.stature;
+    const float feet = top - model.stature;
     Vec3 c = Vec3::Zero();
     std::size_t m = 0;
     Mat3 cov = Mat3::Zero();
-    for (std::size_t i = 0; i < count_; ++i) {
-      const float h = up.dot(points_[i]) - feet;
-      if (h < 0.12f * model_.stature || h > 0.28f * model_.stature) continue;
-      c += points_[i];
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      const float h = up.dot(points[i]) - feet;
+      if (h < 0.12f * model.stature || h > 0.28f * model.stature) continue;
+      c += points[i];
       ++m;
     }
     if (m >= 20) {
       c /= static_cast<float>(m);
       const Mat3 flat = Mat3::Identity() - up * up.transpose();
-      for (std::size_t i = 0; i < count_; ++i) {
-        const float h = up.dot(points_[i]) - feet;
-        if (h < 0.12f * model_.stature || h > 0.28f * model_.stature) continue;
-        const Vec3 d = flat * (points_[i] - c);
+      for (std::size_t i = 0; i < points.size(); ++i) {
+        const float h = up.dot(points[i]) - feet;
+        if (h < 0.12f * model.stature || h > 0.28f * model.stature) continue;
+        const Vec3 d = flat * (points[i] - c);
         cov += d * d.transpose();
       }
       Eigen::SelfAdjointEigenSolver<Mat3> eig(cov);
       const Vec3 e = eig.eigenvectors().col(2);
       Vec3 a = Vec3::Zero(), b = Vec3::Zero();
       std::size_t na = 0, nb = 0;
-      const float shift = kFrontHalfMean * model_.shinRadius;
-      for (std::size_t i = 0; i < count_; ++i) {
-        const float h = up.dot(points_[i]) - feet;
-        if (h < 0.12f * model_.stature || h > 0.28f * model_.stature) continue;
-        const Vec3 q = points_[i] + points_[i].normalized() * shift;
-        if ((points_[i] - c).dot(e) > 0) {
+      const float shift = kFrontHalfMean * model.shinRadius;
+      for (std::size_t i = 0; i < points.size(); ++i) {
+        const float h = up.dot(points[i]) - feet;
+        if (h < 0.12f * model.stature || h > 0.28f * model.stature) continue;
+        const Vec3 q = points[i] + points[i].normalized() * shift;
+        if ((points[i] - c).dot(e) > 0) {
           a += q;
           ++na;
         } else {
@@ -102,98 +108,58 @@ bool BodyTracker::initialise() noexcept {
         if (lr.norm() > 0.08f) {
           lr.normalize();
           if (lr.cross(up).dot(-c) < 0) lr = -lr;  // facing the sensor
-          left_ = lr;
+          pose.left = lr;
         }
       }
     }
   }
-  fwd_ = left_.cross(up_);
-  joint_[idx(J::HipCenter)] = mean + up_ * (hc - up_.dot(mean));
-  placeTorsoJoints();
-  const Mat3 r = (Mat3() << left_, up_, fwd_).finished();
+  pose.fwd = pose.left.cross(pose.up);
+  pose.joint[idx(J::HipCenter)] = mean + pose.up * (hc - pose.up.dot(mean));
+  fit.placeTorsoJoints();
+  const Mat3 r = pose.frame();
   // The standing pose: arms down, a little away from the body; legs straight down.
   const float c10 = 0.985f, s10 = 0.174f;
-  localDir_.fill(Vec3(0, -1, 0));
-  localDir_[idx(J::ElbowLeft)] = localDir_[idx(J::WristLeft)] = Vec3(s10, -c10, 0);
-  localDir_[idx(J::ElbowRight)] = localDir_[idx(J::WristRight)] = Vec3(-s10, -c10, 0);
+  pose.localDir.fill(Vec3(0, -1, 0));
+  pose.localDir[idx(J::ElbowLeft)] = pose.localDir[idx(J::WristLeft)] = Vec3(s10, -c10, 0);
+  pose.localDir[idx(J::ElbowRight)] = pose.localDir[idx(J::WristRight)] = Vec3(-s10, -c10, 0);
   auto hang = [&](std::size_t root, std::size_t mid, std::size_t end, std::size_t tip, float l1,
                   float l2, float l3, bool arm) {
-    joint_[mid] = joint_[root] + r * localDir_[mid] * l1;
-    joint_[end] = joint_[mid] + r * localDir_[end] * l2;
-    joint_[tip] = arm ? Vec3(joint_[end] + r * localDir_[end] * l3)
-                      : Vec3(joint_[end] + (fwd_ * 0.966f - up_ * 0.259f).normalized() * l3);
+    pose.joint[mid] = pose.joint[root] + r * pose.localDir[mid] * l1;
+    pose.joint[end] = pose.joint[mid] + r * pose.localDir[end] * l2;
+    pose.joint[tip] =
+        arm ? Vec3(pose.joint[end] + r * pose.localDir[end] * l3)
+            : Vec3(pose.joint[end] + (pose.fwd * 0.966f - pose.up * 0.259f).normalized() * l3);
   };
-  hang(idx(J::ShoulderLeft), idx(J::ElbowLeft), idx(J::WristLeft), idx(J::HandLeft),
-       model_.upperArm, model_.forearm, model_.hand, true);
+  hang(idx(J::ShoulderLeft), idx(J::ElbowLeft), idx(J::WristLeft), idx(J::HandLeft), model.upperArm,
+       model.forearm, model.hand, true);
   hang(idx(J::ShoulderRight), idx(J::ElbowRight), idx(J::WristRight), idx(J::HandRight),
-       model_.upperArm, model_.forearm, model_.hand, true);
-  hang(idx(J::HipLeft), idx(J::KneeLeft), idx(J::AnkleLeft), idx(J::FootLeft), model_.thigh,
-       model_.shin, model_.foot, false);
-  hang(idx(J::HipRight), idx(J::KneeRight), idx(J::AnkleRight), idx(J::FootRight), model_.thigh,
-       model_.shin, model_.foot, false);
-  joint_[idx(J::Head)] = joint_[idx(J::ShoulderCenter)] + up_ * model_.neck;
+       model.upperArm, model.forearm, model.hand, true);
+  hang(idx(J::HipLeft), idx(J::KneeLeft), idx(J::AnkleLeft), idx(J::FootLeft), model.thigh,
+       model.shin, model.foot, false);
+  hang(idx(J::HipRight), idx(J::KneeRight), idx(J::AnkleRight), idx(J::FootRight), model.thigh,
+       model.shin, model.foot, false);
+  pose.joint[idx(J::Head)] = pose.joint[idx(J::ShoulderCenter)] + pose.up * model.neck;
   // Limbs towards the geodesic extrema (raised or stretched limbs).
-  geodesicExtrema();
-  pointLimbsAtExtrema();
-  // The torso points' centre relative to HipCenter, in the torso frame, from this placement.
-  assign();
-  Vec3 m = Vec3::Zero();
+  geodesicExtrema(fit, seg);
+  pointLimbsAtExtrema(fit);
+  // Enough torso points under the placed pose to fit it from.
+  fit.assign();
   std::size_t k = 0;
-  for (std::size_t i = 0; i < count_; ++i) {
-    if (part_[i] != static_cast<std::int8_t>(Part::Torso)) continue;
-    m += points_[i] + points_[i].normalized() * kFrontHalfMean * model_.torsoHalfDepth;
-    ++k;
-  }
-  if (k < kMinTorsoPoints) return false;
-  m /= static_cast<float>(k);
-  torsoOffset_ = r.transpose() * (m - joint_[idx(J::HipCenter)]);
-  tracking_ = true;
-  ++diag_.reinitialisations;
-  diag_.reinitialised = true;
-  return true;
-}
-
-std::optional<float> BodyTracker::measureStature() const noexcept {
-  // Stature: the head's top above the floor when the person stands on a visible floor; else,
-  // when the whole person is in view (depth whose background was removed has no floor), the
-  // head's top above the soles, the person's lowest point; else unknown. A person cut off at the
-  // hips or thighs (a desk, a depth cut), or seated, spans under 1.3 m, less than the shortest
-  // adult standing, and is not measured. The head's top: the highest point near the body's
-  // vertical axis (raised hands beside the head do not count).
-  if (count_ < 50) return std::nullopt;
-  const Vec3 up = seg_.up();
-  Vec3 centre = Vec3::Zero();
-  for (std::size_t i = 0; i < count_; ++i) centre += points_[i];
-  centre /= static_cast<float>(count_);
-  const Vec3 across = up.cross(centre).normalized();
-  const float axis = across.dot(centre);
-  float top = -1e9f, low = 1e9f, topAbove = -1e9f, lowAbove = 1e9f;
-  for (std::size_t i = 0; i < count_; ++i) {
-    const bool onAxis = std::fabs(across.dot(points_[i]) - axis) < 0.08f;
-    const float h = up.dot(points_[i]);
-    if (onAxis) top = std::max(top, h);
-    low = std::min(low, h);
-    if (seg_.floorFound()) {
-      const float f = seg_.heightAboveFloor(points_[i]);
-      if (onAxis) topAbove = std::max(topAbove, f);
-      lowAbove = std::min(lowAbove, f);
-    }
-  }
-  if (top < -1e8f) return std::nullopt;
-  if (seg_.floorFound() && lowAbove < 0.25f && topAbove > 1.0f)
-    return std::clamp(topAbove + 0.01f, 1.0f, 2.2f);
-  if (!seg_.floorFound() && wholePersonInView() && top - low > 1.3f)
-    return std::clamp(top - low + 0.01f, 1.0f, 2.2f);
-  return std::nullopt;
+  for (std::size_t i = 0; i < points.size(); ++i)
+    k += parts[i] == static_cast<std::int8_t>(Part::Torso);
+  return k >= kMinTorsoPoints;
 }
 
 // Plagemann et al. (ICRA 2010): geodesic distances over the surface graph from the body's centre;
 // the farthest cell is an extremum; it joins the sources and the next farthest is found. Here on
 // the person's grid cells, 4-neighbours joined when their depths differ by less than 10 cm.
-void BodyTracker::geodesicExtrema() noexcept {
+void LimbSearch::geodesicExtrema(const ModelFit& fit, const Segmenter& seg) noexcept {
+  const BodyPose& pose = fit.pose();
+  const BodyModel& model = fit.model();
+
   extremaCount_ = 0;
-  const int w = seg_.gridWidth(), h = seg_.gridHeight();
-  const auto cells = seg_.personCells();
+  const int w = seg.gridWidth(), h = seg.gridHeight();
+  const auto cells = seg.personCells();
   if (cells.empty()) return;
   constexpr float kInf = 1e30f;
   for (std::int32_t c : cells) {
@@ -216,14 +182,14 @@ void BodyTracker::geodesicExtrema() noexcept {
     }
   for (std::int32_t c : cells) {
     const std::int32_t x = c % w, y = c / w;
-    const Vec3& p = seg_.point(c);
-    if (x + 1 < w && seg_.isPerson(c + 1)) {
-      const float step = (seg_.point(c + 1) - p).norm();
+    const Vec3& p = seg.point(c);
+    if (x + 1 < w && seg.isPerson(c + 1)) {
+      const float step = (seg.point(c + 1) - p).norm();
       edge(c, 1) = step;
       edge(c + 1, 0) = step;
     }
-    if (y + 1 < h && seg_.isPerson(c + w)) {
-      const float step = (seg_.point(c + w) - p).norm();
+    if (y + 1 < h && seg.isPerson(c + w)) {
+      const float step = (seg.point(c + w) - p).norm();
       edge(c, 3) = step;
       edge(c + w, 2) = step;
     }
@@ -275,11 +241,11 @@ void BodyTracker::geodesicExtrema() noexcept {
     return pieceSize_[static_cast<std::size_t>(pa == main ? pb : pa)] >= minPiece;
   };
   if (pieces > 1) {
-    const int gap = std::min(
-        254, std::max(1, (config_.segmentation.bridgePx + seg_.stride() - 1) / seg_.stride()));
+    const int gap =
+        std::min(254, std::max(1, (options_.bridgePx + seg.stride() - 1) / seg.stride()));
     for (std::int32_t c : cells) {
       const std::int32_t x = c % w, y = c / w;
-      const Vec3& p = seg_.point(c);
+      const Vec3& p = seg.point(c);
       for (const int dir : {1, 3}) {
         if (edge(c, dir) <= kMaxStep) continue;
         const std::int32_t dx = dir == 1 ? 1 : 0, dy = dir == 3 ? 1 : 0;
@@ -287,8 +253,8 @@ void BodyTracker::geodesicExtrema() noexcept {
           const std::int32_t nx = x + dx * k, ny = y + dy * k;
           if (nx >= w || ny >= h) break;
           const std::int32_t n = ny * w + nx;
-          if (seg_.isPerson(n)) {
-            const float step = (seg_.point(n) - p).norm();
+          if (seg.isPerson(n)) {
+            const float step = (seg.point(n) - p).norm();
             if (joins(c, n) && step <= kMaxStep && !(edge(n, dir - 1) <= kMaxStep)) {
               edge(c, dir) = step;
               edge(n, dir - 1) = step;
@@ -296,17 +262,17 @@ void BodyTracker::geodesicExtrema() noexcept {
             }
             break;
           }
-          if (seg_.point(n).z() > 0) break;  // not a gap: some other surface
+          if (seg.point(n).z() > 0) break;  // not a gap: some other surface
         }
       }
     }
   }
   // Source: the person cell nearest to the Spine joint's image position.
-  const Vec3 spine = joint_[idx(J::Spine)];
+  const Vec3 spine = pose.joint[idx(J::Spine)];
   std::int32_t source = cells[0];
   float bestD = kInf;
   for (std::int32_t c : cells) {
-    const float d = (seg_.point(c) - spine).squaredNorm();
+    const float d = (seg.point(c) - spine).squaredNorm();
     if (d < bestD) {
       bestD = d;
       source = c;
@@ -387,44 +353,48 @@ void BodyTracker::geodesicExtrema() noexcept {
       }
     }
     // An extremum is at least a forearm's length of surface away from everything found so far.
-    if (at < 0 || far < 0.25f * model_.stature) break;
-    extrema_[extremaCount_++] = seg_.point(at);
+    if (at < 0 || far < 0.25f * model.stature) break;
+    extrema_[extremaCount_++] = seg.point(at);
     run(at);
   }
 }
 
-void BodyTracker::pointLimbsAtExtrema() noexcept {
-  const Mat3 r = (Mat3() << left_, up_, fwd_).finished();
-  const Vec3 hc = joint_[idx(J::HipCenter)];
-  const float shoulderH = model_.spineLower + model_.spineUpper;
+void LimbSearch::pointLimbsAtExtrema(ModelFit& fit) noexcept {
+  BodyPose& pose = fit.pose();
+  const BodyModel& model = fit.model();
+
+  const Mat3 r = pose.frame();
+  const Vec3 hc = pose.joint[idx(J::HipCenter)];
+  const float shoulderH = model.spineLower + model.spineUpper;
   for (std::size_t e = 0; e < extremaCount_; ++e) {
     const Vec3 local = r.transpose() * (extrema_[e] - hc);
     const float lateral = local.x(), height = local.y();
     // The head: above the shoulders, near the spine's line.
-    if (height > shoulderH && std::fabs(lateral) < model_.shoulderHalf) continue;
+    if (height > shoulderH && std::fabs(lateral) < model.shoulderHalf) continue;
     const bool leftSide = lateral > 0;
     // Hands reach no lower than about 0.3 H under HipCenter standing; feet lie far below it.
-    if (height > -0.3f * model_.stature) {
+    if (height > -0.3f * model.stature) {
       const std::size_t sh = leftSide ? idx(J::ShoulderLeft) : idx(J::ShoulderRight);
-      const Vec3 d = extrema_[e] - joint_[sh];
-      if (d.norm() < 0.1f || d.norm() > model_.upperArm + model_.forearm + model_.hand + 0.1f)
+      const Vec3 d = extrema_[e] - pose.joint[sh];
+      if (d.norm() < 0.1f || d.norm() > model.upperArm + model.forearm + model.hand + 0.1f)
         continue;
       const Vec3 dl = r.transpose() * d.normalized();
       const std::size_t el = sh + 1;
-      localDir_[el] = localDir_[el + 1] = dl;
-      joint_[el] = joint_[sh] + r * dl * model_.upperArm;
-      joint_[el + 1] = joint_[el] + r * dl * model_.forearm;
-      joint_[el + 2] = joint_[el + 1] + r * dl * model_.hand;
+      pose.localDir[el] = pose.localDir[el + 1] = dl;
+      pose.joint[el] = pose.joint[sh] + r * dl * model.upperArm;
+      pose.joint[el + 1] = pose.joint[el] + r * dl * model.forearm;
+      pose.joint[el + 2] = pose.joint[el + 1] + r * dl * model.hand;
     } else {
       const std::size_t hip = leftSide ? idx(J::HipLeft) : idx(J::HipRight);
-      const Vec3 d = extrema_[e] - joint_[hip];
-      if (d.norm() < 0.2f || d.norm() > model_.thigh + model_.shin + 0.15f) continue;
+      const Vec3 d = extrema_[e] - pose.joint[hip];
+      if (d.norm() < 0.2f || d.norm() > model.thigh + model.shin + 0.15f) continue;
       const Vec3 dl = r.transpose() * d.normalized();
       const std::size_t kn = hip + 1;
-      localDir_[kn] = localDir_[kn + 1] = dl;
-      joint_[kn] = joint_[hip] + r * dl * model_.thigh;
-      joint_[kn + 1] = joint_[kn] + r * dl * model_.shin;
-      joint_[kn + 2] = joint_[kn + 1] + (fwd_ * 0.966f - up_ * 0.259f).normalized() * model_.foot;
+      pose.localDir[kn] = pose.localDir[kn + 1] = dl;
+      pose.joint[kn] = pose.joint[hip] + r * dl * model.thigh;
+      pose.joint[kn + 1] = pose.joint[kn] + r * dl * model.shin;
+      pose.joint[kn + 2] =
+          pose.joint[kn + 1] + (pose.fwd * 0.966f - pose.up * 0.259f).normalized() * model.foot;
     }
   }
 }
@@ -447,7 +417,13 @@ constexpr std::array<Chain, 4> kChains = {{
 
 }  // namespace
 
-bool BodyTracker::recoverLimbs() noexcept {
+bool LimbSearch::recoverLimbs(ModelFit& fit, const Segmenter& seg, ModelDepth& view,
+                              const std::array<float, kPartCount>& partShown) noexcept {
+  const BodyPose& pose = fit.pose();
+  const BodyModel& model = fit.model();
+  const std::span<const Vec3> points = fit.points();
+  const std::span<const std::int8_t> parts = fit.parts();
+
   // A limb that lost its points (a fast arm, a leg fitted into the other) does not come back by
   // local fitting: its far end is searched for afresh among the geodesic extrema of the body's
   // surface (Plagemann et al.), as on re-initialisation, but limb by limb, and a new placement is
@@ -456,40 +432,39 @@ bool BodyTracker::recoverLimbs() noexcept {
   // last frame (fitted into free space or onto another surface; visibility.hpp).
   auto lost = [&](const Chain& c) {
     const auto u = static_cast<std::size_t>(c.upper), l = static_cast<std::size_t>(c.lower);
-    return diag_.support[u] < config_.recoverSupport || diag_.support[l] < config_.recoverSupport ||
-           partShown_[u] < config_.recoverShown || partShown_[l] < config_.recoverShown;
+    return fit.support()[u] < options_.support || fit.support()[l] < options_.support ||
+           partShown[u] < options_.shown || partShown[l] < options_.shown;
   };
   // An arm whose depth the model leaves unexplained (an arm stretched towards the sensor, in
   // front of the torso: more than outlierM from every part as the model stands) is searched for
   // too, with the farthest of those points from its shoulder, on its side of the body, as one
   // more extremum.
-  assign();
+  fit.assign();
   std::array<Vec3, 2> farthest = {Vec3::Zero(), Vec3::Zero()};
   std::array<std::size_t, 2> unexplained{};
   std::array<float, 2> far2{};
   for (std::size_t a = 0; a < 2; ++a) {
     const Chain& c = kChains[a];
-    const Vec3 s = joint_[idx(c.root)];
-    const float reach = model_.upperArm + model_.forearm + 2.0f * model_.hand;
-    const Vec3 outward = a == 0 ? left_ : Vec3(-left_);
-    const Vec3 centre = joint_[idx(J::ShoulderCenter)];
-    for (std::size_t i = 0; i < count_; ++i) {
-      if (part_[i] >= 0 || (points_[i] - centre).dot(outward) < 0) continue;
-      const float d2 = (points_[i] - s).squaredNorm();
+    const Vec3 s = pose.joint[idx(c.root)];
+    const float reach = model.upperArm + model.forearm + 2.0f * model.hand;
+    const Vec3 outward = a == 0 ? pose.left : Vec3(-pose.left);
+    const Vec3 centre = pose.joint[idx(J::ShoulderCenter)];
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      if (parts[i] >= 0 || (points[i] - centre).dot(outward) < 0) continue;
+      const float d2 = (points[i] - s).squaredNorm();
       if (d2 > reach * reach) continue;
       ++unexplained[a];
       if (d2 > far2[a]) {
         far2[a] = d2;
-        farthest[a] = points_[i];
+        farthest[a] = points[i];
       }
     }
   }
   // A hand's worth of points at the arm's distance (the grid's points per square metre there).
-  const float z = std::max(0.5f, joint_[idx(J::ShoulderCenter)].z());
-  const float perSquareM = config_.intrinsics.fx * config_.intrinsics.fy / (z * z) /
-                           (pointStride_ * pointStride_);
+  const float z = std::max(0.5f, pose.joint[idx(J::ShoulderCenter)].z());
+  const float perSquareM = in_.fx * in_.fy / (z * z) / (fit.pointStride() * fit.pointStride());
   const auto handPoints =
-      static_cast<std::size_t>(std::max(8.0f, 0.5f * perSquareM * model_.hand * model_.hand));
+      static_cast<std::size_t>(std::max(8.0f, 0.5f * perSquareM * model.hand * model.hand));
   std::array<bool, 4> search{};
   bool weak = false;
   for (std::size_t k = 0; k < kChains.size(); ++k) {
@@ -499,40 +474,47 @@ bool BodyTracker::recoverLimbs() noexcept {
   // Searching costs a few geodesic passes: a limb that stays weak (hidden behind the body) is
   // searched for every other frame, not every frame.
   if (!weak || (recoverTick_++ & 1u) != 0) return false;
-  geodesicExtrema();
+  geodesicExtrema(fit, seg);
   for (std::size_t a = 0; a < 2; ++a)
     if (unexplained[a] >= handPoints && extremaCount_ < extrema_.size())
       extrema_[extremaCount_++] = farthest[a];
   bool moved = false;
   for (std::size_t k = 0; k < kChains.size(); ++k)
-    if (search[k]) moved = recoverChain(k) || moved;
+    if (search[k]) moved = recoverChain(fit, seg, view, k) || moved;
   return moved;
 }
 
-bool BodyTracker::recoverChain(std::size_t chain) noexcept {
+bool LimbSearch::recoverChain(ModelFit& fit, const Segmenter& seg, ModelDepth& view,
+                              std::size_t chain) noexcept {
+  BodyPose& pose = fit.pose();
+  const BodyModel& model = fit.model();
+  const std::span<const Vec3> points = fit.points();
+  const std::span<const std::int8_t> parts = fit.parts();
+  const std::span<const float> dist = fit.distances();
+
   const Chain& c = kChains[chain];
   const std::size_t root = idx(c.root), mid = idx(c.mid), end = idx(c.end), tip = idx(c.tip);
-  const float l1 = model_.partLength(c.upper);
-  const float l2 = c.arm ? model_.forearm : model_.shin;
-  const float r1 = model_.partRadius(c.upper), r2 = model_.partRadius(c.lower);
-  const Vec3 s = joint_[root];
+  const float l1 = model.partLength(c.upper);
+  const float l2 = c.arm ? model.forearm : model.shin;
+  const float r1 = model.partRadius(c.upper), r2 = model.partRadius(c.lower);
+  const Vec3 s = pose.joint[root];
   // Far end beyond the last joint on the surface: the fingertips (a whole hand, 2x the wrist to
   // palm-centre length) or the sole under the ankle.
-  const float beyond = c.arm ? 2.0f * model_.hand : 0.6f * model_.foot;
+  const float beyond = c.arm ? 2.0f * model.hand : 0.6f * model.foot;
   const float reach = l1 + l2 + beyond + 0.05f;
   // The points within reach and their distance to the rest of the body (the other parts).
   const auto upper = static_cast<std::int8_t>(c.upper), lower = static_cast<std::int8_t>(c.lower);
   nearCount_ = 0;
-  for (std::size_t i = 0; i < count_; ++i) {
-    if ((points_[i] - s).squaredNorm() > reach * reach) continue;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if ((points[i] - s).squaredNorm() > reach * reach) continue;
     float other = 1e9f;
-    if (part_[i] >= 0 && part_[i] != upper && part_[i] != lower) {
-      other = dist_[i];
+    if (parts[i] >= 0 && parts[i] != upper && parts[i] != lower) {
+      other = dist[i];
     } else {
       for (std::size_t k = 0; k < kPartCount; ++k) {
         if (k == static_cast<std::size_t>(c.upper) || k == static_cast<std::size_t>(c.lower))
           continue;
-        other = std::min(other, partDistance(k, points_[i]));
+        other = std::min(other, fit.partDistance(k, points[i]));
       }
     }
     near_[nearCount_] = static_cast<std::int32_t>(i);
@@ -546,22 +528,22 @@ bool BodyTracker::recoverChain(std::size_t chain) noexcept {
     std::size_t n = 0;
     for (std::size_t q = 0; q < nearCount_; ++q) {
       if (nearOther_[q] < kNear) continue;  // the torso's, the other limbs'
-      const Vec3& p = points_[static_cast<std::size_t>(near_[q])];
+      const Vec3& p = points[static_cast<std::size_t>(near_[q])];
       const float d = std::min(capsuleDistance(upperCapsule, p.x(), p.y(), p.z()),
                                capsuleDistance(lowerCapsule, p.x(), p.y(), p.z()));
       n += d < kNear;
     }
     return static_cast<float>(n);
   };
-  const Vec3 footDir = (fwd_ * 0.966f - up_ * 0.259f).normalized();
+  const Vec3 footDir = (pose.fwd * 0.966f - pose.up * 0.259f).normalized();
   auto tipOf = [&](const Vec3& m, const Vec3& e) {
-    return c.arm ? Vec3(e + (e - m).normalized() * model_.hand) : Vec3(e + footDir * model_.foot);
+    return c.arm ? Vec3(e + (e - m).normalized() * model.hand) : Vec3(e + footDir * model.foot);
   };
-  const float current = score(joint_[mid], joint_[end], joint_[tip]);
+  const float current = score(pose.joint[mid], pose.joint[end], pose.joint[tip]);
   float best = current + std::max(8.0f, 0.25f * std::fabs(current));  // clearly better
   bool found = false;
   Vec3 bestM = Vec3::Zero(), bestE = Vec3::Zero();
-  const Mat3 r = (Mat3() << left_, up_, fwd_).finished();
+  const Mat3 r = pose.frame();
   for (std::size_t x = 0; x < extremaCount_; ++x) {
     // The surface point lies a limb's radius in front of the axis, along the view ray.
     const Vec3 ext = extrema_[x] + extrema_[x].normalized() * r2;
@@ -573,7 +555,7 @@ bool BodyTracker::recoverChain(std::size_t chain) noexcept {
     for (std::size_t k = 0; k < kPartCount; ++k) {
       if (k == static_cast<std::size_t>(c.upper) || k == static_cast<std::size_t>(c.lower))
         continue;
-      other = std::min(other, partDistance(k, extrema_[x]));
+      other = std::min(other, fit.partDistance(k, extrema_[x]));
     }
     if (other < kNear) continue;
     // The last joint (wrist, ankle) a far end's length back towards the root.
@@ -584,7 +566,7 @@ bool BodyTracker::recoverChain(std::size_t chain) noexcept {
     // inverse kinematics); the bend's direction is tried every 45 degrees and scored on the depth.
     const float a = (l1 * l1 - l2 * l2 + de * de) / (2.0f * de);
     const float h = std::sqrt(std::max(0.0f, l1 * l1 - a * a));
-    const Vec3 b1 = orthogonalised(c.arm ? Vec3(-up_) : Vec3(fwd_), u);
+    const Vec3 b1 = orthogonalised(c.arm ? Vec3(-pose.up) : Vec3(pose.fwd), u);
     const Vec3 b2 = u.cross(b1);
     for (int k = 0; k < 8; ++k) {
       const float ang = static_cast<float>(k) * 0.7853982f;
@@ -593,7 +575,8 @@ bool BodyTracker::recoverChain(std::size_t chain) noexcept {
         // A knee bends backwards only: the shin's direction against the thigh's forward side;
         // the thigh rises no higher than the hip's flexion allows.
         const Vec3 thigh = (m - s).normalized(), shin = (e - m).normalized();
-        if (shin.dot(orthogonalised(fwd_, thigh)) > 0.26f || thigh.dot(-up_) < kMinThighDown)
+        if (shin.dot(orthogonalised(pose.fwd, thigh)) > 0.26f ||
+            thigh.dot(-pose.up) < kMinThighDown)
           continue;
       }
       const float sc = score(m, e, tipOf(m, e));
@@ -611,30 +594,30 @@ bool BodyTracker::recoverChain(std::size_t chain) noexcept {
   // when the whole body drawn with it agrees better with the measured depth, over the image region
   // of both placements, than drawn with the current one (a real limb elsewhere left unexplained
   // counts against it).
-  const std::array<Vec3, 3> was = {joint_[mid], joint_[end], joint_[tip]};
+  const std::array<Vec3, 3> was = {pose.joint[mid], pose.joint[end], pose.joint[tip]};
   const std::array<Vec3, 3> now = {bestM, bestE, tipOf(bestM, bestE)};
-  GridBox region = gridBox(s, was, std::max(r1, r2));
-  region.extend(gridBox(s, now, std::max(r1, r2)));
-  const int before = depthAgreement(region);
-  joint_[mid] = now[0];
-  joint_[end] = now[1];
-  joint_[tip] = now[2];
-  if (depthAgreement(region) <= before) {
-    joint_[mid] = was[0];
-    joint_[end] = was[1];
-    joint_[tip] = was[2];
+  GridBox region = gridBox(seg, s, was, std::max(r1, r2));
+  region.extend(gridBox(seg, s, now, std::max(r1, r2)));
+  const int before = depthAgreement(fit, seg, view, region);
+  pose.joint[mid] = now[0];
+  pose.joint[end] = now[1];
+  pose.joint[tip] = now[2];
+  if (depthAgreement(fit, seg, view, region) <= before) {
+    pose.joint[mid] = was[0];
+    pose.joint[end] = was[1];
+    pose.joint[tip] = was[2];
     return false;
   }
-  localDir_[mid] = r.transpose() * (bestM - s).normalized();
-  localDir_[end] = r.transpose() * (bestE - bestM).normalized();
+  pose.localDir[mid] = r.transpose() * (bestM - s).normalized();
+  pose.localDir[end] = r.transpose() * (bestE - bestM).normalized();
   return true;
 }
 
-BodyTracker::GridBox BodyTracker::gridBox(const Vec3& root, const std::array<Vec3, 3>& joints,
-                                          float radius) const noexcept {
+GridBox LimbSearch::gridBox(const Segmenter& seg, const Vec3& root,
+                            const std::array<Vec3, 3>& joints, float radius) const noexcept {
   GridBox box;
-  const Intrinsics& in = config_.intrinsics;
-  const float s = static_cast<float>(seg_.stride());
+  const Intrinsics& in = in_;
+  const float s = static_cast<float>(seg.stride());
   auto add = [&](const Vec3& p) {
     if (!(p.z() > 0.1f)) return;
     const float u = (in.fx * p.x() / p.z() + in.cx) / s, v = (in.fy * p.y() / p.z() + in.cy) / s;
@@ -645,59 +628,63 @@ BodyTracker::GridBox BodyTracker::gridBox(const Vec3& root, const std::array<Vec
     auto cell = [](float c, int size) {
       return static_cast<int>(std::clamp(c, -1.0f, static_cast<float>(size)));
     };
-    box.x0 = std::min(box.x0, cell(std::floor(u - ru), seg_.gridWidth()));
-    box.y0 = std::min(box.y0, cell(std::floor(v - rv), seg_.gridHeight()));
-    box.x1 = std::max(box.x1, cell(std::ceil(u + ru), seg_.gridWidth()));
-    box.y1 = std::max(box.y1, cell(std::ceil(v + rv), seg_.gridHeight()));
+    box.x0 = std::min(box.x0, cell(std::floor(u - ru), seg.gridWidth()));
+    box.y0 = std::min(box.y0, cell(std::floor(v - rv), seg.gridHeight()));
+    box.x1 = std::max(box.x1, cell(std::ceil(u + ru), seg.gridWidth()));
+    box.y1 = std::max(box.y1, cell(std::ceil(v + rv), seg.gridHeight()));
   };
   add(root);
   for (const Vec3& p : joints) add(p);
   box.x0 = std::max(box.x0, 0);
   box.y0 = std::max(box.y0, 0);
-  box.x1 = std::min(box.x1, seg_.gridWidth() - 1);
-  box.y1 = std::min(box.y1, seg_.gridHeight() - 1);
+  box.x1 = std::min(box.x1, seg.gridWidth() - 1);
+  box.y1 = std::min(box.y1, seg.gridHeight() - 1);
   return box;
 }
 
-int BodyTracker::depthAgreement(const GridBox& box) noexcept {
+int LimbSearch::depthAgreement(const ModelFit& fit, const Segmenter& seg, ModelDepth& view,
+                               const GridBox& box) const noexcept {
+  const BodyPose& pose = fit.pose();
+  const BodyModel& model = fit.model();
+
   // The body drawn as the sensor would see it (visibility.hpp: the same parts drawBody() draws,
   // here only those whose image reaches the box); per grid cell of the box: +1 where the
   // front-most model surface lies within the depth margin of a person point, -1 where it lies
   // off it or over no person (free space), -1 for a person point that no part covers.
-  view_.clear();
+  view.clear();
   auto overlaps = [&](const GridBox& b) {
     return b.x0 <= box.x1 && box.x0 <= b.x1 && b.y0 <= box.y1 && box.y0 <= b.y1;
   };
-  const Vec3 base = joint_[idx(J::HipCenter)] - up_ * model_.hipDrop;
-  const Vec3 top = base + up_ * model_.partLength(Part::Torso);
-  const float torsoR = std::max(model_.torsoHalfWidth, model_.torsoHalfDepth);
-  if (overlaps(gridBox(base, {top, top, top}, torsoR)))
-    view_.addEllipticCylinder(static_cast<std::int8_t>(Part::Torso), base, up_,
-                              model_.partLength(Part::Torso), left_, model_.torsoHalfWidth, fwd_,
-                              model_.torsoHalfDepth);
-  const Vec3& head = joint_[idx(J::Head)];
-  if (overlaps(gridBox(head, {head, head, head}, model_.head)))
-    view_.addCapsule(static_cast<std::int8_t>(Part::Head), head, head, model_.head);
+  const Vec3 base = pose.joint[idx(J::HipCenter)] - pose.up * model.hipDrop;
+  const Vec3 top = base + pose.up * model.partLength(Part::Torso);
+  const float torsoR = std::max(model.torsoHalfWidth, model.torsoHalfDepth);
+  if (overlaps(gridBox(seg, base, {top, top, top}, torsoR)))
+    view.addEllipticCylinder(static_cast<std::int8_t>(Part::Torso), base, pose.up,
+                             model.partLength(Part::Torso), pose.left, model.torsoHalfWidth,
+                             pose.fwd, model.torsoHalfDepth);
+  const Vec3& head = pose.joint[idx(J::Head)];
+  if (overlaps(gridBox(seg, head, {head, head, head}, model.head)))
+    view.addCapsule(static_cast<std::int8_t>(Part::Head), head, head, model.head);
   for (std::size_t k = static_cast<std::size_t>(Part::Head) + 1; k < kPartCount; ++k) {
     const auto p = static_cast<Part>(k);
-    const Vec3& a = joint_[idx(kPartAxis[k].a)];
-    const Vec3& b = joint_[idx(kPartAxis[k].b)];
-    if (overlaps(gridBox(a, {b, b, b}, model_.partRadius(p))))
-      view_.addCapsule(static_cast<std::int8_t>(k), a, b, model_.partRadius(p));
+    const Vec3& a = pose.joint[idx(kPartAxis[k].a)];
+    const Vec3& b = pose.joint[idx(kPartAxis[k].b)];
+    if (overlaps(gridBox(seg, a, {b, b, b}, model.partRadius(p))))
+      view.addCapsule(static_cast<std::int8_t>(k), a, b, model.partRadius(p));
   }
   int score = 0;
-  const int w = seg_.gridWidth();
+  const int w = seg.gridWidth();
   for (int y = box.y0; y <= box.y1; ++y) {
     for (int x = box.x0; x <= box.x1; ++x) {
       const auto c = static_cast<std::int32_t>(y * w + x);
-      const bool person = seg_.isPerson(c) && seg_.point(c).z() > 0;
+      const bool person = seg.isPerson(c) && seg.point(c).z() > 0;
       const auto cell = static_cast<std::size_t>(c);
-      if (view_.frontPart(cell) == ModelDepth::kNone) {
+      if (view.frontPart(cell) == ModelDepth::kNone) {
         score -= person ? 1 : 0;
         continue;
       }
-      const float z = seg_.point(c).z();
-      score += person && std::fabs(z - view_.frontDepth(cell)) <= config_.agreement.at(z) ? 1 : -1;
+      const float z = seg.point(c).z();
+      score += person && std::fabs(z - view.frontDepth(cell)) <= options_.agreement.at(z) ? 1 : -1;
     }
   }
   return score;
