@@ -24,6 +24,7 @@ add_library(tandem_core
   src/voting.cpp
   src/tracking/body_model.cpp
   src/tracking/body_tracker.cpp
+  src/tracking/geodesic_extrema.cpp
   src/tracking/limb_lengths.cpp
   src/tracking/limb_search.cpp
   src/tracking/model_fit.cpp
