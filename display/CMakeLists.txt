@@ -21,6 +21,8 @@ add_library(tandem_display
   src/samples.cpp
   src/screen.cpp
   src/screens.cpp
+  src/session_figures.cpp
+  src/skeleton_view.cpp
 )
 add_library(tandem::display ALIAS tandem_display)
 target_include_directories(tandem_display PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

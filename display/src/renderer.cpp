@@ -24,7 +24,7 @@ struct Vertex {
 };
 static_assert(sizeof(Vertex) == 12 * sizeof(float));
 
-constexpr float kCapsule = 0, kRoundedRect = 1, kGlyph = 2;
+constexpr float kCapsule = 0, kRoundedRect = 1, kGlyph = 2, kTube = 3;
 
 constexpr const char* kVertexShader = R"(
 attribute vec2 aPos;
@@ -48,7 +48,10 @@ void main() {
 // Coverage from signed distance (one pixel wide ramp): anti-aliased edges without MSAA.
 // kind 0: capsule from vP0.xy to vP0.zw of radius vP1.x (a disc when both ends meet);
 // kind 1: rectangle centred on vP0.xy with half size vP0.zw and corner radius vP1.x;
-// kind 2: glyph, vP0.xy is the atlas coordinate.
+// kind 2: glyph, vP0.xy is the atlas coordinate;
+// kind 3: capsule shaded as a tube seen from the eye: the colour itself over the middle 40% of
+// the radius (so that the palette's colour reads exactly), falling to 55% of it at the rim like
+// the cosine of a round surface's slope.
 constexpr const char* kFragmentShader = R"(
 #ifdef GL_FRAGMENT_PRECISION_HIGH
 precision highp float;
@@ -62,11 +65,17 @@ varying vec4 vP0;
 varying vec2 vP1;
 void main() {
   float coverage;
-  if (vP1.y < 0.5) {
+  float shade = 1.0;
+  if (vP1.y < 0.5 || vP1.y > 2.5) {
     vec2 pa = vPos - vP0.xy;
     vec2 ba = vP0.zw - vP0.xy;
     float h = clamp(dot(pa, ba) / max(dot(ba, ba), 1e-6), 0.0, 1.0);
-    coverage = clamp(0.5 - (length(pa - ba * h) - vP1.x), 0.0, 1.0);
+    float d = length(pa - ba * h);
+    coverage = clamp(0.5 - (d - vP1.x), 0.0, 1.0);
+    if (vP1.y > 2.5) {
+      float t = clamp((d / max(vP1.x, 1.0) - 0.4) / 0.6, 0.0, 1.0);
+      shade = mix(0.55, 1.0, sqrt(1.0 - t * t));
+    }
   } else if (vP1.y < 1.5) {
     vec2 q = abs(vPos - vP0.xy) - vP0.zw + vP1.x;
     float d = length(max(q, 0.0)) + min(max(q.x, q.y), 0.0) - vP1.x;
@@ -74,7 +83,7 @@ void main() {
   } else {
     coverage = texture2D(uAtlas, vP0.xy).a;
   }
-  gl_FragColor = vec4(vColour.rgb, vColour.a * coverage);
+  gl_FragColor = vec4(vColour.rgb * shade, vColour.a * coverage);
 }
 )";
 
@@ -123,6 +132,8 @@ struct Renderer::Impl {
     return &vertices[vertices.size() - 4];
   }
 
+  // A capsule's quad, of the given kind (kCapsule or kTube).
+  void segment(Point a, Point b, float radius, Rgba colour, float kind) noexcept;
   template <class OnGlyph>
   float layout(Rect box, std::string_view text, TextSize size, Align align,
                OnGlyph&& onGlyph) const noexcept;
@@ -246,6 +257,7 @@ void Renderer::record(const Screen& screen, Size viewport) noexcept { drawScreen
 
 void Renderer::setPalette(Palette palette) noexcept { impl_->options.palette = palette; }
 void Renderer::setExpertStyle(ExpertStyle style) noexcept { impl_->options.expertStyle = style; }
+void Renderer::setView(SkeletonView view) noexcept { impl_->options.view = view; }
 const RendererOptions& Renderer::options() const noexcept { return impl_->options; }
 
 void Renderer::begin(Size viewport, Rgba clear) noexcept {
@@ -258,7 +270,19 @@ void Renderer::begin(Size viewport, Rgba clear) noexcept {
 }
 
 void Renderer::capsule(Point a, Point b, float radius, Rgba c) noexcept {
-  Vertex* v = impl_->quad();
+  impl_->segment(a, b, radius, c, kCapsule);
+}
+
+void Renderer::tube(Point a, Point b, float radius, Rgba c) noexcept {
+  impl_->segment(a, b, radius, c, kTube);
+}
+
+void Renderer::ball(Point centre, float radius, Rgba c) noexcept {
+  impl_->segment(centre, centre, radius, c, kTube);
+}
+
+void Renderer::Impl::segment(Point a, Point b, float radius, Rgba c, float kind) noexcept {
+  Vertex* v = quad();
   if (v == nullptr) return;
   // An oriented quad around the segment, one pixel wider than the shape for the edge ramp.
   float dx = b.x - a.x, dy = b.y - a.y;
@@ -276,7 +300,7 @@ void Renderer::capsule(Point a, Point b, float radius, Rgba c) noexcept {
   const Point corners[4] = {{a.x - tx + nx, a.y - ty + ny}, {a.x - tx - nx, a.y - ty - ny},
                             {b.x + tx + nx, b.y + ty + ny}, {b.x + tx - nx, b.y + ty - ny}};
   for (int k = 0; k < 4; ++k) {
-    v[k] = {corners[k].x, corners[k].y, c.r, c.g, c.b, c.a, a.x, a.y, b.x, b.y, radius, kCapsule};
+    v[k] = {corners[k].x, corners[k].y, c.r, c.g, c.b, c.a, a.x, a.y, b.x, b.y, radius, kind};
   }
 }
 

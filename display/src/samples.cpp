@@ -47,18 +47,19 @@ Skeleton samplePose(float leftArmDeg, float rightArmDeg, float kneeDeg, float he
     s[index(elbow)] = el;
     s[index(wrist)] = wr;
     s[index(handJ)] = hd;
-    // Legs: knees forward by the bend, shins back to the ankle under the hip.
+    // Legs: knees forward (-z, the way the person faces in the body frame) by the bend, shins
+    // back to the ankle under the hip, toes forward.
     const Joint hip = side == 0 ? Joint::HipLeft : Joint::HipRight;
     const Joint knee = side == 0 ? Joint::KneeLeft : Joint::KneeRight;
     const Joint ankle = side == 0 ? Joint::AnkleLeft : Joint::AnkleRight;
     const Joint foot = side == 0 ? Joint::FootLeft : Joint::FootRight;
     const Vec3 hp(sign * 0.055f * H, hipY - 0.01f * H, 0);
-    const Vec3 kn = hp + thigh * Vec3(sign * 0.01f, -std::cos(k), std::sin(k));
-    const Vec3 an = kn + shin * Vec3(sign * 0.005f, -std::cos(k), -std::sin(k));
+    const Vec3 kn = hp + thigh * Vec3(sign * 0.01f, -std::cos(k), -std::sin(k));
+    const Vec3 an = kn + shin * Vec3(sign * 0.005f, -std::cos(k), std::sin(k));
     s[index(hip)] = hp;
     s[index(knee)] = kn;
     s[index(ankle)] = an;
-    s[index(foot)] = an + Vec3(sign * 0.03f, -0.035f, 0.12f);
+    s[index(foot)] = an + Vec3(sign * 0.03f, -0.035f, -0.12f);
   }
   s.state.fill(TrackingState::Tracked);
   return s;

@@ -8,6 +8,7 @@
 
 #include "display/layout.hpp"
 #include "display/renderer.hpp"
+#include "session_figures.hpp"
 
 namespace tandem::display {
 
@@ -308,7 +309,9 @@ void drawSession(const Frame& f, const SessionScreen& s, Renderer& r) {
   const Extent eu = extentOf(s.user);
   const auto colours = userColours(s.user, s.limbScores, o.palette);
   const Rgba root = theme::kOutline;
-  if (beside) {
+  if (o.view == SkeletonView::ThreeQuarter) {
+    drawSessionFigures3d(r, {s, l, colours, beside, ghost, f.u});
+  } else if (beside) {
     const Extent ee = extentOf(s.expert);
     const float scale = std::min(scaleToFit(eu, l.user), scaleToFit(ee, l.expert));
     r.text(l.userLabel, "You", TextSize::Body, theme::kTextDim, Align::Centre);

@@ -29,6 +29,9 @@ TEST(RendererMemory, LayingOutFramesAllocatesNothing) {
   }
   std::size_t ours = 0, driver = 0, frames = 0;
   for (int round = 0; round < 5; ++round) {
+    // Both expert styles, both ways of seeing the skeletons (the warm-up drew the first).
+    (*r)->setExpertStyle(round % 2 == 0 ? ExpertStyle::Beside : ExpertStyle::Ghost);
+    (*r)->setView(round < 4 ? SkeletonView::ThreeQuarter : SkeletonView::Front);
     for (const auto& [name, screen] : screens) {
       (void)(*b)->beginFrame();
       {

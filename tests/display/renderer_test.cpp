@@ -13,6 +13,7 @@
 #include "display/offscreen_backend.hpp"
 #include "display/renderer.hpp"
 #include "display/samples.hpp"
+#include "display/skeleton_view.hpp"
 #include "tier_skip.hpp"
 
 namespace tandem::display {
@@ -72,14 +73,25 @@ class DisplayTest : public ::testing::Test {
     return n;
   }
 
-  // Where the session screen puts the user's joints (the same public layout the screen uses).
-  static SkeletonFit userFit(const SessionScreen& s) {
+  // Where the session screen puts the user's joints (the same public layout and camera the screen
+  // uses), in the view the renderer is set to, the expert beside.
+  struct UserProjection {
+    SkeletonView view;
+    SkeletonFit fit;
+    Camera camera;
+    Point project(const Vec3& p) const {
+      return view == SkeletonView::Front ? fit.project(p) : camera.project(p).px;
+    }
+  };
+  UserProjection userFit(const SessionScreen& s) const {
     const SessionLayout l = sessionLayout(kSize, true);
     const Extent eu = extentOf(s.user), ee = extentOf(s.expert);
-    return fitExtent(eu, l.user, std::min(scaleToFit(eu, l.user), scaleToFit(ee, l.expert)));
+    return {renderer_->options().view,
+            fitExtent(eu, l.user, std::min(scaleToFit(eu, l.user), scaleToFit(ee, l.expert))),
+            stageCamera(stageOf(s.user, &s.expert), l.user, kThreeQuarterYawDeg)};
   }
 
-  static Point mid(const SkeletonFit& f, const Skeleton& s, std::size_t limb) {
+  static Point mid(const UserProjection& f, const Skeleton& s, std::size_t limb) {
     const Point a = f.project(s[limbParent(limb)]), b = f.project(s[limbChild(limb)]);
     return {(a.x + b.x) / 2, (a.y + b.y) / 2};
   }
@@ -104,59 +116,80 @@ class DisplayTest : public ::testing::Test {
   std::vector<std::uint8_t> pixels_;
 };
 
+constexpr SkeletonView kViews[] = {SkeletonView::ThreeQuarter, SkeletonView::Front};
+
+const char* nameOf(SkeletonView v) { return v == SkeletonView::Front ? "front" : "three-quarter"; }
+
 TEST_F(DisplayTest, LimbWithScoreOneIsBlueAndScoreZeroIsRedAtItsMidpoint) {
-  SessionScreen s = session();
-  s.limbScores[kLeftForearm] = 0.0f;
-  s.limbScores[kRightForearm] = 1.0f;
-  render(s);
-  const SkeletonFit f = userFit(s);
-  ASSERT_GE(limbRadius(f), 4.0f) << "limbs too thin to probe";
-  const Px red = at(mid(f, s.user, kLeftForearm));
-  const Px blue = at(mid(f, s.user, kRightForearm));
-  EXPECT_TRUE(near(red, {1, 0, 0}, 3)) << red.r << "," << red.g << "," << red.b;
-  EXPECT_TRUE(near(blue, {0, 0, 1}, 3)) << blue.r << "," << blue.g << "," << blue.b;
-  // The mirror view: the person's left forearm is on the screen's left.
-  EXPECT_LT(mid(f, s.user, kLeftForearm).x, mid(f, s.user, kRightForearm).x);
+  for (SkeletonView view : kViews) {
+    SCOPED_TRACE(nameOf(view));
+    renderer_->setView(view);
+    SessionScreen s = session();
+    s.limbScores[kLeftForearm] = 0.0f;
+    s.limbScores[kRightForearm] = 1.0f;
+    render(s);
+    const UserProjection f = userFit(s);
+    ASSERT_GE(limbRadius(f.fit), 4.0f) << "limbs too thin to probe";
+    const Px red = at(mid(f, s.user, kLeftForearm));
+    const Px blue = at(mid(f, s.user, kRightForearm));
+    EXPECT_TRUE(near(red, {1, 0, 0}, 3)) << red.r << "," << red.g << "," << red.b;
+    EXPECT_TRUE(near(blue, {0, 0, 1}, 3)) << blue.r << "," << blue.g << "," << blue.b;
+    // The mirror view: the person's left forearm is on the screen's left.
+    EXPECT_LT(mid(f, s.user, kLeftForearm).x, mid(f, s.user, kRightForearm).x);
+  }
 }
 
 TEST_F(DisplayTest, IntermediateScoreTakesThePaletteColour) {
-  SessionScreen s = session();
-  s.limbScores[kLeftForearm] = 0.5f;  // the green stop
-  render(s);
-  EXPECT_TRUE(near(at(mid(userFit(s), s.user, kLeftForearm)), colourForScore(0.5f), 3));
+  for (SkeletonView view : kViews) {
+    SCOPED_TRACE(nameOf(view));
+    renderer_->setView(view);
+    SessionScreen s = session();
+    s.limbScores[kLeftForearm] = 0.5f;  // the green stop
+    render(s);
+    EXPECT_TRUE(near(at(mid(userFit(s), s.user, kLeftForearm)), colourForScore(0.5f), 3));
+  }
 }
 
 TEST_F(DisplayTest, JointWithoutDataAndUngradedLimbAreGrey) {
-  SessionScreen s = session();
-  const SkeletonFit f = userFit(s);
-  const Point elbow = f.project(s.user[index(Joint::ElbowLeft)]);
-  render(s);
-  ASSERT_FALSE(near(at(elbow), kUngradedGrey, 10)) << "the elbow is grey before it loses its data";
-  ASSERT_FALSE(near(at(mid(f, s.user, kRightThigh)), kUngradedGrey, 10));
+  for (SkeletonView view : kViews) {
+    SCOPED_TRACE(nameOf(view));
+    renderer_->setView(view);
+    SessionScreen s = session();
+    const UserProjection f = userFit(s);
+    const Point elbow = f.project(s.user[index(Joint::ElbowLeft)]);
+    render(s);
+    ASSERT_FALSE(near(at(elbow), kUngradedGrey, 10)) << "the elbow is grey before it loses its data";
+    ASSERT_FALSE(near(at(mid(f, s.user, kRightThigh)), kUngradedGrey, 10));
 
-  s.user.state[index(Joint::ElbowLeft)] = TrackingState::NotTracked;
-  s.limbScores[kRightThigh] = kUngraded;
-  render(s);
-  EXPECT_TRUE(near(at(elbow), kUngradedGrey, 3));
-  EXPECT_TRUE(near(at(mid(f, s.user, kRightThigh)), kUngradedGrey, 3));
-  // The limbs that meet the untracked elbow have no data either.
-  EXPECT_TRUE(near(at(mid(f, s.user, kLeftForearm)), kUngradedGrey, 3));
+    s.user.state[index(Joint::ElbowLeft)] = TrackingState::NotTracked;
+    s.limbScores[kRightThigh] = kUngraded;
+    render(s);
+    EXPECT_TRUE(near(at(elbow), kUngradedGrey, 3));
+    EXPECT_TRUE(near(at(mid(f, s.user, kRightThigh)), kUngradedGrey, 3));
+    // The limbs that meet the untracked elbow have no data either.
+    EXPECT_TRUE(near(at(mid(f, s.user, kLeftForearm)), kUngradedGrey, 3));
+  }
 }
 
 TEST_F(DisplayTest, ColourBlindPaletteDiffersFromTheDefault) {
-  SessionScreen s = session();
-  s.limbScores[kLeftForearm] = 0.0f;
-  const Point wrong = mid(userFit(s), s.user, kLeftForearm);
-  const Point good = mid(userFit(s), s.user, kRightForearm);
-  render(s);
-  const Px wrongDefault = at(wrong), goodDefault = at(good);
-  renderer_->setPalette(Palette::ColourBlindSafe);
-  render(s);
-  const Px wrongSafe = at(wrong), goodSafe = at(good);
-  EXPECT_TRUE(near(wrongSafe, colourForScore(0.0f, Palette::ColourBlindSafe), 3));
-  EXPECT_TRUE(near(goodSafe, colourForScore(1.0f, Palette::ColourBlindSafe), 3));
-  EXPECT_GT(std::abs(wrongSafe.g - wrongDefault.g) + std::abs(wrongSafe.b - wrongDefault.b), 60);
-  EXPECT_GT(std::abs(goodSafe.g - goodDefault.g) + std::abs(goodSafe.b - goodDefault.b), 60);
+  for (SkeletonView view : kViews) {
+    SCOPED_TRACE(nameOf(view));
+    renderer_->setView(view);
+    renderer_->setPalette(Palette::BlueToRed);
+    SessionScreen s = session();
+    s.limbScores[kLeftForearm] = 0.0f;
+    const Point wrong = mid(userFit(s), s.user, kLeftForearm);
+    const Point good = mid(userFit(s), s.user, kRightForearm);
+    render(s);
+    const Px wrongDefault = at(wrong), goodDefault = at(good);
+    renderer_->setPalette(Palette::ColourBlindSafe);
+    render(s);
+    const Px wrongSafe = at(wrong), goodSafe = at(good);
+    EXPECT_TRUE(near(wrongSafe, colourForScore(0.0f, Palette::ColourBlindSafe), 3));
+    EXPECT_TRUE(near(goodSafe, colourForScore(1.0f, Palette::ColourBlindSafe), 3));
+    EXPECT_GT(std::abs(wrongSafe.g - wrongDefault.g) + std::abs(wrongSafe.b - wrongDefault.b), 60);
+    EXPECT_GT(std::abs(goodSafe.g - goodDefault.g) + std::abs(goodSafe.b - goodDefault.b), 60);
+  }
 }
 
 TEST_F(DisplayTest, TextAppearsInItsBoxAndNowhereElse) {
@@ -233,21 +266,26 @@ TEST_F(DisplayTest, EveryScreenDrawsWithinTheBudget) {
 }
 
 TEST_F(DisplayTest, GhostExpertIsFaintBehindTheUser) {
-  SessionScreen s = session();
-  s.user = samplePose(20, 20);
-  s.expert = samplePose(90, 90);
-  renderer_->setExpertStyle(ExpertStyle::Ghost);
-  render(s);
-  const SessionLayout l = sessionLayout(kSize, false);
-  const Extent e = merged(extentOf(s.user), extentOf(s.expert));
-  const SkeletonFit f = fitExtent(e, l.user, scaleToFit(e, l.user));
-  const Px hand = at(f.project(s.expert[index(Joint::WristRight)]));  // where the user is not
-  EXPECT_FALSE(isBackground(hand));
-  // Faint: between the background and the expert's colour.
-  EXPECT_LT(hand.r, static_cast<int>(theme::kExpert.r * 255) - 60);
-  EXPECT_GT(hand.r, static_cast<int>(theme::kBackground.r * 255) + 20);
-  // The user stays on top and keeps the score's colour.
-  EXPECT_TRUE(near(at(mid(f, s.user, kRightForearm)), {0, 0, 1}, 3));
+  for (SkeletonView view : kViews) {
+    SCOPED_TRACE(nameOf(view));
+    renderer_->setView(view);
+    SessionScreen s = session();
+    s.user = samplePose(20, 20);
+    s.expert = samplePose(90, 90);
+    renderer_->setExpertStyle(ExpertStyle::Ghost);
+    render(s);
+    const SessionLayout l = sessionLayout(kSize, false);
+    const Extent e = merged(extentOf(s.user), extentOf(s.expert));
+    const UserProjection f{view, fitExtent(e, l.user, scaleToFit(e, l.user)),
+                           stageCamera(stageOf(s.user, &s.expert), l.user, kThreeQuarterYawDeg)};
+    const Px hand = at(f.project(s.expert[index(Joint::WristRight)]));  // where the user is not
+    EXPECT_FALSE(isBackground(hand));
+    // Faint: between the background and the expert's colour.
+    EXPECT_LT(hand.r, static_cast<int>(theme::kExpert.r * 255) - 60);
+    EXPECT_GT(hand.r, static_cast<int>(theme::kBackground.r * 255) + 20);
+    // The user stays on top and keeps the score's colour.
+    EXPECT_TRUE(near(at(mid(f, s.user, kRightForearm)), {0, 0, 1}, 3));
+  }
 }
 
 TEST_F(DisplayTest, MemoryBudgetIsFixedAndExcessQuadsAreCounted) {

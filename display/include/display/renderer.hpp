@@ -32,6 +32,12 @@ enum class ExpertStyle : std::uint8_t {
   Ghost,   // the expert as a faint figure behind the user, at the same place and scale
 };
 
+// How skeletons are seen on the session screen (display/skeleton_view.hpp).
+enum class SkeletonView : std::uint8_t {
+  ThreeQuarter,  // in perspective from a three-quarter angle, with a floor and shading
+  Front,         // straight from the front, flat (the body's x and y)
+};
+
 enum class TextSize : std::uint8_t { Small, Body, Heading, Title, Huge };
 inline constexpr std::size_t kTextSizeCount = 5;
 
@@ -40,6 +46,7 @@ enum class Align : std::uint8_t { Left, Centre, Right };
 struct RendererOptions {
   Palette palette = Palette::BlueToRed;
   ExpertStyle expertStyle = ExpertStyle::Beside;
+  SkeletonView view = SkeletonView::ThreeQuarter;
   std::string regularFont;  // empty: DejaVuSans.ttf from TANDEM_FONT_DIR
   std::string boldFont;     // empty: DejaVuSans-Bold.ttf from TANDEM_FONT_DIR
   int maxQuads = 8192;      // vertex budget of one frame
@@ -81,6 +88,7 @@ class Renderer {
 
   void setPalette(Palette palette) noexcept;
   void setExpertStyle(ExpertStyle style) noexcept;
+  void setView(SkeletonView view) noexcept;
   const RendererOptions& options() const noexcept;
 
   // The primitives the screens are made of, public for tests and tools. A frame is
@@ -89,6 +97,10 @@ class Renderer {
   void begin(Size viewport, Rgba clear) noexcept;
   void capsule(Point a, Point b, float radius, Rgba colour) noexcept;
   void disc(Point centre, float radius, Rgba colour) noexcept;
+  // The same shaded as a tube (a ball) lit from the eye: the colour itself along the middle,
+  // darker toward the edges (the session's skeletons in the three-quarter view).
+  void tube(Point a, Point b, float radius, Rgba colour) noexcept;
+  void ball(Point centre, float radius, Rgba colour) noexcept;
   void roundedRect(Rect r, float radius, Rgba colour) noexcept;
   // Draws text inside box, wrapped at spaces to the box's width, lines that do not fit the box's
   // height left out; returns the height used.

@@ -1,0 +1,67 @@
+#include "session_figures.hpp"
+
+#include "display/renderer.hpp"
+#include "display/skeleton_view.hpp"
+
+namespace tandem::display {
+namespace {
+
+// Opaque mixes with the background, so that overlapping parts do not add up to brighter patches.
+Rgba over(Rgba background, Rgba c, float t) {
+  return {background.r + (c.r - background.r) * t, background.g + (c.g - background.g) * t,
+          background.b + (c.b - background.b) * t, 1};
+}
+
+constexpr Rgba kShadow = hex(0x050a14);
+
+std::array<Rgba, kLimbCount> expertColours(const Skeleton& s, Rgba colour) {
+  std::array<Rgba, kLimbCount> c{};
+  for (std::size_t k = 0; k < kLimbCount; ++k) {
+    const bool noData = s.state[limbChild(k)] == TrackingState::NotTracked ||
+                        s.state[limbParent(k)] == TrackingState::NotTracked;
+    c[k] = noData ? Rgba{kUngradedGrey.r, kUngradedGrey.g, kUngradedGrey.b, 1} : colour;
+  }
+  return c;
+}
+
+}  // namespace
+
+void drawSessionFigures3d(Renderer& r, const SessionFigures& f) noexcept {
+  const SessionScreen& s = f.screen;
+  const SessionLayout& l = f.layout;
+  const bool expert = f.beside || f.ghost;
+  // One stage for both, so that the expert is seen at the user's scale and from the same angle.
+  const Stage stage = stageOf(s.user, expert ? &s.expert : nullptr);
+  const Rgba grid = over(theme::kBackground, theme::kTextDim, 0.22f);
+  const FigureStyle user{f.userColours, theme::kOutline, true, theme::kOutline};
+  if (f.beside) {
+    r.text(l.userLabel, "You", TextSize::Body, theme::kTextDim, Align::Centre);
+    r.text(l.expertLabel, "Expert", TextSize::Body, theme::kTextDim, Align::Centre);
+    r.roundedRect(l.expert, 20 * f.u, theme::kPanel);
+    const Camera ce = stageCamera(stage, l.expert, kThreeQuarterYawDeg);
+    drawFloor(r, ce, stage, over(theme::kPanel, theme::kTextDim, 0.22f));
+    drawShadow(r, ce, stage, s.expert, over(theme::kPanel, kShadow, 0.7f));
+    const auto ec = expertColours(s.expert, theme::kExpert);
+    drawFigure(r, ce, s.expert, {ec, theme::kExpert});
+    const Camera cu = stageCamera(stage, l.user, kThreeQuarterYawDeg);
+    drawFloor(r, cu, stage, grid);
+    drawShadow(r, cu, stage, s.user, kShadow);
+    drawFigure(r, cu, s.user, user);
+    return;
+  }
+  const Camera c = stageCamera(stage, l.user, kThreeQuarterYawDeg);
+  drawFloor(r, c, stage, grid);
+  if (f.ghost) {
+    r.text(l.userLabel, "You, and the expert behind you", TextSize::Body, theme::kTextDim, Align::Centre);
+    drawShadow(r, c, stage, s.expert, kShadow);
+  }
+  drawShadow(r, c, stage, s.user, kShadow);
+  if (f.ghost) {
+    const Rgba ghost = over(theme::kBackground, theme::kExpert, 0.38f);
+    const auto gc = expertColours(s.expert, ghost);
+    drawFigure(r, c, s.expert, {gc, ghost});
+  }
+  drawFigure(r, c, s.user, user);
+}
+
+}  // namespace tandem::display

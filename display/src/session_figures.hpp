@@ -1,0 +1,26 @@
+#pragma once
+// The session screen's figures in the three-quarter view (display/skeleton_view.hpp): the user
+// coloured limb by limb and the expert, beside or as a ghost in the same view, on one floor.
+
+#include <array>
+
+#include "core/joints.hpp"
+#include "display/layout.hpp"
+#include "display/screens.hpp"
+
+namespace tandem::display {
+
+class Renderer;
+
+struct SessionFigures {
+  const SessionScreen& screen;
+  const SessionLayout& layout;
+  const std::array<Rgba, kLimbCount>& userColours;
+  bool beside = false;  // the expert in a panel of its own
+  bool ghost = false;   // the expert behind the user, in the same place
+  float u = 1;          // one unit of the screens: 1/720 of the frame's height
+};
+
+void drawSessionFigures3d(Renderer& r, const SessionFigures& f) noexcept;
+
+}  // namespace tandem::display
