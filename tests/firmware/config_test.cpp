@@ -176,6 +176,19 @@ TEST(Config, RefusesInconsistentValues) {
             std::string::npos);
 }
 
+TEST(Config, TheSessionViewIsThreeQuarterUnlessTheFrontIsAskedFor) {
+  auto none = parseConfig("", "box.toml");
+  ASSERT_TRUE(none) << none.error().message;
+  EXPECT_EQ(none->screen.view, ScreenView::ThreeQuarter);
+  auto front = parseConfig("[screen]\nview = \"front\"\n", "box.toml");
+  ASSERT_TRUE(front) << front.error().message;
+  EXPECT_EQ(front->screen.view, ScreenView::Front);
+  EXPECT_NE(errors("[screen]\nview = \"side\"\n")
+                .find("box.toml:2: screen.view: must be one of three-quarter, front, not \"side\""),
+            std::string::npos)
+      << errors("[screen]\nview = \"side\"\n");
+}
+
 TEST(Config, AMissingDefaultFileIsTheDefaultsAndANamedOneIsAnError) {
   EXPECT_TRUE(loadConfig("/nonexistent/tandem.toml", false));
   auto named = loadConfig("/nonexistent/tandem.toml", true);

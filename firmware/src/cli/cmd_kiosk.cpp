@@ -220,6 +220,7 @@ int runKiosk(std::span<const std::string_view> args) {
   }
   display::RendererOptions ro;
   ro.palette = cfg.grading.palette;
+  if (cfg.screen.view == config::ScreenView::Front) ro.view = display::SkeletonView::Front;
   auto renderer = display::Renderer::create(backend->size(), ro);
   if (!renderer) return failed("renderer: " + renderer.error().message);
   loop::GlScreen screen(*backend, **renderer);

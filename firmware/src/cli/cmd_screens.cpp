@@ -1,4 +1,5 @@
-// `tandem screens --out DIR [--size WxH] [--palette default|colour-blind] [--expert beside|ghost]`:
+// `tandem screens --out DIR [--size WxH] [--palette default|colour-blind] [--expert beside|ghost]
+// [--view three-quarter|front]`:
 // renders every kiosk screen with sample states to PNG files (SPEC §10), off-screen, for the
 // README, for technicians and for review. The session screen is also written in the other expert
 // style and in the colour-blind palette.
@@ -99,13 +100,16 @@ int showOnKms(const display::KmsConfig& config, const display::RendererOptions& 
 
 int runScreens(std::span<const std::string_view> argv) {
   CommandLine line("screens", "Every kiosk screen with sample states: to PNG, or on the screen.");
-  std::optional<std::string> out, sizeText, paletteText, expertText, device, connector, seconds;
+  std::optional<std::string> out, sizeText, paletteText, expertText, viewText, device, connector,
+      seconds;
   bool kms = false;
   line.value("out", "DIR", out, "write the screens as PNG files into DIR")
       .value("size", "WxH", sizeText,
              "the frame size (default 1280x720); with --kms the mode (default: preferred)")
       .value("palette", "default|colour-blind", paletteText, "the limb colours (default default)")
       .value("expert", "beside|ghost", expertText, "how the expert is drawn (default beside)")
+      .value("view", "three-quarter|front", viewText,
+             "how the session's skeletons are seen (default three-quarter)")
       .flag("kms", kms, "show them on the attached screen instead, page-flipped on vsync")
       .value("device", "PATH", device,
              "--kms: the DRM device (default: the first that has a screen)")
@@ -130,6 +134,11 @@ int runScreens(std::span<const std::string_view> argv) {
     options.expertStyle = display::ExpertStyle::Ghost;
   else if (expert != "beside")
     return usage("--expert is beside or ghost");
+  const std::string view = viewText.value_or("three-quarter");
+  if (view == "front")
+    options.view = display::SkeletonView::Front;
+  else if (view != "three-quarter")
+    return usage("--view is three-quarter or front");
   if (kms) {
     display::KmsConfig config;
     config.device = device.value_or("");

@@ -210,6 +210,8 @@ constexpr std::array<std::pair<std::string_view, SensorKind>, 3> kSensorKinds = 
      {"replay", SensorKind::Replay}}};
 constexpr std::array<std::pair<std::string_view, ScreenKind>, 2> kScreenKinds = {
     {{"kms", ScreenKind::Kms}, {"offscreen", ScreenKind::Offscreen}}};
+constexpr std::array<std::pair<std::string_view, ScreenView>, 2> kScreenViews = {
+    {{"three-quarter", ScreenView::ThreeQuarter}, {"front", ScreenView::Front}}};
 constexpr std::array<std::pair<std::string_view, Palette>, 2> kPalettes = {
     {{"normal", Palette::BlueToRed}, {"colour-blind", Palette::ColourBlindSafe}}};
 
@@ -284,9 +286,10 @@ void readSensors(Checker& c, const toml::table& root, Config& cfg) {
 void readScreen(Checker& c, const toml::table& root, Config& cfg) {
   const toml::table* t = c.table(root, "screen", "");
   if (t == nullptr) return;
-  c.onlyKeys(*t, "screen", {"kind", "width", "height", "out_dir", "every_nth"});
+  c.onlyKeys(*t, "screen", {"kind", "width", "height", "out_dir", "every_nth", "view"});
   ScreenConfig& s = cfg.screen;
   c.choice(*t, "kind", "screen", kScreenKinds, s.kind);
+  c.choice(*t, "view", "screen", kScreenViews, s.view);
   c.integer(*t, "width", "screen", 0, 7680, s.width);
   c.integer(*t, "height", "screen", 0, 4320, s.height);
   c.absolutePath(*t, "out_dir", "screen", s.outDir, true);

@@ -10,7 +10,9 @@
 //   path = "/media/rec/front"   replay: a `tandem simulate` folder or a skeleton file
 //
 //   [screen]  kind = "kms" | "offscreen", width, height (0: the screen's mode), out_dir,
-//             every_nth (offscreen: write every Nth frame as PNG)
+//             every_nth (offscreen: write every Nth frame as PNG),
+//             view = "three-quarter" | "front" (the session's skeletons: in perspective from a
+//             three-quarter angle, or flat from straight in front)
 //   [inputs.gpio]  enabled, chip, start, calibrate, next (line offsets; -1: none), active_low,
 //                  debounce_ms, long_press_ms
 //   [inputs.evdev] device (path; "" off), start_key, calibrate_key, next_key (linux/input.h
@@ -49,8 +51,11 @@ struct SensorConfig {
 
 enum class ScreenKind : std::uint8_t { Kms, Offscreen };
 
+enum class ScreenView : std::uint8_t { ThreeQuarter, Front };
+
 struct ScreenConfig {
   ScreenKind kind = ScreenKind::Kms;
+  ScreenView view = ScreenView::ThreeQuarter;
   int width = 0;       // 0: the attached screen's preferred mode (kms), 1280 (offscreen)
   int height = 0;      // 0: as above, 720 (offscreen)
   std::string outDir;  // offscreen: where PNGs go ("" : none written)
