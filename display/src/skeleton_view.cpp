@@ -134,22 +134,21 @@ Camera stageCamera(const Stage& stage, Rect box, float yawDeg, float pitchDeg) n
 }
 
 void drawFloor(Renderer& r, const Camera& camera, const Stage& stage, Rgba lineColour) noexcept {
+  // The stage's floor, edge to edge, in cells of about kGridStepM.
   const float s = stage.stature, y = stage.floorY;
-  const int nx = std::max(1, static_cast<int>(std::lround(kHalfWidth * s / kGridStepM)));
-  const int nf = std::max(1, static_cast<int>(std::lround(kFront * s / kGridStepM)));
-  const int nb = std::max(1, static_cast<int>(std::lround(kBack * s / kGridStepM)));
-  const float x0 = -kGridStepM * static_cast<float>(nx), x1 = -x0;
-  const float z0 = -kGridStepM * static_cast<float>(nf), z1 = kGridStepM * static_cast<float>(nb);
+  const float x0 = -kHalfWidth * s, x1 = kHalfWidth * s, z0 = -kFront * s, z1 = kBack * s;
+  const auto cells = [](float span) { return std::max(1, static_cast<int>(std::lround(span / kGridStepM))); };
+  const int nx = cells(x1 - x0), nz = cells(z1 - z0);
   const auto line = [&](const Vec3& a, const Vec3& b) {
     const ViewPoint pa = camera.project(a), pb = camera.project(b);
     r.capsule(pa.px, pb.px, std::max(0.75f, kGridLineM * (pa.pxPerMetre + pb.pxPerMetre) / 2), lineColour);
   };
-  for (int i = -nx; i <= nx; ++i) {
-    const float x = kGridStepM * static_cast<float>(i);
+  for (int i = 0; i <= nx; ++i) {
+    const float x = x0 + (x1 - x0) * static_cast<float>(i) / static_cast<float>(nx);
     line({x, y, z0}, {x, y, z1});
   }
-  for (int k = -nf; k <= nb; ++k) {
-    const float z = kGridStepM * static_cast<float>(k);
+  for (int k = 0; k <= nz; ++k) {
+    const float z = z0 + (z1 - z0) * static_cast<float>(k) / static_cast<float>(nz);
     line({x0, y, z}, {x1, y, z});
   }
 }

@@ -193,10 +193,8 @@ TEST_F(SkeletonViewTest, TheFloorAndTheViewDoNotFollowThePersonAbout) {
   const SessionLayout l = sessionLayout(kSize, true);
   const Stage stage = stageOf(s.user, &s.expert);
   const Camera camera = stageCamera(stage, l.user, kThreeQuarterYawDeg);
-  // The grid's far left corner, where neither figure stands.
-  const float xm = -0.25f * std::round(0.36f * stage.stature / 0.25f);
-  const float zm = 0.25f * std::round(0.12f * stage.stature / 0.25f);
-  const Point corner = camera.project(Vec3(xm, stage.floorY, zm)).px;
+  // The floor's far left corner (skeleton_view.cpp's stage), where neither figure stands.
+  const Point corner = camera.project(Vec3(-0.36f * stage.stature, stage.floorY, 0.12f * stage.stature)).px;
   const Px ca = at(a, corner), cb = at(b, corner);
   EXPECT_FALSE(near(ca, {theme::kBackground.r, theme::kBackground.g, theme::kBackground.b}, 2))
       << "a grid line at the floor's corner";

@@ -11,7 +11,9 @@
 // Budget (SPEC §11): the session screen at 1280x720 in well under a frame period (33 ms) on
 // llvmpipe, the slowest renderer the box can fall back to. Measured by tests/bench/display_bench.cpp
 // on the 2-core development machine, shared with other builds: median 8.4 to 10.6 ms a frame
-// (glFinish included), about 0.3 ms of it on the calling thread; ~230 quads.
+// (glFinish included), about 0.3 ms of it on the calling thread; ~230 quads. The three-quarter
+// view (floor, shadows, shaded tubes) draws ~285 quads: median 12.8 ms beside, 8.8 ms ghost, where
+// the front view measured 15.3 and 11.2 ms on the same machine the same hour (less area filled).
 // \context A current GLES2 context (a Backend) on the calling thread, for every method.
 
 #include <cstddef>
