@@ -186,13 +186,16 @@ void drawFigure(Renderer& r, const Camera& camera, const Skeleton& s, const Figu
       r.disc(p[j].px, jointRadius(j) + std::max(2.0f, kBorderM * p[j].pxPerMetre), style.outlineColour);
     }
   }
-  // A limb lies at its middle's depth, a joint at its own.
+  // A limb lies at its middle's depth, a joint at its own; a joint without a finite position
+  // (drawn nowhere) at the eye, so that the order stays a strict one.
+  const auto finite = [](float d) { return std::isfinite(d) ? d : 0.0f; };
   std::array<Part, kLimbCount + kJointCount> parts{};
   std::size_t n = 0;
   for (std::size_t k = 0; k < kLimbCount; ++k) {
-    parts[n++] = {(p[limbParent(k)].depth + p[limbChild(k)].depth) / 2, static_cast<std::uint8_t>(limbChild(k)), true};
+    parts[n++] = {finite((p[limbParent(k)].depth + p[limbChild(k)].depth) / 2),
+                  static_cast<std::uint8_t>(limbChild(k)), true};
   }
-  for (std::size_t j = 0; j < kJointCount; ++j) parts[n++] = {p[j].depth, static_cast<std::uint8_t>(j), false};
+  for (std::size_t j = 0; j < kJointCount; ++j) parts[n++] = {finite(p[j].depth), static_cast<std::uint8_t>(j), false};
   std::sort(parts.begin(), parts.end(), [](const Part& a, const Part& b) { return a.depth > b.depth; });
   for (const Part& part : parts) {
     const std::size_t j = part.joint;

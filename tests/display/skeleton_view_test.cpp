@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -201,6 +202,16 @@ TEST_F(SkeletonViewTest, TheFloorAndTheViewDoNotFollowThePersonAbout) {
   EXPECT_EQ(ca.r, cb.r);
   EXPECT_EQ(ca.g, cb.g);
   EXPECT_EQ(ca.b, cb.b);
+}
+
+TEST_F(SkeletonViewTest, JointsWithoutAFinitePositionLeaveTheRestOfTheFigureDrawn) {
+  renderer_->setView(SkeletonView::ThreeQuarter);
+  const SessionScreen s = session();
+  SessionScreen broken = s;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (Joint j : {Joint::KneeLeft, Joint::FootRight, Joint::Head}) broken.user[index(j)] = Vec3(nan, nan, nan);
+  const Blob whole = red(render(s)), rest = red(render(broken));
+  EXPECT_EQ(rest.n, whole.n) << "the red forearm and hand, far from the broken joints, are drawn as before";
 }
 
 }  // namespace
