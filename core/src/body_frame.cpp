@@ -4,6 +4,8 @@
 #include <cmath>
 #include <vector>
 
+#include "core/base/statistics.hpp"
+
 namespace tandem {
 namespace {
 
@@ -42,12 +44,6 @@ bool feetLevel(const Skeleton& s) {
   const Vec3 l = s[index(Joint::AnkleLeft)], r = s[index(Joint::AnkleRight)];
   const Vec3 line = s[index(Joint::ShoulderCenter)] - 0.5f * (l + r);
   return line.norm() > 0.1f && std::fabs((l - r).dot(line.normalized())) < kFeetLevelM;
-}
-
-float median(std::vector<float>& values) {
-  auto mid = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
-  std::nth_element(values.begin(), mid, values.end());
-  return *mid;
 }
 
 }  // namespace

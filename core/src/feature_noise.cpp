@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/base/statistics.hpp"
+
 namespace tandem {
 namespace {
 
@@ -17,13 +19,6 @@ constexpr JointCosts kTypicalLength = {
     0.22f, 0.42f, 0.40f, 0.12f,  // pelvis, right
 };
 constexpr float kTypicalJitterM = 0.004f;
-
-// The median of values (reordered in place).
-float median(std::span<float> values) noexcept {
-  const auto mid = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
-  std::nth_element(values.begin(), mid, values.end());
-  return *mid;
-}
 
 // The RMS deviation from their mean of a window's still directions (feature_noise.hpp): the
 // window less the frames at its end that lie further from its component-wise median direction

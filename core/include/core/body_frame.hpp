@@ -20,8 +20,8 @@
 
 namespace tandem {
 
-// Chosen on UI-PRMD's odd subjects (5 and 8 cm gave the same figures); a foot raised in a leg
-// raise lies 20-80 cm above the other, level feet within 1-2 cm.
+// Both feet on the floor: level feet lie within 1-2 cm, a foot raised in a leg raise 20-80 cm
+// above the other (doc/tuning.md "Grading").
 inline constexpr float kFeetLevelM = 0.05f;
 
 struct BodyFrame {

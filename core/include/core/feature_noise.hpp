@@ -48,8 +48,7 @@ FeatureNoise typicalFeatureNoise() noexcept;
 // sqrt(2) times its RMS, a limb that turns over the window spreads far more than it changes per
 // frame. So where the spread exceeds kMovementSpreadRatio times the frame-to-frame jitter (the
 // RMS of successive differences over sqrt(2)) the window is not still, and the feature keeps at
-// most the typical value: a dead zone measured on a moving limb swallowed that limb's errors
-// (UI-PRMD's straight leg raise: the raised leg at 4 times the typical sigma, the cap). Tremor
+// most the typical value: a dead zone measured on a moving limb swallows that limb's errors. Tremor
 // and real jitter change from frame to frame and are kept. A feature with fewer than
 // kMinNoiseSamples Tracked
 // frames keeps the typical value; every value is kept within [0.25, 4] times the typical one,

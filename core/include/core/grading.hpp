@@ -40,70 +40,44 @@ namespace tandem {
 enum class GradingMethod : std::uint8_t { Paper, Product };
 
 // The live score's forgetting: the per-joint cost at the current best match, averaged with
-// exponential weights of this time constant (seconds at 30 Hz). Three seconds: long enough that
-// one noisy frame does not flash a limb, short enough that a mistake late in a long routine shows
-// within a repetition of a typical exercise (bar curl, press: 3-5 s).
+// exponential weights of this time constant (seconds at 30 Hz): one noisy frame does not flash a
+// limb, a late mistake shows within a repetition (doc/tuning.md "Grading").
 inline constexpr float kLiveTimeConstantS = 3.0f;
 
-// Where the live colours compare each limb: the open end's best match lags behind the user in
-// the expert's holds. The path is one for the whole body, chosen on the summed cost, so while the
-// user holds a pose it stays at the expert frame that matches the user best over all limbs. Where
-// the expert's hold drifts in one limb for a while (an arm settling), that is the hold's first
-// frames, and the path crosses the rest of the hold only some time after the user has left it.
-// Measured (horse stance, a slow performer): the best match stayed 60-80 frames behind for 0.6 s,
-// comparing the legs of a user who had risen with the expert still sunk, so correct legs showed
-// red for the 3 s of forgetting after it (90 % of frames good). Inside a hold the expert's time
-// is undetermined for the limb held. So a limb that the expert holds at the best match for at
-// least kLiveLookaheadFrames (its run of frames within kDeadZoneSigmas * sqrt(2) sigma of the best
-// match's direction, sigma the expert's noise capped at the typical one, allowing
-// kHoldOutlierFrames outliers in a row) has as live cost the least of its local cost at the best
-// match and at the kLiveLookaheadFrames (0.5 s, about the measured lag) expert frames after the
-// hold's end; the frames inside the hold are the best match's direction within noise. 8 frames
-// gave the same figures. Only held limbs: looking ahead on a moving limb too let a marcher who
-// hardly lifts the knees match the expert's next lift on its way up (live good share 0.29 -> 1.00).
-// A limb that is wrong against the held pose and what follows it shows as before, and the session
-// cost keeps the path's own timing.
+// Where the live colours compare each limb: inside an expert's hold the expert's time is
+// undetermined for the limb held, and the open end's best match lags the user there. So a limb
+// the expert holds at the best match for at least kLiveLookaheadFrames (its run of frames within
+// kDeadZoneSigmas * sqrt(2) sigma of the best match's direction, sigma the expert's noise capped
+// at the typical one, allowing kHoldOutlierFrames outliers in a row) has as live cost the least
+// of its local cost at the best match and at the kLiveLookaheadFrames (0.5 s, about the measured
+// lag) expert frames after the hold's end. Only held limbs: a moving limb that looks ahead
+// matches the expert's next movement on its way. The session cost keeps the path's own timing.
 inline constexpr std::size_t kLiveLookaheadFrames = 15;
 inline constexpr std::size_t kHoldOutlierFrames = 2;
 inline constexpr std::size_t kLongestHoldFrames = 150;  // 5 s: bounds setRoutine's search
 
 // The range-of-motion tolerance (Product): people differ in how far they take a movement (SPEC
-// §3.2's per-run amplitude; the virtual people draw it from 0.90-1.08), and a coach judges its
-// shape. A limb that the expert turns away from the start pose by a chord x (unit directions)
-// may differ by kRangeTolerance * x beyond the noise floor without cost: 0.17 rad at the top of a
-// 90-degree movement (chord 1.41), an 11 % larger or smaller range. A limb the expert keeps still
-// gets no allowance, so a mistake that moves it (a trunk that rocks or inclines, an arm that
-// swings, knees that turn out) costs in full; a movement left out (a stiff knee) still costs the
-// other 88 % of it.
-// The allowance shapes the colours (live and the result's limb Z) only; the session cost that
-// ranks sessions and feeds the trend is the same closed path's cost without it, since many real
-// incorrect repetitions are a reduced or exaggerated range (closedJointCosts(ranking)).
+// §3.2's per-run amplitude), and a coach judges its shape. A limb that the expert turns away from
+// the start pose by a chord x (unit directions) may differ by kRangeTolerance * x beyond the
+// noise floor without cost (an 11 % larger or smaller range); a limb the expert keeps still gets
+// no allowance. It shapes the colours only: the session cost that ranks sessions is the same
+// closed path's cost without it (closedJointCosts(ranking)), since many real incorrect
+// repetitions are a reduced or exaggerated range.
 // The start pose: the confidence-weighted mean of the routine's first kStartPoseFrames.
 inline constexpr float kRangeTolerance = 0.12f;
 inline constexpr std::size_t kStartPoseFrames = 10;
 
-// The closed cost over the movement (Product). A limb that the exercise moves for only part of the
-// routine (a marcher's thigh is lifted in about a third of the frames, and rests in the others)
-// has its mistakes in those frames only, and the session's mean over every frame dilutes them:
-// knees lifted to 0.16 m instead of 0.43 m cost a shin no more than Z 0.33 (yellow). So a moved
-// limb's closed D is the larger of its mean over the whole closed path and its mean over the
-// path's cells where the expert has the limb away from its start pose: how well the movement
-// was done, beside how well the whole routine was. Where the expert's limb is away:
-//  - the limb is moved by the exercise: somewhere in the routine the expert turns it at least
-//    kMovedLimbChord from its start pose (25 degrees: a movement a coach teaches, well beyond the
-//    9-20 degrees an expert's arm was measured to drift while holding a horse stance; 21 and 30
-//    degrees pass the same checks);
+// The closed cost over the movement (Product): a limb that the exercise moves for only part of
+// the routine has its mistakes in those frames only, and a mean over every frame dilutes them. So
+// a moved limb's closed D is the larger of its mean over the whole closed path and its mean over
+// the path's cells where the expert has the limb away from its start pose:
+//  - the limb is moved by the exercise: somewhere the expert turns it at least kMovedLimbChord
+//    from its start pose (25 degrees: a taught movement, beyond an expert's drift in a hold);
 //  - in that expert frame it lies beyond kMovingSigmas * sqrt(2) sigma_expert from the start
-//    pose, four times the dead zone of two equally noisy readings: clearly away, since sigma is
-//    measured in a still second and a moving limb is tracked worse. Measured on the real
-//    recordings (IntelliRehabDS, correct repetitions): with 1.5 dead zones 30 of 437 limbs end
-//    below 0.6 (21 before), with 2 and 3 the side tap's median incorrect / correct cost falls
-//    from 8.6 to 6.4 and 7.2; with 4 every real figure is as before or better (gesture 4:
-//    38.9 -> 39.8); every virtual check passes from 1.5 to 4;
+//    pose (four dead zones: clearly away, as a moving limb is tracked worse than a still one);
 //  - at least kMinMovingShare of the path lies there (a mean over a handful of cells is noise).
-// A limb the exercise keeps still (a trunk held upright) is graded over the whole path, as a
-// still pose held wrong costs in every frame. For a correct performer the two means are alike
-// (measured: the lowest correct Z is unchanged); the live colours are unchanged.
+// A limb the exercise keeps still is graded over the whole path (a still pose held wrong costs in
+// every frame). The measurements behind the constants: doc/tuning.md "Grading".
 inline constexpr float kMovedLimbChord = 0.43f;  // 2 sin(12.5 degrees)
 inline constexpr float kMovingSigmas = 4.0f * kDeadZoneSigmas;
 inline constexpr float kMinMovingShare = 0.05f;

@@ -21,12 +21,8 @@
 // Each push() updates one column of G in place: O(M) per joint at full width, O(W) with a band of
 // W expert frames around the current best match (in the spirit of Dixon's on-line time warping).
 // The band is shared by all joints and placed around the expert frame where the (summed) column
-// is lowest: a quarter of it behind that frame, three quarters ahead. The open end's best match
-// lags the user, not leads: it stays at the start of an expert's hold while the user moves on
-// through it, and then jumps (measured in a horse stance: 77 frames ahead in one step), where a
-// centred band of 121 frames lost the path for good (correct performers' costs 1.09 against 0.15
-// at full width); placed ahead, 58 of 60 virtual performances cost what they cost at full width,
-// bit for bit, and the other two within 1 %.
+// is lowest: a quarter of it behind that frame, three quarters ahead, since the open end's best
+// match lags the user in an expert's hold and then jumps (doc/tuning.md "Grading").
 //
 // The session cost may also be closed at the expert's end (closedCosts()): G(N, M) / N, the path
 // finished by horizontal steps from the band's end when the band has not reached it, so that a
