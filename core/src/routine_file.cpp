@@ -10,6 +10,7 @@
 #include <cstring>
 #include <string_view>
 
+#include "core/base/statistics.hpp"
 #include "core/sha256.hpp"
 
 namespace tandem {
@@ -48,7 +49,9 @@ void appendFloat(std::string& out, float v) {
 // Everything the checksum covers: the header lines before `sha256:`.
 std::string headerText(const Routine& r) {
   std::string h;
-  h += std::string(kMagic) + " " + std::to_string(kRoutineFormatVersion) + "\n";
+  const bool oneTake = r.moreTakes.empty();
+  h += std::string(kMagic) + " " +
+       std::to_string(oneTake ? kRoutineOneTakeFormat : kRoutineFormatVersion) + "\n";
   h += "id: " + r.id + "\n";
   h += "version: " + std::to_string(r.version) + "\n";
   h += "name: " + r.name + "\n";
@@ -66,6 +69,11 @@ std::string headerText(const Routine& r) {
          s.caption + "\n";
   }
   h += "frames: " + str(r.frames.size()) + "\n";
+  if (!oneTake) {
+    h += "more-takes:";
+    for (const std::vector<Skeleton>& take : r.moreTakes) h += " " + str(take.size());
+    h += "\n";
+  }
   h += "frame-layout: " + std::string(kFrameLayout) + "\n";
   return h;
 }
@@ -76,12 +84,16 @@ void putLe(std::vector<std::byte>& out, std::uint64_t v, int bytes) {
 
 std::vector<std::byte> frameData(const Routine& r) {
   std::vector<std::byte> out;
-  out.reserve(r.frames.size() * kRoutineFrameBytes);
-  for (const Skeleton& s : r.frames) {
-    putLe(out, static_cast<std::uint64_t>(s.timestampUs), 8);
-    for (std::size_t j = 0; j < kJointCount; ++j) {
-      for (int a = 0; a < 3; ++a) putLe(out, std::bit_cast<std::uint32_t>(s.position[j][a]), 4);
-      out.push_back(static_cast<std::byte>(s.state[j]));
+  std::size_t frames = 0;
+  for (std::size_t k = 0; k < r.takes(); ++k) frames += r.take(k).size();
+  out.reserve(frames * kRoutineFrameBytes);
+  for (std::size_t k = 0; k < r.takes(); ++k) {
+    for (const Skeleton& s : r.take(k)) {
+      putLe(out, static_cast<std::uint64_t>(s.timestampUs), 8);
+      for (std::size_t j = 0; j < kJointCount; ++j) {
+        for (int a = 0; a < 3; ++a) putLe(out, std::bit_cast<std::uint32_t>(s.position[j][a]), 4);
+        out.push_back(static_cast<std::byte>(s.state[j]));
+      }
     }
   }
   return out;
@@ -209,15 +221,18 @@ Result<void> checkSteps(const std::vector<RoutineStep>& steps, std::size_t frame
   return {};
 }
 
-Result<void> checkFrames(const std::vector<Skeleton>& frames) {
+// One take's frames; take: 0 for the first (messages "frame K: "), else "take T frame K: ".
+Result<void> checkFrames(const std::vector<Skeleton>& frames, std::size_t take = 0) {
+  const std::string ofTake = take == 0 ? "" : "take " + str(take + 1) + ": ";
   if (frames.size() < kMinRoutineFrames || frames.size() > kMaxRoutineFrames) {
-    return bad(str(frames.size()) + " frames; a routine has " + str(kMinRoutineFrames) + " to " +
-               str(kMaxRoutineFrames));
+    return bad(ofTake + str(frames.size()) + " frames; a " + (take == 0 ? "routine" : "take") +
+               " has " + str(kMinRoutineFrames) + " to " + str(kMaxRoutineFrames));
   }
   std::array<std::vector<float>, kLimbCount> lengths;
   for (std::size_t k = 0; k < frames.size(); ++k) {
     const Skeleton& s = frames[k];
-    const std::string where = "frame " + str(k) + ": ";
+    const std::string where =
+        (take == 0 ? "" : "take " + str(take + 1) + " ") + "frame " + str(k) + ": ";
     if (k == 0 && s.timestampUs < 0) return bad(where + "negative time");
     if (k > 0) {
       const std::int64_t gap = s.timestampUs - frames[k - 1].timestampUs;
@@ -256,13 +271,22 @@ Result<void> checkFrames(const std::vector<Skeleton>& frames) {
   for (std::size_t limb = 0; limb < kLimbCount; ++limb) {
     auto& v = lengths[limb];
     if (v.empty()) continue;
-    auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-    std::nth_element(v.begin(), mid, v.end());
-    if (*mid < kMinLimbMedianM || *mid > kMaxLimbMedianM) {
-      return bad("the " + std::string(limbName(limb)) + " is " + std::to_string(*mid).substr(0, 5) +
+    const float mid = median(v);
+    if (mid < kMinLimbMedianM || mid > kMaxLimbMedianM) {
+      return bad(ofTake + "the " + std::string(limbName(limb)) + " is " +
+                 std::to_string(mid).substr(0, 5) +
                  " m long (median over the frames), outside the plausible 0.02 to 0.80 m");
     }
   }
+  return {};
+}
+
+Result<void> checkTakes(const Routine& r) {
+  if (r.takes() > kMaxRoutineTakes) {
+    return bad(str(r.takes()) + " takes, more than the " + str(kMaxRoutineTakes) + " allowed");
+  }
+  for (std::size_t k = 0; k < r.takes(); ++k)
+    if (auto c = checkFrames(r.take(k), k); !c) return c;
   return {};
 }
 
@@ -356,8 +380,9 @@ Result<std::string> unescape(std::string_view s) {
   if (!var##_r) return std::unexpected(var##_r.error()); \
   const std::string_view var = *var##_r
 
-Result<Routine> decodeHeader(std::string_view text, std::size_t& frameCount, std::string& sha,
-                             std::size_t& hashedEnd) {
+// frameCounts: per take.
+Result<Routine> decodeHeader(std::string_view text, std::vector<std::size_t>& frameCounts,
+                             std::string& sha, std::size_t& hashedEnd) {
   HeaderReader h(text);
   Routine r;
   std::string_view line;
@@ -369,9 +394,10 @@ Result<Routine> decodeHeader(std::string_view text, std::size_t& frameCount, std
   if (!parseWhole(line.substr(kMagic.size() + 1), r.formatVersion)) {
     return std::unexpected(h.error("the format version is not a number").error());
   }
-  if (r.formatVersion != kRoutineFormatVersion) {
+  if (r.formatVersion < kRoutineOneTakeFormat || r.formatVersion > kRoutineFormatVersion) {
     return std::unexpected(bad("routine format " + std::to_string(r.formatVersion) +
-                               " is not one this firmware reads (it reads format " +
+                               " is not one this firmware reads (it reads formats " +
+                               std::to_string(kRoutineOneTakeFormat) + " to " +
                                std::to_string(kRoutineFormatVersion) + ")")
                                .error());
   }
@@ -449,15 +475,36 @@ Result<Routine> decodeHeader(std::string_view text, std::size_t& frameCount, std
     }
     auto v = h.valueOf(line, "frames");
     if (!v) return std::unexpected(v.error());
+    std::size_t frameCount = 0;
     if (!parseWhole(*v, frameCount) || frameCount < kMinRoutineFrames ||
         frameCount > kMaxRoutineFrames) {
       return std::unexpected(h.error("frames must be a whole number from " +
                                      str(kMinRoutineFrames) + " to " + str(kMaxRoutineFrames))
                                  .error());
     }
+    frameCounts.assign(1, frameCount);
     break;
   }
-  if (auto c = checkSteps(r.steps, frameCount); !c) return std::unexpected(c.error());
+  if (auto c = checkSteps(r.steps, frameCounts.front()); !c) return std::unexpected(c.error());
+  if (r.formatVersion > kRoutineOneTakeFormat) {
+    TANDEM_TRY_FIELD(more, h, "more-takes");
+    for (std::size_t pos = 0; pos <= more.size();) {
+      const std::size_t end = std::min(more.find(' ', pos), more.size());
+      std::size_t n = 0;
+      if (frameCounts.size() == kMaxRoutineTakes) {
+        return std::unexpected(
+            h.error("more than " + str(kMaxRoutineTakes) + " takes in all").error());
+      }
+      if (!parseWhole(more.substr(pos, end - pos), n) || n < kMinRoutineFrames ||
+          n > kMaxRoutineFrames) {
+        return std::unexpected(h.error("more-takes: each take has a whole number of frames from " +
+                                       str(kMinRoutineFrames) + " to " + str(kMaxRoutineFrames))
+                                   .error());
+      }
+      frameCounts.push_back(n);
+      pos = end + 1;
+    }
+  }
   TANDEM_TRY_FIELD(layout, h, "frame-layout");
   if (layout != kFrameLayout) {
     return std::unexpected(
@@ -481,7 +528,8 @@ Result<Routine> decodeHeader(std::string_view text, std::size_t& frameCount, std
 }  // namespace
 
 Result<void> validateRoutine(const Routine& r) {
-  if (r.formatVersion != kRoutineFormatVersion) return bad("unknown format version");
+  if (r.formatVersion < kRoutineOneTakeFormat || r.formatVersion > kRoutineFormatVersion)
+    return bad("unknown format version");
   if (r.version == 0) return bad("version must be from 1");
   if (auto c = checkId(r.id); !c) return c;
   if (auto c = checkText("name", r.name, kMaxRoutineNameLength, true); !c) return c;
@@ -491,7 +539,7 @@ Result<void> validateRoutine(const Routine& r) {
   if (auto c = checkText("author", r.author, kMaxRoutineAuthorLength, false); !c) return c;
   if (auto c = checkDate(r.recorded); !c) return c;
   if (auto c = checkSensitivity(r.nu); !c) return c;
-  if (auto c = checkFrames(r.frames); !c) return c;
+  if (auto c = checkTakes(r); !c) return c;
   return checkSteps(r.steps, r.frames.size());
 }
 
@@ -540,14 +588,16 @@ Result<Routine> decodeRoutine(std::span<const std::byte> bytes) {
                " bytes (truncated?)");
   }
   const std::string_view header = all.substr(0, endAt);
-  std::size_t frameCount = 0;
+  std::vector<std::size_t> frameCounts;
   std::string sha;
   std::size_t hashedEnd = 0;
-  auto decoded = decodeHeader(header, frameCount, sha, hashedEnd);
+  auto decoded = decodeHeader(header, frameCounts, sha, hashedEnd);
   if (!decoded) return std::unexpected(decoded.error());
   Routine r = std::move(*decoded);
 
   const std::span<const std::byte> data = bytes.subspan(endAt);
+  std::size_t frameCount = 0;
+  for (std::size_t n : frameCounts) frameCount += n;
   const std::size_t expected = frameCount * kRoutineFrameBytes;
   if (data.size() < expected) {
     return bad("truncated: " + str(data.size()) + " bytes of frame data, " + str(frameCount) +
@@ -560,19 +610,23 @@ Result<Routine> decodeRoutine(std::span<const std::byte> bytes) {
   if (hashOf(header.substr(0, hashedEnd), data) != sha) {
     return bad("checksum mismatch: the file is damaged or was changed after it was written");
   }
-  r.frames.resize(frameCount);
+  r.moreTakes.resize(frameCounts.size() - 1);
   const std::byte* p = data.data();
-  for (Skeleton& s : r.frames) {
-    s.timestampUs = static_cast<std::int64_t>(getLe(p, 8));
-    p += 8;
-    for (std::size_t j = 0; j < kJointCount; ++j) {
-      for (int a = 0; a < 3; ++a, p += 4) {
-        s.position[j][a] = std::bit_cast<float>(static_cast<std::uint32_t>(getLe(p, 4)));
+  for (std::size_t k = 0; k < frameCounts.size(); ++k) {
+    std::vector<Skeleton>& take = k == 0 ? r.frames : r.moreTakes[k - 1];
+    take.resize(frameCounts[k]);
+    for (Skeleton& s : take) {
+      s.timestampUs = static_cast<std::int64_t>(getLe(p, 8));
+      p += 8;
+      for (std::size_t j = 0; j < kJointCount; ++j) {
+        for (int a = 0; a < 3; ++a, p += 4) {
+          s.position[j][a] = std::bit_cast<float>(static_cast<std::uint32_t>(getLe(p, 4)));
+        }
+        s.state[j] = static_cast<TrackingState>(*p++);
       }
-      s.state[j] = static_cast<TrackingState>(*p++);
     }
   }
-  if (auto c = checkFrames(r.frames); !c) return std::unexpected(c.error());
+  if (auto c = checkTakes(r); !c) return std::unexpected(c.error());
   return r;
 }
 

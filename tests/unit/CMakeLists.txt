@@ -29,6 +29,7 @@ tandem_test(test_tier_skip unit
 tandem_test(test_routine unit
   SOURCES routine_file_test.cpp
   LIBS tandem_test_support)
+target_compile_definitions(test_routine PRIVATE TANDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 tandem_test(test_buttons unit
   SOURCES buttons_test.cpp

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <string>
@@ -141,8 +142,8 @@ TEST(RoutineFile, RefusesWhatIsNotARoutineOrNotThisFormat) {
   const std::string good = encodeAnyway(sampleRoutine());
   EXPECT_NE(refusal("").find("not a routine file"), std::string::npos);
   EXPECT_NE(refusal("# tandem-skeleton-csv 1\n").find("not a routine file"), std::string::npos);
-  EXPECT_NE(refusal(resealed(replaced(good, "tandem-routine 1", "tandem-routine 2")))
-                .find("routine format 2 is not one this firmware reads"),
+  EXPECT_NE(refusal(resealed(replaced(good, "tandem-routine 1", "tandem-routine 3")))
+                .find("routine format 3 is not one this firmware reads (it reads formats 1 to 2)"),
             std::string::npos);
   EXPECT_NE(refusal(resealed(replaced(good, "frame-layout: i64le", "frame-layout: f64le")))
                 .find("unknown frame layout"),
@@ -289,6 +290,107 @@ TEST(RoutineFile, RefusesAnOversizedFileBeforeReadingIt) {
   auto r = decodeRoutine(huge);
   ASSERT_FALSE(r);
   EXPECT_NE(r.error().message.find("more than a routine can"), std::string::npos);
+}
+
+// Further takes of the expert, each in its own body frame.
+Routine severalTakes() {
+  Routine r = sampleRoutine();
+  for (std::size_t frames : {80, 100}) {
+    const auto sensor = test::perform(test::armRaise, frames, 1.70f);
+    auto frame = bodyFrameOfRecording(sensor);
+    EXPECT_TRUE(frame);
+    std::vector<Skeleton>& take = r.moreTakes.emplace_back(sensor.size());
+    for (std::size_t k = 0; k < sensor.size(); ++k) toBodyFrame(sensor[k], *frame, take[k]);
+  }
+  return r;
+}
+
+TEST(RoutineFile, RoundTripsSeveralTakes) {
+  const Routine r = severalTakes();
+  ASSERT_TRUE(validateRoutine(r)) << validateRoutine(r).error().message;
+  const auto file = encodeRoutine(r);
+  const std::string t = text(file);
+  EXPECT_TRUE(t.starts_with("tandem-routine 2\n"));
+  EXPECT_NE(t.find("\nframes: 90\nmore-takes: 80 100\nframe-layout: "), std::string::npos);
+  EXPECT_EQ(t.size(), t.find("\nend\n") + 5 + 270 * kRoutineFrameBytes);
+  auto back = decodeRoutine(file);
+  ASSERT_TRUE(back) << back.error().message;
+  EXPECT_EQ(back->formatVersion, 2u);
+  ASSERT_EQ(back->takes(), 3u);
+  for (std::size_t k = 0; k < 3; ++k) {
+    ASSERT_EQ(back->take(k).size(), r.take(k).size());
+    for (std::size_t f = 0; f < r.take(k).size(); ++f) {
+      EXPECT_EQ(back->take(k)[f].timestampUs, r.take(k)[f].timestampUs);
+      EXPECT_EQ(back->take(k)[f].position, r.take(k)[f].position) << k << " " << f;  // exact
+    }
+  }
+  EXPECT_EQ(encodeRoutine(*back), file);
+  EXPECT_NE(t.find("sha256: " + contentHash(r) + "\n"), std::string::npos);
+  // A take is content: dropping one changes the hash.
+  Routine fewer = r;
+  fewer.moreTakes.pop_back();
+  EXPECT_NE(contentHash(fewer), contentHash(r));
+}
+
+// A routine of one take is written as format 1, byte for byte as before several takes existed:
+// the files on every box, and the content hashes the session database keys them by, stay valid.
+TEST(RoutineFile, OneTakeFilesKeepFormatOne) {
+  const std::string t = encodeAnyway(sampleRoutine());
+  EXPECT_TRUE(t.starts_with("tandem-routine 1\n"));
+  EXPECT_EQ(t.find("more-takes"), std::string::npos);
+  for (const char* id : {"bar-curl", "marching"}) {
+    const std::string path = std::string(TANDEM_SOURCE_DIR) + "/firmware/routines/" + id + ".routine";
+    std::FILE* f = std::fopen(path.c_str(), "rb");
+    ASSERT_NE(f, nullptr) << path;
+    std::string bytes;
+    char buf[65536];
+    for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, f)) > 0;) bytes.append(buf, n);
+    std::fclose(f);
+    auto r = decodeRoutine(std::as_bytes(std::span(bytes.data(), bytes.size())));
+    ASSERT_TRUE(r) << id << ": " << r.error().message;
+    EXPECT_EQ(r->formatVersion, 1u);
+    EXPECT_EQ(r->takes(), 1u);
+    EXPECT_EQ(text(encodeRoutine(*r)), bytes) << id;
+  }
+}
+
+TEST(RoutineFile, ChecksEveryTake) {
+  const Routine r = severalTakes();
+  auto why = [&](auto&& edit) {
+    Routine e = r;
+    edit(e);
+    const std::string v = validateRoutine(e) ? "" : validateRoutine(e).error().message;
+    const std::string d = refusal(encodeAnyway(e));
+    EXPECT_EQ(v, d);  // the value and the file are checked alike
+    return d;
+  };
+  EXPECT_EQ(why([](Routine& e) {
+              e.moreTakes[1][3].position[5].y() = std::numeric_limits<float>::quiet_NaN();
+            }),
+            "take 3 frame 3: ElbowLeft: not a finite number");
+  EXPECT_EQ(why([](Routine& e) { e.moreTakes[0][9].timestampUs = e.moreTakes[0][8].timestampUs; }),
+            "take 2 frame 9: time does not increase");
+  Routine tooMany = r;
+  while (tooMany.takes() <= kMaxRoutineTakes) tooMany.moreTakes.push_back(r.moreTakes[0]);
+  EXPECT_EQ(validateRoutine(tooMany).error().message, "6 takes, more than the 5 allowed");
+  EXPECT_EQ(refusal(encodeAnyway(tooMany)), "line 12: more than 5 takes in all");
+  Routine shortTake = r;
+  shortTake.moreTakes[0].resize(29);
+  EXPECT_EQ(validateRoutine(shortTake).error().message, "take 2: 29 frames; a take has 30 to 18000");
+
+  const std::string good = encodeAnyway(r);
+  EXPECT_EQ(refusal(resealed(replaced(good, "more-takes: 80 100", "more-takes: 80 x"))),
+            "line 12: more-takes: each take has a whole number of frames from 30 to 18000");
+  EXPECT_EQ(refusal(resealed(replaced(good, "more-takes: 80 100", "more-takes:"))),
+            "line 12: more-takes: each take has a whole number of frames from 30 to 18000");
+  EXPECT_NE(refusal(resealed(replaced(good, "more-takes: 80 100\n", "")))
+                .find("line 12: expected 'more-takes:', found 'frame-layout:"),
+            std::string::npos);
+  EXPECT_NE(refusal(good.substr(0, good.size() - kRoutineFrameBytes)).find("truncated"),
+            std::string::npos);
+  // A format 1 file holds one take: a more-takes line there is refused.
+  EXPECT_EQ(refusal(resealed(replaced(good, "tandem-routine 2", "tandem-routine 1"))),
+            "line 12: expected 'frame-layout:', found 'more-takes: 80 100'");
 }
 
 TEST(Routine, StepAtAndDuration) {

@@ -9,11 +9,16 @@
 #include <vector>
 
 #include "core/limb_scores.hpp"
+#include "core/result.hpp"
 #include "core/skeleton.hpp"
 
 namespace tandem {
 
-inline constexpr std::uint32_t kRoutineFormatVersion = 1;
+// Format 1 holds one take of the expert; format 2 adds further takes. The newest is read and
+// written; a routine with one take is still written as format 1 (the same bytes and content hash
+// as before).
+inline constexpr std::uint32_t kRoutineFormatVersion = 2;
+inline constexpr std::uint32_t kRoutineOneTakeFormat = 1;
 inline constexpr std::int64_t kRoutineFramePeriodUs = 33'333;  // 30 Hz (SPEC §1)
 
 // A named part of the routine (e.g. "step forward with the left foot", or a pause), frames
@@ -38,10 +43,24 @@ struct Routine {
   Sensitivity nu = defaultSensitivity();  // per joint (SPEC §7, paper eq. 6)
   // Voted skeletons in the expert's body frame, timestamps strictly increasing (about 30 Hz).
   std::vector<Skeleton> frames;
+  // Further takes of the routine by the expert, each in its own body frame and under the same
+  // rules as frames: one recording is a noisy template, so grading keeps the nearest take
+  // (gradeAgainstTakes). Steps and repetitions refer to the first take, frames.
+  std::vector<std::vector<Skeleton>> moreTakes;
 
   // The step that frame k lies in, or nullptr between steps.
   const RoutineStep* stepAt(std::size_t frame) const noexcept;
   double durationSeconds() const noexcept;
+  std::size_t takes() const noexcept { return 1 + moreTakes.size(); }
+  // Take k (0: frames).
+  const std::vector<Skeleton>& take(std::size_t k) const noexcept {
+    return k == 0 ? frames : moreTakes[k - 1];
+  }
 };
+
+// Adds a further take of the expert to the routine (a recorded routine's frames: its own body
+// frame, about 30 Hz) and raises the routine's version, as its content changed. The result is
+// checked as a routine file is (validateRoutine); on failure the routine is left as it was.
+Result<void> addTake(Routine& routine, std::vector<Skeleton> take);
 
 }  // namespace tandem

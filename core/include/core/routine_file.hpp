@@ -12,22 +12,25 @@
 //   nu: 10 10 10 ... (20 numbers, SPEC §2 joint order)
 //   step: 0 59 Lift the bar                   first and last frame (inclusive), caption
 //   frames: 240
+//   more-takes: 228 251                       format 2 only: the frames of each further take
 //   frame-layout: i64le-time-us 20x(f32le-x f32le-y f32le-z u8-state)
 //   sha256: <64 hex digits>                   over the header lines above it and the frame data
 //   end
-//   <frames x 268 bytes>                      nothing after them
+//   <frames x 268 bytes>                      the first take, then each further take's;
+//                                             nothing after them
 //
 // The lines come in exactly this order, each once, except `step` (none or more, in frame order);
 // anything else is refused. contentHash() is the SHA-256 of the canonical encoding (what
 // encodeRoutine writes), so it equals the sha256 line of every file the tools write, and equal
 // content gives an equal hash whoever wrote it.
+// A routine of one take is written as format 1, one of several as format 2; both are read.
 // Decoding checks, before anything is used: the magic and a known format version, every key, the
 // limits below, the checksum, every number finite, coordinates within kMaxRoutineCoordinateM,
 // tracking states known, timestamps strictly increasing with no gap over kMaxRoutineGapUs,
 // plausible limb lengths (each limb's median over the frames in [kMinLimbMedianM,
 // kMaxLimbMedianM], no single frame's limb over kMaxLimbFrameM), steps inside the frames, in order
-// and not overlapping. Errors are BadInput, "line N: ..." in the header, "frame K: ..." in the
-// frames.
+// and not overlapping; every take alike. Errors are BadInput, "line N: ..." in the header,
+// "frame K: ..." in the first take's frames, "take T frame K: ..." in a further take's.
 //
 // Limits, and how they were chosen: the longest routine is 10 minutes (the paper's exercises take
 // under a minute; SPEC §11 benchmarks 3 minutes), which bounds the loop's memory; strings are
@@ -47,6 +50,7 @@ namespace tandem {
 
 inline constexpr std::size_t kMinRoutineFrames = 30;  // one second: a body frame and a DTW need it
 inline constexpr std::size_t kMaxRoutineFrames = 10 * 60 * 30;
+inline constexpr std::size_t kMaxRoutineTakes = 5;  // an expert's takes of one routine
 inline constexpr std::size_t kMaxRoutineSteps = 64;
 inline constexpr std::size_t kMaxRoutineIdLength = 64;
 inline constexpr std::size_t kMaxRoutineNameLength = 80;
@@ -56,7 +60,7 @@ inline constexpr std::size_t kMaxRoutineCaptionLength = 120;
 inline constexpr std::size_t kMaxRoutineHeaderBytes = 64 * 1024;
 inline constexpr std::size_t kRoutineFrameBytes = 8 + kJointCount * 13;
 inline constexpr std::size_t kMaxRoutineFileBytes =
-    kMaxRoutineHeaderBytes + kMaxRoutineFrames * kRoutineFrameBytes;
+    kMaxRoutineHeaderBytes + kMaxRoutineTakes * kMaxRoutineFrames * kRoutineFrameBytes;
 inline constexpr float kMaxRoutineCoordinateM = 5.0f;  // from the expert's hip centre
 inline constexpr std::int64_t kMaxRoutineGapUs = 1'000'000;
 inline constexpr float kMinLimbMedianM = 0.02f;
