@@ -34,6 +34,44 @@ TEST(RecordCommand, RecordsTheVirtualExpertTrimmedWithItsSteps) {
   EXPECT_NEAR(static_cast<double>(routine->steps[1].firstFrame), 1.0 * 30, 2);
 }
 
+Result<Routine> readRoutine(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string bytes = ss.str();
+  return decodeRoutine(std::as_bytes(std::span(bytes.data(), bytes.size())));
+}
+
+TEST(RecordCommand, AddsATakeToAnExistingRoutine) {
+  const std::string d = test::scratchDir("record-add-take");
+  auto first = test::runTandem("record --out " + d +
+                               "/r.routine --name 'Bar curl' --version 4 --source virtual "
+                               "--exercise bar-curl --seconds 4 --mark 1.5 --caption Lift");
+  ASSERT_EQ(first.exitCode, 0) << first.err;
+  auto added = test::runTandem("record --out " + d + "/r.routine --add-to " + d +
+                               "/r.routine --source virtual --exercise bar-curl --seconds 3");
+  ASSERT_EQ(added.exitCode, 0) << added.err;
+  EXPECT_NE(added.out.find("2 takes"), std::string::npos) << added.out;
+  auto r = readRoutine(d + "/r.routine");
+  ASSERT_TRUE(r) << r.error().message;
+  EXPECT_EQ(r->formatVersion, 2u);
+  EXPECT_EQ(r->id, "bar-curl");
+  EXPECT_EQ(r->version, 5u);  // its content changed
+  ASSERT_EQ(r->takes(), 2u);
+  EXPECT_NEAR(static_cast<double>(r->frames.size()), 4.0 * 30, 2);  // the first take unchanged
+  EXPECT_NEAR(static_cast<double>(r->moreTakes[0].size()), 3.0 * 30, 2);
+  ASSERT_EQ(r->steps.size(), 2u);  // of the first take, from its mark
+  EXPECT_EQ(r->steps[0].caption, "Lift");
+
+  auto broken = test::runTandem("record --out " + d + "/x.routine --add-to " + d +
+                                "/none.routine --source virtual --exercise bar-curl");
+  EXPECT_EQ(broken.exitCode, 2);
+  auto nameless = test::runTandem("record --out " + d + "/x.routine --source virtual "
+                                  "--exercise bar-curl");
+  EXPECT_EQ(nameless.exitCode, 2);
+  EXPECT_NE(nameless.err.find("--name is required"), std::string::npos) << nameless.err;
+}
+
 TEST(RecordCommand, TheVirtualSourceNeedsAKnownExerciseAndNoRecording) {
   const std::string d = test::scratchDir("record-virtual-bad");
   auto unknown = test::runTandem("record --out " + d +

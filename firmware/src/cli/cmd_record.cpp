@@ -1,10 +1,12 @@
 // tandem record --out FILE --name N (--source replay RECORDING | --source virtual --exercise E
 //               [--seconds S]) [--start S] [--stop S] [--mark S]... [--caption C]... [--id ID]
-//               [--version V] [--author A] [--description D]
+//               [--version V] [--author A] [--description D] [--add-to ROUTINE]
 // Records an expert's routine (SPEC §9) from a replayed skeleton recording, or from the virtual
 // expert (a take without a Kinect, for trying the recorder and for tests): trimmed by start
 // and stop, steps begun at each mark (the next button's presses, seconds from the recording's
-// start), in the expert's body frame, saved as a routine file. A routine recorded on the box is
+// start), in the expert's body frame, saved as a routine file. With --add-to, the take is added
+// to an existing routine as a further take of the expert (core/routine.hpp addTake: grading keeps
+// the nearest take), the routine's version raised. A routine recorded on the box is
 // trusted on that box only: to bring it to another box, sign it (`tandem sign`).
 
 #include <cstdio>
@@ -17,6 +19,7 @@
 #include "cli/recording_input.hpp"
 #include "core/routine_file.hpp"
 #include "io/atomic_file.hpp"
+#include "io/binary_file.hpp"
 #include "loop/virtual_routine.hpp"
 #include "record/routine_recorder.hpp"
 
@@ -35,10 +38,13 @@ int runRecord(std::span<const std::string_view> argv) {
   CommandLine line("record", "An expert's routine from a take, saved as a routine file.");
   std::string outFile, name, source;
   std::optional<std::string> recording, startText, stopText, id, version, author, description,
-      format, exerciseName, secondsText;
+      format, exerciseName, secondsText, addTo;
   std::vector<std::string> markTexts, captions;
+  std::optional<std::string> nameText;
   line.requiredValue("out", "FILE", outFile, "the routine file to write")
-      .requiredValue("name", "NAME", name, "the routine's name")
+      .value("name", "NAME", nameText, "the routine's name (required without --add-to)")
+      .value("add-to", "ROUTINE", addTo,
+             "add the take to this routine file as a further take of the expert")
       .requiredValue("source", "replay|virtual", source,
                      "where the take comes from: replay RECORDING, or virtual --exercise E")
       .positional("RECORDING", recording,
@@ -60,6 +66,20 @@ int runRecord(std::span<const std::string_view> argv) {
              "the recording's format (default: detected)")
       .notes("The expert stands still for the first second (the body frame is taken from it).");
   if (auto exit = line.parse(argv)) return *exit;
+  if (!nameText && !addTo) return line.usageError("--name is required (or --add-to ROUTINE)");
+  std::optional<Routine> existing;
+  if (addTo) {
+    auto bytes = io::readBinaryFile(*addTo, kMaxRoutineFileBytes);
+    auto decoded = bytes ? decodeRoutine(*bytes) : Result<Routine>(std::unexpected(bytes.error()));
+    if (!decoded) {
+      complain("record", *addTo + ": " + decoded.error().message);
+      return kExitBadInput;
+    }
+    existing = std::move(*decoded);
+    name = existing->name;
+  } else {
+    name = *nameText;
+  }
   const bool isVirtual = source == "virtual";
   if (source != "replay" && !isVirtual) {
     return line.usageError(
@@ -144,6 +164,14 @@ int runRecord(std::span<const std::string_view> argv) {
     complain("record", routine.error().message);
     return kExitBadInput;
   }
+  if (existing) {
+    if (auto a = addTake(*existing, std::move(routine->frames)); !a) {
+      complain("record", a.error().message);
+      return kExitBadInput;
+    }
+    routine = std::move(*existing);
+    if (version) routine->version = info.version;  // else one above the routine's
+  }
   const std::filesystem::path out(outFile);
   auto dir = io::DirFd::open(out.has_parent_path() ? out.parent_path().string() : ".");
   if (!dir) {
@@ -155,9 +183,9 @@ int runRecord(std::span<const std::string_view> argv) {
     complain("record", w.error().message);
     return kExitFailure;
   }
-  std::printf("recorded %s (id %s, version %u): %zu frames, %.1f s, %zu steps -> %s\n",
+  std::printf("recorded %s (id %s, version %u): %zu frames, %.1f s, %zu steps, %zu takes -> %s\n",
               routine->name.c_str(), routine->id.c_str(), routine->version, routine->frames.size(),
-              routine->durationSeconds(), routine->steps.size(), out.c_str());
+              routine->durationSeconds(), routine->steps.size(), routine->takes(), out.c_str());
   return kExitOk;
 }
 
