@@ -87,5 +87,36 @@ TEST(GradingStage, MotionInPartOfTheCountdownDoesNotInflateTheNoiseFloor) {
   EXPECT_LT(stage.userNoise().sigma[kForearmL], 1.5f * typicalFeatureNoise().sigma[kForearmL]);
 }
 
+// A routine of several takes grades the session against each and keeps the nearest: a user who
+// moves much as the second take does costs what a routine of that take alone gives, less than the
+// first take alone gives.
+TEST(GradingStage, GradesAgainstTheNearestOfTheRoutinesTakes) {
+  const std::vector<Skeleton> first = test::perform(test::armRaise, 150);
+  // The second take raises the arms and holds them up (the first half of the first's movement);
+  // the user does the same, a little further, and is a little shorter.
+  const std::vector<Skeleton> second =
+      test::perform(test::armRaise, 140, 1.75f, [](float t) { return 0.5f * t; });
+  const std::vector<Skeleton> user =
+      test::perform(test::armRaise, 145, 1.70f, [](float t) { return 0.6f * t; });
+  auto sessionCost = [&](std::vector<std::vector<Skeleton>> takes) {
+    Routine r = armRaiseRoutine();
+    r.frames = takes.front();
+    r.moreTakes.assign(takes.begin() + 1, takes.end());
+    const std::vector<Routine> routines{r};
+    GradingStage stage;
+    EXPECT_TRUE(stage.configure(routines, 0));
+    stage.reset();
+    for (const Skeleton& s : user) stage.push(s);
+    stage.finish();
+    return stage.sessionCost();
+  };
+  const float firstOnly = sessionCost({first});
+  const float secondOnly = sessionCost({second});
+  const float both = sessionCost({first, second});
+  EXPECT_LT(secondOnly, 0.5f * firstOnly);
+  EXPECT_EQ(both, secondOnly);
+  EXPECT_EQ(sessionCost({second, first}), secondOnly);
+}
+
 }  // namespace
 }  // namespace tandem::loop

@@ -9,8 +9,9 @@ namespace tandem::loop {
 
 Result<void> GradingStage::configure(std::span<const Routine> routines, std::size_t window) {
   if (routines.empty()) return fail(ErrorCode::NotFound, "no routine to grade against");
-  std::size_t longest = 0;
+  std::size_t longest = 0, longestTake = 0;
   features_.clear();
+  moreTakes_.clear();
   nu_.clear();
   for (const Routine& r : routines) {
     if (r.frames.empty()) return fail(ErrorCode::BadInput, "routine '" + r.id + "' has no frames");
@@ -22,8 +23,25 @@ Result<void> GradingStage::configure(std::span<const Routine> routines, std::siz
     longest = std::max(longest, f->features.size());
     features_.push_back(std::move(*f));
     nu_.push_back(r.nu);
+    std::vector<RoutineFeatures>& takes = moreTakes_.emplace_back();
+    for (const std::vector<Skeleton>& take : r.moreTakes) {
+      auto t = routineFeatures(take);
+      if (!t) return fail(t.error().code, "routine '" + r.id + "': a take: " + t.error().message);
+      longestTake = std::max(longestTake, t->features.size());
+      takes.push_back(std::move(*t));
+    }
   }
   if (auto c = grader_.configure(longest, window); !c) return c;
+  // The session replayed against the further takes is as long as the grader keeps for its own
+  // replay (twice the longest routine).
+  session_.assign(longestTake > 0 ? 2 * longest : 0, Skeleton{});
+  if (longestTake > 0) {
+    if (auto c = takeGrader_.configure(longestTake, window, GradingMethod::Product,
+                                       session_.size());
+        !c) {
+      return c;
+    }
+  }
   still_.assign(kStillFrames, Skeleton{});
   stillNext_ = stillCount_ = 0;
   select(0);
@@ -36,6 +54,7 @@ void GradingStage::select(std::size_t routine) noexcept {
   const RoutineFeatures& f = features_[selected_];
   (void)grader_.setRoutine(f.features, nu_[selected_], f.weights, f.noise);
   pushed_ = 0;
+  sessionFrames_ = 0;
 }
 
 void GradingStage::observeStill(const Skeleton& userInBodyFrame) noexcept {
@@ -76,6 +95,7 @@ void GradingStage::reset() noexcept {
   measureUserNoise();
   grader_.reset();
   pushed_ = 0;
+  sessionFrames_ = 0;
   closed_.fill(0.0f);
   closedD_.fill(0.0f);
   closedCost_ = 0;
@@ -84,12 +104,29 @@ void GradingStage::reset() noexcept {
 void GradingStage::finish() noexcept {
   JointCosts ranking{};
   closedD_ = grader_.closedJointCosts(&ranking);  // once: a replay of the session (grading.hpp)
-  closed_ = grader_.limbScoresOf(closedD_);
   closedCost_ = grader_.sessionCostOf(ranking);
+  // The further takes: the whole session again through each (within the capacity of
+  // configure(): no allocation), the nearest kept.
+  if (sessionFrames_ == pushed_) {
+    for (const RoutineFeatures& t : moreTakes_[selected_]) {
+      (void)takeGrader_.setRoutine(t.features, nu_[selected_], t.weights, t.noise);
+      takeGrader_.setUserNoise(grader_.userNoise());
+      for (std::size_t k = 0; k < sessionFrames_; ++k) takeGrader_.push(session_[k]);
+      const JointCosts d = takeGrader_.closedJointCosts(&ranking);
+      const float cost = takeGrader_.sessionCostOf(ranking);
+      if (cost < closedCost_) {
+        closedCost_ = cost;
+        closedD_ = d;
+      }
+    }
+  }
+  closed_ = grader_.limbScoresOf(closedD_);
 }
 
 void GradingStage::push(const Skeleton& userInBodyFrame) noexcept {
   grader_.push(userInBodyFrame);
+  if (sessionFrames_ == pushed_ && sessionFrames_ < session_.size())
+    session_[sessionFrames_++] = userInBodyFrame;
   ++pushed_;
 }
 

@@ -3,7 +3,8 @@
 // routine's expert features (product features, confidences and noise floor) are made at
 // configure; a session then resets the grader and selects one. The colours are the live scores
 // (open end, forgetting factor; grey until graded); the result is closed at the expert's end by
-// finish().
+// finish(), against each of the routine's takes of the expert, the nearest kept (the rule of
+// gradeAgainstTakes: the lowest session cost, ties the first); the live colours follow the first.
 // Budget (SPEC §11): full-width IDTW over 5,400 expert frames plus limb scores well under 100 us.
 // \context configure() at start (allocates); the rest from the loop (no allocation).
 
@@ -52,7 +53,13 @@ class GradingStage {
   void measureUserNoise() noexcept;
 
   Grader grader_;
-  std::vector<RoutineFeatures> features_;  // per routine
+  std::vector<RoutineFeatures> features_;  // per routine, its first take
+  // The routines' further takes (per routine), graded by replaying the session's frames (kept in
+  // session_, fixed capacity) through another grader at finish().
+  std::vector<std::vector<RoutineFeatures>> moreTakes_;
+  Grader takeGrader_;
+  std::vector<Skeleton> session_;
+  std::size_t sessionFrames_ = 0;
   std::vector<Sensitivity> nu_;
   std::size_t selected_ = 0;
   std::size_t pushed_ = 0;
