@@ -21,7 +21,8 @@
 namespace tandem {
 namespace {
 
-std::string seed(const test::Motion& motion, std::size_t frames, bool steps) {
+std::string seed(const test::Motion& motion, std::size_t frames, bool steps,
+                 std::size_t moreTakes = 0) {
   Routine r;
   r.id = "seed";
   r.name = "Seed";
@@ -32,6 +33,7 @@ std::string seed(const test::Motion& motion, std::size_t frames, bool steps) {
   r.frames.resize(sensor.size());
   for (std::size_t k = 0; k < sensor.size(); ++k) toBodyFrame(sensor[k], *body, r.frames[k]);
   if (steps) r.steps = {{0, 9, "first"}, {12, 29, "second"}};
+  r.moreTakes.assign(moreTakes, r.frames);  // format 2
   const auto b = encodeRoutine(r);
   return std::string(reinterpret_cast<const char*>(b.data()), b.size());
 }
@@ -59,6 +61,7 @@ constexpr std::string_view kTokens[] = {"nan"sv,
                                         ": "sv,
                                         "step: 0 5 x\n"sv,
                                         "frames: 18001"sv,
+                                        "more-takes: 30 30 30 30 30"sv,
                                         "99999999999999999999"sv,
                                         "-"sv,
                                         "\xff\xff\xff\x7f"sv,
@@ -76,7 +79,8 @@ std::string mutate(std::string s, std::mt19937& rng) {
 TEST(FuzzRoutineFile, SurvivesDeterministicMutationsOfValidFiles) {
   std::mt19937 rng(20261215);
   const std::vector<std::string> inputs = {seed(test::armRaise, 30, true),
-                                           seed(test::marching, 45, false)};
+                                           seed(test::marching, 45, false),
+                                           seed(test::armRaise, 30, false, 2)};
   for (const std::string& s : inputs) {
     ASSERT_TRUE(decodeRoutine(std::as_bytes(std::span(s.data(), s.size()))));
     test::feed(s);
