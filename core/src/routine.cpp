@@ -22,7 +22,8 @@ double Routine::durationSeconds() const noexcept {
 Result<void> addTake(Routine& routine, std::vector<Skeleton> take) {
   if (routine.takes() >= kMaxRoutineTakes) {
     return fail(ErrorCode::InvalidArgument, "routine '" + routine.id + "' already holds " +
-                                                std::to_string(routine.takes()) + " takes, the most a routine may");
+                                                std::to_string(routine.takes()) +
+                                                " takes, the most a routine may");
   }
   routine.moreTakes.push_back(std::move(take));
   ++routine.version;

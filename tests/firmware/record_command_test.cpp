@@ -66,7 +66,8 @@ TEST(RecordCommand, AddsATakeToAnExistingRoutine) {
   auto broken = test::runTandem("record --out " + d + "/x.routine --add-to " + d +
                                 "/none.routine --source virtual --exercise bar-curl");
   EXPECT_EQ(broken.exitCode, 2);
-  auto nameless = test::runTandem("record --out " + d + "/x.routine --source virtual "
+  auto nameless = test::runTandem("record --out " + d +
+                                  "/x.routine --source virtual "
                                   "--exercise bar-curl");
   EXPECT_EQ(nameless.exitCode, 2);
   EXPECT_NE(nameless.err.find("--name is required"), std::string::npos) << nameless.err;

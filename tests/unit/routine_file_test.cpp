@@ -339,7 +339,8 @@ TEST(RoutineFile, OneTakeFilesKeepFormatOne) {
   EXPECT_TRUE(t.starts_with("tandem-routine 1\n"));
   EXPECT_EQ(t.find("more-takes"), std::string::npos);
   for (const char* id : {"bar-curl", "marching"}) {
-    const std::string path = std::string(TANDEM_SOURCE_DIR) + "/firmware/routines/" + id + ".routine";
+    const std::string path =
+        std::string(TANDEM_SOURCE_DIR) + "/firmware/routines/" + id + ".routine";
     std::FILE* f = std::fopen(path.c_str(), "rb");
     ASSERT_NE(f, nullptr) << path;
     std::string bytes;
@@ -376,7 +377,8 @@ TEST(RoutineFile, ChecksEveryTake) {
   EXPECT_EQ(refusal(encodeAnyway(tooMany)), "line 12: more than 5 takes in all");
   Routine shortTake = r;
   shortTake.moreTakes[0].resize(29);
-  EXPECT_EQ(validateRoutine(shortTake).error().message, "take 2: 29 frames; a take has 30 to 18000");
+  EXPECT_EQ(validateRoutine(shortTake).error().message,
+            "take 2: 29 frames; a take has 30 to 18000");
 
   const std::string good = encodeAnyway(r);
   EXPECT_EQ(refusal(resealed(replaced(good, "more-takes: 80 100", "more-takes: 80 x"))),

@@ -36,8 +36,8 @@ Result<void> GradingStage::configure(std::span<const Routine> routines, std::siz
   // replay (twice the longest routine).
   session_.assign(longestTake > 0 ? 2 * longest : 0, Skeleton{});
   if (longestTake > 0) {
-    if (auto c = takeGrader_.configure(longestTake, window, GradingMethod::Product,
-                                       session_.size());
+    if (auto c =
+            takeGrader_.configure(longestTake, window, GradingMethod::Product, session_.size());
         !c) {
       return c;
     }
