@@ -54,8 +54,14 @@ target_sources(tandem_firmware PRIVATE
   src/loop/grading_worker.cpp
   src/loop/calibration_worker.cpp
   src/loop/recording_saver.cpp
+  src/loop/sensor_intake.cpp
+  src/loop/calibration_stage.cpp
+  src/loop/voting_stage.cpp
+  src/loop/recording_stage.cpp
+  src/loop/session_grading_stage.cpp
+  src/loop/session_keeper.cpp
+  src/loop/kiosk_screens.cpp
   src/loop/frame_loop.cpp
-  src/loop/frame_loop_screens.cpp
   src/loop/virtual_routine.cpp
   src/kiosk/kiosk_machine.cpp
 )

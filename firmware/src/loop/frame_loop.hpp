@@ -1,14 +1,16 @@
 #pragma once
 // The frame loop (SPEC §1, DESIGN.md "Data flow" and "Threads"): one thread, one poll() over the
-// sensors' frame-ready descriptors, the screen's completion, the inputs, the calibration worker
-// and the clock's timer; per sensor frame: body tracking -> pairing by timestamp -> calibration
-// (collecting) -> voting -> grading -> the kiosk's screen, drawn and submitted without waiting
-// for the flip. The kiosk state machine (kiosk/kiosk_machine.hpp) decides what the screen shows.
+// sensors' frame-ready descriptors, the screen's completion, the inputs, the stages' workers and
+// the clock's timer. A step polls, takes the sensors' frames (tracking, pairing), runs each fused
+// frame through the pipeline of stages (calibration collection -> voting -> recording ->
+// grading), takes what the workers finished, ticks the kiosk state machine, draws the kiosk's
+// screen without waiting for the flip, and feeds the watchdog while frames reach the screen.
+// A new stage is its own file (the shape of stage.hpp) and one line of pipeline_.
 //
 // Memory: everything is sized in create() from the sources, the routines (the longest) and the
 // settings; step() allocates nothing and never blocks on anything but the poll (sources render
-// on their own threads, the calibration solve and its store run on a worker). Errors on the frame
-// path are counted, never thrown.
+// on their own threads, the calibration solve and its store, a session's close and the takes'
+// writing run on workers). Errors on the frame path are counted, never thrown.
 //
 // Budget (SPEC §11): well under one frame period (33 ms) per frame, most of it the renderer on
 // llvmpipe; latency from a sensor frame's completion to its flip under one period.
@@ -17,117 +19,25 @@
 
 #include <array>
 #include <atomic>
-#include <functional>
 #include <memory>
 #include <optional>
 #include <span>
-#include <string>
-#include <vector>
 
-#include "core/calibration.hpp"
-#include "core/routine.hpp"
-#include "core/routine_file.hpp"
-#include "core/voting.hpp"
-#include "display/screens.hpp"
 #include "kiosk/kiosk_machine.hpp"
-#include "loop/calibration_worker.hpp"
-#include "loop/clock.hpp"
-#include "loop/frame_source.hpp"
-#include "loop/grading_stage.hpp"
-#include "loop/grading_worker.hpp"
-#include "loop/loop_ports.hpp"
+#include "loop/calibration_stage.hpp"
+#include "loop/kiosk_screens.hpp"
+#include "loop/loop_settings.hpp"
 #include "loop/pairing.hpp"
-#include "loop/recording_saver.hpp"
-#include "loop/stage_timing.hpp"
-#include "loop/tracking_stage.hpp"
-#include "record/routine_recorder.hpp"
-#include "service/log_queue.hpp"
-#include "store/roster_watch.hpp"
-#include "store/session_writer.hpp"
+#include "loop/recording_stage.hpp"
+#include "loop/sensor_intake.hpp"
+#include "loop/session_grading_stage.hpp"
+#include "loop/session_keeper.hpp"
+#include "loop/stage.hpp"
+#include "loop/voting_stage.hpp"
 
 namespace tandem::loop {
 
-struct LoopSettings {
-  std::int64_t framePeriodUs = 33'333;  // 30 Hz (SPEC §1)
-  std::int64_t pairingWaitUs =
-      16'667;  // half a period: a late sensor holds the others back no more
-  // No frame for this long: the sensor is lost. An unplugged Kinect says so at once (its state);
-  // this catches a source gone silent, and is long (30 frames) so that a busy machine starving a
-  // source's thread for a few hundred milliseconds is not taken for an unplug.
-  std::int64_t lostAfterUs = 1'000'000;
-  std::size_t calibrationFrames = 60;  // about two seconds (SPEC §5)
-  std::size_t minTrackedJoints = 15;   // a sensor "sees" the user for calibration with this many
-  std::size_t dtwWindow = 0;           // 0: full width
-  float movedDegrees = 3.0f;  // gravity turned by more: the sensor moved, its calibration is void
-  std::int64_t watchdogWindowUs = 1'000'000;  // fed while a frame reached the screen this recently
-  // Nobody in view (no joint tracked by any sensor) during a session: grading pauses after
-  // absentPauseUs (a second: a person stepping behind another is not paused at once) and the
-  // session ends unstored after absentEndUs (long enough to fetch a towel, short enough that a
-  // walked-away session does not run out its routine). Chosen, not measured.
-  std::int64_t absentPauseUs = 1'000'000;
-  std::int64_t absentEndUs = 15'000'000;
-  bool feedback = true;
-  bool nextButton = true;  // false: only start (and calibrate): the idle screen asks nothing
-  std::int64_t sessionLimitUs = 0;  // 0: the routine's length plus the grace
-  // Technician mode (SPEC §9): takes are saved as routines into this folder, the box's own
-  // (<state>/routines); "" : no technician mode. A take holds at most recordMaxFrames (the
-  // routine file's limit, 10 minutes; the storage is allocated at create when the mode is on).
-  std::string recordFolder;
-  std::size_t recordMaxFrames = kMaxRoutineFrames;
-  kiosk::Timings timings;
-  CalibrationOptions calibration;
-};
-
-struct LoopPorts {
-  std::span<FrameSource* const> sources;  // the first is the main sensor
-  ScreenSink* screen = nullptr;
-  std::span<InputPort* const> inputs;
-  WatchdogPort* watchdog = nullptr;                          // may be null
-  LoopObserver* observer = nullptr;                          // may be null
-  // Stores each calibration the loop installed, with each sensor's gravity then; on the worker,
-  // may be empty.
-  CalibrationWorker::Store storeCalibration;
-  service::LogQueue* log = nullptr;  // fixed records, drained off the loop; may be null
-  // Stores every finished session off the loop (SPEC §8) and gives back the trend; may be null.
-  store::SessionWriter* sessions = nullptr;
-  // Who trains when there is no roster (the result's trend is theirs).
-  std::int64_t profileId = store::kGuestProfileId;
-  // The profiles picked on the idle screen (SPEC §10), kept current off the loop; may be null.
-  // With a roster the first pick is the one last picked (kept in the state folder).
-  store::RosterWatch* roster = nullptr;
-};
-
-struct LoopCounters {
-  std::uint64_t iterations = 0;
-  std::uint64_t fused = 0;   // fused frames made
-  std::uint64_t shown = 0;   // screen frames on the screen
-  std::uint64_t drawn = 0;   // screen frames submitted
-  std::uint64_t graded = 0;  // frames pushed to grading
-  std::uint64_t pollErrors = 0;
-  std::uint64_t inputLosses = 0;  // button inputs unplugged
-  std::uint64_t abandoned = 0;    // sessions ended unstored: nobody in view
-  std::uint64_t pausedFrames = 0;  // session frames not graded: nobody in view
-  std::uint64_t watchdogFeeds = 0;
-  // The longest step (from the poll's return to the next wait), and the longest time between two
-  // watchdog feeds, in real time (CLOCK_MONOTONIC, also under SimulatedClock), microseconds.
-  std::int64_t longestStepUs = 0;
-  std::int64_t watchdogMaxGapUs = 0;
-  std::array<std::uint64_t, kMaxSensors> framesPerSensor{};
-  std::array<std::uint64_t, kMaxSensors> losses{};
-};
-
-// What the last session came to (for the result screen, the demo's summary and tests).
-struct SessionOutcome {
-  bool valid = false;
-  float sessionCost = 0;
-  std::array<std::size_t, 3> worstLimbs{};  // limb indices, worst first
-  std::array<float, 3> worstScores{};       // their final scores Z
-  std::size_t frames = 0;
-  bool feedback = true;
-  std::uint32_t sensorsLost = 0;  // sensors that were lost at some moment of it
-};
-
-class FrameLoop {
+class FrameLoop final : private KioskEvents {
  public:
   static Result<std::unique_ptr<FrameLoop>> create(Clock& clock, LoopPorts ports,
                                                    std::span<const Routine> routines,
@@ -149,108 +59,59 @@ class FrameLoop {
   const kiosk::KioskMachine& kiosk() const noexcept { return kiosk_; }
   const LoopTimings& timings() const noexcept { return timings_; }
   const LoopCounters& counters() const noexcept { return counters_; }
-  const std::optional<Calibration>& calibration() const noexcept { return calibration_; }
-  const SessionOutcome& lastSession() const noexcept { return outcome_; }
+  const std::optional<Calibration>& calibration() const noexcept {
+    return context_.calibrated.calibration;
+  }
+  const SessionOutcome& lastSession() const noexcept { return context_.session.outcome; }
   // The last take of the technician mode, once saved or refused (ok, where, or why not).
-  const SavedTake& lastTake() const noexcept { return take_; }
-  const GradingStage& grading() const noexcept { return grading_; }
-  const display::Screen& currentScreen() const noexcept;
+  const SavedTake& lastTake() const noexcept { return recording_.lastTake(); }
+  const GradingStage& grading() const noexcept { return grading_.grader(); }
+  const display::Screen& currentScreen() const noexcept { return screens_.current(); }
   std::uint32_t presentMask() const noexcept { return kiosk_.present(); }
-  const Skeleton& userInBodyFrame() const noexcept { return user_; }
+  const Skeleton& userInBodyFrame() const noexcept { return voting_.userInBodyFrame(); }
   // During a session: nobody has been in view for absentPauseUs (grading waits).
-  bool pausedForAbsence(std::int64_t nowUs) const noexcept;
-  std::int64_t profileId() const noexcept { return profileId_; }  // who trains now
+  bool pausedForAbsence(std::int64_t nowUs) const noexcept {
+    return context_.pausedForAbsence(nowUs);
+  }
+  std::int64_t profileId() const noexcept { return context_.session.profileId; }  // who trains
 
  private:
   FrameLoop(Clock& clock, LoopPorts ports, std::span<const Routine> routines,
             const LoopSettings& s);
   Result<void> configure();
 
+  void apply(kiosk::Actions a, std::int64_t nowUs) noexcept override;
   std::size_t buildPollSet(std::int64_t nowUs, std::int64_t& deadlineUs) noexcept;
-  std::int64_t redrawDueUs() const noexcept;
-  void takeFrames(std::int64_t nowUs) noexcept;
-  void checkPresence(std::int64_t nowUs) noexcept;
-  void voidCalibration(std::size_t sensor, const char* why, std::int64_t nowUs) noexcept;
-  void processFused(std::int64_t nowUs) noexcept;
-  void apply(kiosk::Actions a, std::int64_t nowUs) noexcept;
-  void handleCalibrationResult(std::int64_t nowUs) noexcept;
-  void endSession() noexcept;
-  void handleGradingDone(std::int64_t nowUs) noexcept;
-  void handOverGrading() noexcept;
-  void storeSession() noexcept;
-  void takeRoster() noexcept;
+  void takeButtons(std::int64_t nowUs) noexcept;
   void checkInputs(std::int64_t nowUs) noexcept;
-  void handleSavedTake(std::int64_t nowUs) noexcept;
-  void fillTechnician(std::int64_t nowUs) noexcept;
+  void runPipeline(std::int64_t nowUs) noexcept;
+  std::int64_t redrawDueUs() const noexcept;
   void draw(std::int64_t nowUs) noexcept;
   void frameShown(std::int64_t nowUs) noexcept;
   void feedWatchdog(std::int64_t nowUs) noexcept;
-  bool sensorSeesUser(const Skeleton& s) const noexcept;
-
-  // Screens (frame_loop_screens.cpp): filled in place within capacities reserved at configure.
-  void reserveScreens();
-  const display::Screen& fillScreen(std::int64_t nowUs) noexcept;
-  void fillIdle() noexcept;
-  void fillCalibration(std::int64_t nowUs) noexcept;
-  void fillCountdown(std::int64_t nowUs) noexcept;
-  void fillSession(std::int64_t nowUs) noexcept;
-  void fillResult() noexcept;
-  void fillMessage() noexcept;
-  void fillScoring() noexcept;
 
   Clock& clock_;
   LoopPorts ports_;
-  std::span<const Routine> routines_;
   LoopSettings settings_;
-  std::size_t sensors_ = 0;
-
-  std::vector<SensorFrame> frames_;  // one per sensor, sized at configure
-  std::vector<TrackingStage> tracking_;
-  std::array<Skeleton, kMaxSensors> perSensor_{};  // the fused set, each in its own frame
-  std::array<Skeleton, kMaxSensors> inMain_{};     // the same in the main sensor's frame
-  std::array<Skeleton, kMaxSensors> lastSeen_{};   // each sensor's latest (calibration screen)
-  std::array<std::int64_t, kMaxSensors> lastFrameUs_{};
-  std::array<std::size_t, kMaxSensors> seenFrames_{};  // calibration: frames that saw the user
-  std::array<std::optional<Vec3>, kMaxSensors> gravityAtCalibration_{};
-  std::uint32_t usable_ = 0;  // sensors whose calibration holds (not moved since)
-  std::uint32_t inputsLost_ = 0;  // inputs whose device is gone (an unplugged button)
-  FramePairing pairing_;
-
-  std::optional<Calibrator> calibrator_;
-  std::unique_ptr<CalibrationWorker> worker_;
-  std::optional<Calibration> calibration_;
-  float lastResidualMm_ = 0;
-  std::string calibrationReason_;
-  VotingSolver voting_;
-  Skeleton user_;  // voted, in the body frame
-  bool haveUser_ = false;
-  std::int64_t personSeenUs_ = 0;  // the last fused frame in which any joint was tracked
-  GradingStage grading_;
-  // Closes sessions and selects routines off the loop; grading_ is the worker's while busy().
-  std::unique_ptr<GradingWorker> gradingWorker_;
-  bool finishWanted_ = false, selectWanted_ = false;  // to hand over once the worker is free
-  std::size_t selected_ = 0;
-  SessionOutcome outcome_;
-  std::vector<std::string> routineHashes_;  // contentHash() of each routine, made at create
-  std::int64_t sessionStartUnixMs_ = 0, sessionStartUs_ = 0, sessionEndUs_ = 0;
-  store::ProgressSnapshot progress_;  // the trend of the last stored session, copied on the loop
-  std::vector<float> costHistory_;    // this routine's sessions since start (capacity fixed)
-  std::vector<std::string> spareLimbNames_;  // result screen strings not shown now
-  store::RosterSnapshot roster_;             // the loop's copy (count 0: no roster)
-  std::int64_t profileId_ = store::kGuestProfileId;
-  std::vector<std::string> spareProfileNames_;  // idle screen strings not shown now
-
-  record::RoutineRecorder recorder_;       // technician mode: the take, in fixed storage
-  std::unique_ptr<RecordingSaver> saver_;  // null: no technician mode
-  SavedTake take_;
-  std::int64_t recordStartUs_ = 0;
-
   kiosk::KioskMachine kiosk_;
-  kiosk::State lastState_ = kiosk::State::Idle;
+  LoopTimings timings_;
+  LoopCounters counters_;
+  LoopContext context_;
 
-  std::array<display::Screen, 6> screens_;
-  std::size_t current_ = 0;
-  bool dirty_ = true;
+  SensorIntake sensors_;
+  FramePairing pairing_;
+  SessionKeeper sessions_;
+  CalibrationStage calibration_;
+  VotingStage voting_;
+  RecordingStage recording_;
+  SessionGradingStage grading_{sessions_};
+  // The fused frame's stages, in order: each sees the frame, the kiosk's actions, its worker.
+  std::array<PipelineStage*, 4> pipeline_{&calibration_, &voting_, &recording_, &grading_};
+  KioskScreens screens_;
+  std::array<Skeleton, kMaxSensors> fused_{};  // the fused set, each in its own frame
+
+  kiosk::State lastState_ = kiosk::State::Idle;
+  std::uint32_t inputsLost_ = 0;  // inputs whose device is gone (an unplugged button)
   std::int64_t lastDrawUs_ = 0;
   std::int64_t lastShownUs_ = 0;
   std::int64_t lastFedUs_ = -1'000'000'000;
@@ -259,11 +120,11 @@ class FrameLoop {
   std::int64_t pendingArrivalNs_ = 0;  // the same for the frame awaiting its flip
   std::int64_t fusedArrivalNs_ = 0;    // the latest fused frame's earliest arrival
 
+  // The poll set: each descriptor's role, and for a stage's worker the stage.
+  enum class FdRole : std::uint8_t { Source, Screen, Input, Stage };
   std::array<pollfd, 32> pollFds_{};
-  enum class FdRole : std::uint8_t { Source, Screen, Input, Worker, Saver, Grading };
   std::array<FdRole, 32> pollRoles_{};
-  LoopTimings timings_;
-  LoopCounters counters_;
+  std::array<PipelineStage*, 32> pollStages_{};
   bool started_ = false;
 };
 

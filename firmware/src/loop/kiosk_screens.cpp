@@ -1,13 +1,9 @@
-// The kiosk's screens filled from the loop's state (SPEC §10). Every string and vector of the six
-// screens is given its room in reserveScreens(); filling assigns within it (text longer than the
-// room is cut), so a frame allocates nothing.
+#include "loop/kiosk_screens.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
-
-#include "loop/frame_loop.hpp"
 
 namespace tandem::loop {
 
@@ -52,14 +48,14 @@ T& as(display::Screen& s) noexcept {
 
 }  // namespace
 
-void FrameLoop::reserveScreens() {
+void KioskScreens::reserve() {
   using namespace display;
   IdleScreen idle;
-  for (const Routine& r : routines_) {
+  for (const Routine& r : loop_.routines) {
     RoutineEntry e;
     e.name = r.name;
     const double seconds =
-        static_cast<double>(r.frames.size()) * static_cast<double>(settings_.framePeriodUs) * 1e-6;
+        static_cast<double>(r.frames.size()) * static_cast<double>(loop_.settings.framePeriodUs) * 1e-6;
     char buf[64];
     std::snprintf(buf, sizeof buf, "%d:%02d · %zu step%s", static_cast<int>(seconds) / 60,
                   static_cast<int>(std::lround(seconds)) % 60, r.steps.size(),
@@ -80,10 +76,10 @@ void FrameLoop::reserveScreens() {
   CalibrationScreen cal;
   cal.instruction.reserve(kTextRoom);
   cal.reason.reserve(kTextRoom);
-  cal.sensors.resize(sensors_);
-  for (std::size_t s = 0; s < sensors_; ++s) {
+  cal.sensors.resize(loop_.sensors);
+  for (std::size_t s = 0; s < loop_.sensors; ++s) {
     cal.sensors[s].name =
-        "Sensor " + std::to_string(s + 1) + " (" + ports_.sources[s]->info().bus + ")";
+        "Sensor " + std::to_string(s + 1) + " (" + loop_.ports.sources[s]->info().bus + ")";
   }
   screens_[kCalibration] = std::move(cal);
 
@@ -103,7 +99,7 @@ void FrameLoop::reserveScreens() {
   res.routineName.reserve(kTextRoom);
   res.worstLimbs.resize(kWorstShown);
   for (auto& w : res.worstLimbs) w.reserve(kTextRoom);
-  res.costHistory.reserve(costHistory_.capacity());
+  res.costHistory.reserve(in_.sessions.costHistory().capacity());
   spareLimbNames_.reserve(kWorstShown);
   screens_[kResult] = std::move(res);
 
@@ -114,8 +110,8 @@ void FrameLoop::reserveScreens() {
   screens_[kMessage] = std::move(msg);
 }
 
-const display::Screen& FrameLoop::fillScreen(std::int64_t nowUs) noexcept {
-  switch (kiosk_.state()) {
+const display::Screen& KioskScreens::fill(std::int64_t nowUs) noexcept {
+  switch (loop_.kiosk.state()) {
     case kiosk::State::Idle:
       fillIdle();
       current_ = kIdle;
@@ -151,12 +147,12 @@ const display::Screen& FrameLoop::fillScreen(std::int64_t nowUs) noexcept {
   return screens_[current_];
 }
 
-void FrameLoop::fillIdle() noexcept {
+void KioskScreens::fillIdle() noexcept {
   auto& s = as<display::IdleScreen>(screens_[kIdle]);
-  s.selected = selected_;
-  s.calibrated = kiosk_.calibrated();
+  s.selected = loop_.session.selected;
+  s.calibrated = loop_.kiosk.calibrated();
   // The profiles (SPEC §10): the list while asking "who are you?", the name on the routine step.
-  const std::size_t n = roster_.count;
+  const std::size_t n = in_.sessions.roster().count;
   while (s.profiles.size() > n) {
     spareProfileNames_.push_back(std::move(s.profiles.back()));
     s.profiles.pop_back();
@@ -166,27 +162,27 @@ void FrameLoop::fillIdle() noexcept {
     spareProfileNames_.pop_back();
   }
   for (std::size_t i = 0; i < s.profiles.size(); ++i)
-    putView(s.profiles[i], roster_.profiles[i].view());
-  s.profile = n > 0 ? std::min(kiosk_.profile(), n - 1) : 0;
-  s.askProfile = kiosk_.state() == kiosk::State::Idle &&
-                 kiosk_.idleStep() == kiosk::IdleStep::Profile && n > 1;
+    putView(s.profiles[i], in_.sessions.roster().profiles[i].view());
+  s.profile = n > 0 ? std::min(loop_.kiosk.profile(), n - 1) : 0;
+  s.askProfile = loop_.kiosk.state() == kiosk::State::Idle &&
+                 loop_.kiosk.idleStep() == kiosk::IdleStep::Profile && n > 1;
   if (n > 1)
-    putView(s.userName, roster_.profiles[s.profile].view());
+    putView(s.userName, in_.sessions.roster().profiles[s.profile].view());
   else
     s.userName.clear();
 }
 
-void FrameLoop::fillCalibration(std::int64_t) noexcept {
+void KioskScreens::fillCalibration(std::int64_t) noexcept {
   using display::CalibrationPhase;
   auto& s = as<display::CalibrationScreen>(screens_[kCalibration]);
-  for (std::size_t k = 0; k < sensors_; ++k) {
-    s.sensors[k].connected = (kiosk_.present() & (1u << k)) != 0;
-    turnForScreen(lastSeen_[k], s.sensors[k].skeleton);
+  for (std::size_t k = 0; k < loop_.sensors; ++k) {
+    s.sensors[k].connected = (loop_.kiosk.present() & (1u << k)) != 0;
+    turnForScreen(in_.sensors.lastSeen(k), s.sensors[k].skeleton);
   }
   s.progress =
-      std::min(1.0f, static_cast<float>(calibrator_->frames()) /
-                         static_cast<float>(std::max<std::size_t>(settings_.calibrationFrames, 1)));
-  switch (kiosk_.calibrationStep()) {
+      std::min(1.0f, static_cast<float>(in_.calibration.framesCollected()) /
+                         static_cast<float>(std::max<std::size_t>(loop_.settings.calibrationFrames, 1)));
+  switch (loop_.kiosk.calibrationStep()) {
     case kiosk::CalibrationStep::Collecting:
       s.phase = CalibrationPhase::Collecting;
       put(s.instruction, "Stand still, facing sensor 1, arms at your sides");
@@ -197,28 +193,28 @@ void FrameLoop::fillCalibration(std::int64_t) noexcept {
       break;
     case kiosk::CalibrationStep::Succeeded:
       s.phase = CalibrationPhase::Succeeded;
-      s.residualMm = lastResidualMm_;
+      s.residualMm = in_.calibration.residualMm();
       put(s.instruction, "Calibrated");
       break;
     case kiosk::CalibrationStep::Failed: {
       s.phase = CalibrationPhase::Failed;
       put(s.instruction, "Calibration did not work");
-      switch (kiosk_.failure()) {
+      switch (loop_.kiosk.failure()) {
         case kiosk::FailureReason::Refused:
           put(s.reason, "%s. Stand in view of every sensor and try again.",
-              calibrationReason_.c_str());
+              in_.calibration.refusal().c_str());
           break;
         case kiosk::FailureReason::NotSeen: {
           std::size_t worst = 0;
-          for (std::size_t k = 1; k < sensors_; ++k)
-            if (seenFrames_[k] < seenFrames_[worst]) worst = k;
+          for (std::size_t k = 1; k < loop_.sensors; ++k)
+            if (in_.calibration.seenFrames()[k] < in_.calibration.seenFrames()[worst]) worst = k;
           put(s.reason, "Sensor %zu (%s) does not see you. Step into its view and try again.",
-              worst + 1, ports_.sources[worst]->info().bus.c_str());
+              worst + 1, loop_.ports.sources[worst]->info().bus.c_str());
           break;
         }
         case kiosk::FailureReason::SensorLost:
-          put(s.reason, "Sensor %zu (%s) was disconnected.", kiosk_.failedSensor() + 1,
-              ports_.sources[kiosk_.failedSensor()]->info().bus.c_str());
+          put(s.reason, "Sensor %zu (%s) was disconnected.", loop_.kiosk.failedSensor() + 1,
+              loop_.ports.sources[loop_.kiosk.failedSensor()]->info().bus.c_str());
           break;
         case kiosk::FailureReason::SensorMissing:
         case kiosk::FailureReason::None:
@@ -230,21 +226,21 @@ void FrameLoop::fillCalibration(std::int64_t) noexcept {
   }
 }
 
-void FrameLoop::fillCountdown(std::int64_t nowUs) noexcept {
+void KioskScreens::fillCountdown(std::int64_t nowUs) noexcept {
   auto& s = as<display::CountdownScreen>(screens_[kCountdown]);
-  s.secondsLeft = kiosk_.countdownSecondsLeft(nowUs);
-  putView(s.routineName, routines_[selected_].name);
+  s.secondsLeft = loop_.kiosk.countdownSecondsLeft(nowUs);
+  putView(s.routineName, loop_.routines[loop_.session.selected].name);
   put(s.hint, "Get ready to do as the expert does");
 }
 
-void FrameLoop::fillSession(std::int64_t nowUs) noexcept {
+void KioskScreens::fillSession(std::int64_t nowUs) noexcept {
   auto& s = as<display::SessionScreen>(screens_[kSession]);
-  const Routine& r = routines_[selected_];
-  const std::int64_t elapsed = kiosk_.sessionElapsedUs(nowUs);
+  const Routine& r = loop_.routines[loop_.session.selected];
+  const std::int64_t elapsed = loop_.kiosk.sessionElapsedUs(nowUs);
   const std::size_t k = std::min<std::size_t>(
       r.frames.size() - 1,
-      static_cast<std::size_t>(std::max<std::int64_t>(0, elapsed) / settings_.framePeriodUs));
-  s.user = user_;
+      static_cast<std::size_t>(std::max<std::int64_t>(0, elapsed) / loop_.settings.framePeriodUs));
+  s.user = in_.voting.userInBodyFrame();
   s.expert = r.frames[k];  // the expert plays the routine in time: a ghost to follow
   s.showExpert = true;
   putView(s.routineName, r.name);
@@ -255,48 +251,48 @@ void FrameLoop::fillSession(std::int64_t nowUs) noexcept {
     putView(s.stepCaption, step->caption);
   else
     put(s.stepCaption, "%s",
-        elapsed >= static_cast<std::int64_t>(r.frames.size()) * settings_.framePeriodUs
+        elapsed >= static_cast<std::int64_t>(r.frames.size()) * loop_.settings.framePeriodUs
             ? "Well done: relax"
             : "Follow the expert");
   s.progress = std::clamp(
       static_cast<float>(elapsed) /
-          static_cast<float>(static_cast<std::int64_t>(r.frames.size()) * settings_.framePeriodUs),
+          static_cast<float>(static_cast<std::int64_t>(r.frames.size()) * loop_.settings.framePeriodUs),
       0.0f, 1.0f);
   s.worstLimb.clear();
-  if (kiosk_.sessionFeedback()) {
-    grading_.liveScores(s.limbScores);
+  if (loop_.kiosk.sessionFeedback()) {
+    in_.grading.grader().liveScores(s.limbScores);
     std::array<std::size_t, 1> worst{};
-    if (grading_.pushed() >= 15 && grading_.worstLiveLimbs(worst) == 1 &&
+    if (in_.grading.grader().pushed() >= 15 && in_.grading.grader().worstLiveLimbs(worst) == 1 &&
         s.limbScores[worst[0]] < kPointOutBelow)
       putView(s.worstLimb, limbName(worst[0]));
   } else {
     s.limbScores.fill(display::kUngraded);  // the paper's control condition: no colours
   }
   std::size_t back = 0;
-  const std::uint32_t lost = kiosk_.lostDuringSession();
-  if (pausedForAbsence(nowUs)) {
+  const std::uint32_t lost = loop_.kiosk.lostDuringSession();
+  if (loop_.pausedForAbsence(nowUs)) {
     put(s.notice, "Paused: nobody in view. Step in front of the sensors to go on");
   } else if (lost != 0) {
     std::size_t gone = 0;
-    while (gone < sensors_ && !(lost & (1u << gone))) ++gone;
+    while (gone < loop_.sensors && !(lost & (1u << gone))) ++gone;
     std::size_t still = 0;
-    while (still < sensors_ && !(kiosk_.present() & (1u << still))) ++still;
+    while (still < loop_.sensors && !(loop_.kiosk.present() & (1u << still))) ++still;
     put(s.notice, "Sensor %zu lost: going on with sensor %zu", gone + 1, still + 1);
-  } else if (kiosk_.backNotice(nowUs, back)) {
+  } else if (loop_.kiosk.backNotice(nowUs, back)) {
     put(s.notice, "Sensor %zu is back", back + 1);
   } else {
     s.notice.clear();
   }
 }
 
-void FrameLoop::fillResult() noexcept {
+void KioskScreens::fillResult() noexcept {
   auto& s = as<display::ResultScreen>(screens_[kResult]);
-  putView(s.routineName, routines_[selected_].name);
-  s.sessionCost = outcome_.sessionCost;
+  putView(s.routineName, loop_.routines[loop_.session.selected].name);
+  s.sessionCost = loop_.session.outcome.sessionCost;
   // Only the limbs that were off are named. The strings move between the list and a spare
   // list (their buffers with them), so that neither shrinking nor growing allocates.
   std::size_t bad = 0;
-  while (bad < outcome_.worstLimbs.size() && outcome_.worstScores[bad] < kPointOutBelow) ++bad;
+  while (bad < loop_.session.outcome.worstLimbs.size() && loop_.session.outcome.worstScores[bad] < kPointOutBelow) ++bad;
   while (s.worstLimbs.size() > bad) {
     spareLimbNames_.push_back(std::move(s.worstLimbs.back()));
     s.worstLimbs.pop_back();
@@ -306,25 +302,23 @@ void FrameLoop::fillResult() noexcept {
     spareLimbNames_.pop_back();
   }
   for (std::size_t i = 0; i < s.worstLimbs.size(); ++i)
-    putView(s.worstLimbs[i], limbName(outcome_.worstLimbs[i]));
+    putView(s.worstLimbs[i], limbName(loop_.session.outcome.worstLimbs[i]));
   // The stored history's trend (SPEC §8) once the writer has committed this session; until then,
   // and without a database, this run's own sessions.
-  if (ports_.sessions && ports_.sessions->latestProgress(progress_) &&
-      progress_.profileId == profileId_ &&
-      std::string_view(progress_.routineId.data()) == routines_[selected_].id) {
-    store::showProgress(progress_, s);
+  if (const store::ProgressSnapshot* trend = in_.sessions.storedTrend(loop_)) {
+    store::showProgress(*trend, s);
     return;
   }
-  s.costHistory.assign(costHistory_.begin(), costHistory_.end());
+  s.costHistory.assign(in_.sessions.costHistory().begin(), in_.sessions.costHistory().end());
   s.verdict = display::TrendVerdict::NotEnoughData;
 }
 
-void FrameLoop::fillMessage() noexcept {
+void KioskScreens::fillMessage() noexcept {
   using display::MessageKind;
   auto& s = as<display::MessageScreen>(screens_[kMessage]);
-  const std::size_t k = kiosk_.messageSensor();
-  const char* where = k < sensors_ ? ports_.sources[k]->info().bus.c_str() : "";
-  switch (kiosk_.messageTopic()) {
+  const std::size_t k = loop_.kiosk.messageSensor();
+  const char* where = k < loop_.sensors ? loop_.ports.sources[k]->info().bus.c_str() : "";
+  switch (loop_.kiosk.messageTopic()) {
     case kiosk::MessageTopic::SensorMissing:
       s.kind = MessageKind::Warning;
       put(s.title, "Sensor %zu is not connected", k + 1);
@@ -377,22 +371,22 @@ void FrameLoop::fillMessage() noexcept {
 }
 
 // While the session is closed off the loop (a moment; seconds for a long routine on a slow box).
-void FrameLoop::fillScoring() noexcept {
+void KioskScreens::fillScoring() noexcept {
   auto& s = as<display::MessageScreen>(screens_[kMessage]);
   s.kind = display::MessageKind::Info;
   put(s.title, "Scoring your session...");
-  put(s.lines[0], "%zu frames graded. The result follows in a moment.", outcome_.frames);
+  put(s.lines[0], "%zu frames graded. The result follows in a moment.", loop_.session.outcome.frames);
   s.lines[1].clear();
 }
 
 // Technician mode (SPEC §9): what to press, the take as it is recorded, and where it went.
-void FrameLoop::fillTechnician(std::int64_t nowUs) noexcept {
+void KioskScreens::fillTechnician(std::int64_t nowUs) noexcept {
   using display::MessageKind;
   using kiosk::RecordStep;
-  const RecordStep step = kiosk_.recordStep();
+  const RecordStep step = loop_.kiosk.recordStep();
   if (step == RecordStep::Countdown) {
     auto& c = as<display::CountdownScreen>(screens_[kCountdown]);
-    const std::int64_t left = settings_.timings.countdownUs - (nowUs - kiosk_.enteredUs());
+    const std::int64_t left = loop_.settings.timings.countdownUs - (nowUs - loop_.kiosk.enteredUs());
     c.secondsLeft = static_cast<int>(std::max<std::int64_t>(0, (left + 999'999) / 1'000'000));
     put(c.routineName, "Recording an expert");
     put(c.hint, "Expert: stand still in the start pose for the first second");
@@ -401,14 +395,14 @@ void FrameLoop::fillTechnician(std::int64_t nowUs) noexcept {
   }
   if (step == RecordStep::Recording) {
     auto& s = as<display::SessionScreen>(screens_[kSession]);
-    const std::int64_t elapsed = kiosk_.recordingElapsedUs(nowUs);
-    s.user = user_;
+    const std::int64_t elapsed = loop_.kiosk.recordingElapsedUs(nowUs);
+    s.user = in_.voting.userInBodyFrame();
     s.showExpert = false;
     s.limbScores.fill(display::kUngraded);
     put(s.routineName, "Recording");
-    put(s.stepCaption, "Step %zu. NEXT: a new step begins. START: stop", kiosk_.stepsMarked() + 1);
-    const auto room = static_cast<float>(std::max<std::size_t>(settings_.recordMaxFrames, 1));
-    s.progress = std::clamp(static_cast<float>(recorder_.frames()) / room, 0.0f, 1.0f);
+    put(s.stepCaption, "Step %zu. NEXT: a new step begins. START: stop", loop_.kiosk.stepsMarked() + 1);
+    const auto room = static_cast<float>(std::max<std::size_t>(loop_.settings.recordMaxFrames, 1));
+    s.progress = std::clamp(static_cast<float>(in_.recording.framesRecorded()) / room, 0.0f, 1.0f);
     s.worstLimb.clear();
     put(s.notice, "%lld s recorded", static_cast<long long>(elapsed / 1'000'000));
     current_ = kSession;
@@ -421,25 +415,25 @@ void FrameLoop::fillTechnician(std::int64_t nowUs) noexcept {
       m.kind = MessageKind::Info;
       put(m.title, "Technician: record an expert");
       put(m.lines[0], "START: record after a countdown. NEXT: a step. START again: stop.");
-      put(m.lines[1], "NEXT now: leave. Saved into %s", settings_.recordFolder.c_str());
+      put(m.lines[1], "NEXT now: leave. Saved into %s", loop_.settings.recordFolder.c_str());
       break;
     case RecordStep::Saving:
       m.kind = MessageKind::Info;
       put(m.title, "Saving the recording...");
-      put(m.lines[0], "%zu frames", recorder_.frames());
+      put(m.lines[0], "%zu frames", in_.recording.framesRecorded());
       m.lines[1].clear();
       break;
     case RecordStep::Saved:
       m.kind = MessageKind::Success;
-      put(m.title, "Saved: %s", take_.name.data());
-      put(m.lines[0], "%.1f s, %zu step%s, in %s", take_.seconds, take_.steps,
-          take_.steps == 1 ? "" : "s", take_.where.data());
+      put(m.title, "Saved: %s", in_.recording.lastTake().name.data());
+      put(m.lines[0], "%.1f s, %zu step%s, in %s", in_.recording.lastTake().seconds, in_.recording.lastTake().steps,
+          in_.recording.lastTake().steps == 1 ? "" : "s", in_.recording.lastTake().where.data());
       put(m.lines[1], "%s", "Listed after the next restart. Trusted on this box only.");
       break;
     case RecordStep::Failed:
       m.kind = MessageKind::Error;
       put(m.title, "The recording was not saved");
-      put(m.lines[0], "%s", take_.where.data());
+      put(m.lines[0], "%s", in_.recording.lastTake().where.data());
       put(m.lines[1], "Press a button to go back.");
       break;
     case RecordStep::Countdown:
