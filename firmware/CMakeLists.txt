@@ -102,6 +102,16 @@ target_sources(tandem_firmware PRIVATE
   src/loop/realtime.cpp
   src/cli/cmd_kiosk.cpp
 )
+# The sensors opened from the configuration, and the one assembly of the kiosk (kiosk, demo,
+# screens).
+target_sources(tandem_firmware PRIVATE
+  src/sources/sensor_set.cpp
+  src/app/kiosk_display.cpp
+  src/app/kiosk_buttons.cpp
+  src/app/kiosk_assembly.cpp
+  src/app/kiosk_service.cpp
+  src/app/sample_screens.cpp
+)
 target_link_libraries(tandem_firmware PUBLIC tandem::input)
 # Routines shipped in this tree, for runs from a build folder (the package installs them to
 # /usr/share/tandem/routines, which is looked at first).

@@ -5,21 +5,15 @@
 // `tandem screens --kms [--device PATH] [--connector NAME] [--seconds N]` shows them instead on the
 // attached screen, N seconds each, so that a technician can check the screen and its mode.
 
-#include <poll.h>
-
 #include <charconv>
-#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <string>
 
+#include "app/sample_screens.hpp"
 #include "cli/command.hpp"
 #include "cli/command_line.hpp"
 #include "cli/number.hpp"
-#include "display/kms_backend.hpp"
-#include "display/offscreen_backend.hpp"
-#include "display/renderer.hpp"
-#include "display/samples.hpp"
 
 namespace tandem::cli {
 namespace {
@@ -38,61 +32,6 @@ Result<display::Size> parseSize(std::string_view text) {
                 "--size: '" + std::string(text) + "' is not WIDTHxHEIGHT (64..7680 x 64..4320)");
   }
   return s;
-}
-
-// Every sample screen on the attached screen, page-flipped on vsync, `seconds` each.
-int showOnKms(const display::KmsConfig& config, const display::RendererOptions& options,
-              double seconds) {
-  auto kms = display::KmsBackend::create(config);
-  if (!kms) {
-    std::fprintf(stderr, "tandem screens: %s\n", kms.error().message.c_str());
-    return kExitFailure;
-  }
-  display::KmsBackend& b = **kms;
-  auto renderer = display::Renderer::create(b.size(), options);
-  if (!renderer) {
-    std::fprintf(stderr, "tandem screens: %s\n", renderer.error().message.c_str());
-    return kExitFailure;
-  }
-  std::printf("showing on %s\n", b.describe().c_str());
-  for (const auto& [name, screen] : display::sampleScreens()) {
-    std::printf("%s\n", name.c_str());
-    std::fflush(stdout);
-    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
-    while (std::chrono::steady_clock::now() < until) {
-      // The last frame's flip: wait for its event on the DRM descriptor (as the frame loop does
-      // with its sensors beside it), at most a refresh at a time.
-      if (b.presentPending()) {
-        pollfd p{b.completionFd(), POLLIN, 0};
-        if (poll(&p, 1, 50) > 0) {
-          if (auto done = b.onCompletionReady(); !done) {
-            std::fprintf(stderr, "tandem screens: %s\n", done.error().message.c_str());
-            return kExitFailure;
-          }
-        }
-        continue;
-      }
-      auto ok = b.beginFrame();
-      if (ok) {
-        (*renderer)->render(screen, b.size());
-        ok = b.present();
-      }
-      if (!ok) {
-        std::fprintf(stderr, "tandem screens: %s\n", ok.error().message.c_str());
-        return kExitFailure;
-      }
-    }
-  }
-  const display::KmsCounters c = b.counters();
-  std::printf(
-      "%llu flips, %llu modesets, %llu unplugs, %llu frames dropped while unplugged, "
-      "%llu flip timeouts (%llu completed late)\n",
-      static_cast<unsigned long long>(c.flips), static_cast<unsigned long long>(c.modesets),
-      static_cast<unsigned long long>(c.unplugs),
-      static_cast<unsigned long long>(c.droppedWhileUnplugged),
-      static_cast<unsigned long long>(c.flipTimeouts),
-      static_cast<unsigned long long>(c.lateFlipEvents));
-  return kExitOk;
 }
 
 }  // namespace
@@ -138,7 +77,11 @@ int runScreens(std::span<const std::string_view> argv) {
     auto each = parseNumber(seconds.value_or("3"), "--seconds");
     if (!each || *each <= 0 || *each > 3600)
       return usage("--seconds is a number of seconds, 0 to 3600");
-    return showOnKms(config, options, *each);
+    if (auto shown = app::showSampleScreens(config, options, *each); !shown) {
+      std::fprintf(stderr, "tandem screens: %s\n", shown.error().message.c_str());
+      return kExitFailure;
+    }
+    return kExitOk;
   }
 
   std::error_code ec;
@@ -148,62 +91,10 @@ int runScreens(std::span<const std::string_view> argv) {
                  ec.message().c_str());
     return kExitFailure;
   }
-  auto backend = display::OffscreenBackend::create(*size);
-  if (!backend) {
-    std::fprintf(stderr, "tandem screens: %s\n", backend.error().message.c_str());
+  if (auto written = app::writeSampleScreens(*out, *size, options); !written) {
+    std::fprintf(stderr, "tandem screens: %s\n", written.error().message.c_str());
     return kExitFailure;
   }
-  auto renderer = display::Renderer::create(*size, options);
-  if (!renderer) {
-    std::fprintf(stderr, "tandem screens: %s\n", renderer.error().message.c_str());
-    return kExitFailure;
-  }
-  display::OffscreenBackend& b = **backend;
-  display::Renderer& r = **renderer;
-
-  const auto write = [&](const std::string& name, const display::Screen& screen) -> bool {
-    if (auto ok = b.beginFrame(); !ok) {
-      std::fprintf(stderr, "tandem screens: %s\n", ok.error().message.c_str());
-      return false;
-    }
-    r.render(screen, *size);
-    if (auto ok = b.present(); !ok) {
-      std::fprintf(stderr, "tandem screens: %s: %s\n", name.c_str(), ok.error().message.c_str());
-      return false;
-    }
-    const std::string path = (std::filesystem::path(*out) / (name + ".png")).string();
-    if (auto ok = b.writePng(path); !ok) {
-      std::fprintf(stderr, "tandem screens: %s\n", ok.error().message.c_str());
-      return false;
-    }
-    std::printf("%s\n", path.c_str());
-    return true;
-  };
-
-  for (const auto& [name, screen] : display::sampleScreens()) {
-    if (!write(name, screen)) return kExitFailure;
-  }
-  // The session again in the other expert style and the other palette.
-  const display::SessionScreen session = display::sampleSession();
-  r.setExpertStyle(options.expertStyle == display::ExpertStyle::Ghost
-                       ? display::ExpertStyle::Beside
-                       : display::ExpertStyle::Ghost);
-  if (!write(
-          "06-session-" +
-              std::string(options.expertStyle == display::ExpertStyle::Ghost ? "beside" : "ghost"),
-          session)) {
-    return kExitFailure;
-  }
-  r.setExpertStyle(options.expertStyle);
-  r.setPalette(options.palette == Palette::ColourBlindSafe ? Palette::BlueToRed
-                                                           : Palette::ColourBlindSafe);
-  if (!write(std::string("06-session-") +
-                 (options.palette == Palette::ColourBlindSafe ? "default-palette" : "colour-blind"),
-             session)) {
-    return kExitFailure;
-  }
-  std::fprintf(stderr, "tandem screens: %s, %s, %zu KiB of GPU memory\n", b.platform().c_str(),
-               b.glRenderer().c_str(), r.gpuBytes() / 1024);
   return kExitOk;
 }
 

@@ -5,16 +5,11 @@
 #include <filesystem>
 #include <memory>
 
-#include "cli/json.hpp"
+#include "app/kiosk_assembly.hpp"
 #include "config/config.hpp"
-#include "demo/demo_scene.hpp"
-#include "demo/png_tap.hpp"
 #include "demo/scripted_input.hpp"
-#include "display/kms_backend.hpp"
-#include "display/offscreen_backend.hpp"
-#include "display/renderer.hpp"
 #include "io/binary_file.hpp"
-#include "loop/gl_screen.hpp"
+#include "io/json_writer.hpp"
 #include "loop/virtual_routine.hpp"
 #include "routines/library.hpp"
 #include "store/session_db.hpp"
@@ -24,33 +19,21 @@ namespace tandem::demo {
 
 namespace {
 
-// Follows the run: starts the virtual person at the session's start, writes PNGs, watches the
-// sensor that vanishes. Everything it does per frame is fixed-size.
+// Follows the run: the states seen, the session's start and the result's, the result screen to
+// result.png (the assembly starts the virtual person and writes every Nth frame). Everything it
+// does per frame is fixed-size.
 class DemoObserver final : public loop::LoopObserver {
  public:
-  DemoObserver(Scene& scene, PngTap* tap, int everyNth)
-      : scene_(scene), tap_(tap), everyNth_(everyNth) {}
-
   void onState(kiosk::State from, kiosk::State to, std::int64_t nowUs) noexcept override {
     (void)from;
     if (states_.size() < states_.capacity()) states_.push_back(to);
-    if (to == kiosk::State::Session) {
-      sessionStartUs_ = nowUs;
-      scene_.person().begin(static_cast<double>(nowUs) * 1e-6);
-    }
-    if (to == kiosk::State::Scoring) scene_.person().standStill();
+    if (to == kiosk::State::Session) sessionStartUs_ = nowUs;
     if (to == kiosk::State::Result) resultUs_ = nowUs;
   }
   void onShown(std::uint64_t frame, kiosk::State state) noexcept override {
-    if (!tap_) return;
-    if (state == kiosk::State::Result && !resultWritten_) {
+    (void)frame;
+    if (tap_ && state == kiosk::State::Result && !resultWritten_)
       resultWritten_ = tap_->capture("result.png");
-    }
-    if (everyNth_ > 0 && frame % static_cast<std::uint64_t>(everyNth_) == 0) {
-      char name[32];
-      std::snprintf(name, sizeof name, "frame-%06llu.png", static_cast<unsigned long long>(frame));
-      tap_->capture(name);
-    }
   }
 
   std::vector<kiosk::State> states_ = [] {
@@ -61,11 +44,7 @@ class DemoObserver final : public loop::LoopObserver {
   std::int64_t sessionStartUs_ = -1;
   std::int64_t resultUs_ = -1;
   bool resultWritten_ = false;
-
- private:
-  Scene& scene_;
-  PngTap* tap_;
-  int everyNth_;
+  PngTap* tap_ = nullptr;
 };
 
 // The demo runs outside systemd: nothing to notify, but the loop feeds it as the kiosk's and
@@ -107,6 +86,87 @@ Quantiles quantiles(const loop::Histogram& h, double scale) {
   return {h.quantile(0.5) * scale, h.quantile(0.99) * scale};
 }
 
+// The shipped routine of the exercise (installed, or this source tree's when run from a build
+// folder); failing both, the same made here by the virtual Kinect's canonical expert.
+Result<std::vector<Routine>> demoRoutines(const DemoOptions& o, std::string& source) {
+  std::vector<Routine> routines;
+  std::vector<std::filesystem::path> folders;
+  if (!o.routinesDir.empty()) folders.push_back(o.routinesDir);
+  folders.push_back(config::kDefaultRoutinesDir);
+#ifdef TANDEM_SOURCE_ROUTINES_DIR
+  folders.push_back(TANDEM_SOURCE_ROUTINES_DIR);
+#endif
+  if (!o.routineFile.empty()) {
+    auto r = readRoutine(o.routineFile);
+    if (!r) return std::unexpected(r.error());
+    routines.push_back(std::move(*r));
+    source = o.routineFile;
+    folders.clear();
+  }
+  for (const auto& dir : folders) {
+    const routines::Library lib = routines::loadLibrary({dir});
+    if (const auto* e = lib.find(virt::exerciseName(o.exercise))) {
+      routines.push_back(e->routine);
+      source = e->path.string();
+      break;
+    }
+  }
+  if (routines.empty()) {
+    auto routine = loop::virtualRoutine(o.exercise);
+    if (!routine) return std::unexpected(routine.error());
+    routines.push_back(std::move(*routine));
+    source = "made now by the virtual Kinect";
+  }
+
+  return routines;
+}
+
+std::string summaryJson(const DemoOptions& o, const DemoOutcome& out) {
+  io::JsonWriter j;
+  j.beginObject();
+  j.key("exercise").value(virt::exerciseName(o.exercise));
+  j.key("mistake").value(o.mistake);
+  j.key("session_cost").value(static_cast<double>(out.session.sessionCost));
+  j.key("worst_limbs").beginArray();
+  for (const auto& w : out.worstLimbs) j.value(w);
+  j.endArray();
+  j.key("frames").value(static_cast<long long>(out.counters.shown));
+  j.key("fps").value(out.fps);
+  const Quantiles lat = quantiles(out.timings.latency, 1e-3);
+  j.key("latency_ms").beginObject().key("p50").value(lat.p50).key("p99").value(lat.p99).endObject();
+  j.key("stages_us").beginObject();
+  for (std::size_t s = 0; s < loop::kStageCount; ++s) {
+    const Quantiles q = quantiles(out.timings.stages[s], 1.0);
+    j.key(loop::kStageNames[s])
+        .beginObject()
+        .key("p50")
+        .value(q.p50)
+        .key("p99")
+        .value(q.p99)
+        .endObject();
+  }
+  j.endObject();
+  j.key("routine").value(out.routineSource);
+  j.key("sensors").value(o.level == loop::SourceLevel::Depth
+                             ? "virtual Kinect, depth through body tracking: front, left45"
+                             : "virtual Kinect, skeleton level: front, left45");
+  j.key("clock").value(o.fast ? "simulated" : "real time");
+  j.key("screen").value(out.offscreen ? "off-screen" : out.screen);
+  j.key("fused_frames").value(static_cast<long long>(out.counters.fused));
+  j.key("graded_frames").value(static_cast<long long>(out.counters.graded));
+  // Real time: the longest single step of the loop (the session's end included) and the longest
+  // wait between two watchdog feeds (systemd restarts the kiosk past WatchdogSec).
+  j.key("longest_step_ms").value(static_cast<double>(out.counters.longestStepUs) * 1e-3);
+  j.key("watchdog_max_gap_ms").value(static_cast<double>(out.counters.watchdogMaxGapUs) * 1e-3);
+  j.key("dtw_window").value(0LL);
+  if (!o.stateDir.empty()) {
+    j.key("stored").value(out.stored);
+    j.key("profile_id").value(static_cast<long long>(out.profileId));
+  }
+  j.endObject();
+  return j.str();
+}
+
 }  // namespace
 
 Intrinsics halfResolution(const Intrinsics& in) {
@@ -127,79 +187,8 @@ Result<DemoOutcome> runDemoSession(const DemoOptions& o, std::FILE* log) {
     clock = std::make_unique<loop::SimulatedClock>();
   else
     clock = std::make_unique<loop::SteadyClock>();
-
-  // The shipped routine of the exercise (installed, or this source tree's when run from a build
-  // folder); failing both, the same made here by the virtual Kinect's canonical expert.
-  std::vector<Routine> routines;
-  std::vector<std::filesystem::path> folders;
-  if (!o.routinesDir.empty()) folders.push_back(o.routinesDir);
-  folders.push_back(config::kDefaultRoutinesDir);
-#ifdef TANDEM_SOURCE_ROUTINES_DIR
-  folders.push_back(TANDEM_SOURCE_ROUTINES_DIR);
-#endif
-  if (!o.routineFile.empty()) {
-    auto r = readRoutine(o.routineFile);
-    if (!r) return std::unexpected(r.error());
-    routines.push_back(std::move(*r));
-    out.routineSource = o.routineFile;
-    folders.clear();
-  }
-  for (const auto& dir : folders) {
-    const routines::Library lib = routines::loadLibrary({dir});
-    if (const auto* e = lib.find(virt::exerciseName(o.exercise))) {
-      routines.push_back(e->routine);
-      out.routineSource = e->path.string();
-      break;
-    }
-  }
-  if (routines.empty()) {
-    auto routine = loop::virtualRoutine(o.exercise);
-    if (!routine) return std::unexpected(routine.error());
-    routines.push_back(std::move(*routine));
-    out.routineSource = "made now by the virtual Kinect";
-  }
-
-  SceneOptions so;
-  so.exercise = o.exercise;
-  so.mistake = o.mistake;
-  so.person = o.person;
-  so.intrinsics = o.sensorIntrinsics;
-  so.level = o.level;
-  auto scene = Scene::create(*clock, so);
-  if (!scene) return std::unexpected(scene.error());
-
-  // The attached screen when there is one, else off-screen.
-  std::unique_ptr<display::Backend> backend;
-  display::OffscreenBackend* offscreen = nullptr;
-  if (!o.offscreenOnly) {
-    auto kms = display::KmsBackend::create({});
-    if (kms) {
-      out.screen = (*kms)->describe();
-      backend = std::move(*kms);
-      out.offscreen = false;
-    } else if (log) {
-      std::fprintf(log, "no attached screen (%s): drawing off-screen\n",
-                   kms.error().message.c_str());
-    }
-  }
-  if (!backend) {
-    auto off = display::OffscreenBackend::create(o.size);
-    if (!off) return std::unexpected(off.error());
-    offscreen = off->get();
-    backend = std::move(*off);
-  }
-  auto renderer = display::Renderer::create(backend->size());
-  if (!renderer) return std::unexpected(renderer.error());
-  loop::GlScreen screen(*backend, **renderer);
-
-  std::unique_ptr<PngTap> tap;
-  if (offscreen && !o.outDir.empty()) tap = std::make_unique<PngTap>(*offscreen, o.outDir);
-  DemoObserver observer(**scene, tap.get(), o.everyNth);
-
-  ScriptedInput script;
-  const std::int64_t t0 = clock->nowUs();
-  script.add(t0 + static_cast<std::int64_t>(o.startPressS * 1e6), kiosk::Button::Start);
-  loop::InputPort* inputs[] = {&script};
+  auto routines = demoRoutines(o, out.routineSource);
+  if (!routines) return std::unexpected(routines.error());
 
   std::unique_ptr<store::SessionWriter> sessions;
   if (!o.stateDir.empty()) {
@@ -210,27 +199,54 @@ Result<DemoOutcome> runDemoSession(const DemoOptions& o, std::FILE* log) {
     if (!w) return std::unexpected(w.error());
     sessions = std::move(*w);
   }
-  UnsupervisedWatchdog watchdog;
 
-  loop::LoopSettings settings;
-  settings.feedback = o.feedback;
+  // The kiosk as `tandem kiosk` assembles it, on two virtual Kinects, the attached screen when
+  // there is one (else off-screen), and a script for its button.
+  DemoObserver observer;
+  ScriptedInput script;
+  UnsupervisedWatchdog watchdog;
+  app::KioskPlan plan;
+  config::SensorConfig front, left;
+  front.kind = left.kind = config::SensorKind::Virtual;
+  front.placement = "front";
+  left.placement = "left45";
+  plan.sensors = {front, left};
+  plan.scene.exercise = o.exercise;
+  plan.scene.mistake = o.mistake;
+  plan.scene.person = o.person;
+  plan.scene.intrinsics = o.sensorIntrinsics;
+  plan.scene.level = o.level;
+  plan.display.where = o.offscreenOnly ? app::DisplayPlan::Where::Offscreen
+                                       : app::DisplayPlan::Where::AttachedElseOffscreen;
+  plan.display.offscreenSize = o.size;
+  plan.display.pngDir = o.outDir;
+  plan.everyNth = o.everyNth;
+  plan.inputs = {&script};
+  plan.settings.feedback = o.feedback;
   if (o.sessionSeconds > 0)
-    settings.sessionLimitUs = static_cast<std::int64_t>(o.sessionSeconds * 1e6);
-  loop::LoopPorts ports;
-  ports.sources = (*scene)->sources();
-  ports.screen = &screen;
-  ports.inputs = inputs;
-  ports.observer = &observer;
-  ports.watchdog = &watchdog;
-  ports.sessions = sessions.get();
-  ports.profileId = out.profileId;
-  auto created = loop::FrameLoop::create(*clock, ports, routines, settings);
-  if (!created) return std::unexpected(created.error());
-  loop::FrameLoop& fl = **created;
+    plan.settings.sessionLimitUs = static_cast<std::int64_t>(o.sessionSeconds * 1e6);
+  plan.observer = &observer;
+  plan.watchdog = &watchdog;
+  plan.sessions = sessions.get();
+  plan.profileId = out.profileId;
+  const app::Report report = [log](service::LogLevel, const std::string& m) {
+    if (log) std::fprintf(log, "%s\n", m.c_str());
+  };
+  auto kiosk = app::Kiosk::assemble(*clock, *routines, std::move(plan), report);
+  if (!kiosk) return std::unexpected(kiosk.error());
+  Scene& scene = *(*kiosk)->sensors().scene;
+  PngTap* tap = (*kiosk)->display().tap();
+  observer.tap_ = tap;
+  out.offscreen = (*kiosk)->display().offscreen() != nullptr;
+  out.screen = (*kiosk)->display().description();
+
+  const std::int64_t t0 = clock->nowUs();
+  script.add(t0 + static_cast<std::int64_t>(o.startPressS * 1e6), kiosk::Button::Start);
+  loop::FrameLoop& fl = (*kiosk)->loop();
   if (auto s = fl.start(); !s) return std::unexpected(s.error());
 
   // A long routine gets its length and two minutes (calibration, countdown, result) at least.
-  const double routineS = static_cast<double>(routines[0].frames.size()) / 30.0;
+  const double routineS = static_cast<double>((*routines)[0].frames.size()) / 30.0;
   const std::int64_t limit =
       t0 + static_cast<std::int64_t>(std::max(o.limitS, routineS + 120.0) * 1e6);
   const std::int64_t wall0 = loop::monotonicNowNs();
@@ -255,7 +271,7 @@ Result<DemoOutcome> runDemoSession(const DemoOptions& o, std::FILE* log) {
       break;
     if (o.vanishSensor && observer.sessionStartUs_ >= 0 && observer.resultUs_ < 0) {
       const double inSession = static_cast<double>(now - observer.sessionStartUs_) * 1e-6;
-      auto& sensor = (*scene)->sensor(*o.vanishSensor);
+      auto& sensor = scene.sensor(*o.vanishSensor);
       if (!vanished && inSession >= o.vanishFromS) {
         sensor.setPresent(false);
         vanished = true;
@@ -302,49 +318,7 @@ Result<DemoOutcome> runDemoSession(const DemoOptions& o, std::FILE* log) {
   for (std::size_t i = 0; i < 3; ++i)
     out.worstLimbs[i] = std::string(limbName(out.session.worstLimbs[i]));
 
-  cli::JsonWriter j;
-  j.beginObject();
-  j.key("exercise").value(virt::exerciseName(o.exercise));
-  j.key("mistake").value(o.mistake);
-  j.key("session_cost").value(static_cast<double>(out.session.sessionCost));
-  j.key("worst_limbs").beginArray();
-  for (const auto& w : out.worstLimbs) j.value(w);
-  j.endArray();
-  j.key("frames").value(static_cast<long long>(out.counters.shown));
-  j.key("fps").value(out.fps);
-  const Quantiles lat = quantiles(out.timings.latency, 1e-3);
-  j.key("latency_ms").beginObject().key("p50").value(lat.p50).key("p99").value(lat.p99).endObject();
-  j.key("stages_us").beginObject();
-  for (std::size_t s = 0; s < loop::kStageCount; ++s) {
-    const Quantiles q = quantiles(out.timings.stages[s], 1.0);
-    j.key(loop::kStageNames[s])
-        .beginObject()
-        .key("p50")
-        .value(q.p50)
-        .key("p99")
-        .value(q.p99)
-        .endObject();
-  }
-  j.endObject();
-  j.key("routine").value(out.routineSource);
-  j.key("sensors").value(o.level == loop::SourceLevel::Depth
-                             ? "virtual Kinect, depth through body tracking: front, left45"
-                             : "virtual Kinect, skeleton level: front, left45");
-  j.key("clock").value(o.fast ? "simulated" : "real time");
-  j.key("screen").value(out.offscreen ? "off-screen" : out.screen);
-  j.key("fused_frames").value(static_cast<long long>(out.counters.fused));
-  j.key("graded_frames").value(static_cast<long long>(out.counters.graded));
-  // Real time: the longest single step of the loop (the session's end included) and the longest
-  // wait between two watchdog feeds (systemd restarts the kiosk past WatchdogSec).
-  j.key("longest_step_ms").value(static_cast<double>(out.counters.longestStepUs) * 1e-3);
-  j.key("watchdog_max_gap_ms").value(static_cast<double>(out.counters.watchdogMaxGapUs) * 1e-3);
-  j.key("dtw_window").value(0LL);
-  if (!o.stateDir.empty()) {
-    j.key("stored").value(out.stored);
-    j.key("profile_id").value(static_cast<long long>(out.profileId));
-  }
-  j.endObject();
-  out.summaryJson = j.str();
+  out.summaryJson = summaryJson(o, out);
   return out;
 }
 
