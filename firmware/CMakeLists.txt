@@ -45,9 +45,6 @@ install(TARGETS tandem RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # The frame loop, its sources and the kiosk state machine (SPEC §1, §10).
 target_sources(tandem_firmware PRIVATE
   src/loop/clock.cpp
-  src/loop/virtual_source.cpp
-  src/loop/replay_source.cpp
-  src/loop/kinect_source.cpp
   src/loop/tracking_stage.cpp
   src/loop/pairing.cpp
   src/loop/grading_stage.cpp
@@ -68,7 +65,6 @@ target_sources(tandem_firmware PRIVATE
 find_package(Threads REQUIRED)
 target_link_libraries(tandem_firmware PUBLIC Threads::Threads)
 target_sources(tandem_firmware PRIVATE
-  src/demo/demo_scene.cpp
   src/demo/png_tap.cpp
   src/demo/demo_run.cpp
   src/cli/cmd_demo.cpp
@@ -102,9 +98,14 @@ target_sources(tandem_firmware PRIVATE
   src/loop/realtime.cpp
   src/cli/cmd_kiosk.cpp
 )
-# The sensors opened from the configuration, and the one assembly of the kiosk (kiosk, demo,
+# The sources (virtual Kinects and their room, replays, Kinects), the configuration's sensors
+# opened from them, and the one assembly of the kiosk (kiosk, demo,
 # screens).
 target_sources(tandem_firmware PRIVATE
+  src/sources/virtual_source.cpp
+  src/sources/virtual_scene.cpp
+  src/sources/replay_source.cpp
+  src/sources/kinect_source.cpp
   src/sources/sensor_set.cpp
   src/app/kiosk_display.cpp
   src/app/kiosk_buttons.cpp

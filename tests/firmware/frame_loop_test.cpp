@@ -22,7 +22,7 @@
 #include "alloc_counter.hpp"
 #include "core/skeleton_text.hpp"
 #include "demo/demo_run.hpp"
-#include "demo/demo_scene.hpp"
+#include "sources/virtual_scene.hpp"
 #include "demo/scripted_input.hpp"
 #include "display/offscreen_backend.hpp"
 #include "display/renderer.hpp"
@@ -31,7 +31,7 @@
 #include "loop/button_port.hpp"
 #include "loop/frame_loop.hpp"
 #include "loop/pairing.hpp"
-#include "loop/replay_source.hpp"
+#include "sources/replay_source.hpp"
 #include "loop/virtual_routine.hpp"
 #include "store/session_writer.hpp"
 
@@ -118,9 +118,9 @@ TEST(FrameLoop, SteadyStateFramesAllocateNothingWithTwoSensors) {
   if (!test::allocationCountingAvailable())
     GTEST_SKIP() << "allocation counting is off under AddressSanitizer";
   SimulatedClock clock;
-  demo::SceneOptions so;
+  sources::SceneOptions so;
   so.intrinsics = demo::halfResolution(virt::kinectV1Intrinsics());
-  auto scene = demo::Scene::create(clock, so);
+  auto scene = sources::Scene::create(clock, so);
   ASSERT_TRUE(scene) << scene.error().message;
   auto routine = virtualRoutine(virt::Exercise::BarCurl, 14.0, so.intrinsics);  // 420 frames
   ASSERT_TRUE(routine) << routine.error().message;
@@ -163,9 +163,9 @@ TEST(FrameLoop, SteadyStateFramesAllocateNothingWithTwoSensors) {
 // reach the grading stage, which measures the session's noise floor on them when it begins.
 TEST(FrameLoop, TheSessionsNoiseFloorIsMeasuredOnTheCountdown) {
   SimulatedClock clock;
-  demo::SceneOptions so;
+  sources::SceneOptions so;
   so.intrinsics = demo::halfResolution(virt::kinectV1Intrinsics());
-  auto scene = demo::Scene::create(clock, so);
+  auto scene = sources::Scene::create(clock, so);
   ASSERT_TRUE(scene) << scene.error().message;
   auto routine = virtualRoutine(virt::Exercise::BarCurl, 6.0, so.intrinsics);
   ASSERT_TRUE(routine) << routine.error().message;
@@ -196,8 +196,8 @@ TEST(FrameLoop, TheSessionsNoiseFloorIsMeasuredOnTheCountdown) {
 
 TEST(FrameLoop, WatchdogIsFedOnlyWhileFramesReachTheScreen) {
   SimulatedClock clock;
-  ReplaySource a(standingRecording(300), {"replay", "a", "a"}, clock, true);
-  ReplaySource b(standingRecording(300), {"replay", "b", "b"}, clock, true);
+  sources::ReplaySource a(standingRecording(300), {"replay", "a", "a"}, clock, true);
+  sources::ReplaySource b(standingRecording(300), {"replay", "b", "b"}, clock, true);
   FrameSource* sources[] = {&a, &b};
   std::vector<Routine> routines{test::standingRoutine("stand", 60)};
   CountingWatchdog dog(clock);
@@ -258,7 +258,7 @@ TEST(FrameLoop, AnUnpluggedButtonIsDroppedSaidOnTheScreenAndTakenBackWhenItRetur
                         [&] { return back.load() ? std::exchange(second[0], -1) : -1; },
                         std::chrono::milliseconds(5)),
                     {30'000, 1'500'000}, clock);
-  ReplaySource a(standingRecording(300), {"replay", "a", "a"}, clock, true);
+  sources::ReplaySource a(standingRecording(300), {"replay", "a", "a"}, clock, true);
   FrameSource* sources[] = {&a};
   std::vector<Routine> routines{test::standingRoutine("stand", 60)};
   InputPort* inputs[] = {&button};
@@ -344,8 +344,8 @@ TEST(FrameLoop, ASessionWithNobodyInViewPausesThenEndsUnstored) {
     for (std::size_t k = presentFrames; k < frames.size(); ++k)
       frames[k].state.fill(TrackingState::NotTracked);
     SimulatedClock clock;
-    ReplaySource a(frames, {"replay", "a", "a"}, clock, false);
-    ReplaySource b(frames, {"replay", "b", "b"}, clock, false);
+    sources::ReplaySource a(frames, {"replay", "a", "a"}, clock, false);
+    sources::ReplaySource b(frames, {"replay", "b", "b"}, clock, false);
     FrameSource* sources[] = {&a, &b};
     std::vector<Routine> routines{test::standingRoutine("stand", 3000)};
     const auto dir = test::scratchDir("absent");
@@ -403,8 +403,8 @@ TEST(FrameLoop, NonFiniteJointsAreNotTrackedBeforeVotingAndGrading) {
     frames[k].position[(k + 7) % kJointCount].z() = std::numeric_limits<float>::infinity();
   }
   SimulatedClock clock;
-  ReplaySource a(frames, {"replay", "a", "a"}, clock, true);
-  ReplaySource b(frames, {"replay", "b", "b"}, clock, true);
+  sources::ReplaySource a(frames, {"replay", "a", "a"}, clock, true);
+  sources::ReplaySource b(frames, {"replay", "b", "b"}, clock, true);
   auto stage = TrackingStage::create(a);
   ASSERT_TRUE(stage);
   SensorFrame f;
@@ -468,14 +468,14 @@ class ReplaceableSource final : public FrameSource {
   bool replaced = false;
 
  private:
-  ReplaySource inner_;
+  sources::ReplaySource inner_;
 };
 
 // A sensor replaced on its port voids the calibration: the screen asks for a new one, the next
 // start calibrates first (not left out of the voting silently and for good).
 TEST(FrameLoop, AReplacedSensorVoidsTheCalibrationAndTheScreenAsksForANewOne) {
   SimulatedClock clock;
-  ReplaySource a(standingRecording(300), {"replay", "a", "a"}, clock, true);
+  sources::ReplaySource a(standingRecording(300), {"replay", "a", "a"}, clock, true);
   ReplaceableSource b(standingRecording(300), clock);
   FrameSource* sources[] = {&a, &b};
   std::vector<Routine> routines{test::standingRoutine("stand", 60)};
@@ -506,11 +506,11 @@ TEST(FrameLoop, AReplacedSensorVoidsTheCalibrationAndTheScreenAsksForANewOne) {
 
 TEST(FrameLoop, DepthSourcesGoThroughBodyTrackingIntoFusedFrames) {
   SimulatedClock clock;
-  demo::SceneOptions so;
+  sources::SceneOptions so;
   so.level = SourceLevel::Depth;
   so.placements = {"front"};
   so.intrinsics = demo::halfResolution(virt::kinectV1Intrinsics());
-  auto scene = demo::Scene::create(clock, so);
+  auto scene = sources::Scene::create(clock, so);
   ASSERT_TRUE(scene);
   LayoutOnlyScreen screen;
   LoopPorts ports;
@@ -535,7 +535,7 @@ TEST(ReplaySource, ASimulateFolderReplaysAsOneSensorPerSubfolderAtItsTimes) {
   for (const char* s : {"front", "left45"})
     std::ofstream(dir / s / "skeleton.csv") << encodeTandemCsv(frames);
   SimulatedClock clock;
-  auto sources = openReplay(dir.string(), clock, false);
+  auto sources = sources::openReplay(dir.string(), clock, false);
   ASSERT_TRUE(sources) << sources.error().message;
   ASSERT_EQ(sources->size(), 2u);
   EXPECT_EQ((*sources)[0]->info().bus, "front");
@@ -553,7 +553,7 @@ TEST(ReplaySource, ASimulateFolderReplaysAsOneSensorPerSubfolderAtItsTimes) {
   EXPECT_EQ(s.counters().dropped, 2u);
   fs::remove_all(dir);
 
-  auto missing = openReplay((dir / "nothing").string(), clock, false);
+  auto missing = sources::openReplay((dir / "nothing").string(), clock, false);
   ASSERT_FALSE(missing);
 }
 

@@ -8,7 +8,7 @@
 #include <string>
 
 #include "core/routine.hpp"
-#include "demo/demo_scene.hpp"
+#include "sources/virtual_scene.hpp"
 #include "loop/loop_ports.hpp"
 
 namespace tandem::test {

@@ -27,20 +27,20 @@ using kiosk::State;
 
 struct Rig {
   SimulatedClock clock;
-  std::unique_ptr<demo::Scene> scene;
+  std::unique_ptr<sources::Scene> scene;
   test::InstantScreen screen;
   demo::ScriptedInput script;
   InputPort* inputs[1] = {&script};
-  std::unique_ptr<test::PersonCue<demo::WaitingPerson>> cue;
+  std::unique_ptr<test::PersonCue<sources::WaitingPerson>> cue;
   std::unique_ptr<FrameLoop> loop;
 
   void create(LoopPorts ports, std::span<const Routine> routines, const LoopSettings& settings) {
-    demo::SceneOptions so;
+    sources::SceneOptions so;
     so.intrinsics = demo::halfResolution(virt::kinectV1Intrinsics());
-    auto sc = demo::Scene::create(clock, so);
+    auto sc = sources::Scene::create(clock, so);
     ASSERT_TRUE(sc) << sc.error().message;
     scene = std::move(*sc);
-    cue = std::make_unique<test::PersonCue<demo::WaitingPerson>>(scene->person());
+    cue = std::make_unique<test::PersonCue<sources::WaitingPerson>>(scene->person());
     ports.sources = scene->sources();
     ports.screen = &screen;
     ports.inputs = inputs;

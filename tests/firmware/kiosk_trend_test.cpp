@@ -71,18 +71,19 @@ TEST(KioskTrend, FiveImprovingVisitsReadImprovingAndTheExportHoldsFiveRows) {
 
   // The room: the person and two virtual Kinects (front, left45) at skeleton level.
   SimulatedClock clock;
-  RoomClockOf roomClock(clock);
+  sources::RoomClockOf roomClock(clock);
   const Intrinsics intr = demo::halfResolution(virt::kinectV1Intrinsics());
   auto person = std::make_shared<LearningPerson>(3, virt::Exercise::BarCurl);
   virt::VirtualRoom room(person, roomClock);
-  std::vector<std::unique_ptr<VirtualSource>> sensors;
+  std::vector<std::unique_ptr<sources::VirtualSource>> sensors;
   std::vector<FrameSource*> sources;
   for (const char* where : {"front", "left45"}) {
     virt::VirtualKinectOptions k;
     k.placement = *virt::namedPlacement(where);
     k.intrinsics = intr;
     k.seed = 3 * 131 + sensors.size() + 1;
-    sensors.push_back(std::make_unique<VirtualSource>(room, k, SourceLevel::Skeleton, clock));
+    sensors.push_back(
+        std::make_unique<sources::VirtualSource>(room, k, SourceLevel::Skeleton, clock));
     sources.push_back(sensors.back().get());
   }
   // The expert's bar curl (the virtual Kinect's canonical person, 8 s: two repetitions) and a

@@ -18,7 +18,7 @@
 #include "kms_scanout.hpp"
 #include "loop/frame_loop.hpp"
 #include "loop/gl_screen.hpp"
-#include "loop/replay_source.hpp"
+#include "sources/replay_source.hpp"
 
 namespace tandem::loop {
 namespace {
@@ -134,8 +134,8 @@ TEST(WedgedScreen, AFlipThatNeverCompletesStopsTheWatchdogAndSetsNoModeOnTheLoop
   GlScreen screen(backend, **renderer);
 
   SteadyClock clock;
-  ReplaySource a(standing(300), {"replay", "a", "a"}, clock, true);
-  ReplaySource b(standing(300), {"replay", "b", "b"}, clock, true);
+  sources::ReplaySource a(standing(300), {"replay", "a", "a"}, clock, true);
+  sources::ReplaySource b(standing(300), {"replay", "b", "b"}, clock, true);
   FrameSource* sources[] = {&a, &b};
   std::vector<Routine> routines{test::standingRoutine("stand", 60)};
   FeedClock dog(clock);

@@ -21,7 +21,7 @@ namespace tandem::app {
 
 struct KioskPlan {
   std::vector<config::SensorConfig> sensors;
-  demo::SceneOptions scene;  // the virtual person and sensors, where the sensors are virtual
+  sources::SceneOptions scene;  // the virtual person and sensors, where the sensors are virtual
   DisplayPlan display;
   int everyNth = 0;  // with a PNG tap: every Nth frame shown is written (0: none)
   std::optional<config::InputsConfig> buttons;  // nullopt: no buttons
@@ -63,7 +63,7 @@ class Kiosk {
     void onState(kiosk::State from, kiosk::State to, std::int64_t nowUs) noexcept override;
     void onShown(std::uint64_t frame, kiosk::State state) noexcept override;
     loop::LoopObserver* next = nullptr;
-    demo::Scene* scene = nullptr;
+    sources::Scene* scene = nullptr;
     demo::PngTap* tap = nullptr;
     int everyNth = 0;
   };

@@ -234,7 +234,7 @@ Result<DemoOutcome> runDemoSession(const DemoOptions& o, std::FILE* log) {
   };
   auto kiosk = app::Kiosk::assemble(*clock, *routines, std::move(plan), report);
   if (!kiosk) return std::unexpected(kiosk.error());
-  Scene& scene = *(*kiosk)->sensors().scene;
+  sources::Scene& scene = *(*kiosk)->sensors().scene;
   PngTap* tap = (*kiosk)->display().tap();
   observer.tap_ = tap;
   out.offscreen = (*kiosk)->display().offscreen() != nullptr;

@@ -10,18 +10,14 @@
 
 namespace tandem::loop {
 
-namespace {
-
-std::int64_t monotonicNs() noexcept {
+std::int64_t monotonicNowNs() noexcept {
   timespec ts{};
   clock_gettime(CLOCK_MONOTONIC, &ts);
   return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
 }
 
-}  // namespace
-
 SteadyClock::SteadyClock()
-    : originNs_(monotonicNs()),
+    : originNs_(monotonicNowNs()),
       timerFd_(timerfd_create(CLOCK_MONOTONIC, TFD_CLOEXEC | TFD_NONBLOCK)) {}
 
 SteadyClock::~SteadyClock() {
@@ -29,7 +25,7 @@ SteadyClock::~SteadyClock() {
 }
 
 std::int64_t SteadyClock::nowUs() const noexcept {
-  return (monotonicNs() - originNs_) / 1000;
+  return (monotonicNowNs() - originNs_) / 1000;
 }
 
 int SteadyClock::wait(std::span<pollfd> fds, std::int64_t deadlineUs) noexcept {

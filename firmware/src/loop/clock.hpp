@@ -25,6 +25,10 @@ namespace tandem::loop {
 
 inline constexpr std::int64_t kNever = std::numeric_limits<std::int64_t>::max();
 
+// CLOCK_MONOTONIC in nanoseconds: real time, also under SimulatedClock (frame arrivals, latency,
+// stage timings, watchdog gaps).
+std::int64_t monotonicNowNs() noexcept;
+
 class Clock {
  public:
   virtual ~Clock() = default;

@@ -60,6 +60,4 @@ class FrameSource {
   virtual void acknowledgeCalibration() noexcept {}
 };
 
-std::int64_t monotonicNowNs() noexcept;
-
 }  // namespace tandem::loop

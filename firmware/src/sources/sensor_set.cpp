@@ -1,7 +1,7 @@
 #include "sources/sensor_set.hpp"
 
-#include "loop/kinect_source.hpp"
-#include "loop/replay_source.hpp"
+#include "sources/kinect_source.hpp"
+#include "sources/replay_source.hpp"
 
 namespace tandem::sources {
 
@@ -34,7 +34,7 @@ Result<void> openKinect(const config::SensorConfig& s, std::size_t index, Sensor
   }
   auto k = set.usb->open(*pick);
   if (!k) return fail(k.error().code, "Kinect on " + pick->bus + ": " + k.error().message);
-  set.owned.push_back(std::make_unique<loop::KinectSource>(std::move(*k)));
+  set.owned.push_back(std::make_unique<KinectSource>(std::move(*k)));
   set.sources.push_back(set.owned.back().get());
   return {};
 }
@@ -42,7 +42,7 @@ Result<void> openKinect(const config::SensorConfig& s, std::size_t index, Sensor
 }  // namespace
 
 Result<SensorSet> openSensors(std::span<const config::SensorConfig> sensors, loop::Clock& clock,
-                              demo::SceneOptions scene) {
+                              SceneOptions scene) {
   SensorSet set;
   scene.placements.clear();
   for (const auto& s : sensors) {
@@ -50,7 +50,7 @@ Result<SensorSet> openSensors(std::span<const config::SensorConfig> sensors, loo
       scene.placements.push_back(s.placement.empty() ? "front" : s.placement);
   }
   if (!scene.placements.empty()) {
-    auto sc = demo::Scene::create(clock, scene);
+    auto sc = Scene::create(clock, scene);
     if (!sc) return std::unexpected(sc.error());
     set.scene = std::move(*sc);
   }
@@ -60,7 +60,7 @@ Result<SensorSet> openSensors(std::span<const config::SensorConfig> sensors, loo
     if (s.kind == config::SensorKind::Virtual) {
       set.sources.push_back(&set.scene->sensor(nextVirtual++));
     } else if (s.kind == config::SensorKind::Replay) {
-      auto r = loop::openReplay(s.path, clock, true);
+      auto r = openReplay(s.path, clock, true);
       if (!r) return fail(r.error().code, "sensors[" + std::to_string(i) + "]: " + r.error().message);
       for (auto& src : *r) {
         set.sources.push_back(src.get());

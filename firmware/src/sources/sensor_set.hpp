@@ -10,7 +10,7 @@
 
 #include "config/config.hpp"
 #include "core/result.hpp"
-#include "demo/demo_scene.hpp"
+#include "sources/virtual_scene.hpp"
 #include "kinect/usb.hpp"
 #include "loop/frame_source.hpp"
 
@@ -18,7 +18,7 @@ namespace tandem::sources {
 
 struct SensorSet {
   std::shared_ptr<kinect::UsbContext> usb;  // while any Kinect is open
-  std::unique_ptr<demo::Scene> scene;       // the virtual sensors' room, when there are any
+  std::unique_ptr<Scene> scene;       // the virtual sensors' room, when there are any
   std::vector<std::unique_ptr<loop::FrameSource>> owned;
   std::vector<loop::FrameSource*> sources;  // the loop's, in the configuration's order
 };
@@ -26,6 +26,6 @@ struct SensorSet {
 // scene: the virtual person and the virtual sensors' images; its placements are the virtual
 // sensors' of the configuration (front where none is given).
 Result<SensorSet> openSensors(std::span<const config::SensorConfig> sensors, loop::Clock& clock,
-                              demo::SceneOptions scene);
+                              SceneOptions scene);
 
 }  // namespace tandem::sources

@@ -17,33 +17,33 @@
 #include "loop/latest_slot.hpp"
 #include "virtual_kinect/virtual_kinect.hpp"
 
-namespace tandem::loop {
+namespace tandem::sources {
 
 // The room's clock is the loop's clock (the virtual person moves in loop time).
 class RoomClockOf final : public virt::RoomClock {
  public:
-  explicit RoomClockOf(const Clock& clock) : clock_(clock) {}
+  explicit RoomClockOf(const loop::Clock& clock) : clock_(clock) {}
   std::int64_t nowUs() const noexcept override { return clock_.nowUs(); }
 
  private:
-  const Clock& clock_;
+  const loop::Clock& clock_;
 };
 
-class VirtualSource final : public FrameSource {
+class VirtualSource final : public loop::FrameSource {
  public:
   VirtualSource(const virt::VirtualRoom& room, const virt::VirtualKinectOptions& options,
-                SourceLevel level, Clock& clock);
+                loop::SourceLevel level, loop::Clock& clock);
   ~VirtualSource() override;
   VirtualSource(const VirtualSource&) = delete;
   VirtualSource& operator=(const VirtualSource&) = delete;
 
   const SensorInfo& info() const override { return kinect_.info(); }
-  SourceLevel level() const noexcept override { return level_; }
+  loop::SourceLevel level() const noexcept override { return level_; }
   Intrinsics intrinsics() const noexcept override { return kinect_.intrinsics(); }
   Result<void> start() override;
   void stop() noexcept override;
   int readyFd() const noexcept override { return eventFd_; }
-  bool take(SensorFrame& out) noexcept override;
+  bool take(loop::SensorFrame& out) noexcept override;
   SensorCounters counters() const noexcept override;
   std::optional<Vec3> gravity() const noexcept override { return gravity_; }
 
@@ -54,10 +54,10 @@ class VirtualSource final : public FrameSource {
   void run(int token) noexcept;
 
   virt::VirtualKinect kinect_;  // producer thread only, once started
-  SourceLevel level_;
-  Clock& clock_;
+  loop::SourceLevel level_;
+  loop::Clock& clock_;
   std::optional<Vec3> gravity_;
-  LatestSlot<SensorFrame> slot_;
+  loop::LatestSlot<loop::SensorFrame> slot_;
   int eventFd_ = -1;
   std::thread thread_;
   std::atomic<bool> stop_{false};
@@ -66,4 +66,4 @@ class VirtualSource final : public FrameSource {
   std::atomic<SensorState> state_{SensorState::Stopped};
 };
 
-}  // namespace tandem::loop
+}  // namespace tandem::sources

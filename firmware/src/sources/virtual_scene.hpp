@@ -13,10 +13,10 @@
 #include <vector>
 
 #include "loop/clock.hpp"
-#include "loop/virtual_source.hpp"
+#include "sources/virtual_source.hpp"
 #include "virtual_kinect/motion.hpp"
 
-namespace tandem::demo {
+namespace tandem::sources {
 
 struct SceneOptions {
   virt::Exercise exercise = virt::Exercise::BarCurl;
@@ -50,16 +50,16 @@ class Scene {
   static Result<std::unique_ptr<Scene>> create(loop::Clock& clock, const SceneOptions& options);
 
   std::span<loop::FrameSource* const> sources() const noexcept { return pointers_; }
-  loop::VirtualSource& sensor(std::size_t i) noexcept { return *sensors_[i]; }
+  VirtualSource& sensor(std::size_t i) noexcept { return *sensors_[i]; }
   WaitingPerson& person() noexcept { return *person_; }
 
  private:
   Scene() = default;
-  std::unique_ptr<loop::RoomClockOf> roomClock_;
+  std::unique_ptr<RoomClockOf> roomClock_;
   std::shared_ptr<WaitingPerson> person_;
   std::unique_ptr<virt::VirtualRoom> room_;
-  std::vector<std::unique_ptr<loop::VirtualSource>> sensors_;
+  std::vector<std::unique_ptr<VirtualSource>> sensors_;
   std::vector<loop::FrameSource*> pointers_;
 };
 
-}  // namespace tandem::demo
+}  // namespace tandem::sources

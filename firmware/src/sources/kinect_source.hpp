@@ -11,22 +11,22 @@
 #include "kinect/usb.hpp"
 #include "loop/frame_source.hpp"
 
-namespace tandem::loop {
+namespace tandem::sources {
 
-class KinectSource final : public FrameSource {
+class KinectSource final : public loop::FrameSource {
  public:
   static constexpr std::int64_t kPollUs = 2'000;
 
   explicit KinectSource(std::unique_ptr<kinect::KinectSensor> sensor);
 
   const SensorInfo& info() const override { return sensor_->info(); }
-  SourceLevel level() const noexcept override { return SourceLevel::Depth; }
+  loop::SourceLevel level() const noexcept override { return loop::SourceLevel::Depth; }
   Intrinsics intrinsics() const noexcept override { return sensor_->intrinsics(); }
   Result<void> start() override { return sensor_->start(); }
   void stop() noexcept override { sensor_->stop(); }
   int readyFd() const noexcept override { return -1; }
   std::int64_t nextDueUs(std::int64_t nowUs) const noexcept override { return nowUs + kPollUs; }
-  bool take(SensorFrame& out) noexcept override;
+  bool take(loop::SensorFrame& out) noexcept override;
   SensorCounters counters() const noexcept override { return sensor_->counters(); }
   std::optional<Vec3> gravity() const noexcept override { return sensor_->gravity(); }
   bool calibrationInvalid() const noexcept override { return sensor_->calibrationInvalid(); }
@@ -38,7 +38,7 @@ class KinectSource final : public FrameSource {
 
 // Every attached Kinect camera, opened, in the order the bus lists them (the first is the main
 // sensor). Errors name the cause (permission and the udev rule, busy, no device).
-Result<std::vector<std::unique_ptr<FrameSource>>> openKinects(kinect::UsbContext& usb,
+Result<std::vector<std::unique_ptr<loop::FrameSource>>> openKinects(kinect::UsbContext& usb,
                                                               std::size_t wanted);
 
-}  // namespace tandem::loop
+}  // namespace tandem::sources

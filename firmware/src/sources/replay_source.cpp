@@ -1,4 +1,4 @@
-#include "loop/replay_source.hpp"
+#include "sources/replay_source.hpp"
 
 #include <algorithm>
 #include <filesystem>
@@ -6,9 +6,9 @@
 #include "core/skeleton_text.hpp"
 #include "io/text_file.hpp"
 
-namespace tandem::loop {
+namespace tandem::sources {
 
-ReplaySource::ReplaySource(std::vector<Skeleton> frames, SensorInfo info, const Clock& clock,
+ReplaySource::ReplaySource(std::vector<Skeleton> frames, SensorInfo info, const loop::Clock& clock,
                            bool repeat)
     : frames_(std::move(frames)), info_(std::move(info)), clock_(clock), repeat_(repeat) {}
 
@@ -36,11 +36,11 @@ std::int64_t ReplaySource::dueUs(std::size_t k) const noexcept {
 }
 
 std::int64_t ReplaySource::nextDueUs(std::int64_t) const noexcept {
-  if (!started_ || next_ >= frames_.size()) return kNever;
+  if (!started_ || next_ >= frames_.size()) return loop::kNever;
   return dueUs(next_);
 }
 
-bool ReplaySource::take(SensorFrame& out) noexcept {
+bool ReplaySource::take(loop::SensorFrame& out) noexcept {
   if (!started_ || frames_.empty()) return false;
   const std::int64_t now = clock_.nowUs();
   bool any = false;
@@ -65,7 +65,7 @@ bool ReplaySource::take(SensorFrame& out) noexcept {
                     static_cast<std::int64_t>(newestPass) * durationUs();
   out.skeleton.timestampUs = out.timestampUs;
   out.sequence = static_cast<std::uint32_t>(newest);
-  out.arrivalNs = monotonicNowNs();
+  out.arrivalNs = loop::monotonicNowNs();
   ++delivered_;
   return true;
 }
@@ -82,8 +82,8 @@ SensorCounters ReplaySource::counters() const noexcept {
 
 namespace {
 
-Result<std::unique_ptr<FrameSource>> openFile(const std::filesystem::path& file, std::string name,
-                                              const Clock& clock, bool repeat) {
+Result<std::unique_ptr<loop::FrameSource>> openFile(const std::filesystem::path& file, std::string name,
+                                              const loop::Clock& clock, bool repeat) {
   auto text = io::readTextFile(file.string());
   if (!text) return std::unexpected(text.error());
   const auto format = detectSkeletonFormat(*text);
@@ -99,10 +99,10 @@ Result<std::unique_ptr<FrameSource>> openFile(const std::filesystem::path& file,
 
 }  // namespace
 
-Result<std::vector<std::unique_ptr<FrameSource>>> openReplay(const std::string& path,
-                                                             const Clock& clock, bool repeat) {
+Result<std::vector<std::unique_ptr<loop::FrameSource>>> openReplay(const std::string& path,
+                                                             const loop::Clock& clock, bool repeat) {
   namespace fs = std::filesystem;
-  std::vector<std::unique_ptr<FrameSource>> out;
+  std::vector<std::unique_ptr<loop::FrameSource>> out;
   std::error_code ec;
   if (!fs::is_directory(path, ec)) {
     auto s = openFile(path, fs::path(path).stem().string(), clock, repeat);
@@ -126,4 +126,4 @@ Result<std::vector<std::unique_ptr<FrameSource>>> openReplay(const std::string& 
   return out;
 }
 
-}  // namespace tandem::loop
+}  // namespace tandem::sources

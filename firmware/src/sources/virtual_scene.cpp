@@ -1,10 +1,10 @@
-#include "demo/demo_scene.hpp"
+#include "sources/virtual_scene.hpp"
 
-namespace tandem::demo {
+namespace tandem::sources {
 
 Result<std::unique_ptr<Scene>> Scene::create(loop::Clock& clock, const SceneOptions& o) {
   std::unique_ptr<Scene> s(new Scene());
-  s->roomClock_ = std::make_unique<loop::RoomClockOf>(clock);
+  s->roomClock_ = std::make_unique<RoomClockOf>(clock);
   auto perf = std::make_shared<virt::Performance>(virt::exerciseClip(o.exercise, o.mistake),
                                                   virt::PersonVariation::fromSeed(o.person));
   s->person_ = std::make_shared<WaitingPerson>(perf);
@@ -16,10 +16,10 @@ Result<std::unique_ptr<Scene>> Scene::create(loop::Clock& clock, const SceneOpti
     k.placement = *p;
     k.intrinsics = o.intrinsics;
     k.seed = o.person * 131 + i + 1;
-    s->sensors_.push_back(std::make_unique<loop::VirtualSource>(*s->room_, k, o.level, clock));
+    s->sensors_.push_back(std::make_unique<VirtualSource>(*s->room_, k, o.level, clock));
     s->pointers_.push_back(s->sensors_.back().get());
   }
   return s;
 }
 
-}  // namespace tandem::demo
+}  // namespace tandem::sources

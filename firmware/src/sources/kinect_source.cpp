@@ -1,11 +1,11 @@
-#include "loop/kinect_source.hpp"
+#include "sources/kinect_source.hpp"
 
-namespace tandem::loop {
+namespace tandem::sources {
 
 KinectSource::KinectSource(std::unique_ptr<kinect::KinectSensor> sensor)
     : sensor_(std::move(sensor)) {}
 
-bool KinectSource::take(SensorFrame& out) noexcept {
+bool KinectSource::take(loop::SensorFrame& out) noexcept {
   if (!sensor_->takeLatest(out.depth)) return false;
   out.timestampUs = out.depth.timestampUs;
   out.sequence = out.depth.sequence;
@@ -15,12 +15,12 @@ bool KinectSource::take(SensorFrame& out) noexcept {
   return true;
 }
 
-Result<std::vector<std::unique_ptr<FrameSource>>> openKinects(kinect::UsbContext& usb,
+Result<std::vector<std::unique_ptr<loop::FrameSource>>> openKinects(kinect::UsbContext& usb,
                                                               std::size_t wanted) {
   auto devices = usb.enumerate();
   if (!devices) return std::unexpected(devices.error());
   if (devices->empty()) return fail(ErrorCode::NotFound, "no Kinect v1 camera on the USB bus");
-  std::vector<std::unique_ptr<FrameSource>> out;
+  std::vector<std::unique_ptr<loop::FrameSource>> out;
   for (const auto& d : *devices) {
     if (out.size() == wanted) break;
     auto s = usb.open(d);
@@ -30,4 +30,4 @@ Result<std::vector<std::unique_ptr<FrameSource>>> openKinects(kinect::UsbContext
   return out;
 }
 
-}  // namespace tandem::loop
+}  // namespace tandem::sources
