@@ -65,7 +65,6 @@ target_sources(tandem_firmware PRIVATE
 find_package(Threads REQUIRED)
 target_link_libraries(tandem_firmware PUBLIC Threads::Threads)
 target_sources(tandem_firmware PRIVATE
-  src/demo/png_tap.cpp
   src/demo/demo_run.cpp
   src/cli/cmd_demo.cpp
 )
@@ -107,6 +106,7 @@ target_sources(tandem_firmware PRIVATE
   src/sources/replay_source.cpp
   src/sources/kinect_source.cpp
   src/sources/sensor_set.cpp
+  src/app/png_tap.cpp
   src/app/kiosk_display.cpp
   src/app/kiosk_buttons.cpp
   src/app/kiosk_assembly.cpp

@@ -23,8 +23,8 @@ void Kiosk::Observer::onShown(std::uint64_t frame, kiosk::State state) noexcept 
 Kiosk::~Kiosk() = default;  // the loop first (it stops), then what it used
 
 Result<std::unique_ptr<Kiosk>> Kiosk::assemble(loop::Clock& clock,
-                                               std::span<const Routine> routines,
-                                               KioskPlan plan, const Report& report) {
+                                               std::span<const Routine> routines, KioskPlan plan,
+                                               const Report& report) {
   std::unique_ptr<Kiosk> k(new Kiosk());
   auto sensors = sources::openSensors(plan.sensors, clock, plan.scene);
   if (!sensors) return std::unexpected(sensors.error());
@@ -33,7 +33,8 @@ Result<std::unique_ptr<Kiosk>> Kiosk::assemble(loop::Clock& clock,
   auto display = KioskDisplay::open(plan.display);
   if (!display) return std::unexpected(display.error());
   k->display_ = std::move(*display);
-  if (k->display_->attached()) report(service::LogLevel::Info, "screen: " + k->display_->description());
+  if (k->display_->attached())
+    report(service::LogLevel::Info, "screen: " + k->display_->description());
   if (!k->display_->fallbackReason().empty()) {
     report(service::LogLevel::Info,
            "no attached screen (" + k->display_->fallbackReason() + "): drawing off-screen");
@@ -62,9 +63,9 @@ Result<std::unique_ptr<Kiosk>> Kiosk::assemble(loop::Clock& clock,
     for (const auto* src : k->sensors_.sources)
       k->identities_.push_back({src->info().serial, src->info().bus, src->gravity()});
     // The identities as the calibration found the sensors: their gravity then, not at start.
-    ports.storeCalibration = [store = &*k->calibrationStore_, identities = k->identities_,
-                              report](const Calibration& c,
-                                      std::span<const std::optional<Vec3>> gravityThen) {
+    ports.storeCalibration = [store = &*k->calibrationStore_, identities = k->identities_, report](
+                                 const Calibration& c,
+                                 std::span<const std::optional<Vec3>> gravityThen) {
       std::vector<SensorIdentity> now = identities;
       for (std::size_t s = 0; s < now.size() && s < gravityThen.size(); ++s)
         now[s].gravity = gravityThen[s];

@@ -45,8 +45,8 @@ class Kiosk {
   // routines: the library, which outlives the kiosk. report: what the journal (or the terminal)
   // is told while assembling.
   static Result<std::unique_ptr<Kiosk>> assemble(loop::Clock& clock,
-                                                 std::span<const Routine> routines,
-                                                 KioskPlan plan, const Report& report);
+                                                 std::span<const Routine> routines, KioskPlan plan,
+                                                 const Report& report);
   ~Kiosk();
   Kiosk(const Kiosk&) = delete;
   Kiosk& operator=(const Kiosk&) = delete;
@@ -64,7 +64,7 @@ class Kiosk {
     void onShown(std::uint64_t frame, kiosk::State state) noexcept override;
     loop::LoopObserver* next = nullptr;
     sources::Scene* scene = nullptr;
-    demo::PngTap* tap = nullptr;
+    PngTap* tap = nullptr;
     int everyNth = 0;
   };
 

@@ -32,7 +32,7 @@ Result<std::unique_ptr<KioskDisplay>> KioskDisplay::open(const DisplayPlan& plan
   d->renderer_ = std::move(*renderer);
   d->screen_ = std::make_unique<loop::GlScreen>(*d->backend_, *d->renderer_);
   if (d->offscreen_ && !plan.pngDir.empty())
-    d->tap_ = std::make_unique<demo::PngTap>(*d->offscreen_, plan.pngDir);
+    d->tap_ = std::make_unique<PngTap>(*d->offscreen_, plan.pngDir);
   return d;
 }
 

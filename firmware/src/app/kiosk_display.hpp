@@ -7,7 +7,7 @@
 #include <memory>
 #include <string>
 
-#include "demo/png_tap.hpp"
+#include "app/png_tap.hpp"
 #include "display/kms_backend.hpp"
 #include "display/offscreen_backend.hpp"
 #include "display/renderer.hpp"
@@ -36,9 +36,9 @@ class KioskDisplay {
   loop::ScreenSink& screen() noexcept { return *screen_; }
   display::Backend& backend() noexcept { return *backend_; }
   display::Renderer& renderer() noexcept { return *renderer_; }
-  display::KmsBackend* attached() noexcept { return attached_; }      // null off-screen
+  display::KmsBackend* attached() noexcept { return attached_; }          // null off-screen
   display::OffscreenBackend* offscreen() noexcept { return offscreen_; }  // null on KMS
-  demo::PngTap* tap() noexcept { return tap_.get(); }
+  PngTap* tap() noexcept { return tap_.get(); }
   // The attached screen in words, or why it was not used (AttachedElseOffscreen).
   const std::string& description() const noexcept { return description_; }
   const std::string& fallbackReason() const noexcept { return fallbackReason_; }
@@ -50,7 +50,7 @@ class KioskDisplay {
   display::OffscreenBackend* offscreen_ = nullptr;
   std::unique_ptr<display::Renderer> renderer_;
   std::unique_ptr<loop::GlScreen> screen_;
-  std::unique_ptr<demo::PngTap> tap_;
+  std::unique_ptr<PngTap> tap_;
   std::string description_, fallbackReason_;
 };
 

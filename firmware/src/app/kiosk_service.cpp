@@ -144,9 +144,9 @@ Result<void> runKioskService(const config::Config& cfg) {
   for (const auto& m : rt.messages)
     log.write(rt.fifo || rt.locked ? LogLevel::Info : LogLevel::Warning, m);
   if (auto s = fl.start(); !s) return failed(s.error().message);
-  log.write(LogLevel::Notice, "kiosk running: " +
-                                  std::to_string((*kiosk)->sensors().sources.size()) +
-                                  " sensors, " + std::to_string(routineList.size()) + " routines");
+  log.write(LogLevel::Notice,
+            "kiosk running: " + std::to_string((*kiosk)->sensors().sources.size()) + " sensors, " +
+                std::to_string(routineList.size()) + " routines");
   while (!signals.quit.load()) fl.step();
   fl.stop();
   log.write(LogLevel::Notice,

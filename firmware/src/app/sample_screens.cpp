@@ -43,8 +43,8 @@ Result<void> writeSampleScreens(const std::string& dir, display::Size size,
   r.setExpertStyle(options.expertStyle);
   const bool colourBlind = options.palette == Palette::ColourBlindSafe;
   r.setPalette(colourBlind ? Palette::BlueToRed : Palette::ColourBlindSafe);
-  if (auto ok = write(std::string("06-session-") + (colourBlind ? "default-palette" : "colour-blind"),
-                      session);
+  if (auto ok = write(
+          std::string("06-session-") + (colourBlind ? "default-palette" : "colour-blind"), session);
       !ok)
     return ok;
   std::fprintf(stderr, "tandem screens: %s, %s, %zu KiB of GPU memory\n", b.platform().c_str(),

@@ -44,7 +44,7 @@ class DemoObserver final : public loop::LoopObserver {
   std::int64_t sessionStartUs_ = -1;
   std::int64_t resultUs_ = -1;
   bool resultWritten_ = false;
-  PngTap* tap_ = nullptr;
+  app::PngTap* tap_ = nullptr;
 };
 
 // The demo runs outside systemd: nothing to notify, but the loop feeds it as the kiosk's and
@@ -235,7 +235,7 @@ Result<DemoOutcome> runDemoSession(const DemoOptions& o, std::FILE* log) {
   auto kiosk = app::Kiosk::assemble(*clock, *routines, std::move(plan), report);
   if (!kiosk) return std::unexpected(kiosk.error());
   sources::Scene& scene = *(*kiosk)->sensors().scene;
-  PngTap* tap = (*kiosk)->display().tap();
+  app::PngTap* tap = (*kiosk)->display().tap();
   observer.tap_ = tap;
   out.offscreen = (*kiosk)->display().offscreen() != nullptr;
   out.screen = (*kiosk)->display().description();

@@ -22,8 +22,9 @@ FrameLoop::FrameLoop(Clock& clock, LoopPorts ports, std::span<const Routine> rou
     : clock_(clock),
       ports_(std::move(ports)),
       settings_(s),
-      context_{clock_,  settings_, ports_,    routines, ports_.sources.size(), kiosk_,
-               *this,   counters_, timings_,  {},       {},                    true},
+      context_{clock_, settings_, ports_,    routines, ports_.sources.size(),
+               kiosk_, *this,     counters_, timings_, {},
+               {},     true},
       screens_(context_, {sensors_, calibration_, voting_, grading_, sessions_, recording_}) {}
 
 FrameLoop::~FrameLoop() {

@@ -115,7 +115,7 @@ class FrameLoop final : private KioskEvents {
   std::int64_t lastDrawUs_ = 0;
   std::int64_t lastShownUs_ = 0;
   std::int64_t lastFedUs_ = -1'000'000'000;
-  std::int64_t lastFedNs_ = 0;  // real time of the last feed (0: none yet)
+  std::int64_t lastFedNs_ = 0;         // real time of the last feed (0: none yet)
   std::int64_t drawnArrivalNs_ = 0;    // arrival of the newest sensor frame in the drawn frame
   std::int64_t pendingArrivalNs_ = 0;  // the same for the frame awaiting its flip
   std::int64_t fusedArrivalNs_ = 0;    // the latest fused frame's earliest arrival

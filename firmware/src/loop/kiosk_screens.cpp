@@ -54,8 +54,8 @@ void KioskScreens::reserve() {
   for (const Routine& r : loop_.routines) {
     RoutineEntry e;
     e.name = r.name;
-    const double seconds =
-        static_cast<double>(r.frames.size()) * static_cast<double>(loop_.settings.framePeriodUs) * 1e-6;
+    const double seconds = static_cast<double>(r.frames.size()) *
+                           static_cast<double>(loop_.settings.framePeriodUs) * 1e-6;
     char buf[64];
     std::snprintf(buf, sizeof buf, "%d:%02d · %zu step%s", static_cast<int>(seconds) / 60,
                   static_cast<int>(std::lround(seconds)) % 60, r.steps.size(),
@@ -179,9 +179,9 @@ void KioskScreens::fillCalibration(std::int64_t) noexcept {
     s.sensors[k].connected = (loop_.kiosk.present() & (1u << k)) != 0;
     turnForScreen(in_.sensors.lastSeen(k), s.sensors[k].skeleton);
   }
-  s.progress =
-      std::min(1.0f, static_cast<float>(in_.calibration.framesCollected()) /
-                         static_cast<float>(std::max<std::size_t>(loop_.settings.calibrationFrames, 1)));
+  s.progress = std::min(
+      1.0f, static_cast<float>(in_.calibration.framesCollected()) /
+                static_cast<float>(std::max<std::size_t>(loop_.settings.calibrationFrames, 1)));
   switch (loop_.kiosk.calibrationStep()) {
     case kiosk::CalibrationStep::Collecting:
       s.phase = CalibrationPhase::Collecting;
@@ -255,8 +255,8 @@ void KioskScreens::fillSession(std::int64_t nowUs) noexcept {
             ? "Well done: relax"
             : "Follow the expert");
   s.progress = std::clamp(
-      static_cast<float>(elapsed) /
-          static_cast<float>(static_cast<std::int64_t>(r.frames.size()) * loop_.settings.framePeriodUs),
+      static_cast<float>(elapsed) / static_cast<float>(static_cast<std::int64_t>(r.frames.size()) *
+                                                       loop_.settings.framePeriodUs),
       0.0f, 1.0f);
   s.worstLimb.clear();
   if (loop_.kiosk.sessionFeedback()) {
@@ -292,7 +292,9 @@ void KioskScreens::fillResult() noexcept {
   // Only the limbs that were off are named. The strings move between the list and a spare
   // list (their buffers with them), so that neither shrinking nor growing allocates.
   std::size_t bad = 0;
-  while (bad < loop_.session.outcome.worstLimbs.size() && loop_.session.outcome.worstScores[bad] < kPointOutBelow) ++bad;
+  while (bad < loop_.session.outcome.worstLimbs.size() &&
+         loop_.session.outcome.worstScores[bad] < kPointOutBelow)
+    ++bad;
   while (s.worstLimbs.size() > bad) {
     spareLimbNames_.push_back(std::move(s.worstLimbs.back()));
     s.worstLimbs.pop_back();
@@ -375,7 +377,8 @@ void KioskScreens::fillScoring() noexcept {
   auto& s = as<display::MessageScreen>(screens_[kMessage]);
   s.kind = display::MessageKind::Info;
   put(s.title, "Scoring your session...");
-  put(s.lines[0], "%zu frames graded. The result follows in a moment.", loop_.session.outcome.frames);
+  put(s.lines[0], "%zu frames graded. The result follows in a moment.",
+      loop_.session.outcome.frames);
   s.lines[1].clear();
 }
 
@@ -386,7 +389,8 @@ void KioskScreens::fillTechnician(std::int64_t nowUs) noexcept {
   const RecordStep step = loop_.kiosk.recordStep();
   if (step == RecordStep::Countdown) {
     auto& c = as<display::CountdownScreen>(screens_[kCountdown]);
-    const std::int64_t left = loop_.settings.timings.countdownUs - (nowUs - loop_.kiosk.enteredUs());
+    const std::int64_t left =
+        loop_.settings.timings.countdownUs - (nowUs - loop_.kiosk.enteredUs());
     c.secondsLeft = static_cast<int>(std::max<std::int64_t>(0, (left + 999'999) / 1'000'000));
     put(c.routineName, "Recording an expert");
     put(c.hint, "Expert: stand still in the start pose for the first second");
@@ -400,7 +404,8 @@ void KioskScreens::fillTechnician(std::int64_t nowUs) noexcept {
     s.showExpert = false;
     s.limbScores.fill(display::kUngraded);
     put(s.routineName, "Recording");
-    put(s.stepCaption, "Step %zu. NEXT: a new step begins. START: stop", loop_.kiosk.stepsMarked() + 1);
+    put(s.stepCaption, "Step %zu. NEXT: a new step begins. START: stop",
+        loop_.kiosk.stepsMarked() + 1);
     const auto room = static_cast<float>(std::max<std::size_t>(loop_.settings.recordMaxFrames, 1));
     s.progress = std::clamp(static_cast<float>(in_.recording.framesRecorded()) / room, 0.0f, 1.0f);
     s.worstLimb.clear();
@@ -426,8 +431,9 @@ void KioskScreens::fillTechnician(std::int64_t nowUs) noexcept {
     case RecordStep::Saved:
       m.kind = MessageKind::Success;
       put(m.title, "Saved: %s", in_.recording.lastTake().name.data());
-      put(m.lines[0], "%.1f s, %zu step%s, in %s", in_.recording.lastTake().seconds, in_.recording.lastTake().steps,
-          in_.recording.lastTake().steps == 1 ? "" : "s", in_.recording.lastTake().where.data());
+      put(m.lines[0], "%.1f s, %zu step%s, in %s", in_.recording.lastTake().seconds,
+          in_.recording.lastTake().steps, in_.recording.lastTake().steps == 1 ? "" : "s",
+          in_.recording.lastTake().where.data());
       put(m.lines[1], "%s", "Listed after the next restart. Trusted on this box only.");
       break;
     case RecordStep::Failed:

@@ -52,7 +52,7 @@ class KioskScreens {
   ScreenInputs in_;
   std::array<display::Screen, 6> screens_;
   std::size_t current_ = 0;
-  std::vector<std::string> spareLimbNames_;    // result screen strings not shown now
+  std::vector<std::string> spareLimbNames_;     // result screen strings not shown now
   std::vector<std::string> spareProfileNames_;  // idle screen strings not shown now
 };
 

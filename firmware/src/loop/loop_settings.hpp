@@ -56,8 +56,8 @@ struct LoopPorts {
   std::span<FrameSource* const> sources;  // the first is the main sensor
   ScreenSink* screen = nullptr;
   std::span<InputPort* const> inputs;
-  WatchdogPort* watchdog = nullptr;                          // may be null
-  LoopObserver* observer = nullptr;                          // may be null
+  WatchdogPort* watchdog = nullptr;  // may be null
+  LoopObserver* observer = nullptr;  // may be null
   // Stores each calibration the loop installed, with each sensor's gravity then; on the worker,
   // may be empty.
   CalibrationWorker::Store storeCalibration;
@@ -78,8 +78,8 @@ struct LoopCounters {
   std::uint64_t drawn = 0;   // screen frames submitted
   std::uint64_t graded = 0;  // frames pushed to grading
   std::uint64_t pollErrors = 0;
-  std::uint64_t inputLosses = 0;  // button inputs unplugged
-  std::uint64_t abandoned = 0;    // sessions ended unstored: nobody in view
+  std::uint64_t inputLosses = 0;   // button inputs unplugged
+  std::uint64_t abandoned = 0;     // sessions ended unstored: nobody in view
   std::uint64_t pausedFrames = 0;  // session frames not graded: nobody in view
   std::uint64_t watchdogFeeds = 0;
   // The longest step (from the poll's return to the next wait), and the longest time between two

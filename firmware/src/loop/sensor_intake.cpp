@@ -93,8 +93,7 @@ void SensorIntake::checkPresence(std::int64_t nowUs, LoopContext& loop) noexcept
       ++loop.counters.losses[s];
       loop.log(service::LogLevel::Warning, "sensor {} ({}) lost: no frame for {} ms", s + 1,
                loop.ports.sources[s]->info().bus, (nowUs - lastFrameUs_[s]) / 1000);
-      if (loop.kiosk.state() == kiosk::State::Session)
-        loop.session.outcome.sensorsLost |= 1u << s;
+      if (loop.kiosk.state() == kiosk::State::Session) loop.session.outcome.sensorsLost |= 1u << s;
       loop.apply(loop.kiosk.onSensorLost(s, nowUs), nowUs);
     }
   }

@@ -32,7 +32,7 @@ class SessionGradingStage final : public PipelineStage {
 
   SessionKeeper& sessions_;
   GradingStage grader_;
-  std::unique_ptr<GradingWorker> worker_;  // grader_ is the worker's while busy()
+  std::unique_ptr<GradingWorker> worker_;             // grader_ is the worker's while busy()
   bool finishWanted_ = false, selectWanted_ = false;  // to hand over once the worker is free
 };
 

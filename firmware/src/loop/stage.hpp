@@ -27,7 +27,7 @@ namespace tandem::loop {
 // One fused frame on its way through the pipeline, filled in stage by stage.
 struct FrameContext {
   std::int64_t nowUs = 0;
-  std::uint32_t included = 0;          // sensors in the fused frame (and present)
+  std::uint32_t included = 0;           // sensors in the fused frame (and present)
   std::span<const Skeleton> perSensor;  // the fused set, each in its own sensor's frame
   // Filled by voting once the box is calibrated (null before): the vote in the main sensor's
   // frame, the same in the body frame, and whether any joint of it is tracked.
@@ -84,9 +84,7 @@ struct LoopContext {
     return kiosk.state() == kiosk::State::Session &&
            nowUs - session.personSeenUs >= settings.absentPauseUs;
   }
-  std::uint32_t allSensors() const noexcept {
-    return sensors >= 32 ? ~0u : (1u << sensors) - 1u;
-  }
+  std::uint32_t allSensors() const noexcept { return sensors >= 32 ? ~0u : (1u << sensors) - 1u; }
   template <class... A>
   void log(service::LogLevel level, const char* format, const A&... args) const noexcept {
     if (ports.log) (void)ports.log->log(level, format, args...);
@@ -107,7 +105,9 @@ class PipelineStage {
   virtual int fd() const noexcept { return -1; }
   virtual void onReady(std::int64_t nowUs, LoopContext& loop) noexcept { (void)nowUs, (void)loop; }
   // Once a step, after the frame and the workers.
-  virtual void afterStep(std::int64_t nowUs, LoopContext& loop) noexcept { (void)nowUs, (void)loop; }
+  virtual void afterStep(std::int64_t nowUs, LoopContext& loop) noexcept {
+    (void)nowUs, (void)loop;
+  }
 };
 
 // Elapsed real time of a stage, for the counters (always real time, also under SimulatedClock).

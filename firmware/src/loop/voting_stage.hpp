@@ -21,7 +21,7 @@ class VotingStage final : public PipelineStage {
 
  private:
   VotingSolver solver_;
-  std::uint32_t version_ = 0;  // of the calibration the solver was configured for
+  std::uint32_t version_ = 0;                   // of the calibration the solver was configured for
   std::array<Skeleton, kMaxSensors> inMain_{};  // the fused set in the main sensor's frame
   Skeleton user_;                               // voted, in the body frame
 };

@@ -16,7 +16,7 @@ bool KinectSource::take(loop::SensorFrame& out) noexcept {
 }
 
 Result<std::vector<std::unique_ptr<loop::FrameSource>>> openKinects(kinect::UsbContext& usb,
-                                                              std::size_t wanted) {
+                                                                    std::size_t wanted) {
   auto devices = usb.enumerate();
   if (!devices) return std::unexpected(devices.error());
   if (devices->empty()) return fail(ErrorCode::NotFound, "no Kinect v1 camera on the USB bus");

@@ -39,6 +39,6 @@ class KinectSource final : public loop::FrameSource {
 // Every attached Kinect camera, opened, in the order the bus lists them (the first is the main
 // sensor). Errors name the cause (permission and the udev rule, busy, no device).
 Result<std::vector<std::unique_ptr<loop::FrameSource>>> openKinects(kinect::UsbContext& usb,
-                                                              std::size_t wanted);
+                                                                    std::size_t wanted);
 
 }  // namespace tandem::sources

@@ -82,8 +82,9 @@ SensorCounters ReplaySource::counters() const noexcept {
 
 namespace {
 
-Result<std::unique_ptr<loop::FrameSource>> openFile(const std::filesystem::path& file, std::string name,
-                                              const loop::Clock& clock, bool repeat) {
+Result<std::unique_ptr<loop::FrameSource>> openFile(const std::filesystem::path& file,
+                                                    std::string name, const loop::Clock& clock,
+                                                    bool repeat) {
   auto text = io::readTextFile(file.string());
   if (!text) return std::unexpected(text.error());
   const auto format = detectSkeletonFormat(*text);
@@ -100,7 +101,8 @@ Result<std::unique_ptr<loop::FrameSource>> openFile(const std::filesystem::path&
 }  // namespace
 
 Result<std::vector<std::unique_ptr<loop::FrameSource>>> openReplay(const std::string& path,
-                                                             const loop::Clock& clock, bool repeat) {
+                                                                   const loop::Clock& clock,
+                                                                   bool repeat) {
   namespace fs = std::filesystem;
   std::vector<std::unique_ptr<loop::FrameSource>> out;
   std::error_code ec;

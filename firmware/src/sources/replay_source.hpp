@@ -16,7 +16,8 @@ namespace tandem::sources {
 class ReplaySource final : public loop::FrameSource {
  public:
   // frames: strictly increasing timestampUs (as decoded). repeat: start again after the last.
-  ReplaySource(std::vector<Skeleton> frames, SensorInfo info, const loop::Clock& clock, bool repeat);
+  ReplaySource(std::vector<Skeleton> frames, SensorInfo info, const loop::Clock& clock,
+               bool repeat);
 
   const SensorInfo& info() const override { return info_; }
   loop::SourceLevel level() const noexcept override { return loop::SourceLevel::Skeleton; }
@@ -47,6 +48,7 @@ class ReplaySource final : public loop::FrameSource {
 
 // One source per recording: a file, or a `tandem simulate` output folder.
 Result<std::vector<std::unique_ptr<loop::FrameSource>>> openReplay(const std::string& path,
-                                                             const loop::Clock& clock, bool repeat);
+                                                                   const loop::Clock& clock,
+                                                                   bool repeat);
 
 }  // namespace tandem::sources

@@ -27,10 +27,10 @@ Result<void> openKinect(const config::SensorConfig& s, std::size_t index, Sensor
     }
   }
   if (!pick) {
-    return fail(ErrorCode::NotFound, "sensors[" + std::to_string(index) + "]: no Kinect v1" +
-                                         (s.serial.empty() ? std::string()
-                                                           : " with serial " + s.serial) +
-                                         " on the USB bus");
+    return fail(ErrorCode::NotFound,
+                "sensors[" + std::to_string(index) + "]: no Kinect v1" +
+                    (s.serial.empty() ? std::string() : " with serial " + s.serial) +
+                    " on the USB bus");
   }
   auto k = set.usb->open(*pick);
   if (!k) return fail(k.error().code, "Kinect on " + pick->bus + ": " + k.error().message);
@@ -61,7 +61,8 @@ Result<SensorSet> openSensors(std::span<const config::SensorConfig> sensors, loo
       set.sources.push_back(&set.scene->sensor(nextVirtual++));
     } else if (s.kind == config::SensorKind::Replay) {
       auto r = openReplay(s.path, clock, true);
-      if (!r) return fail(r.error().code, "sensors[" + std::to_string(i) + "]: " + r.error().message);
+      if (!r)
+        return fail(r.error().code, "sensors[" + std::to_string(i) + "]: " + r.error().message);
       for (auto& src : *r) {
         set.sources.push_back(src.get());
         set.owned.push_back(std::move(src));

@@ -98,7 +98,8 @@ bool VirtualSource::take(loop::SensorFrame& out) noexcept {
   if (!slot_.take()) return false;
   const loop::SensorFrame& f = slot_.front();
   out.skeleton = f.skeleton;
-  if (level_ == loop::SourceLevel::Depth && out.depth.millimetres.size() == f.depth.millimetres.size()) {
+  if (level_ == loop::SourceLevel::Depth &&
+      out.depth.millimetres.size() == f.depth.millimetres.size()) {
     std::copy(f.depth.millimetres.begin(), f.depth.millimetres.end(),
               out.depth.millimetres.begin());
     out.depth.intrinsics = f.depth.intrinsics;

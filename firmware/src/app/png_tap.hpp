@@ -15,7 +15,7 @@
 
 #include "display/offscreen_backend.hpp"
 
-namespace tandem::demo {
+namespace tandem::app {
 
 class PngTap {
  public:
@@ -52,4 +52,4 @@ class PngTap {
   std::thread thread_;
 };
 
-}  // namespace tandem::demo
+}  // namespace tandem::app

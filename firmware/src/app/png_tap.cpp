@@ -1,11 +1,11 @@
-#include "demo/png_tap.hpp"
+#include "app/png_tap.hpp"
 
 #include <cstdio>
 #include <cstring>
 
 #include "display/png_writer.hpp"
 
-namespace tandem::demo {
+namespace tandem::app {
 
 PngTap::PngTap(display::OffscreenBackend& backend, std::string dir)
     : backend_(backend), dir_(std::move(dir)) {
@@ -79,4 +79,4 @@ void PngTap::run() {
   }
 }
 
-}  // namespace tandem::demo
+}  // namespace tandem::app
