@@ -45,25 +45,26 @@ install(TARGETS tandem RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # The frame loop, its sources and the kiosk state machine (SPEC §1, §10).
 target_sources(tandem_firmware PRIVATE
   src/loop/clock.cpp
-  src/loop/virtual_source.cpp
-  src/loop/replay_source.cpp
-  src/loop/kinect_source.cpp
   src/loop/tracking_stage.cpp
   src/loop/pairing.cpp
   src/loop/grading_stage.cpp
   src/loop/grading_worker.cpp
   src/loop/calibration_worker.cpp
   src/loop/recording_saver.cpp
+  src/loop/sensor_intake.cpp
+  src/loop/calibration_stage.cpp
+  src/loop/voting_stage.cpp
+  src/loop/recording_stage.cpp
+  src/loop/session_grading_stage.cpp
+  src/loop/session_keeper.cpp
+  src/loop/kiosk_screens.cpp
   src/loop/frame_loop.cpp
-  src/loop/frame_loop_screens.cpp
   src/loop/virtual_routine.cpp
   src/kiosk/kiosk_machine.cpp
 )
 find_package(Threads REQUIRED)
 target_link_libraries(tandem_firmware PUBLIC Threads::Threads)
 target_sources(tandem_firmware PRIVATE
-  src/demo/demo_scene.cpp
-  src/demo/png_tap.cpp
   src/demo/demo_run.cpp
   src/cli/cmd_demo.cpp
 )
@@ -95,6 +96,22 @@ target_link_libraries(tandem_firmware PRIVATE PkgConfig::LIBSYSTEMD Threads::Thr
 target_sources(tandem_firmware PRIVATE
   src/loop/realtime.cpp
   src/cli/cmd_kiosk.cpp
+)
+# The sources (virtual Kinects and their room, replays, Kinects), the configuration's sensors
+# opened from them, and the one assembly of the kiosk (kiosk, demo,
+# screens).
+target_sources(tandem_firmware PRIVATE
+  src/sources/virtual_source.cpp
+  src/sources/virtual_scene.cpp
+  src/sources/replay_source.cpp
+  src/sources/kinect_source.cpp
+  src/sources/sensor_set.cpp
+  src/app/png_tap.cpp
+  src/app/kiosk_display.cpp
+  src/app/kiosk_buttons.cpp
+  src/app/kiosk_assembly.cpp
+  src/app/kiosk_service.cpp
+  src/app/sample_screens.cpp
 )
 target_link_libraries(tandem_firmware PUBLIC tandem::input)
 # Routines shipped in this tree, for runs from a build folder (the package installs them to
