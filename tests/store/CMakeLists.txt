@@ -26,3 +26,8 @@ target_include_directories(test_data_commands PRIVATE ${PROJECT_SOURCE_DIR}/test
 tandem_test(test_roster_watch store
   SOURCES roster_watch_test.cpp
   LIBS tandem_store_fixtures)
+# New folders synced in their parent (its own binary: it replaces fsync to see what is synced).
+tandem_test(test_folder_sync store
+  SOURCES folder_sync_test.cpp
+  LIBS tandem_store_fixtures)
+target_include_directories(test_folder_sync PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src)
