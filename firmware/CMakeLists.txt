@@ -133,6 +133,8 @@ add_library(tandem_store
   src/store/progress.cpp
   src/store/report_export.cpp
   src/store/report_seal.cpp
+  src/store/export_status.cpp
+  src/store/export_watch.cpp
   src/bundle/bundle_import.cpp
   src/bundle/bundle_sign.cpp
   src/bundle/routine_check.cpp

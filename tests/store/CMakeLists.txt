@@ -26,6 +26,12 @@ target_include_directories(test_data_commands PRIVATE ${PROJECT_SOURCE_DIR}/test
 tandem_test(test_roster_watch store
   SOURCES roster_watch_test.cpp
   LIBS tandem_store_fixtures)
+# What a stick's export did: left by `tandem export`, read off the loop, said on the kiosk's screen.
+tandem_test(test_export_notice store
+  SOURCES export_notice_test.cpp
+  LIBS tandem_store_fixtures tandem_run_command tandem_firmware)
+target_include_directories(test_export_notice PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src
+  ${PROJECT_SOURCE_DIR}/tests/firmware)
 # New folders synced in their parent (its own binary: it replaces fsync to see what is synced).
 tandem_test(test_folder_sync store
   SOURCES folder_sync_test.cpp

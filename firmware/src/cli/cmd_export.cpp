@@ -12,6 +12,7 @@
 #include "cli/data_options.hpp"
 #include "bundle/keys.hpp"
 #include "cli/json.hpp"
+#include "store/export_status.hpp"
 #include "store/report_export.hpp"
 
 namespace tandem::cli {
@@ -36,41 +37,44 @@ int runExport(std::span<const std::string_view> argv) {
     return kExitBadInput;
   }
   const config::ExportConfig& how = opts->config.exports;
+  const std::string& stateDir = opts->config.paths.stateDir;
+  // Whatever happens is left in the state folder for the kiosk's screen (export_status.hpp).
+  auto tell = [&](store::ExportOutcome outcome, std::string reason, std::size_t reports = 0,
+                  std::size_t sessions = 0) {
+    if (auto w = store::writeExportStatus(stateDir, {outcome, reports, sessions, std::move(reason)});
+        !w)
+      complain("export", "the status for the screen was not written: " + w.error().message);
+  };
+  auto failed = [&](const std::string& why) {
+    complain("export", why);
+    tell(store::ExportOutcome::Failed, why);
+    return kExitFailure;
+  };
   // Health data leaves the box only sealed, unless the configuration says otherwise.
   if (how.recipients.empty() && !how.plaintext) {
     complain("export",
              "refused: no [export] recipients in " + opts->configPath +
                  " (the clinic's public keys, from `tandem keygen`); reports leave the box only "
                  "sealed, or in the clear with [export] plaintext = true");
+    tell(store::ExportOutcome::Refused, "no clinic key is set up ([export] recipients)");
     return kExitFailure;
   }
   std::vector<bundle::PublicKeyBytes> recipients;
   for (const std::string& path : how.recipients) {
     auto k = bundle::loadPublicKey(path);
-    if (!k) {
-      complain("export", "[export] recipients: " + k.error().message);
-      return kExitFailure;
-    }
+    if (!k) return failed("[export] recipients: " + k.error().message);
     recipients.push_back(*k);
   }
-  const std::string& stateDir = opts->config.paths.stateDir;
   auto db =
       store::SessionDb::open(store::sessionDbPath(stateDir), store::SessionDb::Mode::ReadOnly);
-  if (!db) {
-    complain("export", db.error().message);
-    return kExitFailure;
-  }
+  if (!db) return failed(db.error().message);
   auto dir = io::DirFd::open(to, true);
-  if (!dir) {
-    complain("export", dir.error().message);
-    return kExitFailure;
-  }
+  if (!dir) return failed(dir.error().message);
   auto summary = recipients.empty() ? store::exportReports(*db, *dir)
                                     : store::exportSealedReports(*db, *dir, recipients);
-  if (!summary) {
-    complain("export", summary.error().message);
-    return kExitFailure;
-  }
+  if (!summary) return failed(summary.error().message);
+  tell(recipients.empty() ? store::ExportOutcome::Plaintext : store::ExportOutcome::Sealed, "",
+       summary->files.size(), summary->sessions);
   if (json) {
     JsonWriter j;
     j.beginObject()

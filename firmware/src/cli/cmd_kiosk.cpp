@@ -35,6 +35,7 @@
 #include "routines/library.hpp"
 #include "service/log_queue.hpp"
 #include "service/watchdog.hpp"
+#include "store/export_watch.hpp"
 #include "store/roster_watch.hpp"
 #include "store/session_db.hpp"
 #include "store/session_writer.hpp"
@@ -315,6 +316,8 @@ int runKiosk(std::span<const std::string_view> args) {
     else
       log.write(LogLevel::Warning, "profiles not offered: " + r.error().message);
   }
+  // What a stick's `tandem export` did, for the screen (it leaves <state>/export-status).
+  auto exports = store::ExportWatch::start(cfg.paths.stateDir);
   settings.nextButton = (cfg.inputs.gpio.enabled && cfg.inputs.gpio.nextLine >= 0) ||
                         !cfg.inputs.evdev.device.empty() || cfg.inputs.stdinKeys;
   settings.recordFolder = cfg.paths.stateDir + "/routines";
@@ -329,6 +332,7 @@ int runKiosk(std::span<const std::string_view> args) {
   ports.storeCalibration = storeCalibration;
   ports.sessions = sessions ? sessions->get() : nullptr;
   ports.roster = roster.get();
+  ports.exports = exports ? exports->get() : nullptr;
   auto fl = loop::FrameLoop::create(clock, ports, routineList, settings);
   if (!fl) return failed(fl.error().message);
   if (auto reused = store.reuse(identities); reused) {

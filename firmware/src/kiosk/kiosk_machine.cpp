@@ -373,6 +373,11 @@ Actions KioskMachine::onInputBack(std::size_t input, std::int64_t nowUs) noexcep
   return showMessage(MessageTopic::ButtonsBack, input, nowUs);
 }
 
+Actions KioskMachine::onStickExport(std::int64_t nowUs) noexcept {
+  if (state_ != State::Idle && state_ != State::Result && state_ != State::Message) return {};
+  return showMessage(MessageTopic::StickExport, 0, nowUs);
+}
+
 bool KioskMachine::backNotice(std::int64_t nowUs, std::size_t& sensor) const noexcept {
   if (state_ != State::Session || nowUs >= backUntilUs_) return false;
   sensor = backSensor_;

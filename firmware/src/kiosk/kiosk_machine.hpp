@@ -64,7 +64,8 @@ enum class MessageTopic : std::uint8_t {
   ButtonsLost,
   ButtonsBack,
   NobodyInView,
-  Recalibrate
+  Recalibrate,
+  StickExport
 };
 enum class FailureReason : std::uint8_t { None, Refused, NotSeen, SensorLost, SensorMissing };
 
@@ -133,6 +134,9 @@ class KioskMachine {
   // says why before the idle screen.
   Actions onNobodyInView(std::int64_t nowUs) noexcept;
   Actions onInputBack(std::size_t input, std::int64_t nowUs) noexcept;
+  // A stick's export ended (done, refused or failed): said on the screen outside a session, a
+  // calibration and a take; nothing happens elsewhere (the loop asks again later).
+  Actions onStickExport(std::int64_t nowUs) noexcept;
   Actions tick(std::int64_t nowUs) noexcept;
   // Technician mode: the recorder's storage is full (the take stops), the take saved or refused.
   Actions onRecordingFull(std::int64_t nowUs) noexcept;

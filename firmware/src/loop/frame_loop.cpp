@@ -195,6 +195,7 @@ void FrameLoop::step() noexcept {
   }
   checkInputs(now);
   takeRoster();
+  takeExportNotice(now);
 
   takeFrames(now);
   checkPresence(now);
@@ -248,6 +249,16 @@ void FrameLoop::takeRoster() noexcept {
   profileId_ = roster_.count > 0 ? roster_.profiles[at].id : store::kGuestProfileId;
   kiosk_.setProfiles(roster_.count, at);
   dirty_ = true;
+}
+
+// A stick export ended: the screen says what went (or why nothing did) once nobody trains.
+void FrameLoop::takeExportNotice(std::int64_t nowUs) noexcept {
+  if (ports_.exports && ports_.exports->latest(exportNotice_, exportNotice_.version))
+    exportPending_ = true;
+  if (!exportPending_) return;
+  apply(kiosk_.onStickExport(nowUs), nowUs);
+  exportPending_ = !(kiosk_.state() == kiosk::State::Message &&
+                     kiosk_.messageTopic() == kiosk::MessageTopic::StickExport);
 }
 
 void FrameLoop::takeFrames(std::int64_t nowUs) noexcept {

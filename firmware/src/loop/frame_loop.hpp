@@ -42,6 +42,7 @@
 #include "loop/tracking_stage.hpp"
 #include "record/routine_recorder.hpp"
 #include "service/log_queue.hpp"
+#include "store/export_watch.hpp"
 #include "store/roster_watch.hpp"
 #include "store/session_writer.hpp"
 
@@ -95,6 +96,8 @@ struct LoopPorts {
   // The profiles picked on the idle screen (SPEC §10), kept current off the loop; may be null.
   // With a roster the first pick is the one last picked (kept in the state folder).
   store::RosterWatch* roster = nullptr;
+  // The stick exports' outcomes (count, sealed or not, or why not), read off the loop; may be null.
+  store::ExportWatch* exports = nullptr;
 };
 
 struct LoopCounters {
@@ -179,6 +182,7 @@ class FrameLoop {
   void handOverGrading() noexcept;
   void storeSession() noexcept;
   void takeRoster() noexcept;
+  void takeExportNotice(std::int64_t nowUs) noexcept;
   void checkInputs(std::int64_t nowUs) noexcept;
   void handleSavedTake(std::int64_t nowUs) noexcept;
   void fillTechnician(std::int64_t nowUs) noexcept;
@@ -196,6 +200,7 @@ class FrameLoop {
   void fillSession(std::int64_t nowUs) noexcept;
   void fillResult() noexcept;
   void fillMessage() noexcept;
+  void fillExportMessage(display::MessageScreen& s) noexcept;
   void fillScoring() noexcept;
 
   Clock& clock_;
@@ -239,6 +244,8 @@ class FrameLoop {
   store::RosterSnapshot roster_;             // the loop's copy (count 0: no roster)
   std::int64_t profileId_ = store::kGuestProfileId;
   std::vector<std::string> spareProfileNames_;  // idle screen strings not shown now
+  store::ExportNotice exportNotice_;  // the last stick export's, copied on the loop
+  bool exportPending_ = false;        // not yet shown (a session was running)
 
   record::RoutineRecorder recorder_;       // technician mode: the take, in fixed storage
   std::unique_ptr<RecordingSaver> saver_;  // null: no technician mode

@@ -367,11 +367,51 @@ void FrameLoop::fillMessage() noexcept {
       put(s.lines[0], "The session was stopped and not kept.");
       put(s.lines[1], "Press start to begin again.");
       break;
+    case kiosk::MessageTopic::StickExport:
+      fillExportMessage(s);
+      break;
     case kiosk::MessageTopic::Error:
       s.kind = MessageKind::Error;
       put(s.title, "Something went wrong");
       put(s.lines[0], "Press start to go on.");
       s.lines[1].clear();
+      break;
+  }
+}
+
+// What the stick's export did (store/export_status.hpp): counts and whether sealed, never names.
+void FrameLoop::fillExportMessage(display::MessageScreen& s) noexcept {
+  using display::MessageKind;
+  const store::ExportNotice& e = exportNotice_;
+  const char* reports = e.reports == 1 ? "report" : "reports";
+  const char* sessions = e.sessions == 1 ? "session" : "sessions";
+  switch (e.outcome) {
+    case store::ExportOutcome::Sealed:
+      s.kind = MessageKind::Success;
+      put(s.title, "Exported to the stick");
+      put(s.lines[0], "%zu %s (%zu %s), sealed: only the clinic can open them.", e.reports,
+          reports, e.sessions, sessions);
+      put(s.lines[1], "The stick may be removed.");
+      break;
+    case store::ExportOutcome::Plaintext:
+      s.kind = MessageKind::Warning;
+      put(s.title, "Exported to the stick");
+      put(s.lines[0], "%zu %s (%zu %s), not sealed: anyone with the stick can read them.",
+          e.reports, reports, e.sessions, sessions);
+      put(s.lines[1], "The stick may be removed.");
+      break;
+    case store::ExportOutcome::Refused:
+      s.kind = MessageKind::Error;
+      put(s.title, "Nothing exported to the stick");
+      put(s.lines[0], "Refused: %.*s.", static_cast<int>(e.reasonView().size()),
+          e.reasonView().data());
+      put(s.lines[1], "Reports leave the box only sealed to the clinic's key.");
+      break;
+    case store::ExportOutcome::Failed:
+      s.kind = MessageKind::Error;
+      put(s.title, "The export to the stick failed");
+      put(s.lines[0], "%.*s", static_cast<int>(e.reasonView().size()), e.reasonView().data());
+      put(s.lines[1], "Plug the stick in again, or ask the technician.");
       break;
   }
 }
