@@ -83,6 +83,7 @@ add_subdirectory(unit)
 add_subdirectory(firmware)
 add_subdirectory(fuzz)
 add_subdirectory(drivers)
+add_subdirectory(usb)  # after drivers: its kinect_usb_test() and fake Kinect
 add_subdirectory(bench)
 add_subdirectory(display)
 add_subdirectory(virtual)

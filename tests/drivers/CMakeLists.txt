@@ -31,10 +31,14 @@ elseif(NOT CMAKE_CROSSCOMPILING)
   message(WARNING "umockdev-wrapper not found: the usb tests will be skipped")
 endif()
 
-# kinect_usb_test(NAME SOURCES... LIBS...)
+# kinect_usb_test(NAME SOURCES... LIBS... [TIMEOUT seconds]); also used by tests/usb.
+set(UMOCKDEV_RUN ${UMOCKDEV_RUN} PARENT_SCOPE)
 function(kinect_usb_test name)
-  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
-  add_executable(${name} ${T_SOURCES} fake_kinect.cpp)
+  cmake_parse_arguments(T "" "TIMEOUT" "SOURCES;LIBS" ${ARGN})
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 60)
+  endif()
+  add_executable(${name} ${T_SOURCES} ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/fake_kinect.cpp)
   target_link_libraries(${name} PRIVATE ${T_LIBS} PkgConfig::UMOCKDEV GTest::gtest
     GTest::gtest_main)
   tandem_warnings(${name})
@@ -50,7 +54,7 @@ function(kinect_usb_test name)
   endif()
   gtest_discover_tests(${name}
     DISCOVERY_MODE PRE_TEST
-    PROPERTIES LABELS usb SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" TIMEOUT 60
+    PROPERTIES LABELS usb SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" TIMEOUT ${T_TIMEOUT}
                ENVIRONMENT "${env}")
 endfunction()
 

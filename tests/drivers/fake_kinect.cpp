@@ -305,6 +305,12 @@ void FakeKinect::stallFrames(bool stalled) {
   std::lock_guard lock(mutex_);
   stalled_ = stalled;
 }
+void FakeKinect::streamImage(std::shared_ptr<const std::vector<std::byte>> packed) {
+  if (packed && packed->size() != kFrameBytes)
+    throw std::invalid_argument("streamImage: a packed 640x480 11-bit frame has 422,400 bytes");
+  std::lock_guard lock(mutex_);
+  image_ = std::move(packed);
+}
 void FakeKinect::setAccel(std::int16_t x, std::int16_t y, std::int16_t z) {
   std::lock_guard lock(mutex_);
   accel_ = {x, y, z};
@@ -817,7 +823,8 @@ void FakeKinect::fillIso(Urb& u) {
       }
       continue;
     } else if (dataSlot) {
-      const auto& frame = packedFrames_[frame_ % kPatternFrames];
+      if (packetIndex_ == 0) sending_ = image_;  // a frame is sent whole from one image
+      const auto& frame = sending_ ? *sending_ : packedFrames_[frame_ % kPatternFrames];
       const std::size_t begin = packetIndex_ * kPayload;
       const std::size_t n = packetIndex_ + 1 == kPackets ? kFrameBytes - begin : kPayload;
       const std::uint8_t flag = packetIndex_ == 0              ? 0x71

@@ -78,6 +78,9 @@ class FakeKinect {
   void holdCancels(bool hold);
   std::size_t heldCancels() const;
   void stallFrames(bool stalled);  // stop sending depth packets (empty packets only)
+  // From the next frame boundary on, the frames sent carry this packed 11-bit image (kFrameBytes
+  // bytes, e.g. a rendered scene) instead of the patterns; until the next call, every frame does.
+  void streamImage(std::shared_ptr<const std::vector<std::byte>> packed);
   void unplug();                   // in-flight iso: -ESHUTDOWN; later submits: ENODEV
   void replug();                   // back, stream off, as after power-up
   // A real unplug/replug: after unplug(), removeFromBus() deletes the camera and motor with
@@ -140,6 +143,8 @@ class FakeKinect {
 
   mutable std::mutex mutex_;
   std::vector<std::vector<std::byte>> packedFrames_;  // kPatternFrames packed frames
+  std::shared_ptr<const std::vector<std::byte>> image_;    // streamImage(): the next frames'
+  std::shared_ptr<const std::vector<std::byte>> sending_;  // the frame being sent (not torn)
   std::deque<Urb> isoPending_;
   std::deque<Urb> cancelHeld_;
   std::deque<Urb> done_[3];  // [motor, camera, audio]
