@@ -3,8 +3,8 @@
 // facts §3, §7); the loop opens them through the libusb driver as `tandem kiosk` does
 // (loop::openKinects) and takes them through body tracking, the two-sensor calibration, voting
 // and grading to the result, while the second Kinect is unplugged and plugged back in during the
-// session. Real time throughout (the driver streams at 30 fps): about twenty seconds on an idle
-// machine.
+// session. Real time throughout (the driver streams at 30 fps): about twenty-five seconds on an
+// idle machine.
 
 #include <atomic>
 #include <cmath>
@@ -62,8 +62,8 @@ class RoomFeed {
   RoomFeed(loop::Clock& clock, std::vector<FakeKinect*> fakes,
            const std::vector<std::string>& placements)
       : clock_(clock), roomClock_(clock), fakes_(std::move(fakes)) {
-    auto perf = std::make_shared<virt::Performance>(virt::exerciseClip(virt::Exercise::BarCurl, false),
-                                                    virt::PersonVariation::fromSeed(3));
+    auto perf = std::make_shared<virt::Performance>(
+        virt::exerciseClip(virt::Exercise::BarCurl, false), virt::PersonVariation::fromSeed(3));
     person_ = std::make_shared<demo::WaitingPerson>(perf);
     room_ = std::make_unique<virt::VirtualRoom>(person_, roomClock_);
     for (std::size_t i = 0; i < placements.size(); ++i) {
@@ -73,8 +73,8 @@ class RoomFeed {
       kinects_.push_back(std::make_unique<virt::VirtualKinect>(*room_, k));
       const Vec3 g = *kinects_.back()->gravity();
       auto counts = [&](float a) {
-        return static_cast<std::int16_t>(std::lround(a / kinect::kStandardGravity *
-                                                     kinect::kAccelCountsPerG));
+        return static_cast<std::int16_t>(
+            std::lround(a / kinect::kStandardGravity * kinect::kAccelCountsPerG));
       };
       fakes_[i]->setAccel(counts(g.x()), counts(g.y()), counts(g.z()));
     }
@@ -92,7 +92,8 @@ class RoomFeed {
  private:
   void renderOnce() {
     const std::int64_t now = clock_.nowUs();
-    const auto k = static_cast<std::uint64_t>(std::max<std::int64_t>(now, 0) / virt::kFramePeriodUs);
+    const auto k =
+        static_cast<std::uint64_t>(std::max<std::int64_t>(now, 0) / virt::kFramePeriodUs);
     if (rendered_.load() > 0 && k <= last_) return;
     last_ = k;
     for (std::size_t i = 0; i < kinects_.size(); ++i) {
@@ -212,8 +213,9 @@ TEST_F(KioskOnEmulatedKinect, TracksCalibratesAndGradesThroughAnUnplugAndReplug)
   ASSERT_EQ(sources_[1]->info().serial, left.serial());
   std::vector<loop::FrameSource*> sources{sources_[0].get(), sources_[1].get()};
 
-  // An eight-second bar curl, quick to grade; the expert is the canonical virtual person.
-  auto routine = loop::virtualRoutine(virt::Exercise::BarCurl, 8.0,
+  // A twelve-second bar curl, quick to grade (and frames enough after the replug on a slow
+  // machine); the expert is the canonical virtual person.
+  auto routine = loop::virtualRoutine(virt::Exercise::BarCurl, 12.0,
                                       demo::halfResolution(virt::kinectV1Intrinsics()));
   ASSERT_TRUE(routine) << routine.error().message;
   std::vector<Routine> routines{std::move(*routine)};
@@ -276,8 +278,8 @@ TEST_F(KioskOnEmulatedKinect, TracksCalibratesAndGradesThroughAnUnplugAndReplug)
 
   ASSERT_EQ(fl.kiosk().state(), kiosk::State::Result)
       << "the kiosk did not reach the result; presses " << presses << ", frames per sensor "
-      << fl.counters().framesPerSensor[0] << "/" << fl.counters().framesPerSensor[1]
-      << ", fused " << fl.counters().fused << ", room frames rendered " << feed_->rendered()
+      << fl.counters().framesPerSensor[0] << "/" << fl.counters().framesPerSensor[1] << ", fused "
+      << fl.counters().fused << ", room frames rendered " << feed_->rendered()
       << "; states: " << cue.path() << "; message topic "
       << static_cast<int>(fl.kiosk().messageTopic());
   ASSERT_GE(repluggedUs, 0) << "the session ended before the replug";
@@ -285,15 +287,14 @@ TEST_F(KioskOnEmulatedKinect, TracksCalibratesAndGradesThroughAnUnplugAndReplug)
   // Depth from the 11-bit stream became skeletons good enough to calibrate: the second sensor's
   // pose in the main sensor's frame is the rooms' truth.
   ASSERT_TRUE(fl.calibration().has_value());
-  const RigidTransform truth =
-      [&] {
-        const RigidTransform a = feed_->kinect(0).roomToSensor();
-        const RigidTransform b = feed_->kinect(1).roomToSensor().inverse();
-        RigidTransform t;
-        t.rotation = a.rotation * b.rotation;
-        t.translation = a.rotation * b.translation + a.translation;
-        return t;
-      }();
+  const RigidTransform truth = [&] {
+    const RigidTransform a = feed_->kinect(0).roomToSensor();
+    const RigidTransform b = feed_->kinect(1).roomToSensor().inverse();
+    RigidTransform t;
+    t.rotation = a.rotation * b.rotation;
+    t.translation = a.rotation * b.translation + a.translation;
+    return t;
+  }();
   const RigidTransform& got = fl.calibration()->sensorToMain[1];
   EXPECT_LT((got.translation - truth.translation).norm(), 0.15f)
       << "calibrated translation " << got.translation.transpose() << ", truth "
