@@ -106,3 +106,9 @@ target_include_directories(test_loop_workers PRIVATE ${PROJECT_SOURCE_DIR}/firmw
 add_test(NAME stick_mounts_only_fat
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/check_stick_mount.sh ${PROJECT_SOURCE_DIR}/systemd/tandem-stick)
 set_tests_properties(stick_mounts_only_fat PROPERTIES LABELS firmware)
+
+# A sensor that comes back has its body tracker reset.
+tandem_test(test_sensor_return firmware
+  SOURCES sensor_return_test.cpp
+  LIBS tandem_firmware)
+target_include_directories(test_sensor_return PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src)

@@ -157,6 +157,7 @@ class FrameLoop {
   // The last take of the technician mode, once saved or refused (ok, where, or why not).
   const SavedTake& lastTake() const noexcept { return take_; }
   const GradingStage& grading() const noexcept { return grading_; }
+  const TrackingStage& tracking(std::size_t sensor) const noexcept { return tracking_[sensor]; }
   const display::Screen& currentScreen() const noexcept;
   std::uint32_t presentMask() const noexcept { return kiosk_.present(); }
   const Skeleton& userInBodyFrame() const noexcept { return user_; }

@@ -21,6 +21,10 @@ class TrackingStage {
   // at the origin: one NaN reaching voting or the DTW would spoil the whole session.
   const Skeleton& skeletonOf(const SensorFrame& frame, const std::optional<Vec3>& gravity) noexcept;
   std::uint64_t nonFiniteJoints() const noexcept { return nonFinite_; }
+  // The body tracker's (depth-level sources only; null for skeleton-level ones).
+  const tracking::TrackerDiagnostics* diagnostics() const noexcept {
+    return tracker_ ? &tracker_->diagnostics() : nullptr;
+  }
   // Forgets the person (a sensor that left and came back starts from the calibration pose).
   void reset() noexcept;
 
