@@ -338,6 +338,12 @@ Result<DemoOutcome> runDemoSession(const DemoOptions& o, std::FILE* log) {
   // wait between two watchdog feeds (systemd restarts the kiosk past WatchdogSec).
   j.key("longest_step_ms").value(static_cast<double>(out.counters.longestStepUs) * 1e-3);
   j.key("watchdog_max_gap_ms").value(static_cast<double>(out.counters.watchdogMaxGapUs) * 1e-3);
+  // Where that longest step went: the screen's draw (the demo's PNG read-back, its observer,
+  // included) and the state it was in.
+  j.key("longest_step_draw_ms").value(static_cast<double>(out.counters.longestStepDrawUs) * 1e-3);
+  j.key("longest_step_observer_ms")
+      .value(static_cast<double>(out.counters.longestStepObserverUs) * 1e-3);
+  j.key("longest_step_state").value(kiosk::stateName(out.counters.longestStepState));
   j.key("dtw_window").value(0LL);
   if (!o.stateDir.empty()) {
     j.key("stored").value(out.stored);

@@ -209,10 +209,18 @@ void FrameLoop::step() noexcept {
 
   now = clock_.nowUs();
   const bool due = now >= redrawDueUs();
+  const std::int64_t drawStartNs = monotonicNowNs();
   if ((dirty_ || due) && !ports_.screen->busy()) draw(now);
+  const std::int64_t drawNs = monotonicNowNs() - drawStartNs;
   feedWatchdog(now);
-  counters_.longestStepUs =
-      std::max(counters_.longestStepUs, (monotonicNowNs() - stepStartNs) / 1000);
+  const std::int64_t stepUs = (monotonicNowNs() - stepStartNs) / 1000;
+  if (stepUs > counters_.longestStepUs) {
+    counters_.longestStepUs = stepUs;
+    counters_.longestStepDrawUs = drawNs / 1000;
+    counters_.longestStepObserverUs = stepObserverNs_ / 1000;
+    counters_.longestStepState = kiosk_.state();
+  }
+  stepObserverNs_ = 0;
 }
 
 std::int64_t FrameLoop::redrawDueUs() const noexcept {
@@ -498,7 +506,11 @@ void FrameLoop::apply(kiosk::Actions a, std::int64_t nowUs) noexcept {
   }
   if (!a.none()) dirty_ = true;  // e.g. a profile or routine picked, a take's step
   if (kiosk_.state() != lastState_) {
-    if (ports_.observer) ports_.observer->onState(lastState_, kiosk_.state(), nowUs);
+    if (ports_.observer) {
+      const std::int64_t t0 = monotonicNowNs();
+      ports_.observer->onState(lastState_, kiosk_.state(), nowUs);
+      stepObserverNs_ += monotonicNowNs() - t0;
+    }
     lastState_ = kiosk_.state();
     dirty_ = true;
   }
@@ -591,7 +603,11 @@ void FrameLoop::frameShown(std::int64_t nowUs) noexcept {
     timings_.latency.record(static_cast<double>(monotonicNowNs() - pendingArrivalNs_) * 1e-3);
     pendingArrivalNs_ = 0;
   }
-  if (ports_.observer) ports_.observer->onShown(counters_.shown, kiosk_.state());
+  if (ports_.observer) {
+    const std::int64_t t0 = monotonicNowNs();
+    ports_.observer->onShown(counters_.shown, kiosk_.state());
+    stepObserverNs_ += monotonicNowNs() - t0;
+  }
 }
 
 void FrameLoop::feedWatchdog(std::int64_t nowUs) noexcept {

@@ -115,6 +115,11 @@ struct LoopCounters {
   // watchdog feeds, in real time (CLOCK_MONOTONIC, also under SimulatedClock), microseconds.
   std::int64_t longestStepUs = 0;
   std::int64_t watchdogMaxGapUs = 0;
+  // Where the longest step went: drawing the screen (filling it, the renderer's draw and submit,
+  // its observer included), the observer alone (e.g. the demo's PNG read-back), and the state.
+  std::int64_t longestStepDrawUs = 0;
+  std::int64_t longestStepObserverUs = 0;
+  kiosk::State longestStepState = kiosk::State::Idle;
   std::array<std::uint64_t, kMaxSensors> framesPerSensor{};
   std::array<std::uint64_t, kMaxSensors> losses{};
 };
@@ -273,6 +278,7 @@ class FrameLoop {
   LoopTimings timings_;
   LoopCounters counters_;
   bool started_ = false;
+  std::int64_t stepObserverNs_ = 0;  // this step's time in the observer
 };
 
 }  // namespace tandem::loop
