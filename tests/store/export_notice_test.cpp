@@ -82,7 +82,8 @@ TEST(ExportStatus, TheExportCommandLeavesItsOutcomeInTheStateFolder) {
   fs::create_directories(dir / "stick");
   std::ofstream(d + "/none.toml") << "# nothing about export\n";
   ASSERT_EQ(test::runTandem("export --to " + d + "/stick/export " + state + " --config " + d +
-                            "/none.toml").exitCode,
+                            "/none.toml")
+                .exitCode,
             1);
   auto refused = statusIn(dir / "state");
   ASSERT_TRUE(refused) << "a refused export left no status";
@@ -90,8 +91,8 @@ TEST(ExportStatus, TheExportCommandLeavesItsOutcomeInTheStateFolder) {
   EXPECT_EQ(refused->reports, 0u);
   EXPECT_NE(refused->reason.find("[export] recipients"), std::string::npos) << refused->reason;
 
-  ASSERT_EQ(test::runTandem("keygen --secret " + d + "/clinic.secret --public " + d +
-                            "/clinic.pub").exitCode,
+  ASSERT_EQ(test::runTandem("keygen --secret " + d + "/clinic.secret --public " + d + "/clinic.pub")
+                .exitCode,
             0);
   std::ofstream(d + "/sealed.toml") << "[export]\nrecipients = [\"" << d << "/clinic.pub\"]\n";
   auto ex = test::runTandem("export --to " + d + "/stick/export " + state + " --config " + d +

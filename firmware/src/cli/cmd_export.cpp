@@ -41,7 +41,8 @@ int runExport(std::span<const std::string_view> argv) {
   // Whatever happens is left in the state folder for the kiosk's screen (export_status.hpp).
   auto tell = [&](store::ExportOutcome outcome, std::string reason, std::size_t reports = 0,
                   std::size_t sessions = 0) {
-    if (auto w = store::writeExportStatus(stateDir, {outcome, reports, sessions, std::move(reason)});
+    if (auto w =
+            store::writeExportStatus(stateDir, {outcome, reports, sessions, std::move(reason)});
         !w)
       complain("export", "the status for the screen was not written: " + w.error().message);
   };

@@ -38,7 +38,7 @@ bool ExportWatch::latest(ExportNotice& out, std::uint64_t haveVersion) const noe
 }
 
 ExportWatch::Stamp ExportWatch::stampNow() const {
-  struct stat st{};
+  struct stat st {};
   if (::stat(path_.c_str(), &st) != 0) return {};
   return {true, st.st_ino,
           static_cast<std::int64_t>(st.st_mtim.tv_sec) * 1'000'000'000 + st.st_mtim.tv_nsec,
