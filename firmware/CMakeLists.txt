@@ -54,6 +54,7 @@ target_sources(tandem_firmware PRIVATE
   src/loop/sensor_intake.cpp
   src/loop/calibration_stage.cpp
   src/loop/voting_stage.cpp
+  src/loop/export_notice_stage.cpp
   src/loop/recording_stage.cpp
   src/loop/session_grading_stage.cpp
   src/loop/session_keeper.cpp
@@ -150,6 +151,8 @@ add_library(tandem_store
   src/store/progress.cpp
   src/store/report_export.cpp
   src/store/report_seal.cpp
+  src/store/export_status.cpp
+  src/store/export_watch.cpp
   src/bundle/bundle_import.cpp
   src/bundle/bundle_sign.cpp
   src/bundle/routine_check.cpp

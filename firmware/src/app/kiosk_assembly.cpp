@@ -57,6 +57,7 @@ Result<std::unique_ptr<Kiosk>> Kiosk::assemble(loop::Clock& clock,
   ports.log = plan.log;
   ports.sessions = plan.sessions;
   ports.roster = plan.roster;
+  ports.exports = plan.exports;
   ports.profileId = plan.profileId;
   if (!plan.calibrationDir.empty()) {
     k->calibrationStore_.emplace(plan.calibrationDir);

@@ -37,6 +37,7 @@ struct KioskPlan {
   service::LogQueue* log = nullptr;
   store::SessionWriter* sessions = nullptr;
   store::RosterWatch* roster = nullptr;
+  store::ExportWatch* exports = nullptr;  // what a stick's export did, for the screen
   std::int64_t profileId = store::kGuestProfileId;
 };
 

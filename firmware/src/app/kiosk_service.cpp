@@ -11,6 +11,7 @@
 #include "routines/library.hpp"
 #include "service/log_queue.hpp"
 #include "service/watchdog.hpp"
+#include "store/export_watch.hpp"
 #include "store/roster_watch.hpp"
 #include "store/session_db.hpp"
 #include "store/session_writer.hpp"
@@ -115,6 +116,10 @@ Result<void> runKioskService(const config::Config& cfg) {
     else
       log.write(LogLevel::Warning, "profiles not offered: " + r.error().message);
   }
+  // What a stick's `tandem export` did, for the screen (it leaves <state>/export-status).
+  auto exports = store::ExportWatch::start(cfg.paths.stateDir);
+  if (!exports)
+    log.write(LogLevel::Warning, "stick exports not shown: " + exports.error().message);
 
   service::Watchdog watchdog;
   ServiceWatchdog dog(watchdog, clock);
@@ -137,6 +142,7 @@ Result<void> runKioskService(const config::Config& cfg) {
   plan.log = &logQueue;
   plan.sessions = sessions ? sessions->get() : nullptr;
   plan.roster = roster.get();
+  plan.exports = exports ? exports->get() : nullptr;
   auto kiosk = Kiosk::assemble(clock, routineList, std::move(plan), report);
   if (!kiosk) return failed(kiosk.error().message);
   loop::FrameLoop& fl = (*kiosk)->loop();

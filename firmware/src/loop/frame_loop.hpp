@@ -25,6 +25,7 @@
 
 #include "kiosk/kiosk_machine.hpp"
 #include "loop/calibration_stage.hpp"
+#include "loop/export_notice_stage.hpp"
 #include "loop/kiosk_screens.hpp"
 #include "loop/loop_settings.hpp"
 #include "loop/pairing.hpp"
@@ -66,6 +67,9 @@ class FrameLoop final : private KioskEvents {
   // The last take of the technician mode, once saved or refused (ok, where, or why not).
   const SavedTake& lastTake() const noexcept { return recording_.lastTake(); }
   const GradingStage& grading() const noexcept { return grading_.grader(); }
+  const TrackingStage& tracking(std::size_t sensor) const noexcept {
+    return sensors_.tracking(sensor);
+  }
   const display::Screen& currentScreen() const noexcept { return screens_.current(); }
   std::uint32_t presentMask() const noexcept { return kiosk_.present(); }
   const Skeleton& userInBodyFrame() const noexcept { return voting_.userInBodyFrame(); }
@@ -106,7 +110,9 @@ class FrameLoop final : private KioskEvents {
   RecordingStage recording_;
   SessionGradingStage grading_{sessions_};
   // The fused frame's stages, in order: each sees the frame, the kiosk's actions, its worker.
-  std::array<PipelineStage*, 4> pipeline_{&calibration_, &voting_, &recording_, &grading_};
+  ExportNoticeStage exports_;
+  std::array<PipelineStage*, 5> pipeline_{&calibration_, &voting_, &recording_, &grading_,
+                                          &exports_};
   KioskScreens screens_;
   std::array<Skeleton, kMaxSensors> fused_{};  // the fused set, each in its own frame
 
@@ -126,6 +132,7 @@ class FrameLoop final : private KioskEvents {
   std::array<FdRole, 32> pollRoles_{};
   std::array<PipelineStage*, 32> pollStages_{};
   bool started_ = false;
+  std::int64_t stepObserverNs_ = 0;  // this step's time in the observer
 };
 
 }  // namespace tandem::loop

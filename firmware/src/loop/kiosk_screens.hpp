@@ -11,6 +11,7 @@
 
 #include "display/screens.hpp"
 #include "loop/calibration_stage.hpp"
+#include "loop/export_notice_stage.hpp"
 #include "loop/recording_stage.hpp"
 #include "loop/sensor_intake.hpp"
 #include "loop/session_grading_stage.hpp"
@@ -28,6 +29,7 @@ struct ScreenInputs {
   const SessionGradingStage& grading;
   SessionKeeper& sessions;
   const RecordingStage& recording;
+  const ExportNoticeStage& exports;
 };
 
 class KioskScreens {
@@ -45,6 +47,7 @@ class KioskScreens {
   void fillSession(std::int64_t nowUs) noexcept;
   void fillResult() noexcept;
   void fillMessage() noexcept;
+  void fillExportMessage(display::MessageScreen& s) noexcept;
   void fillScoring() noexcept;
   void fillTechnician(std::int64_t nowUs) noexcept;
 

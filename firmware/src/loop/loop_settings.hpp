@@ -16,6 +16,7 @@
 #include "loop/frame_source.hpp"
 #include "loop/loop_ports.hpp"
 #include "service/log_queue.hpp"
+#include "store/export_watch.hpp"
 #include "store/roster_watch.hpp"
 #include "store/session_writer.hpp"
 
@@ -69,6 +70,8 @@ struct LoopPorts {
   // The profiles picked on the idle screen (SPEC §10), kept current off the loop; may be null.
   // With a roster the first pick is the one last picked (kept in the state folder).
   store::RosterWatch* roster = nullptr;
+  // The stick exports' outcomes (count, sealed or not, or why not), read off the loop; may be null.
+  store::ExportWatch* exports = nullptr;
 };
 
 struct LoopCounters {
@@ -86,6 +89,11 @@ struct LoopCounters {
   // watchdog feeds, in real time (CLOCK_MONOTONIC, also under SimulatedClock), microseconds.
   std::int64_t longestStepUs = 0;
   std::int64_t watchdogMaxGapUs = 0;
+  // Where the longest step went: drawing the screen (filling it, the renderer's draw and submit,
+  // its observer included), the observer alone (e.g. the demo's PNG read-back), and the state.
+  std::int64_t longestStepDrawUs = 0;
+  std::int64_t longestStepObserverUs = 0;
+  kiosk::State longestStepState = kiosk::State::Idle;
   std::array<std::uint64_t, kMaxSensors> framesPerSensor{};
   std::array<std::uint64_t, kMaxSensors> losses{};
 };

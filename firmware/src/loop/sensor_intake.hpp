@@ -32,6 +32,7 @@ class SensorIntake {
 
   // Each sensor's latest skeleton, in its own frame (the calibration screen shows them).
   const Skeleton& lastSeen(std::size_t sensor) const noexcept { return lastSeen_[sensor]; }
+  const TrackingStage& tracking(std::size_t sensor) const noexcept { return tracking_[sensor]; }
 
  private:
   void voidCalibration(std::size_t sensor, const char* why, std::int64_t nowUs,
