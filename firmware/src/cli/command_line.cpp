@@ -45,6 +45,54 @@ CommandLine& CommandLine::values(std::string_view name, std::string_view meta,
   return *this;
 }
 
+CommandLine& CommandLine::number(std::string_view name, std::string_view meta,
+                                 std::optional<double>& into, std::string_view help, double lo,
+                                 double hi) {
+  app_->add_option("--" + std::string(name), into, std::string(help))
+      ->type_name(std::string(meta))
+      ->check(CLI::Range(lo, hi));
+  return *this;
+}
+
+CommandLine& CommandLine::whole(std::string_view name, std::string_view meta,
+                                std::optional<long long>& into, std::string_view help,
+                                long long lo, long long hi) {
+  app_->add_option("--" + std::string(name), into, std::string(help))
+      ->type_name(std::string(meta))
+      ->check(CLI::Range(lo, hi));
+  return *this;
+}
+
+CommandLine& CommandLine::wholeList(std::string_view name, std::string_view meta,
+                                    std::vector<int>& into, std::string_view help, int lo,
+                                    int hi) {
+  app_->add_option("--" + std::string(name), into, std::string(help))
+      ->type_name(std::string(meta))
+      ->delimiter(',')
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
+      ->check(CLI::Range(lo, hi));
+  return *this;
+}
+
+CommandLine& CommandLine::numbers(std::string_view name, std::string_view meta,
+                                  std::vector<double>& into, std::string_view help) {
+  app_->add_option("--" + std::string(name), into, std::string(help))
+      ->type_name(std::string(meta))
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  return *this;
+}
+
+CommandLine& CommandLine::numberList(std::string_view name, std::string_view meta,
+                                     std::vector<double>& into, std::string_view help,
+                                     std::size_t count) {
+  app_->add_option("--" + std::string(name), into, std::string(help))
+      ->type_name(std::string(meta))
+      ->delimiter(',')
+      ->expected(static_cast<int>(count));
+  return *this;
+}
+
 CommandLine& CommandLine::flag(std::string_view name, bool& into, std::string_view help) {
   app_->add_flag("--" + std::string(name), into, std::string(help));
   return *this;

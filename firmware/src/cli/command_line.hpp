@@ -34,6 +34,22 @@ class CommandLine {
   // `--NAME VALUE`, repeatable: every value in the order given.
   CommandLine& values(std::string_view name, std::string_view meta, std::vector<std::string>& into,
                       std::string_view help);
+  // `--NAME NUMBER`: a decimal number within lo..hi (CLI11 refuses another word or a value
+  // outside the range, naming the option).
+  CommandLine& number(std::string_view name, std::string_view meta, std::optional<double>& into,
+                      std::string_view help, double lo, double hi);
+  // `--NAME N`: a whole number within lo..hi.
+  CommandLine& whole(std::string_view name, std::string_view meta, std::optional<long long>& into,
+                     std::string_view help, long long lo, long long hi);
+  // `--NAME N,N,...`: whole numbers within lo..hi separated by commas.
+  CommandLine& wholeList(std::string_view name, std::string_view meta, std::vector<int>& into,
+                         std::string_view help, int lo, int hi);
+  // `--NAME NUMBER`, repeatable: every value in the order given.
+  CommandLine& numbers(std::string_view name, std::string_view meta, std::vector<double>& into,
+                       std::string_view help);
+  // `--NAME X,Y,...`: count decimal numbers separated by commas.
+  CommandLine& numberList(std::string_view name, std::string_view meta, std::vector<double>& into,
+                          std::string_view help, std::size_t count);
   CommandLine& flag(std::string_view name, bool& into, std::string_view help);
   // Positionals, in the order declared: one, one that must be given, or all the rest.
   CommandLine& positional(std::string_view meta, std::optional<std::string>& into,
