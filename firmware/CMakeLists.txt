@@ -27,6 +27,8 @@ add_library(tandem_firmware
   src/cli/cmd_eval_tracking.cpp
   src/cli/tracking_plot.cpp
   src/eval/tracking_real.cpp
+  src/eval/virtual_tracking.cpp
+  src/cli/tracking_report.cpp
 )
 target_include_directories(tandem_firmware PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_BINARY_DIR}/include
