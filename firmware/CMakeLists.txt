@@ -15,8 +15,12 @@ add_library(tandem_firmware
   src/cli/cmd_eval.cpp
   src/cli/cmd_eval_grading.cpp
   src/eval/grading_eval.cpp
+  src/eval/grading_groups.cpp
+  src/eval/virtual_people.cpp
+  src/cli/grading_report.cpp
   src/eval/grading_plot.cpp
   src/cli/cmd_eval_reps.cpp
+  src/cli/reps_report.cpp
   src/eval/reps_eval.cpp
   src/eval/rank_stats.cpp
   src/eval/real_sets.cpp

@@ -9,155 +9,40 @@
 // Exit 0 when every check passes (virtual: every count exact, every worked range within 5
 // degrees; recordings: >= 95 % counted right on the subjects left out), 1 when not.
 
-#include <algorithm>
-#include <cmath>
 #include <cstdio>
-#include <map>
 
 #include "cli/command.hpp"
 #include "cli/command_line.hpp"
-#include "cli/json.hpp"
-#include "cli/number.hpp"
-#include "eval/reps_eval.hpp"
+#include "cli/reps_report.hpp"
 
 namespace tandem::cli {
-namespace {
-
-constexpr float kRangeToleranceDeg = 5.0f;
-constexpr double kRealShare = 0.95;
-// The subjects whose sequences the constants were chosen on (repetitions.hpp).
-constexpr bool chosenOn(int subject) { return subject <= 2; }
-
-bool printVirtual(const std::vector<eval::VirtualRepGroup>& groups, bool json) {
-  bool pass = true;
-  JsonWriter j;
-  j.beginObject().key("exercises").beginArray();
-  for (const auto& g : groups) {
-    std::size_t exact = 0;
-    MotionAngles worst{};
-    for (const auto& c : g.checks) {
-      exact += c.counted == c.truth;
-      for (std::size_t a = 0; a < kMotionAngleCount; ++a)
-        if (g.worked[a])
-          worst[a] = std::isnan(c.worstError[a]) ? INFINITY : std::max(worst[a], c.worstError[a]);
-    }
-    bool within = true;
-    for (std::size_t a = 0; a < kMotionAngleCount; ++a)
-      if (g.worked[a]) within = within && worst[a] <= kRangeToleranceDeg;
-    pass = pass && exact == g.checks.size() && within;
-    if (!json) {
-      std::printf("\n== %s == expert: %zu repetitions of %zu part(s); counted exactly %zu of %zu\n",
-                  g.exercise.c_str(), g.expertRepetitions, g.phases, exact, g.checks.size());
-      for (const auto& c : g.checks)
-        std::printf("  %-9s %-32s truth %zu counted %zu%s\n", c.mistaken ? "mistaken" : "correct",
-                    c.who.c_str(), c.truth, c.counted, c.truth == c.counted ? "" : "  WRONG");
-      for (std::size_t a = 0; a < kMotionAngleCount; ++a) {
-        if (!g.worked[a]) continue;
-        std::printf("  %-26.*s target %6.1f deg, largest error per repetition %5.1f deg%s\n",
-                    int(motionAngleName(a).size()), motionAngleName(a).data(), double(g.target[a]),
-                    double(worst[a]), worst[a] <= kRangeToleranceDeg ? "" : "  OVER");
-      }
-    }
-    j.beginObject().key("exercise").value(g.exercise);
-    j.key("expert_repetitions").value(g.expertRepetitions).key("phases").value(g.phases);
-    j.key("counted_exactly").value(exact).key("performances").value(g.checks.size());
-    j.key("rom").beginObject();
-    for (std::size_t a = 0; a < kMotionAngleCount; ++a) {
-      if (!g.worked[a]) continue;
-      j.key(motionAngleName(a)).beginObject().key("target").value(double(g.target[a]), 1);
-      j.key("largest_error").value(double(worst[a]), 2).endObject();
-    }
-    j.endObject().key("checks").beginArray();
-    for (const auto& c : g.checks) {
-      j.beginObject().key("who").value(c.who).key("mistaken").value(c.mistaken ? 1 : 0);
-      j.key("truth").value(c.truth).key("counted").value(c.counted).endObject();
-    }
-    j.endArray().endObject();
-  }
-  j.endArray().key("pass").value(pass ? "yes" : "no").endObject();
-  if (json) std::printf("%s\n", j.str().c_str());
-  return pass;
-}
-
-bool printRecordings(const std::vector<eval::SequenceCount>& seqs, bool json) {
-  struct Tally {
-    std::size_t right = 0, all = 0;
-    double share() const { return all ? double(right) / double(all) : 0.0; }
-  };
-  std::map<std::string, std::array<Tally, 2>> byMovement;  // [0] chosen on, [1] left out
-  std::array<Tally, 2> total;
-  std::array<std::array<Tally, 2>, 7> byK{};
-  for (const auto& s : seqs) {
-    const std::size_t part = chosenOn(s.subject) ? 0 : 1;
-    const bool right = s.counted == s.truth;
-    for (Tally* t : {&byMovement[s.movement][part], &total[part], &byK[std::min<std::size_t>(s.truth, 6)][part]}) {
-      t->all++;
-      t->right += right;
-    }
-  }
-  const bool pass = total[1].all > 0 && total[1].share() >= kRealShare;
-  if (json) {
-    JsonWriter j;
-    j.beginObject().key("chosen_on").beginObject().key("sequences").value(total[0].all);
-    j.key("counted_right").value(total[0].share(), 4).endObject();
-    j.key("left_out").beginObject().key("sequences").value(total[1].all);
-    j.key("counted_right").value(total[1].share(), 4).endObject();
-    j.key("movements").beginObject();
-    for (const auto& [m, t] : byMovement) {
-      j.key(m).beginObject().key("chosen_on").value(t[0].share(), 4);
-      j.key("left_out").value(t[1].share(), 4).endObject();
-    }
-    j.endObject().key("pass").value(pass ? "yes" : "no").endObject();
-    std::printf("%s\n", j.str().c_str());
-    return pass;
-  }
-  std::printf("%-10s %22s %22s\n", "movement", "subjects 1-2 (chosen)", "others (left out)");
-  for (const auto& [m, t] : byMovement)
-    std::printf("%-10s %8zu/%-4zu %6.1f %% %8zu/%-4zu %6.1f %%\n", m.c_str(), t[0].right, t[0].all,
-                100 * t[0].share(), t[1].right, t[1].all, 100 * t[1].share());
-  for (std::size_t k = 1; k <= 6; ++k)
-    std::printf("k = %zu      %8zu/%-4zu %6.1f %% %8zu/%-4zu %6.1f %%\n", k, byK[k][0].right,
-                byK[k][0].all, 100 * byK[k][0].share(), byK[k][1].right, byK[k][1].all,
-                100 * byK[k][1].share());
-  std::printf("all        %8zu/%-4zu %6.1f %% %8zu/%-4zu %6.1f %%\n", total[0].right, total[0].all,
-              100 * total[0].share(), total[1].right, total[1].all, 100 * total[1].share());
-  return pass;
-}
-
-}  // namespace
 
 int runEvalReps(std::span<const std::string_view> argv) {
   CommandLine line("eval reps", "Repetitions and range of motion against the truth.");
-  std::optional<std::string> peopleText, recordingsDir;
+  std::optional<std::string> recordingsDir;
+  std::optional<long long> people;
   bool json = false;
   line.flag("json", json, "print JSON")
-      .value("people", "N", peopleText, "virtual people per exercise, 2-12 (default 5)")
+      .whole("people", "N", people, "virtual people per exercise, 2-12 (default 5)", 2, 12)
       .value("recordings", "DIR",
              recordingsDir, "one-repetition files (mXX/{correct,incorrect}/mXX_sYY_eZZ.txt) played "
                             "1-6 in a row instead of virtual people")
       .notes("Exit 0 when every check passes, 1 when not, 2 on bad input.");
   if (auto exit = line.parse(argv)) return *exit;
-  double people = 5;
-  if (peopleText) {
-    auto n = parseNumber(*peopleText, "--people");
-    if (!n || *n < 2 || *n > 12 || std::floor(*n) != *n)
-      return line.usageError("--people must be a whole number in 2..12");
-    people = *n;
-  }
   if (recordingsDir) {
     auto seqs = eval::evaluateRepeatedRecordings(*recordingsDir);
     if (!seqs) {
       std::fprintf(stderr, "tandem eval reps: %s\n", seqs.error().message.c_str());
       return kExitBadInput;
     }
-    return printRecordings(*seqs, json) ? kExitOk : kExitFailure;
+    return printRepeatedRecordings(*seqs, json) ? kExitOk : kExitFailure;
   }
-  auto groups = eval::evaluateVirtualRepetitions(std::size_t(people));
+  auto groups = eval::evaluateVirtualRepetitions(static_cast<std::size_t>(people.value_or(5)));
   if (!groups) {
     std::fprintf(stderr, "tandem eval reps: %s\n", groups.error().message.c_str());
     return kExitFailure;
   }
-  return printVirtual(*groups, json) ? kExitOk : kExitFailure;
+  return printVirtualReps(*groups, json) ? kExitOk : kExitFailure;
 }
 
 }  // namespace tandem::cli

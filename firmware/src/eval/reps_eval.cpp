@@ -8,10 +8,9 @@
 #include <memory>
 
 #include "cli/recording_input.hpp"
-#include "demo/demo_run.hpp"
 #include "core/routine.hpp"
+#include "eval/virtual_people.hpp"
 #include "virtual_kinect/repetition_truth.hpp"
-#include "virtual_kinect/virtual_kinect.hpp"
 
 namespace tandem::eval {
 namespace {
@@ -28,37 +27,15 @@ struct VirtualRecording {
 // sensor's SDK-like skeleton (320x240 visibility, as eval grading), and the truth of them.
 VirtualRecording perform(Exercise e, bool mistake, const PersonVariation& v, double cycles,
                          std::uint64_t sensorSeed) {
-  ManualClock clock;
-  auto perf = std::make_shared<Performance>(exerciseClip(e, mistake), v);
-  VirtualRoom room(perf, clock);
-  VirtualKinectOptions o;
-  o.placement = *namedPlacement("front");
-  o.seed = sensorSeed;
-  o.intrinsics = demo::halfResolution(kinectV1Intrinsics());
-  VirtualKinect k(room, o);
-  const double clipEnd = cycles * perf->clipCycleSeconds();
-  std::uint64_t frames = 0;
-  while (frames < 30 * 120 && perf->performanceSeconds(double(k.frameTimeUs(frames)) * 1e-6) < clipEnd)
-    ++frames;
-  frames += 15;  // half a second standing after the last cycle
+  const auto performing = [&](const virt::Performance& perf, std::uint64_t, std::int64_t timeUs) {
+    return perf.performanceSeconds(double(timeUs) * 1e-6) < cycles * perf.clipCycleSeconds();
+  };
+  // Half a second standing after the last cycle.
+  FrontRecording front = recordFrontSensor(e, mistake, v, sensorSeed, performing, 15);
   VirtualRecording r;
-  std::vector<std::int64_t> times;
-  r.skeletons.reserve(frames);
-  for (std::uint64_t f = 0; f < frames; ++f) {
-    k.renderFrame(f);
-    r.skeletons.push_back(k.sdkSkeleton());
-    times.push_back(k.frameTimeUs(f));
-  }
-  r.truth = repetitionTruth(*perf, times);
+  r.skeletons = std::move(front.skeletons);
+  r.truth = repetitionTruth(*front.performance, front.frameTimesUs);
   return r;
-}
-
-PersonVariation person(std::size_t k, std::size_t count) {
-  PersonVariation v = PersonVariation::fromSeed(2 + k);
-  const float t = count > 1 ? float(k) / float(count - 1) : 0.5f;
-  v.shape.stature = 1.55f + 0.40f * t;
-  v.posture.lean += (k % 2 ? -3.0f : 3.0f) * (0.4f + 0.6f * t);
-  return v;
 }
 
 }  // namespace
@@ -78,7 +55,7 @@ Result<std::vector<VirtualRepGroup>> evaluateVirtualRepetitions(std::size_t peop
     g.worked = model->worked;
     g.target = model->target;
     for (std::size_t k = 0; k < people; ++k) {
-      const PersonVariation v = person(k, people);
+      const PersonVariation v = evaluationPerson(k, people);
       for (bool mistake : {false, true}) {
         // Whole performances of two to four repetitions.
         const double cycles = double(2 + (k + (mistake ? 1 : 0)) % 3);

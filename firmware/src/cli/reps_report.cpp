@@ -1,0 +1,117 @@
+#include "cli/reps_report.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <map>
+
+#include "cli/json.hpp"
+
+namespace tandem::cli {
+namespace {
+
+constexpr float kRangeToleranceDeg = 5.0f;
+constexpr double kRealShare = 0.95;
+// The subjects whose sequences the constants were chosen on (repetitions.hpp).
+constexpr bool chosenOn(int subject) { return subject <= 2; }
+
+}  // namespace
+
+bool printVirtualReps(const std::vector<eval::VirtualRepGroup>& groups, bool json) {
+  bool pass = true;
+  JsonWriter j;
+  j.beginObject().key("exercises").beginArray();
+  for (const auto& g : groups) {
+    std::size_t exact = 0;
+    MotionAngles worst{};
+    for (const auto& c : g.checks) {
+      exact += c.counted == c.truth;
+      for (std::size_t a = 0; a < kMotionAngleCount; ++a)
+        if (g.worked[a])
+          worst[a] = std::isnan(c.worstError[a]) ? INFINITY : std::max(worst[a], c.worstError[a]);
+    }
+    bool within = true;
+    for (std::size_t a = 0; a < kMotionAngleCount; ++a)
+      if (g.worked[a]) within = within && worst[a] <= kRangeToleranceDeg;
+    pass = pass && exact == g.checks.size() && within;
+    if (!json) {
+      std::printf("\n== %s == expert: %zu repetitions of %zu part(s); counted exactly %zu of %zu\n",
+                  g.exercise.c_str(), g.expertRepetitions, g.phases, exact, g.checks.size());
+      for (const auto& c : g.checks)
+        std::printf("  %-9s %-32s truth %zu counted %zu%s\n", c.mistaken ? "mistaken" : "correct",
+                    c.who.c_str(), c.truth, c.counted, c.truth == c.counted ? "" : "  WRONG");
+      for (std::size_t a = 0; a < kMotionAngleCount; ++a) {
+        if (!g.worked[a]) continue;
+        std::printf("  %-26.*s target %6.1f deg, largest error per repetition %5.1f deg%s\n",
+                    int(motionAngleName(a).size()), motionAngleName(a).data(), double(g.target[a]),
+                    double(worst[a]), worst[a] <= kRangeToleranceDeg ? "" : "  OVER");
+      }
+    }
+    j.beginObject().key("exercise").value(g.exercise);
+    j.key("expert_repetitions").value(g.expertRepetitions).key("phases").value(g.phases);
+    j.key("counted_exactly").value(exact).key("performances").value(g.checks.size());
+    j.key("rom").beginObject();
+    for (std::size_t a = 0; a < kMotionAngleCount; ++a) {
+      if (!g.worked[a]) continue;
+      j.key(motionAngleName(a)).beginObject().key("target").value(double(g.target[a]), 1);
+      j.key("largest_error").value(double(worst[a]), 2).endObject();
+    }
+    j.endObject().key("checks").beginArray();
+    for (const auto& c : g.checks) {
+      j.beginObject().key("who").value(c.who).key("mistaken").value(c.mistaken ? 1 : 0);
+      j.key("truth").value(c.truth).key("counted").value(c.counted).endObject();
+    }
+    j.endArray().endObject();
+  }
+  j.endArray().key("pass").value(pass ? "yes" : "no").endObject();
+  if (json) std::printf("%s\n", j.str().c_str());
+  return pass;
+}
+
+bool printRepeatedRecordings(const std::vector<eval::SequenceCount>& seqs, bool json) {
+  struct Tally {
+    std::size_t right = 0, all = 0;
+    double share() const { return all ? double(right) / double(all) : 0.0; }
+  };
+  std::map<std::string, std::array<Tally, 2>> byMovement;  // [0] chosen on, [1] left out
+  std::array<Tally, 2> total;
+  std::array<std::array<Tally, 2>, 7> byK{};
+  for (const auto& s : seqs) {
+    const std::size_t part = chosenOn(s.subject) ? 0 : 1;
+    const bool right = s.counted == s.truth;
+    for (Tally* t : {&byMovement[s.movement][part], &total[part], &byK[std::min<std::size_t>(s.truth, 6)][part]}) {
+      t->all++;
+      t->right += right;
+    }
+  }
+  const bool pass = total[1].all > 0 && total[1].share() >= kRealShare;
+  if (json) {
+    JsonWriter j;
+    j.beginObject().key("chosen_on").beginObject().key("sequences").value(total[0].all);
+    j.key("counted_right").value(total[0].share(), 4).endObject();
+    j.key("left_out").beginObject().key("sequences").value(total[1].all);
+    j.key("counted_right").value(total[1].share(), 4).endObject();
+    j.key("movements").beginObject();
+    for (const auto& [m, t] : byMovement) {
+      j.key(m).beginObject().key("chosen_on").value(t[0].share(), 4);
+      j.key("left_out").value(t[1].share(), 4).endObject();
+    }
+    j.endObject().key("pass").value(pass ? "yes" : "no").endObject();
+    std::printf("%s\n", j.str().c_str());
+    return pass;
+  }
+  std::printf("%-10s %22s %22s\n", "movement", "subjects 1-2 (chosen)", "others (left out)");
+  for (const auto& [m, t] : byMovement)
+    std::printf("%-10s %8zu/%-4zu %6.1f %% %8zu/%-4zu %6.1f %%\n", m.c_str(), t[0].right, t[0].all,
+                100 * t[0].share(), t[1].right, t[1].all, 100 * t[1].share());
+  for (std::size_t k = 1; k <= 6; ++k)
+    std::printf("k = %zu      %8zu/%-4zu %6.1f %% %8zu/%-4zu %6.1f %%\n", k, byK[k][0].right,
+                byK[k][0].all, 100 * byK[k][0].share(), byK[k][1].right, byK[k][1].all,
+                100 * byK[k][1].share());
+  std::printf("all        %8zu/%-4zu %6.1f %% %8zu/%-4zu %6.1f %%\n", total[0].right, total[0].all,
+              100 * total[0].share(), total[1].right, total[1].all, 100 * total[1].share());
+  return pass;
+}
+
+}  // namespace tandem::cli
