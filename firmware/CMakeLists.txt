@@ -12,6 +12,7 @@ add_library(tandem_firmware
   src/io/text_file.cpp
   src/cli/cmd_sensors.cpp
   src/cli/cmd_simulate.cpp
+  src/simulate/simulation_files.cpp
   src/cli/cmd_eval.cpp
   src/cli/cmd_eval_grading.cpp
   src/eval/grading_eval.cpp

@@ -5,6 +5,7 @@ add_library(tandem_virtual
   src/bvh.cpp
   src/camera.cpp
   src/depth_renderer.cpp
+  src/depth_pictures.cpp
   src/motion.cpp
   src/repetition_truth.cpp
   src/sdk_skeleton.cpp
