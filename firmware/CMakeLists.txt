@@ -5,12 +5,14 @@ configure_file(include/firmware/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/inclu
 add_library(tandem_firmware
   src/cli/commands.cpp
   src/cli/cmd_score.cpp
+  src/cli/score_report.cpp
   src/cli/cmd_trend.cpp
   src/cli/cmd_screens.cpp
   src/cli/cmd_version.cpp
   src/cli/recording_input.cpp
   src/io/text_file.cpp
   src/cli/cmd_sensors.cpp
+  src/cli/sensor_survey.cpp
   src/cli/cmd_simulate.cpp
   src/simulate/simulation_files.cpp
   src/cli/cmd_eval.cpp
@@ -28,6 +30,7 @@ add_library(tandem_firmware
   src/eval/real_grading.cpp
 
   src/io/png_read.cpp
+  src/io/depth_frames.cpp
   src/cli/cmd_track.cpp
   src/cli/cmd_eval_tracking.cpp
   src/cli/tracking_plot.cpp
@@ -82,6 +85,7 @@ target_sources(tandem_firmware PRIVATE
   src/cli/state_options.cpp
   src/cli/cmd_config.cpp
   src/cli/cmd_routines.cpp
+  src/cli/routine_report.cpp
   src/io/binary_file.cpp
   src/routines/library.cpp
   src/routines/shipped_routines.cpp

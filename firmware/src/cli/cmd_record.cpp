@@ -13,7 +13,6 @@
 #include "cli/command.hpp"
 #include "cli/command_line.hpp"
 #include "cli/data_options.hpp"
-#include "cli/number.hpp"
 #include "cli/recording_input.hpp"
 #include "core/routine_file.hpp"
 #include "io/atomic_file.hpp"
@@ -22,21 +21,21 @@
 
 namespace tandem::cli {
 namespace {
-Result<std::int64_t> seconds(const std::optional<std::string>& v, std::string_view key,
-                             std::int64_t t0, std::int64_t fallback) {
-  if (!v) return fallback;
-  auto s = parseNumber(*v, "--" + std::string(key));
-  if (!s) return std::unexpected(s.error());
-  return t0 + static_cast<std::int64_t>(*s * 1e6);
+
+std::int64_t microseconds(double seconds) {
+  return static_cast<std::int64_t>(seconds * 1e6);
 }
+
 }  // namespace
 
 int runRecord(std::span<const std::string_view> argv) {
   CommandLine line("record", "An expert's routine from a take, saved as a routine file.");
   std::string outFile, name, source;
-  std::optional<std::string> recording, startText, stopText, id, version, author, description,
-      format, exerciseName, secondsText;
-  std::vector<std::string> markTexts, captions;
+  std::optional<std::string> recording, id, author, description, format, exerciseName;
+  std::optional<double> takeSeconds, startSeconds, stopSeconds;
+  std::optional<long long> version;
+  std::vector<double> markSeconds;
+  std::vector<std::string> captions;
   line.requiredValue("out", "FILE", outFile, "the routine file to write")
       .requiredValue("name", "NAME", name, "the routine's name")
       .requiredValue("source", "replay|virtual", source,
@@ -46,14 +45,16 @@ int runRecord(std::span<const std::string_view> argv) {
                   "one sensor")
       .value("exercise", "E", exerciseName,
              "with virtual: the virtual expert's exercise (bar-curl, marching, ...)")
-      .value("seconds", "S", secondsText,
-             "with virtual: the take's length (default: one repetition)")
-      .value("start", "S", startText, "trim the take: seconds from its first frame")
-      .value("stop", "S", stopText, "trim the take: seconds from its first frame")
-      .values("mark", "S", markTexts, "a step begins here (seconds from the first frame)")
+      .number("seconds", "S", takeSeconds,
+              "with virtual: the take's length (default: one repetition)", 0, 600)
+      .number("start", "S", startSeconds, "trim the take: seconds from its first frame", -1e6,
+              1e6)
+      .number("stop", "S", stopSeconds, "trim the take: seconds from its first frame", -1e6, 1e6)
+      .numbers("mark", "S", markSeconds, "a step begins here (seconds from the first frame)")
       .values("caption", "TEXT", captions, "the caption of the step of the same rank")
       .value("id", "ID", id, "the routine's id (default: from the name)")
-      .value("version", "V", version, "the routine's version, a whole number >= 1")
+      .whole("version", "V", version, "the routine's version, a whole number >= 1", 1,
+             1'000'000'000)
       .value("author", "A", author, "the routine's author (default technician)")
       .value("description", "D", description, "the routine's description")
       .value("format", "csv|kinect-v1|kinect-v2", format,
@@ -77,15 +78,13 @@ int runRecord(std::span<const std::string_view> argv) {
     exercise = virt::exerciseByName(*exerciseName);
     if (!exercise) return line.usageError("unknown exercise '" + *exerciseName + "'");
   }
-  auto takeSeconds = parseNumber(secondsText.value_or("0"), "--seconds");
-  if (!takeSeconds) return line.usageError(takeSeconds.error().message);
   std::optional<SkeletonFormat> recordingFormat;
   if (format) {
     recordingFormat = formatByName(*format);
     if (!recordingFormat)
       return line.usageError("unknown --format '" + *format + "' (csv, kinect-v1, kinect-v2)");
   }
-  auto frames = isVirtual ? loop::virtualTake(*exercise, *takeSeconds)
+  auto frames = isVirtual ? loop::virtualTake(*exercise, takeSeconds.value_or(0))
                           : loadRecording(*recording, recordingFormat);
   if (!frames) {
     complain("record", frames.error().message);
@@ -96,49 +95,32 @@ int runRecord(std::span<const std::string_view> argv) {
     return kExitBadInput;
   }
   const std::int64_t t0 = frames->front().timestampUs;
-  auto start = seconds(startText, "start", t0, t0);
-  auto stop = seconds(stopText, "stop", t0, frames->back().timestampUs);
-  if (!start || !stop) {
-    complain("record", (!start ? start.error() : stop.error()).message);
-    return kExitBadInput;
-  }
+  const std::int64_t start = startSeconds ? t0 + microseconds(*startSeconds) : t0;
+  const std::int64_t stop =
+      stopSeconds ? t0 + microseconds(*stopSeconds) : frames->back().timestampUs;
   record::RoutineRecorder rec;
   if (auto c = rec.configure(kMaxRoutineFrames); !c) {
     complain("record", c.error().message);
     return kExitFailure;
   }
   std::vector<std::int64_t> marks;
-  for (const std::string& m : markTexts) {
-    auto s = parseNumber(m, "--mark");
-    if (!s) {
-      complain("record", s.error().message);
-      return kExitBadInput;
-    }
-    marks.push_back(t0 + static_cast<std::int64_t>(*s * 1e6));
-  }
+  for (const double m : markSeconds) marks.push_back(t0 + microseconds(m));
   // The take as the loop would feed it: start, frames with the marks as they come, stop.
-  rec.start(*start);
+  rec.start(start);
   std::size_t nextMark = 0;
   for (const Skeleton& f : *frames) {
     while (nextMark < marks.size() && marks[nextMark] <= f.timestampUs)
       rec.markStep(marks[nextMark++]);
     rec.push(f);
   }
-  rec.stop(*stop);
+  rec.stop(stop);
   record::RoutineInfo info;
   info.name = name;
   info.id = id.value_or("");
   info.author = author.value_or("technician");
   info.description = description.value_or("");
   info.captions = captions;
-  if (auto& v = version) {
-    auto n = parseNumber(*v, "--version");
-    if (!n || *n < 1 || *n > 1e9 || *n != static_cast<double>(static_cast<std::uint32_t>(*n))) {
-      complain("record", "--version must be a whole number >= 1");
-      return kExitBadInput;
-    }
-    info.version = static_cast<std::uint32_t>(*n);
-  }
+  if (version) info.version = static_cast<std::uint32_t>(*version);
   auto routine = rec.finish(info);
   if (!routine) {
     complain("record", routine.error().message);

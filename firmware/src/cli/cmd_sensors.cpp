@@ -2,42 +2,20 @@
 // Kinects, streams all of them for a while (through unplug and replug) and reports per device
 // frames, drops, packet errors, reconnects, the measured frame rate and the accelerometer.
 
-#include <chrono>
 #include <cstdio>
-#include <memory>
 #include <optional>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "cli/command.hpp"
 #include "cli/command_line.hpp"
 #include "cli/json.hpp"
-#include "cli/number.hpp"
+#include "cli/sensor_survey.hpp"
 #include "display/png_writer.hpp"
-#include "kinect/usb.hpp"
 
 namespace tandem::cli {
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-const char* stateName(SensorState s) {
-  switch (s) {
-    case SensorState::Stopped:
-      return "stopped";
-    case SensorState::Streaming:
-      return "streaming";
-    case SensorState::Stalled:
-      return "stalled";
-    case SensorState::Disconnected:
-      return "disconnected";
-    case SensorState::Failed:
-      return "failed";
-  }
-  return "?";
-}
 
 std::string depthPath(const std::string& base, std::size_t index) {
   if (index == 0) return base;
@@ -46,23 +24,15 @@ std::string depthPath(const std::string& base, std::size_t index) {
   return dot == std::string::npos ? base + suffix : base.substr(0, dot) + suffix + base.substr(dot);
 }
 
-struct Device {
-  kinect::DeviceDescription desc;
-  std::unique_ptr<kinect::KinectSensor> sensor;
-  std::string error;
-  DepthImage frame;
-  bool haveFrame = false;
-  bool saved = false;
-};
-
 }  // namespace
 
 int runSensors(std::span<const std::string_view> args) {
   CommandLine line("sensors", "Lists the attached Kinects and streams them for a while.");
-  std::optional<std::string> streamText, savePath;
+  std::optional<std::string> savePath;
+  std::optional<double> seconds;
   bool json = false;
-  line.value("stream", "SECONDS", streamText,
-             "stream every Kinect for SECONDS (0 to 86400; through unplug and replug)")
+  line.number("stream", "SECONDS", seconds,
+              "stream every Kinect for SECONDS (0 to 86400; through unplug and replug)", 0, 86400)
       .value("save-depth", "FILE.png", savePath,
              "save a depth frame of each (FILE-2.png for the second, ...)")
       .flag("json", json, "print the report as JSON")
@@ -70,13 +40,7 @@ int runSensors(std::span<const std::string_view> args) {
           "Per device: frames, drops, packet errors, reconnects, the measured frame rate and the\n"
           "accelerometer.");
   if (auto exit = line.parse(args)) return *exit;
-  double seconds = 0.0;
-  if (auto& s = streamText) {
-    auto n = parseNumber(*s, "--stream");
-    if (!n || *n < 0.0 || *n > 86400.0)
-      return line.usageError("--stream takes seconds, 0 to 86400");
-    seconds = *n;
-  }
+  const double streamSeconds = seconds.value_or(0.0);
 
   auto ctx = kinect::UsbContext::create();
   if (!ctx) {
@@ -100,10 +64,10 @@ int runSensors(std::span<const std::string_view> args) {
     return kExitFailure;
   }
 
-  std::vector<Device> devices;
+  std::vector<AttachedKinect> devices;
   bool allOk = true;
   for (const auto& d : *list) {
-    Device dev;
+    AttachedKinect dev;
     dev.desc = d;
     auto s = (*ctx)->open(d);
     if (s) {
@@ -127,35 +91,10 @@ int runSensors(std::span<const std::string_view> args) {
   }
 
   // Stream: for the given time, or (only --save-depth) until one frame per device, at most 5 s.
-  const bool stream = seconds > 0.0 || savePath.has_value();
+  const bool stream = streamSeconds > 0.0 || savePath.has_value();
   double streamedSeconds = 0.0;
   if (stream) {
-    for (auto& d : devices) {
-      if (!d.sensor) continue;
-      if (auto r = d.sensor->start(); !r) {
-        d.error = r.error().message;
-        allOk = false;
-      }
-    }
-    const auto t0 = Clock::now();
-    const auto limit =
-        seconds > 0.0 ? std::chrono::duration<double>(seconds) : std::chrono::duration<double>(5.0);
-    for (;;) {
-      bool allHaveFrame = true;
-      for (auto& d : devices) {
-        if (!d.sensor) continue;
-        if (d.sensor->takeLatest(d.frame)) d.haveFrame = true;
-        allHaveFrame = allHaveFrame && (d.haveFrame || !d.error.empty());
-      }
-      const auto elapsed = Clock::now() - t0;
-      if (elapsed >= limit) break;
-      if (seconds <= 0.0 && allHaveFrame) break;
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    streamedSeconds = std::chrono::duration<double>(Clock::now() - t0).count();
-    for (auto& d : devices) {
-      if (d.sensor) d.sensor->stop();
-    }
+    streamedSeconds = streamDevices(devices, streamSeconds, allOk);
   }
 
   if (savePath) {
@@ -180,59 +119,7 @@ int runSensors(std::span<const std::string_view> args) {
     }
   }
 
-  // Report.
-  JsonWriter j;
-  j.beginObject().key("devices").beginArray();
-  for (std::size_t i = 0; i < devices.size(); ++i) {
-    const auto& d = devices[i];
-    const SensorCounters c = d.sensor ? d.sensor->counters() : SensorCounters{};
-    const double fps =
-        streamedSeconds > 0.0 ? static_cast<double>(c.frames) / streamedSeconds : 0.0;
-    std::optional<Vec3> g = d.sensor ? d.sensor->gravity() : std::nullopt;
-    if (!g && d.sensor && d.desc.hasMotor) {
-      if (d.sensor->readMotorState()) g = d.sensor->gravity();
-    }
-    if (json) {
-      j.beginObject();
-      j.key("model").value(kinect::modelName(d.desc.model));
-      j.key("serial").value(d.desc.serial);
-      j.key("bus").value(d.desc.bus);
-      j.key("controller").value(d.desc.controller);
-      j.key("frames").value(static_cast<std::size_t>(c.frames));
-      j.key("dropped").value(static_cast<std::size_t>(c.dropped));
-      j.key("packet_errors").value(static_cast<std::size_t>(c.packetErrors));
-      j.key("reconnects").value(static_cast<std::size_t>(c.reconnects));
-      j.key("fps").value(fps, 2);
-      j.key("accel");
-      if (g) {
-        j.beginArray();
-        for (int k = 0; k < 3; ++k) j.value(static_cast<double>((*g)[k]), 3);
-        j.endArray();
-      } else {
-        j.null();
-      }
-      j.key("state").value(stateName(c.state));
-      if (!d.error.empty()) j.key("error").value(d.error);
-      j.endObject();
-    } else if (stream) {
-      std::printf(
-          "%s: %llu frames, %llu dropped, %llu packet errors, %llu reconnects, %.2f fps, %s\n",
-          d.desc.bus.c_str(), static_cast<unsigned long long>(c.frames),
-          static_cast<unsigned long long>(c.dropped),
-          static_cast<unsigned long long>(c.packetErrors),
-          static_cast<unsigned long long>(c.reconnects), fps, stateName(c.state));
-      if (g) {
-        std::printf("  gravity %.2f %.2f %.2f m/s^2\n", static_cast<double>(g->x()),
-                    static_cast<double>(g->y()), static_cast<double>(g->z()));
-      }
-      if (!d.error.empty()) std::printf("  error: %s\n", d.error.c_str());
-      if (d.sensor && !d.sensor->lastFault().empty()) {
-        std::printf("  last fault: %s\n", d.sensor->lastFault().c_str());
-      }
-    }
-  }
-  j.endArray().endObject();
-  if (json) std::printf("%s\n", j.str().c_str());
+  printDeviceReport(devices, streamedSeconds, stream, json);
   return allOk ? kExitOk : kExitFailure;
 }
 

@@ -1,7 +1,6 @@
 // tandem track: body tracking (SPEC §4) over a folder of 16-bit PNG depth frames in millimetres
 // (NNNNNN.png, as `tandem simulate` writes), one skeleton CSV row per frame in file order.
 
-#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -12,9 +11,9 @@
 #include "cli/command.hpp"
 #include "cli/command_line.hpp"
 #include "cli/json.hpp"
-#include "cli/number.hpp"
 #include "core/skeleton_text.hpp"
 #include "core/tracking/body_tracker.hpp"
+#include "io/depth_frames.hpp"
 #include "io/png_read.hpp"
 
 namespace tandem::cli {
@@ -28,23 +27,19 @@ int bad(const std::string& msg) {
   return kExitBadInput;
 }
 
-bool frameFile(const fs::path& p) {
-  const std::string n = p.filename().string();
-  if (n.size() < 5 || n.substr(n.size() - 4) != ".png") return false;
-  return std::all_of(n.begin(), n.end() - 4, [](char c) { return c >= '0' && c <= '9'; });
-}
-
 }  // namespace
 
 int runTrack(std::span<const std::string_view> args) {
   CommandLine line("track", "Body tracking over a folder of depth PNGs, to a skeleton CSV.");
   std::string dir;
-  std::optional<std::string> intrinsics, outPath, jointsText;
+  std::optional<std::string> outPath, jointsText;
+  std::vector<double> intrinsics;
   bool json = false;
   line.requiredValue("depth", "DIR", dir, "the NNNNNN.png depth frames (16-bit grey, mm, 0 = none)")
-      .value("intrinsics", "fx,fy,cx,cy", intrinsics,
-             "the camera (default: the Kinect v1's, f = 575.8 px at 640x480, centre in the "
-             "middle, scaled to the image width)")
+      .numberList("intrinsics", "fx,fy,cx,cy", intrinsics,
+                  "the camera (default: the Kinect v1's, f = 575.8 px at 640x480, centre in the "
+                  "middle, scaled to the image width)",
+                  4)
       .value("out", "FILE.csv", outPath, "where the skeleton CSV goes (default standard output)")
       .value("joints", "sdk|model", jointsText,
              "where the joints lie: as the Kinect SDK reports them (default), or the body "
@@ -54,13 +49,10 @@ int runTrack(std::span<const std::string_view> args) {
           "Tracks the 20 Kinect v1 joints in every frame, in file order; the image size comes\n"
           "from the files.");
   if (auto exit = line.parse(args)) return *exit;
-  std::error_code ec;
-  std::vector<fs::path> files;
-  for (const auto& e : fs::directory_iterator(dir, ec))
-    if (e.is_regular_file() && frameFile(e.path())) files.push_back(e.path());
-  if (ec) return bad("cannot list " + dir + ": " + ec.message());
+  auto listed = io::listDepthFrames(dir);
+  if (!listed) return bad(listed.error().message);
+  const std::vector<fs::path>& files = *listed;
   if (files.empty()) return bad(dir + ": no NNNNNN.png depth frames");
-  std::sort(files.begin(), files.end());
 
   io::Gray16Image image;
   if (auto r = io::readPngGray16(files.front().string(), image); !r) return bad(r.error().message);
@@ -72,23 +64,14 @@ int runTrack(std::span<const std::string_view> args) {
   in.fx = in.fy = 575.8f * scale;
   in.cx = (static_cast<float>(image.width) - 1.0f) * 0.5f;
   in.cy = (static_cast<float>(image.height) - 1.0f) * 0.5f;
-  if (auto& s = intrinsics) {
-    float v[4];
-    std::size_t pos = 0;
-    for (int k = 0; k < 4; ++k) {
-      const std::size_t comma = k < 3 ? s->find(',', pos) : s->size();
-      if (comma == std::string::npos) return line.usageError("--intrinsics wants fx,fy,cx,cy");
-      auto n = parseNumber(std::string_view(*s).substr(pos, comma - pos), "--intrinsics");
-      if (!n) return line.usageError(n.error().message);
-      v[k] = static_cast<float>(*n);
-      pos = comma + 1;
-    }
-    if (pos <= s->size()) return line.usageError("--intrinsics wants exactly fx,fy,cx,cy");
-    if (!(v[0] > 1 && v[1] > 1)) return line.usageError("--intrinsics: fx and fy must be positive");
-    in.fx = v[0];
-    in.fy = v[1];
-    in.cx = v[2];
-    in.cy = v[3];
+  if (!intrinsics.empty()) {
+    if (intrinsics.size() != 4) return line.usageError("--intrinsics wants exactly fx,fy,cx,cy");
+    if (!(intrinsics[0] > 1 && intrinsics[1] > 1))
+      return line.usageError("--intrinsics: fx and fy must be positive");
+    in.fx = static_cast<float>(intrinsics[0]);
+    in.fy = static_cast<float>(intrinsics[1]);
+    in.cx = static_cast<float>(intrinsics[2]);
+    in.cy = static_cast<float>(intrinsics[3]);
   }
   tracking::TrackerConfig config;
   config.intrinsics = in;

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "core/tracking/body_tracker.hpp"
+#include "io/depth_frames.hpp"
 #include "io/png_read.hpp"
 
 namespace tandem::eval {
@@ -46,12 +47,6 @@ constexpr std::array<const char*, 27> kActionNames = {
 constexpr std::array<std::size_t, kJointCount> kExchanged = {
     0, 1, 2, 3, 8, 9, 10, 11, 4, 5, 6, 7, 16, 17, 18, 19, 12, 13, 14, 15,
 };
-
-bool frameFile(const fs::path& p) {
-  const std::string n = p.filename().string();
-  if (n.size() < 5 || n.substr(n.size() - 4) != ".png") return false;
-  return std::all_of(n.begin(), n.end() - 4, [](char c) { return c >= '0' && c <= '9'; });
-}
 
 bool parseName(const std::string& n, int& a, int& s, int& t) {
   char tail = 0;
@@ -241,12 +236,9 @@ Result<RealTrackingReport> evaluateRealTracking(const std::vector<RealSequence>&
   for (const RealSequence& seq : sequences) {
     auto reference = readUtdMhadReference(seq.dir + "/reference.txt");
     if (!reference) return fail(reference.error().code, reference.error().message);
-    std::vector<fs::path> files;
-    std::error_code ec;
-    for (const auto& e : fs::directory_iterator(seq.dir + "/depth", ec))
-      if (e.is_regular_file() && frameFile(e.path())) files.push_back(e.path());
-    if (ec) return fail(ErrorCode::BadInput, "cannot list " + seq.dir + "/depth: " + ec.message());
-    std::sort(files.begin(), files.end());
+    auto listed = io::listDepthFrames(seq.dir + "/depth");
+    if (!listed) return std::unexpected(listed.error());
+    const std::vector<fs::path>& files = *listed;
     const std::size_t n = std::min(files.size(), reference->size());
     tracker.reset();
     tracked.clear();
