@@ -190,9 +190,11 @@ Result<std::vector<RealGroup>> findRealSets(const fs::path& dir, std::size_t exp
   auto here = [&](std::string_view name) {
     return dir.filename() == name ? dir : dir / name;
   };
-  if (fs::is_directory(here("ui-prmd"))) {
+  // A labelled set's groups, its subjects numbered over all of its takes.
+  auto labelledSet = [&](std::string_view name, auto read) {
+    if (!fs::is_directory(here(name))) return;
     const std::size_t first = out.size();
-    uiPrmd(here("ui-prmd"), out, expertTakes);
+    read(here(name), out, expertTakes);
     std::vector<RealTake*> all;
     for (std::size_t k = first; k < out.size(); ++k) {
       all.push_back(&out[k].expert);
@@ -200,18 +202,9 @@ Result<std::vector<RealGroup>> findRealSets(const fs::path& dir, std::size_t exp
       for (RealTake& t : out[k].takes) all.push_back(&t);
     }
     numberSubjects(all);
-  }
-  if (fs::is_directory(here("irds"))) {
-    const std::size_t first = out.size();
-    irds(here("irds"), out, expertTakes);
-    std::vector<RealTake*> all;
-    for (std::size_t k = first; k < out.size(); ++k) {
-      all.push_back(&out[k].expert);
-      for (RealTake& t : out[k].moreExpertTakes) all.push_back(&t);
-      for (RealTake& t : out[k].takes) all.push_back(&t);
-    }
-    numberSubjects(all);
-  }
+  };
+  labelledSet("ui-prmd", uiPrmd);
+  labelledSet("irds", irds);
   if (fs::is_directory(here("kimore"))) {
     if (auto r = kimore(here("kimore"), out, expertTakes); !r) return std::unexpected(r.error());
   }
