@@ -9,6 +9,7 @@
 #include <map>
 #include <sstream>
 
+#include "core/base/statistics.hpp"
 #include "core/tracking/body_tracker.hpp"
 #include "io/depth_frames.hpp"
 #include "io/png_read.hpp"
@@ -90,9 +91,7 @@ struct Accumulator {
     f.frames = errors.size();
     f.within10 = within10;
     if (errors.empty()) return f;
-    const auto mid = errors.begin() + static_cast<std::ptrdiff_t>(errors.size() / 2);
-    std::nth_element(errors.begin(), mid, errors.end());
-    f.medianErrorM = *mid;
+    f.medianErrorM = median(errors);
     const double n = static_cast<double>(errors.size());
     const Eigen::Vector3d m = sum / n;
     const Eigen::Vector3d var = (sum2 / n - m.cwiseProduct(m)).cwiseMax(0.0);
