@@ -142,6 +142,7 @@ add_library(tandem_store
   src/store/profile_roster.cpp
   src/store/roster_watch.cpp
   src/store/progress.cpp
+  src/store/progress_screen.cpp
   src/store/report_export.cpp
   src/store/report_seal.cpp
   src/bundle/bundle_import.cpp

@@ -57,6 +57,7 @@ std::string_view verdictText(TrendVerdict v) {
     case TrendVerdict::Improving: return "improving";
     case TrendVerdict::NoClearTrend: return "no clear trend";
     case TrendVerdict::GettingWorse: return "getting worse";
+    case TrendVerdict::NotEnoughData: return "not enough data";
   }
   return "?";
 }

@@ -8,6 +8,7 @@
 #include <algorithm>
 
 #include "core/grading.hpp"
+#include "store/progress_screen.hpp"
 #include "store/report_export.hpp"
 #include "store/session_writer.hpp"
 #include "store_fixtures.hpp"

@@ -16,28 +16,23 @@ TEST(Progress, FiveSessionsAreTheFewestThatCanShowATrendAtFivePercent) {
 TEST(Progress, FallingCostsReadImprovingWithTheirSenLine) {
   const std::vector<double> costs = {9, 8, 7, 6, 5};
   const Progress p = progressOf(costs);
-  EXPECT_EQ(p.verdict, display::TrendVerdict::Improving);
+  EXPECT_EQ(p.verdict, TrendVerdict::Improving);
   EXPECT_FLOAT_EQ(p.slope, -1.0f);
   EXPECT_FLOAT_EQ(p.intercept, 9.0f);
   EXPECT_EQ(p.costHistory, (std::vector<float>{9, 8, 7, 6, 5}));
-  display::ResultScreen screen;
-  showProgress(p, screen);
-  EXPECT_EQ(screen.verdict, display::TrendVerdict::Improving);
-  EXPECT_EQ(screen.costHistory.size(), 5u);
-  EXPECT_FLOAT_EQ(screen.trendSlope, -1.0f);
 }
 
 TEST(Progress, RisingCostsReadGettingWorseAndNoiseReadsNoClearTrend) {
   EXPECT_EQ(progressOf(std::vector<double>{1, 2, 3, 4, 5, 6}).verdict,
-            display::TrendVerdict::GettingWorse);
+            TrendVerdict::GettingWorse);
   EXPECT_EQ(progressOf(std::vector<double>{5, 3, 6, 2, 5, 4, 3, 5}).verdict,
-            display::TrendVerdict::NoClearTrend);
+            TrendVerdict::NoClearTrend);
 }
 
 TEST(Progress, TooFewSessionsReadNotEnoughData) {
   EXPECT_EQ(progressOf(std::vector<double>{4, 3, 2, 1}).verdict,
-            display::TrendVerdict::NotEnoughData);
-  EXPECT_EQ(progressOf(std::vector<double>{}).verdict, display::TrendVerdict::NotEnoughData);
+            TrendVerdict::NotEnoughData);
+  EXPECT_EQ(progressOf(std::vector<double>{}).verdict, TrendVerdict::NotEnoughData);
 }
 
 TEST(Progress, OnlyTheLatestSessionsCount) {
@@ -46,7 +41,7 @@ TEST(Progress, OnlyTheLatestSessionsCount) {
   const Progress p = progressOf(costs);
   EXPECT_EQ(p.costHistory.size(), kTrendHistoryMax);
   EXPECT_FLOAT_EQ(p.costHistory.front(), 40.0f);
-  EXPECT_EQ(p.verdict, display::TrendVerdict::Improving);
+  EXPECT_EQ(p.verdict, TrendVerdict::Improving);
 }
 
 TEST(Progress, FromTheDatabasePerProfileAndRoutine) {
@@ -65,11 +60,11 @@ TEST(Progress, FromTheDatabasePerProfileAndRoutine) {
   }
   auto p = progressFor(*db, ana->id, "arm-raise");
   ASSERT_TRUE(p);
-  EXPECT_EQ(p->verdict, display::TrendVerdict::Improving);
+  EXPECT_EQ(p->verdict, TrendVerdict::Improving);
   EXPECT_EQ(p->costHistory.size(), 6u);
   auto g = progressFor(*db, 1, "arm-raise");
   ASSERT_TRUE(g);
-  EXPECT_EQ(g->verdict, display::TrendVerdict::GettingWorse);
+  EXPECT_EQ(g->verdict, TrendVerdict::GettingWorse);
   auto none = progressFor(*db, ana->id, "squat");
   ASSERT_TRUE(none);
   EXPECT_TRUE(none->costHistory.empty());

@@ -13,7 +13,9 @@
 
 namespace tandem {
 
-enum class TrendVerdict { Improving, NoClearTrend, GettingWorse };
+// NotEnoughData: fewer sessions than the test needs to reach a verdict at all (store/progress
+// decides it; mannKendall() itself answers one of the other three).
+enum class TrendVerdict { Improving, NoClearTrend, GettingWorse, NotEnoughData };
 
 struct TrendResult {
   std::size_t n = 0;

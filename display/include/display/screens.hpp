@@ -15,6 +15,7 @@
 
 #include "core/joints.hpp"
 #include "core/skeleton.hpp"
+#include "core/trend.hpp"
 
 namespace tandem::display {
 
@@ -76,7 +77,7 @@ struct SessionScreen {
 };
 
 // The result (SPEC §8): session cost, the limbs to work on, the history with its trend.
-enum class TrendVerdict : std::uint8_t { Improving, NoClearTrend, GettingWorse, NotEnoughData };
+using TrendVerdict = tandem::TrendVerdict;  // core's verdict (core/trend.hpp)
 
 // The words the result screen shows for a verdict (SPEC §8: "improving", "no clear trend",
 // "getting worse").

@@ -8,6 +8,7 @@
 #include <cstdio>
 
 #include "loop/frame_loop.hpp"
+#include "store/progress_screen.hpp"
 
 namespace tandem::loop {
 

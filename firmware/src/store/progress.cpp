@@ -29,19 +29,7 @@ Progress progressOf(std::span<const double> costs, double alpha) {
     residual[i] = costs[i] - p.stats.senSlope * static_cast<double>(i);
   }
   p.intercept = static_cast<float>(median(residual));
-  if (costs.size() >= fewestSessionsForVerdict(alpha)) {
-    switch (p.stats.verdict) {
-      case TrendVerdict::Improving:
-        p.verdict = display::TrendVerdict::Improving;
-        break;
-      case TrendVerdict::GettingWorse:
-        p.verdict = display::TrendVerdict::GettingWorse;
-        break;
-      case TrendVerdict::NoClearTrend:
-        p.verdict = display::TrendVerdict::NoClearTrend;
-        break;
-    }
-  }
+  if (costs.size() >= fewestSessionsForVerdict(alpha)) p.verdict = p.stats.verdict;
   return p;
 }
 
@@ -53,13 +41,6 @@ Result<Progress> progressFor(SessionDb& db, std::int64_t profileId, std::string_
   costs.reserve(s->size());
   for (const StoredSession& x : *s) costs.push_back(static_cast<double>(x.record.sessionCost));
   return progressOf(costs, alpha);
-}
-
-void showProgress(const Progress& p, display::ResultScreen& screen) {
-  screen.costHistory = p.costHistory;
-  screen.trendSlope = p.slope;
-  screen.trendIntercept = p.intercept;
-  screen.verdict = p.verdict;
 }
 
 }  // namespace tandem::store

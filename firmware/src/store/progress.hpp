@@ -10,7 +10,6 @@
 
 #include "core/result.hpp"
 #include "core/trend.hpp"
-#include "display/screens.hpp"
 #include "store/session_db.hpp"
 
 namespace tandem::store {
@@ -24,7 +23,7 @@ struct Progress {
   TrendResult stats;               // Mann-Kendall over costHistory
   float slope = 0;                 // Sen's slope, cost per session
   float intercept = 0;             // median of (x_i - slope i), i = 0 at the first point
-  display::TrendVerdict verdict = display::TrendVerdict::NotEnoughData;
+  TrendVerdict verdict = TrendVerdict::NotEnoughData;
 };
 
 // The fewest sessions with which the two-sided test at alpha can reach a verdict at all (a
@@ -35,7 +34,5 @@ std::size_t fewestSessionsForVerdict(double alpha);
 Progress progressOf(std::span<const double> costs, double alpha = 0.05);
 Result<Progress> progressFor(SessionDb& db, std::int64_t profileId, std::string_view routineId,
                              double alpha = 0.05);
-// Fills the result screen's history, trend line and verdict.
-void showProgress(const Progress& p, display::ResultScreen& screen);
 
 }  // namespace tandem::store

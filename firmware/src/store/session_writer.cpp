@@ -51,14 +51,6 @@ void SessionWriter::drain() {
   }
 }
 
-void showProgress(const ProgressSnapshot& p, display::ResultScreen& screen) {
-  screen.costHistory.assign(p.history.begin(),
-                            p.history.begin() + static_cast<std::ptrdiff_t>(p.count));
-  screen.trendSlope = p.slope;
-  screen.trendIntercept = p.intercept;
-  screen.verdict = p.verdict;
-}
-
 bool SessionWriter::latestProgress(ProgressSnapshot& out) const noexcept {
   std::unique_lock lock(progressLock_, std::try_to_lock);
   if (!lock.owns_lock() || progress_.commits == 0) return false;

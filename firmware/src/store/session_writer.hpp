@@ -31,12 +31,8 @@ struct ProgressSnapshot {
   std::array<float, kTrendHistoryMax> history{};  // oldest first
   std::size_t count = 0;
   float slope = 0, intercept = 0;
-  display::TrendVerdict verdict = display::TrendVerdict::NotEnoughData;
+  TrendVerdict verdict = TrendVerdict::NotEnoughData;
 };
-
-// Into the result screen: the history, the trend line and the verdict. No allocation when the
-// screen's costHistory has kTrendHistoryMax reserved (the loop reserves it at start).
-void showProgress(const ProgressSnapshot& p, display::ResultScreen& screen);
 
 class SessionWriter {
  public:
