@@ -17,7 +17,6 @@ add_library(tandem_core
   src/result.cpp
   src/routine.cpp
   src/routine_file.cpp
-  src/sha256.cpp
   src/skeleton.cpp
   src/skeleton_text.cpp
   src/trend.cpp

@@ -132,6 +132,7 @@ add_library(tandem_data_codecs
   src/store/session_row.cpp
   src/bundle/manifest.cpp
   src/bundle/keys.cpp
+  src/io/sha256.cpp
 )
 target_include_directories(tandem_data_codecs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(tandem_data_codecs PUBLIC tandem::core PRIVATE PkgConfig::SODIUM)

@@ -6,7 +6,6 @@
 #include <cstdio>
 #include <numbers>
 
-#include "core/sha256.hpp"
 
 namespace tandem {
 namespace {
@@ -87,10 +86,9 @@ std::string body(const StoredCalibration& c) {
   return s;
 }
 
-std::string shaOf(std::string_view s) {
-  Sha256 h;
-  h.update(s);
-  return toHex(h.finish());
+std::string shaOf(std::string_view s, Sha256Hex sha256) {
+  const std::span<const std::byte> part = std::as_bytes(std::span(s));
+  return sha256(std::span(&part, 1));
 }
 
 // One line at a time, with its number for the messages.
@@ -167,13 +165,13 @@ Result<Vec3> parseVec(std::string_view s, float limit) {
 
 }  // namespace
 
-std::string encodeCalibration(const StoredCalibration& c) {
+std::string encodeCalibration(const StoredCalibration& c, Sha256Hex sha256) {
   std::string s = body(c);
-  s += "sha256: " + shaOf(s) + "\n";
+  s += "sha256: " + shaOf(s, sha256) + "\n";
   return s;
 }
 
-Result<StoredCalibration> decodeCalibration(std::string_view text) {
+Result<StoredCalibration> decodeCalibration(std::string_view text, Sha256Hex sha256) {
   if (text.size() > 16 * 1024) return bad("larger than a calibration can be");
   Lines in{text};
   std::string_view line;
@@ -272,7 +270,7 @@ Result<StoredCalibration> decodeCalibration(std::string_view text) {
   }
   const std::size_t hashed = in.pos;
   if (auto r = field("sha256", v); !r) return std::unexpected(r.error());
-  if (v != shaOf(text.substr(0, hashed))) {
+  if (v != shaOf(text.substr(0, hashed), sha256)) {
     return bad("checksum mismatch: the file is damaged or was changed after it was written");
   }
   if (in.pos != text.size()) return bad("text after the sha256 line");

@@ -10,7 +10,6 @@
 #include <cstring>
 #include <string_view>
 
-#include "core/sha256.hpp"
 
 namespace tandem {
 namespace {
@@ -87,11 +86,9 @@ std::vector<std::byte> frameData(const Routine& r) {
   return out;
 }
 
-std::string hashOf(std::string_view header, std::span<const std::byte> frames) {
-  Sha256 h;
-  h.update(header);
-  h.update(frames);
-  return toHex(h.finish());
+std::string hashOf(std::string_view header, std::span<const std::byte> frames, Sha256Hex sha256) {
+  const std::span<const std::byte> parts[] = {std::as_bytes(std::span(header)), frames};
+  return sha256(std::span(parts));
 }
 
 // --- validation ------------------------------------------------------------------------------
@@ -495,10 +492,10 @@ Result<void> validateRoutine(const Routine& r) {
   return checkSteps(r.steps, r.frames.size());
 }
 
-std::vector<std::byte> encodeRoutine(const Routine& routine) {
+std::vector<std::byte> encodeRoutine(const Routine& routine, Sha256Hex sha256) {
   const std::string header = headerText(routine);
   const std::vector<std::byte> frames = frameData(routine);
-  const std::string tail = "sha256: " + hashOf(header, frames) + "\nend\n";
+  const std::string tail = "sha256: " + hashOf(header, frames, sha256) + "\nend\n";
   std::vector<std::byte> out;
   out.reserve(header.size() + tail.size() + frames.size());
   for (char c : header) out.push_back(static_cast<std::byte>(c));
@@ -507,11 +504,11 @@ std::vector<std::byte> encodeRoutine(const Routine& routine) {
   return out;
 }
 
-std::string contentHash(const Routine& routine) {
-  return hashOf(headerText(routine), frameData(routine));
+std::string contentHash(const Routine& routine, Sha256Hex sha256) {
+  return hashOf(headerText(routine), frameData(routine), sha256);
 }
 
-Result<Routine> decodeRoutine(std::span<const std::byte> bytes) {
+Result<Routine> decodeRoutine(std::span<const std::byte> bytes, Sha256Hex sha256) {
   if (bytes.size() > kMaxRoutineFileBytes) {
     return bad("the file has " + str(bytes.size()) + " bytes, more than a routine can (" +
                str(kMaxRoutineFileBytes) + ")");
@@ -557,7 +554,7 @@ Result<Routine> decodeRoutine(std::span<const std::byte> bytes) {
     return bad(str(data.size() - expected) + " bytes after the last frame");
   }
   // The checksum covers the header lines before "sha256:" and the frame data.
-  if (hashOf(header.substr(0, hashedEnd), data) != sha) {
+  if (hashOf(header.substr(0, hashedEnd), data, sha256) != sha) {
     return bad("checksum mismatch: the file is damaged or was changed after it was written");
   }
   r.frames.resize(frameCount);

@@ -12,6 +12,7 @@
 #include "core/routine_file.hpp"
 #include "demo/demo_run.hpp"
 #include "io/binary_file.hpp"
+#include "io/sha256.hpp"
 #include "kiosk_harness.hpp"
 #include "loop/virtual_routine.hpp"
 #include "store/session_db.hpp"
@@ -138,7 +139,7 @@ TEST(KioskEndToEnd, ADemoOnARoutineFileIsStoredUnderItsProfileWithTheLoopsFigure
                                       halfResolution(virt::kinectV1Intrinsics()));
   ASSERT_TRUE(routine) << routine.error().message;
   routine->id = "curl-file";
-  const std::vector<std::byte> bytes = encodeRoutine(*routine);
+  const std::vector<std::byte> bytes = encodeRoutine(*routine, io::sha256Hex);
   ASSERT_TRUE(io::writeFileAtomically(file, bytes));
   DemoOptions o = quick(false);
   o.routineFile = file;

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "core/routine_file.hpp"
+#include "io/sha256.hpp"
 #include "run_command.hpp"
 
 namespace tandem {
@@ -24,7 +25,7 @@ TEST(RecordCommand, RecordsTheVirtualExpertTrimmedWithItsSteps) {
   std::stringstream ss;
   ss << in.rdbuf();
   const std::string bytes = ss.str();
-  auto routine = decodeRoutine(std::as_bytes(std::span(bytes.data(), bytes.size())));
+  auto routine = decodeRoutine(std::as_bytes(std::span(bytes.data(), bytes.size())), io::sha256Hex);
   ASSERT_TRUE(routine) << routine.error().message;
   EXPECT_EQ(routine->id, "bar-curl-take");
   EXPECT_NEAR(static_cast<double>(routine->frames.size()), 3.0 * 30, 2);

@@ -8,6 +8,7 @@
 
 #include "core/routine_file.hpp"
 #include "io/binary_file.hpp"
+#include "io/sha256.hpp"
 #include "routines/library.hpp"
 #include "run_command.hpp"
 
@@ -21,7 +22,7 @@ const fs::path kShipped = fs::path(TANDEM_SOURCE_DIR) / "firmware/routines";
 Routine shipped(const std::string& id) {
   auto bytes = io::readBinaryFile((kShipped / (id + ".routine")).string(), kMaxRoutineFileBytes);
   EXPECT_TRUE(bytes);
-  auto r = decodeRoutine(*bytes);
+  auto r = decodeRoutine(*bytes, io::sha256Hex);
   EXPECT_TRUE(r) << r.error().message;
   return *r;
 }
@@ -38,7 +39,7 @@ TEST(RoutineLibrary, TheSixShippedRoutinesDecode) {
        {"bar-curl", "horse-stance", "marching", "vertical-press", "brush-knee", "horse-mane"}) {
     const LibraryEntry* e = lib.find(id);
     ASSERT_NE(e, nullptr) << id;
-    EXPECT_EQ(e->hash, contentHash(e->routine));
+    EXPECT_EQ(e->hash, contentHash(e->routine, io::sha256Hex));
     EXPECT_GE(e->routine.frames.size(), 150u) << id;  // two repetitions
     EXPECT_EQ(e->routine.steps.size(), 2u);
   }
@@ -49,7 +50,7 @@ TEST(RoutineLibrary, ACorruptFileIsRefusedWithItsReasonAndTheOthersServe) {
   const fs::path dir = test::scratchDir("library");
   const fs::path own = dir / "state/routines";
   fs::create_directories(own);
-  auto good = encodeRoutine(shipped("marching"));
+  auto good = encodeRoutine(shipped("marching"), io::sha256Hex);
   auto damaged = good;
   damaged[damaged.size() - 100] ^= std::byte{1};
   write(own / "damaged.routine", damaged);
@@ -72,13 +73,13 @@ TEST(RoutineLibrary, AHigherVersionOfAnIdServesAndTheOtherIsShadowed) {
   Routine newer = shipped("bar-curl");
   newer.version = 2;
   newer.name = "Bar curl (new)";
-  write(dir / "state/routines/bar-curl-2.routine", encodeRoutine(newer));
+  write(dir / "state/routines/bar-curl-2.routine", encodeRoutine(newer, io::sha256Hex));
   Routine older = shipped("marching");
   fs::create_directories(dir / "ship");
   for (const auto& f : fs::directory_iterator(kShipped)) fs::copy(f.path(), dir / "ship");
   older.version = 1;
   older.name = "Marching (same version, the box's own)";
-  write(dir / "state/routines/marching.routine", encodeRoutine(older));
+  write(dir / "state/routines/marching.routine", encodeRoutine(older, io::sha256Hex));
 
   const Library lib =
       loadLibrary(libraryFolders((dir / "ship").string(), (dir / "state").string()));

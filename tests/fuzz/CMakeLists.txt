@@ -13,12 +13,12 @@ tandem_fuzz(skeleton_text LIBS tandem::core)
 # The routine file: its own driver (binary frames behind a checksum; see routine_mutation_driver).
 tandem_test(test_fuzz_routine_file fuzz
   SOURCES fuzz_routine_file.cpp routine_mutation_driver.cpp
-  LIBS tandem::core tandem_test_support)
+  LIBS tandem::core tandem_data_codecs tandem_test_support)
 
 # The stored calibration, with its own mutation test in the file.
 tandem_test(test_fuzz_calibration_file fuzz
   SOURCES fuzz_calibration_file.cpp
-  LIBS tandem::core)
+  LIBS tandem::core tandem_data_codecs)
 
 # Targets whose seeds are their committed corpus (tests/fuzz/corpus/<name>/), mutated
 # deterministically under CTest by corpus_mutation_driver.cpp.
@@ -48,7 +48,7 @@ tandem_corpus_fuzz(config LIBS tandem_fuzz_config_decoder)
 # decoders' coverage guides it). tests/fuzz/run-libfuzzer.sh runs each for a bounded time.
 option(TANDEM_LIBFUZZER "Build the libFuzzer executables (needs clang)" OFF)
 if(TANDEM_LIBFUZZER)
-  foreach(entry skeleton_text=tandem_core routine_file=tandem_core session_row=tandem_data_codecs
+  foreach(entry skeleton_text=tandem_core routine_file=tandem_data_codecs session_row=tandem_data_codecs
                 bundle_manifest=tandem_data_codecs config=tandem_fuzz_config_decoder)
     string(REPLACE "=" ";" parts ${entry})
     list(GET parts 0 name)

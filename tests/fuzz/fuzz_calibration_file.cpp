@@ -11,16 +11,16 @@
 #include <string_view>
 
 #include "core/calibration_file.hpp"
-#include "core/sha256.hpp"
+#include "io/sha256.hpp"
 #include "mutation.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);
-  auto c = tandem::decodeCalibration(text);
+  auto c = tandem::decodeCalibration(text, tandem::io::sha256Hex);
   if (c) {
-    const std::string again = tandem::encodeCalibration(*c);
-    auto back = tandem::decodeCalibration(again);
-    if (!back || tandem::encodeCalibration(*back) != again) __builtin_trap();
+    const std::string again = tandem::encodeCalibration(*c, tandem::io::sha256Hex);
+    auto back = tandem::decodeCalibration(again, tandem::io::sha256Hex);
+    if (!back || tandem::encodeCalibration(*back, tandem::io::sha256Hex) != again) __builtin_trap();
   } else if (c.error().message.empty()) {
     __builtin_trap();
   }
@@ -39,22 +39,20 @@ std::string seed() {
   c.calibration.residualMm[1] = 12;
   c.calibration.pairs[1] = 300;
   for (std::size_t j = 1; j < kJointCount; ++j) c.calibration.limbLengths[j] = 0.2f;
-  return encodeCalibration(c);
+  return encodeCalibration(c, tandem::io::sha256Hex);
 }
 
 std::string resealed(std::string t) {
   const std::size_t at = t.rfind("sha256: ");
   if (at == std::string::npos || at + 72 > t.size()) return t;
-  Sha256 h;
-  h.update(std::string_view(t).substr(0, at));
-  t.replace(at + 8, 64, toHex(h.finish()));
+  t.replace(at + 8, 64, io::sha256Hex(std::string_view(t).substr(0, at)));
   return t;
 }
 
 TEST(FuzzCalibrationFile, SurvivesDeterministicMutationsOfAValidFile) {
   std::mt19937 rng(20261216);
   const std::string s = seed();
-  ASSERT_TRUE(decodeCalibration(s));
+  ASSERT_TRUE(decodeCalibration(s, tandem::io::sha256Hex));
   constexpr std::string_view kTokens[] = {"nan",
                                           "inf",
                                           "-1e39",

@@ -14,7 +14,7 @@
 
 #include "core/body_frame.hpp"
 #include "core/routine_file.hpp"
-#include "core/sha256.hpp"
+#include "io/sha256.hpp"
 #include "mutation.hpp"
 #include "synthetic_person.hpp"
 
@@ -32,7 +32,7 @@ std::string seed(const test::Motion& motion, std::size_t frames, bool steps) {
   r.frames.resize(sensor.size());
   for (std::size_t k = 0; k < sensor.size(); ++k) toBodyFrame(sensor[k], *body, r.frames[k]);
   if (steps) r.steps = {{0, 9, "first"}, {12, 29, "second"}};
-  const auto b = encodeRoutine(r);
+  const auto b = encodeRoutine(r, io::sha256Hex);
   return std::string(reinterpret_cast<const char*>(b.data()), b.size());
 }
 
@@ -40,10 +40,8 @@ std::string resealed(std::string file) {
   const std::size_t shaAt = file.find("sha256: ");
   const std::size_t endAt = shaAt == std::string::npos ? shaAt : file.find("\nend\n", shaAt);
   if (endAt == std::string::npos || endAt < shaAt + 72) return file;
-  Sha256 h;
-  h.update(std::string_view(file).substr(0, shaAt));
-  h.update(std::string_view(file).substr(endAt + 5));
-  file.replace(shaAt + 8, 64, toHex(h.finish()));
+  file.replace(shaAt + 8, 64,
+               io::sha256Hex(std::string(file.substr(0, shaAt)) + file.substr(endAt + 5)));
   return file;
 }
 
@@ -78,7 +76,7 @@ TEST(FuzzRoutineFile, SurvivesDeterministicMutationsOfValidFiles) {
   const std::vector<std::string> inputs = {seed(test::armRaise, 30, true),
                                            seed(test::marching, 45, false)};
   for (const std::string& s : inputs) {
-    ASSERT_TRUE(decodeRoutine(std::as_bytes(std::span(s.data(), s.size()))));
+    ASSERT_TRUE(decodeRoutine(std::as_bytes(std::span(s.data(), s.size())), io::sha256Hex));
     test::feed(s);
   }
   for (int k = 0; k < 3000; ++k) {

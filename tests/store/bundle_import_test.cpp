@@ -12,6 +12,7 @@
 #include "bundle/bundle_sign.hpp"
 #include "bundle/routine_check.hpp"
 #include "core/routine_file.hpp"
+#include "io/sha256.hpp"
 #include "store_fixtures.hpp"
 
 namespace tandem::bundle {
@@ -116,7 +117,7 @@ TEST_F(BundleImport, TheCleanUpSparesATemporaryWhoseWriterStillRuns) {
 TEST_F(BundleImport, AValidBundleSignedByAnotherKeyDoesNot) {
   sign(stranger_, {source("arm-raise", 2)});
   expectRefused(import(), "manifest.sig",
-                "unknown key " + toHex(stranger_.publicKey).substr(0, 16) +
+                "unknown key " + io::toHex(stranger_.publicKey).substr(0, 16) +
                     "... (not in import.trusted_keys)");
 }
 
@@ -240,12 +241,12 @@ TEST_F(BundleImport, ARoutineThatFailsValidationIsRefused) {
   r.frames[5].timestampUs = r.frames[3].timestampUs;
   const std::string bad = test::routineFile(r);
   const auto bytes = std::as_bytes(std::span(bad.data(), bad.size()));
-  const auto why = decodeRoutine(bytes);
+  const auto why = decodeRoutine(bytes, io::sha256Hex);
   ASSERT_FALSE(why);
   test::writeBytes(bundleDir_ / "arm-raise-v2.routine", bad);
   Manifest m;
   m.key = trusted_.publicKey;
-  m.routines.push_back({"arm-raise-v2.routine", 2, bad.size(), sha256(bytes)});
+  m.routines.push_back({"arm-raise-v2.routine", 2, bad.size(), io::sha256(bytes)});
   signManifest(encodeManifest(m), trusted_);
   expectRefused(import(), "arm-raise-v2.routine", "not a valid routine: " + why.error().message);
 }

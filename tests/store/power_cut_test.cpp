@@ -27,6 +27,7 @@
 #include "bundle/routine_check.hpp"
 #include "core/routine_file.hpp"
 #include "io/atomic_file.hpp"
+#include "io/sha256.hpp"
 #include "store/session_writer.hpp"
 #include "store_fixtures.hpp"
 
@@ -197,7 +198,7 @@ TEST(PowerCut, RoutineInstallsLeaveOnlyWholeValidRoutines) {
         }
         ASSERT_TRUE(name == "arm-raise.routine" || name == "squat.routine") << name;
         const std::string bytes = test::readBytes(e.path());
-        auto r = decodeRoutine(std::as_bytes(std::span(bytes.data(), bytes.size())));
+        auto r = decodeRoutine(std::as_bytes(std::span(bytes.data(), bytes.size())), io::sha256Hex);
         ASSERT_TRUE(r) << "kill " << iteration << ": " << name << ": " << r.error().message;
         ASSERT_EQ(bytes, expected.at({r->id, r->version})) << name;
         if (r->id == "arm-raise") armVersion = r->version;

@@ -5,6 +5,7 @@
 
 #include "alloc_counter.hpp"
 #include "core/routine_file.hpp"
+#include "io/sha256.hpp"
 #include "record/routine_recorder.hpp"
 #include "synthetic_person.hpp"
 
@@ -47,8 +48,8 @@ TEST(RoutineRecorder, TrimsMarksStepsAndMakesAValidRoutine) {
   EXPECT_EQ(r->steps[2].firstFrame, 90u);
   EXPECT_EQ(r->steps[2].lastFrame, 129u);
   EXPECT_EQ(r->steps[2].caption, "Step 3");
-  const auto file = encodeRoutine(*r);
-  EXPECT_TRUE(decodeRoutine(file));
+  const auto file = encodeRoutine(*r, io::sha256Hex);
+  EXPECT_TRUE(decodeRoutine(file, io::sha256Hex));
 }
 
 TEST(RoutineRecorder, RefusesAnUnstoppedShortOrOverlongTake) {

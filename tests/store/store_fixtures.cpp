@@ -7,6 +7,7 @@
 
 #include "core/body_frame.hpp"
 #include "core/routine_file.hpp"
+#include "io/sha256.hpp"
 #include "synthetic_person.hpp"
 
 namespace tandem::test {
@@ -35,7 +36,7 @@ Routine makeRoutine(const std::string& id, std::uint32_t version, std::size_t fr
 }
 
 std::string routineFile(const Routine& r) {
-  const auto b = encodeRoutine(r);
+  const auto b = encodeRoutine(r, io::sha256Hex);
   return std::string(reinterpret_cast<const char*>(b.data()), b.size());
 }
 

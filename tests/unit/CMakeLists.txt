@@ -28,7 +28,7 @@ tandem_test(test_tier_skip unit
 
 tandem_test(test_routine unit
   SOURCES routine_file_test.cpp
-  LIBS tandem_test_support)
+  LIBS tandem_test_support tandem_data_codecs)
 
 tandem_test(test_buttons unit
   SOURCES buttons_test.cpp
@@ -36,7 +36,7 @@ tandem_test(test_buttons unit
 
 tandem_test(test_calibration_file unit
   SOURCES calibration_file_test.cpp
-  LIBS tandem::core)
+  LIBS tandem::core tandem_data_codecs)
 
 # Body tracking (core/tracking) on the virtual Kinect.
 tandem_test(test_tracking unit

@@ -7,7 +7,7 @@
 #include <cmath>
 
 #include "core/calibration_file.hpp"
-#include "core/sha256.hpp"
+#include "io/sha256.hpp"
 
 namespace tandem {
 namespace {
@@ -32,15 +32,13 @@ StoredCalibration sample() {
 }
 
 std::string reason(const std::string& text) {
-  auto r = decodeCalibration(text);
+  auto r = decodeCalibration(text, io::sha256Hex);
   return r ? "(decoded)" : r.error().message;
 }
 
 std::string resealed(std::string t) {
   const std::size_t at = t.find("sha256: ");
-  Sha256 h;
-  h.update(std::string_view(t).substr(0, at));
-  t.replace(at + 8, 64, toHex(h.finish()));
+  t.replace(at + 8, 64, io::sha256Hex(std::string_view(t).substr(0, at)));
   return t;
 }
 
@@ -52,8 +50,8 @@ std::string replaced(std::string s, std::string_view from, std::string_view to) 
 
 TEST(CalibrationFile, RoundTripsExactly) {
   const StoredCalibration c = sample();
-  const std::string text = encodeCalibration(c);
-  auto back = decodeCalibration(text);
+  const std::string text = encodeCalibration(c, io::sha256Hex);
+  auto back = decodeCalibration(text, io::sha256Hex);
   ASSERT_TRUE(back) << back.error().message << "\n" << text;
   EXPECT_EQ(back->createdUnixSeconds, c.createdUnixSeconds);
   EXPECT_EQ(back->sensors, c.sensors);
@@ -66,13 +64,13 @@ TEST(CalibrationFile, RoundTripsExactly) {
   EXPECT_EQ(back->calibration.limbLengths, c.calibration.limbLengths);
   EXPECT_EQ(back->calibration.bodyFrame.rotation, c.calibration.bodyFrame.rotation);
   EXPECT_EQ(back->calibration.bodyFrame.origin, c.calibration.bodyFrame.origin);
-  EXPECT_EQ(encodeCalibration(*back), text);
+  EXPECT_EQ(encodeCalibration(*back, io::sha256Hex), text);
   EXPECT_NE(text.find("\nsensor: 1 serial=B00367B09920156B port=2-1 gravity=none\n"),
             std::string::npos);
 }
 
 TEST(CalibrationFile, RefusesDamageWithItsReason) {
-  const std::string t = encodeCalibration(sample());
+  const std::string t = encodeCalibration(sample(), io::sha256Hex);
   EXPECT_EQ(reason(""),
             "not a calibration file of this firmware (it does not start with "
             "'tandem-calibration 1')");

@@ -10,16 +10,14 @@
 
 #include "core/body_frame.hpp"
 #include "core/routine_file.hpp"
-#include "core/sha256.hpp"
+#include "io/sha256.hpp"
 #include "synthetic_person.hpp"
 
 namespace tandem {
 namespace {
 
 std::string sha(std::string_view s) {
-  Sha256 h;
-  h.update(s);
-  return toHex(h.finish());
+  return io::sha256Hex(s);
 }
 
 TEST(Sha256, MatchesTheFipsExamples) {
@@ -27,16 +25,16 @@ TEST(Sha256, MatchesTheFipsExamples) {
   EXPECT_EQ(sha("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
   EXPECT_EQ(sha("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq"),
             "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
-  // One million 'a', fed in uneven pieces to exercise the buffering.
-  Sha256 h;
+  // One million 'a', in uneven parts: the parts hash as one buffer.
   const std::string piece(997, 'a');
+  std::vector<std::span<const std::byte>> parts;
   std::size_t left = 1'000'000;
   while (left > 0) {
     const std::size_t n = std::min(left, piece.size());
-    h.update(std::string_view(piece).substr(0, n));
+    parts.push_back(std::as_bytes(std::span(piece.data(), n)));
     left -= n;
   }
-  EXPECT_EQ(toHex(h.finish()), "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
+  EXPECT_EQ(io::sha256Hex(parts), "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
 }
 
 Routine sampleRoutine() {
@@ -66,22 +64,20 @@ std::string text(const std::vector<std::byte>& b) {
 std::string resealed(std::string file) {
   const std::size_t shaAt = file.find("sha256: ");
   const std::size_t dataAt = file.find("\nend\n", shaAt) + 5;
-  Sha256 h;
-  h.update(std::string_view(file).substr(0, shaAt));
-  h.update(std::string_view(file).substr(dataAt));
-  file.replace(shaAt + 8, 64, toHex(h.finish()));
+  file.replace(shaAt + 8, 64,
+               io::sha256Hex(std::string(file.substr(0, shaAt)) + file.substr(dataAt)));
   return file;
 }
 
 std::string refusal(const std::string& file) {
-  auto r = decodeRoutine(std::as_bytes(std::span(file.data(), file.size())));
+  auto r = decodeRoutine(std::as_bytes(std::span(file.data(), file.size())), io::sha256Hex);
   if (r) return "(decoded)";
   EXPECT_EQ(r.error().code, ErrorCode::BadInput);
   return r.error().message;
 }
 
 std::string encodeAnyway(const Routine& r) {
-  return text(encodeRoutine(r));
+  return text(encodeRoutine(r, io::sha256Hex));
 }
 
 std::string replaced(std::string s, std::string_view from, std::string_view to) {
@@ -93,8 +89,8 @@ std::string replaced(std::string s, std::string_view from, std::string_view to) 
 TEST(RoutineFile, RoundTripsEveryField) {
   const Routine r = sampleRoutine();
   ASSERT_TRUE(validateRoutine(r)) << validateRoutine(r).error().message;
-  const auto file = encodeRoutine(r);
-  auto back = decodeRoutine(file);
+  const auto file = encodeRoutine(r, io::sha256Hex);
+  auto back = decodeRoutine(file, io::sha256Hex);
   ASSERT_TRUE(back) << back.error().message;
   EXPECT_EQ(back->id, r.id);
   EXPECT_EQ(back->version, r.version);
@@ -113,8 +109,8 @@ TEST(RoutineFile, RoundTripsEveryField) {
     }
   }
   // Re-encoding gives the same bytes, and the hash is the file's sha256 line.
-  EXPECT_EQ(encodeRoutine(*back), file);
-  EXPECT_NE(text(file).find("sha256: " + contentHash(r) + "\n"), std::string::npos);
+  EXPECT_EQ(encodeRoutine(*back, io::sha256Hex), file);
+  EXPECT_NE(text(file).find("sha256: " + contentHash(r, io::sha256Hex) + "\n"), std::string::npos);
   EXPECT_EQ(text(file).size(), text(file).find("\nend\n") + 5 + 90 * kRoutineFrameBytes);
 }
 
@@ -132,9 +128,9 @@ TEST(RoutineFile, AnyContentChangeChangesTheHash) {
   moved.frames[40].position[7].x() += 1e-6f;
   Routine renamed = r;
   renamed.name = "Arm raise 2";
-  EXPECT_NE(contentHash(r), contentHash(moved));
-  EXPECT_NE(contentHash(r), contentHash(renamed));
-  EXPECT_EQ(contentHash(r), contentHash(sampleRoutine()));
+  EXPECT_NE(contentHash(r, io::sha256Hex), contentHash(moved, io::sha256Hex));
+  EXPECT_NE(contentHash(r, io::sha256Hex), contentHash(renamed, io::sha256Hex));
+  EXPECT_EQ(contentHash(r, io::sha256Hex), contentHash(sampleRoutine(), io::sha256Hex));
 }
 
 TEST(RoutineFile, RefusesWhatIsNotARoutineOrNotThisFormat) {
@@ -281,12 +277,12 @@ TEST(RoutineFile, IgnoresTheLengthsOfUntrackedLimbs) {
   Routine r = sampleRoutine();
   r.frames[4].position[7] = r.frames[4].position[6] + Vec3(0, 1.5f, 0);
   r.frames[4].state[7] = TrackingState::NotTracked;
-  EXPECT_TRUE(decodeRoutine(encodeRoutine(r)));
+  EXPECT_TRUE(decodeRoutine(encodeRoutine(r, io::sha256Hex), io::sha256Hex));
 }
 
 TEST(RoutineFile, RefusesAnOversizedFileBeforeReadingIt) {
   const std::vector<std::byte> huge(kMaxRoutineFileBytes + 1);
-  auto r = decodeRoutine(huge);
+  auto r = decodeRoutine(huge, io::sha256Hex);
   ASSERT_FALSE(r);
   EXPECT_NE(r.error().message.find("more than a routine can"), std::string::npos);
 }

@@ -23,6 +23,7 @@
 #include <string_view>
 #include <vector>
 
+#include "core/base/sha256.hpp"
 #include "core/calibration.hpp"
 #include "core/result.hpp"
 
@@ -49,8 +50,9 @@ struct StoredCalibration {
 inline constexpr float kDefaultMaxTiltDeg = 1.5f;
 inline constexpr float kMaxStoredLimbM = 0.80f;
 
-std::string encodeCalibration(const StoredCalibration& c);
-Result<StoredCalibration> decodeCalibration(std::string_view text);
+// sha256: the checksum's hash (core computes none; the box passes io::sha256Hex).
+std::string encodeCalibration(const StoredCalibration& c, Sha256Hex sha256);
+Result<StoredCalibration> decodeCalibration(std::string_view text, Sha256Hex sha256);
 
 // Refused, with the reason, when the sensors now attached are not those of the calibration:
 // another count, a serial changed (another sensor in its place), a sensor on another port

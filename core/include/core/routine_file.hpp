@@ -40,6 +40,7 @@
 #include <string>
 #include <vector>
 
+#include "core/base/sha256.hpp"
 #include "core/result.hpp"
 #include "core/routine.hpp"
 
@@ -64,11 +65,13 @@ inline constexpr float kMaxLimbMedianM = 0.80f;
 inline constexpr float kMaxLimbFrameM = 1.20f;
 inline constexpr float kMaxSensitivity = 1000.0f;
 
+// sha256: the checksum's hash (core computes none; the box passes io::sha256Hex).
+
 // The file's bytes. The routine must be valid (validateRoutine); encodeRoutine does not check.
-std::vector<std::byte> encodeRoutine(const Routine& routine);
+std::vector<std::byte> encodeRoutine(const Routine& routine, Sha256Hex sha256);
 
 // Every check above; the routine on success.
-Result<Routine> decodeRoutine(std::span<const std::byte> bytes);
+Result<Routine> decodeRoutine(std::span<const std::byte> bytes, Sha256Hex sha256);
 
 // The checks of decodeRoutine on a value (for a routine made by a tool before it is written).
 Result<void> validateRoutine(const Routine& routine);
@@ -76,6 +79,6 @@ Result<void> validateRoutine(const Routine& routine);
 // SHA-256 (64 lower-case hex digits) of the routine's content: exactly what the file's sha256
 // line holds, so equal content gives an equal hash whoever wrote the file. The session database
 // keys routines by it.
-std::string contentHash(const Routine& routine);
+std::string contentHash(const Routine& routine, Sha256Hex sha256);
 
 }  // namespace tandem

@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include "io/atomic_file.hpp"
+#include "io/sha256.hpp"
 
 namespace tandem::bundle {
 namespace {
@@ -167,7 +168,7 @@ ImportReport importBundle(const std::string& stick, const ImportOptions& options
   auto sig = decodeSignature(asText(*sigBytes));
   if (!sig) return refuse(std::string(kSignatureName), sig.error().message);
   if (std::ranges::find(options.trustedKeys, manifest->key) == options.trustedKeys.end()) {
-    return refuse(std::string(kSignatureName), "unknown key " + toHex(manifest->key).substr(0, 16) +
+    return refuse(std::string(kSignatureName), "unknown key " + io::toHex(manifest->key).substr(0, 16) +
                                                    "... (not in import.trusted_keys)");
   }
   if (!verifyDetached(asText(*manifestBytes), *sig, manifest->key)) {
@@ -210,7 +211,7 @@ ImportReport importBundle(const std::string& stick, const ImportOptions& options
     }
     total += actual;
     if (total > kMaxBundleBytes) return refuse(e.file, "bundle too large");
-    if (sha256(*bytes) != e.sha256) {
+    if (io::sha256(*bytes) != e.sha256) {
       refuse(e.file, "SHA-256 does not match the manifest");
       continue;
     }

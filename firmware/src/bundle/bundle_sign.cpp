@@ -4,6 +4,7 @@
 #include <set>
 
 #include "io/atomic_file.hpp"
+#include "io/sha256.hpp"
 
 namespace tandem::bundle {
 
@@ -34,7 +35,7 @@ Result<SignedBundle> signBundle(const SecretKeyBytes& secret,
     for (const ManifestEntry& e : out.manifest.routines) {
       if (e.file == name) return fail(ErrorCode::InvalidArgument, path + ": file name twice");
     }
-    out.manifest.routines.push_back({name, facts->version, text->size(), sha256(bytes)});
+    out.manifest.routines.push_back({name, facts->version, text->size(), io::sha256(bytes)});
     contents.push_back(std::move(*text));
   }
   std::error_code ec;

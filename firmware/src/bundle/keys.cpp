@@ -3,6 +3,7 @@
 #include <sodium.h>
 
 #include "io/atomic_file.hpp"
+#include "io/sha256.hpp"
 
 namespace tandem::bundle {
 namespace {
@@ -15,7 +16,7 @@ Result<std::array<std::uint8_t, N>> decodeKey(std::string_view text, std::string
                                               std::string_view what) {
   if (text.ends_with('\n')) text.remove_suffix(1);
   std::array<std::uint8_t, N> k{};
-  if (!text.starts_with(tag) || !fromHex(text.substr(tag.size()), k)) {
+  if (!text.starts_with(tag) || !io::fromHex(text.substr(tag.size()), k)) {
     return fail(ErrorCode::BadInput, "not a " + std::string(what) + " key file (expected \"" +
                                          std::string(tag) + "\" and " + std::to_string(2 * N) +
                                          " hex digits)");
@@ -38,10 +39,10 @@ Result<KeyPair> generateKeyPair() {
 }
 
 std::string encodePublicKey(const PublicKeyBytes& k) {
-  return std::string(kPublicTag) + toHex(k) + "\n";
+  return std::string(kPublicTag) + io::toHex(k) + "\n";
 }
 std::string encodeSecretKey(const SecretKeyBytes& k) {
-  return std::string(kSecretTag) + toHex(k) + "\n";
+  return std::string(kSecretTag) + io::toHex(k) + "\n";
 }
 Result<PublicKeyBytes> decodePublicKey(std::string_view text) {
   return decodeKey<32>(text, kPublicTag, "public");
@@ -85,13 +86,6 @@ bool verifyDetached(std::string_view message, const SignatureBytes& s, const Pub
   return crypto_sign_verify_detached(s.data(),
                                      reinterpret_cast<const unsigned char*>(message.data()),
                                      message.size(), k.data()) == 0;
-}
-
-Sha256 sha256(std::span<const std::byte> bytes) {
-  cryptoReady();
-  Sha256 h{};
-  crypto_hash_sha256(h.data(), reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size());
-  return h;
 }
 
 }  // namespace tandem::bundle

@@ -37,6 +37,5 @@ PublicKeyBytes publicKeyOf(const SecretKeyBytes& k);
 
 SignatureBytes signDetached(std::string_view message, const SecretKeyBytes& k);
 bool verifyDetached(std::string_view message, const SignatureBytes& s, const PublicKeyBytes& k);
-Sha256 sha256(std::span<const std::byte> bytes);
 
 }  // namespace tandem::bundle

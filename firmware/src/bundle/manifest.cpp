@@ -2,17 +2,12 @@
 
 #include <charconv>
 
+#include "io/sha256.hpp"
+
 namespace tandem::bundle {
 namespace {
 
 constexpr std::string_view kMagic = "tandem-bundle 1";
-
-int hexDigit(char c) {
-  if (c >= '0' && c <= '9') return c - '0';
-  if (c >= 'a' && c <= 'f') return c - 'a' + 10;
-  if (c >= 'A' && c <= 'F') return c - 'A' + 10;
-  return -1;
-}
 
 template <class T>
 bool parseUnsigned(std::string_view s, T& out) {
@@ -35,27 +30,6 @@ std::vector<std::string_view> words(std::string_view s) {
 
 }  // namespace
 
-std::string toHex(std::span<const std::uint8_t> bytes) {
-  static constexpr char kDigits[] = "0123456789abcdef";
-  std::string s;
-  s.reserve(bytes.size() * 2);
-  for (std::uint8_t b : bytes) {
-    s += kDigits[b >> 4];
-    s += kDigits[b & 15];
-  }
-  return s;
-}
-
-bool fromHex(std::string_view hex, std::span<std::uint8_t> out) {
-  if (hex.size() != out.size() * 2) return false;
-  for (std::size_t i = 0; i < out.size(); ++i) {
-    const int hi = hexDigit(hex[2 * i]), lo = hexDigit(hex[2 * i + 1]);
-    if (hi < 0 || lo < 0) return false;
-    out[i] = static_cast<std::uint8_t>(hi * 16 + lo);
-  }
-  return true;
-}
-
 std::optional<std::string> fileNameProblem(std::string_view name) {
   if (name.empty()) return "empty name";
   if (name.find('/') != std::string_view::npos || name.find('\\') != std::string_view::npos ||
@@ -72,10 +46,10 @@ std::optional<std::string> fileNameProblem(std::string_view name) {
 }
 
 std::string encodeManifest(const Manifest& m) {
-  std::string s = std::string(kMagic) + "\nkey: " + toHex(m.key) + "\n";
+  std::string s = std::string(kMagic) + "\nkey: " + io::toHex(m.key) + "\n";
   for (const ManifestEntry& e : m.routines) {
     s += "routine: " + e.file + " " + std::to_string(e.version) + " " + std::to_string(e.bytes) +
-         " " + toHex(e.sha256) + "\n";
+         " " + io::toHex(e.sha256) + "\n";
   }
   return s + "end\n";
 }
@@ -113,7 +87,7 @@ Result<Manifest> decodeManifest(std::string_view text) {
     }
     if (l.starts_with("key: ")) {
       if (haveKey) return bad(line, "a second key");
-      if (!fromHex(l.substr(5), m.key)) return bad(line, "key is not 64 hex digits");
+      if (!io::fromHex(l.substr(5), m.key)) return bad(line, "key is not 64 hex digits");
       haveKey = true;
       continue;
     }
@@ -127,7 +101,7 @@ Result<Manifest> decodeManifest(std::string_view text) {
         return bad(line, "version is not a whole number >= 1");
       }
       if (!parseUnsigned(w[2], e.bytes)) return bad(line, "bytes is not a whole number");
-      if (!fromHex(w[3], e.sha256)) return bad(line, "sha256 is not 64 hex digits");
+      if (!io::fromHex(w[3], e.sha256)) return bad(line, "sha256 is not 64 hex digits");
       for (const ManifestEntry& o : m.routines) {
         if (o.file == e.file) return bad(line, "\"" + e.file + "\" listed twice");
       }
@@ -147,12 +121,12 @@ Result<Manifest> decodeManifest(std::string_view text) {
 }
 
 std::string encodeSignature(const SignatureBytes& s) {
-  return toHex(s) + "\n";
+  return io::toHex(s) + "\n";
 }
 
 Result<SignatureBytes> decodeSignature(std::string_view text) {
   SignatureBytes s{};
-  if (text.size() != 129 || text.back() != '\n' || !fromHex(text.substr(0, 128), s)) {
+  if (text.size() != 129 || text.back() != '\n' || !io::fromHex(text.substr(0, 128), s)) {
     return fail(ErrorCode::BadInput, "bad signature (not 128 hex digits and a line break)");
   }
   return s;

@@ -19,6 +19,7 @@
 #include <string_view>
 #include <vector>
 
+#include "core/base/sha256.hpp"
 #include "core/result.hpp"
 
 namespace tandem::bundle {
@@ -32,13 +33,12 @@ inline constexpr std::size_t kMaxFileNameBytes = 128;
 
 using PublicKeyBytes = std::array<std::uint8_t, 32>;
 using SignatureBytes = std::array<std::uint8_t, 64>;
-using Sha256 = std::array<std::uint8_t, 32>;
 
 struct ManifestEntry {
   std::string file;
   std::uint32_t version = 0;
   std::uint64_t bytes = 0;
-  Sha256 sha256{};
+  Sha256Digest sha256{};
 };
 
 struct Manifest {
@@ -54,9 +54,6 @@ Result<Manifest> decodeManifest(std::string_view text);
 // long", "name not printable".
 std::optional<std::string> fileNameProblem(std::string_view name);
 
-std::string toHex(std::span<const std::uint8_t> bytes);
-// Exactly 2 * out.size() hex digits.
-bool fromHex(std::string_view hex, std::span<std::uint8_t> out);
 
 std::string encodeSignature(const SignatureBytes& s);
 Result<SignatureBytes> decodeSignature(std::string_view text);

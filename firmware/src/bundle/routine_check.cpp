@@ -1,12 +1,13 @@
 #include "bundle/routine_check.hpp"
 
 #include "core/routine_file.hpp"
+#include "io/sha256.hpp"
 
 namespace tandem::bundle {
 
 RoutineCheck routineFileCheck() {
   return [](std::span<const std::byte> bytes) -> Result<RoutineFacts> {
-    auto r = decodeRoutine(bytes);
+    auto r = decodeRoutine(bytes, io::sha256Hex);
     if (!r) return std::unexpected(r.error());
     return RoutineFacts{r->id, r->version};
   };

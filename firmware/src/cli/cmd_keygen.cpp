@@ -9,6 +9,7 @@
 #include "cli/command_line.hpp"
 #include "cli/data_options.hpp"
 #include "io/atomic_file.hpp"
+#include "io/sha256.hpp"
 
 namespace tandem::cli {
 namespace {
@@ -52,7 +53,7 @@ int runKeygen(std::span<const std::string_view> argv) {
     return kExitFailure;
   }
   std::printf("secret key: %s (keep it private)\npublic key: %s (%s)\n", secretPath.c_str(),
-              publicPath.c_str(), bundle::toHex(kp->publicKey).c_str());
+              publicPath.c_str(), io::toHex(kp->publicKey).c_str());
   return kExitOk;
 }
 

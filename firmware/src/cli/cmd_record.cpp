@@ -16,6 +16,7 @@
 #include "cli/recording_input.hpp"
 #include "core/routine_file.hpp"
 #include "io/atomic_file.hpp"
+#include "io/sha256.hpp"
 #include "loop/virtual_routine.hpp"
 #include "record/routine_recorder.hpp"
 
@@ -132,7 +133,7 @@ int runRecord(std::span<const std::string_view> argv) {
     complain("record", dir.error().message);
     return kExitFailure;
   }
-  if (auto w = io::writeFileAtomically(*dir, out.filename().string(), encodeRoutine(*routine));
+  if (auto w = io::writeFileAtomically(*dir, out.filename().string(), encodeRoutine(*routine, io::sha256Hex));
       !w) {
     complain("record", w.error().message);
     return kExitFailure;

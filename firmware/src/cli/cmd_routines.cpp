@@ -15,6 +15,7 @@
 #include "cli/state_options.hpp"
 #include "core/routine_file.hpp"
 #include "io/binary_file.hpp"
+#include "io/sha256.hpp"
 #include "routines/library.hpp"
 #include "routines/shipped_routines.hpp"
 
@@ -58,11 +59,11 @@ int makeShipped(const CommandLine& line, const std::string& out,
       return kExitFailure;
     }
     const std::string path = out + "/" + r->id + routines::kRoutineExtension;
-    if (auto ok = io::writeFileAtomically(path, encodeRoutine(*r)); !ok) {
+    if (auto ok = io::writeFileAtomically(path, encodeRoutine(*r, io::sha256Hex)); !ok) {
       std::fprintf(stderr, "tandem routines: %s\n", ok.error().message.c_str());
       return kExitFailure;
     }
-    std::printf("%s: %zu frames, %s\n", path.c_str(), r->frames.size(), contentHash(*r).c_str());
+    std::printf("%s: %zu frames, %s\n", path.c_str(), r->frames.size(), contentHash(*r, io::sha256Hex).c_str());
   }
   return kExitOk;
 }
@@ -73,7 +74,7 @@ int showFile(const std::string& path, bool json) {
     std::fprintf(stderr, "tandem routines: %s\n", bytes.error().message.c_str());
     return bytes.error().code == ErrorCode::NotFound ? kExitFailure : kExitBadInput;
   }
-  auto r = decodeRoutine(*bytes);
+  auto r = decodeRoutine(*bytes, io::sha256Hex);
   if (!r) {
     std::fprintf(stderr, "%s: %s\n", path.c_str(), r.error().message.c_str());
     return kExitBadInput;

@@ -10,6 +10,7 @@
 #include "cli/command_line.hpp"
 #include "cli/data_options.hpp"
 #include "core/routine_file.hpp"
+#include "io/sha256.hpp"
 
 namespace tandem::cli {
 int runSign(std::span<const std::string_view> argv) {
@@ -38,7 +39,7 @@ int runSign(std::span<const std::string_view> argv) {
     std::printf("signed %s (version %u, %llu bytes)\n", e.file.c_str(), e.version,
                 static_cast<unsigned long long>(e.bytes));
   }
-  std::printf("bundle in %s, key %s\n", out.c_str(), bundle::toHex(b->manifest.key).c_str());
+  std::printf("bundle in %s, key %s\n", out.c_str(), io::toHex(b->manifest.key).c_str());
   return kExitOk;
 }
 

@@ -4,6 +4,7 @@
 
 #include "cli/json.hpp"
 #include "core/routine_file.hpp"
+#include "io/sha256.hpp"
 
 namespace tandem::cli {
 
@@ -50,7 +51,7 @@ void printRoutine(const Routine& r, bool json) {
         .key("recorded").value(r.recorded)
         .key("frames").value(r.frames.size())
         .key("seconds").value(r.durationSeconds())
-        .key("hash").value(contentHash(r))
+        .key("hash").value(contentHash(r, io::sha256Hex))
         .key("steps").beginArray();
     // clang-format on
     for (const auto& s : r.steps) {
@@ -72,7 +73,7 @@ void printRoutine(const Routine& r, bool json) {
   for (const auto& s : r.steps) {
     std::printf("  frames %u-%u: %s\n", s.firstFrame, s.lastFrame, s.caption.c_str());
   }
-  std::printf("sha256 %s\n", contentHash(r).c_str());
+  std::printf("sha256 %s\n", contentHash(r, io::sha256Hex).c_str());
 }
 
 }  // namespace tandem::cli

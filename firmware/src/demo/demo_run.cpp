@@ -14,6 +14,7 @@
 #include "display/offscreen_backend.hpp"
 #include "display/renderer.hpp"
 #include "io/binary_file.hpp"
+#include "io/sha256.hpp"
 #include "loop/gl_screen.hpp"
 #include "loop/virtual_routine.hpp"
 #include "routines/library.hpp"
@@ -80,7 +81,7 @@ class UnsupervisedWatchdog final : public loop::WatchdogPort {
 Result<Routine> readRoutine(const std::string& path) {
   auto bytes = io::readBinaryFile(path, kMaxRoutineFileBytes);
   if (!bytes) return std::unexpected(bytes.error());
-  auto r = decodeRoutine(*bytes);
+  auto r = decodeRoutine(*bytes, io::sha256Hex);
   if (!r) return fail(r.error().code, path + ": " + r.error().message);
   return r;
 }

@@ -8,6 +8,7 @@
 
 #include "core/body_frame.hpp"
 #include "core/routine_file.hpp"
+#include "io/sha256.hpp"
 
 namespace tandem::loop {
 
@@ -73,7 +74,7 @@ Result<void> FrameLoop::configure() {
   calibrationReason_.reserve(256);
   costHistory_.reserve(256);
   routineHashes_.clear();
-  for (const Routine& r : routines_) routineHashes_.push_back(contentHash(r));
+  for (const Routine& r : routines_) routineHashes_.push_back(contentHash(r, io::sha256Hex));
   kiosk_.configure(settings_.timings, sensors_, routines_.size(), settings_.feedback);
   kiosk_.setNextButton(settings_.nextButton);
   profileId_ = ports_.profileId;

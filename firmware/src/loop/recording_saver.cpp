@@ -9,6 +9,7 @@
 
 #include "core/routine_file.hpp"
 #include "io/atomic_file.hpp"
+#include "io/sha256.hpp"
 #include "routines/library.hpp"
 
 namespace tandem::loop {
@@ -82,14 +83,15 @@ SavedTake RecordingSaver::saveNow(const record::RoutineRecorder& recorder) const
   auto routine = recorder.finish(info);
   if (!routine) return refused(info.name, routine.error().message);
   const std::string file = routine->id + routines::kRoutineExtension;
-  const auto bytes = encodeRoutine(*routine);
+  const auto bytes = encodeRoutine(*routine, io::sha256Hex);
   if (auto w = io::writeFileAtomically(*dir, file, bytes); !w)
     return refused(info.name, w.error().message);
   // Read back as the library will: a file that does not decode is reported, not left to surprise.
   const std::string path = (std::filesystem::path(folder_) / file).string();
   auto back = io::readWholeFile(path, kMaxRoutineFileBytes);
   if (!back) return refused(info.name, back.error().message);
-  if (auto d = decodeRoutine(std::as_bytes(std::span(back->data(), back->size()))); !d)
+  if (auto d = decodeRoutine(std::as_bytes(std::span(back->data(), back->size())), io::sha256Hex);
+      !d)
     return refused(info.name, path + " does not read back: " + d.error().message);
   SavedTake t;
   t.ok = true;

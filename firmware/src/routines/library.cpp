@@ -5,6 +5,7 @@
 
 #include "core/routine_file.hpp"
 #include "io/binary_file.hpp"
+#include "io/sha256.hpp"
 
 namespace tandem::routines {
 
@@ -50,12 +51,12 @@ Library loadLibrary(const std::vector<std::filesystem::path>& folders) {
         lib.refused.push_back({path, bytes.error().message});
         continue;
       }
-      auto routine = decodeRoutine(*bytes);
+      auto routine = decodeRoutine(*bytes, io::sha256Hex);
       if (!routine) {
         lib.refused.push_back({path, routine.error().message});
         continue;
       }
-      LibraryEntry entry{path, contentHash(*routine), std::move(*routine)};
+      LibraryEntry entry{path, contentHash(*routine, io::sha256Hex), std::move(*routine)};
       auto same =
           std::find_if(lib.routines.begin(), lib.routines.end(),
                        [&](const LibraryEntry& e) { return e.routine.id == entry.routine.id; });
