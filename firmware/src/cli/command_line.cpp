@@ -7,6 +7,17 @@
 #include "cli/command.hpp"
 
 namespace tandem::cli {
+namespace {
+
+// `--NAME META` into a typed value: the shape the typed options share.
+template <typename T>
+CLI::Option* typedOption(CLI::App* app, std::string_view name, std::string_view meta, T& into,
+                         std::string_view help) {
+  return app->add_option("--" + std::string(name), into, std::string(help))
+      ->type_name(std::string(meta));
+}
+
+}  // namespace
 
 CommandLine::CommandLine(std::string_view path, std::string_view summary)
     : owned_(std::make_unique<CLI::App>(std::string(summary), "tandem " + std::string(path))),
@@ -48,26 +59,21 @@ CommandLine& CommandLine::values(std::string_view name, std::string_view meta,
 CommandLine& CommandLine::number(std::string_view name, std::string_view meta,
                                  std::optional<double>& into, std::string_view help, double lo,
                                  double hi) {
-  app_->add_option("--" + std::string(name), into, std::string(help))
-      ->type_name(std::string(meta))
-      ->check(CLI::Range(lo, hi));
+  typedOption(app_, name, meta, into, help)->check(CLI::Range(lo, hi));
   return *this;
 }
 
 CommandLine& CommandLine::whole(std::string_view name, std::string_view meta,
                                 std::optional<long long>& into, std::string_view help,
                                 long long lo, long long hi) {
-  app_->add_option("--" + std::string(name), into, std::string(help))
-      ->type_name(std::string(meta))
-      ->check(CLI::Range(lo, hi));
+  typedOption(app_, name, meta, into, help)->check(CLI::Range(lo, hi));
   return *this;
 }
 
 CommandLine& CommandLine::wholeList(std::string_view name, std::string_view meta,
                                     std::vector<int>& into, std::string_view help, int lo,
                                     int hi) {
-  app_->add_option("--" + std::string(name), into, std::string(help))
-      ->type_name(std::string(meta))
+  typedOption(app_, name, meta, into, help)
       ->delimiter(',')
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
       ->check(CLI::Range(lo, hi));
@@ -76,8 +82,7 @@ CommandLine& CommandLine::wholeList(std::string_view name, std::string_view meta
 
 CommandLine& CommandLine::numbers(std::string_view name, std::string_view meta,
                                   std::vector<double>& into, std::string_view help) {
-  app_->add_option("--" + std::string(name), into, std::string(help))
-      ->type_name(std::string(meta))
+  typedOption(app_, name, meta, into, help)
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   return *this;
@@ -86,10 +91,11 @@ CommandLine& CommandLine::numbers(std::string_view name, std::string_view meta,
 CommandLine& CommandLine::numberList(std::string_view name, std::string_view meta,
                                      std::vector<double>& into, std::string_view help,
                                      std::size_t count) {
-  app_->add_option("--" + std::string(name), into, std::string(help))
-      ->type_name(std::string(meta))
+  // Every value kept (not the last count), so that the command sees a longer list and refuses it.
+  typedOption(app_, name, meta, into, help)
       ->delimiter(',')
-      ->expected(static_cast<int>(count));
+      ->expected(static_cast<int>(count))
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   return *this;
 }
 
