@@ -5,28 +5,38 @@ configure_file(include/firmware/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/inclu
 add_library(tandem_firmware
   src/cli/commands.cpp
   src/cli/cmd_score.cpp
+  src/cli/score_report.cpp
   src/cli/cmd_trend.cpp
   src/cli/cmd_screens.cpp
   src/cli/cmd_version.cpp
   src/cli/recording_input.cpp
   src/io/text_file.cpp
   src/cli/cmd_sensors.cpp
+  src/cli/sensor_survey.cpp
   src/cli/cmd_simulate.cpp
+  src/simulate/simulation_files.cpp
   src/cli/cmd_eval.cpp
   src/cli/cmd_eval_grading.cpp
   src/eval/grading_eval.cpp
+  src/eval/grading_groups.cpp
+  src/eval/virtual_people.cpp
+  src/cli/grading_report.cpp
   src/eval/grading_plot.cpp
   src/cli/cmd_eval_reps.cpp
+  src/cli/reps_report.cpp
   src/eval/reps_eval.cpp
   src/eval/rank_stats.cpp
   src/eval/real_sets.cpp
   src/eval/real_grading.cpp
 
   src/io/png_read.cpp
+  src/io/depth_frames.cpp
   src/cli/cmd_track.cpp
   src/cli/cmd_eval_tracking.cpp
   src/cli/tracking_plot.cpp
   src/eval/tracking_real.cpp
+  src/eval/virtual_tracking.cpp
+  src/cli/tracking_report.cpp
 )
 target_include_directories(tandem_firmware PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_BINARY_DIR}/include
@@ -77,6 +87,7 @@ target_sources(tandem_firmware PRIVATE
   src/cli/state_options.cpp
   src/cli/cmd_config.cpp
   src/cli/cmd_routines.cpp
+  src/cli/routine_report.cpp
   src/io/binary_file.cpp
   src/routines/library.cpp
   src/routines/shipped_routines.cpp
@@ -139,6 +150,7 @@ add_library(tandem_data_codecs
   src/store/session_row.cpp
   src/bundle/manifest.cpp
   src/bundle/keys.cpp
+  src/io/sha256.cpp
 )
 target_include_directories(tandem_data_codecs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(tandem_data_codecs PUBLIC tandem::core PRIVATE PkgConfig::SODIUM)
@@ -149,6 +161,7 @@ add_library(tandem_store
   src/store/profile_roster.cpp
   src/store/roster_watch.cpp
   src/store/progress.cpp
+  src/store/progress_screen.cpp
   src/store/report_export.cpp
   src/store/report_seal.cpp
   src/store/export_status.cpp

@@ -10,6 +10,7 @@
 #include "demo/scripted_input.hpp"
 #include "io/binary_file.hpp"
 #include "io/json_writer.hpp"
+#include "io/sha256.hpp"
 #include "loop/virtual_routine.hpp"
 #include "routines/library.hpp"
 #include "store/session_db.hpp"
@@ -59,7 +60,7 @@ class UnsupervisedWatchdog final : public loop::WatchdogPort {
 Result<Routine> readRoutine(const std::string& path) {
   auto bytes = io::readBinaryFile(path, kMaxRoutineFileBytes);
   if (!bytes) return std::unexpected(bytes.error());
-  auto r = decodeRoutine(*bytes);
+  auto r = decodeRoutine(*bytes, io::sha256Hex);
   if (!r) return fail(r.error().code, path + ": " + r.error().message);
   return r;
 }

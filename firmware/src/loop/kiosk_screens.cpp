@@ -5,6 +5,8 @@
 #include <cstdarg>
 #include <cstdio>
 
+#include "store/progress_screen.hpp"
+
 namespace tandem::loop {
 
 namespace {

@@ -5,13 +5,14 @@
 #include <thread>
 
 #include "core/routine_file.hpp"
+#include "io/sha256.hpp"
 
 namespace tandem::loop {
 
 void SessionKeeper::configure(LoopContext& loop) {
   costHistory_.reserve(256);
   routineHashes_.clear();
-  for (const Routine& r : loop.routines) routineHashes_.push_back(contentHash(r));
+  for (const Routine& r : loop.routines) routineHashes_.push_back(contentHash(r, io::sha256Hex));
   SessionContext& session = loop.session;
   session.profileId = loop.ports.profileId;
   if (loop.ports.roster) {
