@@ -4,6 +4,9 @@ add_library(tandem_core
   src/buttons.cpp
   src/calibration.cpp
   src/calibration_file.cpp
+  src/coaching/coach.cpp
+  src/coaching/cue_rules.cpp
+  src/coaching/session_score.cpp
   src/colour_map.cpp
   src/feature_noise.cpp
   src/features.cpp

@@ -8,6 +8,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstring>
+#include <optional>
 #include <string_view>
 
 #include "core/sha256.hpp"
@@ -45,10 +46,28 @@ void appendFloat(std::string& out, float v) {
   out.append(buf, r.ptr);
 }
 
+// Format 1 where it says everything (its bytes, and so its hash, as before format 2).
+std::uint32_t formatOf(const Routine& r) {
+  return r.cues.empty() ? kOldestRoutineFormatVersion : kRoutineFormatVersion;
+}
+
+// "left upper arm" is written "left-upper-arm".
+std::string cueLimbName(std::size_t limb) {
+  std::string n(limbName(std::min(limb, kLimbCount - 1)));
+  std::replace(n.begin(), n.end(), ' ', '-');
+  return n;
+}
+
+std::optional<std::size_t> cueLimbByName(std::string_view name) {
+  for (std::size_t l = 0; l < kLimbCount; ++l)
+    if (cueLimbName(l) == name) return l;
+  return std::nullopt;
+}
+
 // Everything the checksum covers: the header lines before `sha256:`.
 std::string headerText(const Routine& r) {
   std::string h;
-  h += std::string(kMagic) + " " + std::to_string(kRoutineFormatVersion) + "\n";
+  h += std::string(kMagic) + " " + std::to_string(formatOf(r)) + "\n";
   h += "id: " + r.id + "\n";
   h += "version: " + std::to_string(r.version) + "\n";
   h += "name: " + r.name + "\n";
@@ -64,6 +83,10 @@ std::string headerText(const Routine& r) {
   for (const RoutineStep& s : r.steps) {
     h += "step: " + std::to_string(s.firstFrame) + " " + std::to_string(s.lastFrame) + " " +
          s.caption + "\n";
+  }
+  for (const RoutineCue& c : r.cues) {
+    h += "cue: " + cueLimbName(c.limb) + " " + std::string(coaching::cueKindName(c.kind)) + " " +
+         c.text + "\n";
   }
   h += "frames: " + str(r.frames.size()) + "\n";
   h += "frame-layout: " + std::string(kFrameLayout) + "\n";
@@ -205,6 +228,24 @@ Result<void> checkSteps(const std::vector<RoutineStep>& steps, std::size_t frame
     if (auto r = checkText(which + " caption", s.caption, kMaxRoutineCaptionLength, true); !r) {
       return r;
     }
+  }
+  return {};
+}
+
+Result<void> checkCues(const std::vector<RoutineCue>& cues) {
+  if (cues.size() > kMaxRoutineCues) {
+    return bad(str(cues.size()) + " cues, more than the " + str(kMaxRoutineCues) + " allowed");
+  }
+  for (std::size_t k = 0; k < cues.size(); ++k) {
+    const RoutineCue& c = cues[k];
+    const std::string which = "cue " + str(k + 1);
+    if (c.limb >= kLimbCount) return bad(which + ": no such limb");
+    if (coaching::cueKindName(c.kind).empty()) return bad(which + ": not a kind of error");
+    for (std::size_t i = 0; i < k; ++i) {
+      if (cues[i].limb == c.limb && cues[i].kind == c.kind)
+        return bad(which + " repeats cue " + str(i + 1) + "'s limb and kind");
+    }
+    if (auto r = checkText(which, c.text, kMaxRoutineCueLength, true); !r) return r;
   }
   return {};
 }
@@ -369,9 +410,10 @@ Result<Routine> decodeHeader(std::string_view text, std::size_t& frameCount, std
   if (!parseWhole(line.substr(kMagic.size() + 1), r.formatVersion)) {
     return std::unexpected(h.error("the format version is not a number").error());
   }
-  if (r.formatVersion != kRoutineFormatVersion) {
+  if (r.formatVersion < kOldestRoutineFormatVersion || r.formatVersion > kRoutineFormatVersion) {
     return std::unexpected(bad("routine format " + std::to_string(r.formatVersion) +
-                               " is not one this firmware reads (it reads format " +
+                               " is not one this firmware reads (it reads formats " +
+                               std::to_string(kOldestRoutineFormatVersion) + " to " +
                                std::to_string(kRoutineFormatVersion) + ")")
                                .error());
   }
@@ -447,6 +489,28 @@ Result<Routine> decodeHeader(std::string_view text, std::size_t& frameCount, std
       r.steps.push_back(std::move(s));
       continue;
     }
+    if (line.starts_with("cue:") && r.formatVersion >= 2) {
+      if (r.cues.size() == kMaxRoutineCues) {
+        return std::unexpected(h.error("more than " + str(kMaxRoutineCues) + " cues").error());
+      }
+      auto v = h.valueOf(line, "cue");
+      if (!v) return std::unexpected(v.error());
+      const std::size_t a = v->find(' ');
+      const std::size_t b = a == std::string_view::npos ? a : v->find(' ', a + 1);
+      const auto limb = a == std::string_view::npos ? std::nullopt : cueLimbByName(v->substr(0, a));
+      const coaching::CueKind kind = b == std::string_view::npos
+                                         ? coaching::CueKind::None
+                                         : coaching::cueKindByName(v->substr(a + 1, b - a - 1));
+      if (!limb || kind == coaching::CueKind::None) {
+        return std::unexpected(
+            h.error("cue must read 'cue: LIMB KIND words' (e.g. 'cue: left-upper-arm forward "
+                    "Tuck your elbow in')")
+                .error());
+      }
+      r.cues.push_back({*limb, kind, std::string(v->substr(b + 1))});
+      if (auto c = checkCues(r.cues); !c) return std::unexpected(h.error(c.error().message).error());
+      continue;
+    }
     auto v = h.valueOf(line, "frames");
     if (!v) return std::unexpected(v.error());
     if (!parseWhole(*v, frameCount) || frameCount < kMinRoutineFrames ||
@@ -481,7 +545,9 @@ Result<Routine> decodeHeader(std::string_view text, std::size_t& frameCount, std
 }  // namespace
 
 Result<void> validateRoutine(const Routine& r) {
-  if (r.formatVersion != kRoutineFormatVersion) return bad("unknown format version");
+  if (r.formatVersion < kOldestRoutineFormatVersion || r.formatVersion > kRoutineFormatVersion)
+    return bad("unknown format version");
+  if (auto c = checkCues(r.cues); !c) return c;
   if (r.version == 0) return bad("version must be from 1");
   if (auto c = checkId(r.id); !c) return c;
   if (auto c = checkText("name", r.name, kMaxRoutineNameLength, true); !c) return c;

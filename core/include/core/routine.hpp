@@ -8,12 +8,16 @@
 #include <string>
 #include <vector>
 
+#include "core/coaching/cue.hpp"
 #include "core/limb_scores.hpp"
 #include "core/skeleton.hpp"
 
 namespace tandem {
 
-inline constexpr std::uint32_t kRoutineFormatVersion = 1;
+// Format 2 adds the author's cues; a routine without them is written as format 1, byte for byte
+// as before (so its content hash, which keys the stored sessions, stays), and both are read.
+inline constexpr std::uint32_t kRoutineFormatVersion = 2;
+inline constexpr std::uint32_t kOldestRoutineFormatVersion = 1;
 inline constexpr std::int64_t kRoutineFramePeriodUs = 33'333;  // 30 Hz (SPEC §1)
 
 // A named part of the routine (e.g. "step forward with the left foot", or a pause), frames
@@ -26,6 +30,17 @@ struct RoutineStep {
   bool operator==(const RoutineStep&) const = default;
 };
 
+// The author's own words for an error of one limb (SPEC §7.2, §9): said instead of the box's
+// for that limb and kind of error (Low..Moving), e.g. "Tuck your elbows in" for the left upper
+// arm too far forward.
+struct RoutineCue {
+  std::size_t limb = 0;
+  coaching::CueKind kind = coaching::CueKind::None;
+  std::string text;
+
+  bool operator==(const RoutineCue&) const = default;
+};
+
 struct Routine {
   std::uint32_t formatVersion = kRoutineFormatVersion;  // of the file it came from
   std::uint32_t version = 1;  // of this routine: a newer recording of the same id has a higher one
@@ -36,6 +51,7 @@ struct Routine {
   std::string recorded;  // recording date, YYYY-MM-DD
   std::vector<RoutineStep> steps;
   Sensitivity nu = defaultSensitivity();  // per joint (SPEC §7, paper eq. 6)
+  std::vector<RoutineCue> cues;           // none or more, one per limb and kind
   // Voted skeletons in the expert's body frame, timestamps strictly increasing (about 30 Hz).
   std::vector<Skeleton> frames;
 

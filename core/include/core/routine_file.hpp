@@ -11,13 +11,18 @@
 //   recorded: 2026-12-15
 //   nu: 10 10 10 ... (20 numbers, SPEC §2 joint order)
 //   step: 0 59 Lift the bar                   first and last frame (inclusive), caption
+//   cue: left-upper-arm forward Tuck it in    format 2: the author's words for a limb's error
 //   frames: 240
 //   frame-layout: i64le-time-us 20x(f32le-x f32le-y f32le-z u8-state)
 //   sha256: <64 hex digits>                   over the header lines above it and the frame data
 //   end
 //   <frames x 268 bytes>                      nothing after them
 //
-// The lines come in exactly this order, each once, except `step` (none or more, in frame order);
+// Format 2 differs only by its `cue` lines (the limb's name with '-' for spaces, a kind of
+// error: low, high, forward, back, wide, narrow, bent, straight, moving; then the words); a
+// routine without cues is written as format 1. Both formats are read.
+// The lines come in exactly this order, each once, except `step` (none or more, in frame order)
+// and `cue` (none or more, after the steps, one per limb and kind);
 // anything else is refused. contentHash() is the SHA-256 of the canonical encoding (what
 // encodeRoutine writes), so it equals the sha256 line of every file the tools write, and equal
 // content gives an equal hash whoever wrote it.
@@ -53,6 +58,8 @@ inline constexpr std::size_t kMaxRoutineNameLength = 80;
 inline constexpr std::size_t kMaxRoutineAuthorLength = 80;
 inline constexpr std::size_t kMaxRoutineDescriptionLength = 2000;
 inline constexpr std::size_t kMaxRoutineCaptionLength = 120;
+inline constexpr std::size_t kMaxRoutineCues = 64;
+inline constexpr std::size_t kMaxRoutineCueLength = 90;  // a sentence the screen shows whole
 inline constexpr std::size_t kMaxRoutineHeaderBytes = 64 * 1024;
 inline constexpr std::size_t kRoutineFrameBytes = 8 + kJointCount * 13;
 inline constexpr std::size_t kMaxRoutineFileBytes =

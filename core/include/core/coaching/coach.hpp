@@ -1,0 +1,96 @@
+#pragma once
+// When the box says something during a session (SPEC §7.2): one cue at a time, only for an error
+// that has lasted about a second, only while the limb is seen well, at most one new cue every few
+// seconds, and praise when a step is done well. The words come from cue_rules.hpp.
+//
+// The constants, and why:
+//  - kOffBelow: a limb is off when its live score (the grading's, with its 3 s forgetting) is
+//    below the midpoint of the green (0.5) and yellow (0.25) stops of the colour scale (SPEC §7),
+//    where its colour itself says "off"; correct performers by other people stay above 0.6 for
+//    at least 98.8 % of the frames (README, `tandem eval grading`);
+//  - kOnsetUs (1 s): the error lasts this long before it is told: shorter is a jitter or the
+//    warping path catching up, and a person cannot act on a cue for what is already over;
+//  - kMinGapUs (4 s): no new cue within this of the last: the sentence takes 1-2 s to say and read,
+//    and one repetition of the shipped exercises (3-5 s) to act on; a cue repeated at once is
+//    nagging;
+//  - kShowUs (3 s): a cue stays on the screen at least this long (read from 3 m away), and while
+//    its error lasts;
+//  - kFlickerUs (0.3 s): a candidate that disappears for less than this is the same error still;
+//  - the pace (the warping path's slope, expert frames per user frame over kPaceWindowFrames):
+//    told above kTooFastSlope or below kTooSlowSlope, in the routine's middle only (the open end
+//    waits at the start and stops at the end). Correct virtual people vary their tempo by up to
+//    a quarter; a person at 1.6 times the expert's pace skips the holds.
+// \context reset() and setRoutine() at the start of a session; update() per graded frame from
+// the frame loop (no allocation).
+
+#include <array>
+#include <cstdint>
+#include <span>
+
+#include "core/coaching/cue_rules.hpp"
+#include "core/limb_scores.hpp"
+#include "core/routine.hpp"
+
+namespace tandem::coaching {
+
+inline constexpr float kOffBelow = 0.375f;
+inline constexpr std::int64_t kOnsetUs = 1'000'000;
+inline constexpr std::int64_t kMinGapUs = 4'000'000;
+inline constexpr std::int64_t kShowUs = 3'000'000;
+inline constexpr std::int64_t kFlickerUs = 300'000;
+inline constexpr std::size_t kPaceWindowFrames = 90;
+inline constexpr float kTooFastSlope = 1.6f;
+inline constexpr float kTooSlowSlope = 0.6f;
+// Without steps in the routine, praise after this long without a correction.
+inline constexpr std::int64_t kPraiseEveryUs = 10'000'000;
+
+// What the grading says about one frame (all in the body frame).
+struct CoachFrame {
+  const Skeleton& user;
+  const Skeleton& expert;        // the routine's frame at the warping path's match
+  const LimbScores& liveScores;  // NaN: not graded yet
+  std::size_t expertFrame = 0;   // the match
+  std::int64_t nowUs = 0;
+};
+
+class Coach {
+ public:
+  // The routine's steps (praise at each step's end), length and the author's words. The spans
+  // must outlive the session.
+  void setRoutine(std::span<const RoutineStep> steps, std::size_t frames,
+                  std::span<const AuthoredCue> authored) noexcept;
+  void reset(std::int64_t nowUs) noexcept;
+  // Returns true when a new cue was given (current() then holds it).
+  bool update(const CoachFrame& f) noexcept;
+  // The cue on the screen now (empty: nothing to say).
+  const Cue& current() const noexcept { return current_; }
+  // The advice of the session: the correction whose error lasted longest (counted over the frames
+  // it had lasted kOnsetUs), worded with the expert at its last sight; empty when there was none.
+  const Cue& mainAdvice() const noexcept { return advice_; }
+  std::size_t stepsDone() const noexcept { return stepsDone_; }
+
+ private:
+  Cue candidate(const CoachFrame& f) noexcept;
+  Cue paceCandidate(const CoachFrame& f) const noexcept;
+  bool give(const Cue& c, std::int64_t nowUs) noexcept;
+  void checkSteps(const CoachFrame& f) noexcept;
+  void countAdvice(const Cue& c, const Skeleton& expert) noexcept;
+
+  std::span<const RoutineStep> steps_;
+  std::span<const AuthoredCue> authored_;
+  std::size_t frames_ = 0;
+  LimbErrors errors_{};
+  Cue current_, pending_, advice_;
+  std::int64_t pendingSinceUs_ = 0, pendingSeenUs_ = 0;
+  std::int64_t lastNewUs_ = 0, shownUs_ = 0, lastCorrectionUs_ = 0;
+  bool anyCue_ = false;
+  bool correctedInStep_ = false;
+  std::size_t stepsDone_ = 0, nextStep_ = 0;
+  std::array<std::size_t, kPaceWindowFrames> matches_{};
+  std::size_t matchCount_ = 0;
+  // Frames each (limb, kind) was the candidate, for mainAdvice().
+  std::array<std::array<std::uint32_t, kCueKindCount>, kLimbCount> adviceFrames_{};
+  std::array<std::array<std::uint32_t, kCueKindCount>, kLimbCount> bothFrames_{};
+};
+
+}  // namespace tandem::coaching

@@ -1,0 +1,165 @@
+#include "core/coaching/coach.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace tandem::coaching {
+
+namespace {
+
+bool seenWell(const Skeleton& s, std::size_t limb) noexcept {
+  return s.state[limbChild(limb)] == TrackingState::Tracked &&
+         s.state[limbParent(limb)] == TrackingState::Tracked;
+}
+
+}  // namespace
+
+void Coach::setRoutine(std::span<const RoutineStep> steps, std::size_t frames,
+                       std::span<const AuthoredCue> authored) noexcept {
+  steps_ = steps;
+  frames_ = frames;
+  authored_ = authored;
+}
+
+void Coach::reset(std::int64_t nowUs) noexcept {
+  current_ = pending_ = advice_ = Cue{};
+  pendingSinceUs_ = pendingSeenUs_ = nowUs;
+  lastNewUs_ = shownUs_ = lastCorrectionUs_ = nowUs;
+  anyCue_ = false;
+  correctedInStep_ = false;
+  stepsDone_ = nextStep_ = 0;
+  matchCount_ = 0;
+  for (auto& a : adviceFrames_) a.fill(0);
+  for (auto& a : bothFrames_) a.fill(0);
+}
+
+Cue Coach::candidate(const CoachFrame& f) noexcept {
+  Cue c;
+  std::size_t worst = kNoLimb;
+  for (std::size_t l = 0; l < kLimbCount; ++l) {
+    const float z = f.liveScores[l];
+    if (std::isnan(z) || z >= kOffBelow) continue;
+    if (worst == kNoLimb || z < f.liveScores[worst]) worst = l;
+  }
+  if (worst == kNoLimb) return paceCandidate(f);
+  limbErrors(f.user, f.expert, errors_);
+  const std::size_t named = limbToName(errors_, worst);
+  if (named == kNoLimb || errors_[named].degrees < kMinNamedDegrees) return c;
+  // Only while the limb is seen well: a guessed (Inferred) joint's error is the tracker's.
+  if (!seenWell(f.user, named)) {
+    c.limb = named;  // a candidate that is neither told nor forgotten
+    return c;
+  }
+  c.kind = errorKind(named, errors_[named]);
+  c.limb = named;
+  c.bothSides = mirroredToo(errors_, named, c.kind);
+  c.priority = CuePriority::Correction;
+  wordCue(c, f.expert, authored_);
+  return c;
+}
+
+Cue Coach::paceCandidate(const CoachFrame& f) const noexcept {
+  Cue c;
+  if (matchCount_ < kPaceWindowFrames || frames_ == 0) return c;
+  const std::size_t newest = matches_[(matchCount_ - 1) % kPaceWindowFrames];
+  const std::size_t oldest = matches_[matchCount_ % kPaceWindowFrames];
+  // The open end waits in the start pose and stops at the routine's end: the middle only.
+  constexpr std::size_t kMargin = 15;
+  if (oldest < kMargin || newest + kMargin >= frames_) return c;
+  const float slope = (static_cast<float>(newest) - static_cast<float>(oldest)) /
+                      static_cast<float>(kPaceWindowFrames - 1);
+  if (slope > kTooFastSlope) c.kind = CueKind::TooFast;
+  else if (slope < kTooSlowSlope) c.kind = CueKind::TooSlow;
+  else return c;
+  c.priority = CuePriority::Pace;
+  wordCue(c, f.expert);
+  return c;
+}
+
+void Coach::countAdvice(const Cue& c, const Skeleton& expert) noexcept {
+  const auto k = static_cast<std::size_t>(c.kind);
+  const std::uint32_t n = ++adviceFrames_[c.limb][k];
+  if (c.bothSides) ++bothFrames_[c.limb][k];
+  const bool best = advice_.empty() || (advice_.limb == c.limb && advice_.kind == c.kind) ||
+                    n > adviceFrames_[advice_.limb][static_cast<std::size_t>(advice_.kind)];
+  if (!best) return;
+  advice_ = c;
+  // Both sides where most of its frames were.
+  advice_.bothSides = 2 * bothFrames_[c.limb][k] >= n;
+  wordCue(advice_, expert, authored_);
+}
+
+bool Coach::give(const Cue& c, std::int64_t nowUs) noexcept {
+  current_ = c;
+  current_.timeUs = nowUs;
+  lastNewUs_ = shownUs_ = nowUs;
+  anyCue_ = true;
+  return true;
+}
+
+void Coach::checkSteps(const CoachFrame& f) noexcept {
+  constexpr std::size_t kNearEnd = 5;  // the open end rarely reaches a step's very last frame
+  bool ended = false, last = false;
+  while (nextStep_ < steps_.size() && f.expertFrame + kNearEnd >= steps_[nextStep_].lastFrame) {
+    ++nextStep_;
+    ++stepsDone_;
+    ended = true;
+    last = nextStep_ == steps_.size();
+  }
+  if (steps_.empty() && f.nowUs - std::max(lastCorrectionUs_, lastNewUs_) >= kPraiseEveryUs)
+    ended = true;
+  if (!ended) return;
+  const bool wellDone = !correctedInStep_;
+  correctedInStep_ = false;
+  if (!wellDone || !pending_.empty()) return;
+  if (anyCue_ && f.nowUs - lastNewUs_ < kMinGapUs) return;
+  Cue praise;
+  praise.kind = CueKind::Praise;
+  praise.priority = CuePriority::Praise;
+  praise.words.assign(last ? kLastPraiseText : kPraiseText);
+  give(praise, f.nowUs);
+}
+
+bool Coach::update(const CoachFrame& f) noexcept {
+  const std::int64_t now = f.nowUs;
+  matches_[matchCount_ % kPaceWindowFrames] = f.expertFrame;
+  ++matchCount_;
+  const Cue shownBefore = current_;
+
+  const Cue c = candidate(f);
+  const bool unseen = c.empty() && c.limb != kNoLimb;
+  if (!c.empty()) {
+    if (pending_.sameAs(c)) {
+      pendingSeenUs_ = now;
+      pending_.words = c.words;  // the expert's pose may change the words (a raised arm)
+    } else if (pending_.empty() || now - pendingSeenUs_ > kFlickerUs) {
+      pending_ = c;
+      pendingSinceUs_ = pendingSeenUs_ = now;
+    }
+  } else if (unseen) {
+    // Not seen well: the error's time stands still.
+    pendingSinceUs_ += now - pendingSeenUs_;
+    pendingSeenUs_ = now;
+  } else if (!pending_.empty() && now - pendingSeenUs_ > kFlickerUs) {
+    pending_ = Cue{};
+  }
+
+  const bool lasted = !pending_.empty() && now - pendingSinceUs_ >= kOnsetUs;
+  if (lasted && pending_.priority == CuePriority::Correction) {
+    correctedInStep_ = true;
+    lastCorrectionUs_ = now;
+    countAdvice(pending_, f.expert);
+  }
+  checkSteps(f);
+  bool gave = !current_.sameAs(shownBefore) && current_.kind == CueKind::Praise;
+  if (lasted && !pending_.sameAs(current_) && (!anyCue_ || now - lastNewUs_ >= kMinGapUs)) {
+    gave = give(pending_, now);
+  } else if (!current_.empty() && now - shownUs_ >= kShowUs && !pending_.sameAs(current_)) {
+    current_ = Cue{};  // said, read, and over
+  } else if (!current_.empty() && pending_.sameAs(current_)) {
+    current_.words = pending_.words;
+  }
+  return gave;
+}
+
+}  // namespace tandem::coaching
