@@ -80,7 +80,7 @@ SessionScreen sampleSession() {
   s.routineName = "Vertical press";
   s.stepCaption = "Raise both arms to shoulder height";
   s.progress = 0.42f;
-  s.worstLimb = "left forearm";
+  s.cue = "Raise your left arm to shoulder height";
   return s;
 }
 
@@ -125,6 +125,11 @@ std::vector<std::pair<std::string, Screen>> sampleScreens() {
   ResultScreen res;
   res.routineName = "Vertical press";
   res.sessionCost = 14.2f;
+  res.score = 72;
+  res.scoreWord = "Good";
+  res.advice = "Keep your back straight";
+  res.stepsDone = 2;
+  res.steps = 2;
   res.worstLimbs = {"left forearm", "left upper arm", "left thigh"};
   res.costHistory = {31.5f, 28.0f, 29.2f, 24.8f, 22.1f, 23.0f, 19.4f, 17.2f, 14.2f};
   res.trendSlope = -2.0f;  // Sen's slope of this history

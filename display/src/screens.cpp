@@ -333,14 +333,10 @@ void drawSession(const Frame& f, const SessionScreen& s, Renderer& r) {
   }
   legend(r, l.legend, o.palette, f.u);
 
-  if (!s.worstLimb.empty()) {
-    constexpr std::string_view kLead = "Watch your ";
-    const float w1 = r.textWidth(kLead, TextSize::Title);
-    const float w2 = r.textWidth(s.worstLimb, TextSize::Title);
-    const float x0 = l.worstLimb.x + std::max(0.0f, (l.worstLimb.w - w1 - w2) / 2);
-    r.text({x0, l.worstLimb.y, w1 + 1, l.worstLimb.h}, kLead, TextSize::Title, theme::kText);
-    r.text({x0 + w1, l.worstLimb.y, l.worstLimb.x + l.worstLimb.w - x0 - w1, l.worstLimb.h}, s.worstLimb,
-           TextSize::Title, theme::kAccent);
+  if (!s.cue.empty()) {
+    // The coach's words (SPEC §7.2), as large as they fit: read from 3 m away.
+    textFit(r, l.worstLimb, s.cue, {TextSize::Title, TextSize::Heading, TextSize::Body},
+            s.praise ? kSuccess : theme::kAccent, Align::Centre);
   }
   progressBar(r, l.progress, s.progress, theme::kText);
 }
@@ -383,18 +379,30 @@ void drawResult(const Frame& f, const ResultScreen& s, Renderer& r) {
   r.text({m, m + 86 * f.u, f.w * 0.45f, 50 * f.u}, s.routineName, TextSize::Body, theme::kTextDim);
   const float colW = f.w * 0.42f;
   float y = 190 * f.u;
-  r.text({m, y, colW, 50 * f.u}, "Session cost (lower is better)", TextSize::Small, theme::kTextDim);
-  char cost[32];
-  std::snprintf(cost, sizeof cost, "%.1f", static_cast<double>(s.sessionCost));
-  r.text({m, y + 36 * f.u, colW, 100 * f.u}, cost, TextSize::Title, theme::kText);
+  // The score and its word (SPEC §7.2); the cost stays in the export and --json.
+  r.text({m, y, colW, 50 * f.u}, "Score (0 to 100)", TextSize::Small, theme::kTextDim);
+  char score[16];
+  std::snprintf(score, sizeof score, "%d", s.score);
+  const Rgba scoreColour = s.score >= 85 ? kSuccess : s.score >= 60 ? kInfo : theme::kText;
+  r.text({m, y + 36 * f.u, colW, 100 * f.u}, score, TextSize::Title, scoreColour);
+  // The word beside the number, as large as fits the rest of the column.
+  const float numberW = r.textWidth(score, TextSize::Title) + 24 * f.u;
+  const Rect wordBox{m + numberW, y + 36 * f.u, std::max(0.0f, colW - numberW), 90 * f.u};
+  textMiddle(r, wordBox, s.scoreWord,
+             fitting(r, s.scoreWord, wordBox.w, {TextSize::Heading, TextSize::Body, TextSize::Small}),
+             scoreColour, Align::Left);
   y += 160 * f.u;
-  if (!s.worstLimbs.empty()) {
-    r.text({m, y, colW, 50 * f.u}, "Work on", TextSize::Small, theme::kTextDim);
-    y += 44 * f.u;
-    for (std::size_t i = 0; i < std::min<std::size_t>(3, s.worstLimbs.size()); ++i) {
-      r.text({m, y, colW, 64 * f.u}, s.worstLimbs[i], TextSize::Heading, theme::kAccent);
-      y += 66 * f.u;
-    }
+  r.text({m, y, colW, 50 * f.u}, s.advice.empty() ? "Next time" : "Work on", TextSize::Small,
+         theme::kTextDim);
+  y += 44 * f.u;
+  const float adviceH = 150 * f.u;
+  textFit(r, {m, y, colW, adviceH}, s.advice.empty() ? std::string_view("Keep it up") : s.advice,
+          {TextSize::Heading, TextSize::Body, TextSize::Small}, theme::kText, Align::Left);
+  y += adviceH + 20 * f.u;
+  if (s.steps > 0) {
+    char steps[64];
+    std::snprintf(steps, sizeof steps, "Steps done: %zu of %zu", s.stepsDone, s.steps);
+    r.text({m, y, colW, 50 * f.u}, steps, TextSize::Body, theme::kTextDim);
   }
   const Rect box{m + colW + m, 150 * f.u, f.w - colW - 3 * m, f.h - 330 * f.u};
   r.text({box.x, box.y - 44 * f.u, box.w, 40 * f.u}, "Your sessions, oldest to today", TextSize::Small,

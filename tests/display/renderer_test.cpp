@@ -91,7 +91,7 @@ class DisplayTest : public ::testing::Test {
     s.limbScores.fill(1.0f);
     s.stepCaption = "Raise both arms";
     s.progress = 0.5f;
-    s.worstLimb = "left forearm";
+    s.cue = "Raise your left arm to shoulder height";
     return s;
   }
 

@@ -49,3 +49,8 @@ tandem_test(test_grading_eval_stats unit
   SOURCES grading_eval_stats_test.cpp
   LIBS tandem_firmware)
 target_include_directories(test_grading_eval_stats PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src)
+
+# Coaching in words and the score (core/coaching), and the routine file's author cues.
+tandem_test(test_coaching unit
+  SOURCES coaching_test.cpp
+  LIBS tandem_test_support tandem_alloc_counter)

@@ -141,8 +141,8 @@ TEST(RoutineFile, RefusesWhatIsNotARoutineOrNotThisFormat) {
   const std::string good = encodeAnyway(sampleRoutine());
   EXPECT_NE(refusal("").find("not a routine file"), std::string::npos);
   EXPECT_NE(refusal("# tandem-skeleton-csv 1\n").find("not a routine file"), std::string::npos);
-  EXPECT_NE(refusal(resealed(replaced(good, "tandem-routine 1", "tandem-routine 2")))
-                .find("routine format 2 is not one this firmware reads"),
+  EXPECT_NE(refusal(resealed(replaced(good, "tandem-routine 1", "tandem-routine 3")))
+                .find("routine format 3 is not one this firmware reads"),
             std::string::npos);
   EXPECT_NE(refusal(resealed(replaced(good, "frame-layout: i64le", "frame-layout: f64le")))
                 .find("unknown frame layout"),

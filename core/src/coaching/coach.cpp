@@ -27,6 +27,8 @@ void Coach::reset(std::int64_t nowUs) noexcept {
   lastNewUs_ = shownUs_ = lastCorrectionUs_ = nowUs;
   anyCue_ = false;
   correctedInStep_ = false;
+  stepErrorUs_ = 0;
+  lastUpdateUs_ = nowUs;
   stepsDone_ = nextStep_ = 0;
   matchCount_ = 0;
   for (auto& a : adviceFrames_) a.fill(0);
@@ -111,6 +113,7 @@ void Coach::checkSteps(const CoachFrame& f) noexcept {
   if (!ended) return;
   const bool wellDone = !correctedInStep_;
   correctedInStep_ = false;
+  stepErrorUs_ = 0;
   if (!wellDone || !pending_.empty()) return;
   if (anyCue_ && f.nowUs - lastNewUs_ < kMinGapUs) return;
   Cue praise;
@@ -125,6 +128,7 @@ bool Coach::update(const CoachFrame& f) noexcept {
   matches_[matchCount_ % kPaceWindowFrames] = f.expertFrame;
   ++matchCount_;
   const Cue shownBefore = current_;
+  if (lastUpdateUs_ == 0) lastUpdateUs_ = now;
 
   const Cue c = candidate(f);
   const bool unseen = c.empty() && c.limb != kNoLimb;
@@ -146,7 +150,9 @@ bool Coach::update(const CoachFrame& f) noexcept {
 
   const bool lasted = !pending_.empty() && now - pendingSinceUs_ >= kOnsetUs;
   if (lasted && pending_.priority == CuePriority::Correction) {
-    correctedInStep_ = true;
+    // An error that lasted a second within the step spoils its praise.
+    stepErrorUs_ += now - lastUpdateUs_;
+    correctedInStep_ = stepErrorUs_ >= kOnsetUs || correctedInStep_;
     lastCorrectionUs_ = now;
     countAdvice(pending_, f.expert);
   }
@@ -159,6 +165,7 @@ bool Coach::update(const CoachFrame& f) noexcept {
   } else if (!current_.empty() && pending_.sameAs(current_)) {
     current_.words = pending_.words;
   }
+  lastUpdateUs_ = now;
   return gave;
 }
 

@@ -238,9 +238,19 @@ void limbErrors(const Skeleton& user, const Skeleton& expert, LimbErrors& out) n
     out[l].degrees = angleDegrees(u[l], e[l]);
     out[l].bendDegrees = 0;
   }
-  // Elbow and knee flexion: the angle between the limb and the one above it (0: straight).
-  for (std::size_t l : {5u, 9u, 13u, 17u}) {
+  // Elbow and knee flexion: the angle between the limb and the one above it (0: straight). The
+  // knee bends forward and back only: its flexion is measured in the side view (x left out), so
+  // that feet set in under knees pushed out read as a stance, not as a bent knee.
+  const auto side = [](const Vec3& v) {
+    const Vec3 p(0, v.y(), v.z());
+    return p.norm() > 1e-6f ? Vec3(p.normalized()) : Vec3::Zero();
+  };
+  for (std::size_t l : {5u, 9u}) {
     out[l].bendDegrees = angleDegrees(u[l - 1], u[l]) - angleDegrees(e[l - 1], e[l]);
+  }
+  for (std::size_t l : {13u, 17u}) {
+    out[l].bendDegrees = angleDegrees(side(u[l - 1]), side(u[l])) -
+                         angleDegrees(side(e[l - 1]), side(e[l]));
   }
 }
 

@@ -23,7 +23,7 @@ int sessionScore(float sessionCost, float stillCostOfRoutine) noexcept {
   if (!std::isfinite(sessionCost) || !std::isfinite(stillCostOfRoutine) || stillCostOfRoutine <= 0)
     return 0;
   const float x = std::max(0.0f, sessionCost) / (kHalfScoreShare * stillCostOfRoutine);
-  const float score = 100.0f * std::exp2(-x * x);
+  const float score = 100.0f * std::exp2(-(x * x) * (x * x));
   return static_cast<int>(std::lround(score));
 }
 

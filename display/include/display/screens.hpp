@@ -71,7 +71,9 @@ struct SessionScreen {
   std::string routineName;
   std::string stepCaption;
   float progress = 0;   // 0..1 through the routine
-  std::string worstLimb;  // words, e.g. "left forearm"; empty: nothing to point out
+  // The coach's cue (SPEC §7.2), e.g. "Keep your upper arms at your sides"; empty: nothing to say.
+  std::string cue;
+  bool praise = false;  // the cue is praise ("Good, keep going"), not a correction
   std::string notice;     // e.g. "Sensor 2 lost: going on with sensor 1"; empty: none
 };
 
@@ -84,7 +86,11 @@ const char* trendWords(TrendVerdict v) noexcept;
 
 struct ResultScreen {
   std::string routineName;
-  float sessionCost = 0;               // lower is better
+  float sessionCost = 0;               // lower is better (kept for the export; not drawn)
+  int score = 0;                       // 0-100 (SPEC §7.2)
+  std::string scoreWord;               // "Excellent", "Good", "Keep practising"
+  std::string advice;                  // the one thing to work on, a cue; empty: nothing
+  std::size_t stepsDone = 0, steps = 0;  // of the routine's steps (steps 0: none named)
   std::vector<std::string> worstLimbs;  // in words, worst first
   std::vector<float> costHistory;      // oldest first, this session last
   // The trend line the statistics computed (Sen's slope per session and its intercept at the

@@ -307,6 +307,20 @@ Result<DemoOutcome> runDemoSession(const DemoOptions& o, std::FILE* log) {
   j.key("exercise").value(virt::exerciseName(o.exercise));
   j.key("mistake").value(o.mistake);
   j.key("session_cost").value(static_cast<double>(out.session.sessionCost));
+  // The coaching (SPEC §7.2): the score, and every cue given, from the session's start.
+  j.key("score").value(static_cast<long long>(out.session.score));
+  j.key("still_cost").value(static_cast<double>(fl.cues().stillCost()));
+  j.key("score_word").value(std::string(coaching::scoreWord(out.session.score)));
+  j.key("advice").value(std::string(fl.cues().advice().text()));
+  j.key("cues").beginArray();
+  for (const coaching::Cue& c : fl.cues().given()) {
+    j.beginObject();
+    j.key("t_s").value(static_cast<double>(c.timeUs - fl.cues().sessionStartUs()) * 1e-6);
+    j.key("text").value(std::string(c.text()));
+    j.key("limb").value(c.limb < kLimbCount ? std::string(limbName(c.limb)) : std::string());
+    j.endObject();
+  }
+  j.endArray();
   j.key("worst_limbs").beginArray();
   for (const auto& w : out.worstLimbs) j.value(w);
   j.endArray();

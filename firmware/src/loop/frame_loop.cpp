@@ -66,6 +66,7 @@ Result<void> FrameLoop::configure() {
   }
   if (auto g = grading_.configure(routines_, settings_.dtwWindow); !g) return g;
   gradingWorker_ = std::make_unique<GradingWorker>(grading_);
+  if (auto c = cues_.configure(routines_); !c) return c;
   pairing_.configure(sensors_, settings_.framePeriodUs, settings_.pairingWaitUs);
   calibrator_.emplace(sensors_, settings_.calibrationFrames);
   worker_ = std::make_unique<CalibrationWorker>(sensors_, settings_.calibrationFrames,
@@ -383,6 +384,7 @@ void FrameLoop::processFused(std::int64_t nowUs) noexcept {
     StageTimer t(timings_[Stage::Grading]);
     grading_.push(user_);
     ++counters_.graded;
+    cues_.push(user_, grading_, nowUs);
   }
   // The countdown's frames: the user stands in the start pose, and the session's noise floor is
   // measured on them when it begins (GradingStage::reset).
@@ -441,6 +443,7 @@ void FrameLoop::apply(kiosk::Actions a, std::int64_t nowUs) noexcept {
     selected_ = kiosk_.selected();
     selectWanted_ = true;  // the grader's hold search, off the loop
     handOverGrading();
+    cues_.select(selected_);
     kiosk_.setRoutineLength(static_cast<std::int64_t>(routines_[selected_].frames.size()) *
                             settings_.framePeriodUs);
   }
@@ -450,6 +453,7 @@ void FrameLoop::apply(kiosk::Actions a, std::int64_t nowUs) noexcept {
   }
   if (a.has(Action::BeginSession)) {
     grading_.reset();
+    cues_.begin(nowUs);
     outcome_ = SessionOutcome{};
     outcome_.feedback = kiosk_.sessionFeedback();
     sessionStartUs_ = nowUs;
@@ -522,6 +526,9 @@ void FrameLoop::handleGradingDone(std::int64_t nowUs) noexcept {
   const GradingWorker::Job job = gradingWorker_->takeDone();
   if (job == GradingWorker::Job::Finish) {
     outcome_.sessionCost = grading_.sessionCost();
+    grading_.worstLimbs(outcome_.worstLimbs);
+    cues_.finish(outcome_.sessionCost, outcome_.worstLimbs[0]);
+    outcome_.score = cues_.score();
     grading_.worstLimbs(outcome_.worstLimbs);
     for (std::size_t i = 0; i < outcome_.worstLimbs.size(); ++i)
       outcome_.worstScores[i] = grading_.limbScores()[outcome_.worstLimbs[i]];

@@ -32,6 +32,7 @@
 #include "kiosk/kiosk_machine.hpp"
 #include "loop/calibration_worker.hpp"
 #include "loop/clock.hpp"
+#include "loop/cue_stage.hpp"
 #include "loop/frame_source.hpp"
 #include "loop/grading_stage.hpp"
 #include "loop/grading_worker.hpp"
@@ -125,6 +126,7 @@ struct SessionOutcome {
   std::size_t frames = 0;
   bool feedback = true;
   std::uint32_t sensorsLost = 0;  // sensors that were lost at some moment of it
+  int score = 0;                  // 0-100 (core/coaching/session_score.hpp)
 };
 
 class FrameLoop {
@@ -154,6 +156,7 @@ class FrameLoop {
   // The last take of the technician mode, once saved or refused (ok, where, or why not).
   const SavedTake& lastTake() const noexcept { return take_; }
   const GradingStage& grading() const noexcept { return grading_; }
+  const CueStage& cues() const noexcept { return cues_; }
   const display::Screen& currentScreen() const noexcept;
   std::uint32_t presentMask() const noexcept { return kiosk_.present(); }
   const Skeleton& userInBodyFrame() const noexcept { return user_; }
@@ -230,6 +233,7 @@ class FrameLoop {
   std::unique_ptr<GradingWorker> gradingWorker_;
   bool finishWanted_ = false, selectWanted_ = false;  // to hand over once the worker is free
   std::size_t selected_ = 0;
+  CueStage cues_;  // coaching in words, after grading
   SessionOutcome outcome_;
   std::vector<std::string> routineHashes_;  // contentHash() of each routine, made at create
   std::int64_t sessionStartUnixMs_ = 0, sessionStartUs_ = 0, sessionEndUs_ = 0;

@@ -95,12 +95,14 @@ void FrameLoop::reserveScreens() {
   SessionScreen ses;
   ses.routineName.reserve(kTextRoom);
   ses.stepCaption.reserve(kTextRoom);
-  ses.worstLimb.reserve(kTextRoom);
+  ses.cue.reserve(kTextRoom);
   ses.notice.reserve(kTextRoom);
   screens_[kSession] = std::move(ses);
 
   ResultScreen res;
   res.routineName.reserve(kTextRoom);
+  res.scoreWord.reserve(kTextRoom);
+  res.advice.reserve(kTextRoom);
   res.worstLimbs.resize(kWorstShown);
   for (auto& w : res.worstLimbs) w.reserve(kTextRoom);
   res.costHistory.reserve(costHistory_.capacity());
@@ -262,13 +264,13 @@ void FrameLoop::fillSession(std::int64_t nowUs) noexcept {
       static_cast<float>(elapsed) /
           static_cast<float>(static_cast<std::int64_t>(r.frames.size()) * settings_.framePeriodUs),
       0.0f, 1.0f);
-  s.worstLimb.clear();
+  s.cue.clear();
+  s.praise = false;
   if (kiosk_.sessionFeedback()) {
     grading_.liveScores(s.limbScores);
-    std::array<std::size_t, 1> worst{};
-    if (grading_.pushed() >= 15 && grading_.worstLiveLimbs(worst) == 1 &&
-        s.limbScores[worst[0]] < kPointOutBelow)
-      putView(s.worstLimb, limbName(worst[0]));
+    // The coach's cue of the moment (loop/cue_stage.hpp), the same words the speech says.
+    putView(s.cue, cues_.current().text());
+    s.praise = cues_.current().kind == coaching::CueKind::Praise;
   } else {
     s.limbScores.fill(display::kUngraded);  // the paper's control condition: no colours
   }
@@ -293,6 +295,11 @@ void FrameLoop::fillResult() noexcept {
   auto& s = as<display::ResultScreen>(screens_[kResult]);
   putView(s.routineName, routines_[selected_].name);
   s.sessionCost = outcome_.sessionCost;
+  s.score = outcome_.score;
+  putView(s.scoreWord, coaching::scoreWord(outcome_.score));
+  putView(s.advice, cues_.advice().text());
+  s.stepsDone = std::min(cues_.stepsDone(), cues_.steps());
+  s.steps = cues_.steps();
   // Only the limbs that were off are named. The strings move between the list and a spare
   // list (their buffers with them), so that neither shrinking nor growing allocates.
   std::size_t bad = 0;
@@ -409,7 +416,7 @@ void FrameLoop::fillTechnician(std::int64_t nowUs) noexcept {
     put(s.stepCaption, "Step %zu. NEXT: a new step begins. START: stop", kiosk_.stepsMarked() + 1);
     const auto room = static_cast<float>(std::max<std::size_t>(settings_.recordMaxFrames, 1));
     s.progress = std::clamp(static_cast<float>(recorder_.frames()) / room, 0.0f, 1.0f);
-    s.worstLimb.clear();
+    s.cue.clear();
     put(s.notice, "%lld s recorded", static_cast<long long>(elapsed / 1'000'000));
     current_ = kSession;
     return;

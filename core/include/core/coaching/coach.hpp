@@ -5,9 +5,10 @@
 //
 // The constants, and why:
 //  - kOffBelow: a limb is off when its live score (the grading's, with its 3 s forgetting) is
-//    below the midpoint of the green (0.5) and yellow (0.25) stops of the colour scale (SPEC §7),
-//    where its colour itself says "off"; correct performers by other people stay above 0.6 for
-//    at least 98.8 % of the frames (README, `tandem eval grading`);
+//    below the green stop (0.5) of the colour scale (SPEC §7); correct performers by other people
+//    stay above 0.6 for at least 98.8 % of the frames (README, `tandem eval grading`), and with
+//    the forgetting a mistake reaches the midpoint of green and yellow (0.375) only after 4-5 s,
+//    too late in a 6 s marching routine;
 //  - kOnsetUs (1 s): the error lasts this long before it is told: shorter is a jitter or the
 //    warping path catching up, and a person cannot act on a cue for what is already over;
 //  - kMinGapUs (4 s): no new cue within this of the last: the sentence takes 1-2 s to say and read,
@@ -33,7 +34,7 @@
 
 namespace tandem::coaching {
 
-inline constexpr float kOffBelow = 0.375f;
+inline constexpr float kOffBelow = 0.5f;
 inline constexpr std::int64_t kOnsetUs = 1'000'000;
 inline constexpr std::int64_t kMinGapUs = 4'000'000;
 inline constexpr std::int64_t kShowUs = 3'000'000;
@@ -85,6 +86,7 @@ class Coach {
   std::int64_t lastNewUs_ = 0, shownUs_ = 0, lastCorrectionUs_ = 0;
   bool anyCue_ = false;
   bool correctedInStep_ = false;
+  std::int64_t stepErrorUs_ = 0, lastUpdateUs_ = 0;  // how long an error lasted in this step
   std::size_t stepsDone_ = 0, nextStep_ = 0;
   std::array<std::size_t, kPaceWindowFrames> matches_{};
   std::size_t matchCount_ = 0;

@@ -2,18 +2,21 @@
 // A score people understand (SPEC §7.2): 0-100 from the session cost (SPEC §7.1's closed,
 // ranking cost; lower is better) by a mapping tied to the routine.
 //
-// The mapping: score = 100 * 2^(-(cost / c50)^2), c50 = kHalfScoreShare * C_still.
+// The mapping: score = 100 * 2^(-(cost / c50)^4), c50 = kHalfScoreShare * C_still.
 //  - 100 at cost 0: the expert's own second take costs about 0 (the grading's dead zones take
 //    its noise and a range of motion a tenth off), so it scores about 100;
 //  - C_still, the routine's own yardstick: the session cost of standing still in the routine's
 //    start pose for its whole length (the movement left out entirely), graded as a session is.
-//    It grows with how much the routine moves and how many limbs move, so a mistake in a routine
-//    that moves a lot (bar curl) and one in a routine that moves little (marching) are placed on
-//    the same scale: a session that is half as far from the expert as standing still scores the
-//    same in both;
-//  - the square in the exponent keeps the score flat near 100 for the small costs of correct
-//    people (a correct performer by another person loses points slowly) and steep where
-//    mistakes begin.
+//    It grows with how much the routine moves and how many limbs move, so that a session is
+//    placed by how far it is from the expert against how far standing still is;
+//  - c50, the cost that scores 50: kHalfScoreShare of C_still. The fourth power keeps the score
+//    flat near 100 over the spread of correct people and steep where mistakes begin (85 at
+//    0.70 c50, 60 at 0.93 c50).
+// Chosen on virtual people 2-4 of `tandem demo` (bar curl, marching, vertical press, horse
+// stance, correct and mistaken): the tightest is marching, whose correct performances cost up to
+// 0.10 C_still and mistaken ones from 0.16 C_still (bar curl: 0.02 and 0.30); kHalfScoreShare
+// lies in the middle of the 0.145-0.170 that separates them. Reported on people 5 and 6
+// (README).
 // The word: "Excellent" from kExcellentFrom, "Good" from kGoodFrom, else "Keep practising".
 // \context any thread; stillCost() at configure (it allocates and grades a whole session).
 
@@ -26,7 +29,7 @@
 
 namespace tandem::coaching {
 
-inline constexpr float kHalfScoreShare = 0.5f;
+inline constexpr float kHalfScoreShare = 0.16f;
 inline constexpr int kExcellentFrom = 85;
 inline constexpr int kGoodFrom = 60;
 

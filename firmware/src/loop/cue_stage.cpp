@@ -1,0 +1,68 @@
+#include "loop/cue_stage.hpp"
+
+#include <algorithm>
+#include <cstdio>
+
+namespace tandem::loop {
+
+Result<void> CueStage::configure(std::span<const Routine> routines) {
+  if (routines.empty()) return fail(ErrorCode::NotFound, "no routine to coach");
+  routines_ = routines;
+  stillCost_.clear();
+  authored_.clear();
+  for (const Routine& r : routines) {
+    auto c = coaching::stillCost(r.frames, r.nu);
+    if (!c) return fail(c.error().code, "routine '" + r.id + "': " + c.error().message);
+    stillCost_.push_back(*c);
+    std::vector<coaching::AuthoredCue> own;
+    for (const RoutineCue& rc : r.cues) own.push_back({rc.limb, rc.kind, rc.text});
+    authored_.push_back(std::move(own));
+  }
+  select(0);
+  return {};
+}
+
+void CueStage::select(std::size_t routine) noexcept {
+  selected_ = std::min(routine, routines_.size() - 1);
+  const Routine& r = routines_[selected_];
+  coach_.setRoutine(r.steps, r.frames.size(), authored_[selected_]);
+}
+
+void CueStage::begin(std::int64_t nowUs) noexcept {
+  coach_.reset(nowUs);
+  logged_ = overflow_ = 0;
+  startUs_ = nowUs;
+  score_ = 0;
+}
+
+void CueStage::push(const Skeleton& user, const GradingStage& grading,
+                    std::int64_t nowUs) noexcept {
+  const Routine& r = routines_[selected_];
+  const std::size_t match = std::min(grading.matchedExpertFrame(), r.frames.size() - 1);
+  grading.liveScores(live_);
+  const coaching::CoachFrame f{user, r.frames[match], live_, match, nowUs};
+  if (!coach_.update(f)) return;
+  if (logged_ < log_.size())
+    log_[logged_++] = coach_.current();
+  else
+    ++overflow_;
+}
+
+void CueStage::finish(float sessionCost, std::size_t worstLimb) noexcept {
+  score_ = coaching::sessionScore(sessionCost, stillCost_[selected_]);
+  fallback_ = coaching::Cue{};
+  if (score_ >= coaching::kExcellentFrom || worstLimb >= kLimbCount) return;
+  // No error lasted long enough to be told live: the limb the closed grading found worst.
+  char words[coaching::CueText::kRoom + 1];
+  std::snprintf(words, sizeof words, "Follow the expert's %.*s",
+                static_cast<int>(limbName(worstLimb).size()), limbName(worstLimb).data());
+  fallback_.kind = coaching::CueKind::None;
+  fallback_.limb = worstLimb;
+  fallback_.words.assign(words);
+}
+
+std::size_t CueStage::steps() const noexcept {
+  return routines_[selected_].steps.size();
+}
+
+}  // namespace tandem::loop

@@ -1,0 +1,63 @@
+#pragma once
+// Coaching in words (SPEC §7.2), after grading: the cue of the moment from the user's limbs
+// against the routine's frame at the warping path's match (core/coaching/coach.hpp), the log of
+// the cues given, and at the session's end the score, its word and the one thing to work on.
+// Budget: the limb errors and a sentence per graded frame, a few microseconds.
+// \context configure() at start (allocates: each routine's still cost, a graded session);
+// select(), begin(), push(), finish() and the accessors from the loop (no allocation).
+
+#include <array>
+#include <span>
+#include <vector>
+
+#include "core/coaching/coach.hpp"
+#include "core/coaching/session_score.hpp"
+#include "core/routine.hpp"
+#include "loop/grading_stage.hpp"
+
+namespace tandem::loop {
+
+class CueStage {
+ public:
+  // The cues a session keeps for its summary; more are counted, not kept.
+  static constexpr std::size_t kLogCapacity = 64;
+
+  Result<void> configure(std::span<const Routine> routines);
+  void select(std::size_t routine) noexcept;
+  void begin(std::int64_t nowUs) noexcept;
+  // One graded frame (after GradingStage::push).
+  void push(const Skeleton& userInBodyFrame, const GradingStage& grading,
+            std::int64_t nowUs) noexcept;
+  // The session's closed cost and worst limb (GradingStage::finish): the score and the advice.
+  void finish(float sessionCost, std::size_t worstLimb) noexcept;
+
+  const coaching::Cue& current() const noexcept { return coach_.current(); }
+  std::span<const coaching::Cue> given() const noexcept { return {log_.data(), logged_}; }
+  std::size_t notLogged() const noexcept { return overflow_; }
+  std::int64_t sessionStartUs() const noexcept { return startUs_; }
+  int score() const noexcept { return score_; }
+  std::string_view scoreWord() const noexcept { return coaching::scoreWord(score_); }
+  // The one thing to work on: the correction that lasted longest; without one, a session that
+  // was not excellent is pointed to its worst limb.
+  const coaching::Cue& advice() const noexcept {
+    return coach_.mainAdvice().empty() ? fallback_ : coach_.mainAdvice();
+  }
+  std::size_t stepsDone() const noexcept { return coach_.stepsDone(); }
+  std::size_t steps() const noexcept;
+  float stillCost() const noexcept { return stillCost_[selected_]; }
+
+ private:
+  std::span<const Routine> routines_;
+  std::vector<float> stillCost_;                              // per routine
+  std::vector<std::vector<coaching::AuthoredCue>> authored_;  // per routine
+  std::size_t selected_ = 0;
+  coaching::Coach coach_;
+  LimbScores live_{};
+  std::array<coaching::Cue, kLogCapacity> log_{};
+  std::size_t logged_ = 0, overflow_ = 0;
+  std::int64_t startUs_ = 0;
+  int score_ = 0;
+  coaching::Cue fallback_;
+};
+
+}  // namespace tandem::loop

@@ -1,0 +1,418 @@
+// Coaching in words (SPEC §7.2): the cue a coach would give for each exercise's typical mistake,
+// from poses in the body frame (x to the person's right, y up, forward -z); the cues' timing; the
+// score's mapping; the routine author's own words in the routine file (format 2, format 1 still
+// read).
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "alloc_counter.hpp"
+#include "core/body_frame.hpp"
+#include "core/coaching/coach.hpp"
+#include "core/coaching/session_score.hpp"
+#include "core/grading.hpp"
+#include "core/routine_file.hpp"
+#include "synthetic_person.hpp"
+
+namespace tandem::coaching {
+namespace {
+
+constexpr float kPi = 3.14159265f;
+
+Skeleton standing() {
+  Skeleton s;
+  const auto put = [&](Joint j, float x, float y, float z) {
+    s[index(j)] = Vec3(x, y, z);
+    s.state[index(j)] = TrackingState::Tracked;
+  };
+  put(Joint::HipCenter, 0, 0, 0);
+  put(Joint::Spine, 0, 0.10f, 0);
+  put(Joint::ShoulderCenter, 0, 0.45f, 0);
+  put(Joint::Head, 0, 0.65f, 0);
+  for (float side : {-1.0f, 1.0f}) {
+    const bool left = side < 0;
+    put(left ? Joint::ShoulderLeft : Joint::ShoulderRight, 0.18f * side, 0.42f, 0);
+    put(left ? Joint::ElbowLeft : Joint::ElbowRight, 0.20f * side, 0.12f, 0);
+    put(left ? Joint::WristLeft : Joint::WristRight, 0.21f * side, -0.13f, 0);
+    put(left ? Joint::HandLeft : Joint::HandRight, 0.21f * side, -0.21f, 0);
+    put(left ? Joint::HipLeft : Joint::HipRight, 0.09f * side, -0.05f, 0);
+    put(left ? Joint::KneeLeft : Joint::KneeRight, 0.09f * side, -0.48f, 0);
+    put(left ? Joint::AnkleLeft : Joint::AnkleRight, 0.09f * side, -0.90f, 0);
+    put(left ? Joint::FootLeft : Joint::FootRight, 0.09f * side, -0.95f, -0.10f);
+  }
+  return s;
+}
+
+// Turns the joints `which` about `pivot` by `degrees` about the body's x axis. Positive: a
+// hanging limb swings forward (towards -z) and up, an upright one leans back.
+void pitch(Skeleton& s, std::initializer_list<Joint> which, Joint pivot, float degrees) {
+  const float a = degrees * kPi / 180;
+  const Eigen::AngleAxisf r(a, Vec3::UnitX());
+  const Vec3 c = s[index(pivot)];
+  for (Joint j : which) s[index(j)] = c + r * (s[index(j)] - c);
+}
+
+// Moves joints sideways (towards the person's right: +x).
+void shift(Skeleton& s, std::initializer_list<Joint> which, float dx) {
+  for (Joint j : which) s[index(j)].x() += dx;
+}
+
+std::size_t limbOf(Joint child) { return index(child) - 1; }
+
+// The cue for the user's pose against the expert's, the worst limb given by the grading.
+std::string cueFor(const Skeleton& user, const Skeleton& expert, Joint worstChild,
+                   std::span<const AuthoredCue> authored = {}) {
+  LimbErrors e;
+  limbErrors(user, expert, e);
+  Cue c;
+  c.limb = limbToName(e, limbOf(worstChild));
+  c.kind = errorKind(c.limb, e[c.limb]);
+  c.bothSides = mirroredToo(e, c.limb, c.kind);
+  wordCue(c, expert, authored);
+  return std::string(c.text());
+}
+
+TEST(CueRules, TheBarCurlsSwingingArmsAreToldByTheUpperArms) {
+  // The expert's upper arms hang while the forearms curl; the user's whole arms swing forward.
+  Skeleton expert = standing();
+  pitch(expert, {Joint::WristLeft, Joint::HandLeft}, Joint::ElbowLeft, 120);
+  pitch(expert, {Joint::WristRight, Joint::HandRight}, Joint::ElbowRight, 120);
+  Skeleton user = expert;
+  pitch(user, {Joint::ElbowLeft, Joint::WristLeft, Joint::HandLeft}, Joint::ShoulderLeft, 50);
+  pitch(user, {Joint::ElbowRight, Joint::WristRight, Joint::HandRight}, Joint::ShoulderRight, 45);
+  // The hand is off the most, but the coach names the upper arms.
+  EXPECT_EQ(cueFor(user, expert, Joint::HandLeft), "Keep your upper arms at your sides");
+  // One side only.
+  Skeleton oneSide = expert;
+  pitch(oneSide, {Joint::ElbowRight, Joint::WristRight, Joint::HandRight}, Joint::ShoulderRight, 45);
+  EXPECT_EQ(cueFor(oneSide, expert, Joint::HandRight), "Keep your right upper arm at your side");
+}
+
+TEST(CueRules, MarchingsLowKneeIsToldToLiftHigher) {
+  Skeleton expert = standing();
+  pitch(expert, {Joint::KneeLeft, Joint::AnkleLeft, Joint::FootLeft}, Joint::HipLeft, 90);
+  pitch(expert, {Joint::AnkleLeft, Joint::FootLeft}, Joint::KneeLeft, -90);  // shin down
+  Skeleton user = standing();  // a stiff leg swung forward and a little up
+  pitch(user, {Joint::KneeLeft, Joint::AnkleLeft, Joint::FootLeft}, Joint::HipLeft, 35);
+  EXPECT_EQ(cueFor(user, expert, Joint::AnkleLeft), "Lift your left knee higher");
+}
+
+TEST(CueRules, ThePresssLeanBackIsToldToKeepTheBackStraight) {
+  Skeleton expert = standing();
+  for (Joint j : {Joint::ElbowLeft, Joint::ElbowRight}) expert[index(j)].y() = 0.70f;
+  Skeleton user = expert;
+  pitch(user,
+        {Joint::Spine, Joint::ShoulderCenter, Joint::Head, Joint::ShoulderLeft, Joint::ElbowLeft,
+         Joint::WristLeft, Joint::HandLeft, Joint::ShoulderRight, Joint::ElbowRight,
+         Joint::WristRight, Joint::HandRight},
+        Joint::HipCenter, 18);  // backwards
+  EXPECT_EQ(cueFor(user, expert, Joint::Head), "Keep your back straight");
+  Skeleton forward = expert;
+  pitch(forward, {Joint::Spine, Joint::ShoulderCenter, Joint::Head}, Joint::HipCenter, -25);
+  EXPECT_EQ(cueFor(forward, expert, Joint::ShoulderCenter), "Straighten your back");
+}
+
+TEST(CueRules, TheHorseStancesNarrowFeetAreToldToStepWider) {
+  Skeleton expert = standing();
+  shift(expert, {Joint::KneeLeft, Joint::AnkleLeft, Joint::FootLeft}, -0.25f);
+  shift(expert, {Joint::KneeRight, Joint::AnkleRight, Joint::FootRight}, 0.25f);
+  expert[index(Joint::KneeLeft)].y() += 0.1f;
+  expert[index(Joint::KneeRight)].y() += 0.1f;
+  Skeleton user = expert;  // knees out as far, feet at hip width
+  shift(user, {Joint::AnkleLeft, Joint::FootLeft}, 0.25f);
+  shift(user, {Joint::AnkleRight, Joint::FootRight}, -0.25f);
+  EXPECT_EQ(cueFor(user, expert, Joint::AnkleLeft), "Step your feet wider apart");
+}
+
+TEST(CueRules, ABendIsToldAsBendOrStraighten) {
+  Skeleton expert = standing();
+  pitch(expert, {Joint::WristLeft, Joint::HandLeft}, Joint::ElbowLeft, 90);
+  Skeleton user = standing();  // the arm left straight
+  EXPECT_EQ(cueFor(user, expert, Joint::WristLeft), "Bend your left elbow more");
+  EXPECT_EQ(cueFor(expert, user, Joint::WristLeft), "Straighten your left arm");
+}
+
+TEST(CueRules, AnArmHeldLowIsToldToRiseToShoulderHeight) {
+  Skeleton expert = standing();  // arms raised sideways to shoulder height
+  expert[index(Joint::ElbowLeft)] = Vec3(-0.48f, 0.42f, 0);
+  expert[index(Joint::WristLeft)] = Vec3(-0.73f, 0.42f, 0);
+  expert[index(Joint::HandLeft)] = Vec3(-0.81f, 0.42f, 0);
+  Skeleton user = expert;
+  user[index(Joint::ElbowLeft)] = Vec3(-0.42f, 0.25f, 0);
+  user[index(Joint::WristLeft)] = Vec3(-0.62f, 0.10f, 0);
+  user[index(Joint::HandLeft)] = Vec3(-0.68f, 0.05f, 0);
+  EXPECT_EQ(cueFor(user, expert, Joint::WristLeft), "Raise your left arm to shoulder height");
+}
+
+TEST(CueRules, TheAuthorsWordsReplaceTheBoxs) {
+  Skeleton expert = standing();
+  pitch(expert, {Joint::WristLeft, Joint::HandLeft}, Joint::ElbowLeft, 120);
+  pitch(expert, {Joint::WristRight, Joint::HandRight}, Joint::ElbowRight, 120);
+  Skeleton user = expert;
+  pitch(user, {Joint::ElbowLeft, Joint::WristLeft, Joint::HandLeft}, Joint::ShoulderLeft, 50);
+  const AuthoredCue own[] = {{limbOf(Joint::ElbowRight), CueKind::Forward, "Elbows glued to your ribs"}};
+  // For the right upper arm only: the left one keeps the box's words.
+  EXPECT_EQ(cueFor(user, expert, Joint::HandLeft, own), "Keep your left upper arm at your side");
+  pitch(user, {Joint::ElbowRight, Joint::WristRight, Joint::HandRight}, Joint::ShoulderRight, 50);
+  EXPECT_EQ(cueFor(user, expert, Joint::HandLeft, own), "Elbows glued to your ribs");
+}
+
+// ---- timing ---------------------------------------------------------------------------------
+
+struct Session {
+  Skeleton expert = standing();
+  Skeleton user = standing();
+  LimbScores live{};
+  std::vector<RoutineStep> steps;
+  Coach coach;
+  std::int64_t nowUs = 0;
+  std::size_t match = 0;
+  std::vector<std::string> said;  // every new cue, with its time in frames
+
+  Session() {
+    live.fill(0.9f);
+    coach.setRoutine(steps, 3000, {});
+    coach.reset(0);
+  }
+  void withSteps(std::vector<RoutineStep> s) {
+    steps = std::move(s);
+    coach.setRoutine(steps, 3000, {});
+  }
+  void frames(std::size_t n) {
+    for (std::size_t k = 0; k < n; ++k) {
+      nowUs += 33'333;
+      ++match;
+      if (coach.update({user, expert, live, match, nowUs}))
+        said.push_back(std::to_string(nowUs / 33'333) + ": " + std::string(coach.current().text()));
+    }
+  }
+  void swingRightArm(float z) {
+    user = standing();
+    pitch(user, {Joint::ElbowRight, Joint::WristRight, Joint::HandRight}, Joint::ShoulderRight, 50);
+    live[limbOf(Joint::HandRight)] = z;
+  }
+};
+
+TEST(Coach, TellsAnErrorOnlyOnceItHasLastedASecond) {
+  Session s;
+  s.swingRightArm(0.1f);
+  s.frames(28);
+  EXPECT_TRUE(s.coach.current().empty()) << "not before a second";
+  s.frames(4);
+  ASSERT_EQ(s.said.size(), 1u);
+  EXPECT_EQ(s.coach.current().text(), "Keep your right upper arm at your side");
+  EXPECT_EQ(s.coach.current().limb, limbOf(Joint::ElbowRight));
+  // It stays while the error lasts, and is not said again.
+  s.frames(200);
+  EXPECT_EQ(s.said.size(), 1u);
+  EXPECT_FALSE(s.coach.current().empty());
+  // Corrected: gone after it was shown long enough.
+  s.user = standing();
+  s.live.fill(0.9f);
+  s.frames(40);
+  EXPECT_TRUE(s.coach.current().empty());
+  EXPECT_EQ(s.coach.mainAdvice().text(), "Keep your right upper arm at your side");
+}
+
+TEST(Coach, AShortErrorOrAScoreAboveTheLineSaysNothing) {
+  Session s;
+  for (int i = 0; i < 10; ++i) {
+    s.swingRightArm(0.1f);
+    s.frames(20);  // 0.67 s
+    s.user = standing();
+    s.live.fill(0.9f);
+    s.frames(20);
+  }
+  s.swingRightArm(0.55f);  // visible, but the grading does not call it off
+  s.frames(120);
+  for (const std::string& w : s.said) EXPECT_NE(w.find(kPraiseText), std::string::npos) << w;
+  EXPECT_TRUE(s.coach.mainAdvice().empty());
+}
+
+TEST(Coach, SaysNothingOfALimbThatIsNotSeenWell) {
+  Session s;
+  s.swingRightArm(0.1f);
+  s.user.state[index(Joint::ElbowRight)] = TrackingState::Inferred;
+  s.frames(90);
+  EXPECT_TRUE(s.said.empty());
+  // Seen again: its second starts from there.
+  s.user.state[index(Joint::ElbowRight)] = TrackingState::Tracked;
+  s.frames(25);
+  EXPECT_TRUE(s.said.empty());
+  s.frames(10);
+  EXPECT_EQ(s.said.size(), 1u);
+}
+
+TEST(Coach, GivesAtMostOneNewCueEveryFewSeconds) {
+  Session s;
+  s.swingRightArm(0.1f);
+  s.frames(40);
+  ASSERT_EQ(s.said.size(), 1u);
+  // Another error at once: it waits for the gap since the last new cue.
+  s.user = standing();
+  s.live.fill(0.9f);
+  Skeleton low = standing();
+  pitch(low, {Joint::Spine, Joint::ShoulderCenter, Joint::Head}, Joint::HipCenter, -25);
+  for (std::size_t j = 1; j < kJointCount; ++j) s.user[j] = low[j];
+  s.live[limbOf(Joint::ShoulderCenter)] = 0.1f;
+  const std::int64_t first = s.coach.current().timeUs;
+  s.frames(60);
+  EXPECT_EQ(s.said.size(), 1u);
+  s.frames(90);
+  ASSERT_EQ(s.said.size(), 2u);
+  EXPECT_GE(s.coach.current().timeUs - first, kMinGapUs);
+  EXPECT_EQ(s.coach.current().text(), "Straighten your back");
+}
+
+TEST(Coach, PraisesAStepDoneWellAndNotOneWithAnError) {
+  Session s;
+  s.withSteps({{0, 149, "one"}, {150, 299, "two"}, {300, 449, "three"}});
+  s.frames(150);
+  ASSERT_EQ(s.said.size(), 1u);
+  EXPECT_EQ(s.coach.current().text(), kPraiseText);
+  EXPECT_EQ(s.coach.current().kind, CueKind::Praise);
+  // The second step goes wrong: a correction, no praise at its end.
+  s.swingRightArm(0.1f);
+  s.frames(140);
+  ASSERT_EQ(s.said.size(), 2u);
+  EXPECT_NE(s.said[1].find("upper arm"), std::string::npos) << s.said[1];
+  // The last step well again: "Well done" (the gap since the correction has passed).
+  s.user = standing();
+  s.live.fill(0.9f);
+  s.frames(160);
+  ASSERT_EQ(s.said.size(), 3u);
+  EXPECT_EQ(s.coach.current().text(), kLastPraiseText);
+  EXPECT_EQ(s.coach.stepsDone(), 3u);
+}
+
+TEST(Coach, TellsThePaceFromTheWarpingPathsSlope) {
+  Session s;
+  for (int k = 0; k < 200; ++k) {
+    s.match += 1;  // two expert frames per user frame: twice the expert's pace
+    s.frames(1);
+  }
+  ASSERT_FALSE(s.said.empty());
+  EXPECT_NE(s.said.front().find("Slow down"), std::string::npos);
+}
+
+TEST(Coach, AllocatesNothingPerFrame) {
+  if (!test::allocationCountingAvailable()) GTEST_SKIP() << "allocation counting unavailable";
+  Session s;
+  s.withSteps({{0, 59, "one"}, {60, 299, "two"}});
+  s.swingRightArm(0.1f);
+  s.said.reserve(64);
+  test::AllocationCounter counter;
+  for (int k = 0; k < 300; ++k) {
+    s.nowUs += 33'333;
+    (void)s.coach.update({s.user, s.expert, s.live, ++s.match, s.nowUs});
+  }
+  EXPECT_EQ(counter.count(), 0u);
+  EXPECT_FALSE(s.coach.current().empty());
+}
+
+// ---- score ----------------------------------------------------------------------------------
+
+TEST(SessionScore, MapsTheCostAgainstTheRoutinesStillCost) {
+  const float still = 2.0f;
+  EXPECT_EQ(sessionScore(0, still), 100);
+  EXPECT_EQ(sessionScore(kHalfScoreShare * still, still), 50);
+  int last = 101;
+  for (float c = 0; c < 3; c += 0.05f) {
+    const int s = sessionScore(c, still);
+    EXPECT_LE(s, last);
+    last = s;
+  }
+  EXPECT_EQ(sessionScore(0.7f * kHalfScoreShare * still, still), 85);
+  EXPECT_EQ(sessionScore(still, still), 0);  // standing still
+  EXPECT_EQ(sessionScore(NAN, still), 0);
+  EXPECT_EQ(sessionScore(0.1f, 0), 0);
+  EXPECT_EQ(scoreWord(85), "Excellent");
+  EXPECT_EQ(scoreWord(84), "Good");
+  EXPECT_EQ(scoreWord(60), "Good");
+  EXPECT_EQ(scoreWord(59), "Keep practising");
+}
+
+TEST(SessionScore, TheExpertsSecondTakeScoresAboutAHundredAndStandingStillLittle) {
+  const auto take1 = test::perform(test::marching, 150);
+  const auto take2 = test::perform(test::marching, 160, 1.72f);
+  auto frame = bodyFrameOfRecording(take1);
+  ASSERT_TRUE(frame);
+  std::vector<Skeleton> routine(take1.size());
+  for (std::size_t k = 0; k < take1.size(); ++k) toBodyFrame(take1[k], *frame, routine[k]);
+  auto still = stillCost(routine, defaultSensitivity());
+  ASSERT_TRUE(still) << still.error().message;
+  EXPECT_GT(*still, 0.0f);
+  auto second = gradeRecording(take1, take2);
+  ASSERT_TRUE(second);
+  EXPECT_GE(sessionScore(second->sessionCost, *still), 95) << second->sessionCost << " " << *still;
+}
+
+// ---- the routine file -----------------------------------------------------------------------
+
+Routine sampleRoutine() {
+  Routine r;
+  r.id = "march";
+  r.name = "March";
+  r.author = "Tandem test";
+  r.recorded = "2026-12-15";
+  const auto sensor = test::perform(test::marching, 60);
+  auto frame = bodyFrameOfRecording(sensor);
+  EXPECT_TRUE(frame);
+  r.frames.resize(sensor.size());
+  for (std::size_t k = 0; k < sensor.size(); ++k) toBodyFrame(sensor[k], *frame, r.frames[k]);
+  return r;
+}
+
+std::string text(const std::vector<std::byte>& b) {
+  return std::string(reinterpret_cast<const char*>(b.data()), b.size());
+}
+
+TEST(RoutineCues, RoundTripInFormatTwoAndAFileWithoutThemStaysFormatOne) {
+  Routine r = sampleRoutine();
+  const std::string plain = text(encodeRoutine(r));
+  EXPECT_TRUE(plain.starts_with("tandem-routine 1\n")) << "old readers still read it";
+  const std::string oldHash = contentHash(r);
+  auto old = decodeRoutine(encodeRoutine(r));
+  ASSERT_TRUE(old) << old.error().message;
+  EXPECT_EQ(old->formatVersion, 1u);
+  EXPECT_TRUE(old->cues.empty());
+
+  r.cues = {{limbOf(Joint::KneeLeft), CueKind::Low, "Knee up to hip height"},
+            {limbOf(Joint::KneeRight), CueKind::Low, "Right knee up to hip height"}};
+  ASSERT_TRUE(validateRoutine(r)) << validateRoutine(r).error().message;
+  const auto file = encodeRoutine(r);
+  EXPECT_TRUE(text(file).starts_with("tandem-routine 2\n"));
+  EXPECT_NE(text(file).find("\ncue: left-thigh low Knee up to hip height\n"), std::string::npos);
+  auto back = decodeRoutine(file);
+  ASSERT_TRUE(back) << back.error().message;
+  EXPECT_EQ(back->formatVersion, 2u);
+  EXPECT_EQ(back->cues, r.cues);
+  EXPECT_NE(contentHash(r), oldHash);
+  r.cues.clear();
+  EXPECT_EQ(contentHash(r), oldHash) << "without cues the content hash is the format-1 one";
+}
+
+TEST(RoutineCues, RefusesBadCues) {
+  Routine r = sampleRoutine();
+  r.cues = {{kLimbCount, CueKind::Low, "x"}};
+  EXPECT_FALSE(validateRoutine(r));
+  r.cues = {{3, CueKind::Praise, "x"}};
+  EXPECT_FALSE(validateRoutine(r));
+  r.cues = {{3, CueKind::Low, ""}};
+  EXPECT_FALSE(validateRoutine(r));
+  r.cues = {{3, CueKind::Low, std::string(kMaxRoutineCueLength + 1, 'a')}};
+  EXPECT_FALSE(validateRoutine(r));
+  r.cues = {{3, CueKind::Low, "a"}, {3, CueKind::Low, "b"}};
+  EXPECT_FALSE(validateRoutine(r));
+  // A cue line in a format-1 file is not a line format 1 has.
+  r.cues = {{12, CueKind::Low, "Knee up"}};
+  std::string two = text(encodeRoutine(r));
+  two.replace(0, 16, "tandem-routine 1");
+  auto refused = decodeRoutine(std::as_bytes(std::span(two.data(), two.size())));
+  EXPECT_FALSE(refused);
+}
+
+}  // namespace
+}  // namespace tandem::coaching
