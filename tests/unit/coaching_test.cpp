@@ -228,7 +228,9 @@ TEST(Coach, AShortErrorOrAScoreAboveTheLineSaysNothing) {
   s.swingRightArm(0.55f);  // visible, but the grading does not call it off
   s.frames(120);
   for (const std::string& w : s.said) EXPECT_NE(w.find(kPraiseText), std::string::npos) << w;
-  EXPECT_TRUE(s.coach.mainAdvice().empty());
+  EXPECT_EQ(s.coach.correctionsGiven(), 0u);
+  // The result's advice still knows what was off most.
+  EXPECT_EQ(s.coach.mainAdvice().text(), "Keep your right upper arm at your side");
 }
 
 TEST(Coach, SaysNothingOfALimbThatIsNotSeenWell) {

@@ -30,6 +30,7 @@ void Coach::reset(std::int64_t nowUs) noexcept {
   stepErrorUs_ = 0;
   lastUpdateUs_ = nowUs;
   stepsDone_ = nextStep_ = 0;
+  correctionsGiven_ = 0;
   matchCount_ = 0;
   for (auto& a : adviceFrames_) a.fill(0);
   for (auto& a : bothFrames_) a.fill(0);
@@ -140,6 +141,7 @@ bool Coach::update(const CoachFrame& f) noexcept {
       pending_ = c;
       pendingSinceUs_ = pendingSeenUs_ = now;
     }
+    if (c.priority == CuePriority::Correction) countAdvice(c, f.expert);
   } else if (unseen) {
     // Not seen well: the error's time stands still.
     pendingSinceUs_ += now - pendingSeenUs_;
@@ -154,12 +156,12 @@ bool Coach::update(const CoachFrame& f) noexcept {
     stepErrorUs_ += now - lastUpdateUs_;
     correctedInStep_ = stepErrorUs_ >= kOnsetUs || correctedInStep_;
     lastCorrectionUs_ = now;
-    countAdvice(pending_, f.expert);
   }
   checkSteps(f);
   bool gave = !current_.sameAs(shownBefore) && current_.kind == CueKind::Praise;
   if (lasted && !pending_.sameAs(current_) && (!anyCue_ || now - lastNewUs_ >= kMinGapUs)) {
     gave = give(pending_, now);
+    if (pending_.priority == CuePriority::Correction) ++correctionsGiven_;
   } else if (!current_.empty() && now - shownUs_ >= kShowUs && !pending_.sameAs(current_)) {
     current_ = Cue{};  // said, read, and over
   } else if (!current_.empty() && pending_.sameAs(current_)) {

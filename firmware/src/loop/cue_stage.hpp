@@ -37,9 +37,12 @@ class CueStage {
   std::int64_t sessionStartUs() const noexcept { return startUs_; }
   int score() const noexcept { return score_; }
   std::string_view scoreWord() const noexcept { return coaching::scoreWord(score_); }
-  // The one thing to work on: the correction that lasted longest; without one, a session that
-  // was not excellent is pointed to its worst limb.
+  // The one thing to work on, for a session that was told a correction or was not excellent:
+  // the error that was off most often; without one, the limb the closed grading found worst.
+  // Empty for an excellent session without corrections.
   const coaching::Cue& advice() const noexcept {
+    static const coaching::Cue kNothing{};
+    if (coach_.correctionsGiven() == 0 && score_ >= coaching::kExcellentFrom) return kNothing;
     return coach_.mainAdvice().empty() ? fallback_ : coach_.mainAdvice();
   }
   std::size_t stepsDone() const noexcept { return coach_.stepsDone(); }

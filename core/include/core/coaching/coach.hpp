@@ -65,9 +65,11 @@ class Coach {
   bool update(const CoachFrame& f) noexcept;
   // The cue on the screen now (empty: nothing to say).
   const Cue& current() const noexcept { return current_; }
-  // The advice of the session: the correction whose error lasted longest (counted over the frames
-  // it had lasted kOnsetUs), worded with the expert at its last sight; empty when there was none.
+  // The advice of the session: the correction that was the candidate in the most frames (told
+  // or not: a mistake late in a short routine may never last a second before its end), worded
+  // with the expert at its last sight; empty when there was none.
   const Cue& mainAdvice() const noexcept { return advice_; }
+  std::size_t correctionsGiven() const noexcept { return correctionsGiven_; }
   std::size_t stepsDone() const noexcept { return stepsDone_; }
 
  private:
@@ -87,7 +89,7 @@ class Coach {
   bool anyCue_ = false;
   bool correctedInStep_ = false;
   std::int64_t stepErrorUs_ = 0, lastUpdateUs_ = 0;  // how long an error lasted in this step
-  std::size_t stepsDone_ = 0, nextStep_ = 0;
+  std::size_t stepsDone_ = 0, nextStep_ = 0, correctionsGiven_ = 0;
   std::array<std::size_t, kPaceWindowFrames> matches_{};
   std::size_t matchCount_ = 0;
   // Frames each (limb, kind) was the candidate, for mainAdvice().
