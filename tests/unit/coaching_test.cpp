@@ -289,14 +289,14 @@ TEST(Coach, PraisesAStepDoneWellAndNotOneWithAnError) {
   EXPECT_EQ(s.coach.stepsDone(), 3u);
 }
 
-TEST(Coach, TellsThePaceFromTheWarpingPathsSlope) {
+TEST(Coach, SaysNothingOfThePaceWhileItsSlopeIsUnreliable) {
+  static_assert(!kPaceCues);
   Session s;
   for (int k = 0; k < 200; ++k) {
-    s.match += 1;  // two expert frames per user frame: twice the expert's pace
+    s.match += 1;  // two expert frames per user frame: what the open end shows after a hold
     s.frames(1);
   }
-  ASSERT_FALSE(s.said.empty());
-  EXPECT_NE(s.said.front().find("Slow down"), std::string::npos);
+  for (const std::string& w : s.said) EXPECT_EQ(w.find("Slow down"), std::string::npos) << w;
 }
 
 TEST(Coach, AllocatesNothingPerFrame) {

@@ -44,7 +44,7 @@ Cue Coach::candidate(const CoachFrame& f) noexcept {
     if (std::isnan(z) || z >= kOffBelow) continue;
     if (worst == kNoLimb || z < f.liveScores[worst]) worst = l;
   }
-  if (worst == kNoLimb) return paceCandidate(f);
+  if (worst == kNoLimb) return kPaceCues ? paceCandidate(f) : c;
   limbErrors(f.user, f.expert, errors_);
   const std::size_t named = limbToName(errors_, worst);
   if (named == kNoLimb || errors_[named].degrees < kMinNamedDegrees) return c;
@@ -71,9 +71,11 @@ Cue Coach::paceCandidate(const CoachFrame& f) const noexcept {
   if (oldest < kMargin || newest + kMargin >= frames_) return c;
   const float slope = (static_cast<float>(newest) - static_cast<float>(oldest)) /
                       static_cast<float>(kPaceWindowFrames - 1);
-  if (slope > kTooFastSlope) c.kind = CueKind::TooFast;
-  else if (slope < kTooSlowSlope) c.kind = CueKind::TooSlow;
-  else return c;
+  // Only too fast: in the expert's holds (a horse stance's 5 s) the open end's match waits for
+  // the whole body and its slope falls to 0 under a correct person at the expert's pace
+  // (measured: "Speed up" twice in a correct horse stance), so a low slope says nothing.
+  if (slope <= kTooFastSlope) return c;
+  c.kind = CueKind::TooFast;
   c.priority = CuePriority::Pace;
   wordCue(c, f.expert);
   return c;

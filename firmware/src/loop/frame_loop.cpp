@@ -529,7 +529,6 @@ void FrameLoop::handleGradingDone(std::int64_t nowUs) noexcept {
     grading_.worstLimbs(outcome_.worstLimbs);
     cues_.finish(outcome_.sessionCost, outcome_.worstLimbs[0]);
     outcome_.score = cues_.score();
-    grading_.worstLimbs(outcome_.worstLimbs);
     for (std::size_t i = 0; i < outcome_.worstLimbs.size(); ++i)
       outcome_.worstScores[i] = grading_.limbScores()[outcome_.worstLimbs[i]];
     if (outcome_.valid && costHistory_.size() < costHistory_.capacity())

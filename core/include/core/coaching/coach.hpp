@@ -18,9 +18,11 @@
 //    its error lasts;
 //  - kFlickerUs (0.3 s): a candidate that disappears for less than this is the same error still;
 //  - the pace (the warping path's slope, expert frames per user frame over kPaceWindowFrames):
-//    told above kTooFastSlope or below kTooSlowSlope, in the routine's middle only (the open end
-//    waits at the start and stops at the end). Correct virtual people vary their tempo by up to
-//    a quarter; a person at 1.6 times the expert's pace skips the holds.
+//    "Slow down" above kTooFastSlope, in the routine's middle only (the open end waits at the
+//    start and stops at the end). Off (kPaceCues): in the expert's holds the open end's match
+//    waits for the whole body and then catches up, so its slope swings between 0 and 2 under a
+//    person at the right pace (measured: correct horse stances by virtual people 2-4 were told
+//    "Speed up" and "Slow down" two to four times each). A pace cue needs the closed path.
 // \context reset() and setRoutine() at the start of a session; update() per graded frame from
 // the frame loop (no allocation).
 
@@ -41,7 +43,7 @@ inline constexpr std::int64_t kShowUs = 3'000'000;
 inline constexpr std::int64_t kFlickerUs = 300'000;
 inline constexpr std::size_t kPaceWindowFrames = 90;
 inline constexpr float kTooFastSlope = 1.6f;
-inline constexpr float kTooSlowSlope = 0.6f;
+inline constexpr bool kPaceCues = false;
 // Without steps in the routine, praise after this long without a correction.
 inline constexpr std::int64_t kPraiseEveryUs = 10'000'000;
 
