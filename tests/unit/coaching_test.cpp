@@ -174,7 +174,7 @@ struct Session {
   Session() {
     live.fill(0.9f);
     coach.setRoutine(steps, 3000, {});
-    coach.reset(0);
+    coach.reset(-kWarmUpUs);  // past the session's first seconds
   }
   void withSteps(std::vector<RoutineStep> s) {
     steps = std::move(s);

@@ -28,7 +28,7 @@ void Coach::reset(std::int64_t nowUs) noexcept {
   anyCue_ = false;
   correctedInStep_ = false;
   stepErrorUs_ = 0;
-  lastUpdateUs_ = nowUs;
+  lastUpdateUs_ = startUs_ = nowUs;
   stepsDone_ = nextStep_ = 0;
   correctionsGiven_ = 0;
   matchCount_ = 0;
@@ -44,6 +44,7 @@ Cue Coach::candidate(const CoachFrame& f) noexcept {
     if (std::isnan(z) || z >= kOffBelow) continue;
     if (worst == kNoLimb || z < f.liveScores[worst]) worst = l;
   }
+  if (f.nowUs - startUs_ < kWarmUpUs) return c;
   if (worst == kNoLimb) return kPaceCues ? paceCandidate(f) : c;
   limbErrors(f.user, f.expert, errors_);
   const std::size_t named = limbToName(errors_, worst);

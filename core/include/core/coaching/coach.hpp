@@ -17,6 +17,9 @@
 //  - kShowUs (3 s): a cue stays on the screen at least this long (read from 3 m away), and while
 //    its error lasts;
 //  - kFlickerUs (0.3 s): a candidate that disappears for less than this is the same error still;
+//  - kWarmUpUs (2 s): nothing is told in a session's first seconds, while the live scores are
+//    a mean over a few frames and the person is still settling into the first movement (the
+//    screen's former hint waited half a second for the same reason);
 //  - the pace (the warping path's slope, expert frames per user frame over kPaceWindowFrames):
 //    "Slow down" above kTooFastSlope, in the routine's middle only (the open end waits at the
 //    start and stops at the end). Off (kPaceCues): in the expert's holds the open end's match
@@ -41,6 +44,7 @@ inline constexpr std::int64_t kOnsetUs = 1'000'000;
 inline constexpr std::int64_t kMinGapUs = 4'000'000;
 inline constexpr std::int64_t kShowUs = 3'000'000;
 inline constexpr std::int64_t kFlickerUs = 300'000;
+inline constexpr std::int64_t kWarmUpUs = 2'000'000;
 inline constexpr std::size_t kPaceWindowFrames = 90;
 inline constexpr float kTooFastSlope = 1.6f;
 inline constexpr bool kPaceCues = false;
@@ -90,7 +94,7 @@ class Coach {
   std::int64_t lastNewUs_ = 0, shownUs_ = 0, lastCorrectionUs_ = 0;
   bool anyCue_ = false;
   bool correctedInStep_ = false;
-  std::int64_t stepErrorUs_ = 0, lastUpdateUs_ = 0;  // how long an error lasted in this step
+  std::int64_t stepErrorUs_ = 0, lastUpdateUs_ = 0, startUs_ = 0;  // how long an error lasted in this step
   std::size_t stepsDone_ = 0, nextStep_ = 0, correctionsGiven_ = 0;
   std::array<std::size_t, kPaceWindowFrames> matches_{};
   std::size_t matchCount_ = 0;
