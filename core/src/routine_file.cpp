@@ -8,6 +8,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstring>
+#include <optional>
 #include <string_view>
 
 #include "core/base/statistics.hpp"
@@ -45,12 +46,28 @@ void appendFloat(std::string& out, float v) {
   out.append(buf, r.ptr);
 }
 
+// Format 1 where it says everything (its bytes, and so its hash, as before format 2).
+std::uint32_t formatOf(const Routine& r) {
+  return r.cues.empty() && r.moreTakes.empty() ? kOldestRoutineFormatVersion : kRoutineFormatVersion;
+}
+
+// "left upper arm" is written "left-upper-arm".
+std::string cueLimbName(std::size_t limb) {
+  std::string n(limbName(std::min(limb, kLimbCount - 1)));
+  std::replace(n.begin(), n.end(), ' ', '-');
+  return n;
+}
+
+std::optional<std::size_t> cueLimbByName(std::string_view name) {
+  for (std::size_t l = 0; l < kLimbCount; ++l)
+    if (cueLimbName(l) == name) return l;
+  return std::nullopt;
+}
+
 // Everything the checksum covers: the header lines before `sha256:`.
 std::string headerText(const Routine& r) {
   std::string h;
-  const bool oneTake = r.moreTakes.empty();
-  h += std::string(kMagic) + " " +
-       std::to_string(oneTake ? kRoutineOneTakeFormat : kRoutineFormatVersion) + "\n";
+  h += std::string(kMagic) + " " + std::to_string(formatOf(r)) + "\n";
   h += "id: " + r.id + "\n";
   h += "version: " + std::to_string(r.version) + "\n";
   h += "name: " + r.name + "\n";
@@ -67,8 +84,12 @@ std::string headerText(const Routine& r) {
     h += "step: " + std::to_string(s.firstFrame) + " " + std::to_string(s.lastFrame) + " " +
          s.caption + "\n";
   }
+  for (const RoutineCue& c : r.cues) {
+    h += "cue: " + cueLimbName(c.limb) + " " + std::string(coaching::cueKindName(c.kind)) + " " +
+         c.text + "\n";
+  }
   h += "frames: " + str(r.frames.size()) + "\n";
-  if (!oneTake) {
+  if (formatOf(r) > kOldestRoutineFormatVersion) {  // format 2: the further takes, maybe none
     h += "more-takes:";
     for (const std::vector<Skeleton>& take : r.moreTakes) h += " " + str(take.size());
     h += "\n";
@@ -214,6 +235,24 @@ Result<void> checkSteps(const std::vector<RoutineStep>& steps, std::size_t frame
     if (auto r = checkText(which + " caption", s.caption, kMaxRoutineCaptionLength, true); !r) {
       return r;
     }
+  }
+  return {};
+}
+
+Result<void> checkCues(const std::vector<RoutineCue>& cues) {
+  if (cues.size() > kMaxRoutineCues) {
+    return bad(str(cues.size()) + " cues, more than the " + str(kMaxRoutineCues) + " allowed");
+  }
+  for (std::size_t k = 0; k < cues.size(); ++k) {
+    const RoutineCue& c = cues[k];
+    const std::string which = "cue " + str(k + 1);
+    if (c.limb >= kLimbCount) return bad(which + ": no such limb");
+    if (coaching::cueKindName(c.kind).empty()) return bad(which + ": not a kind of error");
+    for (std::size_t i = 0; i < k; ++i) {
+      if (cues[i].limb == c.limb && cues[i].kind == c.kind)
+        return bad(which + " repeats cue " + str(i + 1) + "'s limb and kind");
+    }
+    if (auto r = checkText(which, c.text, kMaxRoutineCueLength, true); !r) return r;
   }
   return {};
 }
@@ -391,10 +430,10 @@ Result<Routine> decodeHeader(std::string_view text, std::vector<std::size_t>& fr
   if (!parseWhole(line.substr(kMagic.size() + 1), r.formatVersion)) {
     return std::unexpected(h.error("the format version is not a number").error());
   }
-  if (r.formatVersion < kRoutineOneTakeFormat || r.formatVersion > kRoutineFormatVersion) {
+  if (r.formatVersion < kOldestRoutineFormatVersion || r.formatVersion > kRoutineFormatVersion) {
     return std::unexpected(bad("routine format " + std::to_string(r.formatVersion) +
                                " is not one this firmware reads (it reads formats " +
-                               std::to_string(kRoutineOneTakeFormat) + " to " +
+                               std::to_string(kOldestRoutineFormatVersion) + " to " +
                                std::to_string(kRoutineFormatVersion) + ")")
                                .error());
   }
@@ -470,6 +509,28 @@ Result<Routine> decodeHeader(std::string_view text, std::vector<std::size_t>& fr
       r.steps.push_back(std::move(s));
       continue;
     }
+    if (line.starts_with("cue:") && r.formatVersion >= 2) {
+      if (r.cues.size() == kMaxRoutineCues) {
+        return std::unexpected(h.error("more than " + str(kMaxRoutineCues) + " cues").error());
+      }
+      auto v = h.valueOf(line, "cue");
+      if (!v) return std::unexpected(v.error());
+      const std::size_t a = v->find(' ');
+      const std::size_t b = a == std::string_view::npos ? a : v->find(' ', a + 1);
+      const auto limb = a == std::string_view::npos ? std::nullopt : cueLimbByName(v->substr(0, a));
+      const coaching::CueKind kind = b == std::string_view::npos
+                                         ? coaching::CueKind::None
+                                         : coaching::cueKindByName(v->substr(a + 1, b - a - 1));
+      if (!limb || kind == coaching::CueKind::None) {
+        return std::unexpected(
+            h.error("cue must read 'cue: LIMB KIND words' (e.g. 'cue: left-upper-arm forward "
+                    "Tuck your elbow in')")
+                .error());
+      }
+      r.cues.push_back({*limb, kind, std::string(v->substr(b + 1))});
+      if (auto c = checkCues(r.cues); !c) return std::unexpected(h.error(c.error().message).error());
+      continue;
+    }
     auto v = h.valueOf(line, "frames");
     if (!v) return std::unexpected(v.error());
     std::size_t frameCount = 0;
@@ -483,9 +544,9 @@ Result<Routine> decodeHeader(std::string_view text, std::vector<std::size_t>& fr
     break;
   }
   if (auto c = checkSteps(r.steps, frameCounts.front()); !c) return std::unexpected(c.error());
-  if (r.formatVersion > kRoutineOneTakeFormat) {
+  if (r.formatVersion > kOldestRoutineFormatVersion) {
     TANDEM_TRY_FIELD(more, h, "more-takes");
-    for (std::size_t pos = 0; pos <= more.size();) {
+    for (std::size_t pos = 0; !more.empty() && pos <= more.size();) {
       const std::size_t end = std::min(more.find(' ', pos), more.size());
       std::size_t n = 0;
       if (frameCounts.size() == kMaxRoutineTakes) {
@@ -525,8 +586,9 @@ Result<Routine> decodeHeader(std::string_view text, std::vector<std::size_t>& fr
 }  // namespace
 
 Result<void> validateRoutine(const Routine& r) {
-  if (r.formatVersion < kRoutineOneTakeFormat || r.formatVersion > kRoutineFormatVersion)
+  if (r.formatVersion < kOldestRoutineFormatVersion || r.formatVersion > kRoutineFormatVersion)
     return bad("unknown format version");
+  if (auto c = checkCues(r.cues); !c) return c;
   if (r.version == 0) return bad("version must be from 1");
   if (auto c = checkId(r.id); !c) return c;
   if (auto c = checkText("name", r.name, kMaxRoutineNameLength, true); !c) return c;

@@ -379,8 +379,11 @@ TEST(RoutineFile, ChecksEveryTake) {
   const std::string good = encodeAnyway(r);
   EXPECT_EQ(refusal(resealed(replaced(good, "more-takes: 80 100", "more-takes: 80 x"))),
             "line 12: more-takes: each take has a whole number of frames from 30 to 18000");
-  EXPECT_EQ(refusal(resealed(replaced(good, "more-takes: 80 100", "more-takes:"))),
-            "line 12: more-takes: each take has a whole number of frames from 30 to 18000");
+  // An empty list is a format-2 routine of one take (one with the author's cues): the further
+  // takes' frames are then bytes after the last frame.
+  EXPECT_NE(refusal(resealed(replaced(good, "more-takes: 80 100", "more-takes:")))
+                .find("bytes after the last frame"),
+            std::string::npos);
   EXPECT_NE(refusal(resealed(replaced(good, "more-takes: 80 100\n", "")))
                 .find("line 12: expected 'more-takes:', found 'frame-layout:"),
             std::string::npos);

@@ -122,12 +122,26 @@ Result<std::vector<Routine>> demoRoutines(const DemoOptions& o, std::string& sou
   return routines;
 }
 
-std::string summaryJson(const DemoOptions& o, const DemoOutcome& out) {
+std::string summaryJson(const DemoOptions& o, const DemoOutcome& out, const loop::CueStage& cues) {
   io::JsonWriter j;
   j.beginObject();
   j.key("exercise").value(virt::exerciseName(o.exercise));
   j.key("mistake").value(o.mistake);
   j.key("session_cost").value(static_cast<double>(out.session.sessionCost));
+  // The coaching (SPEC §7.2): the score, and every cue given, from the session's start.
+  j.key("score").value(static_cast<long long>(out.session.score));
+  j.key("still_cost").value(static_cast<double>(cues.stillCost()));
+  j.key("score_word").value(std::string(coaching::scoreWord(out.session.score)));
+  j.key("advice").value(std::string(cues.advice().text()));
+  j.key("cues").beginArray();
+  for (const coaching::Cue& c : cues.given()) {
+    j.beginObject();
+    j.key("t_s").value(static_cast<double>(c.timeUs - cues.sessionStartUs()) * 1e-6);
+    j.key("text").value(std::string(c.text()));
+    j.key("limb").value(c.limb < kLimbCount ? std::string(limbName(c.limb)) : std::string());
+    j.endObject();
+  }
+  j.endArray();
   j.key("worst_limbs").beginArray();
   for (const auto& w : out.worstLimbs) j.value(w);
   j.endArray();
@@ -325,7 +339,7 @@ Result<DemoOutcome> runDemoSession(const DemoOptions& o, std::FILE* log) {
   for (std::size_t i = 0; i < 3; ++i)
     out.worstLimbs[i] = std::string(limbName(out.session.worstLimbs[i]));
 
-  out.summaryJson = summaryJson(o, out);
+  out.summaryJson = summaryJson(o, out, fl.cues());
   return out;
 }
 

@@ -25,6 +25,7 @@
 
 #include "kiosk/kiosk_machine.hpp"
 #include "loop/calibration_stage.hpp"
+#include "loop/cue_stage.hpp"
 #include "loop/export_notice_stage.hpp"
 #include "loop/kiosk_screens.hpp"
 #include "loop/loop_settings.hpp"
@@ -67,6 +68,7 @@ class FrameLoop final : private KioskEvents {
   // The last take of the technician mode, once saved or refused (ok, where, or why not).
   const SavedTake& lastTake() const noexcept { return recording_.lastTake(); }
   const GradingStage& grading() const noexcept { return grading_.grader(); }
+  const CueStage& cues() const noexcept { return cues_; }
   const TrackingStage& tracking(std::size_t sensor) const noexcept {
     return sensors_.tracking(sensor);
   }
@@ -110,9 +112,10 @@ class FrameLoop final : private KioskEvents {
   RecordingStage recording_;
   SessionGradingStage grading_{sessions_};
   // The fused frame's stages, in order: each sees the frame, the kiosk's actions, its worker.
+  CueStage cues_{grading_};  // coaching in words, after grading
   ExportNoticeStage exports_;
-  std::array<PipelineStage*, 5> pipeline_{&calibration_, &voting_, &recording_, &grading_,
-                                          &exports_};
+  std::array<PipelineStage*, 6> pipeline_{&calibration_, &voting_, &recording_,
+                                          &grading_,     &cues_,   &exports_};
   KioskScreens screens_;
   std::array<Skeleton, kMaxSensors> fused_{};  // the fused set, each in its own frame
 

@@ -93,12 +93,14 @@ void KioskScreens::reserve() {
   SessionScreen ses;
   ses.routineName.reserve(kTextRoom);
   ses.stepCaption.reserve(kTextRoom);
-  ses.worstLimb.reserve(kTextRoom);
+  ses.cue.reserve(kTextRoom);
   ses.notice.reserve(kTextRoom);
   screens_[kSession] = std::move(ses);
 
   ResultScreen res;
   res.routineName.reserve(kTextRoom);
+  res.scoreWord.reserve(kTextRoom);
+  res.advice.reserve(kTextRoom);
   res.worstLimbs.resize(kWorstShown);
   for (auto& w : res.worstLimbs) w.reserve(kTextRoom);
   res.costHistory.reserve(in_.sessions.costHistory().capacity());
@@ -260,13 +262,13 @@ void KioskScreens::fillSession(std::int64_t nowUs) noexcept {
       static_cast<float>(elapsed) / static_cast<float>(static_cast<std::int64_t>(r.frames.size()) *
                                                        loop_.settings.framePeriodUs),
       0.0f, 1.0f);
-  s.worstLimb.clear();
+  s.cue.clear();
+  s.praise = false;
   if (loop_.kiosk.sessionFeedback()) {
     in_.grading.grader().liveScores(s.limbScores);
-    std::array<std::size_t, 1> worst{};
-    if (in_.grading.grader().pushed() >= 15 && in_.grading.grader().worstLiveLimbs(worst) == 1 &&
-        s.limbScores[worst[0]] < kPointOutBelow)
-      putView(s.worstLimb, limbName(worst[0]));
+    // The coach's cue of the moment (loop/cue_stage.hpp), the same words the speech says.
+    putView(s.cue, in_.cues.current().text());
+    s.praise = in_.cues.current().kind == coaching::CueKind::Praise;
   } else {
     s.limbScores.fill(display::kUngraded);  // the paper's control condition: no colours
   }
@@ -291,6 +293,11 @@ void KioskScreens::fillResult() noexcept {
   auto& s = as<display::ResultScreen>(screens_[kResult]);
   putView(s.routineName, loop_.routines[loop_.session.selected].name);
   s.sessionCost = loop_.session.outcome.sessionCost;
+  s.score = loop_.session.outcome.score;
+  putView(s.scoreWord, coaching::scoreWord(loop_.session.outcome.score));
+  putView(s.advice, in_.cues.advice().text());
+  s.stepsDone = std::min(in_.cues.stepsDone(), in_.cues.steps());
+  s.steps = in_.cues.steps();
   // Only the limbs that were off are named. The strings move between the list and a spare
   // list (their buffers with them), so that neither shrinking nor growing allocates.
   std::size_t bad = 0;
@@ -450,7 +457,7 @@ void KioskScreens::fillTechnician(std::int64_t nowUs) noexcept {
         loop_.kiosk.stepsMarked() + 1);
     const auto room = static_cast<float>(std::max<std::size_t>(loop_.settings.recordMaxFrames, 1));
     s.progress = std::clamp(static_cast<float>(in_.recording.framesRecorded()) / room, 0.0f, 1.0f);
-    s.worstLimb.clear();
+    s.cue.clear();
     put(s.notice, "%lld s recorded", static_cast<long long>(elapsed / 1'000'000));
     current_ = kSession;
     return;

@@ -11,6 +11,7 @@
 
 #include "display/screens.hpp"
 #include "loop/calibration_stage.hpp"
+#include "loop/cue_stage.hpp"
 #include "loop/export_notice_stage.hpp"
 #include "loop/recording_stage.hpp"
 #include "loop/sensor_intake.hpp"
@@ -29,6 +30,7 @@ struct ScreenInputs {
   const SessionGradingStage& grading;
   SessionKeeper& sessions;
   const RecordingStage& recording;
+  const CueStage& cues;
   const ExportNoticeStage& exports;
 };
 

@@ -107,6 +107,7 @@ struct SessionOutcome {
   std::size_t frames = 0;
   bool feedback = true;
   std::uint32_t sensorsLost = 0;  // sensors that were lost at some moment of it
+  int score = 0;                  // 0-100 (core/coaching/session_score.hpp)
 };
 
 }  // namespace tandem::loop

@@ -23,6 +23,7 @@ void SessionGradingStage::onFrame(FrameContext& frame, LoopContext& loop) noexce
     }
     StageTimer t(loop.timings, Stage::Grading);
     grader_.push(*frame.user);
+    frame.graded = true;
     ++loop.counters.graded;
   }
   // The countdown's frames: the user stands in the start pose, and the session's noise floor is

@@ -34,6 +34,7 @@ struct FrameContext {
   const Skeleton* voted = nullptr;
   const Skeleton* user = nullptr;
   bool inView = false;
+  bool graded = false;  // pushed to the grader (a session frame with somebody in view)
 };
 
 // The session under way (or the last one): the routine picked, who trains, its times and outcome.

@@ -1,0 +1,106 @@
+#pragma once
+// When the box says something during a session (SPEC §7.2): one cue at a time, only for an error
+// that has lasted about a second, only while the limb is seen well, at most one new cue every few
+// seconds, and praise when a step is done well. The words come from cue_rules.hpp.
+//
+// The constants, and why:
+//  - kOffBelow: a limb is off when its live score (the grading's, with its 3 s forgetting) is
+//    below the green stop (0.5) of the colour scale (SPEC §7); correct performers by other people
+//    stay above 0.6 for at least 98.8 % of the frames (README, `tandem eval grading`), and with
+//    the forgetting a mistake reaches the midpoint of green and yellow (0.375) only after 4-5 s,
+//    too late in a 6 s marching routine;
+//  - kOnsetUs (1 s): the error lasts this long before it is told: shorter is a jitter or the
+//    warping path catching up, and a person cannot act on a cue for what is already over;
+//  - kMinGapUs (4 s): no new cue within this of the last: the sentence takes 1-2 s to say and read,
+//    and one repetition of the shipped exercises (3-5 s) to act on; a cue repeated at once is
+//    nagging;
+//  - kShowUs (3 s): a cue stays on the screen at least this long (read from 3 m away), and while
+//    its error lasts;
+//  - kFlickerUs (0.3 s): a candidate that disappears for less than this is the same error still;
+//  - kWarmUpUs (2 s): nothing is told in a session's first seconds, while the live scores are
+//    a mean over a few frames and the person is still settling into the first movement (the
+//    screen's former hint waited half a second for the same reason);
+//  - the pace (the warping path's slope, expert frames per user frame over kPaceWindowFrames):
+//    "Slow down" above kTooFastSlope, in the routine's middle only (the open end waits at the
+//    start and stops at the end). Off (kPaceCues): in the expert's holds the open end's match
+//    waits for the whole body and then catches up, so its slope swings between 0 and 2 under a
+//    person at the right pace (measured: correct horse stances by virtual people 2-4 were told
+//    "Speed up" and "Slow down" two to four times each). A pace cue needs the closed path.
+// \context reset() and setRoutine() at the start of a session; update() per graded frame from
+// the frame loop (no allocation).
+
+#include <array>
+#include <cstdint>
+#include <span>
+
+#include "core/coaching/cue_rules.hpp"
+#include "core/limb_scores.hpp"
+#include "core/routine.hpp"
+
+namespace tandem::coaching {
+
+inline constexpr float kOffBelow = 0.5f;
+inline constexpr std::int64_t kOnsetUs = 1'000'000;
+inline constexpr std::int64_t kMinGapUs = 4'000'000;
+inline constexpr std::int64_t kShowUs = 3'000'000;
+inline constexpr std::int64_t kFlickerUs = 300'000;
+inline constexpr std::int64_t kWarmUpUs = 2'000'000;
+inline constexpr std::size_t kPaceWindowFrames = 90;
+inline constexpr float kTooFastSlope = 1.6f;
+inline constexpr bool kPaceCues = false;
+// Without steps in the routine, praise after this long without a correction.
+inline constexpr std::int64_t kPraiseEveryUs = 10'000'000;
+
+// What the grading says about one frame (all in the body frame).
+struct CoachFrame {
+  const Skeleton& user;
+  const Skeleton& expert;        // the routine's frame at the warping path's match
+  const LimbScores& liveScores;  // NaN: not graded yet
+  std::size_t expertFrame = 0;   // the match
+  std::int64_t nowUs = 0;
+};
+
+class Coach {
+ public:
+  // The routine's steps (praise at each step's end), length and the author's words. The spans
+  // must outlive the session.
+  void setRoutine(std::span<const RoutineStep> steps, std::size_t frames,
+                  std::span<const AuthoredCue> authored) noexcept;
+  void reset(std::int64_t nowUs) noexcept;
+  // Returns true when a new cue was given (current() then holds it).
+  bool update(const CoachFrame& f) noexcept;
+  // The cue on the screen now (empty: nothing to say).
+  const Cue& current() const noexcept { return current_; }
+  // The advice of the session: the correction that was the candidate in the most frames (told
+  // or not: a mistake late in a short routine may never last a second before its end), worded
+  // with the expert at its last sight; empty when there was none.
+  const Cue& mainAdvice() const noexcept { return advice_; }
+  std::size_t correctionsGiven() const noexcept { return correctionsGiven_; }
+  std::size_t stepsDone() const noexcept { return stepsDone_; }
+
+ private:
+  Cue candidate(const CoachFrame& f) noexcept;
+  Cue paceCandidate(const CoachFrame& f) const noexcept;
+  bool give(const Cue& c, std::int64_t nowUs) noexcept;
+  void checkSteps(const CoachFrame& f) noexcept;
+  void countAdvice(const Cue& c, const Skeleton& expert) noexcept;
+
+  std::span<const RoutineStep> steps_;
+  std::span<const AuthoredCue> authored_;
+  std::size_t frames_ = 0;
+  LimbErrors errors_{};
+  Cue current_, pending_, advice_;
+  std::int64_t pendingSinceUs_ = 0, pendingSeenUs_ = 0;
+  std::int64_t lastNewUs_ = 0, shownUs_ = 0, lastCorrectionUs_ = 0;
+  bool anyCue_ = false;
+  bool correctedInStep_ = false;
+  std::int64_t stepErrorUs_ = 0, lastUpdateUs_ = 0, startUs_ = 0;  // how long an error lasted in this step
+  std::size_t stepsDone_ = 0, nextStep_ = 0, correctionsGiven_ = 0;
+  std::array<std::size_t, kPaceWindowFrames> matches_{};
+  std::size_t matchCount_ = 0;
+  // Frames each (limb, kind) was the candidate, for mainAdvice().
+  std::array<std::array<std::uint32_t, kCueKindCount>, kLimbCount> adviceFrames_{};
+  std::array<std::array<std::uint32_t, kCueKindCount>, kLimbCount> bothFrames_{};
+};
+
+}  // namespace tandem::coaching
