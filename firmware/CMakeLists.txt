@@ -168,3 +168,18 @@ target_sources(tandem_firmware PRIVATE
   src/cli/number.cpp
 )
 target_link_libraries(tandem_firmware PRIVATE CLI11::CLI11)
+
+# Spoken cues (SPEC §7.2): espeak-ng synthesises on the speech thread, ALSA plays, or a WAV track
+# takes the session's cues (`tandem demo --audio-out`); the loop's stage only queues them.
+pkg_check_modules(ESPEAK_NG REQUIRED IMPORTED_TARGET espeak-ng)
+pkg_check_modules(ALSA REQUIRED IMPORTED_TARGET alsa)
+target_sources(tandem_firmware PRIVATE
+  src/speech/cue_scheduler.cpp
+  src/speech/speech_engine.cpp
+  src/speech/wav_file.cpp
+  src/speech/speech_track.cpp
+  src/speech/alsa_output.cpp
+  src/speech/speaker.cpp
+  src/loop/speech_stage.cpp
+)
+target_link_libraries(tandem_firmware PRIVATE PkgConfig::ESPEAK_NG PkgConfig::ALSA)

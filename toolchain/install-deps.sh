@@ -24,6 +24,8 @@ packages=(
   libtomlplusplus-dev
   # firmware: the command line
   libcli11-dev
+  # firmware: spoken cues, offline (espeak-ng's library, its voice data) through ALSA
+  libespeak-ng-dev espeak-ng-data libasound2-dev
   # fuzzing: libFuzzer through clang 19 (C++23 std::expected; tests/fuzz/run-libfuzzer.sh)
   clang-19 libclang-rt-19-dev
 )

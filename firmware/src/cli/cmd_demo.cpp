@@ -6,6 +6,8 @@
 //   {"exercise", "mistake", "session_cost", "worst_limbs": [worst first], "frames", "fps",
 //    "latency_ms": {"p50", "p99"}, "stages_us": {stage: {"p50", "p99"}}, "longest_step_ms",
 //    "watchdog_max_gap_ms", ...}
+// `--audio-out FILE.wav` writes the session's spoken cues as the box would say them, on the
+// session's timeline (summary.json's "speech" lists each cue and when it sounded).
 // `--routine FILE` grades against any routine file; `--state DIR [--profile NAME]` stores the
 // session in DIR/sessions.db as the kiosk does ("stored" in the summary says it was committed).
 
@@ -25,7 +27,7 @@ namespace tandem::cli {
 int runDemo(std::span<const std::string_view> args) {
   CommandLine line("demo", "The whole kiosk on two virtual Kinects, from idle to the result.");
   std::optional<std::string> out, exercise, seconds, every, size, person, routine, stateDir,
-      profile;
+      profile, audioOut;
   demo::DemoOptions o;
   bool depth = false;
   line.value("out", "DIR", out, "where PNGs and summary.json go (default ./tandem-demo)")
@@ -48,6 +50,9 @@ int runDemo(std::span<const std::string_view> args) {
       .flag("depth", depth,
             "the virtual Kinects send depth images, which the loop's body tracker turns into "
             "skeletons as it does a real Kinect's (default: their SDK-like skeletons)")
+      .value("audio-out", "FILE.wav", audioOut,
+             "write the session's spoken cues to this WAV file, each where the box would say "
+             "it on the session's timeline, silence between")
       .flag("offscreen", o.offscreenOnly, "do not use the attached screen even when there is one")
       .flag("fast", o.fast,
             "run on a simulated clock, as fast as the machine goes (fps and latency then measure "
@@ -59,6 +64,7 @@ int runDemo(std::span<const std::string_view> args) {
   o.routineFile = routine.value_or("");
   o.stateDir = stateDir.value_or("");
   o.profile = profile.value_or("");
+  o.audioOut = audioOut.value_or("");
   if (!o.profile.empty() && o.stateDir.empty()) return bad("--profile needs --state DIR");
   if (depth) o.level = loop::SourceLevel::Depth;
   const std::string exerciseName = exercise.value_or("bar-curl");

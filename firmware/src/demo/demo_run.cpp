@@ -17,6 +17,7 @@
 #include "loop/gl_screen.hpp"
 #include "loop/virtual_routine.hpp"
 #include "routines/library.hpp"
+#include "speech/speech_track.hpp"
 #include "store/session_db.hpp"
 #include "store/session_writer.hpp"
 
@@ -36,9 +37,13 @@ class DemoObserver final : public loop::LoopObserver {
     if (states_.size() < states_.capacity()) states_.push_back(to);
     if (to == kiosk::State::Session) {
       sessionStartUs_ = nowUs;
+      if (track) track->setOrigin(nowUs);
       scene_.person().begin(static_cast<double>(nowUs) * 1e-6);
     }
-    if (to == kiosk::State::Scoring) scene_.person().standStill();
+    if (to == kiosk::State::Scoring) {
+      scene_.person().standStill();
+      sessionEndUs_ = nowUs;
+    }
     if (to == kiosk::State::Result) resultUs_ = nowUs;
   }
   void onShown(std::uint64_t frame, kiosk::State state) noexcept override {
@@ -60,7 +65,9 @@ class DemoObserver final : public loop::LoopObserver {
   }();
   std::int64_t sessionStartUs_ = -1;
   std::int64_t resultUs_ = -1;
+  std::int64_t sessionEndUs_ = -1;
   bool resultWritten_ = false;
+  speech::SpeechTrack* track = nullptr;  // --audio-out: its time zero is the session's start
 
  private:
   Scene& scene_;
@@ -212,6 +219,21 @@ Result<DemoOutcome> runDemoSession(const DemoOptions& o, std::FILE* log) {
   }
   UnsupervisedWatchdog watchdog;
 
+  // --audio-out: the speech thread speaks into the session's track.
+  std::optional<speech::SpeechEngine> voice;
+  std::unique_ptr<speech::SpeechTrack> track;
+  std::unique_ptr<speech::Speaker> speaker;
+  if (!o.audioOut.empty()) {
+    auto engine = speech::SpeechEngine::open({});
+    if (!engine) return std::unexpected(engine.error());
+    voice = std::move(*engine);
+    auto wav = speech::WavWriter::create(o.audioOut, voice->sampleRate());
+    if (!wav) return std::unexpected(wav.error());
+    track = std::make_unique<speech::SpeechTrack>(std::move(*wav));
+    observer.track = track.get();
+    speaker = speech::Speaker::start(*voice, *track, *clock, 100, nullptr);
+  }
+
   loop::LoopSettings settings;
   settings.feedback = o.feedback;
   if (o.sessionSeconds > 0)
@@ -224,6 +246,7 @@ Result<DemoOutcome> runDemoSession(const DemoOptions& o, std::FILE* log) {
   ports.watchdog = &watchdog;
   ports.sessions = sessions.get();
   ports.profileId = out.profileId;
+  ports.speech = speaker.get();
   auto created = loop::FrameLoop::create(*clock, ports, routines, settings);
   if (!created) return std::unexpected(created.error());
   loop::FrameLoop& fl = **created;
@@ -287,6 +310,14 @@ Result<DemoOutcome> runDemoSession(const DemoOptions& o, std::FILE* log) {
     sessions->drain();
     out.stored = sessions->committed() > 0;
   }
+  if (speaker) {
+    speaker->finish();
+    out.spokenCues.assign(speaker->history().begin(), speaker->history().end());
+    out.sessionStartUs = observer.sessionStartUs_;
+    out.sessionEndUs = observer.sessionEndUs_ >= 0 ? observer.sessionEndUs_ : clock->nowUs();
+    if (auto f = track->finish(out.sessionEndUs); !f) return std::unexpected(f.error());
+    out.trackSeconds = track->seconds();
+  }
   if (tap) {
     tap->finish();  // writes what is queued
     out.pngs = tap->written();
@@ -342,6 +373,26 @@ Result<DemoOutcome> runDemoSession(const DemoOptions& o, std::FILE* log) {
   if (!o.stateDir.empty()) {
     j.key("stored").value(out.stored);
     j.key("profile_id").value(static_cast<long long>(out.profileId));
+  }
+  if (!o.audioOut.empty()) {
+    // Times in seconds from the session's start, as on the track.
+    const auto sinceStart = [&](std::int64_t us) {
+      return static_cast<double>(us - out.sessionStartUs) * 1e-6;
+    };
+    j.key("speech").beginObject();
+    j.key("audio_out").value(o.audioOut);
+    j.key("track_s").value(out.trackSeconds);
+    j.key("cues").beginArray();
+    for (const speech::CueRecord& c : out.spokenCues) {
+      j.beginObject().key("t_s").value(sinceStart(c.cue.atUs));
+      j.key("text").value(std::string(c.cue.words()));
+      j.key("fate").value(speech::cueFateName(c.fate));
+      if (c.fate == speech::CueFate::Spoken)
+        j.key("start_s").value(sinceStart(c.startUs)).key("end_s").value(sinceStart(c.endUs));
+      j.endObject();
+    }
+    j.endArray();
+    j.endObject();
   }
   j.endObject();
   out.summaryJson = j.str();

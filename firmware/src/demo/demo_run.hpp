@@ -12,6 +12,7 @@
 #include "core/result.hpp"
 #include "display/geometry.hpp"
 #include "loop/frame_loop.hpp"
+#include "speech/speaker.hpp"
 #include "virtual_kinect/camera.hpp"
 #include "virtual_kinect/motion.hpp"
 
@@ -46,6 +47,9 @@ struct DemoOptions {
   // Skeleton level: the virtual Kinect's SDK-like skeletons. Depth level: its depth images go
   // through body tracking, as a real Kinect's do.
   loop::SourceLevel level = loop::SourceLevel::Skeleton;
+  // The session's spoken track as a WAV file ("" : none): each cue where the box would say it
+  // on the session's timeline, silence between.
+  std::string audioOut;
 };
 
 // The Kinect v1's camera at half the resolution (same field of view).
@@ -72,6 +76,11 @@ struct DemoOutcome {
   bool stored = false;        // the session committed to <stateDir>/sessions.db
   std::int64_t profileId = 0;
   std::string summaryJson;
+  // With audioOut: what became of each cue said during the session (times on the loop's clock),
+  // the session's start and end on that clock, and the track's length.
+  std::vector<speech::CueRecord> spokenCues;
+  std::int64_t sessionStartUs = 0, sessionEndUs = 0;
+  double trackSeconds = 0;
 };
 
 Result<DemoOutcome> runDemoSession(const DemoOptions& options, std::FILE* log);

@@ -65,6 +65,7 @@ Actions KioskMachine::enter(State s, std::int64_t nowUs) noexcept {
     pressedInIdle_ = false;
     lastPressUs_ = nowUs;
   }
+  if (s == State::Countdown) speechMuted_ = false;  // each session speaks until muted
   state_ = s;
   enteredUs_ = nowUs;
   if (s == State::Session) {
@@ -141,8 +142,12 @@ Actions KioskMachine::onButton(const ButtonEvent& e) noexcept {
       return a;
     }
     case State::Countdown:
-      return enter(State::Idle, now);
     case State::Session:
+      if (e.button == Button::Start && !isShort) {
+        speechMuted_ = true;
+        return {};
+      }
+      if (state_ == State::Countdown) return enter(State::Idle, now);
       if (e.button == Button::Start) return endSession(now);
       return {};
     case State::Scoring:

@@ -17,6 +17,7 @@
 //                Collecting too long (a sensor does not see the user) or a sensor lost: Failed
 //   Countdown --time (and the grader ready)--> Session; Session --routine end + grace, or
 //   start--> Scoring (the session is closed off the loop) --scored--> Result --> Idle
+//   Countdown, Session --long start--> the same, the spoken cues muted until the session's end
 //   Message (sensor missing, sensor back, no sensor, error) --time or any press--> where it came
 //   from
 //   Idle --long calibrate--> Technician (SPEC §9, when the box keeps recordings): Ready --start-->
@@ -176,6 +177,9 @@ class KioskMachine {
   std::int64_t recordingElapsedUs(std::int64_t nowUs) const noexcept;
   bool feedbackNextSession() const noexcept { return feedback_; }
   bool sessionFeedback() const noexcept { return sessionFeedback_; }
+  // A long start press in the countdown or the session mutes the spoken cues until the session's
+  // end (a short press still ends the session).
+  bool speechMuted() const noexcept { return speechMuted_; }
   std::uint32_t present() const noexcept { return present_; }
   // During a session: sensors lost now, and the one back recently (for a notice).
   std::uint32_t lostDuringSession() const noexcept { return lostInSession_; }
@@ -222,6 +226,7 @@ class KioskMachine {
   bool thenSession_ = false;
   bool feedback_ = true;
   bool sessionFeedback_ = true;
+  bool speechMuted_ = false;
   std::size_t selected_ = 0;
   std::size_t profiles_ = 1;
   std::size_t profile_ = 0;

@@ -65,6 +65,7 @@ Result<void> FrameLoop::configure() {
     if (src.level() == SourceLevel::Depth) frames_[s].depth.configure(src.intrinsics());
   }
   if (auto g = grading_.configure(routines_, settings_.dtwWindow); !g) return g;
+  speech_.configure(ports_.speech);
   gradingWorker_ = std::make_unique<GradingWorker>(grading_);
   pairing_.configure(sensors_, settings_.framePeriodUs, settings_.pairingWaitUs);
   calibrator_.emplace(sensors_, settings_.calibrationFrames);
@@ -460,6 +461,7 @@ void FrameLoop::apply(kiosk::Actions a, std::int64_t nowUs) noexcept {
     outcome_.sensorsLost = (sensors_ >= 32 ? ~0u : (1u << sensors_) - 1u) & ~kiosk_.present();
   }
   if (a.has(Action::EndSession)) endSession();
+  if (a.has(Action::EndSession) || a.has(Action::AbandonSession)) speech_.onSessionEnd();
   if (a.has(Action::AbandonSession)) {
     outcome_ = SessionOutcome{};  // nothing scored, nothing stored
     ++counters_.abandoned;
@@ -558,6 +560,8 @@ void FrameLoop::draw(std::int64_t nowUs) noexcept {
     StageTimer t(timings_[Stage::Screen]);
     screen = &fillScreen(nowUs);
   }
+  if (const auto* session = std::get_if<display::SessionScreen>(screen))
+    speech_.onSessionFrame(*session, kiosk_.speechMuted(), nowUs);
   // The frame carries the newest sensor frame processed: its latency ends at this frame's flip.
   drawnArrivalNs_ = dirty_ && fusedArrivalNs_ != kNever ? fusedArrivalNs_ : 0;
   fusedArrivalNs_ = kNever;

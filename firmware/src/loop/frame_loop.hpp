@@ -38,6 +38,7 @@
 #include "loop/loop_ports.hpp"
 #include "loop/pairing.hpp"
 #include "loop/recording_saver.hpp"
+#include "loop/speech_stage.hpp"
 #include "loop/stage_timing.hpp"
 #include "loop/tracking_stage.hpp"
 #include "record/routine_recorder.hpp"
@@ -95,6 +96,8 @@ struct LoopPorts {
   // The profiles picked on the idle screen (SPEC §10), kept current off the loop; may be null.
   // With a roster the first pick is the one last picked (kept in the state folder).
   store::RosterWatch* roster = nullptr;
+  // Speaks the session's cues on its own thread (speech/speaker.hpp); may be null (no sound).
+  speech::SpeechPort* speech = nullptr;
 };
 
 struct LoopCounters {
@@ -154,6 +157,7 @@ class FrameLoop {
   // The last take of the technician mode, once saved or refused (ok, where, or why not).
   const SavedTake& lastTake() const noexcept { return take_; }
   const GradingStage& grading() const noexcept { return grading_; }
+  const SpeechStage& speech() const noexcept { return speech_; }
   const display::Screen& currentScreen() const noexcept;
   std::uint32_t presentMask() const noexcept { return kiosk_.present(); }
   const Skeleton& userInBodyFrame() const noexcept { return user_; }
@@ -226,6 +230,7 @@ class FrameLoop {
   bool haveUser_ = false;
   std::int64_t personSeenUs_ = 0;  // the last fused frame in which any joint was tracked
   GradingStage grading_;
+  SpeechStage speech_;
   // Closes sessions and selects routines off the loop; grading_ is the worker's while busy().
   std::unique_ptr<GradingWorker> gradingWorker_;
   bool finishWanted_ = false, selectWanted_ = false;  // to hand over once the worker is free
