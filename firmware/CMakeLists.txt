@@ -180,6 +180,7 @@ target_sources(tandem_firmware PRIVATE
   src/speech/speech_track.cpp
   src/speech/alsa_output.cpp
   src/speech/speaker.cpp
+  src/speech/speech_setup.cpp
   src/loop/speech_stage.cpp
 )
 target_link_libraries(tandem_firmware PRIVATE PkgConfig::ESPEAK_NG PkgConfig::ALSA)

@@ -27,3 +27,8 @@ tandem_bench(bench_virtual_render SOURCES virtual_render_bench.cpp LIBS tandem::
 # Body tracking of one 640x480 frame (core/include/core/tracking/body_tracker.hpp). Budget: under
 # 5 ms per sensor frame on one core (SPEC §11), median and p99.
 tandem_bench(bench_tracking SOURCES tracking_bench.cpp LIBS tandem::virtual)
+
+# The loop's side of the spoken cues (firmware/src/loop/speech_stage.hpp). Budget: well under
+# 1 us per frame.
+tandem_bench(bench_speech SOURCES speech_bench.cpp LIBS tandem_firmware)
+target_include_directories(bench_speech PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src)

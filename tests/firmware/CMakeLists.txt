@@ -106,3 +106,12 @@ target_include_directories(test_loop_workers PRIVATE ${PROJECT_SOURCE_DIR}/firmw
 add_test(NAME stick_mounts_only_fat
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/check_stick_mount.sh ${PROJECT_SOURCE_DIR}/systemd/tandem-stick)
 set_tests_properties(stick_mounts_only_fat PROPERTIES LABELS firmware)
+
+# Spoken cues: synthesis, the WAV track, the cue queue's rules, ALSA's null device, no sound
+# device (the kiosk goes on), the mute, and through the loop (no allocation with speech on) and
+# `tandem demo --audio-out`.
+tandem_test(test_speech firmware
+  SOURCES speech_test.cpp speech_loop_test.cpp kiosk_mute_test.cpp
+  LIBS tandem_firmware tandem_run_command tandem_alloc_counter)
+target_include_directories(test_speech PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src)
+target_compile_definitions(test_speech PRIVATE TANDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -35,6 +35,7 @@
 #include "routines/library.hpp"
 #include "service/log_queue.hpp"
 #include "service/watchdog.hpp"
+#include "speech/speech_setup.hpp"
 #include "store/roster_watch.hpp"
 #include "store/session_db.hpp"
 #include "store/session_writer.hpp"
@@ -319,6 +320,9 @@ int runKiosk(std::span<const std::string_view> args) {
                         !cfg.inputs.evdev.device.empty() || cfg.inputs.stdinKeys;
   settings.recordFolder = cfg.paths.stateDir + "/routines";
 
+  // The cues spoken on the box's sound device; without one the journal says so, once.
+  const speech::Voice voice = speech::openVoice(cfg.speech, clock, log);
+
   loop::LoopPorts ports;
   ports.sources = sources;
   ports.screen = &screen;
@@ -329,6 +333,7 @@ int runKiosk(std::span<const std::string_view> args) {
   ports.storeCalibration = storeCalibration;
   ports.sessions = sessions ? sessions->get() : nullptr;
   ports.roster = roster.get();
+  ports.speech = voice.speaker.get();
   auto fl = loop::FrameLoop::create(clock, ports, routineList, settings);
   if (!fl) return failed(fl.error().message);
   if (auto reused = store.reuse(identities); reused) {

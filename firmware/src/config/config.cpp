@@ -382,6 +382,12 @@ void readRest(Checker& c, const toml::table& root, Config& cfg) {
     c.choice(*g, "palette", "grading", kPalettes, cfg.grading.palette);
     c.boolean(*g, "feedback", "grading", cfg.grading.feedback);
   }
+  if (const toml::table* sp = c.table(root, "speech", "")) {
+    c.onlyKeys(*sp, "speech", {"volume", "mute", "device"});
+    c.integer(*sp, "volume", "speech", 0, 100, cfg.speech.volume);
+    c.boolean(*sp, "mute", "speech", cfg.speech.mute);
+    c.string(*sp, "device", "speech", cfg.speech.device);
+  }
   if (const toml::table* r = c.table(root, "realtime", "")) {
     c.onlyKeys(*r, "realtime", {"sched_fifo_priority", "mlockall"});
     c.integer(*r, "sched_fifo_priority", "realtime", 0, 99, cfg.realtime.schedFifoPriority);
@@ -416,7 +422,8 @@ Result<Config> parseConfig(std::string_view text, std::string_view sourceName) {
   }
   Checker c(sourceName);
   c.onlyKeys(root, "",
-             {"sensors", "screen", "inputs", "grading", "realtime", "import", "export", "paths"});
+             {"sensors", "screen", "inputs", "grading", "speech", "realtime", "import", "export",
+              "paths"});
   Config cfg;
   readSensors(c, root, cfg);
   readScreen(c, root, cfg);

@@ -18,6 +18,8 @@
 //   [inputs]  stdin = false     development: keys s, c, n on standard input (capital: long)
 //   [grading] window (expert frames; 0: full width), palette = "normal" | "colour-blind",
 //             feedback = true (false: the paper's control condition, no colours)
+//   [speech]  volume (0-100, percent of the voice's full amplitude), mute = false, device
+//             (an ALSA PCM name, "default"): the session's cues spoken; no such device: shown only
 //   [realtime] sched_fifo_priority (0: off, 1..99), mlockall
 //   [import]  trusted_keys = ["/etc/tandem/keys/tech.pub", ...]
 //   [paths]   state_dir, routines_dir (the shipped library)
@@ -89,6 +91,12 @@ struct GradingConfig {
   bool feedback = true;
 };
 
+struct SpeechConfig {
+  int volume = 100;  // the mixer sets the loudness of the box's speaker; this scales the voice
+  bool mute = false;
+  std::string device = "default";
+};
+
 struct RealtimeConfig {
   int schedFifoPriority = 0;  // 0: normal scheduling
   bool mlockall = false;
@@ -116,6 +124,7 @@ struct Config {
   ScreenConfig screen;
   InputsConfig inputs;
   GradingConfig grading;
+  SpeechConfig speech;
   RealtimeConfig realtime;
   ImportConfig import;
   ExportConfig exports;

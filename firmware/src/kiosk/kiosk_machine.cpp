@@ -145,6 +145,7 @@ Actions KioskMachine::onButton(const ButtonEvent& e) noexcept {
     case State::Session:
       if (e.button == Button::Start && !isShort) {
         speechMuted_ = true;
+        mutedUs_ = now;
         return {};
       }
       if (state_ == State::Countdown) return enter(State::Idle, now);

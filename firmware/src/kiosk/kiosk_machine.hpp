@@ -180,6 +180,9 @@ class KioskMachine {
   // A long start press in the countdown or the session mutes the spoken cues until the session's
   // end (a short press still ends the session).
   bool speechMuted() const noexcept { return speechMuted_; }
+  bool speechMutedRecently(std::int64_t nowUs) const noexcept {
+    return speechMuted_ && nowUs - mutedUs_ < t_.noticeShowUs;
+  }
   std::uint32_t present() const noexcept { return present_; }
   // During a session: sensors lost now, and the one back recently (for a notice).
   std::uint32_t lostDuringSession() const noexcept { return lostInSession_; }
@@ -227,6 +230,7 @@ class KioskMachine {
   bool feedback_ = true;
   bool sessionFeedback_ = true;
   bool speechMuted_ = false;
+  std::int64_t mutedUs_ = 0;
   std::size_t selected_ = 0;
   std::size_t profiles_ = 1;
   std::size_t profile_ = 0;

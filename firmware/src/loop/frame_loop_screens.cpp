@@ -284,6 +284,8 @@ void FrameLoop::fillSession(std::int64_t nowUs) noexcept {
     put(s.notice, "Sensor %zu lost: going on with sensor %zu", gone + 1, still + 1);
   } else if (kiosk_.backNotice(nowUs, back)) {
     put(s.notice, "Sensor %zu is back", back + 1);
+  } else if (speech_.speaking() && kiosk_.speechMutedRecently(nowUs)) {
+    put(s.notice, "Spoken cues off for this session");
   } else {
     s.notice.clear();
   }

@@ -1,0 +1,74 @@
+// The loop's side of the spoken cues (firmware/src/loop/speech_stage.hpp), per drawn session
+// frame. Budget (SPEC §11): well under 1 us, p99 included: the loop compares the screen's cue with
+// the last one said and, when it is new, copies it into the speaker's fixed ring and wakes its
+// thread (which synthesises meanwhile, off the loop).
+//   BM_SpeechSameCue: the cue on the screen was said already (nearly every frame).
+//   BM_SpeechNewCue: a new cue every frame (the speaker's thread busy synthesising meanwhile).
+
+#include <benchmark/benchmark.h>
+
+#include "loop/clock.hpp"
+#include "loop/speech_stage.hpp"
+#include "speech/speaker.hpp"
+#include "speech/speech_engine.hpp"
+
+namespace tandem {
+namespace {
+
+// Takes utterances and forgets them at once (no device): only the loop's cost is measured.
+class NullSink final : public speech::SpeechSink {
+ public:
+  std::int64_t nextStartUs(std::int64_t nowUs) noexcept override { return nowUs; }
+  Result<void> play(std::span<const std::int16_t>, std::int64_t, const std::atomic<bool>&) override {
+    return {};
+  }
+};
+
+struct Rig {
+  loop::SteadyClock clock;
+  NullSink sink;
+  std::optional<speech::SpeechEngine> engine;
+  std::unique_ptr<speech::Speaker> speaker;
+  loop::SpeechStage stage;
+  display::SessionScreen screen;
+  Rig() {
+    auto e = speech::SpeechEngine::open({});
+    if (!e) return;
+    engine = std::move(*e);
+    speaker = speech::Speaker::start(*engine, sink, clock, 100, nullptr);
+    stage.configure(speaker.get());
+    screen.worstLimb.reserve(64);
+  }
+};
+
+void BM_SpeechSameCue(benchmark::State& state) {
+  Rig rig;
+  if (!rig.speaker) return state.SkipWithError("espeak-ng has no voice data here");
+  rig.screen.worstLimb = "left forearm";
+  std::int64_t t = 0;
+  for (auto _ : state) {
+    rig.stage.onSessionFrame(rig.screen, false, t);
+    t += 33'333;
+    if (t > loop::SpeechStage::kRepeatUs / 2) t = 0;  // never due for a reminder
+  }
+}
+BENCHMARK(BM_SpeechSameCue);
+
+void BM_SpeechNewCue(benchmark::State& state) {
+  Rig rig;
+  if (!rig.speaker) return state.SkipWithError("espeak-ng has no voice data here");
+  const char* limbs[] = {"left forearm", "right forearm"};
+  std::size_t i = 0;
+  std::int64_t t = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    rig.screen.worstLimb.assign(limbs[i++ % 2]);
+    state.ResumeTiming();
+    rig.stage.onSessionFrame(rig.screen, false, t += 33'333);
+  }
+  state.counters["said"] = static_cast<double>(rig.stage.cuesSaid());
+}
+BENCHMARK(BM_SpeechNewCue);
+
+}  // namespace
+}  // namespace tandem
