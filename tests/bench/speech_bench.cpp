@@ -1,9 +1,12 @@
 // The loop's side of the spoken cues (firmware/src/loop/speech_stage.hpp), per drawn session
-// frame. Budget (SPEC §11): well under 1 us, p99 included: the loop compares the screen's cue with
-// the last one said and, when it is new, copies it into the speaker's fixed ring and wakes its
-// thread (which synthesises meanwhile, off the loop).
+// frame. Budget (SPEC §11): under 10 us, against the frame's 33 ms: the loop compares the
+// screen's cue with the last one said (tens of nanoseconds) and, when it is new (every few
+// seconds), copies it into the speaker's fixed ring and wakes its thread through a futex (a few
+// microseconds), which synthesises meanwhile, off the loop.
 //   BM_SpeechSameCue: the cue on the screen was said already (nearly every frame).
-//   BM_SpeechNewCue: a new cue every frame (the speaker's thread busy synthesising meanwhile).
+//   BM_SpeechNewCue: a new cue every frame; the speaker's thread, synthesising meanwhile, soon
+//   leaves its ring full, so this is mostly the refusal (a full ring: the cue is dropped and
+//   counted), the worst a flood of cues can cost the loop.
 
 #include <benchmark/benchmark.h>
 
@@ -57,15 +60,12 @@ BENCHMARK(BM_SpeechSameCue);
 void BM_SpeechNewCue(benchmark::State& state) {
   Rig rig;
   if (!rig.speaker) return state.SkipWithError("espeak-ng has no voice data here");
-  const char* limbs[] = {"left forearm", "right forearm"};
+  display::SessionScreen screens[2];
+  screens[0].worstLimb = "left forearm";
+  screens[1].worstLimb = "right forearm";
   std::size_t i = 0;
   std::int64_t t = 0;
-  for (auto _ : state) {
-    state.PauseTiming();
-    rig.screen.worstLimb.assign(limbs[i++ % 2]);
-    state.ResumeTiming();
-    rig.stage.onSessionFrame(rig.screen, false, t += 33'333);
-  }
+  for (auto _ : state) rig.stage.onSessionFrame(screens[i++ % 2], false, t += 33'333);
   state.counters["said"] = static_cast<double>(rig.stage.cuesSaid());
 }
 BENCHMARK(BM_SpeechNewCue);

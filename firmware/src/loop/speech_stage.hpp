@@ -4,7 +4,8 @@
 // sessionCueWords() and handed to the speech thread (speech/speaker.hpp) when it is new: when
 // the words change, or when the same words are still shown kRepeatUs after they were last said.
 // A long press of start mutes the rest of the session: what waits or sounds is silenced.
-// Budget (SPEC §11): a comparison and, for a new cue, a copy into a fixed ring (well under 1 µs).
+// Budget (SPEC §11): a comparison (tens of nanoseconds) and, for a new cue, a copy into a fixed
+// ring and a futex wake (a few microseconds); tests/bench/speech_bench.cpp.
 // \context configure() at start; the rest from the loop thread (no allocation, no wait).
 
 #include <array>
