@@ -108,10 +108,14 @@ add_test(NAME stick_mounts_only_fat
 set_tests_properties(stick_mounts_only_fat PROPERTIES LABELS firmware)
 
 # Spoken cues: synthesis, the WAV track, the cue queue's rules, ALSA's null device, no sound
-# device (the kiosk goes on), the mute, and through the loop (no allocation with speech on) and
-# `tandem demo --audio-out`.
+# device (the kiosk goes on), the mute, and through the loop (no allocation with speech on).
 tandem_test(test_speech firmware
   SOURCES speech_test.cpp speech_loop_test.cpp kiosk_mute_test.cpp
   LIBS tandem_firmware tandem_run_command tandem_alloc_counter)
 target_include_directories(test_speech PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src)
+# `tandem demo --audio-out`: whole sessions, mistaken and correct (slow; firmware-endtoend).
+tandem_test(test_speech_demo firmware-endtoend
+  SOURCES speech_demo_test.cpp
+  LIBS tandem_firmware tandem_run_command)
+target_include_directories(test_speech_demo PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src)
 target_compile_definitions(test_speech PRIVATE TANDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

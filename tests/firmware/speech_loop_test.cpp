@@ -1,33 +1,22 @@
 // Spoken cues through the frame loop: with a speaker attached the loop still allocates nothing
-// per frame while it says cues; `tandem demo --mistake --audio-out` gives speech for every cue
-// and nothing between; a correct performer's track is silent; a long start press silences the
-// rest of the session.
+// per frame while it says cues; a long start press silences the rest of the session.
 
 #include <gtest/gtest.h>
-
-#include <cmath>
 
 #include "alloc_counter.hpp"
 #include "demo/demo_run.hpp"
 #include "demo/demo_scene.hpp"
 #include "demo/scripted_input.hpp"
-#include "display/offscreen_backend.hpp"
 #include "loop/frame_loop.hpp"
 #include "loop/virtual_routine.hpp"
 #include "run_command.hpp"
+#include "speech/speaker.hpp"
 #include "speech/speech_track.hpp"
 
 namespace tandem::speech {
 namespace {
 
 constexpr std::int64_t kS = 1'000'000;
-
-double rms(std::span<const std::int16_t> s) {
-  if (s.empty()) return 0;
-  double sum = 0;
-  for (std::int16_t v : s) sum += static_cast<double>(v) * v;
-  return std::sqrt(sum / static_cast<double>(s.size()));
-}
 
 // Shows nothing (the renderer's allocations are Mesa's and measured elsewhere): the loop's own
 // work is what is counted.
@@ -143,85 +132,6 @@ TEST(SpeechLoop, ALongStartPressSilencesTheRestOfTheSession) {
   }
   EXPECT_EQ(rig.fl->speech().cuesSaid(), rig.speaker->counters().said);
   EXPECT_GE(rig.speaker->counters().spoken, 1u);
-}
-
-bool haveEgl() {
-  static const bool ok = display::OffscreenBackend::create({64, 64}).has_value();
-  return ok;
-}
-
-demo::DemoOptions quick(bool mistake, const std::string& wav) {
-  demo::DemoOptions o;
-  o.exercise = virt::Exercise::BarCurl;
-  o.mistake = mistake;
-  o.person = 3;
-  o.fast = true;
-  o.offscreenOnly = true;
-  o.size = {320, 180};
-  o.everyNth = 0;
-  o.sensorIntrinsics = demo::halfResolution(virt::kinectV1Intrinsics());
-  o.resultHoldS = 0.2;
-  o.audioOut = wav;
-  return o;
-}
-
-TEST(SpeechDemo, TheMistakesTrackHasSpeechForEveryCueAndSilenceBetween) {
-  if (!haveEgl()) GTEST_SKIP() << "no off-screen EGL here";
-  const std::string path = test::scratchDir("speech-demo") + "/mistake.wav";
-  auto r = demo::runDemoSession(quick(true, path), nullptr);
-  ASSERT_TRUE(r) << r.error().message;
-  ASSERT_TRUE(r->completed);
-  auto w = readWav(path);
-  ASSERT_TRUE(w) << w.error().message;
-  const double sessionS = static_cast<double>(r->sessionEndUs - r->sessionStartUs) * 1e-6;
-  EXPECT_NEAR(static_cast<double>(w->samples.size()) / w->sampleRate, sessionS, 0.01)
-      << "the track is the session's timeline";
-  ASSERT_GE(r->spokenCues.size(), 1u) << "the mistake was not cued";
-  std::vector<bool> speech(w->samples.size(), false);
-  for (const CueRecord& c : r->spokenCues) {
-    ASSERT_EQ(c.fate, CueFate::Spoken) << c.cue.words() << ": " << cueFateName(c.fate);
-    EXPECT_EQ(c.startUs, c.cue.atUs) << "the box had nothing else to say then";
-    const auto at = [&](std::int64_t us) {
-      return std::min(w->samples.size(),
-                      static_cast<std::size_t>(std::llround(
-                          static_cast<double>(us - r->sessionStartUs) * 1e-6 * w->sampleRate)));
-    };
-    const std::size_t from = at(c.startUs), to = at(c.endUs);
-    ASSERT_LT(from, to);
-    // About a second and a half of speech: its words, loud enough to hear.
-    EXPECT_GT(static_cast<double>(to - from) / w->sampleRate, 0.8) << c.cue.words();
-    EXPECT_GT(rms(std::span(w->samples).subspan(from, to - from)), 1000.0) << c.cue.words();
-    for (std::size_t i = from; i < to; ++i) speech[i] = true;
-  }
-  std::size_t between = 0;
-  for (std::size_t i = 0; i < speech.size(); ++i)
-    between += !speech[i] && w->samples[i] != 0 ? 1 : 0;
-  EXPECT_EQ(between, 0u) << "samples of sound between the cues";
-}
-
-TEST(SpeechDemo, ACorrectPerformersTrackIsSilent) {
-  if (!haveEgl()) GTEST_SKIP() << "no off-screen EGL here";
-  const std::string path = test::scratchDir("speech-demo") + "/correct.wav";
-  auto r = demo::runDemoSession(quick(false, path), nullptr);
-  ASSERT_TRUE(r) << r.error().message;
-  auto w = readWav(path);
-  ASSERT_TRUE(w) << w.error().message;
-  EXPECT_TRUE(r->spokenCues.empty()) << r->spokenCues.front().cue.words();
-  EXPECT_GT(w->samples.size(), static_cast<std::size_t>(5 * w->sampleRate));
-  EXPECT_EQ(rms(w->samples), 0.0);
-}
-
-TEST(SpeechDemo, TheCommandWritesTheTrackAndListsTheCues) {
-  if (!haveEgl()) GTEST_SKIP() << "no off-screen EGL here";
-  const std::string dir = test::scratchDir("speech-demo-command");
-  const auto r = test::runTandem("demo --fast --offscreen --mistake --size 320x180 --every 10000 --out " +
-                                 dir + " --audio-out " + dir + "/track.wav");
-  ASSERT_EQ(r.exitCode, 0) << r.err;
-  EXPECT_NE(r.out.find("\"speech\":{\"audio_out\""), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("\"fate\":\"spoken\""), std::string::npos) << r.out;
-  auto w = readWav(dir + "/track.wav");
-  ASSERT_TRUE(w) << w.error().message;
-  EXPECT_GT(rms(w->samples), 0.0);
 }
 
 }  // namespace
