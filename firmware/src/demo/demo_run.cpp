@@ -37,7 +37,7 @@ class DemoObserver final : public loop::LoopObserver {
     if (states_.size() < states_.capacity()) states_.push_back(to);
     if (to == kiosk::State::Session) {
       sessionStartUs_ = nowUs;
-      if (track) track->setOrigin(nowUs);
+      if (track_) track_->setOrigin(nowUs);
       scene_.person().begin(static_cast<double>(nowUs) * 1e-6);
     }
     if (to == kiosk::State::Scoring) {
@@ -67,7 +67,7 @@ class DemoObserver final : public loop::LoopObserver {
   std::int64_t resultUs_ = -1;
   std::int64_t sessionEndUs_ = -1;
   bool resultWritten_ = false;
-  speech::SpeechTrack* track = nullptr;  // --audio-out: its time zero is the session's start
+  speech::SpeechTrack* track_ = nullptr;  // --audio-out: its time zero is the session's start
 
  private:
   Scene& scene_;
@@ -230,7 +230,7 @@ Result<DemoOutcome> runDemoSession(const DemoOptions& o, std::FILE* log) {
     auto wav = speech::WavWriter::create(o.audioOut, voice->sampleRate());
     if (!wav) return std::unexpected(wav.error());
     track = std::make_unique<speech::SpeechTrack>(std::move(*wav));
-    observer.track = track.get();
+    observer.track_ = track.get();
     speaker = speech::Speaker::start(*voice, *track, *clock, 100, nullptr);
   }
 
