@@ -58,6 +58,7 @@ Result<std::unique_ptr<Kiosk>> Kiosk::assemble(loop::Clock& clock,
   ports.sessions = plan.sessions;
   ports.roster = plan.roster;
   ports.exports = plan.exports;
+  ports.speech = plan.speech;
   ports.profileId = plan.profileId;
   if (!plan.calibrationDir.empty()) {
     k->calibrationStore_.emplace(plan.calibrationDir);

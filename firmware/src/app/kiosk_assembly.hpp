@@ -38,6 +38,7 @@ struct KioskPlan {
   store::SessionWriter* sessions = nullptr;
   store::RosterWatch* roster = nullptr;
   store::ExportWatch* exports = nullptr;  // what a stick's export did, for the screen
+  speech::SpeechPort* speech = nullptr;    // speaks the session's cues (null: no sound)
   std::int64_t profileId = store::kGuestProfileId;
 };
 

@@ -11,6 +11,7 @@
 #include "routines/library.hpp"
 #include "service/log_queue.hpp"
 #include "service/watchdog.hpp"
+#include "speech/speech_setup.hpp"
 #include "store/export_watch.hpp"
 #include "store/roster_watch.hpp"
 #include "store/session_db.hpp"
@@ -121,6 +122,9 @@ Result<void> runKioskService(const config::Config& cfg) {
   if (!exports)
     log.write(LogLevel::Warning, "stick exports not shown: " + exports.error().message);
 
+  // The cues spoken on the box's sound device; without one the journal says so, once.
+  const speech::Voice voice = speech::openVoice(cfg.speech, clock, log);
+
   service::Watchdog watchdog;
   ServiceWatchdog dog(watchdog, clock);
   KioskPlan plan;
@@ -143,6 +147,7 @@ Result<void> runKioskService(const config::Config& cfg) {
   plan.sessions = sessions ? sessions->get() : nullptr;
   plan.roster = roster.get();
   plan.exports = exports ? exports->get() : nullptr;
+  plan.speech = voice.speaker.get();
   auto kiosk = Kiosk::assemble(clock, routineList, std::move(plan), report);
   if (!kiosk) return failed(kiosk.error().message);
   loop::FrameLoop& fl = (*kiosk)->loop();

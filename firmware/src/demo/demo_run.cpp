@@ -13,6 +13,7 @@
 #include "io/sha256.hpp"
 #include "loop/virtual_routine.hpp"
 #include "routines/library.hpp"
+#include "speech/speech_track.hpp"
 #include "store/session_db.hpp"
 #include "store/session_writer.hpp"
 
@@ -28,7 +29,11 @@ class DemoObserver final : public loop::LoopObserver {
   void onState(kiosk::State from, kiosk::State to, std::int64_t nowUs) noexcept override {
     (void)from;
     if (states_.size() < states_.capacity()) states_.push_back(to);
-    if (to == kiosk::State::Session) sessionStartUs_ = nowUs;
+    if (to == kiosk::State::Session) {
+      sessionStartUs_ = nowUs;
+      if (track_) track_->setOrigin(nowUs);
+    }
+    if (to == kiosk::State::Scoring) sessionEndUs_ = nowUs;
     if (to == kiosk::State::Result) resultUs_ = nowUs;
   }
   void onShown(std::uint64_t frame, kiosk::State state) noexcept override {
@@ -44,8 +49,10 @@ class DemoObserver final : public loop::LoopObserver {
   }();
   std::int64_t sessionStartUs_ = -1;
   std::int64_t resultUs_ = -1;
+  std::int64_t sessionEndUs_ = -1;
   bool resultWritten_ = false;
   app::PngTap* tap_ = nullptr;
+  speech::SpeechTrack* track_ = nullptr;  // --audio-out: its time zero is the session's start
 };
 
 // The demo runs outside systemd: nothing to notify, but the loop feeds it as the kiosk's and
@@ -184,6 +191,26 @@ std::string summaryJson(const DemoOptions& o, const DemoOutcome& out, const loop
     j.key("stored").value(out.stored);
     j.key("profile_id").value(static_cast<long long>(out.profileId));
   }
+  if (!o.audioOut.empty()) {
+    // Times in seconds from the session's start, as on the track.
+    const auto sinceStart = [&](std::int64_t us) {
+      return static_cast<double>(us - out.sessionStartUs) * 1e-6;
+    };
+    j.key("speech").beginObject();
+    j.key("audio_out").value(o.audioOut);
+    j.key("track_s").value(out.trackSeconds);
+    j.key("cues").beginArray();
+    for (const speech::CueRecord& c : out.spokenCues) {
+      j.beginObject().key("t_s").value(sinceStart(c.cue.atUs));
+      j.key("text").value(std::string(c.cue.words()));
+      j.key("fate").value(speech::cueFateName(c.fate));
+      if (c.fate == speech::CueFate::Spoken)
+        j.key("start_s").value(sinceStart(c.startUs)).key("end_s").value(sinceStart(c.endUs));
+      j.endObject();
+    }
+    j.endArray();
+    j.endObject();
+  }
   j.endObject();
   return j.str();
 }
@@ -226,6 +253,21 @@ Result<DemoOutcome> runDemoSession(const DemoOptions& o, std::FILE* log) {
   DemoObserver observer;
   ScriptedInput script;
   UnsupervisedWatchdog watchdog;
+  // --audio-out: the speech thread speaks into the session's track.
+  std::optional<speech::SpeechEngine> voice;
+  std::unique_ptr<speech::SpeechTrack> track;
+  std::unique_ptr<speech::Speaker> speaker;
+  if (!o.audioOut.empty()) {
+    auto engine = speech::SpeechEngine::open({});
+    if (!engine) return std::unexpected(engine.error());
+    voice = std::move(*engine);
+    auto wav = speech::WavWriter::create(o.audioOut, voice->sampleRate());
+    if (!wav) return std::unexpected(wav.error());
+    track = std::make_unique<speech::SpeechTrack>(std::move(*wav));
+    observer.track_ = track.get();
+    speaker = speech::Speaker::start(*voice, *track, *clock, 100, nullptr);
+  }
+
   app::KioskPlan plan;
   config::SensorConfig front, left;
   front.kind = left.kind = config::SensorKind::Virtual;
@@ -249,6 +291,7 @@ Result<DemoOutcome> runDemoSession(const DemoOptions& o, std::FILE* log) {
   plan.observer = &observer;
   plan.watchdog = &watchdog;
   plan.sessions = sessions.get();
+  plan.speech = speaker.get();
   plan.profileId = out.profileId;
   const app::Report report = [log](service::LogLevel, const std::string& m) {
     if (log) std::fprintf(log, "%s\n", m.c_str());
@@ -323,6 +366,14 @@ Result<DemoOutcome> runDemoSession(const DemoOptions& o, std::FILE* log) {
   if (sessions) {
     sessions->drain();
     out.stored = sessions->committed() > 0;
+  }
+  if (speaker) {
+    speaker->finish();
+    out.spokenCues.assign(speaker->history().begin(), speaker->history().end());
+    out.sessionStartUs = observer.sessionStartUs_;
+    out.sessionEndUs = observer.sessionEndUs_ >= 0 ? observer.sessionEndUs_ : clock->nowUs();
+    if (auto f = track->finish(out.sessionEndUs); !f) return std::unexpected(f.error());
+    out.trackSeconds = track->seconds();
   }
   if (tap) {
     tap->finish();  // writes what is queued

@@ -36,6 +36,7 @@ Result<void> FrameLoop::configure() {
   if (auto r = sensors_.configure(context_); !r) return r;
   if (auto g = grading_.configure(context_); !g) return g;
   if (auto c = cues_.configure(context_.routines); !c) return c;
+  speech_.configure(ports_.speech);
   pairing_.configure(sensors, settings_.framePeriodUs, settings_.pairingWaitUs);
   calibration_.configure(context_);
   kiosk_.configure(settings_.timings, sensors, context_.routines.size(), settings_.feedback);
@@ -221,6 +222,8 @@ void FrameLoop::draw(std::int64_t nowUs) noexcept {
     StageTimer t(timings_, Stage::Screen);
     screen = &screens_.fill(nowUs);
   }
+  if (const auto* session = std::get_if<display::SessionScreen>(screen))
+    speech_.onSessionFrame(*session, kiosk_.speechMuted(), nowUs);
   // The frame carries the newest sensor frame processed: its latency ends at this frame's flip.
   drawnArrivalNs_ = context_.dirty && fusedArrivalNs_ != kNever ? fusedArrivalNs_ : 0;
   fusedArrivalNs_ = kNever;

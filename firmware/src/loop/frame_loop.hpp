@@ -34,6 +34,7 @@
 #include "loop/sensor_intake.hpp"
 #include "loop/session_grading_stage.hpp"
 #include "loop/session_keeper.hpp"
+#include "loop/speech_stage.hpp"
 #include "loop/stage.hpp"
 #include "loop/voting_stage.hpp"
 
@@ -69,6 +70,7 @@ class FrameLoop final : private KioskEvents {
   const SavedTake& lastTake() const noexcept { return recording_.lastTake(); }
   const GradingStage& grading() const noexcept { return grading_.grader(); }
   const CueStage& cues() const noexcept { return cues_; }
+  const SpeechStage& speech() const noexcept { return speech_; }
   const TrackingStage& tracking(std::size_t sensor) const noexcept {
     return sensors_.tracking(sensor);
   }
@@ -113,9 +115,10 @@ class FrameLoop final : private KioskEvents {
   SessionGradingStage grading_{sessions_};
   // The fused frame's stages, in order: each sees the frame, the kiosk's actions, its worker.
   CueStage cues_{grading_};  // coaching in words, after grading
+  SpeechStage speech_;  // says the session screen's cue (drawn in draw())
   ExportNoticeStage exports_;
-  std::array<PipelineStage*, 6> pipeline_{&calibration_, &voting_, &recording_,
-                                          &grading_,     &cues_,   &exports_};
+  std::array<PipelineStage*, 7> pipeline_{&calibration_, &voting_, &recording_, &grading_,
+                                          &cues_,        &speech_, &exports_};
   KioskScreens screens_;
   std::array<Skeleton, kMaxSensors> fused_{};  // the fused set, each in its own frame
 

@@ -16,6 +16,7 @@
 #include "loop/frame_source.hpp"
 #include "loop/loop_ports.hpp"
 #include "service/log_queue.hpp"
+#include "speech/spoken_cue.hpp"
 #include "store/export_watch.hpp"
 #include "store/roster_watch.hpp"
 #include "store/session_writer.hpp"
@@ -72,6 +73,8 @@ struct LoopPorts {
   store::RosterWatch* roster = nullptr;
   // The stick exports' outcomes (count, sealed or not, or why not), read off the loop; may be null.
   store::ExportWatch* exports = nullptr;
+  // Speaks the session's cues on its own thread (speech/speaker.hpp); may be null (no sound).
+  speech::SpeechPort* speech = nullptr;
 };
 
 struct LoopCounters {
