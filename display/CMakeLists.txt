@@ -23,6 +23,7 @@ add_library(tandem_display
   src/screens.cpp
   src/session_figures.cpp
   src/skeleton_view.cpp
+  src/view_angle.cpp
 )
 add_library(tandem::display ALIAS tandem_display)
 target_include_directories(tandem_display PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

@@ -1,5 +1,7 @@
 #include "session_figures.hpp"
 
+#include <cmath>
+
 #include "display/renderer.hpp"
 #include "display/skeleton_view.hpp"
 
@@ -34,22 +36,23 @@ void drawSessionFigures3d(Renderer& r, const SessionFigures& f) noexcept {
   const Stage stage = stageOf(s.user, expert ? &s.expert : nullptr);
   const Rgba grid = over(theme::kBackground, theme::kTextDim, 0.22f);
   const FigureStyle user{f.userColours, theme::kOutline, true, theme::kOutline};
+  const float yaw = std::isfinite(s.viewYawDeg) ? s.viewYawDeg : kThreeQuarterYawDeg;
   if (f.beside) {
     r.text(l.userLabel, "You", TextSize::Body, theme::kTextDim, Align::Centre);
     r.text(l.expertLabel, "Expert", TextSize::Body, theme::kTextDim, Align::Centre);
     r.roundedRect(l.expert, 20 * f.u, theme::kPanel);
-    const Camera ce = stageCamera(stage, l.expert, kThreeQuarterYawDeg);
+    const Camera ce = stageCamera(stage, l.expert, yaw);
     drawFloor(r, ce, stage, over(theme::kPanel, theme::kTextDim, 0.22f));
     drawShadow(r, ce, stage, s.expert, over(theme::kPanel, kShadow, 0.7f));
     const auto ec = expertColours(s.expert, theme::kExpert);
     drawFigure(r, ce, s.expert, {ec, theme::kExpert});
-    const Camera cu = stageCamera(stage, l.user, kThreeQuarterYawDeg);
+    const Camera cu = stageCamera(stage, l.user, yaw);
     drawFloor(r, cu, stage, grid);
     drawShadow(r, cu, stage, s.user, kShadow);
     drawFigure(r, cu, s.user, user);
     return;
   }
-  const Camera c = stageCamera(stage, l.user, kThreeQuarterYawDeg);
+  const Camera c = stageCamera(stage, l.user, yaw);
   drawFloor(r, c, stage, grid);
   if (f.ghost) {
     r.text(l.userLabel, "You, and the expert behind you", TextSize::Body, theme::kTextDim, Align::Centre);

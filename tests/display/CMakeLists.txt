@@ -1,7 +1,7 @@
 # The renderer off-screen on Mesa's software rasteriser: pixels read back (SPEC §7, §10).
 tandem_test(test_display display
   SOURCES renderer_test.cpp kms_backend_test.cpp font_atlas_test.cpp png_writer_test.cpp
-    figure_test.cpp skeleton_view_test.cpp
+    figure_test.cpp skeleton_view_test.cpp view_angle_test.cpp
   LIBS tandem::display tandem_tier_skip
   ENVIRONMENT "LIBGL_ALWAYS_SOFTWARE=1")
 

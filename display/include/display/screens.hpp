@@ -15,6 +15,7 @@
 
 #include "core/joints.hpp"
 #include "core/skeleton.hpp"
+#include "display/skeleton_view.hpp"
 
 namespace tandem::display {
 
@@ -73,6 +74,8 @@ struct SessionScreen {
   float progress = 0;   // 0..1 through the routine
   std::string worstLimb;  // words, e.g. "left forearm"; empty: nothing to point out
   std::string notice;     // e.g. "Sensor 2 lost: going on with sensor 1"; empty: none
+  // The three-quarter view's yaw (display/view_angle.hpp), degrees toward the person's left.
+  float viewYawDeg = kThreeQuarterYawDeg;
 };
 
 // The result (SPEC §8): session cost, the limbs to work on, the history with its trend.
