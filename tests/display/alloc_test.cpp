@@ -5,10 +5,14 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <vector>
+
 #include "alloc_counter.hpp"
 #include "display/offscreen_backend.hpp"
 #include "display/renderer.hpp"
 #include "display/samples.hpp"
+#include "display/view_angle.hpp"
 #include "tier_skip.hpp"
 
 namespace tandem::display {
@@ -52,6 +56,25 @@ TEST(RendererMemory, LayingOutFramesAllocatesNothing) {
   EXPECT_EQ(ours, 0u);
   RecordProperty("driver_allocations_per_frame", std::to_string(driver / frames));
   std::printf("GL driver: %zu allocations per frame (not ours)\n", driver / frames);
+}
+
+// The view's angle is chosen on the loop when a step starts, and eased every frame.
+TEST(ViewAngleMemory, ChoosingAndEasingTheAngleAllocatesNothing) {
+  if (!test::allocationCountingAvailable()) GTEST_SKIP() << "allocation counting is off under AddressSanitizer";
+  std::vector<Skeleton> frames;
+  for (int f = 0; f < 60; ++f) frames.push_back(samplePose(static_cast<float>(f), 0));
+  ViewYawEase ease;
+  float sum = 0;
+  std::size_t allocations = 0;
+  {
+    test::AllocationCounter counter;
+    const auto yaw = viewYawForMotion(frames);
+    if (yaw) ease.aim(*yaw, 0);
+    for (std::int64_t t = 0; t < 600'000; t += 33'333) sum += ease.at(t);
+    allocations = counter.count();
+  }
+  EXPECT_EQ(allocations, 0u);
+  EXPECT_TRUE(std::isfinite(sum));
 }
 
 }  // namespace

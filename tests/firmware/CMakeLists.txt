@@ -9,14 +9,14 @@ tandem_test(test_commands firmware
   LIBS tandem_run_command tandem_test_support)
 
 tandem_test(test_real_data data
-  SOURCES real_data_test.cpp
+  SOURCES real_data_test.cpp real_view_angle_test.cpp
   LIBS tandem_firmware
   ENVIRONMENT "TANDEM_SHARED_DATA=${TANDEM_SHARED_DATA}")
 target_include_directories(test_real_data PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src)
 
 # The frame loop and the kiosk: state machine, loop, end to end on virtual sensors.
 tandem_test(test_kiosk firmware
-  SOURCES kiosk_machine_test.cpp frame_loop_test.cpp
+  SOURCES kiosk_machine_test.cpp frame_loop_test.cpp frame_loop_view_test.cpp
   LIBS tandem_firmware tandem_alloc_counter)
 target_include_directories(test_kiosk PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src)
 # The whole kiosk from idle to result, correct against mistaken, on skeletons and through body

@@ -450,6 +450,8 @@ void FrameLoop::apply(kiosk::Actions a, std::int64_t nowUs) noexcept {
   }
   if (a.has(Action::BeginSession)) {
     grading_.reset();
+    viewYaw_ = display::ViewYawEase{};  // each session starts from the default angle
+    viewStep_ = kNoViewStep;
     outcome_ = SessionOutcome{};
     outcome_.feedback = kiosk_.sessionFeedback();
     sessionStartUs_ = nowUs;

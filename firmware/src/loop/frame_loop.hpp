@@ -29,6 +29,7 @@
 #include "core/routine_file.hpp"
 #include "core/voting.hpp"
 #include "display/screens.hpp"
+#include "display/view_angle.hpp"
 #include "kiosk/kiosk_machine.hpp"
 #include "loop/calibration_worker.hpp"
 #include "loop/clock.hpp"
@@ -194,6 +195,9 @@ class FrameLoop {
   void fillCalibration(std::int64_t nowUs) noexcept;
   void fillCountdown(std::int64_t nowUs) noexcept;
   void fillSession(std::int64_t nowUs) noexcept;
+  // Turns the session view toward the angle that shows the movement of r's step (of all of r
+  // where it has no steps) (display/view_angle.hpp).
+  void aimViewAt(const Routine& r, std::size_t step, std::int64_t nowUs) noexcept;
   void fillResult() noexcept;
   void fillMessage() noexcept;
   void fillScoring() noexcept;
@@ -249,6 +253,10 @@ class FrameLoop {
   kiosk::State lastState_ = kiosk::State::Idle;
 
   std::array<display::Screen, 6> screens_;
+  display::ViewYawEase viewYaw_;  // the session view, turning to each step's angle
+  // The step it was last aimed for (0 for a routine without steps: the whole of it), or none.
+  static constexpr std::size_t kNoViewStep = static_cast<std::size_t>(-1);
+  std::size_t viewStep_ = kNoViewStep;
   std::size_t current_ = 0;
   bool dirty_ = true;
   std::int64_t lastDrawUs_ = 0;

@@ -237,6 +237,17 @@ void FrameLoop::fillCountdown(std::int64_t nowUs) noexcept {
   put(s.hint, "Get ready to do as the expert does");
 }
 
+void FrameLoop::aimViewAt(const Routine& r, std::size_t step, std::int64_t nowUs) noexcept {
+  std::size_t first = 0, last = r.frames.size() - 1;
+  if (step < r.steps.size()) {
+    first = r.steps[step].firstFrame;
+    last = r.steps[step].lastFrame;
+  }
+  if (first > last || last >= r.frames.size()) return;
+  const auto frames = std::span(r.frames).subspan(first, last - first + 1);
+  if (const auto yaw = display::viewYawForMotion(frames)) viewYaw_.aim(*yaw, nowUs);
+}
+
 void FrameLoop::fillSession(std::int64_t nowUs) noexcept {
   auto& s = as<display::SessionScreen>(screens_[kSession]);
   const Routine& r = routines_[selected_];
@@ -251,6 +262,12 @@ void FrameLoop::fillSession(std::int64_t nowUs) noexcept {
   const RoutineStep* step = nullptr;
   for (const RoutineStep& st : r.steps)
     if (k >= st.firstFrame && k <= st.lastFrame) step = &st;
+  const std::size_t viewFor = r.steps.empty() ? 0
+                              : step != nullptr ? static_cast<std::size_t>(step - r.steps.data())
+                                                : kNoViewStep;
+  if (viewFor != viewStep_ && viewFor != kNoViewStep) aimViewAt(r, viewFor, nowUs);
+  viewStep_ = viewFor;
+  s.viewYawDeg = viewYaw_.at(nowUs);
   if (step)
     putView(s.stepCaption, step->caption);
   else
@@ -404,6 +421,7 @@ void FrameLoop::fillTechnician(std::int64_t nowUs) noexcept {
     const std::int64_t elapsed = kiosk_.recordingElapsedUs(nowUs);
     s.user = user_;
     s.showExpert = false;
+    s.viewYawDeg = display::kThreeQuarterYawDeg;
     s.limbScores.fill(display::kUngraded);
     put(s.routineName, "Recording");
     put(s.stepCaption, "Step %zu. NEXT: a new step begins. START: stop", kiosk_.stepsMarked() + 1);
