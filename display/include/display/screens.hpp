@@ -16,6 +16,7 @@
 #include "core/joints.hpp"
 #include "core/skeleton.hpp"
 #include "core/trend.hpp"
+#include "display/skeleton_view.hpp"
 
 namespace tandem::display {
 
@@ -76,6 +77,8 @@ struct SessionScreen {
   std::string cue;
   bool praise = false;  // the cue is praise ("Good, keep going"), not a correction
   std::string notice;     // e.g. "Sensor 2 lost: going on with sensor 1"; empty: none
+  // The three-quarter view's yaw (display/view_angle.hpp), degrees toward the person's left.
+  float viewYawDeg = kThreeQuarterYawDeg;
 };
 
 // The result (SPEC §8): session cost, the limbs to work on, the history with its trend.

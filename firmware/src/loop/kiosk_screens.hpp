@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "display/screens.hpp"
+#include "display/view_angle.hpp"
 #include "loop/calibration_stage.hpp"
 #include "loop/cue_stage.hpp"
 #include "loop/export_notice_stage.hpp"
@@ -47,12 +48,20 @@ class KioskScreens {
   void fillCalibration(std::int64_t nowUs) noexcept;
   void fillCountdown(std::int64_t nowUs) noexcept;
   void fillSession(std::int64_t nowUs) noexcept;
+  // Turns the session view toward the angle that shows the movement of r's step (of all of r
+  // where it has no steps) (display/view_angle.hpp).
+  void aimViewAt(const Routine& r, std::size_t step, std::int64_t nowUs) noexcept;
   void fillResult() noexcept;
   void fillMessage() noexcept;
   void fillExportMessage(display::MessageScreen& s) noexcept;
   void fillScoring() noexcept;
   void fillTechnician(std::int64_t nowUs) noexcept;
 
+  display::ViewYawEase viewYaw_;  // the session view, turning to each step's angle
+  // The step it was last aimed for (0 for a routine without steps: the whole of it), or none.
+  static constexpr std::size_t kNoViewStep = static_cast<std::size_t>(-1);
+  std::size_t viewStep_ = kNoViewStep;
+  std::int64_t viewSessionUs_ = -1;  // the session the view was aimed for (its start)
   const LoopContext& loop_;
   ScreenInputs in_;
   std::array<display::Screen, 6> screens_;
