@@ -148,11 +148,13 @@ TEST(WedgedScreen, AFlipThatNeverCompletesStopsTheWatchdogAndSetsNoModeOnTheLoop
   ASSERT_TRUE(fl) << fl.error().message;
   ASSERT_TRUE((*fl)->start());
 
+  // Half a second of healthy frames, and longer until the first one has completed: under
+  // emulation the renderer's first frame (its shaders compiled on llvmpipe) alone can take that.
   const std::int64_t t0 = clock.nowUs();
-  while (clock.nowUs() < t0 + kS / 2) (*fl)->step();
+  while (clock.nowUs() < t0 + kS / 2 ||
+         (backend.drm().flips < 2 && clock.nowUs() < t0 + 60 * kS))
+    (*fl)->step();
   const std::uint64_t flipsHealthy = backend.drm().flips;
-  // Frames reach the display (how many in half a simulated second depends on the real drawing
-  // speed: few under emulation).
   ASSERT_GT(flipsHealthy, 0u) << "frames did not reach the fake display";
   ASSERT_GT(dog.feeds, 0u);
   const std::uint64_t modesets = backend.drm().modesets;
