@@ -32,7 +32,9 @@ void swingForward(Skeleton& s, Vec3 pivot, std::initializer_list<Joint> joints, 
 // Deterministic jitter of about the Kinect's size on a standing person (±1 cm).
 void jitter(Skeleton& s, int frame) {
   for (std::size_t j = 0; j < kJointCount; ++j) {
-    const auto h = static_cast<std::uint32_t>((frame * 73856093) ^ (static_cast<int>(j) * 19349663));
+    // Unsigned: the hash wraps by design (a signed product would overflow).
+    const std::uint32_t h = (static_cast<std::uint32_t>(frame) * 73856093u) ^
+                            (static_cast<std::uint32_t>(j) * 19349663u);
     const auto u = [&](int k) { return static_cast<float>((h >> (8 * k)) & 0xff) / 255.0f - 0.5f; };
     s[j] += 0.02f * Vec3(u(0), u(1), u(2));
   }
