@@ -90,30 +90,6 @@ class StallingScreen final : public ScreenSink {
   bool pending_ = false;
 };
 
-class CountingWatchdog final : public WatchdogPort {
- public:
-  explicit CountingWatchdog(const Clock& c) : clock_(c) {}
-  void ready() noexcept override { readied = true; }
-  void feed() noexcept override {
-    ++feeds;
-    lastFeedUs = clock_.nowUs();
-  }
-  void stopping() noexcept override {}
-  bool readied = false;
-  std::uint64_t feeds = 0;
-  std::int64_t lastFeedUs = -1;
-
- private:
-  const Clock& clock_;
-};
-
-std::vector<Skeleton> standingRecording(std::size_t frames) {
-  std::vector<Skeleton> out = test::standingRoutine("stand", frames).frames;
-  for (auto& s : out)
-    for (auto& p : s.position) p.z() += 2.5f;
-  return out;
-}
-
 TEST(FrameLoop, SteadyStateFramesAllocateNothingWithTwoSensors) {
   if (!test::allocationCountingAvailable())
     GTEST_SKIP() << "allocation counting is off under AddressSanitizer";
@@ -196,11 +172,11 @@ TEST(FrameLoop, TheSessionsNoiseFloorIsMeasuredOnTheCountdown) {
 
 TEST(FrameLoop, WatchdogIsFedOnlyWhileFramesReachTheScreen) {
   SimulatedClock clock;
-  sources::ReplaySource a(standingRecording(300), {"replay", "a", "a"}, clock, true);
-  sources::ReplaySource b(standingRecording(300), {"replay", "b", "b"}, clock, true);
+  sources::ReplaySource a(test::standingRecording(300), {"replay", "a", "a"}, clock, true);
+  sources::ReplaySource b(test::standingRecording(300), {"replay", "b", "b"}, clock, true);
   FrameSource* sources[] = {&a, &b};
   std::vector<Routine> routines{test::standingRoutine("stand", 60)};
-  CountingWatchdog dog(clock);
+  test::CountingWatchdog dog(clock);
 
   // Flowing: fed all along.
   {
@@ -258,7 +234,7 @@ TEST(FrameLoop, AnUnpluggedButtonIsDroppedSaidOnTheScreenAndTakenBackWhenItRetur
                         [&] { return back.load() ? std::exchange(second[0], -1) : -1; },
                         std::chrono::milliseconds(5)),
                     {30'000, 1'500'000}, clock);
-  sources::ReplaySource a(standingRecording(300), {"replay", "a", "a"}, clock, true);
+  sources::ReplaySource a(test::standingRecording(300), {"replay", "a", "a"}, clock, true);
   FrameSource* sources[] = {&a};
   std::vector<Routine> routines{test::standingRoutine("stand", 60)};
   InputPort* inputs[] = {&button};
@@ -340,7 +316,7 @@ TEST(ButtonPort, APressInsideTheDebounceWindowSchedulesAWakeUp) {
 TEST(FrameLoop, ASessionWithNobodyInViewPausesThenEndsUnstored) {
   for (const std::size_t presentFrames : {std::size_t{0}, std::size_t{240}}) {
     SCOPED_TRACE(presentFrames == 0 ? "an empty room" : "a person who walked away");
-    std::vector<Skeleton> frames = standingRecording(presentFrames + 1500);
+    std::vector<Skeleton> frames = test::standingRecording(presentFrames + 1500);
     for (std::size_t k = presentFrames; k < frames.size(); ++k)
       frames[k].state.fill(TrackingState::NotTracked);
     SimulatedClock clock;
@@ -397,7 +373,7 @@ TEST(FrameLoop, ASessionWithNobodyInViewPausesThenEndsUnstored) {
 // A non-finite joint from a source or a tracker never reaches voting or the DTW: it comes out
 // of the tracking stage NotTracked, and a session whose frames all carry one is graded finitely.
 TEST(FrameLoop, NonFiniteJointsAreNotTrackedBeforeVotingAndGrading) {
-  std::vector<Skeleton> frames = standingRecording(900);
+  std::vector<Skeleton> frames = test::standingRecording(900);
   for (std::size_t k = 0; k < frames.size(); ++k) {
     frames[k].position[k % kJointCount].x() = std::numeric_limits<float>::quiet_NaN();
     frames[k].position[(k + 7) % kJointCount].z() = std::numeric_limits<float>::infinity();
@@ -475,8 +451,8 @@ class ReplaceableSource final : public FrameSource {
 // start calibrates first (not left out of the voting silently and for good).
 TEST(FrameLoop, AReplacedSensorVoidsTheCalibrationAndTheScreenAsksForANewOne) {
   SimulatedClock clock;
-  sources::ReplaySource a(standingRecording(300), {"replay", "a", "a"}, clock, true);
-  ReplaceableSource b(standingRecording(300), clock);
+  sources::ReplaySource a(test::standingRecording(300), {"replay", "a", "a"}, clock, true);
+  ReplaceableSource b(test::standingRecording(300), clock);
   FrameSource* sources[] = {&a, &b};
   std::vector<Routine> routines{test::standingRoutine("stand", 60)};
   LayoutOnlyScreen screen;
@@ -531,7 +507,7 @@ TEST(ReplaySource, ASimulateFolderReplaysAsOneSensorPerSubfolderAtItsTimes) {
   const fs::path dir = fs::temp_directory_path() / ("tandem-replay-" + std::to_string(getpid()));
   fs::create_directories(dir / "front");
   fs::create_directories(dir / "left45");
-  const auto frames = standingRecording(30);
+  const auto frames = test::standingRecording(30);
   for (const char* s : {"front", "left45"})
     std::ofstream(dir / s / "skeleton.csv") << encodeTandemCsv(frames);
   SimulatedClock clock;

@@ -1,14 +1,17 @@
 #pragma once
 // What the kiosk's loop-level tests share: a scratch folder, a screen that takes every frame at
 // once (the screens are filled as in the kiosk; nothing is rasterised), an observer that starts
-// the virtual person when a session or a take begins, and a routine quick to grade.
+// the virtual person when a session or a take begins, a watchdog that notes its feeds, and a
+// person standing still at 2.5 m.
 
 #include <unistd.h>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "core/routine.hpp"
 #include "sources/virtual_scene.hpp"
+#include "loop/clock.hpp"
 #include "loop/loop_ports.hpp"
 
 namespace tandem::test {
@@ -66,6 +69,32 @@ inline Routine standingRoutine(const std::string& id, std::size_t frames) {
     r.frames.push_back(s);
   }
   return r;
+}
+
+// Notes when the loop readied and fed it (on the loop's clock).
+class CountingWatchdog final : public loop::WatchdogPort {
+ public:
+  explicit CountingWatchdog(const loop::Clock& c) : clock_(c) {}
+  void ready() noexcept override { readied = true; }
+  void feed() noexcept override {
+    ++feeds;
+    lastFeedUs = clock_.nowUs();
+  }
+  void stopping() noexcept override {}
+  bool readied = false;
+  std::uint64_t feeds = 0;
+  std::int64_t lastFeedUs = -1;
+
+ private:
+  const loop::Clock& clock_;
+};
+
+// A recording of a person standing still in the routine's start pose, 2.5 m from the sensor.
+inline std::vector<Skeleton> standingRecording(std::size_t frames) {
+  std::vector<Skeleton> out = standingRoutine("stand", frames).frames;
+  for (auto& st : out)
+    for (auto& p : st.position) p.z() += 2.5f;
+  return out;
 }
 
 }  // namespace tandem::test

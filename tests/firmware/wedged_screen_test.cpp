@@ -102,29 +102,6 @@ class FakeKmsBackend final : public display::Backend {
   bool dropped_ = false;
 };
 
-class FeedClock final : public WatchdogPort {
- public:
-  explicit FeedClock(const Clock& c) : clock_(c) {}
-  void ready() noexcept override {}
-  void feed() noexcept override {
-    ++feeds;
-    lastFeedUs = clock_.nowUs();
-  }
-  void stopping() noexcept override {}
-  std::uint64_t feeds = 0;
-  std::int64_t lastFeedUs = -1;
-
- private:
-  const Clock& clock_;
-};
-
-std::vector<Skeleton> standing(std::size_t frames) {
-  std::vector<Skeleton> out = test::standingRoutine("stand", frames).frames;
-  for (auto& s : out)
-    for (auto& p : s.position) p.z() += 2.5f;
-  return out;
-}
-
 TEST(WedgedScreen, AFlipThatNeverCompletesStopsTheWatchdogAndSetsNoModeOnTheLoop) {
   auto gl = display::OffscreenBackend::create({320, 180});
   if (!gl) GTEST_SKIP() << "no off-screen EGL here: " << gl.error().message;
@@ -134,11 +111,11 @@ TEST(WedgedScreen, AFlipThatNeverCompletesStopsTheWatchdogAndSetsNoModeOnTheLoop
   GlScreen screen(backend, **renderer);
 
   SteadyClock clock;
-  sources::ReplaySource a(standing(300), {"replay", "a", "a"}, clock, true);
-  sources::ReplaySource b(standing(300), {"replay", "b", "b"}, clock, true);
+  sources::ReplaySource a(test::standingRecording(300), {"replay", "a", "a"}, clock, true);
+  sources::ReplaySource b(test::standingRecording(300), {"replay", "b", "b"}, clock, true);
   FrameSource* sources[] = {&a, &b};
   std::vector<Routine> routines{test::standingRoutine("stand", 60)};
-  FeedClock dog(clock);
+  test::CountingWatchdog dog(clock);
   LoopPorts ports;
   ports.sources = sources;
   ports.screen = &screen;
