@@ -133,7 +133,8 @@ TEST(SessionDb, ADatabaseFromANewerFirmwareIsRefusedAndLeftAlone) {
   execRaw(path, "PRAGMA user_version = 99;");
   auto db = SessionDb::open(path);
   ASSERT_FALSE(db);
-  EXPECT_NE(db.error().message.find("schema version 99 is newer than this firmware's 2"),
+  EXPECT_NE(db.error().message.find("schema version 99 is newer than this firmware's " +
+                                    std::to_string(kSchemaVersion)),
             std::string::npos)
       << db.error().message;
   EXPECT_EQ(pragma(path, "PRAGMA user_version;"), "99");
@@ -169,7 +170,8 @@ TEST(SessionRow, DecoderChecksEveryField) {
                  std::nullopt,
                  {},
                  {},
-                 0};  // stored before repetitions were counted
+                 0,
+                 {}};  // stored before repetitions were counted
   auto ok = decodeSessionRow(row);
   ASSERT_TRUE(ok) << ok.error().message;
   EXPECT_EQ(ok->sessionCost, good.sessionCost);

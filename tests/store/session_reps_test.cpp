@@ -1,6 +1,7 @@
-// Repetitions and range of motion in the store (SPEC §8): the schema 1 -> 2 migration keeps an
-// old database's sessions, the new columns round-trip and are validated, the export's CSV has
-// them, and the profile report states the trend and writes its chart.
+// Repetitions and range of motion in the store (SPEC §8): the schema 1 -> 2 -> 3 migrations keep
+// an old database's sessions, the new columns (the ranges per repetition among them) round-trip
+// and are validated, the export's CSV has them, and the profile report states the trend and
+// writes its chart.
 
 #include <gtest/gtest.h>
 #include <sqlite3.h>
@@ -60,6 +61,13 @@ SessionReps curlReps(std::uint32_t counted, float reached) {
   r.reached[elbowR] = reached - 3.0f;
   r.rangeTarget[elbowR] = 118.0f;
   r.mainAngle = static_cast<std::uint8_t>(elbowL);
+  // Each repetition's ranges: the last reaches `reached`, the ones before 2 degrees less each.
+  r.kept = counted;
+  for (std::uint32_t k = 0; k < counted; ++k) {
+    r.perRepetition[k] = SessionReps::unknownAngles();
+    r.perRepetition[k][elbowL] = reached - 2.0f * static_cast<float>(counted - 1 - k);
+    r.perRepetition[k][elbowR] = r.perRepetition[k][elbowL] - 3.0f;
+  }
   return r;
 }
 
@@ -99,6 +107,75 @@ TEST(SessionReps, AnOldDatabaseOpensReadOnlyAsItIsThenMigratesKeepingItsSessions
   EXPECT_EQ(back.reps.counted, 2u);
   EXPECT_FLOAT_EQ(back.reps.reached[0], 112.5f);
   EXPECT_TRUE(std::isnan(back.reps.reached[static_cast<std::size_t>(MotionAngle::TrunkLean)]));
+  ASSERT_EQ(back.reps.kept, 2u);
+  EXPECT_FLOAT_EQ(back.reps.perRepetition[0][0], 110.5f);
+  EXPECT_FLOAT_EQ(back.reps.perRepetition[1][0], 112.5f);
+  EXPECT_FLOAT_EQ(back.reps.perRepetition[1][1], 109.5f);
+}
+
+// A database as firmware with schema 2 left it: schema 1's, its repetition columns, and a
+// session with its count and mean ranges.
+void writeSchemaTwoDatabase(const std::string& path, const SessionReps& reps) {
+  writeSchemaOneDatabase(path);
+  execRaw(path,
+          "ALTER TABLE sessions ADD COLUMN reps INTEGER;"
+          "ALTER TABLE sessions ADD COLUMN reps_target INTEGER;"
+          "ALTER TABLE sessions ADD COLUMN rom_reached BLOB;"
+          "ALTER TABLE sessions ADD COLUMN rom_target BLOB;"
+          "ALTER TABLE sessions ADD COLUMN rom_main INTEGER;"
+          "PRAGMA user_version = 2;");
+  sqlite3* db = nullptr;
+  sqlite3_open(path.c_str(), &db);
+  sqlite3_stmt* st = nullptr;
+  ASSERT_EQ(sqlite3_prepare_v2(db,
+                               "INSERT INTO sessions VALUES(3, 2, 'bar-curl', 'h', 1765000120000, "
+                               "1, 32.0, 3.0, zeroblob(80), zeroblob(76), ?, ?, ?, ?, ?);",
+                               -1, &st, nullptr),
+            SQLITE_OK)
+      << sqlite3_errmsg(db);
+  const auto reached = encodeFloats(reps.reached);
+  const auto target = encodeFloats(reps.rangeTarget);
+  sqlite3_bind_int64(st, 1, reps.counted);
+  sqlite3_bind_int64(st, 2, reps.target);
+  sqlite3_bind_blob(st, 3, reached.data(), static_cast<int>(reached.size()), SQLITE_TRANSIENT);
+  sqlite3_bind_blob(st, 4, target.data(), static_cast<int>(target.size()), SQLITE_TRANSIENT);
+  sqlite3_bind_int(st, 5, reps.mainAngle);
+  EXPECT_EQ(sqlite3_step(st), SQLITE_DONE) << sqlite3_errmsg(db);
+  sqlite3_finalize(st);
+  sqlite3_close(db);
+}
+
+TEST(SessionReps, ASchemaTwoDatabaseKeepsItsRangesAndGainsThoseOfEachRepetition) {
+  const auto dir = test::freshDir("reps-migrate-2");
+  const std::string path = sessionDbPath(dir.string());
+  SessionReps before = curlReps(2, 100.0f);
+  before.kept = 0;  // schema 2 kept no range per repetition
+  writeSchemaTwoDatabase(path, before);
+  {  // read as it is
+    auto ro = SessionDb::open(path, SessionDb::Mode::ReadOnly);
+    ASSERT_TRUE(ro) << ro.error().message;
+    EXPECT_EQ(ro->schemaVersion(), 2);
+    auto s = ro->sessions();
+    ASSERT_TRUE(s) << s.error().message;
+    ASSERT_EQ(s->size(), 3u);
+    EXPECT_EQ(s->back().record.reps, before);
+  }
+  auto db = SessionDb::open(path);
+  ASSERT_TRUE(db) << db.error().message;
+  EXPECT_EQ(db->schemaVersion(), 3);
+  auto old = db->sessions();
+  ASSERT_TRUE(old) << old.error().message;
+  ASSERT_EQ(old->size(), 3u);
+  EXPECT_EQ(old->back().record.reps, before) << "the count and mean ranges kept, none per repetition";
+  EXPECT_EQ(old->back().record.reps.repetitions().size(), 0u);
+  SessionRecord fresh = test::sessionNumber(4, 2, "bar-curl");
+  fresh.reps = curlReps(3, 104.0f);
+  ASSERT_TRUE(db->insertSession(fresh));
+  auto all = db->sessions(2);
+  ASSERT_TRUE(all) << all.error().message;
+  EXPECT_EQ(all->back().record, fresh);
+  ASSERT_EQ(all->back().record.reps.repetitions().size(), 3u);
+  EXPECT_FLOAT_EQ(all->back().record.reps.repetitions()[0][0], 100.0f);
 }
 
 TEST(SessionReps, TheDecoderRefusesNonsense) {
@@ -108,6 +185,7 @@ TEST(SessionReps, TheDecoderRefusesNonsense) {
   const SessionReps reps = curlReps(1, 100);
   const auto reached = encodeFloats(reps.reached);
   const auto target = encodeFloats(reps.rangeTarget);
+  const auto perRepetition = encodeFloats(reps.perRepetition[0]);
   SessionRow row;
   row.id = 7;
   row.profileId = 1;
@@ -124,7 +202,9 @@ TEST(SessionReps, TheDecoderRefusesNonsense) {
   row.romReached = reached;
   row.romTarget = target;
   row.romMain = 0;
+  row.romPerRepetition = perRepetition;
   ASSERT_TRUE(decodeSessionRow(row));
+  EXPECT_EQ(decodeSessionRow(row)->reps.kept, 1u);
   SessionRow bad = row;
   bad.repsTarget.reset();
   EXPECT_EQ(decodeSessionRow(bad).error().message,
@@ -145,6 +225,27 @@ TEST(SessionReps, TheDecoderRefusesNonsense) {
   bad = row;
   bad.romTarget = reachedOnly;  // a range without its target
   EXPECT_FALSE(decodeSessionRow(bad));
+  bad = row;
+  bad.romPerRepetition = std::span(perRepetition).first(7);  // not whole repetitions
+  EXPECT_FALSE(decodeSessionRow(bad));
+  std::vector<std::byte> two = perRepetition;
+  two.insert(two.end(), perRepetition.begin(), perRepetition.end());
+  bad = row;
+  bad.romPerRepetition = two;  // more ranges than repetitions counted
+  EXPECT_EQ(decodeSessionRow(bad).error().message,
+            "session row 7: rom_per_repetition is not the ranges of counted repetitions");
+  MotionAngles notWorked = reps.perRepetition[0];
+  notWorked[static_cast<std::size_t>(MotionAngle::TrunkLean)] = 10.0f;
+  const auto withoutTarget = encodeFloats(notWorked);
+  bad = row;
+  bad.romPerRepetition = withoutTarget;
+  EXPECT_FALSE(decodeSessionRow(bad));
+  MotionAngles huge = reps.perRepetition[0];
+  huge[0] = 400.0f;
+  const auto outside = encodeFloats(huge);
+  bad = row;
+  bad.romPerRepetition = outside;
+  EXPECT_FALSE(decodeSessionRow(bad));
 }
 
 TEST(SessionReps, TheExportsCsvHasTheRepetitionsAndTheRanges) {
@@ -156,9 +257,14 @@ TEST(SessionReps, TheExportsCsvHasTheRepetitionsAndTheRanges) {
   s.record.reps = curlReps(2, 110);
   const std::string row = reportRow(s, Profile{1, "Guest"});
   EXPECT_NE(row.find(",2,2,110,120,107,118,,"), std::string::npos) << row;
+  EXPECT_NE(header.find(",rom_left_elbow_flexion_per_repetition,rom_right_elbow_flexion_per_"
+                        "repetition,"),
+            std::string::npos);
+  EXPECT_NE(row.find(",108;110,105;107,,"), std::string::npos)
+      << "each repetition's range, in order: " << row;
   StoredSession old{5, test::sessionNumber(5)};
   const std::string oldRow = reportRow(old, Profile{1, "Guest"});
-  EXPECT_NE(oldRow.find(std::string(2 + 2 * kMotionAngleCount, ',') + "\r\n"), std::string::npos)
+  EXPECT_NE(oldRow.find(std::string(2 + 3 * kMotionAngleCount, ',') + "\r\n"), std::string::npos)
       << "a session without repetitions has empty cells: " << oldRow;
 }
 

@@ -69,6 +69,8 @@ std::string reportHeader() {
     const std::string n = columnName(motionAngleName(a));
     h += ",rom_" + n + "_reached,rom_" + n + "_target";
   }
+  for (std::size_t a = 0; a < kMotionAngleCount; ++a)
+    h += ",rom_" + columnName(motionAngleName(a)) + "_per_repetition";
   return h + "\r\n";
 }
 
@@ -88,6 +90,13 @@ std::string reportRow(const StoredSession& s, const Profile& p) {
     const bool worked = reps.known() && reps.worked(a);
     row += worked ? "," + number(reps.reached[a]) + "," + number(reps.rangeTarget[a])
                   : std::string(",,");
+  }
+  // Each repetition's range, in the order done, separated by ';'.
+  for (std::size_t a = 0; a < kMotionAngleCount; ++a) {
+    row += ",";
+    if (!(reps.known() && reps.worked(a))) continue;
+    for (std::size_t k = 0; k < reps.kept; ++k)
+      row += (k ? ";" : "") + number(reps.perRepetition[k][a]);
   }
   return row + "\r\n";
 }
@@ -119,7 +128,12 @@ std::string reportReadme() {
          "  rom_<angle>_reached  the range of motion of that joint angle in degrees, the mean\r\n"
          "                over the counted repetitions (0 where none was counted)\r\n"
          "  rom_<angle>_target   the expert's range of that angle; both empty where the routine\r\n"
-         "                does not work the angle\r\n";
+         "                does not work the angle\r\n"
+         "  rom_<angle>_per_repetition  the range reached in each counted repetition, in the\r\n"
+         "                order done, separated by ';' (the first " +
+         std::to_string(kRepetitionsKept) +
+         "; empty for sessions\r\n"
+         "                stored before they were kept)\r\n";
 }
 
 namespace {

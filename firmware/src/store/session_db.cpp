@@ -40,6 +40,9 @@ constexpr std::array<const char*, kSchemaVersion> kMigrations = {
     "ALTER TABLE sessions ADD COLUMN rom_reached BLOB;"
     "ALTER TABLE sessions ADD COLUMN rom_target BLOB;"
     "ALTER TABLE sessions ADD COLUMN rom_main INTEGER;",
+    // 2 -> 3: the range reached per counted repetition and motion angle (float32 blob, a
+    // repetition's angles after another, NaN where not worked); NULL in the sessions before.
+    "ALTER TABLE sessions ADD COLUMN rom_per_repetition BLOB;",
 };
 
 // Finalises a statement when it leaves scope.
@@ -295,8 +298,8 @@ Result<std::int64_t> SessionDb::insertSession(const SessionRecord& s) {
       sqlite3_prepare_v3(db_,
                          "INSERT INTO sessions(profile_id, routine_id, routine_hash, start_ms, "
                          "feedback, duration_s, session_cost, joint_costs, limb_scores, reps, "
-                         "reps_target, rom_reached, rom_target, rom_main) "
-                         "VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?);",
+                         "reps_target, rom_reached, rom_target, rom_main, rom_per_repetition) "
+                         "VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?);",
                          -1, SQLITE_PREPARE_PERSISTENT, &insert_, nullptr) != SQLITE_OK) {
     return std::unexpected(sqlError("insert session"));
   }
@@ -306,6 +309,9 @@ Result<std::int64_t> SessionDb::insertSession(const SessionRecord& s) {
   const auto limbs = encodeFloats(s.limbScores);
   const auto reached = encodeFloats(s.reps.reached);
   const auto target = encodeFloats(s.reps.rangeTarget);
+  std::vector<float> ranges;
+  for (const MotionAngles& r : s.reps.repetitions()) ranges.insert(ranges.end(), r.begin(), r.end());
+  const auto perRepetition = encodeFloats(ranges);
   sqlite3_reset(insert_);
   sqlite3_clear_bindings(insert_);
   sqlite3_bind_int64(insert_, 1, s.profileId);
@@ -325,6 +331,8 @@ Result<std::int64_t> SessionDb::insertSession(const SessionRecord& s) {
     sqlite3_bind_blob(insert_, 13, target.data(), static_cast<int>(target.size()),
                       SQLITE_TRANSIENT);
     sqlite3_bind_int(insert_, 14, s.reps.mainAngle);
+    sqlite3_bind_blob(insert_, 15, perRepetition.data(), static_cast<int>(perRepetition.size()),
+                      SQLITE_TRANSIENT);
   }
   const int rc = sqlite3_step(insert_);
   sqlite3_reset(insert_);
@@ -335,10 +343,11 @@ Result<std::int64_t> SessionDb::insertSession(const SessionRecord& s) {
 Result<std::vector<StoredSession>> SessionDb::sessions(std::optional<std::int64_t> profileId,
                                                        std::optional<std::string_view> routineId) {
   Statement st;
-  // A schema 1 database opened read-only has no repetitions: they read as NULL.
-  const std::string repColumns = version_ >= 2
-                                     ? "reps, reps_target, rom_reached, rom_target, rom_main"
-                                     : "NULL, NULL, NULL, NULL, NULL";
+  // An older database opened read-only lacks the later columns: they read as NULL.
+  const std::string repColumns =
+      std::string(version_ >= 2 ? "reps, reps_target, rom_reached, rom_target, rom_main"
+                                : "NULL, NULL, NULL, NULL, NULL") +
+      (version_ >= 3 ? ", rom_per_repetition" : ", NULL");
   const std::string select =
       "SELECT id, profile_id, routine_id, routine_hash, start_ms, feedback, "
       "duration_s, session_cost, joint_costs, limb_scores, " +
@@ -377,6 +386,7 @@ Result<std::vector<StoredSession>> SessionDb::sessions(std::optional<std::int64_
     row.romReached = columnBlob(st.s, 12);
     row.romTarget = columnBlob(st.s, 13);
     row.romMain = sqlite3_column_int64(st.s, 14);
+    row.romPerRepetition = columnBlob(st.s, 15);
     auto rec = decodeSessionRow(row);
     if (!rec) return std::unexpected(rec.error());
     out.push_back({row.id, *rec});

@@ -1,5 +1,6 @@
 #include "store/session_row.hpp"
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstring>
@@ -46,7 +47,10 @@ bool plausibleRange(float deg) { return std::isnan(deg) || (deg >= 0 && deg <= 3
 
 bool operator==(const SessionReps& a, const SessionReps& b) {
   return a.counted == b.counted && a.target == b.target && a.mainAngle == b.mainAngle &&
-         sameAngles(a.reached, b.reached) && sameAngles(a.rangeTarget, b.rangeTarget);
+         sameAngles(a.reached, b.reached) && sameAngles(a.rangeTarget, b.rangeTarget) &&
+         a.kept == b.kept &&
+         std::equal(a.repetitions().begin(), a.repetitions().end(), b.repetitions().begin(),
+                    sameAngles);
 }
 
 bool operator==(const SessionRecord& a, const SessionRecord& b) {
@@ -133,6 +137,26 @@ Result<SessionRecord> decodeSessionRow(const SessionRow& row) {
   if (row.romMain < 0 || row.romMain >= static_cast<std::int64_t>(kMotionAngleCount))
     return bad("rom_main", "is not a motion angle");
   r.reps.mainAngle = static_cast<std::uint8_t>(row.romMain);
+  // Schema 3: the ranges per repetition, whole repetitions of kMotionAngleCount floats.
+  constexpr std::size_t kRepetitionBytes = kMotionAngleCount * sizeof(float);
+  const std::size_t kept = row.romPerRepetition.size() / kRepetitionBytes;
+  if (row.romPerRepetition.size() % kRepetitionBytes != 0 || kept > r.reps.counted ||
+      kept > kRepetitionsKept)
+    return bad("rom_per_repetition", "is not the ranges of counted repetitions");
+  r.reps.kept = static_cast<std::uint32_t>(kept);
+  for (std::size_t k = 0; k < kept; ++k) {
+    MotionAngles& ranges = r.reps.perRepetition[k];
+    if (auto d = decodeFloats(row.romPerRepetition.subspan(k * kRepetitionBytes, kRepetitionBytes),
+                              ranges);
+        !d)
+      return bad("rom_per_repetition", d.error().message);
+    for (std::size_t a = 0; a < kMotionAngleCount; ++a) {
+      if (!plausibleRange(ranges[a]))
+        return bad("rom_per_repetition", "holds a range outside 0..360 degrees");
+      if (!std::isnan(ranges[a]) && std::isnan(r.reps.rangeTarget[a]))
+        return bad("rom_per_repetition", "holds a range without its target");
+    }
+  }
   return r;
 }
 

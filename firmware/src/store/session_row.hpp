@@ -33,6 +33,8 @@ struct SessionRow {
   std::span<const std::byte> romReached;  // kMotionAngleCount float32, NaN where not worked
   std::span<const std::byte> romTarget;
   std::int64_t romMain = 0;
+  // Schema 3 (NULL, empty, before): per kept repetition kMotionAngleCount float32 ranges.
+  std::span<const std::byte> romPerRepetition;
 };
 
 // The blob columns: float32 values, little-endian.
@@ -43,7 +45,8 @@ std::vector<std::byte> encodeFloats(std::span<const float> values);
 // Every field checked: ids positive, names printable and within their capacity, times plausible
 // (1970..2200), durations within a day, costs finite and >= 0, scores in [0, 1], blob sizes exact;
 // repetitions 0..kMostRepetitions of a target 1..kMostRepetitions (or both NULL), ranges NaN or
-// within 0..360 degrees, a target wherever a range was reached.
+// within 0..360 degrees, a target wherever a range was reached; ranges per repetition for at
+// most the counted repetitions (and kRepetitionsKept), each checked as the mean ranges are.
 // The error names the row and the column.
 Result<SessionRecord> decodeSessionRow(const SessionRow& row);
 
