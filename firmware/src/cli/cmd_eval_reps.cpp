@@ -1,13 +1,15 @@
-// tandem eval reps [--json] [--people N] [--recordings DIR]
+// tandem eval reps [--json] [--people N] [--depth] [--recordings DIR]
 // The repetition evaluation (SPEC §13; eval/reps_eval.hpp):
 //  - default: virtual people, each exercise correct and with its mistake, whole performances of
 //    two to four repetitions against a virtual expert's two: the count against the truth, and the
-//    largest error of each worked angle's range per repetition;
+//    largest error of each worked angle's range per repetition, on the voted skeleton of the
+//    front and left45 sensors (their SDK-like skeletons; --depth: their depth images through the
+//    tracker);
 //  - --recordings DIR: one-repetition files (UI-PRMD's layout) played k = 1..6 in a row, each
 //    sequence counted against one repetition of another person; the share counted right, on the
 //    subjects the constants were chosen on (1, 2) and on the others.
 // Exit 0 when every check passes (virtual: every count exact, every worked range within 5
-// degrees; recordings: >= 95 % counted right on the subjects left out), 1 when not.
+// degrees, 8 from depth; recordings: >= 95 % counted right on the subjects left out), 1 when not.
 
 #include <cstdio>
 
@@ -21,8 +23,9 @@ int runEvalReps(std::span<const std::string_view> argv) {
   CommandLine line("eval reps", "Repetitions and range of motion against the truth.");
   std::optional<std::string> recordingsDir;
   std::optional<long long> people;
-  bool json = false;
+  bool json = false, depth = false;
   line.flag("json", json, "print JSON")
+      .flag("depth", depth, "the sensors' depth images through the tracker, not their skeletons")
       .whole("people", "N", people, "virtual people per exercise, 2-12 (default 5)", 2, 12)
       .value("recordings", "DIR",
              recordingsDir, "one-repetition files (mXX/{correct,incorrect}/mXX_sYY_eZZ.txt) played "
@@ -37,12 +40,16 @@ int runEvalReps(std::span<const std::string_view> argv) {
     }
     return printRepeatedRecordings(*seqs, json) ? kExitOk : kExitFailure;
   }
-  auto groups = eval::evaluateVirtualRepetitions(static_cast<std::size_t>(people.value_or(5)));
+  auto groups =
+      eval::evaluateVirtualRepetitions(static_cast<std::size_t>(people.value_or(5)), depth);
   if (!groups) {
     std::fprintf(stderr, "tandem eval reps: %s\n", groups.error().message.c_str());
     return kExitFailure;
   }
-  return printVirtualReps(*groups, json) ? kExitOk : kExitFailure;
+  return printVirtualReps(*groups, depth ? kDepthRangeToleranceDeg : kSkeletonRangeToleranceDeg,
+                          json)
+             ? kExitOk
+             : kExitFailure;
 }
 
 }  // namespace tandem::cli

@@ -11,14 +11,14 @@
 namespace tandem::cli {
 namespace {
 
-constexpr float kRangeToleranceDeg = 5.0f;
 constexpr double kRealShare = 0.95;
 // The subjects whose sequences the constants were chosen on (repetitions.hpp).
 constexpr bool chosenOn(int subject) { return subject <= 2; }
 
 }  // namespace
 
-bool printVirtualReps(const std::vector<eval::VirtualRepGroup>& groups, bool json) {
+bool printVirtualReps(const std::vector<eval::VirtualRepGroup>& groups, float toleranceDeg,
+                      bool json) {
   bool pass = true;
   JsonWriter j;
   j.beginObject().key("exercises").beginArray();
@@ -38,11 +38,14 @@ bool printVirtualReps(const std::vector<eval::VirtualRepGroup>& groups, bool jso
     }
     bool within = true;
     for (std::size_t a = 0; a < kMotionAngleCount; ++a)
-      if (g.worked[a]) within = within && worst[a] <= kRangeToleranceDeg;
+      if (g.worked[a]) within = within && worst[a] <= toleranceDeg;
     pass = pass && exact == g.checks.size() && within;
     if (!json) {
       std::printf("\n== %s == expert: %zu repetitions of %zu part(s); counted exactly %zu of %zu\n",
                   g.exercise.c_str(), g.expertRepetitions, g.phases, exact, g.checks.size());
+      if (g.uncalibrated)
+        std::printf("  calibration refused in %zu performance(s): the true placement used\n",
+                    g.uncalibrated);
       for (const auto& c : g.checks)
         std::printf("  %-9s %-32s truth %zu counted %zu%s\n", c.mistaken ? "mistaken" : "correct",
                     c.who.c_str(), c.truth, c.counted, c.truth == c.counted ? "" : "  WRONG");
@@ -52,12 +55,13 @@ bool printVirtualReps(const std::vector<eval::VirtualRepGroup>& groups, bool jso
                     "%+5.1f%s\n",
                     int(motionAngleName(a).size()), motionAngleName(a).data(), double(g.target[a]),
                     double(worst[a]), biased ? double(bias[a]) / double(biased) : 0.0,
-                    worst[a] <= kRangeToleranceDeg ? "" : "  OVER");
+                    worst[a] <= toleranceDeg ? "" : "  OVER");
       }
     }
     j.beginObject().key("exercise").value(g.exercise);
     j.key("expert_repetitions").value(g.expertRepetitions).key("phases").value(g.phases);
     j.key("counted_exactly").value(exact).key("performances").value(g.checks.size());
+    j.key("uncalibrated").value(g.uncalibrated);
     j.key("rom").beginObject();
     for (std::size_t a = 0; a < kMotionAngleCount; ++a) {
       if (!g.worked[a]) continue;

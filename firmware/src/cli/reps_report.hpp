@@ -1,7 +1,8 @@
 #pragma once
 // What `tandem eval reps` prints (eval/reps_eval.hpp's figures) as a table or JSON, and whether
-// the checks pass: virtual people, every count exact and every worked angle's range within 5
-// degrees; repeated recordings, >= 95 % counted right on the subjects left out.
+// the checks pass: virtual people, every count exact and every worked angle's range within
+// kSkeletonRangeToleranceDeg (from the sensors' skeletons) or kDepthRangeToleranceDeg (from
+// depth through the tracker); repeated recordings, >= 95 % counted right on the subjects left out.
 
 #include <vector>
 
@@ -9,7 +10,11 @@
 
 namespace tandem::cli {
 
-bool printVirtualReps(const std::vector<eval::VirtualRepGroup>& groups, bool json);
+inline constexpr float kSkeletonRangeToleranceDeg = 5.0f;
+inline constexpr float kDepthRangeToleranceDeg = 8.0f;
+
+bool printVirtualReps(const std::vector<eval::VirtualRepGroup>& groups, float toleranceDeg,
+                      bool json);
 bool printRepeatedRecordings(const std::vector<eval::SequenceCount>& sequences, bool json);
 
 }  // namespace tandem::cli

@@ -7,8 +7,13 @@
 #include <map>
 #include <memory>
 
+#include "core/calibration.hpp"
 #include "core/routine.hpp"
+#include "core/tracking/body_tracker.hpp"
+#include "core/voting.hpp"
+#include "demo/demo_run.hpp"
 #include "eval/virtual_people.hpp"
+#include "virtual_kinect/virtual_kinect.hpp"
 #include "io/recording_input.hpp"
 #include "virtual_kinect/repetition_truth.hpp"
 
@@ -21,34 +26,108 @@ using namespace tandem::virt;
 struct VirtualRecording {
   std::vector<Skeleton> skeletons;
   RepetitionTruth truth;
+  bool calibrated = true;  // false: the calibration was refused and the true placement used
 };
 
-// `cycles` whole cycles of the exercise after the person's start delay, seen by the front
-// sensor's SDK-like skeleton (320x240 visibility, as eval grading), and the truth of them.
-VirtualRecording perform(Exercise e, bool mistake, const PersonVariation& v, double cycles,
-                         std::uint64_t sensorSeed) {
-  const auto performing = [&](const virt::Performance& perf, std::uint64_t, std::int64_t timeUs) {
-    return perf.performanceSeconds(double(timeUs) * 1e-6) < cycles * perf.clipCycleSeconds();
-  };
-  // Half a second standing after the last cycle.
-  FrontRecording front = recordFrontSensor(e, mistake, v, sensorSeed, performing, 15);
+// Two seconds of the start delay calibrate the sensors (SPEC §5).
+constexpr std::uint64_t kCalibrationFrames = 60;
+
+// The true placement of sensor 1 in the main sensor's frame and the true limb lengths, where
+// the calibration refuses the frames.
+Calibration trueCalibration(const VirtualKinect& main, const VirtualKinect& other) {
+  Calibration c;
+  c.sensorCount = 2;
+  c.sensorToMain[1] =
+      RigidTransform{main.roomToSensor().rotation * other.roomToSensor().inverse().rotation,
+                     main.roomToSensor().apply(other.roomToSensor().inverse().translation)};
+  const FrameTruth& t = main.truth();
+  for (std::size_t j = 1; j < kJointCount; ++j)
+    c.limbLengths[j] = (t.sensor[j] - t.sensor[static_cast<std::size_t>(parentOf(j))]).norm();
+  return c;
+}
+
+// `cycles` whole cycles of the exercise after the person's start delay, and half a second
+// standing, as the box sees them: the voted skeleton (core/voting.hpp) of the front and left45
+// sensors (the virtual scene's pair), each sensor's skeleton the SDK-like one or, from depth,
+// the tracker's (at 640x480), calibrated on the first two seconds; and the truth of them.
+Result<VirtualRecording> perform(Exercise e, bool mistake, const PersonVariation& v, double cycles,
+                                 std::uint64_t sensorSeed, bool depth) {
+  ManualClock clock;
+  auto perf = std::make_shared<Performance>(exerciseClip(e, mistake), v);
+  VirtualRoom room(perf, clock);
+  std::array<std::unique_ptr<VirtualKinect>, 2> sensors;
+  std::vector<tracking::BodyTracker> trackers;
+  for (std::size_t i = 0; i < sensors.size(); ++i) {
+    VirtualKinectOptions o;
+    o.placement = *namedPlacement(i == 0 ? "front" : "left45");
+    o.seed = sensorSeed * 131 + i + 1;
+    o.intrinsics = depth ? kinectV1Intrinsics() : demo::halfResolution(kinectV1Intrinsics());
+    sensors[i] = std::make_unique<VirtualKinect>(room, o);
+    if (depth) {
+      tracking::TrackerConfig config;
+      config.intrinsics = o.intrinsics;
+      config.joints = tracking::JointDefinition::Model;  // where the virtual truth puts them
+      auto t = tracking::BodyTracker::create(config);
+      if (!t) return std::unexpected(t.error());
+      trackers.push_back(std::move(*t));
+    }
+  }
+  std::uint64_t frames = 0;
+  const VirtualKinect& front = *sensors[0];
+  while (frames < 30 * 120 &&
+         perf->performanceSeconds(double(front.frameTimeUs(frames)) * 1e-6) <
+             cycles * perf->clipCycleSeconds())
+    ++frames;
+  frames += 15;
+  std::vector<std::array<Skeleton, 2>> seen(frames);
+  std::vector<std::int64_t> times(frames);
+  for (std::uint64_t f = 0; f < frames; ++f) {
+    for (std::size_t i = 0; i < sensors.size(); ++i) {
+      VirtualKinect& k = *sensors[i];
+      k.renderFrame(f);
+      if (depth) {
+        const DepthFrameView view{k.renderer().millimetres(), k.intrinsics(), k.truth().timestampUs,
+                                  static_cast<std::uint32_t>(f)};
+        seen[f][i] = trackers[i].track(view, k.gravity());
+      } else {
+        seen[f][i] = k.sdkSkeleton();
+      }
+    }
+    times[f] = front.frameTimeUs(f);
+  }
   VirtualRecording r;
-  r.skeletons = std::move(front.skeletons);
-  r.truth = repetitionTruth(*front.performance, front.frameTimesUs);
+  Calibrator calibrator(2, kCalibrationFrames);
+  for (std::uint64_t f = 0; f < std::min(frames, kCalibrationFrames); ++f) calibrator.add(seen[f]);
+  auto calibration = calibrator.solve({}, Vec3(-front.gravity().value_or(Vec3(0, -1, 0)).normalized()));
+  if (!calibration) {
+    r.calibrated = false;
+    calibration = trueCalibration(front, *sensors[1]);
+  }
+  VotingSolver voting;
+  voting.configure(2, calibration->limbLengths);
+  r.skeletons.reserve(frames);
+  std::array<Skeleton, 2> inMain;
+  for (const auto& pair : seen) {
+    inMain[0] = pair[0];
+    inMain[1] = transformed(pair[1], calibration->sensorToMain[1]);
+    r.skeletons.push_back(voting.vote(inMain));
+  }
+  r.truth = repetitionTruth(*perf, times);
   return r;
 }
 
 }  // namespace
 
-Result<std::vector<VirtualRepGroup>> evaluateVirtualRepetitions(std::size_t people) {
+Result<std::vector<VirtualRepGroup>> evaluateVirtualRepetitions(std::size_t people, bool depth) {
   std::vector<VirtualRepGroup> groups;
   PersonVariation expertPerson = PersonVariation::fromSeed(1);
   expertPerson.shape.stature = 1.80f;
   for (Exercise e : kExercises) {
     VirtualRepGroup g;
     g.exercise = std::string(exerciseName(e));
-    const VirtualRecording expert = perform(e, false, expertPerson, 2, 1);
-    auto model = expertRepetitions(expert.skeletons);
+    auto expert = perform(e, false, expertPerson, 2, 1, depth);
+    if (!expert) return std::unexpected(expert.error());
+    auto model = expertRepetitions(expert->skeletons);
     if (!model) return fail(model.error().code, g.exercise + ": " + model.error().message);
     g.expertRepetitions = model->repetitions();
     g.phases = model->phases;
@@ -59,7 +138,10 @@ Result<std::vector<VirtualRepGroup>> evaluateVirtualRepetitions(std::size_t peop
       for (bool mistake : {false, true}) {
         // Whole performances of two to four repetitions.
         const double cycles = double(2 + (k + (mistake ? 1 : 0)) % 3);
-        const VirtualRecording rec = perform(e, mistake, v, cycles, (k + 2) * 7 + (mistake ? 1 : 0));
+        auto performed = perform(e, mistake, v, cycles, (k + 2) * 7 + (mistake ? 1 : 0), depth);
+        if (!performed) return std::unexpected(performed.error());
+        const VirtualRecording& rec = *performed;
+        if (!rec.calibrated) ++g.uncalibrated;
         auto counted = countRepetitions(*model, rec.skeletons);
         if (!counted) return fail(counted.error().code, g.exercise + ": " + counted.error().message);
         VirtualRepCheck c;

@@ -3,6 +3,8 @@
 //  - virtual people (drivers/virtual) doing whole performances of each exercise, correct and with
 //    its mistake, counted against a virtual expert's recording and checked against the truth
 //    (repetition_truth.hpp): the count exactly, and each worked angle's range per repetition;
+//    what is counted is what the box counts, the voted skeleton of the front and left45 sensors,
+//    from their SDK-like skeletons or (depth) from their depth images through the tracker;
 //  - real recordings of one repetition per file (UI-PRMD's layout, mXX/{correct,incorrect}/
 //    mXX_sYY_eZZ.txt): k files of one person and movement played one after another are k
 //    repetitions, counted against one repetition of another person.
@@ -28,10 +30,12 @@ struct VirtualRepGroup {
   std::array<bool, kMotionAngleCount> worked{};
   MotionAngles target{};
   std::vector<VirtualRepCheck> checks;
+  std::size_t uncalibrated = 0;  // performances whose calibration was refused (true placement used)
 };
 
 // people: virtual people per exercise, each correct and mistaken.
-Result<std::vector<VirtualRepGroup>> evaluateVirtualRepetitions(std::size_t people);
+Result<std::vector<VirtualRepGroup>> evaluateVirtualRepetitions(std::size_t people,
+                                                                bool depth = false);
 
 struct SequenceCount {
   std::string movement;
