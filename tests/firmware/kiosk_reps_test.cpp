@@ -2,11 +2,12 @@
 // (the expert's recording holds two repetitions), through the FrameLoop as in the kiosk (two
 // skeleton-level virtual Kinects, calibration, voting, grading): the session screen counts
 // "0 of 2", "1 of 2" (and "2 of 2") as they are done, and the result and the session's outcome hold
-// the count and the main joint's range against the expert's.
+// the count, the main joint's range against the expert's, and each repetition's ranges.
 
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -135,6 +136,20 @@ TEST(KioskRepetitions, TheSessionScreenCountsLiveAndTheResultShowsTheCountAndThe
               static_cast<double>(reps.rangeTarget[main]));
   // Another person than the expert, doing it right: within a few tens of degrees of the expert.
   EXPECT_NEAR(reps.reached[main], reps.rangeTarget[main], 25.0f);
+  // Each counted repetition's ranges are kept: their mean is the session's, and an angle the
+  // routine does not work has none.
+  ASSERT_EQ(reps.repetitions().size(), reps.counted);
+  for (std::size_t a = 0; a < kMotionAngleCount; ++a) {
+    float sum = 0;
+    for (const MotionAngles& r : reps.repetitions()) {
+      EXPECT_EQ(std::isnan(r[a]), !reps.worked(a)) << motionAngleName(a);
+      sum += r[a];
+    }
+    if (reps.worked(a)) {
+      EXPECT_NEAR(sum / static_cast<float>(reps.counted), reps.reached[a], 1e-3f)
+          << motionAngleName(a);
+    }
+  }
 
   EXPECT_EQ(screen.result.repetitions, "Repetitions: 2 of 2");
   char range[96];

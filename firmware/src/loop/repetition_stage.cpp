@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace tandem::loop {
 
@@ -56,6 +57,11 @@ void RepetitionStage::close(SessionOutcome& outcome) noexcept {
     r.reached[a] = std::isfinite(reached[a]) ? reached[a] : 0.0f;
   }
   r.mainAngle = static_cast<std::uint8_t>(m->mainAngle);
+  const auto kept = c.repetitions().first(std::min(c.repetitions().size(), store::kRepetitionsKept));
+  r.kept = static_cast<std::uint32_t>(kept.size());
+  for (std::size_t k = 0; k < kept.size(); ++k)
+    for (std::size_t a = 0; a < kMotionAngleCount; ++a)
+      r.perRepetition[k][a] = m->worked[a] ? kept[k].range[a] : std::numeric_limits<float>::quiet_NaN();
 }
 
 }  // namespace tandem::loop
