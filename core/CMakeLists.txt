@@ -30,6 +30,7 @@ add_library(tandem_core
   src/tracking/geodesic_extrema.cpp
   src/tracking/limb_lengths.cpp
   src/tracking/limb_search.cpp
+  src/tracking/forward_reach.cpp
   src/tracking/model_fit.cpp
   src/tracking/sdk_joints.cpp
   src/tracking/joint_smoother.cpp

@@ -35,5 +35,23 @@ TEST(RealTracking, StandingArmActionsFollowTheSdkSkeleton) {
     EXPECT_TRUE(report->joints[j].meanOffsetM.allFinite()) << jointName(j);
 }
 
+// Arms reaching towards the sensor (push, boxing, catch, clap), every person: the hands lie well
+// in front of the torso, where the fit alone left them hanging (46.4 % of wrists and hands within
+// 10 cm); found from the depth in front of the torso, more than half are.
+TEST(RealTracking, HandsReachingTowardsTheSensorAreFound) {
+  REQUIRE_UTD_MHAD();
+  auto sequences = eval::listUtdMhad(dir.string(), {}, {4, 13, 18, 20});
+  ASSERT_TRUE(sequences) << sequences.error().message;
+  ASSERT_EQ(sequences->size(), 32u);
+  auto report = eval::evaluateRealTracking(*sequences);
+  ASSERT_TRUE(report) << report.error().message;
+  std::size_t frames = 0, within = 0;
+  for (const Joint j : {Joint::WristLeft, Joint::HandLeft, Joint::WristRight, Joint::HandRight}) {
+    frames += report->joints[index(j)].frames;
+    within += report->joints[index(j)].within10;
+  }
+  EXPECT_GT(static_cast<double>(within) / static_cast<double>(frames), 0.50);
+}
+
 }  // namespace
 }  // namespace tandem

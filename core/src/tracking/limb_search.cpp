@@ -21,6 +21,8 @@ using namespace detail;
 namespace {
 
 constexpr float kFoldedBackCos = -0.819f;  // cos 145 degrees
+// A hand found in front of the torso this far from the model's hand: the arm is searched for.
+constexpr float kReachMovedM = 0.15f;
 
 // The resting arm in the torso's frame (left, up, forward): straight down, 10 degrees away from
 // the body.
@@ -278,15 +280,23 @@ bool LimbSearch::recoverLimbs(ModelFit& fit, const Segmenter& seg, ModelDepth& v
   const float perSquareM = in_.fx * in_.fy / (z * z) / (fit.pointStride() * fit.pointStride());
   const auto handPoints =
       static_cast<std::size_t>(std::max(8.0f, 0.5f * perSquareM * model.hand * model.hand));
+  // An arm reaching towards the sensor whose model hand lies elsewhere is searched for every
+  // frame: it moves fast (a punch, a push) and nothing else brings it back.
+  bool reaching = false;
+  for (std::size_t a = 0; a < 2; ++a) {
+    reaching_[a] = forwardReach(fit, a, handPoints, reachHand_[a]) &&
+                   (reachHand_[a] - pose.joint[idx(kChains[a].tip)]).norm() > kReachMovedM;
+    reaching = reaching || reaching_[a];
+  }
   std::array<bool, 4> search{};
   bool weak = false;
   for (std::size_t k = 0; k < kChains.size(); ++k) {
-    search[k] = lost(kChains[k]) || (k < 2 && unexplained[k] >= handPoints);
+    search[k] = lost(kChains[k]) || (k < 2 && (unexplained[k] >= handPoints || reaching_[k]));
     weak = weak || search[k];
   }
   // Searching costs a few geodesic passes: a limb that stays weak (hidden behind the body) is
   // searched for every other frame, not every frame.
-  if (!weak || (recoverTick_++ & 1u) != 0) return false;
+  if (!weak || ((recoverTick_++ & 1u) != 0 && !reaching)) return false;
   geodesicExtrema(fit, seg);
   for (std::size_t a = 0; a < 2; ++a)
     if (unexplained[a] >= handPoints && extremaCount_ < extrema_.size())
@@ -357,9 +367,16 @@ bool LimbSearch::recoverChain(ModelFit& fit, const Segmenter& seg, ModelDepth& v
   bool found = false;
   Vec3 bestM = Vec3::Zero(), bestE = Vec3::Zero();
   const Mat3 r = pose.frame();
-  for (std::size_t x = 0; x < extremaCount_; ++x) {
+  // The arm's hand in front of the torso, when found, is tried after the extrema; its best
+  // placement is kept apart (reachScore: the points it explains).
+  const bool reaching = c.arm && reaching_[chain];
+  float reachScore = -1;
+  Vec3 reachM = Vec3::Zero(), reachE = Vec3::Zero();
+  for (std::size_t x = 0; x < extremaCount_ + (reaching ? 1 : 0); ++x) {
+    const bool target = x == extremaCount_;
+    const Vec3& surface = target ? reachHand_[chain] : extrema_[x];
     // The surface point lies a limb's radius in front of the axis, along the view ray.
-    const Vec3 ext = extrema_[x] + extrema_[x].normalized() * r2;
+    const Vec3 ext = surface + surface.normalized() * r2;
     const Vec3 d = ext - s;
     const float dn = d.norm();
     if (dn > reach || dn < 0.1f) continue;
@@ -368,9 +385,9 @@ bool LimbSearch::recoverChain(ModelFit& fit, const Segmenter& seg, ModelDepth& v
     for (std::size_t k = 0; k < kPartCount; ++k) {
       if (k == static_cast<std::size_t>(c.upper) || k == static_cast<std::size_t>(c.lower))
         continue;
-      other = std::min(other, fit.partDistance(k, extrema_[x]));
+      other = std::min(other, fit.partDistance(k, surface));
     }
-    if (other < kNear) continue;
+    if (other < kNear && !target) continue;
     // The last joint (wrist, ankle) a far end's length back towards the root.
     const Vec3 u = d / dn;
     const float de = std::clamp(dn - beyond, 0.05f, l1 + l2 - 1e-3f);
@@ -393,6 +410,14 @@ bool LimbSearch::recoverChain(ModelFit& fit, const Segmenter& seg, ModelDepth& v
           continue;
       }
       const float sc = score(m, e, tipOf(m, e));
+      if (target) {
+        if (sc > reachScore) {
+          reachScore = sc;
+          reachM = m;
+          reachE = e;
+        }
+        continue;
+      }
       if (sc > best) {
         best = sc;
         bestM = m;
@@ -406,6 +431,17 @@ bool LimbSearch::recoverChain(ModelFit& fit, const Segmenter& seg, ModelDepth& v
   // the torso and thigh drawn beside them, so it cannot score clearly better: the resting arm, as
   // placed on a new person, is one more placement where it explains no fewer points than the
   // current one, judged by the depth.
+  // The reaching arm is taken where it explains more of the arm's points than the current one:
+  // those in front of the torso lie beyond every other part, so the whole body's agreement is not
+  // asked (the torso drawn behind a foreshortened arm covers the same cells either way).
+  if (reaching && reachScore > current) {
+    pose.joint[mid] = reachM;
+    pose.joint[end] = reachE;
+    pose.joint[tip] = tipOf(reachM, reachE);
+    pose.localDir[mid] = r.transpose() * (reachM - s).normalized();
+    pose.localDir[end] = r.transpose() * (reachE - reachM).normalized();
+    return true;
+  }
   const Vec3 down = r * restingArm(chain == 0);
   const Vec3 restM = s + down * l1, restE = restM + down * l2;
   const bool rest = c.arm && score(restM, restE, tipOf(restM, restE)) >= current;

@@ -8,7 +8,9 @@
 //    contradicts, an arm whose depth the model leaves unexplained, or an arm whose forearm is
 //    folded back onto its upper arm, searched for the same way (two-bone inverse kinematics to an
 //    extremum, the bend scored on the depth; for an arm, the resting arm too) and replaced only
-//    where the whole body drawn with it agrees better with the measured depth.
+//    where the whole body drawn with it agrees better with the measured depth; an arm reaching
+//    towards the sensor (a hand's worth of points well in front of the torso, its hand far from
+//    them) is placed on the farthest of those points wherever that explains more of its points.
 // \context configure() allocates every buffer; the rest allocates nothing. One per tracker.
 
 #include <algorithm>
@@ -64,6 +66,11 @@ class LimbSearch {
   void pointLimbsAtExtrema(ModelFit& fit) noexcept;
   bool recoverChain(ModelFit& fit, const Segmenter& seg, ModelDepth& view,
                     std::size_t chain) noexcept;
+  // An arm (0 left, 1 right) reaching towards the sensor: at least minPoints of the person's
+  // points lie well in front of the torso on the arm's side within its reach; `hand` is the
+  // farthest of them from the shoulder (forward_reach.cpp).
+  bool forwardReach(const ModelFit& fit, std::size_t arm, std::size_t minPoints,
+                    Vec3& hand) const noexcept;
   // The grid cells a limb from root through joints covers, widened by its radius.
   GridBox gridBox(const Segmenter& seg, const Vec3& root, const std::array<Vec3, 3>& joints,
                   float radius) const noexcept;
@@ -88,6 +95,9 @@ class LimbSearch {
   std::vector<std::size_t> pieceSize_;  // cells per piece
   std::array<Vec3, 8> extrema_{};
   std::size_t extremaCount_ = 0;
+  // Per arm, this frame's hand in front of the torso (forwardReach()), when one was found.
+  std::array<Vec3, 2> reachHand_{};
+  std::array<bool, 2> reaching_{};
   // Limb recovery: the points within reach of one limb and their distance to the rest of the body.
   std::vector<std::int32_t> near_;
   std::vector<float> nearOther_;
