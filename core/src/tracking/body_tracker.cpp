@@ -9,6 +9,7 @@
 #include <cstdint>
 
 #include "body_tracker_parts.hpp"
+#include "core/tracking/sdk_elbows.hpp"
 
 namespace tandem::tracking {
 
@@ -161,10 +162,11 @@ void BodyTracker::decideStates() noexcept {
   // wherever the model puts them (the model's hand inside the view, on a forearm whose points run
   // to the image's edge, is a guess).
   const std::array<bool, kJointCount> cut = cutByTheView(reach);
-  const std::array<Vec3, kJointCount> reported =
+  std::array<Vec3, kJointCount> reported =
       config_.joints == JointDefinition::KinectSdk
           ? sdkJoints(pose.joint, model, pose.left, pose.up, pose.fwd)
           : pose.joint;
+  if (config_.joints == JointDefinition::KinectSdk) placeElbowsAsTheSdk(reported);
   for (std::size_t j = 0; j < kJointCount; ++j) {
     const auto ev = view_.evidence(pose.joint[j], model.jointDepth(j), kJointParts[j],
                                    kJointParts[j] & kLegOverlap, seg_, reach, config_.agreement);
