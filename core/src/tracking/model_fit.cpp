@@ -16,6 +16,15 @@ namespace tandem::tracking {
 
 using namespace detail;
 
+namespace {
+
+// The upright prior's weight against the torso points' (fitTorso). Chosen on UTD-MHAD
+// (doc/tuning.md): 0.02 on subjects 3-4, 0.05 on subjects 1-2; the smaller is kept, as it gives
+// up less where a person bends (sit to stand, a lunge).
+constexpr float kUprightPrior = 0.02f;
+
+}  // namespace
+
 void ModelFit::configure(const Intrinsics& in, std::size_t maxPoints, float outlierM) {
   in_ = in;
   maxPoints_ = maxPoints;
@@ -163,6 +172,14 @@ bool ModelFit::fitTorso(const Segmenter& seg) noexcept {
     const float w = weight(dist_[i]);
     h += w * (modelPoint(points_[i]) - cc) * (points_[i] - pc).transpose();
   }
+  // The upright prior: what the depth leaves open about the torso's tilt (a cylinder's visible
+  // half rolls along its own curvature, arm and leg points beside it pull) drifted frame after
+  // frame (a walk on UTD-MHAD: 30 degrees in half a second, the SDK's trunk upright). Two pairs a
+  // half torso above and below its centre map the model's axis onto the vertical, weighted
+  // kUprightPrior of the points' total weight: the points win wherever they show a bend.
+  const float half = 0.5f * len;
+  h += (2.0f * kUprightPrior * static_cast<float>(wsum) * half * half) * pose_.up *
+       seg.up().transpose();
   Eigen::JacobiSVD<Mat3> svd(h, Eigen::ComputeFullU | Eigen::ComputeFullV);
   Mat3 rot = svd.matrixV() * svd.matrixU().transpose();
   if (rot.determinant() < 0) {
