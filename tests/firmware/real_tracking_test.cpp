@@ -35,5 +35,19 @@ TEST(RealTracking, StandingArmActionsFollowTheSdkSkeleton) {
     EXPECT_TRUE(report->joints[j].meanOffsetM.allFinite()) << jointName(j);
 }
 
+// A walk on the spot (subjects 1-2): the torso seen from the front, arms and legs swinging
+// beside it, leaves its tilt to the fit; it must not drift (it leaned 30 degrees in half a
+// second, the torso's frame-to-frame noise 2.3 cm against the SDK's 0.15 cm).
+TEST(RealTracking, AWalkingTorsoStaysUpright) {
+  REQUIRE_UTD_MHAD();
+  auto sequences = eval::listUtdMhad(dir.string(), {1, 2}, {23});
+  ASSERT_TRUE(sequences) << sequences.error().message;
+  ASSERT_EQ(sequences->size(), 4u);
+  auto report = eval::evaluateRealTracking(*sequences);
+  ASSERT_TRUE(report) << report.error().message;
+  EXPECT_LT(report->jitter.torsoM, 0.01);
+  EXPECT_GT(report->all.ratio(), 0.78);
+}
+
 }  // namespace
 }  // namespace tandem
