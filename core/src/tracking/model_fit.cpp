@@ -176,7 +176,8 @@ bool ModelFit::fitTorso(const Segmenter& seg) noexcept {
   // half rolls along its own curvature, arm and leg points beside it pull) drifted frame after
   // frame (a walk on UTD-MHAD: 30 degrees in half a second, the SDK's trunk upright). Two pairs a
   // half torso above and below its centre map the model's axis onto the vertical, weighted
-  // kUprightPrior of the points' total weight: the points win wherever they show a bend.
+  // kUprightPrior of the points' total weight: points that show a bend outweigh it, though a
+  // trunk bent forward is still pulled a little towards upright (doc/tuning.md).
   const float half = 0.5f * len;
   h += (2.0f * kUprightPrior * static_cast<float>(wsum) * half * half) * pose_.up *
        seg.up().transpose();
