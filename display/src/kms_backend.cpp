@@ -24,7 +24,6 @@
 namespace tandem::display {
 namespace {
 
-using Clock = std::chrono::steady_clock;
 // How often the connector's state is read while all is well (cheap: no probe, no allocation).
 constexpr auto kProbeInterval = std::chrono::seconds(1);
 
@@ -47,7 +46,7 @@ struct KmsBackend::State final : ScanoutBuffers {
 
   bool connected = true;
   bool dropped = false;  // the last present() dropped its frame behind an overdue flip
-  Clock::time_point lastProbe{};
+  MonotonicTime lastProbe{};
   std::uint64_t unplugs = 0, failedWhileUnplugged = 0;
 
   ~State() override;
@@ -185,7 +184,7 @@ Result<std::unique_ptr<KmsBackend>> KmsBackend::create(const KmsConfig& config) 
     return fail(ErrorCode::Io, egl::lastError("eglCreateContext(GLES2)"));
   s.scanout = std::make_unique<Scanout>(s.drm, s, s.makeCommit());
   if (auto ok = s.makeSurfaces(); !ok) return std::unexpected(ok.error());
-  s.lastProbe = Clock::now();
+  s.lastProbe = monotonicNow();
   return b;
 }
 
@@ -204,7 +203,7 @@ Result<void> KmsBackend::beginFrame() {
 
 Result<void> KmsBackend::present() {
   State& s = *s_;
-  const auto now = Clock::now();
+  const auto now = monotonicNow();
   s.dropped = false;
   // Unplug and replug: read the connector now and then, cheaply.
   if (now - s.lastProbe >= kProbeInterval) {
@@ -252,7 +251,7 @@ int KmsBackend::completionFd() const noexcept {
 }
 
 Result<void> KmsBackend::onCompletionReady() {
-  if (const int rc = s_->scanout->handleEvents(Clock::now()); rc != 0) {
+  if (const int rc = s_->scanout->handleEvents(monotonicNow()); rc != 0) {
     return fail(ErrorCode::Io,
                 "reading the flip events of " + s_->dev.path + ": " + std::strerror(-rc));
   }
@@ -260,7 +259,7 @@ Result<void> KmsBackend::onCompletionReady() {
 }
 
 bool KmsBackend::presentPending() const noexcept {
-  return s_->scanout->pending(Clock::now());
+  return s_->scanout->pending(monotonicNow());
 }
 
 bool KmsBackend::presentDropped() const noexcept {

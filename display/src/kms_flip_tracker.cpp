@@ -2,7 +2,7 @@
 
 namespace tandem::display {
 
-std::uint64_t FlipTracker::submitted(Buffer next, Clock::time_point now) noexcept {
+std::uint64_t FlipTracker::submitted(Buffer next, MonotonicTime now) noexcept {
   next_ = next;
   serial_ = ++lastSerial_;  // never 0: 0 marks "no flip" in the event's user data
   submittedAt_ = now;

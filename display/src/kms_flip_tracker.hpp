@@ -15,11 +15,12 @@
 #include <chrono>
 #include <cstdint>
 
+#include "core/base/clock.hpp"
+
 namespace tandem::display {
 
 class FlipTracker {
  public:
-  using Clock = std::chrono::steady_clock;
   using Buffer = void*;  // a locked gbm_bo in the backend; any non-null token in tests
 
   // What the caller must give back to EGL now (null entries: nothing).
@@ -39,7 +40,7 @@ class FlipTracker {
   explicit FlipTracker(std::chrono::milliseconds timeout) noexcept : timeout_(timeout) {}
 
   // A flip to `next` was accepted by the kernel at `now`; returns the serial it must carry.
-  std::uint64_t submitted(Buffer next, Clock::time_point now) noexcept;
+  std::uint64_t submitted(Buffer next, MonotonicTime now) noexcept;
   // The flip with this serial is on screen (its event or its fence): returns the buffer it
   // replaced, to be released; nothing for a stray serial.
   Released completed(std::uint64_t serial, bool byFence = false) noexcept;
@@ -52,14 +53,14 @@ class FlipTracker {
 
   bool inFlight() const noexcept { return next_ != nullptr; }
   // In flight and past its timeout at `now`; counted once per flip by noteOverdue().
-  bool overdue(Clock::time_point now) const noexcept {
+  bool overdue(MonotonicTime now) const noexcept {
     return next_ != nullptr && now - submittedAt_ >= timeout_;
   }
   void noteOverdue() noexcept;
   std::uint64_t inFlightSerial() const noexcept { return serial_; }
   // The serial the next submitted() will return (to put in the commit's user data).
   std::uint64_t nextSerial() const noexcept { return lastSerial_ + 1; }
-  Clock::time_point submittedAt() const noexcept { return submittedAt_; }
+  MonotonicTime submittedAt() const noexcept { return submittedAt_; }
   Buffer onScreen() const noexcept { return onScreen_; }
   Buffer pendingBuffer() const noexcept { return next_; }
   const Counters& counters() const noexcept { return counters_; }
@@ -70,7 +71,7 @@ class FlipTracker {
   Buffer next_ = nullptr;  // the flip in flight, if any
   std::uint64_t serial_ = 0;
   std::uint64_t lastSerial_ = 0;
-  Clock::time_point submittedAt_{};
+  MonotonicTime submittedAt_{};
   bool timeoutCounted_ = false;
   Counters counters_;
 };

@@ -54,7 +54,7 @@ void Scanout::onFlipEvent(std::uint64_t serial) noexcept {
   if (ours) closeFence();
 }
 
-int Scanout::handleEvents(Clock::time_point now) noexcept {
+int Scanout::handleEvents(MonotonicTime now) noexcept {
   drmEventContext events{};
   events.version = 2;
   events.page_flip_handler = onPageFlip;
@@ -81,7 +81,7 @@ void Scanout::dropBuffers() noexcept {
   needModeset_ = true;
 }
 
-Scanout::Outcome Scanout::present(bool connected, Clock::time_point now) noexcept {
+Scanout::Outcome Scanout::present(bool connected, MonotonicTime now) noexcept {
   (void)handleEvents(now);  // a late event is taken here too, if the loop did not poll for it
   if (tracker_.inFlight()) {
     if (tracker_.overdue(now)) tracker_.noteOverdue();

@@ -31,7 +31,6 @@ class ScanoutBuffers {
 
 class Scanout {
  public:
-  using Clock = FlipTracker::Clock;
   // No event in this long: the flip is overdue (presentPending() goes false so the loop goes on
   // drawing; those frames are dropped until the flip completes). 250 ms is six refreshes at the
   // slowest mode a screen offers (24 Hz), far beyond any healthy flip, and short enough that a
@@ -65,12 +64,12 @@ class Scanout {
   void setCommit(std::unique_ptr<ScanoutCommit> commit) noexcept;
   void requestModeset() noexcept { needModeset_ = true; }
   // The frame just drawn: shown (modeset or flip submitted), or dropped.
-  Outcome present(bool connected, Clock::time_point now) noexcept;
+  Outcome present(bool connected, MonotonicTime now) noexcept;
   // Handles the events waiting on the DRM descriptor (and an overdue flip's out-fence); never
   // blocks. 0 or -errno of a failed read.
-  int handleEvents(Clock::time_point now) noexcept;
+  int handleEvents(MonotonicTime now) noexcept;
   // A flip in flight and not yet overdue.
-  bool pending(Clock::time_point now) const noexcept {
+  bool pending(MonotonicTime now) const noexcept {
     return tracker_.inFlight() && !tracker_.overdue(now);
   }
   // The surfaces are being destroyed: every buffer is given back; later events are stray.

@@ -20,7 +20,6 @@ namespace tandem::display {
 namespace {
 
 using namespace std::chrono_literals;
-using Clock = Scanout::Clock;
 using Shown = Scanout::Shown;
 
 constexpr std::uint32_t kFbProp = 31, kOutFenceProp = 47;
@@ -107,7 +106,7 @@ struct Rig {
 };
 
 // The first frame sets the mode, the second is flipped to and is then in flight.
-bool modesetThenFlip(Rig& r, Clock::time_point t) {
+bool modesetThenFlip(Rig& r, MonotonicTime t) {
   return r.scanout.present(true, t).shown == Shown::ModeSet &&
          r.scanout.present(true, t).shown == Shown::Flipped;
 }
@@ -116,7 +115,7 @@ class Flip : public ::testing::TestWithParam<bool> {};  // param: atomic
 
 TEST_P(Flip, FirstFrameSetsTheModeThenEachFrameFlipsAndReleasesOnItsEvent) {
   Rig r(GetParam());
-  const auto t0 = Clock::now();
+  const auto t0 = monotonicNow();
   ASSERT_EQ(r.scanout.present(true, t0).shown, Shown::ModeSet);
   EXPECT_EQ(r.drm.lastModesetFb, FakeBuffers::fbOf(0));
   EXPECT_FALSE(r.scanout.pending(t0));
@@ -146,7 +145,7 @@ TEST_P(Flip, FirstFrameSetsTheModeThenEachFrameFlipsAndReleasesOnItsEvent) {
 
 TEST_P(Flip, ALateEventAfterTheTimeoutCompletesTheFlipAndNothingIsReleasedEarly) {
   Rig r(GetParam());
-  const auto t0 = Clock::now();
+  const auto t0 = monotonicNow();
   ASSERT_TRUE(modesetThenFlip(r, t0));
 
   const auto late = t0 + Scanout::kFlipTimeout + 50ms;
@@ -175,7 +174,7 @@ TEST_P(Flip, ALateEventAfterTheTimeoutCompletesTheFlipAndNothingIsReleasedEarly)
 
 TEST_P(Flip, AnEventForNoFlipInFlightIsIgnored) {
   Rig r(GetParam());
-  const auto t0 = Clock::now();
+  const auto t0 = monotonicNow();
   ASSERT_TRUE(modesetThenFlip(r, t0));
   const std::uint64_t serial = r.scanout.tracker().inFlightSerial();
   r.drm.sendEvent(serial + 1000);  // not ours
@@ -196,7 +195,7 @@ TEST_P(Flip, AnEventForNoFlipInFlightIsIgnored) {
 // lost once, and an event that comes at last still completes it on live state.
 TEST_P(Flip, AFlipEventThatNeverComesSetsNoModeAndKeepsDroppingFrames) {
   Rig r(GetParam());
-  const auto t0 = Clock::now();
+  const auto t0 = monotonicNow();
   ASSERT_TRUE(modesetThenFlip(r, t0));
   const std::uint64_t serial = r.scanout.tracker().inFlightSerial();
   const std::uint64_t modesets = r.drm.modesets, ioctls = r.drm.ioctls;
@@ -221,7 +220,7 @@ TEST_P(Flip, AFlipEventThatNeverComesSetsNoModeAndKeepsDroppingFrames) {
 
 TEST_P(Flip, ARefusedFlipGivesItsBufferBackAndKeepsTheScreen) {
   Rig r(GetParam());
-  const auto t0 = Clock::now();
+  const auto t0 = monotonicNow();
   ASSERT_EQ(r.scanout.present(true, t0).shown, Shown::ModeSet);
   r.drm.refuseNext = -EINVAL;
   const Scanout::Outcome out = r.scanout.present(true, t0);
@@ -234,7 +233,7 @@ TEST_P(Flip, ARefusedFlipGivesItsBufferBackAndKeepsTheScreen) {
 
 TEST_P(Flip, NothingIsSwappedOrCommittedWhileUnplugged) {
   Rig r(GetParam());
-  const auto t0 = Clock::now();
+  const auto t0 = monotonicNow();
   ASSERT_EQ(r.scanout.present(true, t0).shown, Shown::ModeSet);
   const std::uint64_t ioctls = r.drm.ioctls, swaps = r.buffers.swaps;
   EXPECT_EQ(r.scanout.present(false, t0).shown, Shown::DroppedUnplugged);
@@ -245,7 +244,7 @@ TEST_P(Flip, NothingIsSwappedOrCommittedWhileUnplugged) {
 
 TEST_P(Flip, DroppingTheSurfacesGivesEveryBufferBackAndLaterEventsAreStray) {
   Rig r(GetParam());
-  const auto t0 = Clock::now();
+  const auto t0 = monotonicNow();
   ASSERT_TRUE(modesetThenFlip(r, t0));
   r.scanout.dropBuffers();
   EXPECT_EQ(r.buffers.lockedCount(), 0);
@@ -263,7 +262,7 @@ TEST_P(Flip, APresentedFrameAllocatesNothing) {
   if (!::tandem::test::allocationCountingAvailable())
     GTEST_SKIP() << "allocation counting is off under AddressSanitizer";
   Rig r(GetParam(), GetParam());
-  auto t = Clock::now();
+  auto t = monotonicNow();
   ASSERT_EQ(r.scanout.present(true, t).shown, Shown::ModeSet);
   for (int i = 0; i < 8; ++i) {  // warm-up
     ASSERT_EQ(r.scanout.present(true, t).shown, Shown::Flipped);
@@ -296,7 +295,7 @@ INSTANTIATE_TEST_SUITE_P(LegacyAndAtomic, Flip, ::testing::Bool(),
 
 TEST(AtomicFlip, TheRequestIsLaidOutOnceAndCarriesTheFramebufferAndTheSerial) {
   Rig r(true, true);
-  const auto t0 = Clock::now();
+  const auto t0 = monotonicNow();
   ASSERT_EQ(r.scanout.present(true, t0).shown, Shown::ModeSet);
   EXPECT_EQ(r.drm.lastAtomicFlags, static_cast<std::uint32_t>(DRM_MODE_ATOMIC_ALLOW_MODESET));
   EXPECT_EQ(r.drm.lastAtomicObjects, 3u);  // connector, CRTC, plane
@@ -311,7 +310,7 @@ TEST(AtomicFlip, TheRequestIsLaidOutOnceAndCarriesTheFramebufferAndTheSerial) {
 
 TEST(AtomicFlip, WithoutOutFencePtrTheFlipIsThePlaneAlone) {
   Rig r(true, false);
-  const auto t0 = Clock::now();
+  const auto t0 = monotonicNow();
   ASSERT_TRUE(modesetThenFlip(r, t0));
   EXPECT_EQ(r.drm.lastAtomicObjects, 1u);
   EXPECT_FALSE(r.scanout.outFenceHeld());
@@ -319,7 +318,7 @@ TEST(AtomicFlip, WithoutOutFencePtrTheFlipIsThePlaneAlone) {
 
 TEST(AtomicFlip, TheOutFenceIsHeldUntilTheFlipCompletesThenClosed) {
   Rig r(true, true);
-  const auto t0 = Clock::now();
+  const auto t0 = monotonicNow();
   ASSERT_TRUE(modesetThenFlip(r, t0));
   const int fence = r.drm.lastFence;
   ASSERT_TRUE(fdOpen(fence));
@@ -332,7 +331,7 @@ TEST(AtomicFlip, TheOutFenceIsHeldUntilTheFlipCompletesThenClosed) {
 
 TEST(AtomicFlip, AnOverdueFlipWhoseFenceSignalledIsCompletedByTheFence) {
   Rig r(true, true);
-  const auto t0 = Clock::now();
+  const auto t0 = monotonicNow();
   ASSERT_TRUE(modesetThenFlip(r, t0));
   const std::uint64_t serial = r.scanout.tracker().inFlightSerial();
   r.drm.vblank(false);  // scanned out, fence signalled, the event late

@@ -71,7 +71,7 @@ class FakeKmsBackend final : public display::Backend {
     const bool wedged = wedged_.load();
     if (wedged && flipsBeforeWedge_ == kNone) flipsBeforeWedge_ = drm_.flips;
     if (modesetThread_ == std::thread::id{}) modesetThread_ = std::this_thread::get_id();
-    const auto out = scanout_.present(true, display::Scanout::Clock::now());
+    const auto out = scanout_.present(true, monotonicNow());
     dropped_ = out.shown == display::Scanout::Shown::DroppedPending;
     if (out.shown == display::Scanout::Shown::Failed) return fail(ErrorCode::Io, out.what);
     if (!wedged) drm_.vblank();
@@ -79,12 +79,12 @@ class FakeKmsBackend final : public display::Backend {
   }
   int completionFd() const noexcept override { return drm_.eventFd(); }
   Result<void> onCompletionReady() override {
-    if (scanout_.handleEvents(display::Scanout::Clock::now()) != 0)
+    if (scanout_.handleEvents(monotonicNow()) != 0)
       return fail(ErrorCode::Io, "events");
     return {};
   }
   bool presentPending() const noexcept override {
-    return scanout_.pending(display::Scanout::Clock::now());
+    return scanout_.pending(monotonicNow());
   }
   bool presentDropped() const noexcept override { return dropped_; }
 

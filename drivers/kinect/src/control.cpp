@@ -22,7 +22,7 @@ Result<std::size_t> CameraControl::command(Opcode op, std::span<const std::uint1
   if (rc < 0) return std::unexpected(usbFailure(rc, bus_));
   if (static_cast<std::size_t>(rc) != len) return fail(ErrorCode::Io, "Kinect command cut short");
   // facts §2.1: read until the reply is neither empty nor 512 bytes of junk; finite deadline.
-  const auto deadline = Clock::now() + timeout_;
+  const auto deadline = monotonicNow() + timeout_;
   std::array<std::byte, kReplyBufferBytes> reply{};
   for (;;) {
     rc = libusb_control_transfer(h_, kRequestTypeIn, 0, 0, 0,
@@ -39,7 +39,7 @@ Result<std::size_t> CameraControl::command(Opcode op, std::span<const std::uint1
       return fail(ErrorCode::Io,
                   std::string("Kinect at ") + bus_ + ": " + replyStatusName(check.status));
     }
-    if (Clock::now() > deadline) {
+    if (monotonicNow() > deadline) {
       char opName[8];
       std::snprintf(opName, sizeof opName, "0x%02x", static_cast<unsigned>(op));
       return fail(ErrorCode::Timeout,

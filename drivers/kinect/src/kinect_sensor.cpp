@@ -11,7 +11,6 @@
 
 namespace tandem::kinect {
 
-using detail::Clock;
 using detail::usbError;
 using detail::usbFailure;
 
@@ -139,7 +138,7 @@ void KinectSensor::goDisconnected(const char* why) noexcept {
   haveGravity_.store(false, std::memory_order_release);
   state_.store(SensorState::Disconnected);
   setFault(std::string("unplugged: the Kinect at ") + bus_ + " went away (" + why + ")");
-  nextReconnect_ = Clock::now() + options_.reconnectEvery;
+  nextReconnect_ = monotonicNow() + options_.reconnectEvery;
 }
 
 // Called with the handles open and no stream running.
@@ -352,7 +351,7 @@ Result<void> KinectSensor::setLed(Led led) {
 
 // ---- upkeep on the event thread ---------------------------------------------------------------
 
-void KinectSensor::maintain(Clock::time_point now) noexcept {
+void KinectSensor::maintain(MonotonicTime now) noexcept {
   std::unique_lock lock(controlMutex_, std::try_to_lock);
   if (!lock.owns_lock()) return;  // a control call is running: never wait on the event thread
 
@@ -403,7 +402,7 @@ void KinectSensor::maintain(Clock::time_point now) noexcept {
   }
 }
 
-void KinectSensor::maintainStream(Clock::time_point now) noexcept {
+void KinectSensor::maintainStream(MonotonicTime now) noexcept {
   if (pool_) {
     // A refused resubmission leaves a transfer idle: put it back rather than let the pool shrink.
     const int before = pool_->size() - pool_->inFlight();

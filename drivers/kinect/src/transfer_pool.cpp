@@ -70,10 +70,10 @@ void TransferPool::cancel() noexcept {
 
 bool TransferPool::waitIdle(libusb_context* ctx, bool onEventThread,
                             std::chrono::milliseconds limit) noexcept {
-  const auto deadline = Clock::now() + limit;
+  const auto deadline = monotonicNow() + limit;
   if (onEventThread) {
     while (inFlight() > 0) {
-      if (Clock::now() > deadline) return false;
+      if (monotonicNow() > deadline) return false;
       timeval tv{0, 10000};
       libusb_handle_events_timeout_completed(ctx, &tv, nullptr);
     }

@@ -9,7 +9,6 @@
 
 namespace tandem::kinect {
 
-using detail::Clock;
 using detail::usbError;
 
 namespace {
@@ -53,10 +52,10 @@ UsbContext::~UsbContext() {
   // Pools still waiting for their transfers: give the kernel a last chance, then keep them for
   // good. Freeing them would hand memory the kernel may still write to the allocator; closing
   // their handles would leave libusb callbacks pointing at freed pools.
-  const auto deadline = Clock::now() + std::chrono::seconds(2);
+  const auto deadline = monotonicNow() + std::chrono::seconds(2);
   for (;;) {
     std::erase_if(pools_, [](const auto& p) { return p->idle(); });
-    if (pools_.empty() || Clock::now() > deadline) break;
+    if (pools_.empty() || monotonicNow() > deadline) break;
     timeval tv{0, 10000};
     libusb_handle_events_timeout_completed(ctx_, &tv, nullptr);
   }
@@ -80,7 +79,7 @@ void UsbContext::run() {
   while (!quit_.load(std::memory_order_relaxed)) {
     timeval tv{0, 20000};
     libusb_handle_events_timeout_completed(ctx_, &tv, nullptr);
-    const auto now = Clock::now();
+    const auto now = monotonicNow();
     {
       std::lock_guard lock(sensorsMutex_);
       for (auto* s : sensors_) s->maintain(now);

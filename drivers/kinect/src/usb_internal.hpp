@@ -1,5 +1,5 @@
 #pragma once
-// What the files of the libusb transport share: error mapping, port paths, clocks, and the open
+// What the files of the libusb transport share: error mapping, port paths, and the open
 // camera/motor handle that several owners may hold.
 
 #include <libusb.h>
@@ -13,7 +13,6 @@
 
 namespace tandem::kinect::detail {
 
-using Clock = std::chrono::steady_clock;
 
 unsigned timeoutMs(std::chrono::milliseconds t) noexcept;
 std::string usbError(int rc);

@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "app/kiosk_display.hpp"
+#include "core/base/clock.hpp"
 #include "display/samples.hpp"
 
 namespace tandem::app {
@@ -66,8 +67,8 @@ Result<void> showSampleScreens(const display::KmsConfig& kms,
   for (const auto& [name, screen] : display::sampleScreens()) {
     std::printf("%s\n", name.c_str());
     std::fflush(stdout);
-    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
-    while (std::chrono::steady_clock::now() < until) {
+    const auto until = monotonicNow() + std::chrono::duration<double>(seconds);
+    while (monotonicNow() < until) {
       // The last frame's flip: wait for its event on the DRM descriptor (as the frame loop does
       // with its sensors beside it), at most a refresh at a time.
       if (b.presentPending()) {

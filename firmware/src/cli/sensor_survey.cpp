@@ -6,12 +6,11 @@
 #include <thread>
 
 #include "cli/json.hpp"
+#include "core/base/clock.hpp"
 
 namespace tandem::cli {
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
 
 const char* stateName(SensorState s) {
   switch (s) {
@@ -39,7 +38,7 @@ double streamDevices(std::vector<AttachedKinect>& devices, double seconds, bool&
       ok = false;
     }
   }
-  const auto t0 = Clock::now();
+  const auto t0 = monotonicNow();
   const auto limit =
       seconds > 0.0 ? std::chrono::duration<double>(seconds) : std::chrono::duration<double>(5.0);
   for (;;) {
@@ -49,12 +48,12 @@ double streamDevices(std::vector<AttachedKinect>& devices, double seconds, bool&
       if (d.sensor->takeLatest(d.frame)) d.haveFrame = true;
       allHaveFrame = allHaveFrame && (d.haveFrame || !d.error.empty());
     }
-    const auto elapsed = Clock::now() - t0;
+    const auto elapsed = monotonicNow() - t0;
     if (elapsed >= limit) break;
     if (seconds <= 0.0 && allHaveFrame) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
-  const double streamed = std::chrono::duration<double>(Clock::now() - t0).count();
+  const double streamed = std::chrono::duration<double>(monotonicNow() - t0).count();
   for (auto& d : devices) {
     if (d.sensor) d.sensor->stop();
   }

@@ -54,7 +54,7 @@ int SteadyClock::wait(std::span<pollfd> fds, std::int64_t deadlineUs) noexcept {
 
 bool SteadyClock::sleepUntil(int, std::int64_t us, const std::atomic<bool>& stop) noexcept {
   std::unique_lock lock(mutex_);
-  const auto until = std::chrono::steady_clock::now() + std::chrono::microseconds(us - nowUs());
+  const auto until = monotonicNow() + std::chrono::microseconds(us - nowUs());
   cv_.wait_until(lock, until, [&] { return stop.load() || nowUs() >= us; });
   return !stop.load();
 }

@@ -1,7 +1,6 @@
 #include "service/log_queue.hpp"
 
 #include <systemd/sd-journal.h>
-#include <time.h>
 
 #include <bit>
 #include <cinttypes>
@@ -52,12 +51,6 @@ std::string formatRecord(const LogRecord& r) {
 LogQueue::LogQueue(std::size_t capacity)
     : ring_(std::make_unique<LogRecord[]>(std::bit_ceil(std::max<std::size_t>(capacity, 2)))),
       mask_(std::bit_ceil(std::max<std::size_t>(capacity, 2)) - 1) {}
-
-std::int64_t LogQueue::nowUs() noexcept {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000 + ts.tv_nsec / 1000;
-}
 
 LogRecord* LogQueue::claim() noexcept {
   const std::uint64_t tail = tail_.load(std::memory_order_relaxed);

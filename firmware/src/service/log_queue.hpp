@@ -22,6 +22,8 @@
 #include <thread>
 #include <type_traits>
 
+#include "core/base/clock.hpp"
+
 namespace tandem::service {
 
 enum class LogLevel : std::uint8_t {  // syslog priorities, as the journal takes them
@@ -62,7 +64,7 @@ class LogQueue {
     static_assert(sizeof...(A) <= 4, "at most four arguments");
     LogRecord* r = claim();
     if (r == nullptr) return false;
-    r->timeUs = nowUs();
+    r->timeUs = monotonicNowUs();
     r->level = level;
     r->format = format;
     r->argCount = static_cast<std::uint8_t>(sizeof...(A));
@@ -82,7 +84,6 @@ class LogQueue {
   }
 
  private:
-  static std::int64_t nowUs() noexcept;
   LogRecord* claim() noexcept;
   void publish() noexcept;
 

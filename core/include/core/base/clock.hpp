@@ -16,10 +16,16 @@ namespace tandem {
 // A deadline that never comes.
 inline constexpr std::int64_t kNever = std::numeric_limits<std::int64_t>::max();
 
+// CLOCK_MONOTONIC as a std::chrono time point, for deadlines that are sums of std::chrono durations
+// (the Kinect driver's retries and timeouts, the KMS backend's probes and page-flip ages: their
+// units checked by the type) or that a condition variable waits for. monotonicNowUs() below is the
+// same clock's count, so a deadline and a frame stamp agree.
+using MonotonicTime = std::chrono::steady_clock::time_point;
+inline MonotonicTime monotonicNow() noexcept { return std::chrono::steady_clock::now(); }
+
 // CLOCK_MONOTONIC: real time, also when a simulated clock runs the loop.
 inline std::int64_t monotonicNowNs() noexcept {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::steady_clock::now().time_since_epoch())
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(monotonicNow().time_since_epoch())
       .count();
 }
 inline std::int64_t monotonicNowUs() noexcept { return monotonicNowNs() / 1000; }

@@ -18,6 +18,7 @@
 #include <thread>
 #include <vector>
 
+#include "core/base/clock.hpp"
 #include "core/result.hpp"
 #include "core/sensor.hpp"
 #include "kinect/pairing.hpp"
@@ -185,8 +186,8 @@ class KinectSensor final : public FrameSource {
   void readDepthParameters();
   void noteIdentity(const std::string& serial);
   Result<void> probeCamera();
-  void maintain(std::chrono::steady_clock::time_point now) noexcept;  // event thread
-  void maintainStream(std::chrono::steady_clock::time_point now) noexcept;
+  void maintain(MonotonicTime now) noexcept;  // event thread
+  void maintainStream(MonotonicTime now) noexcept;
   void setFault(std::string why);
   Result<MotorState> readMotorStateLocked();
   // depth_stream.cpp
@@ -256,10 +257,10 @@ class KinectSensor final : public FrameSource {
   std::atomic<bool> dead_{false};
   std::atomic<bool> haveGravity_{false};
   std::array<std::atomic<float>, 3> gravity_{};
-  std::chrono::steady_clock::time_point nextMotor_{};
-  std::chrono::steady_clock::time_point nextReconnect_{};
-  std::chrono::steady_clock::time_point nextProbe_{};
-  std::chrono::steady_clock::time_point nextStallRestart_{};
+  MonotonicTime nextMotor_{};
+  MonotonicTime nextReconnect_{};
+  MonotonicTime nextProbe_{};
+  MonotonicTime nextStallRestart_{};
   std::uint64_t framesAtStall_ = 0;  // a stall ends only when a frame arrives after it began
 
   mutable std::mutex controlMutex_;  // start/stop/maintain/commands
