@@ -172,6 +172,7 @@ add_library(tandem_store
   src/store/roster_watch.cpp
   src/store/progress.cpp
   src/store/progress_screen.cpp
+  src/store/csv_text.cpp
   src/store/report_export.cpp
   src/store/report_seal.cpp
   src/store/profile_report.cpp

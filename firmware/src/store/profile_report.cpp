@@ -4,10 +4,10 @@
 #include <cctype>
 #include <cstddef>
 #include <cstdio>
-#include <ctime>
 
 #include "core/coaching/session_score.hpp"
 #include "core/range_of_motion.hpp"
+#include "store/csv_text.hpp"
 
 namespace tandem::store {
 namespace {
@@ -16,28 +16,6 @@ std::string number(double v, int decimals) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
   return buf;
-}
-
-std::string isoDate(std::int64_t unixMs) {
-  const std::time_t t = static_cast<std::time_t>(unixMs / 1000);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%d %H:%M", &tm);
-  return buf;
-}
-
-// RFC 4180 quoting, and a leading = + - @ made text, as the export's cells (report_export.cpp).
-std::string cell(std::string_view s) {
-  std::string v(s);
-  if (!v.empty() && (v[0] == '=' || v[0] == '+' || v[0] == '-' || v[0] == '@')) v.insert(0, "'");
-  if (v.find_first_of(",\"\r\n") == std::string::npos) return v;
-  std::string q = "\"";
-  for (char c : v) {
-    if (c == '"') q += '"';
-    q += c;
-  }
-  return q + '"';
 }
 
 const char* verdictWords(TrendVerdict v) {
@@ -142,8 +120,7 @@ std::string profileReportStem(const Profile& p) {
 std::string profileReportCsv(const ProfileReport& r) {
   std::string csv = "session,profile,routine,start_utc,score,session_cost,reps,reps_target";
   for (std::size_t a = 0; a < kMotionAngleCount; ++a) {
-    std::string n(motionAngleName(a));
-    for (char& c : n) c = c == ' ' ? '_' : c;
+    const std::string n = csvColumnName(motionAngleName(a));
     csv += ",rom_" + n + "_reached,rom_" + n + "_target";
   }
   csv += ",trend\r\n";
@@ -151,8 +128,8 @@ std::string profileReportCsv(const ProfileReport& r) {
     const std::string trend = trendSentence(t);
     for (const ReportSession* s : t.sessions) {
       const SessionRecord& rec = s->stored.record;
-      csv += std::to_string(s->stored.id) + "," + cell(r.profile.name) + "," + cell(t.name) + "," +
-             isoDate(rec.startUnixMs) + "," + (s->score ? std::to_string(*s->score) : "") + "," +
+      csv += std::to_string(s->stored.id) + "," + csvCell(r.profile.name) + "," + csvCell(t.name) + "," +
+             utcText(rec.startUnixMs, "%Y-%m-%d %H:%M") + "," + (s->score ? std::to_string(*s->score) : "") + "," +
              number(static_cast<double>(rec.sessionCost), 3) + ",";
       csv += rec.reps.known() ? std::to_string(rec.reps.counted) + "," +
                                     std::to_string(rec.reps.target)
@@ -164,7 +141,7 @@ std::string profileReportCsv(const ProfileReport& r) {
                       : std::string(",,");
       }
       // The trend on the routine's latest row: the verdict over all the sessions before it.
-      csv += "," + (s == t.sessions.back() ? cell(trend) : std::string()) + "\r\n";
+      csv += "," + (s == t.sessions.back() ? csvCell(trend) : std::string()) + "\r\n";
     }
   }
   return csv;

@@ -4,11 +4,11 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
-#include <ctime>
 #include <vector>
 
 #include "display/figure.hpp"
 #include "display/renderer.hpp"
+#include "store/csv_text.hpp"
 
 namespace tandem::store {
 namespace {
@@ -20,15 +20,6 @@ constexpr Size kFigure{2400, 1125};
 constexpr Rgba kScoreColour = hex(0x5ec8ff);
 constexpr Rgba kRangeColour = hex(0x7ee081);
 constexpr Rgba kShortColour = hex(0xff9f43);  // a range short of its target
-
-std::string dayOf(std::int64_t unixMs, const char* format) {
-  const std::time_t t = static_cast<std::time_t>(unixMs / 1000);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, format, &tm);
-  return buf;
-}
 
 struct Canvas {
   Renderer& r;
@@ -62,8 +53,8 @@ void scoreChart(const Canvas& c, Rect area, const RoutineTrend& t) {
                   area.h - 3 * labelH - 50 * c.u};
   const std::size_t n = y.size();
   // Sessions of one day are told apart by their time.
-  const bool oneDay = dayOf(sessions.front()->stored.record.startUnixMs, "%F") ==
-                      dayOf(sessions.back()->stored.record.startUnixMs, "%F");
+  const bool oneDay = utcText(sessions.front()->stored.record.startUnixMs, "%F") ==
+                      utcText(sessions.back()->stored.record.startUnixMs, "%F");
   const auto xAt = [&](double i) {
     return n == 1 ? plot.x + plot.w / 2
                   : plot.x + plot.w * static_cast<float>(i / static_cast<double>(n - 1));
@@ -97,7 +88,7 @@ void scoreChart(const Canvas& c, Rect area, const RoutineTrend& t) {
            Align::Centre);
     const SessionRecord& rec = sessions[i]->stored.record;
     r.text({x - w / 2, plot.y + plot.h + 8 * c.u, w, labelH},
-           dayOf(rec.startUnixMs, oneDay ? "%H:%M:%S" : "%d %b"), TextSize::Small, theme::kTextDim,
+           utcText(rec.startUnixMs, oneDay ? "%H:%M:%S" : "%d %b"), TextSize::Small, theme::kTextDim,
            Align::Centre);
     if (rec.reps.known()) {
       char reps[32];
@@ -185,7 +176,7 @@ void drawReport(Renderer& r, const ProfileReport& report) {
       lastMs = std::max(lastMs, s.stored.record.startUnixMs);
     }
     std::snprintf(span, sizeof span, "%zu sessions, %s to %s%s", report.sessions.size(),
-                  dayOf(first, "%d %b %Y").c_str(), dayOf(lastMs, "%d %b %Y").c_str(),
+                  utcText(first, "%d %b %Y").c_str(), utcText(lastMs, "%d %b %Y").c_str(),
                   report.routines.size() > shown ? " (more routines in the CSV)" : "");
   }
   r.text(c.box(w * 0.4f, 28, w * 0.6f - m, 40), span, TextSize::Small, theme::kTextDim,

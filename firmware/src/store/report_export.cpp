@@ -1,46 +1,19 @@
 #include "store/report_export.hpp"
 
 #include <cstdio>
-#include <ctime>
 #include <map>
 
 #include "core/joints.hpp"
 #include "core/range_of_motion.hpp"
+#include "store/csv_text.hpp"
 #include "store/report_seal.hpp"
 
 namespace tandem::store {
 namespace {
 
-std::string cell(std::string_view s) {
-  std::string v(s);
-  if (!v.empty() && (v[0] == '=' || v[0] == '+' || v[0] == '-' || v[0] == '@')) v.insert(0, "'");
-  if (v.find_first_of(",\"\r\n") == std::string::npos) return v;
-  std::string q = "\"";
-  for (char c : v) {
-    if (c == '"') q += '"';
-    q += c;
-  }
-  return q + '"';
-}
-
 std::string number(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
-
-std::string columnName(std::string_view words) {
-  std::string n(words);
-  for (char& c : n) c = c == ' ' ? '_' : c;
-  return n;
-}
-
-std::string isoTime(std::int64_t unixMs) {
-  const std::time_t t = static_cast<std::time_t>(unixMs / 1000);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
   return buf;
 }
 
@@ -60,13 +33,11 @@ std::string reportHeader() {
   std::string h = "session,profile,routine,routine_hash,start_utc,feedback,duration_s,session_cost";
   for (std::size_t j = 0; j < kJointCount; ++j) h += ",cost_" + std::string(jointName(j));
   for (std::size_t l = 0; l < kLimbCount; ++l) {
-    std::string n(limbName(l));
-    for (char& c : n) c = c == ' ' ? '_' : c;
-    h += ",score_" + n;
+    h += ",score_" + csvColumnName(limbName(l));
   }
   h += ",reps,reps_target";
   for (std::size_t a = 0; a < kMotionAngleCount; ++a) {
-    const std::string n = columnName(motionAngleName(a));
+    const std::string n = csvColumnName(motionAngleName(a));
     h += ",rom_" + n + "_reached,rom_" + n + "_target";
   }
   return h + "\r\n";
@@ -74,8 +45,8 @@ std::string reportHeader() {
 
 std::string reportRow(const StoredSession& s, const Profile& p) {
   const SessionRecord& r = s.record;
-  std::string row = std::to_string(s.id) + "," + cell(p.name) + "," + cell(r.routine()) + "," +
-                    cell(r.hash()) + "," + isoTime(r.startUnixMs) + "," +
+  std::string row = std::to_string(s.id) + "," + csvCell(p.name) + "," + csvCell(r.routine()) + "," +
+                    csvCell(r.hash()) + "," + utcText(r.startUnixMs, "%Y-%m-%dT%H:%M:%SZ") + "," +
                     (r.feedback ? "on" : "off") + "," + number(r.durationS) + "," +
                     number(r.sessionCost);
   for (float c : r.jointCosts) row += "," + number(c);
