@@ -18,7 +18,8 @@ tandem_bench(bench_pipeline SOURCES pipeline_bench.cpp LIBS tandem_test_support)
 tandem_bench(bench_display SOURCES display_bench.cpp LIBS tandem::display)
 # The loop's side of a frame drawn on the render thread (firmware/src/loop/threaded_screen.hpp).
 tandem_bench(bench_display_handover SOURCES display_handover_bench.cpp LIBS tandem_firmware)
-target_include_directories(bench_display_handover PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src)
+target_include_directories(bench_display_handover PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src
+  ${PROJECT_SOURCE_DIR}/tests/firmware ${PROJECT_SOURCE_DIR}/tests/support)
 # Kinect depth path: assembly + unpacking + raw-to-mm per frame (drivers/kinect/include/kinect/protocol.hpp).
 tandem_bench(bench_kinect SOURCES kinect_bench.cpp LIBS tandem::kinect)
 target_include_directories(bench_kinect PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../drivers)

@@ -8,27 +8,19 @@
 
 #include <memory>
 
+#include "kiosk_harness.hpp"
 #include "loop/threaded_screen.hpp"
 
 namespace {
 
 using namespace tandem;
 
-class InstantSink final : public loop::ScreenSink {
- public:
-  bool busy() const noexcept override { return false; }
-  int completionFd() const noexcept override { return -1; }
-  bool show(const display::Screen&) noexcept override { return true; }
-  bool onCompletion() noexcept override { return true; }
-  std::uint64_t failures() const noexcept override { return 0; }
-};
-
 class InstantSide final : public loop::RenderSide {
  public:
   loop::ScreenSink& sink() noexcept override { return sink_; }
 
  private:
-  InstantSink sink_;
+  test::InstantScreen sink_;
 };
 
 std::unique_ptr<loop::ThreadedScreen> started(loop::Clock& clock) {

@@ -1,6 +1,7 @@
 add_library(tandem_run_command STATIC run_command.cpp)
 target_compile_definitions(tandem_run_command PRIVATE
   TANDEM_BINARY="${TANDEM_TARGET_LAUNCHER}$<TARGET_FILE:tandem>")
+target_include_directories(tandem_run_command PUBLIC ${PROJECT_SOURCE_DIR}/tests/support)
 tandem_warnings(tandem_run_command)
 add_dependencies(tandem_run_command tandem)
 

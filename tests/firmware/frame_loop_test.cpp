@@ -119,9 +119,8 @@ struct LoopBench {
     }
   }
   // The virtual room (two sensors at skeleton level unless options say otherwise).
-  ::testing::AssertionResult virtualRoom(sources::SceneOptions options = {}) {
-    options.intrinsics = demo::halfResolution(virt::kinectV1Intrinsics());
-    auto s = sources::Scene::create(clock, options);
+  ::testing::AssertionResult virtualRoom(const sources::SceneOptions& options = {}) {
+    auto s = test::demoScene(clock, options);
     if (!s) return ::testing::AssertionFailure() << s.error().message;
     scene = std::move(*s);
     sensors.assign(scene->sources().begin(), scene->sources().end());

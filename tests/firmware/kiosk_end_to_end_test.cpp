@@ -21,24 +21,8 @@
 namespace tandem::demo {
 namespace {
 
-bool haveEgl() {
-  static const bool ok = display::OffscreenBackend::create({64, 64}).has_value();
-  return ok;
-}
-
-DemoOptions quick(bool mistake) {
-  DemoOptions o;
-  o.exercise = virt::Exercise::BarCurl;
-  o.mistake = mistake;
-  o.person = 3;
-  o.fast = true;
-  o.offscreenOnly = true;
-  o.size = {320, 180};
-  o.everyNth = 0;
-  o.sensorIntrinsics = halfResolution(virt::kinectV1Intrinsics());
-  o.resultHoldS = 0.2;
-  return o;
-}
+using test::haveEgl;
+using test::quickDemo;
 
 // The bar curl's mistake swings the whole arm forward and rocks the trunk (motion.hpp).
 constexpr std::string_view kMoved[] = {"left upper arm",
@@ -59,8 +43,8 @@ bool visited(const DemoOutcome& r, kiosk::State s) {
 
 TEST(KioskEndToEnd, AMistakeCostsMoreAndTheResultNamesALimbItMoves) {
   if (!haveEgl()) GTEST_SKIP() << "no off-screen EGL here";
-  auto good = runDemoSession(quick(false), nullptr);
-  auto bad = runDemoSession(quick(true), nullptr);
+  auto good = runDemoSession(quickDemo(false), nullptr);
+  auto bad = runDemoSession(quickDemo(true), nullptr);
   ASSERT_TRUE(good) << good.error().message;
   ASSERT_TRUE(bad) << bad.error().message;
   for (const DemoOutcome* r : {&*good, &*bad}) {
@@ -87,9 +71,9 @@ TEST(KioskEndToEnd, AMistakeCostsMoreAndTheResultNamesALimbItMoves) {
 // asserted is the product's promise: the session completes and the mistake costs more.
 TEST(KioskEndToEnd, OnDepthThroughBodyTrackingTheMistakeStillCostsMore) {
   if (!haveEgl()) GTEST_SKIP() << "no off-screen EGL here";
-  DemoOptions goodOptions = quick(false);
+  DemoOptions goodOptions = quickDemo(false);
   goodOptions.level = SourceLevel::Depth;
-  DemoOptions badOptions = quick(true);
+  DemoOptions badOptions = quickDemo(true);
   badOptions.level = SourceLevel::Depth;
   auto good = runDemoSession(goodOptions, nullptr);
   auto bad = runDemoSession(badOptions, nullptr);
@@ -110,7 +94,7 @@ TEST(KioskEndToEnd, OnDepthThroughBodyTrackingTheMistakeStillCostsMore) {
 
 TEST(KioskEndToEnd, ASensorVanishingMidSessionAndReturningDoesNotStopIt) {
   if (!haveEgl()) GTEST_SKIP() << "no off-screen EGL here";
-  DemoOptions o = quick(false);
+  DemoOptions o = quickDemo(false);
   o.vanishSensor = 1;
   o.vanishFromS = 1.0;
   o.vanishUntilS = 3.0;
@@ -141,7 +125,7 @@ TEST(KioskEndToEnd, ADemoOnARoutineFileIsStoredUnderItsProfileWithTheLoopsFigure
   routine->id = "curl-file";
   const std::vector<std::byte> bytes = encodeRoutine(*routine, io::sha256Hex);
   ASSERT_TRUE(io::writeFileAtomically(file, bytes));
-  DemoOptions o = quick(false);
+  DemoOptions o = quickDemo(false);
   o.routineFile = file;
   o.stateDir = (dir / "state").string();
   o.profile = "Alice";

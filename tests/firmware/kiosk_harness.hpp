@@ -1,28 +1,26 @@
 #pragma once
-// What the kiosk's loop-level tests share: a scratch folder, a screen that takes every frame at
-// once (the screens are filled as in the kiosk; nothing is rasterised), an observer that starts
-// the virtual person when a session or a take begins, a watchdog that notes its feeds, and a
-// person standing still at 2.5 m.
+// What the kiosk's loop-level tests share: a test's files (test_files.hpp), a screen that takes
+// every frame at once (the screens are filled as in the kiosk; nothing is rasterised), the demo at
+// a test's pace, the demo's room, an observer that starts the virtual person when a session or a
+// take begins, a watchdog that notes its feeds, a person standing still at 2.5 m, and a loop on
+// two replays of that person.
 
-#include <unistd.h>
-#include <filesystem>
+#include <array>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "core/routine.hpp"
-#include "sources/virtual_scene.hpp"
+#include "demo/demo_run.hpp"
+#include "display/offscreen_backend.hpp"
 #include "loop/clock.hpp"
+#include "loop/frame_loop.hpp"
 #include "loop/loop_ports.hpp"
+#include "test_files.hpp"
+#include "sources/replay_source.hpp"
+#include "sources/virtual_scene.hpp"
 
 namespace tandem::test {
-
-inline std::filesystem::path scratchDir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("tandem-kiosk-" + std::to_string(::getpid()) + "-" + name);
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
-}
 
 class InstantScreen final : public loop::ScreenSink {
  public:
@@ -36,6 +34,40 @@ class InstantScreen final : public loop::ScreenSink {
   std::uint64_t failures() const noexcept override { return 0; }
   std::uint64_t shown = 0;
 };
+
+// Whether off-screen EGL works here (the demo draws its screens with it).
+inline bool haveEgl() {
+  static const bool ok = display::OffscreenBackend::create({64, 64}).has_value();
+  return ok;
+}
+
+// The demo at a test's pace: the bar curl by another person than the expert (person 3), on a
+// simulated clock, drawn off-screen at 320x180 and saved nowhere, the sensors at half resolution,
+// the result held 0.2 s.
+inline demo::DemoOptions quickDemo(bool mistake) {
+  demo::DemoOptions o;
+  o.exercise = virt::Exercise::BarCurl;
+  o.mistake = mistake;
+  o.person = 3;
+  o.fast = true;
+  o.offscreenOnly = true;
+  o.size = {320, 180};
+  o.everyNth = 0;
+  o.sensorIntrinsics = demo::halfResolution(virt::kinectV1Intrinsics());
+  o.resultHoldS = 0.2;
+  return o;
+}
+
+// The demo's room (sources/virtual_scene.hpp) at the demo's half resolution: two virtual Kinects
+// (front, left45) at skeleton level unless the options say otherwise; around the options' person,
+// or around a person of the test's own.
+inline Result<std::unique_ptr<sources::Scene>> demoScene(
+    loop::Clock& clock, sources::SceneOptions options = {},
+    std::shared_ptr<const virt::MotionSource> person = nullptr) {
+  options.intrinsics = demo::halfResolution(virt::kinectV1Intrinsics());
+  if (person) return sources::Scene::create(clock, options, std::move(person));
+  return sources::Scene::create(clock, options);
+}
 
 // The person exercises from the start of each session (or take) and stands still after it, as
 // the demo's person does.
@@ -96,5 +128,36 @@ inline std::vector<Skeleton> standingRecording(std::size_t frames) {
     for (auto& p : st.position) p.z() += 2.5f;
   return out;
 }
+
+// Two replayed sensors ("a" and "b") of a person standing still, repeating, and the standing
+// routine: a loop that runs for as long as a test needs. The test puts its screen, watchdog,
+// inputs and observer in ports before startLoop().
+class StandingReplays {
+ public:
+  explicit StandingReplays(loop::Clock& clock)
+      : clock_(clock),
+        a_(standingRecording(300), {"replay", "a", "a"}, clock, true),
+        b_(standingRecording(300), {"replay", "b", "b"}, clock, true) {
+    ports.sources = sources_;
+  }
+  StandingReplays(const StandingReplays&) = delete;
+  StandingReplays& operator=(const StandingReplays&) = delete;
+
+  // The loop on these ports, created and started.
+  Result<std::unique_ptr<loop::FrameLoop>> startLoop(const loop::LoopSettings& settings = {}) {
+    auto fl = loop::FrameLoop::create(clock_, ports, routines, settings);
+    if (!fl) return fl;
+    if (auto started = (*fl)->start(); !started) return std::unexpected(started.error());
+    return fl;
+  }
+
+  loop::LoopPorts ports;
+  std::vector<Routine> routines{standingRoutine("stand", 60)};
+
+ private:
+  loop::Clock& clock_;
+  sources::ReplaySource a_, b_;
+  std::array<FrameSource*, 2> sources_{&a_, &b_};
+};
 
 }  // namespace tandem::test

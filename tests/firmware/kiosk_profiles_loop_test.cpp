@@ -35,9 +35,7 @@ struct Rig {
   std::unique_ptr<FrameLoop> loop;
 
   void create(LoopPorts ports, std::span<const Routine> routines, const LoopSettings& settings) {
-    sources::SceneOptions so;
-    so.intrinsics = demo::halfResolution(virt::kinectV1Intrinsics());
-    auto sc = sources::Scene::create(clock, so);
+    auto sc = test::demoScene(clock);
     ASSERT_TRUE(sc) << sc.error().message;
     scene = std::move(*sc);
     cue = std::make_unique<test::PersonCue<sources::WaitingPerson>>(scene->person());

@@ -66,18 +66,10 @@ TEST(KioskRepetitions, TheSessionScreenCountsLiveAndTheResultShowsTheCountAndThe
   SimulatedClock clock;
   const Intrinsics intr = demo::halfResolution(virt::kinectV1Intrinsics());
   auto person = std::make_shared<CurlingPerson>(5);
-  virt::VirtualRoom room(person, clock);
-  std::vector<std::unique_ptr<sources::VirtualSource>> sensors;
-  std::vector<FrameSource*> sources;
-  for (const char* where : {"front", "left45"}) {
-    virt::VirtualKinectOptions k;
-    k.placement = *virt::namedPlacement(where);
-    k.intrinsics = intr;
-    k.seed = 5 * 131 + sensors.size() + 1;
-    sensors.push_back(
-        std::make_unique<sources::VirtualSource>(room, k, SourceLevel::Skeleton, clock));
-    sources.push_back(sensors.back().get());
-  }
+  sources::SceneOptions room;
+  room.person = 5;
+  auto scene = test::demoScene(clock, room, person);
+  ASSERT_TRUE(scene) << scene.error().message;
   auto curl = virtualRoutine(virt::Exercise::BarCurl, 8.0, intr);
   ASSERT_TRUE(curl) << curl.error().message;
   std::vector<Routine> routines{std::move(*curl)};
@@ -87,7 +79,7 @@ TEST(KioskRepetitions, TheSessionScreenCountsLiveAndTheResultShowsTheCountAndThe
   InputPort* inputs[] = {&script};
   test::PersonCue<CurlingPerson> cue(*person);
   LoopPorts ports;
-  ports.sources = sources;
+  ports.sources = (*scene)->sources();
   ports.screen = &screen;
   ports.inputs = inputs;
   ports.observer = &cue;

@@ -75,18 +75,10 @@ TEST(KioskTrend, FiveImprovingVisitsReadImprovingAndTheExportHoldsFiveRows) {
   SimulatedClock clock;
   const Intrinsics intr = demo::halfResolution(virt::kinectV1Intrinsics());
   auto person = std::make_shared<LearningPerson>(3, virt::Exercise::BarCurl);
-  virt::VirtualRoom room(person, clock);
-  std::vector<std::unique_ptr<sources::VirtualSource>> sensors;
-  std::vector<FrameSource*> sources;
-  for (const char* where : {"front", "left45"}) {
-    virt::VirtualKinectOptions k;
-    k.placement = *virt::namedPlacement(where);
-    k.intrinsics = intr;
-    k.seed = 3 * 131 + sensors.size() + 1;
-    sensors.push_back(
-        std::make_unique<sources::VirtualSource>(room, k, SourceLevel::Skeleton, clock));
-    sources.push_back(sensors.back().get());
-  }
+  sources::SceneOptions room;
+  room.person = 3;
+  auto scene = test::demoScene(clock, room, person);
+  ASSERT_TRUE(scene) << scene.error().message;
   // The expert's bar curl (the virtual Kinect's canonical person, 8 s: two repetitions) and a
   // second routine, so that the idle screen has a routine step.
   auto curl = virtualRoutine(virt::Exercise::BarCurl, 8.0, intr);
@@ -98,7 +90,7 @@ TEST(KioskTrend, FiveImprovingVisitsReadImprovingAndTheExportHoldsFiveRows) {
   InputPort* inputs[] = {&script};
   test::PersonCue<LearningPerson> cue(*person);
   LoopPorts ports;
-  ports.sources = sources;
+  ports.sources = (*scene)->sources();
   ports.screen = &screen;
   ports.inputs = inputs;
   ports.observer = &cue;

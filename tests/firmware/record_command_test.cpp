@@ -21,10 +21,7 @@ TEST(RecordCommand, RecordsTheVirtualExpertTrimmedWithItsSteps) {
                            "--stop 3.5 --mark 1.5 --caption Lift --caption Lower");
   ASSERT_EQ(r.exitCode, 0) << r.err;
   EXPECT_NE(r.out.find("bar-curl-take"), std::string::npos) << r.out;
-  std::ifstream in(d + "/take.routine", std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  const std::string bytes = ss.str();
+  const std::string bytes = test::readFile(d + "/take.routine");
   auto routine = decodeRoutine(std::as_bytes(std::span(bytes.data(), bytes.size())), io::sha256Hex);
   ASSERT_TRUE(routine) << routine.error().message;
   EXPECT_EQ(routine->id, "bar-curl-take");
@@ -36,10 +33,7 @@ TEST(RecordCommand, RecordsTheVirtualExpertTrimmedWithItsSteps) {
 }
 
 Result<Routine> readRoutine(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  const std::string bytes = ss.str();
+  const std::string bytes = test::readFile(path);
   return decodeRoutine(std::as_bytes(std::span(bytes.data(), bytes.size())), io::sha256Hex);
 }
 

@@ -1,7 +1,10 @@
 #pragma once
-// Runs the built `tandem` binary as a person would, capturing its output and exit code.
+// Runs the built `tandem` binary as a person would, capturing its output and exit code (a test's
+// files: test_files.hpp).
 
 #include <string>
+
+#include "test_files.hpp"
 
 namespace tandem::test {
 
@@ -13,10 +16,5 @@ struct CommandResult {
 
 // args is appended to the binary's path as shell words; stdinText is fed to standard input.
 CommandResult runTandem(const std::string& args, const std::string& stdinText = "");
-
-// A fresh directory for one test's files.
-std::string scratchDir(const std::string& name);
-
-void writeFile(const std::string& path, const std::string& text);
 
 }  // namespace tandem::test

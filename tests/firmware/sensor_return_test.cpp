@@ -17,8 +17,7 @@ TEST(FrameLoop, ASensorThatComesBackHasItsTrackerStartAfresh) {
   SimulatedClock clock;
   sources::SceneOptions so;
   so.level = SourceLevel::Depth;
-  so.intrinsics = demo::halfResolution(virt::kinectV1Intrinsics());
-  auto scene = sources::Scene::create(clock, so);
+  auto scene = test::demoScene(clock, so);
   ASSERT_TRUE(scene);
   test::InstantScreen screen;
   LoopPorts ports;

@@ -25,7 +25,7 @@ namespace {
 class FakeServiceManager {
  public:
   explicit FakeServiceManager(std::int64_t watchdogUs) {
-    path_ = test::scratchDir("notify") + "/notify.sock";
+    path_ = (test::scratchDir("notify") / "notify.sock").string();
     fd_ = ::socket(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC, 0);
     sockaddr_un addr{};
     addr.sun_family = AF_UNIX;

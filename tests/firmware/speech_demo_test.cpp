@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "demo/demo_run.hpp"
-#include "display/offscreen_backend.hpp"
+#include "kiosk_harness.hpp"
 #include "run_command.hpp"
 #include "speech/wav_file.hpp"
 
@@ -23,29 +23,17 @@ double rms(std::span<const std::int16_t> s) {
   return std::sqrt(sum / static_cast<double>(s.size()));
 }
 
-bool haveEgl() {
-  static const bool ok = display::OffscreenBackend::create({64, 64}).has_value();
-  return ok;
-}
+using test::haveEgl;
 
 demo::DemoOptions quick(bool mistake, const std::string& wav) {
-  demo::DemoOptions o;
-  o.exercise = virt::Exercise::BarCurl;
-  o.mistake = mistake;
-  o.person = 3;
-  o.fast = true;
-  o.offscreenOnly = true;
-  o.size = {320, 180};
-  o.everyNth = 0;
-  o.sensorIntrinsics = demo::halfResolution(virt::kinectV1Intrinsics());
-  o.resultHoldS = 0.2;
+  demo::DemoOptions o = test::quickDemo(mistake);
   o.audioOut = wav;
   return o;
 }
 
 TEST(SpeechDemo, TheMistakesTrackHasSpeechForEveryCueAndSilenceBetween) {
   if (!haveEgl()) GTEST_SKIP() << "no off-screen EGL here";
-  const std::string path = test::scratchDir("speech-demo") + "/mistake.wav";
+  const std::string path = (test::scratchDir("speech-demo") / "mistake.wav").string();
   auto r = demo::runDemoSession(quick(true, path), nullptr);
   ASSERT_TRUE(r) << r.error().message;
   ASSERT_TRUE(r->completed);
@@ -82,7 +70,7 @@ TEST(SpeechDemo, TheMistakesTrackHasSpeechForEveryCueAndSilenceBetween) {
 
 TEST(SpeechDemo, ACorrectPerformerHearsOnlyPraise) {
   if (!haveEgl()) GTEST_SKIP() << "no off-screen EGL here";
-  const std::string path = test::scratchDir("speech-demo") + "/correct.wav";
+  const std::string path = (test::scratchDir("speech-demo") / "correct.wav").string();
   auto r = demo::runDemoSession(quick(false, path), nullptr);
   ASSERT_TRUE(r) << r.error().message;
   auto w = readWav(path);

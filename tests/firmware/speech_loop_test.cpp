@@ -7,6 +7,7 @@
 #include "demo/demo_run.hpp"
 #include "sources/virtual_scene.hpp"
 #include "demo/scripted_input.hpp"
+#include "kiosk_harness.hpp"
 #include "loop/frame_loop.hpp"
 #include "loop/virtual_routine.hpp"
 #include "run_command.hpp"
@@ -17,17 +18,6 @@ namespace tandem::speech {
 namespace {
 
 constexpr std::int64_t kS = 1'000'000;
-
-// Shows nothing (the renderer's allocations are Mesa's and measured elsewhere): the loop's own
-// work is what is counted.
-class NoScreen final : public loop::ScreenSink {
- public:
-  bool busy() const noexcept override { return false; }
-  int completionFd() const noexcept override { return -1; }
-  bool show(const display::Screen&) noexcept override { return true; }
-  bool onCompletion() noexcept override { return true; }
-  std::uint64_t failures() const noexcept override { return 0; }
-};
 
 const SpeechEngine& engine() {
   static const SpeechEngine e = [] {
@@ -42,7 +32,9 @@ struct SpeakingLoop {
   loop::SimulatedClock clock;
   std::unique_ptr<sources::Scene> scene;
   std::vector<Routine> routines;
-  NoScreen screen;
+  // Shows nothing (the renderer's allocations are Mesa's and measured elsewhere): the loop's own
+  // work is what is counted.
+  test::InstantScreen screen;
   demo::ScriptedInput script;
   loop::InputPort* inputs[1] = {&script};
   std::unique_ptr<SpeechTrack> track;
@@ -84,7 +76,7 @@ TEST(SpeechLoop, SteadyStateFramesAllocateNothingWhileCuesAreSaid) {
   if (!test::allocationCountingAvailable())
     GTEST_SKIP() << "allocation counting is off under AddressSanitizer";
   SpeakingLoop rig;
-  ASSERT_NO_FATAL_FAILURE(rig.make(test::scratchDir("speech-loop") + "/alloc.wav"));
+  ASSERT_NO_FATAL_FAILURE(rig.make((test::scratchDir("speech-loop") / "alloc.wav").string()));
   for (int i = 0; i < 60; ++i) rig.fl->step();  // warm-up
   const std::uint64_t fused0 = rig.fl->counters().fused;
   const std::uint64_t said0 = rig.fl->speech().cuesSaid();
@@ -107,7 +99,7 @@ TEST(SpeechLoop, SteadyStateFramesAllocateNothingWhileCuesAreSaid) {
 
 TEST(SpeechLoop, ALongStartPressSilencesTheRestOfTheSession) {
   SpeakingLoop rig;
-  ASSERT_NO_FATAL_FAILURE(rig.make(test::scratchDir("speech-loop") + "/mute.wav"));
+  ASSERT_NO_FATAL_FAILURE(rig.make((test::scratchDir("speech-loop") / "mute.wav").string()));
   const std::int64_t sessionUs = rig.clock.nowUs();
   // Until the first cue has sounded, then a long press.
   while (rig.fl->speech().cuesSaid() == 0 && rig.clock.nowUs() < sessionUs + 10 * kS)

@@ -45,7 +45,7 @@ const SpeechEngine& engine() {
 }
 
 std::string tempPath(const std::string& name) {
-  return test::scratchDir("speech") + "/" + name;
+  return (test::scratchDir("speech") / name).string();
 }
 
 TEST(SpeechEngine, ACueIsAboutASecondAndAHalfOfSpeech) {

@@ -10,6 +10,7 @@
 
 #include "cli/command.hpp"
 #include "core/skeleton_text.hpp"
+#include "test_files.hpp"
 
 namespace tandem::cli {
 int runSimulate(std::span<const std::string_view> args);
@@ -20,13 +21,6 @@ namespace tandem {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string readAll(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
 
 int run(int (*cmd)(std::span<const std::string_view>),
         std::initializer_list<std::string_view> args) {
@@ -44,11 +38,11 @@ TEST(TrackCommand, TracksSimulatedDepthFrames) {
   ASSERT_EQ(
       run(cli::runTrack, {"--depth", (dir / "front" / "depth").string(), "--out", csv.string()}),
       cli::kExitOk);
-  auto tracked = decodeSkeletonText(readAll(csv), SkeletonFormat::TandemCsv);
+  auto tracked = decodeSkeletonText(test::readFile(csv), SkeletonFormat::TandemCsv);
   ASSERT_TRUE(tracked) << tracked.error().message;
   ASSERT_EQ(tracked->size(), 30u);
   // The truth file: time, then x, y, z, visible per joint.
-  std::istringstream truth(readAll(dir / "front" / "truth.csv"));
+  std::istringstream truth(test::readFile(dir / "front" / "truth.csv"));
   std::string line;
   std::size_t row = 0, near = 0, trackedJoints = 0;
   while (std::getline(truth, line)) {

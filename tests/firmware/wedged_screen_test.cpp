@@ -125,19 +125,13 @@ TEST(WedgedScreen, AFlipThatNeverCompletesStopsTheWatchdogAndSetsNoModeOnTheLoop
   GlScreen screen(backend, **renderer);
 
   SteadyClock clock;
-  sources::ReplaySource a(test::standingRecording(300), {"replay", "a", "a"}, clock, true);
-  sources::ReplaySource b(test::standingRecording(300), {"replay", "b", "b"}, clock, true);
-  FrameSource* sources[] = {&a, &b};
-  std::vector<Routine> routines{test::standingRoutine("stand", 60)};
+  test::StandingReplays replays(clock);
   test::CountingWatchdog dog(clock);
-  LoopPorts ports;
-  ports.sources = sources;
-  ports.screen = &screen;
-  ports.watchdog = &dog;
+  replays.ports.screen = &screen;
+  replays.ports.watchdog = &dog;
   LoopSettings settings;  // fed while a frame reached the screen within the last second
-  auto fl = FrameLoop::create(clock, ports, routines, settings);
+  auto fl = replays.startLoop(settings);
   ASSERT_TRUE(fl) << fl.error().message;
-  ASSERT_TRUE((*fl)->start());
 
   // Half a second of healthy frames, and longer until the first one has completed: under
   // emulation the renderer's first frame (its shaders compiled on llvmpipe) alone can take that.
@@ -197,19 +191,13 @@ TEST(WedgedScreen, OnTheRenderThreadAFlipThatNeverCompletesStopsTheWatchdog) {
   ThreadedScreen& screen = **started;
   FakeKmsBackend& backend = static_cast<WedgeableSide&>(screen.side()).backend();
 
-  sources::ReplaySource a(test::standingRecording(300), {"replay", "a", "a"}, clock, true);
-  sources::ReplaySource b(test::standingRecording(300), {"replay", "b", "b"}, clock, true);
-  FrameSource* sources[] = {&a, &b};
-  std::vector<Routine> routines{test::standingRoutine("stand", 60)};
+  test::StandingReplays replays(clock);
   test::CountingWatchdog dog(clock);
-  LoopPorts ports;
-  ports.sources = sources;
-  ports.screen = &screen;
-  ports.watchdog = &dog;
+  replays.ports.screen = &screen;
+  replays.ports.watchdog = &dog;
   LoopSettings settings;
-  auto fl = FrameLoop::create(clock, ports, routines, settings);
+  auto fl = replays.startLoop(settings);
   ASSERT_TRUE(fl) << fl.error().message;
-  ASSERT_TRUE((*fl)->start());
 
   const std::int64_t t0 = clock.nowUs();
   while (clock.nowUs() < t0 + kS / 2 ||

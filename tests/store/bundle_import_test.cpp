@@ -24,7 +24,7 @@ std::map<std::string, std::string> snapshot(const fs::path& dir) {
   std::map<std::string, std::string> out;
   if (!fs::exists(dir)) return out;
   for (const auto& e : fs::directory_iterator(dir)) {
-    out[e.path().filename().string()] = test::readBytes(e.path());
+    out[e.path().filename().string()] = test::readFile(e.path());
   }
   return out;
 }
@@ -32,7 +32,7 @@ std::map<std::string, std::string> snapshot(const fs::path& dir) {
 class BundleImport : public ::testing::Test {
  protected:
   void SetUp() override {
-    root_ = test::freshDir(::testing::UnitTest::GetInstance()->current_test_info()->name());
+    root_ = test::scratchDir(::testing::UnitTest::GetInstance()->current_test_info()->name());
     trusted_ = *generateKeyPair();
     stranger_ = *generateKeyPair();
     stick_ = root_ / "stick";
@@ -41,14 +41,14 @@ class BundleImport : public ::testing::Test {
     fs::create_directories(root_ / "src");
     // The library already holds another routine: a refused import must leave it untouched.
     fs::create_directories(state_ / "routines");
-    test::writeBytes(state_ / "routines" / "squat.routine",
+    test::writeFile(state_ / "routines" / "squat.routine",
                      test::routineFile(test::makeRoutine("squat", 1)));
     before_ = snapshot(state_ / "routines");
   }
 
   std::string source(const std::string& id, std::uint32_t version) {
     const auto path = root_ / "src" / (id + "-v" + std::to_string(version) + ".routine");
-    test::writeBytes(path, test::routineFile(test::makeRoutine(id, version)));
+    test::writeFile(path, test::routineFile(test::makeRoutine(id, version)));
     return path.string();
   }
 
@@ -60,8 +60,8 @@ class BundleImport : public ::testing::Test {
 
   // Writes a manifest by hand and signs it with key (what a tool with the key could produce).
   void signManifest(const std::string& manifest, const KeyPair& key) {
-    test::writeBytes(bundleDir_ / "manifest", manifest);
-    test::writeBytes(bundleDir_ / "manifest.sig",
+    test::writeFile(bundleDir_ / "manifest", manifest);
+    test::writeFile(bundleDir_ / "manifest.sig",
                      encodeSignature(signDetached(manifest, key.secretKey)));
   }
 
@@ -92,8 +92,8 @@ TEST_F(BundleImport, AValidBundleFromATrustedKeyInstalls) {
   const ImportReport r = import();
   ASSERT_TRUE(r.ok()) << r.refused[0].file << ": " << r.refused[0].reason;
   EXPECT_EQ(r.installed, std::vector<std::string>{"arm-raise"});
-  EXPECT_EQ(test::readBytes(state_ / "routines" / "arm-raise.routine"), test::readBytes(src));
-  EXPECT_EQ(test::readBytes(state_ / "routines" / "squat.routine"), before_["squat.routine"]);
+  EXPECT_EQ(test::readFile(state_ / "routines" / "arm-raise.routine"), test::readFile(src));
+  EXPECT_EQ(test::readFile(state_ / "routines" / "squat.routine"), before_["squat.routine"]);
   // The same bundle again is no downgrade.
   EXPECT_TRUE(import().ok());
 }
@@ -104,8 +104,8 @@ TEST_F(BundleImport, TheCleanUpSparesATemporaryWhoseWriterStillRuns) {
   const fs::path lib = state_ / "routines";
   const std::string inFlight = ".tmp-" + std::to_string(::getpid()) + "-0-recorded.routine";
   const std::string leftOver = ".tmp-999999999-0-old.routine";  // no such process
-  test::writeBytes(lib / inFlight, "being written");
-  test::writeBytes(lib / leftOver, "left by a power cut");
+  test::writeFile(lib / inFlight, "being written");
+  test::writeFile(lib / leftOver, "left by a power cut");
   const std::string src = source("arm-raise", 2);
   sign(trusted_, {src});
   ASSERT_TRUE(import().ok());
@@ -123,17 +123,17 @@ TEST_F(BundleImport, AValidBundleSignedByAnotherKeyDoesNot) {
 
 TEST_F(BundleImport, ABadSignatureIsRefused) {
   sign(trusted_, {source("arm-raise", 2)});
-  std::string sig = test::readBytes(bundleDir_ / "manifest.sig");
+  std::string sig = test::readFile(bundleDir_ / "manifest.sig");
   sig[10] = sig[10] == '0' ? '1' : '0';
-  test::writeBytes(bundleDir_ / "manifest.sig", sig);
+  test::writeFile(bundleDir_ / "manifest.sig", sig);
   expectRefused(import(), "manifest.sig", "bad signature");
 }
 
 TEST_F(BundleImport, AManifestEditedAfterSigningIsRefused) {
   sign(trusted_, {source("arm-raise", 2)});
-  std::string m = test::readBytes(bundleDir_ / "manifest");
+  std::string m = test::readFile(bundleDir_ / "manifest");
   m.replace(m.find(" 2 "), 3, " 9 ");
-  test::writeBytes(bundleDir_ / "manifest", m);
+  test::writeFile(bundleDir_ / "manifest", m);
   expectRefused(import(), "manifest.sig", "bad signature");
 }
 
@@ -170,20 +170,20 @@ TEST_F(BundleImport, AnOversizedUnlistedFileIsNeverRead) {
   sign(trusted_, {source("arm-raise", 2)});
   // 8 GiB, sparse: a reader that slurped it would run out of memory.
   const auto big = bundleDir_ / "huge.routine";
-  test::writeBytes(big, "");
+  test::writeFile(big, "");
   fs::resize_file(big, 8ull << 30);
   expectRefused(import(), "huge.routine", "not listed in the signed manifest");
 }
 
 TEST_F(BundleImport, TooManyFilesAreRefused) {
   sign(trusted_, {source("arm-raise", 2)});
-  for (int k = 0; k < 70; ++k) test::writeBytes(bundleDir_ / ("x" + std::to_string(k)), "x");
+  for (int k = 0; k < 70; ++k) test::writeFile(bundleDir_ / ("x" + std::to_string(k)), "x");
   expectRefused(import(), "tandem/routines", "too many files (more than 66)");
 }
 
 TEST_F(BundleImport, PathTraversalInAManifestNameIsRefused) {
   sign(trusted_, {source("arm-raise", 2)});
-  std::string m = test::readBytes(bundleDir_ / "manifest");
+  std::string m = test::readFile(bundleDir_ / "manifest");
   m.replace(m.find("arm-raise-v2.routine"), 20, "../../etc/passwd.rou");
   signManifest(m, trusted_);
   expectRefused(import(), "manifest",
@@ -243,7 +243,7 @@ TEST_F(BundleImport, ARoutineThatFailsValidationIsRefused) {
   const auto bytes = std::as_bytes(std::span(bad.data(), bad.size()));
   const auto why = decodeRoutine(bytes, io::sha256Hex);
   ASSERT_FALSE(why);
-  test::writeBytes(bundleDir_ / "arm-raise-v2.routine", bad);
+  test::writeFile(bundleDir_ / "arm-raise-v2.routine", bad);
   Manifest m;
   m.key = trusted_.publicKey;
   m.routines.push_back({"arm-raise-v2.routine", 2, bad.size(), io::sha256(bytes)});
@@ -263,15 +263,15 @@ TEST_F(BundleImport, ADowngradeIsRefused) {
 
 TEST_F(BundleImport, AFileTheManifestDoesNotListIsRefused) {
   sign(trusted_, {source("arm-raise", 2)});
-  test::writeBytes(bundleDir_ / "extra.routine", test::routineFile(test::makeRoutine("extra", 1)));
+  test::writeFile(bundleDir_ / "extra.routine", test::routineFile(test::makeRoutine("extra", 1)));
   expectRefused(import(), "extra.routine", "not listed in the signed manifest");
 }
 
 TEST_F(BundleImport, AFileSwappedAfterSigningIsRefusedByItsHash) {
   sign(trusted_, {source("arm-raise", 2)});
-  std::string bytes = test::readBytes(bundleDir_ / "arm-raise-v2.routine");
+  std::string bytes = test::readFile(bundleDir_ / "arm-raise-v2.routine");
   bytes[bytes.size() - 3] = static_cast<char>(bytes[bytes.size() - 3] ^ 1);
-  test::writeBytes(bundleDir_ / "arm-raise-v2.routine", bytes);
+  test::writeFile(bundleDir_ / "arm-raise-v2.routine", bytes);
   expectRefused(import(), "arm-raise-v2.routine", "SHA-256 does not match the manifest");
 }
 

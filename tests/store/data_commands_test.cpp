@@ -14,7 +14,7 @@ namespace {
 namespace fs = std::filesystem;
 
 TEST(DataCommands, KeygenSignImportFromATrustedKeyAndRefuseAnother) {
-  const auto dir = test::freshDir("commands-import");
+  const auto dir = test::scratchDir("commands-import");
   const std::string d = dir.string();
   ASSERT_EQ(
       test::runTandem("keygen --secret " + d + "/tech.key --public " + d + "/tech.pub").exitCode,
@@ -28,7 +28,7 @@ TEST(DataCommands, KeygenSignImportFromATrustedKeyAndRefuseAnother) {
   EXPECT_EQ(again.exitCode, 2);
   EXPECT_NE(again.err.find("exists; not overwritten"), std::string::npos) << again.err;
 
-  test::writeBytes(dir / "bar-curl.routine", test::routineFile(test::makeRoutine("bar-curl", 1)));
+  test::writeFile(dir / "bar-curl.routine", test::routineFile(test::makeRoutine("bar-curl", 1)));
   auto sign = test::runTandem("sign --secret " + d + "/tech.key --out " + d +
                               "/stick/tandem/routines " + d + "/bar-curl.routine");
   ASSERT_EQ(sign.exitCode, 0) << sign.err;
@@ -50,7 +50,7 @@ TEST(DataCommands, KeygenSignImportFromATrustedKeyAndRefuseAnother) {
 }
 
 TEST(DataCommands, UsersAndExport) {
-  const auto dir = test::freshDir("commands-users");
+  const auto dir = test::scratchDir("commands-users");
   const std::string state = "--state " + dir.string() + "/state";
   fs::create_directories(dir / "state");
   EXPECT_EQ(test::runTandem("users add Maria " + state).exitCode, 0);
@@ -92,7 +92,7 @@ TEST(DataCommands, UsersAndExport) {
 // Sealed to the clinic's key: no byte of any file on the stick holds a profile's or a routine's
 // name; `tandem unseal` with the clinic's secret key gives back the plaintext export's CSV.
 TEST(DataCommands, ASealedExportIsUnreadableWithoutTheKeyAndUnsealsToTheCsv) {
-  const auto dir = test::freshDir("commands-sealed");
+  const auto dir = test::scratchDir("commands-sealed");
   const std::string d = dir.string();
   const std::string state = "--state " + d + "/state";
   const auto seeded = test::stateOfMariaAndThreeSessions(dir / "state");
@@ -117,7 +117,7 @@ TEST(DataCommands, ASealedExportIsUnreadableWithoutTheKeyAndUnsealsToTheCsv) {
   for (const auto& e : fs::recursive_directory_iterator(dir / "stick")) {
     if (!e.is_regular_file()) continue;
     ++files;
-    const std::string bytes = test::readBytes(e.path());
+    const std::string bytes = test::readFile(e.path());
     const std::string name = e.path().filename().string();
     for (const std::string_view secret : {"Maria", "maria", "arm-raise", "arm_raise", "Guest"}) {
       EXPECT_EQ(bytes.find(secret), std::string::npos) << name << " holds " << secret;
@@ -136,17 +136,17 @@ TEST(DataCommands, ASealedExportIsUnreadableWithoutTheKeyAndUnsealsToTheCsv) {
   ASSERT_EQ(test::runTandem("export --to " + d + "/plain " + state + " --config " + d +
                             "/plain.toml").exitCode,
             0);
-  const std::string csv = test::readBytes(dir / "opened" / "2-Maria-arm-raise.csv");
+  const std::string csv = test::readFile(dir / "opened" / "2-Maria-arm-raise.csv");
   EXPECT_FALSE(csv.empty());
-  EXPECT_EQ(csv, test::readBytes(dir / "plain" / "2-Maria-arm-raise.csv"));
+  EXPECT_EQ(csv, test::readFile(dir / "plain" / "2-Maria-arm-raise.csv"));
   // The profile's report, sealed as the rest, opens to the same CSV as the plaintext export's.
   ASSERT_EQ(test::runTandem("unseal --secret " + d + "/clinic.secret --out " + d + "/opened " + d +
                             "/stick/export/report-002.sealed")
                 .exitCode,
             0);
-  const std::string report = test::readBytes(dir / "opened" / "2-Maria-report.csv");
+  const std::string report = test::readFile(dir / "opened" / "2-Maria-report.csv");
   EXPECT_NE(report.find(",Maria,arm-raise,"), std::string::npos) << report;
-  EXPECT_EQ(report, test::readBytes(dir / "plain" / "2-Maria-report.csv"));
+  EXPECT_EQ(report, test::readFile(dir / "plain" / "2-Maria-report.csv"));
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 
 #include "demo/demo_run.hpp"
 #include "sources/virtual_scene.hpp"
+#include "kiosk_harness.hpp"
 #include "loop/frame_loop.hpp"
 #include "run_command.hpp"
 #include "store/export_status.hpp"
@@ -23,15 +24,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
-
-class InstantScreen final : public loop::ScreenSink {
- public:
-  bool busy() const noexcept override { return false; }
-  int completionFd() const noexcept override { return -1; }
-  bool show(const display::Screen&) noexcept override { return true; }
-  bool onCompletion() noexcept override { return true; }
-  std::uint64_t failures() const noexcept override { return 0; }
-};
 
 std::optional<store::ExportStatus> statusIn(const fs::path& state) {
   std::ifstream in(state / store::kExportStatusFile);
@@ -68,7 +60,7 @@ TEST(ExportStatus, RoundTripsAndKeepsTheReasonToOneShortLine) {
 // The command leaves the outcome for the screen whatever it is: refused without recipients,
 // sealed with them (the count of reports and sessions); no profile's or routine's name in it.
 TEST(ExportStatus, TheExportCommandLeavesItsOutcomeInTheStateFolder) {
-  const auto dir = test::freshDir("export-status");
+  const auto dir = test::scratchDir("export-status");
   const std::string d = dir.string();
   const std::string state = "--state " + d + "/state";
   const auto seeded = test::stateOfMariaAndThreeSessions(dir / "state");
@@ -97,13 +89,13 @@ TEST(ExportStatus, TheExportCommandLeavesItsOutcomeInTheStateFolder) {
   EXPECT_EQ(sealed->outcome, store::ExportOutcome::Sealed);
   EXPECT_EQ(sealed->reports, 1u);
   EXPECT_EQ(sealed->sessions, 3u);
-  const std::string bytes = test::readBytes(dir / "state" / store::kExportStatusFile);
+  const std::string bytes = test::readFile(dir / "state" / store::kExportStatusFile);
   for (const std::string_view name : {"Maria", "arm-raise", "Guest"})
     EXPECT_EQ(bytes.find(name), std::string::npos) << "the status names " << name;
 }
 
 TEST(ExportWatch, AStatusFromBeforeTheStartIsNoNewsAndANewOneIs) {
-  const auto dir = test::freshDir("export-watch");
+  const auto dir = test::scratchDir("export-watch");
   ASSERT_TRUE(store::writeExportStatus(dir.string(), {store::ExportOutcome::Plaintext, 2, 5, ""}));
   auto w = store::ExportWatch::start(dir.string(), 10);
   ASSERT_TRUE(w);
@@ -124,16 +116,15 @@ TEST(ExportWatch, AStatusFromBeforeTheStartIsNoNewsAndANewOneIs) {
 // Through the loop: an export that ends while the kiosk idles is said on its screen at once, with
 // the count and whether it was sealed.
 TEST(ExportWatch, TheKiosksScreenSaysWhatWasExported) {
-  const auto dir = test::freshDir("export-screen");
+  const auto dir = test::scratchDir("export-screen");
   loop::SteadyClock clock;
   sources::SceneOptions so;
   so.placements = {"front"};
-  so.intrinsics = demo::halfResolution(virt::kinectV1Intrinsics());
-  auto scene = sources::Scene::create(clock, so);
+  auto scene = test::demoScene(clock, so);
   ASSERT_TRUE(scene);
   auto exports = store::ExportWatch::start(dir.string(), 10);
   ASSERT_TRUE(exports);
-  InstantScreen screen;
+  test::InstantScreen screen;
   std::vector<Routine> routines{test::makeRoutine("arm-raise", 1, 60)};
   loop::LoopPorts ports;
   ports.sources = (*scene)->sources();

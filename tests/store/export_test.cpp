@@ -15,7 +15,7 @@ std::size_t lines(const std::string& s) {
 }
 
 TEST(ReportExport, OneFilePerProfileAndRoutineOneRowPerSession) {
-  const auto dir = test::freshDir("export");
+  const auto dir = test::scratchDir("export");
   std::filesystem::create_directories(dir / "state");
   auto db = SessionDb::open(sessionDbPath((dir / "state").string()));
   ASSERT_TRUE(db) << db.error().message;
@@ -32,13 +32,13 @@ TEST(ReportExport, OneFilePerProfileAndRoutineOneRowPerSession) {
   EXPECT_EQ(summary->sessions, 7u);
   ASSERT_EQ(summary->files.size(), 4u);
   EXPECT_EQ(summary->files[0], "1-Guest-arm-raise.csv");
-  const std::string guestArm = test::readBytes(dir / "stick" / "1-Guest-arm-raise.csv");
+  const std::string guestArm = test::readFile(dir / "stick" / "1-Guest-arm-raise.csv");
   EXPECT_EQ(lines(guestArm), 3u);  // header + sessions 0 and 2
   EXPECT_TRUE(
       guestArm.starts_with("session,profile,routine,routine_hash,start_utc,feedback,duration_s,"
                            "session_cost,cost_HipCenter"));
   EXPECT_NE(guestArm.find(",score_left_forearm,"), std::string::npos);
-  const std::string boSquat = test::readBytes(dir / "stick" / "2-Bo___the__coach-squat.csv");
+  const std::string boSquat = test::readFile(dir / "stick" / "2-Bo___the__coach-squat.csv");
   EXPECT_EQ(lines(boSquat), 2u);  // header + session 5 (Bo has 4..6, squat the odd ones)
   EXPECT_NE(boSquat.find(",\"Bo, \"\"the\"\" coach\",squat,"), std::string::npos);
   EXPECT_TRUE(std::filesystem::exists(dir / "stick" / "README.txt"));
@@ -54,7 +54,7 @@ TEST(ReportExport, TheLongestLegalRoutineIdIsStoredAndExportedWhole) {
   SessionRecord r = test::sessionNumber(1, 1);
   ASSERT_TRUE(SessionRecord::setText(r.routineId, id));
   EXPECT_EQ(r.routine(), id);
-  const auto dir = test::freshDir("export-long-id");
+  const auto dir = test::scratchDir("export-long-id");
   std::filesystem::create_directories(dir / "state");
   auto db = SessionDb::open(sessionDbPath((dir / "state").string()));
   ASSERT_TRUE(db) << db.error().message;

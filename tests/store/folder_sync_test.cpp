@@ -53,7 +53,7 @@ bool syncedFolder(const std::vector<std::string>& all, const fs::path& p) {
 }
 
 TEST(FolderSync, EachNewFolderIsSyncedInItsParent) {
-  const fs::path base = test::freshDir("folder-sync");
+  const fs::path base = test::scratchDir("folder-sync");
   takeSynced();
   ASSERT_TRUE(io::createFolders((base / "a" / "b" / "c").string()));
   const auto all = takeSynced();
@@ -64,7 +64,7 @@ TEST(FolderSync, EachNewFolderIsSyncedInItsParent) {
 
 // The export's folder on a stick (DirFd::open with create) is new there too.
 TEST(FolderSync, AFolderOpenedToBeCreatedIsSyncedInItsParentWhenNew) {
-  const fs::path base = test::freshDir("folder-sync-open");
+  const fs::path base = test::scratchDir("folder-sync-open");
   takeSynced();
   ASSERT_TRUE(io::DirFd::open((base / "export").string(), true));
   EXPECT_TRUE(syncedFolder(takeSynced(), base));

@@ -18,7 +18,7 @@ namespace tandem::store {
 namespace {
 
 TEST(KioskData, FiveImprovingSessionsReadImprovingAndExportFiveRows) {
-  const auto dir = test::freshDir("kiosk-data");
+  const auto dir = test::scratchDir("kiosk-data");
   const std::string path = sessionDbPath(dir.string());
   Profile ana;
   {
@@ -83,7 +83,7 @@ TEST(KioskData, FiveImprovingSessionsReadImprovingAndExportFiveRows) {
   auto summary = exportReports(*db, *out);
   ASSERT_TRUE(summary) << summary.error().message;
   ASSERT_EQ(summary->files, std::vector<std::string>{"2-Ana-arm-raise.csv"});
-  const std::string csv = test::readBytes(dir / "export" / "2-Ana-arm-raise.csv");
+  const std::string csv = test::readFile(dir / "export" / "2-Ana-arm-raise.csv");
   EXPECT_EQ(std::ranges::count(csv, '\n'), 6);  // the header and five sessions
 }
 

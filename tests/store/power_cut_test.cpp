@@ -45,7 +45,7 @@ fs::path scratch(const std::string& name) {
     fs::remove_all(dir, ec);
     if (fs::create_directories(dir, ec)) return dir;
   }
-  return test::freshDir(name);
+  return test::scratchDir(name);
 }
 
 // Runs child() in a forked process and kills it after a random delay: counted from the fork, or,
@@ -151,7 +151,7 @@ TEST(PowerCut, RoutineInstallsLeaveOnlyWholeValidRoutines) {
       expected[{id, v}] = bytes;
       const auto src = root / "src" / (id + "-" + std::to_string(v) + ".routine");
       fs::create_directories(src.parent_path());
-      test::writeBytes(src, bytes);
+      test::writeFile(src, bytes);
       sources.push_back(src.string());
     }
     const auto out = root / ("stick" + std::to_string(v)) / "tandem" / "routines";
@@ -197,7 +197,7 @@ TEST(PowerCut, RoutineInstallsLeaveOnlyWholeValidRoutines) {
           continue;
         }
         ASSERT_TRUE(name == "arm-raise.routine" || name == "squat.routine") << name;
-        const std::string bytes = test::readBytes(e.path());
+        const std::string bytes = test::readFile(e.path());
         auto r = decodeRoutine(std::as_bytes(std::span(bytes.data(), bytes.size())), io::sha256Hex);
         ASSERT_TRUE(r) << "kill " << iteration << ": " << name << ": " << r.error().message;
         ASSERT_EQ(bytes, expected.at({r->id, r->version})) << name;

@@ -45,7 +45,7 @@ TEST(Progress, OnlyTheLatestSessionsCount) {
 }
 
 TEST(Progress, FromTheDatabasePerProfileAndRoutine) {
-  const auto dir = test::freshDir("progress");
+  const auto dir = test::scratchDir("progress");
   auto db = SessionDb::open(sessionDbPath(dir.string()));
   ASSERT_TRUE(db);
   auto ana = db->addProfile("Ana");

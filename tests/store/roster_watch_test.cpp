@@ -19,7 +19,7 @@ std::vector<std::string> names(const RosterSnapshot& s) {
 }
 
 TEST(RosterWatch, LoadsAtStartAndAgainWhenTheProfilesChange) {
-  const auto dir = test::freshDir("roster");
+  const auto dir = test::scratchDir("roster");
   const std::string path = sessionDbPath(dir.string());
   auto db = SessionDb::open(path);
   ASSERT_TRUE(db);
@@ -49,7 +49,7 @@ TEST(RosterWatch, LoadsAtStartAndAgainWhenTheProfilesChange) {
 }
 
 TEST(RosterWatch, KeepsTheLastPickAndReadsADamagedOneAsTheGuest) {
-  const auto dir = test::freshDir("roster-pick");
+  const auto dir = test::scratchDir("roster-pick");
   const std::string path = sessionDbPath(dir.string());
   std::int64_t ana = 0;
   {
@@ -79,7 +79,7 @@ TEST(RosterWatch, KeepsTheLastPickAndReadsADamagedOneAsTheGuest) {
 }
 
 TEST(RosterWatch, NeedsTheDatabaseToExist) {
-  const auto dir = test::freshDir("roster-none");
+  const auto dir = test::scratchDir("roster-none");
   auto watch = RosterWatch::start(sessionDbPath(dir.string()), dir.string());
   EXPECT_FALSE(watch);
 }

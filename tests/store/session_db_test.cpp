@@ -31,7 +31,7 @@ void execRaw(const std::string& path, const char* sql) {
 }
 
 TEST(SessionDb, NewDatabaseHasTheSchemaTheGuestAndWal) {
-  const auto dir = test::freshDir("schema");
+  const auto dir = test::scratchDir("schema");
   const std::string path = sessionDbPath(dir.string());
   auto db = SessionDb::open(path);
   ASSERT_TRUE(db) << db.error().message;
@@ -47,7 +47,7 @@ TEST(SessionDb, NewDatabaseHasTheSchemaTheGuestAndWal) {
 }
 
 TEST(SessionDb, TheWritingConnectionSyncsEveryCommit) {
-  const auto dir = test::freshDir("sync");
+  const auto dir = test::scratchDir("sync");
   auto db = SessionDb::open(sessionDbPath(dir.string()));
   ASSERT_TRUE(db);
   EXPECT_EQ(db->synchronousLevel(), 2);  // FULL: the WAL is fsynced at every commit
@@ -58,7 +58,7 @@ TEST(SessionDb, TheWritingConnectionSyncsEveryCommit) {
 }
 
 TEST(SessionDb, ProfilesAddRenameAndRefuseBadNames) {
-  const auto dir = test::freshDir("profiles");
+  const auto dir = test::scratchDir("profiles");
   auto db = SessionDb::open(sessionDbPath(dir.string()));
   ASSERT_TRUE(db);
   ASSERT_TRUE(db->addProfile("Maria"));
@@ -87,7 +87,7 @@ TEST(SessionDb, ProfilesAddRenameAndRefuseBadNames) {
 }
 
 TEST(SessionDb, SessionsReadBackEqualAndFiltered) {
-  const auto dir = test::freshDir("sessions");
+  const auto dir = test::scratchDir("sessions");
   auto db = SessionDb::open(sessionDbPath(dir.string()));
   ASSERT_TRUE(db);
   auto maria = db->addProfile("Maria");
@@ -108,7 +108,7 @@ TEST(SessionDb, SessionsReadBackEqualAndFiltered) {
 }
 
 TEST(SessionDb, ARowEditedToNonsenseIsAnErrorNamingRowAndColumn) {
-  const auto dir = test::freshDir("badrow");
+  const auto dir = test::scratchDir("badrow");
   const std::string path = sessionDbPath(dir.string());
   {
     auto db = SessionDb::open(path);
@@ -127,7 +127,7 @@ TEST(SessionDb, ARowEditedToNonsenseIsAnErrorNamingRowAndColumn) {
 }
 
 TEST(SessionDb, ADatabaseFromANewerFirmwareIsRefusedAndLeftAlone) {
-  const auto dir = test::freshDir("newer");
+  const auto dir = test::scratchDir("newer");
   const std::string path = sessionDbPath(dir.string());
   ASSERT_TRUE(SessionDb::open(path));
   execRaw(path, "PRAGMA user_version = 99;");
@@ -140,7 +140,7 @@ TEST(SessionDb, ADatabaseFromANewerFirmwareIsRefusedAndLeftAlone) {
 }
 
 TEST(SessionDb, AnOldSchemaIsMigratedInPlace) {
-  const auto dir = test::freshDir("migrate");
+  const auto dir = test::scratchDir("migrate");
   const std::string path = sessionDbPath(dir.string());
   execRaw(path, "CREATE TABLE unrelated(x);");  // a version-0 database: only user_version = 0
   auto db = SessionDb::open(path);

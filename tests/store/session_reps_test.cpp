@@ -64,7 +64,7 @@ SessionReps curlReps(std::uint32_t counted, float reached) {
 }
 
 TEST(SessionReps, AnOldDatabaseOpensReadOnlyAsItIsThenMigratesKeepingItsSessions) {
-  const auto dir = test::freshDir("reps-migrate");
+  const auto dir = test::scratchDir("reps-migrate");
   const std::string path = sessionDbPath(dir.string());
   writeSchemaOneDatabase(path);
   {  // `tandem export` before the kiosk upgraded it: read as it is, repetitions unknown
@@ -178,7 +178,7 @@ std::string fiveImprovingVisits(const std::filesystem::path& dir, Profile& ana) 
 }
 
 TEST(ProfileReport, FiveImprovingVisitsReadImprovingWithScoresRepetitionsAndRanges) {
-  const auto dir = test::freshDir("report-five");
+  const auto dir = test::scratchDir("report-five");
   Profile ana;
   const std::string path = fiveImprovingVisits(dir, ana);
   auto db = SessionDb::open(path, SessionDb::Mode::ReadOnly);
@@ -210,7 +210,7 @@ TEST(ProfileReport, FiveImprovingVisitsReadImprovingWithScoresRepetitionsAndRang
 
 TEST(ProfileReport, WritesTheCsvAndTheChartOfEachProfileWithSessions) {
   if (!display::OffscreenBackend::create({64, 64})) GTEST_SKIP() << "no off-screen EGL here";
-  const auto dir = test::freshDir("report-files");
+  const auto dir = test::scratchDir("report-files");
   Profile ana;
   const std::string path = fiveImprovingVisits(dir, ana);
   auto db = SessionDb::open(path, SessionDb::Mode::ReadOnly);
@@ -224,11 +224,11 @@ TEST(ProfileReport, WritesTheCsvAndTheChartOfEachProfileWithSessions) {
   EXPECT_EQ(written->profiles, 1u) << "the guest has no session: no report";
   const std::string stem = profileReportStem(ana);
   ASSERT_EQ(written->files, (std::vector<std::string>{stem + ".csv", stem + ".png"}));
-  const std::string png = test::readBytes(dir / "out" / (stem + ".png"));
+  const std::string png = test::readFile(dir / "out" / (stem + ".png"));
   ASSERT_GT(png.size(), 1000u);
   EXPECT_EQ(png.substr(1, 3), "PNG");
   if (const char* keep = std::getenv("TANDEM_KEEP_REPORT"))  // to look at it
-    test::writeBytes(std::filesystem::path(keep) / (stem + ".png"), png);
+    test::writeFile(std::filesystem::path(keep) / (stem + ".png"), png);
 }
 
 }  // namespace

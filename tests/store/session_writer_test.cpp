@@ -14,7 +14,7 @@ namespace tandem::store {
 namespace {
 
 TEST(SessionWriter, EverySubmittedSessionIsCommitted) {
-  const auto dir = test::freshDir("writer");
+  const auto dir = test::scratchDir("writer");
   const std::string path = sessionDbPath(dir.string());
   auto w = SessionWriter::start(path, 4);
   ASSERT_TRUE(w) << w.error().message;
@@ -37,7 +37,7 @@ TEST(SessionWriter, EverySubmittedSessionIsCommitted) {
 
 TEST(SessionWriter, SubmitAllocatesNothing) {
   if (!test::allocationCountingAvailable()) GTEST_SKIP() << "allocation counting unavailable";
-  const auto dir = test::freshDir("writer-alloc");
+  const auto dir = test::scratchDir("writer-alloc");
   auto w = SessionWriter::start(sessionDbPath(dir.string()), 64);
   ASSERT_TRUE(w);
   const SessionRecord s = test::sessionNumber(3);
@@ -53,7 +53,7 @@ TEST(SessionWriter, SubmitAllocatesNothing) {
 }
 
 TEST(SessionWriter, AFullQueueDropsAndCountsWithoutWaiting) {
-  const auto dir = test::freshDir("writer-full");
+  const auto dir = test::scratchDir("writer-full");
   std::mutex gate;
   gate.lock();  // holds the writer inside its first commit callback
   auto w =

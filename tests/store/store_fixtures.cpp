@@ -1,10 +1,5 @@
 #include "store_fixtures.hpp"
 
-#include <fstream>
-#include <iterator>
-
-#include <unistd.h>
-
 #include "core/body_frame.hpp"
 #include "core/routine_file.hpp"
 #include "io/sha256.hpp"
@@ -12,14 +7,6 @@
 #include "synthetic_person.hpp"
 
 namespace tandem::test {
-
-std::filesystem::path freshDir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("tandem-store-" + std::to_string(::getpid()) + "-" + name);
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
-}
 
 Routine makeRoutine(const std::string& id, std::uint32_t version, std::size_t frames) {
   Routine r;
@@ -39,15 +26,6 @@ Routine makeRoutine(const std::string& id, std::uint32_t version, std::size_t fr
 std::string routineFile(const Routine& r) {
   const auto b = encodeRoutine(r, io::sha256Hex);
   return std::string(reinterpret_cast<const char*>(b.data()), b.size());
-}
-
-void writeBytes(const std::filesystem::path& path, const std::string& bytes) {
-  std::ofstream(path, std::ios::binary) << bytes;
-}
-
-std::string readBytes(const std::filesystem::path& path) {
-  std::ifstream f(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
 }
 
 store::SessionRecord sessionNumber(std::uint64_t k, std::int64_t profileId,

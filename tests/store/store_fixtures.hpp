@@ -1,6 +1,6 @@
 #pragma once
-// Shared fixtures of the store tier: scratch folders, routines made from a synthetic performer,
-// sessions with deterministic contents.
+// Shared fixtures of the store tier: a test's files (test_files.hpp), routines made from a
+// synthetic performer, sessions with deterministic contents.
 
 #include <cstdint>
 #include <filesystem>
@@ -9,16 +9,13 @@
 #include "core/result.hpp"
 #include "core/routine.hpp"
 #include "store/session_record.hpp"
+#include "test_files.hpp"
 
 namespace tandem::test {
 
-// A fresh, empty folder under the temporary directory, unique to this process and name.
-std::filesystem::path freshDir(const std::string& name);
 // A valid routine of the given id and version (a synthetic arm raise; `frames` long).
 Routine makeRoutine(const std::string& id, std::uint32_t version, std::size_t frames = 30);
 std::string routineFile(const Routine& r);  // its encoded bytes
-void writeBytes(const std::filesystem::path& path, const std::string& bytes);
-std::string readBytes(const std::filesystem::path& path);
 // Session k's contents, a function of k only (so that a checker can recompute it).
 store::SessionRecord sessionNumber(std::uint64_t k, std::int64_t profileId = 1,
                                    const std::string& routine = "arm-raise");

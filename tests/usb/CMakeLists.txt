@@ -6,4 +6,4 @@ kinect_usb_test(test_kiosk_on_emulated_kinect SOURCES kiosk_on_emulated_kinect_t
   LIBS tandem_firmware TIMEOUT 240)
 target_include_directories(test_kiosk_on_emulated_kinect PRIVATE
   ${PROJECT_SOURCE_DIR}/firmware/src ${PROJECT_SOURCE_DIR}/tests/drivers
-  ${PROJECT_SOURCE_DIR}/tests/firmware)
+  ${PROJECT_SOURCE_DIR}/tests/firmware ${PROJECT_SOURCE_DIR}/tests/support)

@@ -8,6 +8,7 @@
 
 #include "cli/command.hpp"
 #include "core/skeleton_text.hpp"
+#include "test_files.hpp"
 
 namespace tandem::cli {
 int runSimulate(std::span<const std::string_view> args);
@@ -18,13 +19,6 @@ namespace tandem {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string readAll(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
 
 int simulate(std::initializer_list<std::string_view> args) {
   std::vector<std::string_view> v(args);
@@ -46,19 +40,19 @@ TEST(SimulateCommand, WritesDepthColourTruthAndSkeletonsPerSensor) {
       EXPECT_TRUE(fs::exists(dir / sensor / "raw" / name)) << sensor << " " << name;
     }
     EXPECT_FALSE(fs::exists(dir / sensor / "depth" / "000006.png"));
-    const std::string png = readAll(dir / sensor / "depth" / "000000.png");
+    const std::string png = test::readFile(dir / sensor / "depth" / "000000.png");
     ASSERT_GT(png.size(), 33u);
     EXPECT_EQ(png.substr(1, 3), "PNG");
     EXPECT_EQ(static_cast<int>(png[24]), 16);  // IHDR bit depth: 16-bit millimetres
-    auto sk = decodeSkeletonText(readAll(dir / sensor / "skeleton.csv"), SkeletonFormat::TandemCsv);
+    auto sk = decodeSkeletonText(test::readFile(dir / sensor / "skeleton.csv"), SkeletonFormat::TandemCsv);
     ASSERT_TRUE(sk) << sk.error().message;
     EXPECT_EQ(sk->size(), 6u);
     EXPECT_TRUE(sk->front().anyTracked());
-    const std::string truth = readAll(dir / sensor / "truth.csv");
+    const std::string truth = test::readFile(dir / sensor / "truth.csv");
     EXPECT_NE(truth.find("HipCenter.visible"), std::string::npos);
     EXPECT_EQ(std::count(truth.begin(), truth.end(), '\n'), 3 + 6);
   }
-  const std::string room = readAll(dir / "truth.csv");
+  const std::string room = test::readFile(dir / "truth.csv");
   EXPECT_EQ(std::count(room.begin(), room.end(), '\n'), 3 + 6);
   // tandem score reads the skeleton CSV.
   const std::string sk = (dir / "front" / "skeleton.csv").string();
@@ -83,7 +77,7 @@ TEST(SimulateCommand, TruthJsonHoldsTheRepetitionsThatScoreCounts) {
   ASSERT_EQ(simulate({"--exercise", "bar-curl", "--seconds", "13", "--skeleton-only", "--sensors",
                       "front", "--seed", "3", "--out", userDir}),
             cli::kExitOk);
-  const std::string truth = readAll(dir / "user" / "truth.json");
+  const std::string truth = test::readFile(dir / "user" / "truth.json");
   const double reps = jsonNumberAfter(truth, "repetitions");
   EXPECT_GE(reps, 2);  // 13 s of curls of 3.4-5 s each, the last one cut short
   EXPECT_NE(truth.find("\"left elbow flexion\":["), std::string::npos);

@@ -48,6 +48,10 @@ class WaitingPerson final : public virt::MotionSource {
 class Scene {
  public:
   static Result<std::unique_ptr<Scene>> create(loop::Clock& clock, const SceneOptions& options);
+  // The same room around another person (a test's own motion, which the test keeps and drives):
+  // the options' exercise and mistake are not used, and person() must not be called.
+  static Result<std::unique_ptr<Scene>> create(loop::Clock& clock, const SceneOptions& options,
+                                               std::shared_ptr<const virt::MotionSource> person);
 
   std::span<FrameSource* const> sources() const noexcept { return pointers_; }
   VirtualSource& sensor(std::size_t i) noexcept { return *sensors_[i]; }
