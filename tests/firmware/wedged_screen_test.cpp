@@ -7,6 +7,7 @@
 // scan-out's timeouts are on the steady clock): about three seconds each.
 
 #include <gtest/gtest.h>
+#include <poll.h>
 
 #include <array>
 #include <atomic>
@@ -212,9 +213,13 @@ TEST(WedgedScreen, OnTheRenderThreadAFlipThatNeverCompletesStopsTheWatchdog) {
   while (clock.nowUs() < wedgedUs + 3 * kS) (*fl)->step();
   (*fl)->stop();
   // The backend is the render thread's and goes with it at stop(): read it once that thread has
-  // answered the last frame lent (it then waits for the next, touching nothing), then stop.
-  for (int i = 0; i < 500 && screen.busy(); ++i)
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  // answered the last frame lent (it then waits for the next, touching nothing), then stop. The
+  // loop, stopped, takes no answer: the test takes it from the completion descriptor as the loop
+  // would (busy() stays true until onCompletion()).
+  for (int i = 0; i < 500 && screen.busy(); ++i) {
+    pollfd p{screen.completionFd(), POLLIN, 0};
+    if (::poll(&p, 1, 10) > 0) screen.onCompletion();
+  }
   EXPECT_FALSE(screen.busy()) << "the render thread did not answer its last frame";
   const std::thread::id modesetThread = backend.modesetThread();
   const auto modesets = backend.drm().modesets, flips = backend.drm().flips;
