@@ -7,6 +7,7 @@
 // scan-out's timeouts are on the steady clock): about three seconds each.
 
 #include <gtest/gtest.h>
+#include <poll.h>
 
 #include <array>
 #include <atomic>
@@ -71,7 +72,7 @@ class FakeKmsBackend final : public display::Backend {
     const bool wedged = wedged_.load();
     if (wedged && flipsBeforeWedge_ == kNone) flipsBeforeWedge_ = drm_.flips;
     if (modesetThread_ == std::thread::id{}) modesetThread_ = std::this_thread::get_id();
-    const auto out = scanout_.present(true, display::Scanout::Clock::now());
+    const auto out = scanout_.present(true, monotonicNow());
     dropped_ = out.shown == display::Scanout::Shown::DroppedPending;
     if (out.shown == display::Scanout::Shown::Failed) return fail(ErrorCode::Io, out.what);
     if (!wedged) drm_.vblank();
@@ -79,12 +80,12 @@ class FakeKmsBackend final : public display::Backend {
   }
   int completionFd() const noexcept override { return drm_.eventFd(); }
   Result<void> onCompletionReady() override {
-    if (scanout_.handleEvents(display::Scanout::Clock::now()) != 0)
+    if (scanout_.handleEvents(monotonicNow()) != 0)
       return fail(ErrorCode::Io, "events");
     return {};
   }
   bool presentPending() const noexcept override {
-    return scanout_.pending(display::Scanout::Clock::now());
+    return scanout_.pending(monotonicNow());
   }
   bool presentDropped() const noexcept override { return dropped_; }
 
@@ -125,19 +126,13 @@ TEST(WedgedScreen, AFlipThatNeverCompletesStopsTheWatchdogAndSetsNoModeOnTheLoop
   GlScreen screen(backend, **renderer);
 
   SteadyClock clock;
-  sources::ReplaySource a(test::standingRecording(300), {"replay", "a", "a"}, clock, true);
-  sources::ReplaySource b(test::standingRecording(300), {"replay", "b", "b"}, clock, true);
-  FrameSource* sources[] = {&a, &b};
-  std::vector<Routine> routines{test::standingRoutine("stand", 60)};
+  test::StandingReplays replays(clock);
   test::CountingWatchdog dog(clock);
-  LoopPorts ports;
-  ports.sources = sources;
-  ports.screen = &screen;
-  ports.watchdog = &dog;
+  replays.ports.screen = &screen;
+  replays.ports.watchdog = &dog;
   LoopSettings settings;  // fed while a frame reached the screen within the last second
-  auto fl = FrameLoop::create(clock, ports, routines, settings);
+  auto fl = replays.startLoop(settings);
   ASSERT_TRUE(fl) << fl.error().message;
-  ASSERT_TRUE((*fl)->start());
 
   // Half a second of healthy frames, and longer until the first one has completed: under
   // emulation the renderer's first frame (its shaders compiled on llvmpipe) alone can take that.
@@ -197,19 +192,13 @@ TEST(WedgedScreen, OnTheRenderThreadAFlipThatNeverCompletesStopsTheWatchdog) {
   ThreadedScreen& screen = **started;
   FakeKmsBackend& backend = static_cast<WedgeableSide&>(screen.side()).backend();
 
-  sources::ReplaySource a(test::standingRecording(300), {"replay", "a", "a"}, clock, true);
-  sources::ReplaySource b(test::standingRecording(300), {"replay", "b", "b"}, clock, true);
-  FrameSource* sources[] = {&a, &b};
-  std::vector<Routine> routines{test::standingRoutine("stand", 60)};
+  test::StandingReplays replays(clock);
   test::CountingWatchdog dog(clock);
-  LoopPorts ports;
-  ports.sources = sources;
-  ports.screen = &screen;
-  ports.watchdog = &dog;
+  replays.ports.screen = &screen;
+  replays.ports.watchdog = &dog;
   LoopSettings settings;
-  auto fl = FrameLoop::create(clock, ports, routines, settings);
+  auto fl = replays.startLoop(settings);
   ASSERT_TRUE(fl) << fl.error().message;
-  ASSERT_TRUE((*fl)->start());
 
   const std::int64_t t0 = clock.nowUs();
   while (clock.nowUs() < t0 + kS / 2 ||
@@ -224,9 +213,13 @@ TEST(WedgedScreen, OnTheRenderThreadAFlipThatNeverCompletesStopsTheWatchdog) {
   while (clock.nowUs() < wedgedUs + 3 * kS) (*fl)->step();
   (*fl)->stop();
   // The backend is the render thread's and goes with it at stop(): read it once that thread has
-  // answered the last frame lent (it then waits for the next, touching nothing), then stop.
-  for (int i = 0; i < 500 && screen.busy(); ++i)
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  // answered the last frame lent (it then waits for the next, touching nothing), then stop. The
+  // loop, stopped, takes no answer: the test takes it from the completion descriptor as the loop
+  // would (busy() stays true until onCompletion()).
+  for (int i = 0; i < 500 && screen.busy(); ++i) {
+    pollfd p{screen.completionFd(), POLLIN, 0};
+    if (::poll(&p, 1, 10) > 0) screen.onCompletion();
+  }
   EXPECT_FALSE(screen.busy()) << "the render thread did not answer its last frame";
   const std::thread::id modesetThread = backend.modesetThread();
   const auto modesets = backend.drm().modesets, flips = backend.drm().flips;
