@@ -351,6 +351,8 @@ Result<GradeResult> gradeRecording(std::span<const Skeleton> expert, std::span<c
   out.jointCosts = grader.closedJointCosts(&ranking);
   out.limbScores = grader.limbScoresOf(out.jointCosts);
   out.sessionCost = grader.sessionCostOf(ranking);
+  out.rankingCosts = ranking;
+  out.rankingCosts[kHipR] = options.method == GradingMethod::Product ? 0.0f : ranking[kHipR];
   out.openSessionCost = grader.sessionCost();
   out.liveScores = grader.liveScores();
   return out;

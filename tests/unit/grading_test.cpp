@@ -97,6 +97,7 @@ TEST(Grading, ALimbTheExerciseKeepsStillCountsLessInTheSessionCostOnly) {
   const float full = sessionCost(r->jointCosts) - r->jointCosts[index(Joint::HipRight)];
   EXPECT_LT(r->sessionCost, (kStillLimbRankWeight + 0.25f) * full);
   EXPECT_GT(r->sessionCost, (kStillLimbRankWeight - 0.1f) * full);
+  EXPECT_NEAR(sessionCost(r->rankingCosts), r->sessionCost, 1e-5f);  // its terms, per joint
 }
 
 TEST(Grading, DifferentSensorPlacementsCompareThroughTheBodyFrame) {

@@ -213,6 +213,7 @@ struct GradeResult {
   std::size_t frames = 0;
   float sessionCost = 0;      // closed at the expert's end (Product); the paper's open end (Paper)
   JointCosts jointCosts{};    // the same, per joint
+  JointCosts rankingCosts{};  // the session cost's terms per joint (they sum to sessionCost)
   LimbScores limbScores{};    // the same, per limb
   float openSessionCost = 0;  // the open end (eq. 5) at the last frame
   LimbScores liveScores{};    // at the last frame
