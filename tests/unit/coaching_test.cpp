@@ -489,6 +489,52 @@ TEST(SessionScore, TheExpertsSecondTakeScoresAboutAHundredAndStandingStillLittle
   EXPECT_GE(sessionScore(second->sessionCost, *still), 95) << second->sessionCost << " " << *still;
 }
 
+TEST(SessionScore, TheExpertsTakesOnlyWidenTheYardstick) {
+  const float still = 2.0f;
+  EXPECT_EQ(yardstickOf(still, 0), still);  // one take
+  // Takes that repeat the movement closely leave C_still as it was.
+  EXPECT_EQ(yardstickOf(still, 0.5f * kSpreadShare * kHalfScoreShare * still), still);
+  // Takes that differ widen it to the geometric mean of the two yardsticks.
+  const float spread = 4.0f * kSpreadShare * kHalfScoreShare * still;
+  EXPECT_NEAR(yardstickOf(still, spread), std::sqrt(still * 4.0f * still), 1e-5f);
+  // A session as far from the routine as the expert's farthest take scores higher than it would
+  // against C_still alone, and still lower than a session as close as the takes' own noise.
+  const int wide = sessionScore(spread, yardstickOf(still, spread));
+  EXPECT_GT(wide, sessionScore(spread, still));
+  EXPECT_LT(wide, sessionScore(0.25f * spread, yardstickOf(still, spread)));
+}
+
+TEST(SessionScore, TheTakesSpreadIsTheFarthestTakeAgainstTheNearestOther) {
+  // Two takes that march alike and one whose knees come up half as high.
+  const auto low = [](float t) {
+    test::PoseAngles a = test::marching(t);
+    a.leftHip *= 0.5f;
+    a.rightHip *= 0.5f;
+    a.leftKnee *= 0.5f;
+    a.rightKnee *= 0.5f;
+    return a;
+  };
+  const std::vector<std::vector<Skeleton>> alike = {test::perform(test::marching, 150),
+                                                    test::perform(test::marching, 160, 1.72f)};
+  std::vector<std::vector<Skeleton>> three = alike;
+  three.push_back(test::perform(low, 150));
+  auto near = takeSpread(alike, defaultSensitivity());
+  auto far = takeSpread(three, defaultSensitivity());
+  ASSERT_TRUE(near && far);
+  auto lowAgainstAlike = gradeAgainstTakes(alike, three[2]);
+  ASSERT_TRUE(lowAgainstAlike);
+  EXPECT_FLOAT_EQ(*far, lowAgainstAlike->sessionCost);  // the farthest take: the low one
+  EXPECT_LT(*near, 0.2f * *far);
+  EXPECT_FALSE(takeSpread(std::span(alike).first(1), defaultSensitivity()));
+  // The routine's yardstick: C_still for the alike takes, wider with the low take among them.
+  auto still = stillCost(alike.front(), defaultSensitivity());
+  auto alikeYardstick = scoreYardstick(alike, defaultSensitivity());
+  auto threeYardstick = scoreYardstick(three, defaultSensitivity());
+  ASSERT_TRUE(still && alikeYardstick && threeYardstick);
+  EXPECT_EQ(*alikeYardstick, *still);
+  EXPECT_GT(*threeYardstick, *still);
+}
+
 // ---- the routine file -----------------------------------------------------------------------
 
 Routine sampleRoutine() {

@@ -1,5 +1,6 @@
 #include "core/coaching/session_score.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -17,6 +18,44 @@ Result<float> stillCost(std::span<const Skeleton> routineFrames, const Sensitivi
   auto graded = gradeRecording(routineFrames, still, options);
   if (!graded) return fail(graded.error().code, "still cost: " + graded.error().message);
   return graded->sessionCost;
+}
+
+Result<float> takeSpread(std::span<const std::vector<Skeleton>> takes, const Sensitivity& nu) {
+  if (takes.size() < 2) return fail(ErrorCode::BadInput, "a spread needs two takes or more");
+  GradingOptions options;
+  options.nu = nu;
+  float spread = 0.0f;
+  std::vector<std::vector<Skeleton>> others;
+  for (std::size_t k = 0; k < takes.size(); ++k) {
+    others.clear();
+    for (std::size_t j = 0; j < takes.size(); ++j)
+      if (j != k) others.push_back(takes[j]);
+    auto graded = gradeAgainstTakes(others, takes[k], options);
+    if (!graded) return fail(graded.error().code, "take spread: " + graded.error().message);
+    spread = std::max(spread, graded->sessionCost);
+  }
+  return spread;
+}
+
+Result<float> scoreYardstick(std::span<const std::vector<Skeleton>> takes,
+                             const Sensitivity& nu) {
+  if (takes.empty()) return fail(ErrorCode::BadInput, "a routine without takes");
+  auto still = stillCost(takes.front(), nu);
+  if (!still || takes.size() < 2) return still;
+  auto spread = takeSpread(takes, nu);
+  if (!spread) return spread;
+  return yardstickOf(*still, *spread);
+}
+
+Result<float> scoreYardstick(const Routine& routine) {
+  std::vector<std::vector<Skeleton>> takes;
+  for (std::size_t k = 0; k < routine.takes(); ++k) takes.push_back(routine.take(k));
+  return scoreYardstick(takes, routine.nu);
+}
+
+float yardstickOf(float stillCost, float takeSpread) noexcept {
+  const float fromTakes = takeSpread / (kSpreadShare * kHalfScoreShare);
+  return std::sqrt(stillCost * std::max(stillCost, fromTakes));
 }
 
 int sessionScore(float sessionCost, float stillCostOfRoutine) noexcept {

@@ -85,7 +85,7 @@ int runScore(std::span<const std::string_view> argv) {
   if (json) {
     // The score's yardstick (SPEC §7.2), for the product's grading only.
     auto still = options.method == GradingMethod::Product
-                     ? coaching::stillCost(takes[result->take], options.nu)
+                     ? coaching::scoreYardstick(takes, options.nu)
                      : Result<float>(-1.0f);
     printScoreJson(*result, options.method, reps, still ? *still : -1.0f);
   } else {

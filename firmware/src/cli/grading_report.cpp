@@ -101,9 +101,13 @@ void printRealText(const std::vector<eval::ExerciseFigures>& figures,
                       l.ordered, l.groups, l.separated);
         return std::string(b);
       };
-      std::printf("%-8.*s %-10s | %-28s | %-28s\n", int(set.size()), set.data(),
-                  f.exercise.c_str(), cell(f.paperLabelled).c_str(),
-                  cell(f.productLabelled).c_str());
+      const eval::ScoreFigures& s = f.scores;
+      std::printf("%-8.*s %-10s | %-28s | %-28s | score: correct >= 85 %3zu/%-3zu (C_still %3zu), "
+                  "mistaken < 60 %3zu/%-3zu (%3zu)\n",
+                  int(set.size()), set.data(), f.exercise.c_str(), cell(f.paperLabelled).c_str(),
+                  cell(f.productLabelled).c_str(), s.correctExcellent, s.correct,
+                  s.stillCorrectExcellent, s.mistakenBelowGood, s.mistaken,
+                  s.stillMistakenBelowGood);
     }
   }
 }
@@ -124,6 +128,13 @@ void printRealJson(const std::vector<eval::ExerciseFigures>& figures,
         const eval::LabelledFigures& l = m ? f.productLabelled : f.paperLabelled;
         j.key("groups").value(l.groups).key("mistaken_cost_more").value(l.ordered);
         j.key("separated").value(l.separated).key("mean_auc").value(double(l.meanAuc));
+        if (m) {
+          const eval::ScoreFigures& s = f.scores;
+          j.key("correct").value(s.correct).key("correct_excellent").value(s.correctExcellent);
+          j.key("mistaken").value(s.mistaken).key("mistaken_below_good").value(s.mistakenBelowGood);
+          j.key("still_correct_excellent").value(s.stillCorrectExcellent);
+          j.key("still_mistaken_below_good").value(s.stillMistakenBelowGood);
+        }
       }
       j.endObject();
     }
@@ -134,6 +145,7 @@ void printRealJson(const std::vector<eval::ExerciseFigures>& figures,
     j.beginObject().key("set").value(eval::realSetName(g.group->set));
     j.key("exercise").value(g.group->exercise).key("expert").value(g.group->expert.path.string());
     j.key("expert_takes").value(1 + g.group->moreExpertTakes.size());
+    j.key("still_cost").value(double(g.stillCost)).key("take_spread").value(double(g.takeSpread));
     j.key("takes").beginArray();
     for (const eval::GradedTake& t : g.takes) {
       j.beginObject().key("file").value(t.take->path.filename().string());
@@ -144,10 +156,19 @@ void printRealJson(const std::vector<eval::ExerciseFigures>& figures,
         j.key("mistaken").value(t.take->mistaken ? 1 : 0);
       }
       j.key("paper").value(double(t.paperCost)).key("product").value(double(t.productCost));
+      j.key("score").value(static_cast<long long>(t.score));
+      j.key("still_score").value(static_cast<long long>(t.stillScore));
       j.key("product_joints").beginObject();
       for (std::size_t i = 1; i < kJointCount; ++i)
         j.key(jointName(i)).value(double(t.productJoints[i]));
-      j.endObject().endObject();
+      j.endObject();
+      for (int m = 0; m < 2; ++m) {
+        j.key(m ? "product_ranking" : "paper_ranking").beginObject();
+        for (std::size_t i = 1; i < kJointCount; ++i)
+          j.key(jointName(i)).value(double(m ? t.productRanking[i] : t.paperRanking[i]));
+        j.endObject();
+      }
+      j.endObject();
     }
     j.endArray().endObject();
   }

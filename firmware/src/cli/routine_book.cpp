@@ -17,7 +17,7 @@ store::RoutineBook routineBook(const StateOptions& options, store::SessionDb& db
       routines::libraryFolders(options.config.paths.routinesDir, options.config.paths.stateDir));
   for (const routines::LibraryEntry& e : lib.routines) {
     if (!trained.contains(e.routine.id)) continue;  // grading a still session costs a second
-    if (auto still = coaching::stillCost(e.routine.frames, e.routine.nu))
+    if (auto still = coaching::scoreYardstick(e.routine))
       book[e.routine.id] = {e.routine.name, *still};
   }
   return book;

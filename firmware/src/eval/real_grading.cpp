@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "core/coaching/session_score.hpp"
 #include "eval/rank_stats.hpp"
 #include "io/recording_input.hpp"
 
@@ -33,6 +34,24 @@ LabelledFigures labelled(const std::vector<const GradedGroup*>& groups, GradingM
     f.separated += *std::ranges::min_element(mistaken) > *std::ranges::max_element(correct) ? 1 : 0;
   }
   f.meanAuc = f.groups ? float(sum / double(f.groups)) : std::nanf("");
+  return f;
+}
+
+ScoreFigures scoreFigures(const std::vector<const GradedGroup*>& groups) {
+  ScoreFigures f;
+  for (const GradedGroup* g : groups) {
+    for (const GradedTake& t : g->takes) {
+      if (t.take->mistaken) {
+        ++f.mistaken;
+        f.mistakenBelowGood += t.score < coaching::kGoodFrom ? 1 : 0;
+        f.stillMistakenBelowGood += t.stillScore < coaching::kGoodFrom ? 1 : 0;
+      } else {
+        ++f.correct;
+        f.correctExcellent += t.score >= coaching::kExcellentFrom ? 1 : 0;
+        f.stillCorrectExcellent += t.stillScore >= coaching::kExcellentFrom ? 1 : 0;
+      }
+    }
+  }
   return f;
 }
 
@@ -86,6 +105,17 @@ Result<std::vector<GradedGroup>> gradeRealGroups(const std::vector<RealGroup>& g
       if (!r) return std::unexpected(r.error());
       experts.push_back(std::move(*r));
     }
+    // The score's yardsticks (the product's sensitivities, as the grading below).
+    auto still = coaching::stillCost(experts.front(), defaultSensitivity());
+    if (!still) return fail(still.error().code, g.expert.path.string() + ": " + still.error().message);
+    graded.stillCost = *still;
+    if (experts.size() > 1) {
+      auto spread = coaching::takeSpread(experts, defaultSensitivity());
+      if (!spread)
+        return fail(spread.error().code, g.expert.path.string() + ": " + spread.error().message);
+      graded.takeSpread = *spread;
+    }
+    const float yardstick = coaching::yardstickOf(graded.stillCost, graded.takeSpread);
     for (const RealTake& t : g.takes) {
       if (!subjects.keeps(t)) continue;
       auto user = io::loadRecording(t.path.string(), std::nullopt);
@@ -101,7 +131,10 @@ Result<std::vector<GradedGroup>> gradeRealGroups(const std::vector<RealGroup>& g
         if (!cost) return fail(cost.error().code, t.path.string() + ": " + cost.error().message);
         (m == GradingMethod::Paper ? r.paperCost : r.productCost) = cost->sessionCost;
         if (m == GradingMethod::Product) r.productJoints = cost->jointCosts;
+        (m == GradingMethod::Paper ? r.paperRanking : r.productRanking) = cost->rankingCosts;
       }
+      r.score = coaching::sessionScore(r.productCost, yardstick);
+      r.stillScore = coaching::sessionScore(r.productCost, graded.stillCost);
       graded.takes.push_back(r);
     }
     out.push_back(std::move(graded));
@@ -144,6 +177,7 @@ std::vector<ExerciseFigures> realFigures(const std::vector<GradedGroup>& graded)
       } else {
         f.paperLabelled = labelled(these, GradingMethod::Paper);
         f.productLabelled = labelled(these, GradingMethod::Product);
+        f.scores = scoreFigures(these);
       }
       out.push_back(std::move(f));
     }
@@ -158,6 +192,7 @@ std::vector<ExerciseFigures> realFigures(const std::vector<GradedGroup>& graded)
     } else {
       pooled.paperLabelled = labelled(all, GradingMethod::Paper);
       pooled.productLabelled = labelled(all, GradingMethod::Product);
+      pooled.scores = scoreFigures(all);
     }
     out.push_back(std::move(pooled));
   }

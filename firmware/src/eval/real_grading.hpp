@@ -8,6 +8,10 @@
 //  - clinicians' scores (KIMORE): per exercise Spearman's rho between minus the session cost
 //    and the total score TS, the posture score PO and the goal score CF; pooled, the mean over
 //    the exercises.
+//  - the 0-100 score of the product's cost (core/coaching/session_score.hpp) for labelled sets:
+//    how many correct takes score Excellent (>= 85) and how many mistaken ones below Good (< 60),
+//    with the routine's yardstick (scoreYardstick(): its takes' spread where it holds several)
+//    and with the first take's C_still alone.
 // Only the subjects the split keeps are graded; the expert recordings are kept in any case. A
 // routine of several takes grades each take against the nearest (gradeAgainstTakes).
 
@@ -23,11 +27,21 @@ struct GradedTake {
   const RealTake* take = nullptr;
   float paperCost = 0, productCost = 0;
   JointCosts productJoints{};  // the product's D per joint
+  JointCosts paperRanking{}, productRanking{};  // each method's session cost per joint
+  int score = 0, stillScore = 0;  // the product's 0-100: the routine's yardstick, C_still alone
+};
+
+// The scores of the correct and mistaken takes of some groups (labelled sets).
+struct ScoreFigures {
+  std::size_t correct = 0, mistaken = 0;
+  std::size_t correctExcellent = 0, mistakenBelowGood = 0;            // the routine's yardstick
+  std::size_t stillCorrectExcellent = 0, stillMistakenBelowGood = 0;  // C_still alone
 };
 
 struct GradedGroup {
   const RealGroup* group = nullptr;
   std::vector<GradedTake> takes;
+  float stillCost = 0, takeSpread = 0;  // the score's yardstick: C_still, the takes' spread
 };
 
 // What one method gives over some groups.
@@ -48,6 +62,7 @@ struct ExerciseFigures {
   std::string exercise;  // "pooled" for a whole set
   LabelledFigures paperLabelled, productLabelled;
   ScoredFigures paperScored, productScored;
+  ScoreFigures scores;
 };
 
 Result<std::vector<GradedGroup>> gradeRealGroups(const std::vector<RealGroup>& groups,

@@ -13,7 +13,7 @@ Result<void> CueStage::configure(std::span<const Routine> routines) {
   authored_.clear();
   motion_.clear();
   for (const Routine& r : routines) {
-    auto c = coaching::stillCost(r.frames, r.nu);
+    auto c = coaching::scoreYardstick(r);  // C_still, or with the takes' spread
     if (!c) return fail(c.error().code, "routine '" + r.id + "': " + c.error().message);
     stillCost_.push_back(*c);
     std::vector<coaching::AuthoredCue> own;

@@ -18,19 +18,35 @@
 // ranking of grading.hpp (kStillLimbRankWeight, kAxisSwayWeight); kHalfScoreShare lies in the
 // middle of the 0.130-0.160 that separates them (correct >= 85, mistaken < 60). Reported on
 // people 5 and 6 (README).
+// Where the routine holds several takes of the expert, the yardstick is also read from them: on
+// real people a correct performance costs from 0.02 to 0.71 C_still by movement (UI-PRMD), so
+// standing still alone places correct people anywhere from Excellent to Keep practising. The
+// takes' spread S is what a correct performance may cost: each take graded against the nearest
+// of the others (as a session is against the routine), the largest of those costs, and
+// S / kSpreadShare the c50 it alone would give (the farthest take at 97). S from a few takes is a
+// noisy estimate and C_still ignores how repeatable the movement is, so c50 is the geometric mean
+// of the two (an equal say in the log), and the takes only widen it, never narrow it (an expert
+// who repeats a movement exactly does not make the score stricter than one take would):
+//   c50 = sqrt(kHalfScoreShare C_still * max(kHalfScoreShare C_still, S / kSpreadShare)).
+// One take: C_still alone, as before. kSpreadShare chosen on UI-PRMD's odd subjects, reported on
+// the even ones (doc/tuning.md "Grading").
 // The word: "Excellent" from kExcellentFrom, "Good" from kGoodFrom, else "Keep practising".
-// \context any thread; stillCost() at configure (it allocates and grades a whole session).
+// \context any thread; stillCost() and scoreYardstick() at configure (they allocate and grade
+// whole sessions).
 
 #include <span>
 #include <string_view>
+#include <vector>
 
 #include "core/limb_scores.hpp"
 #include "core/result.hpp"
+#include "core/routine.hpp"
 #include "core/skeleton.hpp"
 
 namespace tandem::coaching {
 
 inline constexpr float kHalfScoreShare = 0.145f;
+inline constexpr float kSpreadShare = 0.4f;
 inline constexpr int kExcellentFrom = 85;
 inline constexpr int kGoodFrom = 60;
 
@@ -38,7 +54,20 @@ inline constexpr int kGoodFrom = 60;
 // product's grading with the routine's sensitivities, full width).
 Result<float> stillCost(std::span<const Skeleton> routineFrames, const Sensitivity& nu);
 
-// 0..100 (rounded); a non-finite cost or scale scores 0.
+// The largest over the takes of a take's session cost against the nearest of the others (the
+// product's grading with nu, full width); BadInput with fewer than two takes.
+Result<float> takeSpread(std::span<const std::vector<Skeleton>> takes, const Sensitivity& nu);
+
+// The routine's yardstick for sessionScore() (what it scales kHalfScoreShare by): C_still of the
+// first take, or with several takes sqrt(C_still * max(C_still, takeSpread() / (kSpreadShare *
+// kHalfScoreShare))), the geometric mean above.
+Result<float> scoreYardstick(std::span<const std::vector<Skeleton>> takes, const Sensitivity& nu);
+Result<float> scoreYardstick(const Routine& routine);
+// The same from C_still and the spread (0: one take).
+float yardstickOf(float stillCost, float takeSpread) noexcept;
+
+// 0..100 (rounded); a non-finite cost or scale scores 0. stillCostOfRoutine: the routine's
+// yardstick (stillCost(), or scoreYardstick() where the routine holds several takes).
 int sessionScore(float sessionCost, float stillCostOfRoutine) noexcept;
 
 std::string_view scoreWord(int score) noexcept;
