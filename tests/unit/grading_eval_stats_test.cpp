@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "eval/rank_stats.hpp"
+#include "eval/real_grading.hpp"
 #include "eval/real_sets.hpp"
 
 namespace tandem::eval {
@@ -128,6 +129,36 @@ TEST_F(RealSetsLayout, FindsGroupsExpertsAndSubjects) {
   EXPECT_EQ((*two)[2].moreExpertTakes[0].subject, "E_ID3");
   ASSERT_EQ((*two)[2].takes.size(), 1u);
   EXPECT_EQ((*two)[2].takes[0].subject, "P_ID5");
+}
+
+TEST(GradingEvalStats, ScoresCountCorrectTakesExcellentAndMistakenOnesBelowGood) {
+  RealGroup group;
+  group.exercise = "m01";
+  group.takes.resize(4);
+  group.takes[2].mistaken = group.takes[3].mistaken = true;
+  GradedGroup graded;
+  graded.group = &group;
+  // (score, C_still alone's score) per take: correct 90 / 70 and 84 / 86; mistaken 59 / 20 and
+  // 60 / 50.
+  const int scores[4][2] = {{90, 70}, {84, 86}, {59, 20}, {60, 50}};
+  for (std::size_t k = 0; k < 4; ++k) {
+    GradedTake t;
+    t.take = &group.takes[k];
+    t.productCost = float(k);
+    t.score = scores[k][0];
+    t.stillScore = scores[k][1];
+    graded.takes.push_back(t);
+  }
+  const auto figures = realFigures({graded});
+  ASSERT_EQ(figures.size(), 2u);  // the movement and its pooled row
+  for (const ExerciseFigures& f : figures) {
+    EXPECT_EQ(f.scores.correct, 2u);
+    EXPECT_EQ(f.scores.mistaken, 2u);
+    EXPECT_EQ(f.scores.correctExcellent, 1u);
+    EXPECT_EQ(f.scores.mistakenBelowGood, 1u);
+    EXPECT_EQ(f.scores.stillCorrectExcellent, 1u);
+    EXPECT_EQ(f.scores.stillMistakenBelowGood, 2u);
+  }
 }
 
 }  // namespace
