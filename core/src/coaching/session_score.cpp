@@ -24,6 +24,7 @@ Result<float> takeSpread(std::span<const std::vector<Skeleton>> takes, const Sen
   if (takes.size() < 2) return fail(ErrorCode::BadInput, "a spread needs two takes or more");
   GradingOptions options;
   options.nu = nu;
+  options.window = kSpreadWindow;
   float spread = 0.0f;
   std::vector<std::vector<Skeleton>> others;
   for (std::size_t k = 0; k < takes.size(); ++k) {

@@ -55,7 +55,10 @@ inline constexpr int kGoodFrom = 60;
 Result<float> stillCost(std::span<const Skeleton> routineFrames, const Sensitivity& nu);
 
 // The largest over the takes of a take's session cost against the nearest of the others (the
-// product's grading with nu, full width); BadInput with fewer than two takes.
+// product's grading with nu, in a band of kSpreadWindow expert frames: two takes of one expert
+// keep one timing, and at full width the K (K - 1) gradings of three 3-minute takes would cost
+// seconds each when the kiosk starts); BadInput with fewer than two takes.
+inline constexpr std::size_t kSpreadWindow = 121;
 Result<float> takeSpread(std::span<const std::vector<Skeleton>> takes, const Sensitivity& nu);
 
 // The routine's yardstick for sessionScore() (what it scales kHalfScoreShare by): C_still of the
