@@ -34,6 +34,23 @@ SessionLayout sessionLayout(Size frame, bool expertBeside) {
   return l;
 }
 
+ResultLayout resultLayout(Size frame, bool errorPose) {
+  const auto w = static_cast<float>(frame.width);
+  const auto h = static_cast<float>(frame.height);
+  const float u = h / 720.0f, m = 30 * u;
+  const float colW = w * 0.42f;  // the left column: score, advice, steps
+  ResultLayout l;
+  l.chart = {m + colW + m, 150 * u, w - colW - 3 * m, h - 330 * u};
+  if (errorPose) {
+    l.pose = {l.chart.x, 100 * u, l.chart.w, 330 * u};
+    l.poseLabel = {l.pose.x, l.pose.y - 40 * u, l.pose.w, 40 * u};
+    l.chart = {l.chart.x, 490 * u, l.chart.w, h - 620 * u};
+  }
+  l.chartLabel = {l.chart.x, l.chart.y - 44 * u, l.chart.w, 40 * u};
+  l.verdict = {l.chart.x, l.chart.y + l.chart.h + 24 * u, l.chart.w, 100 * u};
+  return l;
+}
+
 Extent extentOf(const Skeleton& s) {
   const bool anyTracked = std::ranges::any_of(s.state, [](TrackingState t) {
     return t != TrackingState::NotTracked;

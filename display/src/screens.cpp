@@ -428,17 +428,14 @@ void drawResult(const Frame& f, const ResultScreen& s, Renderer& r) {
             Align::Left);
     y += 46 * f.u;
   }
-  Rect box{m + colW + m, 150 * f.u, f.w - colW - 3 * m, f.h - 330 * f.u};
+  const ResultLayout l = resultLayout({static_cast<int>(f.w), static_cast<int>(f.h)}, s.showErrorPose);
   if (s.showErrorPose) {
     // The moment to work on above, the history below it.
-    const Rect pose{box.x, 100 * f.u, box.w, 330 * f.u};
-    r.text({pose.x, pose.y - 40 * f.u, pose.w, 40 * f.u}, "You (the expert behind you)",
-           TextSize::Small, theme::kTextDim);
-    drawErrorPose(r, pose, s, f.u);
-    box = {box.x, 490 * f.u, box.w, f.h - 620 * f.u};
+    r.text(l.poseLabel, "You (the expert behind you)", TextSize::Small, theme::kTextDim);
+    drawErrorPose(r, l.pose, s, f.u);
   }
-  r.text({box.x, box.y - 44 * f.u, box.w, 40 * f.u}, "Your sessions, oldest to today", TextSize::Small,
-         theme::kTextDim);
+  const Rect box = l.chart;
+  r.text(l.chartLabel, "Your sessions, oldest to today", TextSize::Small, theme::kTextDim);
   chart(r, box, s, f.u);
   const char* verdict = trendWords(s.verdict);
   Rgba vc = theme::kTextDim;
@@ -449,7 +446,7 @@ void drawResult(const Frame& f, const ResultScreen& s, Renderer& r) {
     case TrendVerdict::NotEnoughData: break;
   }
   const TextSize vs = fitting(r, verdict, box.w, {TextSize::Title, TextSize::Heading, TextSize::Body});
-  r.text({box.x, box.y + box.h + 24 * f.u, box.w, 100 * f.u}, verdict, vs, vc, Align::Centre);
+  r.text(l.verdict, verdict, vs, vc, Align::Centre);
 }
 
 // ---- messages ----------------------------------------------------------------------------------

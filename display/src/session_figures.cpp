@@ -28,31 +28,45 @@ std::array<Rgba, kLimbCount> expertColours(const Skeleton& s, Rgba colour) {
 
 }  // namespace
 
+namespace {
+
+// One stage for both, so that the expert is seen at the user's scale and from the same angle.
+Stage sessionStage(const SessionFigures& f) noexcept {
+  return stageOf(f.screen.user, f.beside || f.ghost ? &f.screen.expert : nullptr);
+}
+
+}  // namespace
+
+SessionCameras sessionCameras(const SessionFigures& f) noexcept {
+  const Stage stage = sessionStage(f);
+  const float yaw = std::isfinite(f.screen.viewYawDeg) ? f.screen.viewYawDeg : kThreeQuarterYawDeg;
+  const Camera user = stageCamera(stage, f.layout.user, yaw);
+  return {user, f.beside ? stageCamera(stage, f.layout.expert, yaw) : user};
+}
+
 void drawSessionFigures3d(Renderer& r, const SessionFigures& f) noexcept {
   const SessionScreen& s = f.screen;
   const SessionLayout& l = f.layout;
-  const bool expert = f.beside || f.ghost;
-  // One stage for both, so that the expert is seen at the user's scale and from the same angle.
-  const Stage stage = stageOf(s.user, expert ? &s.expert : nullptr);
+  const Stage stage = sessionStage(f);
+  const SessionCameras cameras = sessionCameras(f);
   const Rgba grid = over(theme::kBackground, theme::kTextDim, 0.22f);
   const FigureStyle user{f.userColours, theme::kOutline, true, theme::kOutline};
-  const float yaw = std::isfinite(s.viewYawDeg) ? s.viewYawDeg : kThreeQuarterYawDeg;
   if (f.beside) {
     r.text(l.userLabel, "You", TextSize::Body, theme::kTextDim, Align::Centre);
     r.text(l.expertLabel, "Expert", TextSize::Body, theme::kTextDim, Align::Centre);
     r.roundedRect(l.expert, 20 * f.u, theme::kPanel);
-    const Camera ce = stageCamera(stage, l.expert, yaw);
+    const Camera& ce = cameras.expert;
     drawFloor(r, ce, stage, over(theme::kPanel, theme::kTextDim, 0.22f));
     drawShadow(r, ce, stage, s.expert, over(theme::kPanel, kShadow, 0.7f));
     const auto ec = expertColours(s.expert, theme::kExpert);
     drawFigure(r, ce, s.expert, {ec, theme::kExpert});
-    const Camera cu = stageCamera(stage, l.user, yaw);
+    const Camera& cu = cameras.user;
     drawFloor(r, cu, stage, grid);
     drawShadow(r, cu, stage, s.user, kShadow);
     drawFigure(r, cu, s.user, user);
     return;
   }
-  const Camera c = stageCamera(stage, l.user, yaw);
+  const Camera& c = cameras.user;
   drawFloor(r, c, stage, grid);
   if (f.ghost) {
     r.text(l.userLabel, "You, and the expert behind you", TextSize::Body, theme::kTextDim, Align::Centre);
@@ -67,15 +81,19 @@ void drawSessionFigures3d(Renderer& r, const SessionFigures& f) noexcept {
   drawFigure(r, c, s.user, user);
 }
 
+Camera errorPoseCamera(Rect box, const ResultScreen& s) noexcept {
+  const float yaw = std::isfinite(s.errorYawDeg) ? s.errorYawDeg : kThreeQuarterYawDeg;
+  // The stage holds the arms overhead (stageOf()); a margin inside the panel's rounded corners.
+  const float m = 0.04f * box.h;
+  return stageCamera(stageOf(s.errorUser, &s.errorExpert), {box.x + m, box.y + m, box.w - 2 * m, box.h - 2 * m},
+                     yaw);
+}
+
 void drawErrorPose(Renderer& r, Rect box, const ResultScreen& s, float u) noexcept {
   constexpr Rgba kErrorLimb = hex(0xff6b6b);
   r.roundedRect(box, 20 * u, theme::kPanel);
   const Stage stage = stageOf(s.errorUser, &s.errorExpert);
-  const float yaw = std::isfinite(s.errorYawDeg) ? s.errorYawDeg : kThreeQuarterYawDeg;
-  // The stage is fitted from the feet to the head: arms raised overhead (a press) need room
-  // above it inside the panel.
-  const Rect fit{box.x, box.y + 0.22f * box.h, box.w, 0.74f * box.h};
-  const Camera c = stageCamera(stage, fit, yaw);
+  const Camera c = errorPoseCamera(box, s);
   drawFloor(r, c, stage, over(theme::kPanel, theme::kTextDim, 0.22f));
   drawShadow(r, c, stage, s.errorExpert, over(theme::kPanel, kShadow, 0.7f));
   drawShadow(r, c, stage, s.errorUser, over(theme::kPanel, kShadow, 0.7f));

@@ -7,6 +7,7 @@
 #include "core/joints.hpp"
 #include "display/layout.hpp"
 #include "display/screens.hpp"
+#include "display/skeleton_view.hpp"
 
 namespace tandem::display {
 
@@ -23,8 +24,17 @@ struct SessionFigures {
 
 void drawSessionFigures3d(Renderer& r, const SessionFigures& f) noexcept;
 
+// The cameras drawSessionFigures3d() draws with: the user's in layout.user, the expert's in
+// layout.expert when beside (else the user's).
+struct SessionCameras {
+  Camera user, expert;
+};
+SessionCameras sessionCameras(const SessionFigures& f) noexcept;
+
 // The result's picture of the main error in box: the user over the expert's ghost in the
 // three-quarter view turned to the error, the user's erring limb in the error colour.
 void drawErrorPose(Renderer& r, Rect box, const ResultScreen& s, float u) noexcept;
+// The camera drawErrorPose() draws with.
+Camera errorPoseCamera(Rect box, const ResultScreen& s) noexcept;
 
 }  // namespace tandem::display

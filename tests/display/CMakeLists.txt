@@ -5,6 +5,13 @@ tandem_test(test_display display
   LIBS tandem::display tandem_tier_skip
   ENVIRONMENT "LIBGL_ALWAYS_SOFTWARE=1")
 
+# The session's and result's figures inside their panels and off their labels (session_figures.hpp).
+tandem_test(test_display_bounds display
+  SOURCES screen_bounds_test.cpp
+  LIBS tandem::display tandem_tier_skip
+  ENVIRONMENT "LIBGL_ALWAYS_SOFTWARE=1")
+target_include_directories(test_display_bounds PRIVATE ${PROJECT_SOURCE_DIR}/display/src)
+
 # Its own binary: the allocation hook replaces malloc for the whole executable.
 tandem_test(test_display_alloc display
   SOURCES alloc_test.cpp

@@ -21,6 +21,16 @@ struct SessionLayout {
 };
 SessionLayout sessionLayout(Size frame, bool expertBeside);
 
+// The result screen's right column: the moment to work on (errorPose) above the history.
+struct ResultLayout {
+  Rect poseLabel;   // "You (the expert behind you)"
+  Rect pose;        // the picture of the main error (empty without errorPose)
+  Rect chartLabel;  // "Your sessions, oldest to today"
+  Rect chart;
+  Rect verdict;     // the trend in words
+};
+ResultLayout resultLayout(Size frame, bool errorPose);
+
 // Skeletons seen from the front in the body frame: body x to the screen's right, body y up, z
 // dropped. The screen acts as a mirror: the person's right hand is on their right.
 struct SkeletonFit {

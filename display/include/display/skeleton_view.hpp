@@ -55,11 +55,16 @@ class Camera {
   Point centre_{};
 };
 
-// The space the camera frames: the floor's height, the person's size, both from the skeletons
-// shown (user first), in the body frame.
+// The space the camera frames: the floor's height, the person's size and how far the arms reach,
+// from the skeletons shown (the larger of the two), in the body frame. From bone lengths, so it
+// stays the same however the person moves; the box it spans holds the arms raised overhead, out
+// sideways and forward, so that no pose leaves the figure's panel.
 struct Stage {
-  float floorY = 0;    // metres
+  float floorY = 0;       // metres
   float stature = 1.75f;  // metres, from the limb lengths (stable however the person moves)
+  float shoulderY = 0;    // above floorY, standing: the arms' pivot, metres
+  float shoulderHalfWidth = 0;
+  float armReach = 0;     // shoulder to hand, metres
 };
 Stage stageOf(const Skeleton& user, const Skeleton* expert) noexcept;
 
@@ -74,6 +79,10 @@ struct FigureStyle {
   bool outline = false;
   Rgba outlineColour{};
 };
+
+// The rectangle a figure covers when drawFigure() draws it (its limbs and joints, the head's disc
+// and the outline), for checking that it keeps inside its panel.
+Rect figureBounds(const Camera& camera, const Skeleton& s) noexcept;
 
 // The floor grid of a stage, under everything else.
 void drawFloor(Renderer& r, const Camera& camera, const Stage& stage, Rgba lineColour) noexcept;
