@@ -116,6 +116,27 @@ TEST(CueRules, ThePresssLeanBackIsToldToKeepTheBackStraight) {
   EXPECT_EQ(cueFor(forward, expert, Joint::ShoulderCenter), "Straighten your back");
 }
 
+// Tracked from depth, the head's joint goes back two or three times as far as the trunk leans:
+// the neck is off most, but the fault is the back's. A head tilted on an upright back is the head's.
+TEST(CueRules, ANeckThatFollowsTheLeaningBackIsToldAsTheBack) {
+  Skeleton expert = standing();
+  for (Joint j : {Joint::ElbowLeft, Joint::ElbowRight}) expert[index(j)].y() = 0.70f;
+  Skeleton user = expert;
+  pitch(user,
+        {Joint::Spine, Joint::ShoulderCenter, Joint::Head, Joint::ShoulderLeft, Joint::ElbowLeft,
+         Joint::WristLeft, Joint::HandLeft, Joint::ShoulderRight, Joint::ElbowRight,
+         Joint::WristRight, Joint::HandRight},
+        Joint::HipCenter, 14);  // backwards
+  pitch(user, {Joint::Head}, Joint::ShoulderCenter, 25);  // the head's joint further back
+  LimbErrors e;
+  limbErrors(user, expert, e);
+  ASSERT_LT(e[1].degrees, 0.5f * e[2].degrees) << "the back's error is under half the neck's";
+  EXPECT_EQ(cueFor(user, expert, Joint::Head), "Keep your back straight");
+  Skeleton nod = expert;
+  pitch(nod, {Joint::Head}, Joint::ShoulderCenter, 30);
+  EXPECT_EQ(cueFor(nod, expert, Joint::Head), "Keep your head level");
+}
+
 TEST(CueRules, TheHorseStancesNarrowFeetAreToldToStepWider) {
   Skeleton expert = standing();
   shift(expert, {Joint::KneeLeft, Joint::AnkleLeft, Joint::FootLeft}, -0.25f);
