@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+#include <string_view>
 #include <vector>
 
 #include "demo/demo_run.hpp"
@@ -21,6 +23,33 @@ double rms(std::span<const std::int16_t> s) {
   double sum = 0;
   for (std::int16_t v : s) sum += static_cast<double>(v) * v;
   return std::sqrt(sum / static_cast<double>(s.size()));
+}
+
+// The words of every cue the coach gave, from summary.json's "cues" ([{"t_s", "text", "limb"}]).
+std::vector<std::string> cuesGiven(const std::string& summary) {
+  std::vector<std::string> words;
+  const std::size_t from = summary.find("\"cues\":[");
+  if (from == std::string::npos) return words;
+  const std::size_t to = summary.find(']', from);
+  const std::string_view key = "\"text\":\"";
+  for (std::size_t at = summary.find(key, from); at != std::string::npos && at < to;
+       at = summary.find(key, at)) {
+    at += key.size();
+    const std::size_t end = summary.find('"', at);
+    words.push_back(summary.substr(at, end - at));
+  }
+  return words;
+}
+
+// Every cue the coach gave (the words on the screen) was spoken, each at least once.
+void expectEveryCueSpoken(const demo::DemoOutcome& r) {
+  const auto given = cuesGiven(r.summaryJson);
+  for (const std::string& words : given) {
+    const bool spoken = std::ranges::any_of(r.spokenCues, [&](const CueRecord& c) {
+      return c.fate == CueFate::Spoken && c.cue.words() == words;
+    });
+    EXPECT_TRUE(spoken) << "\"" << words << "\" was shown and not spoken";
+  }
 }
 
 bool haveEgl() {
@@ -58,6 +87,8 @@ TEST(SpeechDemo, TheMistakesTrackHasSpeechForEveryCueAndSilenceBetween) {
   EXPECT_NEAR(static_cast<double>(w->samples.size()) / w->sampleRate, trackS, 0.01)
       << "the track is the session's timeline";
   ASSERT_GE(r->spokenCues.size(), 1u) << "the mistake was not cued";
+  ASSERT_GE(cuesGiven(r->summaryJson).size(), 1u) << r->summaryJson;
+  expectEveryCueSpoken(*r);
   std::vector<bool> speech(w->samples.size(), false);
   for (const CueRecord& c : r->spokenCues) {
     ASSERT_EQ(c.fate, CueFate::Spoken) << c.cue.words() << ": " << cueFateName(c.fate);
@@ -88,6 +119,7 @@ TEST(SpeechDemo, ACorrectPerformerHearsOnlyPraise) {
   auto w = readWav(path);
   ASSERT_TRUE(w) << w.error().message;
   EXPECT_GT(w->samples.size(), static_cast<std::size_t>(5 * w->sampleRate));
+  expectEveryCueSpoken(*r);
   // No correction: whatever is said is praise, and outside what is said the track is silent.
   std::vector<bool> said(w->samples.size(), false);
   for (const CueRecord& c : r->spokenCues) {
