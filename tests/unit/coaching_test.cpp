@@ -116,8 +116,9 @@ TEST(CueRules, ThePresssLeanBackIsToldToKeepTheBackStraight) {
   EXPECT_EQ(cueFor(forward, expert, Joint::ShoulderCenter), "Straighten your back");
 }
 
-// Tracked from depth, the head's joint goes back two or three times as far as the trunk leans:
-// the neck is off most, but the fault is the back's. A head tilted on an upright back is the head's.
+// Tracked from depth, the head's joint can go back further than the trunk leans (here the neck
+// is off over twice as much as the upper back): the fault is the back's. A head tilted on an
+// upright back is the head's.
 TEST(CueRules, ANeckThatFollowsTheLeaningBackIsToldAsTheBack) {
   Skeleton expert = standing();
   for (Joint j : {Joint::ElbowLeft, Joint::ElbowRight}) expert[index(j)].y() = 0.70f;

@@ -261,8 +261,9 @@ std::size_t limbToName(const LimbErrors& errors, std::size_t worst) noexcept {
   const float reference = std::max(errors[worst].degrees, errors[named].degrees);
   const float enough = std::max(kMinNamedDegrees, 0.5f * reference);
   // The head sits on the back: a neck tilted the way the upper back leans, by a visible amount, is
-  // the back's fault however much further the head goes (the neck is short, and where the body is
-  // tracked from depth the head's joint swings with the trunk's lean by two or three times it).
+  // the back's fault however much further the head goes (the neck is short, and tracked from
+  // depth the head's joint goes back further than the trunk leans: the press's lean at --depth
+  // was told "Keep your head level").
   constexpr std::size_t kNeck = 2, kUpperBack = 1;
   if (named == kNeck && errors[kUpperBack].degrees >= kMinNamedDegrees &&
       errorKind(kUpperBack, errors[kUpperBack]) == errorKind(kNeck, errors[kNeck]))
