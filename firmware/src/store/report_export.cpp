@@ -41,7 +41,7 @@ std::string reportHeader() {
     h += ",rom_" + n + "_reached,rom_" + n + "_target";
   }
   for (std::size_t a = 0; a < kMotionAngleCount; ++a)
-    h += ",rom_" + columnName(motionAngleName(a)) + "_per_repetition";
+    h += ",rom_" + csvColumnName(motionAngleName(a)) + "_per_repetition";
   return h + "\r\n";
 }
 
