@@ -87,6 +87,10 @@ Result<std::int64_t> profileNamed(const std::string& stateDir, const std::string
   return added->id;
 }
 
+double ms(std::int64_t us) {
+  return static_cast<double>(us) * 1e-3;
+}
+
 struct Quantiles {
   double p50, p99;
 };
@@ -201,6 +205,18 @@ std::string summaryJson(const DemoOptions& o, const DemoOutcome& out, const loop
   j.key("longest_step_observer_ms")
       .value(static_cast<double>(out.counters.longestStepObserverUs) * 1e-3);
   j.key("longest_step_state").value(kiosk::stateName(out.counters.longestStepState));
+  // What the machine took and what the code cost: the longest step's processor time and its time
+  // off the processor (ready in the run queue when it blocked on nothing: longest_step_blocks 0),
+  // and the step that cost the most processor time (loop/step_meter.hpp).
+  j.key("longest_step_cpu_ms").value(ms(out.counters.longestStepCpuUs));
+  j.key("longest_step_off_cpu_ms").value(ms(out.counters.longestStepOffCpuUs));
+  j.key("longest_step_blocks").value(static_cast<long long>(out.counters.longestStepBlocks));
+  j.key("costliest_step_cpu_ms").value(ms(out.counters.costliestStepCpuUs));
+  j.key("costliest_step_ms").value(ms(out.counters.costliestStepWallUs));
+  j.key("costliest_step_state").value(kiosk::stateName(out.counters.costliestStepState));
+  j.key("blocking_steps").value(static_cast<long long>(out.counters.blockingSteps));
+  const Quantiles cpu = quantiles(out.timings.stepCpu, 1.0);
+  j.key("step_cpu_us").beginObject().key("p50").value(cpu.p50).key("p99").value(cpu.p99).endObject();
   j.key("dtw_window").value(0LL);
   if (!o.stateDir.empty()) {
     j.key("stored").value(out.stored);

@@ -111,7 +111,8 @@ void FrameLoop::step() noexcept {
   std::int64_t deadline = kNever;
   const std::size_t n = buildPollSet(clock_.nowUs(), deadline);
   const int ready = clock_.wait(std::span(pollFds_.data(), n), deadline);
-  const std::int64_t stepStartNs = monotonicNowNs();
+  StepMeter meter;
+  meter.start();
   if (ready < 0) ++counters_.pollErrors;
   std::int64_t now = clock_.nowUs();
 
@@ -142,12 +143,26 @@ void FrameLoop::step() noexcept {
   if ((context_.dirty || due) && !ports_.screen->busy()) draw(now);
   const std::int64_t drawNs = monotonicNowNs() - drawStartNs;
   feedWatchdog(now);
-  const std::int64_t stepUs = (monotonicNowNs() - stepStartNs) / 1000;
+  noteStep(meter.elapsed(), drawNs);
+}
+
+void FrameLoop::noteStep(const StepCost& cost, std::int64_t drawNs) noexcept {
+  timings_.stepCpu.record(static_cast<double>(cost.cpuNs) * 1e-3);
+  if (cost.blocks > 0) ++counters_.blockingSteps;
+  const std::int64_t stepUs = cost.wallNs / 1000;
   if (stepUs > counters_.longestStepUs) {
     counters_.longestStepUs = stepUs;
     counters_.longestStepDrawUs = drawNs / 1000;
     counters_.longestStepObserverUs = stepObserverNs_ / 1000;
     counters_.longestStepState = kiosk_.state();
+    counters_.longestStepCpuUs = cost.cpuNs / 1000;
+    counters_.longestStepOffCpuUs = cost.offCpuNs() / 1000;
+    counters_.longestStepBlocks = cost.blocks;
+  }
+  if (cost.cpuNs / 1000 > counters_.costliestStepCpuUs) {
+    counters_.costliestStepCpuUs = cost.cpuNs / 1000;
+    counters_.costliestStepWallUs = stepUs;
+    counters_.costliestStepState = kiosk_.state();
   }
   stepObserverNs_ = 0;
 }

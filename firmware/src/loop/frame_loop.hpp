@@ -37,6 +37,7 @@
 #include "loop/session_keeper.hpp"
 #include "loop/speech_stage.hpp"
 #include "loop/stage.hpp"
+#include "loop/step_meter.hpp"
 #include "loop/voting_stage.hpp"
 
 namespace tandem::loop {
@@ -99,6 +100,8 @@ class FrameLoop final : private KioskEvents {
   void draw(std::int64_t nowUs) noexcept;
   void frameShown(std::int64_t nowUs) noexcept;
   void feedWatchdog(std::int64_t nowUs) noexcept;
+  // The step's cost in the counters: the longest step, the costliest in processor time.
+  void noteStep(const StepCost& cost, std::int64_t drawNs) noexcept;
 
   Clock& clock_;
   LoopPorts ports_;

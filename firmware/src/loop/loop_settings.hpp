@@ -98,6 +98,17 @@ struct LoopCounters {
   std::int64_t longestStepDrawUs = 0;
   std::int64_t longestStepObserverUs = 0;
   kiosk::State longestStepState = kiosk::State::Idle;
+  // What the longest step cost the loop's thread in processor time, the real time it spent off
+  // the processor (the run queue's where it blocked on nothing) and its voluntary context
+  // switches (loop/step_meter.hpp).
+  std::int64_t longestStepCpuUs = 0;
+  std::int64_t longestStepOffCpuUs = 0;
+  std::int64_t longestStepBlocks = 0;
+  // The step that cost the most processor time, whatever the machine's load: the code's own cost.
+  std::int64_t costliestStepCpuUs = 0;
+  std::int64_t costliestStepWallUs = 0;
+  kiosk::State costliestStepState = kiosk::State::Idle;
+  std::uint64_t blockingSteps = 0;  // steps with a voluntary context switch
   std::array<std::uint64_t, kMaxSensors> framesPerSensor{};
   std::array<std::uint64_t, kMaxSensors> losses{};
 };

@@ -67,6 +67,7 @@ inline constexpr std::array<std::string_view, kStageCount> kStageNames = {
 struct LoopTimings {
   std::array<Histogram, kStageCount> stages;
   Histogram latency;  // sensor frame complete -> its screen frame shown (page flip), us
+  Histogram stepCpu;  // the loop thread's processor time per step, us (loop/step_meter.hpp)
   Histogram& operator[](Stage s) noexcept { return stages[static_cast<std::size_t>(s)]; }
   const Histogram& operator[](Stage s) const noexcept {
     return stages[static_cast<std::size_t>(s)];
