@@ -9,6 +9,7 @@ add_library(tandem_display
   src/figure.cpp
   src/font_atlas.cpp
   src/kms_backend.cpp
+  src/kms_connector_watch.cpp
   src/kms_atomic.cpp
   src/kms_device.cpp
   src/kms_flip_tracker.cpp

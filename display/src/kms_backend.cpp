@@ -1,7 +1,7 @@
 // KMS/GBM backend (SPEC §10, STYLE.md §9), split as kmscube is: kms_device.cpp (card, connector,
 // mode, CRTC, framebuffer per bo), kms_legacy.cpp and kms_atomic.cpp (how a frame reaches the
-// screen), kms_scanout.cpp (the non-blocking flip and its completion). Here: EGL on a GBM
-// surface, and the connector watched for unplug and replug.
+// screen), kms_scanout.cpp (the non-blocking flip and its completion), kms_connector_watch.cpp
+// (the connector watched for unplug and replug). Here: EGL on a GBM surface.
 
 #include "display/kms_backend.hpp"
 
@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "egl_util.hpp"
+#include "kms_connector_watch.hpp"
 #include "kms_device.hpp"
 #include "kms_scanout.hpp"
 
@@ -25,12 +26,10 @@ namespace tandem::display {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-// How often the connector's state is read while all is well (cheap: no probe, no allocation).
-constexpr auto kProbeInterval = std::chrono::seconds(1);
 
 }  // namespace
 
-struct KmsBackend::State final : ScanoutBuffers {
+struct KmsBackend::State final : ScanoutBuffers, ScreenReturn {
   KmsDevice dev;  // first in, last out: the card closes after everything made on it
   CardIoctl drm{-1};
   std::uint32_t modeBlob = 0;
@@ -44,17 +43,14 @@ struct KmsBackend::State final : ScanoutBuffers {
   EGLContext context = EGL_NO_CONTEXT;
   EGLSurface eglSurface = EGL_NO_SURFACE;
   std::unique_ptr<Scanout> scanout;
-
-  bool connected = true;
-  bool dropped = false;  // the last present() dropped its frame behind an overdue flip
-  Clock::time_point lastProbe{};
-  std::uint64_t unplugs = 0, failedWhileUnplugged = 0;
+  std::unique_ptr<ConnectorWatch> watch;  // unplug and replug
 
   ~State() override;
   Result<void> makeSurfaces();
   void dropSurfaces();
   std::unique_ptr<ScanoutCommit> makeCommit();
-  Result<void> reconnect();
+  Result<bool> reconnected() override;
+  bool fellBackToLegacy() noexcept override;
 
   FlipTracker::Buffer swapAndLock() noexcept override {
     if (!eglSwapBuffers(display, eglSurface)) return nullptr;
@@ -123,16 +119,24 @@ std::unique_ptr<ScanoutCommit> KmsBackend::State::makeCommit() {
 }
 
 // The screen is back: the same size if it offers it, else its preferred mode and new surfaces.
-Result<void> KmsBackend::State::reconnect() {
+Result<bool> KmsBackend::State::reconnected() {
   const drmModeModeInfo before = dev.target.mode;
-  if (auto picked = dev.pickAgain(); !picked) return picked;
+  if (auto picked = dev.pickAgain(); !picked) return std::unexpected(picked.error());
   if (atomicOffered) atomicOffered = dev.atomicProperties(atomicProps);
   scanout->setCommit(makeCommit());
-  if (dev.target.mode.hdisplay != before.hdisplay || dev.target.mode.vdisplay != before.vdisplay) {
-    dropSurfaces();
-    if (auto ok = makeSurfaces(); !ok) return ok;
-  }
-  return {};
+  if (dev.target.mode.hdisplay == before.hdisplay && dev.target.mode.vdisplay == before.vdisplay)
+    return false;
+  dropSurfaces();
+  if (auto ok = makeSurfaces(); !ok) return std::unexpected(ok.error());
+  return true;
+}
+
+bool KmsBackend::State::fellBackToLegacy() noexcept {
+  if (!atomicOffered) return false;
+  atomicOffered = false;
+  drmSetClientCap(dev.fd, DRM_CLIENT_CAP_ATOMIC, 0);
+  scanout->setCommit(makeLegacyCommit(drm, dev.target));
+  return true;
 }
 
 KmsBackend::KmsBackend() : s_(std::make_unique<State>()) {}
@@ -185,7 +189,8 @@ Result<std::unique_ptr<KmsBackend>> KmsBackend::create(const KmsConfig& config) 
     return fail(ErrorCode::Io, egl::lastError("eglCreateContext(GLES2)"));
   s.scanout = std::make_unique<Scanout>(s.drm, s, s.makeCommit());
   if (auto ok = s.makeSurfaces(); !ok) return std::unexpected(ok.error());
-  s.lastProbe = Clock::now();
+  s.watch = std::make_unique<ConnectorWatch>(s.drm, s.dev.target.connectorId, *s.scanout, s,
+                                             Clock::now());
   return b;
 }
 
@@ -204,47 +209,14 @@ Result<void> KmsBackend::beginFrame() {
 
 Result<void> KmsBackend::present() {
   State& s = *s_;
-  const auto now = Clock::now();
-  s.dropped = false;
-  // Unplug and replug: read the connector now and then, cheaply.
-  if (now - s.lastProbe >= kProbeInterval) {
-    s.lastProbe = now;
-    const bool isConnected = connectorConnected(s.drm, s.dev.target.connectorId);
-    const bool wasConnected = s.connected;
-    if (wasConnected && !isConnected) ++s.unplugs;
-    s.connected = isConnected;
-    if (!wasConnected && isConnected) {
-      const Size before = size();
-      if (auto ok = s.reconnect(); !ok) {
-        s.connected = false;
-        return ok;
-      }
-      // New surfaces at another size: this frame was drawn for the old one; drop it.
-      if (size() != before) return {};
-    }
-  }
-  const Scanout::Outcome out = s.scanout->present(s.connected, now);
-  s.dropped = out.shown == Scanout::Shown::DroppedPending;
-  if (out.shown != Scanout::Shown::Failed) return {};
-  if (out.error == 0)
-    return fail(ErrorCode::Io, std::string("KMS on ") + s.dev.connector + ": " + out.what + " (" +
+  auto out = s.watch->present(Clock::now());
+  if (!out) return std::unexpected(out.error());
+  if (out->shown != Scanout::Shown::Failed) return {};
+  if (out->error == 0)
+    return fail(ErrorCode::Io, std::string("KMS on ") + s.dev.connector + ": " + out->what + " (" +
                                    egl::lastError("eglSwapBuffers") + ")");
-  // A refused commit: the screen went away, or (at the first modeset) atomic is offered but
-  // refuses ours: then the mode is set the legacy way from the next frame on.
-  if (!connectorConnected(s.drm, s.dev.target.connectorId)) {
-    s.connected = false;
-    ++s.unplugs;
-    ++s.failedWhileUnplugged;
-    return {};
-  }
-  if (s.atomicOffered && std::strcmp(out.what, "modeset") == 0) {
-    s.atomicOffered = false;
-    drmSetClientCap(s.dev.fd, DRM_CLIENT_CAP_ATOMIC, 0);
-    s.scanout->setCommit(makeLegacyCommit(s.drm, s.dev.target));
-    return {};
-  }
-  return fail(ErrorCode::Io, std::string(out.what) + " on " + s.dev.connector +
-                                 " failed: " + std::strerror(-out.error));
+  return fail(ErrorCode::Io, std::string(out->what) + " on " + s.dev.connector +
+                                 " failed: " + std::strerror(-out->error));
 }
 
 int KmsBackend::completionFd() const noexcept {
@@ -264,7 +236,7 @@ bool KmsBackend::presentPending() const noexcept {
 }
 
 bool KmsBackend::presentDropped() const noexcept {
-  return s_->dropped;
+  return s_->watch->dropped();
 }
 
 KmsCounters KmsBackend::counters() const {
@@ -273,9 +245,9 @@ KmsCounters KmsBackend::counters() const {
   const Scanout::Counters& c = s.scanout->counters();
   KmsCounters k;
   k.flips = t.flips;
-  k.droppedWhileUnplugged = c.droppedUnplugged + s.failedWhileUnplugged;
+  k.droppedWhileUnplugged = c.droppedUnplugged + s.watch->failedWhileUnplugged();
   k.modesets = c.modesets;
-  k.unplugs = s.unplugs;
+  k.unplugs = s.watch->unplugs();
   k.flipTimeouts = t.timeouts;
   k.lateFlipEvents = t.lateEvents;
   k.strayFlipEvents = t.strayEvents;
@@ -283,7 +255,7 @@ KmsCounters KmsBackend::counters() const {
   k.lostFlips = c.lostFlips;
   k.atomic = s.scanout->atomic();
   k.outFence = s.scanout->atomic() && s.atomicProps.crtcOutFencePtr != 0;
-  k.connected = s.connected;
+  k.connected = s.watch->connected();
   return k;
 }
 

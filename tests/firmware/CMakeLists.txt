@@ -87,10 +87,11 @@ tandem_test(test_real_tracking data
 target_include_directories(test_real_tracking PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src)
 
 # The frame loop on the KMS flip path over the fake kernel (tests/display/fake_drm.hpp): a display
-# whose flips stop completing stops the watchdog and gets no modeset on the loop's thread.
+# whose flips stop completing stops the watchdog and gets no modeset on the loop's thread; a
+# screen unplugged and plugged in again gets its mode set again on the render thread.
 pkg_check_modules(TANDEM_FIRMWARE_TEST_DRM REQUIRED IMPORTED_TARGET libdrm)
 tandem_test(test_kiosk_screen firmware
-  SOURCES wedged_screen_test.cpp
+  SOURCES wedged_screen_test.cpp screen_replug_test.cpp
   LIBS tandem_firmware PkgConfig::TANDEM_FIRMWARE_TEST_DRM)
 target_include_directories(test_kiosk_screen PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src
   ${PROJECT_SOURCE_DIR}/display/src ${PROJECT_SOURCE_DIR}/tests/display)

@@ -7,6 +7,7 @@
 // scan-out's timeouts are on the steady clock): about three seconds each.
 
 #include <gtest/gtest.h>
+#include <poll.h>
 
 #include <array>
 #include <atomic>
@@ -23,39 +24,14 @@
 #include "loop/gl_screen.hpp"
 #include "loop/threaded_screen.hpp"
 #include "sources/replay_source.hpp"
+#include "token_buffers.hpp"
 
 namespace tandem::loop {
 namespace {
 
 constexpr std::int64_t kS = 1'000'000;
 
-// Four tokens as a GBM surface's buffers.
-class TokenBuffers final : public display::ScanoutBuffers {
- public:
-  display::FlipTracker::Buffer swapAndLock() noexcept override {
-    for (std::size_t k = 0; k < slots_.size(); ++k) {
-      const std::size_t i = (next_ + k) % slots_.size();
-      if (!locked_[i]) {
-        locked_[i] = true;
-        next_ = i + 1;
-        return &slots_[i];
-      }
-    }
-    return nullptr;
-  }
-  void release(display::FlipTracker::Buffer b) noexcept override { locked_[index(b)] = false; }
-  std::uint32_t framebuffer(display::FlipTracker::Buffer b) noexcept override {
-    return 100 + static_cast<std::uint32_t>(index(b));
-  }
-
- private:
-  std::size_t index(display::FlipTracker::Buffer b) const noexcept {
-    return static_cast<std::size_t>(static_cast<const int*>(b) - slots_.data());
-  }
-  std::array<int, 4> slots_{};
-  std::array<bool, 4> locked_{};
-  std::size_t next_ = 0;
-};
+using display::test::TokenBuffers;
 
 // The KMS backend's frame path (KmsBackend::present, presentDropped) with GL drawn off-screen and
 // the flips committed to the fake kernel; the display completes each flip at once (its event
@@ -224,9 +200,12 @@ TEST(WedgedScreen, OnTheRenderThreadAFlipThatNeverCompletesStopsTheWatchdog) {
   while (clock.nowUs() < wedgedUs + 3 * kS) (*fl)->step();
   (*fl)->stop();
   // The backend is the render thread's and goes with it at stop(): read it once that thread has
-  // answered the last frame lent (it then waits for the next, touching nothing), then stop.
-  for (int i = 0; i < 500 && screen.busy(); ++i)
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  // answered the last frame lent (it then waits for the next, touching nothing), then stop. The
+  // answer is taken here, as the loop takes it (busy() stays true until onCompletion()).
+  if (screen.busy()) {
+    pollfd answer{screen.completionFd(), POLLIN, 0};
+    if (::poll(&answer, 1, 5000) > 0) (void)screen.onCompletion();
+  }
   EXPECT_FALSE(screen.busy()) << "the render thread did not answer its last frame";
   const std::thread::id modesetThread = backend.modesetThread();
   const auto modesets = backend.drm().modesets, flips = backend.drm().flips;

@@ -27,9 +27,10 @@ class Backend {
   virtual Result<void> onCompletionReady() { return {}; }
   // True from present() until its frame is on the screen.
   virtual bool presentPending() const noexcept { return false; }
-  // True when the last present() dropped its frame because the display has not completed an
-  // earlier flip (KMS: overdue): nothing new reached the screen, and the frame loop must not take
-  // it for shown (its watchdog is fed only while frames reach the screen).
+  // True when the last present() dropped its frame: the display has not completed an earlier
+  // flip (KMS: overdue), or no screen is plugged in (KMS: unplugged, or just back at another
+  // size): nothing new reached the screen, and the frame loop must not take it for shown (its
+  // watchdog is fed only while frames reach the screen).
   virtual bool presentDropped() const noexcept { return false; }
 };
 

@@ -15,7 +15,8 @@
 // kiosk, which opens the card afresh.
 //
 // Unplug and replug: the connector's state is read (cheaply, without a probe) about once a second
-// and whenever a flip fails. While it is gone, frames are drawn and dropped (counted); when it is
+// and whenever a flip fails. While it is gone, frames are drawn and dropped (counted,
+// presentDropped(): the loop's watchdog goes hungry as for a wedged screen); when it is
 // back, the mode is set again (the same size if the screen offers it, else its preferred mode,
 // and the surfaces are made again at that size).
 

@@ -27,7 +27,8 @@ class GlScreen final : public ScreenSink {
       ++failures_;
       return false;
     }
-    // A frame dropped behind an overdue flip is not on the screen, now or later.
+    // A frame dropped (behind an overdue flip, with no screen plugged in) is not on the screen,
+    // now or later.
     if (backend_.presentDropped()) return false;
     return !backend_.presentPending();
   }
