@@ -290,6 +290,70 @@ TEST(ThreadedScreen, AFrameInFlightHoldsTheSimulatedTime) {
   EXPECT_EQ(clock.nowUs(), t0 + kS);
 }
 
+// The simulated clock with its producers' lock held by someone else (as by a sensor's thread
+// taken off the processor in the middle of sleepUntil() on a loaded machine): every producer call
+// waits for the test to let go; holds do not.
+class ProducersLockedClock final : public Clock {
+ public:
+  std::int64_t nowUs() const noexcept override { return inner_.nowUs(); }
+  int wait(std::span<pollfd> fds, std::int64_t deadlineUs) noexcept override {
+    return inner_.wait(fds, deadlineUs);
+  }
+  int registerProducer() noexcept override {
+    std::lock_guard lock(producers);
+    return inner_.registerProducer();
+  }
+  void unregisterProducer(int token) noexcept override {
+    std::lock_guard lock(producers);
+    inner_.unregisterProducer(token);
+  }
+  bool sleepUntil(int token, std::int64_t us, const std::atomic<bool>& stop) noexcept override {
+    std::lock_guard lock(producers);
+    return inner_.sleepUntil(token, us, stop);
+  }
+  void wake() noexcept override { inner_.wake(); }
+  void hold() noexcept override { inner_.hold(); }
+  void release() noexcept override { inner_.release(); }
+  std::mutex producers;
+
+ private:
+  SimulatedClock inner_;
+};
+
+// Handing a frame over takes no lock the sensors' threads take: a frame is lent and answered
+// while the producers' lock is held elsewhere, and the frame in flight still holds the time.
+TEST(ThreadedScreen, LendingAFrameWaitsOnNoLockOfTheClocksProducers) {
+  ProducersLockedClock clock;
+  Rig rig(clock);
+  ASSERT_TRUE(rig.screen);
+  const display::Screen screen = display::SessionScreen{};
+  const std::int64_t t0 = clock.nowUs();
+  std::unique_lock locked(clock.producers);
+  rig.sink.gate.shut();
+  std::atomic<bool> lent{false};
+  std::thread loop([&] {
+    rig.screen->show(screen);
+    lent = true;
+  });
+  for (int i = 0; i < 500 && !lent; ++i) std::this_thread::sleep_for(10ms);
+  const bool lentWhileLocked = lent;
+  locked.unlock();  // a show() waiting on it goes on now, so that the thread can be joined
+  loop.join();
+  EXPECT_TRUE(lentWhileLocked) << "show() waited on the producers' lock";
+  std::thread opener([&] {
+    std::this_thread::sleep_for(100ms);
+    rig.sink.gate.open();
+  });
+  pollfd p{rig.screen->completionFd(), POLLIN, 0};
+  const int ready = clock.wait(std::span(&p, 1), t0 + kS);
+  opener.join();
+  EXPECT_EQ(ready, 1) << "the clock went to its deadline with the frame still drawing";
+  EXPECT_EQ(clock.nowUs(), t0) << "the frame in flight did not hold the time";
+  EXPECT_TRUE(rig.screen->onCompletion());
+  EXPECT_EQ(clock.wait({}, t0 + kS), 0);
+  EXPECT_EQ(clock.nowUs(), t0 + kS) << "the answered frame still holds the time";
+}
+
 // Through the frame loop: the renderer hangs in a frame; the loop goes on taking sensor frames and
 // the watchdog goes hungry within its window.
 TEST(ThreadedScreen, AHungRendererStopsTheWatchdogButNotTheLoop) {

@@ -110,11 +110,12 @@ int SimulatedClock::wait(std::span<pollfd> fds, std::int64_t deadlineUs) noexcep
     int r = poll(fds.data(), static_cast<nfds_t>(fds.size()), 0);
     if (r != 0) return r;
     std::unique_lock lock(mutex_);
-    const bool busy = std::any_of(producers_.begin(), producers_.end(),
+    const bool busy = holds_.load(std::memory_order_acquire) > 0 ||
+                      std::any_of(producers_.begin(), producers_.end(),
                                   [](Producer p) { return p == Producer::Working; });
     if (busy) {
-      // A producer is rendering the present instant's frame: wait (really) for it to publish or
-      // to go to sleep.
+      // A producer is rendering the present instant's frame, or work held the time: wait
+      // (really) for it to publish, to go to sleep or to be released.
       lock.unlock();
       r = poll(fds.data(), static_cast<nfds_t>(fds.size()), 2);
       if (r != 0) return r;

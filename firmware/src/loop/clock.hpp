@@ -40,6 +40,13 @@ class Clock : public tandem::Clock {
   virtual bool sleepUntil(int token, std::int64_t us, const std::atomic<bool>& stop) noexcept = 0;
   virtual void wake() noexcept = 0;
 
+  // Work handed to another thread holds the time where it is until released (SimulatedClock: the
+  // time does not move on while any hold is taken; one release per hold, from any thread).
+  // Lock-free, unlike the producers' calls: the loop's step takes a hold and never waits on a
+  // lock that a thread off the processor may hold. No-ops on real time.
+  virtual void hold() noexcept {}
+  virtual void release() noexcept {}
+
   static constexpr int kMaxProducers = 16;
 };
 
@@ -75,10 +82,13 @@ class SimulatedClock final : public Clock {
   void unregisterProducer(int token) noexcept override;
   bool sleepUntil(int token, std::int64_t us, const std::atomic<bool>& stop) noexcept override;
   void wake() noexcept override;
+  void hold() noexcept override { holds_.fetch_add(1, std::memory_order_acq_rel); }
+  void release() noexcept override { holds_.fetch_sub(1, std::memory_order_acq_rel); }
 
  private:
   enum class Producer : std::uint8_t { Free, Working, Sleeping };
   std::atomic<std::int64_t> now_;
+  std::atomic<int> holds_{0};  // read by wait() like a Working producer, without the lock
   std::mutex mutex_;
   std::condition_variable cv_;
   std::array<Producer, kMaxProducers> producers_{};

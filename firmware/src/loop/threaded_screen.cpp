@@ -69,12 +69,8 @@ void ThreadedScreen::stop() noexcept {
   quit_.store(true, std::memory_order_release);
   wake();
   thread_.join();
-  releaseTime();  // a frame lent and never taken
-}
-
-void ThreadedScreen::releaseTime() noexcept {
-  if (const int token = timeHeld_.exchange(-1, std::memory_order_acq_rel); token >= 0)
-    clock_.unregisterProducer(token);
+  if (lent_.exchange(nullptr, std::memory_order_acq_rel) != nullptr)
+    clock_.release();  // a frame lent and never taken
 }
 
 void ThreadedScreen::wake() noexcept {
@@ -88,10 +84,7 @@ bool ThreadedScreen::show(const display::Screen& screen) noexcept {
     return false;
   }
   inFlight_ = true;
-  // The last frame's hold, where the render thread has not let it go yet (it answers first).
-  if (const int last = timeHeld_.exchange(clock_.registerProducer(), std::memory_order_acq_rel);
-      last >= 0)
-    clock_.unregisterProducer(last);
+  clock_.hold();  // lock-free: released by the render thread once it has answered
   lent_.store(&screen, std::memory_order_release);
   signal(wakeFd_);
   return false;
@@ -137,18 +130,15 @@ void ThreadedScreen::run(const Opener& open) noexcept {
     const display::Screen* screen = lent_.exchange(nullptr, std::memory_order_acq_rel);
     side_->betweenFrames();
     if (screen == nullptr) continue;
-    const int held = timeHeld_.load(std::memory_order_acquire);
     const bool shown = draw(sink, *screen, woken);
     drawFailures_.store(sink.failures(), std::memory_order_relaxed);
     answered_.fetch_add(1, std::memory_order_relaxed);
     if (shown) shown_.fetch_add(1, std::memory_order_relaxed);
     lastShown_.store(shown, std::memory_order_release);
     signal(doneFd_);
-    // The time moves on once the loop has the answer; unless the loop, lending the next frame,
-    // already let this hold go.
-    int expected = held;
-    if (held >= 0 && timeHeld_.compare_exchange_strong(expected, -1, std::memory_order_acq_rel))
-      clock_.unregisterProducer(held);
+    // The time moves on once the answer is there for the loop to take (the simulated clock polls
+    // the loop's descriptors before it moves the time).
+    clock_.release();
   }
   running_.store(false, std::memory_order_release);
   side_->betweenFrames();

@@ -12,7 +12,9 @@
 // thread (one atomic pointer each way and two eventfds).
 //
 // Under the simulated clock a frame in flight holds the time as a sensor's rendering does
-// (loop/clock.hpp): drawing takes no simulated time, as when the loop drew itself.
+// (loop/clock.hpp): drawing takes no simulated time, as when the loop drew itself. The hold is
+// lock-free (Clock::hold): show() shares no lock with the sensors' threads, one of which may be
+// off the processor while holding it.
 //
 // The answer is true only when the frame reached the screen: a frame dropped behind an overdue
 // flip, or a failed one, answers false; a renderer that hangs never answers. Either way the
@@ -76,12 +78,10 @@ class ThreadedScreen final : public ScreenSink {
 
  private:
   explicit ThreadedScreen(Clock& clock) : clock_(clock) {}
-  void releaseTime() noexcept;
   void run(const Opener& open) noexcept;
   bool draw(ScreenSink& sink, const display::Screen& screen, bool& woken) noexcept;
 
   Clock& clock_;
-  std::atomic<int> timeHeld_{-1};  // the clock's producer token held for the frame in flight
   int wakeFd_ = -1;  // the loop (or anyone) to the render thread
   int doneFd_ = -1;  // the render thread to the loop: a frame answered
   std::atomic<const display::Screen*> lent_{nullptr};
