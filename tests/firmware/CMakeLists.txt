@@ -113,9 +113,10 @@ add_test(NAME stick_mounts_only_fat
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/check_stick_mount.sh ${PROJECT_SOURCE_DIR}/systemd/tandem-stick)
 set_tests_properties(stick_mounts_only_fat PROPERTIES LABELS firmware)
 
-# A sensor that comes back has its body tracker reset.
+# A sensor that comes back has its body tracker reset; one that comes back moved voids the
+# calibration.
 tandem_test(test_sensor_return firmware
-  SOURCES sensor_return_test.cpp
+  SOURCES sensor_return_test.cpp sensor_moved_test.cpp
   LIBS tandem_firmware)
 target_include_directories(test_sensor_return PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src)
 # Spoken cues: synthesis, the WAV track, the cue queue's rules, ALSA's null device, no sound

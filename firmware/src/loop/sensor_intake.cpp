@@ -52,16 +52,17 @@ void SensorIntake::take(std::int64_t nowUs, FramePairing& pairing, LoopContext& 
     if ((installed.usable & (1u << s)) && source.calibrationInvalid())
       voidCalibration(s, "replaced", nowUs, loop);
     if (!(loop.kiosk.present() & (1u << s))) {
-      // Back: it rejoins the voting unless it moved since the calibration (SPEC §5, §12).
+      loop.log(service::LogLevel::Notice, "sensor {} ({}) is back", s + 1, source.info().bus);
+      // Its tracker forgets the person it had: who stands there now starts afresh.
+      tracking_[s].reset();
+      loop.apply(loop.kiosk.onSensorBack(s, nowUs), nowUs);
+      // It rejoins the voting unless it moved since the calibration (SPEC §5, §12); then the
+      // screen asks for a new calibration (after the notice that it is back, which it replaces).
       const auto g = source.gravity();
       if ((installed.usable & (1u << s)) && g && installed.gravityAtCalibration[s] &&
           angleDegrees(*g, *installed.gravityAtCalibration[s]) > loop.settings.movedDegrees) {
         voidCalibration(s, "moved", nowUs, loop);
       }
-      loop.log(service::LogLevel::Notice, "sensor {} ({}) is back", s + 1, source.info().bus);
-      // Its tracker forgets the person it had: who stands there now starts afresh.
-      tracking_[s].reset();
-      loop.apply(loop.kiosk.onSensorBack(s, nowUs), nowUs);
     }
     const Skeleton* skel = nullptr;
     {
