@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 #include <poll.h>
+#include <sched.h>
+#include <sys/resource.h>
 #include <sys/eventfd.h>
 #include <unistd.h>
 
@@ -264,6 +266,27 @@ TEST(ThreadedScreen, HandingOverAndTakingTheAnswerAllocateNothing) {
   }
   EXPECT_EQ(rig.screen->shownFrames(), 200u);
   EXPECT_EQ(allocations, 0u);
+}
+
+// The render thread yields to the loop: nicer, and a batch thread, whose wake-ups (a frame handed
+// over) never preempt the loop's step.
+TEST(ThreadedScreen, TheRenderThreadIsANicerBatchThread) {
+  SteadyClock clock;
+  FakeSink sink;
+  Threads threads;
+  int policy = -1, nice = 0;
+  errno = 0;
+  const int loopNice = ::getpriority(PRIO_PROCESS, static_cast<id_t>(::gettid()));
+  auto s = ThreadedScreen::start(clock, [&](ThreadedScreen&) -> Result<std::unique_ptr<RenderSide>> {
+    policy = ::sched_getscheduler(0);
+    nice = ::getpriority(PRIO_PROCESS, static_cast<id_t>(::gettid()));
+    return std::unique_ptr<RenderSide>(std::make_unique<FakeSide>(sink, threads));
+  });
+  ASSERT_TRUE(s);
+  (*s)->stop();
+  EXPECT_EQ(policy, SCHED_BATCH);
+  EXPECT_GT(nice, loopNice);
+  EXPECT_EQ(::sched_getscheduler(0), SCHED_OTHER) << "the loop's thread changed too";
 }
 
 // Under the simulated clock drawing takes no time: the clock waits for the frame in flight.

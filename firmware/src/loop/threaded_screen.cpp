@@ -1,6 +1,7 @@
 #include "loop/threaded_screen.hpp"
 
 #include <poll.h>
+#include <sched.h>
 #include <sys/eventfd.h>
 #include <sys/resource.h>
 #include <unistd.h>
@@ -17,13 +18,16 @@ namespace {
 constexpr int kFlipRecheckMs = 16;
 
 // Drawing yields the processor to the loop: the render thread, and the rasteriser threads Mesa's
-// llvmpipe starts from it (they inherit it), run this much nicer than the loop, so that waking
-// the renderer or its rasterising does not hold the loop's step off the processor. Nice 5 weighs
-// a third of nice 0 (the kernel's nice-to-weight table): drawing still gets the processor time
-// the loop leaves.
+// llvmpipe starts from it (they inherit both), run this much nicer than the loop, and as batch
+// threads (SCHED_BATCH: a woken batch thread never preempts the one running, sched(7)), so that
+// handing the renderer a frame or its rasterising does not put the loop's step off the processor.
+// Nice 5 weighs a third of nice 0 (the kernel's nice-to-weight table): drawing still gets the
+// processor time the loop leaves.
 constexpr int kRenderNiceness = 5;
 
 void yieldToTheLoop() noexcept {
+  const sched_param none{};
+  (void)::sched_setscheduler(0, SCHED_BATCH, &none);  // 0: this thread; keeps its nice value
   const auto self = static_cast<id_t>(::gettid());
   errno = 0;
   const int now = ::getpriority(PRIO_PROCESS, self);
