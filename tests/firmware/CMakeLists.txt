@@ -88,10 +88,11 @@ tandem_test(test_real_tracking data
 target_include_directories(test_real_tracking PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src)
 
 # The frame loop on the KMS flip path over the fake kernel (tests/display/fake_drm.hpp): a display
-# whose flips stop completing stops the watchdog and gets no modeset on the loop's thread.
+# whose flips stop completing stops the watchdog and gets no modeset on the loop's thread; a
+# screen unplugged and plugged in again gets its mode set again on the render thread.
 pkg_check_modules(TANDEM_FIRMWARE_TEST_DRM REQUIRED IMPORTED_TARGET libdrm)
 tandem_test(test_kiosk_screen firmware
-  SOURCES wedged_screen_test.cpp
+  SOURCES wedged_screen_test.cpp screen_replug_test.cpp
   LIBS tandem_firmware PkgConfig::TANDEM_FIRMWARE_TEST_DRM)
 target_include_directories(test_kiosk_screen PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src
   ${PROJECT_SOURCE_DIR}/display/src ${PROJECT_SOURCE_DIR}/tests/display)
@@ -113,9 +114,10 @@ add_test(NAME stick_mounts_only_fat
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/check_stick_mount.sh ${PROJECT_SOURCE_DIR}/systemd/tandem-stick)
 set_tests_properties(stick_mounts_only_fat PROPERTIES LABELS firmware)
 
-# A sensor that comes back has its body tracker reset.
+# A sensor that comes back has its body tracker reset; one that comes back moved voids the
+# calibration.
 tandem_test(test_sensor_return firmware
-  SOURCES sensor_return_test.cpp
+  SOURCES sensor_return_test.cpp sensor_moved_test.cpp
   LIBS tandem_firmware)
 target_include_directories(test_sensor_return PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src)
 # Spoken cues: synthesis, the WAV track, the cue queue's rules, ALSA's null device, no sound
