@@ -146,7 +146,7 @@ void writeSchemaTwoDatabase(const std::string& path, const SessionReps& reps) {
 }
 
 TEST(SessionReps, ASchemaTwoDatabaseKeepsItsRangesAndGainsThoseOfEachRepetition) {
-  const auto dir = test::freshDir("reps-migrate-2");
+  const auto dir = test::scratchDir("reps-migrate-2");
   const std::string path = sessionDbPath(dir.string());
   SessionReps before = curlReps(2, 100.0f);
   before.kept = 0;  // schema 2 kept no range per repetition
