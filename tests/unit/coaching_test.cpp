@@ -313,6 +313,28 @@ TEST(Coach, PraisesAStepDoneWellAndNotOneWithAnError) {
   EXPECT_EQ(s.coach.stepsDone(), 3u);
 }
 
+// A swing shorter than the second a cue waits for, each repetition, or a limb never seen well: no
+// cue can be told, and still the step was not done well: no praise at its end.
+TEST(Coach, DoesNotPraiseAStepWithAnErrorItCouldNotTell) {
+  Session s;
+  s.withSteps({{0, 299, "one"}, {300, 599, "two"}});
+  for (int rep = 0; rep < 7; ++rep) {
+    s.swingRightArm(0.1f);
+    s.frames(20);  // 0.67 s
+    s.user = standing();
+    s.live.fill(0.9f);
+    s.frames(20);
+  }
+  s.frames(20);
+  EXPECT_EQ(s.coach.stepsDone(), 1u);
+  EXPECT_TRUE(s.said.empty()) << s.said.front();
+  s.swingRightArm(0.1f);
+  s.user.state[index(Joint::ElbowRight)] = TrackingState::Inferred;
+  s.frames(300);
+  EXPECT_EQ(s.coach.stepsDone(), 2u);
+  EXPECT_TRUE(s.said.empty()) << s.said.front();
+}
+
 // The expert's motion by hand: moving in every frame but holding in frames [holdFrom, holdTo),
 // and keeping the limbs of stillMask still everywhere.
 RoutineMotion motionOf(std::size_t frames, std::size_t holdFrom, std::size_t holdTo,

@@ -29,7 +29,7 @@ void Coach::reset(std::int64_t nowUs) noexcept {
   lastNewUs_ = shownUs_ = lastCorrectionUs_ = nowUs;
   anyCue_ = false;
   correctedInStep_ = false;
-  stepErrorUs_ = 0;
+  stepErrorUs_ = stepOffUs_ = 0;
   lastUpdateUs_ = startUs_ = nowUs;
   stepsDone_ = nextStep_ = 0;
   correctionsGiven_ = 0;
@@ -128,9 +128,9 @@ void Coach::checkSteps(const CoachFrame& f) noexcept {
   if (steps_.empty() && f.nowUs - std::max(lastCorrectionUs_, lastNewUs_) >= kPraiseEveryUs)
     ended = true;
   if (!ended) return;
-  const bool wellDone = !correctedInStep_;
+  const bool wellDone = !correctedInStep_ && stepOffUs_ < kOnsetUs;
   correctedInStep_ = false;
-  stepErrorUs_ = 0;
+  stepErrorUs_ = stepOffUs_ = 0;
   if (!wellDone || !pending_.empty()) return;
   if (anyCue_ && f.nowUs - lastNewUs_ < kMinGapUs) return;
   Cue praise;
@@ -167,6 +167,11 @@ bool Coach::update(const CoachFrame& f) noexcept {
   } else if (!pending_.empty() && now - pendingSeenUs_ > kFlickerUs) {
     pending_ = Cue{};
   }
+
+  // Praise is for a step the grading found good: any limb off counts against it, told or not.
+  const bool anyOff = std::ranges::any_of(
+      f.liveScores, [](float z) { return !std::isnan(z) && z < kOffBelow; });
+  if (anyOff && now - startUs_ >= kWarmUpUs) stepOffUs_ += now - lastUpdateUs_;
 
   const bool lasted = !pending_.empty() && now - pendingSinceUs_ >= kOnsetUs;
   if (lasted && pending_.priority == CuePriority::Correction) {

@@ -10,7 +10,9 @@
 //    the forgetting a mistake reaches the midpoint of green and yellow (0.375) only after 4-5 s,
 //    too late in a 6 s marching routine;
 //  - kOnsetUs (1 s): the error lasts this long before it is told: shorter is a jitter or the
-//    warping path catching up, and a person cannot act on a cue for what is already over;
+//    warping path catching up, and a person cannot act on a cue for what is already over; and a
+//    step is not praised where some limb was off this long in all, whether or not it could be
+//    told (a swing shorter than a second each repetition, or a limb not seen well);
 //  - kMinGapUs (4 s): no new cue within this of the last: the sentence takes 1-2 s to say and read,
 //    and one repetition of the shipped exercises (3-5 s) to act on; a cue repeated at once is
 //    nagging;
@@ -108,6 +110,7 @@ class Coach {
   bool anyCue_ = false;
   bool correctedInStep_ = false;
   std::int64_t stepErrorUs_ = 0, lastUpdateUs_ = 0, startUs_ = 0;  // how long an error lasted in this step
+  std::int64_t stepOffUs_ = 0;  // how long some limb was off in this step, told or not
   std::size_t stepsDone_ = 0, nextStep_ = 0, correctionsGiven_ = 0;
   const RoutineMotion* motion_ = nullptr;
   std::array<std::size_t, kPaceWindowFrames> matches_{};
