@@ -56,8 +56,9 @@ MotionAngles motionAngles(const Skeleton& s) noexcept {
         fromDown(upperArm, kForward));
     set(left ? MotionAngle::ShoulderAbductionLeft : MotionAngle::ShoulderAbductionRight,
         fromDown(upperArm, side * kRight));
+    const float hip = fromDown(thigh, kForward);
     set(left ? MotionAngle::HipFlexionLeft : MotionAngle::HipFlexionRight,
-        fromDown(thigh, kForward));
+        hip < -kHipExtensionLimit ? std::numeric_limits<float>::quiet_NaN() : hip);
   }
   const Vec3 spine = bone(s, Joint::HipCenter, Joint::ShoulderCenter);
   set(MotionAngle::TrunkLean, -fromDown(-spine, kForward));

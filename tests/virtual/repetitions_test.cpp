@@ -62,6 +62,32 @@ TEST(Repetitions, TheExpertsTwoCyclesAreTwoRepetitionsOfEveryExercise) {
   }
 }
 
+// A raised knee the tracker flips front to back for a few frames (the thigh behind the body, as
+// no hip extends): the expert's hip range stays what the leg did, not 150 degrees.
+TEST(Repetitions, ALegFlippedBehindTheBodyIsNotARangeOfMotion) {
+  PersonVariation v = PersonVariation::fromSeed(1);
+  v.shape.stature = 1.80f;
+  const Performance expert(exerciseClip(Exercise::Marching, false), v);
+  const Take clean = whole(expert, 2);
+  Take flipped = clean;
+  const auto hipRight = static_cast<std::size_t>(MotionAngle::HipFlexionRight);
+  std::size_t glitched = 0;
+  for (std::size_t k = 0; k + 1 < flipped.frames.size() && glitched < 8; ++k) {
+    Skeleton& s = flipped.frames[k];
+    const Vec3 hip = s[index(Joint::HipRight)];
+    if ((s[index(Joint::KneeRight)] - hip).z() > -0.25f) continue;  // the knee well up in front
+    for (Joint j : {Joint::KneeRight, Joint::AnkleRight, Joint::FootRight})
+      s[index(j)].z() = 2 * hip.z() - s[index(j)].z();  // mirrored behind the hip
+    ++glitched;
+  }
+  ASSERT_EQ(glitched, 8u);
+  auto ref = expertRepetitions(clean.frames);
+  auto m = expertRepetitions(flipped.frames);
+  ASSERT_TRUE(ref && m);
+  EXPECT_LT(ref->target[hipRight], 110.0f);
+  EXPECT_NEAR(m->target[hipRight], ref->target[hipRight], 5.0f);
+}
+
 TEST(Repetitions, EveryWholeCycleIsCountedAndItsRangeIsTheTruths) {
   for (Exercise e : kExercises) {
     const RepetitionModel model = expertOf(e);

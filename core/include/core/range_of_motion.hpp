@@ -14,6 +14,11 @@
 //    trunk rotation: the shoulder line's turn about up from the body frame's x, to the left
 //    positive (the body frame's x is the calibration pose's hips and shoulders).
 // The range of a repetition is the largest minus the smallest angle over its frames.
+//
+// A thigh behind the body by more than kHipExtensionLimit is not a pose a person takes (normal
+// hip extension is about 30 degrees; the allowance is the tracker's noise): it is a leg the
+// tracker flipped front to back, seen in a raised knee, and its flexion is undefined in that
+// frame rather than a range of 150 degrees.
 
 #include <array>
 #include <cmath>
@@ -52,6 +57,7 @@ using MotionAngles = std::array<float, kMotionAngleCount>;
 // Below this share of its length in a plane, a limb's angle in that plane is undefined (60
 // degrees out of the plane: the angle's error then grows as 1 / cos of that).
 inline constexpr float kPlaneShare = 0.5f;
+inline constexpr float kHipExtensionLimit = 35.0f;  // degrees behind straight down
 
 MotionAngles motionAngles(const Skeleton& inBodyFrame) noexcept;
 
