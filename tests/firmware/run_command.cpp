@@ -22,4 +22,6 @@ CommandResult runTandem(const std::string& args, const std::string& stdinText) {
   return r;
 }
 
+bool tandemIsEmulated() { return std::string(TANDEM_BINARY).find("qemu") != std::string::npos; }
+
 }  // namespace tandem::test

@@ -17,4 +17,8 @@ struct CommandResult {
 // args is appended to the binary's path as shell words; stdinText is fed to standard input.
 CommandResult runTandem(const std::string& args, const std::string& stdinText = "");
 
+// Whether the binary runs through an emulator (qemu-user, the arm64 build's tests), where a
+// program's first frames take many times longer than natively.
+bool tandemIsEmulated();
+
 }  // namespace tandem::test

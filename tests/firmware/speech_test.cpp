@@ -314,10 +314,13 @@ device = "tandem-no-such-device"
 routines_dir = ")" TANDEM_SOURCE_DIR R"(/firmware/routines"
 )");
   // Its journal (standard error here) to a file of its own: the shell runs it in the background.
+  // It runs a few seconds once running; under emulation (the binary started through qemu-user)
+  // its first frames, the virtual Kinect's and llvmpipe's, take many times longer.
+  const std::string runFor = test::tandemIsEmulated() ? "20" : "3";
   const auto r = test::runTandem("kiosk --config " + dir + "/tandem.toml --state " + dir +
                                  "/state 2>" + dir + "/journal & pid=$!; for i in $(seq 600); do "
                                  "grep -q 'kiosk running' " + dir + "/journal && break; sleep 0.1; "
-                                 "done; sleep 3; kill -TERM $pid; wait $pid");
+                                 "done; sleep " + runFor + "; kill -TERM $pid; wait $pid");
   std::ifstream in(dir + "/journal");
   const std::string journal((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_EQ(r.exitCode, 0) << r.err << journal;
