@@ -18,6 +18,7 @@ target_include_directories(test_real_data PRIVATE ${PROJECT_SOURCE_DIR}/firmware
 # The frame loop and the kiosk: state machine, loop, end to end on virtual sensors.
 tandem_test(test_kiosk firmware
   SOURCES kiosk_machine_test.cpp frame_loop_test.cpp frame_loop_view_test.cpp
+          calibration_identity_test.cpp
   LIBS tandem_firmware tandem_alloc_counter)
 target_include_directories(test_kiosk PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src)
 # The whole kiosk from idle to result, correct against mistaken, on skeletons and through body

@@ -1,13 +1,18 @@
 // The frame loop's workers and their handoff protocols (run under ThreadSanitizer by the tsan
-// presets): the calibration worker (each solve its own generation and its own copy of the
-// frames, a cancelled or superseded solve neither returned nor stored, nothing stored before the
-// loop asks) and the grading worker (the end of a session closed off the loop, the same as on it).
+// presets): the calibration worker (each solve its own generation, its own copy of the frames
+// and the identities of the sensors they came from; a cancelled or superseded solve neither
+// returned nor stored, nothing stored before the loop asks, and stored under its own solve's
+// identities) and the grading worker (the end of a session closed off the loop, the same as on
+// it).
 
 #include <gtest/gtest.h>
 #include <poll.h>
 
 #include <atomic>
 #include <chrono>
+#include <mutex>
+#include <string>
+#include <vector>
 #include <thread>
 
 #include "kiosk_harness.hpp"
@@ -40,28 +45,58 @@ bool waitReadable(int fd) {
   return poll(&p, 1, 10'000) == 1;
 }
 
+// Two sensors as a solve is asked for them.
+std::array<SensorIdentity, 2> identities(const std::string& second) {
+  return {SensorIdentity{"A1", "1-1.2", Vec3(0, -9.8f, 0)},
+          SensorIdentity{second, "1-1.3", Vec3(0, -9.8f, 0.2f)}};
+}
+
+// What the worker stored (on its thread), for the test's thread to read.
 struct StoreCount {
   std::atomic<int> calls{0};
+  std::mutex mutex;
+  std::vector<SensorIdentity> sensors;  // of the last store
   CalibrationWorker::Store hook() {
-    return [this](const Calibration&, std::span<const std::optional<Vec3>>) { ++calls; };
+    return [this](const Calibration&, std::span<const SensorIdentity> madeWith) {
+      {
+        std::lock_guard lock(mutex);
+        sensors.assign(madeWith.begin(), madeWith.end());
+      }
+      ++calls;
+    };
+  }
+  bool waitFor(int n) {
+    for (int k = 0; k < 5000 && calls.load() < n; ++k)
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    return calls.load() >= n;
+  }
+  std::vector<SensorIdentity> stored() {
+    std::lock_guard lock(mutex);
+    return sensors;
   }
 };
+
+bool waitForResult(CalibrationWorker& w, CalibrationWorker::Solved& out) {
+  for (int k = 0; k < 100; ++k) {
+    if (!waitReadable(w.fd())) return false;
+    if (w.takeResult(out)) return true;
+  }
+  return false;
+}
 
 TEST(CalibrationWorker, AResultIsStoredOnlyWhenTheLoopAsksAfterInstallingIt) {
   StoreCount stored;
   CalibrationWorker w(2, 60, stored.hook());
   const Calibrator c = filledCalibrator(60, 0.4f);
-  w.solve(c, {}, std::nullopt);
+  w.solve(c, {}, std::nullopt, identities("B1"));
   ASSERT_TRUE(waitReadable(w.fd()));
-  const Result<Calibration>* r = nullptr;
+  CalibrationWorker::Solved r;
   ASSERT_TRUE(w.takeResult(r));
-  ASSERT_TRUE(*r) << (*r).error().message;
+  ASSERT_TRUE(*r.result) << r.result->error().message;
   EXPECT_FALSE(w.takeResult(r)) << "the same result twice";
   EXPECT_EQ(stored.calls.load(), 0) << "stored before the loop installed it";
-  const std::array<std::optional<Vec3>, 2> gravity{};
-  w.store(**r, gravity);
-  for (int k = 0; k < 1000 && stored.calls.load() == 0; ++k)
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  EXPECT_TRUE(w.store(r.generation, **r.result));
+  EXPECT_TRUE(stored.waitFor(1));
   EXPECT_EQ(stored.calls.load(), 1);
 }
 
@@ -71,13 +106,14 @@ TEST(CalibrationWorker, ACancelledSolveIsNeitherReturnedNorStored) {
   StoreCount stored;
   CalibrationWorker w(2, 60, stored.hook());
   const Calibrator c = filledCalibrator(60, 0.4f);
-  w.solve(c, {}, std::nullopt);
+  const std::uint64_t g = w.solve(c, {}, std::nullopt, identities("B1"));
   w.cancel();
   for (int k = 0; k < 5000 && w.busy(); ++k)
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   ASSERT_FALSE(w.busy());
-  const Result<Calibration>* r = nullptr;
+  CalibrationWorker::Solved r;
   EXPECT_FALSE(w.takeResult(r));
+  EXPECT_FALSE(w.store(g, Calibration{}));
   EXPECT_EQ(stored.calls.load(), 0);
 }
 
@@ -87,24 +123,88 @@ TEST(CalibrationWorker, ACancelledSolveIsNeitherReturnedNorStored) {
 TEST(CalibrationWorker, EachSolveHasItsOwnGenerationAndFrames) {
   CalibrationWorker w(2, 60);
   Calibrator loopSide = filledCalibrator(60, 0.4f);
-  const std::uint64_t first = w.solve(loopSide, {}, std::nullopt);
+  const std::uint64_t first = w.solve(loopSide, {}, std::nullopt, identities("B1"));
   loopSide.clear();  // the loop's own: the worker solves its copy
   loopSide = filledCalibrator(60, -0.6f);
   w.cancel();  // the first is left
-  const std::uint64_t second = w.solve(loopSide, {}, std::nullopt);
+  const std::uint64_t second = w.solve(loopSide, {}, std::nullopt, identities("B1"));
   EXPECT_GT(second, first);
-  const Result<Calibration>* r = nullptr;
-  bool got = false;
-  for (int k = 0; k < 100 && !got; ++k) {
-    if (!waitReadable(w.fd())) break;
-    got = w.takeResult(r);
-  }
-  ASSERT_TRUE(got);
-  ASSERT_TRUE(*r) << (*r).error().message;
+  CalibrationWorker::Solved r;
+  ASSERT_TRUE(waitForResult(w, r));
+  EXPECT_EQ(r.generation, second);
+  ASSERT_TRUE(*r.result) << r.result->error().message;
   const auto direct = filledCalibrator(60, -0.6f).solve({}, std::nullopt);
   ASSERT_TRUE(direct);
-  EXPECT_NEAR(((*r)->sensorToMain[1].translation - direct->sensorToMain[1].translation).norm(), 0.0f,
-              1e-4f);
+  EXPECT_NEAR(((*r.result)->sensorToMain[1].translation - direct->sensorToMain[1].translation)
+                  .norm(),
+              0.0f, 1e-4f);
+}
+
+// The identities travel with the solve: a sensor swapped after the first solve was asked (and
+// left) is stored as the one the second solve was asked with, whatever the loop's own copy says
+// by the time the worker stores it.
+TEST(CalibrationWorker, ACalibrationIsStoredUnderTheIdentitiesItsSolveWasAskedWith) {
+  StoreCount stored;
+  CalibrationWorker w(2, 60, stored.hook());
+  const Calibrator c = filledCalibrator(60, 0.4f);
+  auto asked = identities("B1");
+  w.solve(c, {}, std::nullopt, asked);
+  w.cancel();  // the sensor was swapped: a new collection, a new solve
+  asked = identities("B2");
+  w.solve(c, {}, std::nullopt, asked);
+  asked = identities("B3");  // the loop's array is its own again at once
+  CalibrationWorker::Solved r;
+  ASSERT_TRUE(waitForResult(w, r));
+  ASSERT_EQ(r.sensors.size(), 2u);
+  EXPECT_EQ(r.sensors[1].serial, "B2");
+  ASSERT_TRUE(r.sensors[1].gravity);
+  EXPECT_TRUE(r.sensors[1].gravity->isApprox(Vec3(0, -9.8f, 0.2f)));
+  ASSERT_TRUE(*r.result);
+  ASSERT_TRUE(w.store(r.generation, **r.result));
+  ASSERT_TRUE(stored.waitFor(1));
+  const auto s = stored.stored();
+  ASSERT_EQ(s.size(), 2u);
+  EXPECT_EQ(s[0].serial, "A1");
+  EXPECT_EQ(s[0].port, "1-1.2");
+  EXPECT_EQ(s[1].serial, "B2");
+}
+
+// A stale solve cannot store: once a newer solve was asked (or this one cancelled), storing the
+// older generation stores nothing, so its identities never reach the file.
+TEST(CalibrationWorker, AStaleSolveCannotStoreItsIdentities) {
+  StoreCount stored;
+  CalibrationWorker w(2, 60, stored.hook());
+  const Calibrator c = filledCalibrator(60, 0.4f);
+  w.solve(c, {}, std::nullopt, identities("B1"));
+  CalibrationWorker::Solved old;
+  ASSERT_TRUE(waitForResult(w, old));
+  ASSERT_TRUE(*old.result);
+  const Calibration solvedThen = **old.result;
+  const std::uint64_t newer = w.solve(c, {}, std::nullopt, identities("B2"));
+  EXPECT_FALSE(w.store(old.generation, solvedThen)) << "a superseded solve was stored";
+  w.cancel();
+  EXPECT_FALSE(w.store(newer, solvedThen)) << "a cancelled solve was stored";
+  CalibrationWorker::Solved r;
+  for (int k = 0; k < 5000 && w.busy(); ++k)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  EXPECT_FALSE(w.takeResult(r));
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  EXPECT_EQ(stored.calls.load(), 0);
+}
+
+// A calibration installed just before the kiosk stops is still stored: the worker makes a
+// pending store before it ends.
+TEST(CalibrationWorker, APendingStoreIsMadeBeforeTheWorkerStops) {
+  StoreCount stored;
+  {
+    CalibrationWorker w(2, 60, stored.hook());
+    w.solve(filledCalibrator(60, 0.4f), {}, std::nullopt, identities("B1"));
+    CalibrationWorker::Solved r;
+    ASSERT_TRUE(waitForResult(w, r));
+    ASSERT_TRUE(*r.result);
+    ASSERT_TRUE(w.store(r.generation, **r.result));
+  }
+  EXPECT_EQ(stored.calls.load(), 1);
 }
 
 // The end of a session closed on the grading worker is the close on the loop.

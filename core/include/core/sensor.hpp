@@ -1,8 +1,8 @@
 #pragma once
 // The sensor interface every source implements (FrameSource), what it says of itself and the frames
 // it hands over.
-// \context start()/stop() from the control thread; readyFd(), nextDueUs(), take(), counters() and
-// gravity() from the frame loop only: they never block and never allocate.
+// \context start()/stop() from the control thread; readyFd(), nextDueUs(), take(), counters(),
+// gravity() and identityNow() from the frame loop only: they never block and never allocate.
 
 #include <cstdint>
 #include <optional>
@@ -75,6 +75,13 @@ class FrameSource {
   // hold for it until the box is calibrated again, which acknowledges it.
   virtual bool calibrationInvalid() const noexcept { return false; }
   virtual void acknowledgeCalibration() noexcept {}
+  // Who is on this port now (SPEC §5: a calibration is stored under the identities of the sensors
+  // it was made with): info()'s serial and bus, unless a replug brought another sensor since
+  // open. Copied into the caller's strings, which allocate nothing within their capacity.
+  virtual void identityNow(std::string& serial, std::string& bus) const noexcept {
+    serial.assign(info().serial);
+    bus.assign(info().bus);
+  }
 };
 
 }  // namespace tandem

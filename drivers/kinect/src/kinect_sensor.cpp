@@ -194,6 +194,14 @@ std::string KinectSensor::replacedBy() const {
   return calibrationInvalid_.load() ? replacedBy_ : std::string();
 }
 
+void KinectSensor::identityNow(std::string& serial, std::string& bus) const noexcept {
+  {
+    std::lock_guard lock(infoMutex_);
+    serial.assign(desc_.serial);
+  }
+  bus.assign(bus_);
+}
+
 void KinectSensor::acknowledgeReplacement() {
   calibrationInvalid_.store(false);
 }

@@ -66,16 +66,12 @@ Result<std::unique_ptr<Kiosk>> Kiosk::assemble(loop::Clock& clock,
   ports.profileId = plan.profileId;
   if (!plan.calibrationDir.empty()) {
     k->calibrationStore_.emplace(plan.calibrationDir);
-    for (const auto* src : k->sensors_.sources)
-      k->identities_.push_back({src->info().serial, src->info().bus, src->gravity()});
-    // The identities as the calibration found the sensors: their gravity then, not at start.
-    ports.storeCalibration = [store = &*k->calibrationStore_, identities = k->identities_, report](
-                                 const Calibration& c,
-                                 std::span<const std::optional<Vec3>> gravityThen) {
-      std::vector<SensorIdentity> now = identities;
-      for (std::size_t s = 0; s < now.size() && s < gravityThen.size(); ++s)
-        now[s].gravity = gravityThen[s];
-      StoredCalibration sc{static_cast<std::int64_t>(std::time(nullptr)), now, c};
+    // Stored under the sensors the calibration was made with, as the worker hands them over
+    // (taken when the solve was asked), never under those found at start.
+    ports.storeCalibration = [store = &*k->calibrationStore_, report](
+                                 const Calibration& c, std::span<const SensorIdentity> madeWith) {
+      StoredCalibration sc{static_cast<std::int64_t>(std::time(nullptr)),
+                           {madeWith.begin(), madeWith.end()}, c};
       if (auto ok = store->save(sc); !ok)
         report(service::LogLevel::Warning, "calibration not stored: " + ok.error().message);
     };
@@ -89,13 +85,19 @@ Result<std::unique_ptr<Kiosk>> Kiosk::assemble(loop::Clock& clock,
 
 // The stored calibration, reused while the same sensors sit on the same ports, unmoved.
 void Kiosk::reuseCalibration(const Report& report) {
-  auto reused = calibrationStore_->reuse(identities_);
+  std::vector<SensorIdentity> identities;
+  for (const FrameSource* src : sensors_.sources) {
+    SensorIdentity& id = identities.emplace_back();
+    src->identityNow(id.serial, id.port);
+    id.gravity = src->gravity();
+  }
+  auto reused = calibrationStore_->reuse(identities);
   if (!reused) {
     report(service::LogLevel::Info, "calibration not reused: " + reused.error().message);
     return;
   }
   std::vector<std::optional<Vec3>> gravities;
-  for (const auto& id : identities_) gravities.push_back(id.gravity);
+  for (const auto& id : identities) gravities.push_back(id.gravity);
   loop_->restoreCalibration(*reused, gravities);
   report(service::LogLevel::Info, "calibration reused from " + calibrationStore_->path());
 }

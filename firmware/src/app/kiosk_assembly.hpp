@@ -80,7 +80,6 @@ class Kiosk {
   std::vector<loop::InputPort*> inputs_;
   Observer observer_;
   std::optional<calibration::CalibrationStore> calibrationStore_;
-  std::vector<SensorIdentity> identities_;
   std::unique_ptr<loop::FrameLoop> loop_;
 };
 

@@ -9,6 +9,7 @@ void CalibrationStage::configure(const LoopContext& loop) {
   worker_ = std::make_unique<CalibrationWorker>(loop.sensors, loop.settings.calibrationFrames,
                                                 loop.ports.storeCalibration);
   reason_.reserve(256);
+  reserveIdentities(asking_);
 }
 
 void CalibrationStage::restore(const Calibration& c,
@@ -56,22 +57,31 @@ void CalibrationStage::onActions(kiosk::Actions a, std::int64_t, LoopContext& lo
     reason_.clear();
   }
   if (a.has(Action::SolveCalibration)) {
+    // Who is on each port now, not who was at start: a sensor swapped or replugged since is
+    // stored as the one the frames came from.
+    for (std::size_t s = 0; s < loop.sensors; ++s) {
+      const FrameSource& source = *loop.ports.sources[s];
+      source.identityNow(asking_[s].serial, asking_[s].port);
+      asking_[s].gravity = source.gravity();
+    }
     std::optional<Vec3> up;
-    if (auto g = loop.ports.sources[0]->gravity(); g && g->norm() > 1.0f) up = -g->normalized();
-    worker_->solve(*calibrator_, loop.settings.calibration, up);
+    if (const auto& g = asking_[0].gravity; g && g->norm() > 1.0f) up = -g->normalized();
+    worker_->solve(*calibrator_, loop.settings.calibration, up,
+                   std::span(asking_.data(), loop.sensors));
   }
 }
 
 void CalibrationStage::onReady(std::int64_t nowUs, LoopContext& loop) noexcept {
-  const Result<Calibration>* r = nullptr;
-  if (!worker_->takeResult(r)) return;
+  CalibrationWorker::Solved solved;
+  if (!worker_->takeResult(solved)) return;
+  const Result<Calibration>* r = solved.result;
   // A result nobody waits for any more (the calibration failed or was left meanwhile) is neither
   // installed nor stored.
   if (loop.kiosk.state() != kiosk::State::Calibrating ||
       loop.kiosk.calibrationStep() != kiosk::CalibrationStep::Solving)
     return;
   if (*r) {
-    install(**r, loop, nowUs);
+    install(solved, loop, nowUs);
     return;
   }
   const std::string& m = r->error().message;
@@ -80,8 +90,9 @@ void CalibrationStage::onReady(std::int64_t nowUs, LoopContext& loop) noexcept {
   loop.apply(loop.kiosk.onCalibrationSolved(false, nowUs), nowUs);
 }
 
-void CalibrationStage::install(const Calibration& c, LoopContext& loop,
+void CalibrationStage::install(const CalibrationWorker::Solved& solved, LoopContext& loop,
                                std::int64_t nowUs) noexcept {
+  const Calibration& c = **solved.result;
   InstalledCalibration& installed = loop.calibrated;
   installed.calibration = c;
   installed.usable = loop.allSensors();
@@ -90,11 +101,11 @@ void CalibrationStage::install(const Calibration& c, LoopContext& loop,
   for (std::size_t s = 1; s < loop.sensors; ++s)
     residualMm_ = std::max(residualMm_, c.residualMm[s]);
   for (std::size_t s = 0; s < loop.sensors; ++s) {
-    installed.gravityAtCalibration[s] = loop.ports.sources[s]->gravity();
+    installed.gravityAtCalibration[s] =
+        s < solved.sensors.size() ? solved.sensors[s].gravity : std::nullopt;
     loop.ports.sources[s]->acknowledgeCalibration();  // a replaced sensor is calibrated now
   }
-  worker_->store(*installed.calibration,
-                 std::span(installed.gravityAtCalibration.data(), loop.sensors));
+  worker_->store(solved.generation, *installed.calibration);
   loop.log(service::LogLevel::Notice, "calibrated: residual {} mm",
            static_cast<double>(residualMm_));
   loop.apply(loop.kiosk.onCalibrationSolved(true, nowUs), nowUs);

@@ -1,8 +1,9 @@
 #pragma once
 // Calibration collection (SPEC §5): while the kiosk collects, the fused frames in which every
 // sensor sees the user (minTrackedJoints or more joints tracked) go to the Calibrator; the solve
-// runs on the calibration worker, and its result, when still awaited, is installed for voting
-// and stored. A refused solve keeps its reason for the screen.
+// runs on the calibration worker with the sensors' identities as they are when it is asked (who
+// is on each port now, and its gravity), and its result, when still awaited, is installed for
+// voting and stored under those identities. A refused solve keeps its reason for the screen.
 // \context configure() at create (allocates); the rest from the loop (no allocation).
 
 #include <array>
@@ -34,11 +35,13 @@ class CalibrationStage final : public PipelineStage {
   const std::string& refusal() const noexcept { return reason_; }
 
  private:
-  void install(const Calibration& c, LoopContext& loop, std::int64_t nowUs) noexcept;
+  void install(const CalibrationWorker::Solved& solved, LoopContext& loop,
+               std::int64_t nowUs) noexcept;
   bool seesUser(const Skeleton& s, const LoopContext& loop) const noexcept;
 
   std::optional<Calibrator> calibrator_;
   std::unique_ptr<CalibrationWorker> worker_;
+  SensorIdentities asking_;  // the sensors as the next solve is asked (reserved at configure)
   std::array<std::size_t, kMaxSensors> seen_{};
   float residualMm_ = 0;
   std::string reason_;  // capacity fixed at configure

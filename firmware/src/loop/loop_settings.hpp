@@ -61,8 +61,8 @@ struct LoopPorts {
   std::span<InputPort* const> inputs;
   WatchdogPort* watchdog = nullptr;  // may be null
   LoopObserver* observer = nullptr;  // may be null
-  // Stores each calibration the loop installed, with each sensor's gravity then; on the worker,
-  // may be empty.
+  // Stores each calibration the loop installed, with the identities of the sensors it was made
+  // with (serial, port, gravity when its solve was asked); on the worker, may be empty.
   CalibrationWorker::Store storeCalibration;
   service::LogQueue* log = nullptr;  // fixed records, drained off the loop; may be null
   // Stores every finished session off the loop (SPEC §8) and gives back the trend; may be null.

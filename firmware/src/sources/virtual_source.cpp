@@ -19,6 +19,7 @@ VirtualSource::VirtualSource(const virt::VirtualRoom& room,
     if (level_ == SourceLevel::Depth) f.depth.configure(in);
   });
   eventFd_ = eventfd(0, EFD_CLOEXEC | EFD_NONBLOCK);
+  serialNow_ = kinect_.info().serial;
 }
 
 VirtualSource::~VirtualSource() {
@@ -48,6 +49,23 @@ void VirtualSource::stop() noexcept {
 
 void VirtualSource::setPresent(bool present) noexcept {
   present_.store(present);
+}
+
+void VirtualSource::replaceWith(const std::string& serial) {
+  {
+    std::lock_guard lock(identityMutex_);
+    if (serial == serialNow_) return;
+    serialNow_ = serial;
+  }
+  replaced_.store(true);
+}
+
+void VirtualSource::identityNow(std::string& serial, std::string& bus) const noexcept {
+  {
+    std::lock_guard lock(identityMutex_);
+    serial.assign(serialNow_);
+  }
+  bus.assign(kinect_.info().bus);
 }
 
 void VirtualSource::run(int token) noexcept {

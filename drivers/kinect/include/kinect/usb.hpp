@@ -169,6 +169,8 @@ class KinectSensor final : public FrameSource {
   std::string replacedBy() const;  // the serial that took the port, empty when none
   void acknowledgeReplacement();   // calibrated again: clears calibrationInvalid()
   void acknowledgeCalibration() noexcept override { acknowledgeReplacement(); }
+  // The serial read at the last replug (the one at open until then) and the port watched.
+  void identityNow(std::string& serial, std::string& bus) const noexcept override;
 
   Result<void> setTilt(double degrees);
   Result<void> setLed(Led led);
