@@ -421,35 +421,11 @@ TEST(FrameLoop, NonFiniteJointsAreNotTrackedBeforeVotingAndGrading) {
   for (const Vec3& p : fl.userInBodyFrame().position) EXPECT_TRUE(p.allFinite());
 }
 
-// A source whose port may report a replaced sensor (the Kinect driver's calibrationInvalid()).
-class ReplaceableSource final : public FrameSource {
- public:
-  ReplaceableSource(std::vector<Skeleton> frames, const Clock& clock)
-      : inner_(std::move(frames), {"replay", "b", "b"}, clock, true) {}
-  const SensorInfo& info() const override { return inner_.info(); }
-  SourceLevel level() const noexcept override { return inner_.level(); }
-  Intrinsics intrinsics() const noexcept override { return inner_.intrinsics(); }
-  Result<void> start() override { return inner_.start(); }
-  void stop() noexcept override { inner_.stop(); }
-  int readyFd() const noexcept override { return inner_.readyFd(); }
-  std::int64_t nextDueUs(std::int64_t nowUs) const noexcept override {
-    return inner_.nextDueUs(nowUs);
-  }
-  bool take(SensorFrame& out) noexcept override { return inner_.take(out); }
-  SensorCounters counters() const noexcept override { return inner_.counters(); }
-  bool calibrationInvalid() const noexcept override { return replaced; }
-  void acknowledgeCalibration() noexcept override { replaced = false; }
-  bool replaced = false;
-
- private:
-  sources::ReplaySource inner_;
-};
-
 // A sensor replaced on its port voids the calibration: the screen asks for a new one, the next
 // start calibrates first (not left out of the voting silently and for good).
 TEST(FrameLoop, AReplacedSensorVoidsTheCalibrationAndTheScreenAsksForANewOne) {
   SimulatedClock clock;
-  ReplaceableSource b(test::standingRecording(300), clock);
+  test::ForwardingSource b(test::standingRecording(300), "b", clock);
   LoopBench bench(clock);
   bench.replay(test::standingRecording(300), true, {"a"});
   bench.sensors.push_back(&b);
@@ -461,13 +437,7 @@ TEST(FrameLoop, AReplacedSensorVoidsTheCalibrationAndTheScreenAsksForANewOne) {
   b.replaced = true;
   bench.stepFor(kS);
   fl.stop();
-  EXPECT_FALSE(fl.kiosk().calibrated()) << "the next start would not calibrate";
-  EXPECT_EQ(fl.kiosk().state(), kiosk::State::Message);
-  EXPECT_EQ(fl.kiosk().messageTopic(), kiosk::MessageTopic::Recalibrate);
-  EXPECT_EQ(fl.kiosk().messageSensor(), 1u);
-  const auto* m = std::get_if<display::MessageScreen>(&fl.currentScreen());
-  ASSERT_NE(m, nullptr);
-  EXPECT_NE(m->title.find("moved or replaced"), std::string::npos) << m->title;
+  test::expectRecalibrationAskedFor(fl, 1);
 }
 
 TEST(FrameLoop, DepthSourcesGoThroughBodyTrackingIntoFusedFrames) {

@@ -2,11 +2,14 @@
 // What the kiosk's loop-level tests share: a test's files (test_files.hpp), a screen that takes
 // every frame at once (the screens are filled as in the kiosk; nothing is rasterised), the demo at
 // a test's pace, the demo's room, an observer that starts the virtual person when a session or a
-// take begins, a watchdog that notes its feeds, a person standing still at 2.5 m, and a loop on
-// two replays of that person.
+// take begins, a watchdog that notes its feeds, a person standing still at 2.5 m, a replayed
+// sensor whose port the test controls, and a loop on two replays of that person.
+
+#include <gtest/gtest.h>
 
 #include <array>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -127,6 +130,49 @@ inline std::vector<Skeleton> standingRecording(std::size_t frames) {
   for (auto& st : out)
     for (auto& p : st.position) p.z() += 2.5f;
   return out;
+}
+
+// A replayed sensor (serial and port `name`, repeating) whose port the test controls, forwarding
+// to the replay: it can go silent (away: unplugged, its frames taken and thrown away), read a
+// gravity the test sets (none: no accelerometer), and report a replaced sensor (the Kinect
+// driver's calibrationInvalid(), until the box is calibrated again).
+class ForwardingSource final : public FrameSource {
+ public:
+  ForwardingSource(std::vector<Skeleton> frames, const std::string& name, const loop::Clock& clock)
+      : inner_(std::move(frames), {"replay", name, name}, clock, true) {}
+  const SensorInfo& info() const override { return inner_.info(); }
+  SourceLevel level() const noexcept override { return inner_.level(); }
+  Intrinsics intrinsics() const noexcept override { return inner_.intrinsics(); }
+  Result<void> start() override { return inner_.start(); }
+  void stop() noexcept override { inner_.stop(); }
+  int readyFd() const noexcept override { return inner_.readyFd(); }
+  std::int64_t nextDueUs(std::int64_t nowUs) const noexcept override {
+    return inner_.nextDueUs(nowUs);
+  }
+  bool take(SensorFrame& out) noexcept override { return inner_.take(out) && !away; }
+  SensorCounters counters() const noexcept override { return inner_.counters(); }
+  std::optional<Vec3> gravity() const noexcept override { return gravityNow; }
+  bool calibrationInvalid() const noexcept override { return replaced; }
+  void acknowledgeCalibration() noexcept override { replaced = false; }
+
+  bool away = false;
+  std::optional<Vec3> gravityNow;
+  bool replaced = false;
+
+ private:
+  sources::ReplaySource inner_;
+};
+
+// A sensor's calibration voided (replaced or moved): the kiosk is no longer calibrated, so the
+// next start calibrates first, and the screen asks for a new calibration naming the sensor.
+inline void expectRecalibrationAskedFor(const loop::FrameLoop& fl, std::size_t sensor) {
+  EXPECT_FALSE(fl.kiosk().calibrated()) << "the next start would not calibrate";
+  EXPECT_EQ(fl.kiosk().state(), kiosk::State::Message);
+  EXPECT_EQ(fl.kiosk().messageTopic(), kiosk::MessageTopic::Recalibrate);
+  EXPECT_EQ(fl.kiosk().messageSensor(), sensor);
+  const auto* m = std::get_if<display::MessageScreen>(&fl.currentScreen());
+  ASSERT_NE(m, nullptr);
+  EXPECT_NE(m->title.find("moved or replaced"), std::string::npos) << m->title;
 }
 
 // Two replayed sensors ("a" and "b") of a person standing still, repeating, and the standing

@@ -18,31 +18,6 @@ namespace {
 constexpr std::int64_t kS = 1'000'000;
 const Vec3 kGravity{0.0f, -9.81f, 0.0f};
 
-// A replayed sensor that can go silent (unplugged: its frames are taken and thrown away) and
-// whose accelerometer reads a gravity the test sets.
-class MovableSource final : public FrameSource {
- public:
-  MovableSource(std::vector<Skeleton> frames, const Clock& clock)
-      : inner_(std::move(frames), {"replay", "b", "b"}, clock, true) {}
-  const SensorInfo& info() const override { return inner_.info(); }
-  SourceLevel level() const noexcept override { return inner_.level(); }
-  Intrinsics intrinsics() const noexcept override { return inner_.intrinsics(); }
-  Result<void> start() override { return inner_.start(); }
-  void stop() noexcept override { inner_.stop(); }
-  int readyFd() const noexcept override { return inner_.readyFd(); }
-  std::int64_t nextDueUs(std::int64_t nowUs) const noexcept override {
-    return inner_.nextDueUs(nowUs);
-  }
-  bool take(SensorFrame& out) noexcept override { return inner_.take(out) && !away; }
-  SensorCounters counters() const noexcept override { return inner_.counters(); }
-  std::optional<Vec3> gravity() const noexcept override { return gravityNow; }
-  bool away = false;
-  Vec3 gravityNow = kGravity;
-
- private:
-  sources::ReplaySource inner_;
-};
-
 // The gravity of a sensor tilted forward by this much.
 Vec3 tilted(float degrees) {
   return Eigen::AngleAxisf(degrees * 3.14159265f / 180.0f, Vec3::UnitX()) * kGravity;
@@ -52,7 +27,9 @@ struct Room {
   explicit Room(SimulatedClock& c)
       : clock(c),
         a(test::standingRecording(300), {"replay", "a", "a"}, c, true),
-        b(test::standingRecording(300), c) {}
+        b(test::standingRecording(300), "b", c) {
+    b.gravityNow = kGravity;
+  }
   // Calibrated with each sensor's gravity then, as the store restores it; b then leaves and comes
   // back tilted by this much.
   void leaveAndReturnTilted(float degrees) {
@@ -85,7 +62,7 @@ struct Room {
 
   SimulatedClock& clock;
   sources::ReplaySource a;
-  MovableSource b;
+  test::ForwardingSource b;
   std::vector<FrameSource*> sensors;
   test::InstantScreen screen;
   std::vector<Routine> routines{test::standingRoutine("stand", 60)};
@@ -98,14 +75,7 @@ TEST(FrameLoop, ASensorThatComesBackMovedVoidsTheCalibrationAndTheScreenAsksForA
   SimulatedClock clock;
   Room room(clock);
   room.leaveAndReturnTilted(10.0f);
-  const FrameLoop& fl = *room.loop;
-  EXPECT_FALSE(fl.kiosk().calibrated()) << "the next start would not calibrate";
-  EXPECT_EQ(fl.kiosk().state(), kiosk::State::Message);
-  EXPECT_EQ(fl.kiosk().messageTopic(), kiosk::MessageTopic::Recalibrate);
-  EXPECT_EQ(fl.kiosk().messageSensor(), 1u);
-  const auto* m = std::get_if<display::MessageScreen>(&fl.currentScreen());
-  ASSERT_NE(m, nullptr);
-  EXPECT_NE(m->title.find("moved or replaced"), std::string::npos) << m->title;
+  test::expectRecalibrationAskedFor(*room.loop, 1);
 }
 
 TEST(FrameLoop, ASensorThatComesBackWhereItWasRejoinsTheCalibration) {
