@@ -17,18 +17,11 @@
 #include <thread>
 #include <vector>
 
-#include "display/offscreen_backend.hpp"
-#include "display/renderer.hpp"
-#include "fake_drm.hpp"
+#include "fake_kms_screen.hpp"
 #include "kiosk_harness.hpp"
-#include "kms_commit.hpp"
 #include "kms_connector_watch.hpp"
-#include "kms_scanout.hpp"
 #include "loop/frame_loop.hpp"
-#include "loop/gl_screen.hpp"
 #include "loop/threaded_screen.hpp"
-#include "sources/replay_source.hpp"
-#include "token_buffers.hpp"
 
 namespace tandem::loop {
 namespace {
@@ -70,32 +63,21 @@ class PluggableDrm final : public display::DrmIoctl {
   std::vector<std::thread::id> modesetThreads_;
 };
 
-// The KMS backend's frame path (KmsBackend::present, presentDropped, and its replug: the same
-// mode picked again) with GL drawn off-screen; the display completes each flip at once.
-class ReplugKmsBackend final : public display::Backend, public display::ScreenReturn {
+// The KMS frame path over the fake kernel (tests/support/fake_kms_screen.hpp) with its connector
+// watch (KmsBackend::present, presentDropped, and its replug: the same mode picked again); the
+// display completes each flip at once.
+class ReplugKmsBackend final : public test::FakeKmsBackend<PluggableDrm>,
+                               public display::ScreenReturn {
  public:
   ReplugKmsBackend(std::unique_ptr<display::OffscreenBackend> gl, PluggableDrm& drm)
-      : gl_(std::move(gl)),
-        drm_(drm),
-        scanout_(drm_, buffers_, display::makeLegacyCommit(drm_, target())),
+      : FakeKmsBackend(std::move(gl), drm),
         watch_(drm_, target().connectorId, scanout_, *this, monotonicNow()) {}
-  display::Size size() const override { return gl_->size(); }
-  Result<void> beginFrame() override { return gl_->beginFrame(); }
   Result<void> present() override {
     auto out = watch_.present(monotonicNow());
     if (!out) return std::unexpected(out.error());
     if (out->shown == display::Scanout::Shown::Failed) return fail(ErrorCode::Io, out->what);
     drm_.vblank();
     return {};
-  }
-  int completionFd() const noexcept override { return drm_.eventFd(); }
-  Result<void> onCompletionReady() override {
-    if (scanout_.handleEvents(monotonicNow()) != 0)
-      return fail(ErrorCode::Io, "events");
-    return {};
-  }
-  bool presentPending() const noexcept override {
-    return scanout_.pending(monotonicNow());
   }
   bool presentDropped() const noexcept override { return watch_.dropped(); }
 
@@ -106,31 +88,7 @@ class ReplugKmsBackend final : public display::Backend, public display::ScreenRe
   bool fellBackToLegacy() noexcept override { return false; }
 
  private:
-  static display::ScanoutTarget target() {
-    display::ScanoutTarget t;
-    t.connectorId = 7;
-    t.crtcId = 9;
-    t.mode.hdisplay = 320;
-    t.mode.vdisplay = 180;
-    return t;
-  }
-  std::unique_ptr<display::OffscreenBackend> gl_;
-  PluggableDrm& drm_;
-  display::test::TokenBuffers buffers_;
-  display::Scanout scanout_;
   display::ConnectorWatch watch_;
-};
-
-class ReplugSide final : public RenderSide {
- public:
-  ReplugSide(std::unique_ptr<ReplugKmsBackend> backend, std::unique_ptr<display::Renderer> r)
-      : backend_(std::move(backend)), renderer_(std::move(r)), screen_(*backend_, *renderer_) {}
-  ScreenSink& sink() noexcept override { return screen_; }
-
- private:
-  std::unique_ptr<ReplugKmsBackend> backend_;
-  std::unique_ptr<display::Renderer> renderer_;
-  GlScreen screen_;
 };
 
 // The loop's clock time of every feed.
@@ -155,31 +113,17 @@ class FeedLog final : public WatchdogPort {
 TEST(ScreenReplug, TheModeIsSetAgainOnTheRenderThreadAndTheWatchdogWaitsForTheScreen) {
   PluggableDrm drm;
   SteadyClock clock;
-  auto started =
-      ThreadedScreen::start(clock, [&drm](ThreadedScreen&) -> Result<std::unique_ptr<RenderSide>> {
-        auto gl = display::OffscreenBackend::create({320, 180});
-        if (!gl) return std::unexpected(gl.error());
-        auto backend = std::make_unique<ReplugKmsBackend>(std::move(*gl), drm);
-        auto renderer = display::Renderer::create(backend->size());
-        if (!renderer) return std::unexpected(renderer.error());
-        return std::make_unique<ReplugSide>(std::move(backend), std::move(*renderer));
-      });
+  auto started = test::startKmsScreen<ReplugKmsBackend>(clock, drm);
   if (!started) GTEST_SKIP() << "no off-screen EGL here: " << started.error().message;
   ThreadedScreen& screen = **started;
 
-  sources::ReplaySource a(test::standingRecording(300), {"replay", "a", "a"}, clock, true);
-  sources::ReplaySource b(test::standingRecording(300), {"replay", "b", "b"}, clock, true);
-  FrameSource* sources[] = {&a, &b};
-  std::vector<Routine> routines{test::standingRoutine("stand", 60)};
+  test::StandingReplays replays(clock);
   FeedLog dog(clock);
-  LoopPorts ports;
-  ports.sources = sources;
-  ports.screen = &screen;
-  ports.watchdog = &dog;
+  replays.ports.screen = &screen;
+  replays.ports.watchdog = &dog;
   LoopSettings settings;  // fed while a frame reached the screen within the last second
-  auto fl = FrameLoop::create(clock, ports, routines, settings);
+  auto fl = replays.startLoop(settings);
   ASSERT_TRUE(fl) << fl.error().message;
-  ASSERT_TRUE((*fl)->start());
   const std::thread::id loopThread = std::this_thread::get_id();
   const auto stepUntil = [&](std::int64_t untilUs) {
     while (clock.nowUs() < untilUs) (*fl)->step();

@@ -14,35 +14,23 @@
 #include <chrono>
 #include <thread>
 
-#include "display/offscreen_backend.hpp"
-#include "display/renderer.hpp"
-#include "fake_drm.hpp"
+#include "fake_kms_screen.hpp"
 #include "kiosk_harness.hpp"
-#include "kms_commit.hpp"
-#include "kms_scanout.hpp"
 #include "loop/frame_loop.hpp"
-#include "loop/gl_screen.hpp"
 #include "loop/threaded_screen.hpp"
-#include "sources/replay_source.hpp"
-#include "token_buffers.hpp"
 
 namespace tandem::loop {
 namespace {
 
 constexpr std::int64_t kS = 1'000'000;
 
-using display::test::TokenBuffers;
+using display::test::FakeDrm;
 
-// The KMS backend's frame path (KmsBackend::present, presentDropped) with GL drawn off-screen and
-// the flips committed to the fake kernel; the display completes each flip at once (its event
-// queued) until wedge() is called, then never again.
-class FakeKmsBackend final : public display::Backend {
+// The KMS frame path over the fake kernel (tests/support/fake_kms_screen.hpp) whose display
+// completes each flip at once (its event queued) until wedge() is called, then never again.
+class WedgeableKmsBackend final : public test::FakeKmsBackend<FakeDrm> {
  public:
-  explicit FakeKmsBackend(std::unique_ptr<display::OffscreenBackend> gl)
-      : gl_(std::move(gl)),
-        scanout_(drm_, buffers_, display::makeLegacyCommit(drm_, target())) {}
-  display::Size size() const override { return gl_->size(); }
-  Result<void> beginFrame() override { return gl_->beginFrame(); }
+  using FakeKmsBackend::FakeKmsBackend;
   Result<void> present() override {
     const bool wedged = wedged_.load();
     if (wedged && flipsBeforeWedge_ == kNone) flipsBeforeWedge_ = drm_.flips;
@@ -53,38 +41,15 @@ class FakeKmsBackend final : public display::Backend {
     if (!wedged) drm_.vblank();
     return {};
   }
-  int completionFd() const noexcept override { return drm_.eventFd(); }
-  Result<void> onCompletionReady() override {
-    if (scanout_.handleEvents(monotonicNow()) != 0)
-      return fail(ErrorCode::Io, "events");
-    return {};
-  }
-  bool presentPending() const noexcept override {
-    return scanout_.pending(monotonicNow());
-  }
   bool presentDropped() const noexcept override { return dropped_; }
 
   void wedge() noexcept { wedged_ = true; }  // from any thread
-  const display::test::FakeDrm& drm() const noexcept { return drm_; }
-  const display::Scanout& scanout() const noexcept { return scanout_; }
   // The flips submitted before the first frame presented on a wedged display.
   std::uint64_t flipsBeforeWedge() const noexcept { return flipsBeforeWedge_; }
   // Where the first frame was presented, with its modeset.
   std::thread::id modesetThread() const noexcept { return modesetThread_; }
 
  private:
-  static display::ScanoutTarget target() {
-    display::ScanoutTarget t;
-    t.connectorId = 7;
-    t.crtcId = 9;
-    t.mode.hdisplay = 320;
-    t.mode.vdisplay = 180;
-    return t;
-  }
-  std::unique_ptr<display::OffscreenBackend> gl_;
-  display::test::FakeDrm drm_;
-  TokenBuffers buffers_;
-  display::Scanout scanout_;
   static constexpr std::uint64_t kNone = ~std::uint64_t{0};
   std::atomic<bool> wedged_{false};
   bool dropped_ = false;
@@ -95,7 +60,8 @@ class FakeKmsBackend final : public display::Backend {
 TEST(WedgedScreen, AFlipThatNeverCompletesStopsTheWatchdogAndSetsNoModeOnTheLoop) {
   auto gl = display::OffscreenBackend::create({320, 180});
   if (!gl) GTEST_SKIP() << "no off-screen EGL here: " << gl.error().message;
-  FakeKmsBackend backend(std::move(*gl));
+  FakeDrm drm;
+  WedgeableKmsBackend backend(std::move(*gl), drm);
   auto renderer = display::Renderer::create(backend.size());
   ASSERT_TRUE(renderer) << renderer.error().message;
   GlScreen screen(backend, **renderer);
@@ -138,34 +104,13 @@ TEST(WedgedScreen, AFlipThatNeverCompletesStopsTheWatchdogAndSetsNoModeOnTheLoop
 
 // The kiosk's way: the fake KMS backend, the renderer and GlScreen made, drawn on and closed on a
 // render thread; the loop hands it frames.
-class WedgeableSide final : public RenderSide {
- public:
-  WedgeableSide(std::unique_ptr<FakeKmsBackend> backend,
-                std::unique_ptr<display::Renderer> renderer)
-      : backend_(std::move(backend)), renderer_(std::move(renderer)),
-        screen_(*backend_, *renderer_) {}
-  ScreenSink& sink() noexcept override { return screen_; }
-  FakeKmsBackend& backend() noexcept { return *backend_; }
-
- private:
-  std::unique_ptr<FakeKmsBackend> backend_;
-  std::unique_ptr<display::Renderer> renderer_;
-  GlScreen screen_;
-};
-
 TEST(WedgedScreen, OnTheRenderThreadAFlipThatNeverCompletesStopsTheWatchdog) {
   SteadyClock clock;
-  auto started = ThreadedScreen::start(clock, [](ThreadedScreen&) -> Result<std::unique_ptr<RenderSide>> {
-    auto gl = display::OffscreenBackend::create({320, 180});
-    if (!gl) return std::unexpected(gl.error());
-    auto backend = std::make_unique<FakeKmsBackend>(std::move(*gl));
-    auto renderer = display::Renderer::create(backend->size());
-    if (!renderer) return std::unexpected(renderer.error());
-    return std::make_unique<WedgeableSide>(std::move(backend), std::move(*renderer));
-  });
+  FakeDrm drm;
+  auto started = test::startKmsScreen<WedgeableKmsBackend>(clock, drm);
   if (!started) GTEST_SKIP() << "no off-screen EGL here: " << started.error().message;
   ThreadedScreen& screen = **started;
-  FakeKmsBackend& backend = static_cast<WedgeableSide&>(screen.side()).backend();
+  WedgeableKmsBackend& backend = test::kmsBackendOf<WedgeableKmsBackend>(screen);
 
   test::StandingReplays replays(clock);
   test::CountingWatchdog dog(clock);
