@@ -148,6 +148,45 @@ struct Rig {
   }
 };
 
+// The frame loop on two replays of a person standing still (test::StandingReplays), drawing on
+// the rig's render thread, on the steady clock.
+struct LoopOnRig {
+  SteadyClock clock;
+  Rig rig{clock};
+  test::StandingReplays replays{clock};
+  std::unique_ptr<FrameLoop> loop;
+
+  // The test's own ports (inputs, observer, watchdog) are set in replays.ports before.
+  void start(const LoopSettings& settings = {}) {
+    ASSERT_TRUE(rig.screen);
+    replays.ports.screen = rig.screen.get();
+    auto fl = replays.startLoop(settings);
+    ASSERT_TRUE(fl) << fl.error().message;
+    loop = std::move(*fl);
+  }
+  void stepFor(std::int64_t us) {
+    const std::int64_t until = clock.nowUs() + us;
+    while (clock.nowUs() < until) loop->step();
+  }
+};
+
+// A frame shown at t0 with the rig's gate shut holds the simulated time until the render thread
+// answers it (the gate opened a tenth of a second later, really); answered, the time moves on.
+void expectTheFrameInFlightHoldsTheTime(Rig& rig, Clock& clock, std::int64_t t0) {
+  std::thread opener([&] {
+    std::this_thread::sleep_for(100ms);
+    rig.sink.gate.open();
+  });
+  pollfd p{rig.screen->completionFd(), POLLIN, 0};
+  const int ready = clock.wait(std::span(&p, 1), t0 + kS);
+  opener.join();
+  EXPECT_EQ(ready, 1) << "the clock went to its deadline with the frame still drawing";
+  EXPECT_EQ(clock.nowUs(), t0) << "the frame in flight did not hold the time";
+  EXPECT_TRUE(rig.screen->onCompletion());
+  EXPECT_EQ(clock.wait({}, t0 + kS), 0);
+  EXPECT_EQ(clock.nowUs(), t0 + kS) << "the answered frame still holds the time";
+}
+
 // Waits (really, at most five seconds) for the screen's answer, as the loop's poll would.
 bool answered(ThreadedScreen& s, std::chrono::milliseconds within = 5000ms) {
   pollfd p{s.completionFd(), POLLIN, 0};
@@ -298,19 +337,7 @@ TEST(ThreadedScreen, AFrameInFlightHoldsTheSimulatedTime) {
   const display::Screen screen = display::SessionScreen{};
   const std::int64_t t0 = clock.nowUs();
   rig.screen->show(screen);
-  std::thread opener([&] {
-    std::this_thread::sleep_for(100ms);
-    rig.sink.gate.open();
-  });
-  pollfd p{rig.screen->completionFd(), POLLIN, 0};
-  const int ready = clock.wait(std::span(&p, 1), t0 + kS);
-  opener.join();
-  EXPECT_EQ(ready, 1) << "the clock went to its deadline with the frame still drawing";
-  EXPECT_EQ(clock.nowUs(), t0);
-  EXPECT_TRUE(rig.screen->onCompletion());
-  // Answered: the time moves on again.
-  EXPECT_EQ(clock.wait({}, t0 + kS), 0);
-  EXPECT_EQ(clock.nowUs(), t0 + kS);
+  expectTheFrameInFlightHoldsTheTime(rig, clock, t0);
 }
 
 // The simulated clock with its producers' lock held by someone else (as by a sensor's thread
@@ -363,49 +390,32 @@ TEST(ThreadedScreen, LendingAFrameWaitsOnNoLockOfTheClocksProducers) {
   locked.unlock();  // a show() waiting on it goes on now, so that the thread can be joined
   loop.join();
   EXPECT_TRUE(lentWhileLocked) << "show() waited on the producers' lock";
-  std::thread opener([&] {
-    std::this_thread::sleep_for(100ms);
-    rig.sink.gate.open();
-  });
-  pollfd p{rig.screen->completionFd(), POLLIN, 0};
-  const int ready = clock.wait(std::span(&p, 1), t0 + kS);
-  opener.join();
-  EXPECT_EQ(ready, 1) << "the clock went to its deadline with the frame still drawing";
-  EXPECT_EQ(clock.nowUs(), t0) << "the frame in flight did not hold the time";
-  EXPECT_TRUE(rig.screen->onCompletion());
-  EXPECT_EQ(clock.wait({}, t0 + kS), 0);
-  EXPECT_EQ(clock.nowUs(), t0 + kS) << "the answered frame still holds the time";
+  expectTheFrameInFlightHoldsTheTime(rig, clock, t0);
 }
 
 // Through the frame loop: the renderer hangs in a frame; the loop goes on taking sensor frames and
 // the watchdog goes hungry within its window.
 TEST(ThreadedScreen, AHungRendererStopsTheWatchdogButNotTheLoop) {
-  SteadyClock clock;
-  Rig rig(clock);
-  ASSERT_TRUE(rig.screen);
-  test::StandingReplays replays(clock);
-  test::CountingWatchdog dog(clock);
-  replays.ports.screen = rig.screen.get();
-  replays.ports.watchdog = &dog;
+  LoopOnRig l;
+  test::CountingWatchdog dog(l.clock);
+  l.replays.ports.watchdog = &dog;
   LoopSettings settings;
-  auto fl = replays.startLoop(settings);
-  ASSERT_TRUE(fl) << fl.error().message;
+  ASSERT_NO_FATAL_FAILURE(l.start(settings));
 
-  const std::int64_t t0 = clock.nowUs();
-  while (clock.nowUs() < t0 + kS / 2) (*fl)->step();
-  ASSERT_GT((*fl)->counters().shown, 0u);
+  l.stepFor(kS / 2);
+  ASSERT_GT(l.loop->counters().shown, 0u);
   ASSERT_GT(dog.feeds, 0u);
 
-  rig.sink.gate.shut();  // the next frame never finishes drawing
-  const std::int64_t hungUs = clock.nowUs();
-  const std::uint64_t fused = (*fl)->counters().fused;
-  while (clock.nowUs() < hungUs + 2 * kS) (*fl)->step();
-  (*fl)->stop();
+  l.rig.sink.gate.shut();  // the next frame never finishes drawing
+  const std::int64_t hungUs = l.clock.nowUs();
+  const std::uint64_t fused = l.loop->counters().fused;
+  l.stepFor(2 * kS);
+  l.loop->stop();
   EXPECT_LE(dog.lastFeedUs, hungUs + settings.watchdogWindowUs + kS / 4)
       << "the watchdog was fed while the renderer hung";
-  EXPECT_GT((*fl)->counters().fused, fused + 40) << "the loop waited on the renderer";
-  rig.sink.gate.open();  // lets the render thread finish the frame lent, and close
-  rig.screen->stop();    // before the loop, whose screen that frame is, goes
+  EXPECT_GT(l.loop->counters().fused, fused + 40) << "the loop waited on the renderer";
+  l.rig.sink.gate.open();  // lets the render thread finish the frame lent, and close
+  l.rig.screen->stop();    // before the loop, whose screen that frame is, goes
 }
 
 
@@ -423,34 +433,31 @@ class ShownStates final : public LoopObserver {
 // shown as the idle screen's: what the observer does on a state's first frame (the demo's
 // result.png) gets that state's picture, not the one before.
 TEST(ThreadedScreen, AShownFrameIsReportedWithTheStateItWasFilledIn) {
-  SteadyClock clock;
-  Rig rig(clock);
-  ASSERT_TRUE(rig.screen);
-  test::StandingReplays replays(clock);
+  LoopOnRig l;
   demo::ScriptedInput script;
   InputPort* inputs[] = {&script};
   ShownStates observer;
-  replays.ports.screen = rig.screen.get();
-  replays.ports.inputs = inputs;
-  replays.ports.observer = &observer;
-  auto fl = replays.startLoop();
-  ASSERT_TRUE(fl) << fl.error().message;
-  const std::int64_t t0 = clock.nowUs();
-  while (clock.nowUs() < t0 + kS / 4) (*fl)->step();
-  ASSERT_EQ((*fl)->kiosk().state(), kiosk::State::Idle);
+  l.replays.ports.inputs = inputs;
+  l.replays.ports.observer = &observer;
+  ASSERT_NO_FATAL_FAILURE(l.start());
+  FrameLoop& fl = *l.loop;
+  Rig& rig = l.rig;
+  const std::int64_t t0 = l.clock.nowUs();
+  l.stepFor(kS / 4);
+  ASSERT_EQ(fl.kiosk().state(), kiosk::State::Idle);
   ASSERT_FALSE(observer.states.empty());
 
   rig.sink.gate.shut();  // the next frame lent stays in the drawing
-  while (!rig.sink.gate.holding() && clock.nowUs() < t0 + 2 * kS) (*fl)->step();
+  while (!rig.sink.gate.holding() && l.clock.nowUs() < t0 + 2 * kS) fl.step();
   ASSERT_TRUE(rig.sink.gate.holding());
-  ASSERT_EQ((*fl)->kiosk().state(), kiosk::State::Idle) << "the frame in the drawing is idle's";
-  script.add(clock.nowUs(), kiosk::Button::Start);
-  while ((*fl)->kiosk().state() == kiosk::State::Idle && clock.nowUs() < t0 + 4 * kS) (*fl)->step();
-  ASSERT_NE((*fl)->kiosk().state(), kiosk::State::Idle) << "the press moved the kiosk on";
+  ASSERT_EQ(fl.kiosk().state(), kiosk::State::Idle) << "the frame in the drawing is idle's";
+  script.add(l.clock.nowUs(), kiosk::Button::Start);
+  while (fl.kiosk().state() == kiosk::State::Idle && l.clock.nowUs() < t0 + 4 * kS) fl.step();
+  ASSERT_NE(fl.kiosk().state(), kiosk::State::Idle) << "the press moved the kiosk on";
   const std::size_t before = observer.states.size();
   rig.sink.gate.open();
-  while (observer.states.size() == before && clock.nowUs() < t0 + 6 * kS) (*fl)->step();
-  (*fl)->stop();
+  while (observer.states.size() == before && l.clock.nowUs() < t0 + 6 * kS) fl.step();
+  fl.stop();
   rig.screen->stop();
   ASSERT_GT(observer.states.size(), before);
   EXPECT_EQ(observer.states[before], kiosk::State::Idle) << "the frame shown was the idle screen";
