@@ -5,23 +5,16 @@
 
 #include <limits>
 
-#include "kiosk/kiosk_machine.hpp"
+#include "kiosk_machine_fixture.hpp"
 
 namespace tandem::kiosk {
 namespace {
 
-constexpr std::int64_t kS = 1'000'000;
+using test::kS;
+using test::press;
 
-ButtonEvent press(std::int64_t t, Button b = Button::Start, Press p = Press::Short) {
-  return {b, p, t};
-}
-
-class Kiosk : public ::testing::Test {
+class Kiosk : public test::MachineTest {
  protected:
-  void SetUp() override {
-    m.configure(t, 2, 3, true);
-    m.setRoutineLength(10 * kS);
-  }
   // Through calibration to its result.
   void calibrate(std::int64_t& now, bool ok) {
     ASSERT_EQ(m.state(), State::Calibrating);
@@ -30,8 +23,6 @@ class Kiosk : public ::testing::Test {
     EXPECT_EQ(m.calibrationStep(), CalibrationStep::Solving);
     m.onCalibrationSolved(ok, now);
   }
-  Timings t;
-  KioskMachine m;
 };
 
 TEST_F(Kiosk, StartWhenUncalibratedCalibratesThenCountsDownThenRunsTheSession) {

@@ -5,26 +5,20 @@
 
 #include <gtest/gtest.h>
 
-#include "kiosk/kiosk_machine.hpp"
+#include "kiosk_machine_fixture.hpp"
 
 namespace tandem::kiosk {
 namespace {
 
-constexpr std::int64_t kS = 1'000'000;
+using test::kS;
+using test::press;
 
-ButtonEvent press(std::int64_t t, Button b = Button::Start, Press p = Press::Short) {
-  return {b, p, t};
-}
-
-class Profiles : public ::testing::Test {
+class Profiles : public test::MachineTest {
  protected:
   void SetUp() override {
-    m.configure(t, 2, 3, true);
-    m.setRoutineLength(10 * kS);
+    MachineTest::SetUp();
     m.setCalibrated(true);
   }
-  Timings t;
-  KioskMachine m;
 };
 
 TEST_F(Profiles, WithNamedProfilesIdleAsksWhoFirstThenTheRoutine) {
@@ -142,15 +136,12 @@ TEST_F(Profiles, AMessageOverTheRoutineStepReturnsToIt) {
   EXPECT_EQ(m.idleStep(), IdleStep::Routine);
 }
 
-class Technician : public ::testing::Test {
+class Technician : public test::MachineTest {
  protected:
   void SetUp() override {
-    m.configure(t, 2, 3, true);
-    m.setRoutineLength(10 * kS);
+    MachineTest::SetUp();
     m.setRecordingAvailable(true);
   }
-  Timings t;
-  KioskMachine m;
 };
 
 TEST_F(Technician, LongCalibrateEntersAndAShortOneStillCalibrates) {

@@ -4,8 +4,6 @@
 #include <gtest/gtest.h>
 
 #include "alloc_counter.hpp"
-#include "demo/demo_run.hpp"
-#include "sources/virtual_scene.hpp"
 #include "demo/scripted_input.hpp"
 #include "kiosk_harness.hpp"
 #include "loop/frame_loop.hpp"
@@ -43,12 +41,12 @@ struct SpeakingLoop {
 
   void make(const std::string& wavPath) {
     sources::SceneOptions so;
-    so.intrinsics = demo::halfResolution(virt::kinectV1Intrinsics());
     so.mistake = true;
-    auto s = sources::Scene::create(clock, so);
+    auto s = test::demoScene(clock, so);
     ASSERT_TRUE(s) << s.error().message;
     scene = std::move(*s);
-    auto routine = loop::virtualRoutine(virt::Exercise::BarCurl, 14.0, so.intrinsics);
+    auto routine =
+        loop::virtualRoutine(virt::Exercise::BarCurl, 14.0, scene->sources()[0]->intrinsics());
     ASSERT_TRUE(routine) << routine.error().message;
     routines.push_back(std::move(*routine));
     auto wav = WavWriter::create(wavPath, engine().sampleRate());
