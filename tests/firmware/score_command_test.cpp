@@ -17,19 +17,24 @@ double jsonNumber(const std::string& json, const std::string& key) {
   return k == std::string::npos ? -1 : std::stod(json.substr(k + key.size() + 3));
 }
 
+// The arm raise done wrong by a shorter person: the right elbow bent throughout.
+std::vector<Skeleton> bentElbowArmRaise() {
+  return test::perform(
+      [](float t) {
+        auto a = test::armRaise(t);
+        a.rightElbow = 1.5f;
+        return a;
+      },
+      120, 1.6f);
+}
+
 class ScoreCommand : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = test::scratchDir("score");
     test::writeFile(dir_ + "/expert.csv", encodeTandemCsv(test::perform(test::armRaise, 150)));
     test::writeFile(dir_ + "/same.csv", encodeTandemCsv(test::perform(test::armRaise, 120, 1.6f)));
-    test::writeFile(dir_ + "/wrong.csv", encodeTandemCsv(test::perform(
-                                             [](float t) {
-                                               auto a = test::armRaise(t);
-                                               a.rightElbow = 1.5f;
-                                               return a;
-                                             },
-                                             120, 1.6f)));
+    test::writeFile(dir_ + "/wrong.csv", encodeTandemCsv(bentElbowArmRaise()));
   }
   std::string dir_;
 };
@@ -143,13 +148,7 @@ TEST_F(ScoreCommand, EvalGradingOnLabelledRecordings) {
                   encodeTandemCsv(test::perform(test::armRaise, 150)));
   test::writeFile(root + "/correct/b.csv",
                   encodeTandemCsv(test::perform(test::armRaise, 120, 1.6f)));
-  test::writeFile(root + "/incorrect/c.csv", encodeTandemCsv(test::perform(
-                                                 [](float t) {
-                                                   auto a = test::armRaise(t);
-                                                   a.rightElbow = 1.5f;
-                                                   return a;
-                                                 },
-                                                 120, 1.6f)));
+  test::writeFile(root + "/incorrect/c.csv", encodeTandemCsv(bentElbowArmRaise()));
   const auto r = runTandem("eval grading --json --recordings " + root);
   EXPECT_EQ(r.exitCode, 0) << r.err << r.out;
   EXPECT_NE(r.out.find("\"product\":{\"auc\":1,"), std::string::npos) << r.out;
