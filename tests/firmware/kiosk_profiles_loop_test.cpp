@@ -25,6 +25,19 @@ using kiosk::Button;
 using kiosk::Press;
 using kiosk::State;
 
+// The one session the writer stored in the database at `path`, once it has written all it was
+// given.
+void theOneStoredSession(store::SessionWriter& writer, const std::string& path,
+                         store::StoredSession& out) {
+  writer.drain();
+  auto db = store::SessionDb::open(path, store::SessionDb::Mode::ReadOnly);
+  ASSERT_TRUE(db);
+  auto stored = db->sessions();
+  ASSERT_TRUE(stored) << stored.error().message;
+  ASSERT_EQ(stored->size(), 1u);
+  out = (*stored)[0];
+}
+
 struct Rig {
   SimulatedClock clock;
   std::unique_ptr<sources::Scene> scene;
@@ -98,14 +111,10 @@ TEST(KioskProfiles, TheSessionsEndIsScoredOffTheLoopAndStored) {
   EXPECT_GT(fl.lastSession().frames, 200u);
   EXPECT_TRUE(std::isfinite(fl.lastSession().sessionCost));
   EXPECT_GT(fl.counters().longestStepUs, 0);
-  (*writer)->drain();
-  auto db = store::SessionDb::open(path, store::SessionDb::Mode::ReadOnly);
-  ASSERT_TRUE(db);
-  auto stored = db->sessions();
-  ASSERT_TRUE(stored) << stored.error().message;
-  ASSERT_EQ(stored->size(), 1u);
-  EXPECT_FLOAT_EQ((*stored)[0].record.sessionCost, fl.lastSession().sessionCost);
-  EXPECT_NEAR((*stored)[0].record.durationS, 8.0f, 0.2f);
+  store::StoredSession stored;
+  ASSERT_NO_FATAL_FAILURE(theOneStoredSession(**writer, path, stored));
+  EXPECT_FLOAT_EQ(stored.record.sessionCost, fl.lastSession().sessionCost);
+  EXPECT_NEAR(stored.record.durationS, 8.0f, 0.2f);
 }
 
 TEST(KioskProfiles, TheStoredSessionCarriesTheProfilePickedWithTheButtons) {
@@ -157,16 +166,11 @@ TEST(KioskProfiles, TheStoredSessionCarriesTheProfilePickedWithTheButtons) {
   ASSERT_TRUE(rig.runUntil([&] { return fl.kiosk().state() == State::Result; }, 60 * kS))
       << "stuck in " << kiosk::stateName(fl.kiosk().state());
   ASSERT_TRUE(fl.lastSession().valid);
-  (*writer)->drain();
-
-  auto db = store::SessionDb::open(path, store::SessionDb::Mode::ReadOnly);
-  ASSERT_TRUE(db);
-  auto stored = db->sessions();
-  ASSERT_TRUE(stored) << stored.error().message;
-  ASSERT_EQ(stored->size(), 1u);
-  EXPECT_EQ((*stored)[0].record.profileId, ben);
-  EXPECT_EQ((*stored)[0].record.routine(), "stand-b");
-  EXPECT_FLOAT_EQ((*stored)[0].record.sessionCost, fl.lastSession().sessionCost);
+  store::StoredSession stored;
+  ASSERT_NO_FATAL_FAILURE(theOneStoredSession(**writer, path, stored));
+  EXPECT_EQ(stored.record.profileId, ben);
+  EXPECT_EQ(stored.record.routine(), "stand-b");
+  EXPECT_FLOAT_EQ(stored.record.sessionCost, fl.lastSession().sessionCost);
 
   // The pick is kept in the state folder for the next start.
   (*roster)->reloadNow();
