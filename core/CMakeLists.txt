@@ -31,6 +31,7 @@ add_library(tandem_core
   src/tracking/limb_lengths.cpp
   src/tracking/limb_search.cpp
   src/tracking/forward_reach.cpp
+  src/tracking/hand_finder.cpp
   src/tracking/model_fit.cpp
   src/tracking/sdk_joints.cpp
   src/tracking/sdk_elbows.cpp

@@ -16,7 +16,7 @@ namespace tandem::tracking {
 using namespace detail;
 
 BodyTracker::BodyTracker(const TrackerConfig& config)
-    : config_(config), smoother_(config.smoothing) {}
+    : config_(config), hands_(config.hands), smoother_(config.smoothing) {}
 
 Result<BodyTracker> BodyTracker::create(const TrackerConfig& config) {
   const Intrinsics& in = config.intrinsics;
@@ -60,6 +60,7 @@ void BodyTracker::reset() noexcept {
   diag_ = {};
   out_ = Skeleton{};
   lastFinite_ = zeroJoints();
+  hands_.reset();
   smoother_.reset();
 }
 
@@ -167,6 +168,18 @@ void BodyTracker::decideStates() noexcept {
           ? sdkJoints(pose.joint, model, pose.left, pose.up, pose.fwd)
           : pose.joint;
   if (config_.joints == JointDefinition::KinectSdk) placeElbowsAsTheSdk(reported);
+  // The wrists and hands held away from the body, on the depth (hand_finder.hpp); the elbows stay
+  // where the fitted arm puts them.
+  {
+    std::array<Vec3, kJointCount> placed = pose.joint;
+    hands_.place(fit_, placed);
+    const std::array<Vec3, kJointCount> placedReported =
+        config_.joints == JointDefinition::KinectSdk
+            ? sdkJoints(placed, model, pose.left, pose.up, pose.fwd)
+            : placed;
+    for (const J j : {J::WristLeft, J::HandLeft, J::WristRight, J::HandRight})
+      reported[idx(j)] = placedReported[idx(j)];
+  }
   for (std::size_t j = 0; j < kJointCount; ++j) {
     const auto ev = view_.evidence(pose.joint[j], model.jointDepth(j), kJointParts[j],
                                    kJointParts[j] & kLegOverlap, seg_, reach, config_.agreement);

@@ -35,6 +35,7 @@
 #include "core/result.hpp"
 #include "core/skeleton.hpp"
 #include "core/tracking/body_model.hpp"
+#include "core/tracking/hand_finder.hpp"
 #include "core/tracking/joint_smoother.hpp"
 #include "core/tracking/limb_lengths.hpp"
 #include "core/tracking/limb_search.hpp"
@@ -51,6 +52,7 @@ struct TrackerConfig {
   // recorded from it: a skeleton is graded against one of the same definition), or the SDK's.
   JointDefinition joints = JointDefinition::Model;
   SmoothingOptions smoothing;  // the reported joints over time (joint_smoother.hpp)
+  HandFinderOptions hands;     // the hands away from the body on the depth (hand_finder.hpp)
   SegmentationOptions segmentation;
   std::size_t maxPoints = 3000;  // person points fitted per frame (evenly subsampled)
   int fitIterations = 3;         // assignment + fit rounds per frame
@@ -126,6 +128,7 @@ class BodyTracker {
 
   Skeleton out_;
   std::array<Vec3, kJointCount> lastFinite_ = zeroJoints();  // the last output, all finite
+  HandFinder hands_;  // the wrists and hands reported on the depth
   JointSmoother smoother_;
   TrackerDiagnostics diag_;
 };
