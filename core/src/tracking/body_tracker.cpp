@@ -169,7 +169,8 @@ void BodyTracker::decideStates() noexcept {
           : pose.joint;
   if (config_.joints == JointDefinition::KinectSdk) placeElbowsAsTheSdk(reported);
   // The wrists and hands held away from the body, on the depth (hand_finder.hpp); the elbows stay
-  // where the fitted arm puts them.
+  // where the fitted arm puts them. Not an arm cut by the view's edge: its points end there, not
+  // at the fingertips.
   {
     std::array<Vec3, kJointCount> placed = pose.joint;
     hands_.place(fit_, placed);
@@ -177,8 +178,12 @@ void BodyTracker::decideStates() noexcept {
         config_.joints == JointDefinition::KinectSdk
             ? sdkJoints(placed, model, pose.left, pose.up, pose.fwd)
             : placed;
-    for (const J j : {J::WristLeft, J::HandLeft, J::WristRight, J::HandRight})
-      reported[idx(j)] = placedReported[idx(j)];
+    for (const auto [wrist, hand] :
+         {std::array{J::WristLeft, J::HandLeft}, std::array{J::WristRight, J::HandRight}}) {
+      if (cut[idx(wrist)] || cut[idx(hand)]) continue;
+      reported[idx(wrist)] = placedReported[idx(wrist)];
+      reported[idx(hand)] = placedReported[idx(hand)];
+    }
   }
   for (std::size_t j = 0; j < kJointCount; ++j) {
     const auto ev = view_.evidence(pose.joint[j], model.jointDepth(j), kJointParts[j],

@@ -21,6 +21,11 @@ namespace {
 constexpr float kHangingAboveHipM = 0.05f;
 constexpr float kHangingInFrontM = 0.10f;
 
+// The fitted hand within this of the found one agrees with the depth (the virtual Kinect's fitted
+// hands lie 2-3 cm from the truth); the found one is blended in over the next kBlendM.
+constexpr float kAgreeM = 0.03f;
+constexpr float kBlendM = 0.03f;
+
 struct Arm {
   J shoulder, elbow, wrist, hand;
   Part forearm;
@@ -91,11 +96,16 @@ void HandFinder::place(const ModelFit& fit, std::array<Vec3, kJointCount>& joint
       known_[a] = false;  // a jump: the fitted hand this frame, the next one judged afresh
       continue;
     }
-    const Vec3 dir = (found - e).normalized();
-    joint[idx(arm.hand)] = found;
-    joint[idx(arm.wrist)] = found - dir * model.hand;
     last_[a] = found;
     known_[a] = true;
+    // Where the fitted hand already agrees with the depth's within the fit's own noise it stays;
+    // farther off, the found hand is taken, blended in over kBlendM so that it does not jump.
+    const float off = (found - h).norm();
+    const float w = std::clamp((off - kAgreeM) / kBlendM, 0.0f, 1.0f);
+    const Vec3 placed = h + w * (found - h);
+    const Vec3 dir = (placed - e).normalized();
+    joint[idx(arm.hand)] = placed;
+    joint[idx(arm.wrist)] = placed - dir * model.hand;
   }
 }
 

@@ -8,7 +8,9 @@
 // blob's own centre line. A hanging hand is left to the fit: beside the thigh its points merge
 // with the leg's and the far end would run down the leg.
 // The previous frame's hand is the prior: a hand found farther from it than a hand moves in one
-// frame is a jump onto some other surface, and the fitted hand is kept.
+// frame is a jump onto some other surface, and the fitted hand is kept. So is a fitted hand within
+// a few centimetres of the found one (it agrees with the depth; the found one is blended in
+// beyond), and an arm cut by the view's edge (its points end there: BodyTracker leaves it).
 // \context Fixed size, no allocation; one per tracker, one thread.
 
 #include <array>
