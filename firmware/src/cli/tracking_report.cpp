@@ -28,8 +28,9 @@ void printStats(const char* label, const JointStats& s, double msPerFrame, bool 
   else
     std::printf("        ");
   if (two)
-    std::printf(" %8.1f %8.1f", 100.0 * mean(s.singleError, s.compared),
-                100.0 * mean(s.fusedError, s.compared));
+    std::printf(" %8.1f %8.1f %8.1f", 100.0 * mean(s.singleError, s.compared),
+                100.0 * mean(s.fusedError, s.compared),
+                100.0 * ratio(s.sideHiddenTracked, s.sideHidden));
   std::printf("\n");
 }
 
@@ -45,6 +46,8 @@ void jsonStats(JsonWriter& j, const JointStats& s, bool two) {
   if (two) {
     j.key("single_mean_error_m").value(mean(s.singleError, s.compared));
     j.key("fused_mean_error_m").value(mean(s.fusedError, s.compared));
+    j.key("side_hidden_reported_tracked").value(ratio(s.sideHiddenTracked, s.sideHidden));
+    j.key("side_hidden").value(s.sideHidden);
   }
   j.endObject();
 }
@@ -120,9 +123,11 @@ void printVirtualTracking(const eval::VirtualTrackingReport& r,
         "columns: visible-joint mean error (cm), visible within 10 cm (%%), hidden reported "
         "Tracked (%%),\n"
         "visible not Tracked (%%), Tracked within 10 cm (%%), ms per frame%s\n",
-        two ? ", all-joint mean error after calibration (cm): front sensor alone, fused" : "");
+        two ? ", all-joint mean error after calibration (cm): front sensor alone, fused;\n"
+                  "joints hidden from the side sensor that it reports Tracked (%)"
+            : "");
     std::printf("%-16s %7s %8s %8s %8s %8s %7s%s\n", "", "err", "vis<10", "hid->T", "vis!T", "T<10",
-                "ms", two ? "   single    fused" : "");
+                "ms", two ? "   single    fused  side:h->T" : "");
     for (const auto& st : r.exercises) {
       std::printf("== %s\n", st.name.c_str());
       for (std::size_t k = 0; k < kJointCount; ++k)

@@ -128,6 +128,12 @@ Result<void> runPerson(Exercise ex, const VirtualPerson& vp, bool twoSensors, do
       }
     }
     if (!twoSensors) continue;
+    const FrameTruth& sideTruth = sensors[1]->truth();
+    for (std::size_t j = 0; j < kJointCount; ++j) {
+      if (sideTruth.visible[j]) continue;
+      ++st.joints[j].sideHidden;
+      st.joints[j].sideHiddenTracked += tracked[1].state[j] == TrackingState::Tracked;
+    }
     if (k < kCalibrationFrames) {
       calibrator.add(std::span<const Skeleton>(tracked.data(), 2));
       if (k + 1 == kCalibrationFrames) {
@@ -179,6 +185,8 @@ void JointStats::add(const JointStats& o) {
   compared += o.compared;
   singleError += o.singleError;
   fusedError += o.fusedError;
+  sideHidden += o.sideHidden;
+  sideHiddenTracked += o.sideHiddenTracked;
 }
 
 JointStats ExerciseStats::all() const {

@@ -28,6 +28,9 @@ struct JointStats {
   // Over the frames after calibration, every joint: the front sensor alone and the fused one.
   std::size_t compared = 0;
   double singleError = 0, fusedError = 0;
+  // The second sensor's joints hidden from it, and those of them it reports Tracked (these are
+  // what outvote the front sensor in the fused skeleton).
+  std::size_t sideHidden = 0, sideHiddenTracked = 0;
   void add(const JointStats& o);
 };
 
