@@ -1,7 +1,8 @@
 // Where the Kinect SDK puts its joints against the body model's (core/tracking/sdk_joints.hpp):
 // on a standing model, the SDK's shoulders lie about 0.064 H under ShoulderCenter (the model's
-// 0.012 H), its wrist-to-hand and ankle-to-foot lengths are the SDK's, the sides mirror each
-// other, and the limbs' other joints stay where they were fitted.
+// 0.012 H), its wrist-to-hand and ankle-to-foot lengths are the SDK's, its ankle higher and
+// nearer the sensor, the sides mirror each other, and the limbs' other joints stay where they
+// were fitted.
 
 #include <gtest/gtest.h>
 
@@ -35,8 +36,13 @@ TEST(SdkJoints, TheSdksConventionsOnAStandingModel) {
   EXPECT_NEAR((s(Joint::ShoulderLeft) - s(Joint::ShoulderCenter)).dot(left),
               (s(Joint::ShoulderCenter) - s(Joint::ShoulderRight)).dot(left), 1e-5f);
   EXPECT_NEAR((s(Joint::HandLeft) - s(Joint::WristLeft)).norm(), kSdkHandLength * m.stature, 1e-4f);
-  EXPECT_NEAR((s(Joint::FootRight) - s(Joint::AnkleRight)).norm(), kSdkFootLength * m.stature,
+  // The foot joint lies the SDK's foot length from the fitted ankle, along the foot; the SDK's
+  // ankle itself higher and nearer the sensor than the shin's axis.
+  EXPECT_NEAR((s(Joint::FootRight) - at(Joint::AnkleRight)).norm(), kSdkFootLength * m.stature,
               1e-4f);
+  EXPECT_NEAR((s(Joint::AnkleRight) - at(Joint::AnkleRight)).dot(up) / m.stature, 0.018f, 0.002f);
+  EXPECT_NEAR((s(Joint::AnkleRight) - at(Joint::AnkleRight)).dot(fwd) / m.stature, 0.0175f,
+              0.002f);
   EXPECT_EQ(s(Joint::HandLeft), at(Joint::HandLeft));
   EXPECT_EQ(s(Joint::ElbowLeft), at(Joint::ElbowLeft));
 }

@@ -4,12 +4,16 @@
 // UTKinect-Action3D and NW-UCLA agree within a few thousandths of the stature) place the
 // shoulders lower under ShoulderCenter (0.064 H against the model's 0.012 H), Spine higher above
 // HipCenter's, the hand joint nearer the wrist (0.037 H against 0.054 H) and the foot joint
-// nearer the ankle (0.047 H against 0.091 H). The torso's joints are moved by their offset in
-// the person's body frame (left, up, forward to the sensor; fractions of the stature H, left and
-// right mirror images), the wrist and the foot along their limb. Offsets: the median over the
-// first ten frames of the arm actions of UTD-MHAD subjects 1 and 2 (model joint minus the SDK's),
-// with the whole skeleton's sideways shift left out (a shift of every joint is the recording's
-// registration of depth and skeleton, not where a joint lies).
+// nearer the ankle (0.047 H against 0.091 H); its ankle lies higher and nearer the front of the
+// leg than the shin's axis (0.018 H each). The torso's joints and the ankles are moved by their
+// offset in the person's body frame (left, up, forward to the sensor; fractions of the stature H,
+// left and right mirror images), the wrist and the foot along their limb. Offsets: the median over the first ten frames of the arm actions of UTD-MHAD
+// subjects 1 and 2 (model joint minus the SDK's), with the whole skeleton's sideways shift left
+// out (a shift of every joint is the recording's registration of depth and skeleton, not where a
+// joint lies); the ankles' over the first ten frames of every action of subjects 1 and 2 (the
+// people stand there), its sideways part left out (the two sides disagree on it). The knees' and
+// the feet's medians there (0.01-0.014 H) were tried and left out: on subjects 3 and 4 they
+// moved those joints away from the SDK's (doc/tuning.md).
 
 #include <array>
 
@@ -44,11 +48,11 @@ inline constexpr std::array<SdkOffset, kJointCount> kSdkOffset = {{
     {},
     {0.0075f, -0.0207f, 0.0184f}, // HipLeft
     {},
-    {},
+    {0.0f, -0.0182f, -0.0175f},   // AnkleLeft
     {},
     {0.0075f, -0.0207f, 0.0184f}, // HipRight
     {},
-    {},
+    {0.0f, -0.0182f, -0.0175f},   // AnkleRight
     {},
 }};
 
