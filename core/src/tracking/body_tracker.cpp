@@ -10,6 +10,7 @@
 
 #include "body_tracker_parts.hpp"
 #include "core/tracking/sdk_elbows.hpp"
+#include "core/tracking/torso_volume.hpp"
 
 namespace tandem::tracking {
 
@@ -170,7 +171,8 @@ void BodyTracker::decideStates() noexcept {
   for (std::size_t j = 0; j < kJointCount; ++j) {
     const auto ev = view_.evidence(pose.joint[j], model.jointDepth(j), kJointParts[j],
                                    kJointParts[j] & kLegOverlap, seg_, reach, config_.agreement);
-    const bool shown = !cut[j] && ev.agree >= 2 && ev.agree >= ev.disagree + ev.covered;
+    const bool shown = !cut[j] && ev.agree >= 2 && ev.agree >= ev.disagree + ev.covered &&
+                       !insideTorsoPastMidline(pose, model, static_cast<J>(j));
     out_.state[j] = supported[j] && shown ? TrackingState::Tracked : TrackingState::Inferred;
     out_.position[j] =
         Vec3(-reported[j].x(), -reported[j].y(), reported[j].z());  // camera -> skeleton space
