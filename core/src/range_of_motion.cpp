@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <numbers>
+#include <span>
+
+#include "core/base/statistics.hpp"
 
 namespace tandem {
 namespace {
@@ -78,18 +81,9 @@ MotionAngles AngleSmoother::push(const MotionAngles& a) noexcept {
   for (std::size_t k = 0; k < kMotionAngleCount; ++k) {
     std::array<float, kAngleMedianFrames> v{};
     std::size_t n = 0;
-    for (std::size_t i = 0; i < filled_; ++i) {
-      const float x = last_[i][k];
-      if (std::isnan(x)) continue;
-      std::size_t j = n++;  // insertion into the sorted prefix
-      for (; j > 0 && v[j - 1] > x; --j) v[j] = v[j - 1];
-      v[j] = x;
-    }
-    if (n == 0) {
-      out[k] = std::numeric_limits<float>::quiet_NaN();
-      continue;
-    }
-    out[k] = n % 2 ? v[n / 2] : 0.5f * (v[n / 2 - 1] + v[n / 2]);
+    for (std::size_t i = 0; i < filled_; ++i)
+      if (!std::isnan(last_[i][k])) v[n++] = last_[i][k];
+    out[k] = n > 0 ? median(std::span(v).first(n)) : std::numeric_limits<float>::quiet_NaN();
   }
   medians_[meanNext_] = out;
   meanNext_ = (meanNext_ + 1) % kAngleMeanFrames;
