@@ -16,6 +16,7 @@ add_library(tandem_core
   src/idtw_shared.cpp
   src/joints.cpp
   src/limb_scores.cpp
+  src/own_repetitions.cpp
   src/range_of_motion.cpp
   src/repetitions.cpp
   src/result.cpp

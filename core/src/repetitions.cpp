@@ -233,7 +233,7 @@ Result<RepetitionModel> findRepetitions(std::span<const Skeleton> expert) {
     for (bool alongAxis : {true, false}) {
       m.backAlongAxis = alongAxis;
       RepetitionCounter counter;
-      counter.configure(m, ex.size() + 1);
+      counter.configure(m, ex.size() + 1, 0);
       for (const Skeleton& s : expert) counter.push(s);
       const std::size_t halves = counter.halves();
       const bool cut = counter.finish(true);  // the expert's recording holds whole repetitions
@@ -297,7 +297,7 @@ Result<RecordingRepetitions> countRepetitions(const RepetitionModel& model,
   auto body = inStartBodyFrame(user);
   if (!body) return std::unexpected(body.error());
   RepetitionCounter counter;
-  counter.configure(model, user.size() / 2 + 1);
+  counter.configure(model, user.size() / 2 + 1, user.size());
   for (const Skeleton& s : *body) counter.push(s);
   counter.finish();
   RecordingRepetitions out;
@@ -307,10 +307,13 @@ Result<RecordingRepetitions> countRepetitions(const RepetitionModel& model,
   return out;
 }
 
-void RepetitionCounter::configure(const RepetitionModel& model, std::size_t maxRecorded) {
+void RepetitionCounter::configure(const RepetitionModel& model, std::size_t maxRecorded,
+                                  std::size_t ownFrames) {
   model_ = &model;
   recorded_.clear();
   recorded_.reserve(maxRecorded);
+  ownFrames_ = ownFrames;
+  own_.configure(ownFrames);
   reset();
 }
 
@@ -329,6 +332,8 @@ void RepetitionCounter::reset() noexcept {
   recentCount_ = recentNext_ = 0;
   extent_.reset();
   rangeSum_.fill(0);
+  rangedCount_ = 0;
+  own_.reset();
 }
 
 void RepetitionCounter::push(const Skeleton& s) noexcept {
@@ -336,6 +341,12 @@ void RepetitionCounter::push(const Skeleton& s) noexcept {
   JointDirections f;
   productFeatures(s, f, weights_, frame_ > 0 ? &last_ : nullptr);
   last_ = f;
+  if (ownFrames_ > 0) {
+    JointDirections pose = zeroJoints();
+    for (std::size_t i = 0; i < kJointCount; ++i)
+      if (counted(i)) pose[i] = f[i];
+    own_.push(pose);
+  }
   smoothed_ = smoother_.push(motionAngles(s));
   const MotionAngles& smoothed = smoothed_;
   extent_.add(smoothed);
@@ -462,6 +473,23 @@ bool RepetitionCounter::closeUnderWayAtStart() noexcept {
 }
 
 bool RepetitionCounter::finish(bool countUnderWay) noexcept {
+  const bool closed = closeAtEnd(countUnderWay);
+  if (ownFrames_ > 0) {
+    const OwnRepeats own = own_.repeats();
+    // The person's own motion repeats, and the expert's count agrees with neither of its
+    // counts: the person's (the larger, as the expert's count misses, rarely adds).
+    const std::size_t more = std::max(own.count, own.spanned);
+    if (own.period > 0 && count_ != own.count && count_ != own.spanned && count_ < more)
+      count_ = more;
+    // Whoever went as far as kCountedProgress of the expert's furthest, in their own way, did
+    // at least one.
+    const float expertFurthest = model_->returnDistance / kExpertReturnShare;
+    if (count_ == 0 && own.furthest >= kCountedProgress * expertFurthest) count_ = 1;
+  }
+  return closed;
+}
+
+bool RepetitionCounter::closeAtEnd(bool countUnderWay) noexcept {
   if (!away_) return closeUnderWayAtStart();
   if (!(countUnderWay || progress_ < kCountedProgress)) return false;
   closeExcursion();
@@ -478,6 +506,7 @@ bool RepetitionCounter::excursionDone(std::size_t phase, bool mirror) noexcept {
   if (phasesDone_ < p) return false;
   phasesDone_ = 0;
   ++count_;
+  ++rangedCount_;
   const MotionAngles r = extent_.ranges();
   for (std::size_t a = 0; a < kMotionAngleCount; ++a) rangeSum_[a] += r[a];
   if (recorded_.size() < recorded_.capacity()) recorded_.push_back({repFirst_, frame_ - 1, r});
@@ -488,7 +517,7 @@ bool RepetitionCounter::excursionDone(std::size_t phase, bool mirror) noexcept {
 MotionAngles RepetitionCounter::meanRange() const noexcept {
   MotionAngles m{};
   for (std::size_t a = 0; a < kMotionAngleCount; ++a)
-    m[a] = count_ > 0 ? rangeSum_[a] / float(count_) : 0.0f;
+    m[a] = rangedCount_ > 0 ? rangeSum_[a] / float(rangedCount_) : 0.0f;
   return m;
 }
 

@@ -5,12 +5,15 @@
 
 #include "core/repetitions.hpp"
 
+#include <numbers>
+
 #include <cmath>
 #include <vector>
 
 #include <gtest/gtest.h>
 
 #include "alloc_counter.hpp"
+#include "core/own_repetitions.hpp"
 #include "virtual_kinect/repetition_truth.hpp"
 
 namespace tandem::virt {
@@ -192,6 +195,44 @@ TEST(Repetitions, SmoothingKeepsARepetitionsTurningPoints) {
   }
   EXPECT_NEAR(extent.ranges()[0], 90.0f, 1.5f);
   EXPECT_EQ(extent.ranges()[1], 0.0f);  // never defined
+}
+
+// One limb (the left forearm's direction) swung from down towards the front and back over 30
+// frames, with 10 frames of rest either side, once per amplitude (degrees).
+std::vector<JointDirections> swings(std::initializer_list<double> amplitudes) {
+  std::vector<JointDirections> out;
+  for (double a : amplitudes)
+    for (int t = 0; t < 50; ++t) {
+      const double phase = t < 10 || t >= 40 ? 0.0 : (t - 10) / 30.0;
+      const double angle = a * std::numbers::pi / 180.0 * 0.5 * (1 - std::cos(2 * std::numbers::pi * phase));
+      JointDirections pose = zeroJoints();
+      pose[index(Joint::WristLeft)] = Vec3(0.0f, -float(std::cos(angle)), -float(std::sin(angle)));
+      pose[index(Joint::ShoulderLeft)] = Vec3(-1.0f, 0.0f, 0.0f);
+      out.push_back(pose);
+    }
+  return out;
+}
+
+OwnRepeats ownRepeats(const std::vector<JointDirections>& poses) {
+  OwnMotion own;
+  own.configure(poses.size());
+  for (const JointDirections& p : poses) own.push(p);
+  return own.repeats();
+}
+
+TEST(Repetitions, APersonsOwnMotionRepeatsOncePerRepetition) {
+  const OwnRepeats four = ownRepeats(swings({90, 90, 90, 90}));
+  EXPECT_NEAR(double(four.period), 50.0, 1.0);
+  EXPECT_EQ(four.count, 4u);
+  EXPECT_EQ(four.spanned, 4u);
+  // A half swing is the same motion, not as far: not a repetition.
+  const OwnRepeats withHalf = ownRepeats(swings({90, 90, 40, 90, 90}));
+  EXPECT_EQ(withHalf.count, 4u);
+  EXPECT_EQ(withHalf.spanned, 4u);
+  // One swing does not repeat: no period, no count of its own.
+  const OwnRepeats one = ownRepeats(swings({90}));
+  EXPECT_EQ(one.period, 0u);
+  EXPECT_EQ(one.count, 0u);
 }
 
 TEST(Repetitions, CountingAllocatesNothingPerFrame) {

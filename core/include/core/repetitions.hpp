@@ -53,6 +53,7 @@
 
 #include "core/body_frame.hpp"
 #include "core/features.hpp"
+#include "core/own_repetitions.hpp"
 #include "core/range_of_motion.hpp"
 #include "core/result.hpp"
 
@@ -132,14 +133,18 @@ Result<RecordingRepetitions> countRepetitions(const RepetitionModel& model,
 // Counts a user's repetitions live.
 class RepetitionCounter {
  public:
-  // Keeps the ranges of up to maxRecorded repetitions (more are counted, not kept).
-  void configure(const RepetitionModel& model, std::size_t maxRecorded);
+  // Keeps the ranges of up to maxRecorded repetitions (more are counted, not kept), and the
+  // person's own motion over up to ownFrames frames (0: the count is the expert's alone).
+  void configure(const RepetitionModel& model, std::size_t maxRecorded,
+                 std::size_t ownFrames = kOwnMotionFrames);
   void reset() noexcept;
   // One user frame in the user's body frame.
   void push(const Skeleton& userInBodyFrame) noexcept;
   // The session's end: an excursion that has passed kCountedProgress and come back below it
   // (on its way back to the start pose when the recording stops) counts.
   // countUnderWay: any excursion under way counts (the expert's recording, whole by definition).
+  // Then, where the person's own motion repeats more often than the expert's excursions were
+  // counted (own_repetitions.hpp), the count is their own (those repetitions have no range).
   // True when it closed one.
   bool finish(bool countUnderWay = false) noexcept;
 
@@ -156,6 +161,7 @@ class RepetitionCounter {
 
  private:
   bool closeExcursion() noexcept;  // true when it completes a repetition
+  bool closeAtEnd(bool countUnderWay) noexcept;  // true when it closes one
   bool closeUnderWayAtStart() noexcept;  // true when it closes one
   bool excursionDone(std::size_t phase, bool mirror) noexcept;  // true when it completes a repetition
 
@@ -184,6 +190,8 @@ class RepetitionCounter {
   std::size_t recentCount_ = 0, recentNext_ = 0;
   AngleExtent extent_;
   MotionAngles rangeSum_{};
+  std::size_t ownFrames_ = 0, rangedCount_ = 0;  // rangedCount_: the repetitions with a range
+  OwnMotion own_;
 };
 
 }  // namespace tandem

@@ -1,0 +1,138 @@
+#include "core/own_repetitions.hpp"
+
+#include "core/base/statistics.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace tandem {
+namespace {
+
+float squaredDifference(const JointDirections& a, const JointDirections& b) noexcept {
+  float d = 0;
+  for (std::size_t i = 0; i < kJointCount; ++i) d += (a[i] - b[i]).squaredNorm();
+  return d;
+}
+
+}  // namespace
+
+void OwnMotion::configure(std::size_t maxFrames) {
+  poses_.clear();
+  poses_.reserve(maxFrames);
+  scratch_.assign(std::max(kOwnMaxPeriodFrames + 1, maxFrames), 0.0f);
+  reach_.assign(maxFrames / kOwnMinPeriodFrames + 1, 0.0f);
+  sorted_.assign(reach_.size(), 0.0f);
+  reset();
+}
+
+void OwnMotion::reset() noexcept {
+  poses_.clear();
+  overflow_ = false;
+}
+
+void OwnMotion::push(const JointDirections& pose) noexcept {
+  if (poses_.size() < poses_.capacity())
+    poses_.push_back(pose);
+  else
+    overflow_ = true;
+}
+
+float OwnMotion::variance() const noexcept {
+  JointDirections mean = zeroJoints();
+  for (const JointDirections& p : poses_)
+    for (std::size_t i = 0; i < kJointCount; ++i) mean[i] += p[i];
+  for (Vec3& v : mean) v /= float(poses_.size());
+  float sum = 0;
+  for (const JointDirections& p : poses_) sum += squaredDifference(p, mean);
+  return sum / float(poses_.size());
+}
+
+float OwnMotion::lagDistance(std::size_t lag) const noexcept {
+  const std::size_t n = poses_.size() - lag;
+  float sum = 0;
+  for (std::size_t t = 0; t < n; ++t) sum += squaredDifference(poses_[t + lag], poses_[t]);
+  return sum / float(n);
+}
+
+float OwnMotion::matchDistance(std::size_t from, std::size_t at, std::size_t period) const noexcept {
+  const std::size_t n = std::min(period, poses_.size() - at);
+  float sum = 0;
+  for (std::size_t t = 0; t < n; ++t) sum += squaredDifference(poses_[from + t], poses_[at + t]);
+  return sum / float(n);
+}
+
+OwnRepeats OwnMotion::repeats() noexcept {
+  const std::size_t n = poses_.size();
+  OwnRepeats out;
+  if (overflow_ || n < 2 * kOwnMinPeriodFrames) return out;
+  float furthest = 0;
+  for (const JointDirections& p : poses_)
+    furthest = std::max(furthest, squaredDifference(p, poses_.front()));
+  out.furthest = std::sqrt(furthest);
+  const float twiceVariance = 2 * variance();
+  if (twiceVariance <= 0) return out;
+  const std::size_t longest =
+      std::min(kOwnMaxPeriodFrames, static_cast<std::size_t>(kOwnMaxPeriodShare * float(n)));
+  if (longest <= kOwnMinPeriodFrames + 1) return out;
+  for (std::size_t lag = kOwnMinPeriodFrames; lag <= longest; ++lag)
+    scratch_[lag] = lagDistance(lag) / twiceVariance;
+  std::size_t period = 0;
+  for (std::size_t lag = kOwnMinPeriodFrames + 1; lag < longest && period == 0; ++lag)
+    if (scratch_[lag] < kOwnPeriodDistance && scratch_[lag] <= scratch_[lag - 1] &&
+        scratch_[lag] <= scratch_[lag + 1])
+      period = lag;
+  if (period == 0) return out;
+  // Where the person starts to move: further from their first pose than kOwnMoveShare of their
+  // furthest.
+  const float moving = kOwnMoveShare * kOwnMoveShare * furthest;
+  std::size_t onset = 0;
+  while (onset < n && squaredDifference(poses_[onset], poses_.front()) < moving) ++onset;
+  float furthestEnd = 0;
+  for (const JointDirections& p : poses_)
+    furthestEnd = std::max(furthestEnd, squaredDifference(p, poses_.back()));
+  std::size_t offset = n;
+  while (offset > onset && squaredDifference(poses_[offset - 1], poses_.back()) < kOwnMoveShare * kOwnMoveShare * furthestEnd) --offset;
+  const std::size_t from = onset - std::min(onset, period / 4);
+  const std::size_t window = static_cast<std::size_t>(kOwnWindowShare * float(period));
+  if (from + window > n) return out;
+  const std::size_t last = n - window;  // the last lag whose window holds enough of a period
+  // The match at each lag from the template's start, in scratch_ (reused: the period is found).
+  const std::size_t lags = last - from + 1;
+  for (std::size_t k = 0; k < lags; ++k)
+    scratch_[k] = matchDistance(from, from + k, period) / twiceVariance;
+  out.period = period;
+  out.spanned = static_cast<std::size_t>(float(offset - onset) / float(period) + kOwnRestShare);
+  const std::size_t half = period / 2;
+  std::size_t lastCounted = std::numeric_limits<std::size_t>::max(), matches = 0;
+  for (std::size_t k = 0; k < lags && matches < reach_.size(); ++k) {
+    if (scratch_[k] >= kOwnMatchDistance) continue;
+    const std::size_t lo = k - std::min(k, half), hi = std::min(lags - 1, k + half);
+    bool smallest = true;
+    for (std::size_t j = lo; j <= hi && smallest; ++j) smallest = scratch_[j] >= scratch_[k] || j == k;
+    if (!smallest) continue;
+    if (lastCounted != std::numeric_limits<std::size_t>::max() && k - lastCounted <= half) continue;
+    lastCounted = k;
+    // How far the matched period goes from the template's first pose.
+    float most = 0;
+    const std::size_t end = std::min(n, from + k + period);
+    for (std::size_t t = from + k; t < end; ++t)
+      most = std::max(most, squaredDifference(poses_[t], poses_[from]));
+    reach_[matches++] = std::sqrt(most);
+  }
+  // A match short of kOwnHalfShare of the median match's reach is a half repetition: the same
+  // motion, not as far.
+  std::copy_n(reach_.begin(), matches, sorted_.begin());
+  const float typical = median(std::span(sorted_).first(matches));
+  std::size_t halves = 0;
+  for (std::size_t k = 0; k < matches; ++k) {
+    if (reach_[k] < kOwnHalfShare * typical)
+      ++halves;
+    else
+      ++out.count;
+  }
+  out.spanned -= std::min(out.spanned, halves);
+  return out;
+}
+
+}  // namespace tandem
