@@ -14,6 +14,8 @@ endfunction()
 
 # Voting, IDTW and limb scores, alone and as one frame (core/include/core/idtw.hpp).
 tandem_bench(bench_pipeline SOURCES pipeline_bench.cpp LIBS tandem_test_support)
+# The person's own repetitions at a session's end (core/include/core/own_repetitions.hpp).
+tandem_bench(bench_repetitions SOURCES repetitions_bench.cpp LIBS tandem::core)
 # The session screen's frame on Mesa's llvmpipe at 1280x720 (display/include/display/renderer.hpp).
 tandem_bench(bench_display SOURCES display_bench.cpp LIBS tandem::display)
 # The loop's side of a frame drawn on the render thread (firmware/src/loop/threaded_screen.hpp).
