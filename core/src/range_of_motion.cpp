@@ -1,6 +1,7 @@
 #include "core/range_of_motion.hpp"
 
 #include <algorithm>
+#include <initializer_list>
 #include <numbers>
 #include <span>
 
@@ -41,6 +42,14 @@ std::optional<std::size_t> motionAngleByName(std::string_view name) {
 MotionAngles motionAngles(const Skeleton& s) noexcept {
   MotionAngles out;
   auto set = [&](MotionAngle a, float v) { out[static_cast<std::size_t>(a)] = v; };
+  // An angle from a joint the sensor did not see (Inferred or NotTracked) is a guess, often an
+  // extreme: undefined in that frame.
+  auto seen = [&](std::initializer_list<Joint> joints) {
+    for (Joint j : joints)
+      if (s.state[index(j)] != TrackingState::Tracked) return false;
+    return true;
+  };
+  constexpr float kUndefined = std::numeric_limits<float>::quiet_NaN();
   // Outwards is -x on the left side and +x on the right.
   for (float side : {-1.0f, 1.0f}) {
     const bool left = side < 0;
@@ -51,25 +60,30 @@ MotionAngles motionAngles(const Skeleton& s) noexcept {
     const Joint kn = left ? Joint::KneeLeft : Joint::KneeRight;
     const Joint an = left ? Joint::AnkleLeft : Joint::AnkleRight;
     const Vec3 upperArm = bone(s, sh, el), thigh = bone(s, hp, kn);
+    const bool arm = seen({sh, el}), leg = seen({hp, kn});
     set(left ? MotionAngle::ElbowFlexionLeft : MotionAngle::ElbowFlexionRight,
-        between(upperArm, bone(s, el, wr)));
+        arm && seen({wr}) ? between(upperArm, bone(s, el, wr)) : kUndefined);
     set(left ? MotionAngle::KneeFlexionLeft : MotionAngle::KneeFlexionRight,
-        between(thigh, bone(s, kn, an)));
+        leg && seen({an}) ? between(thigh, bone(s, kn, an)) : kUndefined);
     set(left ? MotionAngle::ShoulderFlexionLeft : MotionAngle::ShoulderFlexionRight,
-        fromDown(upperArm, kForward));
+        arm ? fromDown(upperArm, kForward) : kUndefined);
     set(left ? MotionAngle::ShoulderAbductionLeft : MotionAngle::ShoulderAbductionRight,
-        fromDown(upperArm, side * kRight));
+        arm ? fromDown(upperArm, side * kRight) : kUndefined);
     const float hip = fromDown(thigh, kForward);
     set(left ? MotionAngle::HipFlexionLeft : MotionAngle::HipFlexionRight,
-        hip < -kHipExtensionLimit ? std::numeric_limits<float>::quiet_NaN() : hip);
+        !leg || hip < -kHipExtensionLimit ? kUndefined : hip);
   }
   const Vec3 spine = bone(s, Joint::HipCenter, Joint::ShoulderCenter);
-  set(MotionAngle::TrunkLean, -fromDown(-spine, kForward));
+  set(MotionAngle::TrunkLean, seen({Joint::HipCenter, Joint::ShoulderCenter})
+                                  ? -fromDown(-spine, kForward)
+                                  : kUndefined);
   const Vec3 shoulders = bone(s, Joint::ShoulderLeft, Joint::ShoulderRight);
   const float across = shoulders.dot(kRight), ahead = shoulders.dot(kForward);
-  set(MotionAngle::TrunkRotation, std::hypot(across, ahead) < kPlaneShare * shoulders.norm()
-                                      ? std::numeric_limits<float>::quiet_NaN()
-                                      : std::atan2(ahead, across) * kDegrees);
+  set(MotionAngle::TrunkRotation,
+      !seen({Joint::ShoulderLeft, Joint::ShoulderRight}) ||
+              std::hypot(across, ahead) < kPlaneShare * shoulders.norm()
+          ? kUndefined
+          : std::atan2(ahead, across) * kDegrees);
   return out;
 }
 

@@ -182,6 +182,31 @@ TEST(Repetitions, ARecordingThatStartsPartwayCountsThatRepetition) {
   }
 }
 
+TEST(Repetitions, AnAngleFromAJointTheSensorDidNotSeeIsUndefined) {
+  // A standing person with the left elbow bent 90 degrees, then the same with the left wrist
+  // Inferred (the sensor's guess, often folded against the upper arm): that frame's left elbow
+  // flexion is no angle at all, not the guess's extreme; the right arm's stays.
+  Skeleton s;
+  for (std::size_t j = 0; j < kJointCount; ++j) {
+    s.position[j] = Vec3::Zero();
+    s.state[j] = TrackingState::Tracked;
+  }
+  s.position[index(Joint::ShoulderLeft)] = Vec3(-0.2f, 1.4f, 0.0f);
+  s.position[index(Joint::ElbowLeft)] = Vec3(-0.2f, 1.1f, 0.0f);
+  s.position[index(Joint::WristLeft)] = Vec3(-0.2f, 1.1f, -0.25f);
+  s.position[index(Joint::ShoulderRight)] = Vec3(0.2f, 1.4f, 0.0f);
+  s.position[index(Joint::ElbowRight)] = Vec3(0.2f, 1.1f, 0.0f);
+  s.position[index(Joint::WristRight)] = Vec3(0.2f, 0.85f, 0.0f);
+  const auto left = static_cast<std::size_t>(MotionAngle::ElbowFlexionLeft);
+  const auto right = static_cast<std::size_t>(MotionAngle::ElbowFlexionRight);
+  EXPECT_NEAR(motionAngles(s)[left], 90.0f, 0.1f);
+  s.state[index(Joint::WristLeft)] = TrackingState::Inferred;
+  EXPECT_TRUE(std::isnan(motionAngles(s)[left]));
+  EXPECT_NEAR(motionAngles(s)[right], 0.0f, 0.1f);
+  s.state[index(Joint::ElbowLeft)] = TrackingState::NotTracked;
+  EXPECT_TRUE(std::isnan(motionAngles(s)[static_cast<std::size_t>(MotionAngle::ShoulderFlexionLeft)]));
+}
+
 TEST(Repetitions, SmoothingKeepsARepetitionsTurningPoints) {
   // A curl's elbow, 90 degrees over a 3 s cycle, from straight to flexed and back: the median
   // and the mean after it leave its range within a degree and a half.
