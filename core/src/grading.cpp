@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "core/base/statistics.hpp"
+
 namespace tandem {
 namespace {
 
@@ -24,10 +26,7 @@ float medianChordFromStart(std::span<const Vec3> directions, std::span<const flo
   std::size_t seen = 0;
   for (std::size_t k = 0; k < directions.size(); ++k)
     if (weights[k] > 0) scratch[seen++] = (directions[k] - start).norm();
-  if (seen == 0) return 0.0f;
-  const auto middle = scratch.begin() + static_cast<std::ptrdiff_t>(seen / 2);
-  std::nth_element(scratch.begin(), middle, scratch.begin() + static_cast<std::ptrdiff_t>(seen));
-  return *middle;
+  return median(scratch.first(seen));
 }
 
 }  // namespace
