@@ -362,6 +362,8 @@ Result<GradeResult> gradeAgainstTakes(std::span<const std::vector<Skeleton>> tak
                                       const GradingOptions& options) {
   if (takes.empty()) return fail(ErrorCode::InvalidArgument, "no take of the expert to grade against");
   std::optional<GradeResult> nearest;
+  float costSum = 0.0f;
+  JointCosts rankingSum{};
   for (std::size_t k = 0; k < takes.size(); ++k) {
     auto r = gradeRecording(takes[k], user, options);
     if (!r) {
@@ -369,11 +371,16 @@ Result<GradeResult> gradeAgainstTakes(std::span<const std::vector<Skeleton>> tak
                                : fail(r.error().code, "take " + std::to_string(k + 1) + ": " +
                                                           r.error().message);
     }
+    costSum += r->sessionCost;
+    for (std::size_t i = 0; i < kJointCount; ++i) rankingSum[i] += r->rankingCosts[i];
     if (!nearest || r->sessionCost < nearest->sessionCost) {
       nearest = std::move(*r);
       nearest->take = k;
     }
   }
+  const float n = static_cast<float>(takes.size());
+  nearest->sessionCost = costSum / n;
+  for (std::size_t i = 0; i < kJointCount; ++i) nearest->rankingCosts[i] = rankingSum[i] / n;
   return std::move(*nearest);
 }
 

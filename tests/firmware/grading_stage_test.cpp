@@ -87,10 +87,10 @@ TEST(GradingStage, MotionInPartOfTheCountdownDoesNotInflateTheNoiseFloor) {
   EXPECT_LT(stage.userNoise().sigma[kForearmL], 1.5f * typicalFeatureNoise().sigma[kForearmL]);
 }
 
-// A routine of several takes grades the session against each and keeps the nearest: a user who
-// moves much as the second take does costs what a routine of that take alone gives, less than the
-// first take alone gives.
-TEST(GradingStage, GradesAgainstTheNearestOfTheRoutinesTakes) {
+// A routine of several takes grades the session against each: the session cost is the mean over
+// the takes (in either order), the limb scores are those of the nearest take, for a user who moves
+// much as the second take does the second's.
+TEST(GradingStage, GradesAgainstEveryTakeTheCostTheMeanTheScoresTheNearests) {
   const std::vector<Skeleton> first = test::perform(test::armRaise, 150);
   // The second take raises the arms and holds them up (the first half of the first's movement);
   // the user does the same, a little further, and is a little shorter.
@@ -98,6 +98,7 @@ TEST(GradingStage, GradesAgainstTheNearestOfTheRoutinesTakes) {
       test::perform(test::armRaise, 140, 1.75f, [](float t) { return 0.5f * t; });
   const std::vector<Skeleton> user =
       test::perform(test::armRaise, 145, 1.70f, [](float t) { return 0.6f * t; });
+  LimbScores scores{};
   auto sessionCost = [&](std::vector<std::vector<Skeleton>> takes) {
     Routine r = armRaiseRoutine();
     r.frames = takes.front();
@@ -108,14 +109,18 @@ TEST(GradingStage, GradesAgainstTheNearestOfTheRoutinesTakes) {
     stage.reset();
     for (const Skeleton& s : user) stage.push(s);
     stage.finish();
+    scores = stage.limbScores();
     return stage.sessionCost();
   };
   const float firstOnly = sessionCost({first});
   const float secondOnly = sessionCost({second});
+  const LimbScores secondScores = scores;
   const float both = sessionCost({first, second});
   EXPECT_LT(secondOnly, 0.5f * firstOnly);
-  EXPECT_EQ(both, secondOnly);
-  EXPECT_EQ(sessionCost({second, first}), secondOnly);
+  EXPECT_FLOAT_EQ(both, 0.5f * (firstOnly + secondOnly));
+  EXPECT_EQ(scores, secondScores);
+  EXPECT_FLOAT_EQ(sessionCost({second, first}), both);
+  EXPECT_EQ(scores, secondScores);
 }
 
 }  // namespace

@@ -113,17 +113,23 @@ TEST_F(ScoreCommand, PaperMethodIsSelectableAndNamed) {
             2);
 }
 
-// --take: more takes of the expert; the user is graded against the nearest. With the wrong
-// elbow's recording as a second take, that performance is graded against it (its own timing
-// aside, nothing to correct), and the first take still grades a correct one.
-TEST_F(ScoreCommand, MoreTakesGradeAgainstTheNearest) {
+// --take: more takes of the expert; the user is graded against each, the session cost the mean
+// over the takes, `take` the nearest. With the wrong elbow's recording as a second take, that
+// performance costs the mean of what each take alone gives and is shown against the second take;
+// the first take is still the nearest to a correct one.
+TEST_F(ScoreCommand, MoreTakesCostTheMeanAndNameTheNearest) {
   const auto alone =
       runTandem("score --expert " + dir_ + "/expert.csv --user " + dir_ + "/wrong.csv --json");
+  const auto itself =
+      runTandem("score --expert " + dir_ + "/wrong.csv --user " + dir_ + "/wrong.csv --json");
   const auto two = runTandem("score --expert " + dir_ + "/expert.csv --take " + dir_ +
                              "/wrong.csv --user " + dir_ + "/wrong.csv --json");
   ASSERT_EQ(two.exitCode, 0) << two.err;
   EXPECT_EQ(jsonNumber(two.out, "take"), 2);
-  EXPECT_LT(jsonNumber(two.out, "session_cost"), 0.1 * jsonNumber(alone.out, "session_cost"));
+  const double mean =
+      0.5 * (jsonNumber(alone.out, "session_cost") + jsonNumber(itself.out, "session_cost"));
+  EXPECT_LT(jsonNumber(itself.out, "session_cost"), 0.1 * jsonNumber(alone.out, "session_cost"));
+  EXPECT_NEAR(jsonNumber(two.out, "session_cost"), mean, 1e-4 * mean);
   const auto correct = runTandem("score --expert " + dir_ + "/expert.csv --take " + dir_ +
                                  "/wrong.csv --user " + dir_ + "/same.csv --json");
   EXPECT_EQ(jsonNumber(correct.out, "take"), 1);

@@ -548,7 +548,7 @@ TEST(SessionScore, TheExpertsTakesOnlyWidenTheYardstick) {
   EXPECT_LT(wide, sessionScore(0.25f * spread, yardstickOf(still, spread)));
 }
 
-TEST(SessionScore, TheTakesSpreadIsTheFarthestTakeAgainstTheNearestOther) {
+TEST(SessionScore, TheTakesSpreadIsTheFarthestTakeAgainstTheOthers) {
   // Two takes that march alike and one whose knees come up half as high.
   const auto low = [](float t) {
     test::PoseAngles a = test::marching(t);

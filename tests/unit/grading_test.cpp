@@ -177,22 +177,29 @@ TEST(FeatureNoise, AMovementThatBeginsInTheStillWindowIsNotCountedAsNoise) {
   EXPECT_GT(measureFeatureNoise(noisy).sigma[kForearmL], 2.0f * typical.sigma[kForearmL]);
 }
 
-// Several takes of the expert: the user is graded against each and the nearest is kept, with
-// the same result as grading against that take alone.
-TEST(Grading, AgainstSeveralTakesTheNearestIsKept) {
+// Several takes of the expert: the user is graded against each; the session cost and its terms
+// are the mean over the takes, the limb scores those of the nearest take, as against it alone.
+TEST(Grading, AgainstSeveralTakesTheCostIsTheMeanAndTheScoresTheNearestTakes) {
   const auto raise = perform(armRaise, 150);
   const auto march = perform(test::marching, 150);
   const auto user = perform(armRaise, 120, 1.6f);
   const std::vector<std::vector<Skeleton>> takes = {march, raise};
-  auto nearest = gradeAgainstTakes(takes, user);
+  auto both = gradeAgainstTakes(takes, user);
   auto alone = gradeRecording(raise, user);
-  ASSERT_TRUE(nearest && alone);
-  EXPECT_EQ(nearest->take, 1u);
-  EXPECT_EQ(nearest->sessionCost, alone->sessionCost);
-  EXPECT_EQ(nearest->limbScores, alone->limbScores);
   auto other = gradeRecording(march, user);
-  ASSERT_TRUE(other);
-  EXPECT_GT(other->sessionCost, nearest->sessionCost);
+  ASSERT_TRUE(both && alone && other);
+  EXPECT_GT(other->sessionCost, 2.0f * alone->sessionCost);
+  EXPECT_EQ(both->take, 1u);
+  EXPECT_EQ(both->limbScores, alone->limbScores);
+  EXPECT_EQ(both->jointCosts, alone->jointCosts);
+  EXPECT_FLOAT_EQ(both->sessionCost, 0.5f * (alone->sessionCost + other->sessionCost));
+  float terms = 0.0f;
+  for (std::size_t i = 0; i < kJointCount; ++i) {
+    EXPECT_FLOAT_EQ(both->rankingCosts[i],
+                    0.5f * (alone->rankingCosts[i] + other->rankingCosts[i]));
+    terms += both->rankingCosts[i];
+  }
+  EXPECT_NEAR(terms, both->sessionCost, 1e-4f * both->sessionCost);
   EXPECT_FALSE(gradeAgainstTakes({}, user));
 }
 

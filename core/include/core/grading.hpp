@@ -218,7 +218,7 @@ struct GradeResult {
   float openSessionCost = 0;  // the open end (eq. 5) at the last frame
   LimbScores liveScores{};    // at the last frame
   std::vector<LimbScores> live;  // per frame, with GradingOptions::traceLive
-  std::size_t take = 0;          // gradeAgainstTakes(): the take graded against
+  std::size_t take = 0;          // gradeAgainstTakes(): the nearest take
 };
 
 // Grades a whole user recording against an expert recording through the same per-frame path as
@@ -228,8 +228,12 @@ Result<GradeResult> gradeRecording(std::span<const Skeleton> expert, std::span<c
 
 // Against several takes of the expert: one recording is a noisy template (an expert's own
 // repetitions differ in range and timing as much as a correct user's do), so the user is graded
-// against each take and the nearest is kept, the one with the lowest session cost (ties: the
-// first). Every take through gradeRecording(); at least one take.
+// against each take. The session cost (and rankingCosts) is the mean over the takes: the expected
+// cost against the expert's way of doing it, where the nearest take rewards a chance match with
+// one demonstration (doc/tuning.md "Several takes of the expert"). The rest (joint costs, limb
+// scores, the live trace) are the nearest take's, the one with the lowest session cost (ties:
+// the first): the demonstration the person is shown against. Every take through
+// gradeRecording(); at least one take.
 Result<GradeResult> gradeAgainstTakes(std::span<const std::vector<Skeleton>> takes,
                                       std::span<const Skeleton> user,
                                       const GradingOptions& options = {});

@@ -57,8 +57,8 @@ struct Routine {
   // Voted skeletons in the expert's body frame, timestamps strictly increasing (about 30 Hz).
   std::vector<Skeleton> frames;
   // Further takes of the routine by the expert, each in its own body frame and under the same
-  // rules as frames: one recording is a noisy template, so grading keeps the nearest take
-  // (gradeAgainstTakes). Steps and repetitions refer to the first take, frames.
+  // rules as frames: one recording is a noisy template, so a session is graded against every
+  // take, its cost the mean over them (gradeAgainstTakes). Steps and repetitions refer to the first take, frames.
   std::vector<std::vector<Skeleton>> moreTakes;
 
   // The step that frame k lies in, or nullptr between steps.

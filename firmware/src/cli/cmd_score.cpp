@@ -1,7 +1,7 @@
 // tandem score --expert FILE [--take FILE]... --user FILE [--window W] [--format F]
 // [--method paper|product] [--json] Grades one skeleton recording against another through the
 // live system's body frame and grading path (SPEC §7); with more takes of the expert, against
-// the nearest (gradeAgainstTakes). --method product (the default) is the product's grading (SPEC §7.1:
+// each: the session cost their mean, the limb scores the nearest's (gradeAgainstTakes). --method product (the default) is the product's grading (SPEC §7.1:
 // the session cost closed at the expert's end); --method paper is SPEC §7's literal formulas.
 
 #include <cstdio>
@@ -31,7 +31,7 @@ int runScore(std::span<const std::string_view> argv) {
   bool json = false;
   line.requiredValue("expert", "FILE", expertPath, "the expert's recording")
       .values("take", "FILE", takePaths,
-              "another take of the expert (repeatable): the user is graded against the nearest")
+              "another take of the expert (repeatable): the cost is the mean over the takes")
       .requiredValue("user", "FILE", userPath, "the user's recording")
       .whole("window", "W", window,
              "a DTW band of W expert frames around the best match (default: full width)", 1,

@@ -107,19 +107,23 @@ void GradingStage::finish() noexcept {
   closedD_ = grader_.closedJointCosts(&ranking);  // once: a replay of the session (grading.hpp)
   closedCost_ = grader_.sessionCostOf(ranking);
   // The further takes: the whole session again through each (within the capacity of
-  // configure(): no allocation), the nearest kept.
-  if (sessionFrames_ == pushed_) {
+  // configure(): no allocation); the session cost is the mean over the takes, the limb scores
+  // the nearest take's (the rule of gradeAgainstTakes).
+  if (sessionFrames_ == pushed_ && !moreTakes_[selected_].empty()) {
+    float nearest = closedCost_, sum = closedCost_;
     for (const RoutineFeatures& t : moreTakes_[selected_]) {
       (void)takeGrader_.setRoutine(t.features, nu_[selected_], t.weights, t.noise);
       takeGrader_.setUserNoise(grader_.userNoise());
       for (std::size_t k = 0; k < sessionFrames_; ++k) takeGrader_.push(session_[k]);
       const JointCosts d = takeGrader_.closedJointCosts(&ranking);
       const float cost = takeGrader_.sessionCostOf(ranking);
-      if (cost < closedCost_) {
-        closedCost_ = cost;
+      sum += cost;
+      if (cost < nearest) {
+        nearest = cost;
         closedD_ = d;
       }
     }
+    closedCost_ = sum / static_cast<float>(1 + moreTakes_[selected_].size());
   }
   closed_ = grader_.limbScoresOf(closedD_);
 }

@@ -21,9 +21,9 @@
 // Where the routine holds several takes of the expert, the yardstick is also read from them: on
 // real people a correct performance costs from 0.02 to 0.71 C_still by movement (UI-PRMD), so
 // standing still alone places correct people anywhere from Excellent to Keep practising. The
-// takes' spread S is what a correct performance may cost: each take graded against the nearest
-// of the others (as a session is against the routine), the largest of those costs, and
-// S / kSpreadShare the c50 it alone would give (the farthest take at 97). S from a few takes is a
+// takes' spread S is what a correct performance may cost: each take graded against the others
+// (as a session is against the routine: the mean over them), the largest of those costs, and
+// S / kSpreadShare the c50 it alone would give (the farthest take at 99). S from a few takes is a
 // noisy estimate and C_still ignores how repeatable the movement is, so c50 is the geometric mean
 // of the two (an equal say in the log), and the takes only widen it, never narrow it (an expert
 // who repeats a movement exactly does not make the score stricter than one take would):
@@ -46,7 +46,7 @@
 namespace tandem::coaching {
 
 inline constexpr float kHalfScoreShare = 0.145f;
-inline constexpr float kSpreadShare = 0.4f;
+inline constexpr float kSpreadShare = 0.3f;
 inline constexpr int kExcellentFrom = 85;
 inline constexpr int kGoodFrom = 60;
 
