@@ -256,7 +256,8 @@ JointCosts Grader::closedJointCosts(JointCosts* ranking) const noexcept {
     }
   }
   for (std::size_t i = 1; i < kJointCount; ++i)
-    if (!movedByTheExercise(i)) r[i] *= kStillLimbRankWeight;
+    if (!movedByTheExercise(i))
+      r[i] *= i >= index(Joint::HipLeft) ? kStillLegRankWeight : kStillLimbRankWeight;
   const JointCosts sway = axisSwayCosts();
   for (std::size_t i = 1; i < kJointCount; ++i) r[i] += sway[i];
   d[kHipR] = d[kHipL];

@@ -79,7 +79,7 @@ TEST(Grading, ALimbMovedWrongLowersThatLimbsScoreAndNotTheOthers) {
 
 // A leg the arm raise keeps still, held bent throughout (a person's own stance): the shin is
 // still coloured by its full cost, while the session cost that ranks sessions counts it
-// kStillLimbRankWeight.
+// kStillLegRankWeight (a still limb of the upper body: kStillLimbRankWeight).
 TEST(Grading, ALimbTheExerciseKeepsStillCountsLessInTheSessionCostOnly) {
   const auto expert = perform(armRaise, 150);
   const auto user = perform(
@@ -95,8 +95,11 @@ TEST(Grading, ALimbTheExerciseKeepsStillCountsLessInTheSessionCostOnly) {
   EXPECT_EQ(worstLimb(r->limbScores), shin) << limbName(worstLimb(r->limbScores));
   EXPECT_LT(r->limbScores[shin], 0.9f);
   const float full = sessionCost(r->jointCosts) - r->jointCosts[index(Joint::HipRight)];
-  EXPECT_LT(r->sessionCost, (kStillLimbRankWeight + 0.25f) * full);
-  EXPECT_GT(r->sessionCost, (kStillLimbRankWeight - 0.1f) * full);
+  EXPECT_LT(r->sessionCost, (kStillLegRankWeight + 0.25f) * full);
+  EXPECT_GT(r->sessionCost, 0.5f * kStillLegRankWeight * full);
+  const std::size_t ankle = index(Joint::AnkleLeft);
+  EXPECT_GT(r->jointCosts[ankle], 0.3f);
+  EXPECT_NEAR(r->rankingCosts[ankle], kStillLegRankWeight * r->jointCosts[ankle], 0.01f);
   EXPECT_NEAR(sessionCost(r->rankingCosts), r->sessionCost, 1e-5f);  // its terms, per joint
 }
 

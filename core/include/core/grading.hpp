@@ -83,10 +83,14 @@ inline constexpr float kMovingSigmas = 4.0f * kDeadZoneSigmas;
 inline constexpr float kMinMovingShare = 0.05f;
 
 // In the session cost (the ranking, not the colours), a limb the exercise keeps still counts
-// kStillLimbRankWeight of its closed cost: on real people that cost is mostly their own standing
-// pose and tracking bias rather than how they exercise (KIMORE's legs in the arm and trunk
-// exercises: D about 1.2, ordering people against the clinicians' scores the wrong way). A still
-// limb held wrong still costs, and is still coloured by its full cost.
+// less than its closed cost: on real people that cost is mostly their own standing pose and
+// tracking bias rather than how they exercise. Most of all in the pelvis and legs, which the
+// sensor tracks worst and whose stance differs most between people (KIMORE's legs in the arm and
+// trunk exercises: D about 1.2, ordering people against the clinicians' scores the wrong way):
+// they count kStillLegRankWeight. A still limb of the upper body is more often held in a taught
+// pose (UI-PRMD's side lunge: the arms' errors separate its takes) and counts
+// kStillLimbRankWeight. A still limb held wrong still costs, and is still coloured by its full
+// cost.
 // Compensation by the body's axis (the ranking only): a person who cannot do a movement leans or
 // twists the trunk to make up for it. The stance does not carry that; how far the trunk sways
 // during the exercise does. So for each feature of the axis (lower spine, upper spine, neck) that
@@ -95,7 +99,8 @@ inline constexpr float kMinMovingShare = 0.05f;
 // SPEC §9), and the ranking adds kAxisSwayWeight times how far it exceeds the expert's own sway
 // measured the same way. Both chosen on UI-PRMD's and KIMORE's odd subjects, reported on the
 // even ones (doc/tuning.md "Grading").
-inline constexpr float kStillLimbRankWeight = 0.2f;
+inline constexpr float kStillLimbRankWeight = 0.4f;
+inline constexpr float kStillLegRankWeight = 0.1f;
 inline constexpr float kAxisSwayWeight = 1.0f;
 inline constexpr std::array<std::size_t, 3> kAxisFeatures = {
     index(Joint::Spine), index(Joint::ShoulderCenter), index(Joint::Head)};
@@ -133,7 +138,8 @@ class Grader {
   // it once, at the end, and derive the scores and the session cost from it.
   // ranking (optional): the same closed costs without the range-of-motion tolerance, for the
   // session cost that ranks sessions and feeds the trend (kRangeTolerance), a limb the exercise
-  // keeps still counted kStillLimbRankWeight, plus the axis's sway (kAxisSwayWeight).
+  // keeps still counted kStillLimbRankWeight (kStillLegRankWeight for the pelvis and legs), plus
+  // the axis's sway (kAxisSwayWeight).
   JointCosts closedJointCosts(JointCosts* ranking = nullptr) const noexcept;
   LimbScores limbScoresOf(const JointCosts& d) const noexcept;
   float sessionCostOf(const JointCosts& d) const noexcept { return costSum(d); }

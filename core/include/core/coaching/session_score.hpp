@@ -15,7 +15,8 @@
 // Chosen on virtual people 2-4 of `tandem demo` (bar curl, marching, vertical press, horse
 // stance, correct and mistaken): the tightest is marching, whose correct performances cost up to
 // 0.091 C_still and mistaken ones from 0.149 C_still (bar curl: 0.021 and 0.298) with the
-// ranking of grading.hpp (kStillLimbRankWeight, kAxisSwayWeight); kHalfScoreShare lies in the
+// ranking of grading.hpp (kStillLimbRankWeight, kAxisSwayWeight; chosen before the legs' own
+// kStillLegRankWeight); kHalfScoreShare lies in the
 // middle of the 0.130-0.160 that separates them (correct >= 85, mistaken < 60). Reported on
 // people 5 and 6 (README).
 // Where the routine holds several takes of the expert, the yardstick is also read from them: on
