@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "core/base/statistics.hpp"
+
 namespace tandem {
 namespace {
 
@@ -24,10 +26,7 @@ float medianChordFromStart(std::span<const Vec3> directions, std::span<const flo
   std::size_t seen = 0;
   for (std::size_t k = 0; k < directions.size(); ++k)
     if (weights[k] > 0) scratch[seen++] = (directions[k] - start).norm();
-  if (seen == 0) return 0.0f;
-  const auto middle = scratch.begin() + static_cast<std::ptrdiff_t>(seen / 2);
-  std::nth_element(scratch.begin(), middle, scratch.begin() + static_cast<std::ptrdiff_t>(seen));
-  return *middle;
+  return median(scratch.first(seen));
 }
 
 }  // namespace
@@ -257,7 +256,8 @@ JointCosts Grader::closedJointCosts(JointCosts* ranking) const noexcept {
     }
   }
   for (std::size_t i = 1; i < kJointCount; ++i)
-    if (!movedByTheExercise(i)) r[i] *= kStillLimbRankWeight;
+    if (!movedByTheExercise(i))
+      r[i] *= i >= index(Joint::HipLeft) ? kStillLegRankWeight : kStillLimbRankWeight;
   const JointCosts sway = axisSwayCosts();
   for (std::size_t i = 1; i < kJointCount; ++i) r[i] += sway[i];
   d[kHipR] = d[kHipL];
@@ -363,6 +363,8 @@ Result<GradeResult> gradeAgainstTakes(std::span<const std::vector<Skeleton>> tak
                                       const GradingOptions& options) {
   if (takes.empty()) return fail(ErrorCode::InvalidArgument, "no take of the expert to grade against");
   std::optional<GradeResult> nearest;
+  float costSum = 0.0f;
+  JointCosts rankingSum{};
   for (std::size_t k = 0; k < takes.size(); ++k) {
     auto r = gradeRecording(takes[k], user, options);
     if (!r) {
@@ -370,11 +372,16 @@ Result<GradeResult> gradeAgainstTakes(std::span<const std::vector<Skeleton>> tak
                                : fail(r.error().code, "take " + std::to_string(k + 1) + ": " +
                                                           r.error().message);
     }
+    costSum += r->sessionCost;
+    for (std::size_t i = 0; i < kJointCount; ++i) rankingSum[i] += r->rankingCosts[i];
     if (!nearest || r->sessionCost < nearest->sessionCost) {
       nearest = std::move(*r);
       nearest->take = k;
     }
   }
+  const float n = static_cast<float>(takes.size());
+  nearest->sessionCost = costSum / n;
+  for (std::size_t i = 0; i < kJointCount; ++i) nearest->rankingCosts[i] = rankingSum[i] / n;
   return std::move(*nearest);
 }
 

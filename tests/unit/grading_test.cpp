@@ -79,7 +79,7 @@ TEST(Grading, ALimbMovedWrongLowersThatLimbsScoreAndNotTheOthers) {
 
 // A leg the arm raise keeps still, held bent throughout (a person's own stance): the shin is
 // still coloured by its full cost, while the session cost that ranks sessions counts it
-// kStillLimbRankWeight.
+// kStillLegRankWeight (a still limb of the upper body: kStillLimbRankWeight).
 TEST(Grading, ALimbTheExerciseKeepsStillCountsLessInTheSessionCostOnly) {
   const auto expert = perform(armRaise, 150);
   const auto user = perform(
@@ -95,8 +95,11 @@ TEST(Grading, ALimbTheExerciseKeepsStillCountsLessInTheSessionCostOnly) {
   EXPECT_EQ(worstLimb(r->limbScores), shin) << limbName(worstLimb(r->limbScores));
   EXPECT_LT(r->limbScores[shin], 0.9f);
   const float full = sessionCost(r->jointCosts) - r->jointCosts[index(Joint::HipRight)];
-  EXPECT_LT(r->sessionCost, (kStillLimbRankWeight + 0.25f) * full);
-  EXPECT_GT(r->sessionCost, (kStillLimbRankWeight - 0.1f) * full);
+  EXPECT_LT(r->sessionCost, (kStillLegRankWeight + 0.25f) * full);
+  EXPECT_GT(r->sessionCost, 0.5f * kStillLegRankWeight * full);
+  const std::size_t ankle = index(Joint::AnkleLeft);
+  EXPECT_GT(r->jointCosts[ankle], 0.3f);
+  EXPECT_NEAR(r->rankingCosts[ankle], kStillLegRankWeight * r->jointCosts[ankle], 0.01f);
   EXPECT_NEAR(sessionCost(r->rankingCosts), r->sessionCost, 1e-5f);  // its terms, per joint
 }
 
@@ -177,22 +180,29 @@ TEST(FeatureNoise, AMovementThatBeginsInTheStillWindowIsNotCountedAsNoise) {
   EXPECT_GT(measureFeatureNoise(noisy).sigma[kForearmL], 2.0f * typical.sigma[kForearmL]);
 }
 
-// Several takes of the expert: the user is graded against each and the nearest is kept, with
-// the same result as grading against that take alone.
-TEST(Grading, AgainstSeveralTakesTheNearestIsKept) {
+// Several takes of the expert: the user is graded against each; the session cost and its terms
+// are the mean over the takes, the limb scores those of the nearest take, as against it alone.
+TEST(Grading, AgainstSeveralTakesTheCostIsTheMeanAndTheScoresTheNearestTakes) {
   const auto raise = perform(armRaise, 150);
   const auto march = perform(test::marching, 150);
   const auto user = perform(armRaise, 120, 1.6f);
   const std::vector<std::vector<Skeleton>> takes = {march, raise};
-  auto nearest = gradeAgainstTakes(takes, user);
+  auto both = gradeAgainstTakes(takes, user);
   auto alone = gradeRecording(raise, user);
-  ASSERT_TRUE(nearest && alone);
-  EXPECT_EQ(nearest->take, 1u);
-  EXPECT_EQ(nearest->sessionCost, alone->sessionCost);
-  EXPECT_EQ(nearest->limbScores, alone->limbScores);
   auto other = gradeRecording(march, user);
-  ASSERT_TRUE(other);
-  EXPECT_GT(other->sessionCost, nearest->sessionCost);
+  ASSERT_TRUE(both && alone && other);
+  EXPECT_GT(other->sessionCost, 2.0f * alone->sessionCost);
+  EXPECT_EQ(both->take, 1u);
+  EXPECT_EQ(both->limbScores, alone->limbScores);
+  EXPECT_EQ(both->jointCosts, alone->jointCosts);
+  EXPECT_FLOAT_EQ(both->sessionCost, 0.5f * (alone->sessionCost + other->sessionCost));
+  float terms = 0.0f;
+  for (std::size_t i = 0; i < kJointCount; ++i) {
+    EXPECT_FLOAT_EQ(both->rankingCosts[i],
+                    0.5f * (alone->rankingCosts[i] + other->rankingCosts[i]));
+    terms += both->rankingCosts[i];
+  }
+  EXPECT_NEAR(terms, both->sessionCost, 1e-4f * both->sessionCost);
   EXPECT_FALSE(gradeAgainstTakes({}, user));
 }
 
