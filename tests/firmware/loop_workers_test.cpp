@@ -207,6 +207,44 @@ TEST(CalibrationWorker, APendingStoreIsMadeBeforeTheWorkerStops) {
   EXPECT_EQ(stored.calls.load(), 1);
 }
 
+// A session's other closing work (the repetitions' search of the person's own motion) is done
+// by the grading worker with the grader's close, on the worker's thread, never on the loop's;
+// a Select job does not run it.
+class ThreadRecordingCloser final : public SessionCloser {
+ public:
+  void closing() noexcept override {}
+  void closeOffLoop() noexcept override {
+    std::lock_guard lock(mutex);
+    threads.push_back(std::this_thread::get_id());
+  }
+  void closed(SessionOutcome&) noexcept override {}
+  std::mutex mutex;
+  std::vector<std::thread::id> threads;
+};
+
+TEST(GradingWorker, TheSessionsOtherClosingWorkIsDoneOnTheWorkerWithTheClose) {
+  std::vector<Routine> routines{test::standingRoutine("stand", 90)};
+  GradingStage stage;
+  ASSERT_TRUE(stage.configure(routines, 0));
+  ThreadRecordingCloser closer;
+  GradingWorker w(stage, &closer);
+  ASSERT_TRUE(w.select(0));
+  ASSERT_TRUE(waitReadable(w.fd()));
+  ASSERT_EQ(w.takeDone(), GradingWorker::Job::Select);
+  {
+    std::lock_guard lock(closer.mutex);
+    EXPECT_TRUE(closer.threads.empty()) << "a routine picked closes nothing";
+  }
+  stage.reset();
+  for (const Skeleton& s : routines[0].frames) stage.push(s);
+  ASSERT_TRUE(w.finish());
+  ASSERT_TRUE(waitReadable(w.fd()));
+  ASSERT_EQ(w.takeDone(), GradingWorker::Job::Finish);
+  std::lock_guard lock(closer.mutex);
+  ASSERT_EQ(closer.threads.size(), 1u);
+  EXPECT_NE(closer.threads[0], std::this_thread::get_id());
+}
+
 // The end of a session closed on the grading worker is the close on the loop.
 TEST(GradingWorker, TheSessionClosedOffTheLoopIsTheSameAsOnIt) {
   auto routine = virtualRoutine(virt::Exercise::BarCurl, 6.0);

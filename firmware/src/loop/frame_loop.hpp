@@ -117,10 +117,10 @@ class FrameLoop final : private KioskEvents {
   CalibrationStage calibration_;
   VotingStage voting_;
   RecordingStage recording_;
-  SessionGradingStage grading_{sessions_};
+  RepetitionStage repetitions_;  // counts the graded frames' repetitions (closed with the grader)
+  SessionGradingStage grading_{sessions_, repetitions_};
   // The fused frame's stages, in order: each sees the frame, the kiosk's actions, its worker.
   CueStage cues_{grading_};  // coaching in words, after grading
-  RepetitionStage repetitions_;  // counts the graded frames' repetitions
   SpeechStage speech_;  // says the session screen's cue (drawn in draw())
   ExportNoticeStage exports_;
   std::array<PipelineStage*, 8> pipeline_{&calibration_, &voting_, &recording_, &grading_,

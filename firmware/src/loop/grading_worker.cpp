@@ -5,8 +5,8 @@
 
 namespace tandem::loop {
 
-GradingWorker::GradingWorker(GradingStage& stage)
-    : stage_(stage), eventFd_(eventfd(0, EFD_CLOEXEC | EFD_NONBLOCK)) {
+GradingWorker::GradingWorker(GradingStage& stage, SessionCloser* closer)
+    : stage_(stage), closer_(closer), eventFd_(eventfd(0, EFD_CLOEXEC | EFD_NONBLOCK)) {
   thread_ = std::thread([this] { run(); });
 }
 
@@ -52,7 +52,10 @@ void GradingWorker::run() {
     job_ = Job::None;
     lock.unlock();
     // The stage is the worker's until the loop took this job back (busy()).
-    if (job == Job::Finish) stage_.finish();
+    if (job == Job::Finish) {
+      stage_.finish();
+      if (closer_ != nullptr) closer_->closeOffLoop();
+    }
     if (job == Job::Select) stage_.select(routine);
     lock.lock();
     done_ = generation;

@@ -16,14 +16,31 @@
 #include <thread>
 
 #include "loop/grading_stage.hpp"
+#include "loop/loop_settings.hpp"
 
 namespace tandem::loop {
+
+// A session's other closing work, done by the same worker right after the grader's replay: the
+// repetition count's search of the person's own motion (RepetitionStage; tens of milliseconds
+// for a 3-minute session, SPEC §11). closing() runs on the loop when the session ends, before
+// the job is handed over; closeOffLoop() on the worker's thread; once the loop took the Finish
+// job back (takeDone()), closed() fills the outcome in, on the loop, before it is stored.
+class SessionCloser {
+ public:
+  virtual void closing() noexcept = 0;
+  virtual void closeOffLoop() noexcept = 0;
+  virtual void closed(SessionOutcome& outcome) noexcept = 0;
+
+ protected:
+  ~SessionCloser() = default;
+};
 
 class GradingWorker {
  public:
   enum class Job : std::uint8_t { None, Finish, Select };
 
-  explicit GradingWorker(GradingStage& stage);
+  // closer: also closed by each Finish job (none: the grader alone).
+  explicit GradingWorker(GradingStage& stage, SessionCloser* closer = nullptr);
   ~GradingWorker();
   GradingWorker(const GradingWorker&) = delete;
   GradingWorker& operator=(const GradingWorker&) = delete;
@@ -42,6 +59,7 @@ class GradingWorker {
   void run();
 
   GradingStage& stage_;
+  SessionCloser* closer_ = nullptr;
   int eventFd_ = -1;
   std::mutex mutex_;
   std::condition_variable cv_;

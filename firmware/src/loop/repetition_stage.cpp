@@ -32,20 +32,30 @@ void RepetitionStage::onActions(kiosk::Actions a, std::int64_t, LoopContext& loo
     inSession_ = true;
     if (counting()) counters_[selected_].reset();
   }
-  // Before the grading worker closes the session and the keeper stores its outcome.
-  if (a.has(Action::EndSession) && inSession_) {
-    inSession_ = false;
-    close(loop.session.outcome);
-  }
+  // EndSession: closing(), called by the grading stage before it hands the close over.
   if (a.has(Action::AbandonSession)) inSession_ = false;
 }
 
-void RepetitionStage::close(SessionOutcome& outcome) noexcept {
+void RepetitionStage::closing() noexcept {
+  if (!inSession_) return;
+  inSession_ = false;
+  countAtEnd_ = counted();
+  closingRoutine_ = selected_;
+  closing_ = true;
+}
+
+void RepetitionStage::closeOffLoop() noexcept {
+  if (closing_ && closingRoutine_ < models_.size() && models_[closingRoutine_])
+    counters_[closingRoutine_].finish();
+}
+
+void RepetitionStage::closed(SessionOutcome& outcome) noexcept {
+  if (!closing_) return;
+  closing_ = false;
   outcome.reps = store::SessionReps{};
-  const RepetitionModel* m = model();
-  if (m == nullptr) return;
-  RepetitionCounter& c = counters_[selected_];
-  c.finish();
+  if (closingRoutine_ >= models_.size() || !models_[closingRoutine_]) return;
+  const RepetitionModel* m = &*models_[closingRoutine_];
+  const RepetitionCounter& c = counters_[closingRoutine_];
   store::SessionReps& r = outcome.reps;
   r.counted = static_cast<std::uint32_t>(c.count());
   r.target = static_cast<std::uint32_t>(m->repetitions());

@@ -4,7 +4,9 @@
 // at the session's end the count and the mean range of motion per worked angle against the
 // expert's go into the session's outcome, which the result screen shows and the database keeps.
 // A routine whose expert does not repeat a movement counts nothing (the screens say nothing).
-// Budget: the counter's push per graded frame, a few microseconds.
+// Budget: the counter's push per graded frame, a few microseconds. The session's end (the search
+// of the person's own motion, tens of milliseconds for a 3-minute session) is done by the grading
+// worker with the grader's close (SessionCloser): never on the loop.
 // \context configure() at create (allocates: each routine's repetitions found in its recording,
 // one counter per routine with its room); the rest from the loop (no allocation).
 
@@ -15,11 +17,12 @@
 
 #include "core/repetitions.hpp"
 #include "core/routine.hpp"
+#include "loop/grading_worker.hpp"
 #include "loop/stage.hpp"
 
 namespace tandem::loop {
 
-class RepetitionStage final : public PipelineStage {
+class RepetitionStage final : public PipelineStage, public SessionCloser {
  public:
   // Ranges kept per session (more repetitions are counted, their ranges still in the mean).
   static constexpr std::size_t kRangesKept = 64;
@@ -31,7 +34,19 @@ class RepetitionStage final : public PipelineStage {
 
   // The routine picked repeats a movement: its count is meaningful.
   bool counting() const noexcept { return model() != nullptr; }
-  std::size_t counted() const noexcept { return counters_.empty() ? 0 : counter().count(); }
+  // While the worker closes the session the counter is its own: the count at the end is shown.
+  std::size_t counted() const noexcept {
+    if (closing_) return countAtEnd_;
+    return counters_.empty() ? 0 : counter().count();
+  }
+
+  // At a session's end, on the loop, before the grading worker takes the close.
+  void closing() noexcept override;
+  // On the grading worker's thread, between closing() and closed(): the count finished.
+  void closeOffLoop() noexcept override;
+  // On the loop, once the worker is done: the session's count and ranges, for the result and
+  // the database.
+  void closed(SessionOutcome& outcome) noexcept override;
   std::size_t target() const noexcept { return counting() ? model()->repetitions() : 0; }
 
  private:
@@ -39,13 +54,15 @@ class RepetitionStage final : public PipelineStage {
     return selected_ < models_.size() && models_[selected_] ? &*models_[selected_] : nullptr;
   }
   const RepetitionCounter& counter() const noexcept { return counters_[selected_]; }
-  // The session's count and ranges, for the result and the database.
-  void close(SessionOutcome& outcome) noexcept;
 
   std::vector<std::optional<RepetitionModel>> models_;  // per routine; none: no repetitions
   std::vector<RepetitionCounter> counters_;             // per routine, each on its model
   std::size_t selected_ = 0;
   bool inSession_ = false;
+  // From a session's end until closed(): the counter closing_ is the worker's (closingRoutine_
+  // taken at the end, so that a routine picked meanwhile cannot change which one is finished).
+  bool closing_ = false;
+  std::size_t closingRoutine_ = 0, countAtEnd_ = 0;
 };
 
 }  // namespace tandem::loop

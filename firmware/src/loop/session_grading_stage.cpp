@@ -4,7 +4,7 @@ namespace tandem::loop {
 
 Result<void> SessionGradingStage::configure(const LoopContext& loop) {
   if (auto g = grader_.configure(loop.routines, loop.settings.dtwWindow); !g) return g;
-  worker_ = std::make_unique<GradingWorker>(grader_);
+  worker_ = std::make_unique<GradingWorker>(grader_, &closing_);
   return {};
 }
 
@@ -43,6 +43,7 @@ void SessionGradingStage::onActions(kiosk::Actions a, std::int64_t, LoopContext&
     // until onReady() has the result.
     loop.session.outcome.frames = grader_.pushed();
     loop.session.outcome.valid = loop.session.outcome.frames > 0;
+    closing_.closing();
     finishWanted_ = true;
     handOver(loop);
   }
@@ -50,6 +51,7 @@ void SessionGradingStage::onActions(kiosk::Actions a, std::int64_t, LoopContext&
 
 void SessionGradingStage::onReady(std::int64_t nowUs, LoopContext& loop) noexcept {
   if (worker_->takeDone() == GradingWorker::Job::Finish) {
+    closing_.closed(loop.session.outcome);
     sessions_.scored(grader_, loop);
     loop.apply(loop.kiosk.onSessionScored(nowUs), nowUs);
   }

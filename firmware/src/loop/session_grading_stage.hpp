@@ -17,7 +17,10 @@ namespace tandem::loop {
 
 class SessionGradingStage final : public PipelineStage {
  public:
-  explicit SessionGradingStage(SessionKeeper& sessions) : sessions_(sessions) {}
+  // closing: the session's other closing work, done by the worker with the grader's (its
+  // closed() then fills the outcome on the loop, before the keeper stores it).
+  SessionGradingStage(SessionKeeper& sessions, SessionCloser& closing)
+      : sessions_(sessions), closing_(closing) {}
   Result<void> configure(const LoopContext& loop);
 
   void onFrame(FrameContext& frame, LoopContext& loop) noexcept override;
@@ -31,6 +34,7 @@ class SessionGradingStage final : public PipelineStage {
   void handOver(LoopContext& loop) noexcept;
 
   SessionKeeper& sessions_;
+  SessionCloser& closing_;
   GradingStage grader_;
   std::unique_ptr<GradingWorker> worker_;             // grader_ is the worker's while busy()
   bool finishWanted_ = false, selectWanted_ = false;  // to hand over once the worker is free
