@@ -257,6 +257,45 @@ TEST(Coach, AShortErrorOrAScoreAboveTheLineSaysNothing) {
   EXPECT_EQ(s.coach.mainAdvice().text(), "Keep your right upper arm at your side");
 }
 
+TEST(Coach, AnArmsErrorMovingBetweenItsSegmentsIsToldOnceItHasLastedASecond) {
+  // The swing named now at the upper arm, now at the forearm (bent forward alone), a third of a
+  // second each: on one limb it never lasts a second, on the arm it does.
+  Session s;
+  Skeleton bentForward = standing();
+  pitch(bentForward, {Joint::WristRight, Joint::HandRight}, Joint::ElbowRight, 60);
+  for (int i = 0; i < 4 && s.said.empty(); ++i) {
+    s.swingRightArm(0.1f);
+    s.frames(10);
+    s.user = bentForward;
+    s.frames(10);
+  }
+  ASSERT_EQ(s.said.size(), 1u);
+  EXPECT_EQ(s.said[0], "32: Keep your right upper arm at your side") << "the arm's top is told";
+  // Named at one arm, then at both (the left swinging too), by turns: one error.
+  Session both;
+  for (int i = 0; i < 4 && both.said.empty(); ++i) {
+    both.swingRightArm(0.1f);
+    both.frames(10);
+    pitch(both.user, {Joint::ElbowLeft, Joint::WristLeft, Joint::HandLeft}, Joint::ShoulderLeft, 50);
+    both.frames(10);
+  }
+  ASSERT_EQ(both.said.size(), 1u);
+  EXPECT_EQ(both.said[0], "32: Keep your upper arms at your sides");
+  // The same turns between the two arms are two errors, each shorter than a second.
+  Session t;
+  for (int i = 0; i < 8; ++i) {
+    t.live.fill(0.9f);
+    t.swingRightArm(0.1f);
+    t.frames(10);
+    t.user = standing();
+    pitch(t.user, {Joint::ElbowLeft, Joint::WristLeft, Joint::HandLeft}, Joint::ShoulderLeft, 50);
+    t.live.fill(0.9f);
+    t.live[limbOf(Joint::HandLeft)] = 0.1f;
+    t.frames(10);
+  }
+  EXPECT_TRUE(t.said.empty()) << t.said.front();
+}
+
 TEST(Coach, SaysNothingOfALimbThatIsNotSeenWell) {
   Session s;
   s.swingRightArm(0.1f);

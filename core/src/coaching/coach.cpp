@@ -7,6 +7,16 @@ namespace tandem::coaching {
 
 namespace {
 
+// Two corrections of one arm, leg or trunk that differ in the segment, the direction or the
+// sides: the same fault seen differently from frame to frame (a swinging arm tracked from depth
+// is off most now at the elbow, now at the wrist; its upper arm forward in one frame, moving in
+// the next; the other arm off alike in some frames only).
+bool sameFault(const Cue& a, const Cue& b) noexcept {
+  return a.priority == CuePriority::Correction && b.priority == CuePriority::Correction &&
+         !a.empty() && !b.empty() && !a.sameAs(b) && chainTop(a.limb) != kNoLimb &&
+         chainTop(a.limb) == chainTop(b.limb);
+}
+
 bool seenWell(const Skeleton& s, std::size_t limb) noexcept {
   return s.state[limbChild(limb)] == TrackingState::Tracked &&
          s.state[limbParent(limb)] == TrackingState::Tracked;
@@ -25,7 +35,7 @@ void Coach::setRoutine(std::span<const RoutineStep> steps, std::size_t frames,
 
 void Coach::reset(std::int64_t nowUs) noexcept {
   current_ = pending_ = advice_ = Cue{};
-  pendingSinceUs_ = pendingSeenUs_ = nowUs;
+  pendingSinceUs_ = pendingSeenUs_ = pendingOwnSeenUs_ = nowUs;
   lastNewUs_ = shownUs_ = lastCorrectionUs_ = nowUs;
   anyCue_ = false;
   correctedInStep_ = false;
@@ -153,11 +163,22 @@ bool Coach::update(const CoachFrame& f) noexcept {
   const bool unseen = c.empty() && c.limb != kNoLimb;
   if (!c.empty()) {
     if (pending_.sameAs(c)) {
-      pendingSeenUs_ = now;
+      pendingSeenUs_ = pendingOwnSeenUs_ = now;
       pending_.words = c.words;  // the expert's pose may change the words (a raised arm)
+    } else if (sameFault(pending_, c)) {
+      // One arm's (leg's, trunk's) error named differently from frame to frame: it has lasted
+      // as long as the chain has been off. The advice kept is the newest for its segment, and
+      // the most proximal segment's (limbToName's rule, over time) while it was named within
+      // the last second.
+      pendingSeenUs_ = now;
+      if (c.limb == pending_.limb || chainAbove(c.limb, pending_.limb) ||
+          now - pendingOwnSeenUs_ > kOnsetUs) {
+        pending_ = c;
+        pendingOwnSeenUs_ = now;
+      }
     } else if (pending_.empty() || now - pendingSeenUs_ > kFlickerUs) {
       pending_ = c;
-      pendingSinceUs_ = pendingSeenUs_ = now;
+      pendingSinceUs_ = pendingSeenUs_ = pendingOwnSeenUs_ = now;
     }
     if (c.priority == CuePriority::Correction) countAdvice(c, f.expert);
   } else if (unseen) {

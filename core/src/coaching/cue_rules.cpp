@@ -274,6 +274,19 @@ std::size_t limbToName(const LimbErrors& errors, std::size_t worst) noexcept {
   return named;
 }
 
+std::size_t chainTop(std::size_t limb) noexcept {
+  if (limb >= kLimbCount) return kNoLimb;
+  for (std::size_t p = chainParent(limb); p != kNoLimb; p = chainParent(p)) limb = p;
+  return limb;
+}
+
+bool chainAbove(std::size_t upper, std::size_t lower) noexcept {
+  if (lower >= kLimbCount) return false;
+  for (std::size_t p = chainParent(lower); p != kNoLimb; p = chainParent(p))
+    if (p == upper) return true;
+  return false;
+}
+
 CueKind errorKind(std::size_t limb, const LimbError& e) noexcept {
   const BodyPart part = bodyPartOf(limb);
   if ((part == BodyPart::Forearm || part == BodyPart::Shin) &&

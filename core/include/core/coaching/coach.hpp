@@ -19,6 +19,11 @@
 //  - kShowUs (3 s): a cue stays on the screen at least this long (read from 3 m away), and while
 //    its error lasts;
 //  - kFlickerUs (0.3 s): a candidate that disappears for less than this is the same error still;
+//    and an error that moves within one arm, leg or trunk (between its segments, its directions
+//    or one side and both) is one error: its second counts from when the chain went off, and the
+//    most proximal segment named within the last second is told (a bar curl's swing tracked from
+//    depth is named forward and moving, at one arm and at both, by turns, each for less than a
+//    second: without this it was never told);
 //  - kWarmUpUs (2 s): nothing is told in a session's first seconds, while the live scores are
 //    a mean over a few frames and the person is still settling into the first movement (the
 //    screen's former hint waited half a second for the same reason);
@@ -106,6 +111,7 @@ class Coach {
   LimbErrors errors_{};
   Cue current_, pending_, advice_;
   std::int64_t pendingSinceUs_ = 0, pendingSeenUs_ = 0;
+  std::int64_t pendingOwnSeenUs_ = 0;  // its own segment and kind, not only its chain
   std::int64_t lastNewUs_ = 0, shownUs_ = 0, lastCorrectionUs_ = 0;
   bool anyCue_ = false;
   bool correctedInStep_ = false;

@@ -55,6 +55,12 @@ inline constexpr float kBendDegrees = 20.0f;
 
 std::size_t limbToName(const LimbErrors& errors, std::size_t worst) noexcept;
 
+// The top of the limb's arm, leg or trunk chain as limbToName() walks it (the upper arm of an
+// arm, the thigh of a leg, the lower back of the trunk; a collarbone or a hip is its own), and
+// whether upper lies above lower in one chain (a limb is not above itself).
+std::size_t chainTop(std::size_t limb) noexcept;
+bool chainAbove(std::size_t upper, std::size_t lower) noexcept;
+
 CueKind errorKind(std::size_t limb, const LimbError& e) noexcept;
 
 // The other side's limb has the same kind of error, mirrored, and at least kMinNamedDegrees: both
