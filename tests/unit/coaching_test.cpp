@@ -296,6 +296,23 @@ TEST(Coach, AnArmsErrorMovingBetweenItsSegmentsIsToldOnceItHasLastedASecond) {
   EXPECT_TRUE(t.said.empty()) << t.said.front();
 }
 
+TEST(Coach, TheAdviceIsTheArmOffMostOftenHoweverItsErrorIsNamedFrameByFrame) {
+  // The neck tilted back for 60 frames, the right arm off for 80: 40 swung forward (the upper
+  // arm), 40 with the forearm bent forward alone. The arm was off most.
+  Session s;
+  s.user = standing();
+  pitch(s.user, {Joint::Head}, Joint::ShoulderCenter, 30);
+  s.live[limbOf(Joint::Head)] = 0.1f;
+  s.frames(60);
+  s.live.fill(0.9f);
+  s.swingRightArm(0.1f);
+  s.frames(40);
+  s.user = standing();
+  pitch(s.user, {Joint::WristRight, Joint::HandRight}, Joint::ElbowRight, 60);
+  s.frames(40);
+  EXPECT_EQ(s.coach.mainAdvice().text(), "Keep your right upper arm at your side");
+}
+
 TEST(Coach, SaysNothingOfALimbThatIsNotSeenWell) {
   Session s;
   s.swingRightArm(0.1f);

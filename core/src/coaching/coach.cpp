@@ -46,6 +46,7 @@ void Coach::reset(std::int64_t nowUs) noexcept {
   matchCount_ = 0;
   for (auto& a : adviceFrames_) a.fill(0);
   for (auto& a : bothFrames_) a.fill(0);
+  chainFrames_.fill(0);
 }
 
 Cue Coach::candidate(const CoachFrame& f) noexcept {
@@ -106,15 +107,37 @@ bool Coach::movingWhenStill(const CoachFrame& f, std::size_t limb) const noexcep
 }
 
 void Coach::countAdvice(const Cue& c, const Skeleton& expert) noexcept {
-  const auto k = static_cast<std::size_t>(c.kind);
-  const std::uint32_t n = ++adviceFrames_[c.limb][k];
-  if (c.bothSides) ++bothFrames_[c.limb][k];
-  const bool best = advice_.empty() || (advice_.limb == c.limb && advice_.kind == c.kind) ||
-                    n > adviceFrames_[advice_.limb][static_cast<std::size_t>(advice_.kind)];
-  if (!best) return;
-  advice_ = c;
+  ++adviceFrames_[c.limb][static_cast<std::size_t>(c.kind)];
+  if (c.bothSides) ++bothFrames_[c.limb][static_cast<std::size_t>(c.kind)];
+  ++chainFrames_[chainTop(c.limb)];
+  // The arm, leg or trunk off most often (one fault, seen at its segments and in its directions
+  // by turns, as update() lets it last), then its segment and direction off most often; the
+  // advice already kept wins a tie.
+  std::size_t chain = chainTop(c.limb);
+  std::size_t limb = c.limb;
+  CueKind kind = c.kind;
+  if (!advice_.empty() && chainFrames_[chainTop(advice_.limb)] >= chainFrames_[chain]) {
+    chain = chainTop(advice_.limb);
+    limb = advice_.limb;
+    kind = advice_.kind;
+  }
+  const auto framesOf = [&](std::size_t l, CueKind k) {
+    return adviceFrames_[l][static_cast<std::size_t>(k)];
+  };
+  for (std::size_t l = 0; l < kLimbCount; ++l) {
+    if (chainTop(l) != chain) continue;
+    for (std::size_t k = 0; k < kCueKindCount; ++k)
+      if (adviceFrames_[l][k] > framesOf(limb, kind)) limb = l, kind = static_cast<CueKind>(k);
+  }
+  const bool same = !advice_.empty() && advice_.limb == limb && advice_.kind == kind;
+  const bool now = limb == c.limb && kind == c.kind;
+  if (same && !now) return;  // kept, worded where it was last the candidate
+  advice_ = now ? c : Cue{};
+  advice_.limb = limb;
+  advice_.kind = kind;
+  advice_.priority = CuePriority::Correction;
   // Both sides where most of its frames were.
-  advice_.bothSides = 2 * bothFrames_[c.limb][k] >= n;
+  advice_.bothSides = 2 * bothFrames_[limb][static_cast<std::size_t>(kind)] >= framesOf(limb, kind);
   wordCue(advice_, expert, authored_);
 }
 

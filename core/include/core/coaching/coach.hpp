@@ -91,8 +91,9 @@ class Coach {
   // The cue on the screen now (empty: nothing to say).
   const Cue& current() const noexcept { return current_; }
   // The advice of the session: the correction that was the candidate in the most frames (told
-  // or not: a mistake late in a short routine may never last a second before its end), worded
-  // with the expert at its last sight; empty when there was none.
+  // or not: a mistake late in a short routine may never last a second before its end), counted
+  // first by its arm, leg or trunk and then by segment and direction, worded with the expert at
+  // its last sight; empty when there was none.
   const Cue& mainAdvice() const noexcept { return advice_; }
   std::size_t correctionsGiven() const noexcept { return correctionsGiven_; }
   std::size_t stepsDone() const noexcept { return stepsDone_; }
@@ -126,6 +127,7 @@ class Coach {
   // Frames each (limb, kind) was the candidate, for mainAdvice().
   std::array<std::array<std::uint32_t, kCueKindCount>, kLimbCount> adviceFrames_{};
   std::array<std::array<std::uint32_t, kCueKindCount>, kLimbCount> bothFrames_{};
+  std::array<std::uint32_t, kLimbCount> chainFrames_{};  // per chainTop(): its corrections' frames
 };
 
 }  // namespace tandem::coaching
