@@ -126,6 +126,12 @@ tandem_test(test_speech firmware
   SOURCES speech_test.cpp speech_loop_test.cpp kiosk_mute_test.cpp
   LIBS tandem_firmware tandem_run_command tandem_alloc_counter)
 target_include_directories(test_speech PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src)
+# The loop with its voice on and the sound held: no allocation, the same frames shown as with
+# the voice off, the synthesis and the sound off the loop's thread.
+tandem_test(test_speech_off_loop firmware
+  SOURCES speech_off_loop_test.cpp
+  LIBS tandem_firmware tandem_run_command tandem_alloc_counter)
+target_include_directories(test_speech_off_loop PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src)
 # `tandem demo --audio-out`: whole sessions, mistaken and correct (slow; firmware-endtoend).
 tandem_test(test_speech_demo firmware-endtoend
   SOURCES speech_demo_test.cpp
