@@ -438,6 +438,22 @@ TEST(Coach, TellsAPersonBehindTheExpertToSpeedUp) {
   EXPECT_FALSE(saidAny(atPace(right, m, 0.8f, 300), "Speed up")) << "a little slower is fine";
 }
 
+TEST(Coach, APathThatWaitedThenWentOnAtThePaceIsNotSlow) {
+  // The match held a second (the person set off after the expert), then went on at 0.85 of the
+  // expert's pace for two (as a correct bar curl's did): under half the pace over the window
+  // for more than a second, but not in each half of it.
+  const RoutineMotion m = motionOf(3000, 3000, 3000, 0);
+  Session s;
+  s.coach.setRoutine(s.steps, 3000, {}, &m);
+  float exact = 200;
+  for (int k = 0; k < 400; ++k) {
+    if (k % 90 >= 30) exact += 0.85f;
+    s.match = static_cast<std::size_t>(exact) - 1;  // frames() adds one
+    s.frames(1);
+  }
+  EXPECT_FALSE(saidAny(s.said, "Speed up")) << s.said.front();
+}
+
 TEST(Coach, JudgesThePaceOnlyWhereTheExpertMoves) {
   // The open end's match through a hold of the expert (frames 150-450): it waits, then jumps.
   Session s;

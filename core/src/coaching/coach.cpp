@@ -84,11 +84,21 @@ Cue Coach::paceCandidate(const CoachFrame& f) const noexcept {
   constexpr std::size_t kMargin = 15;
   if (oldest < kMargin || newest + kMargin >= frames_ || newest < oldest) return c;
   if (!motion_->movesThroughout(oldest, newest)) return c;
-  const float slope = (static_cast<float>(newest) - static_cast<float>(oldest)) /
-                      static_cast<float>(kPaceWindowFrames - 1);
-  if (slope > kTooFastSlope)
+  // Off the pace in each half of the window, not only over the whole: a path that waited a
+  // second and then went on at the expert's pace (a person who set off after the expert did, or
+  // a match held back by a moment's tracking) has a slope under kTooSlowSlope over the window,
+  // a slow person throughout.
+  const auto slopeOf = [&](std::size_t from, std::size_t to) {  // window positions, from < to
+    const std::size_t a = matches_[(matchCount_ + from) % kPaceWindowFrames];
+    const std::size_t b = matches_[(matchCount_ + to) % kPaceWindowFrames];
+    return (static_cast<float>(b) - static_cast<float>(a)) / static_cast<float>(to - from);
+  };
+  constexpr std::size_t kHalf = kPaceWindowFrames / 2;
+  const float whole = slopeOf(0, kPaceWindowFrames - 1);
+  const float first = slopeOf(0, kHalf), second = slopeOf(kHalf, kPaceWindowFrames - 1);
+  if (whole > kTooFastSlope && first > kTooFastSlope && second > kTooFastSlope)
     c.kind = CueKind::TooFast;
-  else if (slope < kTooSlowSlope)
+  else if (whole < kTooSlowSlope && first < kTooSlowSlope && second < kTooSlowSlope)
     c.kind = CueKind::TooSlow;
   else
     return c;

@@ -32,7 +32,10 @@
 //    the matches of the whole window lie in a stretch the expert moves throughout
 //    (routine_motion.hpp: in a hold the open end's match waits and then jumps, so its slope
 //    swings between 0 and 2 under a person at the right pace) and in the routine's middle (the
-//    open end waits at the start and stops at the end). The virtual people's tempo is 0.8-1.25
+//    open end waits at the start and stops at the end), and only where both halves of the window
+//    are off the pace as well as the whole (a path that waited a second, then went on at the
+//    expert's pace, is a person who set off late: correct virtual people were told "Speed up a
+//    little" for it). The virtual people's tempo is 0.8-1.25
 //    of the expert's with a warp of up to 0.15 of it on top, which a person at their own pace
 //    does: the thresholds lie outside it;
 //  - "moving when it should be still": the limb named is one the expert keeps still in this step
