@@ -68,9 +68,21 @@ Result<Routine> makeShippedRoutine(virt::Exercise exercise) {
   const std::uint32_t frames = 2 * perRep;
   std::vector<Skeleton> seen;
   seen.reserve(frames);
+  // The expert's true joints in the sensor's frame, every one Tracked: the routine is the
+  // movement the expert made, not a sensor's view of it. Seen through the skeleton model, a front
+  // sensor alone had the marcher's right leg snap behind the body while the left knee hid it
+  // (frames 148-159: one repetition found in two, a 113 degree hip target); the people graded
+  // against the routine are seen through the box's sensors and tracker, and their faults are
+  // theirs to pay, not the routine's to bake in for every session.
   for (std::uint64_t f = 0; f < frames; ++f) {
     sensor.renderFrame(f);
-    seen.push_back(sensor.sdkSkeleton());
+    Skeleton s;
+    s.timestampUs = sensor.truth().timestampUs;
+    for (std::size_t j = 0; j < kJointCount; ++j) {
+      s[j] = sensor.truth().sensor[j];
+      s.state[j] = TrackingState::Tracked;
+    }
+    seen.push_back(s);
   }
   auto body = bodyFrameOfRecording(seen);
   if (!body) return std::unexpected(body.error());
@@ -78,11 +90,11 @@ Result<Routine> makeShippedRoutine(virt::Exercise exercise) {
   const Words w = wordsOf(exercise);
   Routine r;
   r.id = std::string(exerciseName(exercise));
-  r.version = 1;
   r.name = w.name;
   r.description = w.description;
-  r.author = "Tandem: virtual Kinect, canonical 1.75 m person";
-  r.recorded = "2026-12-15";
+  r.author = "Tandem: virtual Kinect, canonical 1.75 m person, true joints";
+  r.version = 1;  // sessions are kept by the routine's content hash, which the remake changed
+  r.recorded = "2026-12-24";
   r.nu = defaultSensitivity();
   r.frames.resize(seen.size());
   for (std::size_t k = 0; k < seen.size(); ++k) toBodyFrame(seen[k], *body, r.frames[k]);
