@@ -1,9 +1,10 @@
 // The loop with its voice on (DESIGN.md "Threads": speech synthesis runs off the loop): the
 // speech stage enabled and a speaker whose sink renders each utterance into a WAV track and then
 // holds it, as a slow sound device would, until the test lets it go. The loop's own checks hold
-// with it: no allocation per frame, and the same frames taken and shown over the same time as
-// with the voice off (the loop waits on nothing of the voice: a held utterance does not hold a
-// frame back); the synthesis and the sound happen on the speaker's thread, never the loop's.
+// with it: no allocation per frame, and the same sensor frames taken over the same time as with
+// the voice off, each shown (the loop waits on nothing of the voice: a held utterance does not
+// hold a frame back); the synthesis and the sound happen on the speaker's thread, never the
+// loop's.
 
 #include <gtest/gtest.h>
 
@@ -197,11 +198,12 @@ TEST(SpeechOffLoop, TheLoopKeepsItsFramesAndAllocatesNothingWhileItsVoiceIsHeld)
   EXPECT_GE(on.said, 1u) << "the mistake was not cued in the stretch";
   EXPECT_EQ(held, 1u) << "no utterance was being held when the stretch ended";
   EXPECT_GE(on.heldWhileStepping, 100u) << "the loop did not go on while its voice was held";
-  // The same frames as without a voice, each shown (the two sessions may start a frame apart).
+  // The same sensor frames as without a voice (the two sessions may start a frame apart), each
+  // shown; the screens drawn besides (a notice, a worker's result arriving) may differ.
   EXPECT_GE(off.fused, 290u);
   EXPECT_NEAR(static_cast<double>(on.fused), static_cast<double>(off.fused), 1.0);
-  EXPECT_NEAR(static_cast<double>(on.shown), static_cast<double>(off.shown), 1.0);
-  EXPECT_GE(on.shown + 1, on.fused);
+  EXPECT_GE(off.shown + 1, off.fused);
+  EXPECT_GE(on.shown + 1, on.fused) << "a sensor frame was not shown with the voice on";
   const std::vector<std::thread::id> threads = voiced.sink->threads();
   ASSERT_FALSE(threads.empty());
   for (const std::thread::id& t : threads) EXPECT_NE(t, loopThread) << "sounded on the loop";
