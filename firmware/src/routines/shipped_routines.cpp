@@ -1,5 +1,6 @@
 #include "routines/shipped_routines.hpp"
 
+#include <array>
 #include <memory>
 #include <string>
 #include <vector>
@@ -68,20 +69,23 @@ Result<Routine> makeShippedRoutine(virt::Exercise exercise) {
   const std::uint32_t frames = 2 * perRep;
   std::vector<Skeleton> seen;
   seen.reserve(frames);
-  // The expert's true joints in the sensor's frame, every one Tracked: the routine is the
-  // movement the expert made, not a sensor's view of it. Seen through the skeleton model, a front
-  // sensor alone had the marcher's right leg snap behind the body while the left knee hid it
-  // (frames 148-159: one repetition found in two, a 113 degree hip target); the people graded
-  // against the routine are seen through the box's sensors and tracker, and their faults are
-  // theirs to pay, not the routine's to bake in for every session.
+  // The expert's true joints as a sensor that sees every one of them reports them: with the
+  // skeleton model's jitter, without its occlusion episodes. Seen by a front sensor alone the
+  // marcher's right leg snapped behind the body while the left knee hid it (frames 146-162: one
+  // repetition found in two, a 113 degree hip target), and the curl's and the Tai Chi forms'
+  // elbows and wrists flipped; a routine without any jitter would narrow every user's dead zones
+  // (SPEC §7.1: twice the jitter of both recordings) below a recorded template's.
+  virt::SdkSkeletonModel seenWhole;
+  seenWhole.configure(virt::SdkModelOptions{}, 1);
+  std::array<virt::JointView, kJointCount> view{};
   for (std::uint64_t f = 0; f < frames; ++f) {
     sensor.renderFrame(f);
-    Skeleton s;
-    s.timestampUs = sensor.truth().timestampUs;
     for (std::size_t j = 0; j < kJointCount; ++j) {
-      s[j] = sensor.truth().sensor[j];
-      s.state[j] = TrackingState::Tracked;
+      view[j].truth = sensor.truth().sensor[j];
+      view[j].visible = true;
     }
+    Skeleton s;
+    seenWhole.apply(view, f, sensor.truth().timestampUs, s);
     seen.push_back(s);
   }
   auto body = bodyFrameOfRecording(seen);
@@ -92,7 +96,7 @@ Result<Routine> makeShippedRoutine(virt::Exercise exercise) {
   r.id = std::string(exerciseName(exercise));
   r.name = w.name;
   r.description = w.description;
-  r.author = "Tandem: virtual Kinect, canonical 1.75 m person, true joints";
+  r.author = "Tandem: virtual Kinect, canonical 1.75 m person, every joint seen";
   r.version = 1;  // sessions are kept by the routine's content hash, which the remake changed
   r.recorded = "2026-12-24";
   r.nu = defaultSensitivity();

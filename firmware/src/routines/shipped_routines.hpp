@@ -1,8 +1,9 @@
 #pragma once
 // The six exercises of the paper as shipped routines, recorded from the virtual Kinect (SPEC
 // §3.2, §9): the canonical 1.75 m person (seed 0) performing each exercise twice, its true
-// joints as a sensor in front places them (no sensor's faults: the expert's movement itself),
-// turned into the expert's body frame by core's body-frame code. `tandem routines make --out DIR`
+// joints as a sensor in front that sees every one of them reports them (the skeleton model's
+// jitter, none of its occlusion faults), turned into the expert's body frame by core's body-frame
+// code. `tandem routines make --out DIR`
 // writes them; firmware/routines/ holds the result.
 
 #include "core/result.hpp"
