@@ -257,6 +257,62 @@ TEST(Coach, AShortErrorOrAScoreAboveTheLineSaysNothing) {
   EXPECT_EQ(s.coach.mainAdvice().text(), "Keep your right upper arm at your side");
 }
 
+TEST(Coach, AnArmsErrorMovingBetweenItsSegmentsIsToldOnceItHasLastedASecond) {
+  // The swing named now at the upper arm, now at the forearm (bent forward alone), a third of a
+  // second each: on one limb it never lasts a second, on the arm it does.
+  Session s;
+  Skeleton bentForward = standing();
+  pitch(bentForward, {Joint::WristRight, Joint::HandRight}, Joint::ElbowRight, 60);
+  for (int i = 0; i < 4 && s.said.empty(); ++i) {
+    s.swingRightArm(0.1f);
+    s.frames(10);
+    s.user = bentForward;
+    s.frames(10);
+  }
+  ASSERT_EQ(s.said.size(), 1u);
+  EXPECT_EQ(s.said[0], "32: Keep your right upper arm at your side") << "the arm's top is told";
+  // Named at one arm, then at both (the left swinging too), by turns: one error.
+  Session both;
+  for (int i = 0; i < 4 && both.said.empty(); ++i) {
+    both.swingRightArm(0.1f);
+    both.frames(10);
+    pitch(both.user, {Joint::ElbowLeft, Joint::WristLeft, Joint::HandLeft}, Joint::ShoulderLeft, 50);
+    both.frames(10);
+  }
+  ASSERT_EQ(both.said.size(), 1u);
+  EXPECT_EQ(both.said[0], "32: Keep your upper arms at your sides");
+  // The same turns between the two arms are two errors, each shorter than a second.
+  Session t;
+  for (int i = 0; i < 8; ++i) {
+    t.live.fill(0.9f);
+    t.swingRightArm(0.1f);
+    t.frames(10);
+    t.user = standing();
+    pitch(t.user, {Joint::ElbowLeft, Joint::WristLeft, Joint::HandLeft}, Joint::ShoulderLeft, 50);
+    t.live.fill(0.9f);
+    t.live[limbOf(Joint::HandLeft)] = 0.1f;
+    t.frames(10);
+  }
+  EXPECT_TRUE(t.said.empty()) << t.said.front();
+}
+
+TEST(Coach, TheAdviceIsTheArmOffMostOftenHoweverItsErrorIsNamedFrameByFrame) {
+  // The neck tilted back for 60 frames, the right arm off for 80: 40 swung forward (the upper
+  // arm), 40 with the forearm bent forward alone. The arm was off most.
+  Session s;
+  s.user = standing();
+  pitch(s.user, {Joint::Head}, Joint::ShoulderCenter, 30);
+  s.live[limbOf(Joint::Head)] = 0.1f;
+  s.frames(60);
+  s.live.fill(0.9f);
+  s.swingRightArm(0.1f);
+  s.frames(40);
+  s.user = standing();
+  pitch(s.user, {Joint::WristRight, Joint::HandRight}, Joint::ElbowRight, 60);
+  s.frames(40);
+  EXPECT_EQ(s.coach.mainAdvice().text(), "Keep your right upper arm at your side");
+}
+
 TEST(Coach, SaysNothingOfALimbThatIsNotSeenWell) {
   Session s;
   s.swingRightArm(0.1f);
@@ -380,6 +436,22 @@ TEST(Coach, TellsAPersonBehindTheExpertToSpeedUp) {
   EXPECT_TRUE(saidAny(atPace(s, m, 0.4f, 300), "Speed up")) << "under half the expert's pace";
   Session right;
   EXPECT_FALSE(saidAny(atPace(right, m, 0.8f, 300), "Speed up")) << "a little slower is fine";
+}
+
+TEST(Coach, APathThatWaitedThenWentOnAtThePaceIsNotSlow) {
+  // The match held a second (the person set off after the expert), then went on at 0.85 of the
+  // expert's pace for two (as a correct bar curl's did): under half the pace over the window
+  // for more than a second, but not in each half of it.
+  const RoutineMotion m = motionOf(3000, 3000, 3000, 0);
+  Session s;
+  s.coach.setRoutine(s.steps, 3000, {}, &m);
+  float exact = 200;
+  for (int k = 0; k < 400; ++k) {
+    if (k % 90 >= 30) exact += 0.85f;
+    s.match = static_cast<std::size_t>(exact) - 1;  // frames() adds one
+    s.frames(1);
+  }
+  EXPECT_FALSE(saidAny(s.said, "Speed up")) << s.said.front();
 }
 
 TEST(Coach, JudgesThePaceOnlyWhereTheExpertMoves) {

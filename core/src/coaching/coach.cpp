@@ -7,6 +7,16 @@ namespace tandem::coaching {
 
 namespace {
 
+// Two corrections of one arm, leg or trunk that differ in the segment, the direction or the
+// sides: the same fault seen differently from frame to frame (a swinging arm tracked from depth
+// is off most now at the elbow, now at the wrist; its upper arm forward in one frame, moving in
+// the next; the other arm off alike in some frames only).
+bool sameFault(const Cue& a, const Cue& b) noexcept {
+  return a.priority == CuePriority::Correction && b.priority == CuePriority::Correction &&
+         !a.empty() && !b.empty() && !a.sameAs(b) && chainTop(a.limb) != kNoLimb &&
+         chainTop(a.limb) == chainTop(b.limb);
+}
+
 bool seenWell(const Skeleton& s, std::size_t limb) noexcept {
   return s.state[limbChild(limb)] == TrackingState::Tracked &&
          s.state[limbParent(limb)] == TrackingState::Tracked;
@@ -25,7 +35,7 @@ void Coach::setRoutine(std::span<const RoutineStep> steps, std::size_t frames,
 
 void Coach::reset(std::int64_t nowUs) noexcept {
   current_ = pending_ = advice_ = Cue{};
-  pendingSinceUs_ = pendingSeenUs_ = nowUs;
+  pendingSinceUs_ = pendingSeenUs_ = pendingOwnSeenUs_ = nowUs;
   lastNewUs_ = shownUs_ = lastCorrectionUs_ = nowUs;
   anyCue_ = false;
   correctedInStep_ = false;
@@ -36,6 +46,7 @@ void Coach::reset(std::int64_t nowUs) noexcept {
   matchCount_ = 0;
   for (auto& a : adviceFrames_) a.fill(0);
   for (auto& a : bothFrames_) a.fill(0);
+  chainFrames_.fill(0);
 }
 
 Cue Coach::candidate(const CoachFrame& f) noexcept {
@@ -73,11 +84,21 @@ Cue Coach::paceCandidate(const CoachFrame& f) const noexcept {
   constexpr std::size_t kMargin = 15;
   if (oldest < kMargin || newest + kMargin >= frames_ || newest < oldest) return c;
   if (!motion_->movesThroughout(oldest, newest)) return c;
-  const float slope = (static_cast<float>(newest) - static_cast<float>(oldest)) /
-                      static_cast<float>(kPaceWindowFrames - 1);
-  if (slope > kTooFastSlope)
+  // Off the pace in each half of the window, not only over the whole: a path that waited a
+  // second and then went on at the expert's pace (a person who set off after the expert did, or
+  // a match held back by a moment's tracking) has a slope under kTooSlowSlope over the window,
+  // a slow person throughout.
+  const auto slopeOf = [&](std::size_t from, std::size_t to) {  // window positions, from < to
+    const std::size_t a = matches_[(matchCount_ + from) % kPaceWindowFrames];
+    const std::size_t b = matches_[(matchCount_ + to) % kPaceWindowFrames];
+    return (static_cast<float>(b) - static_cast<float>(a)) / static_cast<float>(to - from);
+  };
+  constexpr std::size_t kHalf = kPaceWindowFrames / 2;
+  const float whole = slopeOf(0, kPaceWindowFrames - 1);
+  const float first = slopeOf(0, kHalf), second = slopeOf(kHalf, kPaceWindowFrames - 1);
+  if (whole > kTooFastSlope && first > kTooFastSlope && second > kTooFastSlope)
     c.kind = CueKind::TooFast;
-  else if (slope < kTooSlowSlope)
+  else if (whole < kTooSlowSlope && first < kTooSlowSlope && second < kTooSlowSlope)
     c.kind = CueKind::TooSlow;
   else
     return c;
@@ -96,15 +117,37 @@ bool Coach::movingWhenStill(const CoachFrame& f, std::size_t limb) const noexcep
 }
 
 void Coach::countAdvice(const Cue& c, const Skeleton& expert) noexcept {
-  const auto k = static_cast<std::size_t>(c.kind);
-  const std::uint32_t n = ++adviceFrames_[c.limb][k];
-  if (c.bothSides) ++bothFrames_[c.limb][k];
-  const bool best = advice_.empty() || (advice_.limb == c.limb && advice_.kind == c.kind) ||
-                    n > adviceFrames_[advice_.limb][static_cast<std::size_t>(advice_.kind)];
-  if (!best) return;
-  advice_ = c;
+  ++adviceFrames_[c.limb][static_cast<std::size_t>(c.kind)];
+  if (c.bothSides) ++bothFrames_[c.limb][static_cast<std::size_t>(c.kind)];
+  ++chainFrames_[chainTop(c.limb)];
+  // The arm, leg or trunk off most often (one fault, seen at its segments and in its directions
+  // by turns, as update() lets it last), then its segment and direction off most often; the
+  // advice already kept wins a tie.
+  std::size_t chain = chainTop(c.limb);
+  std::size_t limb = c.limb;
+  CueKind kind = c.kind;
+  if (!advice_.empty() && chainFrames_[chainTop(advice_.limb)] >= chainFrames_[chain]) {
+    chain = chainTop(advice_.limb);
+    limb = advice_.limb;
+    kind = advice_.kind;
+  }
+  const auto framesOf = [&](std::size_t l, CueKind k) {
+    return adviceFrames_[l][static_cast<std::size_t>(k)];
+  };
+  for (std::size_t l = 0; l < kLimbCount; ++l) {
+    if (chainTop(l) != chain) continue;
+    for (std::size_t k = 0; k < kCueKindCount; ++k)
+      if (adviceFrames_[l][k] > framesOf(limb, kind)) limb = l, kind = static_cast<CueKind>(k);
+  }
+  const bool same = !advice_.empty() && advice_.limb == limb && advice_.kind == kind;
+  const bool now = limb == c.limb && kind == c.kind;
+  if (same && !now) return;  // kept, worded where it was last the candidate
+  advice_ = now ? c : Cue{};
+  advice_.limb = limb;
+  advice_.kind = kind;
+  advice_.priority = CuePriority::Correction;
   // Both sides where most of its frames were.
-  advice_.bothSides = 2 * bothFrames_[c.limb][k] >= n;
+  advice_.bothSides = 2 * bothFrames_[limb][static_cast<std::size_t>(kind)] >= framesOf(limb, kind);
   wordCue(advice_, expert, authored_);
 }
 
@@ -153,11 +196,22 @@ bool Coach::update(const CoachFrame& f) noexcept {
   const bool unseen = c.empty() && c.limb != kNoLimb;
   if (!c.empty()) {
     if (pending_.sameAs(c)) {
-      pendingSeenUs_ = now;
+      pendingSeenUs_ = pendingOwnSeenUs_ = now;
       pending_.words = c.words;  // the expert's pose may change the words (a raised arm)
+    } else if (sameFault(pending_, c)) {
+      // One arm's (leg's, trunk's) error named differently from frame to frame: it has lasted
+      // as long as the chain has been off. The advice kept is the newest for its segment, and
+      // the most proximal segment's (limbToName's rule, over time) while it was named within
+      // the last second.
+      pendingSeenUs_ = now;
+      if (c.limb == pending_.limb || chainAbove(c.limb, pending_.limb) ||
+          now - pendingOwnSeenUs_ > kOnsetUs) {
+        pending_ = c;
+        pendingOwnSeenUs_ = now;
+      }
     } else if (pending_.empty() || now - pendingSeenUs_ > kFlickerUs) {
       pending_ = c;
-      pendingSinceUs_ = pendingSeenUs_ = now;
+      pendingSinceUs_ = pendingSeenUs_ = pendingOwnSeenUs_ = now;
     }
     if (c.priority == CuePriority::Correction) countAdvice(c, f.expert);
   } else if (unseen) {

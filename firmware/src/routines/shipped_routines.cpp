@@ -1,5 +1,6 @@
 #include "routines/shipped_routines.hpp"
 
+#include <array>
 #include <memory>
 #include <string>
 #include <vector>
@@ -68,9 +69,24 @@ Result<Routine> makeShippedRoutine(virt::Exercise exercise) {
   const std::uint32_t frames = 2 * perRep;
   std::vector<Skeleton> seen;
   seen.reserve(frames);
+  // The expert's true joints as a sensor that sees every one of them reports them: with the
+  // skeleton model's jitter, without its occlusion episodes. Seen by a front sensor alone the
+  // marcher's right leg snapped behind the body while the left knee hid it (frames 146-162: one
+  // repetition found in two, a 113 degree hip target), and the curl's and the Tai Chi forms'
+  // elbows and wrists flipped; a routine without any jitter would narrow every user's dead zones
+  // (SPEC §7.1: twice the jitter of both recordings) below a recorded template's.
+  virt::SdkSkeletonModel seenWhole;
+  seenWhole.configure(virt::SdkModelOptions{}, 1);
+  std::array<virt::JointView, kJointCount> view{};
   for (std::uint64_t f = 0; f < frames; ++f) {
     sensor.renderFrame(f);
-    seen.push_back(sensor.sdkSkeleton());
+    for (std::size_t j = 0; j < kJointCount; ++j) {
+      view[j].truth = sensor.truth().sensor[j];
+      view[j].visible = true;
+    }
+    Skeleton s;
+    seenWhole.apply(view, f, sensor.truth().timestampUs, s);
+    seen.push_back(s);
   }
   auto body = bodyFrameOfRecording(seen);
   if (!body) return std::unexpected(body.error());
@@ -78,11 +94,11 @@ Result<Routine> makeShippedRoutine(virt::Exercise exercise) {
   const Words w = wordsOf(exercise);
   Routine r;
   r.id = std::string(exerciseName(exercise));
-  r.version = 1;
   r.name = w.name;
   r.description = w.description;
-  r.author = "Tandem: virtual Kinect, canonical 1.75 m person";
-  r.recorded = "2026-12-15";
+  r.author = "Tandem: virtual Kinect, canonical 1.75 m person, every joint seen";
+  r.version = 1;  // sessions are kept by the routine's content hash, which the remake changed
+  r.recorded = "2026-12-24";
   r.nu = defaultSensitivity();
   r.frames.resize(seen.size());
   for (std::size_t k = 0; k < seen.size(); ++k) toBodyFrame(seen[k], *body, r.frames[k]);

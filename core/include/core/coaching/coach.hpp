@@ -19,6 +19,11 @@
 //  - kShowUs (3 s): a cue stays on the screen at least this long (read from 3 m away), and while
 //    its error lasts;
 //  - kFlickerUs (0.3 s): a candidate that disappears for less than this is the same error still;
+//    and an error that moves within one arm, leg or trunk (between its segments, its directions
+//    or one side and both) is one error: its second counts from when the chain went off, and the
+//    most proximal segment named within the last second is told (a bar curl's swing tracked from
+//    depth is named forward and moving, at one arm and at both, by turns, each for less than a
+//    second: without this it was never told);
 //  - kWarmUpUs (2 s): nothing is told in a session's first seconds, while the live scores are
 //    a mean over a few frames and the person is still settling into the first movement (the
 //    screen's former hint waited half a second for the same reason);
@@ -27,7 +32,10 @@
 //    the matches of the whole window lie in a stretch the expert moves throughout
 //    (routine_motion.hpp: in a hold the open end's match waits and then jumps, so its slope
 //    swings between 0 and 2 under a person at the right pace) and in the routine's middle (the
-//    open end waits at the start and stops at the end). The virtual people's tempo is 0.8-1.25
+//    open end waits at the start and stops at the end), and only where both halves of the window
+//    are off the pace as well as the whole (a path that waited a second, then went on at the
+//    expert's pace, is a person who set off late: correct virtual people were told "Speed up a
+//    little" for it). The virtual people's tempo is 0.8-1.25
 //    of the expert's with a warp of up to 0.15 of it on top, which a person at their own pace
 //    does: the thresholds lie outside it;
 //  - "moving when it should be still": the limb named is one the expert keeps still in this step
@@ -86,8 +94,9 @@ class Coach {
   // The cue on the screen now (empty: nothing to say).
   const Cue& current() const noexcept { return current_; }
   // The advice of the session: the correction that was the candidate in the most frames (told
-  // or not: a mistake late in a short routine may never last a second before its end), worded
-  // with the expert at its last sight; empty when there was none.
+  // or not: a mistake late in a short routine may never last a second before its end), counted
+  // first by its arm, leg or trunk and then by segment and direction, worded with the expert at
+  // its last sight; empty when there was none.
   const Cue& mainAdvice() const noexcept { return advice_; }
   std::size_t correctionsGiven() const noexcept { return correctionsGiven_; }
   std::size_t stepsDone() const noexcept { return stepsDone_; }
@@ -106,6 +115,7 @@ class Coach {
   LimbErrors errors_{};
   Cue current_, pending_, advice_;
   std::int64_t pendingSinceUs_ = 0, pendingSeenUs_ = 0;
+  std::int64_t pendingOwnSeenUs_ = 0;  // its own segment and kind, not only its chain
   std::int64_t lastNewUs_ = 0, shownUs_ = 0, lastCorrectionUs_ = 0;
   bool anyCue_ = false;
   bool correctedInStep_ = false;
@@ -120,6 +130,7 @@ class Coach {
   // Frames each (limb, kind) was the candidate, for mainAdvice().
   std::array<std::array<std::uint32_t, kCueKindCount>, kLimbCount> adviceFrames_{};
   std::array<std::array<std::uint32_t, kCueKindCount>, kLimbCount> bothFrames_{};
+  std::array<std::uint32_t, kLimbCount> chainFrames_{};  // per chainTop(): its corrections' frames
 };
 
 }  // namespace tandem::coaching
