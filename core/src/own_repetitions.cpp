@@ -102,6 +102,11 @@ OwnRepeats OwnMotion::repeats() noexcept {
   for (std::size_t k = 0; k < lags; ++k)
     scratch_[k] = matchDistance(from, from + k, period) / twiceVariance;
   out.period = period;
+  // A repetition ends where the person comes back: a recording that ends further from the
+  // template's first pose than kOwnReturnShare of the furthest ends in a half-done repetition,
+  // and a last match whose window the recording cuts short is then not one.
+  const bool endsAtRest =
+      squaredDifference(poses_.back(), poses_[from]) < kOwnReturnShare * kOwnReturnShare * furthest;
   out.spanned = static_cast<std::size_t>(float(offset - onset) / float(period) + kOwnRestShare);
   const std::size_t half = period / 2;
   std::size_t lastCounted = std::numeric_limits<std::size_t>::max(), matches = 0;
@@ -113,6 +118,7 @@ OwnRepeats OwnMotion::repeats() noexcept {
     if (!smallest) continue;
     if (lastCounted != std::numeric_limits<std::size_t>::max() && k - lastCounted <= half) continue;
     lastCounted = k;
+    if (!endsAtRest && from + k + period > n) continue;
     // How far the matched period goes from the template's first pose.
     float most = 0;
     const std::size_t end = std::min(n, from + k + period);

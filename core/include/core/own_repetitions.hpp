@@ -14,7 +14,9 @@
 //    each lag where the trajectory's difference from it (over twice the variance) is below
 //    kOwnMatchDistance and the smallest within half a period either side, its window holding
 //    at least kOwnWindowShare of a period, is one repetition; one whose furthest pose from the
-//    template's first is short of kOwnHalfShare of the median match's is a half repetition.
+//    template's first is short of kOwnHalfShare of the median match's is a half repetition; a
+//    last match the recording's end cuts short counts only where the person came back
+//    (nearer their first pose than kOwnReturnShare of the furthest).
 //  - Spanned: the periods in the span from where the person starts to move to where they stop
 //    (further from their last pose than kOwnMoveShare of the furthest from it), with up to
 //    kOwnRestShare of a period of rest allowed at its ends, less the half repetitions.
@@ -41,6 +43,9 @@ inline constexpr float kOwnRestShare = 0.75f;
 inline constexpr float kOwnMoveShare = 0.3f;
 inline constexpr float kOwnWindowShare = 0.75f;
 inline constexpr float kOwnHalfShare = 0.6f;  // as the expert's count's kHalfShare
+// Half-way back: a recording that ends further than this share of the furthest from the start
+// pose ends in a repetition not done (not matched).
+inline constexpr float kOwnReturnShare = 0.5f;
 // Three minutes at 30 Hz are kept; a longer session's own motion is not read (repeats() finds
 // none).
 inline constexpr std::size_t kOwnMotionFrames = 5400;
