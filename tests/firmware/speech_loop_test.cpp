@@ -9,6 +9,7 @@
 #include "loop/frame_loop.hpp"
 #include "loop/virtual_routine.hpp"
 #include "run_command.hpp"
+#include "speech_engine.hpp"
 #include "speech/speaker.hpp"
 #include "speech/speech_track.hpp"
 
@@ -17,14 +18,7 @@ namespace {
 
 constexpr std::int64_t kS = 1'000'000;
 
-const SpeechEngine& engine() {
-  static const SpeechEngine e = [] {
-    auto r = SpeechEngine::open({});
-    if (!r) std::abort();
-    return *r;
-  }();
-  return e;
-}
+const SpeechEngine& engine() { return test::speechEngine(); }
 
 struct SpeakingLoop {
   loop::SimulatedClock clock;

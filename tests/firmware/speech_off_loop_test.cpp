@@ -22,6 +22,7 @@
 #include "loop/virtual_routine.hpp"
 #include "run_command.hpp"
 #include "sources/virtual_scene.hpp"
+#include "speech_engine.hpp"
 #include "speech/speaker.hpp"
 #include "speech/speech_track.hpp"
 
@@ -30,14 +31,7 @@ namespace {
 
 constexpr std::int64_t kS = 1'000'000;
 
-const SpeechEngine& engine() {
-  static const SpeechEngine e = [] {
-    auto r = SpeechEngine::open({});
-    if (!r) std::abort();
-    return *r;
-  }();
-  return e;
-}
+const SpeechEngine& engine() { return test::speechEngine(); }
 
 // Renders into the track, then holds the utterance until released (or cut by a mute), and notes
 // the thread that handed it over.

@@ -14,6 +14,7 @@
 #include "core/base/clock.hpp"  // ManualClock: the test sets it, the speaker waits for it
 #include "loop/clock.hpp"
 #include "run_command.hpp"
+#include "speech_engine.hpp"
 #include "speech/alsa_output.hpp"
 #include "speech/speaker.hpp"
 #include "speech/speech_setup.hpp"
@@ -32,17 +33,7 @@ double rms(std::span<const std::int16_t> s) {
   return std::sqrt(sum / static_cast<double>(s.size()));
 }
 
-const SpeechEngine& engine() {
-  static const SpeechEngine e = [] {
-    auto r = SpeechEngine::open({});
-    if (!r) {
-      ADD_FAILURE() << r.error().message;
-      std::abort();
-    }
-    return *r;
-  }();
-  return e;
-}
+const SpeechEngine& engine() { return test::speechEngine(); }
 
 std::string tempPath(const std::string& name) {
   return (test::scratchDir("speech") / name).string();
