@@ -13,7 +13,8 @@
 //    with the routine's yardstick (scoreYardstick(): its takes' spread where it holds several)
 //    and with the first take's C_still alone.
 // Only the subjects the split keeps are graded; the expert recordings are kept in any case. A
-// routine of several takes grades each take against the nearest (gradeAgainstTakes).
+// routine of several takes grades each recording against all of them: the session cost the mean
+// over the takes, the limb scores the nearest take's (gradeAgainstTakes).
 
 #include <string>
 #include <vector>
