@@ -1,10 +1,12 @@
-// The profiles and the technician mode through the whole frame loop (virtual sensors, simulated
-// clock, scripted presses): the session stored carries the profile picked with the buttons, the
-// idle screen shows the roster and follows a change of it made while the kiosk runs, and a take
-// of the technician mode lands in the box's routine folder and loads as a routine.
+// The profiles, the routines and the technician mode through the whole frame loop (virtual
+// sensors, simulated clock, scripted presses): the session stored carries the profile picked with
+// the buttons, the idle screen shows the roster and follows a change of it made while the kiosk
+// runs, a routine picked with next is readied off the loop, and a take of the technician mode
+// lands in the box's routine folder and loads as a routine.
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <fstream>
 
@@ -261,6 +263,34 @@ TEST(KioskProfiles, PickingAndARosterChangeAllocateNothingOnTheLoop) {
   EXPECT_EQ(rig.loop->kiosk().selected(), 1u);
   EXPECT_EQ(rig.idle()->userName, "Guest") << "three nexts from Ana over four names";
   rig.loop->stop();
+}
+
+// A routine picked with next is readied off the loop: the grader's hold search over the
+// expert (about 20 ms for a 3-minute routine, SPEC §11) is handed to the grading worker by the
+// step that takes the press, which returns with the kiosk waiting for the grader; the worker's
+// answer, on a later step, makes it ready, and a session then begins on the routine picked.
+TEST(KioskRoutines, TheRoutinePickedWithNextIsReadiedOffTheLoop) {
+  std::vector<Routine> routines{test::standingRoutine("stand-short", 45),
+                                test::standingRoutine("stand-long", 5400)};
+  Rig rig;
+  rig.create({}, routines, {});
+  FrameLoop& fl = *rig.loop;
+  ASSERT_TRUE(rig.runUntil([&] { return fl.kiosk().graderReady(); }, 5 * kS))
+      << "the first routine was never readied";
+  ASSERT_EQ(fl.kiosk().idleStep(), kiosk::IdleStep::Routine) << "no roster: next picks routines";
+  rig.press(kS / 2, Button::Next);
+  ASSERT_TRUE(rig.runUntil([&] { return fl.kiosk().selected() == 1u; }, 2 * kS));
+  EXPECT_FALSE(fl.kiosk().graderReady())
+      << "the step that took the press returned with the hold search done: it ran on the loop";
+  // The worker's answer arrives in real time, however fast the simulated clock runs.
+  const auto giveUp = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (!fl.kiosk().graderReady() && std::chrono::steady_clock::now() < giveUp) fl.step();
+  ASSERT_TRUE(fl.kiosk().graderReady()) << "the worker never handed the grader back";
+  rig.press(kS / 2);
+  ASSERT_TRUE(rig.runUntil([&] { return fl.kiosk().state() == State::Session; }, 30 * kS))
+      << "stuck in " << kiosk::stateName(fl.kiosk().state());
+  EXPECT_EQ(fl.kiosk().selected(), 1u);
+  fl.stop();
 }
 
 TEST(KioskTechnician, ATakeLandsInTheBoxsLibraryAndLoads) {

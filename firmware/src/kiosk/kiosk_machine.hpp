@@ -147,6 +147,7 @@ class KioskMachine {
   // Whether the grader is the loop's (not busy off the loop selecting a routine or closing a
   // session): a countdown does not begin the session before.
   void setGraderReady(bool ready) noexcept { graderReady_ = ready; }
+  bool graderReady() const noexcept { return graderReady_; }
 
   // The routine of the coming session (its length) and an optional cap on the session (0: none).
   void setRoutineLength(std::int64_t us) noexcept { routineUs_ = us; }
