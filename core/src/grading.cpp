@@ -14,18 +14,20 @@ constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 
 // The median over the seen frames of one feature's chord from its start pose, the confidence-
 // weighted mean direction of the first kStartPoseFrames (kAxisSwayWeight); 0 where it is never
-// seen. scratch: at least directions.size() floats, reordered.
-float medianChordFromStart(std::span<const Vec3> directions, std::span<const float> weights,
+// seen. direction(k) and weight(k) give frame k's; scratch: at least `frames` floats, reordered
+// (fixed storage: the frame loop's finish() grades further takes through this without allocating).
+template <class Direction, class Weight>
+float medianChordFromStart(std::size_t frames, Direction direction, Weight weight,
                            std::span<float> scratch) noexcept {
   Vec3 start = Vec3::Zero();
-  for (std::size_t k = 0; k < std::min(directions.size(), kStartPoseFrames); ++k)
-    start += weights[k] * directions[k];
+  for (std::size_t k = 0; k < std::min(frames, kStartPoseFrames); ++k)
+    start += weight(k) * direction(k);
   const float n = start.norm();
   if (!(n > 0)) return 0.0f;
   start /= n;
   std::size_t seen = 0;
-  for (std::size_t k = 0; k < directions.size(); ++k)
-    if (weights[k] > 0) scratch[seen++] = (directions[k] - start).norm();
+  for (std::size_t k = 0; k < frames; ++k)
+    if (weight(k) > 0) scratch[seen++] = (direction(k) - start).norm();
   return median(scratch.first(seen));
 }
 
@@ -84,16 +86,11 @@ Result<void> Grader::setRoutine(std::span<const JointDirections> expert, const S
                expertNoise);
   findHolds(expert.first(m), weighted ? expertWeights.first(m) : expertWeights, expertNoise);
   expertSway_ = JointCosts{};
-  {
-    std::vector<Vec3> directions(m);
-    std::vector<float> w(m), scratch(m);
-    for (std::size_t i : kAxisFeatures) {
-      for (std::size_t b = 0; b < m; ++b) {
-        directions[b] = expert[b][i];
-        w[b] = weighted ? expertWeights[b][i] : 1.0f;
-      }
-      expertSway_[i] = medianChordFromStart(directions, w, scratch);
-    }
+  for (std::size_t i : kAxisFeatures) {
+    expertSway_[i] = medianChordFromStart(
+        m, [&](std::size_t b) { return expert[b][i]; },
+        [&](std::size_t b) { return weighted ? expertWeights[b][i] : 1.0f; },
+        std::span(swayScratch_).first(m));
   }
   auto r = bank_.setExpert(expert, expertWeights,
                            expert.size() <= tolerance_.size()
@@ -273,8 +270,9 @@ JointCosts Grader::axisSwayCosts() const noexcept {
   for (std::size_t k = 0; k < kAxisFeatures.size(); ++k) {
     const std::size_t i = kAxisFeatures[k];
     if (movedByTheExercise(i)) continue;
-    const float sway = medianChordFromStart(std::span(userAxis_[k]).first(n),
-                                            std::span(userAxisWeight_[k]).first(n), swayScratch_);
+    const float sway = medianChordFromStart(
+        n, [&](std::size_t a) { return userAxis_[k][a]; },
+        [&](std::size_t a) { return userAxisWeight_[k][a]; }, swayScratch_);
     out[i] = kAxisSwayWeight * std::max(0.0f, sway - expertSway_[i]);
   }
   return out;
@@ -358,13 +356,36 @@ Result<GradeResult> gradeRecording(std::span<const Skeleton> expert, std::span<c
   return out;
 }
 
+bool TakeCombiner::add(float sessionCost, const JointCosts& rankingCosts) noexcept {
+  costSum_ += sessionCost;
+  for (std::size_t i = 0; i < kJointCount; ++i) rankingSum_[i] += rankingCosts[i];
+  const bool nearer = takes_ == 0 || sessionCost < nearestCost_;  // ties: the first
+  if (nearer) {
+    nearest_ = takes_;
+    nearestCost_ = sessionCost;
+  }
+  ++takes_;
+  return nearer;
+}
+
+float TakeCombiner::sessionCost() const noexcept {
+  return takes_ ? costSum_ / static_cast<float>(takes_) : 0.0f;
+}
+
+JointCosts TakeCombiner::rankingCosts() const noexcept {
+  JointCosts mean{};
+  if (takes_ == 0) return mean;
+  for (std::size_t i = 0; i < kJointCount; ++i)
+    mean[i] = rankingSum_[i] / static_cast<float>(takes_);
+  return mean;
+}
+
 Result<GradeResult> gradeAgainstTakes(std::span<const std::vector<Skeleton>> takes,
                                       std::span<const Skeleton> user,
                                       const GradingOptions& options) {
   if (takes.empty()) return fail(ErrorCode::InvalidArgument, "no take of the expert to grade against");
   std::optional<GradeResult> nearest;
-  float costSum = 0.0f;
-  JointCosts rankingSum{};
+  TakeCombiner combined;
   for (std::size_t k = 0; k < takes.size(); ++k) {
     auto r = gradeRecording(takes[k], user, options);
     if (!r) {
@@ -372,16 +393,11 @@ Result<GradeResult> gradeAgainstTakes(std::span<const std::vector<Skeleton>> tak
                                : fail(r.error().code, "take " + std::to_string(k + 1) + ": " +
                                                           r.error().message);
     }
-    costSum += r->sessionCost;
-    for (std::size_t i = 0; i < kJointCount; ++i) rankingSum[i] += r->rankingCosts[i];
-    if (!nearest || r->sessionCost < nearest->sessionCost) {
-      nearest = std::move(*r);
-      nearest->take = k;
-    }
+    if (combined.add(r->sessionCost, r->rankingCosts)) nearest = std::move(*r);
   }
-  const float n = static_cast<float>(takes.size());
-  nearest->sessionCost = costSum / n;
-  for (std::size_t i = 0; i < kJointCount; ++i) nearest->rankingCosts[i] = rankingSum[i] / n;
+  nearest->take = combined.nearest();
+  nearest->sessionCost = combined.sessionCost();
+  nearest->rankingCosts = combined.rankingCosts();
   return std::move(*nearest);
 }
 

@@ -72,7 +72,7 @@ tandem_test(test_command_line firmware
 # The loop's grading stage: the session's noise floor from the countdown's frames.
 tandem_test(test_grading_stage firmware
   SOURCES grading_stage_test.cpp
-  LIBS tandem_firmware tandem_test_support)
+  LIBS tandem_firmware tandem_test_support tandem_alloc_counter)
 target_include_directories(test_grading_stage PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src)
 
 # tandem eval tracking on depth as other recordings bring it (half resolution, no background).

@@ -7,6 +7,7 @@
 #include <random>
 #include <vector>
 
+#include "alloc_counter.hpp"
 #include "loop/grading_stage.hpp"
 #include "synthetic_person.hpp"
 
@@ -121,6 +122,38 @@ TEST(GradingStage, GradesAgainstEveryTakeTheCostTheMeanTheScoresTheNearests) {
   EXPECT_EQ(scores, secondScores);
   EXPECT_FLOAT_EQ(sessionCost({second, first}), both);
   EXPECT_EQ(scores, secondScores);
+}
+
+// The session against a routine of three takes allocates nothing, per frame nor at finish()
+// (the further takes are graded by replaying the kept session within configure()'s capacity).
+TEST(GradingStage, SeveralTakesAllocateNothingFromTheFirstFrameToFinish) {
+  if (!test::allocationCountingAvailable()) {
+    GTEST_SKIP() << "allocation counting is unavailable under AddressSanitizer";
+  }
+  Routine r = armRaiseRoutine();
+  r.moreTakes = {test::perform(test::armRaise, 140, 1.75f),
+                 test::perform(test::armRaise, 160, 1.65f, [](float t) { return 0.9f * t; })};
+  const std::vector<Routine> routines{r};
+  GradingStage stage;
+  ASSERT_TRUE(stage.configure(routines, 0));
+  const std::vector<Skeleton> user =
+      test::perform(test::armRaise, 145, 1.70f, [](float t) { return 0.8f * t; });
+  stage.reset();
+  {
+    test::AllocationCounter counter;
+    for (const Skeleton& s : user) stage.push(s);
+    stage.finish();
+    EXPECT_EQ(counter.count(), 0u);
+  }
+  // Every take was graded: the same session against the first alone costs otherwise.
+  const std::vector<Routine> firstOnly{armRaiseRoutine()};
+  GradingStage one;
+  ASSERT_TRUE(one.configure(firstOnly, 0));
+  one.reset();
+  for (const Skeleton& s : user) one.push(s);
+  one.finish();
+  EXPECT_GT(stage.sessionCost(), 0.0f);
+  EXPECT_NE(stage.sessionCost(), one.sessionCost());
 }
 
 }  // namespace

@@ -206,6 +206,31 @@ TEST(Grading, AgainstSeveralTakesTheCostIsTheMeanAndTheScoresTheNearestTakes) {
   EXPECT_FALSE(gradeAgainstTakes({}, user));
 }
 
+// The several-takes rule itself: the session cost and its terms the mean over every take added,
+// the nearest the lowest session cost, a tie kept by the first; add() says when a take is the
+// nearest so far (the caller keeps its joint costs).
+TEST(Grading, TakeCombinerTheMeanOverTheTakesAndTheFirstOfTheNearest) {
+  TakeCombiner none;
+  EXPECT_EQ(none.takes(), 0u);
+  EXPECT_EQ(none.sessionCost(), 0.0f);
+  JointCosts a{}, b{}, c{};
+  a[1] = 3.0f;
+  b[1] = 1.0f;
+  b[2] = 1.0f;
+  c[2] = 2.0f;
+  TakeCombiner takes;
+  EXPECT_TRUE(takes.add(3.0f, a));   // the first is the nearest so far
+  EXPECT_TRUE(takes.add(2.0f, b));   // lower
+  EXPECT_FALSE(takes.add(2.0f, c));  // a tie: the first of them stays
+  EXPECT_FALSE(takes.add(4.0f, a));
+  EXPECT_EQ(takes.takes(), 4u);
+  EXPECT_EQ(takes.nearest(), 1u);
+  EXPECT_FLOAT_EQ(takes.sessionCost(), 11.0f / 4.0f);
+  EXPECT_FLOAT_EQ(takes.rankingCosts()[1], 7.0f / 4.0f);
+  EXPECT_FLOAT_EQ(takes.rankingCosts()[2], 3.0f / 4.0f);
+  EXPECT_EQ(takes.rankingCosts()[3], 0.0f);
+}
+
 // The body's line (mid-ankles to ShoulderCenter) stands for up only with both feet on the floor
 // (body_frame.hpp). A person upright on one leg with the other raised straight forward (a straight
 // leg raise, 1.2 rad): the mid-ankles lie 40 cm forward and up, which tilted the frame by about

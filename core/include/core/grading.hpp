@@ -179,7 +179,7 @@ class Grader {
   std::vector<std::array<std::uint16_t, kJointCount>> holdLength_;
   // The axis sway (kAxisSwayWeight): the expert's, and the session's features and confidences
   // (fixed storage from configure(), the session's first userCapacityFrames) with the scratch
-  // that closedJointCosts() sorts in.
+  // that setRoutine() and closedJointCosts() sort in.
   JointCosts expertSway_{};
   std::array<std::vector<Vec3>, kAxisFeatures.size()> userAxis_;
   std::array<std::vector<float>, kAxisFeatures.size()> userAxisWeight_;
@@ -234,12 +234,30 @@ Result<GradeResult> gradeRecording(std::span<const Skeleton> expert, std::span<c
 
 // Against several takes of the expert: one recording is a noisy template (an expert's own
 // repetitions differ in range and timing as much as a correct user's do), so the user is graded
-// against each take. The session cost (and rankingCosts) is the mean over the takes: the expected
+// against each take. The session cost (and its terms) is the mean over the takes: the expected
 // cost against the expert's way of doing it, where the nearest take rewards a chance match with
 // one demonstration (doc/tuning.md "Several takes of the expert"). The rest (joint costs, limb
 // scores, the live trace) are the nearest take's, the one with the lowest session cost (ties:
-// the first): the demonstration the person is shown against. Every take through
-// gradeRecording(); at least one take.
+// the first): the demonstration the person is shown against.
+// The rule, written once: each take's closed result goes in, in the routine's order, and add()
+// says whether it is the nearest so far (whose joint costs and scores the caller keeps).
+// gradeAgainstTakes() and the loop's grading stage both combine their takes through it. No
+// allocation.
+class TakeCombiner {
+ public:
+  bool add(float sessionCost, const JointCosts& rankingCosts) noexcept;
+  std::size_t takes() const noexcept { return takes_; }
+  std::size_t nearest() const noexcept { return nearest_; }  // from 0; 0 before any take
+  float sessionCost() const noexcept;                         // the mean over the takes
+  JointCosts rankingCosts() const noexcept;                   // the mean per joint
+
+ private:
+  std::size_t takes_ = 0, nearest_ = 0;
+  float nearestCost_ = 0, costSum_ = 0;
+  JointCosts rankingSum_{};
+};
+
+// Every take through gradeRecording(), combined by TakeCombiner; at least one take.
 Result<GradeResult> gradeAgainstTakes(std::span<const std::vector<Skeleton>> takes,
                                       std::span<const Skeleton> user,
                                       const GradingOptions& options = {});

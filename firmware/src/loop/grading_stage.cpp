@@ -103,28 +103,24 @@ void GradingStage::reset() noexcept {
 }
 
 void GradingStage::finish() noexcept {
+  // Against each of the routine's takes, combined by the one rule (TakeCombiner, grading.hpp):
+  // the first through the session's own grader, once (a replay of the session), the further ones
+  // by pushing the kept session through another grader (within the capacity of configure(): no
+  // allocation).
+  TakeCombiner takes;
   JointCosts ranking{};
-  closedD_ = grader_.closedJointCosts(&ranking);  // once: a replay of the session (grading.hpp)
-  closedCost_ = grader_.sessionCostOf(ranking);
-  // The further takes: the whole session again through each (within the capacity of
-  // configure(): no allocation); the session cost is the mean over the takes, the limb scores
-  // the nearest take's (the rule of gradeAgainstTakes).
-  if (sessionFrames_ == pushed_ && !moreTakes_[selected_].empty()) {
-    float nearest = closedCost_, sum = closedCost_;
+  closedD_ = grader_.closedJointCosts(&ranking);
+  takes.add(grader_.sessionCostOf(ranking), ranking);
+  if (sessionFrames_ == pushed_) {
     for (const RoutineFeatures& t : moreTakes_[selected_]) {
       (void)takeGrader_.setRoutine(t.features, nu_[selected_], t.weights, t.noise);
       takeGrader_.setUserNoise(grader_.userNoise());
       for (std::size_t k = 0; k < sessionFrames_; ++k) takeGrader_.push(session_[k]);
       const JointCosts d = takeGrader_.closedJointCosts(&ranking);
-      const float cost = takeGrader_.sessionCostOf(ranking);
-      sum += cost;
-      if (cost < nearest) {
-        nearest = cost;
-        closedD_ = d;
-      }
+      if (takes.add(takeGrader_.sessionCostOf(ranking), ranking)) closedD_ = d;
     }
-    closedCost_ = sum / static_cast<float>(1 + moreTakes_[selected_].size());
   }
+  closedCost_ = takes.sessionCost();
   closed_ = grader_.limbScoresOf(closedD_);
 }
 

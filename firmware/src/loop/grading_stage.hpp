@@ -3,9 +3,9 @@
 // routine's expert features (product features, confidences and noise floor) are made at
 // configure; a session then resets the grader and selects one. The colours are the live scores
 // (open end, forgetting factor; grey until graded); the result is closed at the expert's end by
-// finish(), against each of the routine's takes of the expert (the rule of gradeAgainstTakes: the
-// session cost the mean over the takes, the limb scores the nearest take's, ties the first); the
-// live colours follow the first.
+// finish(), against each of the routine's takes of the expert, combined as gradeAgainstTakes()
+// combines them (TakeCombiner: the session cost the mean over the takes, the limb scores the
+// nearest take's, ties the first); the live colours follow the first.
 // Budget (SPEC §11): full-width IDTW over 5,400 expert frames plus limb scores well under 100 us.
 // \context configure() at start (allocates); the rest from the loop (no allocation).
 
