@@ -138,6 +138,36 @@ TEST(CueRules, ANeckThatFollowsTheLeaningBackIsToldAsTheBack) {
   EXPECT_EQ(cueFor(nod, expert, Joint::Head), "Keep your head level");
 }
 
+// The press's lean as the body tracker reads it: spread along the back, each of its two segments
+// under kMinNamedDegrees, and the head's joint far behind: the back's lean, not the head's. A head
+// tilted on a back that leans less than half of that is the head's.
+TEST(CueRules, ALeanSpreadAlongTheBackIsToldAsTheBackBeforeTheNeck) {
+  Skeleton expert = standing();
+  for (Joint j : {Joint::ElbowLeft, Joint::ElbowRight}) expert[index(j)].y() = 0.70f;
+  const auto leaning = [&](float lowerBack, float upperBack, float neck) {
+    Skeleton user = expert;
+    pitch(user,
+          {Joint::Spine, Joint::ShoulderCenter, Joint::Head, Joint::ShoulderLeft,
+           Joint::ElbowLeft, Joint::WristLeft, Joint::HandLeft, Joint::ShoulderRight,
+           Joint::ElbowRight, Joint::WristRight, Joint::HandRight},
+          Joint::HipCenter, lowerBack);
+    pitch(user,
+          {Joint::ShoulderCenter, Joint::Head, Joint::ShoulderLeft, Joint::ElbowLeft,
+           Joint::WristLeft, Joint::HandLeft, Joint::ShoulderRight, Joint::ElbowRight,
+           Joint::WristRight, Joint::HandRight},
+          Joint::Spine, upperBack - lowerBack);
+    pitch(user, {Joint::Head}, Joint::ShoulderCenter, neck - upperBack);
+    return user;
+  };
+  const Skeleton depthLean = leaning(8, 10.5f, 34);
+  LimbErrors e;
+  limbErrors(depthLean, expert, e);
+  ASSERT_LT(e[0].degrees, kMinNamedDegrees);
+  ASSERT_LT(e[1].degrees, kMinNamedDegrees);
+  EXPECT_EQ(cueFor(depthLean, expert, Joint::Head), "Keep your back straight");
+  EXPECT_EQ(cueFor(leaning(3, 5, 34), expert, Joint::Head), "Keep your head level");
+}
+
 TEST(CueRules, TheHorseStancesNarrowFeetAreToldToStepWider) {
   Skeleton expert = standing();
   shift(expert, {Joint::KneeLeft, Joint::AnkleLeft, Joint::FootLeft}, -0.25f);

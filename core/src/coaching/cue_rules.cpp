@@ -263,10 +263,19 @@ std::size_t limbToName(const LimbErrors& errors, std::size_t worst) noexcept {
   // The head sits on the back: a neck tilted the way the upper back leans, by a visible amount, is
   // the back's fault however much further the head goes (the neck is short, and tracked from
   // depth the head's joint goes back further than the trunk leans: the press's lean at --depth
-  // was told "Keep your head level").
-  constexpr std::size_t kNeck = 2, kUpperBack = 1;
-  if (named == kNeck && errors[kUpperBack].degrees >= kMinNamedDegrees &&
-      errorKind(kUpperBack, errors[kUpperBack]) == errorKind(kNeck, errors[kNeck]))
+  // was told "Keep your head level"). A lean spread along the whole back counts alike: both of
+  // its segments off the neck's way by half that amount each (tracked from depth the press's
+  // lean reads 7-9 degrees at the lower back, 10-12 at the upper back and 33-35 at the neck,
+  // where the skeletons read up to 12, 16-21 and about 20: the upper back's share of the lean
+  // goes into the head's joint).
+  constexpr std::size_t kNeck = 2, kUpperBack = 1, kLowerBack = 0;
+  const CueKind neckKind = errorKind(kNeck, errors[kNeck]);
+  const auto leansWithNeck = [&](std::size_t back, float degrees) {
+    return errors[back].degrees >= degrees && errorKind(back, errors[back]) == neckKind;
+  };
+  if (named == kNeck && (leansWithNeck(kUpperBack, kMinNamedDegrees) ||
+                         (leansWithNeck(kUpperBack, 0.5f * kMinNamedDegrees) &&
+                          leansWithNeck(kLowerBack, 0.5f * kMinNamedDegrees))))
     named = kUpperBack;
   for (std::size_t p = chainParent(named); p != kNoLimb; p = chainParent(p)) {
     if (errors[p].degrees >= enough) named = p;
