@@ -401,6 +401,29 @@ TEST(Coach, PraisesAStepDoneWellAndNotOneWithAnError) {
 
 // A swing shorter than the second a cue waits for, each repetition, or a limb never seen well: no
 // cue can be told, and still the step was not done well: no praise at its end.
+// The press's lean as the body tracker reads it (each back segment under kMinNamedDegrees, the
+// neck 34 degrees back, the neck scoring worst): told as the back once it has lasted.
+TEST(Coach, TellsTheBackForALeanSpreadAlongItThatShowsAtTheNeck) {
+  Session s;
+  for (Joint j : {Joint::ElbowLeft, Joint::ElbowRight}) s.expert[index(j)].y() = 0.70f;
+  s.user = s.expert;
+  pitch(s.user,
+        {Joint::Spine, Joint::ShoulderCenter, Joint::Head, Joint::ShoulderLeft, Joint::ElbowLeft,
+         Joint::WristLeft, Joint::HandLeft, Joint::ShoulderRight, Joint::ElbowRight,
+         Joint::WristRight, Joint::HandRight},
+        Joint::HipCenter, 8);
+  pitch(s.user,
+        {Joint::ShoulderCenter, Joint::Head, Joint::ShoulderLeft, Joint::ElbowLeft,
+         Joint::WristLeft, Joint::HandLeft, Joint::ShoulderRight, Joint::ElbowRight,
+         Joint::WristRight, Joint::HandRight},
+        Joint::Spine, 2.5f);
+  pitch(s.user, {Joint::Head}, Joint::ShoulderCenter, 23.5f);
+  s.live[limbOf(Joint::Head)] = 0.3f;
+  s.frames(60);
+  ASSERT_EQ(s.said.size(), 1u);
+  EXPECT_NE(s.said.front().find("Keep your back straight"), std::string::npos) << s.said.front();
+}
+
 TEST(Coach, DoesNotPraiseAStepWithAnErrorItCouldNotTell) {
   Session s;
   s.withSteps({{0, 299, "one"}, {300, 599, "two"}});
@@ -492,6 +515,16 @@ TEST(Coach, JudgesThePaceOnlyWhereTheExpertMoves) {
   Session waiting;  // the match waiting at a hold's start (frames 90-450)
   const RoutineMotion holdAhead = motionOf(3000, 90, 450, 0);
   EXPECT_FALSE(saidAny(atPace(waiting, holdAhead, 0.2f, 300), "Speed up"));
+  // The match at the expert's pace, then waiting three frames before a hold (from frame 200) for
+  // five seconds: the person is in the hold already.
+  Session beforeHold;
+  const RoutineMotion holdAt200 = motionOf(3000, 200, 450, 0);
+  beforeHold.coach.setRoutine(beforeHold.steps, 3000, {}, &holdAt200);
+  for (int k = 0; k < 250; ++k) {
+    beforeHold.match = std::min<std::size_t>(100 + static_cast<std::size_t>(k), 197) - 1;
+    beforeHold.frames(1);  // frames() adds one
+  }
+  EXPECT_FALSE(saidAny(beforeHold.said, "Speed up")) << beforeHold.said.front();
   // Without the expert's motion nothing is said of the pace.
   Session unknown;
   unknown.coach.setRoutine(unknown.steps, 3000, {});

@@ -61,7 +61,12 @@ Cue Coach::candidate(const CoachFrame& f) noexcept {
   if (worst == kNoLimb) return paceCandidate(f);
   limbErrors(f.user, f.expert, errors_);
   const std::size_t named = limbToName(errors_, worst);
-  if (named == kNoLimb || errors_[named].degrees < kMinNamedDegrees) return c;
+  // The back named for the neck it carries may lean less than kMinNamedDegrees in each of its
+  // segments (cue_rules.hpp): the lean shows at the neck.
+  const bool backForNeck =
+      bodyPartOf(named) == BodyPart::Back && bodyPartOf(worst) == BodyPart::Head;
+  if (named == kNoLimb || errors_[backForNeck ? worst : named].degrees < kMinNamedDegrees)
+    return c;
   // Only while the limb is seen well: a guessed (Inferred) joint's error is the tracker's.
   if (!seenWell(f.user, named)) {
     c.limb = named;  // a candidate that is neither told nor forgotten
@@ -80,10 +85,14 @@ Cue Coach::paceCandidate(const CoachFrame& f) const noexcept {
   if (motion_ == nullptr || matchCount_ < kPaceWindowFrames || frames_ == 0) return c;
   const std::size_t newest = matches_[(matchCount_ - 1) % kPaceWindowFrames];
   const std::size_t oldest = matches_[matchCount_ % kPaceWindowFrames];
-  // The open end waits in the start pose and stops at the routine's end: the middle only.
+  // The open end waits in the start pose and stops at the routine's end: the middle only. It
+  // waits alike just before a hold, where the expert slows into a pose that the hold's frames all
+  // share: the expert must move on for kMargin frames past the newest match too (the vertical
+  // press's match stood at frames 57-59 for over a second before its hold at the top from frame
+  // 61, seen from depth, and a correct person was told "Speed up a little").
   constexpr std::size_t kMargin = 15;
   if (oldest < kMargin || newest + kMargin >= frames_ || newest < oldest) return c;
-  if (!motion_->movesThroughout(oldest, newest)) return c;
+  if (!motion_->movesThroughout(oldest, newest + kMargin)) return c;
   // Off the pace in each half of the window, not only over the whole: a path that waited a
   // second and then went on at the expert's pace (a person who set off after the expert did, or
   // a match held back by a moment's tracking) has a slope under kTooSlowSlope over the window,
