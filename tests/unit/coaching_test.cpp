@@ -422,6 +422,18 @@ TEST(Coach, TellsTheBackForALeanSpreadAlongItThatShowsAtTheNeck) {
   s.frames(60);
   ASSERT_EQ(s.said.size(), 1u);
   EXPECT_NE(s.said.front().find("Keep your back straight"), std::string::npos) << s.said.front();
+  // Upright again for five seconds, then the next lean shows at the neck alone for its first
+  // seconds: the back's lean still, in the cue and in the advice.
+  s.user = s.expert;
+  s.live.fill(0.9f);
+  s.frames(150);
+  s.user = s.expert;
+  pitch(s.user, {Joint::Head}, Joint::ShoulderCenter, 34);
+  s.live[limbOf(Joint::Head)] = 0.3f;
+  s.frames(150);
+  ASSERT_EQ(s.said.size(), 2u);
+  EXPECT_NE(s.said.back().find("Keep your back straight"), std::string::npos) << s.said.back();
+  EXPECT_EQ(s.coach.mainAdvice().text(), "Keep your back straight");
 }
 
 TEST(Coach, DoesNotPraiseAStepWithAnErrorItCouldNotTell) {

@@ -60,7 +60,15 @@ Cue Coach::candidate(const CoachFrame& f) noexcept {
   if (f.nowUs - startUs_ < kWarmUpUs) return c;
   if (worst == kNoLimb) return paceCandidate(f);
   limbErrors(f.user, f.expert, errors_);
-  const std::size_t named = limbToName(errors_, worst);
+  std::size_t named = limbToName(errors_, worst);
+  // The head sits on the back: a neck off the way the upper back was named off earlier in the
+  // session is the back's lean still, where the back reads less at the moment (tracked from
+  // depth, the press's second lean showed at the neck alone in its first second and was told
+  // "Keep your head level" after "Keep your back straight").
+  constexpr std::size_t kUpperBack = 1;
+  if (named < kLimbCount && bodyPartOf(named) == BodyPart::Head &&
+      adviceFrames_[kUpperBack][static_cast<std::size_t>(errorKind(named, errors_[named]))] > 0)
+    named = kUpperBack;
   // The back named for the neck it carries may lean less than kMinNamedDegrees in each of its
   // segments (cue_rules.hpp): the lean shows at the neck.
   const bool backForNeck =
@@ -72,7 +80,9 @@ Cue Coach::candidate(const CoachFrame& f) noexcept {
     c.limb = named;  // a candidate that is neither told nor forgotten
     return c;
   }
-  c.kind = movingWhenStill(f, named) ? CueKind::Moving : errorKind(named, errors_[named]);
+  c.kind = movingWhenStill(f, named) ? CueKind::Moving
+                                      : errorKind(backForNeck ? worst : named,
+                                                  errors_[backForNeck ? worst : named]);
   c.limb = named;
   c.bothSides = mirroredToo(errors_, named, c.kind);
   c.priority = CuePriority::Correction;
