@@ -69,20 +69,20 @@ Cue Coach::candidate(const CoachFrame& f) noexcept {
   if (named < kLimbCount && bodyPartOf(named) == BodyPart::Head &&
       adviceFrames_[kUpperBack][static_cast<std::size_t>(errorKind(named, errors_[named]))] > 0)
     named = kUpperBack;
+  if (named == kNoLimb) return c;
   // The back named for the neck it carries may lean less than kMinNamedDegrees in each of its
-  // segments (cue_rules.hpp): the lean shows at the neck.
-  const bool backForNeck =
-      bodyPartOf(named) == BodyPart::Back && bodyPartOf(worst) == BodyPart::Head;
-  if (named == kNoLimb || errors_[backForNeck ? worst : named].degrees < kMinNamedDegrees)
-    return c;
+  // segments (cue_rules.hpp): then its lean is read at the neck.
+  const bool readAtNeck = bodyPartOf(named) == BodyPart::Back &&
+                          bodyPartOf(worst) == BodyPart::Head &&
+                          errors_[named].degrees < kMinNamedDegrees;
+  const std::size_t shown = readAtNeck ? worst : named;
+  if (errors_[shown].degrees < kMinNamedDegrees) return c;
   // Only while the limb is seen well: a guessed (Inferred) joint's error is the tracker's.
   if (!seenWell(f.user, named)) {
     c.limb = named;  // a candidate that is neither told nor forgotten
     return c;
   }
-  c.kind = movingWhenStill(f, named) ? CueKind::Moving
-                                      : errorKind(backForNeck ? worst : named,
-                                                  errors_[backForNeck ? worst : named]);
+  c.kind = movingWhenStill(f, named) ? CueKind::Moving : errorKind(shown, errors_[shown]);
   c.limb = named;
   c.bothSides = mirroredToo(errors_, named, c.kind);
   c.priority = CuePriority::Correction;

@@ -29,15 +29,18 @@
 //    screen's former hint waited half a second for the same reason);
 //  - the pace (the warping path's slope, expert frames per user frame over kPaceWindowFrames):
 //    "Slow down" above kTooFastSlope, "Speed up a little" below kTooSlowSlope, judged only where
-//    the matches of the whole window lie in a stretch the expert moves throughout
-//    (routine_motion.hpp: in a hold the open end's match waits and then jumps, so its slope
-//    swings between 0 and 2 under a person at the right pace) and in the routine's middle (the
+//    the matches of the whole window lie in a stretch the expert moves throughout, and on for
+//    0.5 s past the newest (routine_motion.hpp: in a hold the open end's match waits and then
+//    jumps, so its slope swings between 0 and 2 under a person at the right pace, and it waits
+//    as well just before a hold) and in the routine's middle (the
 //    open end waits at the start and stops at the end), and only where both halves of the window
 //    are off the pace as well as the whole (a path that waited a second, then went on at the
 //    expert's pace, is a person who set off late: correct virtual people were told "Speed up a
 //    little" for it). The virtual people's tempo is 0.8-1.25
 //    of the expert's with a warp of up to 0.15 of it on top, which a person at their own pace
 //    does: the thresholds lie outside it;
+//  - the head sits on the back: a neck off the way the upper back was named off earlier in the
+//    session is named as the back (tracked from depth a lean shows at the neck first);
 //  - "moving when it should be still": the limb named is one the expert keeps still in this step
 //    (routine_motion.hpp), and its direction spread over at least kMovingDegrees, and at least
 //    its offset from the expert now, in the person's last kMotionWindowFrames: a swing, told as

@@ -16,7 +16,8 @@
 //    forearm, upper arm), the most proximal limb whose own error is at least half the worst's is
 //    named; a hand or foot is named by its forearm or shin (an 8 cm hand's direction is mostly
 //    noise, and a coach speaks of arms and legs), and the neck by the upper back where the back
-//    leans the same way by at least kMinNamedDegrees (the head is carried by the back);
+//    leans the same way by at least kMinNamedDegrees, or both back segments by half of it each
+//    (the head is carried by the back);
 //  - errorKind() and wordCue(): the direction of the error that dominates, and its words.
 // \context any thread; no allocation.
 
