@@ -345,12 +345,16 @@ void ModelFit::fitFoot(Part part, std::size_t knee, std::size_t ankle, std::size
   const Vec3 shin = (a - pose_.joint[knee]).normalized();
   // Standing, the forefoot joint lies 15 degrees under the ankle's horizontal (ankle 0.039 H,
   // forefoot joint about half of it, 0.09 H ahead): 75 degrees from the shin's downward line.
-  const Vec3 neutral = (orthogonalised(pose_.fwd, shin) * 0.966f + shin * 0.259f).normalized();
+  const Vec3 ahead = orthogonalised(pose_.fwd, shin);
+  const Vec3 neutral = (ahead * 0.966f + shin * 0.259f).normalized();
   constexpr float kMostFlexed = -0.259f;   // cos 105 degrees: 30 degrees of flexion
   constexpr float kMostExtended = 0.906f;  // cos 25 degrees: 50 degrees of extension
+  // The foot points ahead of the shin, never behind it (the heel's side): within that range and
+  // turned outwards at most 45 degrees, its share ahead is at least sin 25 cos 45 = 0.3.
+  constexpr float kLeastAhead = 0.25f;
   auto within = [&](const Vec3& d) {
     const float c = d.dot(shin);
-    return c >= kMostFlexed && c <= kMostExtended;
+    return c >= kMostFlexed && c <= kMostExtended && d.dot(ahead) >= kLeastAhead;
   };
   Vec3 dir = r * pose_.localDir[tip];
   if (!(dir.squaredNorm() > 0.5f) || !within(dir)) dir = neutral;
