@@ -1,9 +1,9 @@
 // A knee raised towards the sensor (marching: the thigh level, pointing at the camera, the shin
 // hanging from the knee): the thigh is seen end-on, as the knee's front, and the foot points at the
 // sensor too. The tracker places that leg's knee, ankle and foot within 10 cm of the truth while
-// the knee is up, for people of different sizes, either leg. A foot fitted pointing backwards from
-// the ankle (the heel's way, within the ankle's range against the shin but behind it) was 33 cm
-// off for the taller person.
+// the knee is up, for people of different sizes, either leg, facing the sensor or turned from it. A
+// foot fitted pointing backwards from the ankle (the heel's way, within the ankle's range against
+// the shin but behind it) was 33 cm off for the taller person.
 
 #include <algorithm>
 #include <array>
@@ -46,25 +46,28 @@ TEST(RaisedKnee, TheLegRaisedTowardsTheSensorIsPlacedWithinTenCentimetres) {
       {&leftKneeUp, {{Joint::KneeLeft, Joint::AnkleLeft, Joint::FootLeft}}},
   }};
   for (const auto& [pose, leg] : legs) {
-    for (const BodyShape shape : {BodyShape{1.60f, 0.9f}, BodyShape{1.85f, 1.15f}}) {
-      Scene scene(std::make_shared<PoseOverTime>(pose, shape), sensorAt(0));
-      BodyTracker tracker = makeTracker();
-      // The frames with the knee up (from 1.1 s: the leg at its top, the fit given a few frames).
-      std::array<double, 3> sum{};
-      int n = 0;
-      for (std::uint64_t k = 0; k < 60; ++k) {
-        const Skeleton& s = tracker.track(scene.frame(k), scene.sensor->gravity());
-        if (k < 33) continue;
-        const auto& truth = scene.sensor->truth().sensor;
-        for (std::size_t i = 0; i < 3; ++i) {
-          const std::size_t j = index(leg.joints[i]);
-          sum[i] += static_cast<double>((s.position[j] - truth[j]).norm());
+    for (const float facing : {0.0f, 30.0f, -40.0f}) {
+      for (const BodyShape shape : {BodyShape{1.60f, 0.9f}, BodyShape{1.85f, 1.15f}}) {
+        Scene scene(std::make_shared<PoseOverTime>(pose, shape), sensorAt(facing));
+        BodyTracker tracker = makeTracker();
+        // The frames with the knee up (from 1.1 s: the leg at its top, the fit given a few frames).
+        std::array<double, 3> sum{};
+        int n = 0;
+        for (std::uint64_t k = 0; k < 60; ++k) {
+          const Skeleton& s = tracker.track(scene.frame(k), scene.sensor->gravity());
+          if (k < 33) continue;
+          const auto& truth = scene.sensor->truth().sensor;
+          for (std::size_t i = 0; i < 3; ++i) {
+            const std::size_t j = index(leg.joints[i]);
+            sum[i] += static_cast<double>((s.position[j] - truth[j]).norm());
+          }
+          ++n;
         }
-        ++n;
+        for (std::size_t i = 0; i < 3; ++i)
+          EXPECT_LT(sum[i] / n, 0.10)
+              << jointName(index(leg.joints[i])) << " mean error (m), stature " << shape.stature
+              << ", the sensor " << facing << " degrees";
       }
-      for (std::size_t i = 0; i < 3; ++i)
-        EXPECT_LT(sum[i] / n, 0.10) << jointName(index(leg.joints[i]))
-                                    << " mean error (m), stature " << shape.stature;
     }
   }
 }
