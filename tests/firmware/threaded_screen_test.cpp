@@ -316,6 +316,8 @@ TEST(ThreadedScreen, TheRenderThreadIsANicerBatchThread) {
   int policy = -1, nice = 0;
   errno = 0;
   const int loopNice = ::getpriority(PRIO_PROCESS, static_cast<id_t>(::gettid()));
+  if (loopNice >= 19)
+    GTEST_SKIP() << "the tests run at the lowest priority already (nice 19): no thread can be nicer";
   auto s = ThreadedScreen::start(clock, [&](ThreadedScreen&) -> Result<std::unique_ptr<RenderSide>> {
     policy = ::sched_getscheduler(0);
     nice = ::getpriority(PRIO_PROCESS, static_cast<id_t>(::gettid()));
