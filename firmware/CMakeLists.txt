@@ -60,6 +60,7 @@ target_sources(tandem_firmware PRIVATE
   src/loop/grading_stage.cpp
   src/loop/cue_stage.cpp
   src/loop/repetition_stage.cpp
+  src/loop/repetition_tally.cpp
   src/loop/grading_worker.cpp
   src/loop/calibration_worker.cpp
   src/loop/recording_saver.cpp

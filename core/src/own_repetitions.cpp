@@ -62,7 +62,7 @@ float OwnMotion::matchDistance(std::size_t from, std::size_t at, std::size_t per
   return sum / float(n);
 }
 
-OwnRepeats OwnMotion::repeats() noexcept {
+OwnRepeats OwnMotion::repeats(bool underWay) noexcept {
   const std::size_t n = poses_.size();
   OwnRepeats out;
   if (overflow_ || n < 2 * kOwnMinPeriodFrames) return out;
@@ -107,7 +107,8 @@ OwnRepeats OwnMotion::repeats() noexcept {
   // and a last match whose window the recording cuts short is then not one.
   const bool endsAtRest =
       squaredDifference(poses_.back(), poses_[from]) < kOwnReturnShare * kOwnReturnShare * furthest;
-  out.spanned = static_cast<std::size_t>(float(offset - onset) / float(period) + kOwnRestShare);
+  out.spanned = static_cast<std::size_t>(float(offset - onset) / float(period) +
+                                         (underWay ? 0.0f : kOwnRestShare));
   const std::size_t half = period / 2;
   std::size_t lastCounted = std::numeric_limits<std::size_t>::max(), matches = 0;
   for (std::size_t k = 0; k < lags && matches < reach_.size(); ++k) {
@@ -118,7 +119,7 @@ OwnRepeats OwnMotion::repeats() noexcept {
     if (!smallest) continue;
     if (lastCounted != std::numeric_limits<std::size_t>::max() && k - lastCounted <= half) continue;
     lastCounted = k;
-    if (!endsAtRest && from + k + period > n) continue;
+    if ((underWay || !endsAtRest) && from + k + period > n) continue;
     // How far the matched period goes from the template's first pose.
     float most = 0;
     const std::size_t end = std::min(n, from + k + period);

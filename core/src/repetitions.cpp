@@ -298,9 +298,18 @@ Result<RecordingRepetitions> countRepetitions(const RepetitionModel& model,
   if (!body) return std::unexpected(body.error());
   RepetitionCounter counter;
   counter.configure(model, user.size() / 2 + 1, user.size());
-  for (const Skeleton& s : *body) counter.push(s);
-  counter.finish();
+  OwnMotion tally;  // the live tally's copy of the person's motion
+  tally.configure(user.size());
   RecordingRepetitions out;
+  out.live.reserve(user.size());
+  for (const Skeleton& s : *body) {
+    counter.push(s);
+    tally.push(counter.ownPose());
+    if (counter.frames() % kLiveTallyFrames == 0)
+      counter.settle(reconciledCount(model, counter.expertCount(), tally.repeats(true), true));
+    out.live.push_back(counter.count());
+  }
+  counter.finish();
   out.count = counter.count();
   out.repetitions.assign(counter.repetitions().begin(), counter.repetitions().end());
   out.meanRange = counter.meanRange();
@@ -320,7 +329,8 @@ void RepetitionCounter::configure(const RepetitionModel& model, std::size_t maxR
 void RepetitionCounter::reset() noexcept {
   recorded_.clear();
   start_ = last_ = zeroJoints();
-  frame_ = count_ = phasesDone_ = nextPhase_ = repFirst_ = halves_ = 0;
+  frame_ = count_ = sure_ = phasesDone_ = nextPhase_ = repFirst_ = halves_ = 0;
+  ownPose_ = zeroJoints();
   away_ = false;
   peak_.fill(0);
   peakReach_ = 0;
@@ -341,12 +351,10 @@ void RepetitionCounter::push(const Skeleton& s) noexcept {
   JointDirections f;
   productFeatures(s, f, weights_, frame_ > 0 ? &last_ : nullptr);
   last_ = f;
-  if (ownFrames_ > 0) {
-    JointDirections pose = zeroJoints();
-    for (std::size_t i = 0; i < kJointCount; ++i)
-      if (counted(i)) pose[i] = f[i];
-    own_.push(pose);
-  }
+  ownPose_ = zeroJoints();
+  for (std::size_t i = 0; i < kJointCount; ++i)
+    if (counted(i)) ownPose_[i] = f[i];
+  if (ownFrames_ > 0) own_.push(ownPose_);
   smoothed_ = smoother_.push(motionAngles(s));
   const MotionAngles& smoothed = smoothed_;
   extent_.add(smoothed);
@@ -474,19 +482,28 @@ bool RepetitionCounter::closeUnderWayAtStart() noexcept {
 
 bool RepetitionCounter::finish(bool countUnderWay) noexcept {
   const bool closed = closeAtEnd(countUnderWay);
-  if (ownFrames_ > 0) {
-    const OwnRepeats own = own_.repeats();
-    // The person's own motion repeats, and the expert's count agrees with neither of its
-    // counts: the person's (the larger, as the expert's count misses, rarely adds).
-    const std::size_t more = std::max(own.count, own.spanned);
-    if (own.period > 0 && count_ != own.count && count_ != own.spanned && count_ < more)
-      count_ = more;
-    // Whoever went as far as kCountedProgress of the expert's furthest, in their own way, did
-    // at least one.
-    const float expertFurthest = model_->returnDistance / kExpertReturnShare;
-    if (count_ == 0 && own.furthest >= kCountedProgress * expertFurthest) count_ = 1;
-  }
+  if (ownFrames_ > 0) count_ = reconciledCount(*model_, count_, own_.repeats());
+  count_ = std::max(count_, sure_);
   return closed;
+}
+
+std::size_t reconciledCount(const RepetitionModel& model, std::size_t count,
+                            const OwnRepeats& own, bool underWay) noexcept {
+  // Only motion that went as far as kCountedProgress of the expert's furthest, in the person's
+  // own way, is a repetition: a person standing still repeats their jitter.
+  const float expertFurthest = model.returnDistance / kExpertReturnShare;
+  if (own.furthest < kCountedProgress * expertFurthest) return count;
+  // The person's own motion repeats, and the expert's count agrees with neither of its counts:
+  // the person's (the larger, as the expert's count misses, rarely adds).
+  // While the session runs, only where both of them agree (a period under way is matched or
+  // spanned a moment before it is the other).
+  const std::size_t more = std::max(own.count, own.spanned);
+  if (own.period > 0 && count != own.count && count != own.spanned && count < more &&
+      (!underWay || own.count == own.spanned))
+    count = more;
+  // Whoever went that far did at least one, once the session is over (while it runs, they may
+  // be on their way out).
+  return underWay ? count : std::max<std::size_t>(count, 1);
 }
 
 bool RepetitionCounter::closeAtEnd(bool countUnderWay) noexcept {

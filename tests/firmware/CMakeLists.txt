@@ -10,7 +10,7 @@ tandem_test(test_commands firmware
   LIBS tandem_run_command tandem_test_support)
 
 tandem_test(test_real_data data
-  SOURCES real_data_test.cpp real_view_angle_test.cpp
+  SOURCES real_data_test.cpp real_view_angle_test.cpp live_count_data_test.cpp
   LIBS tandem_firmware
   ENVIRONMENT "TANDEM_SHARED_DATA=${TANDEM_SHARED_DATA}")
 target_include_directories(test_real_data PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src)
@@ -101,7 +101,7 @@ target_include_directories(test_kiosk_screen PRIVATE ${PROJECT_SOURCE_DIR}/firmw
 # The loop's workers and their handoffs (calibration, grading); label workers, which the tsan
 # test preset runs under ThreadSanitizer with the usb tier.
 tandem_test(test_loop_workers workers
-  SOURCES loop_workers_test.cpp
+  SOURCES loop_workers_test.cpp repetition_tally_test.cpp
   LIBS tandem_firmware)
 target_include_directories(test_loop_workers PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src)
 # The screen drawn on a render thread: the hand-over and its answer (workers: under TSan too).

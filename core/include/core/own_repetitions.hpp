@@ -63,7 +63,10 @@ class OwnMotion {
   void reset() noexcept;
   // One pose: the limb directions that count (the others zero).
   void push(const JointDirections& pose) noexcept;
-  OwnRepeats repeats() noexcept;
+  // underWay: the motion may go on (a live tally of a session still running): a repetition
+  // is one whose whole period is in, matched or spanned (no kOwnRestShare allowance, no last
+  // match cut short by the end: the person is still under way).
+  OwnRepeats repeats(bool underWay = false) noexcept;
 
  private:
   float variance() const noexcept;

@@ -120,9 +120,26 @@ Result<BodyFrame> startBodyFrame(std::span<const Skeleton> frames);
 // The expert's repetitions, their axes and targets, from the routine's frames (body frame).
 Result<RepetitionModel> findRepetitions(std::span<const Skeleton> expertInBodyFrame);
 
-// A whole recording's repetitions (its body frame from its start, startBodyFrame()).
+// The count at a session's end (RepetitionCounter::finish()): the expert's count, or, where the
+// person went as far as kCountedProgress of the expert's furthest in their own way, the
+// person's own where their motion repeats and the expert's agrees with neither of its counts and
+// is below them (the expert's count misses, it rarely adds), and at least one.
+// underWay: the session runs on (a live tally, with own from OwnMotion::repeats(true)): no
+// floor of one, as the person may be on their way out.
+std::size_t reconciledCount(const RepetitionModel& model, std::size_t expertCount,
+                            const OwnRepeats& own, bool underWay = false) noexcept;
+
+// The live count is tallied this often (once a second): the count the session would end with
+// were it to end then (reconciledCount() on the frames so far, of the person's own periods only
+// the whole ones: OwnMotion::repeats(underWay)), which the shown count never falls below and
+// the final count never falls below either.
+inline constexpr std::size_t kLiveTallyFrames = 30;
+
+// A whole recording's repetitions (its body frame from its start, startBodyFrame()), tallied
+// every kLiveTallyFrames as the box does while the session runs.
 struct RecordingRepetitions {
   std::size_t count = 0;
+  std::vector<std::size_t> live;  // per frame, the count shown then (finish() not yet)
   std::vector<RepetitionRange> repetitions;
   MotionAngles meanRange{};
 };
@@ -144,11 +161,22 @@ class RepetitionCounter {
   // (on its way back to the start pose when the recording stops) counts.
   // countUnderWay: any excursion under way counts (the expert's recording, whole by definition).
   // Then, where the person's own motion repeats more often than the expert's excursions were
-  // counted (own_repetitions.hpp), the count is their own (those repetitions have no range).
-  // True when it closed one.
+  // counted (own_repetitions.hpp), the count is their own (those repetitions have no range):
+  // reconciledCount(), and never below what settle() made sure of. True when it closed one.
   bool finish(bool countUnderWay = false) noexcept;
+  // A count made sure while the session runs (a live tally, reconciledCount() on the frames so
+  // far): count() is never below it from now on, nor is the count finish() gives.
+  void settle(std::size_t sure) noexcept { sure_ = sure > sure_ ? sure : sure_; }
 
-  std::size_t count() const noexcept { return count_; }
+  // The count so far: the expert's excursions counted, or what settle() made sure of if more.
+  std::size_t count() const noexcept { return count_ > sure_ ? count_ : sure_; }
+  // The excursions counted against the expert's alone (before finish(); after it, the count).
+  std::size_t expertCount() const noexcept { return count_; }
+  // The last frame's pose as the person's own motion reads it (the counted limbs; the others
+  // zero): what a live tally is fed.
+  const JointDirections& ownPose() const noexcept { return ownPose_; }
+  // Frames pushed since configure() or reset().
+  std::size_t frames() const noexcept { return frame_; }
   // Excursions left uncounted as half repetitions.
   std::size_t halves() const noexcept { return halves_; }
   std::span<const RepetitionRange> repetitions() const noexcept {
@@ -169,6 +197,8 @@ class RepetitionCounter {
   std::vector<RepetitionRange> recorded_;  // capacity from configure()
   JointDirections start_{}, last_{};
   JointWeights weights_{};
+  std::size_t sure_ = 0;
+  JointDirections ownPose_{};
   std::size_t frame_ = 0, count_ = 0, phasesDone_ = 0, nextPhase_ = 0, repFirst_ = 0, halves_ = 0;
   bool away_ = false;  // in an excursion that has passed kCountedProgress
   bool mirror_ = false;  // the repetition under way is the expert's mirrored

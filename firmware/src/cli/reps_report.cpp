@@ -122,6 +122,15 @@ bool printRepeatedRecordings(const std::vector<eval::SequenceCount>& seqs, bool 
                 100 * byK[k][1].share());
   std::printf("all        %8zu/%-4zu %6.1f %% %8zu/%-4zu %6.1f %%\n", total[0].right, total[0].all,
               100 * total[0].share(), total[1].right, total[1].all, 100 * total[1].share());
+  // The live count behind the final one when the last file ended (never ahead of it): by the
+  // last repetition, which is sure only as it ends, and by more.
+  std::array<std::size_t, 2> behind{}, behindMore{};
+  for (const auto& s : seqs) {
+    behind[chosenOn(s.subject) ? 0 : 1] += s.liveAtEnd < s.counted;
+    behindMore[chosenOn(s.subject) ? 0 : 1] += s.liveAtEnd + 1 < s.counted;
+  }
+  std::printf("live count behind the final at the end %7zu %23zu\n", behind[0], behind[1]);
+  std::printf("  by more than one %27zu %23zu\n", behindMore[0], behindMore[1]);
   // Where the count went wrong: by how much, per movement (a join between files counted as a
   // repetition, a repetition split by a hold, or the expert's one cycle found as two).
   std::map<std::string, std::map<long, std::size_t>> off;

@@ -234,7 +234,7 @@ Result<std::vector<SequenceCount>> evaluateRepeatedRecordings(const std::string&
               played[t].timestampUs = std::int64_t(t) * kRoutineFramePeriodUs;
             auto counted = countRepetitions(*model, played);
             if (!counted) return std::unexpected(counted.error());
-            out.push_back({movement, subject, correct, k, counted->count});
+            out.push_back({movement, subject, correct, k, counted->count, counted->live.back()});
           }
         }
       }

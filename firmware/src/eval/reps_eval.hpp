@@ -42,6 +42,7 @@ struct SequenceCount {
   int subject = 0;
   bool correct = true;
   std::size_t truth = 0, counted = 0;
+  std::size_t liveAtEnd = 0;  // the live count as the last file ended
 };
 
 // dir: the folder of mXX/{correct,incorrect}; k = 1..maxRepetitions files per sequence.

@@ -17,11 +17,19 @@ void RepetitionStage::configure(std::span<const Routine> routines) {
   counters_.resize(routines.size());
   for (std::size_t k = 0; k < routines.size(); ++k)
     if (models_[k]) counters_[k].configure(*models_[k], kRangesKept);
+  tally_.configure(kOwnMotionFrames);
   selected_ = 0;
 }
 
 void RepetitionStage::onFrame(FrameContext& frame, LoopContext&) noexcept {
-  if (inSession_ && frame.graded && counting()) counters_[selected_].push(*frame.user);
+  if (!inSession_ || !counting()) return;
+  RepetitionCounter& counter = counters_[selected_];
+  if (frame.graded) {
+    counter.push(*frame.user);
+    tally_.push(counter.ownPose());
+    if (counter.frames() % kLiveTallyFrames == 0) tally_.offer(*model(), counter.expertCount());
+  }
+  if (const auto sure = tally_.take()) counter.settle(*sure);
 }
 
 void RepetitionStage::onActions(kiosk::Actions a, std::int64_t, LoopContext& loop) noexcept {
@@ -31,14 +39,19 @@ void RepetitionStage::onActions(kiosk::Actions a, std::int64_t, LoopContext& loo
   if (a.has(Action::BeginSession)) {
     inSession_ = true;
     if (counting()) counters_[selected_].reset();
+    tally_.begin();
   }
   // EndSession: closing(), called by the grading stage before it hands the close over.
-  if (a.has(Action::AbandonSession)) inSession_ = false;
+  if (a.has(Action::AbandonSession)) {
+    inSession_ = false;
+    tally_.end();
+  }
 }
 
 void RepetitionStage::closing() noexcept {
   if (!inSession_) return;
   inSession_ = false;
+  tally_.end();
   countAtEnd_ = counted();
   closingRoutine_ = selected_;
   closing_ = true;

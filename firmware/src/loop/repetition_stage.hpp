@@ -1,6 +1,9 @@
 #pragma once
 // Repetitions counted live (SPEC §8, §7.2; core/repetitions.hpp): each graded frame of the user,
-// in the body frame, counted against the routine's expert, for the session screen's "3 of 10";
+// in the body frame, counted against the routine's expert, for the session screen's "3 of 10",
+// which once a second also catches up with the person's own repetitions made sure by the tally
+// off the loop (repetition_tally.hpp; the count shown never goes down, and the session's final
+// count is never below it);
 // at the session's end the count and the mean range of motion per worked angle against the
 // expert's go into the session's outcome, which the result screen shows and the database keeps.
 // A routine whose expert does not repeat a movement counts nothing (the screens say nothing).
@@ -18,6 +21,7 @@
 #include "core/repetitions.hpp"
 #include "core/routine.hpp"
 #include "loop/grading_worker.hpp"
+#include "loop/repetition_tally.hpp"
 #include "loop/stage.hpp"
 
 namespace tandem::loop {
@@ -57,6 +61,7 @@ class RepetitionStage final : public PipelineStage, public SessionCloser {
 
   std::vector<std::optional<RepetitionModel>> models_;  // per routine; none: no repetitions
   std::vector<RepetitionCounter> counters_;             // per routine, each on its model
+  RepetitionTally tally_;                               // the session's own motion, off the loop
   std::size_t selected_ = 0;
   bool inSession_ = false;
   // From a session's end until closed(): the counter closing_ is the worker's (closingRoutine_
