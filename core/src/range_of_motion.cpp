@@ -81,7 +81,7 @@ MotionAngles motionAngles(const Skeleton& s) noexcept {
   const float across = shoulders.dot(kRight), ahead = shoulders.dot(kForward);
   set(MotionAngle::TrunkRotation,
       !seen({Joint::ShoulderLeft, Joint::ShoulderRight}) ||
-              std::hypot(across, ahead) < kPlaneShare * shoulders.norm()
+              std::hypot(across, ahead) < kShoulderLinePlaneShare * shoulders.norm()
           ? kUndefined
           : std::atan2(ahead, across) * kDegrees);
   return out;

@@ -207,6 +207,31 @@ TEST(Repetitions, AnAngleFromAJointTheSensorDidNotSeeIsUndefined) {
   EXPECT_TRUE(std::isnan(motionAngles(s)[static_cast<std::size_t>(MotionAngle::ShoulderFlexionLeft)]));
 }
 
+TEST(Repetitions, AnArmRaisedForwardOutOfTheFrontalPlaneHasNoAbduction) {
+  // The left upper arm raised 60 degrees from straight down, turned from the side towards the
+  // front: 45 degrees forward, 0.79 of it lies in the frontal plane and its abduction is an
+  // angle; 75 degrees forward (a horse mane's arm), 0.55, under kPlaneShare: none, where the
+  // old share (0.5) still gave one, whose error grows as 1 / cos of the arm's turn out of it.
+  const auto abduction = static_cast<std::size_t>(MotionAngle::ShoulderAbductionLeft);
+  auto raised = [](double forwardDeg) {
+    Skeleton s;
+    for (std::size_t j = 0; j < kJointCount; ++j) {
+      s.position[j] = Vec3::Zero();
+      s.state[j] = TrackingState::Tracked;
+    }
+    const double lift = 60.0 * std::numbers::pi / 180.0, turn = forwardDeg * std::numbers::pi / 180.0;
+    const Vec3 arm(-float(std::sin(lift) * std::cos(turn)), -float(std::cos(lift)),
+                   -float(std::sin(lift) * std::sin(turn)));
+    s.position[index(Joint::ShoulderLeft)] = Vec3(-0.2f, 1.4f, 0.0f);
+    s.position[index(Joint::ElbowLeft)] = s.position[index(Joint::ShoulderLeft)] + 0.3f * arm;
+    s.position[index(Joint::WristLeft)] = s.position[index(Joint::ElbowLeft)] + 0.25f * arm;
+    return motionAngles(s);
+  };
+  EXPECT_NEAR(raised(0)[abduction], 60.0f, 0.1f);
+  EXPECT_FALSE(std::isnan(raised(45)[abduction]));
+  EXPECT_TRUE(std::isnan(raised(75)[abduction]));
+}
+
 TEST(Repetitions, SmoothingKeepsARepetitionsTurningPoints) {
   // A curl's elbow, 90 degrees over a 3 s cycle, from straight to flexed and back: the median
   // and the mean after it leave its range within a degree and a half.

@@ -54,9 +54,13 @@ std::optional<std::size_t> motionAngleByName(std::string_view name);
 // Per angle, degrees; NaN where the angle is undefined in that frame.
 using MotionAngles = std::array<float, kMotionAngleCount>;
 
-// Below this share of its length in a plane, a limb's angle in that plane is undefined (60
-// degrees out of the plane: the angle's error then grows as 1 / cos of that).
-inline constexpr float kPlaneShare = 0.5f;
+// Below this share of its length in a plane, a limb's angle in that plane is undefined (53
+// degrees out of the plane: the angle's error grows as 1 / cos of that, and an arm raised
+// forward beyond it has no abduction; doc/tuning.md "Range of motion").
+inline constexpr float kPlaneShare = 0.6f;
+// The shoulder line's share in the horizontal plane below which the trunk has no rotation (60
+// degrees of sideways tilt: a lean that steep is not a turn).
+inline constexpr float kShoulderLinePlaneShare = 0.5f;
 inline constexpr float kHipExtensionLimit = 35.0f;  // degrees behind straight down
 
 MotionAngles motionAngles(const Skeleton& inBodyFrame) noexcept;
