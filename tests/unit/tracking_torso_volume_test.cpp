@@ -1,7 +1,8 @@
 // A limb's joint inside the torso past its midline (core/tracking/torso_volume.hpp): the right
 // elbow laid onto the left half of the chest is caught; an elbow at its own side or behind the
 // torso, a hand in front of the chest across the midline, a joint inside the torso's own half, the
-// legs under it and the head and hands above it are not.
+// legs under it and the head and hands above it are not. A limb's joint inside the head (an arm
+// folded up onto it) is caught; a hand on the head's surface, an elbow beside it, are not.
 
 #include <gtest/gtest.h>
 
@@ -60,6 +61,40 @@ TEST(TorsoVolume, JointsWhereALimbCanLieAreNot) {
   // The trunk's own joints lie inside it.
   EXPECT_FALSE(s.inside(Joint::Spine, s.at(0.0f, 0.2f, 0.0f)));
   EXPECT_FALSE(s.inside(Joint::ShoulderRight, s.at(0.1f, 0.5f, 0.0f)));
+}
+
+TEST(HeadVolume, AnArmFoldedOntoTheHeadIsCaught) {
+  StandingPose s;
+  const Vec3 head = s.at(0.0f, 0.75f, 0.0f);
+  s.pose.joint[index(Joint::Head)] = head;
+  auto inside = [&](Joint j, const Vec3& p) {
+    s.pose.joint[index(j)] = p;
+    return insideHead(s.pose, s.m, j);
+  };
+  // A wrist at the head's centre, a hand half a radius in front of it.
+  EXPECT_TRUE(inside(Joint::WristRight, head));
+  EXPECT_TRUE(inside(Joint::HandLeft, head + s.pose.fwd * (0.5f * s.m.head)));
+  // An elbow whose own surface reaches into the head.
+  EXPECT_TRUE(
+      inside(Joint::ElbowRight, head - s.pose.left * (s.m.head + 0.5f * s.m.upperArmRadius)));
+}
+
+TEST(HeadVolume, LimbsAtTheHeadButOutsideItAreNot) {
+  StandingPose s;
+  const Vec3 head = s.at(0.0f, 0.75f, 0.0f);
+  s.pose.joint[index(Joint::Head)] = head;
+  auto inside = [&](Joint j, const Vec3& p) {
+    s.pose.joint[index(j)] = p;
+    return insideHead(s.pose, s.m, j);
+  };
+  // A hand resting on the top of the head (its centre a hand's thickness above the skull).
+  EXPECT_FALSE(inside(Joint::HandRight, head + s.pose.up * (s.m.head + 0.03f)));
+  // An elbow raised beside the head (a press at its top), its surface clear of the head.
+  EXPECT_FALSE(
+      inside(Joint::ElbowLeft, head + s.pose.left * (s.m.head + 1.5f * s.m.upperArmRadius)));
+  // The trunk's joints and the head itself are not limbs.
+  EXPECT_FALSE(inside(Joint::ShoulderCenter, head));
+  EXPECT_FALSE(inside(Joint::Head, head));
 }
 
 }  // namespace

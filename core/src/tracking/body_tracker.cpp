@@ -190,7 +190,8 @@ void BodyTracker::decideStates() noexcept {
     const auto ev = view_.evidence(pose.joint[j], model.jointDepth(j), kJointParts[j],
                                    kJointParts[j] & kLegOverlap, seg_, reach, config_.agreement);
     const bool shown = !cut[j] && ev.agree >= 2 && ev.agree >= ev.disagree + ev.covered &&
-                       !insideTorsoPastMidline(pose, model, static_cast<J>(j));
+                       !insideTorsoPastMidline(pose, model, static_cast<J>(j)) &&
+                       !insideHead(pose, model, static_cast<J>(j));
     out_.state[j] = supported[j] && shown ? TrackingState::Tracked : TrackingState::Inferred;
     out_.position[j] =
         Vec3(-reported[j].x(), -reported[j].y(), reported[j].z());  // camera -> skeleton space

@@ -3,7 +3,8 @@
 // left half of the chest): no arm or leg lies there, so the fit has laid the limb onto the torso's
 // surface, which then agrees with the depth as well as the torso itself does. The sensor does not
 // see that joint (SPEC §4: a guessed joint is never reported Tracked). The torso is the model's
-// elliptic cylinder (body_model.hpp, with BodyModel::torsoLean's forward lean).
+// elliptic cylinder (body_model.hpp, with BodyModel::torsoLean's forward lean). Likewise a limb's
+// joint inside the head's sphere.
 // \context Pure functions; they allocate nothing.
 
 #include "core/skeleton.hpp"
@@ -44,12 +45,24 @@ inline bool insideTorsoPastMidline(const BodyPose& pose, const BodyModel& m, Joi
   if (side == 0) return false;
   const float reach =
       joint == Joint::ElbowLeft || joint == Joint::ElbowRight ? m.upperArmRadius : 0.0f;
-  const Vec3 q = pose.joint[index(joint)] - (pose.joint[index(Joint::HipCenter)] - pose.up * m.hipDrop);
+  const Vec3 q =
+      pose.joint[index(joint)] - (pose.joint[index(Joint::HipCenter)] - pose.up * m.hipDrop);
   const float along = q.dot(pose.up);
   if (along < 0 || along > m.partLength(Part::Torso)) return false;
   const float l = q.dot(pose.left), f = q.dot(pose.fwd) - m.torsoLean * along;
   const float el = l / (m.torsoHalfWidth + reach), ef = f / (m.torsoHalfDepth + reach);
   return side * l < 0 && el * el + ef * ef < 1.0f;
+}
+
+// A limb's joint fitted inside the head (the model's sphere): the fit has folded the arm up onto
+// the head, whose surface then agrees with the depth; no limb lies there, so the sensor does not
+// see that joint. The elbow counts from where its own surface touches the head, as at the torso.
+inline bool insideHead(const BodyPose& pose, const BodyModel& m, Joint joint) {
+  if (limbSide(joint) == 0) return false;
+  const float reach =
+      joint == Joint::ElbowLeft || joint == Joint::ElbowRight ? m.upperArmRadius : 0.0f;
+  const float r = m.head + reach;
+  return (pose.joint[index(joint)] - pose.joint[index(Joint::Head)]).squaredNorm() < r * r;
 }
 
 }  // namespace tandem::tracking
