@@ -31,6 +31,14 @@ float fromDown(const Vec3& v, const Vec3& toward) {
   return std::atan2(a, d) * kDegrees;
 }
 
+// An arm's fromDown(), continuous through overhead: an arm raised past straight up (a press's
+// top) goes on to 190 degrees rather than jumping to -170, which made a range of nearly 360.
+// Behind the body and above the shoulder (below -90) is no arm's pose, so the cut lies there.
+float armFromDown(const Vec3& v, const Vec3& toward) {
+  const float a = fromDown(v, toward);
+  return a < -90.0f ? a + 360.0f : a;
+}
+
 }  // namespace
 
 std::optional<std::size_t> motionAngleByName(std::string_view name) {
@@ -66,9 +74,9 @@ MotionAngles motionAngles(const Skeleton& s) noexcept {
     set(left ? MotionAngle::KneeFlexionLeft : MotionAngle::KneeFlexionRight,
         leg && seen({an}) ? between(thigh, bone(s, kn, an)) : kUndefined);
     set(left ? MotionAngle::ShoulderFlexionLeft : MotionAngle::ShoulderFlexionRight,
-        arm ? fromDown(upperArm, kForward) : kUndefined);
+        arm ? armFromDown(upperArm, kForward) : kUndefined);
     set(left ? MotionAngle::ShoulderAbductionLeft : MotionAngle::ShoulderAbductionRight,
-        arm ? fromDown(upperArm, side * kRight) : kUndefined);
+        arm ? armFromDown(upperArm, side * kRight) : kUndefined);
     const float hip = fromDown(thigh, kForward);
     set(left ? MotionAngle::HipFlexionLeft : MotionAngle::HipFlexionRight,
         !leg || hip < -kHipExtensionLimit ? kUndefined : hip);

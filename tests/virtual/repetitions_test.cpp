@@ -232,6 +232,33 @@ TEST(Repetitions, AnArmRaisedForwardOutOfTheFrontalPlaneHasNoAbduction) {
   EXPECT_TRUE(std::isnan(raised(75)[abduction]));
 }
 
+TEST(Repetitions, AnArmRaisedPastOverheadHasARangeNotAFullTurn) {
+  // The right upper arm swept forward from straight down, through overhead, to 10 degrees past
+  // it (a press's top): its flexion runs 0 -> 190 degrees and the sweep's range is 190, where
+  // the angle that jumped from +180 to -180 at the top gave a range of nearly 360.
+  const auto flexion = static_cast<std::size_t>(MotionAngle::ShoulderFlexionRight);
+  AngleExtent extent;
+  float top = 0;
+  for (int deg = 0; deg <= 190; deg += 5) {
+    Skeleton s;
+    for (std::size_t j = 0; j < kJointCount; ++j) {
+      s.position[j] = Vec3::Zero();
+      s.state[j] = TrackingState::Tracked;
+    }
+    const double r = deg * std::numbers::pi / 180.0;
+    // The body frame faces -z: forward is -z, up is +y.
+    const Vec3 arm(0.0f, -float(std::cos(r)), -float(std::sin(r)));
+    s.position[index(Joint::ShoulderRight)] = Vec3(0.2f, 1.4f, 0.0f);
+    s.position[index(Joint::ElbowRight)] = s.position[index(Joint::ShoulderRight)] + 0.3f * arm;
+    s.position[index(Joint::WristRight)] = s.position[index(Joint::ElbowRight)] + 0.25f * arm;
+    const MotionAngles a = motionAngles(s);
+    top = a[flexion];
+    extent.add(a);
+  }
+  EXPECT_NEAR(top, 190.0f, 0.1f);
+  EXPECT_NEAR(extent.ranges()[flexion], 190.0f, 0.1f);
+}
+
 TEST(Repetitions, SmoothingKeepsARepetitionsTurningPoints) {
   // A curl's elbow, 90 degrees over a 3 s cycle, from straight to flexed and back: the median
   // and the mean after it leave its range within a degree and a half.
