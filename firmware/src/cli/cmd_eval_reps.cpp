@@ -1,4 +1,4 @@
-// tandem eval reps [--json] [--people N] [--depth] [--recordings DIR]
+// tandem eval reps [--json] [--people N] [--exercise NAME] [--depth] [--recordings DIR]
 // The repetition evaluation (SPEC §13; eval/reps_eval.hpp):
 //  - default: virtual people, each exercise correct and with its mistake, whole performances of
 //    two to four repetitions against a virtual expert's two: the count against the truth, and the
@@ -21,11 +21,12 @@ namespace tandem::cli {
 
 int runEvalReps(std::span<const std::string_view> argv) {
   CommandLine line("eval reps", "Repetitions and range of motion against the truth.");
-  std::optional<std::string> recordingsDir;
+  std::optional<std::string> recordingsDir, exercise;
   std::optional<long long> people;
   bool json = false, depth = false;
   line.flag("json", json, "print JSON")
       .flag("depth", depth, "the sensors' depth images through the tracker, not their skeletons")
+      .value("exercise", "NAME", exercise, "that virtual exercise alone (default: all of them)")
       .whole("people", "N", people, "virtual people per exercise, 2-12 (default 5)", 2, 12)
       .value("recordings", "DIR",
              recordingsDir, "one-repetition files (mXX/{correct,incorrect}/mXX_sYY_eZZ.txt) played "
@@ -41,7 +42,8 @@ int runEvalReps(std::span<const std::string_view> argv) {
     return printRepeatedRecordings(*seqs, json) ? kExitOk : kExitFailure;
   }
   auto groups =
-      eval::evaluateVirtualRepetitions(static_cast<std::size_t>(people.value_or(5)), depth);
+      eval::evaluateVirtualRepetitions(static_cast<std::size_t>(people.value_or(5)), depth,
+                                       exercise.value_or(""));
   if (!groups) {
     std::fprintf(stderr, "tandem eval reps: %s\n", groups.error().message.c_str());
     return kExitFailure;

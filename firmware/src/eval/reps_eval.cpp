@@ -118,11 +118,15 @@ Result<VirtualRecording> perform(Exercise e, bool mistake, const PersonVariation
 
 }  // namespace
 
-Result<std::vector<VirtualRepGroup>> evaluateVirtualRepetitions(std::size_t people, bool depth) {
+Result<std::vector<VirtualRepGroup>> evaluateVirtualRepetitions(std::size_t people, bool depth,
+                                                                std::string_view only) {
+  if (!only.empty() && !exerciseByName(only))
+    return fail(ErrorCode::InvalidArgument, "unknown exercise '" + std::string(only) + "'");
   std::vector<VirtualRepGroup> groups;
   PersonVariation expertPerson = PersonVariation::fromSeed(1);
   expertPerson.shape.stature = 1.80f;
   for (Exercise e : kExercises) {
+    if (!only.empty() && exerciseName(e) != only) continue;
     VirtualRepGroup g;
     g.exercise = std::string(exerciseName(e));
     auto expert = perform(e, false, expertPerson, 2, 1, depth);

@@ -10,6 +10,7 @@
 //    repetitions, counted against one repetition of another person.
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/repetitions.hpp"
@@ -33,9 +34,11 @@ struct VirtualRepGroup {
   std::size_t uncalibrated = 0;  // performances whose calibration was refused (true placement used)
 };
 
-// people: virtual people per exercise, each correct and mistaken.
+// people: virtual people per exercise, each correct and mistaken; only: that exercise alone
+// (its name, as `tandem simulate --list` gives it; empty: all of them).
 Result<std::vector<VirtualRepGroup>> evaluateVirtualRepetitions(std::size_t people,
-                                                                bool depth = false);
+                                                                bool depth = false,
+                                                                std::string_view only = {});
 
 struct SequenceCount {
   std::string movement;
