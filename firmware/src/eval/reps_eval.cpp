@@ -158,7 +158,9 @@ Result<std::vector<VirtualRepGroup>> evaluateVirtualRepetitions(std::size_t peop
         c.counted = counted->count;
         c.worstError.fill(std::nanf(""));
         c.meanError.fill(std::nanf(""));
-        if (c.truth == c.counted && c.truth > 0) {
+        // A repetition the person's own motion counted has no range (repetitions.hpp): only a
+        // count whose every repetition has one is compared, repetition by repetition.
+        if (c.truth == c.counted && c.truth > 0 && counted->repetitions.size() == c.truth) {
           for (std::size_t a = 0; a < kMotionAngleCount; ++a) {
             float worst = 0, sum = 0;
             for (std::size_t r = 0; r < c.truth; ++r) {
