@@ -33,10 +33,12 @@ float fromDown(const Vec3& v, const Vec3& toward) {
 
 // An arm's fromDown(), continuous through overhead: an arm raised past straight up (a press's
 // top) goes on to 190 degrees rather than jumping to -170, which made a range of nearly 360.
-// Behind the body and above the shoulder (below -90) is no arm's pose, so the cut lies there.
+// The cut lies at -135, between the furthest an arm goes the other way (extension behind, about
+// -60; across the chest, -90) and an arm overhead a little past straight up (-170, now 190).
+constexpr float kArmAngleCut = -135.0f;
 float armFromDown(const Vec3& v, const Vec3& toward) {
   const float a = fromDown(v, toward);
-  return a < -90.0f ? a + 360.0f : a;
+  return a < kArmAngleCut ? a + 360.0f : a;
 }
 
 }  // namespace

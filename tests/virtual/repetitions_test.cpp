@@ -257,6 +257,18 @@ TEST(Repetitions, AnArmRaisedPastOverheadHasARangeNotAFullTurn) {
   }
   EXPECT_NEAR(top, 190.0f, 0.1f);
   EXPECT_NEAR(extent.ranges()[flexion], 190.0f, 0.1f);
+  // The other way stays negative: the right upper arm across the chest (inwards is -x), 9.5
+  // degrees above level, is adducted 99.5 degrees, not abducted 260.5.
+  Skeleton across;
+  for (std::size_t j = 0; j < kJointCount; ++j) {
+    across.position[j] = Vec3::Zero();
+    across.state[j] = TrackingState::Tracked;
+  }
+  across.position[index(Joint::ShoulderRight)] = Vec3(0.2f, 1.4f, 0.0f);
+  across.position[index(Joint::ElbowRight)] = Vec3(-0.1f, 1.45f, 0.0f);
+  across.position[index(Joint::WristRight)] = Vec3(-0.35f, 1.45f, 0.0f);
+  EXPECT_NEAR(motionAngles(across)[static_cast<std::size_t>(MotionAngle::ShoulderAbductionRight)],
+              -99.46f, 0.1f);
 }
 
 TEST(Repetitions, SmoothingKeepsARepetitionsTurningPoints) {

@@ -9,7 +9,7 @@
 //    front, in the sagittal plane (y, -z); shoulder abduction: the upper arm's angle from straight
 //    down, outwards, in the frontal plane (x, y). A limb that lies mostly across the plane (its
 //    projection shorter than kPlaneShare of it) has no angle in that plane in that frame: an arm
-//    held out to the side has no defined flexion. An arm's angles run from -90 to 270 degrees,
+//    held out to the side has no defined flexion. An arm's angles run from -135 to 225 degrees,
 //    so that one raised overhead and a little past (190) is not -170;
 //  - trunk lean: the spine's (HipCenter to ShoulderCenter) angle from up, forwards positive;
 //    trunk rotation: the shoulder line's turn about up from the body frame's x, to the left
