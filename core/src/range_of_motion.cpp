@@ -31,6 +31,16 @@ float fromDown(const Vec3& v, const Vec3& toward) {
   return std::atan2(a, d) * kDegrees;
 }
 
+// An arm's fromDown(), continuous through overhead: an arm raised past straight up (a press's
+// top) goes on to 190 degrees rather than jumping to -170, which made a range of nearly 360.
+// The cut lies at -135, between the furthest an arm goes the other way (extension behind, about
+// -60; across the chest, -90) and an arm overhead a little past straight up (-170, now 190).
+constexpr float kArmAngleCut = -135.0f;
+float armFromDown(const Vec3& v, const Vec3& toward) {
+  const float a = fromDown(v, toward);
+  return a < kArmAngleCut ? a + 360.0f : a;
+}
+
 }  // namespace
 
 std::optional<std::size_t> motionAngleByName(std::string_view name) {
@@ -66,9 +76,9 @@ MotionAngles motionAngles(const Skeleton& s) noexcept {
     set(left ? MotionAngle::KneeFlexionLeft : MotionAngle::KneeFlexionRight,
         leg && seen({an}) ? between(thigh, bone(s, kn, an)) : kUndefined);
     set(left ? MotionAngle::ShoulderFlexionLeft : MotionAngle::ShoulderFlexionRight,
-        arm ? fromDown(upperArm, kForward) : kUndefined);
+        arm ? armFromDown(upperArm, kForward) : kUndefined);
     set(left ? MotionAngle::ShoulderAbductionLeft : MotionAngle::ShoulderAbductionRight,
-        arm ? fromDown(upperArm, side * kRight) : kUndefined);
+        arm ? armFromDown(upperArm, side * kRight) : kUndefined);
     const float hip = fromDown(thigh, kForward);
     set(left ? MotionAngle::HipFlexionLeft : MotionAngle::HipFlexionRight,
         !leg || hip < -kHipExtensionLimit ? kUndefined : hip);

@@ -118,11 +118,15 @@ Result<VirtualRecording> perform(Exercise e, bool mistake, const PersonVariation
 
 }  // namespace
 
-Result<std::vector<VirtualRepGroup>> evaluateVirtualRepetitions(std::size_t people, bool depth) {
+Result<std::vector<VirtualRepGroup>> evaluateVirtualRepetitions(std::size_t people, bool depth,
+                                                                std::string_view only) {
+  if (!only.empty() && !exerciseByName(only))
+    return fail(ErrorCode::InvalidArgument, "unknown exercise '" + std::string(only) + "'");
   std::vector<VirtualRepGroup> groups;
   PersonVariation expertPerson = PersonVariation::fromSeed(1);
   expertPerson.shape.stature = 1.80f;
   for (Exercise e : kExercises) {
+    if (!only.empty() && exerciseName(e) != only) continue;
     VirtualRepGroup g;
     g.exercise = std::string(exerciseName(e));
     auto expert = perform(e, false, expertPerson, 2, 1, depth);
@@ -154,7 +158,9 @@ Result<std::vector<VirtualRepGroup>> evaluateVirtualRepetitions(std::size_t peop
         c.counted = counted->count;
         c.worstError.fill(std::nanf(""));
         c.meanError.fill(std::nanf(""));
-        if (c.truth == c.counted && c.truth > 0) {
+        // A repetition the person's own motion counted has no range (repetitions.hpp): only a
+        // count whose every repetition has one is compared, repetition by repetition.
+        if (c.truth == c.counted && c.truth > 0 && counted->repetitions.size() == c.truth) {
           for (std::size_t a = 0; a < kMotionAngleCount; ++a) {
             float worst = 0, sum = 0;
             for (std::size_t r = 0; r < c.truth; ++r) {
