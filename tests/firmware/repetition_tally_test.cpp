@@ -51,6 +51,20 @@ std::size_t endingCount(const RepetitionModel& m, std::size_t expertCount,
   return reconciledCount(m, expertCount, own.repeats(true), true);
 }
 
+// Offers the poses pending to an idle worker. The loop only tries the lock (it never waits), so
+// an offer can find it taken for a moment though the worker is idle (the worker rechecking its
+// wait, or a try-lock failing spuriously, as std::mutex allows and qemu-user shows); the loop
+// then offers again at the next tally, and so does this, within `within`.
+bool offerToIdle(RepetitionTally& tally, const RepetitionModel& model,
+                 std::chrono::milliseconds within = std::chrono::seconds(10)) {
+  const auto until = std::chrono::steady_clock::now() + within;
+  do {
+    if (tally.offer(model, 0)) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  } while (std::chrono::steady_clock::now() < until);
+  return false;
+}
+
 std::optional<std::size_t> awaitTally(RepetitionTally& tally,
                                       std::chrono::milliseconds within = std::chrono::seconds(10)) {
   const auto until = std::chrono::steady_clock::now() + within;
@@ -73,7 +87,7 @@ TEST(RepetitionTally, ATallyIsTheEndingCountOfThePosesHandedOverInEveryHandoff) 
   for (std::size_t t = 0; t < poses.size(); ++t) {
     tally.push(poses[t]);
     if ((t + 1) % 50 != 0) continue;
-    ASSERT_TRUE(tally.offer(model, 0)) << "the worker is idle between tallies";
+    ASSERT_TRUE(offerToIdle(tally, model)) << "the worker is idle between tallies";
     const auto n = awaitTally(tally);
     ASSERT_TRUE(n) << "no tally after " << t + 1 << " poses";
     const std::vector<JointDirections> sofar(poses.begin(), poses.begin() + long(t + 1));
@@ -90,7 +104,7 @@ TEST(RepetitionTally, ATallyOfASessionEndedIsDroppedAndTheNextStartsAfresh) {
   tally.configure(kOwnMotionFrames);
   tally.begin();
   for (const JointDirections& p : swings({90, 90, 90, 90})) tally.push(p);
-  ASSERT_TRUE(tally.offer(model, 0));
+  ASSERT_TRUE(offerToIdle(tally, model));
   tally.end();
   tally.begin();
   EXPECT_FALSE(awaitTally(tally, std::chrono::milliseconds(300)))
@@ -98,7 +112,7 @@ TEST(RepetitionTally, ATallyOfASessionEndedIsDroppedAndTheNextStartsAfresh) {
   // The new session: two swings of its own, tallied without the four before.
   const std::vector<JointDirections> two = swings({90, 90});
   for (const JointDirections& p : two) tally.push(p);
-  ASSERT_TRUE(tally.offer(model, 0));
+  ASSERT_TRUE(offerToIdle(tally, model));
   const auto n = awaitTally(tally);
   ASSERT_TRUE(n);
   EXPECT_EQ(*n, endingCount(model, 0, two));
