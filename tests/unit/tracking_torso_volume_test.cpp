@@ -31,6 +31,16 @@ struct StandingPose {
     pose.joint[index(j)] = p;
     return insideTorsoPastMidline(pose, m, j);
   }
+  // The head's joint where a standing person's is (returned), for insideHead().
+  Vec3 placeHead() {
+    const Vec3 head = at(0.0f, 0.75f, 0.0f);
+    pose.joint[index(Joint::Head)] = head;
+    return head;
+  }
+  bool insideTheHead(Joint j, const Vec3& p) {
+    pose.joint[index(j)] = p;
+    return insideHead(pose, m, j);
+  }
 };
 
 TEST(TorsoVolume, ARightElbowLaidOntoTheLeftHalfOfTheChestIsCaught) {
@@ -65,12 +75,8 @@ TEST(TorsoVolume, JointsWhereALimbCanLieAreNot) {
 
 TEST(HeadVolume, AnArmFoldedOntoTheHeadIsCaught) {
   StandingPose s;
-  const Vec3 head = s.at(0.0f, 0.75f, 0.0f);
-  s.pose.joint[index(Joint::Head)] = head;
-  auto inside = [&](Joint j, const Vec3& p) {
-    s.pose.joint[index(j)] = p;
-    return insideHead(s.pose, s.m, j);
-  };
+  const Vec3 head = s.placeHead();
+  auto inside = [&](Joint j, const Vec3& p) { return s.insideTheHead(j, p); };
   // A wrist at the head's centre, a hand half a radius in front of it.
   EXPECT_TRUE(inside(Joint::WristRight, head));
   EXPECT_TRUE(inside(Joint::HandLeft, head + s.pose.fwd * (0.5f * s.m.head)));
@@ -81,12 +87,8 @@ TEST(HeadVolume, AnArmFoldedOntoTheHeadIsCaught) {
 
 TEST(HeadVolume, LimbsAtTheHeadButOutsideItAreNot) {
   StandingPose s;
-  const Vec3 head = s.at(0.0f, 0.75f, 0.0f);
-  s.pose.joint[index(Joint::Head)] = head;
-  auto inside = [&](Joint j, const Vec3& p) {
-    s.pose.joint[index(j)] = p;
-    return insideHead(s.pose, s.m, j);
-  };
+  const Vec3 head = s.placeHead();
+  auto inside = [&](Joint j, const Vec3& p) { return s.insideTheHead(j, p); };
   // A hand resting on the top of the head (its centre a hand's thickness above the skull).
   EXPECT_FALSE(inside(Joint::HandRight, head + s.pose.up * (s.m.head + 0.03f)));
   // An elbow raised beside the head (a press at its top), its surface clear of the head.
