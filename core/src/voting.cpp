@@ -101,6 +101,13 @@ void VotingSolver::configure(std::size_t sensorCount, const LimbLengths& limbLen
   voted_ = Skeleton{};
 }
 
+int guessFoundation(const Skeleton& s, std::size_t joint) noexcept {
+  int seen = 0;
+  for (std::size_t k = 0; k < kJointCount; ++k)
+    if (k != joint && connected(joint, k) && s.state[k] == TrackingState::Tracked) ++seen;
+  return seen;
+}
+
 void VotingSolver::computeWeights(std::span<const Skeleton> perSensor) noexcept {
   const std::size_t S = sensorCount_;
   std::array<std::array<float, kJointCount>, kMaxSensors> d{};
@@ -114,8 +121,18 @@ void VotingSolver::computeWeights(std::span<const Skeleton> perSensor) noexcept 
       if (perSensor[s].state[i] == TrackingState::Tracked)
         trackedMin = std::min(trackedMin, d[s][i]);
     }
+    bool anyTracked = false;
     for (std::size_t s = 0; s < S; ++s) {
+      anyTracked = anyTracked || perSensor[s].state[i] == TrackingState::Tracked;
       if (perSensor[s].state[i] == TrackingState::Inferred) d[s][i] = std::min(d[s][i], trackedMin);
+    }
+    // No sensor sees the joint: only the best-founded guesses vote (voting.hpp).
+    std::array<int, kMaxSensors> foundation{};
+    int bestFoundation = 0;
+    for (std::size_t s = 0; s < S && !anyTracked; ++s) {
+      if (perSensor[s].state[i] != TrackingState::Inferred) continue;
+      foundation[s] = guessFoundation(perSensor[s], i);
+      bestFoundation = std::max(bestFoundation, foundation[s]);
     }
     float dsum = 0;
     for (std::size_t s = 0; s < S; ++s) dsum += d[s][i];
@@ -123,9 +140,10 @@ void VotingSolver::computeWeights(std::span<const Skeleton> perSensor) noexcept 
     for (std::size_t s = 0; s < S; ++s) {
       const float wbar = dsum > 0 ? d[s][i] / dsum : 1.0f / float(S);
       const TrackingState st = perSensor[s].state[i];
-      const float h = st == TrackingState::Tracked    ? options_.theta
-                      : st == TrackingState::Inferred ? 1.0f - options_.theta
-                                                      : 0.0f;
+      const bool founded = anyTracked || foundation[s] == bestFoundation;
+      const float h = st == TrackingState::Tracked               ? options_.theta
+                      : st == TrackingState::Inferred && founded ? 1.0f - options_.theta
+                                                                 : 0.0f;
       const float q = wbar * h;
       w_[s][i] = q * q * q * q;
       qsum += w_[s][i];

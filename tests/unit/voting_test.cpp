@@ -161,6 +161,41 @@ TEST(Voting, AJointNobodyReportsKeepsItsDirectionFromTheMovedParentAndIsInferred
   EXPECT_LT((voted[knee] - (truth[knee] + Vec3(0.2f, 0, 0))).norm(), 1e-4f);
 }
 
+// Neither sensor tracks the right elbow. Sensor A's guess lies beside the waist, between its
+// Tracked shoulder and wrist; sensor B's lies off to the side, clear of the body (eq. 1's larger
+// d), with B's wrist a guess too. Eq. 1-4 alone give B the vote; the better-founded guess, A's,
+// takes it.
+TEST(Voting, AJointNoSensorTracksTakesTheGuessBetweenSeenNeighbours) {
+  const Skeleton truth = posePerson(PoseAngles{});  // arms hanging: the elbow beside the waist
+  const std::size_t elbow = index(Joint::ElbowRight), wrist = index(Joint::WristRight);
+  Skeleton a = truth, b = truth;
+  a.position[elbow] = truth[elbow] + Vec3(0.02f, 0, 0);
+  a.state[elbow] = TrackingState::Inferred;
+  Vec3 outwards = truth[elbow] - truth[index(Joint::Spine)];
+  outwards.y() = 0;
+  b.position[elbow] = truth[elbow] + outwards.normalized() * 0.25f;
+  b.state[elbow] = b.state[wrist] = TrackingState::Inferred;
+  EXPECT_EQ(guessFoundation(a, elbow), 2);
+  EXPECT_EQ(guessFoundation(b, elbow), 1);
+  std::array<float, kJointCount> da{}, db{};
+  selfOcclusionDistances(a, da);
+  selfOcclusionDistances(b, db);
+  ASSERT_GT(std::min(db[elbow], kOcclusionClearM * kOcclusionClearM), da[elbow]);  // B's d wins
+  VotingSolver v;
+  v.configure(2, lengthsOf(truth));
+  const Skeleton both[2] = {a, b};
+  const Skeleton& voted = v.vote(both);
+  EXPECT_EQ(v.weight(0, elbow), 1.0f);
+  EXPECT_EQ(v.weight(1, elbow), 0.0f);
+  EXPECT_EQ(voted.state[elbow], TrackingState::Inferred);
+  EXPECT_LT((voted[elbow] - truth[elbow]).norm(), 0.03f);
+  // Equally founded guesses (B's wrist seen again) share the vote by eq. 1-4 as before: B's d.
+  b.state[wrist] = TrackingState::Tracked;
+  const Skeleton equal[2] = {a, b};
+  v.vote(equal);
+  EXPECT_GT(v.weight(1, elbow), 0.5f);
+}
+
 TEST(Voting, OneSensorIsItsOwnVote) {
   const Skeleton truth = posePerson(armRaise(0.4f));
   VotingSolver v;

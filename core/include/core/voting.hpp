@@ -25,6 +25,12 @@
 // gets a d hundreds of times a Tracked one's near the body, and outweighs theta's factor of 9
 // after the fourth power.
 //
+// A joint that no sensor reports Tracked (the product's departure again): only the best-founded
+// guesses vote, those of the sensors that report the most of the joint's neighbours (its parent
+// and children) Tracked, by eq. 1-4 among themselves. A guess between seen joints is held by
+// them; one whose neighbours are guesses too is a guess on a guess (the side sensor's swinging
+// arm behind the body), and eq. 1's d says nothing about which of two guesses is nearer the truth.
+//
 // Budget (SPEC §11): 2 sensors, 20 joints, a few hundred nanoseconds per frame.
 // \context configure() at start; vote() from the frame loop (no allocation, no exceptions).
 
@@ -102,6 +108,10 @@ class VotingSolver {
   bool hasPrevious_ = false;
   std::size_t sqpFallbacks_ = 0;
 };
+
+// How well one sensor's guess of a joint it does not see is founded: the joint's neighbours
+// (parent, children) that sensor reports Tracked.
+int guessFoundation(const Skeleton& s, std::size_t joint) noexcept;
 
 // Step 1 for one skeleton: the self-occlusion distance d_i of every joint (NotTracked joints are
 // not reported positions and are left out as neighbours).
