@@ -46,9 +46,17 @@ void appendFloat(std::string& out, float v) {
   out.append(buf, r.ptr);
 }
 
-// Format 1 where it says everything (its bytes, and so its hash, as before format 2).
+// The oldest format that says everything (format 1's bytes, and so its hash, as before format 2).
 std::uint32_t formatOf(const Routine& r) {
-  return r.cues.empty() && r.moreTakes.empty() ? kOldestRoutineFormatVersion : kRoutineFormatVersion;
+  if (r.trackerFloor) return 3;
+  return r.cues.empty() && r.moreTakes.empty() ? kOldestRoutineFormatVersion : 2;
+}
+
+void appendFloats(std::string& out, std::span<const float> values) {
+  for (float v : values) {
+    out += ' ';
+    appendFloat(out, v);
+  }
 }
 
 // "left upper arm" is written "left-upper-arm".
@@ -75,10 +83,7 @@ std::string headerText(const Routine& r) {
   h += "author: " + r.author + "\n";
   h += "recorded: " + r.recorded + "\n";
   h += "nu:";
-  for (float v : r.nu) {
-    h += ' ';
-    appendFloat(h, v);
-  }
+  appendFloats(h, r.nu);
   h += "\n";
   for (const RoutineStep& s : r.steps) {
     h += "step: " + std::to_string(s.firstFrame) + " " + std::to_string(s.lastFrame) + " " +
@@ -92,6 +97,11 @@ std::string headerText(const Routine& r) {
   if (formatOf(r) > kOldestRoutineFormatVersion) {  // format 2: the further takes, maybe none
     h += "more-takes:";
     for (const std::vector<Skeleton>& take : r.moreTakes) h += " " + str(take.size());
+    h += "\n";
+  }
+  if (r.trackerFloor) {
+    h += "tracker-floor:";
+    appendFloats(h, *r.trackerFloor);
     h += "\n";
   }
   h += "frame-layout: " + std::string(kFrameLayout) + "\n";
@@ -212,6 +222,18 @@ Result<void> checkSensitivity(const Sensitivity& nu) {
     if (!std::isfinite(nu[j]) || nu[j] <= 0 || nu[j] > kMaxSensitivity) {
       return bad("nu of " + std::string(jointName(j)) + " must be finite, above 0 and at most " +
                  str(static_cast<std::size_t>(kMaxSensitivity)));
+    }
+  }
+  return {};
+}
+
+Result<void> checkTrackerFloor(const std::optional<JointCosts>& floor) {
+  if (!floor) return {};
+  for (std::size_t j = 0; j < kJointCount; ++j) {
+    const float v = (*floor)[j];
+    if (!std::isfinite(v) || v < 0 || v > kMaxTrackerFloor) {
+      return bad("tracker-floor of " + std::string(jointName(j)) + " must be finite, from 0 to " +
+                 str(static_cast<std::size_t>(kMaxTrackerFloor)));
     }
   }
   return {};
@@ -410,6 +432,27 @@ Result<std::string> unescape(std::string_view s) {
   return out;
 }
 
+// One number per joint, separated by single spaces (nu, tracker-floor).
+Result<void> parseJointNumbers(const HeaderReader& h, std::string_view key, std::string_view text,
+                               std::array<float, kJointCount>& out) {
+  std::size_t j = 0, pos = 0;
+  while (pos <= text.size() && j <= kJointCount) {
+    const std::size_t end = std::min(text.find(' ', pos), text.size());
+    if (j == kJointCount) {
+      j = kJointCount + 1;
+      break;
+    }
+    if (!parseWhole(text.substr(pos, end - pos), out[j])) {
+      return h.error(std::string(key) + ": '" + std::string(text.substr(pos, end - pos)) +
+                     "' is not a number");
+    }
+    ++j;
+    pos = end + 1;
+  }
+  if (j != kJointCount) return h.error(std::string(key) + " must have 20 numbers, one per joint");
+  return {};
+}
+
 // Fails with the line number of the field in the header.
 #define TANDEM_TRY_FIELD(var, reader, key)               \
   auto var##_r = (reader).field(key);                    \
@@ -469,26 +512,8 @@ Result<Routine> decodeHeader(std::string_view text, std::vector<std::size_t>& fr
   if (auto c = fieldCheck(checkDate(recorded)); !c) return std::unexpected(c.error());
   r.recorded = recorded;
   TANDEM_TRY_FIELD(nu, h, "nu");
-  {
-    std::size_t j = 0, pos = 0;
-    while (pos <= nu.size() && j <= kJointCount) {
-      const std::size_t end = std::min(nu.find(' ', pos), nu.size());
-      if (j == kJointCount) {
-        j = kJointCount + 1;
-        break;
-      }
-      if (!parseWhole(nu.substr(pos, end - pos), r.nu[j])) {
-        return std::unexpected(
-            h.error("nu: '" + std::string(nu.substr(pos, end - pos)) + "' is not a number")
-                .error());
-      }
-      ++j;
-      pos = end + 1;
-    }
-    if (j != kJointCount)
-      return std::unexpected(h.error("nu must have 20 numbers, one per joint").error());
-    if (auto c = fieldCheck(checkSensitivity(r.nu)); !c) return std::unexpected(c.error());
-  }
+  if (auto c = parseJointNumbers(h, "nu", nu, r.nu); !c) return std::unexpected(c.error());
+  if (auto c = fieldCheck(checkSensitivity(r.nu)); !c) return std::unexpected(c.error());
   // Steps, then frames.
   for (;;) {
     if (!h.next(line)) return std::unexpected(bad("the header ends before 'frames:'").error());
@@ -563,6 +588,15 @@ Result<Routine> decodeHeader(std::string_view text, std::vector<std::size_t>& fr
       pos = end + 1;
     }
   }
+  if (r.formatVersion >= 3) {
+    TANDEM_TRY_FIELD(floor, h, "tracker-floor");
+    JointCosts f{};
+    if (auto c = parseJointNumbers(h, "tracker-floor", floor, f); !c)
+      return std::unexpected(c.error());
+    r.trackerFloor = f;
+    if (auto c = fieldCheck(checkTrackerFloor(r.trackerFloor)); !c)
+      return std::unexpected(c.error());
+  }
   TANDEM_TRY_FIELD(layout, h, "frame-layout");
   if (layout != kFrameLayout) {
     return std::unexpected(
@@ -598,6 +632,7 @@ Result<void> validateRoutine(const Routine& r) {
   if (auto c = checkText("author", r.author, kMaxRoutineAuthorLength, false); !c) return c;
   if (auto c = checkDate(r.recorded); !c) return c;
   if (auto c = checkSensitivity(r.nu); !c) return c;
+  if (auto c = checkTrackerFloor(r.trackerFloor); !c) return c;
   if (auto c = checkTakes(r); !c) return c;
   return checkSteps(r.steps, r.frames.size());
 }

@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -15,10 +16,11 @@
 
 namespace tandem {
 
-// Format 2 adds further takes of the expert and the author's cues; a routine with one take and no
-// cues is written as format 1, byte for byte as before (so its content hash, which keys the stored
-// sessions, stays), and both are read.
-inline constexpr std::uint32_t kRoutineFormatVersion = 2;
+// Format 2 adds further takes of the expert and the author's cues, format 3 the tracker's floor; a
+// routine is written in the oldest format that holds it (one take, no cues, no floor: format 1,
+// byte for byte as before, so its content hash, which keys the stored sessions, stays), and every
+// format is read.
+inline constexpr std::uint32_t kRoutineFormatVersion = 3;
 inline constexpr std::uint32_t kOldestRoutineFormatVersion = 1;
 inline constexpr std::int64_t kRoutineFramePeriodUs = 33'333;  // 30 Hz (SPEC §1)
 
@@ -60,6 +62,12 @@ struct Routine {
   // rules as frames: one recording is a noisy template, so a session is graded against every
   // take, its cost the mean over them (gradeAgainstTakes). Steps and repetitions refer to the first take, frames.
   std::vector<std::vector<Skeleton>> moreTakes;
+  // What the box's own body tracker adds to the expert (SPEC §7.2, the score's yardstick,
+  // core/coaching/session_score.hpp): per joint, the session cost's term of the expert's own
+  // performance seen through the box's depth sensors and tracker, graded against this routine.
+  // Absent where it was not measured: a routine recorded through the box holds it already in the
+  // spread of its takes.
+  std::optional<JointCosts> trackerFloor;
 
   // The step that frame k lies in, or nullptr between steps.
   const RoutineStep* stepAt(std::size_t frame) const noexcept;

@@ -13,7 +13,8 @@
 //   step: 0 59 Lift the bar                   first and last frame (inclusive), caption
 //   cue: left-upper-arm forward Tuck it in    format 2: the author's words for a limb's error
 //   frames: 240
-//   more-takes: 228 251                       format 2 only: the frames of each further take
+//   more-takes: 228 251                       format 2 on: the frames of each further take
+//   tracker-floor: 0.1 0 0.34 ... (20)        format 3 only: Routine::trackerFloor, per joint
 //   frame-layout: i64le-time-us 20x(f32le-x f32le-y f32le-z u8-state)
 //   sha256: <64 hex digits>                   over the header lines above it and the frame data
 //   end
@@ -22,13 +23,16 @@
 //
 // Format 2 differs only by its `cue` lines (the limb's name with '-' for spaces, a kind of
 // error: low, high, forward, back, wide, narrow, bent, straight, moving; then the words); a
-// routine without cues is written as format 1. Both formats are read.
+// routine without cues is written as format 1. Format 3 adds the `tracker-floor` line (20 numbers
+// in SPEC §2 joint order, each finite, from 0 to kMaxTrackerFloor); a routine without a floor is
+// written as format 1 or 2 as before. Every format is read.
 // The lines come in exactly this order, each once, except `step` (none or more, in frame order)
 // and `cue` (none or more, after the steps, one per limb and kind);
 // anything else is refused. contentHash() is the SHA-256 of the canonical encoding (what
 // encodeRoutine writes), so it equals the sha256 line of every file the tools write, and equal
 // content gives an equal hash whoever wrote it.
-// A routine of one take is written as format 1, one of several as format 2; both are read.
+// A routine of one take is written as format 1, one of several as format 2, one with a tracker's
+// floor as format 3; all are read.
 // Decoding checks, before anything is used: the magic and a known format version, every key, the
 // limits below, the checksum, every number finite, coordinates within kMaxRoutineCoordinateM,
 // tracking states known, timestamps strictly increasing with no gap over kMaxRoutineGapUs,
@@ -75,6 +79,7 @@ inline constexpr float kMinLimbMedianM = 0.02f;
 inline constexpr float kMaxLimbMedianM = 0.80f;
 inline constexpr float kMaxLimbFrameM = 1.20f;
 inline constexpr float kMaxSensitivity = 1000.0f;
+inline constexpr float kMaxTrackerFloor = 10.0f;  // a joint's cost: chords of at most 2, weighted
 
 // sha256: the checksum's hash (core computes none; the box passes io::sha256Hex).
 
