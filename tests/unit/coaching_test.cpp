@@ -726,6 +726,82 @@ TEST(SessionScore, TheTakesSpreadIsTheFarthestTakeAgainstTheOthers) {
   EXPECT_GT(*threeYardstick, *still);
 }
 
+// A tracker's error that lies in the arms (marching at depth: the upper arms and the pelvis)
+// hides a mistake of the thighs in the sum; above the floor, joint by joint, it shows.
+TEST(SessionScore, AboveTheTrackersFloorAMistakeShowsWhereTheSumHidesIt) {
+  const float still = 4.0f;  // c50 0.58
+  constexpr std::size_t kArmL = index(Joint::ElbowLeft), kArmR = index(Joint::ElbowRight);
+  constexpr std::size_t kThighL = index(Joint::KneeLeft), kThighR = index(Joint::KneeRight);
+  JointCosts floor{};
+  floor[kArmL] = floor[kArmR] = 0.9f;
+  JointCosts correct = floor;  // the tracker's floor, a little noise on it
+  correct[kArmL] += 0.05f;
+  correct[kArmR] -= 0.1f;
+  correct[kThighL] = 0.05f;
+  JointCosts mistaken = floor;
+  mistaken[kThighL] = mistaken[kThighR] = 0.4f;
+  // The session costs alone: both far beyond c50.
+  EXPECT_EQ(sessionScore(sessionCost(correct), still), 0);
+  EXPECT_EQ(sessionScore(sessionCost(mistaken), still), 0);
+  EXPECT_NEAR(costAboveFloor(correct, floor), 0.10f, 1e-5f);  // the left arm's 0.05 and the thigh
+  EXPECT_NEAR(costAboveFloor(mistaken, floor), 0.8f, 1e-5f);
+  EXPECT_GE(sessionScore(costAboveFloor(correct, floor), still), 99);
+  EXPECT_LT(sessionScore(costAboveFloor(mistaken, floor), still), 60);
+  // Without a floor (a session from skeletons) it is the session cost.
+  EXPECT_FLOAT_EQ(costAboveFloor(mistaken, JointCosts{}), sessionCost(mistaken));
+  // The pelvis is graded once and shown on both hips: counted once, as the session cost does.
+  JointCosts pelvis{};
+  pelvis[index(Joint::HipLeft)] = pelvis[index(Joint::HipRight)] = 0.3f;
+  EXPECT_FLOAT_EQ(costAboveFloor(pelvis, JointCosts{}), 0.3f);
+  JointCosts unknown = correct;
+  unknown[kThighR] = NAN;
+  EXPECT_EQ(sessionScore(costAboveFloor(unknown, floor), still), 0);
+}
+
+TEST(SessionScore, TheFloorFollowsTheSessionsSource) {
+  Routine r;
+  r.frames = test::perform(test::marching, 150);
+  // From skeletons: the noiseless floor, whatever the routine carries.
+  r.trackerFloor = JointCosts{};
+  (*r.trackerFloor)[index(Joint::ElbowLeft)] = 0.4f;
+  auto skeletons = scoreFloor(r, SessionSource::Skeletons);
+  ASSERT_TRUE(skeletons);
+  EXPECT_EQ(*skeletons, JointCosts{});
+  // Through the tracker: the floor the routine carries.
+  auto tracked = scoreFloor(r, SessionSource::Tracker);
+  ASSERT_TRUE(tracked);
+  EXPECT_EQ(*tracked, *r.trackerFloor);
+  // A routine without one (recorded through the box): its takes' floor, zero for one take.
+  r.trackerFloor.reset();
+  tracked = scoreFloor(r, SessionSource::Tracker);
+  ASSERT_TRUE(tracked);
+  EXPECT_EQ(*tracked, JointCosts{});
+  r.moreTakes = {test::perform(test::marching, 160, 1.72f), test::perform(test::marching, 140, 1.68f)};
+  tracked = scoreFloor(r, SessionSource::Tracker);
+  auto fromTakes = takeFloor(std::vector<std::vector<Skeleton>>{r.frames, r.moreTakes[0], r.moreTakes[1]},
+                             r.nu);
+  ASSERT_TRUE(tracked && fromTakes);
+  EXPECT_EQ(*tracked, *fromTakes);
+  EXPECT_GT(sessionCost(*tracked), 0.0f);
+}
+
+TEST(SessionScore, TheTakesFloorIsTheirMeanCostAgainstEachOtherPerJoint) {
+  const std::vector<std::vector<Skeleton>> takes = {test::perform(test::marching, 150),
+                                                    test::perform(test::marching, 160, 1.72f)};
+  auto floor = takeFloor(takes, defaultSensitivity());
+  ASSERT_TRUE(floor);
+  GradingOptions o;
+  o.window = kSpreadWindow;
+  auto first = gradeAgainstTakes(std::span(takes).subspan(1, 1), takes[0], o);
+  auto second = gradeAgainstTakes(std::span(takes).first(1), takes[1], o);
+  ASSERT_TRUE(first && second);
+  for (std::size_t j = 0; j < kJointCount; ++j)
+    EXPECT_NEAR((*floor)[j], 0.5f * (first->rankingCosts[j] + second->rankingCosts[j]), 1e-6f) << j;
+  auto one = takeFloor(std::span(takes).first(1), defaultSensitivity());
+  ASSERT_TRUE(one);
+  EXPECT_EQ(*one, JointCosts{});
+}
+
 // ---- the routine file -----------------------------------------------------------------------
 
 Routine sampleRoutine() {

@@ -20,12 +20,21 @@ Result<float> stillCost(std::span<const Skeleton> routineFrames, const Sensitivi
   return graded->sessionCost;
 }
 
-Result<float> takeSpread(std::span<const std::vector<Skeleton>> takes, const Sensitivity& nu) {
+namespace {
+
+// Each take against the others: the largest session cost, and per joint the mean of its terms.
+struct TakesAgainstEachOther {
+  float spread = 0;
+  JointCosts floor{};
+};
+
+Result<TakesAgainstEachOther> gradeTakesAgainstEachOther(
+    std::span<const std::vector<Skeleton>> takes, const Sensitivity& nu) {
   if (takes.size() < 2) return fail(ErrorCode::BadInput, "a spread needs two takes or more");
   GradingOptions options;
   options.nu = nu;
   options.window = kSpreadWindow;
-  float spread = 0.0f;
+  TakesAgainstEachOther out;
   std::vector<std::vector<Skeleton>> others;
   for (std::size_t k = 0; k < takes.size(); ++k) {
     others.clear();
@@ -33,9 +42,45 @@ Result<float> takeSpread(std::span<const std::vector<Skeleton>> takes, const Sen
       if (j != k) others.push_back(takes[j]);
     auto graded = gradeAgainstTakes(others, takes[k], options);
     if (!graded) return fail(graded.error().code, "take spread: " + graded.error().message);
-    spread = std::max(spread, graded->sessionCost);
+    out.spread = std::max(out.spread, graded->sessionCost);
+    for (std::size_t j = 0; j < kJointCount; ++j)
+      out.floor[j] += graded->rankingCosts[j] / static_cast<float>(takes.size());
   }
-  return spread;
+  return out;
+}
+
+}  // namespace
+
+Result<float> takeSpread(std::span<const std::vector<Skeleton>> takes, const Sensitivity& nu) {
+  auto graded = gradeTakesAgainstEachOther(takes, nu);
+  if (!graded) return std::unexpected(graded.error());
+  return graded->spread;
+}
+
+Result<JointCosts> takeFloor(std::span<const std::vector<Skeleton>> takes, const Sensitivity& nu) {
+  if (takes.size() < 2) return JointCosts{};
+  auto graded = gradeTakesAgainstEachOther(takes, nu);
+  if (!graded) return std::unexpected(graded.error());
+  return graded->floor;
+}
+
+Result<JointCosts> scoreFloor(const Routine& routine, SessionSource source) {
+  if (source == SessionSource::Skeletons) return JointCosts{};
+  if (routine.trackerFloor) return *routine.trackerFloor;
+  std::vector<std::vector<Skeleton>> takes;
+  for (std::size_t k = 0; k < routine.takes(); ++k) takes.push_back(routine.take(k));
+  return takeFloor(takes, routine.nu);
+}
+
+float costAboveFloor(const JointCosts& rankingCosts, const JointCosts& floor) noexcept {
+  constexpr std::size_t kHipRight = index(Joint::HipRight);  // the pelvis is counted at the left
+  float sum = 0.0f;
+  for (std::size_t j = 1; j < kJointCount; ++j) {
+    if (j == kHipRight) continue;
+    if (!std::isfinite(rankingCosts[j])) return rankingCosts[j];  // scores 0, as its cost would
+    sum += std::max(0.0f, rankingCosts[j] - floor[j]);
+  }
+  return sum;
 }
 
 Result<float> scoreYardstick(std::span<const std::vector<Skeleton>> takes,

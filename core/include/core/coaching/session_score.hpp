@@ -31,10 +31,29 @@
 //   c50 = sqrt(kHalfScoreShare C_still * max(kHalfScoreShare C_still, S / kSpreadShare)).
 // One take: C_still alone, as before. kSpreadShare chosen on UI-PRMD's odd subjects, reported on
 // the even ones (doc/tuning.md "Grading").
+// Through the body tracker: the box's own tracker adds its errors to every joint it sees, the
+// expert's as much as anybody's, so a session seen through it is measured above the tracker's
+// floor F, never against the noiseless routine. F per joint is what the expert's own
+// performance costs in that joint's term of the session cost when it is seen as the session is
+// seen, graded against the routine; what the score maps is the session's cost above it,
+//   C_above = sum_j max(0, R_j - F_j)     (R_j: the session cost's terms, SPEC §7.1's ranking),
+// in place of the session cost: score = 100 * 2^(-(C_above / c50)^4), c50 as above. Per joint,
+// because the tracker's floor lies in a few joints (marching's upper arms and pelvis, horse
+// stance's right forearm: doc/tuning.md "Coaching") while a mistake costs in others (the
+// thighs), and the sum of the two hides a mistake under a floor many times its size.
+// Which floor (scoreFloor()): a session from skeletons (a skeleton-level source: no tracker of
+// the box's between the person and the grading) against the noiseless one, F = 0, so that its
+// score is the mapping above unchanged; a session through the box's tracker against the floor
+// the routine carries (Routine::trackerFloor: its expert seen through the box's depth sensors,
+// measured when the routine was made), or, where it carries none, its takes' own floor (each
+// take graded against the others, per joint the mean over the takes; zero for one take): a
+// routine recorded through the box was seen by the same tracker, so its takes' spread per joint
+// already holds what the tracker adds.
 // The word: "Excellent" from kExcellentFrom, "Good" from kGoodFrom, else "Keep practising".
 // \context any thread; stillCost() and scoreYardstick() at configure (they allocate and grade
 // whole sessions).
 
+#include <cstdint>
 #include <span>
 #include <string_view>
 #include <vector>
@@ -69,6 +88,20 @@ Result<float> scoreYardstick(std::span<const std::vector<Skeleton>> takes, const
 Result<float> scoreYardstick(const Routine& routine);
 // The same from C_still and the spread (0: one take).
 float yardstickOf(float stillCost, float takeSpread) noexcept;
+
+// Each take graded against the others (as takeSpread() grades them), per joint the mean over the
+// takes of the session cost's terms; all zero for one take.
+Result<JointCosts> takeFloor(std::span<const std::vector<Skeleton>> takes, const Sensitivity& nu);
+
+// How a session's skeletons were made: a skeleton-level source's own, or the box's body tracker
+// from depth images.
+enum class SessionSource : std::uint8_t { Skeletons, Tracker };
+
+// The floor a session from `source` is measured above (the rule above).
+Result<JointCosts> scoreFloor(const Routine& routine, SessionSource source);
+
+// sum_j max(0, R_j - F_j) over the joints the session cost sums (the pelvis once).
+float costAboveFloor(const JointCosts& rankingCosts, const JointCosts& floor) noexcept;
 
 // 0..100 (rounded); a non-finite cost or scale scores 0. stillCostOfRoutine: the routine's
 // yardstick (stillCost(), or scoreYardstick() where the routine holds several takes).
