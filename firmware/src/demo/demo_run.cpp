@@ -142,6 +142,11 @@ std::string summaryJson(const DemoOptions& o, const DemoOutcome& out, const loop
   // The coaching (SPEC §7.2): the score, and every cue given, from the session's start.
   j.key("score").value(static_cast<long long>(out.session.score));
   j.key("still_cost").value(static_cast<double>(cues.stillCost()));
+  j.key("cost_above_floor").value(static_cast<double>(cues.costAboveFloor()));
+  j.key("ranking_costs").beginObject();
+  for (std::size_t i = 1; i < kJointCount; ++i)
+    j.key(std::string(jointName(i))).value(static_cast<double>(cues.rankingCosts()[i]));
+  j.endObject();
   j.key("score_word").value(std::string(coaching::scoreWord(out.session.score)));
   j.key("advice").value(std::string(cues.advice().text()));
   j.key("cues").beginArray();
@@ -423,6 +428,7 @@ Result<DemoOutcome> runDemoSession(const DemoOptions& o, std::FILE* log) {
   for (std::size_t i = 0; i < 3; ++i)
     out.worstLimbs[i] = std::string(limbName(out.session.worstLimbs[i]));
 
+  out.rankingCosts = fl.cues().rankingCosts();
   out.summaryJson = summaryJson(o, out, fl.cues());
   return out;
 }

@@ -61,6 +61,7 @@ struct DemoOutcome {
   std::string screen;  // the attached screen's description, when used
   std::uint64_t pngs = 0;
   loop::SessionOutcome session;
+  JointCosts rankingCosts{};  // the session cost's terms per joint (the score's, CueStage)
   loop::LoopCounters counters;
   loop::LoopTimings timings;
   double wallSeconds = 0;

@@ -5,17 +5,35 @@
 #include <cstdio>
 
 namespace tandem::loop {
+namespace {
+
+// Through the box's body tracker where any sensor gives depth images (its skeletons are the
+// tracker's), else from the sources' own skeletons.
+coaching::SessionSource sourceOf(const LoopContext& loop) noexcept {
+  for (const FrameSource* s : loop.ports.sources)
+    if (s != nullptr && s->level() == SourceLevel::Depth) return coaching::SessionSource::Tracker;
+  return coaching::SessionSource::Skeletons;
+}
+
+}  // namespace
 
 Result<void> CueStage::configure(std::span<const Routine> routines) {
   if (routines.empty()) return fail(ErrorCode::NotFound, "no routine to coach");
   routines_ = routines;
   stillCost_.clear();
+  skeletonFloor_.clear();
+  trackerFloor_.clear();
   authored_.clear();
   motion_.clear();
   for (const Routine& r : routines) {
     auto c = coaching::scoreYardstick(r);  // C_still, or with the takes' spread
     if (!c) return fail(c.error().code, "routine '" + r.id + "': " + c.error().message);
     stillCost_.push_back(*c);
+    for (auto source : {coaching::SessionSource::Skeletons, coaching::SessionSource::Tracker}) {
+      auto floor = coaching::scoreFloor(r, source);
+      if (!floor) return fail(floor.error().code, "routine '" + r.id + "': " + floor.error().message);
+      (source == coaching::SessionSource::Tracker ? trackerFloor_ : skeletonFloor_).push_back(*floor);
+    }
     std::vector<coaching::AuthoredCue> own;
     for (const RoutineCue& rc : r.cues) own.push_back({rc.limb, rc.kind, rc.text});
     authored_.push_back(std::move(own));
@@ -36,6 +54,8 @@ void CueStage::begin(std::int64_t nowUs) noexcept {
   logged_ = overflow_ = 0;
   startUs_ = nowUs;
   score_ = 0;
+  rankingCosts_.fill(0.0f);
+  costAboveFloor_ = 0;
   step_ = stepFrames_ = 0;
   stepCostSum_ = 0;
   stepScore_ = -1;
@@ -89,8 +109,11 @@ void CueStage::scoreStep(const Routine& r, std::size_t match, float liveCost) no
   }
 }
 
-void CueStage::finish(float sessionCost, std::size_t worstLimb) noexcept {
-  score_ = coaching::sessionScore(sessionCost, stillCost_[selected_]);
+void CueStage::finish(const JointCosts& rankingCosts, std::size_t worstLimb,
+                      coaching::SessionSource source) noexcept {
+  rankingCosts_ = rankingCosts;
+  costAboveFloor_ = coaching::costAboveFloor(rankingCosts, scoreFloor(source));
+  score_ = coaching::sessionScore(costAboveFloor_, stillCost_[selected_]);
   fallback_ = coaching::Cue{};
   if (score_ >= coaching::kExcellentFrom || worstLimb >= kLimbCount) return;
   // No error lasted long enough to be told live: the limb the closed grading found worst.
@@ -120,7 +143,7 @@ void CueStage::afterStep(std::int64_t, LoopContext& loop) noexcept {
   if (finished_ || loop.kiosk.state() != kiosk::State::Result) return;
   finished_ = true;
   SessionOutcome& outcome = loop.session.outcome;
-  finish(outcome.sessionCost, outcome.worstLimbs[0]);
+  finish(grading_.grader().rankingCosts(), outcome.worstLimbs[0], sourceOf(loop));
   outcome.score = score();
 }
 

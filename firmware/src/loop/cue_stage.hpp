@@ -3,6 +3,9 @@
 // against the routine's frame at the warping path's match (core/coaching/coach.hpp), the log of
 // the cues given, and at the session's end the score, its word and the one thing to work on.
 // Budget: the limb errors and a sentence per graded frame, a few microseconds.
+// The score is measured above the floor of the session's source: a session through the box's body
+// tracker (a depth-level sensor) above what the tracker adds to the expert, one from skeletons
+// above none (core/coaching/session_score.hpp).
 // \context configure() at start (allocates: each routine's still cost, a graded session);
 // select(), begin(), push(), finish() and the accessors from the loop (no allocation).
 
@@ -39,14 +42,20 @@ class CueStage final : public PipelineStage {
   // One graded frame (after GradingStage::push).
   void push(const Skeleton& userInBodyFrame, const GradingStage& grading,
             std::int64_t nowUs) noexcept;
-  // The session's closed cost and worst limb (GradingStage::finish): the score and the advice.
-  void finish(float sessionCost, std::size_t worstLimb) noexcept;
+  // The session's closed cost's terms per joint and worst limb (GradingStage::finish): the score
+  // (above the floor of the session's source, session_score.hpp) and the advice.
+  void finish(const JointCosts& rankingCosts, std::size_t worstLimb,
+              coaching::SessionSource source) noexcept;
 
   const coaching::Cue& current() const noexcept { return coach_.current(); }
   std::span<const coaching::Cue> given() const noexcept { return {log_.data(), logged_}; }
   std::size_t notLogged() const noexcept { return overflow_; }
   std::int64_t sessionStartUs() const noexcept { return startUs_; }
   int score() const noexcept { return score_; }
+  // What the score was mapped from: the session cost's terms per joint, and their sum above the
+  // floor (finish()).
+  const JointCosts& rankingCosts() const noexcept { return rankingCosts_; }
+  float costAboveFloor() const noexcept { return costAboveFloor_; }
   std::string_view scoreWord() const noexcept { return coaching::scoreWord(score_); }
   // The one thing to work on, for a session that was told a correction or was not excellent:
   // the error that was off most often; without one, the limb the closed grading found worst.
@@ -74,12 +83,18 @@ class CueStage final : public PipelineStage {
   }
   std::size_t steps() const noexcept;
   float stillCost() const noexcept { return stillCost_[selected_]; }
+  // The floor the selected routine's sessions from `source` are scored above.
+  const JointCosts& scoreFloor(coaching::SessionSource source) const noexcept {
+    return source == coaching::SessionSource::Tracker ? trackerFloor_[selected_]
+                                                      : skeletonFloor_[selected_];
+  }
 
  private:
   const SessionGradingStage& grading_;
   bool finished_ = true;  // this session's score is given (or there is no session)
   std::span<const Routine> routines_;
   std::vector<float> stillCost_;                              // per routine
+  std::vector<JointCosts> skeletonFloor_, trackerFloor_;      // per routine (scoreFloor())
   std::vector<std::vector<coaching::AuthoredCue>> authored_;  // per routine
   std::vector<coaching::RoutineMotion> motion_;               // per routine
   std::size_t selected_ = 0;
@@ -89,6 +104,8 @@ class CueStage final : public PipelineStage {
   std::size_t logged_ = 0, overflow_ = 0;
   std::int64_t startUs_ = 0;
   int score_ = 0;
+  JointCosts rankingCosts_{};
+  float costAboveFloor_ = 0;
   coaching::Cue fallback_;
   std::size_t step_ = 0, stepFrames_ = 0;  // the step scored and its frames so far
   double stepCostSum_ = 0;

@@ -99,6 +99,7 @@ void GradingStage::reset() noexcept {
   sessionFrames_ = 0;
   closed_.fill(0.0f);
   closedD_.fill(0.0f);
+  closedRanking_.fill(0.0f);
   closedCost_ = 0;
 }
 
@@ -121,6 +122,7 @@ void GradingStage::finish() noexcept {
     }
   }
   closedCost_ = takes.sessionCost();
+  closedRanking_ = takes.rankingCosts();
   closed_ = grader_.limbScoresOf(closedD_);
 }
 

@@ -48,6 +48,8 @@ class GradingStage {
   float sessionCost() const noexcept { return closedCost_; }
   const LimbScores& limbScores() const noexcept { return closed_; }
   const JointCosts& jointCosts() const noexcept { return closedD_; }
+  // The session cost's terms per joint (the mean over the takes; they sum to sessionCost()).
+  const JointCosts& rankingCosts() const noexcept { return closedRanking_; }
   // The n lowest closed scores, worst first.
   std::size_t worstLimbs(std::span<std::size_t> out) const noexcept;
   std::size_t matchedExpertFrame() const noexcept { return grader_.idtw().bestExpertFrame(); }
@@ -70,6 +72,7 @@ class GradingStage {
   std::size_t stillNext_ = 0, stillCount_ = 0;
   LimbScores closed_{};
   JointCosts closedD_{};
+  JointCosts closedRanking_{};
   float closedCost_ = 0;
 };
 
