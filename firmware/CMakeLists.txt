@@ -88,6 +88,7 @@ find_package(Threads REQUIRED)
 target_link_libraries(tandem_firmware PUBLIC Threads::Threads)
 target_sources(tandem_firmware PRIVATE
   src/demo/demo_run.cpp
+  src/demo/tracker_floor.cpp
   src/cli/cmd_demo.cpp
 )
 # Configuration, routine library and the box's files (toml++ through pkg-config, so that the

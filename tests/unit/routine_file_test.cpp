@@ -138,8 +138,8 @@ TEST(RoutineFile, RefusesWhatIsNotARoutineOrNotThisFormat) {
   const std::string good = encodeAnyway(sampleRoutine());
   EXPECT_NE(refusal("").find("not a routine file"), std::string::npos);
   EXPECT_NE(refusal("# tandem-skeleton-csv 1\n").find("not a routine file"), std::string::npos);
-  EXPECT_NE(refusal(resealed(replaced(good, "tandem-routine 1", "tandem-routine 3")))
-                .find("routine format 3 is not one this firmware reads (it reads formats 1 to 2)"),
+  EXPECT_NE(refusal(resealed(replaced(good, "tandem-routine 1", "tandem-routine 4")))
+                .find("routine format 4 is not one this firmware reads (it reads formats 1 to 3)"),
             std::string::npos);
   EXPECT_NE(refusal(resealed(replaced(good, "frame-layout: i64le", "frame-layout: f64le")))
                 .find("unknown frame layout"),
@@ -330,10 +330,12 @@ TEST(RoutineFile, RoundTripsSeveralTakes) {
 
 // A routine of one take is written as format 1, byte for byte as before several takes existed:
 // the files on every box, and the content hashes the session database keys them by, stay valid.
+// The shipped routines carry their tracker's floor (format 3) and read back byte for byte.
 TEST(RoutineFile, OneTakeFilesKeepFormatOne) {
   const std::string t = encodeAnyway(sampleRoutine());
   EXPECT_TRUE(t.starts_with("tandem-routine 1\n"));
   EXPECT_EQ(t.find("more-takes"), std::string::npos);
+  EXPECT_EQ(t.find("tracker-floor"), std::string::npos);
   for (const char* id : {"bar-curl", "marching"}) {
     const std::string path =
         std::string(TANDEM_SOURCE_DIR) + "/firmware/routines/" + id + ".routine";
@@ -345,10 +347,63 @@ TEST(RoutineFile, OneTakeFilesKeepFormatOne) {
     std::fclose(f);
     auto r = decodeRoutine(std::as_bytes(std::span(bytes.data(), bytes.size())), io::sha256Hex);
     ASSERT_TRUE(r) << id << ": " << r.error().message;
-    EXPECT_EQ(r->formatVersion, 1u);
+    EXPECT_EQ(r->formatVersion, 3u);
     EXPECT_EQ(r->takes(), 1u);
+    EXPECT_TRUE(r->trackerFloor) << id;
     EXPECT_EQ(text(encodeRoutine(*r, io::sha256Hex)), bytes) << id;
   }
+}
+
+// Format 3: the tracker's floor, one number per joint after the takes; the oldest format that
+// holds the rest otherwise (a routine without one is written as before).
+TEST(RoutineFile, RoundTripsTheTrackersFloor) {
+  Routine r = sampleRoutine();
+  JointCosts floor{};
+  floor[index(Joint::ElbowLeft)] = 0.375f;
+  floor[index(Joint::Spine)] = 0.0625f;
+  r.trackerFloor = floor;
+  ASSERT_TRUE(validateRoutine(r)) << validateRoutine(r).error().message;
+  const std::string t = encodeAnyway(r);
+  EXPECT_TRUE(t.starts_with("tandem-routine 3\n"));
+  EXPECT_NE(t.find("\nframes: 90\nmore-takes:\ntracker-floor: 0 0.0625 0 0 0 0.375 0"),
+            std::string::npos)
+      << t.substr(0, 600);
+  auto back = decodeRoutine(std::as_bytes(std::span(t.data(), t.size())), io::sha256Hex);
+  ASSERT_TRUE(back) << back.error().message;
+  EXPECT_EQ(back->formatVersion, 3u);
+  ASSERT_TRUE(back->trackerFloor);
+  EXPECT_EQ(*back->trackerFloor, floor);
+  EXPECT_EQ(encodeAnyway(*back), t);
+  // The floor is content.
+  Routine other = r;
+  (*other.trackerFloor)[index(Joint::ElbowLeft)] = 0.5f;
+  EXPECT_NE(contentHash(other, io::sha256Hex), contentHash(r, io::sha256Hex));
+  // With several takes, after them.
+  Routine takes = severalTakes();
+  takes.trackerFloor = floor;
+  EXPECT_NE(encodeAnyway(takes).find("\nmore-takes: 80 100\ntracker-floor: 0 0.0625 "),
+            std::string::npos);
+  // Refused: a negative or non-finite floor, a short list, a format 2 file holding one, a format 3
+  // file without one.
+  Routine negative = r;
+  (*negative.trackerFloor)[3] = -0.1f;
+  EXPECT_EQ(validateRoutine(negative).error().message,
+            "tracker-floor of Head must be finite, from 0 to 10");
+  EXPECT_EQ(refusal(encodeAnyway(negative)),
+            "line 13: tracker-floor of Head must be finite, from 0 to 10");
+  EXPECT_EQ(refusal(resealed(replaced(t, "tracker-floor: 0 0.0625", "tracker-floor: 0.0625"))),
+            "line 13: tracker-floor must have 20 numbers, one per joint");
+  EXPECT_EQ(refusal(resealed(replaced(t, "tracker-floor: 0 0.0625", "tracker-floor: 0 x"))),
+            "line 13: tracker-floor: 'x' is not a number");
+  EXPECT_EQ(refusal(resealed(replaced(t, "tracker-floor: 0 0.0625", "tracker-floor: 0 inf"))),
+            "line 13: tracker-floor of Spine must be finite, from 0 to 10");
+  EXPECT_NE(refusal(resealed(replaced(t, "tandem-routine 3", "tandem-routine 2")))
+                .find("line 13: expected 'frame-layout:', found 'tracker-floor:"),
+            std::string::npos);
+  const std::string noFloor = t.substr(0, t.find("tracker-floor:")) +
+                              t.substr(t.find("\n", t.find("tracker-floor:")) + 1);
+  EXPECT_NE(refusal(resealed(noFloor)).find("line 13: expected 'tracker-floor:', found 'frame-layout:"),
+            std::string::npos);
 }
 
 TEST(RoutineFile, ChecksEveryTake) {

@@ -2,7 +2,9 @@
 //   What the box would offer: the routines of the shipped folder and of <state>/routines, with
 //   every refused file and its reason.
 // tandem routines make --out DIR [--exercise E]
-//   Records the shipped routines from the virtual Kinect (firmware/routines/ holds the result).
+//   Records the shipped routines from the virtual Kinect (firmware/routines/ holds the result),
+//   each with its tracker's floor: the routine's own performer seen through the box's depth
+//   sensors and body tracker, graded against it (demo/tracker_floor.hpp).
 // tandem routines show FILE
 //   The header of one routine file, checked.
 
@@ -14,6 +16,7 @@
 #include "cli/routine_report.hpp"
 #include "cli/state_options.hpp"
 #include "core/routine_file.hpp"
+#include "demo/tracker_floor.hpp"
 #include "io/binary_file.hpp"
 #include "io/sha256.hpp"
 #include "routines/library.hpp"
@@ -63,6 +66,22 @@ int makeShipped(const CommandLine& line, const std::string& out,
       std::fprintf(stderr, "tandem routines: %s\n", ok.error().message.c_str());
       return kExitFailure;
     }
+    // The floor is graded against the file as written, then written into it.
+    auto floor = demo::measureTrackerFloor(path, e, nullptr);
+    if (!floor) {
+      std::fprintf(stderr, "tandem routines: %s: tracker floor: %s\n", r->id.c_str(),
+                   floor.error().message.c_str());
+      return kExitFailure;
+    }
+    r->trackerFloor = *floor;
+    if (auto ok = validateRoutine(*r); !ok) {
+      std::fprintf(stderr, "tandem routines: %s: %s\n", r->id.c_str(), ok.error().message.c_str());
+      return kExitFailure;
+    }
+    if (auto ok = io::writeFileAtomically(path, encodeRoutine(*r, io::sha256Hex)); !ok) {
+      std::fprintf(stderr, "tandem routines: %s\n", ok.error().message.c_str());
+      return kExitFailure;
+    }
     std::printf("%s: %zu frames, %s\n", path.c_str(), r->frames.size(), contentHash(*r, io::sha256Hex).c_str());
   }
   return kExitOk;
@@ -98,7 +117,9 @@ int runRoutines(std::span<const std::string_view> argv) {
   std::string out, file;
   std::optional<std::string> exercise;
   CommandLine& make =
-      line.subcommand("make", "records the six exercises (or one) from the virtual Kinect");
+      line.subcommand("make",
+                      "records the six exercises (or one) from the virtual Kinect, with the "
+                      "tracker's floor (a depth session of the expert each: minutes)");
   make.requiredValue("out", "DIR", out, "the folder for the routine files")
       .value("exercise", "E", exercise, "only this exercise");
   CommandLine& show = line.subcommand("show", "the header of one routine file, checked");
