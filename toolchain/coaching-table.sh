@@ -4,7 +4,9 @@
 # and (with --depth) through the body tracker. One `tandem demo --fast` at a time (they are run
 # one after another: each uses a core), drawn off-screen at --size (default 320x180: the cues and
 # the scores do not depend on it). Prints one tab-separated row per run: source, exercise,
-# person, correct/mistake, score, the cues given ("t_s text" joined by " | ") and the advice.
+# person, correct/mistake, score, the session cost, the cost above the source's floor and the
+# routine's yardstick (core/coaching/session_score.hpp), the cues given ("t_s text" joined by
+# " | ") and the advice.
 #
 #   toolchain/coaching-table.sh [--tandem build/dev/firmware/tandem] [--out DIR] [--depth|--skeleton|--both]
 #                               [--people "2 3 4 5 6"] [--exercises "bar-curl marching ..."]
@@ -29,13 +31,13 @@ while [ $# -gt 0 ]; do
     --exercises) exercises=$2; shift 2 ;;
     --runs) runs=$2; shift 2 ;;
     --size) size=$2; shift 2 ;;
-    -h|--help) sed -n 2,11p "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n 2,13p "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "coaching-table: unknown option $1" >&2; exit 2 ;;
   esac
 done
 
 mkdir -p "$out"
-printf 'source\texercise\tperson\trun\tscore\tcues\tadvice\n'
+printf 'source\texercise\tperson\trun\tscore\tcost\tabove_floor\tyardstick\tcues\tadvice\n'
 for source in $sources; do
   for exercise in $exercises; do
     for person in $people; do
@@ -45,14 +47,15 @@ for source in $sources; do
         [ "$source" = depth ] && args+=(--depth)
         [ "$run" = mistake ] && args+=(--mistake)
         if ! "$tandem" "${args[@]}" >"$dir.log" 2>&1; then
-          printf '%s\t%s\t%s\t%s\tFAILED\t(see %s)\t\n' "$source" "$exercise" "$person" "$run" "$dir.log"
+          printf '%s\t%s\t%s\t%s\tFAILED\t\t\t\t(see %s)\t\n' "$source" "$exercise" "$person" "$run" "$dir.log"
           continue
         fi
         python3 - "$dir/summary.json" "$source" "$exercise" "$person" "$run" <<'PY'
 import json, sys
 s = json.load(open(sys.argv[1]))
 cues = " | ".join(f"{c['t_s']:.1f} {c['text']}" for c in s["cues"])
-print("\t".join(sys.argv[2:6] + [str(s["score"]), cues, s.get("advice", "")]))
+costs = [f"{s[k]:.3f}" for k in ("session_cost", "cost_above_floor", "still_cost")]
+print("\t".join(sys.argv[2:6] + [str(s["score"])] + costs + [cues, s.get("advice", "")]))
 PY
       done
     done
