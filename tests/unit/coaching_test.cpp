@@ -735,7 +735,7 @@ TEST(SessionScore, AboveTheTrackersFloorAMistakeShowsWhereTheSumHidesIt) {
   JointCosts floor{};
   floor[kArmL] = floor[kArmR] = 0.9f;
   JointCosts correct = floor;  // the tracker's floor, a little noise on it
-  correct[kArmL] += 0.05f;
+  correct[kArmL] += 0.01f;
   correct[kArmR] -= 0.1f;
   correct[kThighL] = 0.05f;
   JointCosts mistaken = floor;
@@ -743,8 +743,16 @@ TEST(SessionScore, AboveTheTrackersFloorAMistakeShowsWhereTheSumHidesIt) {
   // The session costs alone: both far beyond c50.
   EXPECT_EQ(sessionScore(sessionCost(correct), still), 0);
   EXPECT_EQ(sessionScore(sessionCost(mistaken), still), 0);
-  EXPECT_NEAR(costAboveFloor(correct, floor), 0.10f, 1e-5f);  // the left arm's 0.05 and the thigh
+  // In quadrature: the left arm's sqrt(0.91^2 - 0.9^2) and the thigh's 0.05.
+  EXPECT_NEAR(costAboveFloor(correct, floor), std::sqrt(0.91f * 0.91f - 0.81f) + 0.05f, 1e-5f);
   EXPECT_NEAR(costAboveFloor(mistaken, floor), 0.8f, 1e-5f);
+  // A mistake in a joint the tracker also errs in keeps its own size: 0.5 on a floor of 0.3
+  // reads 0.5 from 0.58, not 0.28.
+  JointCosts both{};
+  both[kThighL] = std::sqrt(0.5f * 0.5f + 0.3f * 0.3f);
+  JointCosts thighFloor{};
+  thighFloor[kThighL] = 0.3f;
+  EXPECT_NEAR(costAboveFloor(both, thighFloor), 0.5f, 1e-5f);
   EXPECT_GE(sessionScore(costAboveFloor(correct, floor), still), 99);
   EXPECT_LT(sessionScore(costAboveFloor(mistaken, floor), still), 60);
   // Without a floor (a session from skeletons) it is the session cost.

@@ -78,7 +78,8 @@ float costAboveFloor(const JointCosts& rankingCosts, const JointCosts& floor) no
   for (std::size_t j = 1; j < kJointCount; ++j) {
     if (j == kHipRight) continue;
     if (!std::isfinite(rankingCosts[j])) return rankingCosts[j];  // scores 0, as its cost would
-    sum += std::max(0.0f, rankingCosts[j] - floor[j]);
+    const float r = rankingCosts[j], f = floor[j];
+    if (r > f) sum += std::sqrt(r * r - f * f);
   }
   return sum;
 }

@@ -36,11 +36,16 @@
 // floor F, never against the noiseless routine. F per joint is what the expert's own
 // performance costs in that joint's term of the session cost when it is seen as the session is
 // seen, graded against the routine; what the score maps is the session's cost above it,
-//   C_above = sum_j max(0, R_j - F_j)     (R_j: the session cost's terms, SPEC §7.1's ranking),
+//   C_above = sum_j sqrt(max(0, R_j^2 - F_j^2))   (R_j: the session cost's terms, SPEC §7.1),
 // in place of the session cost: score = 100 * 2^(-(C_above / c50)^4), c50 as above. Per joint,
-// because the tracker's floor lies in a few joints (marching's upper arms and pelvis, horse
-// stance's right forearm: doc/tuning.md "Coaching") while a mistake costs in others (the
-// thighs), and the sum of the two hides a mistake under a floor many times its size.
+// because the tracker's floor lies in a few joints (marching's arms, horse stance's right
+// forearm: doc/tuning.md "Coaching") while a mistake costs in others (the thighs), and the sum
+// of the two hides a mistake under a floor many times its size. In quadrature, because the
+// tracker's error and the person's own are independent: a joint's cost is a mean distance
+// between directions, and two independent errors e and f put it near sqrt(e^2 + f^2), so the
+// person's share is sqrt(R^2 - F^2) (what the same session would cost on skeletons); taken off
+// linearly, R - F, the floor would also take its own size off a mistake in the same joint (the
+// bar curl's swinging forearms).
 // Which floor (scoreFloor()): a session from skeletons (a skeleton-level source: no tracker of
 // the box's between the person and the grading) against the noiseless one, F = 0, so that its
 // score is the mapping above unchanged; a session through the box's tracker against the floor
@@ -100,7 +105,7 @@ enum class SessionSource : std::uint8_t { Skeletons, Tracker };
 // The floor a session from `source` is measured above (the rule above).
 Result<JointCosts> scoreFloor(const Routine& routine, SessionSource source);
 
-// sum_j max(0, R_j - F_j) over the joints the session cost sums (the pelvis once).
+// sum_j sqrt(max(0, R_j^2 - F_j^2)) over the joints the session cost sums (the pelvis once).
 float costAboveFloor(const JointCosts& rankingCosts, const JointCosts& floor) noexcept;
 
 // 0..100 (rounded); a non-finite cost or scale scores 0. stillCostOfRoutine: the routine's
