@@ -138,15 +138,16 @@ TEST(GradingEvalStats, ScoresCountCorrectTakesExcellentAndMistakenOnesBelowGood)
   group.takes[2].mistaken = group.takes[3].mistaken = true;
   GradedGroup graded;
   graded.group = &group;
-  // (score, C_still alone's score) per take: correct 90 / 70 and 84 / 86; mistaken 59 / 20 and
-  // 60 / 50.
-  const int scores[4][2] = {{90, 70}, {84, 86}, {59, 20}, {60, 50}};
+  // (score, C_still alone's score, above the takes' floor) per take: correct 90 / 70 / 95 and
+  // 84 / 86 / 88; mistaken 59 / 20 / 61 and 60 / 50 / 70.
+  const int scores[4][3] = {{90, 70, 95}, {84, 86, 88}, {59, 20, 61}, {60, 50, 70}};
   for (std::size_t k = 0; k < 4; ++k) {
     GradedTake t;
     t.take = &group.takes[k];
     t.productCost = float(k);
     t.score = scores[k][0];
     t.stillScore = scores[k][1];
+    t.floorScore = scores[k][2];
     graded.takes.push_back(t);
   }
   const auto figures = realFigures({graded});
@@ -158,6 +159,8 @@ TEST(GradingEvalStats, ScoresCountCorrectTakesExcellentAndMistakenOnesBelowGood)
     EXPECT_EQ(f.scores.mistakenBelowGood, 1u);
     EXPECT_EQ(f.scores.stillCorrectExcellent, 1u);
     EXPECT_EQ(f.scores.stillMistakenBelowGood, 2u);
+    EXPECT_EQ(f.scores.floorCorrectExcellent, 2u);
+    EXPECT_EQ(f.scores.floorMistakenBelowGood, 0u);
   }
 }
 

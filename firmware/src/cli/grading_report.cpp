@@ -102,12 +102,12 @@ void printRealText(const std::vector<eval::ExerciseFigures>& figures,
         return std::string(b);
       };
       const eval::ScoreFigures& s = f.scores;
-      std::printf("%-8.*s %-10s | %-28s | %-28s | score: correct >= 85 %3zu/%-3zu (C_still %3zu), "
-                  "mistaken < 60 %3zu/%-3zu (%3zu)\n",
+      std::printf("%-8.*s %-10s | %-28s | %-28s | score: correct >= 85 %3zu/%-3zu (C_still %3zu, "
+                  "above the takes' floor %3zu), mistaken < 60 %3zu/%-3zu (%3zu, %3zu)\n",
                   int(set.size()), set.data(), f.exercise.c_str(), cell(f.paperLabelled).c_str(),
                   cell(f.productLabelled).c_str(), s.correctExcellent, s.correct,
-                  s.stillCorrectExcellent, s.mistakenBelowGood, s.mistaken,
-                  s.stillMistakenBelowGood);
+                  s.stillCorrectExcellent, s.floorCorrectExcellent, s.mistakenBelowGood, s.mistaken,
+                  s.stillMistakenBelowGood, s.floorMistakenBelowGood);
     }
   }
 }
@@ -134,6 +134,8 @@ void printRealJson(const std::vector<eval::ExerciseFigures>& figures,
           j.key("mistaken").value(s.mistaken).key("mistaken_below_good").value(s.mistakenBelowGood);
           j.key("still_correct_excellent").value(s.stillCorrectExcellent);
           j.key("still_mistaken_below_good").value(s.stillMistakenBelowGood);
+          j.key("floor_correct_excellent").value(s.floorCorrectExcellent);
+          j.key("floor_mistaken_below_good").value(s.floorMistakenBelowGood);
         }
       }
       j.endObject();

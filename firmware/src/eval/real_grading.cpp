@@ -45,10 +45,12 @@ ScoreFigures scoreFigures(const std::vector<const GradedGroup*>& groups) {
         ++f.mistaken;
         f.mistakenBelowGood += t.score < coaching::kGoodFrom ? 1 : 0;
         f.stillMistakenBelowGood += t.stillScore < coaching::kGoodFrom ? 1 : 0;
+        f.floorMistakenBelowGood += t.floorScore < coaching::kGoodFrom ? 1 : 0;
       } else {
         ++f.correct;
         f.correctExcellent += t.score >= coaching::kExcellentFrom ? 1 : 0;
         f.stillCorrectExcellent += t.stillScore >= coaching::kExcellentFrom ? 1 : 0;
+        f.floorCorrectExcellent += t.floorScore >= coaching::kExcellentFrom ? 1 : 0;
       }
     }
   }
@@ -114,6 +116,10 @@ Result<std::vector<GradedGroup>> gradeRealGroups(const std::vector<RealGroup>& g
       if (!spread)
         return fail(spread.error().code, g.expert.path.string() + ": " + spread.error().message);
       graded.takeSpread = *spread;
+      auto floor = coaching::takeFloor(experts, defaultSensitivity());
+      if (!floor)
+        return fail(floor.error().code, g.expert.path.string() + ": " + floor.error().message);
+      graded.takeFloor = *floor;
     }
     const float yardstick = coaching::yardstickOf(graded.stillCost, graded.takeSpread);
     for (const RealTake& t : g.takes) {
@@ -135,6 +141,8 @@ Result<std::vector<GradedGroup>> gradeRealGroups(const std::vector<RealGroup>& g
       }
       r.score = coaching::sessionScore(r.productCost, yardstick);
       r.stillScore = coaching::sessionScore(r.productCost, graded.stillCost);
+      r.floorScore = coaching::sessionScore(
+          coaching::costAboveFloor(r.productRanking, graded.takeFloor), yardstick);
       graded.takes.push_back(r);
     }
     out.push_back(std::move(graded));

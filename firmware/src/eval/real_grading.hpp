@@ -11,7 +11,10 @@
 //  - the 0-100 score of the product's cost (core/coaching/session_score.hpp) for labelled sets:
 //    how many correct takes score Excellent (>= 85) and how many mistaken ones below Good (< 60),
 //    with the routine's yardstick (scoreYardstick(): its takes' spread where it holds several)
-//    and with the first take's C_still alone.
+//    and with the first take's C_still alone; and, as the box scores a session through its
+//    tracker against a routine recorded through it (session_score.hpp: the recordings and the
+//    takes come from one sensor's tracker), above the takes' floor (takeFloor()) with the
+//    routine's yardstick.
 // Only the subjects the split keeps are graded; the expert recordings are kept in any case. A
 // routine of several takes grades each recording against all of them: the session cost the mean
 // over the takes, the limb scores the nearest take's (gradeAgainstTakes).
@@ -30,6 +33,7 @@ struct GradedTake {
   JointCosts productJoints{};  // the product's D per joint
   JointCosts paperRanking{}, productRanking{};  // each method's session cost per joint
   int score = 0, stillScore = 0;  // the product's 0-100: the routine's yardstick, C_still alone
+  int floorScore = 0;             // the routine's yardstick, above the takes' floor
 };
 
 // The scores of the correct and mistaken takes of some groups (labelled sets).
@@ -37,12 +41,14 @@ struct ScoreFigures {
   std::size_t correct = 0, mistaken = 0;
   std::size_t correctExcellent = 0, mistakenBelowGood = 0;            // the routine's yardstick
   std::size_t stillCorrectExcellent = 0, stillMistakenBelowGood = 0;  // C_still alone
+  std::size_t floorCorrectExcellent = 0, floorMistakenBelowGood = 0;  // above the takes' floor
 };
 
 struct GradedGroup {
   const RealGroup* group = nullptr;
   std::vector<GradedTake> takes;
   float stillCost = 0, takeSpread = 0;  // the score's yardstick: C_still, the takes' spread
+  JointCosts takeFloor{};               // the takes' floor (zero for one take)
 };
 
 // What one method gives over some groups.
