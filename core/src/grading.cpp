@@ -41,8 +41,6 @@ Result<void> Grader::configure(std::size_t capacityFrames, std::size_t window, G
   tolerance_.assign(capacityFrames, JointCosts{});
   holdLength_.assign(capacityFrames, {});
   moving_.assign(capacityFrames, JointCosts{});
-  repetitionStart_.assign(capacityFrames, 0);
-  byRepetition_ = false;
   const std::size_t kept = userCapacityFrames ? userCapacityFrames : 2 * capacityFrames;
   for (std::size_t k = 0; k < kAxisFeatures.size(); ++k) {
     userAxis_[k].assign(kept, Vec3::Zero());
@@ -59,7 +57,6 @@ Result<void> Grader::setRoutine(std::span<const JointDirections> expert, const S
                                 const FeatureNoise& expertNoise) {
   nu_ = nu;
   expertNoise_ = expertNoise;
-  byRepetition_ = false;
   if (method_ != GradingMethod::Product) {
     auto r = bank_.setExpert(expert);
     reset();
@@ -121,22 +118,6 @@ void Grader::findMovement(std::span<const JointDirections> expert,
     // A limb the exercise keeps still is graded over the whole path.
     if (range < kMovedLimbChord)
       for (std::size_t b = 0; b < expert.size(); ++b) moving_[b][i] = 0.0f;
-  }
-}
-
-void Grader::setRepetitions(std::span<const RepetitionRange> expert) noexcept {
-  const std::size_t m = std::min(bank_.expertFrames(), repetitionStart_.size());
-  byRepetition_ = method_ == GradingMethod::Product && expert.size() > 1 && m > 0;
-  if (!byRepetition_) return;
-  // Each repetition runs from halfway through the rest before it to halfway through the rest
-  // after it; the first from the routine's start, the last to its end.
-  std::size_t k = 0, start = 0;
-  for (std::size_t b = 0; b < m; ++b) {
-    while (k + 1 < expert.size() && b >= (expert[k].last + expert[k + 1].first + 1) / 2) {
-      ++k;
-      start = b;
-    }
-    repetitionStart_[b] = static_cast<std::uint32_t>(start);
   }
 }
 
@@ -262,18 +243,13 @@ JointCosts Grader::closedJointCosts(JointCosts* ranking) const noexcept {
   JointCosts d = bank_.closedCosts();
   JointCosts overMovement{}, share{};
   IdtwBank::BareCosts bare;
-  const bool replayed = bank_.closedMovementCosts(
-      moving_, overMovement, share, &bare,
-      byRepetition_ ? std::span<const std::uint32_t>(repetitionStart_.data(), bank_.expertFrames())
-                    : std::span<const std::uint32_t>{});
-  // The ranking: the bare costs per matched expert repetition (the whole path's where the routine
-  // is one repetition).
-  JointCosts r = replayed ? bare.perRepetition : d;
+  const bool replayed = bank_.closedMovementCosts(moving_, overMovement, share, &bare);
+  JointCosts r = replayed ? bare.whole : d;
   if (replayed) {
     for (std::size_t i = 1; i < kJointCount; ++i) {
       if (share[i] < kMinMovingShare) continue;
       d[i] = std::max(d[i], overMovement[i]);
-      r[i] = std::max(r[i], bare.perRepetitionOverMovement[i]);
+      r[i] = std::max(r[i], bare.overMovement[i]);
     }
   }
   for (std::size_t i = 1; i < kJointCount; ++i)
@@ -344,12 +320,6 @@ Result<std::vector<JointDirections>> recordingFeatures(std::span<const Skeleton>
   return std::move(r->features);
 }
 
-std::vector<RepetitionRange> routineRepetitions(std::span<const Skeleton> frames) {
-  auto model = expertRepetitions(frames);
-  if (!model) return {};
-  return std::move(model->expert);
-}
-
 Result<GradeResult> gradeRecording(std::span<const Skeleton> expert, std::span<const Skeleton> user,
                                    const GradingOptions& options) {
   auto ex = routineFeatures(expert, options.method, options.expertUp);
@@ -364,11 +334,6 @@ Result<GradeResult> gradeRecording(std::span<const Skeleton> expert, std::span<c
   }
   if (auto r = grader.setRoutine(ex->features, options.nu, ex->weights, ex->noise); !r) {
     return std::unexpected(r.error());
-  }
-  if (options.method == GradingMethod::Product) {
-    // The expert's repetitions as the repetition counter finds them (its own body frame; the
-    // frames are the same). Without them the session is one repetition.
-    grader.setRepetitions(routineRepetitions(expert));
   }
   grader.setUserNoise(us->noise);
   GradeResult out;

@@ -19,20 +19,8 @@ using idtw::updateBandShared;
 constexpr std::size_t kPushedStride = 4 * L;  // a pushed user frame: x, y, z, w per lane
 // The replay's cell: the path's summed cost (lane kTotal of G), then per lane the sums along the
 // path of moving * c, moving * w and w (w the user's confidence), then of c0 and moving * c0 (c0 the
-// local cost with the noise floor alone as its dead zone, no tolerance); then the sums of the
-// expert repetition under way and of the matched repetitions the path has finished (Repetition).
-constexpr std::size_t kReplayStride = 1 + 13 * L;
-// The repetition sums of a replay cell (in lanes, after the 1 + 5 L above).
-enum Repetition : std::size_t {
-  kRepCost = 5,      // the repetition under way: the sum of c0 over its cells
-  kRepMovingCost,    // of moving * c0
-  kRepMovingWeight,  // of moving * w
-  kRepWeight,        // of w
-  kRepUserWeight,    // of w over its user frames (a step that takes the next user frame)
-  kMatchedCost,      // over the matched repetitions finished: their cost per user frame
-  kMatchedMoving,    // their cost over the movement per user frame
-  kMatchedCount,     // how many
-};
+// local cost with the noise floor alone as its dead zone, no tolerance).
+constexpr std::size_t kReplayStride = 1 + 5 * L;
 
 // On x86-64 the per-joint column update is also compiled for AVX2 and picked at load time (the
 // baseline stays SSE2, so the binary runs anywhere); elsewhere (aarch64: NEON) it is compiled
@@ -267,8 +255,7 @@ JointCosts IdtwBank::closedCosts() const noexcept {
 }
 
 bool IdtwBank::closedMovementCosts(std::span<const JointCosts> moving, JointCosts& costs,
-                                   JointCosts& share, BareCosts* bare,
-                                   std::span<const std::uint32_t> repetitionStart) const noexcept {
+                                   JointCosts& share, BareCosts* bare) const noexcept {
   costs = JointCosts{};
   share = JointCosts{};
   if (bare) *bare = BareCosts{};
@@ -276,16 +263,10 @@ bool IdtwBank::closedMovementCosts(std::span<const JointCosts> moving, JointCost
   if (path_ != WarpPath::Shared || n == 0 || n > userCapacity_ || moving.size() < m) return false;
   const bool banded = window_ != 0 && window_ < m;
   const std::size_t width = banded ? window_ : m;
-  const bool byRepetition = repetitionStart.size() >= m;
-  auto repetition = [&](std::size_t b) -> std::size_t {
-    return byRepetition ? repetitionStart[b] : 0;
-  };
   // One replay cell: r[0] the path's total, r[1 + l] sum moving * c, r[1 + L + l] sum moving * w,
-  // r[1 + 2L + l] sum w, for lane l, then the bare sums and the repetition sums (kReplayStride).
-  // Cells outside the previous column's band are +inf in the total, as in push().
+  // r[1 + 2L + l] sum w, for lane l. Cells outside the previous column's band are +inf in the
+  // total, as in push().
   auto cell = [&](std::size_t b) { return replay_.data() + b * kReplayStride; };
-  // The sums carried: without repetitions, those before the repetition sums.
-  const std::size_t used = byRepetition ? kReplayStride : 1 + kRepCost * L;
   for (std::size_t b = 0; b < m; ++b) cell(b)[0] = kInf;
   alignas(32) float c[L];
   // As update4 (idtw_shared.cpp): two saved rows of G(a-1, .), the diagonal and the one above,
@@ -293,49 +274,20 @@ bool IdtwBank::closedMovementCosts(std::span<const JointCosts> moving, JointCost
   float bufA[kReplayStride], bufB[kReplayStride];
   float* diag = bufA;
   float* up = bufB;
-  auto at = [](float* r, std::size_t sum, std::size_t l) -> float& { return r[1 + sum * L + l]; };
-  // A repetition ends on the path where the next cell lies in the expert's next one. It is
-  // matched where the path gave it at least kMatchedRepetitionShare of the user frames it would
-  // get at the session's mean pace (expertFrames: its length); a matched one's costs per user
-  // frame, over the whole and over the movement, join the finished ones.
-  auto finishRepetition = [&](float* r, std::size_t l, std::size_t expertFrames) {
-    const float userWeight = at(r, kRepUserWeight, l), weight = at(r, kRepWeight, l);
-    const float fair = static_cast<float>(expertFrames) * userWeight_[l + 1] / static_cast<float>(m);
-    if (userWeight > 0 && userWeight >= kMatchedRepetitionShare * fair) {
-      at(r, kMatchedCost, l) += at(r, kRepCost, l) / userWeight;
-      const float movingWeight = at(r, kRepMovingWeight, l);
-      if (movingWeight > 0)
-        at(r, kMatchedMoving, l) += at(r, kRepMovingCost, l) / movingWeight * (weight / userWeight);
-      at(r, kMatchedCount, l) += 1.0f;
-    }
-    for (std::size_t k = kRepCost; k <= kRepUserWeight; ++k) at(r, k, l) = 0.0f;
-  };
-  // out = pred extended by cell (a, b); nextUser: the step takes the next user frame (from the
-  // diagonal or from above); entering: the step enters b's repetition from the one before.
-  auto extend = [&](float* out, const float* pred, const float* u, std::size_t b, bool nextUser,
-                    bool entering) {
-    if (out != pred) std::copy_n(pred, used, out);
+  auto extend = [&](float* out, const float* pred, const float* u, std::size_t b) {
     // The path's total: the same sum as the kernel's (c[kTotal] + the predecessor's total).
     out[0] = c[kTotal] + pred[0];
     const float* e = expert_.data() + b * kStride;
     const float* w = u + 3 * L;
     for (std::size_t l = 0; l + 1 < L; ++l) {
       const float mv = moving[b][l + 1];
-      out[1 + l] += mv * c[l];
-      out[1 + L + l] += mv * w[l];
-      out[1 + 2 * L + l] += w[l];
+      out[1 + l] = pred[1 + l] + mv * c[l];
+      out[1 + L + l] = pred[1 + L + l] + mv * w[l];
+      out[1 + 2 * L + l] = pred[1 + 2 * L + l] + w[l];
       const float c0 =
           w[l] * e[3 * L + l] * std::max(0.0f, laneDistance(e, u, u + L, u + 2 * L, l) - tau_[l]);
-      out[1 + 3 * L + l] += c0;
-      out[1 + 4 * L + l] += mv * c0;
-      if (!byRepetition) continue;
-      if (entering) finishRepetition(out, l, b - repetition(b - 1));
-      at(out, kRepCost, l) += c0;
-      at(out, kRepMovingCost, l) += mv * c0;
-      at(out, kRepMovingWeight, l) += mv * w[l];
-      at(out, kRepWeight, l) += w[l];
-      // The user frame that ends one repetition and starts the next is matched to both.
-      at(out, kRepUserWeight, l) += nextUser || entering ? w[l] : 0.0f;
+      out[1 + 3 * L + l] = pred[1 + 3 * L + l] + c0;
+      out[1 + 4 * L + l] = pred[1 + 4 * L + l] + mv * c0;
     }
   };
   std::size_t prevLo = 0, prevHi = 0;
@@ -344,22 +296,20 @@ bool IdtwBank::closedMovementCosts(std::span<const JointCosts> moving, JointCost
     u = pushedFrames_.data() + a * kPushedStride;
     const std::size_t lo = bandLoOf_[a], hi = lo + width - 1;
     if (lo > 0) {
-      std::copy_n(cell(lo - 1), used, diag);
+      std::copy_n(cell(lo - 1), kReplayStride, diag);
     } else {
-      std::fill_n(diag, used, 0.0f);
+      std::fill_n(diag, kReplayStride, 0.0f);
       diag[0] = a == 0 ? 0.0f : kInf;
     }
     const float* left = nullptr;  // G(a, lo - 1): outside the band, +inf
     for (std::size_t b = lo; b <= hi; ++b) {
       localCost(expert_.data() + b * kStride, u, u + L, u + 2 * L, u + 3 * L, c);
       float* g = cell(b);
-      std::copy_n(g, used, up);
+      std::copy_n(g, kReplayStride, up);
       // push()'s choice (idtw_shared.cpp): ties to the diagonal, then to the user's step.
       const float* pred = up[0] < diag[0] ? up : diag;
       if (left && left[0] < pred[0]) pred = left;
-      const bool nextUser = pred != left;
-      const bool entering = pred != up && b > 0 && repetition(b) != repetition(b - 1);
-      extend(g, pred, u, b, nextUser, entering);
+      extend(g, pred, u, b);
       left = g;
       std::swap(diag, up);
     }
@@ -372,29 +322,21 @@ bool IdtwBank::closedMovementCosts(std::span<const JointCosts> moving, JointCost
   }
   // Closed at the expert's end: horizontal steps from the band's end (closedCosts()).
   float end[kReplayStride];
-  std::copy_n(cell(prevHi), used, end);
+  std::copy_n(cell(prevHi), kReplayStride, end);
   for (std::size_t b = prevHi + 1; b < m; ++b) {
     localCost(expert_.data() + b * kStride, u, u + L, u + 2 * L, u + 3 * L, c);
-    extend(end, end, u, b, false, repetition(b) != repetition(b - 1));
+    extend(end, end, u, b);
   }
   for (std::size_t l = 0; l + 1 < L; ++l) {
-    if (byRepetition) finishRepetition(end, l, m - repetition(m - 1));
     const float movingCost = end[1 + l], movingWeight = end[1 + L + l], weight = end[1 + 2 * L + l];
     const float userWeight = userWeight_[l + 1];
-    const float matched = byRepetition ? at(end, kMatchedCount, l) : 0.0f;
-    if (bare && userWeight > 0 && std::isfinite(end[0])) {
+    if (bare && userWeight > 0 && std::isfinite(end[0]))
       bare->whole[l + 1] = end[1 + 3 * L + l] / userWeight;
-      bare->perRepetition[l + 1] =
-          matched > 0 ? at(end, kMatchedCost, l) / matched : bare->whole[l + 1];
-      bare->repetitions = std::max(bare->repetitions, static_cast<std::size_t>(matched));
-    }
     if (!(movingWeight > 0) || !(userWeight > 0) || !std::isfinite(movingCost)) continue;
     costs[l + 1] = movingCost / movingWeight * (weight / userWeight);
     share[l + 1] = movingWeight / weight;
-    if (!bare) continue;
-    bare->overMovement[l + 1] = end[1 + 4 * L + l] / movingWeight * (weight / userWeight);
-    bare->perRepetitionOverMovement[l + 1] =
-        matched > 0 ? at(end, kMatchedMoving, l) / matched : bare->overMovement[l + 1];
+    if (bare)
+      bare->overMovement[l + 1] = end[1 + 4 * L + l] / movingWeight * (weight / userWeight);
   }
   return true;
 }

@@ -34,7 +34,6 @@
 #include "core/features.hpp"
 #include "core/idtw.hpp"
 #include "core/limb_scores.hpp"
-#include "core/repetitions.hpp"
 
 namespace tandem {
 
@@ -100,12 +99,6 @@ inline constexpr float kMinMovingShare = 0.05f;
 // SPEC §9), and the ranking adds kAxisSwayWeight times how far it exceeds the expert's own sway
 // measured the same way. Both chosen on UI-PRMD's and KIMORE's odd subjects, reported on the
 // even ones (doc/tuning.md "Grading").
-// Per repetition (the ranking only): a clinician scores the quality of the repetitions done, not
-// their number or the recording's length. Where the routine holds several repetitions of the
-// expert (setRepetitions()), each joint's ranking cost is the mean over the expert repetitions
-// the person did (matched, idtw.hpp kMatchedRepetitionShare) of its cost per user frame along the
-// one closed path, instead of the whole path's cost per user frame, where a repetition left out
-// is charged the expert's whole repetition in a few of the user's frames.
 inline constexpr float kStillLimbRankWeight = 0.4f;
 inline constexpr float kStillLegRankWeight = 0.1f;
 inline constexpr float kAxisSwayWeight = 1.0f;
@@ -124,10 +117,6 @@ class Grader {
   Result<void> setRoutine(std::span<const JointDirections> expert, const Sensitivity& nu,
                           std::span<const JointWeights> expertWeights = {},
                           const FeatureNoise& expertNoise = typicalFeatureNoise());
-  // The expert's repetitions (routineRepetitions(): their frames in the routine just set), for
-  // the ranking per matched repetition (closedJointCosts()); one repetition until called and
-  // after setRoutine(). No allocation.
-  void setRepetitions(std::span<const RepetitionRange> expert) noexcept;
   // The user's measured noise (calibration window); typical until called. Takes effect at once
   // (call it before the first push of a session).
   void setUserNoise(const FeatureNoise& user) noexcept;
@@ -148,8 +137,7 @@ class Grader {
   // cost over the movement (kMovedLimbChord). O(N W) (a replay of the session's columns): call
   // it once, at the end, and derive the scores and the session cost from it.
   // ranking (optional): the same closed costs without the range-of-motion tolerance, for the
-  // session cost that ranks sessions and feeds the trend (kRangeTolerance), per matched
-  // repetition of the expert's (kMatchedRepetitionShare, setRepetitions()), a limb the exercise
+  // session cost that ranks sessions and feeds the trend (kRangeTolerance), a limb the exercise
   // keeps still counted kStillLimbRankWeight (kStillLegRankWeight for the pelvis and legs), plus
   // the axis's sway (kAxisSwayWeight).
   JointCosts closedJointCosts(JointCosts* ranking = nullptr) const noexcept;
@@ -187,9 +175,6 @@ class Grader {
   std::vector<JointCosts> tolerance_;  // per expert frame (capacity from configure())
   // Per expert frame and joint: 1 where the expert has a moved limb away from its start pose.
   std::vector<JointCosts> moving_;
-  // Per expert frame, the first frame of its repetition (setRepetitions()).
-  std::vector<std::uint32_t> repetitionStart_;
-  bool byRepetition_ = false;
   // Per expert frame and joint: how many frames that joint's feature stays held after it.
   std::vector<std::array<std::uint16_t, kJointCount>> holdLength_;
   // The axis sway (kAxisSwayWeight): the expert's, and the session's features and confidences
@@ -225,10 +210,6 @@ struct RoutineFeatures {
 Result<RoutineFeatures> routineFeatures(std::span<const Skeleton> frames,
                                         GradingMethod method = GradingMethod::Product,
                                         std::optional<Vec3> up = std::nullopt);
-
-// The expert's repetitions in a routine's recording, as the repetition counter finds them
-// (repetitions.hpp, in its own body frame: only their frames count). Empty where none is found.
-std::vector<RepetitionRange> routineRepetitions(std::span<const Skeleton> frames);
 
 // The features of a whole recording from one sensor, in its body frame (SPEC §7 "Body frame").
 Result<std::vector<JointDirections>> recordingFeatures(

@@ -57,11 +57,6 @@ namespace tandem {
 
 using JointCosts = std::array<float, kJointCount>;  // D_i; [0], the root, is 0
 
-// closedMovementCosts(): an expert repetition is matched where the path gave it at least this
-// share of the user frames it would get at the session's mean pace (0.3-0.7 gave the same KIMORE
-// figures: doc/tuning.md "Grading").
-inline constexpr float kMatchedRepetitionShare = 0.5f;
-
 enum class WarpPath : std::uint8_t { PerJoint, Shared };
 
 class IdtwBank {
@@ -102,21 +97,11 @@ class IdtwBank {
   // bare (optional): the same closed path's costs with the noise floor alone as the dead zone (no
   // tolerance), over the whole path and over the moving cells.
   // Shared mode; O(N W): once, at the end of a session.
-  // repetitionStart (optional, at least expertFrames() entries): the first expert frame of each
-  // expert frame's repetition. Then bare also holds the bare costs per matched repetition: the
-  // closed path cut where it crosses from one expert repetition into the next, and the mean over
-  // the repetitions it gave at least kMatchedRepetitionShare of their share of the session's
-  // frames (at the session's mean pace) of each one's cost per user frame, over the whole and over
-  // the movement. A repetition the person left out (the path crosses it in a few frames) is not
-  // charged, nor is the pace of one done in time. With none matched, the whole path's.
   struct BareCosts {
     JointCosts whole{}, overMovement{};
-    JointCosts perRepetition{}, perRepetitionOverMovement{};
-    std::size_t repetitions = 0;  // the matched repetitions (the most over the joints)
   };
   bool closedMovementCosts(std::span<const JointCosts> moving, JointCosts& costs,
-                           JointCosts& share, BareCosts* bare = nullptr,
-                           std::span<const std::uint32_t> repetitionStart = {}) const noexcept;
+                           JointCosts& share, BareCosts* bare = nullptr) const noexcept;
   // The local cost c_i(N, b) of the latest user frame against expert frame b.
   JointCosts localCosts(std::size_t expertFrame) const noexcept;
   // One joint's: localCosts(expertFrame)[joint], the same value, without the other lanes.

@@ -13,7 +13,6 @@ Result<void> GradingStage::configure(std::span<const Routine> routines, std::siz
   std::size_t longest = 0, longestTake = 0;
   features_.clear();
   moreTakes_.clear();
-  repetitions_.clear();
   nu_.clear();
   for (const Routine& r : routines) {
     if (r.frames.empty()) return fail(ErrorCode::BadInput, "routine '" + r.id + "' has no frames");
@@ -24,8 +23,6 @@ Result<void> GradingStage::configure(std::span<const Routine> routines, std::siz
     if (!f) return fail(f.error().code, "routine '" + r.id + "': " + f.error().message);
     longest = std::max(longest, f->features.size());
     features_.push_back(std::move(*f));
-    std::vector<std::vector<RepetitionRange>>& reps = repetitions_.emplace_back();
-    reps.push_back(routineRepetitions(r.frames));
     nu_.push_back(r.nu);
     std::vector<RoutineFeatures>& takes = moreTakes_.emplace_back();
     for (const std::vector<Skeleton>& take : r.moreTakes) {
@@ -33,7 +30,6 @@ Result<void> GradingStage::configure(std::span<const Routine> routines, std::siz
       if (!t) return fail(t.error().code, "routine '" + r.id + "': a take: " + t.error().message);
       longestTake = std::max(longestTake, t->features.size());
       takes.push_back(std::move(*t));
-      reps.push_back(routineRepetitions(take));
     }
   }
   if (auto c = grader_.configure(longest, window); !c) return c;
@@ -58,7 +54,6 @@ void GradingStage::select(std::size_t routine) noexcept {
   // Within the capacity configured for the longest routine: no allocation, cannot fail.
   const RoutineFeatures& f = features_[selected_];
   (void)grader_.setRoutine(f.features, nu_[selected_], f.weights, f.noise);
-  grader_.setRepetitions(repetitions_[selected_].front());
   pushed_ = 0;
   sessionFrames_ = 0;
 }
@@ -117,10 +112,8 @@ void GradingStage::finish() noexcept {
   closedD_ = grader_.closedJointCosts(&ranking);
   takes.add(grader_.sessionCostOf(ranking), ranking);
   if (sessionFrames_ == pushed_) {
-    for (std::size_t take = 0; take < moreTakes_[selected_].size(); ++take) {
-      const RoutineFeatures& t = moreTakes_[selected_][take];
+    for (const RoutineFeatures& t : moreTakes_[selected_]) {
       (void)takeGrader_.setRoutine(t.features, nu_[selected_], t.weights, t.noise);
-      takeGrader_.setRepetitions(repetitions_[selected_][take + 1]);
       takeGrader_.setUserNoise(grader_.userNoise());
       for (std::size_t k = 0; k < sessionFrames_; ++k) takeGrader_.push(session_[k]);
       const JointCosts d = takeGrader_.closedJointCosts(&ranking);

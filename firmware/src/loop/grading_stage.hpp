@@ -60,8 +60,6 @@ class GradingStage {
   // The routines' further takes (per routine), graded by replaying the session's frames (kept in
   // session_, fixed capacity) through another grader at finish().
   std::vector<std::vector<RoutineFeatures>> moreTakes_;
-  // Each take's expert repetitions (routineRepetitions()): per routine, its takes in order.
-  std::vector<std::vector<std::vector<RepetitionRange>>> repetitions_;
   Grader takeGrader_;
   std::vector<Skeleton> session_;
   std::size_t sessionFrames_ = 0;
