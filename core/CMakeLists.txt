@@ -33,6 +33,8 @@ add_library(tandem_core
   src/tracking/limb_search.cpp
   src/tracking/forward_reach.cpp
   src/tracking/hand_finder.cpp
+  src/tracking/front_hand.cpp
+  src/tracking/hand_track.cpp
   src/tracking/model_fit.cpp
   src/tracking/sdk_joints.cpp
   src/tracking/sdk_elbows.cpp

@@ -37,6 +37,7 @@ double meanHandError(PoseOverTime::PoseAt pose, bool findHands) {
   c.intrinsics = kinectV1Intrinsics();
   c.joints = JointDefinition::Model;
   c.hands.enabled = findHands;
+  c.hands.track.enabled = false;  // the placement itself (hand_track.hpp smooths it over time)
   BodyTracker tracker = std::move(*BodyTracker::create(c));
   double sum = 0;
   int n = 0;

@@ -16,8 +16,20 @@ namespace tandem::tracking {
 
 using namespace detail;
 
+namespace {
+
+// The wrists and hands held as tracks (hand_finder.hpp) are filtered there, not again here (on
+// UTD-MHAD both filters in turn placed fewer of them within 10 cm of the SDK's: doc/tuning.md).
+SmoothingOptions smoothingFor(const TrackerConfig& config) {
+  SmoothingOptions s = config.smoothing;
+  if (config.hands.enabled && config.hands.track.enabled) s.wristsAndHands = false;
+  return s;
+}
+
+}  // namespace
+
 BodyTracker::BodyTracker(const TrackerConfig& config)
-    : config_(config), hands_(config.hands), smoother_(config.smoothing) {}
+    : config_(config), hands_(config.hands), smoother_(smoothingFor(config)) {}
 
 Result<BodyTracker> BodyTracker::create(const TrackerConfig& config) {
   const Intrinsics& in = config.intrinsics;
@@ -174,7 +186,7 @@ void BodyTracker::decideStates() noexcept {
   // at the fingertips.
   {
     std::array<Vec3, kJointCount> placed = pose.joint;
-    hands_.place(fit_, placed);
+    hands_.place(fit_, placed, out_.timestampUs);
     const std::array<Vec3, kJointCount> placedReported =
         config_.joints == JointDefinition::KinectSdk
             ? sdkJoints(placed, model, pose.left, pose.up, pose.fwd)
@@ -319,6 +331,7 @@ const Skeleton& BodyTracker::track(const DepthFrameView& frame,
     tracking_ = false;
     haveModel_ = false;  // whoever comes next is measured afresh
     smoother_.reset();
+    hands_.restartTracks();
     diag_.pointsFitted = 0;
     diag_.statureM = 0;
     for (std::size_t j = 0; j < kJointCount; ++j) {
@@ -368,6 +381,7 @@ const Skeleton& BodyTracker::track(const DepthFrameView& frame,
   diag_.fitResidualM = fit_.residualM();
   diag_.unexplainedFraction = fit_.unexplainedFraction();
   lengths_.measureWidth(fit_, framesSinceInit_, config_.learnFrames);
+  if (diag_.reinitialised) hands_.restartTracks();  // afresh from the new pose
   decideStates();
   lengths_.measureArms(fit_, framesSinceInit_, config_.learnArmFrames);
   diag_.armScale = lengths_.armScale();

@@ -26,6 +26,15 @@ constexpr float kHangingInFrontM = 0.10f;
 constexpr float kAgreeM = 0.03f;
 constexpr float kBlendM = 0.03f;
 
+// Two arms' hands found in front within this of each other are one hand (a hand's length and a
+// half), which lies on the middle within kMiddleM.
+constexpr float kSameHandM = 0.12f;
+constexpr float kMiddleM = 0.04f;
+// An arm's placed hand within this of a hand found on the middle may be one of two hands together.
+constexpr float kTogetherM = 0.25f;
+// A hand placed this far in front of the torso's front surface is held out in front already.
+constexpr float kHeldOutM = 0.10f;
+
 struct Arm {
   J shoulder, elbow, wrist, hand;
   Part forearm;
@@ -37,8 +46,10 @@ constexpr std::array<Arm, 2> kArms = {{
 
 }  // namespace
 
-void HandFinder::place(const ModelFit& fit, std::array<Vec3, kJointCount>& joint) noexcept {
+void HandFinder::place(const ModelFit& fit, std::array<Vec3, kJointCount>& joint,
+                       std::int64_t timestampUs) noexcept {
   if (!options_.enabled) return;
+  placement_.fill(Placement::Fitted);
   const BodyPose& pose = fit.pose();
   const BodyModel& model = fit.model();
   const std::span<const Vec3> points = fit.points();
@@ -46,6 +57,13 @@ void HandFinder::place(const ModelFit& fit, std::array<Vec3, kJointCount>& joint
   const Vec3 hc = pose.joint[idx(J::HipCenter)];
   const float torsoLength = model.partLength(Part::Torso);
   const Vec3 base = hc - pose.up * model.hipDrop;
+  // The hands in front of the torso (front_hand.cpp), each within a frame's step of the last.
+  std::array<Vec3, 2> inFront{};
+  for (std::size_t a = 0; a < kArms.size(); ++a) {
+    front_[a] = options_.inFront && handInFront(fit, a, inFront[a]);
+    if (front_[a] && known_[a] && (inFront[a] - last_[a]).norm() > options_.maxStepM)
+      front_[a] = false;
+  }
   for (std::size_t a = 0; a < kArms.size(); ++a) {
     const Arm& arm = kArms[a];
     const Vec3 e = pose.joint[idx(arm.elbow)];
@@ -106,6 +124,91 @@ void HandFinder::place(const ModelFit& fit, std::array<Vec3, kJointCount>& joint
     const Vec3 dir = (placed - e).normalized();
     joint[idx(arm.hand)] = placed;
     joint[idx(arm.wrist)] = placed - dir * model.hand;
+    placement_[a] = Placement::Found;
+  }
+  // A hand found in front of the torso is reported there where the fit and the forearm's far end
+  // left it on or behind the chest (the fitted forearm of an arm brought up in front of the chest,
+  // foreshortened onto it, lies on the chest's surface); a hand they already hold out in front
+  // stays as they placed it (the virtual Kinect's arms, followed by the fit: doc/tuning.md).
+  // One hand found by both arms (each arm's layer reaches a little across the middle): the arm on
+  // whose side it lies has it; on the middle, the arm whose hand lies nearer, and the other one
+  // too where its hand is near (hands together in a clap), not a hand hanging far below.
+  if (front_[0] && front_[1] && (inFront[0] - inFront[1]).norm() < kSameHandM) {
+    const Vec3 found = 0.5f * (inFront[0] + inFront[1]);
+    const float side = (found - hc).dot(pose.left);
+    const float d0 = (joint[idx(kArms[0].hand)] - found).norm();
+    const float d1 = (joint[idx(kArms[1].hand)] - found).norm();
+    if (side > kMiddleM || (side >= -kMiddleM && d0 <= d1 && d1 > kTogetherM)) front_[1] = false;
+    if (side < -kMiddleM || (side <= kMiddleM && d1 < d0 && d0 > kTogetherM)) front_[0] = false;
+  }
+  // A hand found where the other arm already holds its hand, far from this arm's own, is the other
+  // hand come across the middle (a hand brushing past the other side).
+  const std::array<Vec3, 2> held = {joint[idx(kArms[0].hand)], joint[idx(kArms[1].hand)]};
+  for (std::size_t a = 0; a < kArms.size(); ++a)
+    if (front_[a] && (inFront[a] - held[1 - a]).norm() < kSameHandM &&
+        (inFront[a] - held[a]).norm() > kTogetherM)
+      front_[a] = false;
+  for (std::size_t a = 0; a < kArms.size(); ++a) {
+    if (!front_[a]) continue;
+    const Arm& arm = kArms[a];
+    const Vec3 q = joint[idx(arm.hand)] - base;
+    const float along = std::clamp(q.dot(pose.up), 0.0f, torsoLength);
+    const float front = q.dot(pose.fwd) - model.torsoLean * along - model.torsoHalfDepth;
+    if (front > kHeldOutM) {
+      front_[a] = false;
+      continue;
+    }
+    const Vec3 dir = (inFront[a] - pose.joint[idx(arm.elbow)]).normalized();
+    joint[idx(arm.hand)] = inFront[a];
+    joint[idx(arm.wrist)] = inFront[a] - dir * model.hand;
+    last_[a] = inFront[a];
+    known_[a] = true;
+    placement_[a] = Placement::Front;
+  }
+  if (options_.track.enabled) holdAsTracks(fit, joint, timestampUs);
+}
+
+void HandFinder::holdAsTracks(const ModelFit& fit, std::array<Vec3, kJointCount>& joint,
+                              std::int64_t timestampUs) noexcept {
+  const BodyPose& pose = fit.pose();
+  // The time since the last frame from the frames' clock; a clock that stands or jumps (a replay
+  // without one, a gap) counts as the sensor's 30 Hz.
+  constexpr float kFrameS = 1.0f / 30.0f;
+  float dt = kFrameS;
+  if (haveTime_ && timestampUs > lastUs_) dt = static_cast<float>(timestampUs - lastUs_) * 1e-6f;
+  if (!(dt <= 0.2f)) dt = kFrameS;
+  lastUs_ = timestampUs;
+  haveTime_ = true;
+  for (std::size_t a = 0; a < kArms.size(); ++a) {
+    const Arm& arm = kArms[a];
+    HandTrack& track = tracks_[a];
+    const Vec3 placed = joint[idx(arm.hand)];
+    const Vec3 fitted = pose.joint[idx(arm.hand)];
+    const HandPlacementNoise& noise = options_.noise;
+    const float deviation = placement_[a] == Placement::Front   ? noise.frontM
+                            : placement_[a] == Placement::Found ? noise.foundM
+                                                                : noise.fittedM;
+    track.predict(dt);
+    // A placement on the depth (the forearm's far end, the front of the layer) is the hand's
+    // surface: gated by the hand's speed alone. The fitted hand, where it is the frame's placement
+    // or stands in for a depth placement not taken, by the track's uncertainty too: the fitted
+    // forearm left on the chest while the hand is held out does not pull the track back.
+    if (placement_[a] == Placement::Fitted)
+      track.take(placed, deviation);
+    else if (!track.take(placed, deviation, HandTrack::Gate::Speed))
+      track.update(fitted, noise.fittedM);
+    track.endFrame();
+    // Nothing taken for restartFrames: the track goes towards the frame's placement by its gain.
+    if (track.lost()) {
+      track.update(placed, deviation, HandTrack::Gate::None);
+      track.endFrame();
+    }
+    const Vec3 hand = track.position();
+    const Vec3 toHand = hand - pose.joint[idx(arm.elbow)];
+    const float length = toHand.norm();
+    if (!(length > 1e-3f) || !hand.allFinite()) continue;
+    joint[idx(arm.hand)] = hand;
+    joint[idx(arm.wrist)] = hand - toHand * (fit.model().hand / length);
   }
 }
 

@@ -18,11 +18,18 @@ bool isTrunkJoint(std::size_t joint) noexcept {
   }
 }
 
+bool isWristOrHand(std::size_t joint) noexcept {
+  const auto j = static_cast<Joint>(joint);
+  return j == Joint::WristLeft || j == Joint::HandLeft || j == Joint::WristRight ||
+         j == Joint::HandRight;
+}
+
 void JointSmoother::apply(Skeleton& skeleton) noexcept {
   if (!options_.enabled) return;
   for (std::size_t j = 0; j < kJointCount; ++j) {
     const SmoothingParameters& o = isTrunkJoint(j) ? options_.trunk : options_.limbs;
     Vec3& p = skeleton.position[j];
+    if (!options_.wristsAndHands && isWristOrHand(j)) continue;
     if (skeleton.state[j] == TrackingState::NotTracked) {
       frames_[j] = 0;
       continue;

@@ -11,12 +11,21 @@
 // frame is a jump onto some other surface, and the fitted hand is kept. So is a fitted hand within
 // a few centimetres of the found one (it agrees with the depth; the found one is blended in
 // beyond), and an arm cut by the view's edge (its points end there: BodyTracker leaves it).
+// A hand held well in front of the torso (a push, a guard, a catch, a clap, the top of a curl) is
+// the front of the layer of points that stands out from the chest on that arm's side, wherever the
+// fit put the arm: the fitted forearm, foreshortened onto the chest, lies on the chest's surface
+// (UTD-MHAD: such hands were fitted 17-20 cm behind the SDK's).
+// Each hand is reported as a track (hand_track.hpp) that the frame's placement (the fitted hand,
+// the forearm's far end, the front of the layer) updates with its own noise, gated by how fast a
+// hand moves: where the placements take turns from frame to frame, the track does not.
 // \context Fixed size, no allocation; one per tracker, one thread.
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 
 #include "core/skeleton.hpp"
+#include "core/tracking/hand_track.hpp"
 
 namespace tandem::tracking {
 
@@ -26,21 +35,53 @@ struct HandFinderOptions {
   bool enabled = true;
   std::size_t minPoints = 6;  // forearm points needed to take its far end
   float maxStepM = 0.25f;     // a hand moves at most this far per frame (7.5 m/s at 30 Hz)
+  // The hand held in front of the torso found there (front_hand.cpp), and each hand held as a
+  // track over the frames (hand_track.hpp): measured and not kept (doc/tuning.md, Tracking: with
+  // both, UTD-MHAD's left hand and wrist +2.2 points on people left out, but the hands' jitter
+  // +0.3 cm and the virtual brush knee 4.1 -> 4.6 cm); off.
+  bool inFront = false;
+  HandTrackOptions track;
+  HandPlacementNoise noise;   // each placement's measurement noise for the track
 };
 
 class HandFinder {
  public:
-  explicit HandFinder(const HandFinderOptions& options = {}) : options_(options) {}
-  void reset() noexcept { known_.fill(false); }
+  explicit HandFinder(const HandFinderOptions& options = {})
+      : options_(options), tracks_{HandTrack(options.track), HandTrack(options.track)} {}
+  void reset() noexcept {
+    known_.fill(false);
+    front_.fill(false);
+    restartTracks();
+  }
+  // The hands' tracks start again (a new pose, no person).
+  void restartTracks() noexcept {
+    for (HandTrack& t : tracks_) t.reset();
+    haveTime_ = false;
+  }
   // joint: the fitted pose's joints (camera frame), a copy of them; each arm's hand (and its wrist,
   // a model hand's length back towards the elbow) moved onto the depth where found there.
-  // Uses the fit's points as last assigned (ModelFit::assign()).
-  void place(const ModelFit& fit, std::array<Vec3, kJointCount>& joint) noexcept;
+  // Uses the fit's points as last assigned (ModelFit::assign()). timestampUs: the frame's.
+  void place(const ModelFit& fit, std::array<Vec3, kJointCount>& joint,
+             std::int64_t timestampUs) noexcept;
 
  private:
+  // The hand held in front of the torso (front_hand.cpp): true with its palm centre in hand.
+  bool handInFront(const ModelFit& fit, std::size_t arm, Vec3& hand) const noexcept;
+  // Each hand (and its wrist, a model hand's length back towards the elbow) reported as its track,
+  // updated by the frame's placement.
+  void holdAsTracks(const ModelFit& fit, std::array<Vec3, kJointCount>& joint,
+                    std::int64_t timestampUs) noexcept;
+
+  enum class Placement : std::uint8_t { Fitted, Found, Front };
+
   HandFinderOptions options_;
   std::array<Vec3, 2> last_{};  // per arm (left, right), the last frame's reported hand
   std::array<bool, 2> known_{};
+  std::array<bool, 2> front_{};  // per arm, its hand found in front of the torso this frame
+  std::array<Placement, 2> placement_{};  // per arm, where this frame placed its hand
+  std::array<HandTrack, 2> tracks_;
+  std::int64_t lastUs_ = 0;
+  bool haveTime_ = false;
 };
 
 }  // namespace tandem::tracking

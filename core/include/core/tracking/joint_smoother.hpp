@@ -36,10 +36,14 @@ struct SmoothingOptions {
   // HipCenter, Spine, ShoulderCenter, Head, the shoulders and the hips. Chosen on UTD-MHAD
   // subjects 1-2 (doc/tuning.md).
   SmoothingParameters trunk{0.7f, 0.3f, 0.3f, 0.10f, 0.20f};
+  // The wrists and hands too; the tracker leaves them out where each hand is held as a track
+  // (hand_track.hpp), their filter already.
+  bool wristsAndHands = true;
 };
 
 // The joints the trunk's parameters smooth.
 bool isTrunkJoint(std::size_t joint) noexcept;
+bool isWristOrHand(std::size_t joint) noexcept;
 
 class JointSmoother {
  public:

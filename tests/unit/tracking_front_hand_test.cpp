@@ -1,0 +1,76 @@
+// The hand held in front of the torso, found on the depth (core/tracking/hand_finder.hpp,
+// front_hand.cpp): a person brings both forearms up in front of the chest, elbows bent (a push's
+// start, a guard, a catch), turned in towards each other. The fit loses the forearms (its hands
+// half a metre off); the points in front of the torso end at the hands.
+
+#include <algorithm>
+
+#include <gtest/gtest.h>
+
+#include "tracking_scene.hpp"
+
+namespace tandem::tracking {
+namespace {
+
+using namespace test;
+
+// Standing, then from a third of a second the forearms brought up in front of the chest over two
+// thirds of a second: upper arms 60 degrees forward, turned 40 degrees in, elbows bent 90 degrees.
+PoseParams forearmsInFront(double t) {
+  PoseParams p;
+  const auto share = static_cast<float>(std::clamp((t - 0.33) / 0.67, 0.0, 1.0));
+  p.armL = p.armR = ArmPose{60 * share, 8, -40 * share, 10 + 80 * share};
+  return p;
+}
+
+PoseParams standingArmsDown(double) {
+  PoseParams p;
+  p.armL.abd = p.armR.abd = 2;
+  return p;
+}
+
+// The hands' mean distance from the truth over frames 35-60 (the forearms up from frame 30).
+double meanHandError(PoseOverTime::PoseAt pose, bool inFront, bool asTracks = false) {
+  Scene scene(std::make_shared<PoseOverTime>(pose, BodyShape{}), sensorAt(0));
+  TrackerConfig c;
+  c.intrinsics = kinectV1Intrinsics();
+  c.joints = JointDefinition::Model;
+  c.hands.inFront = inFront;
+  c.hands.track.enabled = asTracks;
+  BodyTracker tracker = std::move(*BodyTracker::create(c));
+  double sum = 0;
+  int n = 0;
+  for (std::uint64_t k = 0; k < 60; ++k) {
+    const Skeleton& s = tracker.track(scene.frame(k), scene.sensor->gravity());
+    if (k < 35) continue;
+    for (const Joint j : {Joint::HandLeft, Joint::HandRight}) {
+      sum += (s.position[index(j)] - scene.sensor->truth().sensor[index(j)]).norm();
+      ++n;
+    }
+  }
+  return sum / n;
+}
+
+TEST(FrontHand, AHandInFrontOfTheTorsoIsFoundThere) {
+  // The fitted hands 53 cm off, the found ones 24 cm.
+  const double fitted = meanHandError(forearmsInFront, false);
+  const double found = meanHandError(forearmsInFront, true);
+  EXPECT_GT(fitted, 0.4);
+  EXPECT_LT(found, 0.6 * fitted);
+}
+
+// Held as tracks (hand_track.hpp), the found hands are taken: the fitted hand they replace, far
+// from them, does not hold the track back.
+TEST(FrontHand, TheFoundHandIsTakenByTheTrack) {
+  const double fitted = meanHandError(forearmsInFront, false, true);
+  const double found = meanHandError(forearmsInFront, true, true);
+  EXPECT_LT(found, 0.6 * fitted);
+}
+
+// Hands hanging beside the thighs lie in no layer in front of the torso: the same hands either way.
+TEST(FrontHand, HangingHandsAreNotMoved) {
+  EXPECT_EQ(meanHandError(standingArmsDown, false), meanHandError(standingArmsDown, true));
+}
+
+}  // namespace
+}  // namespace tandem::tracking

@@ -1,0 +1,106 @@
+// One hand held as a track (core/tracking/hand_track.hpp): a hand moving at constant velocity is
+// followed without steady-state lag and its placements' noise damped; two placements taking turns
+// from frame to frame (the fitted hand on the chest, the found one in front of it) do not make
+// the track take turns; a placement farther than a hand moves in the time is not taken, and the
+// track starts again on the placements after restartFrames without one.
+
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "core/tracking/hand_track.hpp"
+
+namespace tandem::tracking {
+namespace {
+
+constexpr float kDt = 1.0f / 30.0f;
+
+// Uniform in +-amplitude on each axis.
+struct Noise {
+  std::uint32_t seed = 11;
+  Vec3 operator()(float amplitude) {
+    auto u = [&] {
+      seed = seed * 1664525u + 1013904223u;
+      return 2.0f * amplitude * (static_cast<float>(seed >> 8) / 16777216.0f - 0.5f);
+    };
+    const float x = u(), y = u(), z = u();
+    return {x, y, z};
+  }
+};
+
+// The frame-to-frame noise of a series: the RMS deviation from the midpoint of its neighbours.
+double frameNoise(const std::vector<Vec3>& p) {
+  double sum = 0;
+  for (std::size_t k = 1; k + 1 < p.size(); ++k)
+    sum += (2.0 / 3.0) * static_cast<double>((p[k] - 0.5f * (p[k - 1] + p[k + 1])).squaredNorm());
+  return std::sqrt(sum / static_cast<double>(p.size() - 2));
+}
+
+TEST(HandTrack, FollowsConstantVelocityAndDampsTheNoise) {
+  HandTrack track;
+  Noise noise;
+  const Vec3 start(0.2f, 1.0f, 2.5f), velocity(0.9f, -0.3f, 0.4f);  // 1 m/s
+  std::vector<Vec3> placed, tracked;
+  double lag = 0;
+  for (int k = 0; k < 120; ++k) {
+    const Vec3 truth = start + velocity * (static_cast<float>(k) * kDt);
+    const Vec3 z = truth + noise(0.03f);
+    track.predict(kDt);
+    EXPECT_TRUE(track.update(z, 0.03f)) << k;
+    track.endFrame();
+    if (k < 30) continue;
+    placed.push_back(z);
+    tracked.push_back(track.position());
+    lag += static_cast<double>((track.position() - truth).dot(velocity.normalized()));
+  }
+  EXPECT_LT(frameNoise(tracked), 0.6 * frameNoise(placed));
+  EXPECT_LT(std::fabs(lag / static_cast<double>(tracked.size())), 0.005);  // no steady lag
+}
+
+TEST(HandTrack, PlacementsTakingTurnsDoNotMakeTheTrackTakeTurns) {
+  // A still hand 20 cm in front of the chest, found there in two frames of three (deviation
+  // 3 cm); the third frame's placement the fitted hand on the chest (deviation 6 cm).
+  HandTrack track;
+  const Vec3 found(0.0f, 1.2f, 2.0f), fitted(0.0f, 1.2f, 2.2f);
+  std::vector<Vec3> placed, tracked;
+  for (int k = 0; k < 90; ++k) {
+    const bool onChest = k % 3 == 2;
+    track.predict(kDt);
+    track.take(onChest ? fitted : found, onChest ? 0.06f : 0.03f);
+    track.endFrame();
+    if (k < 30) continue;
+    placed.push_back(onChest ? fitted : found);
+    tracked.push_back(track.position());
+    EXPECT_LT((track.position() - found).norm(), 0.08f) << k;  // drawn a third of the way back
+  }
+  EXPECT_GT(frameNoise(placed), 0.08);
+  EXPECT_LT(frameNoise(tracked), 0.3 * frameNoise(placed));
+}
+
+TEST(HandTrack, AJumpIsNotTakenUntilItLasts) {
+  HandTrackOptions o;
+  HandTrack track(o);
+  const Vec3 here(0.0f, 1.0f, 2.5f), there(0.6f, 1.0f, 2.5f);  // 60 cm: 18 m/s in one frame
+  for (int k = 0; k < 30; ++k) {
+    track.predict(kDt);
+    track.update(here, 0.03f);
+    track.endFrame();
+  }
+  for (int k = 0; k < o.restartFrames; ++k) {
+    track.predict(kDt);
+    const bool taken = track.take(there, 0.03f);
+    track.endFrame();
+    if (k + 1 < o.restartFrames) {
+      EXPECT_FALSE(taken) << k;
+      EXPECT_LT((track.position() - here).norm(), 0.01f) << k;
+    } else {
+      EXPECT_TRUE(taken);  // it lasted: the track starts again there
+      EXPECT_LT((track.position() - there).norm(), 1e-6f);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace tandem::tracking
