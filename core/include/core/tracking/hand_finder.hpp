@@ -15,9 +15,10 @@
 // the front of the layer of points that stands out from the chest on that arm's side, wherever the
 // fit put the arm: the fitted forearm, foreshortened onto the chest, lies on the chest's surface
 // (UTD-MHAD: such hands were fitted 17-20 cm behind the SDK's).
-// Each hand is reported as a track (hand_track.hpp) that the frame's placement (the fitted hand,
-// the forearm's far end, the front of the layer) updates with its own noise, gated by how fast a
-// hand moves: where the placements take turns from frame to frame, the track does not.
+// With HandTrackOptions::enabled, each hand is reported as a track (hand_track.hpp) that the
+// frame's placement (the fitted hand, the forearm's far end, the front of the layer) updates with
+// its own noise, gated by how fast a hand moves: where the placements take turns from frame to
+// frame, the track does not.
 // \context Fixed size, no allocation; one per tracker, one thread.
 
 #include <array>
