@@ -309,8 +309,11 @@ Result<RecordingRepetitions> countRepetitions(const RepetitionModel& model,
       counter.settle(reconciledCount(model, counter.expertCount(), tally.repeats(true), true));
     out.live.push_back(counter.count());
   }
+  out.halves = counter.halves();
   counter.finish();
   out.count = counter.count();
+  out.own = counter.ownRepeats();
+  out.expertCount = counter.expertCountAtEnd();
   out.repetitions.assign(counter.repetitions().begin(), counter.repetitions().end());
   out.meanRange = counter.meanRange();
   return out;
@@ -335,6 +338,8 @@ void RepetitionCounter::reset() noexcept {
   peak_.fill(0);
   peakReach_ = 0;
   progress_ = 0;
+  valley_ = base_ = 0;  // the start pose's
+  armAlong_ = kAxisProgress;
   smoother_.reset();
   signalFilled_ = signalNext_ = 0;
   farthestBefore_ = 0;
@@ -344,6 +349,8 @@ void RepetitionCounter::reset() noexcept {
   rangeSum_.fill(0);
   rangedCount_ = 0;
   own_.reset();
+  ownRepeats_ = {};
+  expertAtEnd_ = 0;
 }
 
 void RepetitionCounter::push(const Skeleton& s) noexcept {
@@ -413,7 +420,12 @@ void RepetitionCounter::push(const Skeleton& s) noexcept {
     }
   }
   if (!away_) {
-    if (reach >= kCountedProgress && best >= kAxisProgress) {
+    // An excursion rises kCountedProgress above the valley it starts from (the start pose before
+    // the first; after one, the lowest reach since it closed): a person who rests a little away
+    // from where they started rises from there.
+    valley_ = std::min(valley_, reach);
+    if (reach - valley_ >= kCountedProgress && best >= armAlong_) {
+      base_ = valley_;
       closeUnderWayAtStart();
       away_ = true;
     }
@@ -424,10 +436,10 @@ void RepetitionCounter::push(const Skeleton& s) noexcept {
     }
   }
   peakReach_ = std::max(peakReach_, reach);
-  // Back: near the start pose, or (a person who rests elsewhere between repetitions) back by
-  // kBackShare of the excursion's reach.
+  // Back: near the start pose, or (a person who rests elsewhere between repetitions) back to
+  // kBackShare of the excursion's rise above its valley.
   const bool back = reach < kExpertReturnShare ||
-                    (model_->backAlongAxis && reach <= kBackShare * peakReach_);
+                    (model_->backAlongAxis && reach <= base_ + kBackShare * (peakReach_ - base_));
   if (!back) return;
   if (closeExcursion()) {  // the next repetition's range starts from here
     extent_.reset();
@@ -437,6 +449,7 @@ void RepetitionCounter::push(const Skeleton& s) noexcept {
 
 bool RepetitionCounter::closeExcursion() noexcept {
   away_ = false;
+  valley_ = std::numeric_limits<float>::infinity();
   // The excursion is the axis it went furthest along; the mirrored side only where it went
   // clearly further (marching's left lift is also the mirror of its right lift).
   const std::size_t p = model_->phases;
@@ -446,6 +459,7 @@ bool RepetitionCounter::closeExcursion() noexcept {
       peak_.begin(), std::max_element(peak_.begin() + p, peak_.begin() + 2 * p)));
   const bool mirror = peak_[other] > kMirrorFactor * peak_[direct];
   const float furthest = peakReach_;
+  const float peakAlong = std::max(peak_[direct], peak_[other]);
   peak_.fill(0);
   peakReach_ = 0;
   // A half repetition: short of kHalfShare of this person's own recent excursions.
@@ -458,8 +472,13 @@ bool RepetitionCounter::closeExcursion() noexcept {
     return false;
   }
   recentPeaks_[recentNext_] = furthest;
+  recentAxisPeaks_[recentNext_] = std::max(peakAlong, 0.0f);
   recentNext_ = (recentNext_ + 1) % kTypicalExcursions;
   recentCount_ = std::min(recentCount_ + 1, kTypicalExcursions);
+  // Along the axis, a person whose own excursions fall short of the expert's arms at
+  // kHalfShare of theirs (a reduced range is still a repetition).
+  std::copy(recentAxisPeaks_.begin(), recentAxisPeaks_.end(), recent.begin());
+  armAlong_ = std::min(kAxisProgress, kHalfShare * median(std::span(recent).first(recentCount_)));
   return excursionDone(mirror ? other - p : direct, mirror);
 }
 
@@ -472,6 +491,7 @@ bool RepetitionCounter::closeUnderWayAtStart() noexcept {
           : 0.0f;
   if (reached < kCountedProgress) return false;
   peak_.fill(0);
+  peak_[0] = farthestBefore_;  // how far it went along the axes, for armAlong_
   peakReach_ = reached;
   closeExcursion();
   peakReach_ = 0;
@@ -482,7 +502,11 @@ bool RepetitionCounter::closeUnderWayAtStart() noexcept {
 
 bool RepetitionCounter::finish(bool countUnderWay) noexcept {
   const bool closed = closeAtEnd(countUnderWay);
-  if (ownFrames_ > 0) count_ = reconciledCount(*model_, count_, own_.repeats());
+  expertAtEnd_ = count_;
+  if (ownFrames_ > 0) {
+    ownRepeats_ = own_.repeats();
+    count_ = reconciledCount(*model_, count_, ownRepeats_);
+  }
   count_ = std::max(count_, sure_);
   return closed;
 }

@@ -163,6 +163,32 @@ TEST(Repetitions, APauseAtTheTopChangesNothing) {
   EXPECT_EQ(counted->count, 2u);
 }
 
+// A person who lowers the bar less far after each curl (a quarter of the way up after the
+// first, near half way after the second) and curls from there: each curl rises from where they
+// rest and comes back there, so each is a repetition, though the second rest is further from
+// the start pose than kBackShare of the reach (counted by the expert's excursions alone, so that
+// the person's own motion does not decide it).
+TEST(Repetitions, ARepetitionReturnsToWhereThePersonRestsNotToTheStart) {
+  const RepetitionModel model = expertOf(Exercise::BarCurl);
+  const Performance user(exerciseClip(Exercise::BarCurl, false), PersonVariation::fromSeed(4));
+  const double cycle = user.clipCycleSeconds();
+  double end = 0, top = 0;
+  while (user.performanceSeconds(end) < 3 * cycle) end += kPeriod;
+  while (user.performanceSeconds(top) < 0.5 * cycle) top += kPeriod;
+  const PoseParams atTop = user.poseAt(top);
+  // Scaled about the top, each curl from one top to the next: the pose is continuous there.
+  const Take take = record(user, end + 0.5, [&](double s) {
+    const double tau = user.performanceSeconds(s) / cycle;
+    const float towardsStart = tau < 0.5 ? 1.0f : tau < 1.5 ? 0.75f : tau < 2.5 ? 0.55f : 1.0f;
+    return scaledAbout(user.poseAt(s), atTop, towardsStart);
+  });
+  RepetitionCounter counter;
+  counter.configure(model, 16, 0);
+  for (const Skeleton& s : take.frames) counter.push(s);
+  counter.finish();
+  EXPECT_EQ(counter.count(), 3u);
+}
+
 TEST(Repetitions, ARecordingThatStartsPartwayCountsThatRepetition) {
   // As a take cut from a longer one: the first curl already under way (its start pose is
   // partway up), then two whole curls.

@@ -22,13 +22,17 @@
 //    in another direction), over the expert's largest; 1 at the expert's furthest.
 //  - The user (per frame): the reach, and the progress along each axis and along its mirror
 //    (the other side of the body), the projection of the pose minus the user's own start pose,
-//    each signal its running median. An excursion starts once the reach passes
-//    kCountedProgress and the progress along one axis kAxisProgress (a horse stance's step
-//    aside moves the legs as far as its sinking does, but not along the axis), and ends when the
-//    reach is back below kExpertReturnShare, or, where that finds the expert's own repetitions
-//    with none of its excursions a half one (RepetitionModel::backAlongAxis), when the reach
-//    has fallen to kBackShare of the excursion's: a person who rests a little away from where
-//    they started. Its phase is the axis it went furthest along (the mirrored one only beyond
+//    each signal its running median. An excursion starts once the reach has risen
+//    kCountedProgress above its valley (the start pose before the first excursion, then the
+//    lowest reach since the last one ended) and the progress along one axis passes
+//    kAxisProgress (a horse stance's step aside moves the legs as far as its sinking does, but
+//    not along the axis), or kHalfShare of the median of the person's own last excursions'
+//    progress along their axes where that is less (a person whose range along the axis falls
+//    short of the expert's still repeats, and a half repetition is one by their own), and ends when the reach is back below kExpertReturnShare, or, where
+//    that finds the expert's own repetitions with none of its excursions a half one
+//    (RepetitionModel::backAlongAxis), when the reach has fallen back to kBackShare of its rise
+//    above the valley: a person who rests a little away from where they started, and further
+//    away as the repetitions go on. Its phase is the axis it went furthest along (the mirrored one only beyond
 //    kMirrorFactor times further). An excursion whose reach is short of kHalfShare of the
 //    median of the person's last kTypicalExcursions is a half repetition: not counted. A
 //    repetition counts once its excursions have been done in their order (from any of them).
@@ -140,6 +144,9 @@ inline constexpr std::size_t kLiveTallyFrames = 30;
 struct RecordingRepetitions {
   std::size_t count = 0;
   std::vector<std::size_t> live;  // per frame, the count shown then (finish() not yet)
+  std::size_t expertCount = 0;    // what the expert's excursions alone counted
+  std::size_t halves = 0;         // excursions left as half repetitions
+  OwnRepeats own;                 // the person's own motion at the end
   std::vector<RepetitionRange> repetitions;
   MotionAngles meanRange{};
 };
@@ -172,6 +179,10 @@ class RepetitionCounter {
   std::size_t count() const noexcept { return count_ > sure_ ? count_ : sure_; }
   // The excursions counted against the expert's alone (before finish(); after it, the count).
   std::size_t expertCount() const noexcept { return count_; }
+  // What the expert's excursions alone counted at the session's end, before reconciledCount().
+  std::size_t expertCountAtEnd() const noexcept { return expertAtEnd_; }
+  // What the person's own motion repeats, as finish() read it (nothing before).
+  const OwnRepeats& ownRepeats() const noexcept { return ownRepeats_; }
   // The last frame's pose as the person's own motion reads it (the counted limbs; the others
   // zero): what a live tally is fed.
   const JointDirections& ownPose() const noexcept { return ownPose_; }
@@ -205,6 +216,9 @@ class RepetitionCounter {
   // Per axis (then per mirrored axis), the excursion's largest progress.
   std::array<float, 2 * kMaxRepetitionPhases> peak_{};
   float progress_ = 0, peakReach_ = 0;
+  // The lowest reach since the last excursion closed, and the one the excursion under way rose
+  // from: back is measured from it.
+  float valley_ = 0, base_ = 0;
   // Before the first excursion: the furthest progress along the axes and its pose, and whether
   // the start pose has since moved back to the person's rest (closeUnderWayAtStart()).
   float farthestBefore_ = 0;
@@ -216,12 +230,15 @@ class RepetitionCounter {
   using Signals = std::array<float, 2 * kMaxRepetitionPhases + 1>;
   std::array<Signals, kSignalMedianFrames> signals_{};
   std::size_t signalFilled_ = 0, signalNext_ = 0;
-  std::array<float, kTypicalExcursions> recentPeaks_{};
+  std::array<float, kTypicalExcursions> recentPeaks_{}, recentAxisPeaks_{};
+  float armAlong_ = kAxisProgress;  // the progress along an axis that starts an excursion
   std::size_t recentCount_ = 0, recentNext_ = 0;
   AngleExtent extent_;
   MotionAngles rangeSum_{};
   std::size_t ownFrames_ = 0, rangedCount_ = 0;  // rangedCount_: the repetitions with a range
   OwnMotion own_;
+  OwnRepeats ownRepeats_{};
+  std::size_t expertAtEnd_ = 0;
 };
 
 }  // namespace tandem

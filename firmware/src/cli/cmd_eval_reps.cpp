@@ -23,8 +23,9 @@ int runEvalReps(std::span<const std::string_view> argv) {
   CommandLine line("eval reps", "Repetitions and range of motion against the truth.");
   std::optional<std::string> recordingsDir, exercise;
   std::optional<long long> people;
-  bool json = false, depth = false;
+  bool json = false, depth = false, wrong = false;
   line.flag("json", json, "print JSON")
+      .flag("wrong", wrong, "with --recordings: list each sequence counted wrong")
       .flag("depth", depth, "the sensors' depth images through the tracker, not their skeletons")
       .value("exercise", "NAME", exercise, "that virtual exercise alone (default: all of them)")
       .whole("people", "N", people, "virtual people per exercise, 2-12 (default 5)", 2, 12)
@@ -39,7 +40,7 @@ int runEvalReps(std::span<const std::string_view> argv) {
       std::fprintf(stderr, "tandem eval reps: %s\n", seqs.error().message.c_str());
       return kExitBadInput;
     }
-    return printRepeatedRecordings(*seqs, json) ? kExitOk : kExitFailure;
+    return printRepeatedRecordings(*seqs, json, wrong) ? kExitOk : kExitFailure;
   }
   auto groups =
       eval::evaluateVirtualRepetitions(static_cast<std::size_t>(people.value_or(5)), depth,

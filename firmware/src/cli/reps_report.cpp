@@ -80,7 +80,8 @@ bool printVirtualReps(const std::vector<eval::VirtualRepGroup>& groups, float to
   return pass;
 }
 
-bool printRepeatedRecordings(const std::vector<eval::SequenceCount>& seqs, bool json) {
+bool printRepeatedRecordings(const std::vector<eval::SequenceCount>& seqs, bool json,
+                             bool wrong) {
   struct Tally {
     std::size_t right = 0, all = 0;
     double share() const { return all ? double(right) / double(all) : 0.0; }
@@ -142,6 +143,15 @@ bool printRepeatedRecordings(const std::vector<eval::SequenceCount>& seqs, bool 
     for (const auto& [d, n] : by) std::printf(" %+ld: %zu", d, n);
     std::printf("\n");
   }
+  if (wrong && !off.empty())
+    std::printf("\nsequence                   true counted  expert halves  own: period matched "
+                "spanned furthest\n");
+  for (const auto& s : seqs)
+    if (wrong && s.counted != s.truth)
+      std::printf("%s s%02d %-9s e%02d-e%02zu %4zu %7zu %7zu %6zu %11zu %7zu %7zu %8.2f\n",
+                  s.movement.c_str(), s.subject, s.correct ? "correct" : "incorrect", s.firstTake,
+                  std::size_t(s.firstTake) + s.truth - 1, s.truth, s.counted, s.expertCount,
+                  s.halves, s.own.period, s.own.count, s.own.spanned, double(s.own.furthest));
   return pass;
 }
 

@@ -15,6 +15,9 @@ inline constexpr float kDepthRangeToleranceDeg = 8.0f;
 
 bool printVirtualReps(const std::vector<eval::VirtualRepGroup>& groups, float toleranceDeg,
                       bool json);
-bool printRepeatedRecordings(const std::vector<eval::SequenceCount>& sequences, bool json);
+// wrong: also list each sequence counted wrong, with what the expert's count and the person's
+// own motion read.
+bool printRepeatedRecordings(const std::vector<eval::SequenceCount>& sequences, bool json,
+                             bool wrong = false);
 
 }  // namespace tandem::cli

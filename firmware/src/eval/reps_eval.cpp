@@ -240,7 +240,8 @@ Result<std::vector<SequenceCount>> evaluateRepeatedRecordings(const std::string&
               played[t].timestampUs = std::int64_t(t) * kRoutineFramePeriodUs;
             auto counted = countRepetitions(*model, played);
             if (!counted) return std::unexpected(counted.error());
-            out.push_back({movement, subject, correct, k, counted->count, counted->live.back()});
+            out.push_back({movement, subject, correct, k, counted->count, counted->live.back(),
+                           offset + 1, counted->expertCount, counted->halves, counted->own});
           }
         }
       }

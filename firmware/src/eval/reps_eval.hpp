@@ -46,6 +46,9 @@ struct SequenceCount {
   bool correct = true;
   std::size_t truth = 0, counted = 0;
   std::size_t liveAtEnd = 0;  // the live count as the last file ended
+  int firstTake = 1;          // the sequence's first file (e01 or e05)
+  std::size_t expertCount = 0, halves = 0;  // the expert's count alone, its half repetitions
+  OwnRepeats own;                            // the person's own motion (own_repetitions.hpp)
 };
 
 // dir: the folder of mXX/{correct,incorrect}; k = 1..maxRepetitions files per sequence.
