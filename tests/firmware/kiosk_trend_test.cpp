@@ -110,6 +110,7 @@ TEST(KioskTrend, FiveImprovingVisitsReadImprovingAndTheExportHoldsFiveRows) {
   };
 
   std::vector<float> costs;
+  std::vector<int> scores;  // as each visit's result showed them
   const display::ResultScreen* result = nullptr;
   for (int visit = 0; visit < 5; ++visit) {
     // 80 % of the mistake down to none: apart enough that each visit costs clearly less (a
@@ -127,6 +128,8 @@ TEST(KioskTrend, FiveImprovingVisitsReadImprovingAndTheExportHoldsFiveRows) {
     ASSERT_TRUE(runUntil([&] { return fl.kiosk().state() == State::Result; }, 30 * kS));
     ASSERT_TRUE(fl.lastSession().valid);
     costs.push_back(fl.lastSession().sessionCost);
+    scores.push_back(fl.lastSession().score);
+    EXPECT_EQ(fl.lastSession().score, fl.cues().score()) << "the outcome holds the result's score";
     // The result screen once the writer committed this session and published its trend.
     ASSERT_TRUE(runUntil(
         [&] {
@@ -174,14 +177,22 @@ TEST(KioskTrend, FiveImprovingVisitsReadImprovingAndTheExportHoldsFiveRows) {
   // Each visit's repetitions were stored with it, and Ana's report states the trend.
   auto stored = db->sessions(ana.id);
   ASSERT_TRUE(stored);
-  for (const store::StoredSession& st : *stored) {
+  ASSERT_EQ(stored->size(), scores.size());
+  for (std::size_t i = 0; i < stored->size(); ++i) {
+    const store::StoredSession& st = (*stored)[i];
     EXPECT_TRUE(st.record.reps.known()) << "session " << st.id << " stored without repetitions";
     EXPECT_EQ(st.record.reps.target, 2u);
+    // Stored as the result showed it (the score is measured above the source's floor, which the
+    // stored cost alone does not hold).
+    EXPECT_EQ(st.record.score, scores[i]) << "visit " << i;
   }
   const store::RoutineBook book{{routines[0].id, {routines[0].name, fl.cues().stillCost()}}};
   auto report = store::profileReport(*db, ana, book);
   ASSERT_TRUE(report) << report.error().message;
   ASSERT_FALSE(report->routines.empty());
+  ASSERT_EQ(report->sessions.size(), scores.size());
+  for (std::size_t i = 0; i < scores.size(); ++i)
+    EXPECT_EQ(report->sessions[i].score, scores[i]) << "the report's score of visit " << i;
   const std::string words = store::trendSentence(report->routines[0]);
   std::printf("%s\n", words.c_str());
   EXPECT_NE(words.find(": improving over 5 sessions"), std::string::npos) << words;

@@ -8,7 +8,8 @@ tandem_warnings(tandem_store_fixtures)
 find_package(SQLite3 REQUIRED)
 tandem_test(test_store store
   SOURCES session_db_test.cpp session_writer_test.cpp progress_test.cpp export_test.cpp
-    kiosk_data_test.cpp routine_recorder_test.cpp session_reps_test.cpp csv_text_test.cpp
+    kiosk_data_test.cpp routine_recorder_test.cpp session_reps_test.cpp session_score_test.cpp
+    csv_text_test.cpp
   LIBS tandem_store_fixtures tandem_alloc_counter SQLite::SQLite3)
 tandem_test(test_bundle_import store
   SOURCES bundle_import_test.cpp

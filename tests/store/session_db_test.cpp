@@ -171,7 +171,8 @@ TEST(SessionRow, DecoderChecksEveryField) {
                  {},
                  {},
                  0,
-                 {}};  // stored before repetitions were counted
+                 {},
+                 std::nullopt};  // stored before repetitions and scores were kept
   auto ok = decodeSessionRow(row);
   ASSERT_TRUE(ok) << ok.error().message;
   EXPECT_EQ(ok->sessionCost, good.sessionCost);

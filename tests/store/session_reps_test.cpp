@@ -162,7 +162,7 @@ TEST(SessionReps, ASchemaTwoDatabaseKeepsItsRangesAndGainsThoseOfEachRepetition)
   }
   auto db = SessionDb::open(path);
   ASSERT_TRUE(db) << db.error().message;
-  EXPECT_EQ(db->schemaVersion(), 3);
+  EXPECT_EQ(db->schemaVersion(), kSchemaVersion);
   auto old = db->sessions();
   ASSERT_TRUE(old) << old.error().message;
   ASSERT_EQ(old->size(), 3u);

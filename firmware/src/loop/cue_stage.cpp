@@ -31,8 +31,10 @@ Result<void> CueStage::configure(std::span<const Routine> routines) {
     stillCost_.push_back(*c);
     for (auto source : {coaching::SessionSource::Skeletons, coaching::SessionSource::Tracker}) {
       auto floor = coaching::scoreFloor(r, source);
-      if (!floor) return fail(floor.error().code, "routine '" + r.id + "': " + floor.error().message);
-      (source == coaching::SessionSource::Tracker ? trackerFloor_ : skeletonFloor_).push_back(*floor);
+      if (!floor)
+        return fail(floor.error().code, "routine '" + r.id + "': " + floor.error().message);
+      (source == coaching::SessionSource::Tracker ? trackerFloor_ : skeletonFloor_)
+          .push_back(*floor);
     }
     std::vector<coaching::AuthoredCue> own;
     for (const RoutineCue& rc : r.cues) own.push_back({rc.limb, rc.kind, rc.text});
@@ -57,7 +59,7 @@ void CueStage::begin(std::int64_t nowUs) noexcept {
   rankingCosts_.fill(0.0f);
   costAboveFloor_ = 0;
   step_ = stepFrames_ = 0;
-  stepCostSum_ = 0;
+  stepCostSum_.fill(0);
   stepScore_ = -1;
   momentOf_ = coaching::Cue{};
   momentScore_ = 1;
@@ -68,7 +70,7 @@ void CueStage::push(const Skeleton& user, const GradingStage& grading,
   const Routine& r = routines_[selected_];
   const std::size_t match = std::min(grading.matchedExpertFrame(), r.frames.size() - 1);
   grading.liveScores(live_);
-  scoreStep(r, match, grading.liveCost());
+  scoreStep(r, match, grading);
   const coaching::CoachFrame f{user, r.frames[match], live_, match, nowUs};
   const bool gave = coach_.update(f);
   keepErrorMoment(user, r.frames[match]);
@@ -90,7 +92,8 @@ void CueStage::keepErrorMoment(const Skeleton& user, const Skeleton& expert) noe
   moment_.expert = expert;
 }
 
-void CueStage::scoreStep(const Routine& r, std::size_t match, float liveCost) noexcept {
+void CueStage::scoreStep(const Routine& r, std::size_t match,
+                         const GradingStage& grading) noexcept {
   constexpr std::size_t kShownAfterFrames = 30;  // a mean over fewer frames is the warping's noise
   const RoutineStep* st = r.stepAt(match);
   if (st == nullptr && !r.steps.empty()) return;  // between steps: the last step's stays
@@ -98,13 +101,18 @@ void CueStage::scoreStep(const Routine& r, std::size_t match, float liveCost) no
   if (step != step_) {
     step_ = step;
     stepFrames_ = 0;
-    stepCostSum_ = 0;
+    stepCostSum_.fill(0);
   }
-  if (!std::isfinite(liveCost)) return;
-  stepCostSum_ += liveCost;
+  if (!std::isfinite(grading.liveCost())) return;
+  const JointCosts& live = grading.liveJointCosts();
+  for (std::size_t j = 0; j < kJointCount; ++j) stepCostSum_[j] += live[j];
   ++stepFrames_;
   if (stepFrames_ >= kShownAfterFrames) {
-    stepScore_ = coaching::sessionScore(static_cast<float>(stepCostSum_ / static_cast<double>(stepFrames_)),
+    // The step's mean per joint, above the floor the session's score is measured above.
+    JointCosts mean{};
+    for (std::size_t j = 0; j < kJointCount; ++j)
+      mean[j] = static_cast<float>(stepCostSum_[j] / static_cast<double>(stepFrames_));
+    stepScore_ = coaching::sessionScore(coaching::costAboveFloor(mean, scoreFloor(source_)),
                                         stillCost_[selected_]);
   }
 }
@@ -133,18 +141,16 @@ void CueStage::onActions(kiosk::Actions a, std::int64_t nowUs, LoopContext& loop
   using kiosk::Action;
   if (a.has(Action::NextRoutine)) select(loop.session.selected);
   if (a.has(Action::BeginSession)) {
+    source_ = sourceOf(loop);
     begin(nowUs);
-    finished_ = false;
   }
 }
 
-// The grading worker closed the session (the kiosk shows the result): its score and advice.
-void CueStage::afterStep(std::int64_t, LoopContext& loop) noexcept {
-  if (finished_ || loop.kiosk.state() != kiosk::State::Result) return;
-  finished_ = true;
-  SessionOutcome& outcome = loop.session.outcome;
-  finish(grading_.grader().rankingCosts(), outcome.worstLimbs[0], sourceOf(loop));
-  outcome.score = score();
+// The grading worker closed the session (SessionKeeper::scored, before it is stored): its score
+// and advice.
+int CueStage::scoreClosedSession(const GradingStage& grading, LoopContext& loop) noexcept {
+  finish(grading.rankingCosts(), loop.session.outcome.worstLimbs[0], source_);
+  return score();
 }
 
 std::size_t CueStage::steps() const noexcept {

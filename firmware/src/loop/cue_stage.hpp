@@ -23,7 +23,7 @@
 
 namespace tandem::loop {
 
-class CueStage final : public PipelineStage {
+class CueStage final : public PipelineStage, public SessionScorer {
  public:
   // The cues a session keeps for its summary; more are counted, not kept.
   static constexpr std::size_t kLogCapacity = 64;
@@ -32,10 +32,11 @@ class CueStage final : public PipelineStage {
   Result<void> configure(std::span<const Routine> routines);
 
   // As a stage of the loop, after grading: each graded frame, the routine picked, the session's
-  // start, and its score once the grading worker closed it (before the result is drawn).
+  // start; and as the sessions' scorer, its score once the grading worker closed it (before it
+  // is stored and the result is drawn).
   void onFrame(FrameContext& frame, LoopContext& loop) noexcept override;
   void onActions(kiosk::Actions actions, std::int64_t nowUs, LoopContext& loop) noexcept override;
-  void afterStep(std::int64_t nowUs, LoopContext& loop) noexcept override;
+  int scoreClosedSession(const GradingStage& grading, LoopContext& loop) noexcept override;
 
   void select(std::size_t routine) noexcept;
   void begin(std::int64_t nowUs) noexcept;
@@ -67,8 +68,9 @@ class CueStage final : public PipelineStage {
   }
   std::size_t stepsDone() const noexcept { return coach_.stepsDone(); }
   // The live score of the step the warping path is in (SPEC §7.2's mapping of the mean live cost
-  // over the step's frames so far; the whole routine where it has no steps): -1 until a second
-  // of the step is graded; between steps, the last step's.
+  // over the step's frames so far, per joint above the floor of the session's source as the
+  // session's score is; the whole routine where it has no steps): -1 until a second of the step
+  // is graded; between steps, the last step's.
   int stepScore() const noexcept { return stepScore_; }
   // The moment of the advice's error: the person and the expert's matched frame (body frame) at
   // the frame its limb scored worst live while it was the main advice; null when the advice is
@@ -91,7 +93,6 @@ class CueStage final : public PipelineStage {
 
  private:
   const SessionGradingStage& grading_;
-  bool finished_ = true;  // this session's score is given (or there is no session)
   std::span<const Routine> routines_;
   std::vector<float> stillCost_;                              // per routine
   std::vector<JointCosts> skeletonFloor_, trackerFloor_;      // per routine (scoreFloor())
@@ -107,8 +108,9 @@ class CueStage final : public PipelineStage {
   JointCosts rankingCosts_{};
   float costAboveFloor_ = 0;
   coaching::Cue fallback_;
-  std::size_t step_ = 0, stepFrames_ = 0;  // the step scored and its frames so far
-  double stepCostSum_ = 0;
+  coaching::SessionSource source_ = coaching::SessionSource::Skeletons;  // of this session
+  std::size_t step_ = 0, stepFrames_ = 0;          // the step scored and its frames so far
+  std::array<double, kJointCount> stepCostSum_{};  // its live joint costs summed
   int stepScore_ = -1;
   ErrorMoment moment_;
   coaching::Cue momentOf_;  // the advice moment_ shows
@@ -116,7 +118,7 @@ class CueStage final : public PipelineStage {
 
   void keepErrorMoment(const Skeleton& user, const Skeleton& expert) noexcept;
 
-  void scoreStep(const Routine& r, std::size_t match, float liveCost) noexcept;
+  void scoreStep(const Routine& r, std::size_t match, const GradingStage& grading) noexcept;
 };
 
 }  // namespace tandem::loop

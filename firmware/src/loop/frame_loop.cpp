@@ -43,6 +43,7 @@ Result<void> FrameLoop::configure() {
   kiosk_.configure(settings_.timings, sensors, context_.routines.size(), settings_.feedback);
   kiosk_.setNextButton(settings_.nextButton);
   sessions_.configure(context_);
+  sessions_.setScorer(&cues_);
   kiosk_.setSessionLimit(settings_.sessionLimitUs);
   kiosk_.setRoutineLength(static_cast<std::int64_t>(context_.routines[0].frames.size()) *
                           settings_.framePeriodUs);

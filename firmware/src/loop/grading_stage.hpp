@@ -40,6 +40,8 @@ class GradingStage {
   void liveScores(std::array<float, kLimbCount>& out) const noexcept;
   // The live joint costs (with forgetting) summed as the session cost is; NaN before a frame.
   float liveCost() const noexcept;
+  // The same per joint (their sum is liveCost()); meaningful once a frame was pushed.
+  const JointCosts& liveJointCosts() const noexcept { return grader_.liveCosts(); }
   // The n lowest live scores among the graded limbs, worst first (the session's hint).
   std::size_t worstLiveLimbs(std::span<std::size_t> out) const noexcept;
   // Closes the session at the expert's end (SPEC §7.1): sessionCost(), limbScores() and

@@ -75,6 +75,7 @@ void SessionKeeper::scored(const GradingStage& grading, LoopContext& loop) noexc
   grading.worstLimbs(outcome.worstLimbs);
   for (std::size_t i = 0; i < outcome.worstLimbs.size(); ++i)
     outcome.worstScores[i] = grading.limbScores()[outcome.worstLimbs[i]];
+  if (scorer_) outcome.score = scorer_->scoreClosedSession(grading, loop);
   if (outcome.valid && costHistory_.size() < costHistory_.capacity())
     costHistory_.push_back(outcome.sessionCost);
   if (outcome.valid && loop.ports.sessions) store(grading, loop);
@@ -92,6 +93,7 @@ void SessionKeeper::store(const GradingStage& grading, LoopContext& loop) noexce
   r.feedback = session.outcome.feedback;
   r.durationS = static_cast<float>(session.endUs - session.startUs) * 1e-6f;
   r.sessionCost = session.outcome.sessionCost;
+  r.score = scorer_ ? static_cast<std::int16_t>(session.outcome.score) : store::kScoreUnknown;
   r.jointCosts = grading.jointCosts();
   r.limbScores = grading.limbScores();
   r.reps = session.outcome.reps;  // counted by the repetition stage at the session's end

@@ -15,14 +15,27 @@
 
 namespace tandem::loop {
 
+// Scores a closed session 0-100 before it is stored, so that the database keeps the score the
+// person was shown (the coaching's: CueStage, measured above its source's floor).
+class SessionScorer {
+ public:
+  virtual int scoreClosedSession(const GradingStage& grading, LoopContext& loop) noexcept = 0;
+
+ protected:
+  ~SessionScorer() = default;
+};
+
 class SessionKeeper {
  public:
+  // Who scores each closed session (none: the record's score is left unknown).
+  void setScorer(SessionScorer* scorer) noexcept { scorer_ = scorer; }
   void configure(LoopContext& loop);
   // A roster changed off the loop: copied in fixed storage, the pick kept by its id.
   void takeRoster(LoopContext& loop) noexcept;
   // Before the stages: the routine or profile picked, a session begun, ended or abandoned.
   void onActions(kiosk::Actions actions, std::int64_t nowUs, LoopContext& loop) noexcept;
-  // The session closed by the grader: its outcome, this run's history, and the database.
+  // The session closed by the grader: its outcome and score, this run's history, and the
+  // database.
   void scored(const GradingStage& grading, LoopContext& loop) noexcept;
 
   const store::RosterSnapshot& roster() const noexcept { return roster_; }
@@ -35,6 +48,7 @@ class SessionKeeper {
  private:
   void store(const GradingStage& grading, LoopContext& loop) noexcept;
 
+  SessionScorer* scorer_ = nullptr;
   std::vector<std::string> routineHashes_;  // contentHash() of each routine, made at configure
   std::vector<float> costHistory_;          // capacity fixed at configure
   store::ProgressSnapshot progress_;        // the writer's latest trend, copied on the loop

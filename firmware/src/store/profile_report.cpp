@@ -54,7 +54,11 @@ Result<ProfileReport> profileReport(SessionDb& db, const Profile& profile,
   r.sessions.reserve(stored->size());
   for (StoredSession& s : *stored) {
     ReportSession rs{std::move(s), std::nullopt};
-    if (const auto f = routines.find(rs.stored.record.routine()); f != routines.end())
+    // The score the result showed; for a session stored before scores were kept, its cost mapped
+    // as a session from skeletons would be (no floor: the store does not know its source).
+    if (rs.stored.record.score != kScoreUnknown)
+      rs.score = rs.stored.record.score;
+    else if (const auto f = routines.find(rs.stored.record.routine()); f != routines.end())
       rs.score = coaching::sessionScore(rs.stored.record.sessionCost, f->second.stillCost);
     r.sessions.push_back(std::move(rs));
   }

@@ -43,6 +43,9 @@ constexpr std::array<const char*, kSchemaVersion> kMigrations = {
     // 2 -> 3: the range reached per counted repetition and motion angle (float32 blob, a
     // repetition's angles after another, NaN where not worked); NULL in the sessions before.
     "ALTER TABLE sessions ADD COLUMN rom_per_repetition BLOB;",
+    // 3 -> 4: the 0-100 score the result showed (it is measured above the floor of the session's
+    // source, which the cost alone does not hold); NULL in the sessions stored before.
+    "ALTER TABLE sessions ADD COLUMN score INTEGER;",
 };
 
 // Finalises a statement when it leaves scope.
@@ -298,8 +301,8 @@ Result<std::int64_t> SessionDb::insertSession(const SessionRecord& s) {
       sqlite3_prepare_v3(db_,
                          "INSERT INTO sessions(profile_id, routine_id, routine_hash, start_ms, "
                          "feedback, duration_s, session_cost, joint_costs, limb_scores, reps, "
-                         "reps_target, rom_reached, rom_target, rom_main, rom_per_repetition) "
-                         "VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?);",
+                         "reps_target, rom_reached, rom_target, rom_main, rom_per_repetition, "
+                         "score) VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?);",
                          -1, SQLITE_PREPARE_PERSISTENT, &insert_, nullptr) != SQLITE_OK) {
     return std::unexpected(sqlError("insert session"));
   }
@@ -310,7 +313,8 @@ Result<std::int64_t> SessionDb::insertSession(const SessionRecord& s) {
   const auto reached = encodeFloats(s.reps.reached);
   const auto target = encodeFloats(s.reps.rangeTarget);
   std::vector<float> ranges;
-  for (const MotionAngles& r : s.reps.repetitions()) ranges.insert(ranges.end(), r.begin(), r.end());
+  for (const MotionAngles& r : s.reps.repetitions())
+    ranges.insert(ranges.end(), r.begin(), r.end());
   const auto perRepetition = encodeFloats(ranges);
   sqlite3_reset(insert_);
   sqlite3_clear_bindings(insert_);
@@ -334,6 +338,7 @@ Result<std::int64_t> SessionDb::insertSession(const SessionRecord& s) {
     sqlite3_bind_blob(insert_, 15, perRepetition.data(), static_cast<int>(perRepetition.size()),
                       SQLITE_TRANSIENT);
   }
+  if (s.score != kScoreUnknown) sqlite3_bind_int(insert_, 16, s.score);
   const int rc = sqlite3_step(insert_);
   sqlite3_reset(insert_);
   if (rc != SQLITE_DONE) return std::unexpected(sqlError("insert session"));
@@ -347,7 +352,7 @@ Result<std::vector<StoredSession>> SessionDb::sessions(std::optional<std::int64_
   const std::string repColumns =
       std::string(version_ >= 2 ? "reps, reps_target, rom_reached, rom_target, rom_main"
                                 : "NULL, NULL, NULL, NULL, NULL") +
-      (version_ >= 3 ? ", rom_per_repetition" : ", NULL");
+      (version_ >= 3 ? ", rom_per_repetition" : ", NULL") + (version_ >= 4 ? ", score" : ", NULL");
   const std::string select =
       "SELECT id, profile_id, routine_id, routine_hash, start_ms, feedback, "
       "duration_s, session_cost, joint_costs, limb_scores, " +
@@ -387,6 +392,7 @@ Result<std::vector<StoredSession>> SessionDb::sessions(std::optional<std::int64_
     row.romTarget = columnBlob(st.s, 13);
     row.romMain = sqlite3_column_int64(st.s, 14);
     row.romPerRepetition = columnBlob(st.s, 15);
+    row.score = optionalInt(16);
     auto rec = decodeSessionRow(row);
     if (!rec) return std::unexpected(rec.error());
     out.push_back({row.id, *rec});

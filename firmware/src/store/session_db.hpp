@@ -33,7 +33,7 @@ namespace tandem::store {
 inline constexpr std::int64_t kGuestProfileId = 1;
 inline constexpr std::string_view kGuestProfileName = "Guest";
 inline constexpr std::size_t kProfileNameMax = 40;  // bytes; fits the idle screen at 3 m
-inline constexpr int kSchemaVersion = 3;
+inline constexpr int kSchemaVersion = 4;
 // Read-only opens read schemas back to this one as they are (`tandem export` of a database the
 // kiosk has not upgraded yet): what an older schema lacks reads as unknown.
 inline constexpr int kOldestReadableSchema = 1;

@@ -17,6 +17,8 @@ namespace tandem::store {
 inline constexpr std::size_t kRoutineIdCapacity = kMaxRoutineIdLength + 1;  // bytes, NUL included
 inline constexpr std::size_t kRoutineHashCapacity = 72;  // hex digest, NUL included
 
+inline constexpr std::int16_t kScoreUnknown = -1;  // a session stored before scores were kept
+
 struct SessionRecord {
   std::int64_t profileId = 0;
   std::array<char, kRoutineIdCapacity> routineId{};      // NUL-terminated routine name
@@ -25,6 +27,7 @@ struct SessionRecord {
   bool feedback = true;                                  // limbs coloured (false: control)
   float durationS = 0;
   float sessionCost = 0;                        // sum of the joints' D_i (SPEC §7)
+  std::int16_t score = kScoreUnknown;           // 0-100 as the result showed it
   std::array<float, kJointCount> jointCosts{};  // D_i per joint, root 0
   std::array<float, kLimbCount> limbScores{};   // final Z per limb, in [0, 1]
   SessionReps reps;                             // repetitions and range of motion

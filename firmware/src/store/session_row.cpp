@@ -41,7 +41,9 @@ bool sameAngles(const MotionAngles& a, const MotionAngles& b) {
   return true;
 }
 
-bool plausibleRange(float deg) { return std::isnan(deg) || (deg >= 0 && deg <= 360); }
+bool plausibleRange(float deg) {
+  return std::isnan(deg) || (deg >= 0 && deg <= 360);
+}
 
 }  // namespace
 
@@ -57,7 +59,8 @@ bool operator==(const SessionRecord& a, const SessionRecord& b) {
   return a.profileId == b.profileId && a.routineId == b.routineId &&
          a.routineHash == b.routineHash && a.startUnixMs == b.startUnixMs &&
          a.feedback == b.feedback && a.durationS == b.durationS && a.sessionCost == b.sessionCost &&
-         a.jointCosts == b.jointCosts && a.limbScores == b.limbScores && a.reps == b.reps;
+         a.score == b.score && a.jointCosts == b.jointCosts && a.limbScores == b.limbScores &&
+         a.reps == b.reps;
 }
 
 std::vector<std::byte> encodeFloats(std::span<const float> values) {
@@ -114,6 +117,10 @@ Result<SessionRecord> decodeSessionRow(const SessionRow& row) {
   }
   for (float z : r.limbScores) {
     if (!(z >= 0 && z <= 1)) return bad("limb_scores", "holds a score outside [0, 1]");
+  }
+  if (row.score) {
+    if (*row.score < 0 || *row.score > 100) return bad("score", "is not a score from 0 to 100");
+    r.score = static_cast<std::int16_t>(*row.score);
   }
   if (row.reps.has_value() != row.repsTarget.has_value())
     return bad("reps", "and reps_target are not both given");

@@ -35,6 +35,8 @@ struct SessionRow {
   std::int64_t romMain = 0;
   // Schema 3 (NULL, empty, before): per kept repetition kMotionAngleCount float32 ranges.
   std::span<const std::byte> romPerRepetition;
+  // Schema 4 (NULL before): the 0-100 score the result showed.
+  std::optional<std::int64_t> score;
 };
 
 // The blob columns: float32 values, little-endian.
