@@ -127,14 +127,16 @@ Words forearmWords(CueKind k) noexcept {
   }
 }
 
-Words thighWords(CueKind k, bool lifted) noexcept {
+Words thighWords(CueKind k, bool lifted, bool kneeBent) noexcept {
   switch (k) {
     case CueKind::Low: return {"Lift your %s knee higher", "Lift your knees higher"};
     case CueKind::High: return {"Lower your %s knee", "Lower your knees"};
     case CueKind::Back:
-      // Behind the expert's: a knee not lifted as far, or a stance not sunk as low.
+      // Behind the expert's: a knee not lifted as far, a stance not sunk as low, or (the expert
+      // standing straight on the leg, as a marcher's standing leg) the knee back of the hip.
       if (lifted) return {"Lift your %s knee higher", "Lift your knees higher"};
-      return {"Bend your %s knee and sink lower", "Bend your knees and sink lower"};
+      if (kneeBent) return {"Bend your %s knee and sink lower", "Bend your knees and sink lower"};
+      return {"Keep your %s knee under your hip", "Keep your knees under your hips"};
     case CueKind::Forward:
     case CueKind::Wide:
       return {"Keep your %s knee over your foot", "Keep your knees over your feet"};
@@ -169,7 +171,10 @@ Words wordsFor(BodyPart part, CueKind k, std::size_t limb, const Skeleton& exper
     case BodyPart::Hips:
       if (k == CueKind::Moving) return {"Keep your hips still", "Keep your hips still"};
       return {"Keep your hips level and facing forward", "Keep your hips level and facing forward"};
-    case BodyPart::Thigh: return thighWords(k, directionOf(expert, limb).y() > -0.8f);
+    case BodyPart::Thigh:
+      return thighWords(k, directionOf(expert, limb).y() > -0.8f,
+                        angleDegrees(directionOf(expert, limb), directionOf(expert, limb + 1)) >=
+                            kBendDegrees);
     case BodyPart::Shin: return shinWords(k);
   }
   return {"", ""};
