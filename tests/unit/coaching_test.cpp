@@ -101,6 +101,19 @@ TEST(CueRules, MarchingsLowKneeIsToldToLiftHigher) {
   EXPECT_EQ(cueFor(user, expert, Joint::AnkleLeft), "Lift your left knee higher");
 }
 
+TEST(CueRules, AKneeBehindTheExpertsIsToldToSinkOnlyInAStance) {
+  // The user's right thigh swung back 25 degrees (the knee behind the hip).
+  Skeleton user = standing();
+  pitch(user, {Joint::KneeRight, Joint::AnkleRight, Joint::FootRight}, Joint::HipRight, -25);
+  // Against a marcher's straight standing leg there is nothing to sink into.
+  EXPECT_EQ(cueFor(user, standing(), Joint::KneeRight), "Keep your right knee under your hip");
+  // Against a stance with the knees bent (the thigh forward 30 degrees, the shin back down).
+  Skeleton stance = standing();
+  pitch(stance, {Joint::KneeRight, Joint::AnkleRight, Joint::FootRight}, Joint::HipRight, 30);
+  pitch(stance, {Joint::AnkleRight, Joint::FootRight}, Joint::KneeRight, -30);
+  EXPECT_EQ(cueFor(user, stance, Joint::KneeRight), "Bend your right knee and sink lower");
+}
+
 TEST(CueRules, ThePresssLeanBackIsToldToKeepTheBackStraight) {
   Skeleton expert = standing();
   for (Joint j : {Joint::ElbowLeft, Joint::ElbowRight}) expert[index(j)].y() = 0.70f;
@@ -219,6 +232,7 @@ struct Session {
   Skeleton expert = standing();
   Skeleton user = standing();
   LimbScores live{};
+  JointCosts liveCosts{};  // the grading's live cost per joint (zero: no floor applies)
   std::vector<RoutineStep> steps;
   Coach coach;
   std::int64_t nowUs = 0;
@@ -238,7 +252,7 @@ struct Session {
     for (std::size_t k = 0; k < n; ++k) {
       nowUs += 33'333;
       ++match;
-      if (coach.update({user, expert, live, match, nowUs}))
+      if (coach.update({user, expert, live, match, nowUs, &liveCosts}))
         said.push_back(std::to_string(nowUs / 33'333) + ": " + std::string(coach.current().text()));
     }
   }
@@ -355,6 +369,34 @@ TEST(Coach, SaysNothingOfALimbThatIsNotSeenWell) {
   EXPECT_TRUE(s.said.empty());
   s.frames(10);
   EXPECT_EQ(s.said.size(), 1u);
+}
+
+TEST(Coach, SaysNothingOfAnErrorWithinTheTrackersFloor) {
+  // The right hand off, its live cost 0.3 where the tracker's own errors cost the expert 0.4:
+  // as much the tracker's as the person's, never told (the states say Tracked throughout).
+  const std::size_t hand = index(Joint::HandRight);
+  JointCosts floor{};
+  floor[hand] = 0.4f;
+  Session s;
+  s.coach.setTrackerFloor(floor);
+  s.swingRightArm(0.1f);
+  s.liveCosts[hand] = 0.3f;
+  s.frames(90);
+  EXPECT_TRUE(s.said.empty()) << s.said.front();
+  // Above the floor: told once it has lasted a second from there.
+  s.liveCosts[hand] = 0.6f;
+  s.frames(25);
+  EXPECT_TRUE(s.said.empty());
+  s.frames(10);
+  ASSERT_EQ(s.said.size(), 1u);
+  EXPECT_EQ(s.coach.current().text(), "Keep your right upper arm at your side");
+  // From skeletons the floor is zero: the same error is told as before.
+  Session skeletons;
+  skeletons.coach.setTrackerFloor(JointCosts{});
+  skeletons.swingRightArm(0.1f);
+  skeletons.liveCosts[hand] = 0.3f;
+  skeletons.frames(35);
+  EXPECT_EQ(skeletons.said.size(), 1u);
 }
 
 TEST(Coach, GivesAtMostOneNewCueEveryFewSeconds) {

@@ -24,6 +24,13 @@ bool seenWell(const Skeleton& s, std::size_t limb) noexcept {
 
 }  // namespace
 
+bool Coach::withinTrackerFloor(const CoachFrame& f, std::size_t limb) const noexcept {
+  if (f.liveCosts == nullptr) return false;
+  std::size_t joint = limbChild(limb);
+  if (joint == index(Joint::HipRight)) joint = index(Joint::HipLeft);  // the pelvis, graded once
+  return floor_[joint] > 0 && (*f.liveCosts)[joint] <= floor_[joint];
+}
+
 void Coach::setRoutine(std::span<const RoutineStep> steps, std::size_t frames,
                        std::span<const AuthoredCue> authored,
                        const RoutineMotion* motion) noexcept {
@@ -77,6 +84,8 @@ Cue Coach::candidate(const CoachFrame& f) noexcept {
                           errors_[named].degrees < kMinNamedDegrees;
   const std::size_t shown = readAtNeck ? worst : named;
   if (errors_[shown].degrees < kMinNamedDegrees) return c;
+  // Within the tracker's floor the error is not the person's (coach.hpp): no error at all.
+  if (withinTrackerFloor(f, worst)) return c;
   // Only while the limb is seen well: a guessed (Inferred) joint's error is the tracker's.
   if (!seenWell(f.user, named)) {
     c.limb = named;  // a candidate that is neither told nor forgotten
@@ -242,8 +251,12 @@ bool Coach::update(const CoachFrame& f) noexcept {
   }
 
   // Praise is for a step the grading found good: any limb off counts against it, told or not.
-  const bool anyOff = std::ranges::any_of(
-      f.liveScores, [](float z) { return !std::isnan(z) && z < kOffBelow; });
+  // Within the tracker's floor a limb is off as much as the expert seen alike (coach.hpp).
+  bool anyOff = false;
+  for (std::size_t l = 0; l < kLimbCount; ++l) {
+    const float z = f.liveScores[l];
+    if (!std::isnan(z) && z < kOffBelow && !withinTrackerFloor(f, l)) anyOff = true;
+  }
   if (anyOff && now - startUs_ >= kWarmUpUs) stepOffUs_ += now - lastUpdateUs_;
 
   const bool lasted = !pending_.empty() && now - pendingSinceUs_ >= kOnsetUs;

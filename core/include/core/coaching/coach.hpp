@@ -46,7 +46,15 @@
 //    its offset from the expert now, in the person's last kMotionWindowFrames: a swing, told as
 //    such ("Keep your hips still") rather than by the direction it happens to point in. Only for
 //    a limb the grading calls off: told of limbs that are not, correct virtual people (horse
-//    stance, person 2) were told to keep an arm still three times in one session.
+//    stance, person 2) were told to keep an arm still three times in one session;
+//  - the tracker's floor: seen through the box's body tracker, a limb is told only where its live
+//    cost (the grading's, at the limb's far joint) is above what the tracker's own errors cost
+//    the expert's performance in that joint (the session's floor, session_score.hpp
+//    scoreFloor()). Below it the error is as much the tracker's as the person's: the expert
+//    seen through the tracker is off as much there. A Kinect reports a joint it cannot see as
+//    Tracked often enough (the side sensor, which does not see a marcher's right leg, reports
+//    the right ankle Tracked in 60 % of its frames, doc/tuning.md "Coaching") that the states
+//    alone do not say a limb is seen well. From skeletons the floor is zero and nothing changes.
 // \context reset() and setRoutine() at the start of a session; update() per graded frame from
 // the frame loop (no allocation).
 
@@ -82,6 +90,7 @@ struct CoachFrame {
   const LimbScores& liveScores;  // NaN: not graded yet
   std::size_t expertFrame = 0;   // the match
   std::int64_t nowUs = 0;
+  const JointCosts* liveCosts = nullptr;  // the grading's live cost per joint; null: not known
 };
 
 class Coach {
@@ -92,6 +101,9 @@ class Coach {
                   std::span<const AuthoredCue> authored,
                   const RoutineMotion* motion = nullptr) noexcept;
   void reset(std::int64_t nowUs) noexcept;
+  // The floor the session is measured above (scoreFloor() of its source; zero from skeletons,
+  // the default): a limb whose live cost is within it is not told (above).
+  void setTrackerFloor(const JointCosts& floor) noexcept { floor_ = floor; }
   // Returns true when a new cue was given (current() then holds it).
   bool update(const CoachFrame& f) noexcept;
   // The cue on the screen now (empty: nothing to say).
@@ -108,6 +120,7 @@ class Coach {
   Cue candidate(const CoachFrame& f) noexcept;
   Cue paceCandidate(const CoachFrame& f) const noexcept;
   bool movingWhenStill(const CoachFrame& f, std::size_t limb) const noexcept;
+  bool withinTrackerFloor(const CoachFrame& f, std::size_t limb) const noexcept;
   bool give(const Cue& c, std::int64_t nowUs) noexcept;
   void checkSteps(const CoachFrame& f) noexcept;
   void countAdvice(const Cue& c, const Skeleton& expert) noexcept;
@@ -126,6 +139,7 @@ class Coach {
   std::int64_t stepOffUs_ = 0;  // how long some limb was off in this step, told or not
   std::size_t stepsDone_ = 0, nextStep_ = 0, correctionsGiven_ = 0;
   const RoutineMotion* motion_ = nullptr;
+  JointCosts floor_{};
   std::array<std::size_t, kPaceWindowFrames> matches_{};
   std::size_t matchCount_ = 0;
   // The person's limb directions in the last kMotionWindowFrames (a ring, matchCount_ frames).
