@@ -53,6 +53,7 @@ void CueStage::select(std::size_t routine) noexcept {
 
 void CueStage::begin(std::int64_t nowUs) noexcept {
   coach_.reset(nowUs);
+  coach_.setTrackerFloor(scoreFloor(source_));  // a limb within it is not told
   logged_ = overflow_ = 0;
   startUs_ = nowUs;
   score_ = 0;
@@ -71,7 +72,8 @@ void CueStage::push(const Skeleton& user, const GradingStage& grading,
   const std::size_t match = std::min(grading.matchedExpertFrame(), r.frames.size() - 1);
   grading.liveScores(live_);
   scoreStep(r, match, grading);
-  const coaching::CoachFrame f{user, r.frames[match], live_, match, nowUs};
+  const JointCosts* liveCosts = &grading.liveJointCosts();  // against the tracker's floor
+  const coaching::CoachFrame f{user, r.frames[match], live_, match, nowUs, liveCosts};
   const bool gave = coach_.update(f);
   keepErrorMoment(user, r.frames[match]);
   if (!gave) return;
