@@ -55,6 +55,32 @@ float OwnMotion::lagDistance(std::size_t lag) const noexcept {
   return sum / float(n);
 }
 
+float OwnMotion::stillNoise() noexcept {
+  // The distance between poses kOwnStillLagFrames apart where the person moves least: the
+  // kOwnStillShare quantile over the recording, so that the person's still frames decide it
+  // however long they move.
+  if (poses_.size() <= kOwnStillLagFrames) return 0;
+  const std::size_t n = poses_.size() - kOwnStillLagFrames;
+  for (std::size_t t = 0; t < n; ++t)
+    scratch_[t] = squaredDifference(poses_[t + kOwnStillLagFrames], poses_[t]);
+  const auto at = scratch_.begin() + static_cast<std::ptrdiff_t>(kOwnStillShare * float(n - 1));
+  std::nth_element(scratch_.begin(), at, scratch_.begin() + static_cast<std::ptrdiff_t>(n));
+  return std::sqrt(*at);
+}
+
+float OwnMotion::typicalRange(std::size_t period, std::size_t onset, std::size_t offset) noexcept {
+  // The median, over the moving span's windows of a period, of the furthest a window goes from
+  // its first pose.
+  std::size_t windows = 0;
+  for (std::size_t t = onset; t + period <= offset && windows < sorted_.size(); t += period) {
+    float most = 0;
+    for (std::size_t s = t + 1; s < t + period; ++s)
+      most = std::max(most, squaredDifference(poses_[s], poses_[t]));
+    sorted_[windows++] = std::sqrt(most);
+  }
+  return windows == 0 ? 0.0f : median(std::span(sorted_).first(windows));
+}
+
 float OwnMotion::matchDistance(std::size_t from, std::size_t at, std::size_t period) const noexcept {
   const std::size_t n = std::min(period, poses_.size() - at);
   float sum = 0;
@@ -72,17 +98,12 @@ OwnRepeats OwnMotion::repeats(bool underWay) noexcept {
   out.furthest = std::sqrt(furthest);
   const float twiceVariance = 2 * variance();
   if (twiceVariance <= 0) return out;
+  const float noise = stillNoise();  // before scratch_ holds the lags' differences
   const std::size_t longest =
       std::min(kOwnMaxPeriodFrames, static_cast<std::size_t>(kOwnMaxPeriodShare * float(n)));
   if (longest <= kOwnMinPeriodFrames + 1) return out;
   for (std::size_t lag = kOwnMinPeriodFrames; lag <= longest; ++lag)
     scratch_[lag] = lagDistance(lag) / twiceVariance;
-  std::size_t period = 0;
-  for (std::size_t lag = kOwnMinPeriodFrames + 1; lag < longest && period == 0; ++lag)
-    if (scratch_[lag] < kOwnPeriodDistance && scratch_[lag] <= scratch_[lag - 1] &&
-        scratch_[lag] <= scratch_[lag + 1])
-      period = lag;
-  if (period == 0) return out;
   // Where the person starts to move: further from their first pose than kOwnMoveShare of their
   // furthest.
   const float moving = kOwnMoveShare * kOwnMoveShare * furthest;
@@ -93,6 +114,15 @@ OwnRepeats OwnMotion::repeats(bool underWay) noexcept {
     furthestEnd = std::max(furthestEnd, squaredDifference(p, poses_.back()));
   std::size_t offset = n;
   while (offset > onset && squaredDifference(poses_[offset - 1], poses_.back()) < kOwnMoveShare * kOwnMoveShare * furthestEnd) --offset;
+  // A period is one of motion, not of the tracker's jitter through a held pose: within it the
+  // person goes kOwnNoiseRange times further than they jitter when still.
+  const float leastRange = kOwnNoiseRange * noise;
+  std::size_t period = 0;
+  for (std::size_t lag = kOwnMinPeriodFrames + 1; lag < longest && period == 0; ++lag)
+    if (scratch_[lag] < kOwnPeriodDistance && scratch_[lag] <= scratch_[lag - 1] &&
+        scratch_[lag] <= scratch_[lag + 1] && typicalRange(lag, onset, offset) > leastRange)
+      period = lag;
+  if (period == 0) return out;
   const std::size_t from = onset - std::min(onset, period / 4);
   const std::size_t window = static_cast<std::size_t>(kOwnWindowShare * float(period));
   if (from + window > n) return out;

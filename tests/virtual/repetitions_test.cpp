@@ -1,13 +1,15 @@
 // Repetitions and range of motion (core/repetitions.hpp) on the virtual person's true joints:
 // whole cycles are counted, a half repetition and a cut last cycle are not, a first one already
 // under way when the recording starts is, a pause changes nothing, the ranges match the truth,
-// smoothing keeps a repetition's turning points, and counting allocates nothing per frame.
+// smoothing keeps a repetition's turning points, a held pose's jitter repeats nothing, and
+// counting allocates nothing per frame.
 
 #include "core/repetitions.hpp"
 
 #include <numbers>
 
 #include <cmath>
+#include <random>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -348,6 +350,37 @@ TEST(Repetitions, APersonsOwnMotionRepeatsOncePerRepetition) {
   const OwnRepeats one = ownRepeats(swings({90}));
   EXPECT_EQ(one.period, 0u);
   EXPECT_EQ(one.count, 0u);
+}
+
+// Both thighs lowered 40 degrees and held for ten seconds, once, with a tracker's jitter (about
+// 2 degrees a frame, smoothed over a few frames) throughout: the jitter through the hold
+// repeats nothing.
+std::vector<JointDirections> heldStance() {
+  std::mt19937 random(7);
+  const auto jitter = [&random] { return (double(random()) / double(std::mt19937::max()) - 0.5) * 0.12; };
+  std::vector<JointDirections> out;
+  Vec3 drift[2] = {Vec3::Zero(), Vec3::Zero()};
+  for (int t = 0; t < 420; ++t) {
+    const double lowered = t < 30 ? 0.0 : t < 60 ? (t - 30) / 30.0 : t < 360 ? 1.0 : t < 390 ? (390 - t) / 30.0 : 0.0;
+    const double angle = 40.0 * std::numbers::pi / 180.0 * lowered;
+    JointDirections pose = zeroJoints();
+    const Joint knees[2] = {Joint::KneeLeft, Joint::KneeRight};
+    for (int side = 0; side < 2; ++side) {
+      drift[side] = 0.6f * drift[side] + Vec3(float(jitter()), float(jitter()), float(jitter()));
+      const float outwards = side == 0 ? -1.0f : 1.0f;
+      const Vec3 thigh(outwards * float(std::sin(angle)), -float(std::cos(angle)), 0.0f);
+      pose[index(knees[side])] = (thigh + drift[side]).normalized();
+    }
+    out.push_back(pose);
+  }
+  return out;
+}
+
+TEST(Repetitions, AHeldPoseRepeatsNoneOfItsJitter) {
+  const OwnRepeats held = ownRepeats(heldStance());
+  EXPECT_EQ(held.count, 0u);
+  EXPECT_EQ(held.spanned, 0u);
+  EXPECT_EQ(held.period, 0u);
 }
 
 TEST(Repetitions, CountingAllocatesNothingPerFrame) {

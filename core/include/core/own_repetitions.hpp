@@ -8,7 +8,8 @@
 //    than kOwnMaxPeriodShare of the recording, so that two periods fit), where the mean squared
 //    pose difference (the difference function of de Cheveigne and Kawahara's YIN, eq. 6) over
 //    twice the trajectory's variance is a local minimum below kOwnPeriodDistance (1: no more
-//    alike than two poses drawn at random).
+//    alike than two poses drawn at random), and whose windows in the moving span go well beyond
+//    the person's still noise (kOwnNoiseRange).
 //  - Matched: the person's first period, from a quarter period before they start to move
 //    (further from their first pose than kOwnMoveShare of their furthest), is their template;
 //    each lag where the trajectory's difference from it (over twice the variance) is below
@@ -46,6 +47,13 @@ inline constexpr float kOwnHalfShare = 0.6f;  // as the expert's count's kHalfSh
 // Half-way back: a recording that ends further than this share of the furthest from the start
 // pose ends in a repetition not done (not matched).
 inline constexpr float kOwnReturnShare = 0.5f;
+// The tracker's jitter through a held pose repeats too: a period's windows must go, at the
+// median, kOwnNoiseRange times further than the person's still noise, the kOwnStillShare
+// quantile of the distance between poses kOwnStillLagFrames apart. The largest share that
+// changes no UI-PRMD count of subjects 1-2 (4 misses periods of m08; doc/tuning.md).
+inline constexpr float kOwnNoiseRange = 3.0f;
+inline constexpr float kOwnStillShare = 0.25f;
+inline constexpr std::size_t kOwnStillLagFrames = 5;
 // Three minutes at 30 Hz are kept; a longer session's own motion is not read (repeats() finds
 // none).
 inline constexpr std::size_t kOwnMotionFrames = 5400;
@@ -71,6 +79,8 @@ class OwnMotion {
  private:
   float variance() const noexcept;
   float lagDistance(std::size_t lag) const noexcept;  // mean squared difference at a lag
+  float stillNoise() noexcept;  // uses scratch_
+  float typicalRange(std::size_t period, std::size_t onset, std::size_t offset) noexcept;  // sorted_
   float matchDistance(std::size_t from, std::size_t at, std::size_t period) const noexcept;
 
   std::vector<JointDirections> poses_;  // capacity from configure()
