@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "core/base/statistics.hpp"
 
@@ -11,6 +12,12 @@ namespace {
 
 constexpr std::size_t kHipL = index(Joint::HipLeft), kHipR = index(Joint::HipRight);
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+
+// The two joints whose positions give feature i (the pelvis: both hips; features.hpp).
+std::pair<std::size_t, std::size_t> featureEnds(std::size_t i) noexcept {
+  if (i == kHipL || i == kHipR) return {kHipL, kHipR};
+  return {static_cast<std::size_t>(parentOf(i)), i};
+}
 
 // The median over the seen frames of one feature's chord from its start pose, the confidence-
 // weighted mean direction of the first kStartPoseFrames (kAxisSwayWeight); 0 where it is never
@@ -182,6 +189,7 @@ void Grader::reset() noexcept {
   liveD_.fill(0.0f);
   live_.fill(kNaN);
   userAxisFrames_ = 0;
+  reportedTracked_.fill(0.0f);
 }
 
 void Grader::push(const Skeleton& userInBodyFrame) noexcept {
@@ -199,6 +207,12 @@ void Grader::push(const Skeleton& userInBodyFrame) noexcept {
   productFeatures(userInBodyFrame, features_, weights_, first ? nullptr : &previous,
                   &userNoise_.length);
   bank_.push(features_, &weights_);
+  for (std::size_t i = 1; i < kJointCount; ++i) {
+    const auto [from, to] = featureEnds(i);
+    const bool tracked = userInBodyFrame.state[from] == TrackingState::Tracked &&
+                         userInBodyFrame.state[to] == TrackingState::Tracked;
+    reportedTracked_[i] += tracked ? 1.0f : 0.0f;
+  }
   if (userAxisFrames_ < userAxis_[0].size()) {
     for (std::size_t k = 0; k < kAxisFeatures.size(); ++k) {
       userAxis_[k][userAxisFrames_] = features_[kAxisFeatures[k]];
@@ -252,9 +266,12 @@ JointCosts Grader::closedJointCosts(JointCosts* ranking) const noexcept {
       r[i] = std::max(r[i], bare.overMovement[i]);
     }
   }
-  for (std::size_t i = 1; i < kJointCount; ++i)
-    if (!movedByTheExercise(i))
-      r[i] *= i >= index(Joint::HipLeft) ? kStillLegRankWeight : kStillLimbRankWeight;
+  const float frames = static_cast<float>(bank_.userFrames());
+  for (std::size_t i = 1; i < kJointCount; ++i) {
+    if (movedByTheExercise(i)) continue;
+    r[i] *= i >= index(Joint::HipLeft) ? kStillLegRankWeight : kStillLimbRankWeight;
+    r[i] *= frames > 0 ? reportedTracked_[i] / frames : 0.0f;  // its tracked frames only (grading.hpp)
+  }
   const JointCosts sway = axisSwayCosts();
   for (std::size_t i = 1; i < kJointCount; ++i) r[i] += sway[i];
   d[kHipR] = d[kHipL];

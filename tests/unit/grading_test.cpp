@@ -103,6 +103,46 @@ TEST(Grading, ALimbTheExerciseKeepsStillCountsLessInTheSessionCostOnly) {
   EXPECT_NEAR(sessionCost(r->rankingCosts), r->sessionCost, 1e-5f);  // its terms, per joint
 }
 
+// The same bent still leg, its knee and ankle reported Inferred in half of the frames (the SDK
+// guessing a leg it cannot see): its colour is the same, while the ranking counts only the frames
+// whose two ends were reported Tracked. A moved limb's inferred frames (the bent arm's elbow)
+// still count.
+TEST(Grading, AStillLimbCountsInTheRankingOnlyWhereTheSensorReportedItTracked) {
+  const auto expert = perform(armRaise, 150);
+  const auto bentLeg = [](float t) {
+    PoseAngles a = armRaise(t);
+    a.leftKnee = 0.6f;
+    a.leftElbow = 1.4f;
+    return a;
+  };
+  const auto seen = perform(bentLeg, 130, 1.62f);
+  auto guessed = seen;
+  for (std::size_t k = 0; k < guessed.size(); k += 2) {
+    for (Joint j : {Joint::KneeLeft, Joint::AnkleLeft, Joint::ElbowLeft})
+      guessed[k].state[index(j)] = TrackingState::Inferred;
+  }
+  auto tracked = gradeRecording(expert, seen);
+  auto inferred = gradeRecording(expert, guessed);
+  ASSERT_TRUE(tracked) << tracked.error().message;
+  ASSERT_TRUE(inferred) << inferred.error().message;
+  const std::size_t ankle = index(Joint::AnkleLeft), knee = index(Joint::KneeLeft);
+  const std::size_t forearm = index(Joint::WristLeft);
+  ASSERT_GT(tracked->rankingCosts[ankle], 0.02f);
+  EXPECT_NEAR(inferred->jointCosts[ankle], tracked->jointCosts[ankle],
+              0.1f * tracked->jointCosts[ankle]);
+  // Half of the frames (the 65 of 130 at even indices) were reported Inferred.
+  for (std::size_t i : {ankle, knee}) {
+    EXPECT_NEAR(tracked->rankingCosts[i], kStillLegRankWeight * tracked->jointCosts[i],
+                0.02f * tracked->rankingCosts[i]) << jointName(i);
+    EXPECT_NEAR(inferred->rankingCosts[i], 0.5f * kStillLegRankWeight * inferred->jointCosts[i],
+                0.02f * inferred->rankingCosts[i]) << jointName(i);
+  }
+  EXPECT_LT(inferred->sessionCost, tracked->sessionCost);
+  // The raised arm's forearm (held bent), moved by the exercise, keeps its inferred frames.
+  ASSERT_GT(tracked->rankingCosts[forearm], 0.1f);
+  EXPECT_GT(inferred->rankingCosts[forearm], 0.8f * tracked->rankingCosts[forearm]);
+}
+
 TEST(Grading, DifferentSensorPlacementsCompareThroughTheBodyFrame) {
   const auto expert = perform(armRaise, 150);
   // The user is seen by a sensor turned 35 degrees and raised: same motion, other frame.

@@ -102,6 +102,13 @@ inline constexpr float kMinMovingShare = 0.05f;
 inline constexpr float kStillLimbRankWeight = 0.4f;
 inline constexpr float kStillLegRankWeight = 0.1f;
 inline constexpr float kAxisSwayWeight = 1.0f;
+// In the ranking, a still limb counts only the frames where the sensor reported both of its ends
+// Tracked: its ranking cost is scaled by that share of the session. A still limb's cost is mostly
+// the person's stance and the tracker's bias, and where the SDK infers a joint it cannot see (a
+// leg reported Inferred: KIMORE's badly tracked still legs) only the bias is left, deciding a
+// person's rank. A moved limb's inferred frames still carry the movement and count by their
+// confidence as before. The SDK's state only, not the length check (features.hpp): counting only
+// frames of full confidence cost UI-PRMD's held-out subjects (doc/tuning.md "Grading").
 inline constexpr std::array<std::size_t, 3> kAxisFeatures = {
     index(Joint::Spine), index(Joint::ShoulderCenter), index(Joint::Head)};
 
@@ -188,6 +195,8 @@ class Grader {
   JointCosts costs_{};
   LimbScores scores_{};
   JointCosts liveSum_{}, liveWeight_{}, liveD_{};
+  // Per joint: the session's frames whose feature's two ends the sensor reported Tracked.
+  JointCosts reportedTracked_{};
   LimbScores live_{};
 };
 
