@@ -4,6 +4,7 @@
 // half a metre off); the points in front of the torso end at the hands.
 
 #include <algorithm>
+#include <cmath>
 
 #include <gtest/gtest.h>
 
@@ -65,6 +66,41 @@ TEST(FrontHand, TheFoundHandIsTakenByTheTrack) {
   const double fitted = meanHandError(forearmsInFront, false, true);
   const double found = meanHandError(forearmsInFront, true, true);
   EXPECT_LT(found, 0.6 * fitted);
+}
+
+// The virtual Kinect's brush knee, the 1.92 m person turned 40 degrees to their right: the chest
+// twists over the hips as one hand pushes out across the body and the other brushes past the knee.
+// The fitted torso faces the sensor within 10 degrees there while the shoulders' line is turned
+// 48; the torso's own depth shows the turn, so neither arm takes the pushed hand, standing out in
+// front of the chest on the other arm's side, for its own (with the fitted torso's facing alone
+// the hands lay 10.8 cm off on the mean, 4.2 cm without a front hand).
+// The hands' mean distance from the truth over one cycle, with and without the front hand.
+double brushKneeHandError(bool inFront) {
+  PersonVariation person = PersonVariation::fromSeed(37);
+  person.shape.stature = 1.92f;
+  person.shape.breadth = 1.22f;
+  auto performance = std::make_shared<Performance>(exerciseClip(Exercise::BrushKnee, false), person);
+  const auto frames = static_cast<std::uint64_t>(std::llround(performance->cycleWallSeconds() * 30));
+  Scene scene(performance, sensorAt(-40.0f));
+  TrackerConfig c;
+  c.intrinsics = kinectV1Intrinsics();
+  c.joints = JointDefinition::Model;
+  c.hands.inFront = inFront;
+  BodyTracker tracker = std::move(*BodyTracker::create(c));
+  double sum = 0;
+  int n = 0;
+  for (std::uint64_t k = 0; k < frames; ++k) {
+    const Skeleton& s = tracker.track(scene.frame(k), scene.sensor->gravity());
+    for (const Joint j : {Joint::HandLeft, Joint::HandRight}) {
+      sum += (s.position[index(j)] - scene.sensor->truth().sensor[index(j)]).norm();
+      ++n;
+    }
+  }
+  return sum / n;
+}
+
+TEST(FrontHand, ATurnedTorsoGetsNoFrontHand) {
+  EXPECT_LT(brushKneeHandError(true), brushKneeHandError(false) + 0.005);
 }
 
 // Hands hanging beside the thighs lie in no layer in front of the torso: the same hands either way.

@@ -102,5 +102,30 @@ TEST(HandTrack, AJumpIsNotTakenUntilItLasts) {
   }
 }
 
+// The fit and the depth taking turns placing one hand 45 cm apart (hand_finder.cpp): the fitted
+// hand taken with update() leaves the depth's placements pending, and after restartFrames of them
+// the track starts again on the depth's.
+TEST(HandTrack, AFittedHandTakenBetweenLeavesTheDepthsPlacementPending) {
+  HandTrackOptions o;
+  HandTrack track(o);
+  const Vec3 fitted(0.0f, 1.0f, 2.5f), depth(0.45f, 1.0f, 2.5f);
+  for (int k = 0; k < 30; ++k) {
+    track.predict(kDt);
+    track.update(fitted, 0.06f);
+    track.endFrame();
+  }
+  for (int k = 0; k < o.restartFrames; ++k) {
+    track.predict(kDt);
+    const bool taken = track.take(depth, 0.03f, HandTrack::Gate::Speed);
+    track.endFrame();
+    EXPECT_EQ(taken, k + 1 == o.restartFrames) << k;
+    if (taken) break;
+    track.predict(kDt);
+    EXPECT_TRUE(track.update(fitted, 0.06f)) << k;
+    track.endFrame();
+  }
+  EXPECT_LT((track.position() - depth).norm(), 1e-6f);
+}
+
 }  // namespace
 }  // namespace tandem::tracking

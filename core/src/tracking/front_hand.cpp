@@ -1,6 +1,7 @@
 // The hand held in front of the torso, on the depth (hand_finder.hpp).
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <span>
 
@@ -28,8 +29,65 @@ constexpr float kAcrossMiddleM = 0.04f;
 constexpr float kPalmReach = 1.2f;
 // cos 30 degrees: the torso's forward direction within this of the view ray back to the sensor.
 constexpr float kFacingCos = 0.866f;
+// The torso's visible surface: its depth rises across the view by at most this per metre
+// sideways. A flat front turned by an angle rises by its tangent, a rounder one by less: 0.25 is
+// a flat front turned 14 degrees, a rounded chest turned further. Chosen on UTD-MHAD subjects 1-2 (0.2 placed fewer left
+// hands within 10 cm of the SDK's; 3-4 choose the same: doc/tuning.md); the virtual brush knee's
+// turned people, whose hands it keeps from a front hand, measure 0.27-0.36 there, their facing
+// frames within 0.23.
+constexpr float kMostDepthSlope = 0.25f;
+// Fewer torso points than this tell no slope (the torso is then taken as facing).
+constexpr double kLeastSlopePoints = 10;
+
+// The slope of the torso's visible surface across the view: depth away from the sensor per metre
+// towards the image's right, by least squares over the torso's points between the hips and the
+// shoulders that stand out from its drawn front surface by less than an arm would.
+float torsoDepthSlope(const ModelFit& fit) noexcept {
+  const BodyPose& pose = fit.pose();
+  const BodyModel& model = fit.model();
+  const std::span<const Vec3> points = fit.points();
+  const std::span<const std::int8_t> parts = fit.parts();
+  const Vec3 hc = pose.joint[idx(J::HipCenter)];
+  const Vec3 base = hc - pose.up * model.hipDrop;
+  const float torsoLength = model.partLength(Part::Torso);
+  // The view ray to the hips and the sideways direction, both square to the body's up.
+  const Vec3 view = (hc - pose.up * hc.dot(pose.up)).normalized();
+  const Vec3 across = pose.up.cross(view).normalized();
+  double n = 0, sx = 0, sz = 0, sxx = 0, sxz = 0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (parts[i] != static_cast<std::int8_t>(Part::Torso)) continue;
+    const Vec3 q = points[i] - base;
+    const float along = q.dot(pose.up);
+    if (along < model.hipDrop || along > torsoLength) continue;
+    const float front = q.dot(pose.fwd) - model.torsoLean * along - model.torsoHalfDepth;
+    if (front > 0.5f * kInFrontM) continue;
+    const Vec3 d = points[i] - hc;
+    const double x = d.dot(across), z = d.dot(view);
+    n += 1;
+    sx += x;
+    sz += z;
+    sxx += x * x;
+    sxz += x * z;
+  }
+  if (n < kLeastSlopePoints) return 0.0f;
+  const double spread = sxx / n - (sx / n) * (sx / n);
+  if (!(spread > 1e-6)) return 0.0f;
+  return static_cast<float>((sxz / n - (sx / n) * (sz / n)) / spread);
+}
 
 }  // namespace
+
+// Only a person facing the sensor: their arm held in front lies over the chest in the image,
+// foreshortened, where the fit loses it. Turned away, in front of the torso lies beside it in the
+// image, where the fit follows the arm, and the other arm's hand pushed across the body stands out
+// on this arm's side. The fitted torso alone does not tell a chest twisted over the hips: in the
+// virtual brush knee it faced the sensor within 8 degrees where the shoulders' line was turned 48,
+// and each arm took the other's hand (doc/tuning.md); the torso's own depth shows the turn.
+bool HandFinder::facesTheSensor(const ModelFit& fit) noexcept {
+  const BodyPose& pose = fit.pose();
+  if (pose.fwd.dot(-pose.joint[idx(J::HipCenter)].normalized()) < kFacingCos) return false;
+  return std::abs(torsoDepthSlope(fit)) <= kMostDepthSlope;
+}
 
 bool HandFinder::handInFront(const ModelFit& fit, std::size_t arm, Vec3& hand) const noexcept {
   const BodyPose& pose = fit.pose();
@@ -38,10 +96,6 @@ bool HandFinder::handInFront(const ModelFit& fit, std::size_t arm, Vec3& hand) c
   const std::span<const std::int8_t> parts = fit.parts();
   const Vec3 s = pose.joint[idx(arm == 0 ? J::ShoulderLeft : J::ShoulderRight)];
   const Vec3 hc = pose.joint[idx(J::HipCenter)];
-  // Only a person facing the sensor: their arm held in front lies over the chest in the image,
-  // foreshortened, where the fit loses it. Turned away, in front of the torso lies beside it in
-  // the image, where the fit follows the arm (the virtual Kinect's brush knee: doc/tuning.md).
-  if (pose.fwd.dot(-hc.normalized()) < kFacingCos) return false;
   const Vec3 outward = arm == 0 ? pose.left : Vec3(-pose.left);
   // The torso's base and length as the fit draws it (body_tracker_parts.hpp, torsoShape).
   const Vec3 base = hc - pose.up * model.hipDrop;

@@ -59,8 +59,9 @@ void HandFinder::place(const ModelFit& fit, std::array<Vec3, kJointCount>& joint
   const Vec3 base = hc - pose.up * model.hipDrop;
   // The hands in front of the torso (front_hand.cpp), each within a frame's step of the last.
   std::array<Vec3, 2> inFront{};
+  const bool facing = options_.inFront && facesTheSensor(fit);
   for (std::size_t a = 0; a < kArms.size(); ++a) {
-    front_[a] = options_.inFront && handInFront(fit, a, inFront[a]);
+    front_[a] = facing && handInFront(fit, a, inFront[a]);
     if (front_[a] && known_[a] && (inFront[a] - last_[a]).norm() > options_.maxStepM)
       front_[a] = false;
   }
@@ -193,10 +194,15 @@ void HandFinder::holdAsTracks(const ModelFit& fit, std::array<Vec3, kJointCount>
     // surface: gated by the hand's speed alone. The fitted hand, where it is the frame's placement
     // or stands in for a depth placement not taken, by the track's uncertainty too: the fitted
     // forearm left on the chest while the hand is held out does not pull the track back.
-    if (placement_[a] == Placement::Fitted)
-      track.take(placed, deviation);
-    else if (!track.take(placed, deviation, HandTrack::Gate::Speed))
+    // Taken, the fitted hand leaves a depth placement refused before it pending (update(), not
+    // take()): where the fit and the depth take turns placing the hand apart (the virtual horse
+    // stance's person turned 40 degrees: the fitted hand 45 cm off, the forearm's far end 16-19
+    // cm, every other frame), the depth's own placements restart the track after restartFrames.
+    if (placement_[a] == Placement::Fitted) {
+      if (!track.update(placed, deviation)) track.take(placed, deviation);
+    } else if (!track.take(placed, deviation, HandTrack::Gate::Speed)) {
       track.update(fitted, noise.fittedM);
+    }
     track.endFrame();
     // Nothing taken for restartFrames: the track goes towards the frame's placement by its gain.
     if (track.lost()) {

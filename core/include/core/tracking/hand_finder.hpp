@@ -36,11 +36,10 @@ struct HandFinderOptions {
   bool enabled = true;
   std::size_t minPoints = 6;  // forearm points needed to take its far end
   float maxStepM = 0.25f;     // a hand moves at most this far per frame (7.5 m/s at 30 Hz)
-  // The hand held in front of the torso found there (front_hand.cpp), and each hand held as a
-  // track over the frames (hand_track.hpp): measured and not kept (doc/tuning.md, Tracking: with
-  // both, UTD-MHAD's left hand and wrist +2.2 points on people left out, but the hands' jitter
-  // +0.3 cm and the virtual brush knee 4.1 -> 4.6 cm); off.
-  bool inFront = false;
+  // The hand held in front of the torso found there (front_hand.cpp), held as a track over the
+  // frames with the others (HandTrackOptions::enabled; doc/tuning.md, Tracking: UTD-MHAD's left
+  // hand and wrist +2.3 / +2.3 points on subjects 3-4 left out, +5.2 / +4.4 on 1-2).
+  bool inFront = true;
   HandTrackOptions track;
   HandPlacementNoise noise;   // each placement's measurement noise for the track
 };
@@ -66,6 +65,9 @@ class HandFinder {
              std::int64_t timestampUs) noexcept;
 
  private:
+  // Whether the person faces the sensor, by the fitted torso and by the torso's own depth
+  // (front_hand.cpp): a hand in front of the torso is looked for only then.
+  static bool facesTheSensor(const ModelFit& fit) noexcept;
   // The hand held in front of the torso (front_hand.cpp): true with its palm centre in hand.
   bool handInFront(const ModelFit& fit, std::size_t arm, Vec3& hand) const noexcept;
   // Each hand (and its wrist, a model hand's length back towards the elbow) reported as its track,

@@ -25,7 +25,7 @@
 namespace tandem::tracking {
 
 struct HandTrackOptions {
-  bool enabled = false;  // whether the hand finder holds its hands as tracks (hand_finder.hpp)
+  bool enabled = true;  // whether the hand finder holds its hands as tracks (hand_finder.hpp)
   // The white acceleration's spectral density, (m/s^2)^2 per Hz: about sqrt(q / T) = 17 m/s^2 of
   // change in acceleration from one frame to the next at 30 Hz. Chosen on UTD-MHAD subjects 1-2
   // (doc/tuning.md: 3 damped more and placed fewer hands within 10 cm of the SDK's).
