@@ -110,6 +110,13 @@ tandem_test(test_threaded_screen workers
   LIBS tandem_firmware tandem_alloc_counter)
 target_include_directories(test_threaded_screen PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src)
 
+# The offline runs (simulated clock) are reproducible: the loop's time stands while its workers
+# work, and two runs of one performance through the body tracker grade alike (no Mesa).
+tandem_test(test_offline_runs firmware
+  SOURCES offline_runs_test.cpp
+  LIBS tandem_firmware)
+target_include_directories(test_offline_runs PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src)
+
 # The stick's script mounts only vfat and exfat.
 add_test(NAME stick_mounts_only_fat
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/check_stick_mount.sh ${PROJECT_SOURCE_DIR}/systemd/tandem-stick)

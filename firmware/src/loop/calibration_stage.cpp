@@ -9,6 +9,7 @@ void CalibrationStage::configure(const LoopContext& loop) {
   worker_ = std::make_unique<CalibrationWorker>(loop.sensors, loop.settings.calibrationFrames,
                                                 loop.ports.storeCalibration);
   reason_.reserve(256);
+  solving_.configure(loop.clock);
   reserveIdentities(asking_);
 }
 
@@ -68,10 +69,12 @@ void CalibrationStage::onActions(kiosk::Actions a, std::int64_t, LoopContext& lo
     if (const auto& g = asking_[0].gravity; g && g->norm() > 1.0f) up = -g->normalized();
     worker_->solve(*calibrator_, loop.settings.calibration, up,
                    std::span(asking_.data(), loop.sensors));
+    solving_.whileBusy(true);
   }
 }
 
 void CalibrationStage::onReady(std::int64_t nowUs, LoopContext& loop) noexcept {
+  solving_.whileBusy(worker_->busy());
   CalibrationWorker::Solved solved;
   if (!worker_->takeResult(solved)) return;
   const Result<Calibration>* r = solved.result;

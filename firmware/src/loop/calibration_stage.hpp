@@ -13,6 +13,7 @@
 
 #include "loop/calibration_worker.hpp"
 #include "loop/stage.hpp"
+#include "loop/time_hold.hpp"
 
 namespace tandem::loop {
 
@@ -41,6 +42,7 @@ class CalibrationStage final : public PipelineStage {
 
   std::optional<Calibrator> calibrator_;
   std::unique_ptr<CalibrationWorker> worker_;
+  TimeHold solving_;  // the loop's time stands while a solve is out (loop/time_hold.hpp)
   SensorIdentities asking_;  // the sensors as the next solve is asked (reserved at configure)
   std::array<std::size_t, kMaxSensors> seen_{};
   float residualMm_ = 0;

@@ -5,6 +5,7 @@ namespace tandem::loop {
 Result<void> SessionGradingStage::configure(const LoopContext& loop) {
   if (auto g = grader_.configure(loop.routines, loop.settings.dtwWindow); !g) return g;
   worker_ = std::make_unique<GradingWorker>(grader_, &closing_);
+  working_.configure(loop.clock);
   return {};
 }
 
@@ -62,6 +63,7 @@ void SessionGradingStage::onReady(std::int64_t nowUs, LoopContext& loop) noexcep
 void SessionGradingStage::handOver(LoopContext& loop) noexcept {
   if (finishWanted_ && worker_->finish()) finishWanted_ = false;
   if (selectWanted_ && worker_->select(loop.session.selected)) selectWanted_ = false;
+  working_.whileBusy(worker_->busy());
   loop.kiosk.setGraderReady(!worker_->busy() && !finishWanted_ && !selectWanted_);
 }
 

@@ -12,6 +12,7 @@
 #include "loop/grading_worker.hpp"
 #include "loop/session_keeper.hpp"
 #include "loop/stage.hpp"
+#include "loop/time_hold.hpp"
 
 namespace tandem::loop {
 
@@ -38,6 +39,7 @@ class SessionGradingStage final : public PipelineStage {
   GradingStage grader_;
   std::unique_ptr<GradingWorker> worker_;             // grader_ is the worker's while busy()
   bool finishWanted_ = false, selectWanted_ = false;  // to hand over once the worker is free
+  TimeHold working_;  // the loop's time stands while the worker has a job (loop/time_hold.hpp)
 };
 
 }  // namespace tandem::loop
