@@ -121,6 +121,10 @@ int SimulatedClock::wait(std::span<pollfd> fds, std::int64_t deadlineUs) noexcep
       if (r != 0) return r;
       continue;
     }
+    // Idle now, but a producer may have published (its descriptor written) and gone to sleep
+    // since the poll above: looked at again under the lock, before the time moves past it.
+    r = poll(fds.data(), static_cast<nfds_t>(fds.size()), 0);
+    if (r != 0) return r;
     const std::int64_t now = now_.load();
     if (now >= deadlineUs) return 0;
     std::int64_t next = deadlineUs;
