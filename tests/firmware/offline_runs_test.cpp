@@ -54,6 +54,8 @@ struct OfflineRun {
   std::int64_t solvedUs = -1;     // the solve's result installed
   std::int64_t countdownUs = -1, sessionUs = -1, scoringUs = -1, resultUs = -1;
   std::uint64_t graded = 0;
+  std::uint64_t dropped = 0;  // the sensors' frames never taken by the loop
+  std::array<std::uint64_t, 2> rendered{}, taken{};  // per sensor
   float sessionCost = 0;
   int score = 0;
   JointCosts rankingCosts{};
@@ -108,6 +110,12 @@ OfflineRun depthSession(LoopSettings settings = {}) {
   run.scoringUs = times.scoringUs;
   run.resultUs = times.resultUs;
   run.graded = loop.counters().graded;
+  for (std::size_t s = 0; s < 2; ++s) {
+    const SensorCounters c = (*scene)->sensor(s).counters();
+    run.dropped += c.dropped;
+    run.rendered[s] = c.frames;
+    run.taken[s] = loop.counters().framesPerSensor[s];
+  }
   run.sessionCost = loop.lastSession().sessionCost;
   run.score = loop.lastSession().score;
   run.rankingCosts = loop.cues().rankingCosts();
@@ -130,14 +138,19 @@ TEST(OfflineRuns, TheLoopsTimeStandsWhileItsWorkersWork) {
   EXPECT_EQ(run.resultUs, run.scoringUs) << "the time moved on while the session was closed";
 }
 
-// The same performance through the tracker twice: the same instants, frames graded, costs,
-// score and cues (bit for bit: nothing in the run depends on the machine's speed).
+// The same performance through the tracker twice: in lockstep (every frame the sensors rendered
+// taken and tracked, none dropped), the same instants, frames graded, costs, score and cues (bit
+// for bit: nothing in the run depends on the machine's speed).
 TEST(OfflineRuns, TwoRunsOfTheDepthPipelineGradeAlike) {
   const OfflineRun a = depthSession();
   const OfflineRun b = depthSession();
   ASSERT_GE(a.resultUs, 0);
   ASSERT_GE(b.resultUs, 0);
   ASSERT_GT(a.graded, 0u);
+  for (const OfflineRun* r : {&a, &b}) {
+    EXPECT_EQ(r->dropped, 0u);
+    for (std::size_t s = 0; s < 2; ++s) EXPECT_EQ(r->taken[s], r->rendered[s]) << "sensor " << s;
+  }
   EXPECT_EQ(a.sessionUs, b.sessionUs);
   EXPECT_EQ(a.resultUs, b.resultUs);
   EXPECT_EQ(a.graded, b.graded);
