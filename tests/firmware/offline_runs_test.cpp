@@ -54,7 +54,7 @@ struct OfflineRun {
   std::int64_t solvedUs = -1;     // the solve's result installed
   std::int64_t countdownUs = -1, sessionUs = -1, scoringUs = -1, resultUs = -1;
   std::uint64_t graded = 0;
-  std::uint64_t dropped = 0;  // the sensors' frames never taken by the loop
+  std::uint64_t dropped = 0;                         // the sensors' frames never taken by the loop
   std::array<std::uint64_t, 2> rendered{}, taken{};  // per sensor
   float sessionCost = 0;
   int score = 0;
@@ -101,8 +101,7 @@ OfflineRun depthSession(LoopSettings settings = {}) {
     const kiosk::CalibrationStep step = loop.kiosk().calibrationStep();
     if (run.collectedUs < 0 && step == kiosk::CalibrationStep::Solving)
       run.collectedUs = clock.nowUs();
-    if (run.solvedUs < 0 && step == kiosk::CalibrationStep::Succeeded)
-      run.solvedUs = clock.nowUs();
+    if (run.solvedUs < 0 && step == kiosk::CalibrationStep::Succeeded) run.solvedUs = clock.nowUs();
   }
   loop.stop();
   run.countdownUs = times.countdownUs;
