@@ -41,6 +41,60 @@ float armFromDown(const Vec3& v, const Vec3& toward) {
   return a < kArmAngleCut ? a + 360.0f : a;
 }
 
+// A joint moved from `was` to `now` takes the limbs hung from it along (SPEC §6 step 5): a fused
+// joint lies on the ray from its fused parent through the sensors' weighted mean report, at the
+// limb's length, so the limb is re-hung where that ray meets the limb's length from the moved
+// parent (the mean report itself, where the sensors agree on the limb's length).
+void rehang(Skeleton& s, std::size_t joint, Vec3 now) noexcept {
+  Vec3 was = s[joint];
+  s[joint] = now;
+  for (std::size_t child = joint + 1; child < kJointCount && parentOf(child) == int(joint);
+       joint = child++) {
+    const Vec3 limb = s[child] - was;
+    const float length = limb.norm();
+    was = s[child];
+    if (length <= 0) {
+      s[child] = now;
+      continue;
+    }
+    // |was' + t u - now| = length for the ray from the old parent was' along u, t > 0.
+    const Vec3 u = limb / length, from = (was - limb) - now;
+    const float b = u.dot(from), c = from.squaredNorm() - length * length;
+    const float disc = b * b - c;
+    s[child] = disc >= 0 && -b + std::sqrt(disc) > 0 ? Vec3(was - limb + (-b + std::sqrt(disc)) * u)
+                                                     : Vec3(now + limb);
+    now = s[child];
+  }
+}
+
+// The pelvis holds the hips either side of HipCenter, pointing opposite ways across the trunk
+// whatever its turn, lean or bend: about the trunk's up (HipCenter to ShoulderCenter) they turn
+// more than kPelvisTwistDeg apart in under 0.2 % of the frames of real Kinect skeletons
+// (UTKinect, UTD-MHAD). Beyond it one hip was pulled off the pelvis: a sensor's hip snapped onto
+// the thigh lifted in front of it and reported Tracked, which eq. 1 of the vote does not weigh
+// down, as the thigh is the hip's own limb (doc/tuning.md "Range of motion"). The hip nearer
+// the body frame's across is the pelvis's; the other becomes its mirror image through the
+// trunk's midplane, and its leg is re-hung from it.
+void ontoPelvis(Skeleton& s) noexcept {
+  const Vec3 c = s[index(Joint::HipCenter)];
+  const Vec3 trunk = s[index(Joint::ShoulderCenter)] - c;
+  if (trunk.norm() <= 0) return;
+  const Vec3 up = trunk.normalized();
+  const Vec3 l = s[index(Joint::HipLeft)] - c, r = s[index(Joint::HipRight)] - c;
+  const Vec3 lAcross = l - l.dot(up) * up, rAcross = r - r.dot(up) * up;
+  if (lAcross.norm() <= 0 || rAcross.norm() <= 0 || between(-lAcross, rAcross) <= kPelvisTwistDeg)
+    return;
+  auto offAcross = [](const Vec3& v, const Vec3& across) {
+    return std::atan2(std::fabs(v.dot(kForward)), v.dot(across));
+  };
+  const bool keepLeft = offAcross(l, -kRight) <= offAcross(r, kRight);
+  const Vec3& kept = keepLeft ? l : r;
+  const Vec3 across = (keepLeft ? lAcross : rAcross).normalized();
+  const Vec3 image = kept - 2 * kept.dot(across) * across;
+  const float length = (keepLeft ? r : l).norm();
+  rehang(s, index(keepLeft ? Joint::HipRight : Joint::HipLeft), c + image * (length / image.norm()));
+}
+
 }  // namespace
 
 std::optional<std::size_t> motionAngleByName(std::string_view name) {
@@ -49,7 +103,9 @@ std::optional<std::size_t> motionAngleByName(std::string_view name) {
   return std::nullopt;
 }
 
-MotionAngles motionAngles(const Skeleton& s) noexcept {
+MotionAngles motionAngles(const Skeleton& fused) noexcept {
+  Skeleton s = fused;
+  ontoPelvis(s);
   MotionAngles out;
   auto set = [&](MotionAngle a, float v) { out[static_cast<std::size_t>(a)] = v; };
   // An angle from a joint the sensor did not see (Inferred or NotTracked) is a guess, often an

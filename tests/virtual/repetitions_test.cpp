@@ -16,6 +16,7 @@
 
 #include "alloc_counter.hpp"
 #include "core/own_repetitions.hpp"
+#include "core/voting.hpp"
 #include "virtual_kinect/repetition_truth.hpp"
 
 namespace tandem::virt {
@@ -297,6 +298,56 @@ TEST(Repetitions, AnArmRaisedPastOverheadHasARangeNotAFullTurn) {
   across.position[index(Joint::WristRight)] = Vec3(-0.35f, 1.45f, 0.0f);
   EXPECT_NEAR(motionAngles(across)[static_cast<std::size_t>(MotionAngle::ShoulderAbductionRight)],
               -99.46f, 0.1f);
+}
+
+TEST(Repetitions, AHipTheVotePulledOffThePelvisKeepsTheThighsFlexion) {
+  // A marcher's right thigh lifted level towards both sensors, the knee bent 90 degrees. One
+  // sensor sees it all; the other reports the right hip Tracked on the lifted thigh in front of
+  // it, 2.5 cm behind the knee's surface. The vote (eq. 1's distance leaves the thigh out: it is
+  // the hip's own limb) follows that report, so the fused hip turns forward about HipCenter and
+  // the thigh and shin hung from it tilt: the hip read 84 and the knee 96 degrees. Put back on
+  // the pelvis, the fused right leg reads 90 and 90.
+  Skeleton truth;
+  auto put = [&](Joint j, float x, float y, float z) {
+    truth.position[index(j)] = Vec3(x, y, z);
+    truth.state[index(j)] = TrackingState::Tracked;
+  };
+  put(Joint::HipCenter, 0, 1.0f, 0);
+  put(Joint::Spine, 0, 1.2f, 0);
+  put(Joint::ShoulderCenter, 0, 1.5f, 0);
+  put(Joint::Head, 0, 1.7f, 0);
+  for (float side : {-1.0f, 1.0f}) {
+    const bool left = side < 0;
+    put(left ? Joint::ShoulderLeft : Joint::ShoulderRight, side * 0.18f, 1.45f, 0);
+    put(left ? Joint::ElbowLeft : Joint::ElbowRight, side * 0.2f, 1.17f, 0);
+    put(left ? Joint::WristLeft : Joint::WristRight, side * 0.2f, 0.92f, 0);
+    put(left ? Joint::HandLeft : Joint::HandRight, side * 0.2f, 0.84f, 0);
+    put(left ? Joint::HipLeft : Joint::HipRight, side * 0.09f, 0.945f, 0);
+  }
+  put(Joint::KneeLeft, -0.09f, 0.5f, 0);
+  put(Joint::AnkleLeft, -0.09f, 0.07f, 0);
+  put(Joint::FootLeft, -0.09f, 0.02f, -0.08f);
+  put(Joint::KneeRight, 0.09f, 0.945f, -0.45f);  // the thigh level, forward (-z)
+  put(Joint::AnkleRight, 0.09f, 0.515f, -0.45f);  // the shin straight down
+  put(Joint::FootRight, 0.09f, 0.465f, -0.53f);
+  LimbLengths lengths{};
+  for (std::size_t j = 1; j < kJointCount; ++j)
+    lengths[j] = (truth[j] - truth[static_cast<std::size_t>(parentOf(j))]).norm();
+  std::array<Skeleton, 2> seen = {truth, truth};
+  seen[1].position[index(Joint::HipRight)] = Vec3(0.09f, 0.93f, -0.425f);
+  VotingSolver voting;
+  voting.configure(2, lengths);
+  const Skeleton fused = voting.vote(seen);
+  ASSERT_GT((fused[index(Joint::HipRight)] - truth[index(Joint::HipRight)]).norm(), 0.05f)
+      << "the vote follows the hip reported on the thigh";
+  const MotionAngles a = motionAngles(fused);
+  EXPECT_NEAR(a[static_cast<std::size_t>(MotionAngle::HipFlexionRight)], 90.0f, 1.0f);
+  EXPECT_NEAR(a[static_cast<std::size_t>(MotionAngle::KneeFlexionRight)], 90.0f, 1.0f);
+  // The girdle the truth holds is left as it is, and so are the limbs of the other side.
+  const MotionAngles t = motionAngles(truth);
+  EXPECT_NEAR(t[static_cast<std::size_t>(MotionAngle::HipFlexionRight)], 90.0f, 0.1f);
+  EXPECT_NEAR(a[static_cast<std::size_t>(MotionAngle::KneeFlexionLeft)],
+              t[static_cast<std::size_t>(MotionAngle::KneeFlexionLeft)], 0.1f);
 }
 
 TEST(Repetitions, SmoothingKeepsARepetitionsTurningPoints) {

@@ -16,6 +16,10 @@
 //    positive (the body frame's x is the calibration pose's hips and shoulders).
 // The range of a repetition is the largest minus the smallest angle over its frames.
 //
+// A hip further than kPelvisTwistDeg off the pelvis (turned about the trunk's up away from the
+// other hip's mirror image) is put back on it as that image, its leg re-hung from it, before the
+// angles are read: the fused hip a sensor reported on the lifted thigh.
+//
 // A thigh behind the body by more than kHipExtensionLimit is not a pose a person takes (normal
 // hip extension is about 30 degrees; the allowance is the tracker's noise): it is a leg the
 // tracker flipped front to back, seen in a raised knee, and its flexion is undefined in that
@@ -63,6 +67,9 @@ inline constexpr float kPlaneShare = 0.6f;
 // degrees of sideways tilt: a lean that steep is not a turn).
 inline constexpr float kShoulderLinePlaneShare = 0.5f;
 inline constexpr float kHipExtensionLimit = 35.0f;  // degrees behind straight down
+// Beyond this turn apart (degrees, about the trunk's up) the two hips are not where the pelvis
+// holds them, and one is put back on it (range_of_motion.cpp).
+inline constexpr float kPelvisTwistDeg = 45.0f;
 
 MotionAngles motionAngles(const Skeleton& inBodyFrame) noexcept;
 
