@@ -63,16 +63,18 @@ struct Excursion {
 // Excursions of the distance from the start pose, each with its mean displacement over its
 // frames beyond kExpertPeakShare (a plateau of several poses at about the same distance, as a
 // horse stance's steps and its hold, gives the same mean in every repetition, where its single
-// farthest frame may fall on any of them).
+// farthest frame may fall on any of them). Read as the counter reads a user: from after the
+// start pose's frames (the tracker's first frame from depth can be far from any pose, and made
+// an excursion of its own and the recording's largest distance).
 std::vector<Excursion> excursions(std::span<const JointDirections> f, const JointDirections& start,
                                   float& largest) {
   std::vector<float> raw(f.size()), d(f.size());
   largest = 0;
-  for (std::size_t t = 0; t < f.size(); ++t) {
+  for (std::size_t t = kRepStartPoseFrames; t < f.size(); ++t) {
     raw[t] = std::sqrt(distance2(f[t], start));
     // The running median, as the counter reads it.
     std::array<float, kSignalMedianFrames> v{};
-    const std::size_t n = std::min(t + 1, kSignalMedianFrames);
+    const std::size_t n = std::min(t + 1 - kRepStartPoseFrames, kSignalMedianFrames);
     for (std::size_t i = 0; i < n; ++i) v[i] = raw[t - i];
     d[t] = median(std::span(v).first(n));
     largest = std::max(largest, d[t]);
@@ -197,13 +199,15 @@ void setAxes(RepetitionModel& m, std::span<const JointDirections> f, const Joint
     w = most > 0 ? w / most : 0.0f;
     if (w < kWorkedLimbShare) w = 0;  // a limb the expert holds, or that only jitters
   }
-  // The expert's reach: the largest running median of the worked distance, as the counter reads it.
+  // The expert's reach: the largest running median of the worked distance, as the counter reads
+  // it (from after the start pose's frames).
   m.reachPeak = 0;
   std::array<float, kSignalMedianFrames> last{};
-  for (std::size_t t = 0; t < f.size(); ++t) {
-    last[t % kSignalMedianFrames] = workedDistance(f[t], start, m.limbWeight);
+  for (std::size_t t = kRepStartPoseFrames; t < f.size(); ++t) {
+    const std::size_t read = t - kRepStartPoseFrames;
+    last[read % kSignalMedianFrames] = workedDistance(f[t], start, m.limbWeight);
     std::array<float, kSignalMedianFrames> v = last;
-    m.reachPeak = std::max(m.reachPeak, median(std::span(v).first(std::min(t + 1, kSignalMedianFrames))));
+    m.reachPeak = std::max(m.reachPeak, median(std::span(v).first(std::min(read + 1, kSignalMedianFrames))));
   }
 }
 

@@ -68,6 +68,25 @@ TEST(Repetitions, TheExpertsTwoCyclesAreTwoRepetitionsOfEveryExercise) {
   }
 }
 
+// The body tracker's first frame from depth can be far from the person's pose (the horse stance
+// expert's at depth lay 1.4 from the start pose, most of the way to the hold): it is one of the
+// start pose's frames, which the counter does not read, and the expert's excursions are read as
+// the counter reads them. It made an excursion of its own, the three did not repeat, and the
+// recording was one repetition.
+TEST(Repetitions, AWildFirstFrameIsNotAnExcursionOfTheExperts) {
+  for (Exercise e : kExercises) {
+    PersonVariation v = PersonVariation::fromSeed(1);
+    v.shape.stature = 1.80f;
+    const Performance expert(exerciseClip(e, false), v);
+    Take take = whole(expert, 2);
+    take.frames[0] = take.frames[take.frames.size() / 4];  // a pose from the first repetition
+    take.frames[0].timestampUs = 0;
+    auto m = expertRepetitions(take.frames);
+    ASSERT_TRUE(m.has_value());
+    EXPECT_EQ(m->repetitions(), 2u) << exerciseName(e);
+  }
+}
+
 // A raised knee the tracker flips front to back for a few frames (the thigh behind the body, as
 // no hip extends): the expert's hip range stays what the leg did, not 150 degrees.
 TEST(Repetitions, ALegFlippedBehindTheBodyIsNotARangeOfMotion) {
