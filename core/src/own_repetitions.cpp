@@ -88,7 +88,8 @@ float OwnMotion::matchDistance(std::size_t from, std::size_t at, std::size_t per
   return sum / float(n);
 }
 
-OwnRepeats OwnMotion::repeats(bool underWay) noexcept {
+OwnRepeats OwnMotion::repeats(bool underWay, std::size_t shortestPeriod) noexcept {
+  shortestPeriod = std::max(shortestPeriod, kOwnMinPeriodFrames);
   const std::size_t n = poses_.size();
   OwnRepeats out;
   if (overflow_ || n < 2 * kOwnMinPeriodFrames) return out;
@@ -101,8 +102,8 @@ OwnRepeats OwnMotion::repeats(bool underWay) noexcept {
   const float noise = stillNoise();  // before scratch_ holds the lags' differences
   const std::size_t longest =
       std::min(kOwnMaxPeriodFrames, static_cast<std::size_t>(kOwnMaxPeriodShare * float(n)));
-  if (longest <= kOwnMinPeriodFrames + 1) return out;
-  for (std::size_t lag = kOwnMinPeriodFrames; lag <= longest; ++lag)
+  if (longest <= shortestPeriod + 1) return out;
+  for (std::size_t lag = shortestPeriod; lag <= longest; ++lag)
     scratch_[lag] = lagDistance(lag) / twiceVariance;
   // Where the person starts to move: further from their first pose than kOwnMoveShare of their
   // furthest.
@@ -118,7 +119,7 @@ OwnRepeats OwnMotion::repeats(bool underWay) noexcept {
   // person goes kOwnNoiseRange times further than they jitter when still.
   const float leastRange = kOwnNoiseRange * noise;
   std::size_t period = 0;
-  for (std::size_t lag = kOwnMinPeriodFrames + 1; lag < longest && period == 0; ++lag)
+  for (std::size_t lag = shortestPeriod + 1; lag < longest && period == 0; ++lag)
     if (scratch_[lag] < kOwnPeriodDistance && scratch_[lag] <= scratch_[lag - 1] &&
         scratch_[lag] <= scratch_[lag + 1] && typicalRange(lag, onset, offset) > leastRange)
       period = lag;

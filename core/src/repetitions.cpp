@@ -213,6 +213,16 @@ void setAxes(RepetitionModel& m, std::span<const JointDirections> f, const Joint
 
 }  // namespace
 
+std::size_t RepetitionModel::shortestOwnPeriod() const noexcept {
+  std::array<float, kMaxRepetitionPhases + 1> lengths{};
+  std::size_t n = 0;
+  for (const RepetitionRange& r : expert)
+    if (n < lengths.size()) lengths[n++] = float(r.last - r.first + 1);
+  if (n == 0) return kOwnMinPeriodFrames;
+  return std::max(kOwnMinPeriodFrames,
+                  static_cast<std::size_t>(kOwnPeriodShare * median(std::span(lengths).first(n))));
+}
+
 Result<RepetitionModel> findRepetitions(std::span<const Skeleton> expert) {
   if (expert.size() < 2 * kRepStartPoseFrames)
     return fail(ErrorCode::BadInput, "the expert's recording is too short for repetitions");
@@ -310,7 +320,8 @@ Result<RecordingRepetitions> countRepetitions(const RepetitionModel& model,
     counter.push(s);
     tally.push(counter.ownPose());
     if (counter.frames() % kLiveTallyFrames == 0)
-      counter.settle(reconciledCount(model, counter.expertCount(), tally.repeats(true), true));
+      counter.settle(reconciledCount(model, counter.expertCount(),
+                                     tally.repeats(true, model.shortestOwnPeriod()), true));
     out.live.push_back(counter.count());
   }
   out.halves = counter.halves();
@@ -508,7 +519,7 @@ bool RepetitionCounter::finish(bool countUnderWay) noexcept {
   const bool closed = closeAtEnd(countUnderWay);
   expertAtEnd_ = count_;
   if (ownFrames_ > 0) {
-    ownRepeats_ = own_.repeats();
+    ownRepeats_ = own_.repeats(false, model_->shortestOwnPeriod());
     count_ = reconciledCount(*model_, count_, ownRepeats_);
   }
   count_ = std::max(count_, sure_);

@@ -453,6 +453,34 @@ TEST(Repetitions, AHeldPoseRepeatsNoneOfItsJitter) {
   EXPECT_EQ(held.period, 0u);
 }
 
+// A horse stance of two repetitions whose forearms, as the body tracker's from depth, swing 15
+// degrees either way once a second throughout: the person's own motion then repeats once a
+// second, and the count was 24 (the depth horse stance's own periods were 31-47 frames, and its
+// counts 16-40 for 2-4); a repetition of the exercise is not a tenth of the expert's, and no
+// period is now shorter than kOwnPeriodShare of it.
+TEST(Repetitions, ASwingMuchFasterThanTheExpertsRepetitionIsNotOne) {
+  const RepetitionModel model = expertOf(Exercise::HorseStance);
+  const Performance user(exerciseClip(Exercise::HorseStance, false), PersonVariation::fromSeed(4));
+  Take take = whole(user, 2);
+  ASSERT_EQ(repetitionTruth(user, take.times).repetitions.size(), 2u);
+  for (std::size_t t = 0; t < take.frames.size(); ++t) {
+    const float swing = 15.0f * std::numbers::pi_v<float> / 180.0f *
+                        float(std::sin(2 * std::numbers::pi * double(t) / 30.0));
+    const Eigen::AngleAxisf turn(swing, Vec3::UnitX());
+    Skeleton& s = take.frames[t];
+    for (auto [elbow, wrist, hand] : {std::array{Joint::ElbowLeft, Joint::WristLeft, Joint::HandLeft},
+                                      std::array{Joint::ElbowRight, Joint::WristRight, Joint::HandRight}}) {
+      const Vec3 at = s[index(elbow)];
+      s[index(wrist)] = at + turn * Vec3(s[index(wrist)] - at);
+      s[index(hand)] = at + turn * Vec3(s[index(hand)] - at);
+    }
+  }
+  auto counted = countRepetitions(model, take.frames);
+  ASSERT_TRUE(counted.has_value());
+  EXPECT_GE(counted->own.period, model.shortestOwnPeriod());
+  EXPECT_EQ(counted->count, 2u);
+}
+
 TEST(Repetitions, CountingAllocatesNothingPerFrame) {
   if (!test::allocationCountingAvailable()) GTEST_SKIP() << "allocation counting unavailable";
   const RepetitionModel model = expertOf(Exercise::Marching);

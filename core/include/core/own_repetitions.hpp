@@ -9,7 +9,8 @@
 //    pose difference (the difference function of de Cheveigne and Kawahara's YIN, eq. 6) over
 //    twice the trajectory's variance is a local minimum below kOwnPeriodDistance (1: no more
 //    alike than two poses drawn at random), and whose windows in the moving span go well beyond
-//    the person's still noise (kOwnNoiseRange).
+//    the person's still noise (kOwnNoiseRange); the counter asks for no period shorter than
+//    kOwnPeriodShare of the expert's repetition (repetitions.hpp).
 //  - Matched: the person's first period, from a quarter period before they start to move
 //    (further from their first pose than kOwnMoveShare of their furthest), is their template;
 //    each lag where the trajectory's difference from it (over twice the variance) is below
@@ -74,7 +75,9 @@ class OwnMotion {
   // underWay: the motion may go on (a live tally of a session still running): a repetition
   // is one whose whole period is in, matched or spanned (no kOwnRestShare allowance, no last
   // match cut short by the end: the person is still under way).
-  OwnRepeats repeats(bool underWay = false) noexcept;
+  // shortestPeriod: no period is shorter (frames; at least kOwnMinPeriodFrames).
+  OwnRepeats repeats(bool underWay = false,
+                     std::size_t shortestPeriod = kOwnMinPeriodFrames) noexcept;
 
  private:
   float variance() const noexcept;

@@ -75,6 +75,10 @@ inline constexpr float kMirrorFactor = 1.5f;
 inline constexpr float kAxisProgress = 0.4f;
 inline constexpr float kWorkedLimbShare = 0.5f;
 inline constexpr float kRestBeyondShare = 0.2f;
+// The person's own period is at least this share of the expert's repetition: a person does not
+// repeat the exercise twice as fast as the expert, and the body tracker's limbs moving through a
+// held pose repeat far faster (doc/tuning.md "Repetitions"; chosen on UI-PRMD subjects 1-2).
+inline constexpr float kOwnPeriodShare = 0.5f;
 // The distance and progress signals are each the running median of this many frames (a sixth
 // of a second): a single mistracked frame is neither a peak nor a return.
 inline constexpr std::size_t kSignalMedianFrames = 5;
@@ -107,6 +111,9 @@ struct RepetitionModel {
   std::size_t mainAngle = 0;  // the worked angle of the largest target
 
   std::size_t repetitions() const noexcept { return expert.size(); }
+  // The shortest period the person's own motion may repeat with (frames): kOwnPeriodShare of
+  // the expert's median repetition.
+  std::size_t shortestOwnPeriod() const noexcept;
 };
 
 // The start pose of a recording in the body frame: the mean direction per limb of its first
