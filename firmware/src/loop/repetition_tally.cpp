@@ -79,7 +79,8 @@ void RepetitionTally::run() {
     const RepetitionModel& model = *model_;
     const std::size_t expertCount = expertCount_;
     lock.unlock();
-    const std::size_t count = reconciledCount(model, expertCount, own_.repeats(true, model.shortestOwnPeriod()), true);
+    const std::size_t count =
+        reconciledCount(model, expertCount, own_.repeats(true, model.shortestOwnPeriod()), true);
     lock.lock();
     inFlight_ = false;
     result_ = count;
