@@ -16,6 +16,7 @@
 
 #include "alloc_counter.hpp"
 #include "core/own_repetitions.hpp"
+#include "core/voting.hpp"
 #include "virtual_kinect/repetition_truth.hpp"
 
 namespace tandem::virt {
@@ -64,6 +65,25 @@ TEST(Repetitions, TheExpertsTwoCyclesAreTwoRepetitionsOfEveryExercise) {
     const bool twoSided = e == Exercise::Marching || e == Exercise::BrushKnee ||
                           e == Exercise::HorseMane;
     EXPECT_EQ(m.phases, twoSided ? 2u : 1u) << exerciseName(e);
+  }
+}
+
+// The body tracker's first frame from depth can be far from the person's pose (the horse stance
+// expert's at depth lay 1.4 from the start pose, most of the way to the hold): it is one of the
+// start pose's frames, which the counter does not read, and the expert's excursions are read as
+// the counter reads them. It made an excursion of its own, the three did not repeat, and the
+// recording was one repetition.
+TEST(Repetitions, AWildFirstFrameIsNotAnExcursionOfTheExperts) {
+  for (Exercise e : kExercises) {
+    PersonVariation v = PersonVariation::fromSeed(1);
+    v.shape.stature = 1.80f;
+    const Performance expert(exerciseClip(e, false), v);
+    Take take = whole(expert, 2);
+    take.frames[0] = take.frames[take.frames.size() / 4];  // a pose from the first repetition
+    take.frames[0].timestampUs = 0;
+    auto m = expertRepetitions(take.frames);
+    ASSERT_TRUE(m.has_value());
+    EXPECT_EQ(m->repetitions(), 2u) << exerciseName(e);
   }
 }
 
@@ -299,6 +319,56 @@ TEST(Repetitions, AnArmRaisedPastOverheadHasARangeNotAFullTurn) {
               -99.46f, 0.1f);
 }
 
+TEST(Repetitions, AHipTheVotePulledOffThePelvisKeepsTheThighsFlexion) {
+  // A marcher's right thigh lifted level towards both sensors, the knee bent 90 degrees. One
+  // sensor sees it all; the other reports the right hip Tracked on the lifted thigh in front of
+  // it, 2.5 cm behind the knee's surface. The vote (eq. 1's distance leaves the thigh out: it is
+  // the hip's own limb) follows that report, so the fused hip turns forward about HipCenter and
+  // the thigh and shin hung from it tilt: the hip read 84 and the knee 96 degrees. Put back on
+  // the pelvis, the fused right leg reads 90 and 90.
+  Skeleton truth;
+  auto put = [&](Joint j, float x, float y, float z) {
+    truth.position[index(j)] = Vec3(x, y, z);
+    truth.state[index(j)] = TrackingState::Tracked;
+  };
+  put(Joint::HipCenter, 0, 1.0f, 0);
+  put(Joint::Spine, 0, 1.2f, 0);
+  put(Joint::ShoulderCenter, 0, 1.5f, 0);
+  put(Joint::Head, 0, 1.7f, 0);
+  for (float side : {-1.0f, 1.0f}) {
+    const bool left = side < 0;
+    put(left ? Joint::ShoulderLeft : Joint::ShoulderRight, side * 0.18f, 1.45f, 0);
+    put(left ? Joint::ElbowLeft : Joint::ElbowRight, side * 0.2f, 1.17f, 0);
+    put(left ? Joint::WristLeft : Joint::WristRight, side * 0.2f, 0.92f, 0);
+    put(left ? Joint::HandLeft : Joint::HandRight, side * 0.2f, 0.84f, 0);
+    put(left ? Joint::HipLeft : Joint::HipRight, side * 0.09f, 0.945f, 0);
+  }
+  put(Joint::KneeLeft, -0.09f, 0.5f, 0);
+  put(Joint::AnkleLeft, -0.09f, 0.07f, 0);
+  put(Joint::FootLeft, -0.09f, 0.02f, -0.08f);
+  put(Joint::KneeRight, 0.09f, 0.945f, -0.45f);  // the thigh level, forward (-z)
+  put(Joint::AnkleRight, 0.09f, 0.515f, -0.45f);  // the shin straight down
+  put(Joint::FootRight, 0.09f, 0.465f, -0.53f);
+  LimbLengths lengths{};
+  for (std::size_t j = 1; j < kJointCount; ++j)
+    lengths[j] = (truth[j] - truth[static_cast<std::size_t>(parentOf(j))]).norm();
+  std::array<Skeleton, 2> seen = {truth, truth};
+  seen[1].position[index(Joint::HipRight)] = Vec3(0.09f, 0.93f, -0.425f);
+  VotingSolver voting;
+  voting.configure(2, lengths);
+  const Skeleton fused = voting.vote(seen);
+  ASSERT_GT((fused[index(Joint::HipRight)] - truth[index(Joint::HipRight)]).norm(), 0.05f)
+      << "the vote follows the hip reported on the thigh";
+  const MotionAngles a = motionAngles(fused);
+  EXPECT_NEAR(a[static_cast<std::size_t>(MotionAngle::HipFlexionRight)], 90.0f, 1.0f);
+  EXPECT_NEAR(a[static_cast<std::size_t>(MotionAngle::KneeFlexionRight)], 90.0f, 1.0f);
+  // The girdle the truth holds is left as it is, and so are the limbs of the other side.
+  const MotionAngles t = motionAngles(truth);
+  EXPECT_NEAR(t[static_cast<std::size_t>(MotionAngle::HipFlexionRight)], 90.0f, 0.1f);
+  EXPECT_NEAR(a[static_cast<std::size_t>(MotionAngle::KneeFlexionLeft)],
+              t[static_cast<std::size_t>(MotionAngle::KneeFlexionLeft)], 0.1f);
+}
+
 TEST(Repetitions, SmoothingKeepsARepetitionsTurningPoints) {
   // A curl's elbow, 90 degrees over a 3 s cycle, from straight to flexed and back: the median
   // and the mean after it leave its range within a degree and a half.
@@ -381,6 +451,34 @@ TEST(Repetitions, AHeldPoseRepeatsNoneOfItsJitter) {
   EXPECT_EQ(held.count, 0u);
   EXPECT_EQ(held.spanned, 0u);
   EXPECT_EQ(held.period, 0u);
+}
+
+// A horse stance of two repetitions whose forearms, as the body tracker's from depth, swing 15
+// degrees either way once a second throughout: the person's own motion then repeats once a
+// second, and the count was 24 (the depth horse stance's own periods were 31-47 frames, and its
+// counts 16-40 for 2-4); a repetition of the exercise is not a tenth of the expert's, and no
+// period is now shorter than kOwnPeriodShare of it.
+TEST(Repetitions, ASwingMuchFasterThanTheExpertsRepetitionIsNotOne) {
+  const RepetitionModel model = expertOf(Exercise::HorseStance);
+  const Performance user(exerciseClip(Exercise::HorseStance, false), PersonVariation::fromSeed(4));
+  Take take = whole(user, 2);
+  ASSERT_EQ(repetitionTruth(user, take.times).repetitions.size(), 2u);
+  for (std::size_t t = 0; t < take.frames.size(); ++t) {
+    const float swing = 15.0f * std::numbers::pi_v<float> / 180.0f *
+                        float(std::sin(2 * std::numbers::pi * double(t) / 30.0));
+    const Eigen::AngleAxisf turn(swing, Vec3::UnitX());
+    Skeleton& s = take.frames[t];
+    for (auto [elbow, wrist, hand] : {std::array{Joint::ElbowLeft, Joint::WristLeft, Joint::HandLeft},
+                                      std::array{Joint::ElbowRight, Joint::WristRight, Joint::HandRight}}) {
+      const Vec3 at = s[index(elbow)];
+      s[index(wrist)] = at + turn * Vec3(s[index(wrist)] - at);
+      s[index(hand)] = at + turn * Vec3(s[index(hand)] - at);
+    }
+  }
+  auto counted = countRepetitions(model, take.frames);
+  ASSERT_TRUE(counted.has_value());
+  EXPECT_GE(counted->own.period, model.shortestOwnPeriod());
+  EXPECT_EQ(counted->count, 2u);
 }
 
 TEST(Repetitions, CountingAllocatesNothingPerFrame) {
