@@ -103,6 +103,50 @@ TEST(FrontHand, ATurnedTorsoGetsNoFrontHand) {
   EXPECT_LT(brushKneeHandError(true), brushKneeHandError(false) + 0.005);
 }
 
+// The right hand brought up to be held forward at shoulder height, the arm pointing at the sensor
+// (a catch, a shot's start): upper arm 40 degrees forward, elbow bent 100 degrees. Seen end-on,
+// the arm is a blob in front of the shoulder; the hand is its front, not the far end of a forearm
+// fitted down it (before: the right hand 14.2 cm off, none of the frames within 10 cm; 1.9 cm).
+PoseParams armAtTheSensor(double t) {
+  PoseParams p;
+  const auto share = static_cast<float>(std::clamp((t - 0.33) / 0.67, 0.0, 1.0));
+  p.armL.abd = 2;
+  p.armR = ArmPose{40 * share, 8, 0, 10 + 90 * share};
+  return p;
+}
+
+// The right hand's mean distance from the truth and the share of frames within 10 cm, frames 35-60.
+struct HandFigures {
+  double meanM = 0, within10 = 0;
+};
+HandFigures rightHandAtTheSensor() {
+  Scene scene(std::make_shared<PoseOverTime>(armAtTheSensor, BodyShape{}), sensorAt(0));
+  TrackerConfig c;
+  c.intrinsics = kinectV1Intrinsics();
+  c.joints = JointDefinition::Model;
+  BodyTracker tracker = std::move(*BodyTracker::create(c));
+  HandFigures f;
+  int n = 0;
+  for (std::uint64_t k = 0; k < 60; ++k) {
+    const Skeleton& s = tracker.track(scene.frame(k), scene.sensor->gravity());
+    if (k < 35) continue;
+    const std::size_t h = index(Joint::HandRight);
+    const double e = (s.position[h] - scene.sensor->truth().sensor[h]).norm();
+    f.meanM += e;
+    f.within10 += e < 0.10 ? 1 : 0;
+    ++n;
+  }
+  f.meanM /= n;
+  f.within10 /= n;
+  return f;
+}
+
+TEST(FrontHand, AnArmPointingAtTheSensorHasItsHandAtTheFront) {
+  const HandFigures f = rightHandAtTheSensor();
+  EXPECT_LT(f.meanM, 0.08);
+  EXPECT_GT(f.within10, 0.8);
+}
+
 // Hands hanging beside the thighs lie in no layer in front of the torso: the same hands either way.
 TEST(FrontHand, HangingHandsAreNotMoved) {
   EXPECT_EQ(meanHandError(standingArmsDown, false), meanHandError(standingArmsDown, true));

@@ -34,6 +34,9 @@ constexpr float kMiddleM = 0.04f;
 constexpr float kTogetherM = 0.25f;
 // A hand placed this far in front of the torso's front surface is held out in front already.
 constexpr float kHeldOutM = 0.10f;
+// cos 45 degrees: an arm from its shoulder to the hand found in front within this of the view ray
+// towards the sensor points at it, foreshortened in the image to under 71 % of its length.
+constexpr float kEndOnCos = 0.707f;
 
 struct Arm {
   J shoulder, elbow, wrist, hand;
@@ -130,7 +133,8 @@ void HandFinder::place(const ModelFit& fit, std::array<Vec3, kJointCount>& joint
   // A hand found in front of the torso is reported there where the fit and the forearm's far end
   // left it on or behind the chest (the fitted forearm of an arm brought up in front of the chest,
   // foreshortened onto it, lies on the chest's surface); a hand they already hold out in front
-  // stays as they placed it (the virtual Kinect's arms, followed by the fit: doc/tuning.md).
+  // stays as they placed it (the virtual Kinect's arms, followed by the fit: doc/tuning.md), but
+  // for an arm pointing at the sensor, seen end-on, whose placed hand lies off the blob's front.
   // One hand found by both arms (each arm's layer reaches a little across the middle): the arm on
   // whose side it lies has it; on the middle, the arm whose hand lies nearer, and the other one
   // too where its hand is near (hands together in a clap), not a hand hanging far below.
@@ -155,7 +159,20 @@ void HandFinder::place(const ModelFit& fit, std::array<Vec3, kJointCount>& joint
     const Vec3 q = joint[idx(arm.hand)] - base;
     const float along = std::clamp(q.dot(pose.up), 0.0f, torsoLength);
     const float front = q.dot(pose.fwd) - model.torsoLean * along - model.torsoHalfDepth;
-    if (front > kHeldOutM) {
+    // Held out already, it stays, unless the arm points at the sensor: seen end-on, its points
+    // are a blob in front of the shoulder and the fitted forearm, free to turn about the view ray,
+    // runs down it (UTD-MHAD: hands held forward at shoulder height placed 13-21 cm low by the
+    // forearm's far end); the hand is the blob's front where the placed hand lies farther from the
+    // sensor, below it and more than a hand's length off (an arm the fit follows holds its hand
+    // there already; without "below", the virtual horse mane's right hand lay 6.4 -> 7.3 cm off:
+    // doc/tuning.md).
+    const Vec3 s = pose.joint[idx(arm.shoulder)];
+    const Vec3 placed = joint[idx(arm.hand)];
+    const bool endOn = (inFront[a] - s).normalized().dot(-s.normalized()) > kEndOnCos &&
+                       inFront[a].norm() < placed.norm() &&
+                       (inFront[a] - placed).norm() > model.hand &&
+                       (inFront[a] - placed).dot(pose.up) > 0.0f;
+    if (front > kHeldOutM && !endOn) {
       front_[a] = false;
       continue;
     }

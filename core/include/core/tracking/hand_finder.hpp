@@ -14,7 +14,9 @@
 // A hand held well in front of the torso (a push, a guard, a catch, a clap, the top of a curl) is
 // the front of the layer of points that stands out from the chest on that arm's side, wherever the
 // fit put the arm: the fitted forearm, foreshortened onto the chest, lies on the chest's surface
-// (UTD-MHAD: such hands were fitted 17-20 cm behind the SDK's).
+// (UTD-MHAD: such hands were fitted 17-20 cm behind the SDK's). So is a hand held out in front
+// where the arm points at the sensor: seen end-on it is a blob in front of the shoulder, the
+// fitted forearm runs down it, and its far end lies low (UTD-MHAD: 13-21 cm below the SDK's).
 // With HandTrackOptions::enabled, each hand is reported as a track (hand_track.hpp) that the
 // frame's placement (the fitted hand, the forearm's far end, the front of the layer) updates with
 // its own noise, gated by how fast a hand moves: where the placements take turns from frame to
