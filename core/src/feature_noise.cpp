@@ -82,10 +82,7 @@ FeatureNoise measureFeatureNoise(std::span<const Skeleton> still) noexcept {
       if (w[i] < 1.0f && i != index(Joint::HipRight)) continue;
       if (i == index(Joint::HipRight) && w[index(Joint::HipLeft)] < 1.0f) continue;
       if (kept[i] == kNoiseLengthSamples) continue;
-      const bool pelvis = i == index(Joint::HipLeft) || i == index(Joint::HipRight);
-      const std::size_t from =
-          pelvis ? index(Joint::HipLeft) : static_cast<std::size_t>(parentOf(i));
-      const std::size_t to = pelvis ? index(Joint::HipRight) : i;
+      const auto [from, to] = featureEnds(i);
       lengths[i][kept[i]] = (still[k][to] - still[k][from]).norm();
       dirs[i][kept[i]++] = f[i];
     }

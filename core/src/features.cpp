@@ -34,12 +34,11 @@ void jointDirections(const Skeleton& s, JointDirections& out,
 void productFeatures(const Skeleton& s, JointDirections& out, JointWeights& weights,
                      const JointDirections* fallback,
                      const std::array<float, kJointCount>* lengths) noexcept {
-  constexpr std::size_t hipL = index(Joint::HipLeft), hipR = index(Joint::HipRight);
+  constexpr std::size_t hipR = index(Joint::HipRight);
   out[kRootJoint] = Vec3::Zero();
   weights[kRootJoint] = 0.0f;
   for (std::size_t i = 1; i < kJointCount; ++i) {
-    std::size_t from = static_cast<std::size_t>(parentOf(i)), to = i;
-    if (i == hipL || i == hipR) from = hipL, to = hipR;  // the pelvis
+    const auto [from, to] = featureEnds(i);
     const Vec3 d = s[to] - s[from];
     const float len = d.norm();
     float w = std::min(stateWeight(s.state[from]), stateWeight(s.state[to]));

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <utility>
 
 #include "core/base/statistics.hpp"
 
@@ -12,12 +11,6 @@ namespace {
 
 constexpr std::size_t kHipL = index(Joint::HipLeft), kHipR = index(Joint::HipRight);
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
-
-// The two joints whose positions give feature i (the pelvis: both hips; features.hpp).
-std::pair<std::size_t, std::size_t> featureEnds(std::size_t i) noexcept {
-  if (i == kHipL || i == kHipR) return {kHipL, kHipR};
-  return {static_cast<std::size_t>(parentOf(i)), i};
-}
 
 // The median over the seen frames of one feature's chord from its start pose, the confidence-
 // weighted mean direction of the first kStartPoseFrames (kAxisSwayWeight); 0 where it is never

@@ -45,6 +45,17 @@ inline constexpr float kLengthRejection = 0.40f;
 
 float stateWeight(TrackingState s) noexcept;
 
+// The two joints whose positions give feature i, from and to (the pelvis, i a hip: HipLeft to
+// HipRight; see above).
+struct FeatureEnds {
+  std::size_t from, to;
+};
+constexpr FeatureEnds featureEnds(std::size_t i) noexcept {
+  constexpr std::size_t hipL = index(Joint::HipLeft), hipR = index(Joint::HipRight);
+  if (i == hipL || i == hipR) return {hipL, hipR};
+  return {static_cast<std::size_t>(parentOf(i)), i};
+}
+
 // The paper's features.
 void jointDirections(const Skeleton& s, JointDirections& out,
                      const JointDirections* fallback = nullptr) noexcept;
