@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <condition_variable>
 #include <mutex>
@@ -133,6 +134,12 @@ struct Bench {
 struct Stretch {
   std::size_t allocations = 0;
   std::uint64_t fused = 0, shown = 0, said = 0;
+  // Pairs of sensor frames completed in the stretch: the fewer frames taken of the two sensors,
+  // counted from before its first step to after its last. The sensors' frames of the stretch's
+  // first instant may already have been paired before it or not yet, and so may its last
+  // instant's after it: 300 to 302 pairs in 10 s.
+  std::uint64_t pairs = 0;
+  std::uint64_t dropped = 0;          // sensor frames replaced before the loop took them
   std::size_t heldWhileStepping = 0;  // steps taken while the sink held an utterance
 };
 
@@ -140,6 +147,16 @@ Stretch run(Bench& b, std::int64_t us) {
   Stretch s;
   const std::uint64_t fused0 = b.fl->counters().fused, shown0 = b.fl->counters().shown;
   const std::uint64_t said0 = b.fl->speech().cuesSaid();
+  const auto pairsTaken = [&] {
+    const auto& taken = b.fl->counters().framesPerSensor;
+    return std::min(taken[0], taken[1]);
+  };
+  const auto droppedBySensors = [&] {
+    std::uint64_t d = 0;
+    for (FrameSource* source : b.scene->sources()) d += source->counters().dropped;
+    return d;
+  };
+  const std::uint64_t pairs0 = pairsTaken(), dropped0 = droppedBySensors();
   const std::int64_t until = b.clock.nowUs() + us;
   {
     test::AllocationCounter counter;
@@ -152,6 +169,8 @@ Stretch run(Bench& b, std::int64_t us) {
   s.fused = b.fl->counters().fused - fused0;
   s.shown = b.fl->counters().shown - shown0;
   s.said = b.fl->speech().cuesSaid() - said0;
+  s.pairs = pairsTaken() - pairs0;
+  s.dropped = droppedBySensors() - dropped0;
   return s;
 }
 
@@ -192,10 +211,15 @@ TEST(SpeechOffLoop, TheLoopKeepsItsFramesAndAllocatesNothingWhileItsVoiceIsHeld)
   EXPECT_GE(on.said, 1u) << "the mistake was not cued in the stretch";
   EXPECT_EQ(held, 1u) << "no utterance was being held when the stretch ended";
   EXPECT_GE(on.heldWhileStepping, 100u) << "the loop did not go on while its voice was held";
-  // The same sensor frames as without a voice (the two sessions may start a frame apart), each
-  // shown; the screens drawn besides (a notice, a worker's result arriving) may differ.
+  // Every sensor frame taken, every pair fused and each shown, with the voice as without it; the
+  // screens drawn besides (a notice, a worker's result arriving) may differ. The two stretches
+  // may each take their first and last instants' frames in or out of them (Stretch::pairs).
   EXPECT_GE(off.fused, 290u);
-  EXPECT_NEAR(static_cast<double>(on.fused), static_cast<double>(off.fused), 1.0);
+  EXPECT_EQ(off.dropped, 0u);
+  EXPECT_EQ(on.dropped, 0u) << "a sensor frame was replaced before the loop took it";
+  EXPECT_EQ(off.fused, off.pairs);
+  EXPECT_EQ(on.fused, on.pairs) << "a pair of sensor frames was not fused with the voice on";
+  EXPECT_NEAR(static_cast<double>(on.fused), static_cast<double>(off.fused), 2.0);
   EXPECT_GE(off.shown + 1, off.fused);
   EXPECT_GE(on.shown + 1, on.fused) << "a sensor frame was not shown with the voice on";
   const std::vector<std::thread::id> threads = voiced.sink->threads();
