@@ -1,11 +1,12 @@
 # Tier "store": the session database, profiles, progress, report export, signed routine bundles
 # and their import, and power cuts during writes (SPEC §8, §9, §12).
+find_package(SQLite3 REQUIRED)
 add_library(tandem_store_fixtures STATIC store_fixtures.cpp)
 target_include_directories(tandem_store_fixtures PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(tandem_store_fixtures PUBLIC tandem_store tandem_test_support)
+target_link_libraries(tandem_store_fixtures PUBLIC tandem_store tandem_test_support GTest::gtest
+                      PRIVATE SQLite::SQLite3)
 tandem_warnings(tandem_store_fixtures)
 
-find_package(SQLite3 REQUIRED)
 tandem_test(test_store store
   SOURCES session_db_test.cpp session_writer_test.cpp progress_test.cpp export_test.cpp
     kiosk_data_test.cpp routine_recorder_test.cpp session_reps_test.cpp session_score_test.cpp

@@ -23,13 +23,6 @@ std::string pragma(const std::string& path, const char* sql) {
   return out;
 }
 
-void execRaw(const std::string& path, const char* sql) {
-  sqlite3* db = nullptr;
-  sqlite3_open(path.c_str(), &db);
-  ASSERT_EQ(sqlite3_exec(db, sql, nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
-  sqlite3_close(db);
-}
-
 TEST(SessionDb, NewDatabaseHasTheSchemaTheGuestAndWal) {
   const auto dir = test::scratchDir("schema");
   const std::string path = sessionDbPath(dir.string());
@@ -115,13 +108,14 @@ TEST(SessionDb, ARowEditedToNonsenseIsAnErrorNamingRowAndColumn) {
     ASSERT_TRUE(db);
     ASSERT_TRUE(db->insertSession(test::sessionNumber(1)));
   }
-  execRaw(path, "UPDATE sessions SET limb_scores = x'0000c07f' WHERE id = 1;");
+  test::runSql(path, "UPDATE sessions SET limb_scores = x'0000c07f' WHERE id = 1;");
   auto db = SessionDb::open(path);
   ASSERT_TRUE(db);
   auto s = db->sessions();
   ASSERT_FALSE(s);
   EXPECT_EQ(s.error().message, "session row 1: limb_scores holds 4 bytes, not 76");
-  execRaw(path, "UPDATE sessions SET limb_scores = zeroblob(76), session_cost = -1 WHERE id = 1;");
+  test::runSql(path,
+               "UPDATE sessions SET limb_scores = zeroblob(76), session_cost = -1 WHERE id = 1;");
   EXPECT_EQ(db->sessions().error().message,
             "session row 1: session_cost is not a finite cost >= 0");
 }
@@ -130,7 +124,7 @@ TEST(SessionDb, ADatabaseFromANewerFirmwareIsRefusedAndLeftAlone) {
   const auto dir = test::scratchDir("newer");
   const std::string path = sessionDbPath(dir.string());
   ASSERT_TRUE(SessionDb::open(path));
-  execRaw(path, "PRAGMA user_version = 99;");
+  test::runSql(path, "PRAGMA user_version = 99;");
   auto db = SessionDb::open(path);
   ASSERT_FALSE(db);
   EXPECT_NE(db.error().message.find("schema version 99 is newer than this firmware's " +
@@ -143,7 +137,7 @@ TEST(SessionDb, ADatabaseFromANewerFirmwareIsRefusedAndLeftAlone) {
 TEST(SessionDb, AnOldSchemaIsMigratedInPlace) {
   const auto dir = test::scratchDir("migrate");
   const std::string path = sessionDbPath(dir.string());
-  execRaw(path, "CREATE TABLE unrelated(x);");  // a version-0 database: only user_version = 0
+  test::runSql(path, "CREATE TABLE unrelated(x);");  // a version-0 database: only user_version = 0
   auto db = SessionDb::open(path);
   ASSERT_TRUE(db) << db.error().message;
   EXPECT_EQ(db->schemaVersion(), kSchemaVersion);

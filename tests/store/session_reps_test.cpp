@@ -23,31 +23,25 @@
 namespace tandem::store {
 namespace {
 
-void execRaw(const std::string& path, const char* sql) {
-  sqlite3* db = nullptr;
-  sqlite3_open(path.c_str(), &db);
-  ASSERT_EQ(sqlite3_exec(db, sql, nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
-  sqlite3_close(db);
-}
-
 // A database as firmware with schema 1 left it: its tables, a profile and two sessions.
 void writeSchemaOneDatabase(const std::string& path) {
-  execRaw(path,
-          "CREATE TABLE profiles(id INTEGER PRIMARY KEY, name TEXT NOT NULL UNIQUE COLLATE "
-          "NOCASE, created_ms INTEGER NOT NULL);"
-          "INSERT INTO profiles(id, name, created_ms) VALUES(1, 'Guest', 0);"
-          "INSERT INTO profiles(id, name, created_ms) VALUES(2, 'Ana', 5);"
-          "CREATE TABLE sessions(id INTEGER PRIMARY KEY, profile_id INTEGER NOT NULL REFERENCES "
-          "profiles(id), routine_id TEXT NOT NULL, routine_hash TEXT NOT NULL, start_ms INTEGER "
-          "NOT NULL, feedback INTEGER NOT NULL, duration_s REAL NOT NULL, session_cost REAL NOT "
-          "NULL, joint_costs BLOB NOT NULL, limb_scores BLOB NOT NULL);"
-          "CREATE INDEX sessions_by_profile_routine ON sessions(profile_id, routine_id, "
-          "start_ms);"
-          "INSERT INTO sessions VALUES(1, 2, 'bar-curl', 'h', 1765000000000, 1, 30.0, 4.5, "
-          "zeroblob(80), zeroblob(76));"
-          "INSERT INTO sessions VALUES(2, 2, 'bar-curl', 'h', 1765000060000, 1, 31.0, 3.5, "
-          "zeroblob(80), zeroblob(76));"
-          "PRAGMA user_version = 1;");
+  test::runSql(
+      path,
+      "CREATE TABLE profiles(id INTEGER PRIMARY KEY, name TEXT NOT NULL UNIQUE COLLATE "
+      "NOCASE, created_ms INTEGER NOT NULL);"
+      "INSERT INTO profiles(id, name, created_ms) VALUES(1, 'Guest', 0);"
+      "INSERT INTO profiles(id, name, created_ms) VALUES(2, 'Ana', 5);"
+      "CREATE TABLE sessions(id INTEGER PRIMARY KEY, profile_id INTEGER NOT NULL REFERENCES "
+      "profiles(id), routine_id TEXT NOT NULL, routine_hash TEXT NOT NULL, start_ms INTEGER "
+      "NOT NULL, feedback INTEGER NOT NULL, duration_s REAL NOT NULL, session_cost REAL NOT "
+      "NULL, joint_costs BLOB NOT NULL, limb_scores BLOB NOT NULL);"
+      "CREATE INDEX sessions_by_profile_routine ON sessions(profile_id, routine_id, "
+      "start_ms);"
+      "INSERT INTO sessions VALUES(1, 2, 'bar-curl', 'h', 1765000000000, 1, 30.0, 4.5, "
+      "zeroblob(80), zeroblob(76));"
+      "INSERT INTO sessions VALUES(2, 2, 'bar-curl', 'h', 1765000060000, 1, 31.0, 3.5, "
+      "zeroblob(80), zeroblob(76));"
+      "PRAGMA user_version = 1;");
 }
 
 SessionReps curlReps(std::uint32_t counted, float reached) {
@@ -117,13 +111,13 @@ TEST(SessionReps, AnOldDatabaseOpensReadOnlyAsItIsThenMigratesKeepingItsSessions
 // session with its count and mean ranges.
 void writeSchemaTwoDatabase(const std::string& path, const SessionReps& reps) {
   writeSchemaOneDatabase(path);
-  execRaw(path,
-          "ALTER TABLE sessions ADD COLUMN reps INTEGER;"
-          "ALTER TABLE sessions ADD COLUMN reps_target INTEGER;"
-          "ALTER TABLE sessions ADD COLUMN rom_reached BLOB;"
-          "ALTER TABLE sessions ADD COLUMN rom_target BLOB;"
-          "ALTER TABLE sessions ADD COLUMN rom_main INTEGER;"
-          "PRAGMA user_version = 2;");
+  test::runSql(path,
+               "ALTER TABLE sessions ADD COLUMN reps INTEGER;"
+               "ALTER TABLE sessions ADD COLUMN reps_target INTEGER;"
+               "ALTER TABLE sessions ADD COLUMN rom_reached BLOB;"
+               "ALTER TABLE sessions ADD COLUMN rom_target BLOB;"
+               "ALTER TABLE sessions ADD COLUMN rom_main INTEGER;"
+               "PRAGMA user_version = 2;");
   sqlite3* db = nullptr;
   sqlite3_open(path.c_str(), &db);
   sqlite3_stmt* st = nullptr;

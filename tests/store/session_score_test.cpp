@@ -4,7 +4,6 @@
 // gives the stored score where it is known and maps the cost only where it is not.
 
 #include <gtest/gtest.h>
-#include <sqlite3.h>
 
 #include "core/coaching/session_score.hpp"
 #include "store/profile_report.hpp"
@@ -15,32 +14,26 @@
 namespace tandem::store {
 namespace {
 
-void execRaw(const std::string& path, const char* sql) {
-  sqlite3* db = nullptr;
-  sqlite3_open(path.c_str(), &db);
-  ASSERT_EQ(sqlite3_exec(db, sql, nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
-  sqlite3_close(db);
-}
-
 // A database as firmware with schema 3 left it: a profile and one session (no repetitions).
 void writeSchemaThreeDatabase(const std::string& path) {
-  execRaw(path,
-          "CREATE TABLE profiles(id INTEGER PRIMARY KEY, name TEXT NOT NULL UNIQUE COLLATE "
-          "NOCASE, created_ms INTEGER NOT NULL);"
-          "INSERT INTO profiles(id, name, created_ms) VALUES(1, 'Guest', 0);"
-          "INSERT INTO profiles(id, name, created_ms) VALUES(2, 'Ana', 5);"
-          "CREATE TABLE sessions(id INTEGER PRIMARY KEY, profile_id INTEGER NOT NULL REFERENCES "
-          "profiles(id), routine_id TEXT NOT NULL, routine_hash TEXT NOT NULL, start_ms INTEGER "
-          "NOT NULL, feedback INTEGER NOT NULL, duration_s REAL NOT NULL, session_cost REAL NOT "
-          "NULL, joint_costs BLOB NOT NULL, limb_scores BLOB NOT NULL, reps INTEGER, reps_target "
-          "INTEGER, rom_reached BLOB, rom_target BLOB, rom_main INTEGER, rom_per_repetition "
-          "BLOB);"
-          "CREATE INDEX sessions_by_profile_routine ON sessions(profile_id, routine_id, "
-          "start_ms);"
-          "INSERT INTO sessions(id, profile_id, routine_id, routine_hash, start_ms, feedback, "
-          "duration_s, session_cost, joint_costs, limb_scores) VALUES(1, 2, 'bar-curl', 'h', "
-          "1765000000000, 1, 30.0, 4.5, zeroblob(80), zeroblob(76));"
-          "PRAGMA user_version = 3;");
+  test::runSql(
+      path,
+      "CREATE TABLE profiles(id INTEGER PRIMARY KEY, name TEXT NOT NULL UNIQUE COLLATE "
+      "NOCASE, created_ms INTEGER NOT NULL);"
+      "INSERT INTO profiles(id, name, created_ms) VALUES(1, 'Guest', 0);"
+      "INSERT INTO profiles(id, name, created_ms) VALUES(2, 'Ana', 5);"
+      "CREATE TABLE sessions(id INTEGER PRIMARY KEY, profile_id INTEGER NOT NULL REFERENCES "
+      "profiles(id), routine_id TEXT NOT NULL, routine_hash TEXT NOT NULL, start_ms INTEGER "
+      "NOT NULL, feedback INTEGER NOT NULL, duration_s REAL NOT NULL, session_cost REAL NOT "
+      "NULL, joint_costs BLOB NOT NULL, limb_scores BLOB NOT NULL, reps INTEGER, reps_target "
+      "INTEGER, rom_reached BLOB, rom_target BLOB, rom_main INTEGER, rom_per_repetition "
+      "BLOB);"
+      "CREATE INDEX sessions_by_profile_routine ON sessions(profile_id, routine_id, "
+      "start_ms);"
+      "INSERT INTO sessions(id, profile_id, routine_id, routine_hash, start_ms, feedback, "
+      "duration_s, session_cost, joint_costs, limb_scores) VALUES(1, 2, 'bar-curl', 'h', "
+      "1765000000000, 1, 30.0, 4.5, zeroblob(80), zeroblob(76));"
+      "PRAGMA user_version = 3;");
 }
 
 TEST(StoredScore, ASchemaThreeDatabaseKeepsItsSessionsWithTheirScoreUnknown) {

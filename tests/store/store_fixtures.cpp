@@ -1,5 +1,8 @@
 #include "store_fixtures.hpp"
 
+#include <gtest/gtest.h>
+#include <sqlite3.h>
+
 #include "core/body_frame.hpp"
 #include "core/routine_file.hpp"
 #include "io/sha256.hpp"
@@ -69,6 +72,15 @@ Result<void> stateOfMariaAndThreeSessions(const std::filesystem::path& state) {
     maria = p->id;
   }
   return storeSessions(state, 3, maria);
+}
+
+void runSql(const std::string& path, const char* sql) {
+  sqlite3* db = nullptr;
+  if (sqlite3_open(path.c_str(), &db) != SQLITE_OK)
+    ADD_FAILURE() << path << ": " << (db ? sqlite3_errmsg(db) : "out of memory");
+  else if (sqlite3_exec(db, sql, nullptr, nullptr, nullptr) != SQLITE_OK)
+    ADD_FAILURE() << path << ": " << sqlite3_errmsg(db);
+  sqlite3_close(db);
 }
 
 }  // namespace tandem::test

@@ -22,6 +22,9 @@ store::SessionRecord sessionNumber(std::uint64_t k, std::int64_t profileId = 1,
 // Sessions 0 .. count-1 (sessionNumber) of profileId, stored in the state folder's database.
 Result<void> storeSessions(const std::filesystem::path& state, std::uint64_t count,
                            std::int64_t profileId);
+// Runs raw SQL on the database at `path` (an old schema written by hand, a row corrupted on
+// purpose); a statement that fails fails the test with SQLite's message.
+void runSql(const std::string& path, const char* sql);
 // A state folder as the export finds it after a few sessions: the profile Maria (the first after
 // the guest, id 2) and three of her sessions of arm raises.
 Result<void> stateOfMariaAndThreeSessions(const std::filesystem::path& state);
