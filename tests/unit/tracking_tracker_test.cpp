@@ -2,10 +2,11 @@
 // tracked; the person leaving gives NotTracked and coming back is found again; a hidden arm is
 // reported Inferred; no left/right swap through a 60 degree turn; the same input gives the same
 // output; no allocation per frame; an arm behind the torso is Inferred and in front Tracked; a
-// partial frame holds the last pose; without a floor the stature of a person whole in view is
-// measured; feet on the floor are placed and Tracked; a hip behind the raised thigh and hands above
-// the view are not Tracked; a bent arm is not learned as a short one; arms cut off by missing depth
-// are found; a recovered arm must agree better with the depth.
+// partial frame holds the last pose; the hands keep their tracks through a fresh placement; without
+// a floor the stature of a person whole in view is measured; feet on the floor are placed and
+// Tracked; a hip behind the raised thigh and hands above the view are not Tracked; a bent arm is
+// not learned as a short one; arms cut off by missing depth are found; a recovered arm must agree
+// better with the depth.
 
 #include <gtest/gtest.h>
 
@@ -92,6 +93,43 @@ TEST(BodyTracker, AStillPersonsJointsDoNotJitter) {
   EXPECT_LT(torso, 0.01);
   EXPECT_LT(hands, 0.02);
   EXPECT_LT(torso + hands, rawTorso + rawHands);
+}
+
+// The hands are held as tracks (hand_track.hpp) through a fresh placement of the person already
+// tracked: the fit lost every frame (no share of unexplained points is small enough), each frame
+// starts from a new pose, and the hands stay as steady as where the fit goes on (started afresh
+// with each new pose they were 2.5 times as noisy).
+TEST(BodyTracker, HandsKeepTheirTracksThroughAFreshPlacement) {
+  auto handNoise = [](bool lostEveryFrame) {
+    Scene scene(std::make_shared<PoseOverTime>(standing, BodyShape{1.70f, 1.0f}), sensorAt(0));
+    TrackerConfig c;
+    c.intrinsics = kinectV1Intrinsics();
+    if (lostEveryFrame) c.lostFraction = -1.0f;
+    BodyTracker tracker = std::move(*BodyTracker::create(c));
+    std::vector<Skeleton> frames;
+    std::uint64_t placements = 0;
+    for (std::uint64_t k = 0; k < 90; ++k) {
+      frames.push_back(tracker.track(scene.frame(k), scene.sensor->gravity()));
+      placements += tracker.diagnostics().reinitialised;
+    }
+    if (lostEveryFrame) {
+      EXPECT_EQ(placements, 90u);
+    }
+    // Frame-to-frame noise: each frame's deviation from the midpoint of its neighbours.
+    double sum = 0;
+    std::size_t n = 0;
+    for (const Joint j : {Joint::WristLeft, Joint::HandLeft, Joint::WristRight, Joint::HandRight}) {
+      for (std::size_t k = 31; k + 1 < frames.size(); ++k) {
+        const Vec3 mid =
+            0.5f * (frames[k - 1].position[index(j)] + frames[k + 1].position[index(j)]);
+        sum += static_cast<double>((frames[k].position[index(j)] - mid).squaredNorm());
+        ++n;
+      }
+    }
+    return std::sqrt(sum / static_cast<double>(n));
+  };
+  const double tracked = handNoise(false), replaced = handNoise(true);
+  EXPECT_LT(replaced, 1.25 * tracked);
 }
 
 TEST(BodyTracker, NobodyIsNotTrackedAndAReturningPersonIsFoundAgain) {

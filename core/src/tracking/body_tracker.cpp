@@ -381,7 +381,13 @@ const Skeleton& BodyTracker::track(const DepthFrameView& frame,
   diag_.fitResidualM = fit_.residualM();
   diag_.unexplainedFraction = fit_.unexplainedFraction();
   lengths_.measureWidth(fit_, framesSinceInit_, config_.learnFrames);
-  if (diag_.reinitialised) hands_.restartTracks();  // afresh from the new pose
+  // The hands' tracks start afresh only for a new person (a new model): a fresh pose for the person
+  // already tracked (the fit lost and placed again) is a guess for the arms (hanging) that its
+  // placements are gated against as on any frame. Started afresh with it, the hands jumped to
+  // each new pose and back (UTD-MHAD: a bending person placed afresh frame after frame; the hands'
+  // frame-to-frame noise over the first second 6.04 -> 5.24 cm on subjects 1-2, 7.01 -> 5.28 cm
+  // on 3-4: doc/tuning.md).
+  if (diag_.reinitialised && framesSinceInit_ == 0) hands_.restartTracks();
   decideStates();
   lengths_.measureArms(fit_, framesSinceInit_, config_.learnArmFrames);
   diag_.armScale = lengths_.armScale();

@@ -55,7 +55,7 @@ class HandFinder {
     front_.fill(false);
     restartTracks();
   }
-  // The hands' tracks start again (a new pose, no person).
+  // The hands' tracks start again (a new person, no person).
   void restartTracks() noexcept {
     for (HandTrack& t : tracks_) t.reset();
     haveTime_ = false;
