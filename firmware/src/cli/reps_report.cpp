@@ -28,15 +28,15 @@ bool printVirtualReps(const std::vector<eval::VirtualRepGroup>& groups, float to
     std::size_t biased = 0;
     for (const auto& c : g.checks) {
       exact += c.counted == c.truth;
-      if (!std::isnan(c.meanError[0])) {
-        ++biased;
-        for (std::size_t a = 0; a < kMotionAngleCount; ++a) bias[a] += c.meanError[a];
+      if (std::isnan(c.meanError[0])) continue;  // not every repetition ranged: not compared
+      ++biased;
+      for (std::size_t a = 0; a < kMotionAngleCount; ++a) {
+        bias[a] += c.meanError[a];
+        if (g.worked[a]) worst[a] = std::max(worst[a], c.worstError[a]);
       }
-      for (std::size_t a = 0; a < kMotionAngleCount; ++a)
-        if (g.worked[a])
-          worst[a] = std::isnan(c.worstError[a]) ? INFINITY : std::max(worst[a], c.worstError[a]);
     }
-    bool within = true;
+    // A performance whose repetitions are not all ranged cannot show its ranges within.
+    bool within = biased == g.checks.size();
     for (std::size_t a = 0; a < kMotionAngleCount; ++a)
       if (g.worked[a]) within = within && worst[a] <= toleranceDeg;
     pass = pass && exact == g.checks.size() && within;
@@ -46,9 +46,17 @@ bool printVirtualReps(const std::vector<eval::VirtualRepGroup>& groups, float to
       if (g.uncalibrated)
         std::printf("  calibration refused in %zu performance(s): the true placement used\n",
                     g.uncalibrated);
+      // The expert's excursions alone, and how many of the counted repetitions have a range
+      // (those the person's own motion added have none: repetitions.hpp).
       for (const auto& c : g.checks)
-        std::printf("  %-9s %-32s truth %zu counted %zu%s\n", c.mistaken ? "mistaken" : "correct",
-                    c.who.c_str(), c.truth, c.counted, c.truth == c.counted ? "" : "  WRONG");
+        std::printf("  %-9s %-32s truth %zu counted %zu (expert's %zu, ranged %zu)%s\n",
+                    c.mistaken ? "mistaken" : "correct", c.who.c_str(), c.truth, c.counted,
+                    c.expertCount, c.ranged, c.truth == c.counted ? "" : "  WRONG");
+      if (biased < g.checks.size())
+        std::printf(
+            "  ranges compared on %zu of %zu performances (the others: a count that is not "
+            "the truth's, or repetitions without a range)\n",
+            biased, g.checks.size());
       for (std::size_t a = 0; a < kMotionAngleCount; ++a) {
         if (!g.worked[a]) continue;
         std::printf("  %-26.*s target %6.1f deg, largest error per repetition %5.1f deg, mean "
@@ -61,7 +69,7 @@ bool printVirtualReps(const std::vector<eval::VirtualRepGroup>& groups, float to
     j.beginObject().key("exercise").value(g.exercise);
     j.key("expert_repetitions").value(g.expertRepetitions).key("phases").value(g.phases);
     j.key("counted_exactly").value(exact).key("performances").value(g.checks.size());
-    j.key("uncalibrated").value(g.uncalibrated);
+    j.key("uncalibrated").value(g.uncalibrated).key("ranges_compared").value(biased);
     j.key("rom").beginObject();
     for (std::size_t a = 0; a < kMotionAngleCount; ++a) {
       if (!g.worked[a]) continue;
@@ -71,7 +79,8 @@ bool printVirtualReps(const std::vector<eval::VirtualRepGroup>& groups, float to
     j.endObject().key("checks").beginArray();
     for (const auto& c : g.checks) {
       j.beginObject().key("who").value(c.who).key("mistaken").value(c.mistaken ? 1 : 0);
-      j.key("truth").value(c.truth).key("counted").value(c.counted).endObject();
+      j.key("truth").value(c.truth).key("counted").value(c.counted);
+      j.key("expert_count").value(c.expertCount).key("ranged").value(c.ranged).endObject();
     }
     j.endArray().endObject();
   }

@@ -13,9 +13,10 @@
 #include "core/voting.hpp"
 #include "demo/demo_run.hpp"
 #include "eval/virtual_people.hpp"
-#include "virtual_kinect/virtual_kinect.hpp"
+#include "io/atomic_file.hpp"
 #include "io/recording_input.hpp"
 #include "virtual_kinect/repetition_truth.hpp"
+#include "virtual_kinect/virtual_kinect.hpp"
 
 namespace tandem::eval {
 namespace {
@@ -46,24 +47,53 @@ Calibration trueCalibration(const VirtualKinect& main, const VirtualKinect& othe
   return c;
 }
 
+// A performance kept from an earlier run (evaluateVirtualRepetitions' keepDir): its voted skeletons
+// as TandemCsv, and a file beside them where its calibration was refused. Only the counting and the
+// ranges change between such runs; the rendering and the tracker, which are nearly all of the time
+// from depth, do not.
+struct Kept {
+  fs::path csv, refused;
+};
+
+Kept keptFiles(const std::string& dir, std::string_view name) {
+  return {fs::path(dir) / (std::string(name) + ".csv"),
+          fs::path(dir) / (std::string(name) + ".refused")};
+}
+
+Result<void> keep(const std::string& dir, std::string_view name, const VirtualRecording& r) {
+  auto folder = io::DirFd::open(dir, true);
+  if (!folder) return std::unexpected(folder.error());
+  const Kept k = keptFiles(dir, name);
+  if (auto w =
+          io::writeFileAtomically(*folder, k.csv.filename().string(), encodeTandemCsv(r.skeletons));
+      !w)
+    return w;
+  if (r.calibrated) return {};
+  return io::writeFileAtomically(*folder, k.refused.filename().string(), std::string_view("\n"));
+}
+
 // `cycles` whole cycles of the exercise after the person's start delay, and half a second
 // standing, as the box sees them: the voted skeleton (core/voting.hpp) of the front and left45
 // sensors (the virtual scene's pair), each sensor's skeleton the SDK-like one or, from depth,
 // the tracker's (at 640x480), calibrated on the first two seconds; and the truth of them.
+// keepDir (not empty): the voted skeletons are read from there where an earlier run kept them
+// under `name`, and kept there where not.
 Result<VirtualRecording> perform(Exercise e, bool mistake, const PersonVariation& v, double cycles,
-                                 std::uint64_t sensorSeed, bool depth) {
+                                 std::uint64_t sensorSeed, bool depth, const std::string& keepDir,
+                                 std::string_view name) {
   ManualClock clock;
   auto perf = std::make_shared<Performance>(exerciseClip(e, mistake), v);
   VirtualRoom room(perf, clock);
   std::array<std::unique_ptr<VirtualKinect>, 2> sensors;
   std::vector<tracking::BodyTracker> trackers;
+  const bool kept = !keepDir.empty() && fs::exists(keptFiles(keepDir, name).csv);
   for (std::size_t i = 0; i < sensors.size(); ++i) {
     VirtualKinectOptions o;
     o.placement = *namedPlacement(i == 0 ? "front" : "left45");
     o.seed = sensorSeed * 131 + i + 1;
     o.intrinsics = depth ? kinectV1Intrinsics() : demo::halfResolution(kinectV1Intrinsics());
     sensors[i] = std::make_unique<VirtualKinect>(room, o);
-    if (depth) {
+    if (depth && !kept) {
       tracking::TrackerConfig config;
       config.intrinsics = o.intrinsics;
       config.joints = tracking::JointDefinition::Model;  // where the virtual truth puts them
@@ -79,8 +109,21 @@ Result<VirtualRecording> perform(Exercise e, bool mistake, const PersonVariation
              cycles * perf->clipCycleSeconds())
     ++frames;
   frames += 15;
-  std::vector<std::array<Skeleton, 2>> seen(frames);
   std::vector<std::int64_t> times(frames);
+  for (std::uint64_t f = 0; f < frames; ++f) times[f] = front.frameTimeUs(f);
+  VirtualRecording r;
+  r.truth = repetitionTruth(*perf, times);
+  if (kept) {
+    const Kept k = keptFiles(keepDir, name);
+    auto skeletons = io::loadRecording(k.csv.string(), SkeletonFormat::TandemCsv);
+    if (!skeletons) return std::unexpected(skeletons.error());
+    if (skeletons->size() != frames)
+      return fail(ErrorCode::BadInput, k.csv.string() + ": kept by another version of the scene");
+    r.skeletons = std::move(*skeletons);
+    r.calibrated = !fs::exists(k.refused);
+    return r;
+  }
+  std::vector<std::array<Skeleton, 2>> seen(frames);
   for (std::uint64_t f = 0; f < frames; ++f) {
     for (std::size_t i = 0; i < sensors.size(); ++i) {
       VirtualKinect& k = *sensors[i];
@@ -93,9 +136,7 @@ Result<VirtualRecording> perform(Exercise e, bool mistake, const PersonVariation
         seen[f][i] = k.sdkSkeleton();
       }
     }
-    times[f] = front.frameTimeUs(f);
   }
-  VirtualRecording r;
   Calibrator calibrator(2, kCalibrationFrames);
   for (std::uint64_t f = 0; f < std::min(frames, kCalibrationFrames); ++f) calibrator.add(seen[f]);
   auto calibration = calibrator.solve({}, Vec3(-front.gravity().value_or(Vec3(0, -1, 0)).normalized()));
@@ -112,14 +153,16 @@ Result<VirtualRecording> perform(Exercise e, bool mistake, const PersonVariation
     inMain[1] = transformed(pair[1], calibration->sensorToMain[1]);
     r.skeletons.push_back(voting.vote(inMain));
   }
-  r.truth = repetitionTruth(*perf, times);
+  if (!keepDir.empty())
+    if (auto w = keep(keepDir, name, r); !w) return std::unexpected(w.error());
   return r;
 }
 
 }  // namespace
 
 Result<std::vector<VirtualRepGroup>> evaluateVirtualRepetitions(std::size_t people, bool depth,
-                                                                std::string_view only) {
+                                                                std::string_view only,
+                                                                const std::string& keepDir) {
   if (!only.empty() && !exerciseByName(only))
     return fail(ErrorCode::InvalidArgument, "unknown exercise '" + std::string(only) + "'");
   std::vector<VirtualRepGroup> groups;
@@ -129,7 +172,9 @@ Result<std::vector<VirtualRepGroup>> evaluateVirtualRepetitions(std::size_t peop
     if (!only.empty() && exerciseName(e) != only) continue;
     VirtualRepGroup g;
     g.exercise = std::string(exerciseName(e));
-    auto expert = perform(e, false, expertPerson, 2, 1, depth);
+    const std::string source = depth ? "depth" : "skeletons";
+    auto expert = perform(e, false, expertPerson, 2, 1, depth, keepDir,
+                          g.exercise + "-" + source + "-expert");
     if (!expert) return std::unexpected(expert.error());
     auto model = expertRepetitions(expert->skeletons);
     if (!model) return fail(model.error().code, g.exercise + ": " + model.error().message);
@@ -142,7 +187,11 @@ Result<std::vector<VirtualRepGroup>> evaluateVirtualRepetitions(std::size_t peop
       for (bool mistake : {false, true}) {
         // Whole performances of two to four repetitions.
         const double cycles = double(2 + (k + (mistake ? 1 : 0)) % 3);
-        auto performed = perform(e, mistake, v, cycles, (k + 2) * 7 + (mistake ? 1 : 0), depth);
+        char name[96];
+        std::snprintf(name, sizeof name, "%s-%s-person%zu-of%zu-%s", g.exercise.c_str(),
+                      source.c_str(), k + 2, people, mistake ? "mistaken" : "correct");
+        auto performed =
+            perform(e, mistake, v, cycles, (k + 2) * 7 + (mistake ? 1 : 0), depth, keepDir, name);
         if (!performed) return std::unexpected(performed.error());
         const VirtualRecording& rec = *performed;
         if (!rec.calibrated) ++g.uncalibrated;
@@ -156,6 +205,8 @@ Result<std::vector<VirtualRepGroup>> evaluateVirtualRepetitions(std::size_t peop
         c.mistaken = mistake;
         c.truth = rec.truth.repetitions.size();
         c.counted = counted->count;
+        c.expertCount = counted->expertCount;
+        c.ranged = counted->repetitions.size();
         c.worstError.fill(std::nanf(""));
         c.meanError.fill(std::nanf(""));
         // A repetition the person's own motion counted has no range (repetitions.hpp): only a

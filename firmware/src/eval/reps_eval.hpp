@@ -21,6 +21,8 @@ struct VirtualRepCheck {
   std::string who;
   bool mistaken = false;
   std::size_t truth = 0, counted = 0;
+  std::size_t expertCount = 0;  // what the expert's excursions alone counted (repetitions.hpp)
+  std::size_t ranged = 0;       // the counted repetitions that have a range
   MotionAngles worstError{};  // per angle, the largest |measured - true| range over repetitions
   MotionAngles meanError{};   // per angle, the mean of measured - true range over repetitions
 };
@@ -35,10 +37,14 @@ struct VirtualRepGroup {
 };
 
 // people: virtual people per exercise, each correct and mistaken; only: that exercise alone
-// (its name, as `tandem simulate --list` gives it; empty: all of them).
+// (its name, as `tandem simulate --list` gives it; empty: all of them). keepDir (not empty):
+// each performance's voted skeletons are kept there, and read from there by a later run with the
+// same people and source (from depth, the tracker's output is nearly all of the time); a
+// change to the virtual scene, the tracker or the voting needs an empty folder.
 Result<std::vector<VirtualRepGroup>> evaluateVirtualRepetitions(std::size_t people,
                                                                 bool depth = false,
-                                                                std::string_view only = {});
+                                                                std::string_view only = {},
+                                                                const std::string& keepDir = {});
 
 struct SequenceCount {
   std::string movement;
