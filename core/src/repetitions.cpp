@@ -257,6 +257,7 @@ Result<RepetitionModel> findRepetitions(std::span<const Skeleton> expert) {
         whole = false;
         m.expert.assign(counter.repetitions().begin(), counter.repetitions().end());
         m.target = counter.meanRange();
+        m.excursionFrames = counter.typicalExcursionFrames();
         break;
       }
     }
@@ -360,6 +361,8 @@ void RepetitionCounter::reset() noexcept {
   farthestBefore_ = 0;
   anchored_ = false;
   recentCount_ = recentNext_ = 0;
+  awaySince_ = 0;
+  recentFrames_.fill(0);
   extent_.reset();
   rangeSum_.fill(0);
   rangedCount_ = 0;
@@ -443,6 +446,7 @@ void RepetitionCounter::push(const Skeleton& s) noexcept {
       base_ = valley_;
       closeUnderWayAtStart();
       away_ = true;
+      awaySince_ = t;
     }
     if (!away_) {  // an excursion's peaks are those since it left
       peak_.fill(0);
@@ -456,6 +460,17 @@ void RepetitionCounter::push(const Skeleton& s) noexcept {
   const bool back = reach < kExpertReturnShare ||
                     (model_->backAlongAxis && reach <= base_ + kBackShare * (peakReach_ - base_));
   if (!back) return;
+  // Back sooner than kBriefExcursionShare of the expert's excursions: not a repetition but a
+  // moment's motion on the way to one (the horse stance's foot lifted to step aside, where the
+  // stance is narrow and its sinking reaches no further than twice the step).
+  if (t - awaySince_ <
+      static_cast<std::size_t>(kBriefExcursionShare * float(model_->excursionFrames))) {
+    away_ = false;
+    valley_ = std::numeric_limits<float>::infinity();
+    peak_.fill(0);
+    peakReach_ = 0;
+    return;
+  }
   if (closeExcursion()) {  // the next repetition's range starts from here
     extent_.reset();
     extent_.add(smoothed);
@@ -487,6 +502,7 @@ bool RepetitionCounter::closeExcursion() noexcept {
     return false;
   }
   recentPeaks_[recentNext_] = furthest;
+  recentFrames_[recentNext_] = frame_ - 1 - awaySince_;
   recentAxisPeaks_[recentNext_] = std::max(peakAlong, 0.0f);
   recentNext_ = (recentNext_ + 1) % kTypicalExcursions;
   recentCount_ = std::min(recentCount_ + 1, kTypicalExcursions);
@@ -568,6 +584,12 @@ bool RepetitionCounter::excursionDone(std::size_t phase, bool mirror) noexcept {
   if (recorded_.size() < recorded_.capacity()) recorded_.push_back({repFirst_, frame_ - 1, r});
   repFirst_ = frame_;
   return true;
+}
+
+std::size_t RepetitionCounter::typicalExcursionFrames() const noexcept {
+  std::array<float, kTypicalExcursions> lasted{};
+  for (std::size_t k = 0; k < recentCount_; ++k) lasted[k] = float(recentFrames_[k]);
+  return recentCount_ ? static_cast<std::size_t>(median(std::span(lasted).first(recentCount_))) : 0;
 }
 
 MotionAngles RepetitionCounter::meanRange() const noexcept {

@@ -1,8 +1,8 @@
 // Repetitions and range of motion (core/repetitions.hpp) on the virtual person's true joints:
 // whole cycles are counted, a half repetition and a cut last cycle are not, a first one already
 // under way when the recording starts is, a pause changes nothing, the ranges match the truth,
-// smoothing keeps a repetition's turning points, a held pose's jitter repeats nothing, and
-// counting allocates nothing per frame.
+// smoothing keeps a repetition's turning points, a held pose's jitter repeats nothing, a moment
+// away is no repetition, and counting allocates nothing per frame.
 
 #include "core/repetitions.hpp"
 
@@ -478,6 +478,35 @@ TEST(Repetitions, ASwingMuchFasterThanTheExpertsRepetitionIsNotOne) {
   auto counted = countRepetitions(model, take.frames);
   ASSERT_TRUE(counted.has_value());
   EXPECT_GE(counted->own.period, model.shortestOwnPeriod());
+  EXPECT_EQ(counted->count, 2u);
+}
+
+// A horse stance of two repetitions whose legs flick to the sunk pose for a third of a second
+// before the first, as the body tracker's from depth went out and back with a foot lifted to
+// step aside (the narrow mistaken stance counted 7 for 4): an excursion back that soon, under
+// kBriefExcursionShare of the expert's, is no repetition. Before, it was counted: 3.
+TEST(Repetitions, AMomentAwayIsNotARepetition) {
+  const RepetitionModel model = expertOf(Exercise::HorseStance);
+  ASSERT_GT(model.excursionFrames, 0u);
+  const Performance user(exerciseClip(Exercise::HorseStance, false), PersonVariation::fromSeed(4));
+  Take take = whole(user, 2);
+  const RepetitionTruth truth = repetitionTruth(user, take.times);
+  ASSERT_EQ(truth.repetitions.size(), 2u);
+  const std::size_t flick = 10;  // frames: a third of a second
+  ASSERT_LT(double(flick), kBriefExcursionShare * double(model.excursionFrames));
+  // A second and a half standing first, the sunk pose (from the middle of the first
+  // repetition) held for the flick in it.
+  const RepetitionRange& first = truth.repetitions.front();
+  const Skeleton sunk = take.frames[(first.first + first.last) / 2];
+  const std::size_t rest = 45;
+  take.frames.insert(take.frames.begin(), rest, take.frames.front());
+  for (std::size_t t = kRepStartPoseFrames + flick; t < kRepStartPoseFrames + 2 * flick; ++t)
+    take.frames[t] = sunk;
+  for (std::size_t t = 0; t < take.frames.size(); ++t)
+    take.frames[t].timestampUs = std::llround(double(t) * kPeriod * 1e6);
+  auto counted = countRepetitions(model, take.frames);
+  ASSERT_TRUE(counted.has_value());
+  EXPECT_EQ(counted->expertCount, 2u);
   EXPECT_EQ(counted->count, 2u);
 }
 

@@ -34,7 +34,10 @@
 //    above the valley: a person who rests a little away from where they started, and further
 //    away as the repetitions go on. Its phase is the axis it went furthest along (the mirrored one only beyond
 //    kMirrorFactor times further). An excursion whose reach is short of kHalfShare of the
-//    median of the person's last kTypicalExcursions is a half repetition: not counted. A
+//    median of the person's last kTypicalExcursions is a half repetition: not counted. One back
+//    sooner than kBriefExcursionShare of the expert's excursions (their median frames from
+//    arming to back, RepetitionModel::excursionFrames) is neither: a foot lifted to step aside,
+//    a moment's motion of the tracker's limbs. A
 //    repetition counts once its excursions have been done in their order (from any of them).
 //    Jitter and pauses at the top or the bottom count nothing (hysteresis and medians).
 //  - A recording that starts partway through a repetition: before the first excursion, a pose
@@ -79,6 +82,11 @@ inline constexpr float kRestBeyondShare = 0.2f;
 // repeat the exercise twice as fast as the expert, and the body tracker's limbs moving through a
 // held pose repeat far faster (doc/tuning.md "Repetitions"; chosen on UI-PRMD subjects 1-2).
 inline constexpr float kOwnPeriodShare = 0.5f;
+// An excursion back sooner than this share of the expert's (RepetitionModel::excursionFrames)
+// is no repetition, nor half of one: a foot lifted to step aside, a moment's motion of the
+// tracker's limbs (doc/tuning.md "Repetitions"; chosen on virtual people 2-3 from depth and
+// UI-PRMD subjects 1-2).
+inline constexpr float kBriefExcursionShare = 0.2f;
 // The distance and progress signals are each the running median of this many frames (a sixth
 // of a second): a single mistracked frame is neither a peak nor a return.
 inline constexpr std::size_t kSignalMedianFrames = 5;
@@ -105,6 +113,9 @@ struct RepetitionModel {
   // the expert's largest worked distance: a user's reach is their worked distance over it.
   JointWeights limbWeight{};
   float reachPeak = 0;
+  // The median frames of the expert's excursions, from arming to back, as the counter found them
+  // (0 where the recording is one repetition: no excursion is then too brief).
+  std::size_t excursionFrames = 0;
   std::vector<RepetitionRange> expert;  // the expert's repetitions
   MotionAngles target{};                // mean range per repetition over the expert's
   std::array<bool, kMotionAngleCount> worked{};
@@ -197,6 +208,8 @@ class RepetitionCounter {
   std::size_t frames() const noexcept { return frame_; }
   // Excursions left uncounted as half repetitions.
   std::size_t halves() const noexcept { return halves_; }
+  // The median frames of the last kTypicalExcursions excursions counted, from arming to back.
+  std::size_t typicalExcursionFrames() const noexcept;
   std::span<const RepetitionRange> repetitions() const noexcept {
     return {recorded_.data(), recorded_.size()};
   }
@@ -239,6 +252,8 @@ class RepetitionCounter {
   std::size_t signalFilled_ = 0, signalNext_ = 0;
   std::array<float, kTypicalExcursions> recentPeaks_{}, recentAxisPeaks_{};
   float armAlong_ = kAxisProgress;  // the progress along an axis that starts an excursion
+  std::size_t awaySince_ = 0;       // the frame the excursion under way armed
+  std::array<std::size_t, kTypicalExcursions> recentFrames_{};  // their frames, arming to back
   std::size_t recentCount_ = 0, recentNext_ = 0;
   AngleExtent extent_;
   MotionAngles rangeSum_{};
