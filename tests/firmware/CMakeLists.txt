@@ -146,3 +146,9 @@ tandem_test(test_speech_demo firmware-endtoend
   LIBS tandem_firmware tandem_run_command)
 target_include_directories(test_speech_demo PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src)
 target_compile_definitions(test_speech PRIVATE TANDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# tandem eval reps --keep: the kept virtual performances are read back as they were counted.
+tandem_test(test_eval_reps_keep firmware
+  SOURCES eval_reps_keep_test.cpp
+  LIBS tandem_firmware)
+target_include_directories(test_eval_reps_keep PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src)
