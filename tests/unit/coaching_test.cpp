@@ -498,6 +498,87 @@ TEST(Coach, DoesNotPraiseAStepWithAnErrorItCouldNotTell) {
   EXPECT_TRUE(s.said.empty()) << s.said.front();
 }
 
+// A marcher's knee lifted too little (the user's leg stiff and a little forward) while the
+// expert's is up: the thigh and shin scored off. Between the lifts both stand, while the live
+// score, which forgets in seconds, still holds the leg off.
+struct March : Session {
+  void lift(Joint hip, Joint knee, Joint ankle, Joint foot, int n, float shinScore = 0.1f) {
+    expert = standing();
+    pitch(expert, {knee, ankle, foot}, hip, 90);
+    pitch(expert, {ankle, foot}, knee, -90);
+    user = standing();
+    pitch(user, {knee, ankle, foot}, hip, 35);
+    live[limbOf(knee)] = 0.2f;
+    live[limbOf(ankle)] = shinScore;  // the worst limb
+    frames(static_cast<std::size_t>(n));
+    stand(0);
+  }
+  void stand(int n) {  // the pose at the expert's, the leg still off by the live score
+    expert = user = standing();
+    frames(static_cast<std::size_t>(n));
+  }
+};
+
+TEST(Coach, TellsAKneeThatShowsLowForUnderASecondEachLiftWhileTheLegStaysOff) {
+  // Each lift shows 0.6 s (the warping path waits at the lift's start, then goes on past it):
+  // on the frame's error alone it never lasts a second; the leg stays off throughout.
+  March m;
+  for (int rep = 0; rep < 3 && m.said.empty(); ++rep) {
+    m.lift(Joint::HipLeft, Joint::KneeLeft, Joint::AnkleLeft, Joint::FootLeft, 18);
+    m.stand(45);
+  }
+  ASSERT_EQ(m.said.size(), 1u);
+  EXPECT_EQ(m.said[0], "78: Lift your left knee higher") << "a second shown, in the second lift";
+  // The same lifts with the leg back on between them (scored well): each error is over.
+  March well;
+  for (int rep = 0; rep < 4; ++rep) {
+    well.lift(Joint::HipLeft, Joint::KneeLeft, Joint::AnkleLeft, Joint::FootLeft, 18);
+    well.live.fill(0.9f);
+    well.stand(45);
+  }
+  EXPECT_EQ(well.coach.correctionsGiven(), 0u) << well.said.front();
+}
+
+TEST(Coach, TellsBothKneesWhenEachIsLiftedTooLittleInTurn) {
+  // Left, then right, each shown 0.6 s, both legs off between: one fault of both legs.
+  March m;
+  m.lift(Joint::HipLeft, Joint::KneeLeft, Joint::AnkleLeft, Joint::FootLeft, 18);
+  m.stand(30);
+  m.lift(Joint::HipRight, Joint::KneeRight, Joint::AnkleRight, Joint::FootRight, 18, 0.05f);
+  m.stand(30);
+  ASSERT_EQ(m.said.size(), 1u);
+  EXPECT_NE(m.said[0].find("Lift your knees higher"), std::string::npos) << m.said[0];
+}
+
+TEST(Coach, PraisesAStepWhoseScoreStillRemembersAMomentsError) {
+  // 0.3 s of a swing at the step's start, then the arm at the expert's while its live score
+  // stays under the line for two seconds more (the grading's forgetting): the step was done well.
+  Session s;
+  s.withSteps({{0, 119, "one"}, {120, 239, "two"}});
+  s.frames(1);
+  s.swingRightArm(0.1f);
+  s.frames(9);
+  s.user = standing();
+  s.live[limbOf(Joint::HandRight)] = 0.3f;
+  s.frames(60);
+  s.live.fill(0.9f);
+  s.frames(60);
+  ASSERT_EQ(s.said.size(), 1u);
+  EXPECT_EQ(s.said[0], "114: " + std::string(kPraiseText)) << "at the step's end";
+  // The same step with the swing shown a second in all: no praise.
+  Session t;
+  t.withSteps({{0, 119, "one"}, {120, 239, "two"}});
+  for (int rep = 0; rep < 4; ++rep) {
+    t.swingRightArm(0.1f);
+    t.frames(9);
+    t.user = standing();
+    t.live.fill(0.9f);
+    t.frames(21);
+  }
+  t.frames(10);
+  for (const std::string& w : t.said) EXPECT_EQ(w.find(kPraiseText), std::string::npos) << w;
+}
+
 // The expert's motion by hand: moving in every frame but holding in frames [holdFrom, holdTo),
 // and keeping the limbs of stillMask still everywhere.
 RoutineMotion motionOf(std::size_t frames, std::size_t holdFrom, std::size_t holdTo,

@@ -31,6 +31,56 @@ bool Coach::withinTrackerFloor(const CoachFrame& f, std::size_t limb) const noex
   return floor_[joint] > 0 && (*f.liveCosts)[joint] <= floor_[joint];
 }
 
+bool Coach::isOff(const CoachFrame& f, std::size_t limb) const noexcept {
+  const float z = f.liveScores[limb];
+  return !std::isnan(z) && z < kOffBelow && !withinTrackerFloor(f, limb);
+}
+
+// The limb's error shows in the pose now (errors_ of this frame): the limb, or the one it is
+// named by, at least kMinNamedDegrees off the expert's.
+bool Coach::showsError(std::size_t limb) const noexcept {
+  const std::size_t named = limbToName(errors_, limb);
+  return errors_[limb].degrees >= kMinNamedDegrees ||
+         (named < kLimbCount && errors_[named].degrees >= kMinNamedDegrees);
+}
+
+// Each arm's, leg's and trunk's second (coach.hpp): the time its error showed as this frame's
+// correction c, for as long as some limb of it stays off.
+void Coach::countChains(const CoachFrame& f, const Cue& c) noexcept {
+  std::array<bool, kLimbCount> offNow{};
+  for (std::size_t l = 0; l < kLimbCount; ++l)
+    if (isOff(f, l)) offNow[chainTop(l)] = true;
+  for (std::size_t t = 0; t < kLimbCount; ++t) {
+    if (offNow[t]) {
+      chainOffSeenUs_[t] = f.nowUs;
+      chainOff_[t] = true;
+    } else if (chainOff_[t] && f.nowUs - chainOffSeenUs_[t] > kFlickerUs) {
+      chainOff_[t] = false;
+      chainShownUs_[t] = 0;
+      chainKindUs_[t].fill(0);
+    }
+  }
+  const std::size_t shown =
+      !c.empty() && c.priority == CuePriority::Correction ? chainTop(c.limb) : kNoLimb;
+  if (shown != kNoLimb && chainOff_[shown] && shown == lastShownChain_) {
+    chainShownUs_[shown] += f.nowUs - lastUpdateUs_;
+    chainKindUs_[shown][static_cast<std::size_t>(c.kind)] += f.nowUs - lastUpdateUs_;
+  }
+  lastShownChain_ = shown;
+}
+
+// The pending correction's second (coach.hpp): its chain's, with the time the other side's
+// showed the same kind of error while both stayed off.
+std::int64_t Coach::pendingShownUs(bool* bothSides) const noexcept {
+  const std::size_t t = chainTop(pending_.limb);
+  const std::size_t m = mirrorLimb(t);
+  const std::int64_t other = m != t && chainOff_[t] && chainOff_[m]
+                                 ? chainKindUs_[m][static_cast<std::size_t>(pending_.kind)]
+                                 : 0;
+  if (bothSides != nullptr) *bothSides = other > 0;
+  return chainShownUs_[t] + other;
+}
+
 void Coach::setRoutine(std::span<const RoutineStep> steps, std::size_t frames,
                        std::span<const AuthoredCue> authored,
                        const RoutineMotion* motion) noexcept {
@@ -46,6 +96,7 @@ void Coach::reset(std::int64_t nowUs) noexcept {
   lastNewUs_ = shownUs_ = lastCorrectionUs_ = nowUs;
   anyCue_ = false;
   correctedInStep_ = false;
+  praiseDue_ = praiseLast_ = false;
   stepErrorUs_ = stepOffUs_ = 0;
   lastUpdateUs_ = startUs_ = nowUs;
   stepsDone_ = nextStep_ = 0;
@@ -54,6 +105,11 @@ void Coach::reset(std::int64_t nowUs) noexcept {
   for (auto& a : adviceFrames_) a.fill(0);
   for (auto& a : bothFrames_) a.fill(0);
   chainFrames_.fill(0);
+  chainShownUs_.fill(0);
+  chainOffSeenUs_.fill(nowUs);
+  chainOff_.fill(false);
+  for (auto& k : chainKindUs_) k.fill(0);
+  lastShownChain_ = kNoLimb;
 }
 
 Cue Coach::candidate(const CoachFrame& f) noexcept {
@@ -202,13 +258,21 @@ void Coach::checkSteps(const CoachFrame& f) noexcept {
   const bool wellDone = !correctedInStep_ && stepOffUs_ < kOnsetUs;
   correctedInStep_ = false;
   stepErrorUs_ = stepOffUs_ = 0;
-  if (!wellDone || !pending_.empty()) return;
-  if (anyCue_ && f.nowUs - lastNewUs_ < kMinGapUs) return;
+  praiseDue_ = wellDone && !(anyCue_ && f.nowUs - lastNewUs_ < kMinGapUs);
+  praiseLast_ = last;
+}
+
+// A step done well is praised once no error is pending: neither showing nor held by its arm, leg
+// or trunk still off (a step's end may fall between two lifts of a knee not lifted, each too
+// short to spoil the step). One that lasts a second takes the praise back.
+void Coach::givePraiseDue(std::int64_t nowUs) noexcept {
+  if (!praiseDue_ || shownNow(nowUs) || (!pending_.empty() && heldByItsChain())) return;
+  praiseDue_ = false;
   Cue praise;
   praise.kind = CueKind::Praise;
   praise.priority = CuePriority::Praise;
-  praise.words.assign(last ? kLastPraiseText : kPraiseText);
-  give(praise, f.nowUs);
+  praise.words.assign(praiseLast_ ? kLastPraiseText : kPraiseText);
+  give(praise, nowUs);
 }
 
 bool Coach::update(const CoachFrame& f) noexcept {
@@ -246,32 +310,44 @@ bool Coach::update(const CoachFrame& f) noexcept {
     // Not seen well: the error's time stands still.
     pendingSinceUs_ += now - pendingSeenUs_;
     pendingSeenUs_ = now;
-  } else if (!pending_.empty() && now - pendingSeenUs_ > kFlickerUs) {
+  } else if (!pending_.empty() && now - pendingSeenUs_ > kFlickerUs && !heldByItsChain()) {
     pending_ = Cue{};
   }
+  countChains(f, c);
 
-  // Praise is for a step the grading found good: any limb off counts against it, told or not.
-  // Within the tracker's floor a limb is off as much as the expert seen alike (coach.hpp).
+  // Praise is for a step the grading found good: any limb off with its error showing counts
+  // against it, told or not. Within the tracker's floor a limb is off as much as the expert seen
+  // alike (coach.hpp).
   bool anyOff = false;
-  for (std::size_t l = 0; l < kLimbCount; ++l) {
-    const float z = f.liveScores[l];
-    if (!std::isnan(z) && z < kOffBelow && !withinTrackerFloor(f, l)) anyOff = true;
-  }
-  if (anyOff && now - startUs_ >= kWarmUpUs) stepOffUs_ += now - lastUpdateUs_;
+  if (now - startUs_ >= kWarmUpUs)
+    for (std::size_t l = 0; l < kLimbCount && !anyOff; ++l) anyOff = isOff(f, l) && showsError(l);
+  if (anyOff) stepOffUs_ += now - lastUpdateUs_;
 
-  const bool lasted = !pending_.empty() && now - pendingSinceUs_ >= kOnsetUs;
+  bool lasted = !pending_.empty() && now - pendingSinceUs_ >= kOnsetUs;
+  if (!pending_.empty() && pending_.priority == CuePriority::Correction) {
+    bool bothSides = false;
+    lasted = pendingShownUs(&bothSides) >= kOnsetUs;
+    // One fault of both legs (arms), shown by each in turn: told for both.
+    if (lasted && bothSides && !pending_.bothSides && !pending_.sameAs(current_)) {
+      pending_.bothSides = true;
+      wordCue(pending_, f.expert, authored_);
+    }
+  }
   if (lasted && pending_.priority == CuePriority::Correction) {
     // An error that lasted a second within the step spoils its praise.
     stepErrorUs_ += now - lastUpdateUs_;
     correctedInStep_ = stepErrorUs_ >= kOnsetUs || correctedInStep_;
     lastCorrectionUs_ = now;
+    praiseDue_ = false;
   }
   checkSteps(f);
+  givePraiseDue(now);
   bool gave = !current_.sameAs(shownBefore) && current_.kind == CueKind::Praise;
   if (lasted && !pending_.sameAs(current_) && (!anyCue_ || now - lastNewUs_ >= kMinGapUs)) {
     gave = give(pending_, now);
     if (pending_.priority == CuePriority::Correction) ++correctionsGiven_;
-  } else if (!current_.empty() && now - shownUs_ >= kShowUs && !pending_.sameAs(current_)) {
+  } else if (!current_.empty() && now - shownUs_ >= kShowUs &&
+             !(pending_.sameAs(current_) && shownNow(now))) {
     current_ = Cue{};  // said, read, and over
   } else if (!current_.empty() && pending_.sameAs(current_)) {
     current_.words = pending_.words;

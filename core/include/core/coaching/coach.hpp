@@ -24,6 +24,22 @@
 //    most proximal segment named within the last second is told (a bar curl's swing tracked from
 //    depth is named forward and moving, at one arm and at both, by turns, each for less than a
 //    second: without this it was never told);
+//  - the second is counted per arm, leg or trunk, over the frames its error shows (the limb the
+//    grading scores worst, named at least kMinNamedDegrees off the expert and seen well), for as
+//    long as the grading keeps some limb of it off: another limb scoring worse for a while, or a
+//    frame where the pose is at the expert's again while the live score still remembers the
+//    error, pauses the count and does not restart it; and the time the other side's arm or leg
+//    showed the same kind of error while both stayed off counts with it, told for both sides.
+//    Marching's knees not lifted (virtual people 2-6, skeletons) show off the expert's for
+//    0.4-0.9 s of each lift only, while the warping path waits at the lift's start; the legs stay
+//    off between the lifts and the worst limb turns from one leg to the other with the phase.
+//    Counted on the frame's worst limb, or per leg alone, the knee's second was reached for 2 of
+//    the 5 mistakes; over both legs for all 5 ("Lift your knees higher", 4.7-5.2 s), while the
+//    correct marchers' legs show 0.1-0.6 s of errors of any kind per leg;
+//  - praise is spoilt by the time some limb was off and showed its error, not by the live score
+//    alone: after a moment's error the score takes up to 3 s to forget it, with the pose at the
+//    expert's again (correct marchers on skeletons were off 1.5-1.8 s of each step so, and were
+//    praised in 2 of 5 sessions);
 //  - kWarmUpUs (2 s): nothing is told in a session's first seconds, while the live scores are
 //    a mean over a few frames and the person is still settling into the first movement (the
 //    screen's former hint waited half a second for the same reason);
@@ -121,8 +137,21 @@ class Coach {
   Cue paceCandidate(const CoachFrame& f) const noexcept;
   bool movingWhenStill(const CoachFrame& f, std::size_t limb) const noexcept;
   bool withinTrackerFloor(const CoachFrame& f, std::size_t limb) const noexcept;
+  bool isOff(const CoachFrame& f, std::size_t limb) const noexcept;
+  void countChains(const CoachFrame& f, const Cue& c) noexcept;
+  bool showsError(std::size_t limb) const noexcept;
+  std::int64_t pendingShownUs(bool* bothSides) const noexcept;
+  // The pending error was a candidate within kFlickerUs: it shows now.
+  bool shownNow(std::int64_t nowUs) const noexcept {
+    return !pending_.empty() && nowUs - pendingSeenUs_ <= kFlickerUs;
+  }
+  // A correction not showing for the moment whose arm, leg or trunk the grading still calls off.
+  bool heldByItsChain() const noexcept {
+    return pending_.priority == CuePriority::Correction && chainOff_[chainTop(pending_.limb)];
+  }
   bool give(const Cue& c, std::int64_t nowUs) noexcept;
   void checkSteps(const CoachFrame& f) noexcept;
+  void givePraiseDue(std::int64_t nowUs) noexcept;
   void countAdvice(const Cue& c, const Skeleton& expert) noexcept;
 
   std::span<const RoutineStep> steps_;
@@ -135,6 +164,7 @@ class Coach {
   std::int64_t lastNewUs_ = 0, shownUs_ = 0, lastCorrectionUs_ = 0;
   bool anyCue_ = false;
   bool correctedInStep_ = false;
+  bool praiseDue_ = false, praiseLast_ = false;  // a step done well, not yet praised
   std::int64_t stepErrorUs_ = 0, lastUpdateUs_ = 0, startUs_ = 0;  // how long an error lasted in this step
   std::int64_t stepOffUs_ = 0;  // how long some limb was off in this step, told or not
   std::size_t stepsDone_ = 0, nextStep_ = 0, correctionsGiven_ = 0;
@@ -148,6 +178,13 @@ class Coach {
   std::array<std::array<std::uint32_t, kCueKindCount>, kLimbCount> adviceFrames_{};
   std::array<std::array<std::uint32_t, kCueKindCount>, kLimbCount> bothFrames_{};
   std::array<std::uint32_t, kLimbCount> chainFrames_{};  // per chainTop(): its corrections' frames
+  // Per chainTop(): how long its error has shown while the chain stayed off, and when the chain
+  // was last off (a chain back on for kFlickerUs starts over).
+  std::array<std::int64_t, kLimbCount> chainShownUs_{};
+  std::array<std::int64_t, kLimbCount> chainOffSeenUs_{};
+  std::array<bool, kLimbCount> chainOff_{};
+  std::size_t lastShownChain_ = kNoLimb;  // the chain the last frame's correction was of
+  std::array<std::array<std::int64_t, kCueKindCount>, kLimbCount> chainKindUs_{};  // by kind
 };
 
 }  // namespace tandem::coaching
