@@ -637,6 +637,10 @@ void FakeKinect::reap(int dev, UMockdevIoctlClient* client) {
       if (now >= nextIsoDue_) {
         u = isoPending_.front();
         isoPending_.pop_front();
+        // The stream's last URB done: its bandwidth is free, as when the last is discarded. A
+        // stop's cancel can race with the last completion (the URB reaped before its discard,
+        // which then finds nothing).
+        if (isoPending_.empty()) releaseBandwidth();
         fillIso(u);
         ++isoCompleted_;
         const auto n = urbOf(u.urb)->number_of_packets;
