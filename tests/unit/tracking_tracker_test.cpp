@@ -307,6 +307,32 @@ TEST(BodyTracker, MeasuresTheStatureWithoutAFloorWhenThePersonIsWholeInView) {
   EXPECT_NEAR(tracker.model().stature, 1.70f, 0.001f);
 }
 
+// A person first seen partly (seated, crouching; here the rows under the hips blank) keeps the
+// typical adult's stature; seen rising, their span grows a few centimetres a frame, and they are
+// measured once it holds still, not on the way up (the legs stayed short once standing).
+TEST(BodyTracker, ARisingPersonIsMeasuredOnceStanding) {
+  const float stature = 1.93f;
+  Scene scene(std::make_shared<PoseOverTime>(standing, BodyShape{stature, 1.25f}), sensorAt(0));
+  BodyTracker tracker = makeTracker();
+  std::vector<std::uint16_t> shown;
+  for (std::uint64_t k = 0; k < 60; ++k) {
+    // Cut at row 260 (the hips) for 20 frames, then 8 rows lower each frame (4.3 cm of the
+    // person 3.1 m away, a rise at 1.3 m/s), then whole.
+    const std::size_t cutRow = 260 + 8 * static_cast<std::size_t>(k < 20 ? 0 : k - 20);
+    const DepthFrameView f = scene.frame(k);
+    const auto parts = scene.sensor->renderer().parts();
+    shown.assign(f.millimetres.begin(), f.millimetres.end());
+    const std::size_t width = static_cast<std::size_t>(f.intrinsics.width);
+    for (std::size_t c = 0; c < shown.size(); ++c)
+      if (parts[c] == BodyPart::None || c / width >= cutRow) shown[c] = 0;
+    tracker.track({shown, f.intrinsics, f.timestampUs, f.sequence}, scene.sensor->gravity());
+    if (k == 19) {
+      EXPECT_NEAR(tracker.model().stature, 1.70f, 0.001f) << "measured while cut";
+    }
+  }
+  EXPECT_NEAR(tracker.model().stature, stature, 0.06f);
+}
+
 TEST(BodyTracker, OtherImageSizes) {
   // 320x240 frames (every other pixel of the 640x480 render) with their own intrinsics.
   Scene scene(std::make_shared<PoseOverTime>(standing, BodyShape{1.7f, 1.0f}), sensorAt(0));

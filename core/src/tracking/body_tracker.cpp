@@ -64,6 +64,8 @@ void BodyTracker::reset() noexcept {
   framesSinceInit_ = 0;
   statureMeasured_ = false;
   outsideFrames_ = 0;
+  risingStatureM_ = 0;
+  steadyStatureFrames_ = 0;
   lengths_.reset();
   search_.reset();
   partShown_.fill(1.0f);
@@ -285,13 +287,20 @@ bool BodyTracker::bodyBeyondThePerson() const noexcept {
   return (!cutAbove && modelTop > top + margin) || (!cutBelow && modelLow < low - margin);
 }
 
-bool BodyTracker::statureOutgrown() const noexcept {
+bool BodyTracker::statureOutgrown() noexcept {
   const BodyPose& pose = fit_.pose();
   if (statureMeasured_ || framesSinceInit_ < config_.learnFrames) return false;
   const std::optional<float> now = measureStature();
-  if (!now) return false;
-  if (statureMeasured_ || std::fabs(*now - fit_.model().stature) < config_.statureGrowthM)
-    return false;
+  // A person rising from a seat spans more frame after frame: measured at the first span over
+  // 1.3 m (1.38-1.43 m halfway up UTD-MHAD's sit to stand), their legs stayed short once they
+  // stood. The span is taken once it holds within statureSteadyM for statureSteadyFrames frames
+  // (doc/tuning.md).
+  const float previous = risingStatureM_;
+  risingStatureM_ = now.value_or(0.0f);
+  steadyStatureFrames_ =
+      now && std::fabs(*now - previous) < config_.statureSteadyM ? steadyStatureFrames_ + 1 : 0;
+  if (!now || steadyStatureFrames_ < config_.statureSteadyFrames) return false;
+  if (std::fabs(*now - fit_.model().stature) < config_.statureGrowthM) return false;
   // The top is the head's, not a hand raised over it: both hands below the shoulders, the person
   // upright (within 20 degrees).
   const Vec3 up = seg_.up();

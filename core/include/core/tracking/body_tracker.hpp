@@ -69,6 +69,8 @@ struct TrackerConfig {
   float beyondPersonM = 0.15f;   // the body drawn this far above or below the person's points ...
   int outsideFrames = 2;         // ... in this many frames in a row: the fit is lost
   float statureGrowthM = 0.08f;  // an unmeasured person's stature this far off the typical one
+  float statureSteadyM = 0.04f;  // ... measured within this of the frame before ...
+  int statureSteadyFrames = 5;   // ... in this many frames in a row: the person is measured
 };
 
 struct TrackerDiagnostics {
@@ -104,7 +106,7 @@ class BodyTracker {
   bool wholePersonInView() const noexcept;
   bool initialise() noexcept;
   std::optional<float> measureStature() const noexcept;
-  bool statureOutgrown() const noexcept;
+  bool statureOutgrown() noexcept;
   bool bodyBeyondThePerson() const noexcept;
   void decideStates() noexcept;
   std::array<bool, kJointCount> cutByTheView(int margin) const noexcept;
@@ -124,6 +126,8 @@ class BodyTracker {
   bool haveModel_ = false;
   bool statureMeasured_ = false;  // false: a typical adult's, until the person is seen whole
   int outsideFrames_ = 0;         // consecutive frames of bodyBeyondThePerson()
+  float risingStatureM_ = 0;      // an unmeasured person's stature as last measured (0: none)
+  int steadyStatureFrames_ = 0;   // ... and the frames in a row it has held within statureSteadyM
   int framesSinceInit_ = 0;
 
   Skeleton out_;
