@@ -47,5 +47,32 @@ TEST(EvalRepsKeep, AKeptRunIsReadBackAndCountsAndRangesAsTheRunThatKeptIt) {
   fs::remove_all(dir);
 }
 
+// From depth only the user is tracked: the expert's recording is a routine's, recorded as
+// skeletons, so the counter's model, the worked angles and their targets are the skeleton run's.
+// The people's kept skeletons stand in for their tracked ones here (read back, not tracked).
+TEST(EvalRepsKeep, FromDepthTheExpertIsTheRoutinesSkeletonRecording) {
+  const fs::path dir = fs::temp_directory_path() / "tandem-eval-reps-depth-expert";
+  fs::remove_all(dir);
+  auto skeletons = evaluateVirtualRepetitions(1, false, "bar-curl", dir.string());
+  ASSERT_TRUE(skeletons.has_value()) << skeletons.error().message;
+  for (const char* who : {"person2-of1-correct", "person2-of1-mistaken"})
+    fs::copy_file(dir / (std::string("bar-curl-skeletons-") + who + ".csv"),
+                  dir / (std::string("bar-curl-depth-") + who + ".csv"));
+
+  auto depth = evaluateVirtualRepetitions(1, true, "bar-curl", dir.string());
+  ASSERT_TRUE(depth.has_value()) << depth.error().message;
+  EXPECT_FALSE(fs::exists(dir / "bar-curl-depth-expert.csv"));
+  const VirtualRepGroup &s = skeletons->front(), &d = depth->front();
+  EXPECT_EQ(d.expertRepetitions, s.expertRepetitions);
+  for (std::size_t angle = 0; angle < kMotionAngleCount; ++angle) {
+    EXPECT_EQ(d.worked[angle], s.worked[angle]) << motionAngleName(angle);
+    if (s.worked[angle]) {
+      EXPECT_NEAR(d.target[angle], s.target[angle], 0.05)  // read back from the kept file
+          << motionAngleName(angle);
+    }
+  }
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace tandem::eval

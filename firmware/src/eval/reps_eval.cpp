@@ -173,8 +173,12 @@ Result<std::vector<VirtualRepGroup>> evaluateVirtualRepetitions(std::size_t peop
     VirtualRepGroup g;
     g.exercise = std::string(exerciseName(e));
     const std::string source = depth ? "depth" : "skeletons";
-    auto expert = perform(e, false, expertPerson, 2, 1, depth, keepDir,
-                          g.exercise + "-" + source + "-expert");
+    // The expert's recording is a routine's, and a routine is recorded as skeletons (the
+    // shipped ones: routines/shipped_routines.hpp), so from depth too the counter's model, the
+    // worked angles and their targets come from the expert's skeletons: only the user is
+    // tracked, as in the kiosk (loop/repetition_stage.hpp).
+    auto expert =
+        perform(e, false, expertPerson, 2, 1, false, keepDir, g.exercise + "-skeletons-expert");
     if (!expert) return std::unexpected(expert.error());
     auto model = expertRepetitions(expert->skeletons);
     if (!model) return fail(model.error().code, g.exercise + ": " + model.error().message);
