@@ -487,7 +487,21 @@ bool RepetitionCounter::closeExcursion() noexcept {
       std::distance(peak_.begin(), std::max_element(peak_.begin(), peak_.begin() + p)));
   const auto other = static_cast<std::size_t>(std::distance(
       peak_.begin(), std::max_element(peak_.begin() + p, peak_.begin() + 2 * p)));
-  const bool mirror = peak_[other] > kMirrorFactor * peak_[direct];
+  bool mirror = peak_[other] > kMirrorFactor * peak_[direct];
+  std::size_t phase = mirror ? other - p : direct;
+  // An excursion that went about as far along the phase the repetition under way expects next
+  // as along its furthest (within kPhaseTieShare) is that one: the phases' axes can share most
+  // of their motion (horse mane's two sides peak 0.94 along each other's), and through the
+  // tracker a side's own part ties with the other's; marching's low lifts that never come back
+  // between the legs make one excursion as far along both.
+  if (phasesDone_ > 0 && (phase != nextPhase_ || mirror != mirror_)) {
+    const float expected = peak_[(mirror_ ? p : 0) + nextPhase_];
+    const float along = peak_[mirror ? other : direct];
+    if (along > 0 && expected >= (1.0f - kPhaseTieShare) * along) {
+      phase = nextPhase_;
+      mirror = mirror_;
+    }
+  }
   const float furthest = peakReach_;
   const float peakAlong = std::max(peak_[direct], peak_[other]);
   peak_.fill(0);
@@ -510,7 +524,7 @@ bool RepetitionCounter::closeExcursion() noexcept {
   // kHalfShare of theirs (a reduced range is still a repetition).
   std::copy(recentAxisPeaks_.begin(), recentAxisPeaks_.end(), recent.begin());
   armAlong_ = std::min(kAxisProgress, kHalfShare * median(std::span(recent).first(recentCount_)));
-  return excursionDone(mirror ? other - p : direct, mirror);
+  return excursionDone(phase, mirror);
 }
 
 bool RepetitionCounter::closeUnderWayAtStart() noexcept {

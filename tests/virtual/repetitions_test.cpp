@@ -2,7 +2,8 @@
 // whole cycles are counted, a half repetition and a cut last cycle are not, a first one already
 // under way when the recording starts is, a pause changes nothing, the ranges match the truth,
 // smoothing keeps a repetition's turning points, a held pose's jitter repeats nothing, a moment
-// away is no repetition, and counting allocates nothing per frame.
+// away is no repetition, a side as far along both is the one expected next, and counting
+// allocates nothing per frame.
 
 #include "core/repetitions.hpp"
 
@@ -508,6 +509,31 @@ TEST(Repetitions, AMomentAwayIsNotARepetition) {
   ASSERT_TRUE(counted.has_value());
   EXPECT_EQ(counted->expertCount, 2u);
   EXPECT_EQ(counted->count, 2u);
+}
+
+// Horse mane's two sides share most of their motion; a person whose second side leans towards
+// the first (each frame of it blended with the first side's frame half a repetition before, two
+// parts of that to one of its own) went about as far along both: it is the side the repetition
+// expects next, and each repetition is counted against the expert's (read as the first side
+// again, one of the two was).
+TEST(Repetitions, ASideAsFarAlongBothIsTheOneExpectedNext) {
+  const RepetitionModel model = expertOf(Exercise::HorseMane);
+  ASSERT_EQ(model.phases, 2u);
+  const Performance user(exerciseClip(Exercise::HorseMane, false), PersonVariation::fromSeed(4));
+  Take take = whole(user, 2);
+  const RepetitionTruth truth = repetitionTruth(user, take.times);
+  ASSERT_EQ(truth.repetitions.size(), 2u);
+  const std::vector<Skeleton> seen = take.frames;
+  for (const RepetitionRange& r : truth.repetitions) {
+    const std::size_t half = (r.last - r.first + 1) / 2;
+    for (std::size_t t = r.first + half; t <= r.last; ++t)
+      for (std::size_t j = 0; j < kJointCount; ++j)
+        take.frames[t].position[j] = 0.65 * seen[t - half].position[j] + 0.35 * seen[t].position[j];
+  }
+  auto counted = countRepetitions(model, take.frames);
+  ASSERT_TRUE(counted.has_value());
+  EXPECT_EQ(counted->expertCount, 2u);
+  EXPECT_EQ(counted->repetitions.size(), 2u);  // each with its range
 }
 
 TEST(Repetitions, CountingAllocatesNothingPerFrame) {

@@ -33,8 +33,10 @@
 //    (RepetitionModel::backAlongAxis), when the reach has fallen back to kBackShare of its rise
 //    above the valley: a person who rests a little away from where they started, and further
 //    away as the repetitions go on. Its phase is the axis it went furthest along (the mirrored one only beyond
-//    kMirrorFactor times further). An excursion whose reach is short of kHalfShare of the
-//    median of the person's last kTypicalExcursions is a half repetition: not counted. One back
+//    kMirrorFactor times further), or the phase the repetition under way expects next where it
+//    went nearly as far along that one (kPhaseTieShare). An excursion whose reach is short of
+//    kHalfShare of the median of the person's last kTypicalExcursions is a half repetition: not
+//    counted. One back
 //    sooner than kBriefExcursionShare of the expert's excursions (their median frames from
 //    arming to back, RepetitionModel::excursionFrames) is neither: a foot lifted to step aside,
 //    a moment's motion of the tracker's limbs. A
@@ -87,6 +89,11 @@ inline constexpr float kOwnPeriodShare = 0.5f;
 // tracker's limbs (doc/tuning.md "Repetitions"; chosen on virtual people 2-3 from depth and
 // UI-PRMD subjects 1-2).
 inline constexpr float kBriefExcursionShare = 0.2f;
+// An excursion that went along the phase the repetition under way expects next at least
+// 1 - kPhaseTieShare as far as along the phase it went furthest along is the expected one: the
+// order of the expert's phases decides where the axes cannot (doc/tuning.md "Repetitions"; chosen
+// on virtual people 2-3 from depth, UI-PRMD and the skeletons unchanged from 0 to 0.5).
+inline constexpr float kPhaseTieShare = 0.3f;
 // The distance and progress signals are each the running median of this many frames (a sixth
 // of a second): a single mistracked frame is neither a peak nor a return.
 inline constexpr std::size_t kSignalMedianFrames = 5;
