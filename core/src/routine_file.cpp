@@ -48,6 +48,7 @@ void appendFloat(std::string& out, float v) {
 
 // The oldest format that says everything (format 1's bytes, and so its hash, as before format 2).
 std::uint32_t formatOf(const Routine& r) {
+  if (!r.trackerLiveFloor.empty()) return 4;
   if (r.trackerFloor) return 3;
   return r.cues.empty() && r.moreTakes.empty() ? kOldestRoutineFormatVersion : 2;
 }
@@ -104,6 +105,8 @@ std::string headerText(const Routine& r) {
     appendFloats(h, *r.trackerFloor);
     h += "\n";
   }
+  if (!r.trackerLiveFloor.empty())
+    h += "tracker-live-floor: " + str(r.trackerLiveFloor.size()) + "\n";
   h += "frame-layout: " + std::string(kFrameLayout) + "\n";
   return h;
 }
@@ -116,7 +119,7 @@ std::vector<std::byte> frameData(const Routine& r) {
   std::vector<std::byte> out;
   std::size_t frames = 0;
   for (std::size_t k = 0; k < r.takes(); ++k) frames += r.take(k).size();
-  out.reserve(frames * kRoutineFrameBytes);
+  out.reserve(frames * kRoutineFrameBytes + r.trackerLiveFloor.size() * kRoutineLiveFloorBytes);
   for (std::size_t k = 0; k < r.takes(); ++k) {
     for (const Skeleton& s : r.take(k)) {
       putLe(out, static_cast<std::uint64_t>(s.timestampUs), 8);
@@ -126,6 +129,8 @@ std::vector<std::byte> frameData(const Routine& r) {
       }
     }
   }
+  for (const JointCosts& row : r.trackerLiveFloor)
+    for (float v : row) putLe(out, std::bit_cast<std::uint32_t>(v), 4);
   return out;
 }
 
@@ -234,6 +239,25 @@ Result<void> checkTrackerFloor(const std::optional<JointCosts>& floor) {
     if (!std::isfinite(v) || v < 0 || v > kMaxTrackerFloor) {
       return bad("tracker-floor of " + std::string(jointName(j)) + " must be finite, from 0 to " +
                  str(static_cast<std::size_t>(kMaxTrackerFloor)));
+    }
+  }
+  return {};
+}
+
+Result<void> checkTrackerLiveFloor(const Routine& r) {
+  if (r.trackerLiveFloor.empty()) return {};
+  if (!r.trackerFloor) return bad("a tracker-live-floor needs the tracker-floor");
+  if (r.trackerLiveFloor.size() != r.frames.size()) {
+    return bad("tracker-live-floor has " + str(r.trackerLiveFloor.size()) +
+               " frames, the first take " + str(r.frames.size()));
+  }
+  for (std::size_t k = 0; k < r.trackerLiveFloor.size(); ++k) {
+    for (std::size_t j = 0; j < kJointCount; ++j) {
+      const float v = r.trackerLiveFloor[k][j];
+      if (!std::isfinite(v) || v < 0 || v > kMaxTrackerFloor) {
+        return bad("tracker-live-floor frame " + str(k) + ": " + std::string(jointName(j)) +
+                   " must be finite, from 0 to " + str(static_cast<std::size_t>(kMaxTrackerFloor)));
+      }
     }
   }
   return {};
@@ -460,8 +484,10 @@ Result<void> parseJointNumbers(const HeaderReader& h, std::string_view key, std:
   const std::string_view var = *var##_r
 
 // frameCounts: per take.
+// liveFloorFrames: the rows of the tracker's live floor after the takes (format 4), else 0.
 Result<Routine> decodeHeader(std::string_view text, std::vector<std::size_t>& frameCounts,
-                             std::string& sha, std::size_t& hashedEnd) {
+                             std::size_t& liveFloorFrames, std::string& sha,
+                             std::size_t& hashedEnd) {
   HeaderReader h(text);
   Routine r;
   std::string_view line;
@@ -597,6 +623,15 @@ Result<Routine> decodeHeader(std::string_view text, std::vector<std::size_t>& fr
     if (auto c = fieldCheck(checkTrackerFloor(r.trackerFloor)); !c)
       return std::unexpected(c.error());
   }
+  liveFloorFrames = 0;
+  if (r.formatVersion >= 4) {
+    TANDEM_TRY_FIELD(live, h, "tracker-live-floor");
+    if (!parseWhole(live, liveFloorFrames) || liveFloorFrames != frameCounts.front()) {
+      return std::unexpected(h.error("tracker-live-floor must be the first take's frame count, " +
+                                     str(frameCounts.front()))
+                                 .error());
+    }
+  }
   TANDEM_TRY_FIELD(layout, h, "frame-layout");
   if (layout != kFrameLayout) {
     return std::unexpected(
@@ -634,6 +669,7 @@ Result<void> validateRoutine(const Routine& r) {
   if (auto c = checkSensitivity(r.nu); !c) return c;
   if (auto c = checkTrackerFloor(r.trackerFloor); !c) return c;
   if (auto c = checkTakes(r); !c) return c;
+  if (auto c = checkTrackerLiveFloor(r); !c) return c;
   return checkSteps(r.steps, r.frames.size());
 }
 
@@ -683,19 +719,22 @@ Result<Routine> decodeRoutine(std::span<const std::byte> bytes, Sha256Hex sha256
   }
   const std::string_view header = all.substr(0, endAt);
   std::vector<std::size_t> frameCounts;
+  std::size_t liveFloorFrames = 0;
   std::string sha;
   std::size_t hashedEnd = 0;
-  auto decoded = decodeHeader(header, frameCounts, sha, hashedEnd);
+  auto decoded = decodeHeader(header, frameCounts, liveFloorFrames, sha, hashedEnd);
   if (!decoded) return std::unexpected(decoded.error());
   Routine r = std::move(*decoded);
 
   const std::span<const std::byte> data = bytes.subspan(endAt);
   std::size_t frameCount = 0;
   for (std::size_t n : frameCounts) frameCount += n;
-  const std::size_t expected = frameCount * kRoutineFrameBytes;
+  const std::size_t expected =
+      frameCount * kRoutineFrameBytes + liveFloorFrames * kRoutineLiveFloorBytes;
   if (data.size() < expected) {
     return bad("truncated: " + str(data.size()) + " bytes of frame data, " + str(frameCount) +
-               " frames need " + str(expected));
+               " frames" + (liveFloorFrames > 0 ? " and the live floor" : "") + " need " +
+               str(expected));
   }
   if (data.size() > expected) {
     return bad(str(data.size() - expected) + " bytes after the last frame");
@@ -720,7 +759,11 @@ Result<Routine> decodeRoutine(std::span<const std::byte> bytes, Sha256Hex sha256
       }
     }
   }
+  r.trackerLiveFloor.resize(liveFloorFrames);
+  for (JointCosts& row : r.trackerLiveFloor)
+    for (float& v : row) v = std::bit_cast<float>(static_cast<std::uint32_t>(getLe(p, 4))), p += 4;
   if (auto c = checkTakes(r); !c) return std::unexpected(c.error());
+  if (auto c = checkTrackerLiveFloor(r); !c) return std::unexpected(c.error());
   return r;
 }
 

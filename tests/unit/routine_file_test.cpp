@@ -138,8 +138,8 @@ TEST(RoutineFile, RefusesWhatIsNotARoutineOrNotThisFormat) {
   const std::string good = encodeAnyway(sampleRoutine());
   EXPECT_NE(refusal("").find("not a routine file"), std::string::npos);
   EXPECT_NE(refusal("# tandem-skeleton-csv 1\n").find("not a routine file"), std::string::npos);
-  EXPECT_NE(refusal(resealed(replaced(good, "tandem-routine 1", "tandem-routine 4")))
-                .find("routine format 4 is not one this firmware reads (it reads formats 1 to 3)"),
+  EXPECT_NE(refusal(resealed(replaced(good, "tandem-routine 1", "tandem-routine 5")))
+                .find("routine format 5 is not one this firmware reads (it reads formats 1 to 4)"),
             std::string::npos);
   EXPECT_NE(refusal(resealed(replaced(good, "frame-layout: i64le", "frame-layout: f64le")))
                 .find("unknown frame layout"),
@@ -403,6 +403,69 @@ TEST(RoutineFile, RoundTripsTheTrackersFloor) {
   const std::string noFloor = t.substr(0, t.find("tracker-floor:")) +
                               t.substr(t.find("\n", t.find("tracker-floor:")) + 1);
   EXPECT_NE(refusal(resealed(noFloor)).find("line 13: expected 'tracker-floor:', found 'frame-layout:"),
+            std::string::npos);
+}
+
+// Format 4: the tracker's floor at each frame of the first take, its rows after the takes'
+// frames under the checksum; a format 3 file (no live floor) is read as before.
+TEST(RoutineFile, RoundTripsTheTrackersLiveFloor) {
+  Routine r = sampleRoutine();
+  JointCosts floor{};
+  floor[index(Joint::KneeLeft)] = 0.25f;
+  r.trackerFloor = floor;
+  const std::string formatThree = encodeAnyway(r);
+  r.trackerLiveFloor.assign(r.frames.size(), JointCosts{});
+  for (std::size_t k = 0; k < r.frames.size(); ++k)
+    r.trackerLiveFloor[k][index(Joint::KneeLeft)] = 0.01f * static_cast<float>(k);
+  ASSERT_TRUE(validateRoutine(r)) << validateRoutine(r).error().message;
+  const std::string t = encodeAnyway(r);
+  EXPECT_TRUE(t.starts_with("tandem-routine 4\n"));
+  EXPECT_NE(t.find("\ntracker-live-floor: 90\nframe-layout: "), std::string::npos)
+      << t.substr(0, 600);
+  EXPECT_EQ(t.size(), formatThree.size() + std::string_view("tracker-live-floor: 90\n").size() +
+                          90 * kRoutineLiveFloorBytes);
+  auto back = decodeRoutine(std::as_bytes(std::span(t.data(), t.size())), io::sha256Hex);
+  ASSERT_TRUE(back) << back.error().message;
+  EXPECT_EQ(back->formatVersion, 4u);
+  EXPECT_EQ(back->trackerLiveFloor, r.trackerLiveFloor);
+  EXPECT_EQ(back->frames.size(), r.frames.size());
+  EXPECT_EQ(encodeAnyway(*back), t);
+  // The older format still reads, without a live floor.
+  EXPECT_TRUE(formatThree.starts_with("tandem-routine 3\n"));
+  auto old = decodeRoutine(std::as_bytes(std::span(formatThree.data(), formatThree.size())),
+                           io::sha256Hex);
+  ASSERT_TRUE(old) << old.error().message;
+  EXPECT_EQ(old->formatVersion, 3u);
+  EXPECT_TRUE(old->trackerLiveFloor.empty());
+  // The live floor is content.
+  Routine other = r;
+  other.trackerLiveFloor[7][index(Joint::KneeLeft)] = 0.5f;
+  EXPECT_NE(contentHash(other, io::sha256Hex), contentHash(r, io::sha256Hex));
+  // Refused: a row per frame or none, a negative or non-finite value, no session floor, a count
+  // that is not the first take's, rows cut short or a checksum over other rows.
+  Routine shortFloor = r;
+  shortFloor.trackerLiveFloor.pop_back();
+  EXPECT_EQ(validateRoutine(shortFloor).error().message,
+            "tracker-live-floor has 89 frames, the first take 90");
+  Routine negative = r;
+  negative.trackerLiveFloor[3][index(Joint::Head)] = -0.1f;
+  EXPECT_EQ(validateRoutine(negative).error().message,
+            "tracker-live-floor frame 3: Head must be finite, from 0 to 10");
+  EXPECT_EQ(refusal(encodeAnyway(negative)),
+            "tracker-live-floor frame 3: Head must be finite, from 0 to 10");
+  Routine alone = r;
+  alone.trackerFloor.reset();
+  EXPECT_EQ(validateRoutine(alone).error().message, "a tracker-live-floor needs the tracker-floor");
+  EXPECT_EQ(refusal(resealed(replaced(t, "tracker-live-floor: 90", "tracker-live-floor: 89"))),
+            "line 14: tracker-live-floor must be the first take's frame count, 90");
+  EXPECT_NE(refusal(t.substr(0, t.size() - kRoutineLiveFloorBytes)).find("and the live floor"),
+            std::string::npos);
+  std::string damaged = t;
+  damaged[damaged.size() - 3] = static_cast<char>(damaged[damaged.size() - 3] ^ 0x01);
+  EXPECT_NE(refusal(damaged).find("checksum mismatch"), std::string::npos);
+  // A format 3 file holds no live floor: its line there is refused.
+  EXPECT_NE(refusal(resealed(replaced(t, "tandem-routine 4", "tandem-routine 3")))
+                .find("line 14: expected 'frame-layout:', found 'tracker-live-floor:"),
             std::string::npos);
 }
 

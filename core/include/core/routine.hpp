@@ -16,11 +16,12 @@
 
 namespace tandem {
 
-// Format 2 adds further takes of the expert and the author's cues, format 3 the tracker's floor; a
-// routine is written in the oldest format that holds it (one take, no cues, no floor: format 1,
+// Format 2 adds further takes of the expert and the author's cues, format 3 the tracker's floor,
+// format 4 that floor at each of the expert's frames; a routine is written in the oldest format
+// that holds it (one take, no cues, no floor: format 1,
 // byte for byte as before, so its content hash, which keys the stored sessions, stays), and every
 // format is read.
-inline constexpr std::uint32_t kRoutineFormatVersion = 3;
+inline constexpr std::uint32_t kRoutineFormatVersion = 4;
 inline constexpr std::uint32_t kOldestRoutineFormatVersion = 1;
 inline constexpr std::int64_t kRoutineFramePeriodUs = 33'333;  // 30 Hz (SPEC §1)
 
@@ -68,6 +69,12 @@ struct Routine {
   // Absent where it was not measured: a routine recorded through the box holds it already in the
   // spread of its takes.
   std::optional<JointCosts> trackerFloor;
+  // The same expert's live cost through the tracker (the grading's, as the coach reads it: with
+  // its forgetting, dead zone and range tolerance) at each frame of the first take, where the
+  // warping path matched it: what the tracker adds to a limb's live cost at that moment of the
+  // routine (the coach's floor, core/coaching/coach.hpp). One per frame, or empty where not
+  // measured; only with trackerFloor.
+  std::vector<JointCosts> trackerLiveFloor;
 
   // The step that frame k lies in, or nullptr between steps.
   const RoutineStep* stepAt(std::size_t frame) const noexcept;

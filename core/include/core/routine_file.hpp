@@ -14,25 +14,30 @@
 //   cue: left-upper-arm forward Tuck it in    format 2: the author's words for a limb's error
 //   frames: 240
 //   more-takes: 228 251                       format 2 on: the frames of each further take
-//   tracker-floor: 0.1 0 0.34 ... (20)        format 3 only: Routine::trackerFloor, per joint
+//   tracker-floor: 0.1 0 0.34 ... (20)        format 3 on: Routine::trackerFloor, per joint
+//   tracker-live-floor: 240                   format 4 only: Routine::trackerLiveFloor's frames
 //   frame-layout: i64le-time-us 20x(f32le-x f32le-y f32le-z u8-state)
 //   sha256: <64 hex digits>                   over the header lines above it and the frame data
 //   end
-//   <frames x 268 bytes>                      the first take, then each further take's;
+//   <frames x 268 bytes>                      the first take, then each further take's
+//   <live-floor frames x 80 bytes>            format 4: 20x f32le per frame of the first take;
 //                                             nothing after them
 //
 // Format 2 differs only by its `cue` lines (the limb's name with '-' for spaces, a kind of
 // error: low, high, forward, back, wide, narrow, bent, straight, moving; then the words); a
 // routine without cues is written as format 1. Format 3 adds the `tracker-floor` line (20 numbers
 // in SPEC §2 joint order, each finite, from 0 to kMaxTrackerFloor); a routine without a floor is
-// written as format 1 or 2 as before. Every format is read.
+// written as format 1 or 2 as before. Format 4 adds the `tracker-live-floor` line, the first
+// take's frame count, and after the takes' frames that many rows of 20 f32le (SPEC §2 joint
+// order, each finite, from 0 to kMaxTrackerFloor), covered by the checksum; a routine without
+// a live floor is written as before. Every format is read.
 // The lines come in exactly this order, each once, except `step` (none or more, in frame order)
 // and `cue` (none or more, after the steps, one per limb and kind);
 // anything else is refused. contentHash() is the SHA-256 of the canonical encoding (what
 // encodeRoutine writes), so it equals the sha256 line of every file the tools write, and equal
 // content gives an equal hash whoever wrote it.
 // A routine of one take is written as format 1, one of several as format 2, one with a tracker's
-// floor as format 3; all are read.
+// floor as format 3, one with its live floor per frame as format 4; all are read.
 // Decoding checks, before anything is used: the magic and a known format version, every key, the
 // limits below, the checksum, every number finite, coordinates within kMaxRoutineCoordinateM,
 // tracking states known, timestamps strictly increasing with no gap over kMaxRoutineGapUs,
@@ -71,8 +76,10 @@ inline constexpr std::size_t kMaxRoutineCues = 64;
 inline constexpr std::size_t kMaxRoutineCueLength = 90;  // a sentence the screen shows whole
 inline constexpr std::size_t kMaxRoutineHeaderBytes = 64 * 1024;
 inline constexpr std::size_t kRoutineFrameBytes = 8 + kJointCount * 13;
+inline constexpr std::size_t kRoutineLiveFloorBytes = kJointCount * 4;
 inline constexpr std::size_t kMaxRoutineFileBytes =
-    kMaxRoutineHeaderBytes + kMaxRoutineTakes * kMaxRoutineFrames * kRoutineFrameBytes;
+    kMaxRoutineHeaderBytes + kMaxRoutineTakes * kMaxRoutineFrames * kRoutineFrameBytes +
+    kMaxRoutineFrames * kRoutineLiveFloorBytes;
 inline constexpr float kMaxRoutineCoordinateM = 5.0f;  // from the expert's hip centre
 inline constexpr std::int64_t kMaxRoutineGapUs = 1'000'000;
 inline constexpr float kMinLimbMedianM = 0.02f;

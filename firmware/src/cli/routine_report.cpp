@@ -52,6 +52,8 @@ void printRoutine(const Routine& r, bool json) {
         .key("frames").value(r.frames.size())
         .key("seconds").value(r.durationSeconds())
         .key("hash").value(contentHash(r, io::sha256Hex))
+        .key("format").value(static_cast<long long>(r.formatVersion))
+        .key("tracker_live_floor_frames").value(r.trackerLiveFloor.size())
         .key("steps").beginArray();
     // clang-format on
     for (const auto& s : r.steps) {
