@@ -7,10 +7,12 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <limits>
 #include <string>
 #include <vector>
 
 #include "demo/scripted_input.hpp"
+#include "demo/tracker_floor.hpp"
 #include "kiosk_harness.hpp"
 #include "loop/frame_loop.hpp"
 #include "loop/virtual_routine.hpp"
@@ -158,6 +160,29 @@ TEST(OfflineRuns, TwoRunsOfTheDepthPipelineGradeAlike) {
   for (std::size_t j = 0; j < kJointCount; ++j)
     EXPECT_EQ(a.rankingCosts[j], b.rankingCosts[j]) << jointName(j);
   EXPECT_EQ(a.cues, b.cues);
+}
+
+// The tracker's live floor from the expert's run (`tandem routines make`): each frame its own
+// live cost where the warping path matched it; a frame the path skipped or never reached takes
+// the larger of its nearest matched neighbours' (the floor errs towards silence).
+TEST(TrackerFloor, AFrameThePathSkippedTakesTheLargerOfItsMatchedNeighbours) {
+  constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+  std::vector<JointCosts> byFrame(6);
+  for (JointCosts& c : byFrame) c.fill(kNaN);
+  byFrame[1].fill(0.2f);
+  byFrame[4].fill(0.1f);
+  byFrame[4][index(Joint::KneeLeft)] = 0.5f;
+  const std::vector<JointCosts> floor = demo::liveFloorOf(byFrame);
+  ASSERT_EQ(floor.size(), 6u);
+  const std::size_t knee = index(Joint::KneeLeft), hand = index(Joint::HandRight);
+  EXPECT_FLOAT_EQ(floor[0][hand], 0.2f);  // before the first match: its value
+  EXPECT_FLOAT_EQ(floor[1][hand], 0.2f);
+  EXPECT_FLOAT_EQ(floor[2][hand], 0.2f);  // skipped: the larger neighbour's, per joint
+  EXPECT_FLOAT_EQ(floor[3][knee], 0.5f);
+  EXPECT_FLOAT_EQ(floor[4][hand], 0.1f);
+  EXPECT_FLOAT_EQ(floor[5][knee], 0.5f);  // after the last match: its value
+  for (JointCosts& c : byFrame) c.fill(kNaN);
+  EXPECT_TRUE(demo::liveFloorOf(byFrame).empty()) << "no frame matched: nothing measured";
 }
 
 }  // namespace

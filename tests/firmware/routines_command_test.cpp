@@ -56,6 +56,9 @@ TEST(RoutinesCommand, MakeWritesADecodableRoutine) {
   ASSERT_EQ(show.exitCode, 0) << show.err;
   EXPECT_NE(show.out.find("\"id\":\"marching\""), std::string::npos) << show.out;
   EXPECT_NE(show.out.find("\"steps\":[{\"first\":0,"), std::string::npos) << show.out;
+  // With the tracker's floor at each of its frames, measured through the tracker (format 4).
+  EXPECT_NE(show.out.find("\"format\":4,\"tracker_live_floor_frames\":170,"), std::string::npos)
+      << show.out;
 }
 
 TEST(ConfigCommand, CheckSaysOkOrListsTheErrorsWithExitCode2) {

@@ -399,6 +399,43 @@ TEST(Coach, SaysNothingOfAnErrorWithinTheTrackersFloor) {
   EXPECT_EQ(skeletons.said.size(), 1u);
 }
 
+TEST(Coach, ComparesTheLiveCostWithTheTrackersFloorAtTheMatchedFrame) {
+  // The expert's own live cost through the tracker at the right hand: 0.5 in frames 0-99 (where
+  // the tracker loses the hand), 0.1 from frame 100. The person's 0.3 is the tracker's in the
+  // first stretch and the person's in the second, whatever the session's floor (0.4) says.
+  const std::size_t hand = index(Joint::HandRight);
+  JointCosts session{};
+  session[hand] = 0.4f;
+  std::vector<JointCosts> perFrame(200, JointCosts{});
+  for (std::size_t k = 0; k < perFrame.size(); ++k) perFrame[k][hand] = k < 100 ? 0.5f : 0.1f;
+  Session s;
+  s.coach.setTrackerFloor(session);
+  s.coach.setTrackerLiveFloor(perFrame);
+  s.swingRightArm(0.1f);
+  s.liveCosts[hand] = 0.3f;
+  s.frames(90);  // matched to frames 1-90
+  EXPECT_TRUE(s.said.empty()) << s.said.front();
+  s.frames(45);  // on past frame 100 for more than a second
+  ASSERT_EQ(s.said.size(), 1u);
+  EXPECT_EQ(s.coach.current().text(), "Keep your right upper arm at your side");
+  // With the session's floor alone, the same is never told.
+  Session whole;
+  whole.coach.setTrackerFloor(session);
+  whole.swingRightArm(0.1f);
+  whole.liveCosts[hand] = 0.3f;
+  whole.frames(135);
+  EXPECT_TRUE(whole.said.empty()) << whole.said.front();
+  // Within the floor of the frame, a step is praised though a limb's score is off.
+  Session praised;
+  praised.withSteps({{0, 89, "one"}, {90, 199, "two"}});
+  praised.coach.setTrackerLiveFloor(perFrame);
+  praised.swingRightArm(0.1f);
+  praised.liveCosts[hand] = 0.3f;
+  praised.frames(90);
+  ASSERT_EQ(praised.said.size(), 1u);
+  EXPECT_EQ(praised.coach.current().kind, CueKind::Praise);
+}
+
 TEST(Coach, GivesAtMostOneNewCueEveryFewSeconds) {
   Session s;
   s.swingRightArm(0.1f);

@@ -28,7 +28,9 @@ bool Coach::withinTrackerFloor(const CoachFrame& f, std::size_t limb) const noex
   if (f.liveCosts == nullptr) return false;
   std::size_t joint = limbChild(limb);
   if (joint == index(Joint::HipRight)) joint = index(Joint::HipLeft);  // the pelvis, graded once
-  return floor_[joint] > 0 && (*f.liveCosts)[joint] <= floor_[joint];
+  // At the matched frame where the routine carries the floor per frame (coach.hpp).
+  const JointCosts& floor = f.expertFrame < liveFloor_.size() ? liveFloor_[f.expertFrame] : floor_;
+  return floor[joint] > 0 && (*f.liveCosts)[joint] <= floor[joint];
 }
 
 bool Coach::isOff(const CoachFrame& f, std::size_t limb) const noexcept {

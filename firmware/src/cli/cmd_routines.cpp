@@ -3,8 +3,8 @@
 //   every refused file and its reason.
 // tandem routines make --out DIR [--exercise E]
 //   Records the shipped routines from the virtual Kinect (firmware/routines/ holds the result),
-//   each with its tracker's floor: the routine's own performer seen through the box's depth
-//   sensors and body tracker, graded against it (demo/tracker_floor.hpp).
+//   each with its tracker's floor, per session and per frame: the routine's own performer seen
+//   through the box's depth sensors and body tracker, graded against it (demo/tracker_floor.hpp).
 // tandem routines show FILE
 //   The header of one routine file, checked.
 
@@ -73,7 +73,8 @@ int makeShipped(const CommandLine& line, const std::string& out,
                    floor.error().message.c_str());
       return kExitFailure;
     }
-    r->trackerFloor = *floor;
+    r->trackerFloor = floor->session;
+    r->trackerLiveFloor = std::move(floor->live);
     if (auto ok = validateRoutine(*r); !ok) {
       std::fprintf(stderr, "tandem routines: %s: %s\n", r->id.c_str(), ok.error().message.c_str());
       return kExitFailure;

@@ -429,6 +429,8 @@ Result<DemoOutcome> runDemoSession(const DemoOptions& o, std::FILE* log) {
     out.worstLimbs[i] = std::string(limbName(out.session.worstLimbs[i]));
 
   out.rankingCosts = fl.cues().rankingCosts();
+  const auto byFrame = fl.cues().liveCostsByExpertFrame();
+  out.liveCostsByExpertFrame.assign(byFrame.begin(), byFrame.end());
   out.summaryJson = summaryJson(o, out, fl.cues());
   return out;
 }

@@ -62,6 +62,9 @@ struct DemoOutcome {
   std::uint64_t pngs = 0;
   loop::SessionOutcome session;
   JointCosts rankingCosts{};  // the session cost's terms per joint (the score's, CueStage)
+  // The live cost per joint at each frame of the routine's first take (CueStage::
+  // liveCostsByExpertFrame(): NaN where the warping path did not match it).
+  std::vector<JointCosts> liveCostsByExpertFrame;
   loop::LoopCounters counters;
   loop::LoopTimings timings;
   double wallSeconds = 0;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 namespace tandem::loop {
 namespace {
@@ -25,6 +26,9 @@ Result<void> CueStage::configure(std::span<const Routine> routines) {
   trackerFloor_.clear();
   authored_.clear();
   motion_.clear();
+  std::size_t longest = 0;
+  for (const Routine& r : routines) longest = std::max(longest, r.frames.size());
+  liveByFrame_.assign(longest, JointCosts{});
   for (const Routine& r : routines) {
     auto c = coaching::scoreYardstick(r);  // C_still, or with the takes' spread
     if (!c) return fail(c.error().code, "routine '" + r.id + "': " + c.error().message);
@@ -54,6 +58,12 @@ void CueStage::select(std::size_t routine) noexcept {
 void CueStage::begin(std::int64_t nowUs) noexcept {
   coach_.reset(nowUs);
   coach_.setTrackerFloor(scoreFloor(source_));  // a limb within it is not told
+  const Routine& r = routines_[selected_];
+  coach_.setTrackerLiveFloor(source_ == coaching::SessionSource::Tracker
+                                 ? std::span<const JointCosts>(r.trackerLiveFloor)
+                                 : std::span<const JointCosts>{});
+  for (std::size_t k = 0; k < r.frames.size(); ++k)
+    liveByFrame_[k].fill(std::numeric_limits<float>::quiet_NaN());
   logged_ = overflow_ = 0;
   startUs_ = nowUs;
   score_ = 0;
@@ -73,6 +83,11 @@ void CueStage::push(const Skeleton& user, const GradingStage& grading,
   grading.liveScores(live_);
   scoreStep(r, match, grading);
   const JointCosts* liveCosts = &grading.liveJointCosts();  // against the tracker's floor
+  if (std::isfinite(grading.liveCost())) {
+    JointCosts& at = liveByFrame_[match];
+    for (std::size_t j = 0; j < kJointCount; ++j)
+      at[j] = std::isnan(at[j]) ? (*liveCosts)[j] : std::max(at[j], (*liveCosts)[j]);
+  }
   const coaching::CoachFrame f{user, r.frames[match], live_, match, nowUs, liveCosts};
   const bool gave = coach_.update(f);
   keepErrorMoment(user, r.frames[match]);

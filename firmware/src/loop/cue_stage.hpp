@@ -84,6 +84,12 @@ class CueStage final : public PipelineStage, public SessionScorer {
     return same && a.limb < kLimbCount ? &moment_ : nullptr;
   }
   std::size_t steps() const noexcept;
+  // The session's live cost per joint at each frame of the routine's first take, where the
+  // warping path matched it (the largest over the frames matched to it; NaN where none was):
+  // what `tandem routines make` measures the tracker's live floor from (demo/tracker_floor.hpp).
+  std::span<const JointCosts> liveCostsByExpertFrame() const noexcept {
+    return {liveByFrame_.data(), routines_[selected_].frames.size()};
+  }
   float stillCost() const noexcept { return stillCost_[selected_]; }
   // The floor the selected routine's sessions from `source` are scored above.
   const JointCosts& scoreFloor(coaching::SessionSource source) const noexcept {
@@ -98,6 +104,7 @@ class CueStage final : public PipelineStage, public SessionScorer {
   std::vector<JointCosts> skeletonFloor_, trackerFloor_;      // per routine (scoreFloor())
   std::vector<std::vector<coaching::AuthoredCue>> authored_;  // per routine
   std::vector<coaching::RoutineMotion> motion_;               // per routine
+  std::vector<JointCosts> liveByFrame_;  // the longest routine's frames (liveCostsByExpertFrame())
   std::size_t selected_ = 0;
   coaching::Coach coach_;
   LimbScores live_{};

@@ -65,9 +65,14 @@
 //    stance, person 2) were told to keep an arm still three times in one session;
 //  - the tracker's floor: seen through the box's body tracker, a limb is told only where its live
 //    cost (the grading's, at the limb's far joint) is above what the tracker's own errors cost
-//    the expert's performance in that joint (the session's floor, session_score.hpp
-//    scoreFloor()). Below it the error is as much the tracker's as the person's: the expert
-//    seen through the tracker is off as much there. A Kinect reports a joint it cannot see as
+//    the expert's performance in that joint at the matched frame (Routine::trackerLiveFloor:
+//    the expert's own live cost through the tracker there, the highest over three draws of the
+//    sensors' noise and the open end's lag on either side; a routine without one: the session's
+//    floor, session_score.hpp scoreFloor()). Below it the error is as much the tracker's as the
+//    person's: the expert seen through the tracker is off as much there. The session's floor is
+//    a term of the ranking cost, which counts a still joint a tenth and leaves out the range
+//    tolerance: against the live cost it let marching's pelvis through and muted its low knee
+//    (doc/tuning.md "The floor per matched frame"). A Kinect reports a joint it cannot see as
 //    Tracked often enough (the side sensor, which does not see a marcher's right leg, reports
 //    the right ankle Tracked in 60 % of its frames, doc/tuning.md "Coaching") that the states
 //    alone do not say a limb is seen well. From skeletons the floor is zero and nothing changes.
@@ -120,6 +125,11 @@ class Coach {
   // The floor the session is measured above (scoreFloor() of its source; zero from skeletons,
   // the default): a limb whose live cost is within it is not told (above).
   void setTrackerFloor(const JointCosts& floor) noexcept { floor_ = floor; }
+  // The floor at each expert frame (Routine::trackerLiveFloor, the expert's own live cost through
+  // the tracker where the warping path matched it): in place of the session's floor, a limb is
+  // compared with it at the frame it is matched to (empty, the default: the session's floor). It
+  // must outlive the session.
+  void setTrackerLiveFloor(std::span<const JointCosts> perFrame) noexcept { liveFloor_ = perFrame; }
   // Returns true when a new cue was given (current() then holds it).
   bool update(const CoachFrame& f) noexcept;
   // The cue on the screen now (empty: nothing to say).
@@ -170,6 +180,7 @@ class Coach {
   std::size_t stepsDone_ = 0, nextStep_ = 0, correctionsGiven_ = 0;
   const RoutineMotion* motion_ = nullptr;
   JointCosts floor_{};
+  std::span<const JointCosts> liveFloor_;
   std::array<std::size_t, kPaceWindowFrames> matches_{};
   std::size_t matchCount_ = 0;
   // The person's limb directions in the last kMotionWindowFrames (a ring, matchCount_ frames).
