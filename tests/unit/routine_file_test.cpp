@@ -330,7 +330,8 @@ TEST(RoutineFile, RoundTripsSeveralTakes) {
 
 // A routine of one take is written as format 1, byte for byte as before several takes existed:
 // the files on every box, and the content hashes the session database keys them by, stay valid.
-// The shipped routines carry their tracker's floor (format 3) and read back byte for byte.
+// The shipped routines carry their tracker's floor, per frame too (format 4), and read back byte
+// for byte.
 TEST(RoutineFile, OneTakeFilesKeepFormatOne) {
   const std::string t = encodeAnyway(sampleRoutine());
   EXPECT_TRUE(t.starts_with("tandem-routine 1\n"));
@@ -347,9 +348,10 @@ TEST(RoutineFile, OneTakeFilesKeepFormatOne) {
     std::fclose(f);
     auto r = decodeRoutine(std::as_bytes(std::span(bytes.data(), bytes.size())), io::sha256Hex);
     ASSERT_TRUE(r) << id << ": " << r.error().message;
-    EXPECT_EQ(r->formatVersion, 3u);
+    EXPECT_EQ(r->formatVersion, 4u);
     EXPECT_EQ(r->takes(), 1u);
     EXPECT_TRUE(r->trackerFloor) << id;
+    EXPECT_EQ(r->trackerLiveFloor.size(), r->frames.size()) << id;
     EXPECT_EQ(text(encodeRoutine(*r, io::sha256Hex)), bytes) << id;
   }
 }
