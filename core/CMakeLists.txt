@@ -38,6 +38,7 @@ add_library(tandem_core
   src/tracking/model_fit.cpp
   src/tracking/sdk_joints.cpp
   src/tracking/sdk_elbows.cpp
+  src/tracking/bent_legs.cpp
   src/tracking/joint_smoother.cpp
   src/tracking/segmentation.cpp
   src/tracking/visibility.cpp

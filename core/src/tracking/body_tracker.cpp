@@ -9,6 +9,7 @@
 #include <cstdint>
 
 #include "body_tracker_parts.hpp"
+#include "core/tracking/bent_legs.hpp"
 #include "core/tracking/sdk_elbows.hpp"
 #include "core/tracking/torso_volume.hpp"
 
@@ -182,7 +183,10 @@ void BodyTracker::decideStates() noexcept {
       config_.joints == JointDefinition::KinectSdk
           ? sdkJoints(pose.joint, model, pose.left, pose.up, pose.fwd)
           : pose.joint;
-  if (config_.joints == JointDefinition::KinectSdk) placeElbowsAsTheSdk(reported);
+  if (config_.joints == JointDefinition::KinectSdk) {
+    placeElbowsAsTheSdk(reported);
+    placeBentLegsOnTheDepth(reported);
+  }
   // The wrists and hands held away from the body, on the depth (hand_finder.hpp); the elbows stay
   // where the fitted arm puts them. Not an arm cut by the view's edge: its points end there, not
   // at the fingertips.
@@ -210,6 +214,21 @@ void BodyTracker::decideStates() noexcept {
     out_.position[j] =
         Vec3(-reported[j].x(), -reported[j].y(), reported[j].z());  // camera -> skeleton space
   }
+}
+
+// A bent leg's knee and ankle as the SDK's, from the depth (bent_legs.hpp), where the person's
+// lowest point is their soles: the image's bottom edge does not cut them off.
+void BodyTracker::placeBentLegsOnTheDepth(std::array<Vec3, kJointCount>& reported) const noexcept {
+  const int gw = seg_.gridWidth(), gh = seg_.gridHeight();
+  for (const std::int32_t c : seg_.personCells())
+    if (c / gw >= gh - 2) return;
+  const Vec3 up = seg_.up();
+  float soles = 1e9f;
+  for (const Vec3& p : fit_.points()) soles = std::min(soles, up.dot(p));
+  if (soles > 1e8f) return;
+  const Vec3 forward = orthogonalised(fit_.pose().fwd, up);
+  placeBentLegs(fit_.points(), fit_.parts(), {up.cross(forward), up, forward}, soles, fit_.model(),
+                reported);
 }
 
 std::array<bool, kJointCount> BodyTracker::cutByTheView(int margin) const noexcept {

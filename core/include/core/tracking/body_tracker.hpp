@@ -110,6 +110,7 @@ class BodyTracker {
   bool bodyBeyondThePerson() const noexcept;
   void decideStates() noexcept;
   std::array<bool, kJointCount> cutByTheView(int margin) const noexcept;
+  void placeBentLegsOnTheDepth(std::array<Vec3, kJointCount>& reported) const noexcept;
 
   TrackerConfig config_;
   Segmenter seg_;
