@@ -11,6 +11,7 @@
 
 #include <cmath>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -482,6 +483,18 @@ TEST(Repetitions, ASwingMuchFasterThanTheExpertsRepetitionIsNotOne) {
   EXPECT_EQ(counted->count, 2u);
 }
 
+// Two whole correct cycles of a person other than the expert, and their truth.
+struct TakeAndTruth {
+  Take take;
+  RepetitionTruth truth;
+};
+TakeAndTruth twoCorrectRepetitions(Exercise e) {
+  const Performance user(exerciseClip(e, false), PersonVariation::fromSeed(4));
+  Take take = whole(user, 2);
+  RepetitionTruth truth = repetitionTruth(user, take.times);
+  return {std::move(take), std::move(truth)};
+}
+
 // A horse stance of two repetitions whose legs flick to the sunk pose for a third of a second
 // before the first, as the body tracker's from depth went out and back with a foot lifted to
 // step aside (the narrow mistaken stance counted 7 for 4): an excursion back that soon, under
@@ -489,9 +502,7 @@ TEST(Repetitions, ASwingMuchFasterThanTheExpertsRepetitionIsNotOne) {
 TEST(Repetitions, AMomentAwayIsNotARepetition) {
   const RepetitionModel model = expertOf(Exercise::HorseStance);
   ASSERT_GT(model.excursionFrames, 0u);
-  const Performance user(exerciseClip(Exercise::HorseStance, false), PersonVariation::fromSeed(4));
-  Take take = whole(user, 2);
-  const RepetitionTruth truth = repetitionTruth(user, take.times);
+  auto [take, truth] = twoCorrectRepetitions(Exercise::HorseStance);
   ASSERT_EQ(truth.repetitions.size(), 2u);
   const std::size_t flick = 10;  // frames: a third of a second
   ASSERT_LT(double(flick), kBriefExcursionShare * double(model.excursionFrames));
@@ -519,9 +530,7 @@ TEST(Repetitions, AMomentAwayIsNotARepetition) {
 TEST(Repetitions, ASideAsFarAlongBothIsTheOneExpectedNext) {
   const RepetitionModel model = expertOf(Exercise::HorseMane);
   ASSERT_EQ(model.phases, 2u);
-  const Performance user(exerciseClip(Exercise::HorseMane, false), PersonVariation::fromSeed(4));
-  Take take = whole(user, 2);
-  const RepetitionTruth truth = repetitionTruth(user, take.times);
+  auto [take, truth] = twoCorrectRepetitions(Exercise::HorseMane);
   ASSERT_EQ(truth.repetitions.size(), 2u);
   const std::vector<Skeleton> seen = take.frames;
   for (const RepetitionRange& r : truth.repetitions) {
