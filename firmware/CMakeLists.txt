@@ -27,6 +27,7 @@ add_library(tandem_firmware
   src/eval/reps_eval.cpp
   src/eval/rank_stats.cpp
   src/eval/real_sets.cpp
+  src/eval/movement_quality.cpp
   src/eval/real_grading.cpp
 
   src/io/png_read.cpp

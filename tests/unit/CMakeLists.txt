@@ -48,9 +48,10 @@ tandem_test(test_tracking unit
           tracking_hand_track_test.cpp tracking_bent_legs_test.cpp
   LIBS tandem::virtual tandem_alloc_counter)
 
-# The grading evaluation's arithmetic (AUC, Spearman) and the real sets' layout, on made-up data.
+# The grading evaluation's arithmetic (AUC, Spearman), the real sets' layout and the movement
+# quality (SPARC, LDLJ, speed peaks), on made-up data.
 tandem_test(test_grading_eval_stats unit
-  SOURCES grading_eval_stats_test.cpp
+  SOURCES grading_eval_stats_test.cpp grading_eval_quality_test.cpp
   LIBS tandem_firmware)
 target_include_directories(test_grading_eval_stats PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src)
 

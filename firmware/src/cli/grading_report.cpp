@@ -160,6 +160,11 @@ void printRealJson(const std::vector<eval::ExerciseFigures>& figures,
       j.key("paper").value(double(t.paperCost)).key("product").value(double(t.productCost));
       j.key("score").value(static_cast<long long>(t.score));
       j.key("still_score").value(static_cast<long long>(t.stillScore));
+      j.key("quality").beginObject();
+      j.key("sparc").value(double(t.quality.sparc)).key("ldlj").value(double(t.quality.ldlj));
+      j.key("peaks").value(double(t.quality.peaks));
+      j.key("still_jitter").value(double(t.quality.stillJitter));
+      j.endObject();
       j.key("product_joints").beginObject();
       for (std::size_t i = 1; i < kJointCount; ++i)
         j.key(jointName(i)).value(double(t.productJoints[i]));

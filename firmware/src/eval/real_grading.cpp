@@ -128,6 +128,7 @@ Result<std::vector<GradedGroup>> gradeRealGroups(const std::vector<RealGroup>& g
       if (!user) return std::unexpected(user.error());
       GradedTake r;
       r.take = &t;
+      r.quality = qualityAgainstExpert(experts.front(), *user);
       for (GradingMethod m : {GradingMethod::Paper, GradingMethod::Product}) {
         GradingOptions o;
         o.window = window;

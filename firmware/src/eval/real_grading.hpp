@@ -15,6 +15,8 @@
 //    tracker against a routine recorded through it (session_score.hpp: the recordings and the
 //    takes come from one sensor's tracker), above the takes' floor (takeFloor()) with the
 //    routine's yardstick.
+//  - per take, its movement's quality against the expert's first take (movement_quality.hpp:
+//    smoothness, hesitations, a still joint's jitter), for measurement: no cost uses it.
 // Only the subjects the split keeps are graded; the expert recordings are kept in any case. A
 // routine of several takes grades each recording against all of them: the session cost the mean
 // over the takes, the limb scores the nearest take's (gradeAgainstTakes).
@@ -23,6 +25,7 @@
 #include <vector>
 
 #include "core/grading.hpp"
+#include "eval/movement_quality.hpp"
 #include "eval/real_sets.hpp"
 
 namespace tandem::eval {
@@ -34,6 +37,7 @@ struct GradedTake {
   JointCosts paperRanking{}, productRanking{};  // each method's session cost per joint
   int score = 0, stillScore = 0;  // the product's 0-100: the routine's yardstick, C_still alone
   int floorScore = 0;             // the routine's yardstick, above the takes' floor
+  MovementQuality quality;        // against the expert's first take
 };
 
 // The scores of the correct and mistaken takes of some groups (labelled sets).
