@@ -174,23 +174,12 @@ TEST(SessionReps, ASchemaTwoDatabaseKeepsItsRangesAndGainsThoseOfEachRepetition)
 
 TEST(SessionReps, TheDecoderRefusesNonsense) {
   const SessionRecord good = test::sessionNumber(5);
-  const auto joints = encodeFloats(good.jointCosts);
-  const auto limbs = encodeFloats(good.limbScores);
   const SessionReps reps = curlReps(1, 100);
   const auto reached = encodeFloats(reps.reached);
   const auto target = encodeFloats(reps.rangeTarget);
   const auto perRepetition = encodeFloats(reps.perRepetition[0]);
-  SessionRow row;
-  row.id = 7;
-  row.profileId = 1;
-  row.routineId = good.routine();
-  row.routineHash = good.hash();
-  row.startUnixMs = good.startUnixMs;
-  row.feedback = 1;
-  row.durationS = 30;
-  row.sessionCost = 2;
-  row.jointCosts = joints;
-  row.limbScores = limbs;
+  test::SessionRowBlobs blobs;
+  SessionRow row = test::schemaOneRow(good, blobs);
   row.reps = 1;
   row.repsTarget = 2;
   row.romReached = reached;

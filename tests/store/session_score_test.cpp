@@ -93,19 +93,8 @@ TEST(StoredScore, TheReportGivesTheStoredScoreAndMapsTheCostOnlyWhereNoneWasKept
 
 TEST(StoredScore, TheDecoderRefusesAScoreOutsideZeroToHundred) {
   const SessionRecord good = test::sessionNumber(5);
-  const auto joints = encodeFloats(good.jointCosts);
-  const auto limbs = encodeFloats(good.limbScores);
-  SessionRow row;
-  row.id = 7;
-  row.profileId = 1;
-  row.routineId = good.routine();
-  row.routineHash = good.hash();
-  row.startUnixMs = good.startUnixMs;
-  row.feedback = 1;
-  row.durationS = 30;
-  row.sessionCost = 2;
-  row.jointCosts = joints;
-  row.limbScores = limbs;
+  test::SessionRowBlobs blobs;
+  SessionRow row = test::schemaOneRow(good, blobs);
   row.score = 100;
   ASSERT_TRUE(decodeSessionRow(row));
   EXPECT_EQ(decodeSessionRow(row)->score, 100);

@@ -50,6 +50,23 @@ store::SessionRecord sessionNumber(std::uint64_t k, std::int64_t profileId,
   return s;
 }
 
+store::SessionRow schemaOneRow(const store::SessionRecord& record, SessionRowBlobs& blobs) {
+  blobs.jointCosts = store::encodeFloats(record.jointCosts);
+  blobs.limbScores = store::encodeFloats(record.limbScores);
+  store::SessionRow row;
+  row.id = 7;
+  row.profileId = 1;
+  row.routineId = record.routine();
+  row.routineHash = record.hash();
+  row.startUnixMs = record.startUnixMs;
+  row.feedback = 1;
+  row.durationS = 30;
+  row.sessionCost = 2;
+  row.jointCosts = blobs.jointCosts;
+  row.limbScores = blobs.limbScores;
+  return row;
+}
+
 Result<void> storeSessions(const std::filesystem::path& state, std::uint64_t count,
                            std::int64_t profileId) {
   auto db = store::SessionDb::open(store::sessionDbPath(state.string()));

@@ -2,13 +2,16 @@
 // Shared fixtures of the store tier: a test's files (test_files.hpp), routines made from a
 // synthetic performer, sessions with deterministic contents.
 
+#include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "core/result.hpp"
 #include "core/routine.hpp"
 #include "store/session_record.hpp"
+#include "store/session_row.hpp"
 #include "test_files.hpp"
 
 namespace tandem::test {
@@ -19,6 +22,13 @@ std::string routineFile(const Routine& r);  // its encoded bytes
 // Session k's contents, a function of k only (so that a checker can recompute it).
 store::SessionRecord sessionNumber(std::uint64_t k, std::int64_t profileId = 1,
                                    const std::string& routine = "arm-raise");
+// A session's schema 1 columns as the decoder reads them back (row id 7, 30 s, cost 2, feedback
+// given; the later schemas' columns NULL): the blobs the row points into live in `blobs`, which
+// must outlive the row and its copies.
+struct SessionRowBlobs {
+  std::vector<std::byte> jointCosts, limbScores;
+};
+store::SessionRow schemaOneRow(const store::SessionRecord& record, SessionRowBlobs& blobs);
 // Sessions 0 .. count-1 (sessionNumber) of profileId, stored in the state folder's database.
 Result<void> storeSessions(const std::filesystem::path& state, std::uint64_t count,
                            std::int64_t profileId);
