@@ -23,12 +23,14 @@ void OwnMotion::configure(std::size_t maxFrames) {
   scratch_.assign(std::max(kOwnMaxPeriodFrames + 1, maxFrames), 0.0f);
   reach_.assign(maxFrames / kOwnMinPeriodFrames + 1, 0.0f);
   sorted_.assign(reach_.size(), 0.0f);
+  starts_.assign(reach_.size(), 0);
   reset();
 }
 
 void OwnMotion::reset() noexcept {
   poses_.clear();
   overflow_ = false;
+  wholes_ = 0;
 }
 
 void OwnMotion::push(const JointDirections& pose) noexcept {
@@ -92,6 +94,7 @@ OwnRepeats OwnMotion::repeats(bool underWay, std::size_t shortestPeriod) noexcep
   shortestPeriod = std::max(shortestPeriod, kOwnMinPeriodFrames);
   const std::size_t n = poses_.size();
   OwnRepeats out;
+  wholes_ = 0;
   if (overflow_ || n < 2 * kOwnMinPeriodFrames) return out;
   float furthest = 0;
   for (const JointDirections& p : poses_)
@@ -156,6 +159,7 @@ OwnRepeats OwnMotion::repeats(bool underWay, std::size_t shortestPeriod) noexcep
     const std::size_t end = std::min(n, from + k + period);
     for (std::size_t t = from + k; t < end; ++t)
       most = std::max(most, squaredDifference(poses_[t], poses_[from]));
+    starts_[matches] = from + k;
     reach_[matches++] = std::sqrt(most);
   }
   // A match short of kOwnHalfShare of the median match's reach is a half repetition: the same
@@ -167,8 +171,9 @@ OwnRepeats OwnMotion::repeats(bool underWay, std::size_t shortestPeriod) noexcep
     if (reach_[k] < kOwnHalfShare * typical)
       ++halves;
     else
-      ++out.count;
+      starts_[out.count++] = starts_[k];  // k >= out.count: the whole ones move to the front
   }
+  wholes_ = out.count;
   out.spanned -= std::min(out.spanned, halves);
   return out;
 }

@@ -342,6 +342,8 @@ void RepetitionCounter::configure(const RepetitionModel& model, std::size_t maxR
   recorded_.reserve(maxRecorded);
   ownFrames_ = ownFrames;
   own_.configure(ownFrames);
+  angles_.clear();
+  angles_.reserve(ownFrames);
   reset();
 }
 
@@ -367,6 +369,7 @@ void RepetitionCounter::reset() noexcept {
   rangeSum_.fill(0);
   rangedCount_ = 0;
   own_.reset();
+  angles_.clear();
   ownRepeats_ = {};
   expertAtEnd_ = 0;
 }
@@ -381,6 +384,7 @@ void RepetitionCounter::push(const Skeleton& s) noexcept {
     if (counted(i)) ownPose_[i] = f[i];
   if (ownFrames_ > 0) own_.push(ownPose_);
   smoothed_ = smoother_.push(motionAngles(s));
+  if (angles_.size() < angles_.capacity()) angles_.push_back(smoothed_);
   const MotionAngles& smoothed = smoothed_;
   extent_.add(smoothed);
   const std::size_t t = frame_++;
@@ -551,6 +555,7 @@ bool RepetitionCounter::finish(bool countUnderWay) noexcept {
   if (ownFrames_ > 0) {
     ownRepeats_ = own_.repeats(false, model_->shortestOwnPeriod());
     count_ = reconciledCount(*model_, count_, ownRepeats_);
+    if (count_ != expertAtEnd_) rangeOwnRepetitions();
   }
   count_ = std::max(count_, sure_);
   return closed;
@@ -598,6 +603,29 @@ bool RepetitionCounter::excursionDone(std::size_t phase, bool mirror) noexcept {
   if (recorded_.size() < recorded_.capacity()) recorded_.push_back({repFirst_, frame_ - 1, r});
   repFirst_ = frame_;
   return true;
+}
+
+void RepetitionCounter::rangeOwnRepetitions() noexcept {
+  // The count is the person's own: the ranges are those of their own whole repetitions, each
+  // over one period from where it matched (a full cycle holds the repetition's extremes whatever
+  // its phase), not of the excursions the expert's count closed (a marcher's low lifts that never
+  // come back between the legs close one excursion, whose range is not a repetition's).
+  const auto starts = own_.wholeStarts();
+  if (starts.empty() || ownRepeats_.period == 0) return;
+  recorded_.clear();
+  rangeSum_.fill(0);
+  rangedCount_ = 0;
+  for (const std::size_t first : starts) {
+    const std::size_t end = std::min(
+        angles_.size(), first + static_cast<std::size_t>(kOwnRangePeriods * float(ownRepeats_.period)));
+    if (first >= end) continue;
+    AngleExtent extent;
+    for (std::size_t t = first; t < end; ++t) extent.add(angles_[t]);
+    const MotionAngles r = extent.ranges();
+    for (std::size_t a = 0; a < kMotionAngleCount; ++a) rangeSum_[a] += r[a];
+    ++rangedCount_;
+    if (recorded_.size() < recorded_.capacity()) recorded_.push_back({first, end - 1, r});
+  }
 }
 
 std::size_t RepetitionCounter::typicalExcursionFrames() const noexcept {

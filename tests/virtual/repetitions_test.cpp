@@ -542,7 +542,62 @@ TEST(Repetitions, ASideAsFarAlongBothIsTheOneExpectedNext) {
   auto counted = countRepetitions(model, take.frames);
   ASSERT_TRUE(counted.has_value());
   EXPECT_EQ(counted->expertCount, 2u);
-  EXPECT_EQ(counted->repetitions.size(), 2u);  // each with its range
+  // The person's own motion, whose sides are made this alike, repeats every side: it counts 4
+  // and is taken (reconciledCount(); doc/tuning.md "Repetitions"), each with its range.
+  EXPECT_EQ(counted->repetitions.size(), counted->count);
+}
+
+// A marcher who never brings both feet down: from a second standing, the left knee rises, and
+// from its top on the legs take turns without a pause, each thigh lowering while the other
+// rises, so that both are half lifted as they pass (as the body tracker's legs from depth held
+// a low lift between the legs), four times each, then the right comes down. The excursion the
+// expert's count opens never closes; the person's own motion repeats, and each of its
+// repetitions is ranged over a whole cycle: the full lift of either hip, not the one excursion's
+// range (before, the four repetitions had no range).
+TEST(Repetitions, ACountThePersonsOwnMotionMadeHasTheRangeOfEachRepetition) {
+  const RepetitionModel model = expertOf(Exercise::Marching);
+  const Performance user(exerciseClip(Exercise::Marching, false), PersonVariation::fromSeed(4));
+  const PoseParams start = user.poseAt(0);
+  const double cycle = 3.0, still = 1.0, rise = 0.5;  // seconds
+  const int cycles = 4;
+  const auto lifted = [&](double w) {  // a leg lifted by the share w of a full march's lift
+    LegPose leg = start.legL;
+    leg.fwd = float(0.41 * w);
+    leg.lift = float(0.43 * w);
+    return leg;
+  };
+  const auto eased = [&](double tau) {  // 0 to 1 over `rise`, a half cosine
+    return tau <= 0 ? 0.0 : tau >= rise ? 1.0 : 0.5 * (1 - std::cos(std::numbers::pi * tau / rise));
+  };
+  // The left at its top after `rise`, then the turns: the right's tops a half cycle after the
+  // left's; the last the right's, the fourth of each.
+  const double turnsEnd = still + rise + (cycles - 0.5) * cycle;
+  const Take take = record(user, turnsEnd + rise + still, [&](double s) {
+    PoseParams p = start;
+    const double x = s - still - rise;  // into the turns
+    const double wave = 0.5 * (1 - std::cos(2 * std::numbers::pi * x / cycle));
+    double left = x < 0 ? eased(s - still) : 1 - wave, right = x < 0 ? 0.0 : wave;
+    if (s >= turnsEnd) {  // the right, at its top, comes down
+      left = 0;
+      right = 1 - eased(s - turnsEnd);
+    }
+    p.legL = lifted(left);
+    p.legR = lifted(right);
+    return p;
+  });
+  auto counted = countRepetitions(model, take.frames);
+  ASSERT_TRUE(counted.has_value());
+  EXPECT_LT(counted->expertCount, counted->count) << "the expert's count is not the one taken";
+  ASSERT_EQ(counted->count, std::size_t(cycles));
+  // The full lift of each hip, from the frames themselves.
+  AngleExtent whole;
+  for (const Skeleton& f : take.frames) whole.add(motionAngles(f));
+  const MotionAngles full = whole.ranges();
+  ASSERT_EQ(counted->repetitions.size(), counted->count);
+  for (const RepetitionRange& r : counted->repetitions)
+    for (MotionAngle a : {MotionAngle::HipFlexionLeft, MotionAngle::HipFlexionRight})
+      EXPECT_NEAR(r.range[std::size_t(a)], full[std::size_t(a)], 3.0)
+          << motionAngleName(std::size_t(a)) << " of the repetition from frame " << r.first;
 }
 
 TEST(Repetitions, CountingAllocatesNothingPerFrame) {

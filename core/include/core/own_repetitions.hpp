@@ -78,6 +78,12 @@ class OwnMotion {
   // shortestPeriod: no period is shorter (frames; at least kOwnMinPeriodFrames).
   OwnRepeats repeats(bool underWay = false,
                      std::size_t shortestPeriod = kOwnMinPeriodFrames) noexcept;
+  // The frames where the whole repetitions the last repeats() matched begin (OwnRepeats::count
+  // of them), each one period long (cut short by the recording's end): where their ranges of
+  // motion are read.
+  std::span<const std::size_t> wholeStarts() const noexcept {
+    return std::span(starts_).first(wholes_);
+  }
 
  private:
   float variance() const noexcept;
@@ -89,6 +95,8 @@ class OwnMotion {
   std::vector<JointDirections> poses_;  // capacity from configure()
   std::vector<float> scratch_;           // per lag or frame, sized by configure()
   std::vector<float> reach_, sorted_;    // per match, sized by configure()
+  std::vector<std::size_t> starts_;      // per match, sized by configure()
+  std::size_t wholes_ = 0;               // of starts_, the whole repetitions' (first wholes_)
   bool overflow_ = false;
 };
 

@@ -94,6 +94,10 @@ inline constexpr float kBriefExcursionShare = 0.2f;
 // order of the expert's phases decides where the axes cannot (doc/tuning.md "Repetitions"; chosen
 // on virtual people 2-3 from depth, UI-PRMD and the skeletons unchanged from 0 to 0.5).
 inline constexpr float kPhaseTieShare = 0.3f;
+// A repetition the person's own motion counted is ranged over this many of its periods from
+// where it matched: a whole period holds each extreme of a periodic motion whatever its phase,
+// and the rest guards against a period found a little short of the person's cycle.
+inline constexpr float kOwnRangePeriods = 1.25f;
 // The distance and progress signals are each the running median of this many frames (a sixth
 // of a second): a single mistracked frame is neither a peak nor a return.
 inline constexpr std::size_t kSignalMedianFrames = 5;
@@ -193,8 +197,10 @@ class RepetitionCounter {
   // (on its way back to the start pose when the recording stops) counts.
   // countUnderWay: any excursion under way counts (the expert's recording, whole by definition).
   // Then, where the person's own motion repeats more often than the expert's excursions were
-  // counted (own_repetitions.hpp), the count is their own (those repetitions have no range):
-  // reconciledCount(), and never below what settle() made sure of. True when it closed one.
+  // counted (own_repetitions.hpp), the count is their own: reconciledCount(), and never below
+  // what settle() made sure of; the repetitions and their ranges are then the person's own
+  // whole ones (OwnMotion::wholeStarts(), a period each), not the few excursions the expert's
+  // count closed. True when it closed one.
   bool finish(bool countUnderWay = false) noexcept;
   // A count made sure while the session runs (a live tally, reconciledCount() on the frames so
   // far): count() is never below it from now on, nor is the count finish() gives.
@@ -230,6 +236,7 @@ class RepetitionCounter {
   bool closeAtEnd(bool countUnderWay) noexcept;  // true when it closes one
   bool closeUnderWayAtStart() noexcept;  // true when it closes one
   bool excursionDone(std::size_t phase, bool mirror) noexcept;  // true when it completes a repetition
+  void rangeOwnRepetitions() noexcept;  // the ranges of the person's own whole repetitions
 
   const RepetitionModel* model_ = nullptr;
   std::vector<RepetitionRange> recorded_;  // capacity from configure()
@@ -266,6 +273,7 @@ class RepetitionCounter {
   MotionAngles rangeSum_{};
   std::size_t ownFrames_ = 0, rangedCount_ = 0;  // rangedCount_: the repetitions with a range
   OwnMotion own_;
+  std::vector<MotionAngles> angles_;  // per frame, as smoothed_; capacity ownFrames
   OwnRepeats ownRepeats_{};
   std::size_t expertAtEnd_ = 0;
 };

@@ -47,7 +47,7 @@ bool printVirtualReps(const std::vector<eval::VirtualRepGroup>& groups, float to
         std::printf("  calibration refused in %zu performance(s): the true placement used\n",
                     g.uncalibrated);
       // The expert's excursions alone, and how many of the counted repetitions have a range
-      // (those the person's own motion added have none: repetitions.hpp).
+      // (where the count is the person's own, their own whole repetitions: repetitions.hpp).
       for (const auto& c : g.checks)
         std::printf("  %-9s %-32s truth %zu counted %zu (expert's %zu, ranged %zu)%s\n",
                     c.mistaken ? "mistaken" : "correct", c.who.c_str(), c.truth, c.counted,
@@ -80,7 +80,14 @@ bool printVirtualReps(const std::vector<eval::VirtualRepGroup>& groups, float to
     for (const auto& c : g.checks) {
       j.beginObject().key("who").value(c.who).key("mistaken").value(c.mistaken ? 1 : 0);
       j.key("truth").value(c.truth).key("counted").value(c.counted);
-      j.key("expert_count").value(c.expertCount).key("ranged").value(c.ranged).endObject();
+      j.key("expert_count").value(c.expertCount).key("ranged").value(c.ranged);
+      if (!std::isnan(c.meanError[0])) {  // compared: each worked angle's largest error
+        j.key("largest_error").beginObject();
+        for (std::size_t a = 0; a < kMotionAngleCount; ++a)
+          if (g.worked[a]) j.key(motionAngleName(a)).value(double(c.worstError[a]), 2);
+        j.endObject();
+      }
+      j.endObject();
     }
     j.endArray().endObject();
   }

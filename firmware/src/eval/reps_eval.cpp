@@ -213,8 +213,9 @@ Result<std::vector<VirtualRepGroup>> evaluateVirtualRepetitions(std::size_t peop
         c.ranged = counted->repetitions.size();
         c.worstError.fill(std::nanf(""));
         c.meanError.fill(std::nanf(""));
-        // A repetition the person's own motion counted has no range (repetitions.hpp): only a
-        // count whose every repetition has one is compared, repetition by repetition.
+        // Only a count whose every repetition has a range is compared, repetition by
+        // repetition (a count the person's own motion made has a range for each whole
+        // repetition it matched, not for those it spanned: repetitions.hpp).
         if (c.truth == c.counted && c.truth > 0 && counted->repetitions.size() == c.truth) {
           for (std::size_t a = 0; a < kMotionAngleCount; ++a) {
             float worst = 0, sum = 0;
