@@ -39,6 +39,7 @@ add_library(tandem_core
   src/tracking/sdk_joints.cpp
   src/tracking/sdk_elbows.cpp
   src/tracking/bent_legs.cpp
+  src/tracking/folded_leg.cpp
   src/tracking/joint_smoother.cpp
   src/tracking/segmentation.cpp
   src/tracking/visibility.cpp

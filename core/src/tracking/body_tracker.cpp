@@ -10,6 +10,7 @@
 
 #include "body_tracker_parts.hpp"
 #include "core/tracking/bent_legs.hpp"
+#include "core/tracking/folded_leg.hpp"
 #include "core/tracking/sdk_elbows.hpp"
 #include "core/tracking/torso_volume.hpp"
 
@@ -231,6 +232,27 @@ void BodyTracker::placeBentLegsOnTheDepth(std::array<Vec3, kJointCount>& reporte
                 reported);
 }
 
+// A leg folded up over its hip (folded_leg.hpp): true where the person is to be placed afresh;
+// while the other knee is raised towards the sensor, the folded leg is hung from its hip and the
+// limbs fitted again instead.
+bool BodyTracker::foldedLegLosesTheFit() noexcept {
+  const Vec3 up = seg_.up();
+  const std::array<bool, 2> folded = legsFoldedUp(fit_.pose().joint, up, config_.foldedLegM);
+  if (!folded[0] && !folded[1]) return false;
+  if (folded[0] && folded[1]) return true;
+  float soles = 1e9f;
+  for (const Vec3& p : fit_.points()) soles = std::min(soles, up.dot(p));
+  const Vec3 forward = orthogonalised(fit_.pose().fwd, up);
+  const std::size_t leg = folded[0] ? 0 : 1;
+  if (!kneeRaisedStanding(fit_.pose().joint, {up.cross(forward), up, forward}, soles, fit_.model(),
+                          1 - leg))
+    return true;
+  hangLeg(fit_.pose(), fit_.model(), leg);
+  fit_.assign();
+  fit_.fitLimbs();
+  return false;
+}
+
 std::array<bool, kJointCount> BodyTracker::cutByTheView(int margin) const noexcept {
   const BodyPose& pose = fit_.pose();
   // The limb parts that person cells on the grid's edge belong to (nearest part, the torso and
@@ -405,6 +427,8 @@ const Skeleton& BodyTracker::track(const DepthFrameView& frame,
     fit_.fitHead();
     fit_.fitLimbs();
   }
+  // A leg folded up over its hip does not come back by fitting (folded_leg.hpp).
+  if (!lost && foldedLegLosesTheFit()) lost = true;
   fit_.assign();
   diag_.fitResidualM = fit_.residualM();
   diag_.unexplainedFraction = fit_.unexplainedFraction();

@@ -68,6 +68,7 @@ struct TrackerConfig {
   int partialHoldFrames = 5;     // a partial region holds the last pose at most this many frames
   float beyondPersonM = 0.15f;   // the body drawn this far above or below the person's points ...
   int outsideFrames = 2;         // ... in this many frames in a row: the fit is lost
+  float foldedLegM = 0.15f;      // an ankle this far over its hip: folded (folded_leg.hpp)
   float statureGrowthM = 0.08f;  // an unmeasured person's stature this far off the typical one
   float statureSteadyM = 0.04f;  // ... measured within this of the frame before ...
   int statureSteadyFrames = 5;   // ... in this many frames in a row: the person is measured
@@ -111,6 +112,7 @@ class BodyTracker {
   void decideStates() noexcept;
   std::array<bool, kJointCount> cutByTheView(int margin) const noexcept;
   void placeBentLegsOnTheDepth(std::array<Vec3, kJointCount>& reported) const noexcept;
+  bool foldedLegLosesTheFit() noexcept;
 
   TrackerConfig config_;
   Segmenter seg_;
