@@ -7,8 +7,8 @@
 // hip, and the fit does not bring such a leg back down: the person is placed afresh.
 // Not while the other knee is raised towards the sensor, the person standing on the folded leg
 // (marching, a knee lifted level): there the fitted standing leg can fold up across the raised
-// thigh too, and a fresh placement (the turn from two shins, the legs hanging) would hang the
-// raised leg and turn the torso with it; the folded leg alone is hung from its hip, the rest of
+// thigh too, and a fresh placement (the turn from two shins, the legs hanging) hangs the raised
+// leg (50-62 cm off in the RaisedKnee test); the folded leg alone is hung from its hip, the rest of
 // the fit kept.
 
 #include <array>
@@ -22,7 +22,7 @@
 namespace tandem::tracking {
 
 // A raised thigh's knee lies this share of the thigh's length ahead of its hip, or more (the knee
-// lifted 30 degrees or more from hanging; standing, the model's knee lies under its hip)...
+// lifted 30 degrees or more from hanging; standing, the model's knee lies under its hip).
 inline constexpr float kRaisedKneeAhead = 0.5f;
 
 // Per leg (0 left, 1 right) of `joint` (the model's joints): whether its ankle lies more than
