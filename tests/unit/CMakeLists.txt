@@ -45,7 +45,7 @@ tandem_test(test_tracking unit
           tracking_smoother_test.cpp tracking_sdk_joints_test.cpp tracking_arm_recovery_test.cpp
           tracking_neck_test.cpp tracking_sdk_elbows_test.cpp tracking_hand_finder_test.cpp
           tracking_torso_volume_test.cpp tracking_raised_knee_test.cpp tracking_front_hand_test.cpp
-          tracking_hand_track_test.cpp tracking_bent_legs_test.cpp
+          tracking_hand_track_test.cpp tracking_bent_legs_test.cpp tracking_seated_test.cpp
   LIBS tandem::virtual tandem_alloc_counter)
 
 # The grading evaluation's arithmetic (AUC, Spearman) and the real sets' layout, on made-up data.

@@ -23,6 +23,10 @@ namespace {
 constexpr float kFoldedBackCos = -0.819f;  // cos 145 degrees
 // A hand found in front of the torso this far from the model's hand: the arm is searched for.
 constexpr float kReachMovedM = 0.15f;
+// The shins' split is the person's left-right line only where it runs across the view ray by more
+// than this cosine (cos 37 degrees): chosen on UTD-MHAD subjects 1-2, 0.7 and 0.8 alike
+// (doc/tuning.md). A person turned 40 degrees from the sensor (the virtual people) splits at 0.64.
+constexpr float kMostSplitAlongRay = 0.8f;
 
 // The resting arm in the torso's frame (left, up, forward): straight down, 10 degrees away from
 // the body.
@@ -117,7 +121,14 @@ bool LimbSearch::placePerson(ModelFit& fit, const Segmenter& seg, float top) noe
           ++nb;
         }
       }
-      if (na >= 8 && nb >= 8) {
+      // Not where the split runs along the view ray (within 37 degrees): that is no two shins side
+      // by side but a seated person's feet pointing at the sensor, near and far (the stature below
+      // a seated person's head reaches under the floor, and the band takes the feet), and the
+      // person came out turned 50-60 degrees one way or the other at each fresh placement
+      // (UTD-MHAD sit to stand, the torso's first-second noise; doc/tuning.md). Facing the sensor
+      // is kept then.
+      const Vec3 ray = orthogonalised(c, up);
+      if (na >= 8 && nb >= 8 && std::fabs(e.dot(ray)) < kMostSplitAlongRay) {
         Vec3 lr = a / static_cast<float>(na) - b / static_cast<float>(nb);
         lr -= up * up.dot(lr);
         if (lr.norm() > 0.08f) {
