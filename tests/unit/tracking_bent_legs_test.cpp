@@ -10,6 +10,7 @@
 
 #include "core/tracking/bent_legs.hpp"
 #include "core/tracking/sdk_joints.hpp"
+#include "tracking_hanging_legs.hpp"
 
 namespace tandem::tracking {
 namespace {
@@ -33,14 +34,7 @@ struct Person {
   // standing pose draws them.
   Person() {
     for (Vec3& p : joint) p = at(0, 0.3f, kHipZ);
-    for (const auto& [hip, x] :
-         {std::pair{Joint::HipLeft, 0.09f}, std::pair{Joint::HipRight, -0.09f}}) {
-      const std::size_t h = index(hip);
-      joint[h] = at(x, 0, kHipZ);
-      joint[h + 1] = at(x, -model.thigh, kHipZ);
-      joint[h + 2] = at(x, -model.thigh - model.shin, kHipZ);
-      joint[h + 3] = at(x, -model.thigh - model.shin, kHipZ - 0.08f);
-    }
+    test::hangBothLegs(joint, model, kHipZ, 0.08f);
   }
   void add(const Vec3& p, Part part = Part::ThighL) {
     points.push_back(p);

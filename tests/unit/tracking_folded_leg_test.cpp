@@ -9,6 +9,7 @@
 
 #include "core/tracking/body_tracker.hpp"
 #include "core/tracking/folded_leg.hpp"
+#include "tracking_hanging_legs.hpp"
 
 namespace tandem::tracking {
 namespace {
@@ -28,14 +29,7 @@ struct Legs {
   float soles = -(model.thigh + model.shin + 2.0f * model.footRadius);
   Legs() {
     for (Vec3& p : joint) p = at(0, 0.3f, kHipZ);
-    for (const auto& [hip, x] :
-         {std::pair{Joint::HipLeft, 0.09f}, std::pair{Joint::HipRight, -0.09f}}) {
-      const std::size_t h = index(hip);
-      joint[h] = at(x, 0, kHipZ);
-      joint[h + 1] = at(x, -model.thigh, kHipZ);
-      joint[h + 2] = at(x, -model.thigh - model.shin, kHipZ);
-      joint[h + 3] = at(x, -model.thigh - model.shin, kHipZ - model.foot);
-    }
+    test::hangBothLegs(joint, model, kHipZ, model.foot);
   }
   // The leg's thigh level towards the sensor, its shin hanging from the knee.
   void raise(std::size_t hip) {
