@@ -28,6 +28,20 @@ SmoothingOptions smoothingFor(const TrackerConfig& config) {
   return s;
 }
 
+// The fitted person's axes about `up` (forward: the torso's, square to up) and their lowest
+// point along it, the soles (1e9 where the fit holds no point): where the legs' rules stand.
+struct Footing {
+  BodyAxes axes;
+  float soles = 1e9f;
+};
+Footing footingOf(const ModelFit& fit, const Vec3& up) noexcept {
+  Footing f;
+  for (const Vec3& p : fit.points()) f.soles = std::min(f.soles, up.dot(p));
+  const Vec3 forward = orthogonalised(fit.pose().fwd, up);
+  f.axes = {up.cross(forward), up, forward};
+  return f;
+}
+
 }  // namespace
 
 BodyTracker::BodyTracker(const TrackerConfig& config)
@@ -223,13 +237,9 @@ void BodyTracker::placeBentLegsOnTheDepth(std::array<Vec3, kJointCount>& reporte
   const int gw = seg_.gridWidth(), gh = seg_.gridHeight();
   for (const std::int32_t c : seg_.personCells())
     if (c / gw >= gh - 2) return;
-  const Vec3 up = seg_.up();
-  float soles = 1e9f;
-  for (const Vec3& p : fit_.points()) soles = std::min(soles, up.dot(p));
-  if (soles > 1e8f) return;
-  const Vec3 forward = orthogonalised(fit_.pose().fwd, up);
-  placeBentLegs(fit_.points(), fit_.parts(), {up.cross(forward), up, forward}, soles, fit_.model(),
-                reported);
+  const Footing f = footingOf(fit_, seg_.up());
+  if (f.soles > 1e8f) return;
+  placeBentLegs(fit_.points(), fit_.parts(), f.axes, f.soles, fit_.model(), reported);
 }
 
 // A leg folded up over its hip (folded_leg.hpp): true where the person is to be placed afresh;
@@ -240,13 +250,9 @@ bool BodyTracker::foldedLegLosesTheFit() noexcept {
   const std::array<bool, 2> folded = legsFoldedUp(fit_.pose().joint, up, config_.foldedLegM);
   if (!folded[0] && !folded[1]) return false;
   if (folded[0] && folded[1]) return true;
-  float soles = 1e9f;
-  for (const Vec3& p : fit_.points()) soles = std::min(soles, up.dot(p));
-  const Vec3 forward = orthogonalised(fit_.pose().fwd, up);
+  const Footing f = footingOf(fit_, up);
   const std::size_t leg = folded[0] ? 0 : 1;
-  if (!kneeRaisedStanding(fit_.pose().joint, {up.cross(forward), up, forward}, soles, fit_.model(),
-                          1 - leg))
-    return true;
+  if (!kneeRaisedStanding(fit_.pose().joint, f.axes, f.soles, fit_.model(), 1 - leg)) return true;
   hangLeg(fit_.pose(), fit_.model(), leg);
   fit_.assign();
   fit_.fitLimbs();
