@@ -7,6 +7,8 @@
 #include <numbers>
 #include <vector>
 
+#include "core/base/statistics.hpp"
+
 namespace tandem::eval {
 namespace {
 
@@ -85,10 +87,9 @@ void fft(std::vector<std::complex<double>>& a) {
   }
 }
 
-double median(std::vector<double> v) {
-  if (v.empty()) return std::nan("");
-  std::ranges::sort(v);
-  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+// The median (core/base/statistics.hpp), NaN where there is nothing to take it of.
+double medianOrNan(std::vector<double> v) {
+  return v.empty() ? std::nan("") : median(v);
 }
 
 struct JointFigures {
@@ -134,9 +135,9 @@ JointFigures figuresOf(std::span<const Skeleton> frames, Joint joint) {
     }
     begin = end;
   }
-  f.sparc = median(sparcs);
-  f.ldlj = median(ldljs);
-  f.peaks = median(peaks);
+  f.sparc = medianOrNan(sparcs);
+  f.ldlj = medianOrNan(ldljs);
+  f.peaks = medianOrNan(peaks);
   return f;
 }
 
