@@ -607,17 +607,18 @@ bool RepetitionCounter::excursionDone(std::size_t phase, bool mirror) noexcept {
 
 void RepetitionCounter::rangeOwnRepetitions() noexcept {
   // The count is the person's own: the ranges are those of their own whole repetitions, each
-  // over one period from where it matched (a full cycle holds the repetition's extremes whatever
-  // its phase), not of the excursions the expert's count closed (a marcher's low lifts that never
-  // come back between the legs close one excursion, whose range is not a repetition's).
+  // over kOwnRangePeriods of the period from where it matched (a full cycle holds the
+  // repetition's extremes whatever its phase), not of the excursions the expert's count closed (a
+  // marcher's low lifts that never come back between the legs close one excursion, whose range is
+  // not a repetition's).
   const auto starts = own_.wholeStarts();
   if (starts.empty() || ownRepeats_.period == 0) return;
   recorded_.clear();
   rangeSum_.fill(0);
   rangedCount_ = 0;
+  const auto window = static_cast<std::size_t>(kOwnRangePeriods * float(ownRepeats_.period));
   for (const std::size_t first : starts) {
-    const std::size_t end = std::min(
-        angles_.size(), first + static_cast<std::size_t>(kOwnRangePeriods * float(ownRepeats_.period)));
+    const std::size_t end = std::min(angles_.size(), first + window);
     if (first >= end) continue;
     AngleExtent extent;
     for (std::size_t t = first; t < end; ++t) extent.add(angles_[t]);

@@ -199,8 +199,8 @@ class RepetitionCounter {
   // Then, where the person's own motion repeats more often than the expert's excursions were
   // counted (own_repetitions.hpp), the count is their own: reconciledCount(), and never below
   // what settle() made sure of; the repetitions and their ranges are then the person's own
-  // whole ones (OwnMotion::wholeStarts(), a period each), not the few excursions the expert's
-  // count closed. True when it closed one.
+  // whole ones (OwnMotion::wholeStarts(), kOwnRangePeriods each), not the few excursions the
+  // expert's count closed. True when it closed one.
   bool finish(bool countUnderWay = false) noexcept;
   // A count made sure while the session runs (a live tally, reconciledCount() on the frames so
   // far): count() is never below it from now on, nor is the count finish() gives.
