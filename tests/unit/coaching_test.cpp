@@ -489,6 +489,25 @@ TEST(Coach, TheWorstLimbAboveItsFloorIsToldNotTheWorstByTheWholeCost) {
               std::exp(-30 * std::sqrt(0.2f * 0.2f - 0.01f) / 2), 1e-3f);
 }
 
+TEST(Coach, TellsNoNewCorrectionPastTheRoutinesEnd) {
+  // A 200-frame routine: an error from frame 180 lasts its second only once the warping path has
+  // reached the routine's last frames, too late to act on.
+  Session late;
+  late.coach.setRoutine(late.steps, 200, {});
+  late.frames(180);
+  late.swingRightArm(0.1f);
+  late.frames(50);
+  EXPECT_TRUE(late.said.empty()) << late.said.front();
+  // The same error from frame 100 is told.
+  Session early;
+  early.coach.setRoutine(early.steps, 200, {});
+  early.frames(100);
+  early.swingRightArm(0.1f);
+  early.frames(35);
+  ASSERT_EQ(early.said.size(), 1u);
+  EXPECT_EQ(early.coach.current().text(), "Keep your right upper arm at your side");
+}
+
 TEST(Coach, GivesAtMostOneNewCueEveryFewSeconds) {
   Session s;
   s.swingRightArm(0.1f);

@@ -7,6 +7,8 @@ namespace tandem::coaching {
 
 namespace {
 
+constexpr std::size_t kNearEnd = 5;  // the open end rarely reaches a step's very last frame
+
 // Two corrections of one arm, leg or trunk that differ in the segment, the direction or the
 // sides: the same fault seen differently from frame to frame (a swinging arm tracked from depth
 // is off most now at the elbow, now at the wrist; its upper arm forward in one frame, moving in
@@ -252,7 +254,6 @@ bool Coach::give(const Cue& c, std::int64_t nowUs) noexcept {
 }
 
 void Coach::checkSteps(const CoachFrame& f) noexcept {
-  constexpr std::size_t kNearEnd = 5;  // the open end rarely reaches a step's very last frame
   bool ended = false, last = false;
   while (nextStep_ < steps_.size() && f.expertFrame + kNearEnd >= steps_[nextStep_].lastFrame) {
     ++nextStep_;
@@ -352,6 +353,9 @@ bool Coach::update(const CoachFrame& f) noexcept {
   checkSteps(f);
   givePraiseDue(now);
   bool gave = !current_.sameAs(shownBefore) && current_.kind == CueKind::Praise;
+  // Past the routine's end a correction comes too late to act on (coach.hpp).
+  const bool over = frames_ > 0 && f.expertFrame + kNearEnd + 1 >= frames_;
+  if (over && pending_.priority == CuePriority::Correction) lasted = false;
   if (lasted && !pending_.sameAs(current_) && (!anyCue_ || now - lastNewUs_ >= kMinGapUs)) {
     gave = give(pending_, now);
     if (pending_.priority == CuePriority::Correction) ++correctionsGiven_;

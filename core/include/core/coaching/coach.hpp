@@ -40,6 +40,9 @@
 //    alone: after a moment's error the score takes up to 3 s to forget it, with the pose at the
 //    expert's again (correct marchers on skeletons were off 1.5-1.8 s of each step so, and were
 //    praised in 2 of 5 sessions);
+//  - no new correction once the warping path has reached the routine's last frames: the
+//    movement is over and the result's advice says what to work on (tracked from depth, a
+//    correct marcher's forearm, the tracker's, reached its second at the routine's end);
 //  - kWarmUpUs (2 s): nothing is told in a session's first seconds, while the live scores are
 //    a mean over a few frames and the person is still settling into the first movement (the
 //    screen's former hint waited half a second for the same reason);
