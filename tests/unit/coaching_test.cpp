@@ -436,59 +436,6 @@ TEST(Coach, ComparesTheLiveCostWithTheTrackersFloorAtTheMatchedFrame) {
   EXPECT_EQ(praised.coach.current().kind, CueKind::Praise);
 }
 
-TEST(Coach, ScoresALimbLiveFromEachJointsCostAboveItsFloor) {
-  // Through the tracker a limb's live score is eq. 6 of its joints' live costs above their
-  // floors, in quadrature: the right hand at 0.42 on a floor of 0.4 is the person's 0.13 (a score
-  // of 0.53, on the line), though the grading scores it 0.1 from the whole cost.
-  const std::size_t hand = index(Joint::HandRight);
-  JointCosts floor{};
-  floor[hand] = 0.4f;
-  Session s;
-  s.coach.setTrackerFloor(floor);
-  s.swingRightArm(0.1f);
-  s.liveCosts[hand] = 0.42f;
-  s.frames(90);
-  EXPECT_TRUE(s.said.empty()) << s.said.front();
-  EXPECT_NEAR(s.coach.liveScores()[limbOf(Joint::HandRight)], std::exp(-10 * 0.128f / 2), 0.01f);
-  // 0.6 on it is the person's 0.45: told once it has lasted a second.
-  s.liveCosts[hand] = 0.6f;
-  s.frames(35);
-  ASSERT_EQ(s.said.size(), 1u);
-  EXPECT_EQ(s.coach.current().text(), "Keep your right upper arm at your side");
-  // A limb not graded yet stays so.
-  s.live[limbOf(Joint::HandLeft)] = NAN;
-  s.frames(1);
-  EXPECT_TRUE(std::isnan(s.coach.liveScores()[limbOf(Joint::HandLeft)]));
-}
-
-TEST(Coach, TheWorstLimbAboveItsFloorIsToldNotTheWorstByTheWholeCost) {
-  // A marcher seen through the tracker: the left thigh scores 0.05 through the pelvis' cost
-  // (0.28, the expert's own 0.3 there) with its knee within its floor, the right arm swings above
-  // its own. The arm is the error, and the thigh is not off.
-  const std::size_t hand = index(Joint::HandRight), pelvis = index(Joint::HipLeft);
-  const std::size_t knee = index(Joint::KneeLeft);
-  JointCosts floor{};
-  floor[hand] = 0.1f;
-  floor[pelvis] = floor[index(Joint::HipRight)] = 0.3f;
-  floor[knee] = 0.1f;
-  Session s;
-  s.coach.setTrackerFloor(floor);
-  s.swingRightArm(0.2f);
-  s.live[limbOf(Joint::KneeLeft)] = s.live[limbOf(Joint::HipLeft)] = 0.05f;
-  s.liveCosts[hand] = 0.5f;
-  s.liveCosts[pelvis] = 0.28f;
-  s.liveCosts[knee] = 0.05f;
-  s.frames(35);
-  ASSERT_EQ(s.said.size(), 1u);
-  EXPECT_EQ(s.coach.current().text(), "Keep your right upper arm at your side");
-  EXPECT_GE(s.coach.liveScores()[limbOf(Joint::KneeLeft)], kOffBelow);
-  // The thigh above its floor at the knee scores off through the knee's share alone.
-  s.liveCosts[knee] = 0.2f;
-  s.frames(1);
-  EXPECT_NEAR(s.coach.liveScores()[limbOf(Joint::KneeLeft)],
-              std::exp(-30 * std::sqrt(0.2f * 0.2f - 0.01f) / 2), 1e-3f);
-}
-
 TEST(Coach, TellsNoNewCorrectionPastTheRoutinesEnd) {
   // A 200-frame routine: an error from frame 180 lasts its second only once the warping path has
   // reached the routine's last frames, too late to act on.

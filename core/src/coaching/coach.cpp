@@ -26,29 +26,18 @@ bool seenWell(const Skeleton& s, std::size_t limb) noexcept {
 
 }  // namespace
 
-// Through the tracker, eq. 6 of each joint's live cost above its floor at the matched frame, in
-// quadrature (coach.hpp); the grading's own scores where no floor applies (skeletons).
-void Coach::scoreAboveFloor(const CoachFrame& f) noexcept {
-  scores_ = f.liveScores;
+bool Coach::withinTrackerFloor(const CoachFrame& f, std::size_t limb) const noexcept {
+  if (f.liveCosts == nullptr) return false;
+  std::size_t joint = limbChild(limb);
+  if (joint == index(Joint::HipRight)) joint = index(Joint::HipLeft);  // the pelvis, graded once
+  // At the matched frame where the routine carries the floor per frame (coach.hpp).
   const JointCosts& floor = f.expertFrame < liveFloor_.size() ? liveFloor_[f.expertFrame] : floor_;
-  if (f.liveCosts == nullptr || std::ranges::all_of(floor, [](float x) { return !(x > 0); }))
-    return;
-  constexpr std::size_t kHipRight = index(Joint::HipRight), kHipLeft = index(Joint::HipLeft);
-  JointCosts above{};
-  for (std::size_t j = 1; j < kJointCount; ++j) {
-    const std::size_t at = j == kHipRight ? kHipLeft : j;  // the pelvis, graded once
-    const float d = (*f.liveCosts)[at], fl = floor[at];
-    above[j] = d > fl ? std::sqrt(d * d - fl * fl) : 0.0f;
-  }
-  LimbScores z{};
-  limbScores(above, nu_, z);
-  for (std::size_t l = 0; l < kLimbCount; ++l)
-    if (!std::isnan(scores_[l])) scores_[l] = z[l];  // not graded yet stays so
+  return floor[joint] > 0 && (*f.liveCosts)[joint] <= floor[joint];
 }
 
-bool Coach::isOff(std::size_t limb) const noexcept {
-  const float z = scores_[limb];
-  return !std::isnan(z) && z < kOffBelow;
+bool Coach::isOff(const CoachFrame& f, std::size_t limb) const noexcept {
+  const float z = f.liveScores[limb];
+  return !std::isnan(z) && z < kOffBelow && !withinTrackerFloor(f, limb);
 }
 
 // The limb's error shows in the pose now (errors_ of this frame): the limb, or the one it is
@@ -64,7 +53,7 @@ bool Coach::showsError(std::size_t limb) const noexcept {
 void Coach::countChains(const CoachFrame& f, const Cue& c) noexcept {
   std::array<bool, kLimbCount> offNow{};
   for (std::size_t l = 0; l < kLimbCount; ++l)
-    if (isOff(l)) offNow[chainTop(l)] = true;
+    if (isOff(f, l)) offNow[chainTop(l)] = true;
   for (std::size_t t = 0; t < kLimbCount; ++t) {
     if (offNow[t]) {
       chainOffSeenUs_[t] = f.nowUs;
@@ -130,8 +119,11 @@ void Coach::reset(std::int64_t nowUs) noexcept {
 Cue Coach::candidate(const CoachFrame& f) noexcept {
   Cue c;
   std::size_t worst = kNoLimb;
-  for (std::size_t l = 0; l < kLimbCount; ++l)
-    if (isOff(l) && (worst == kNoLimb || scores_[l] < scores_[worst])) worst = l;
+  for (std::size_t l = 0; l < kLimbCount; ++l) {
+    const float z = f.liveScores[l];
+    if (std::isnan(z) || z >= kOffBelow) continue;
+    if (worst == kNoLimb || z < f.liveScores[worst]) worst = l;
+  }
   if (f.nowUs - startUs_ < kWarmUpUs) return c;
   if (worst == kNoLimb) return paceCandidate(f);
   limbErrors(f.user, f.expert, errors_);
@@ -152,6 +144,8 @@ Cue Coach::candidate(const CoachFrame& f) noexcept {
                           errors_[named].degrees < kMinNamedDegrees;
   const std::size_t shown = readAtNeck ? worst : named;
   if (errors_[shown].degrees < kMinNamedDegrees) return c;
+  // Within the tracker's floor the error is not the person's (coach.hpp): no error at all.
+  if (withinTrackerFloor(f, worst)) return c;
   // Only while the limb is seen well: a guessed (Inferred) joint's error is the tracker's.
   if (!seenWell(f.user, named)) {
     c.limb = named;  // a candidate that is neither told nor forgotten
@@ -292,7 +286,6 @@ bool Coach::update(const CoachFrame& f) noexcept {
   ++matchCount_;
   const Cue shownBefore = current_;
   if (lastUpdateUs_ == 0) lastUpdateUs_ = now;
-  scoreAboveFloor(f);
 
   const Cue c = candidate(f);
   const bool unseen = c.empty() && c.limb != kNoLimb;
@@ -326,11 +319,11 @@ bool Coach::update(const CoachFrame& f) noexcept {
   countChains(f, c);
 
   // Praise is for a step the grading found good: any limb off with its error showing counts
-  // against it, told or not. Through the tracker a limb is off above the expert's own seen alike
-  // (coach.hpp).
+  // against it, told or not. Within the tracker's floor a limb is off as much as the expert seen
+  // alike (coach.hpp).
   bool anyOff = false;
   if (now - startUs_ >= kWarmUpUs)
-    for (std::size_t l = 0; l < kLimbCount && !anyOff; ++l) anyOff = isOff(l) && showsError(l);
+    for (std::size_t l = 0; l < kLimbCount && !anyOff; ++l) anyOff = isOff(f, l) && showsError(l);
   if (anyOff) stepOffUs_ += now - lastUpdateUs_;
 
   bool lasted = !pending_.empty() && now - pendingSinceUs_ >= kOnsetUs;

@@ -53,12 +53,11 @@ void CueStage::select(std::size_t routine) noexcept {
   selected_ = std::min(routine, routines_.size() - 1);
   const Routine& r = routines_[selected_];
   coach_.setRoutine(r.steps, r.frames.size(), authored_[selected_], &motion_[selected_]);
-  coach_.setSensitivity(r.nu);  // the live scores above the tracker's floor
 }
 
 void CueStage::begin(std::int64_t nowUs) noexcept {
   coach_.reset(nowUs);
-  coach_.setTrackerFloor(scoreFloor(source_));  // a limb is scored live above it
+  coach_.setTrackerFloor(scoreFloor(source_));  // a limb within it is not told
   const Routine& r = routines_[selected_];
   coach_.setTrackerLiveFloor(source_ == coaching::SessionSource::Tracker
                                  ? std::span<const JointCosts>(r.trackerLiveFloor)

@@ -66,17 +66,13 @@
 //    such ("Keep your hips still") rather than by the direction it happens to point in. Only for
 //    a limb the grading calls off: told of limbs that are not, correct virtual people (horse
 //    stance, person 2) were told to keep an arm still three times in one session;
-//  - the tracker's floor: seen through the box's body tracker, a limb is scored live from its
-//    joints' live costs (the grading's) above what the tracker's own errors cost the expert's
-//    performance in each joint at the matched frame (Routine::trackerLiveFloor: the expert's own
-//    live cost through the tracker there, the highest over three draws of the sensors' noise and
-//    the open end's lag on either side; a routine without one: the session's floor,
-//    session_score.hpp scoreFloor()), per joint in quadrature as the session's score takes its
-//    floor: D' = sqrt(max(0, D^2 - F^2)) in eq. 6. Within it the error is as much the tracker's
-//    as the person's: the expert seen through the tracker is off as much there. Per joint,
-//    because a limb's score is eq. 6 over both of its joints: tested at its far joint alone, a
-//    marcher's thigh was off through the pelvis' cost (live 0.20-0.28 for everybody, the expert's
-//    own 0.33) while its knee was within its floor. The session's floor is
+//  - the tracker's floor: seen through the box's body tracker, a limb is told only where its live
+//    cost (the grading's, at the limb's far joint) is above what the tracker's own errors cost
+//    the expert's performance in that joint at the matched frame (Routine::trackerLiveFloor:
+//    the expert's own live cost through the tracker there, the highest over three draws of the
+//    sensors' noise and the open end's lag on either side; a routine without one: the session's
+//    floor, session_score.hpp scoreFloor()). Below it the error is as much the tracker's as the
+//    person's: the expert seen through the tracker is off as much there. The session's floor is
 //    a term of the ranking cost, which counts a still joint a tenth and leaves out the range
 //    tolerance: against the live cost it let marching's pelvis through and muted its low knee
 //    (doc/tuning.md "The floor per matched frame"). A Kinect reports a joint it cannot see as
@@ -130,20 +126,15 @@ class Coach {
                   const RoutineMotion* motion = nullptr) noexcept;
   void reset(std::int64_t nowUs) noexcept;
   // The floor the session is measured above (scoreFloor() of its source; zero from skeletons,
-  // the default): a limb is scored live above it (above).
+  // the default): a limb whose live cost is within it is not told (above).
   void setTrackerFloor(const JointCosts& floor) noexcept { floor_ = floor; }
   // The floor at each expert frame (Routine::trackerLiveFloor, the expert's own live cost through
   // the tracker where the warping path matched it): in place of the session's floor, a limb is
-  // scored above it at the frame it is matched to (empty, the default: the session's floor). It
+  // compared with it at the frame it is matched to (empty, the default: the session's floor). It
   // must outlive the session.
   void setTrackerLiveFloor(std::span<const JointCosts> perFrame) noexcept { liveFloor_ = perFrame; }
-  // The routine's sensitivities (eq. 6's nu), for the live scores above the floor (default:
-  // defaultSensitivity()).
-  void setSensitivity(const Sensitivity& nu) noexcept { nu_ = nu; }
   // Returns true when a new cue was given (current() then holds it).
   bool update(const CoachFrame& f) noexcept;
-  // The live scores this frame was judged by (update()): the grading's, or above the floor.
-  const LimbScores& liveScores() const noexcept { return scores_; }
   // The cue on the screen now (empty: nothing to say).
   const Cue& current() const noexcept { return current_; }
   // The advice of the session: the correction that was the candidate in the most frames (told
@@ -158,8 +149,8 @@ class Coach {
   Cue candidate(const CoachFrame& f) noexcept;
   Cue paceCandidate(const CoachFrame& f) const noexcept;
   bool movingWhenStill(const CoachFrame& f, std::size_t limb) const noexcept;
-  void scoreAboveFloor(const CoachFrame& f) noexcept;
-  bool isOff(std::size_t limb) const noexcept;
+  bool withinTrackerFloor(const CoachFrame& f, std::size_t limb) const noexcept;
+  bool isOff(const CoachFrame& f, std::size_t limb) const noexcept;
   void countChains(const CoachFrame& f, const Cue& c) noexcept;
   bool showsError(std::size_t limb) const noexcept;
   std::int64_t pendingShownUs(bool* bothSides) const noexcept;
@@ -193,8 +184,6 @@ class Coach {
   const RoutineMotion* motion_ = nullptr;
   JointCosts floor_{};
   std::span<const JointCosts> liveFloor_;
-  Sensitivity nu_ = defaultSensitivity();
-  LimbScores scores_{};  // this frame's live scores (scoreAboveFloor())
   std::array<std::size_t, kPaceWindowFrames> matches_{};
   std::size_t matchCount_ = 0;
   // The person's limb directions in the last kMotionWindowFrames (a ring, matchCount_ frames).
