@@ -606,6 +606,27 @@ TEST(Coach, TellsBothKneesWhenEachIsLiftedTooLittleInTurn) {
   EXPECT_NE(m.said[0].find("Lift your knees higher"), std::string::npos) << m.said[0];
 }
 
+TEST(Coach, DoesNotPraiseAStepWhileALegThatShowedItsErrorIsStillOff) {
+  // A knee lifted too little for 0.6 s, the leg still off after it; then a moment's swing of an
+  // arm, over before the step's end. The leg's error is not over: no praise at the step's end, and
+  // the next low lift is told once the leg's error has shown a second in all.
+  March m;
+  m.withSteps({{0, 69, "one"}, {70, 299, "two"}});
+  m.frames(10);
+  m.lift(Joint::HipLeft, Joint::KneeLeft, Joint::AnkleLeft, Joint::FootLeft, 18);
+  m.stand(12);
+  m.swingRightArm(0.05f);
+  m.frames(6);
+  m.user = standing();
+  m.live[limbOf(Joint::HandRight)] = 0.9f;
+  m.frames(25);
+  EXPECT_EQ(m.coach.stepsDone(), 1u);
+  EXPECT_TRUE(m.said.empty()) << m.said.front();
+  m.lift(Joint::HipLeft, Joint::KneeLeft, Joint::AnkleLeft, Joint::FootLeft, 18);
+  ASSERT_EQ(m.said.size(), 1u);
+  EXPECT_NE(m.said[0].find("Lift your left knee higher"), std::string::npos) << m.said[0];
+}
+
 TEST(Coach, PraisesAStepWhoseScoreStillRemembersAMomentsError) {
   // 0.3 s of a swing at the step's start, then the arm at the expert's while its live score
   // stays under the line for two seconds more (the grading's forgetting): the step was done well.

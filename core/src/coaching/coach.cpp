@@ -267,9 +267,13 @@ void Coach::checkSteps(const CoachFrame& f) noexcept {
 
 // A step done well is praised once no error is pending: neither showing nor held by its arm, leg
 // or trunk still off (a step's end may fall between two lifts of a knee not lifted, each too
-// short to spoil the step). One that lasts a second takes the praise back.
+// short to spoil the step), and once no arm, leg or trunk whose error showed is still off, pending
+// or not (tracked from depth, a marcher's knee not lifted was off between its lifts while a
+// moment's error of the other leg took the pending place and was over: the step was praised,
+// and the praise's gap held back the knee's cue). One that lasts a second takes the praise back.
 void Coach::givePraiseDue(std::int64_t nowUs) noexcept {
-  if (!praiseDue_ || shownNow(nowUs) || (!pending_.empty() && heldByItsChain())) return;
+  if (!praiseDue_ || shownNow(nowUs) || (!pending_.empty() && heldByItsChain()) || anErrorHeld())
+    return;
   praiseDue_ = false;
   Cue praise;
   praise.kind = CueKind::Praise;

@@ -39,7 +39,8 @@
 //  - praise is spoilt by the time some limb was off and showed its error, not by the live score
 //    alone: after a moment's error the score takes up to 3 s to forget it, with the pose at the
 //    expert's again (correct marchers on skeletons were off 1.5-1.8 s of each step so, and were
-//    praised in 2 of 5 sessions);
+//    praised in 2 of 5 sessions); and it waits while some arm, leg or trunk whose error showed
+//    is still off, whichever error is pending (a cue given sets the gap below for the next);
 //  - no new correction once the warping path has reached the routine's last frames: the
 //    movement is over and the result's advice says what to work on (tracked from depth, a
 //    correct marcher's forearm, the tracker's, reached its second at the routine's end);
@@ -161,6 +162,13 @@ class Coach {
   // A correction not showing for the moment whose arm, leg or trunk the grading still calls off.
   bool heldByItsChain() const noexcept {
     return pending_.priority == CuePriority::Correction && chainOff_[chainTop(pending_.limb)];
+  }
+  // Some arm, leg or trunk whose error showed is still off: the error is not over, though
+  // another may be pending (a marcher's knee not lifted, between its lifts).
+  bool anErrorHeld() const noexcept {
+    for (std::size_t t = 0; t < kLimbCount; ++t)
+      if (chainOff_[t] && chainShownUs_[t] > 0) return true;
+    return false;
   }
   bool give(const Cue& c, std::int64_t nowUs) noexcept;
   void checkSteps(const CoachFrame& f) noexcept;
