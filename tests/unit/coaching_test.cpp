@@ -436,6 +436,25 @@ TEST(Coach, ComparesTheLiveCostWithTheTrackersFloorAtTheMatchedFrame) {
   EXPECT_EQ(praised.coach.current().kind, CueKind::Praise);
 }
 
+TEST(Coach, TellsNoNewCorrectionPastTheRoutinesEnd) {
+  // A 200-frame routine: an error from frame 180 lasts its second only once the warping path has
+  // reached the routine's last frames, too late to act on.
+  Session late;
+  late.coach.setRoutine(late.steps, 200, {});
+  late.frames(180);
+  late.swingRightArm(0.1f);
+  late.frames(50);
+  EXPECT_TRUE(late.said.empty()) << late.said.front();
+  // The same error from frame 100 is told.
+  Session early;
+  early.coach.setRoutine(early.steps, 200, {});
+  early.frames(100);
+  early.swingRightArm(0.1f);
+  early.frames(35);
+  ASSERT_EQ(early.said.size(), 1u);
+  EXPECT_EQ(early.coach.current().text(), "Keep your right upper arm at your side");
+}
+
 TEST(Coach, GivesAtMostOneNewCueEveryFewSeconds) {
   Session s;
   s.swingRightArm(0.1f);
@@ -585,6 +604,27 @@ TEST(Coach, TellsBothKneesWhenEachIsLiftedTooLittleInTurn) {
   m.stand(30);
   ASSERT_EQ(m.said.size(), 1u);
   EXPECT_NE(m.said[0].find("Lift your knees higher"), std::string::npos) << m.said[0];
+}
+
+TEST(Coach, DoesNotPraiseAStepWhileALegThatShowedItsErrorIsStillOff) {
+  // A knee lifted too little for 0.6 s, the leg still off after it; then a moment's swing of an
+  // arm, over before the step's end. The leg's error is not over: no praise at the step's end, and
+  // the next low lift is told once the leg's error has shown a second in all.
+  March m;
+  m.withSteps({{0, 69, "one"}, {70, 299, "two"}});
+  m.frames(10);
+  m.lift(Joint::HipLeft, Joint::KneeLeft, Joint::AnkleLeft, Joint::FootLeft, 18);
+  m.stand(12);
+  m.swingRightArm(0.05f);
+  m.frames(6);
+  m.user = standing();
+  m.live[limbOf(Joint::HandRight)] = 0.9f;
+  m.frames(25);
+  EXPECT_EQ(m.coach.stepsDone(), 1u);
+  EXPECT_TRUE(m.said.empty()) << m.said.front();
+  m.lift(Joint::HipLeft, Joint::KneeLeft, Joint::AnkleLeft, Joint::FootLeft, 18);
+  ASSERT_EQ(m.said.size(), 1u);
+  EXPECT_NE(m.said[0].find("Lift your left knee higher"), std::string::npos) << m.said[0];
 }
 
 TEST(Coach, PraisesAStepWhoseScoreStillRemembersAMomentsError) {

@@ -7,6 +7,8 @@ namespace tandem::coaching {
 
 namespace {
 
+constexpr std::size_t kNearEnd = 5;  // the open end rarely reaches a step's very last frame
+
 // Two corrections of one arm, leg or trunk that differ in the segment, the direction or the
 // sides: the same fault seen differently from frame to frame (a swinging arm tracked from depth
 // is off most now at the elbow, now at the wrist; its upper arm forward in one frame, moving in
@@ -246,7 +248,6 @@ bool Coach::give(const Cue& c, std::int64_t nowUs) noexcept {
 }
 
 void Coach::checkSteps(const CoachFrame& f) noexcept {
-  constexpr std::size_t kNearEnd = 5;  // the open end rarely reaches a step's very last frame
   bool ended = false, last = false;
   while (nextStep_ < steps_.size() && f.expertFrame + kNearEnd >= steps_[nextStep_].lastFrame) {
     ++nextStep_;
@@ -266,9 +267,13 @@ void Coach::checkSteps(const CoachFrame& f) noexcept {
 
 // A step done well is praised once no error is pending: neither showing nor held by its arm, leg
 // or trunk still off (a step's end may fall between two lifts of a knee not lifted, each too
-// short to spoil the step). One that lasts a second takes the praise back.
+// short to spoil the step), and once no arm, leg or trunk whose error showed is still off, pending
+// or not (tracked from depth, a marcher's knee not lifted was off between its lifts while a
+// moment's error of the other leg took the pending place and was over: the step was praised,
+// and the praise's gap held back the knee's cue). One that lasts a second takes the praise back.
 void Coach::givePraiseDue(std::int64_t nowUs) noexcept {
-  if (!praiseDue_ || shownNow(nowUs) || (!pending_.empty() && heldByItsChain())) return;
+  if (!praiseDue_ || shownNow(nowUs) || (!pending_.empty() && heldByItsChain()) || anErrorHeld())
+    return;
   praiseDue_ = false;
   Cue praise;
   praise.kind = CueKind::Praise;
@@ -345,6 +350,9 @@ bool Coach::update(const CoachFrame& f) noexcept {
   checkSteps(f);
   givePraiseDue(now);
   bool gave = !current_.sameAs(shownBefore) && current_.kind == CueKind::Praise;
+  // Past the routine's end a correction comes too late to act on (coach.hpp).
+  const bool over = frames_ > 0 && f.expertFrame + kNearEnd + 1 >= frames_;
+  if (over && pending_.priority == CuePriority::Correction) lasted = false;
   if (lasted && !pending_.sameAs(current_) && (!anyCue_ || now - lastNewUs_ >= kMinGapUs)) {
     gave = give(pending_, now);
     if (pending_.priority == CuePriority::Correction) ++correctionsGiven_;
