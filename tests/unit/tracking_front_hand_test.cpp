@@ -147,6 +147,24 @@ TEST(FrontHand, AnArmPointingAtTheSensorHasItsHandAtTheFront) {
   EXPECT_GT(f.within10, 0.8);
 }
 
+// Forearms held forward and down at the waist, the upper arms hanging (a jog's, a walk's swing):
+// the layer in front of the torso reaches under the hips for such hands (front_hand.cpp,
+// kBelowHipsM), and takes them where they are, not the thighs' front below (here the fit follows
+// the forearms: the hands 0.7 cm off either way).
+PoseParams forearmsForwardAtTheWaist(double t) {
+  PoseParams p;
+  const auto share = static_cast<float>(std::clamp((t - 0.33) / 0.67, 0.0, 1.0));
+  p.armL = p.armR = ArmPose{5, 8, 0, 10 + 50 * share};
+  return p;
+}
+
+TEST(FrontHand, HandsHeldForwardAtTheWaistStayOnTheForearms) {
+  const double fitted = meanHandError(forearmsForwardAtTheWaist, false, true);
+  const double found = meanHandError(forearmsForwardAtTheWaist, true, true);
+  EXPECT_LT(found, fitted + 0.005);
+  EXPECT_LT(found, 0.03);
+}
+
 // Hands hanging beside the thighs lie in no layer in front of the torso: the same hands either way.
 TEST(FrontHand, HangingHandsAreNotMoved) {
   EXPECT_EQ(meanHandError(standingArmsDown, false), meanHandError(standingArmsDown, true));

@@ -23,6 +23,11 @@ constexpr float kInFrontM = 0.18f;
 // How far a point may lie across the body's middle and still be this arm's (hands meeting in a
 // clap lie on the middle line).
 constexpr float kAcrossMiddleM = 0.04f;
+// The layer reaches this far under HipCenter: a forearm held forward at the waist (a jog, a walk's
+// swing, a curl's start, a clap low) holds its hand 0-20 cm under the SDK's HipCenter, where the
+// fit leaves the arm hanging (UTD-MHAD subjects 1-2: 5 cm placed fewer hands within 10 cm of the
+// SDK's than 10 cm, 20 cm as many; doc/tuning.md).
+constexpr float kBelowHipsM = 0.10f;
 // The palm's centre: the mean of the layer's points within this many hand lengths (wrist to palm
 // centre) of its front, the fingers and the palm the sensor sees (doc/tuning.md: 2 hand lengths
 // within half a point of it).
@@ -104,15 +109,15 @@ bool HandFinder::handInFront(const ModelFit& fit, std::size_t arm, Vec3& hand) c
   const auto upper = static_cast<std::int8_t>(arm == 0 ? Part::UpperArmL : Part::UpperArmR);
   const auto lower = static_cast<std::int8_t>(arm == 0 ? Part::ForearmL : Part::ForearmR);
   // How far point i stands out in front of the torso, where it belongs to the layer: not a point
-  // the other arm or a leg explains; above the hips and below the head's top (lower, in front of
-  // the torso, lie a seated person's thighs); on this arm's side; within the arm's reach.
+  // the other arm or a leg explains; from kBelowHipsM under the hips to the head's top (lower, in
+  // front of the torso, lie a seated person's thighs); on this arm's side; within the arm's reach.
   auto inLayer = [&](std::size_t i, float& front) {
     const std::int8_t part = parts[i];
     if (part > static_cast<std::int8_t>(Part::Head) && part != upper && part != lower) return false;
     const Vec3& p = points[i];
     const Vec3 q = p - base;
     const float along = q.dot(pose.up);
-    if (along < model.hipDrop || along > torsoLength + model.neck) return false;
+    if (along < model.hipDrop - kBelowHipsM || along > torsoLength + model.neck) return false;
     if ((p - hc).dot(outward) < -kAcrossMiddleM) return false;
     front = q.dot(pose.fwd) - model.torsoLean * std::min(along, torsoLength) - model.torsoHalfDepth;
     return front >= kInFrontM && (p - s).squaredNorm() <= reach * reach;

@@ -37,6 +37,15 @@ constexpr float kHeldOutM = 0.10f;
 // cos 45 degrees: an arm from its shoulder to the hand found in front within this of the view ray
 // towards the sensor points at it, foreshortened in the image to under 71 % of its length.
 constexpr float kEndOnCos = 0.707f;
+// A hand found in front farther than a frame's step from the one reported before: found so for
+// this many frames in a row (each within a step of the last) and nearer the sensor than the
+// reported hand by this much, it is the hand. UTD-MHAD subjects 1-2 chose 2 frames over 3 and 5
+// (the forearm's far end or the fitted hand left 15 cm behind the SDK's on the chest, the front
+// hand refused by the step for good: 89 % of those hands over 10 cm off); the margin keeps the
+// virtual horse mane's sweeping hands as they were (0 and 5 cm lost it 0.7 and 0.3 points
+// within 10 cm; 10 and 15 cm none), the real figures alike from 0 to 15 cm (doc/tuning.md).
+constexpr int kFrontWinsFrames = 2;
+constexpr float kFrontWinsNearerM = 0.10f;
 
 struct Arm {
   J shoulder, elbow, wrist, hand;
@@ -65,7 +74,16 @@ void HandFinder::place(const ModelFit& fit, std::array<Vec3, kJointCount>& joint
   const bool facing = options_.inFront && facesTheSensor(fit);
   for (std::size_t a = 0; a < kArms.size(); ++a) {
     front_[a] = facing && handInFront(fit, a, inFront[a]);
-    if (front_[a] && known_[a] && (inFront[a] - last_[a]).norm() > options_.maxStepM)
+    const bool steady =
+        front_[a] && frontRun_[a] > 0 && (inFront[a] - lastFront_[a]).norm() <= options_.maxStepM;
+    frontRun_[a] = front_[a] ? (steady ? frontRun_[a] + 1 : 1) : 0;
+    lastFront_[a] = inFront[a];
+    // Farther than a frame's step from the hand reported before, it is taken once it has been
+    // found steadily for kFrontWinsFrames nearer the sensor than that hand by kFrontWinsNearerM:
+    // the hand came forward and the forearm's far end or the fitted hand stayed on the chest.
+    const bool wins = frontRun_[a] >= kFrontWinsFrames &&
+                      inFront[a].norm() <= last_[a].norm() - kFrontWinsNearerM;
+    if (front_[a] && known_[a] && (inFront[a] - last_[a]).norm() > options_.maxStepM && !wins)
       front_[a] = false;
   }
   for (std::size_t a = 0; a < kArms.size(); ++a) {

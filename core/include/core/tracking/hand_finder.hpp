@@ -53,6 +53,7 @@ class HandFinder {
   void reset() noexcept {
     known_.fill(false);
     front_.fill(false);
+    frontRun_.fill(0);
     restartTracks();
   }
   // The hands' tracks start again (a new person, no person).
@@ -82,7 +83,9 @@ class HandFinder {
   HandFinderOptions options_;
   std::array<Vec3, 2> last_{};  // per arm (left, right), the last frame's reported hand
   std::array<bool, 2> known_{};
-  std::array<bool, 2> front_{};  // per arm, its hand found in front of the torso this frame
+  std::array<bool, 2> front_{};      // per arm, its hand found in front of the torso this frame
+  std::array<int, 2> frontRun_{};    // per arm, the frames in a row it was found in front, each
+  std::array<Vec3, 2> lastFront_{};  // within a step of the last; the last one found
   std::array<Placement, 2> placement_{};  // per arm, where this frame placed its hand
   std::array<HandTrack, 2> tracks_;
   std::int64_t lastUs_ = 0;
