@@ -1,7 +1,7 @@
 // Person segmentation (core/tracking/segmentation.hpp): a person is found and nothing else is;
 // an empty room gives no person; input with the background already removed works; a body cut
 // across by dropped readings is one person; arms cut off at the armpit by missing depth stay the
-// person's.
+// person's; a piece of wall beside a near person is not the person.
 
 #include <gtest/gtest.h>
 
@@ -46,6 +46,25 @@ TEST(TrackingSegmentation, FindsThePersonAndNotTheRoom) {
   EXPECT_TRUE(seg.floorFound());
   // The floor's normal is the room's up: in the camera frame of a level sensor, image up.
   EXPECT_GT(seg.up().dot(Vec3(0, -1, 0)), 0.98f);
+}
+
+// A person 1.9 m from the sensor, from the first frame (nothing is background yet): the back wall,
+// cut by the person's shadow into pieces of a person's width and the view's full height, is no
+// person. Taken for one (2.4 m^2 against the person's 0.4 m^2), the skeleton lay on the wall a
+// metre behind the person, and stayed there (the region tracked last frame is preferred).
+TEST(TrackingSegmentation, AWallBesideANearPersonIsNotThePerson) {
+  Placement near = sensorAt(0);
+  near.position.z() = 1.9f;
+  Scene scene(std::make_shared<PoseOverTime>(standing, BodyShape{1.80f, 1.0f}), near);
+  Segmenter seg;
+  seg.configure(kinectV1Intrinsics(), {});
+  for (std::uint64_t k = 0; k < 5; ++k) {
+    ASSERT_TRUE(seg.segment(scene.frame(k), std::nullopt)) << "frame " << k;
+    double recall = 0, precision = 0;
+    overlap(seg, scene.sensor->renderer(), recall, precision);
+    EXPECT_GT(recall, 0.85) << "frame " << k;
+    EXPECT_GT(precision, 0.97) << "frame " << k;
+  }
 }
 
 TEST(TrackingSegmentation, EmptyRoomHasNobody) {

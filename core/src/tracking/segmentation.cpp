@@ -358,7 +358,7 @@ void Segmenter::choosePerson() noexcept {
   std::size_t bestIndex = 0;
   for (std::size_t k = 0; k < componentCount_; ++k) {
     const Component& c = components_[k];
-    if (c.areaM2 < options_.minPersonAreaM2) continue;
+    if (c.areaM2 < options_.minPersonAreaM2 || c.areaM2 > options_.maxPersonAreaM2) continue;
     const float height = c.maxUp - c.minUp;
     // Width across the view: the extent in the camera's x (the person stands roughly upright).
     const float width = c.boxMax.x() - c.boxMin.x();

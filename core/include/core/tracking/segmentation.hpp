@@ -7,8 +7,8 @@
 //    that is not the person and refreshed slowly; closer than it by more than the sensor's depth
 //    step (quadratic in depth, like the Kinect's) is foreground;
 //  - connected regions of foreground cells, neighbours joined when their depths differ by less
-//    than a jump; the person is the largest region of a person's size (a human's height and
-//    width), preferring the one tracked in the last frame; regions that face each other across a
+//    than a jump; the person is the largest region of a person's size (a human's height, width
+//    and area), preferring the one tracked in the last frame; regions that face each other across a
 //    few pixels without depth at nearly the same depth are one region when together they are a
 //    person's size (an arm cut off at the armpit, a body cut across by the dropped edges of a
 //    forearm); small regions lying inside the person's bounds (a forearm separated by a depth
@@ -40,6 +40,10 @@ struct SegmentationOptions {
   int backgroundAdoptFrames = 150;  // a new static object becomes background after this (5 s)
   float minPersonHeightM = 0.45f, maxPersonHeightM = 2.5f, maxPersonWidthM = 1.7f;
   float minPersonAreaM2 = 0.05f;
+  // A region larger than any person shows the sensor is not one: a 2.2 m broad person with the
+  // arms out covers about 1.2 m^2; a piece of the back wall that a person 1.9 m from the sensor
+  // cuts to a person's width (before anything is background), 2.4 m^2.
+  float maxPersonAreaM2 = 1.5f;
   // A region cut off from the person only by invalid pixels up to this wide joins it (the sensor
   // drops a few pixels along depth edges: between an arm and the torso's side, the armpit).
   int bridgePx = 6;
