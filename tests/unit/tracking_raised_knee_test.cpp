@@ -72,5 +72,38 @@ TEST(RaisedKnee, TheLegRaisedTowardsTheSensorIsPlacedWithinTenCentimetres) {
   }
 }
 
+// The torso does not turn with the raised thigh. The pelvis's left-right line taken from the two
+// thighs' points' centres moved the rising thigh's side forward by half its rise, and the torso
+// turned with it: here the shoulders' line 37-43 degrees round, a shoulder 14-17 cm off (the
+// virtual marching: 45 degrees, 18 cm). While the knee rises and is held up, the shoulders' line
+// stays within 20 degrees of the truth's and each shoulder within 10 cm (13-17 degrees and 4-8 cm
+// from the thighs' axes at the hips: held up for a second, the turn the thighs no longer show
+// stays).
+TEST(RaisedKnee, TheTorsoDoesNotTurnWithTheRaisedThigh) {
+  const auto yawOf = [](const std::array<Vec3, kJointCount>& joint) {
+    const Vec3 lr = joint[index(Joint::ShoulderLeft)] - joint[index(Joint::ShoulderRight)];
+    return Vec3(lr.x(), 0, lr.z()).normalized();
+  };
+  for (const PoseOverTime::PoseAt pose : {&rightKneeUp, &leftKneeUp}) {
+    for (const float facing : {0.0f, 30.0f}) {
+      const BodyShape shape{1.74f, 1.0f};
+      Scene scene(std::make_shared<PoseOverTime>(pose, shape), sensorAt(facing));
+      BodyTracker tracker = makeTracker();
+      float worstTurn = 0, worstShoulder = 0;
+      for (std::uint64_t k = 0; k < 60; ++k) {
+        const Skeleton& s = tracker.track(scene.frame(k), scene.sensor->gravity());
+        if (k < 15) continue;
+        const auto& truth = scene.sensor->truth().sensor;
+        worstTurn = std::max(
+            worstTurn, std::acos(std::min(1.0f, yawOf(s.position).dot(yawOf(truth)))) * 57.2958f);
+        for (const Joint j : {Joint::ShoulderLeft, Joint::ShoulderRight})
+          worstShoulder = std::max(worstShoulder, (s.position[index(j)] - truth[index(j)]).norm());
+      }
+      EXPECT_LT(worstTurn, 20.0f) << "the sensor " << facing << " degrees";
+      EXPECT_LT(worstShoulder, 0.10f) << "the sensor " << facing << " degrees";
+    }
+  }
+}
+
 }  // namespace
 }  // namespace tandem::tracking

@@ -201,7 +201,8 @@ bool ModelFit::fitTorso(const Segmenter& seg) noexcept {
     left = -left;
   // The torso's turn (yaw) is weakly seen from the front of the torso alone: a turned ellipse's
   // visible arc is fitted almost as well by a less turned one shifted sideways. The two thighs,
-  // when both hang down, give the pelvis's left-right line directly: their axes' centres.
+  // when both hang down, give the pelvis's left-right line directly: the line between their axes
+  // at the hips' height.
   Vec3 thighL = Vec3::Zero(), thighR = Vec3::Zero();
   float wl = 0, wr = 0;
   const auto tl = static_cast<std::int8_t>(Part::ThighL),
@@ -224,8 +225,18 @@ bool ModelFit::fitTorso(const Segmenter& seg) noexcept {
   // Only when both thighs are well seen (a thigh half hidden behind the other biases its centre).
   const bool bothSeen = support_[static_cast<std::size_t>(Part::ThighL)] > 0.5f &&
                         support_[static_cast<std::size_t>(Part::ThighR)] > 0.5f;
+  // Each thigh's points' centre lies on its axis; the axis at the hips is that centre taken back
+  // along the thigh's direction to its hip's level. The centres themselves, taken as they were,
+  // brought a rising thigh's side of the pelvis forward by half the thigh's rise: at each knee
+  // lift of the virtual marching the torso turned with the thigh, 45 degrees, a shoulder 18 cm off
+  // (doc/tuning.md).
+  auto atHip = [&](const Vec3& centre, const Vec3& hip, const Vec3& dir) {
+    return Vec3(centre - (centre - hip).dot(dir) * dir);
+  };
   if (bothSeen && wl > 8 && wr > 8 && dirL.dot(-up) > 0.85f && dirR.dot(-up) > 0.85f) {
-    Vec3 lr = orthogonalised(thighL / wl - thighR / wr, up);
+    const Vec3 lr = orthogonalised(atHip(thighL / wl, pose_.joint[idx(J::HipLeft)], dirL) -
+                                       atHip(thighR / wr, pose_.joint[idx(J::HipRight)], dirR),
+                                   up);
     if (lr.dot(left) > 0.7f) left = orthogonalised(0.5f * left + 0.5f * lr, up);
   }
   pose_.up = up;

@@ -29,7 +29,13 @@ class Segmenter;
 struct DepthAgreement {
   float fitM = 0.03f;          // the model's surface is itself approximate (radii from proportions)
   float noisePerM2 = 0.0045f;  // 3 sigma of the depth noise per m^2 of range
+  // A surface nearer than a joint's skin by more than this covers the joint. Half the model's
+  // margin: a joint placed a few centimetres shallow (a turned person's far hip, 5-15 cm nearer
+  // than the truth) had the torso's surface in front of it agree within the full margin and was
+  // Tracked while hidden (doc/tuning.md).
+  float coverFitM = 0.015f;
   float at(float z) const { return fitM + noisePerM2 * z * z; }
+  float cover(float z) const { return coverFitM + noisePerM2 * z * z; }
 };
 
 class ModelDepth {
@@ -51,9 +57,9 @@ class ModelDepth {
   // image position: cells where one of its parts is the front-most model surface and the measured
   // depth agrees with it and not with the surface behind count for it (agree); cells where its
   // part is in front but the depth disagrees count against (disagree), and so do cells where the
-  // measured surface lies nearer than the joint's own skin by more than the margin (covered: a
-  // limb, or the joint's own part folded in front of it). A joint whose image position lies
-  // outside the view has no evidence.
+  // measured person's surface lies nearer than the joint's own skin by more than the cover margin,
+  // whichever part the model draws there (covered: a limb, or the joint's own part folded in front
+  // of it). A joint whose image position lies outside the view has no evidence.
   struct Evidence {
     int agree = 0, disagree = 0, covered = 0;
   };
