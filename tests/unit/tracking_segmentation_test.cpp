@@ -32,10 +32,9 @@ void overlap(const Segmenter& seg, const DepthRenderer& r, double& recall, doubl
   precision = person ? static_cast<double>(right) / static_cast<double>(person) : 0;
 }
 
-TEST(TrackingSegmentation, FindsThePersonAndNotTheRoom) {
-  Scene scene(std::make_shared<PoseOverTime>(standing, BodyShape{1.7f, 1.0f}), sensorAt(0));
-  Segmenter seg;
-  seg.configure(kinectV1Intrinsics(), {});
+// Over the scene's first five frames the segmenter's person covers the rendered body (recall)
+// and little else (precision).
+void expectThePersonFound(Segmenter& seg, Scene& scene) {
   for (std::uint64_t k = 0; k < 5; ++k) {
     ASSERT_TRUE(seg.segment(scene.frame(k), std::nullopt)) << "frame " << k;
     double recall = 0, precision = 0;
@@ -43,6 +42,13 @@ TEST(TrackingSegmentation, FindsThePersonAndNotTheRoom) {
     EXPECT_GT(recall, 0.85) << "frame " << k;
     EXPECT_GT(precision, 0.97) << "frame " << k;
   }
+}
+
+TEST(TrackingSegmentation, FindsThePersonAndNotTheRoom) {
+  Scene scene(std::make_shared<PoseOverTime>(standing, BodyShape{1.7f, 1.0f}), sensorAt(0));
+  Segmenter seg;
+  seg.configure(kinectV1Intrinsics(), {});
+  expectThePersonFound(seg, scene);
   EXPECT_TRUE(seg.floorFound());
   // The floor's normal is the room's up: in the camera frame of a level sensor, image up.
   EXPECT_GT(seg.up().dot(Vec3(0, -1, 0)), 0.98f);
@@ -58,13 +64,7 @@ TEST(TrackingSegmentation, AWallBesideANearPersonIsNotThePerson) {
   Scene scene(std::make_shared<PoseOverTime>(standing, BodyShape{1.80f, 1.0f}), near);
   Segmenter seg;
   seg.configure(kinectV1Intrinsics(), {});
-  for (std::uint64_t k = 0; k < 5; ++k) {
-    ASSERT_TRUE(seg.segment(scene.frame(k), std::nullopt)) << "frame " << k;
-    double recall = 0, precision = 0;
-    overlap(seg, scene.sensor->renderer(), recall, precision);
-    EXPECT_GT(recall, 0.85) << "frame " << k;
-    EXPECT_GT(precision, 0.97) << "frame " << k;
-  }
+  expectThePersonFound(seg, scene);
 }
 
 TEST(TrackingSegmentation, EmptyRoomHasNobody) {
