@@ -191,27 +191,23 @@ ModelDepth::Evidence ModelDepth::evidence(const Vec3& joint, float skin, std::ui
       const std::int8_t p = front_[c];
       const auto cell = static_cast<std::int32_t>(c);
       const Vec3& q = seg.point(cell);
-      if (p == kNone || (partMask & (1u << static_cast<unsigned>(p))) == 0) {
-        // Where the model draws another part (or none) in front, the cell says nothing for the
-        // joint's own surface; but a person's surface nearer than the joint's skin covers the
-        // joint whatever the model draws there (counted only under the joint's own parts, a limb
-        // the model drew in front left the cells around it to agree).
-        if (q.z() > 0 && seg.isPerson(cell) && q.z() < joint.z() - skin - margin.cover(q.z()))
-          ++ev.covered;
+      // A person's surface nearer than the joint's own skin covers the joint, whatever part the
+      // model draws there (another limb, the joint's own part folded in front of it, as a raised
+      // thigh before the hip): asked under the joint's own parts alone, a limb the model drew in
+      // front would leave the cells around it to agree.
+      if (q.z() > 0 && seg.isPerson(cell) && q.z() < joint.z() - skin - margin.cover(q.z())) {
+        ++ev.covered;
         continue;
       }
+      // Where the model draws another part (or none) in front, the cell says nothing for the
+      // joint's own surface.
+      if (p == kNone || (partMask & (1u << static_cast<unsigned>(p))) == 0) continue;
       if (q.z() <= 0 || !seg.isPerson(cell)) {
         // The model's part where the sensor sees no person: free space (unless both are the floor).
         if (!onTheFloor(x, y, c, q, seg, margin)) ++ev.disagree;
         continue;
       }
       const float tol = margin.at(q.z());
-      if (q.z() < joint.z() - skin - margin.cover(q.z())) {
-        // A surface nearer than the joint's own skin: something covers the joint here (another
-        // limb, or its own part folded in front of it, as a raised thigh before the hip).
-        ++ev.covered;
-        continue;
-      }
       const float front = std::fabs(q.z() - z1_[c]);
       // The part behind does not count where it is one of the joint's overlapping parts and its
       // surface lies within the margin of the front one: the shin and the foot at an ankle (the
