@@ -32,6 +32,7 @@ add_library(tandem_core
   src/tracking/limb_lengths.cpp
   src/tracking/limb_search.cpp
   src/tracking/forward_reach.cpp
+  src/tracking/arm_along_ray.cpp
   src/tracking/hand_finder.cpp
   src/tracking/front_hand.cpp
   src/tracking/hand_track.cpp

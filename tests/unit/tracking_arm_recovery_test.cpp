@@ -4,6 +4,8 @@
 // the hanging arm beside the thigh is no geodesic extremum, so the resting arm is tried as well,
 // and the hands are found again within a third of a second.
 
+#include <algorithm>
+
 #include <gtest/gtest.h>
 
 #include "tracking_scene.hpp"
@@ -58,6 +60,37 @@ TEST(ArmRecovery, AnArmDroppedFromBentForwardIsFoundAgain) {
 
 TEST(ArmRecovery, ArmsDroppedFromAPushAreFoundAgain) {
   EXPECT_GE(shareFoundAfterTheDrop(heldThenDropped<90, 12, 5, true>), 0.9);
+}
+
+// Both upper arms swung forward towards the sensor and the forearms folded up in front of the chest
+// (a bar curl done with the whole arm): seen from the front the upper arms hide behind the
+// forearms, and the fit kept each elbow under its shoulder, as if the upper arm hung (15 % of these
+// elbows within 10 cm). Of the elbows over the second after the arms reach the pose, the share
+// within 10 cm of the truth.
+double elbowsFoundSwungForward() {
+  // From hanging at kRaiseS to the held pose a second and a half later, as a curl rises.
+  auto pose = [](double t) {
+    const auto s = static_cast<float>(std::clamp((t - kRaiseS) / 1.5, 0.0, 1.0));
+    PoseParams p;
+    p.armL = p.armR = ArmPose{55 * s, 8, 0, 10 + 110 * s};
+    return p;
+  };
+  Scene scene(std::make_shared<PoseOverTime>(pose, BodyShape{1.72f, 1.0f}), sensorAt(0));
+  BodyTracker tracker = makeTracker();
+  std::size_t n = 0, near = 0;
+  for (std::uint64_t k = 0; k < 105; ++k) {
+    const Skeleton& s = tracker.track(scene.frame(k), scene.sensor->gravity());
+    if (k < 75) continue;
+    for (const Joint j : {Joint::ElbowLeft, Joint::ElbowRight}) {
+      ++n;
+      near += (s.position[index(j)] - scene.sensor->truth().sensor[index(j)]).norm() < 0.10f;
+    }
+  }
+  return static_cast<double>(near) / static_cast<double>(n);
+}
+
+TEST(ArmRecovery, UpperArmsSwungTowardsTheSensorAreFound) {
+  EXPECT_GE(elbowsFoundSwungForward(), 0.9);
 }
 
 }  // namespace

@@ -52,20 +52,18 @@ double meanHandError(PoseOverTime::PoseAt pose, bool inFront, bool asTracks = fa
   return sum / n;
 }
 
+// The fitted hands were 53 cm off, the found ones 24 cm. The fit now follows these forearms too,
+// their points a line in front of the chest (limb_search.hpp): the fitted hands 15 cm off, the
+// found ones 16 cm.
 TEST(FrontHand, AHandInFrontOfTheTorsoIsFoundThere) {
-  // The fitted hands 53 cm off, the found ones 24 cm.
-  const double fitted = meanHandError(forearmsInFront, false);
-  const double found = meanHandError(forearmsInFront, true);
-  EXPECT_GT(fitted, 0.4);
-  EXPECT_LT(found, 0.6 * fitted);
+  EXPECT_LT(meanHandError(forearmsInFront, false), 0.2);
+  EXPECT_LT(meanHandError(forearmsInFront, true), 0.2);
 }
 
-// Held as tracks (hand_track.hpp), the found hands are taken: the fitted hand they replace, far
-// from them, does not hold the track back.
+// Held as tracks (hand_track.hpp), the found hands are taken and stay in front (15 cm off; the
+// fitted ones as tracks 9 cm).
 TEST(FrontHand, TheFoundHandIsTakenByTheTrack) {
-  const double fitted = meanHandError(forearmsInFront, false, true);
-  const double found = meanHandError(forearmsInFront, true, true);
-  EXPECT_LT(found, 0.6 * fitted);
+  EXPECT_LT(meanHandError(forearmsInFront, true, true), 0.2);
 }
 
 // The virtual Kinect's brush knee, the 1.92 m person turned 40 degrees to their right: the chest

@@ -23,6 +23,9 @@ namespace {
 constexpr float kFoldedBackCos = -0.819f;  // cos 145 degrees
 // A hand found in front of the torso this far from the model's hand: the arm is searched for.
 constexpr float kReachMovedM = 0.15f;
+// An elbow placed on the forearm's line in front of the torso (armAlongRay) this far from the
+// model's: the arm is searched for.
+constexpr float kElbowMovedM = 0.08f;
 // The shins' split is the person's left-right line only where it runs across the view ray by more
 // than this cosine (cos 37 degrees): chosen on UTD-MHAD subjects 1-2, 0.7 and 0.8 alike
 // (doc/tuning.md). A person turned 40 degrees from the sensor (the virtual people) splits at 0.64.
@@ -299,15 +302,28 @@ bool LimbSearch::recoverLimbs(ModelFit& fit, const Segmenter& seg, ModelDepth& v
                    (reachHand_[a] - pose.joint[idx(kChains[a].tip)]).norm() > kReachMovedM;
     reaching = reaching || reaching_[a];
   }
+  // An arm whose forearm lies along a line in front of the torso, its elbow placed elsewhere than
+  // on that line: tried every frame, as the arm swings there and back within a repetition.
+  bool alongRay = false;
+  for (std::size_t a = 0; a < 2; ++a) {
+    alongRayCount_[a] = armAlongRay(fit, a, handPoints, alongRay_[a]);
+    bool elsewhere = false;
+    for (std::size_t k = 0; k < alongRayCount_[a]; ++k)
+      elsewhere = elsewhere ||
+                  (alongRay_[a][k].elbow - pose.joint[idx(kChains[a].mid)]).norm() > kElbowMovedM;
+    if (!elsewhere) alongRayCount_[a] = 0;
+    alongRay = alongRay || alongRayCount_[a] > 0;
+  }
   std::array<bool, 4> search{};
   bool weak = false;
   for (std::size_t k = 0; k < kChains.size(); ++k) {
-    search[k] = lost(kChains[k]) || (k < 2 && (unexplained[k] >= handPoints || reaching_[k]));
+    search[k] = lost(kChains[k]) ||
+                (k < 2 && (unexplained[k] >= handPoints || reaching_[k] || alongRayCount_[k] > 0));
     weak = weak || search[k];
   }
   // Searching costs a few geodesic passes: a limb that stays weak (hidden behind the body) is
   // searched for every other frame, not every frame.
-  if (!weak || ((recoverTick_++ & 1u) != 0 && !reaching)) return false;
+  if (!weak || ((recoverTick_++ & 1u) != 0 && !reaching && !alongRay)) return false;
   geodesicExtrema(fit, seg);
   for (std::size_t a = 0; a < 2; ++a)
     if (unexplained[a] >= handPoints && extremaCount_ < extrema_.size())
@@ -456,17 +472,22 @@ bool LimbSearch::recoverChain(ModelFit& fit, const Segmenter& seg, ModelDepth& v
   const Vec3 down = r * restingArm(chain == 0);
   const Vec3 restM = s + down * l1, restE = restM + down * l2;
   const bool rest = c.arm && score(restM, restE, tipOf(restM, restE)) >= current;
-  if (!found && !rest) return false;
+  const std::size_t along = c.arm ? alongRayCount_[chain] : 0;
+  if (!found && !rest && along == 0) return false;
   // The points near the new limb may be another part's surface that its own model does not quite
   // reach (an arm laid across the chest takes the chest's points): a new placement is taken only
   // when the whole body drawn with it agrees better with the measured depth, over the image region
   // of all the placements tried, than drawn with the current one (a real limb elsewhere left
   // unexplained counts against it).
   const std::array<Vec3, 3> was = {pose.joint[mid], pose.joint[end], pose.joint[tip]};
-  std::array<std::array<Vec3, 3>, 2> tried{};
+  std::array<std::array<Vec3, 3>, 4> tried{};
   std::size_t count = 0;
   if (found) tried[count++] = {bestM, bestE, tipOf(bestM, bestE)};
   if (rest) tried[count++] = {restM, restE, tipOf(restM, restE)};
+  for (std::size_t k = 0; k < along; ++k) {
+    const ArmPlacement& p = alongRay_[chain][k];
+    tried[count++] = {p.elbow, p.wrist, tipOf(p.elbow, p.wrist)};
+  }
   GridBox region = gridBox(seg, s, was, std::max(r1, r2));
   for (std::size_t k = 0; k < count; ++k)
     region.extend(gridBox(seg, s, tried[k], std::max(r1, r2)));

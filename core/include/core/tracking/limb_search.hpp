@@ -10,7 +10,9 @@
 //    extremum, the bend scored on the depth; for an arm, the resting arm too) and replaced only
 //    where the whole body drawn with it agrees better with the measured depth; an arm reaching
 //    towards the sensor (a hand's worth of points well in front of the torso, its hand far from
-//    them) is placed on the farthest of those points wherever that explains more of its points.
+//    them) is placed on the farthest of those points wherever that explains more of its points;
+//    an arm whose forearm's points form a line well in front of the torso (the upper arm swung
+//    towards the sensor, hidden behind the forearm) is tried with its elbow on that line.
 // \context configure() allocates every buffer; the rest allocates nothing. One per tracker.
 
 #include <algorithm>
@@ -71,6 +73,16 @@ class LimbSearch {
   // farthest of them from the shoulder (forward_reach.cpp).
   bool forwardReach(const ModelFit& fit, std::size_t arm, std::size_t minPoints,
                     Vec3& hand) const noexcept;
+  // An arm's elbow and wrist.
+  struct ArmPlacement {
+    Vec3 elbow = Vec3::Zero(), wrist = Vec3::Zero();
+  };
+  // An arm (0 left, 1 right) whose forearm lies well in front of the torso: at least minPoints of
+  // the person's points there on the arm's side form a line; the placements with the elbow on
+  // that line, the upper arm's length from the shoulder, the forearm along it (0-2 of them;
+  // arm_along_ray.cpp).
+  std::size_t armAlongRay(const ModelFit& fit, std::size_t arm, std::size_t minPoints,
+                          std::array<ArmPlacement, 2>& placements) const noexcept;
   // The grid cells a limb from root through joints covers, widened by its radius.
   GridBox gridBox(const Segmenter& seg, const Vec3& root, const std::array<Vec3, 3>& joints,
                   float radius) const noexcept;
@@ -98,6 +110,9 @@ class LimbSearch {
   // Per arm, this frame's hand in front of the torso (forwardReach()), when one was found.
   std::array<Vec3, 2> reachHand_{};
   std::array<bool, 2> reaching_{};
+  // Per arm, this frame's placements along its forearm's line (armAlongRay()).
+  std::array<std::array<ArmPlacement, 2>, 2> alongRay_{};
+  std::array<std::size_t, 2> alongRayCount_{};
   // Limb recovery: the points within reach of one limb and their distance to the rest of the body.
   std::vector<std::int32_t> near_;
   std::vector<float> nearOther_;
