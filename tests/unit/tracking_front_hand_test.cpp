@@ -170,5 +170,24 @@ TEST(FrontHand, HangingHandsAreNotMoved) {
   EXPECT_EQ(meanHandError(standingArmsDown, false), meanHandError(standingArmsDown, true));
 }
 
+// Forearms brought forward and in across the belly, the upper arms hanging (a clap low, a jog's
+// swing turned in): the hands lie closer to the torso's front than the layer an arm held out needs
+// (18 cm), and the fit leaves the arms hanging (the hands 16 cm off). Where the fitted hand hangs
+// the layer is looked for 5 cm out (front_hand.cpp, kLeftBehindInFrontM): the hands 11 cm off
+// (16 cm with the layer at 18 cm only).
+PoseParams forearmsAcrossTheBelly(double t) {
+  PoseParams p;
+  const auto share = static_cast<float>(std::clamp((t - 0.33) / 0.67, 0.0, 1.0));
+  p.armL = p.armR = ArmPose{0, 8, -60 * share, 10 + 70 * share};
+  return p;
+}
+
+TEST(FrontHand, ForearmsCloseAcrossTheBellyAreFound) {
+  const double fitted = meanHandError(forearmsAcrossTheBelly, false, true);
+  const double found = meanHandError(forearmsAcrossTheBelly, true, true);
+  EXPECT_GT(fitted, 0.12);
+  EXPECT_LT(found, 0.8 * fitted);
+}
+
 }  // namespace
 }  // namespace tandem::tracking

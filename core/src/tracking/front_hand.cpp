@@ -20,6 +20,17 @@ namespace {
 // model's elliptic cross-section. Chosen on UTD-MHAD subjects 1-2 (doc/tuning.md: 8 cm placed
 // fewer hands within 10 cm of the SDK's, 12 cm as many as 18 cm with more frame-to-frame noise).
 constexpr float kInFrontM = 0.18f;
+// Where the fitted hand hangs or lies behind the torso's front (the fit left the arm), this far
+// already. The drawn front lies on the person's own: on UTD-MHAD subjects 1-2 the torso's middle
+// points stand out of it by 1 cm at their 90th percentile (0.3-1.9 cm from frame to frame), so a
+// forearm held 6-12 cm in front of the belly or chest (a jog's, a guard's, a clap's) stands clear
+// of it. Chosen on subjects 1-2 with the head's points left out (4 to 18 cm: the hands and wrists
+// within 10 cm of the SDK's rose as it fell, 5 cm the best of the four; doc/tuning.md). Not for a
+// fitted hand held in front of the chest: there the fit follows the arm, and the front of a
+// forearm crossed in front of the chest is its elbow's side.
+constexpr float kLeftBehindInFrontM = 0.05f;
+// The torso's own points stand out of its drawn front by less than this (the depth's slope below).
+constexpr float kTorsoSurfaceM = 0.09f;
 // How far a point may lie across the body's middle and still be this arm's (hands meeting in a
 // clap lie on the middle line).
 constexpr float kAcrossMiddleM = 0.04f;
@@ -65,7 +76,7 @@ float torsoDepthSlope(const ModelFit& fit) noexcept {
     const float along = q.dot(pose.up);
     if (along < model.hipDrop || along > torsoLength) continue;
     const float front = q.dot(pose.fwd) - model.torsoLean * along - model.torsoHalfDepth;
-    if (front > 0.5f * kInFrontM) continue;
+    if (front > kTorsoSurfaceM) continue;
     const Vec3 d = points[i] - hc;
     const double x = d.dot(across), z = d.dot(view);
     n += 1;
@@ -94,7 +105,8 @@ bool HandFinder::facesTheSensor(const ModelFit& fit) noexcept {
   return std::abs(torsoDepthSlope(fit)) <= kMostDepthSlope;
 }
 
-bool HandFinder::handInFront(const ModelFit& fit, std::size_t arm, Vec3& hand) const noexcept {
+bool HandFinder::handInFront(const ModelFit& fit, std::size_t arm, bool leftBehind,
+                             Vec3& hand) const noexcept {
   const BodyPose& pose = fit.pose();
   const BodyModel& model = fit.model();
   const std::span<const Vec3> points = fit.points();
@@ -108,11 +120,15 @@ bool HandFinder::handInFront(const ModelFit& fit, std::size_t arm, Vec3& hand) c
   const float reach = model.upperArm + model.forearm + 2.0f * model.hand;
   const auto upper = static_cast<std::int8_t>(arm == 0 ? Part::UpperArmL : Part::UpperArmR);
   const auto lower = static_cast<std::int8_t>(arm == 0 ? Part::ForearmL : Part::ForearmR);
+  const float standOut = leftBehind ? kLeftBehindInFrontM : kInFrontM;
   // How far point i stands out in front of the torso, where it belongs to the layer: not a point
-  // the other arm or a leg explains; from kBelowHipsM under the hips to the head's top (lower, in
-  // front of the torso, lie a seated person's thighs); on this arm's side; within the arm's reach.
+  // the head, the other arm or a leg explains (a person bending forward holds the head ahead of
+  // the chest: taken, UTD-MHAD's hanging hands were put there); from kBelowHipsM under the hips to
+  // the head's top (lower, in front of the torso, lie a seated person's thighs); on this arm's
+  // side; within the arm's reach.
   auto inLayer = [&](std::size_t i, float& front) {
     const std::int8_t part = parts[i];
+    if (part == static_cast<std::int8_t>(Part::Head)) return false;
     if (part > static_cast<std::int8_t>(Part::Head) && part != upper && part != lower) return false;
     const Vec3& p = points[i];
     const Vec3 q = p - base;
@@ -120,7 +136,7 @@ bool HandFinder::handInFront(const ModelFit& fit, std::size_t arm, Vec3& hand) c
     if (along < model.hipDrop - kBelowHipsM || along > torsoLength + model.neck) return false;
     if ((p - hc).dot(outward) < -kAcrossMiddleM) return false;
     front = q.dot(pose.fwd) - model.torsoLean * std::min(along, torsoLength) - model.torsoHalfDepth;
-    return front >= kInFrontM && (p - s).squaredNorm() <= reach * reach;
+    return front >= standOut && (p - s).squaredNorm() <= reach * reach;
   };
   float best = -1e9f;
   std::size_t n = 0, tip = 0;

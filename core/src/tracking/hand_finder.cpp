@@ -46,6 +46,22 @@ constexpr float kEndOnCos = 0.707f;
 // within 10 cm; 10 and 15 cm none), the real figures alike from 0 to 15 cm (doc/tuning.md).
 constexpr int kFrontWinsFrames = 2;
 constexpr float kFrontWinsNearerM = 0.10f;
+// A hand found in front farther than this many frames' steps from the fitted hand, where no hand
+// was reported on the depth the frame before (the fitted one hung beside the thigh), is taken
+// once found kFrontWinsFrames in a row as well, where the hands are held as tracks: no hand comes
+// so far in one frame, the other hand come across the middle can, and the track taking it holds
+// it (the virtual brush knee's turned person: the left arm took the right hand 67 cm from its own
+// for a frame, and the track followed it; doc/tuning.md). Frame by frame such a frame stays one,
+// and the wait would cost every frame where the layer comes and goes.
+constexpr float kFarFromFittedSteps = 2.0f;
+// The hand placed within this of the hand found in front is that hand already (the virtual
+// Kinect's fitted hands lie 2-3 cm from the truth, the front of the layer on the hand's surface
+// 3-4 cm from its centre): it stays; farther off, the one found is blended in over kFrontBlendM.
+// Chosen on the virtual Kinect with the close layer (front_hand.cpp; 3 cm and blend 3 cm
+// cost the horse stance's chambered fists 0.5 cm, 8 cm and 4 cm the bar curl's 0.2 mm), the real
+// figures within 0.2 point from 0 to 10 cm (doc/tuning.md).
+constexpr float kFrontAgreeM = 0.10f;
+constexpr float kFrontBlendM = 0.03f;
 
 struct Arm {
   J shoulder, elbow, wrist, hand;
@@ -69,11 +85,21 @@ void HandFinder::place(const ModelFit& fit, std::array<Vec3, kJointCount>& joint
   const Vec3 hc = pose.joint[idx(J::HipCenter)];
   const float torsoLength = model.partLength(Part::Torso);
   const Vec3 base = hc - pose.up * model.hipDrop;
+  // How far a point stands out in front of the torso's drawn front surface.
+  auto inFrontOfTorso = [&](const Vec3& p) {
+    const Vec3 q = p - base;
+    const float along = std::clamp(q.dot(pose.up), 0.0f, torsoLength);
+    return q.dot(pose.fwd) - model.torsoLean * along - model.torsoHalfDepth;
+  };
   // The hands in front of the torso (front_hand.cpp), each within a frame's step of the last.
   std::array<Vec3, 2> inFront{};
   const bool facing = options_.inFront && facesTheSensor(fit);
   for (std::size_t a = 0; a < kArms.size(); ++a) {
-    front_[a] = facing && handInFront(fit, a, inFront[a]);
+    const Vec3 h = pose.joint[idx(kArms[a].hand)];
+    const float hFront = inFrontOfTorso(h);
+    const bool leftBehind =
+        ((h - hc).dot(pose.up) < kHangingAboveHipM && hFront < kHangingInFrontM) || hFront < 0.0f;
+    front_[a] = facing && handInFront(fit, a, leftBehind, inFront[a]);
     const bool steady =
         front_[a] && frontRun_[a] > 0 && (inFront[a] - lastFront_[a]).norm() <= options_.maxStepM;
     frontRun_[a] = front_[a] ? (steady ? frontRun_[a] + 1 : 1) : 0;
@@ -83,6 +109,10 @@ void HandFinder::place(const ModelFit& fit, std::array<Vec3, kJointCount>& joint
     // the hand came forward and the forearm's far end or the fitted hand stayed on the chest.
     const bool wins = frontRun_[a] >= kFrontWinsFrames &&
                       inFront[a].norm() <= last_[a].norm() - kFrontWinsNearerM;
+    const float fromFitted = (inFront[a] - h).norm();
+    if (options_.track.enabled && front_[a] && !known_[a] &&
+        fromFitted > kFarFromFittedSteps * options_.maxStepM && frontRun_[a] < kFrontWinsFrames)
+      front_[a] = false;
     if (front_[a] && known_[a] && (inFront[a] - last_[a]).norm() > options_.maxStepM && !wins)
       front_[a] = false;
   }
@@ -91,10 +121,7 @@ void HandFinder::place(const ModelFit& fit, std::array<Vec3, kJointCount>& joint
     const Vec3 e = pose.joint[idx(arm.elbow)];
     const Vec3 h = pose.joint[idx(arm.hand)];
     // Hanging beside the thigh: left to the fit.
-    const Vec3 q = h - base;
-    const float along = std::clamp(q.dot(pose.up), 0.0f, torsoLength);
-    const float front = q.dot(pose.fwd) - model.torsoLean * along - model.torsoHalfDepth;
-    if ((h - hc).dot(pose.up) < kHangingAboveHipM && front < kHangingInFrontM) {
+    if ((h - hc).dot(pose.up) < kHangingAboveHipM && inFrontOfTorso(h) < kHangingInFrontM) {
       known_[a] = false;
       continue;
     }
@@ -174,9 +201,7 @@ void HandFinder::place(const ModelFit& fit, std::array<Vec3, kJointCount>& joint
   for (std::size_t a = 0; a < kArms.size(); ++a) {
     if (!front_[a]) continue;
     const Arm& arm = kArms[a];
-    const Vec3 q = joint[idx(arm.hand)] - base;
-    const float along = std::clamp(q.dot(pose.up), 0.0f, torsoLength);
-    const float front = q.dot(pose.fwd) - model.torsoLean * along - model.torsoHalfDepth;
+    const float front = inFrontOfTorso(joint[idx(arm.hand)]);
     // Held out already, it stays, unless the arm points at the sensor: seen end-on, its points
     // are a blob in front of the shoulder and the fitted forearm, free to turn about the view ray,
     // runs down it (UTD-MHAD: hands held forward at shoulder height placed 13-21 cm low by the
@@ -194,10 +219,19 @@ void HandFinder::place(const ModelFit& fit, std::array<Vec3, kJointCount>& joint
       front_[a] = false;
       continue;
     }
-    const Vec3 dir = (inFront[a] - pose.joint[idx(arm.elbow)]).normalized();
-    joint[idx(arm.hand)] = inFront[a];
-    joint[idx(arm.wrist)] = inFront[a] - dir * model.hand;
-    last_[a] = inFront[a];
+    // Where the placed hand already lies on the hand found, it stays; farther off, the found one
+    // is blended in so that it does not jump.
+    const float w =
+        std::clamp(((inFront[a] - placed).norm() - kFrontAgreeM) / kFrontBlendM, 0.0f, 1.0f);
+    if (!(w > 0.0f)) {
+      front_[a] = false;
+      continue;
+    }
+    const Vec3 taken = placed + w * (inFront[a] - placed);
+    const Vec3 dir = (taken - pose.joint[idx(arm.elbow)]).normalized();
+    joint[idx(arm.hand)] = taken;
+    joint[idx(arm.wrist)] = taken - dir * model.hand;
+    last_[a] = taken;
     known_[a] = true;
     placement_[a] = Placement::Front;
   }

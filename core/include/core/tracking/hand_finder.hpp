@@ -14,7 +14,9 @@
 // A hand held well in front of the torso (a push, a guard, a catch, a clap, the top of a curl) is
 // the front of the layer of points that stands out from the chest on that arm's side, wherever the
 // fit put the arm: the fitted forearm, foreshortened onto the chest, lies on the chest's surface
-// (UTD-MHAD: such hands were fitted 17-20 cm behind the SDK's). So is a hand held out in front
+// (UTD-MHAD: such hands were fitted 17-20 cm behind the SDK's). Where the fit left the arm hanging
+// or its hand behind the chest, a layer closer to the torso counts (a hand held low in front of
+// the belly, a clap, a guard); a placed hand that already lies on the found one stays. So is a hand held out in front
 // where the arm points at the sensor: seen end-on it is a blob in front of the shoulder, the
 // fitted forearm runs down it, and its far end lies low (UTD-MHAD: 13-21 cm below the SDK's).
 // With HandTrackOptions::enabled, each hand is reported as a track (hand_track.hpp) that the
@@ -72,7 +74,10 @@ class HandFinder {
   // (front_hand.cpp): a hand in front of the torso is looked for only then.
   static bool facesTheSensor(const ModelFit& fit) noexcept;
   // The hand held in front of the torso (front_hand.cpp): true with its palm centre in hand.
-  bool handInFront(const ModelFit& fit, std::size_t arm, Vec3& hand) const noexcept;
+  // leftBehind: the fitted hand hangs or lies behind the torso's front, and the layer is looked
+  // for closer to the torso.
+  bool handInFront(const ModelFit& fit, std::size_t arm, bool leftBehind,
+                   Vec3& hand) const noexcept;
   // Each hand (and its wrist, a model hand's length back towards the elbow) reported as its track,
   // updated by the frame's placement.
   void holdAsTracks(const ModelFit& fit, std::array<Vec3, kJointCount>& joint,
