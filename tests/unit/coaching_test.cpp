@@ -399,6 +399,41 @@ TEST(Coach, SaysNothingOfAnErrorWithinTheTrackersFloor) {
   EXPECT_EQ(skeletons.said.size(), 1u);
 }
 
+TEST(Coach, DoesNotNameALimbWithinTheTrackersFloorForAnothersError) {
+  // The right leg lifted forward, its foot scored off above its floor; the shin and the thigh
+  // the chain would name for it are within their floors (0.3 under 0.4): nothing is told.
+  JointCosts floor{};
+  floor[index(Joint::KneeRight)] = floor[index(Joint::AnkleRight)] = 0.4f;
+  Session s;
+  s.coach.setTrackerFloor(floor);
+  pitch(s.user, {Joint::KneeRight, Joint::AnkleRight, Joint::FootRight}, Joint::HipRight, 40);
+  s.live[limbOf(Joint::FootRight)] = 0.1f;
+  s.liveCosts[index(Joint::FootRight)] = 0.3f;
+  s.liveCosts[index(Joint::KneeRight)] = s.liveCosts[index(Joint::AnkleRight)] = 0.3f;
+  s.frames(60);
+  EXPECT_TRUE(s.said.empty()) << s.said.front();
+  // The thigh above its floor: the leg is told by it.
+  Session above;
+  above.coach.setTrackerFloor(floor);
+  above.user = s.user;
+  above.live = s.live;
+  above.liveCosts = s.liveCosts;
+  above.liveCosts[index(Joint::KneeRight)] = 0.6f;
+  above.frames(35);
+  ASSERT_EQ(above.said.size(), 1u);
+  EXPECT_EQ(above.coach.current().limb, limbOf(Joint::KneeRight));
+  // The shin above its floor and the thigh within: the walk up the leg stops at the shin.
+  Session shin;
+  shin.coach.setTrackerFloor(floor);
+  shin.user = s.user;
+  shin.live = s.live;
+  shin.liveCosts = s.liveCosts;
+  shin.liveCosts[index(Joint::AnkleRight)] = 0.6f;
+  shin.frames(35);
+  ASSERT_EQ(shin.said.size(), 1u);
+  EXPECT_EQ(shin.coach.current().limb, limbOf(Joint::AnkleRight));
+}
+
 TEST(Coach, ComparesTheLiveCostWithTheTrackersFloorAtTheMatchedFrame) {
   // The expert's own live cost through the tracker at the right hand: 0.5 in frames 0-99 (where
   // the tracker loses the hand), 0.1 from frame 100. The person's 0.3 is the tracker's in the
@@ -532,6 +567,34 @@ TEST(Coach, TellsTheBackForALeanSpreadAlongItThatShowsAtTheNeck) {
   ASSERT_EQ(s.said.size(), 2u);
   EXPECT_NE(s.said.back().find("Keep your back straight"), std::string::npos) << s.said.back();
   EXPECT_EQ(s.coach.mainAdvice().text(), "Keep your back straight");
+}
+
+// Tracked from depth a forward lean may show at the upper back while the lower back, which the
+// chain names for it, reads a sideways tilt of the tracker's: the back is told as one, by the
+// line from the hips to the shoulders, and that leans forward.
+TEST(Coach, TellsTheBackByItsWholeLineWhereItsSegmentsReadDifferentWays) {
+  Session s;
+  s.user = s.expert;
+  const Vec3 spine = s.user[index(Joint::Spine)];
+  const float upper = (s.user[index(Joint::ShoulderCenter)] - spine).norm();
+  const float lower = (spine - s.user[index(Joint::HipCenter)]).norm();
+  const float tilt = 15 * kPi / 180, lean = 20 * kPi / 180;
+  const Vec3 newSpine = s.user[index(Joint::HipCenter)] +
+                        lower * Vec3(std::sin(tilt), std::cos(tilt), 0);  // to the right
+  const Vec3 newShoulders = newSpine + upper * Vec3(0, std::cos(lean), -std::sin(lean));  // forward
+  const Vec3 carried = newShoulders - s.user[index(Joint::ShoulderCenter)];
+  for (std::size_t j = index(Joint::ShoulderCenter); j <= index(Joint::HandRight); ++j)
+    s.user[j] += carried;
+  s.user[index(Joint::Spine)] = newSpine;
+  LimbErrors e;
+  limbErrors(s.user, s.expert, e);
+  ASSERT_EQ(limbToName(e, limbOf(Joint::ShoulderCenter)), limbOf(Joint::Spine));
+  ASSERT_EQ(errorKind(limbOf(Joint::Spine), e[limbOf(Joint::Spine)]), CueKind::Wide);
+  EXPECT_EQ(errorKind(limbOf(Joint::Spine), toldError(e, limbOf(Joint::Spine))), CueKind::Forward);
+  s.live[limbOf(Joint::ShoulderCenter)] = 0.2f;
+  s.frames(35);
+  ASSERT_EQ(s.said.size(), 1u);
+  EXPECT_EQ(s.coach.current().text(), "Straighten your back");
 }
 
 TEST(Coach, DoesNotPraiseAStepWithAnErrorItCouldNotTell) {

@@ -127,7 +127,13 @@ Cue Coach::candidate(const CoachFrame& f) noexcept {
   if (f.nowUs - startUs_ < kWarmUpUs) return c;
   if (worst == kNoLimb) return paceCandidate(f);
   limbErrors(f.user, f.expert, errors_);
-  std::size_t named = limbToName(errors_, worst);
+  // A limb within the tracker's floor is not named for another's error either: the expert seen
+  // through the tracker is off as much there (horse mane's correct person 3 at depth: its right
+  // foot above its floor, the thigh the chain names within its own, told "Bend your right knee
+  // and sink lower").
+  LimbFlags withinFloor{};
+  for (std::size_t l = 0; l < kLimbCount; ++l) withinFloor[l] = withinTrackerFloor(f, l);
+  std::size_t named = limbToName(errors_, worst, &withinFloor);
   // The head sits on the back: a neck off the way the upper back was named off earlier in the
   // session is the back's lean still, where the back reads less at the moment (tracked from
   // depth, the press's second lean showed at the neck alone in its first second and was told
@@ -136,7 +142,8 @@ Cue Coach::candidate(const CoachFrame& f) noexcept {
   if (named < kLimbCount && bodyPartOf(named) == BodyPart::Head &&
       adviceFrames_[kUpperBack][static_cast<std::size_t>(errorKind(named, errors_[named]))] > 0)
     named = kUpperBack;
-  if (named == kNoLimb) return c;
+  // (also a hand's or foot's error, named by its forearm or shin within the floor)
+  if (named == kNoLimb || withinFloor[named]) return c;
   // The back named for the neck it carries may lean less than kMinNamedDegrees in each of its
   // segments (cue_rules.hpp): then its lean is read at the neck.
   const bool readAtNeck = bodyPartOf(named) == BodyPart::Back &&
@@ -151,7 +158,9 @@ Cue Coach::candidate(const CoachFrame& f) noexcept {
     c.limb = named;  // a candidate that is neither told nor forgotten
     return c;
   }
-  c.kind = movingWhenStill(f, named) ? CueKind::Moving : errorKind(shown, errors_[shown]);
+  c.kind = movingWhenStill(f, named)
+               ? CueKind::Moving
+               : errorKind(shown, readAtNeck ? errors_[shown] : toldError(errors_, shown));
   c.limb = named;
   c.bothSides = mirroredToo(errors_, named, c.kind);
   c.priority = CuePriority::Correction;

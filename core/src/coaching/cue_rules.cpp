@@ -259,7 +259,8 @@ void limbErrors(const Skeleton& user, const Skeleton& expert, LimbErrors& out) n
   }
 }
 
-std::size_t limbToName(const LimbErrors& errors, std::size_t worst) noexcept {
+std::size_t limbToName(const LimbErrors& errors, std::size_t worst,
+                       const LimbFlags* unnamed) noexcept {
   if (worst >= kLimbCount) return kNoLimb;
   std::size_t named = worst;
   if (named == 6 || named == 10 || named == 14 || named == 18) named -= 1;  // hand, foot
@@ -283,7 +284,7 @@ std::size_t limbToName(const LimbErrors& errors, std::size_t worst) noexcept {
                           leansWithNeck(kLowerBack, 0.5f * kMinNamedDegrees))))
     named = kUpperBack;
   for (std::size_t p = chainParent(named); p != kNoLimb; p = chainParent(p)) {
-    if (errors[p].degrees >= enough) named = p;
+    if (errors[p].degrees >= enough && (unnamed == nullptr || !(*unnamed)[p])) named = p;
   }
   return named;
 }
@@ -315,6 +316,15 @@ CueKind errorKind(std::size_t limb, const LimbError& e) noexcept {
   if (au >= af && au >= ao) return up > 0 ? CueKind::High : CueKind::Low;
   if (af >= ao) return forward > 0 ? CueKind::Forward : CueKind::Back;
   return out > 0 ? CueKind::Wide : CueKind::Narrow;
+}
+
+LimbError toldError(const LimbErrors& errors, std::size_t named) noexcept {
+  if (named >= kLimbCount) return LimbError{};
+  if (bodyPartOf(named) != BodyPart::Back) return errors[named];
+  constexpr std::size_t kLowerBack = 0, kUpperBack = 1;
+  LimbError back = errors[named];
+  back.offset = errors[kLowerBack].offset + errors[kUpperBack].offset;
+  return back;
 }
 
 bool mirroredToo(const LimbErrors& errors, std::size_t limb, CueKind kind) noexcept {

@@ -73,7 +73,9 @@
 //    the expert's own live cost through the tracker there, the highest over three draws of the
 //    sensors' noise and the open end's lag on either side; a routine without one: the session's
 //    floor, session_score.hpp scoreFloor()). Below it the error is as much the tracker's as the
-//    person's: the expert seen through the tracker is off as much there. The session's floor is
+//    person's: the expert seen through the tracker is off as much there, and so a limb within it
+//    is not named for another's error either (the walk up an arm or leg passes over it; a
+//    hand's forearm or a foot's shin within it names nothing). The session's floor is
 //    a term of the ranking cost, which counts a still joint a tenth and leaves out the range
 //    tolerance: against the live cost it let marching's pelvis through and muted its low knee
 //    (doc/tuning.md "The floor per matched frame"). A Kinect reports a joint it cannot see as

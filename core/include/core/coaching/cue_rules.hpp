@@ -54,7 +54,11 @@ inline constexpr float kMinNamedDegrees = 12.0f;
 // bent or straight rather than as a direction.
 inline constexpr float kBendDegrees = 20.0f;
 
-std::size_t limbToName(const LimbErrors& errors, std::size_t worst) noexcept;
+// unnamed (optional): limbs the walk up the chain passes over (the coach's: within the tracker's
+// floor, where the error is as much the tracker's as the person's).
+using LimbFlags = std::array<bool, kLimbCount>;
+std::size_t limbToName(const LimbErrors& errors, std::size_t worst,
+                       const LimbFlags* unnamed = nullptr) noexcept;
 
 // The top of the limb's arm, leg or trunk chain as limbToName() walks it (the upper arm of an
 // arm, the thigh of a leg, the lower back of the trunk; a collarbone or a hip is its own), and
@@ -63,6 +67,13 @@ std::size_t chainTop(std::size_t limb) noexcept;
 bool chainAbove(std::size_t upper, std::size_t lower) noexcept;
 
 CueKind errorKind(std::size_t limb, const LimbError& e) noexcept;
+
+// The error a named limb is told by: its own, but a segment of the back by the whole back's (the
+// offsets of both segments summed, the line from the hips to the shoulders): the words are the
+// back's either way, and tracked from depth one segment may read the tracker's tilt where the
+// other carries the lean (brush knee's forward lean at the upper back, 12-15 degrees, named by
+// the lower back, which read 13-17 degrees sideways: told "do not lean sideways").
+LimbError toldError(const LimbErrors& errors, std::size_t named) noexcept;
 
 // The other side's limb has the same kind of error, mirrored, and at least kMinNamedDegrees: both
 // are named together ("Keep your upper arms at your sides").
