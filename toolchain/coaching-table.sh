@@ -10,7 +10,9 @@
 #
 #   toolchain/coaching-table.sh [--tandem build/dev/firmware/tandem] [--out DIR] [--depth|--skeleton|--both]
 #                               [--people "2 3 4 5 6"] [--exercises "bar-curl marching ..."]
-#                               [--runs "correct mistake"] [--size WxH]
+#                               [--runs "correct mistake"] [--size WxH] [--routines DIR]
+# --routines DIR grades against DIR/<exercise>.routine (e.g. routines remade by `tandem routines
+# make`, before they replace the shipped ones) instead of the shipped routine.
 set -euo pipefail
 
 tandem=build/dev/firmware/tandem
@@ -20,6 +22,7 @@ people="2 3 4 5 6"
 exercises="bar-curl marching vertical-press horse-stance"
 runs="correct mistake"
 size=320x180
+routines=
 while [ $# -gt 0 ]; do
   case "$1" in
     --tandem) tandem=$2; shift 2 ;;
@@ -31,7 +34,8 @@ while [ $# -gt 0 ]; do
     --exercises) exercises=$2; shift 2 ;;
     --runs) runs=$2; shift 2 ;;
     --size) size=$2; shift 2 ;;
-    -h|--help) sed -n 2,13p "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    --routines) routines=$2; shift 2 ;;
+    -h|--help) sed -n 2,15p "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "coaching-table: unknown option $1" >&2; exit 2 ;;
   esac
 done
@@ -46,6 +50,7 @@ for source in $sources; do
         args=(demo --fast --offscreen --every 10000 --size "$size" --exercise "$exercise" --person "$person" --out "$dir")
         [ "$source" = depth ] && args+=(--depth)
         [ "$run" = mistake ] && args+=(--mistake)
+        [ -n "$routines" ] && args+=(--routine "$routines/$exercise.routine")
         if ! "$tandem" "${args[@]}" >"$dir.log" 2>&1; then
           printf '%s\t%s\t%s\t%s\tFAILED\t\t\t\t(see %s)\t\n' "$source" "$exercise" "$person" "$run" "$dir.log"
           continue

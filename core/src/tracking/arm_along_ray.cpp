@@ -56,8 +56,7 @@ std::size_t LimbSearch::armAlongRay(const ModelFit& fit, std::size_t arm, std::s
   const Vec3 s = pose.joint[idx(arm == 0 ? J::ShoulderLeft : J::ShoulderRight)];
   const Vec3 hc = pose.joint[idx(J::HipCenter)];
   const Vec3 outward = arm == 0 ? pose.left : Vec3(-pose.left);
-  const Vec3 base = hc - pose.up * model.hipDrop;
-  const float torsoLength = model.partLength(Part::Torso);
+  const TorsoFront torso(hc, pose.up, pose.fwd, model);
   const float reach = model.upperArm + model.forearm + 2.0f * model.hand;
   const auto upper = static_cast<std::int8_t>(arm == 0 ? Part::UpperArmL : Part::UpperArmR);
   const auto lower = static_cast<std::int8_t>(arm == 0 ? Part::ForearmL : Part::ForearmR);
@@ -70,12 +69,10 @@ std::size_t LimbSearch::armAlongRay(const ModelFit& fit, std::size_t arm, std::s
     const std::int8_t part = parts[i];
     if (part > static_cast<std::int8_t>(Part::Head) && part != upper && part != lower) return false;
     const Vec3& p = points[i];
-    const Vec3 q = p - base;
-    const float along = q.dot(pose.up);
-    if (along < model.hipDrop || along > torsoLength + model.neck) return false;
+    const float along = torso.along(p);
+    if (along < model.hipDrop || along > torso.length + model.neck) return false;
     if ((p - hc).dot(outward) < -kAcrossMiddleM) return false;
-    const float front = q.dot(pose.fwd) - model.torsoLean * std::min(along, torsoLength);
-    if (front < model.torsoHalfDepth + kInFrontM) return false;
+    if (torso.standOut(p, along) < kInFrontM) return false;
     if ((p - s).squaredNorm() > reach * reach) return false;
     axis = p + p.normalized() * shift;
     return true;

@@ -128,6 +128,28 @@ inline float pick(bool c, float a, float b) {
 struct TorsoShape {
   float bx, by, bz, ux, uy, uz, lx, ly, lz, fx, fy, fz, len, hw, hd, lean;
 };
+// The torso's front surface as the fit draws it (torsoShape): from its base hipDrop under
+// HipCenter along up, half its depth in front of the axis, leaned forward by torsoLean per metre up
+// to the torso's top (the chest over the belly). Where the arms' points in front of it are sought.
+struct TorsoFront {
+  TorsoFront(const Vec3& hipCentre, const Vec3& bodyUp, const Vec3& bodyFwd, const BodyModel& m)
+      : base(hipCentre - bodyUp * m.hipDrop),
+        up(bodyUp),
+        fwd(bodyFwd),
+        lean(m.torsoLean),
+        halfDepth(m.torsoHalfDepth),
+        length(m.partLength(Part::Torso)) {}
+  // How high p lies above the torso's base.
+  float along(const Vec3& p) const { return (p - base).dot(up); }
+  // How far p stands out in front of the surface, p lying `height` above the base (above the
+  // torso's top the chest's lean holds).
+  float standOut(const Vec3& p, float height) const {
+    return (p - base).dot(fwd) - lean * std::min(height, length) - halfDepth;
+  }
+  Vec3 base, up, fwd;
+  float lean, halfDepth, length;
+};
+
 // A capsule: the segment a + t ab (t in [0, 1]) and its radius.
 struct CapsuleShape {
   float ax, ay, az, abx, aby, abz, len2, r;

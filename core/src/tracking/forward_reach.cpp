@@ -38,9 +38,7 @@ bool LimbSearch::forwardReach(const ModelFit& fit, std::size_t arm, std::size_t 
   const Vec3 s = pose.joint[idx(arm == 0 ? J::ShoulderLeft : J::ShoulderRight)];
   const Vec3 hc = pose.joint[idx(J::HipCenter)];
   const Vec3 outward = arm == 0 ? pose.left : Vec3(-pose.left);
-  // The torso's base and length as the fit draws it (body_tracker_parts.hpp, torsoShape).
-  const Vec3 base = hc - pose.up * model.hipDrop;
-  const float torsoLength = model.partLength(Part::Torso);
+  const TorsoFront torso(hc, pose.up, pose.fwd, model);
   const float reach = model.upperArm + model.forearm + 2.0f * model.hand;
   const std::span<const std::int8_t> parts = fit.parts();
   const auto upper = static_cast<std::int8_t>(arm == 0 ? Part::UpperArmL : Part::UpperArmR);
@@ -53,14 +51,12 @@ bool LimbSearch::forwardReach(const ModelFit& fit, std::size_t arm, std::size_t 
     const std::int8_t part = parts[i];
     if (part > static_cast<std::int8_t>(Part::Head) && part != upper && part != lower) continue;
     const Vec3& p = points[i];
-    const Vec3 q = p - base;
-    const float along = q.dot(pose.up);
+    const float along = torso.along(p);
     // Beside the torso above the hips (lower, in front of the torso, lie a seated person's
     // thighs).
-    if (along < model.hipDrop || along > torsoLength + model.neck) continue;
+    if (along < model.hipDrop || along > torso.length + model.neck) continue;
     if ((p - hc).dot(outward) < -kAcrossMiddleM) continue;
-    const float front = q.dot(pose.fwd) - model.torsoLean * std::min(along, torsoLength);
-    if (front < model.torsoHalfDepth + kInFrontM) continue;
+    if (torso.standOut(p, along) < kInFrontM) continue;
     const float d2 = (p - s).squaredNorm();
     if (d2 > reach * reach) continue;
     ++n;

@@ -47,10 +47,10 @@ constexpr float kPalmReach = 1.2f;
 constexpr float kFacingCos = 0.866f;
 // The torso's visible surface: its depth rises across the view by at most this per metre
 // sideways. A flat front turned by an angle rises by its tangent, a rounder one by less: 0.25 is
-// a flat front turned 14 degrees, a rounded chest turned further. Chosen on UTD-MHAD subjects 1-2 (0.2 placed fewer left
-// hands within 10 cm of the SDK's; 3-4 choose the same: doc/tuning.md); the virtual brush knee's
-// turned people, whose hands it keeps from a front hand, measure 0.27-0.36 there, their facing
-// frames within 0.23.
+// a flat front turned 14 degrees, a rounded chest turned further. Chosen on UTD-MHAD subjects 1-2
+// (0.2 placed fewer left hands within 10 cm of the SDK's; 3-4 choose the same: doc/tuning.md); the
+// virtual brush knee's turned people, whose hands it keeps from a front hand, measure 0.27-0.36
+// there, their facing frames within 0.23.
 constexpr float kMostDepthSlope = 0.25f;
 // Fewer torso points than this tell no slope (the torso is then taken as facing).
 constexpr double kLeastSlopePoints = 10;
@@ -64,19 +64,16 @@ float torsoDepthSlope(const ModelFit& fit) noexcept {
   const std::span<const Vec3> points = fit.points();
   const std::span<const std::int8_t> parts = fit.parts();
   const Vec3 hc = pose.joint[idx(J::HipCenter)];
-  const Vec3 base = hc - pose.up * model.hipDrop;
-  const float torsoLength = model.partLength(Part::Torso);
+  const TorsoFront torso(hc, pose.up, pose.fwd, model);
   // The view ray to the hips and the sideways direction, both square to the body's up.
   const Vec3 view = (hc - pose.up * hc.dot(pose.up)).normalized();
   const Vec3 across = pose.up.cross(view).normalized();
   double n = 0, sx = 0, sz = 0, sxx = 0, sxz = 0;
   for (std::size_t i = 0; i < points.size(); ++i) {
     if (parts[i] != static_cast<std::int8_t>(Part::Torso)) continue;
-    const Vec3 q = points[i] - base;
-    const float along = q.dot(pose.up);
-    if (along < model.hipDrop || along > torsoLength) continue;
-    const float front = q.dot(pose.fwd) - model.torsoLean * along - model.torsoHalfDepth;
-    if (front > kTorsoSurfaceM) continue;
+    const float along = torso.along(points[i]);
+    if (along < model.hipDrop || along > torso.length) continue;
+    if (torso.standOut(points[i], along) > kTorsoSurfaceM) continue;
     const Vec3 d = points[i] - hc;
     const double x = d.dot(across), z = d.dot(view);
     n += 1;
@@ -114,9 +111,7 @@ bool HandFinder::handInFront(const ModelFit& fit, std::size_t arm, bool leftBehi
   const Vec3 s = pose.joint[idx(arm == 0 ? J::ShoulderLeft : J::ShoulderRight)];
   const Vec3 hc = pose.joint[idx(J::HipCenter)];
   const Vec3 outward = arm == 0 ? pose.left : Vec3(-pose.left);
-  // The torso's base and length as the fit draws it (body_tracker_parts.hpp, torsoShape).
-  const Vec3 base = hc - pose.up * model.hipDrop;
-  const float torsoLength = model.partLength(Part::Torso);
+  const TorsoFront torso(hc, pose.up, pose.fwd, model);
   const float reach = model.upperArm + model.forearm + 2.0f * model.hand;
   const auto upper = static_cast<std::int8_t>(arm == 0 ? Part::UpperArmL : Part::UpperArmR);
   const auto lower = static_cast<std::int8_t>(arm == 0 ? Part::ForearmL : Part::ForearmR);
@@ -131,11 +126,10 @@ bool HandFinder::handInFront(const ModelFit& fit, std::size_t arm, bool leftBehi
     if (part == static_cast<std::int8_t>(Part::Head)) return false;
     if (part > static_cast<std::int8_t>(Part::Head) && part != upper && part != lower) return false;
     const Vec3& p = points[i];
-    const Vec3 q = p - base;
-    const float along = q.dot(pose.up);
-    if (along < model.hipDrop - kBelowHipsM || along > torsoLength + model.neck) return false;
+    const float along = torso.along(p);
+    if (along < model.hipDrop - kBelowHipsM || along > torso.length + model.neck) return false;
     if ((p - hc).dot(outward) < -kAcrossMiddleM) return false;
-    front = q.dot(pose.fwd) - model.torsoLean * std::min(along, torsoLength) - model.torsoHalfDepth;
+    front = torso.standOut(p, along);
     return front >= standOut && (p - s).squaredNorm() <= reach * reach;
   };
   float best = -1e9f;

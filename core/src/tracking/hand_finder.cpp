@@ -83,13 +83,11 @@ void HandFinder::place(const ModelFit& fit, std::array<Vec3, kJointCount>& joint
   const std::span<const Vec3> points = fit.points();
   const std::span<const std::int8_t> parts = fit.parts();
   const Vec3 hc = pose.joint[idx(J::HipCenter)];
-  const float torsoLength = model.partLength(Part::Torso);
-  const Vec3 base = hc - pose.up * model.hipDrop;
-  // How far a point stands out in front of the torso's drawn front surface.
+  // How far a point stands out in front of the torso's drawn front surface (under the torso's base
+  // its lean's start holds).
+  const TorsoFront torso(hc, pose.up, pose.fwd, model);
   auto inFrontOfTorso = [&](const Vec3& p) {
-    const Vec3 q = p - base;
-    const float along = std::clamp(q.dot(pose.up), 0.0f, torsoLength);
-    return q.dot(pose.fwd) - model.torsoLean * along - model.torsoHalfDepth;
+    return torso.standOut(p, std::max(torso.along(p), 0.0f));
   };
   // The hands in front of the torso (front_hand.cpp), each within a frame's step of the last.
   std::array<Vec3, 2> inFront{};
