@@ -412,26 +412,20 @@ TEST(Coach, DoesNotNameALimbWithinTheTrackersFloorForAnothersError) {
   s.liveCosts[index(Joint::KneeRight)] = s.liveCosts[index(Joint::AnkleRight)] = 0.3f;
   s.frames(60);
   EXPECT_TRUE(s.said.empty()) << s.said.front();
-  // The thigh above its floor: the leg is told by it.
-  Session above;
-  above.coach.setTrackerFloor(floor);
-  above.user = s.user;
-  above.live = s.live;
-  above.liveCosts = s.liveCosts;
-  above.liveCosts[index(Joint::KneeRight)] = 0.6f;
-  above.frames(35);
-  ASSERT_EQ(above.said.size(), 1u);
-  EXPECT_EQ(above.coach.current().limb, limbOf(Joint::KneeRight));
-  // The shin above its floor and the thigh within: the walk up the leg stops at the shin.
-  Session shin;
-  shin.coach.setTrackerFloor(floor);
-  shin.user = s.user;
-  shin.live = s.live;
-  shin.liveCosts = s.liveCosts;
-  shin.liveCosts[index(Joint::AnkleRight)] = 0.6f;
-  shin.frames(35);
-  ASSERT_EQ(shin.said.size(), 1u);
-  EXPECT_EQ(shin.coach.current().limb, limbOf(Joint::AnkleRight));
+  // One segment above its floor, the other within: the one cue names the segment above.
+  auto toldAbove = [&](Joint above) {
+    Session one;
+    one.coach.setTrackerFloor(floor);
+    one.user = s.user;
+    one.live = s.live;
+    one.liveCosts = s.liveCosts;
+    one.liveCosts[index(above)] = 0.6f;
+    one.frames(35);
+    EXPECT_EQ(one.said.size(), 1u);
+    return one.coach.current().limb;
+  };
+  EXPECT_EQ(toldAbove(Joint::KneeRight), limbOf(Joint::KneeRight));    // the thigh
+  EXPECT_EQ(toldAbove(Joint::AnkleRight), limbOf(Joint::AnkleRight));  // the shin: the walk stops
 }
 
 TEST(Coach, ComparesTheLiveCostWithTheTrackersFloorAtTheMatchedFrame) {
