@@ -92,11 +92,13 @@ void HandFinder::place(const ModelFit& fit, std::array<Vec3, kJointCount>& joint
   // The hands in front of the torso (front_hand.cpp), each within a frame's step of the last.
   std::array<Vec3, 2> inFront{};
   const bool facing = options_.inFront && facesTheSensor(fit);
+  // Each fitted hand hanging beside the thigh (left to the fit below).
+  std::array<bool, 2> hanging{};
   for (std::size_t a = 0; a < kArms.size(); ++a) {
     const Vec3 h = pose.joint[idx(kArms[a].hand)];
     const float hFront = inFrontOfTorso(h);
-    const bool leftBehind =
-        ((h - hc).dot(pose.up) < kHangingAboveHipM && hFront < kHangingInFrontM) || hFront < 0.0f;
+    hanging[a] = (h - hc).dot(pose.up) < kHangingAboveHipM && hFront < kHangingInFrontM;
+    const bool leftBehind = hanging[a] || hFront < 0.0f;
     front_[a] = facing && handInFront(fit, a, leftBehind, inFront[a]);
     const bool steady =
         front_[a] && frontRun_[a] > 0 && (inFront[a] - lastFront_[a]).norm() <= options_.maxStepM;
@@ -119,7 +121,7 @@ void HandFinder::place(const ModelFit& fit, std::array<Vec3, kJointCount>& joint
     const Vec3 e = pose.joint[idx(arm.elbow)];
     const Vec3 h = pose.joint[idx(arm.hand)];
     // Hanging beside the thigh: left to the fit.
-    if ((h - hc).dot(pose.up) < kHangingAboveHipM && inFrontOfTorso(h) < kHangingInFrontM) {
+    if (hanging[a]) {
       known_[a] = false;
       continue;
     }
