@@ -93,5 +93,34 @@ TEST(ArmRecovery, UpperArmsSwungTowardsTheSensorAreFound) {
   EXPECT_GE(elbowsFoundSwungForward(), 0.9);
 }
 
+// Both forearms held low and forward, the upper arms hanging (marching's start), seen by a sensor
+// 45 degrees to the person's left: the left forearm stands in front of the hips, half its points
+// under HipCenter, and its elbow is where the hanging model has it; the fit left the forearm
+// hanging down from there (the wrist about 30 cm off, reported Tracked). Of the left wrist and
+// hand over the second after the first one, the share within 10 cm of the truth.
+double lowForearmFoundFromTheSide() {
+  auto pose = [](double) {
+    PoseParams p;
+    p.armL = p.armR = ArmPose{0, 8, 0, 60};
+    return p;
+  };
+  Scene scene(std::make_shared<PoseOverTime>(pose, BodyShape{1.81f, 1.13f}), sensorAt(45));
+  BodyTracker tracker = makeTracker();
+  std::size_t n = 0, near = 0;
+  for (std::uint64_t k = 0; k < 60; ++k) {
+    const Skeleton& s = tracker.track(scene.frame(k), scene.sensor->gravity());
+    if (k < 30) continue;
+    for (const Joint j : {Joint::WristLeft, Joint::HandLeft}) {
+      ++n;
+      near += (s.position[index(j)] - scene.sensor->truth().sensor[index(j)]).norm() < 0.10f;
+    }
+  }
+  return static_cast<double>(near) / static_cast<double>(n);
+}
+
+TEST(ArmRecovery, AForearmLowInFrontOfTheHipsSeenFromTheSideIsFound) {
+  EXPECT_GE(lowForearmFoundFromTheSide(), 0.9);
+}
+
 }  // namespace
 }  // namespace tandem::tracking

@@ -40,6 +40,11 @@ constexpr float kElbowSlackM = 0.06f;
 // A placement folding the forearm back onto the upper arm past 145 degrees is none: recoverLimbs()
 // searches such an arm afresh as folded back (and a forearm's line runs past its shoulder there).
 constexpr float kFoldedBackCos = -0.819f;
+// A forearm held low in front of the hips (marching's swing seen by a side sensor) reaches this
+// far under HipCenter; its points there count only where the fit gives them to no other part (the
+// thighs' and the pelvis's are the legs' and the torso's). UTD-MHAD subjects 1-2: 5, 10 and 15 cm
+// alike, 10 the most joints within 10 cm of the SDK's (doc/tuning.md).
+constexpr float kBelowHipsM = 0.10f;
 // The forearm's points lie outward of the body's middle by this share of the shoulders' half
 // width: a person bending forward over an upright torso's model shows the chest itself as a
 // strip in front of it, on the middle line.
@@ -70,7 +75,8 @@ std::size_t LimbSearch::armAlongRay(const ModelFit& fit, std::size_t arm, std::s
     if (part > static_cast<std::int8_t>(Part::Head) && part != upper && part != lower) return false;
     const Vec3& p = points[i];
     const float along = torso.along(p);
-    if (along < model.hipDrop || along > torso.length + model.neck) return false;
+    if (along < model.hipDrop - kBelowHipsM || along > torso.length + model.neck) return false;
+    if (along < model.hipDrop && part >= 0 && part != upper && part != lower) return false;
     if ((p - hc).dot(outward) < -kAcrossMiddleM) return false;
     if (torso.standOut(p, along) < kInFrontM) return false;
     if ((p - s).squaredNorm() > reach * reach) return false;

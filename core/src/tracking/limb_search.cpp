@@ -26,6 +26,9 @@ constexpr float kReachMovedM = 0.15f;
 // An elbow placed on the forearm's line in front of the torso (armAlongRay) this far from the
 // model's: the arm is searched for.
 constexpr float kElbowMovedM = 0.08f;
+// ... or its wrist this far from the model's, the elbow where the model has it (a forearm swung
+// forward from an elbow in place, the model's hanging): the arm is searched for.
+constexpr float kWristMovedM = 0.15f;
 // The shins' split is the person's left-right line only where it runs across the view ray by more
 // than this cosine (cos 37 degrees): chosen on UTD-MHAD subjects 1-2, 0.7 and 0.8 alike
 // (doc/tuning.md). A person turned 40 degrees from the sensor (the virtual people) splits at 0.64.
@@ -303,16 +306,22 @@ bool LimbSearch::recoverLimbs(ModelFit& fit, const Segmenter& seg, ModelDepth& v
     reaching = reaching || reaching_[a];
   }
   // An arm whose forearm lies along a line in front of the torso, its elbow placed elsewhere than
-  // on that line: tried every frame, as the arm swings there and back within a repetition.
+  // on that line: tried every frame, as the arm swings there and back within a repetition. Its
+  // elbow on the line but its wrist elsewhere: tried as any weak limb, every other frame (every
+  // frame, UTD-MHAD subjects 1-2 lost basketball 88.2 -> 87.2 %, boxing 87.8 -> 87.3 %).
   bool alongRay = false;
   for (std::size_t a = 0; a < 2; ++a) {
     alongRayCount_[a] = armAlongRay(fit, a, handPoints, alongRay_[a]);
-    bool elsewhere = false;
-    for (std::size_t k = 0; k < alongRayCount_[a]; ++k)
-      elsewhere = elsewhere ||
-                  (alongRay_[a][k].elbow - pose.joint[idx(kChains[a].mid)]).norm() > kElbowMovedM;
-    if (!elsewhere) alongRayCount_[a] = 0;
-    alongRay = alongRay || alongRayCount_[a] > 0;
+    bool elbowElsewhere = false, wristElsewhere = false;
+    for (std::size_t k = 0; k < alongRayCount_[a]; ++k) {
+      const ArmPlacement& p = alongRay_[a][k];
+      elbowElsewhere =
+          elbowElsewhere || (p.elbow - pose.joint[idx(kChains[a].mid)]).norm() > kElbowMovedM;
+      wristElsewhere =
+          wristElsewhere || (p.wrist - pose.joint[idx(kChains[a].end)]).norm() > kWristMovedM;
+    }
+    if (!elbowElsewhere && !wristElsewhere) alongRayCount_[a] = 0;
+    alongRay = alongRay || elbowElsewhere;
   }
   std::array<bool, 4> search{};
   bool weak = false;
