@@ -591,6 +591,68 @@ TEST(Coach, TellsTheBackByItsWholeLineWhereItsSegmentsReadDifferentWays) {
   EXPECT_EQ(s.coach.current().text(), "Straighten your back");
 }
 
+// Brush knee's mistake: the trunk leans 18 degrees forward of the expert's while the brushing
+// left hand stops at the belly, the elbow bent. The grading scores the forearm lower than the
+// back (the arm's error is the larger chord); a coach tells the lean first, the back carrying
+// the arm.
+struct LeanWithBentArm : Session {
+  LeanWithBentArm() {
+    pitch(user,
+          {Joint::Spine, Joint::ShoulderCenter, Joint::Head, Joint::ShoulderLeft, Joint::ElbowLeft,
+           Joint::WristLeft, Joint::HandLeft, Joint::ShoulderRight, Joint::ElbowRight,
+           Joint::WristRight, Joint::HandRight},
+          Joint::HipCenter, -18);  // forward
+    pitch(user, {Joint::WristLeft, Joint::HandLeft}, Joint::ElbowLeft, 80);
+    live[limbOf(Joint::ShoulderCenter)] = 0.3f;
+    live[limbOf(Joint::WristLeft)] = 0.1f;
+  }
+};
+
+TEST(Coach, TellsALeanBeforeTheArmTheBackCarries) {
+  LeanWithBentArm s;
+  s.frames(35);
+  ASSERT_EQ(s.said.size(), 1u);
+  EXPECT_EQ(s.coach.current().text(), "Straighten your back");
+  EXPECT_EQ(s.coach.mainAdvice().text(), "Straighten your back");
+  // Upright again, the arm still bent: then the arm is told.
+  LeanWithBentArm arm;
+  arm.user = standing();
+  pitch(arm.user, {Joint::WristLeft, Joint::HandLeft}, Joint::ElbowLeft, 80);
+  arm.frames(35);
+  ASSERT_EQ(arm.said.size(), 1u);
+  EXPECT_EQ(arm.coach.current().text(), "Straighten your left arm");
+  // A back the grading does not call off is not told for its few degrees either.
+  LeanWithBentArm slight;
+  slight.live[limbOf(Joint::ShoulderCenter)] = 0.6f;
+  slight.frames(35);
+  ASSERT_EQ(slight.said.size(), 1u);
+  EXPECT_EQ(slight.coach.current().text(), "Straighten your left arm");
+}
+
+TEST(Coach, TellsALeanAboveItsFloorWhereTheWorstLimbIsWithinItsOwn) {
+  // Seen through the tracker: the right thigh scores lowest, within its floor (the tracker's
+  // own error on the expert), which silences the frame; the back leans above its floor.
+  JointCosts floor{};
+  floor[index(Joint::KneeRight)] = 0.4f;
+  floor[index(Joint::ShoulderCenter)] = 0.05f;
+  LeanWithBentArm s;
+  s.coach.setTrackerFloor(floor);
+  s.live[limbOf(Joint::KneeRight)] = 0.05f;
+  s.liveCosts[index(Joint::KneeRight)] = 0.3f;
+  s.liveCosts[index(Joint::ShoulderCenter)] = 0.2f;
+  s.frames(35);
+  ASSERT_EQ(s.said.size(), 1u);
+  EXPECT_EQ(s.coach.current().text(), "Straighten your back");
+  // The lean within its floor too: nothing is told.
+  LeanWithBentArm within;
+  within.coach.setTrackerFloor(floor);
+  within.live = s.live;
+  within.liveCosts = s.liveCosts;
+  within.liveCosts[index(Joint::ShoulderCenter)] = 0.04f;
+  within.frames(60);
+  EXPECT_TRUE(within.said.empty()) << within.said.front();
+}
+
 TEST(Coach, DoesNotPraiseAStepWithAnErrorItCouldNotTell) {
   Session s;
   s.withSteps({{0, 299, "one"}, {300, 599, "two"}});

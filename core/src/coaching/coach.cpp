@@ -133,6 +133,7 @@ Cue Coach::candidate(const CoachFrame& f) noexcept {
   // and sink lower").
   LimbFlags withinFloor{};
   for (std::size_t l = 0; l < kLimbCount; ++l) withinFloor[l] = withinTrackerFloor(f, l);
+  worst = backFirst(f, worst, withinFloor);
   std::size_t named = limbToName(errors_, worst, &withinFloor);
   // The head sits on the back: a neck off the way the upper back was named off earlier in the
   // session is the back's lean still, where the back reads less at the moment (tracked from
@@ -166,6 +167,25 @@ Cue Coach::candidate(const CoachFrame& f) noexcept {
   c.priority = CuePriority::Correction;
   wordCue(c, f.expert, authored_);
   return c;
+}
+
+// The back before the limbs it carries (coach.hpp): the trunk (a back segment, or the neck the
+// chain names as the back's lean) off above its floor with its error showing is the frame's
+// limb to name, however much lower the grading scores an arm or a leg.
+std::size_t Coach::backFirst(const CoachFrame& f, std::size_t worst,
+                             const LimbFlags& withinFloor) const noexcept {
+  if (worst < kLimbCount && bodyPartOf(limbToName(errors_, worst, &withinFloor)) == BodyPart::Back)
+    return worst;
+  constexpr std::size_t kLowerBack = 0, kNeck = 2;
+  std::size_t trunk = kNoLimb;
+  for (std::size_t l = kLowerBack; l <= kNeck; ++l) {
+    if (!isOff(f, l)) continue;
+    const std::size_t named = limbToName(errors_, l, &withinFloor);
+    if (named >= kLimbCount || bodyPartOf(named) != BodyPart::Back || withinFloor[named]) continue;
+    if (std::max(errors_[l].degrees, errors_[named].degrees) < kMinNamedDegrees) continue;
+    if (trunk == kNoLimb || f.liveScores[l] < f.liveScores[trunk]) trunk = l;
+  }
+  return trunk == kNoLimb ? worst : trunk;
 }
 
 Cue Coach::paceCandidate(const CoachFrame& f) const noexcept {

@@ -61,6 +61,14 @@
 //    does: the thresholds lie outside it;
 //  - the head sits on the back: a neck off the way the upper back was named off earlier in the
 //    session is named as the back (tracked from depth a lean shows at the neck first);
+//  - the back before the limbs it carries: a back segment (or the neck the chain names as the
+//    back's) that the grading calls off, above its floor and at least kMinNamedDegrees off the
+//    expert's, is the frame's limb to name, however much lower an arm or a leg scores. A lean
+//    turns every limb above it, and a coach straightens the trunk first. Brush knee's mistake
+//    (the trunk 18 degrees forward of the expert's, the brushing elbow bent 77 degrees more) was
+//    told "Straighten your left arm" first on skeletons, and at depth not at all where the
+//    frame's worst limb, the tracker's right thigh, lay within its floor (doc/tuning.md
+//    "Brush knee's lean told first");
 //  - "moving when it should be still": the limb named is one the expert keeps still in this step
 //    (routine_motion.hpp), and its direction spread over at least kMovingDegrees, and at least
 //    its offset from the expert now, in the person's last kMotionWindowFrames: a swing, told as
@@ -151,6 +159,8 @@ class Coach {
  private:
   Cue candidate(const CoachFrame& f) noexcept;
   Cue paceCandidate(const CoachFrame& f) const noexcept;
+  std::size_t backFirst(const CoachFrame& f, std::size_t worst,
+                        const LimbFlags& withinFloor) const noexcept;
   bool movingWhenStill(const CoachFrame& f, std::size_t limb) const noexcept;
   bool withinTrackerFloor(const CoachFrame& f, std::size_t limb) const noexcept;
   bool isOff(const CoachFrame& f, std::size_t limb) const noexcept;
