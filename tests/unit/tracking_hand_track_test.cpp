@@ -2,7 +2,8 @@
 // followed without steady-state lag and its placements' noise damped; two placements taking turns
 // from frame to frame (the fitted hand on the chest, the found one in front of it) do not make
 // the track take turns; a placement farther than a hand moves in the time is not taken, and the
-// track starts again on the placements after restartFrames without one.
+// track starts again on the placements after restartFrames without one; a hand no placement is
+// taken for slows down instead of flying on at its last speed.
 
 #include <cmath>
 #include <cstdint>
@@ -125,6 +126,36 @@ TEST(HandTrack, AFittedHandTakenBetweenLeavesTheDepthsPlacementPending) {
     track.endFrame();
   }
   EXPECT_LT((track.position() - depth).norm(), 1e-6f);
+}
+
+// A hand followed at 3 m/s, then unseen (no placement taken) until the track is lost: the first
+// unseen frame it goes on at its speed, each one after at unseenSpeedKept of the last frame's, so
+// it stays within two frames' moves of the last seen hand; at constant velocity (1) it goes on a
+// frame's move each frame.
+TEST(HandTrack, AnUnseenHandSlowsDown) {
+  auto travelledUnseen = [](const HandTrackOptions& o) {
+    HandTrack track(o);
+    const Vec3 start(0.2f, 1.0f, 2.5f), velocity(3.0f, 0.0f, 0.0f);
+    for (int k = 0; k < 30; ++k) {
+      track.predict(kDt);
+      EXPECT_TRUE(track.update(start + velocity * (static_cast<float>(k) * kDt), 0.03f)) << k;
+      track.endFrame();
+    }
+    const Vec3 lastSeen = track.position();
+    for (int k = 0; k < o.restartFrames; ++k) {
+      track.predict(kDt);
+      track.endFrame();
+    }
+    EXPECT_TRUE(track.lost());
+    return (track.position() - lastSeen).norm();
+  };
+  constexpr float kStepM = 3.0f * kDt;  // a frame's move at 3 m/s
+  HandTrackOptions constantVelocity;
+  constantVelocity.unseenSpeedKept = 1.0f;
+  const float slowed = travelledUnseen({}), flying = travelledUnseen(constantVelocity);
+  EXPECT_NEAR(flying, 3.0f * kStepM, 0.02f);
+  EXPECT_LT(slowed, 1.9f * kStepM);  // 1 + 0.5 + 0.25 frames' moves
+  EXPECT_GT(slowed, 1.2f * kStepM);
 }
 
 }  // namespace

@@ -10,6 +10,9 @@ void HandTrack::predict(float dtS) noexcept {
   takenThisFrame_ = false;
   if (!started_) return;
   sinceTakenS_ += dtS;
+  // Unseen since the frame before last: the hand slows down (HandTrackOptions::unseenSpeedKept);
+  // its uncertainty grows as at constant velocity.
+  if (missed_ > 0) velocity_ *= options_.unseenSpeedKept;
   position_ += velocity_ * dtS;
   // P <- F P F' + Q, F = [1 dt; 0 1], Q = q [dt^3/3 dt^2/2; dt^2/2 dt] (Bar-Shalom et al.,
   // eq. 6.3.2-4).

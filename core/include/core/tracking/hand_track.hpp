@@ -7,7 +7,8 @@
 // noise. A placement farther from the track than a hand moves (maxSpeed since the last accepted
 // placement) or than the track's own uncertainty allows (gateSigmas of the innovation's
 // deviation) is not taken: the placements never take turns, the reported hand is the track.
-// The track starts again on the frame's placement when none has been taken for a few frames.
+// The track starts again on the frame's placement when none has been taken for a few frames;
+// while none is taken, the hand's speed decays (unseenSpeedKept per frame).
 // The three axes share one covariance (the measurement noise is isotropic), so the state is a
 // position, a velocity and a 2x2 covariance.
 // Latency: a hand moving at constant velocity is followed without steady-state lag (the velocity
@@ -35,6 +36,11 @@ struct HandTrackOptions {
   // degrees of freedom (11.34), square-rooted.
   float gateSigmas = 3.37f;
   int restartFrames = 3;      // no placement taken this many frames: the track starts again
+  // Each frame after the first that no placement is taken, the hand keeps this share of its
+  // speed: a hand unseen slows down (a swing, a reach ends within a few frames) instead of
+  // flying on at the speed it last had until the track is lost and jumps back to a placement.
+  // Chosen on UTD-MHAD subjects 1-2 over 1 (constant velocity), 0.25 and 0 (doc/tuning.md).
+  float unseenSpeedKept = 0.5f;
 };
 
 // The measurement noise of each kind of placement (its deviation, m).
