@@ -3,7 +3,8 @@
 // from frame to frame (the fitted hand on the chest, the found one in front of it) do not make
 // the track take turns; a placement farther than a hand moves in the time is not taken, and the
 // track starts again on the placements after restartFrames without one; a hand no placement is
-// taken for slows down instead of flying on at its last speed.
+// taken for slows down instead of flying on at its last speed; a hand's move is measured from
+// the last placement give or take that placement's own deviation.
 
 #include <cmath>
 #include <cstdint>
@@ -103,13 +104,14 @@ TEST(HandTrack, AJumpIsNotTakenUntilItLasts) {
   }
 }
 
-// The fit and the depth taking turns placing one hand 45 cm apart (hand_finder.cpp): the fitted
-// hand taken with update() leaves the depth's placements pending, and after restartFrames of them
-// the track starts again on the depth's.
+// The fit and the depth taking turns placing one hand 55 cm apart (hand_finder.cpp), further than
+// a frame's move beyond the fitted hand's deviation: the fitted hand taken with update() leaves
+// the depth's placements pending, and after restartFrames of them the track starts again on the
+// depth's.
 TEST(HandTrack, AFittedHandTakenBetweenLeavesTheDepthsPlacementPending) {
   HandTrackOptions o;
   HandTrack track(o);
-  const Vec3 fitted(0.0f, 1.0f, 2.5f), depth(0.45f, 1.0f, 2.5f);
+  const Vec3 fitted(0.0f, 1.0f, 2.5f), depth(0.55f, 1.0f, 2.5f);
   for (int k = 0; k < 30; ++k) {
     track.predict(kDt);
     track.update(fitted, 0.06f);
@@ -156,6 +158,28 @@ TEST(HandTrack, AnUnseenHandSlowsDown) {
   EXPECT_NEAR(flying, 3.0f * kStepM, 0.02f);
   EXPECT_LT(slowed, 1.9f * kStepM);  // 1 + 0.5 + 0.25 frames' moves
   EXPECT_GT(slowed, 1.2f * kStepM);
+}
+
+// The hand held at the thigh by the fitted hand (6 cm deviation), then found on the depth 35 cm
+// higher in the next frame, further than a frame's move at maxSpeed (25 cm) but within it beyond
+// the fitted hand's own deviation (3.37 of them, 20 cm): taken. 50 cm off it is not; after a
+// depth placement (3 cm: 10 cm beyond the move) 30 cm off is taken, 40 cm not.
+TEST(HandTrack, AHandsMoveCountsFromTheLastPlacementGiveOrTakeItsDeviation) {
+  auto takenAfter = [](float lastDeviationM, float offM) {
+    HandTrack track;
+    const Vec3 thigh(0.2f, -0.1f, 2.5f);
+    for (int k = 0; k < 30; ++k) {
+      track.predict(kDt);
+      EXPECT_TRUE(track.update(thigh, lastDeviationM)) << k;
+      track.endFrame();
+    }
+    track.predict(kDt);
+    return track.update(thigh + Vec3(0, offM, 0), 0.03f, HandTrack::Gate::Speed);
+  };
+  EXPECT_TRUE(takenAfter(0.06f, 0.35f));
+  EXPECT_FALSE(takenAfter(0.06f, 0.50f));
+  EXPECT_FALSE(takenAfter(0.03f, 0.40f));
+  EXPECT_TRUE(takenAfter(0.03f, 0.30f));
 }
 
 }  // namespace

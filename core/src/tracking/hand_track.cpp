@@ -30,6 +30,7 @@ void HandTrack::restart(const Vec3& placed, float deviationM) noexcept {
   sinceTakenS_ = 0;
   position_ = placed;
   lastTaken_ = placed;
+  lastDeviationM_ = deviationM;
   velocity_ = Vec3::Zero();
   // Unknown velocity: a hand's typical speed, 1 m/s, as its deviation.
   pp_ = deviationM * deviationM;
@@ -43,8 +44,12 @@ bool HandTrack::update(const Vec3& placed, float deviationM, Gate gate) noexcept
     restart(placed, deviationM);
     return true;
   }
-  // A hand moves no faster than maxSpeed from where it was last placed.
-  const float reach = options_.maxSpeedMps * sinceTakenS_;
+  // A hand moves no faster than maxSpeed from where it was last placed, that placement itself
+  // known to within gateSigmas of its deviation: the fitted hand left hanging by the thigh (6 cm)
+  // holds back a hand found rising in front of the belly no more than a hand's speed allows
+  // (UTD-MHAD: without the placement's own deviation the track stayed at the thigh until it
+  // restarted three frames later, the hand 35-45 cm off: doc/tuning.md).
+  const float reach = options_.maxSpeedMps * sinceTakenS_ + options_.gateSigmas * lastDeviationM_;
   if (gate != Gate::None && (placed - lastTaken_).squaredNorm() > reach * reach) return false;
   // The innovation within gateSigmas of its own deviation: |y|^2 / S against the chi-square of
   // three degrees of freedom (S = P_pp + R on each axis).
@@ -61,6 +66,7 @@ bool HandTrack::update(const Vec3& placed, float deviationM, Gate gate) noexcept
   pv_ = (1.0f - kp) * pv;
   vv_ -= kv * pv;
   lastTaken_ = placed;
+  lastDeviationM_ = deviationM;
   sinceTakenS_ = 0;
   takenThisFrame_ = true;
   return true;

@@ -5,8 +5,9 @@
 // updated by whichever placement the frame offers (the fitted hand, the far end of the forearm's
 // points, the front of the points held in front of the torso), each with its own measurement
 // noise. A placement farther from the track than a hand moves (maxSpeed since the last accepted
-// placement) or than the track's own uncertainty allows (gateSigmas of the innovation's
-// deviation) is not taken: the placements never take turns, the reported hand is the track.
+// placement, beyond that placement's own deviation) or than the track's own uncertainty allows
+// (gateSigmas of the innovation's deviation) is not taken: the placements never take turns, the
+// reported hand is the track.
 // The track starts again on the frame's placement when none has been taken for a few frames;
 // while none is taken, the hand's speed decays (unseenSpeedKept per frame).
 // The three axes share one covariance (the measurement noise is isotropic), so the state is a
@@ -87,6 +88,7 @@ class HandTrack {
   float sinceTakenS_ = 0;  // time since the last placement taken
   Vec3 position_ = Vec3::Zero(), velocity_ = Vec3::Zero();
   Vec3 lastTaken_ = Vec3::Zero();
+  float lastDeviationM_ = 0;  // the deviation of the placement last taken
   // The covariance of (position, velocity) along each axis.
   float pp_ = 0, pv_ = 0, vv_ = 0;
 };
