@@ -2,7 +2,9 @@
 // followed without steady-state lag and its placements' noise damped; two placements taking turns
 // from frame to frame (the fitted hand on the chest, the found one in front of it) do not make
 // the track take turns; a placement farther than a hand moves in the time is not taken, and the
-// track starts again on the placements after restartFrames without one.
+// track starts again on the placements after restartFrames without one; a hand no placement is
+// taken for slows down instead of flying on at its last speed; a hand's move is measured from
+// the last placement give or take that placement's own deviation.
 
 #include <cmath>
 #include <cstdint>
@@ -102,13 +104,14 @@ TEST(HandTrack, AJumpIsNotTakenUntilItLasts) {
   }
 }
 
-// The fit and the depth taking turns placing one hand 45 cm apart (hand_finder.cpp): the fitted
-// hand taken with update() leaves the depth's placements pending, and after restartFrames of them
-// the track starts again on the depth's.
+// The fit and the depth taking turns placing one hand 55 cm apart (hand_finder.cpp), further than
+// a frame's move beyond the fitted hand's deviation: the fitted hand taken with update() leaves
+// the depth's placements pending, and after restartFrames of them the track starts again on the
+// depth's.
 TEST(HandTrack, AFittedHandTakenBetweenLeavesTheDepthsPlacementPending) {
   HandTrackOptions o;
   HandTrack track(o);
-  const Vec3 fitted(0.0f, 1.0f, 2.5f), depth(0.45f, 1.0f, 2.5f);
+  const Vec3 fitted(0.0f, 1.0f, 2.5f), depth(0.55f, 1.0f, 2.5f);
   for (int k = 0; k < 30; ++k) {
     track.predict(kDt);
     track.update(fitted, 0.06f);
@@ -125,6 +128,58 @@ TEST(HandTrack, AFittedHandTakenBetweenLeavesTheDepthsPlacementPending) {
     track.endFrame();
   }
   EXPECT_LT((track.position() - depth).norm(), 1e-6f);
+}
+
+// A hand followed at 3 m/s, then unseen (no placement taken) until the track is lost: the first
+// unseen frame it goes on at its speed, each one after at unseenSpeedKept of the last frame's, so
+// it stays within two frames' moves of the last seen hand; at constant velocity (1) it goes on a
+// frame's move each frame.
+TEST(HandTrack, AnUnseenHandSlowsDown) {
+  auto travelledUnseen = [](const HandTrackOptions& o) {
+    HandTrack track(o);
+    const Vec3 start(0.2f, 1.0f, 2.5f), velocity(3.0f, 0.0f, 0.0f);
+    for (int k = 0; k < 30; ++k) {
+      track.predict(kDt);
+      EXPECT_TRUE(track.update(start + velocity * (static_cast<float>(k) * kDt), 0.03f)) << k;
+      track.endFrame();
+    }
+    const Vec3 lastSeen = track.position();
+    for (int k = 0; k < o.restartFrames; ++k) {
+      track.predict(kDt);
+      track.endFrame();
+    }
+    EXPECT_TRUE(track.lost());
+    return (track.position() - lastSeen).norm();
+  };
+  constexpr float kStepM = 3.0f * kDt;  // a frame's move at 3 m/s
+  HandTrackOptions constantVelocity;
+  constantVelocity.unseenSpeedKept = 1.0f;
+  const float slowed = travelledUnseen({}), flying = travelledUnseen(constantVelocity);
+  EXPECT_NEAR(flying, 3.0f * kStepM, 0.02f);
+  EXPECT_LT(slowed, 1.9f * kStepM);  // 1 + 0.5 + 0.25 frames' moves
+  EXPECT_GT(slowed, 1.2f * kStepM);
+}
+
+// The hand held at the thigh by the fitted hand (6 cm deviation), then found on the depth 35 cm
+// higher in the next frame, further than a frame's move at maxSpeed (25 cm) but within it beyond
+// the fitted hand's own deviation (3.37 of them, 20 cm): taken. 50 cm off it is not; after a
+// depth placement (3 cm: 10 cm beyond the move) 30 cm off is taken, 40 cm not.
+TEST(HandTrack, AHandsMoveCountsFromTheLastPlacementGiveOrTakeItsDeviation) {
+  auto takenAfter = [](float lastDeviationM, float offM) {
+    HandTrack track;
+    const Vec3 thigh(0.2f, -0.1f, 2.5f);
+    for (int k = 0; k < 30; ++k) {
+      track.predict(kDt);
+      EXPECT_TRUE(track.update(thigh, lastDeviationM)) << k;
+      track.endFrame();
+    }
+    track.predict(kDt);
+    return track.update(thigh + Vec3(0, offM, 0), 0.03f, HandTrack::Gate::Speed);
+  };
+  EXPECT_TRUE(takenAfter(0.06f, 0.35f));
+  EXPECT_FALSE(takenAfter(0.06f, 0.50f));
+  EXPECT_FALSE(takenAfter(0.03f, 0.40f));
+  EXPECT_TRUE(takenAfter(0.03f, 0.30f));
 }
 
 }  // namespace

@@ -5,9 +5,11 @@
 // updated by whichever placement the frame offers (the fitted hand, the far end of the forearm's
 // points, the front of the points held in front of the torso), each with its own measurement
 // noise. A placement farther from the track than a hand moves (maxSpeed since the last accepted
-// placement) or than the track's own uncertainty allows (gateSigmas of the innovation's
-// deviation) is not taken: the placements never take turns, the reported hand is the track.
-// The track starts again on the frame's placement when none has been taken for a few frames.
+// placement, beyond that placement's own deviation) or than the track's own uncertainty allows
+// (gateSigmas of the innovation's deviation) is not taken: the placements never take turns, the
+// reported hand is the track.
+// The track starts again on the frame's placement when none has been taken for a few frames;
+// while none is taken, the hand's speed decays (unseenSpeedKept per frame).
 // The three axes share one covariance (the measurement noise is isotropic), so the state is a
 // position, a velocity and a 2x2 covariance.
 // Latency: a hand moving at constant velocity is followed without steady-state lag (the velocity
@@ -35,6 +37,11 @@ struct HandTrackOptions {
   // degrees of freedom (11.34), square-rooted.
   float gateSigmas = 3.37f;
   int restartFrames = 3;      // no placement taken this many frames: the track starts again
+  // Each frame after the first that no placement is taken, the hand keeps this share of its
+  // speed: a hand unseen slows down (a swing, a reach ends within a few frames) instead of
+  // flying on at the speed it last had until the track is lost and jumps back to a placement.
+  // Chosen on UTD-MHAD subjects 1-2 over 1 (constant velocity), 0.25 and 0 (doc/tuning.md).
+  float unseenSpeedKept = 0.5f;
 };
 
 // The measurement noise of each kind of placement (its deviation, m).
@@ -81,6 +88,7 @@ class HandTrack {
   float sinceTakenS_ = 0;  // time since the last placement taken
   Vec3 position_ = Vec3::Zero(), velocity_ = Vec3::Zero();
   Vec3 lastTaken_ = Vec3::Zero();
+  float lastDeviationM_ = 0;  // the deviation of the placement last taken
   // The covariance of (position, velocity) along each axis.
   float pp_ = 0, pv_ = 0, vv_ = 0;
 };
