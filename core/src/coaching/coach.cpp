@@ -176,7 +176,8 @@ std::size_t Coach::backFirst(const CoachFrame& f, std::size_t worst,
                              const LimbFlags& withinFloor) const noexcept {
   if (worst < kLimbCount && bodyPartOf(limbToName(errors_, worst, &withinFloor)) == BodyPart::Back)
     return worst;
-  constexpr std::size_t kLowerBack = 0, kNeck = 2;
+  // Limb l ends at joint limbChild(l) = l + 1: the lower back at the spine, the neck at the head.
+  constexpr std::size_t kLowerBack = index(Joint::Spine) - 1, kNeck = index(Joint::Head) - 1;
   std::size_t trunk = kNoLimb;
   for (std::size_t l = kLowerBack; l <= kNeck; ++l) {
     if (!isOff(f, l)) continue;
