@@ -29,6 +29,14 @@ constexpr float kElbowMovedM = 0.08f;
 // ... or its wrist this far from the model's, the elbow where the model has it (a forearm swung
 // forward from an elbow in place, the model's hanging): the arm is searched for.
 constexpr float kWristMovedM = 0.15f;
+// A new placement of a limb is taken where the whole body drawn with it agrees with the depth by
+// more than this many grid cells better than drawn with the current one: a few cells either way
+// are the silhouette's noise, and on a body fitted badly (both counts far below zero) a placement
+// a hair better is no evidence (UTD-MHAD subject 4's squat: a right elbow moved across the body
+// for 3 cells, after which the torso stayed 10 cm in front of the person). Chosen on UTD-MHAD
+// subjects 1-2: 1-3 cells alike, 5 the most joints within 10 cm of the SDK's, 8 and 10 fewer
+// (doc/tuning.md).
+constexpr int kClearlyBetterCells = 5;
 // The shins' split is the person's left-right line only where it runs across the view ray by more
 // than this cosine (cos 37 degrees): chosen on UTD-MHAD subjects 1-2, 0.7 and 0.8 alike
 // (doc/tuning.md). A person turned 40 degrees from the sensor (the virtual people) splits at 0.64.
@@ -487,7 +495,7 @@ bool LimbSearch::recoverChain(ModelFit& fit, const Segmenter& seg, ModelDepth& v
   // reach (an arm laid across the chest takes the chest's points): a new placement is taken only
   // when the whole body drawn with it agrees better with the measured depth, over the image region
   // of all the placements tried, than drawn with the current one (a real limb elsewhere left
-  // unexplained counts against it).
+  // unexplained counts against it), and clearly so (kClearlyBetterCells).
   const std::array<Vec3, 3> was = {pose.joint[mid], pose.joint[end], pose.joint[tip]};
   std::array<std::array<Vec3, 3>, 4> tried{};
   std::size_t count = 0;
@@ -500,7 +508,7 @@ bool LimbSearch::recoverChain(ModelFit& fit, const Segmenter& seg, ModelDepth& v
   GridBox region = gridBox(seg, s, was, std::max(r1, r2));
   for (std::size_t k = 0; k < count; ++k)
     region.extend(gridBox(seg, s, tried[k], std::max(r1, r2)));
-  int agreement = depthAgreement(fit, seg, view, region);
+  int agreement = depthAgreement(fit, seg, view, region) + kClearlyBetterCells;
   std::size_t taken = count;
   for (std::size_t k = 0; k < count; ++k) {
     pose.joint[mid] = tried[k][0];
