@@ -154,6 +154,7 @@ MotionAngles motionAngles(const Skeleton& fused) noexcept {
 }
 
 MotionAngles AngleSmoother::push(const MotionAngles& a) noexcept {
+  constexpr float kUndefined = std::numeric_limits<float>::quiet_NaN();
   last_[next_] = a;
   next_ = (next_ + 1) % kAngleMedianFrames;
   filled_ = std::min(filled_ + 1, kAngleMedianFrames);
@@ -163,7 +164,16 @@ MotionAngles AngleSmoother::push(const MotionAngles& a) noexcept {
     std::size_t n = 0;
     for (std::size_t i = 0; i < filled_; ++i)
       if (!std::isnan(last_[i][k])) v[n++] = last_[i][k];
-    out[k] = n > 0 ? median(std::span(v).first(n)) : std::numeric_limits<float>::quiet_NaN();
+    // Held, not glimpsed (doc/tuning.md "Range of motion"): a value is the median of the window
+    // where most of the window has one, or where the few it has continue the angle last held
+    // (within kGlimpseJumpDeg). A sensor that sees a joint now and then, between frames it only
+    // infers, can place it where it does not stay (a bar curl's elbow at its top read 168-176
+    // degrees in such frames, 135 true), but it also reads it right there (horse mane's arm at
+    // its top, 103 against 103): only a glimpse that jumps from the angle held is left out.
+    const float m = n > 0 ? median(std::span(v).first(n)) : kUndefined;
+    const bool continues =
+        n > 0 && !std::isnan(held_[k]) && std::fabs(m - held_[k]) <= kGlimpseJumpDeg;
+    out[k] = 2 * n > filled_ || continues ? m : kUndefined;
   }
   medians_[meanNext_] = out;
   meanNext_ = (meanNext_ + 1) % kAngleMeanFrames;
@@ -177,8 +187,13 @@ MotionAngles AngleSmoother::push(const MotionAngles& a) noexcept {
       sum += medians_[i][k];
       ++n;
     }
-    out[k] = n > 0 ? sum / float(n) : std::numeric_limits<float>::quiet_NaN();
+    // Likewise the mean: a burst of a few defined frames amid undefined ones is not held (brush
+    // knee's arm, unseen, then for five frames placed raised across the head as the tracker
+    // found it again: an abduction of -117 degrees where the truth's arm hung at -1).
+    out[k] = 2 * n > meanFilled_ ? sum / float(n) : kUndefined;
   }
+  for (std::size_t k = 0; k < kMotionAngleCount; ++k)
+    if (!std::isnan(out[k])) held_[k] = out[k];
   return out;
 }
 

@@ -386,6 +386,40 @@ TEST(Repetitions, SmoothingKeepsARepetitionsTurningPoints) {
   EXPECT_EQ(extent.ranges()[1], 0.0f);  // never defined
 }
 
+TEST(Repetitions, AJointSeenInOneFrameOfFiveDoesNotSetTheRange) {
+  // A curl's elbow held at 135 degrees at the top, where the sensor sees the elbow every other
+  // frame, then one frame in five, and in three of those glimpses places it at 175, further from
+  // the angle held than kGlimpseJumpDeg: the range is the held top's, not the glimpses'.
+  AngleSmoother smoother;
+  AngleExtent extent;
+  for (int t = 0; t <= 90; ++t) {
+    MotionAngles a;
+    a.fill(std::nanf(""));
+    a[0] = float(67.5 - 67.5 * std::cos(2.0 * 3.14159265358979 * std::min(t, 45) / 90.0));
+    if (t >= 45 && t < 55 && t % 2) a[0] = std::nanf("");  // the top, seen every other frame
+    if (t >= 55 && t % 5 != 0) a[0] = std::nanf("");       // then one frame in five ...
+    if (t >= 60 && t % 5 == 0 && t <= 70) a[0] = 175.0f;   // ... twice placed far off
+    extent.add(smoother.push(a));
+  }
+  EXPECT_NEAR(extent.ranges()[0], 135.0f, 1.5f);
+}
+
+TEST(Repetitions, ABurstOfAJointSeenAmidFramesItIsNotDoesNotSetTheRange) {
+  // An arm hanging (abduction 0) that the sensor stops seeing, then sees in three of five frames
+  // placed raised across the head (-117 degrees), then loses again: no range.
+  AngleSmoother smoother;
+  AngleExtent extent;
+  constexpr std::size_t kAbduction = static_cast<std::size_t>(MotionAngle::ShoulderAbductionRight);
+  for (int t = 0; t < 60; ++t) {
+    MotionAngles a;
+    a.fill(std::nanf(""));
+    if (t < 20) a[kAbduction] = 0.0f;
+    if (t == 40 || t == 41 || t == 44) a[kAbduction] = -117.0f;
+    extent.add(smoother.push(a));
+  }
+  EXPECT_NEAR(extent.ranges()[kAbduction], 0.0f, 0.1f);
+}
+
 // One limb (the left forearm's direction) swung from down towards the front and back over 30
 // frames, with 10 frames of rest either side, once per amplitude (degrees).
 std::vector<JointDirections> swings(std::initializer_list<double> amplitudes) {

@@ -101,12 +101,24 @@ struct AngleExtent {
 // the last kAngleMeanFrames medians: a range is a maximum minus a minimum, which the jitter left
 // in the median widens (the virtual people's bar curl elbows by 3.7 degrees on average, 2.7 with
 // the mean; doc/tuning.md), where a repetition's turning points, seconds apart, move by well
-// under a degree.
+// under a degree. Each stage has a value only where most of its window has one: an angle seen in
+// a frame or a short burst between frames it is undefined in is a glimpse, not a held pose,
+// unless it continues the angle last held within kGlimpseJumpDeg (chosen on virtual people 2-3
+// from depth; doc/tuning.md "Range of motion").
 inline constexpr std::size_t kAngleMedianFrames = 5;
 inline constexpr std::size_t kAngleMeanFrames = 5;
+inline constexpr float kGlimpseJumpDeg = 25.0f;
+inline MotionAngles undefinedAngles() noexcept {
+  MotionAngles a;
+  a.fill(std::numeric_limits<float>::quiet_NaN());
+  return a;
+}
 class AngleSmoother {
  public:
-  void reset() noexcept { filled_ = next_ = meanFilled_ = meanNext_ = 0; }
+  void reset() noexcept {
+    filled_ = next_ = meanFilled_ = meanNext_ = 0;
+    held_ = undefinedAngles();
+  }
   MotionAngles push(const MotionAngles& a) noexcept;
 
  private:
@@ -114,6 +126,7 @@ class AngleSmoother {
   std::size_t filled_ = 0, next_ = 0;
   std::array<MotionAngles, kAngleMeanFrames> medians_{};
   std::size_t meanFilled_ = 0, meanNext_ = 0;
+  MotionAngles held_ = undefinedAngles();  // each angle's last smoothed value
 };
 
 }  // namespace tandem
