@@ -58,7 +58,7 @@ SessionReps curlReps(std::uint32_t counted, float reached) {
   // Each repetition's ranges: the last reaches `reached`, the ones before 2 degrees less each.
   r.kept = counted;
   for (std::uint32_t k = 0; k < counted; ++k) {
-    r.perRepetition[k] = SessionReps::unknownAngles();
+    r.perRepetition[k] = undefinedAngles();
     r.perRepetition[k][elbowL] = reached - 2.0f * static_cast<float>(counted - 1 - k);
     r.perRepetition[k][elbowR] = r.perRepetition[k][elbowL] - 3.0f;
   }
@@ -204,7 +204,7 @@ TEST(SessionReps, TheDecoderRefusesNonsense) {
   bad = row;
   bad.romMain = 12;
   EXPECT_FALSE(decodeSessionRow(bad));
-  const auto reachedOnly = encodeFloats(SessionReps::unknownAngles());
+  const auto reachedOnly = encodeFloats(undefinedAngles());
   bad = row;
   bad.romTarget = reachedOnly;  // a range without its target
   EXPECT_FALSE(decodeSessionRow(bad));

@@ -108,8 +108,9 @@ struct AngleExtent {
 inline constexpr std::size_t kAngleMedianFrames = 5;
 inline constexpr std::size_t kAngleMeanFrames = 5;
 inline constexpr float kGlimpseJumpDeg = 25.0f;
-inline MotionAngles undefinedAngles() noexcept {
-  MotionAngles a;
+// Every angle undefined (NaN: not seen, not worked).
+constexpr MotionAngles undefinedAngles() noexcept {
+  MotionAngles a{};
   a.fill(std::numeric_limits<float>::quiet_NaN());
   return a;
 }

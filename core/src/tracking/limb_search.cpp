@@ -508,15 +508,16 @@ bool LimbSearch::recoverChain(ModelFit& fit, const Segmenter& seg, ModelDepth& v
   GridBox region = gridBox(seg, s, was, std::max(r1, r2));
   for (std::size_t k = 0; k < count; ++k)
     region.extend(gridBox(seg, s, tried[k], std::max(r1, r2)));
-  int agreement = depthAgreement(fit, seg, view, region) + kClearlyBetterCells;
+  // What a placement must exceed: the current one's agreement by the margin, then the best so far.
+  int toBeat = depthAgreement(fit, seg, view, region) + kClearlyBetterCells;
   std::size_t taken = count;
   for (std::size_t k = 0; k < count; ++k) {
     pose.joint[mid] = tried[k][0];
     pose.joint[end] = tried[k][1];
     pose.joint[tip] = tried[k][2];
     const int a = depthAgreement(fit, seg, view, region);
-    if (a > agreement) {
-      agreement = a;
+    if (a > toBeat) {
+      toBeat = a;
       taken = k;
     }
   }

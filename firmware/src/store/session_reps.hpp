@@ -26,8 +26,8 @@ inline constexpr std::size_t kRepetitionsKept = 32;
 struct SessionReps {
   std::uint32_t counted = 0;
   std::uint32_t target = 0;
-  MotionAngles reached = unknownAngles();
-  MotionAngles rangeTarget = unknownAngles();
+  MotionAngles reached = undefinedAngles();
+  MotionAngles rangeTarget = undefinedAngles();
   std::uint8_t mainAngle = 0;
   std::uint32_t kept = 0;  // repetitions in perRepetition, at most counted
   std::array<MotionAngles, kRepetitionsKept> perRepetition{};
@@ -35,11 +35,6 @@ struct SessionReps {
   std::span<const MotionAngles> repetitions() const noexcept { return {perRepetition.data(), kept}; }
   bool known() const noexcept { return target > 0; }
   bool worked(std::size_t angle) const noexcept { return !std::isnan(rangeTarget[angle]); }
-  static constexpr MotionAngles unknownAngles() noexcept {
-    MotionAngles a{};
-    a.fill(std::numeric_limits<float>::quiet_NaN());
-    return a;
-  }
 };
 
 // Bit for bit in the angles (NaN, not worked, equals NaN), the kept repetitions only.
